@@ -1,0 +1,9 @@
+add_library(stringimpact_registry registry.cpp)
+add_library(stringimpact::registry ALIAS stringimpact_registry)
+target_include_directories(stringimpact_registry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
+  stringimpact::characteristics stringimpact::validation)
+
+add_executable(stringimpact main.cpp)
+target_link_libraries(stringimpact PRIVATE stringimpact::registry CLI11::CLI11)
+set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,11 @@
+add_library(stringimpact_characteristics
+  moc.cpp
+)
+add_library(stringimpact::characteristics ALIAS stringimpact_characteristics)
+target_include_directories(stringimpact_characteristics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stringimpact_characteristics PUBLIC stringimpact::core)
+
+add_executable(characteristics_tests tests/moc_test.cpp)
+target_link_libraries(characteristics_tests PRIVATE stringimpact::characteristics
+  stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(characteristics_tests PROPERTIES LABELS "moc")

@@ -1,0 +1,90 @@
+// characteristics/moc.hpp — method of characteristics on a grid fitted to the point.
+//
+// EQUATIONS
+//   String, away from the point:  u_tt − a² u_xx + h² u = 0            (Klein–Gordon)
+//   Point, while in contact:      u(l(t), t) = u0(t)
+//                                 m u0'' = ρ (a² − l'²) [u_x]
+//                                 m l''  = −m u0'' ⟨u_x⟩    (⟨u_x⟩: mean of the one-sided slopes)
+//   Contact ends at the first zero of the contact force m u0''.
+//
+// UNKNOWNS AND GRID
+//   Characteristic coordinates α = t + x/a, β = t − x/a turn the equation into
+//   u_αβ = −(h²/4) u. The point moves on a timelike curve; at each time step t_n it
+//   emits the characteristics α = α_n = t_n + l_n/a and β = β_n = t_n − l_n/a. The grid
+//   is the tensor product {α_i} × {β_j}: node (i, i) is the point P_i, nodes (i, j < i)
+//   lie right of it, (i < j, j) left of it, and α = 0, β = 0 are the fronts x = ∓at.
+//   So the slope jump at the point, and the kinks at the fronts, lie on grid lines: every
+//   cell is a rectangle in (α, β) on which u is smooth, and the error expands smoothly in
+//   the step (the property Richardson extrapolation needs). Only the light cone is covered;
+//   storage is the last row and column, O(N), unless snapshots are asked for.
+//
+// SCHEME
+//   Regular cells: the diamond rule u_N = u_E + u_W − u_S − (h²/4) A B (u_E + u_W)/2.
+//   The cell D_n crossed by the point (corners P_n, E, W, P_{n+1}): integrating the
+//   equation over the two halves of D_n turns the jump condition into the exact identity
+//     m (u0'(t_{n+1}) − u0'(t_n)) = 2ρa [u_E + u_W − u0_n − u0_{n+1} − (h²/4) ∫∫_{D_n} u],
+//   i.e. the impulse on the point is the diamond rule's defect in its own cell. The
+//   integral is taken by the two-triangle rule (exact for piecewise-linear u). The
+//   incoming one-sided slopes, averaged over the step, follow from the same identity on
+//   each half and give ⟨u_x⟩ at the midpoint; u0 and l advance by the trapezoidal rule.
+//   The step is implicit in (u0, u0', l, l') and is solved by fixed-point iteration to
+//   rounding. The new row's and column's dependence on the still-unknown cell sizes is
+//   carried to first order by forward differentiation, then corrected.
+//   Contact end: the force sequence is interpolated by a degree-7 polynomial and its zero
+//   found; the state there is interpolated likewise (error O(Δt⁸), far below the scheme's).
+//
+// ORDER
+//   Second order in Δt, with an error expansion in even powers; Richardson extrapolation
+//   over levels Δt, Δt/2, Δt/4, … raises it by two per level (tests measure both).
+//   For h = 0 the field part is exact (u_E = u_W = u0_n) and only the ODE error remains.
+//
+// STABILITY
+//   Characteristic marching has no CFL limit (cells follow the characteristics). The
+//   resolution must resolve the support frequency: the scheme needs h Δt ≲ 1, and the
+//   solver chooses Δt ≤ min(μ, 1/h, t*)/n. As l' → a the left cells shrink like (1 − l'/a);
+//   the solver refuses scenes with |v2| ≥ a and stops with an error if the iteration
+//   fails to converge (never NaN).
+//
+// SUPPORTED SCENES
+//   Infinite string, any h ≥ 0, any impact angle with |v2| < a. Bounded strings: not yet
+//   (refused with the reason).
+//
+// RESOLUTION
+//   --resolution N: N time steps per μ = m/(2ρa) on the finest level; no extrapolation.
+//   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
+//   error of the contact summary is below TOL.
+//
+// REFERENCES
+//   Seed 000 (eqs. 1–3); physics.md (jump conditions, fitted grids); Lousto,
+//   gr-qc/0503001; Haas, arXiv:0704.0797 (characteristic schemes with moving sources).
+#pragma once
+
+#include <string_view>
+
+#include "core/contact.hpp"
+#include "core/scene.hpp"
+#include "core/solver.hpp"
+
+namespace stringimpact::characteristics {
+
+// One run on one grid: Δt fixed. The building block the solver extrapolates.
+struct MocRun {
+  bool ended = false;
+  PointState end;          // state at the contact end (interpolated) or at t_max
+  double energy_drift = 0, wave_momentum_drift = 0;
+  long long cells = 0;     // grid-cell updates
+  Trace trace;             // filled if asked
+  std::vector<Snapshot> snapshots;
+};
+
+// Run the fitted-grid scheme with time step dt. Throws SolverError if it cannot.
+MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
+               bool want_snapshots = false);
+
+struct MocSolver {
+  static constexpr std::string_view name = "moc";
+  Support supports(const Scene& scene) const;
+  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+};
+
+}  // namespace stringimpact::characteristics

@@ -1,0 +1,56 @@
+#include "core/contact.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace stringimpact {
+
+PointState initial_state(const Scene& scene) {
+  PointState s;
+  s.t = 0;
+  s.u0 = 0;
+  s.v = -scene.impactor.normal_speed;
+  s.l = scene.impactor.position;
+  s.w = scene.impactor.tangential_speed;
+  return s;
+}
+
+ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) {
+  ContactSummary c;
+  c.ended = ended;
+  c.duration = end.t;
+  c.normal_velocity = end.v;
+  c.tangential_velocity = end.w;
+  c.slide = end.l - scene.impactor.position;
+  c.deflection = end.u0;
+  const double v1 = scene.impactor.normal_speed, v2 = scene.impactor.tangential_speed;
+  c.restitution = (end.w * end.w + end.v * end.v) / (v1 * v1 + v2 * v2);
+  // φ* = atan(l'/u0'): the angle from the normal of the outgoing velocity.
+  // atan2 keeps it meaningful while u0' is still negative (contact not ended).
+  c.reflection_angle_deg = std::atan2(end.w, end.v) * 180.0 / std::numbers::pi;
+  return c;
+}
+
+Dimensionless dimensionless(const Scene& scene, const ContactSummary& c) {
+  Dimensionless d;
+  const double rho = scene.string.density, a = scene.string.wave_speed(),
+               m = scene.impactor.mass;
+  d.beta = scene.beta();
+  d.tau_star = 2 * rho * a * c.duration / m;
+  d.z_star = 2 * rho * c.slide / m;
+  d.impact_angle_deg = scene.impactor.angle_deg();
+  return d;
+}
+
+double point_energy(const Scene& scene, const PointState& s) {
+  return 0.5 * scene.impactor.mass * (s.v * s.v + s.w * s.w);
+}
+
+double initial_energy(const Scene& scene) {
+  const double V = scene.impactor.speed();
+  return 0.5 * scene.impactor.mass * V * V;
+}
+
+double momentum_scale(const Scene& scene) { return scene.impactor.mass * scene.impactor.speed(); }
+
+}  // namespace stringimpact

@@ -1,0 +1,35 @@
+// core/contact.hpp — the physics of the contact shared by every solver:
+// the point's state, the summary reported at the end of contact, the
+// dimensionless groups of seed 000, energies, and the balance-law bookkeeping.
+#pragma once
+
+#include "core/scene.hpp"
+#include "core/solver.hpp"
+
+namespace stringimpact {
+
+// The point's state: position (l, u0) and velocity (l', u0') at time t.
+struct PointState {
+  double t = 0, u0 = 0, v = 0, l = 0, w = 0;  // v = u0', w = l'
+};
+
+// The state at t = 0: u0 = 0, u0' = −v1, l = position, l' = v2.
+PointState initial_state(const Scene& scene);
+
+// K, φ* and the rest from the state at the end of contact (or at t_max).
+ContactSummary summarize(const Scene& scene, const PointState& end, bool ended);
+
+// β, τ* = 2ρa t*/m, z* = 2ρ l(t*)/m (slide, measured from the start), φ0.
+struct Dimensionless {
+  double beta = 0, tau_star = 0, z_star = 0, impact_angle_deg = 0;
+};
+Dimensionless dimensionless(const Scene& scene, const ContactSummary& c);
+
+// ½ m (u0'² + l'²).
+double point_energy(const Scene& scene, const PointState& s);
+// ½ m (v1² + v2²): the total energy, all of it in the point at t = 0.
+double initial_energy(const Scene& scene);
+// m V0: the scale for relative wave-momentum drift (P* itself is m v2 at t = 0).
+double momentum_scale(const Scene& scene);
+
+}  // namespace stringimpact

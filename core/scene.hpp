@@ -1,0 +1,91 @@
+// core/scene.hpp — the scene: plain physical data, shared by every solver.
+//
+// A scene says *what* is simulated (string, impactor, how long), never *how*:
+// discretisation settings live in SolverOptions (core/solver.hpp), so one scene
+// feeds every solver.
+//
+// Units are whatever the user chooses, consistently. The canonical units of
+// physics.md (density 1, tension 1, mass 2) make t = τ and l = z.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace stringimpact {
+
+// A string under tension T with density ρ, optionally on a Winkler support k.
+struct StringParams {
+  double density = 1.0;            // ρ, mass per length
+  double tension = 1.0;            // T
+  double support_stiffness = 0.0;  // k, per length; h = sqrt(k/ρ)
+  std::optional<double> left_end;  // fixed end x = left_end; none: infinite
+  std::optional<double> right_end;
+
+  double wave_speed() const;       // a = sqrt(T/ρ)
+  double support_frequency() const;  // h = sqrt(k/ρ)
+  bool infinite() const { return !left_end && !right_end; }
+};
+
+// How the impact velocity was given in the scene file (echoed back as given).
+enum class VelocityForm { SpeedAngle, Components };
+
+struct ImpactorParams {
+  double mass = 2.0;              // m
+  double normal_speed = 0.0;      // v1 > 0: moving into the string
+  double tangential_speed = 0.0;  // v2, |v2| < a
+  double position = 0.0;          // x where contact starts
+  VelocityForm form = VelocityForm::SpeedAngle;
+
+  double speed() const;           // V0 = sqrt(v1² + v2²)
+  double angle_deg() const;       // φ0 = atan(v2/v1), from the normal
+};
+
+struct RunParams {
+  double t_max = 100.0;           // the run stops here if contact has not ended
+};
+
+// What the scene asks to be written besides the time series (with --output).
+struct OutputParams {
+  std::vector<double> snapshot_times;  // u(x, t) written at these times
+  int snapshot_points = 201;           // points per snapshot across the light cone
+};
+
+struct Scene {
+  StringParams string;
+  ImpactorParams impactor;
+  RunParams run;
+  OutputParams output;
+
+  // Derived groups of seed 000 / physics.md.
+  double mass_ratio_time() const;  // μ = m/(2ρa): the natural time unit
+  double beta() const;             // β = h m/(2ρa)
+};
+
+// Bad input. `key` is the dotted scene key ("impactor.mass") or the CLI flag.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string key, const std::string& reason)
+      : std::runtime_error("scene key '" + key + "': " + reason), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+// The built-in default scene: seed 000's case β = 1, φ0 = 45°, V0 = a.
+const std::string& default_scene_toml();
+Scene default_scene();
+
+// Parse TOML text, apply `--set section.key=value` overrides, validate.
+// Throws SceneError naming the key and the reason.
+// `source` names the text in messages (a file path or "<default scene>").
+Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides = {},
+                  std::string_view source = "<scene>");
+
+// Validate physical sanity; throws SceneError. parse_scene calls it.
+void validate(const Scene& scene);
+
+}  // namespace stringimpact

@@ -1,0 +1,113 @@
+// core/solver.hpp — the contract every discretisation satisfies.
+//
+// A solver is any type S with
+//   static constexpr std::string_view name;
+//   Support supports(const Scene&) const;        // yes, or "no, because …"
+//   Outcome solve(const Scene&, const SolverOptions&) const;
+// One driver (app/registry) runs any of them; the conformance tests in
+// validation/ run all of them.
+#pragma once
+
+#include <concepts>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/scene.hpp"
+
+namespace stringimpact {
+
+// How to discretise. Either a target tolerance or a raw resolution; the unit of
+// `resolution` is documented by each solver (moc: time steps per μ = m/(2ρa)).
+struct SolverOptions {
+  std::optional<double> tol;         // target relative accuracy of the contact summary
+  std::optional<int> resolution;     // raw knob; when set, `tol` is ignored
+  bool record_trace = false;         // keep the time series (costs memory)
+  bool progress = false;             // report progress on stderr for long runs
+  static constexpr double default_tol = 1e-6;
+  double effective_tol() const { return tol.value_or(default_tol); }
+};
+
+// Can this solver handle this scene? If not, `reason` says why.
+struct Support {
+  bool ok = true;
+  std::string reason;
+  static Support yes() { return {}; }
+  static Support no(std::string why) { return {false, std::move(why)}; }
+  explicit operator bool() const { return ok; }
+};
+
+// The state of the point when the contact ended (or at t_max if it did not).
+struct ContactSummary {
+  bool ended = false;
+  double duration = 0;             // t*
+  double normal_velocity = 0;      // u0'(t*), > 0 moving away from the string
+  double tangential_velocity = 0;  // l'(t*)
+  double slide = 0;                // l(t*) − l(0)
+  double deflection = 0;           // u0(t*)
+  double restitution = 0;          // K = (l'² + u0'²)/(v1² + v2²)
+  double reflection_angle_deg = 0; // φ* = atan(l'(t*)/u0'(t*))
+};
+
+struct Accuracy {
+  double error_estimate = 0;       // relative error the solver believes it made
+  std::string method;              // how it was estimated ("richardson", "exact", ...)
+};
+
+struct Diagnostics {
+  double energy_drift = 0;         // max |E(t) − E(0)| / E(0)
+  double wave_momentum_drift = 0;  // max |P*(t) − P*(0)| / (m V0)
+};
+
+struct Cost {
+  double wall_seconds = 0;
+  long long resolution = 0;        // the finest resolution used (solver's unit)
+  long long work = 0;              // solver-specific count (moc: grid-cell updates)
+  int levels = 1;                  // Richardson levels
+  std::string path;                // which model was used ("fitted-grid", "closed-form", …)
+};
+
+// Time series of the point and the energy split; filled when record_trace is set.
+struct Trace {
+  std::vector<double> t, u0, u0_dot, l, l_dot, contact_force, string_energy, point_energy;
+  void push(double t_, double u0_, double v, double l_, double w, double f, double es,
+            double ep) {
+    t.push_back(t_); u0.push_back(u0_); u0_dot.push_back(v); l.push_back(l_);
+    l_dot.push_back(w); contact_force.push_back(f); string_energy.push_back(es);
+    point_energy.push_back(ep);
+  }
+  bool empty() const { return t.empty(); }
+};
+
+// u(x, t) on a grid at one time.
+struct Snapshot {
+  double t = 0;
+  std::vector<double> x, u;
+};
+
+struct Outcome {
+  std::string solver;
+  ContactSummary contact;
+  Accuracy accuracy;
+  Diagnostics diagnostics;
+  Cost cost;
+  Trace trace;
+  std::vector<Snapshot> snapshots;
+};
+
+// The exception a solver throws when it cannot proceed (work limit, a scene it
+// does not support after all, a diverging iteration). Never NaN, never a hang.
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+template <class S>
+concept Solver = requires(const S s, const Scene& scene, const SolverOptions& opt) {
+  { S::name } -> std::convertible_to<std::string_view>;
+  { s.supports(scene) } -> std::same_as<Support>;
+  { s.solve(scene, opt) } -> std::same_as<Outcome>;
+};
+
+}  // namespace stringimpact

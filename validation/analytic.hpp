@@ -1,0 +1,55 @@
+// validation/analytic.hpp — exact references, and the `analytic` solver.
+//
+// Reductions with exact solutions (physics.md, "Exact results"):
+//  1. h = 0, infinite string (any angle): u0' = −v1 e^{−t/μ}, u0 = μ v1 (e^{−t/μ} − 1),
+//     a² ln(l'/v2) − (l'² − v2²)/2 = −(v1²/2)(1 − e^{−2t/μ}); l(t) by Boost.Odeint
+//     on the reduced equation l'' = −μ u0''² l'/(a² − l'²). Contact never ends.
+//  2. Central impact (v2 = 0) on the infinite Klein–Gordon string: Laplace inversion of
+//     W(s) = −1/(s² + √(s²+β²)) (τ = t/μ, w = u0/(μ v1)), with √(s²+β²) taken as
+//     √(s+iβ)·√(s−iβ). The Bromwich contour is folded onto the two horizontal branch cuts
+//     from ±iβ plus the residues of the trapped mode at ±iω*, ω*² = (√(1+4β²) − 1)/2,
+//     so it is accurate for every βτ (a fixed Talbot contour is not; see physics.md).
+//     The end of contact is the first zero of the force w''(τ).
+#pragma once
+
+#include <string_view>
+
+#include "core/contact.hpp"
+#include "core/scene.hpp"
+#include "core/solver.hpp"
+
+namespace stringimpact::validation {
+
+// ---- 1. h = 0 -------------------------------------------------------------------
+// The exact state at time t for an h = 0 infinite-string scene (any v2).
+PointState h0_state(const Scene& scene, double t);
+// l'(t) from the implicit closed form (Newton), for the test of the Odeint path.
+double h0_tangential_velocity(const Scene& scene, double t);
+// The limit v* of l'(t) as t → ∞: ln(v*/v2) = (v*² − v1² − v2²)/(2a²).
+double h0_terminal_tangential_velocity(const Scene& scene);
+
+// ---- 2. central impact, Klein–Gordon, infinite ------------------------------------
+// Dimensionless: τ = t/μ, β = hμ, w = u0/(μ v1).
+struct CentralValue {
+  double w = 0, w_dot = 0, force = 0;  // w(τ), w'(τ), w''(τ)
+};
+CentralValue central_impact(double beta, double tau);
+// The contact end: τ* (first zero of w'') and w'(τ*), so K = w'(τ*)².
+struct CentralEnd {
+  double tau_star = 0, w_dot = 0;
+};
+CentralEnd central_impact_end(double beta);
+// Fixed-Talbot inversion of the force transform, for cross-checking (accurate only
+// where the contour encloses ±iβ, ±iω*; see physics.md).
+double central_force_talbot(double beta, double tau, int nodes = 32);
+
+// ---- the solver ---------------------------------------------------------------------
+// Covers: infinite string with h = 0 (any angle), and central impact on the infinite
+// Klein–Gordon string. Refuses the rest with the reason.
+struct AnalyticSolver {
+  static constexpr std::string_view name = "analytic";
+  Support supports(const Scene& scene) const;
+  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+};
+
+}  // namespace stringimpact::validation
