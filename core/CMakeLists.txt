@@ -6,7 +6,7 @@ add_library(stringimpact_core
 add_library(stringimpact::core ALIAS stringimpact_core)
 target_include_directories(stringimpact_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stringimpact_core
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE tomlplusplus::tomlplusplus)
 
 add_executable(core_tests tests/scene_test.cpp)

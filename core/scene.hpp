@@ -85,6 +85,10 @@ Scene default_scene();
 Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& overrides = {},
                   std::string_view source = "<scene>");
 
+// Read a scene file and parse it as parse_scene does (source = the path).
+// An unreadable file is a SceneError with key = the path.
+Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+
 // Validate physical sanity; throws SceneError. parse_scene calls it.
 void validate(const Scene& scene);
 

@@ -34,6 +34,13 @@ struct CentralValue {
   double w = 0, w_dot = 0, force = 0;  // w(τ), w'(τ), w''(τ)
 };
 CentralValue central_impact(double beta, double tau);
+// The two pieces central_impact switches between (exposed for tests): the contour
+// (residues + hairpins; used for τ > 0.25/max(1, β)) and the Taylor series at τ = 0
+// (from the large-s expansion of the transforms; used below that).
+CentralValue central_impact_contour(double beta, double tau);
+CentralValue central_impact_taylor(double beta, double tau);
+// w''(τ) alone (a third of the work of central_impact; the same value as its .force).
+double central_force(double beta, double tau);
 // The contact end: τ* (first zero of w'') and w'(τ*), so K = w'(τ*)².
 struct CentralEnd {
   double tau_star = 0, w_dot = 0;

@@ -1,0 +1,27 @@
+// app/registry.cpp — every solver the program can run. Adding one: one line below.
+#include "app/registry.hpp"
+
+#include "characteristics/moc.hpp"
+#include "validation/analytic.hpp"
+
+namespace stringimpact {
+
+const std::vector<SolverEntry>& solver_registry() {
+  // The first entry is the default of `stringimpact run`.
+  static const std::vector<SolverEntry> entries = {
+      make_entry<characteristics::MocSolver>(
+          "method of characteristics on a grid fitted to the point, Richardson-extrapolated "
+          "(infinite string, any h, any angle)"),
+      make_entry<validation::AnalyticSolver>(
+          "exact solutions: h = 0 at any angle, and central impact on the Klein-Gordon string"),
+  };
+  return entries;
+}
+
+const SolverEntry* find_solver(std::string_view name) {
+  for (const auto& e : solver_registry())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+}  // namespace stringimpact

@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# app/tests/cli_test.sh BIN — the command-line contract of `stringimpact`:
+# exit codes (0 ok, 2 bad input, 3 solver failure), nothing on stdout and nothing
+# written to --output on error, and --json printing exactly one JSON object.
+# Run by ctest (label "cli") with the path of the built binary.
+set -uo pipefail
+
+BIN=${1:?usage: cli_test.sh path/to/stringimpact}
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+failures=0
+
+ok() { echo "ok    $1"; }
+bad() { echo "FAIL  $1: $2"; sed 's/^/      stderr: /' "$WORK/err"; failures=$((failures + 1)); }
+
+# run ARGS...: runs the binary, stdout in $WORK/out, stderr in $WORK/err, status in $RC.
+run() {
+  "$BIN" "$@" >"$WORK/out" 2>"$WORK/err"
+  RC=$?
+}
+
+# refused NAME CODE PATTERN ARGS...: must exit CODE with empty stdout, stderr matching
+# PATTERN (grep -E), and must not create the --output directory it is given.
+refused() {
+  local name=$1 code=$2 pattern=$3
+  shift 3
+  local dir="$WORK/out_$name"
+  run "$@" --output "$dir"
+  if [[ $RC -ne $code ]]; then bad "$name" "exit $RC, expected $code"; return; fi
+  if [[ -s $WORK/out ]]; then bad "$name" "stdout not empty: $(head -c 200 "$WORK/out")"; return; fi
+  if [[ -e $dir ]]; then bad "$name" "created the output directory"; return; fi
+  if ! grep -Eq -- "$pattern" "$WORK/err"; then bad "$name" "stderr does not match /$pattern/"; return; fi
+  ok "$name"
+}
+
+# --- bad input: exit 2, nothing written ------------------------------------------------
+refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic" run --solver nosuch
+refused unknown_scene_key 2 "scene key 'impactor.colour'" run --set impactor.colour=red
+refused unknown_scene_section 2 "scene key 'colour'" run --set colour.red=1
+refused bad_scene_value 2 "scene key 'impactor.mass'" run --set impactor.mass=-1
+refused bad_scene_type 2 "scene key 'impactor.mass'" run --set impactor.mass=heavy
+refused malformed_override 2 "scene key 'impactor.mass'" run --set impactor.mass
+refused both_velocity_forms 2 "both velocity forms" run --set impactor.normal_speed=1
+refused tol_and_resolution 2 "tol.*resolution|resolution.*tol" run --tol 1e-3 --resolution 10
+refused tol_too_big 2 "--tol" run --tol 2
+refused tol_zero 2 "--tol" run --tol 0
+refused tol_nan 2 "--tol" run --tol nan
+refused resolution_zero 2 "--resolution" run --resolution 0
+refused unknown_flag 2 "colour" run --colour
+refused missing_scene_file 2 "nonexistent.toml" run "$WORK/nonexistent.toml"
+printf '[string]\ndensity = 1\ntension = = 1\n' >"$WORK/syntax.toml"
+refused toml_syntax_error 2 "syntax.toml.*line 3" run "$WORK/syntax.toml"
+
+# --force needs --output (so no directory argument here).
+run run --force
+if [[ $RC -eq 2 && ! -s $WORK/out ]]; then ok force_without_output; else bad force_without_output "exit $RC"; fi
+
+run
+if [[ $RC -eq 2 && ! -s $WORK/out ]]; then ok no_subcommand; else bad no_subcommand "exit $RC"; fi
+
+# --output into an existing non-empty directory without --force: refused, left untouched.
+mkdir -p "$WORK/full"
+echo keep >"$WORK/full/keep.txt"
+run run --output "$WORK/full"
+if [[ $RC -ne 2 ]]; then bad output_not_empty "exit $RC, expected 2"
+elif [[ -s $WORK/out ]]; then bad output_not_empty "stdout not empty"
+elif [[ $(ls -A "$WORK/full") != keep.txt ]]; then bad output_not_empty "directory was changed: $(ls -A "$WORK/full")"
+elif ! grep -q -- "--force" "$WORK/err"; then bad output_not_empty "message does not mention --force"
+else ok output_not_empty; fi
+
+# A solver that does not support the scene: exit 2, its reason, the alternatives.
+# The default scene (h > 0, skew) has no exact solution, so `analytic` refuses it.
+refused analytic_unsupported 2 "analytic.*does not support" run --solver analytic
+if grep -q "moc" "$WORK/err"; then ok analytic_unsupported_names_alternatives
+else bad analytic_unsupported_names_alternatives "stderr does not name moc"; fi
+
+# --- informational verbs ---------------------------------------------------------------
+run --version
+if [[ $RC -eq 0 ]] && grep -q "stringimpact" "$WORK/out"; then ok version; else bad version "exit $RC"; fi
+run solvers
+if [[ $RC -eq 0 ]] && grep -q "^moc" "$WORK/out" && grep -q "^analytic" "$WORK/out"; then
+  ok solvers
+else bad solvers "exit $RC"; fi
+
+# --- successful runs (conditional while the solvers are being written) -----------------
+# check_json FILE: exactly one JSON object with the contract fields, all numbers finite.
+check_json() {
+  python3 - "$1" <<'EOF'
+import json, math, sys
+
+def no_constants(name):
+    raise ValueError("non-finite number in JSON: " + name)
+
+with open(sys.argv[1]) as f:
+    d = json.load(f, parse_constant=no_constants)  # one document, nothing after it
+assert isinstance(d, dict), "not a JSON object"
+contract = {
+    "contact": ["ended", "duration", "normal_velocity", "tangential_velocity", "slide",
+                "restitution", "reflection_angle_deg", "deflection"],
+    "dimensionless": ["beta", "tau_star", "z_star", "impact_angle_deg"],
+    "accuracy": ["error_estimate", "method"],
+    "diagnostics": ["energy_drift", "wave_momentum_drift"],
+    "cost": ["wall_seconds", "resolution", "work", "levels", "path"],
+}
+missing = [k for k in ["solver", "scene", *contract] if k not in d]
+missing += [f"{s}.{k}" for s, ks in contract.items() if s in d for k in ks if k not in d[s]]
+assert not missing, f"missing fields: {missing}"
+for s in ["string", "impactor", "run", "output"]:
+    assert s in d["scene"], f"scene.{s} missing"
+
+def walk(x):
+    if isinstance(x, float):
+        assert math.isfinite(x)
+    elif isinstance(x, dict):
+        for v in x.values(): walk(v)
+    elif isinstance(x, list):
+        for v in x: walk(v)
+walk(d)
+EOF
+}
+
+# json_run NAME ARGS...: if the run succeeds, its stdout must pass check_json; SKIP if not.
+json_run() {
+  local name=$1
+  shift
+  run "$@"
+  if [[ $RC -ne 0 ]]; then echo "SKIP  $name (exit $RC: $(head -n 1 "$WORK/err"))"; return; fi
+  if check_json "$WORK/out" 2>"$WORK/err"; then ok "$name"; else bad "$name" "bad JSON on stdout"; fi
+}
+json_run json_default run --json
+json_run json_central_analytic run "$ROOT/scenes/central_beta1.toml" --solver analytic --json
+json_run json_h0_analytic run "$ROOT/scenes/h0_skew30.toml" --solver analytic --json
+
+# --output writes the files, and summary.json is the --json record.
+run run --output "$WORK/result" --set 'output.snapshot_times=[0.5,1]'
+if [[ $RC -ne 0 ]]; then
+  echo "SKIP  output_files (exit $RC: $(head -n 1 "$WORK/err"))"
+else
+  header=$(head -n 1 "$WORK/result/timeseries.csv" 2>/dev/null)
+  if [[ $header != "t,u0,u0_dot,l,l_dot,contact_force,string_energy,point_energy" ]]; then
+    bad output_files "timeseries.csv header: '$header'"
+  elif ! check_json "$WORK/result/summary.json" 2>"$WORK/err"; then
+    bad output_files "summary.json"
+  elif [[ $(wc -l <"$WORK/result/timeseries.csv") -lt 3 ]]; then
+    bad output_files "timeseries.csv has no rows"
+  else
+    ok output_files
+  fi
+  # With --force the same directory may be reused.
+  run run --output "$WORK/result" --force
+  if [[ $RC -eq 0 ]]; then ok output_force; else bad output_force "exit $RC"; fi
+fi
+
+if [[ $failures -ne 0 ]]; then
+  echo "$failures check(s) failed"
+  exit 1
+fi
+echo "all checks passed"

@@ -1,0 +1,236 @@
+// Tests of the fitted-grid characteristic solver against exact results, balance
+// laws, its declared order, and the conclusions (a)–(d) of seed 000.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "characteristics/moc.hpp"
+#include "validation/analytic.hpp"
+
+namespace si = stringimpact;
+using si::characteristics::moc_run;
+using si::characteristics::MocSolver;
+
+namespace {
+
+// Seed 000's canonical scene: ρ = T = 1, m = 2 (so μ = 1, t = τ), V0 = a = 1, k = β².
+si::Scene canonical(double beta, double angle_deg, double t_max = 1000) {
+  si::Scene s;
+  s.string.density = 1;
+  s.string.tension = 1;
+  s.string.support_stiffness = beta * beta;
+  s.impactor.mass = 2;
+  const double phi = angle_deg * std::numbers::pi / 180;
+  s.impactor.normal_speed = std::cos(phi);
+  s.impactor.tangential_speed = std::sin(phi);
+  s.run.t_max = t_max;
+  return s;
+}
+
+si::Outcome solve(const si::Scene& s, double tol) {
+  si::SolverOptions o;
+  o.tol = tol;
+  return MocSolver{}.solve(s, o);
+}
+
+}  // namespace
+
+// ---- h = 0: the closed form (physics.md, exact result 1) -----------------------------
+
+class MocH0 : public ::testing::TestWithParam<double> {};
+
+TEST_P(MocH0, MatchesClosedFormAtSeveralTimes) {
+  const double angle = GetParam();
+  for (double t : {0.5, 1.0, 2.0, 4.0}) {
+    si::Scene s = canonical(0, angle, t);
+    s.impactor.normal_speed *= 0.8;  // V0 < a as well, not only the figures' V0 = a
+    s.impactor.tangential_speed *= 0.8;
+    const auto o = solve(s, 1e-11);
+    ASSERT_FALSE(o.contact.ended) << "h = 0: the contact never ends";
+    const double mu = s.mass_ratio_time(), v1 = s.impactor.normal_speed;
+    const double u0 = mu * v1 * (std::exp(-t / mu) - 1);
+    const double w = si::validation::h0_tangential_velocity(s, t);
+    EXPECT_NEAR(o.contact.deflection, u0, 1e-8 * std::abs(u0)) << "t = " << t;
+    EXPECT_NEAR(o.contact.normal_velocity, -v1 * std::exp(-t / mu), 1e-8 * v1) << "t = " << t;
+    if (angle != 0)
+      EXPECT_NEAR(o.contact.tangential_velocity, w, 1e-8 * std::abs(w)) << "t = " << t;
+    else
+      EXPECT_EQ(o.contact.tangential_velocity, 0.0);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Angles, MocH0, ::testing::Values(0.0, 30.0, 60.0));
+
+// ---- central impact on the Klein–Gordon string: the Laplace oracle ---------------------
+
+class MocCentral : public ::testing::TestWithParam<double> {};
+
+TEST_P(MocCentral, MatchesLaplaceOracle) {
+  const double beta = GetParam();
+  const si::Scene s = canonical(beta, 0);
+  const auto ref = si::validation::central_impact_end(beta);
+  const auto o = solve(s, 1e-9);
+  ASSERT_TRUE(o.contact.ended);
+  const double K_ref = ref.w_dot * ref.w_dot;
+  std::printf("beta %-6g tau* moc %.12f oracle %.12f | K moc %.12f oracle %.12f | est %.1e\n",
+              beta, o.contact.duration, ref.tau_star, o.contact.restitution, K_ref,
+              o.accuracy.error_estimate);
+  EXPECT_NEAR(o.contact.duration, ref.tau_star, 1e-7 * ref.tau_star);
+  EXPECT_NEAR(o.contact.restitution, K_ref, 1e-7);
+  // The error estimate is honest: not smaller than the error actually made.
+  const double err = std::abs(o.contact.duration - ref.tau_star) / ref.tau_star;
+  EXPECT_GE(std::max(o.accuracy.error_estimate, 1e-12), 0.5 * err);
+}
+INSTANTIATE_TEST_SUITE_P(Betas, MocCentral, ::testing::Values(100.0, 1.0, 0.1));
+
+// ---- declared order: 2, measured by halving Δt on the raw scheme ------------------------
+
+TEST(MocOrder, SecondOrderInTimeStep) {
+  const si::Scene s = canonical(1, 45, 100);  // the default scene
+  const double dts[] = {1.0 / 32, 1.0 / 64, 1.0 / 128};
+  double t[3], K[3], l[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto r = moc_run(s, dts[k]);
+    ASSERT_TRUE(r.ended);
+    t[k] = r.end.t;
+    l[k] = r.end.l;
+    K[k] = r.end.v * r.end.v + r.end.w * r.end.w;
+  }
+  auto order = [](const double* q) { return std::log2(std::abs(q[0] - q[1]) / std::abs(q[1] - q[2])); };
+  std::printf("observed order: t* %.3f, K %.3f, slide %.3f\n", order(t), order(K), order(l));
+  EXPECT_GE(order(t), 1.9);
+  EXPECT_GE(order(K), 1.9);
+  EXPECT_GE(order(l), 1.9);
+  EXPECT_LE(order(t), 2.5);  // and no better: it is a second-order scheme
+}
+
+TEST(MocOrder, RichardsonReachesTightTolerances) {
+  const si::Scene s = canonical(1, 45, 100);
+  const auto coarse = solve(s, 1e-6), fine = solve(s, 1e-10);
+  const double diff = std::abs(coarse.contact.duration - fine.contact.duration) / fine.contact.duration;
+  EXPECT_LT(fine.accuracy.error_estimate, 1e-10);
+  EXPECT_LT(diff, 1e-6);  // the coarse result was as good as it claimed …
+  EXPECT_GE(coarse.accuracy.error_estimate, 0.5 * diff);  // … and its estimate honest
+}
+
+// ---- balance laws: energy and wave momentum, conserved to the scheme's order -------------
+
+TEST(MocBalance, EnergyAndWaveMomentumConvergeAtSecondOrder) {
+  for (double angle : {0.0, 45.0, 70.0}) {
+    const si::Scene s = canonical(1, angle, 100);
+    const auto a = moc_run(s, 1.0 / 32), b = moc_run(s, 1.0 / 64);
+    std::printf("angle %4.0f: energy drift %.2e -> %.2e, momentum drift %.2e -> %.2e\n", angle,
+                a.energy_drift, b.energy_drift, a.wave_momentum_drift, b.wave_momentum_drift);
+    EXPECT_LT(b.energy_drift, 1e-4);
+    EXPECT_LT(b.energy_drift, a.energy_drift / 3.5);
+    EXPECT_LT(b.wave_momentum_drift, 1e-4);
+    if (angle != 0) {
+      EXPECT_LT(b.wave_momentum_drift, a.wave_momentum_drift / 3.5);
+    }
+  }
+}
+
+// ---- seed 000's conclusions (a)–(d) as properties --------------------------------------
+
+TEST(MocSeedConclusions, MonotoneInImpactAngle) {
+  // (a) τ*, z* increase with φ0 at every β tested; K increases with φ0 and (b) φ* ≥ φ0
+  // where the seed's figures are (β ≲ 1).
+  for (double beta : {0.1, 1.0, 10.0, 100.0}) {
+    const bool soft = beta <= 1;
+    double prev_tau = 0, prev_z = -1, prev_K = 0;
+    for (double angle : {0.0, 15.0, 30.0, 45.0, 60.0, 75.0}) {
+      const si::Scene s = canonical(beta, angle);
+      const auto o = solve(s, 1e-6);
+      ASSERT_TRUE(o.contact.ended) << "beta " << beta << " angle " << angle;
+      const auto d = si::dimensionless(s, o.contact);
+      EXPECT_GT(d.tau_star, prev_tau) << "beta " << beta << " angle " << angle;
+      EXPECT_GT(d.z_star, prev_z) << "beta " << beta << " angle " << angle;
+      if (soft) {
+        EXPECT_GT(o.contact.restitution, prev_K) << "beta " << beta << " angle " << angle;
+        EXPECT_GE(o.contact.reflection_angle_deg, angle) << "beta " << beta;
+      }
+      prev_tau = d.tau_star;
+      prev_z = d.z_star;
+      prev_K = o.contact.restitution;
+    }
+  }
+}
+
+// Where the model of physics.md departs from the seed's conclusions: on a stiff support
+// K falls with φ0 before it rises, and φ* dips just below φ0 at small angles. The
+// independent Volterra solution of system (8) gives the same numbers (README, Results).
+TEST(MocSeedConclusions, StiffSupportDepartsFromConclusionsAandB) {
+  const auto K = [](double angle) { return solve(canonical(10, angle), 1e-7).contact.restitution; };
+  EXPECT_LT(K(45), K(0) - 0.03);
+  EXPECT_GT(K(75), K(60));
+  const auto o = solve(canonical(10, 15), 1e-7);
+  EXPECT_NEAR(o.contact.reflection_angle_deg, 14.98893, 2e-4);
+}
+
+TEST(MocSeedConclusions, LimitsInSupportStiffness) {
+  const double angle = 45;
+  // (c) β → 0: τ* → ∞, z* → ∞, K falls, φ* → 90°.
+  {
+    double prev_tau = 0, prev_z = 0, prev_K = 1, prev_phi = 0;
+    for (double beta : {1.0, 0.3, 0.1, 0.03}) {
+      const auto o = solve(canonical(beta, angle, 1e5), 1e-5);
+      ASSERT_TRUE(o.contact.ended);
+      EXPECT_GT(o.contact.duration, prev_tau);
+      EXPECT_GT(o.contact.slide, prev_z);
+      EXPECT_LT(o.contact.restitution, prev_K);
+      EXPECT_GT(o.contact.reflection_angle_deg, prev_phi);
+      prev_tau = o.contact.duration;
+      prev_z = o.contact.slide;
+      prev_K = o.contact.restitution;
+      prev_phi = o.contact.reflection_angle_deg;
+    }
+    EXPECT_GT(prev_tau, 30.0);
+    EXPECT_GT(prev_phi, 88.0);
+    // K → 0 only for the central impact. A skew point keeps sliding: K tends to the
+    // h = 0 value (v*/V0)², v* the terminal tangential velocity of exact result 1.
+    const double v_star = si::validation::h0_terminal_tangential_velocity(canonical(0, angle));
+    EXPECT_NEAR(prev_K, v_star * v_star, 0.01);
+    EXPECT_LT(solve(canonical(0.03, 0, 1e5), 1e-5).contact.restitution, 1e-3);
+  }
+  // (d) β → ∞: τ* → 0 (like π/√β), z* → 0, K → 1, φ* → φ0.
+  {
+    double prev_tau = 1e9, prev_K = 0, prev_dphi = 1e9, prev_z = 1e9;
+    for (double beta : {1.0, 10.0, 100.0, 1000.0}) {
+      const auto o = solve(canonical(beta, angle), 1e-7);
+      ASSERT_TRUE(o.contact.ended);
+      const double dphi = o.contact.reflection_angle_deg - angle;
+      EXPECT_LT(o.contact.duration, prev_tau);
+      EXPECT_LT(o.contact.slide, prev_z);
+      EXPECT_GT(o.contact.restitution, prev_K);
+      EXPECT_LT(std::abs(dphi), prev_dphi);
+      prev_tau = o.contact.duration;
+      prev_z = o.contact.slide;
+      prev_K = o.contact.restitution;
+      prev_dphi = std::abs(dphi);
+      if (beta == 1000.0) {
+        EXPECT_LT(o.contact.duration, 0.12);
+        EXPECT_GT(o.contact.restitution, 0.998);
+        EXPECT_LT(std::abs(dphi), 1e-3);
+      }
+    }
+  }
+}
+
+TEST(MocSeedConclusions, CentralContactTimeTendsToPiOverRootBeta) {
+  // Central impact, β → ∞: the point on a stiff spring, τ* → π/√β.
+  const double beta = 1000;
+  const auto o = solve(canonical(beta, 0), 1e-6);
+  EXPECT_NEAR(o.contact.duration * std::sqrt(beta) / std::numbers::pi, 1.0, 2e-3);
+  EXPECT_GT(o.contact.restitution, 0.998);
+}
+
+// ---- it says so when it cannot --------------------------------------------------------
+
+TEST(MocSupport, RefusesBoundedStringsWithAReason) {
+  si::Scene s = canonical(1, 45);
+  s.string.right_end = 1.0;
+  const auto sup = MocSolver{}.supports(s);
+  EXPECT_FALSE(sup.ok);
+  EXPECT_NE(sup.reason.find("bounded"), std::string::npos);
+}

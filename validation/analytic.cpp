@@ -1,0 +1,472 @@
+// validation/analytic.cpp — exact references (physics.md, "Exact results" 1 and 2)
+// and the `analytic` solver built on them.
+#include "validation/analytic.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <boost/math/quadrature/exp_sinh.hpp>
+#include <boost/math/quadrature/tanh_sinh.hpp>
+#include <boost/math/tools/roots.hpp>
+#include <boost/numeric/odeint.hpp>
+
+namespace stringimpact::validation {
+
+namespace {
+
+using cplx = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+
+// The groups of physics.md computed here from the raw fields, so this file does not
+// depend on the derived-group helpers of core/scene.cpp.
+struct Groups {
+  double rho, a, h, m, v1, v2, mu, beta;
+};
+
+Groups groups(const Scene& scene) {
+  Groups g{};
+  g.rho = scene.string.density;
+  g.a = std::sqrt(scene.string.tension / g.rho);
+  g.h = std::sqrt(scene.string.support_stiffness / g.rho);
+  g.m = scene.impactor.mass;
+  g.v1 = scene.impactor.normal_speed;
+  g.v2 = scene.impactor.tangential_speed;
+  g.mu = g.m / (2 * g.rho * g.a);
+  g.beta = g.h * g.mu;
+  return g;
+}
+
+double point_energy_of(const Groups& g, const PointState& s) {
+  return 0.5 * g.m * (s.v * s.v + s.w * s.w);
+}
+double initial_energy_of(const Groups& g) { return 0.5 * g.m * (g.v1 * g.v1 + g.v2 * g.v2); }
+
+// ---- 1. h = 0 --------------------------------------------------------------------
+
+// Solves  a² q − (v2²/2)(e^{2q} − 1) + C = 0  for q = ln(l'/v2) ≤ 0, where
+// C = (v1²/2)(1 − e^{−2t/μ}) ∈ [0, v1²/2]. The left side is increasing
+// (a² − v2² e^{2q} > 0 for q ≤ 0 since |v2| < a) and concave in q, so Newton from
+// q = 0 lands left of the root after one step and then climbs to it monotonically:
+// it cannot jump to the second, unphysical root (q > 0, |l'| > |v2|).
+double solve_log_ratio(double a, double v2, double C) {
+  if (C <= 0) return 0.0;
+  const double a2 = a * a, b2 = v2 * v2;
+  double q = 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double e = std::exp(2 * q);
+    const double g = a2 * q - 0.5 * b2 * (e - 1) + C;
+    const double dg = a2 - b2 * e;
+    const double dq = -g / dg;
+    q += dq;
+    if (q > 0) q = 0;  // cannot happen in exact arithmetic (concavity); guard rounding
+    if (std::abs(dq) <= 1e-16 * std::max(1.0, std::abs(q))) break;
+  }
+  return q;
+}
+
+// The reduced h = 0 law for (l, l'): l'' = −μ u0''² l'/(a² − l'²), u0'' = (v1/μ) e^{−t/μ}.
+struct H0Rhs {
+  double a2, mu, v1;
+  void operator()(const std::array<double, 2>& x, std::array<double, 2>& dxdt, double t) const {
+    const double f = (v1 / mu) * std::exp(-t / mu);
+    dxdt[0] = x[1];
+    dxdt[1] = -mu * f * f * x[1] / (a2 - x[1] * x[1]);
+  }
+};
+
+// Integrates (l, l') over the sorted times `ts` (ts[0] may be 0); fills l and l'.
+void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector<double>& l,
+                  std::vector<double>& w) {
+  namespace odeint = boost::numeric::odeint;
+  const Groups g = groups(scene);
+  l.assign(ts.size(), scene.impactor.position);
+  w.assign(ts.size(), g.v2);
+  if (g.v2 == 0 || ts.empty()) {  // l' ≡ 0 exactly
+    return;
+  }
+  std::array<double, 2> x{scene.impactor.position, g.v2};
+  using stepper_t = odeint::runge_kutta_dopri5<std::array<double, 2>>;
+  auto stepper = odeint::make_dense_output(1e-14, 1e-14, stepper_t());
+  std::vector<double> times;
+  times.reserve(ts.size() + 1);
+  if (ts.front() > 0) times.push_back(0.0);
+  times.insert(times.end(), ts.begin(), ts.end());
+  const std::size_t offset = times.size() - ts.size();
+  std::size_t k = 0;
+  auto observer = [&](const std::array<double, 2>& s, double) {
+    if (k >= offset) {
+      l[k - offset] = s[0];
+      w[k - offset] = s[1];
+    }
+    ++k;
+  };
+  const double dt0 = 1e-3 * g.mu;
+  odeint::integrate_times(stepper, H0Rhs{g.a * g.a, g.mu, g.v1}, x, times.begin(), times.end(),
+                          dt0, observer);
+}
+
+PointState h0_point(const Groups& g, double t, double l, double w) {
+  PointState s;
+  s.t = t;
+  const double e = std::exp(-t / g.mu);
+  s.u0 = g.mu * g.v1 * std::expm1(-t / g.mu);  // μ v1 (e^{−t/μ} − 1)
+  s.v = -g.v1 * e;
+  s.l = l;
+  s.w = w;
+  return s;
+}
+
+// ---- 2. central impact -----------------------------------------------------------
+
+// ω*² = (√(1+4β²) − 1)/2, written without cancellation for small β.
+double trapped_omega(double beta) {
+  const double b2 = beta * beta;
+  return std::sqrt(2 * b2 / (std::sqrt(1 + 4 * b2) + 1));
+}
+
+// R(s) = √(s+iβ)·√(s−iβ): cuts are the rays Im s = ±β, Re s < 0.
+cplx R_of(cplx s, double beta) {
+  return std::sqrt(s + cplx(0, beta)) * std::sqrt(s - cplx(0, beta));
+}
+
+// The residue part of w, w', w'' (poles ±iω*; D' = s(2 + 1/R), R(iω*) = ω*²).
+CentralValue pole_part(double beta, double tau) {
+  const double om = trapped_omega(beta), om2 = om * om;
+  const double c = 2 / (1 + 2 * om2), sn = std::sin(om * tau), cs = std::cos(om * tau);
+  return {-c * om * sn, -c * om2 * cs, c * om2 * om * sn};
+}
+
+// The hairpin around the two cuts. On the upper cut s = iβ − y² (x = −y²), the two
+// sides give R = ∓ i y q, q = √(s + iβ) = √(2iβ − y²) (lower side −, upper side +).
+// With H_n = s^n H_w, H_w = −1/(s² + R): H(lower) − H(upper) = −2 i y q s^n / E,
+// E = (s² + R_l)(s² + R_u) = s⁴ + y² q² = s⁴ − s² − β² = (s² + ω*²)(s² − Ω²),
+// Ω² = (1 + √(1+4β²))/2. The upper cut contributes
+// (1/2πi) ∫_{−∞}^{0} e^{sτ}[H(x+iβ−i0) − H(x+iβ+i0)] dx
+//   = −(2/π) e^{iβτ} ∫_0^∞ e^{−y²τ} y² q s^n / E dy,
+// the lower cut its complex conjugate. n = 0: w, 1: w', 2: w''.
+// The integrand is smooth on y ≥ 0 but has two near-singularities (zeros of E off the
+// real y axis): y_a = √(i(β − ω*)) (the trapped mode, very close to 0 for small β:
+// β − ω* ≈ β³/2) and y_b = √(Ω + iβ) (the pole s = −Ω of the other sheet, the h = 0
+// pole s = −1 in the limit; its distance from the axis is ≈ β/2 for small β).
+struct CutIntegrand {
+  double beta, tau;
+  int n;
+  cplx operator()(double y) const {
+    const double y2 = y * y;
+    if (!(y2 * tau < 745.0)) return 0.0;  // e^{−y²τ} underflows; avoid 0·∞
+    const cplx s(-y2, beta);
+    const cplx q = std::sqrt(cplx(-y2, 2 * beta));
+    const cplx s2 = s * s;
+    const cplx E = s2 * s2 + y2 * q * q;
+    cplx num = y2 * q;
+    if (n >= 1) num *= s;
+    if (n >= 2) num *= s;
+    return std::exp(-y2 * tau) * num / E;
+  }
+};
+
+// Not const: Boost 1.74's exp_sinh/tanh_sinh::integrate are (unintentionally) non-const
+// members. thread_local: the rules are shared state, and callers may run on threads.
+boost::math::quadrature::exp_sinh<double>& exp_sinh_rule() {
+  thread_local boost::math::quadrature::exp_sinh<double> rule(12);
+  return rule;
+}
+boost::math::quadrature::tanh_sinh<double>& tanh_sinh_rule() {
+  thread_local boost::math::quadrature::tanh_sinh<double> rule(12);
+  return rule;
+}
+
+constexpr double quad_tol = 1e-13;
+
+// The breakpoints of the cut integral: the real parts of y_a and y_b.
+struct Breaks {
+  double ya, yb;
+};
+Breaks cut_breaks(double beta) {
+  const double om = trapped_omega(beta);
+  const double b2 = beta * beta;
+  const double Om2 = 0.5 * (1 + std::sqrt(1 + 4 * b2));
+  // β − ω* without cancellation: (β² − ω*²)/(β + ω*), β² − ω*² = ω*⁴.
+  const double d = std::pow(om, 4) / (beta + om);
+  const double ya = std::real(std::sqrt(cplx(0, d)));
+  const double yb = std::real(std::sqrt(cplx(Om2, beta)));
+  return {ya, yb};
+}
+
+// ∫_0^∞ of the cut integrand, split at the breakpoints so that every near-singularity
+// sits at an end of a piece, where the double-exponential rules cluster their nodes.
+cplx cut_integral(double beta, double tau, int n) {
+  const CutIntegrand f{beta, tau, n};
+  const double inf = std::numeric_limits<double>::infinity();
+  const Breaks br = cut_breaks(beta);
+  double err = 0, L1 = 0;
+  if (tau * br.ya * br.ya > 40) {
+    // Gaussian width ≪ every feature: one exp-sinh in z = y√τ (unit width).
+    const double st = std::sqrt(tau);
+    auto g = [&](double z) { return f(z / st); };
+    return exp_sinh_rule().integrate(g, 0.0, inf, quad_tol, &err, &L1) / st;
+  }
+  cplx I = tanh_sinh_rule().integrate(f, 0.0, br.ya, quad_tol, &err, &L1);
+  if (tau * br.ya * br.ya < 745) {
+    if (br.yb > br.ya) {
+      I += tanh_sinh_rule().integrate(f, br.ya, br.yb, quad_tol, &err, &L1);
+      if (tau * br.yb * br.yb < 745) I += exp_sinh_rule().integrate(f, br.yb, inf, quad_tol, &err, &L1);
+    } else {
+      I += exp_sinh_rule().integrate(f, br.ya, inf, quad_tol, &err, &L1);
+    }
+  }
+  return I;
+}
+
+double cut_part(double beta, double tau, int n) {
+  const cplx I = cut_integral(beta, tau, n);
+  const cplx phase(std::cos(beta * tau), std::sin(beta * tau));
+  return -(4 / pi) * std::real(phase * I);  // 2 Re of the upper-cut term
+}
+
+// Taylor series at τ = 0 from the large-s expansion: with u = 1/s,
+// G(u) = u √(1 + β²u²), P(u) = 1/(1 + G) = Σ p_k u^k; the transform of w' is −u P,
+// so w' = −Σ p_k τ^k/k!, w = −Σ p_k τ^{k+1}/(k+1)!, w'' = −Σ_{k≥1} p_k τ^{k−1}/(k−1)!.
+CentralValue taylor(double beta, double tau) {
+  constexpr int N = 80;
+  std::array<double, N + 1> gco{}, p{};
+  // √(1+x) = Σ c_j x^j, c_0 = 1, c_{j} = c_{j−1}(1/2 − (j−1))/j.
+  double c = 1, b2j = 1;
+  for (int j = 0; 2 * j + 1 <= N; ++j) {
+    gco[2 * j + 1] = c * b2j;
+    c *= (0.5 - j) / (j + 1);
+    b2j *= beta * beta;
+  }
+  p[0] = 1;
+  for (int k = 1; k <= N; ++k) {
+    double sum = 0;
+    for (int j = 1; j <= k; ++j) sum += gco[j] * p[k - j];
+    p[k] = -sum;
+  }
+  CentralValue v{};
+  // term_k = τ^k / k!
+  double term = 1;
+  for (int k = 0; k <= N; ++k) {
+    // w'' uses p_{k+1} τ^k/k!, w' uses p_k τ^k/k!, w uses p_k τ^{k+1}/(k+1)!
+    if (k + 1 <= N) v.force -= p[k + 1] * term;
+    v.w_dot -= p[k] * term;
+    v.w -= p[k] * term * tau / (k + 1);
+    term *= tau / (k + 1);
+    if (k > 10 && std::abs(term) * (std::abs(p[k]) + std::abs(k + 1 <= N ? p[k + 1] : 0.0)) <
+                      1e-20)
+      break;
+  }
+  return v;
+}
+
+// Where the Taylor series is used instead of the contour: the singularities of the
+// transform lie within |s| ≲ max(1, β), so the series is well conditioned for
+// τ max(1, β) small.
+double taylor_limit(double beta) { return 0.25 / std::max(1.0, beta); }
+
+}  // namespace
+
+// ---- 1. h = 0 ---------------------------------------------------------------------
+
+double h0_tangential_velocity(const Scene& scene, double t) {
+  const Groups g = groups(scene);
+  if (g.v2 == 0) return 0.0;
+  const double C = -0.5 * g.v1 * g.v1 * std::expm1(-2 * t / g.mu);
+  return g.v2 * std::exp(solve_log_ratio(g.a, g.v2, C));
+}
+
+double h0_terminal_tangential_velocity(const Scene& scene) {
+  const Groups g = groups(scene);
+  if (g.v2 == 0) return 0.0;
+  return g.v2 * std::exp(solve_log_ratio(g.a, g.v2, 0.5 * g.v1 * g.v1));
+}
+
+PointState h0_state(const Scene& scene, double t) {
+  const Groups g = groups(scene);
+  std::vector<double> l, w;
+  h0_integrate(scene, {t}, l, w);
+  return h0_point(g, t, l[0], w[0]);
+}
+
+// ---- 2. central impact -------------------------------------------------------------
+
+CentralValue central_impact(double beta, double tau) {
+  if (tau <= 0) return {0.0, -1.0, 1.0};
+  if (tau <= taylor_limit(beta)) return taylor(beta, tau);
+  return central_impact_contour(beta, tau);
+}
+
+CentralValue central_impact_taylor(double beta, double tau) { return taylor(beta, tau); }
+
+CentralValue central_impact_contour(double beta, double tau) {
+  CentralValue v = pole_part(beta, tau);
+  v.w += cut_part(beta, tau, 0);
+  v.w_dot += cut_part(beta, tau, 1);
+  v.force += cut_part(beta, tau, 2);
+  return v;
+}
+
+double central_force(double beta, double tau) {
+  if (tau <= 0) return 1.0;
+  if (tau <= taylor_limit(beta)) return taylor(beta, tau).force;
+  return pole_part(beta, tau).force + cut_part(beta, tau, 2);
+}
+
+CentralEnd central_impact_end(double beta) {
+  // Scan for the first sign change of w''(τ) (w''(0) = 1) with a step 0.04 × the local
+  // time scale: the smaller of the oscillation period of the trapped mode and of the
+  // cut factor e^{iβτ} (2π/max(ω*, β)) and of the elapsed time τ (the cut part varies
+  // algebraically, on the scale τ), but not below the early time scale
+  // 1/max(1, √β) (decay e^{−τ} for small β, the √β oscillation for large β). The step
+  // thus grows geometrically for small β (τ* ≈ 186 at β = 0.01 takes ~150 steps).
+  // Then toms748 on the bracket, to 1e-14 relative.
+  const double om = trapped_omega(beta);
+  const double period = 2 * pi / std::max(om, beta);
+  double t0 = 0, f0 = 1;
+  const double tau_cap = std::max(1e4, 100 / beta);  // far beyond τ* (186 at β = 0.01)
+  for (int it = 0; it < 100000; ++it) {
+    const double dt = 0.04 * std::min(period, std::max(t0, 1.0 / std::max(1.0, std::sqrt(beta))));
+    const double t1 = t0 + dt;
+    const double f1 = central_force(beta, t1);
+    if (f1 <= 0) {
+      if (f1 == 0) return {t1, central_impact(beta, t1).w_dot};
+      std::uintmax_t max_iter = 200;
+      auto tol = [](double a, double b) { return std::abs(b - a) <= 1e-14 * std::abs(a); };
+      const auto r = boost::math::tools::toms748_solve(
+          [&](double t) { return central_force(beta, t); }, t0, t1, f0, f1, tol, max_iter);
+      const double ts = 0.5 * (r.first + r.second);
+      return {ts, central_impact(beta, ts).w_dot};
+    }
+    t0 = t1;
+    f0 = f1;
+    if (t0 > tau_cap) break;
+  }
+  throw SolverError("analytic: no end of contact found for beta = " + std::to_string(beta));
+}
+
+double central_force_talbot(double beta, double tau, int nodes) {
+  // Fixed Talbot (Abate & Valkó 2004): r = 2M/(5τ), S(θ) = rθ(cot θ + i),
+  // σ(θ) = θ + (θ cot θ − 1) cot θ.
+  const int M = nodes;
+  const double r = 2.0 * M / (5.0 * tau);
+  auto F = [beta](cplx s) {
+    const cplx R = R_of(s, beta);
+    return R / (s * s + R);
+  };
+  double sum = 0.5 * std::real(F(cplx(r, 0))) * std::exp(r * tau);
+  for (int k = 1; k < M; ++k) {
+    const double th = k * pi / M;
+    const double cot = std::cos(th) / std::sin(th);
+    const cplx S = r * th * cplx(cot, 1.0);
+    const double sigma = th + (th * cot - 1) * cot;
+    sum += std::real(std::exp(tau * S) * F(S) * cplx(1.0, sigma));
+  }
+  return r / M * sum;
+}
+
+// ---- the solver ------------------------------------------------------------------------
+
+Support AnalyticSolver::supports(const Scene& scene) const {
+  if (!scene.string.infinite())
+    return Support::no("analytic: exact reductions exist only for the infinite string (the "
+                       "scene has a fixed end); use moc");
+  if (scene.string.support_stiffness == 0) return Support::yes();
+  if (scene.impactor.tangential_speed == 0) return Support::yes();
+  return Support::no(
+      "analytic: no exact reduction for skew impact on a supported string (h > 0 and v2 ≠ 0); "
+      "use moc");
+}
+
+Outcome AnalyticSolver::solve(const Scene& scene, const SolverOptions& opt) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (Support s = supports(scene); !s) throw SolverError(s.reason);
+  const Groups g = groups(scene);
+  const double t_max = scene.run.t_max;
+  Outcome out;
+  out.solver = std::string(name);
+  out.cost.resolution = 0;
+  out.cost.levels = 1;
+  // Both reductions are exact; energy and wave momentum are conserved by construction,
+  // so the drifts are reported as 0 (nothing is discretised).
+  out.diagnostics.energy_drift = 0;
+  out.diagnostics.wave_momentum_drift = 0;
+  const double E0 = initial_energy_of(g);
+  constexpr int trace_points = 200;
+
+  if (scene.string.support_stiffness == 0) {
+    // h = 0: the contact never ends; report the exact state at t_max.
+    out.cost.path = "h0-closed-form";
+    out.accuracy.method = "exact";
+    // u0, u0' closed form; l' by Newton to rounding; l by Odeint at tolerance 1e-14,
+    // which the tests check against the closed-form l' to 1e-12.
+    out.accuracy.error_estimate = 1e-12;
+    std::vector<double> ts;
+    if (opt.record_trace) {
+      for (int i = 0; i <= trace_points; ++i) ts.push_back(t_max * i / trace_points);
+    } else {
+      ts.push_back(t_max);
+    }
+    std::vector<double> l, w;
+    h0_integrate(scene, ts, l, w);
+    if (opt.record_trace) {
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        const PointState s = h0_point(g, ts[i], l[i], w[i]);
+        const double f = g.m * (g.v1 / g.mu) * std::exp(-ts[i] / g.mu);
+        const double ep = point_energy_of(g, s);
+        out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+      }
+    }
+    out.contact = summarize(scene, h0_point(g, t_max, l.back(), w.back()), false);
+    out.cost.work = static_cast<long long>(ts.size());
+  } else {
+    // Central impact on the Klein–Gordon string.
+    out.cost.path = "central-laplace-contour";
+    out.accuracy.method = "laplace-contour";
+    const CentralEnd e = central_impact_end(g.beta);
+    const double t_star = g.mu * e.tau_star;
+    const bool ended = t_star <= t_max;
+    const double t_end = ended ? t_star : t_max;
+    const double tau_end = t_end / g.mu;
+    const CentralValue cv = ended ? CentralValue{central_impact(g.beta, tau_end).w, e.w_dot, 0.0}
+                                  : central_impact(g.beta, tau_end);
+    auto state = [&](double t, const CentralValue& c) {
+      PointState s;
+      s.t = t;
+      s.u0 = g.mu * g.v1 * c.w;
+      s.v = g.v1 * c.w_dot;
+      s.l = scene.impactor.position;
+      s.w = 0;
+      return s;
+    };
+    // Quadrature tolerance 1e-13 relative to the L1 norm of the cut integrand plus the
+    // root tolerance 1e-14 on τ*: ~1e-12 on K is an honest bound.
+    out.accuracy.error_estimate = 1e-12;
+    out.contact = summarize(scene, state(t_end, cv), ended);
+    out.cost.work = 1;
+    if (opt.record_trace) {
+      for (int i = 0; i <= trace_points; ++i) {
+        const double t = t_end * i / trace_points;
+        const CentralValue c = i == trace_points ? cv : central_impact(g.beta, t / g.mu);
+        const PointState s = state(t, c);
+        const double f = g.m * (g.v1 / g.mu) * c.force;
+        const double ep = point_energy_of(g, s);
+        out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+      }
+      out.cost.work += trace_points;
+    }
+  }
+  out.cost.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace stringimpact::validation

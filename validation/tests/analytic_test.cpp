@@ -1,0 +1,426 @@
+// validation/tests/analytic_test.cpp — the exact references checked against
+// themselves, against independent inversions, and against the physics they encode.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+
+#include "validation/analytic.hpp"
+
+namespace si = stringimpact;
+using namespace stringimpact::validation;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// A scene built field by field (no parser): density ρ, tension T, support k, mass m.
+si::Scene make_scene(double v1, double v2, double k = 0, double rho = 1, double T = 1,
+                     double m = 2, double t_max = 100) {
+  si::Scene s;
+  s.string.density = rho;
+  s.string.tension = T;
+  s.string.support_stiffness = k;
+  s.impactor.mass = m;
+  s.impactor.normal_speed = v1;
+  s.impactor.tangential_speed = v2;
+  s.run.t_max = t_max;
+  return s;
+}
+double wave_speed(const si::Scene& s) { return std::sqrt(s.string.tension / s.string.density); }
+double mu_of(const si::Scene& s) {
+  return s.impactor.mass / (2 * s.string.density * wave_speed(s));
+}
+// V0 = a at angle φ0 from the normal, as in seed 000's figures.
+si::Scene angled_scene(double phi_deg, double rho = 1, double T = 1, double m = 2) {
+  si::Scene s = make_scene(0, 0, 0, rho, T, m);
+  const double a = wave_speed(s), phi = phi_deg * pi / 180;
+  s.impactor.normal_speed = a * std::cos(phi);
+  s.impactor.tangential_speed = a * std::sin(phi);
+  return s;
+}
+// A central-impact scene with a given β: k = ρ h², h = β/μ.
+si::Scene central_scene(double beta, double v1 = 1, double rho = 1, double T = 1, double m = 2,
+                        double t_max = 1e4) {
+  si::Scene s = make_scene(v1, 0, 0, rho, T, m, t_max);
+  const double h = beta / mu_of(s);
+  s.string.support_stiffness = rho * h * h;
+  return s;
+}
+
+double omega_star(double beta) { return std::sqrt((std::sqrt(1 + 4 * beta * beta) - 1) / 2); }
+
+template <class F>
+double integrate(F f, double a, double b) {
+  double err = 0;
+  return boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, a, b, 12, 1e-13, &err);
+}
+
+}  // namespace
+
+// ---- 1. h = 0 ------------------------------------------------------------------------
+
+TEST(H0, OdeintTangentialVelocityMatchesImplicitClosedForm) {
+  for (double phi : {30.0, 60.0}) {
+    for (const si::Scene& s : {angled_scene(phi), angled_scene(phi, 2.0, 8.0, 3.0)}) {
+      const double mu = mu_of(s), a = wave_speed(s);
+      for (double t_mu : {0.05, 0.3, 1.0, 2.0, 5.0, 20.0}) {
+        const double t = t_mu * mu;
+        const si::PointState p = h0_state(s, t);
+        const double w = h0_tangential_velocity(s, t);
+        EXPECT_NEAR(p.w, w, 1e-12 * a) << "phi0=" << phi << " t/mu=" << t_mu;
+        // The closed form really solves its implicit relation.
+        const double v1 = s.impactor.normal_speed, v2 = s.impactor.tangential_speed;
+        const double resid = a * a * std::log(w / v2) - 0.5 * (w * w - v2 * v2) +
+                             0.5 * v1 * v1 * (1 - std::exp(-2 * t / mu));
+        EXPECT_NEAR(resid, 0.0, 1e-14 * a * a);
+        // l' slows down but keeps its sign.
+        EXPECT_GT(w, 0.0);
+        EXPECT_LT(w, v2);
+      }
+    }
+  }
+}
+
+TEST(H0, TangentialVelocityTendsToTerminalValue) {
+  for (double phi : {30.0, 60.0, 89.0}) {
+    const si::Scene s = angled_scene(phi);
+    const double a = wave_speed(s), v1 = s.impactor.normal_speed, v2 = s.impactor.tangential_speed;
+    const double vs = h0_terminal_tangential_velocity(s);
+    EXPECT_GT(vs, 0.0);
+    EXPECT_LT(vs, v2);
+    EXPECT_NEAR(std::log(vs / v2), (vs * vs - v1 * v1 - v2 * v2) / (2 * a * a), 1e-14);
+    const double mu = mu_of(s);
+    EXPECT_NEAR(h0_tangential_velocity(s, 40 * mu), vs, 1e-14);
+    EXPECT_NEAR(h0_state(s, 40 * mu).w, vs, 1e-12);
+    // The approach is monotone: l'(t) − v* > 0 shrinking like e^{−2t/μ}.
+    EXPECT_GT(h0_tangential_velocity(s, 2 * mu) - vs, h0_tangential_velocity(s, 4 * mu) - vs);
+  }
+  // φ0 = 45°, V0 = a = 1 → v1 = v2 = 1/√2, ln(√2 v*) = (v*² − 1)/2.
+  const si::Scene s = angled_scene(45);
+  const double vs = h0_terminal_tangential_velocity(s);
+  EXPECT_NEAR(std::log(std::sqrt(2.0) * vs), (vs * vs - 1) / 2, 1e-15);
+  // Symmetry in v2 and the central case.
+  si::Scene neg = s;
+  neg.impactor.tangential_speed = -s.impactor.tangential_speed;
+  EXPECT_DOUBLE_EQ(h0_terminal_tangential_velocity(neg), -vs);
+  EXPECT_NEAR(h0_state(neg, 3.0).w, -h0_state(s, 3.0).w, 1e-13);
+  EXPECT_NEAR(h0_state(neg, 3.0).l, -h0_state(s, 3.0).l, 1e-13);
+  const si::Scene central = make_scene(1, 0);
+  EXPECT_EQ(h0_terminal_tangential_velocity(central), 0.0);
+  EXPECT_EQ(h0_state(central, 5.0).w, 0.0);
+  EXPECT_EQ(h0_state(central, 5.0).l, 0.0);
+}
+
+TEST(H0, NormalMotionAndSlideAreConsistentWithFiniteDifferences) {
+  for (const si::Scene& s : {angled_scene(30), angled_scene(60, 2.0, 8.0, 3.0)}) {
+    const double mu = mu_of(s), v1 = s.impactor.normal_speed;
+    const si::PointState p0 = h0_state(s, 0);
+    EXPECT_EQ(p0.u0, 0.0);
+    EXPECT_EQ(p0.v, -v1);
+    EXPECT_EQ(p0.l, 0.0);
+    EXPECT_EQ(p0.w, s.impactor.tangential_speed);
+    for (double t_mu : {0.2, 1.0, 3.0}) {
+      const double t = t_mu * mu, d = 1e-4 * mu;
+      const si::PointState p = h0_state(s, t), pp = h0_state(s, t + d), pm = h0_state(s, t - d);
+      EXPECT_NEAR(p.v, -v1 * std::exp(-t / mu), 1e-15 * v1);
+      EXPECT_NEAR((pp.u0 - pm.u0) / (2 * d), p.v, 1e-8 * v1);
+      EXPECT_NEAR((pp.l - pm.l) / (2 * d), p.w, 1e-8 * wave_speed(s));
+      // l'' from the reduced law, against the difference of l'.
+      const double a2 = wave_speed(s) * wave_speed(s), f = (v1 / mu) * std::exp(-t / mu);
+      const double lpp = -mu * f * f * p.w / (a2 - p.w * p.w);
+      EXPECT_NEAR((pp.w - pm.w) / (2 * d), lpp, 1e-7 * std::abs(lpp) + 1e-10);
+    }
+    // u0 → −μ v1: the point sinks by μ v1 and stops.
+    EXPECT_NEAR(h0_state(s, 50 * mu).u0, -mu * v1, 1e-13);
+  }
+}
+
+// ---- 2. central impact -------------------------------------------------------------------
+
+TEST(Central, InitialValues) {
+  const double tau = 1e-6;
+  for (double beta : {0.01, 1.0, 100.0}) {
+    for (const CentralValue& v : {central_impact(beta, tau), central_impact_contour(beta, tau),
+                                  central_impact_taylor(beta, tau)}) {
+      // w = −τ + τ²/2 + O(τ³), w' = −1 + τ + O(τ²), w'' = 1 − τ + O(τ²(1 + β²/2)).
+      EXPECT_NEAR(v.w, -tau + tau * tau / 2, 1e-12) << "beta=" << beta;
+      EXPECT_NEAR(v.w_dot, -1 + tau, 1e-11) << "beta=" << beta;
+      EXPECT_NEAR(v.force, 1 - tau, 1e-11 * (1 + beta * beta / 2)) << "beta=" << beta;
+    }
+  }
+}
+
+TEST(Central, TaylorAndContourAgreeWhereTheyMeet) {
+  for (double beta : {0.01, 0.1, 1.0, 10.0, 100.0}) {
+    for (double f : {0.01, 0.25, 0.5}) {
+      const double tau = f / std::max(1.0, beta);
+      const CentralValue c = central_impact_contour(beta, tau), t = central_impact_taylor(beta, tau);
+      EXPECT_NEAR(c.w, t.w, 1e-13) << beta << " " << tau;
+      EXPECT_NEAR(c.w_dot, t.w_dot, 1e-13) << beta << " " << tau;
+      EXPECT_NEAR(c.force, t.force, 1e-13) << beta << " " << tau;
+    }
+  }
+}
+
+TEST(Central, ContourAgreesWithFixedTalbotAtBenignPoints) {
+  struct P {
+    double beta, tau;
+  };
+  for (P p : {P{1, 0.5}, P{1, 1}, P{1, 3}, P{0.1, 2}, P{0.01, 3}, P{10, 0.3}}) {
+    const double f = central_impact(p.beta, p.tau).force;
+    EXPECT_NEAR(f, central_force_talbot(p.beta, p.tau, 24), 1e-10) << p.beta << " " << p.tau;
+    EXPECT_NEAR(f, central_force_talbot(p.beta, p.tau, 32), 1e-10) << p.beta << " " << p.tau;
+  }
+  // Without the hairpins (or with them the wrong way round) the answer is far off: the
+  // residues alone do not satisfy w''(0) = 1.
+  const double om = omega_star(1);
+  const double pole_only = 2 * om * om * om * std::sin(om) / (1 + 2 * om * om);
+  EXPECT_GT(std::abs(central_impact(1, 1).force - pole_only), 0.1);
+}
+
+TEST(Central, DerivativesAreConsistent) {
+  struct P {
+    double beta, t1, t2;
+  };
+  for (P p : {P{1, 0.5, 4}, P{0.1, 0.1, 30}, P{0.01, 10, 200}, P{100, 0.001, 1.0}, P{3, 1, 20}}) {
+    const double dwd = central_impact(p.beta, p.t2).w_dot - central_impact(p.beta, p.t1).w_dot;
+    const double dw = central_impact(p.beta, p.t2).w - central_impact(p.beta, p.t1).w;
+    EXPECT_NEAR(dwd, integrate([&](double t) { return central_force(p.beta, t); }, p.t1, p.t2),
+                1e-10)
+        << "beta=" << p.beta;
+    EXPECT_NEAR(dw, integrate([&](double t) { return central_impact(p.beta, t).w_dot; }, p.t1, p.t2),
+                1e-10)
+        << "beta=" << p.beta;
+  }
+}
+
+// The time-domain law of physics.md (the second-kind Volterra equation with l' = 0):
+// w'' = −w' + β ∫_0^τ w''(σ) J1(β(τ − σ)) dσ. Independent of the transform, and valid
+// where the fixed Talbot contour is not (large βτ).
+TEST(Central, SatisfiesTheVolterraEquation) {
+  struct P {
+    double beta, tau;
+  };
+  for (P p : {P{100, 0.3}, P{100, 1.0}, P{100, 3.0}, P{10, 3.0}, P{1, 10}, P{0.1, 50},
+              P{0.01, 186}}) {
+    const CentralValue v = central_impact(p.beta, p.tau);
+    const double conv = integrate(
+        [&](double s) { return central_force(p.beta, s) * j1(p.beta * (p.tau - s)); }, 0,
+        p.tau);
+    EXPECT_NEAR(v.force, -v.w_dot + p.beta * conv, 1e-10 * (1 + p.beta))
+        << "beta=" << p.beta << " tau=" << p.tau;
+  }
+}
+
+// Long times: the force is the trapped mode 2ω*³ sin(ω*τ)/(1 + 2ω*²) plus the cut part,
+// which decays like τ^{−3/2}. With g(Y) = q s²/E on the cut (Y = y², s = iβ − Y,
+// q = √(2iβ − Y), E = s⁴ − s² − β²) and g = Σ g_k Y^k, Watson's lemma gives the cut part
+// −(4/π) Re e^{iβτ} Σ_k g_k Γ(k + 3/2)/(2 τ^{k+3/2}). The g_k come from a Cauchy integral
+// on a small circle, independently of the quadrature in the oracle.
+TEST(Central, LongTimeIsTrappedModePlusAlgebraicTail) {
+  using cplx = std::complex<double>;
+  for (double beta : {1.0, 3.0, 10.0}) {
+    const double om = omega_star(beta);
+    auto g = [beta](cplx Y) {
+      const cplx s = cplx(0, beta) - Y, q = std::sqrt(cplx(0, 2 * beta) - Y);
+      return q * s * s / (s * s * s * s - s * s - beta * beta);
+    };
+    // Nearest singularity of g: Y = i(β − ω*) (the trapped mode). Circle at a third of it.
+    const double r = (beta - om) / 3;
+    constexpr int K = 10, N = 64;
+    std::vector<cplx> gk(K);
+    for (int k = 0; k < K; ++k) {
+      cplx sum = 0;
+      for (int j = 0; j < N; ++j) {
+        const cplx e = std::polar(1.0, 2 * pi * j / N);
+        sum += g(r * e) * std::pow(e, -k);
+      }
+      gk[k] = sum / (double(N) * std::pow(r, k));
+    }
+    for (double tau : {200.0, 300.0}) {
+      const double pole = 2 * om * om * om * std::sin(om * tau) / (1 + 2 * om * om);
+      cplx series = 0;
+      for (int k = 0; k < K; ++k)
+        series += gk[k] * std::tgamma(k + 1.5) / (2 * std::pow(tau, k + 1.5));
+      const cplx ph(std::cos(beta * tau), std::sin(beta * tau));
+      const double tail = -(4 / pi) * std::real(ph * series);
+      const double f = central_impact(beta, tau).force;
+      EXPECT_NEAR(f, pole + tail, 1e-11) << "beta=" << beta << " tau=" << tau;
+      // The cut part is small against the mode.
+      EXPECT_LT(std::abs(f - pole), 1e-3);
+    }
+  }
+  // β = 1, τ = 200: force ≈ trapped mode, up to the τ^{−3/2} tail (~3e-4 here, so
+  // 1e-6 agreement with the mode alone would need τ ~ 1e4).
+  const double om = omega_star(1);
+  const double pole = 2 * om * om * om * std::sin(om * 200.0) / (1 + 2 * om * om);
+  EXPECT_NEAR(central_impact(1, 200).force, pole, 1e-3);
+}
+
+TEST(Central, ContactEndIsTheFirstZeroOfTheForce) {
+  for (double beta : {100.0, 3.0, 1.0, 0.3, 0.1, 0.01}) {
+    const CentralEnd e = central_impact_end(beta);
+    ASSERT_GT(e.tau_star, 0.0);
+    EXPECT_NEAR(central_impact(beta, e.tau_star).force, 0.0, 1e-12);
+    EXPECT_EQ(central_force(beta, e.tau_star), central_impact(beta, e.tau_star).force);
+    EXPECT_LT(central_impact(beta, e.tau_star * (1 + 1e-6)).force, 0.0);
+    EXPECT_NEAR(central_impact(beta, e.tau_star).w_dot, e.w_dot, 1e-15);
+    // No earlier zero: the force stays positive on a fine grid over (0, τ*).
+    const int n = 1000;
+    for (int i = 1; i < n; ++i) {
+      const double t = e.tau_star * i / n;
+      ASSERT_GT(central_impact(beta, t).force, 0.0) << "beta=" << beta << " tau=" << t;
+    }
+    // Leaving the string: moving away (w' > 0), with less energy than it came with.
+    EXPECT_GT(e.w_dot, 0.0);
+    EXPECT_LT(e.w_dot * e.w_dot, 1.0);
+  }
+}
+
+TEST(Central, RestitutionIsBelowOne) {
+  double last_K = 2;
+  for (double beta : {1e4, 1e3, 100.0, 30.0, 10.0, 3.0, 1.0, 0.3, 0.1, 0.03, 0.01}) {
+    const CentralEnd e = central_impact_end(beta);
+    const double K = e.w_dot * e.w_dot;
+    EXPECT_GT(K, 0.0) << beta;
+    EXPECT_LT(K, 1.0) << beta;
+    EXPECT_LT(K, last_K) << "K should fall as the support softens; beta=" << beta;
+    last_K = K;
+  }
+}
+
+TEST(Central, StiffSupportLimit) {
+  const double beta = 1e4;
+  const CentralEnd e = central_impact_end(beta);
+  EXPECT_NEAR(e.tau_star, pi / std::sqrt(beta), 0.03 * pi / std::sqrt(beta));
+  EXPECT_GT(e.w_dot * e.w_dot, 0.95);
+}
+
+TEST(Central, TableOfContactEnd) {
+  std::ostringstream table;
+  table << "\n  beta        tau*                 K = w'(tau*)^2       time [s]\n";
+  for (double beta : {100.0, 1.0, 0.1, 0.01}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CentralEnd e = central_impact_end(beta);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char line[160];
+    std::snprintf(line, sizeof line, "  %-8g  %.14f  %.14e  %.4f\n", beta, e.tau_star,
+                  e.w_dot * e.w_dot, dt);
+    table << line;
+    RecordProperty("tau_star_beta_" + std::to_string(beta), std::to_string(e.tau_star));
+    RecordProperty("K_beta_" + std::to_string(beta), std::to_string(e.w_dot * e.w_dot));
+  }
+  std::cout << table.str();
+  // The pinned values (from this oracle; independent checks are the tests above).
+  EXPECT_NEAR(central_impact_end(1.0).tau_star, 3.885064015828, 1e-9);
+  EXPECT_NEAR(central_impact_end(0.01).tau_star, 186.473791018, 1e-6);
+}
+
+// ---- 3. the solver --------------------------------------------------------------------------
+
+TEST(AnalyticSolver, SupportsExactlyTheExactReductions) {
+  const AnalyticSolver s;
+  EXPECT_TRUE(s.supports(angled_scene(45)));          // h = 0, skew
+  EXPECT_TRUE(s.supports(central_scene(1.0)));        // h > 0, central
+  EXPECT_TRUE(s.supports(make_scene(1, 0)));          // h = 0, central
+  si::Scene skew = central_scene(1.0);
+  skew.impactor.tangential_speed = 0.3;
+  const si::Support no = s.supports(skew);
+  EXPECT_FALSE(no);
+  EXPECT_NE(no.reason.find("skew"), std::string::npos);
+  EXPECT_THROW(s.solve(skew, {}), si::SolverError);
+  si::Scene bounded = angled_scene(45);
+  bounded.string.left_end = -1;
+  bounded.string.right_end = 1;
+  EXPECT_FALSE(s.supports(bounded));
+  si::Scene half = central_scene(1.0);
+  half.string.right_end = 3;
+  EXPECT_FALSE(s.supports(half));
+  static_assert(si::Solver<AnalyticSolver>);
+  EXPECT_EQ(AnalyticSolver::name, "analytic");
+}
+
+TEST(AnalyticSolver, H0NeverEnds) {
+  si::Scene s = angled_scene(60, 2.0, 8.0, 3.0);
+  s.run.t_max = 4.0;
+  const double mu = mu_of(s), v1 = s.impactor.normal_speed;
+  si::SolverOptions opt;
+  opt.record_trace = true;
+  const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+  EXPECT_EQ(o.solver, "analytic");
+  EXPECT_FALSE(o.contact.ended);
+  EXPECT_DOUBLE_EQ(o.contact.duration, 4.0);
+  EXPECT_NEAR(o.contact.normal_velocity, -v1 * std::exp(-4.0 / mu), 1e-15);
+  EXPECT_NEAR(o.contact.tangential_velocity, h0_tangential_velocity(s, 4.0), 1e-12);
+  EXPECT_NEAR(o.contact.deflection, mu * v1 * std::expm1(-4.0 / mu), 1e-15);
+  EXPECT_EQ(o.cost.path, "h0-closed-form");
+  EXPECT_EQ(o.accuracy.method, "exact");
+  ASSERT_GE(o.trace.t.size(), 100u);
+  const double E0 = 0.5 * s.impactor.mass * (v1 * v1 + std::pow(s.impactor.tangential_speed, 2));
+  for (std::size_t i = 0; i < o.trace.t.size(); ++i) {
+    EXPECT_NEAR(o.trace.string_energy[i] + o.trace.point_energy[i], E0, 1e-13 * E0);
+    EXPECT_GE(o.trace.string_energy[i], -1e-13 * E0);
+    EXPECT_NEAR(o.trace.contact_force[i],
+                s.impactor.mass * (v1 / mu) * std::exp(-o.trace.t[i] / mu), 1e-12);
+    EXPECT_NEAR(o.trace.l_dot[i], h0_tangential_velocity(s, o.trace.t[i]), 1e-12);
+  }
+}
+
+TEST(AnalyticSolver, CentralImpactInCanonicalAndOtherUnits) {
+  const CentralEnd e = central_impact_end(1.0);
+  // Canonical: ρ = 1, T = 1, m = 2 → μ = 1, t = τ.
+  {
+    const si::Outcome o = AnalyticSolver{}.solve(central_scene(1.0), {});
+    EXPECT_TRUE(o.contact.ended);
+    EXPECT_NEAR(o.contact.duration, e.tau_star, 1e-13);
+    EXPECT_NEAR(o.contact.normal_velocity, e.w_dot, 1e-15);
+    EXPECT_NEAR(o.contact.restitution, e.w_dot * e.w_dot, 1e-15);
+    EXPECT_EQ(o.contact.tangential_velocity, 0.0);
+    EXPECT_EQ(o.contact.slide, 0.0);
+    EXPECT_NEAR(o.contact.reflection_angle_deg, 0.0, 1e-12);
+    EXPECT_EQ(o.cost.path, "central-laplace-contour");
+    EXPECT_EQ(o.accuracy.method, "laplace-contour");
+    EXPECT_LE(o.accuracy.error_estimate, 1e-10);
+  }
+  // ρ = 2, T = 8 (a = 2), m = 3 → μ = 3/8; v1 = 1.5.
+  {
+    const si::Scene s = central_scene(1.0, 1.5, 2.0, 8.0, 3.0);
+    const double mu = 3.0 / 8.0;
+    si::SolverOptions opt;
+    opt.record_trace = true;
+    const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+    EXPECT_TRUE(o.contact.ended);
+    EXPECT_NEAR(o.contact.duration, mu * e.tau_star, 1e-13);
+    EXPECT_NEAR(o.contact.normal_velocity, 1.5 * e.w_dot, 1e-14);
+    EXPECT_NEAR(o.contact.deflection, mu * 1.5 * central_impact(1.0, e.tau_star).w, 1e-14);
+    EXPECT_NEAR(o.contact.restitution, e.w_dot * e.w_dot, 1e-14);
+    ASSERT_GE(o.trace.t.size(), 100u);
+    EXPECT_NEAR(o.trace.t.back(), o.contact.duration, 1e-15);
+    EXPECT_NEAR(o.trace.contact_force.back(), 0.0, 1e-11);
+    EXPECT_NEAR(o.trace.contact_force.front(), 3.0 * 1.5 / mu, 1e-12);  // m v1/μ at t = 0
+    const double E0 = 0.5 * 3.0 * 1.5 * 1.5;
+    for (std::size_t i = 0; i < o.trace.t.size(); ++i) {
+      EXPECT_NEAR(o.trace.string_energy[i] + o.trace.point_energy[i], E0, 1e-13);
+      EXPECT_GE(o.trace.string_energy[i], -1e-13);  // the string never gives back more
+      EXPECT_GT(o.trace.contact_force[i], -1e-11);  // it pushes throughout the contact
+    }
+  }
+  // t_max before the end: the state at t_max, not ended.
+  {
+    si::Scene s = central_scene(1.0);
+    s.run.t_max = 2.0;
+    const si::Outcome o = AnalyticSolver{}.solve(s, {});
+    EXPECT_FALSE(o.contact.ended);
+    EXPECT_DOUBLE_EQ(o.contact.duration, 2.0);
+    EXPECT_NEAR(o.contact.normal_velocity, central_impact(1.0, 2.0).w_dot, 1e-15);
+  }
+}
