@@ -2,7 +2,9 @@
 #include "app/registry.hpp"
 
 #include "characteristics/moc.hpp"
+#include "spectral/spectral.hpp"
 #include "validation/analytic.hpp"
+#include "validation/integral.hpp"
 
 namespace stringimpact {
 
@@ -12,6 +14,10 @@ const std::vector<SolverEntry>& solver_registry() {
       make_entry<characteristics::MocSolver>(
           "method of characteristics on a grid fitted to the point, Richardson-extrapolated "
           "(infinite string, any h, any angle)"),
+      make_entry<spectral::SpectralSolver>(
+          "FFTW Fourier modes with exact Klein-Gordon dispersion and kink subtraction"),
+      make_entry<validation::IntegralSolver>(
+          "the convolution integral (seed 000 eqs. 4/8) as a second-kind Volterra system"),
       make_entry<validation::AnalyticSolver>(
           "exact solutions: h = 0 at any angle, and central impact on the Klein-Gordon string"),
   };
