@@ -28,6 +28,17 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# stringimpact::fftw3 — the static archive where there is one (Debian's -dev package has
+# it), so that the CLI can link statically; otherwise what pkg-config found.
+find_library(FFTW3_STATIC_LIBRARY NAMES libfftw3.a HINTS ${FFTW3_LIBRARY_DIRS})
+add_library(stringimpact_fftw3 INTERFACE)
+add_library(stringimpact::fftw3 ALIAS stringimpact_fftw3)
+if(FFTW3_STATIC_LIBRARY)
+  target_include_directories(stringimpact_fftw3 INTERFACE ${FFTW3_INCLUDE_DIRS})
+  target_link_libraries(stringimpact_fftw3 INTERFACE ${FFTW3_STATIC_LIBRARY} m)
+else()
+  target_link_libraries(stringimpact_fftw3 INTERFACE PkgConfig::FFTW3)
+endif()
 
 enable_testing()
 include(GoogleTest)

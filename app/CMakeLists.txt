@@ -7,6 +7,14 @@ target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
 add_executable(stringimpact main.cpp)
 target_link_libraries(stringimpact PRIVATE stringimpact::registry CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# A static executable starts about 2 ms faster than one loading libstdc++ and friends;
+# for short runs that is most of the wall time (bench/bench_moc measures it).
+option(STRINGIMPACT_STATIC_CLI "Link the stringimpact executable statically" ON)
+if(STRINGIMPACT_STATIC_CLI AND NOT STRINGIMPACT_SANITIZE)
+  # --eh-frame-hdr: gcc omits it for -static, and the first exception thrown (CLI11 throws
+  # for --help, --version) then sorts every FDE in the binary: a millisecond.
+  target_link_options(stringimpact PRIVATE -static -Wl,--eh-frame-hdr)
+endif()
 
 target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
 

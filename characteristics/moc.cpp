@@ -385,7 +385,11 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     double err = std::numeric_limits<double>::infinity();
     std::array<double, 5> best{};
     long long work = 0;
-    for (int level = 0; level < 12; ++level) {
+    // Levels double the steps until the estimate meets the tolerance, or stops improving
+    // (rounding has been reached): then the best level so far is kept.
+    double best_err = std::numeric_limits<double>::infinity();
+    int best_n_per = n_per;
+    for (int level = 0; level < 10; ++level) {
       const double dt = mu / n_per;
       MocRun r = moc_run(scene, dt, false);
       work += r.cells;
@@ -394,22 +398,32 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
         // the table from this level.
         table.clear();
         runs.clear();
+        best_err = std::numeric_limits<double>::infinity();
       }
       table.add(dt, summary_vector(r));
       runs.push_back(std::move(r));
       if (table.size() >= 2) {
-        best = table.best();
         const auto sc = scales(runs.back());
         const auto e = table.error();
         err = 0;
         for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
+        if (err > 10 * best_err) break;  // past the rounding floor: keep the best so far
+        if (err <= best_err) {
+          best_err = err;
+          best = table.best();
+          best_n_per = n_per;
+        }
         if (err < tol && table.size() >= 3) break;
         if (err < 0.1 * tol) break;
       }
       if (opt.progress)
         std::fprintf(stderr, "moc: level %d, %d steps/μ, error estimate %.2e\n", level, n_per, err);
+      if (static_cast<double>(runs.back().cells) * 4 > 4e10)
+        break;  // the next level would exceed ~1e10 cell updates
       n_per *= 2;
     }
+    err = best_err;
+    n_per = best_n_per;
     if (opt.record_trace) {
       MocRun tr = moc_run(scene, mu / (n_per), true);
       work += tr.cells;
@@ -419,10 +433,10 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
     o.contact = summarize(scene, e, runs.back().ended);
     o.accuracy.error_estimate = err;
-    o.accuracy.method = "richardson (even powers)";
+    o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
     o.cost.resolution = n_per;
     o.cost.work = work;
-    o.cost.levels = static_cast<int>(table.size());
+    o.cost.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
   }
   const MocRun& fin = runs.back();
   o.diagnostics.energy_drift = fin.energy_drift;

@@ -34,9 +34,13 @@
 //   found; the state there is interpolated likewise (error O(Δt⁸), far below the scheme's).
 //
 // ORDER
-//   Second order in Δt, with an error expansion in even powers; Richardson extrapolation
-//   over levels Δt, Δt/2, Δt/4, … raises it by two per level (tests measure both).
-//   For h = 0 the field part is exact (u_E = u_W = u0_n) and only the ODE error remains.
+//   Second order in Δt (measured: 2.04 for τ*, 2.00 for K and the slide; moc_test). The
+//   error expands smoothly in Δt — the fitted grid keeps the kink on grid lines — but not
+//   in even powers only: the coupling at the point adds a Δt³ term (the field alone, with
+//   the point's motion prescribed, is clean in Δt²). Richardson extrapolation therefore
+//   uses the exponents 2, 3, 4, … over levels Δt, Δt/2, Δt/4, … (at most six in a fit),
+//   one order per level. For h = 0 the field part is exact (u_E = u_W = u0_n) and only
+//   the trapezoidal error of the point remains.
 //
 // STABILITY
 //   Characteristic marching has no CFL limit (cells follow the characteristics). The
@@ -50,7 +54,8 @@
 //   (refused with the reason).
 //
 // RESOLUTION
-//   --resolution N: N time steps per μ = m/(2ρa) on the finest level; no extrapolation.
+//   --resolution N: N time steps per μ = m/(2ρa), no extrapolation; the error estimate
+//   comes from a second run at N/2 (order 2 assumed).
 //   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
 //   error of the contact summary is below TOL.
 //

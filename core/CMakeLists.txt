@@ -6,8 +6,14 @@ add_library(stringimpact_core
 add_library(stringimpact::core ALIAS stringimpact_core)
 target_include_directories(stringimpact_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stringimpact_core
-  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus)
+  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
+# toml++ in its header-only mode (Debian's CMake target forces the shared library): the
+# CLI links statically, which saves milliseconds of dynamic loading on every run.
+get_target_property(_toml_inc tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+if(_toml_inc)
+  target_include_directories(stringimpact_core PRIVATE ${_toml_inc})
+endif()
+set_source_files_properties(scene.cpp PROPERTIES COMPILE_DEFINITIONS "TOML_HEADER_ONLY=1")
 
 add_executable(core_tests tests/scene_test.cpp)
 target_link_libraries(core_tests PRIVATE stringimpact::core GTest::gtest_main)

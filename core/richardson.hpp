@@ -23,7 +23,10 @@ template <std::size_t K>
 class Extrapolation {
  public:
   using Vec = std::array<double, K>;
-  explicit Extrapolation(std::vector<double> exponents) : exps_(std::move(exponents)) {}
+  // At most `window` finest levels enter a fit: with steps halving, the columns Δt^e of
+  // more levels make the system too ill-conditioned to gain anything in double precision.
+  explicit Extrapolation(std::vector<double> exponents, std::size_t window = 6)
+      : exps_(std::move(exponents)), window_(window) {}
 
   void add(double step, const Vec& q) {
     steps_.push_back(step);
@@ -50,7 +53,7 @@ class Extrapolation {
     for (std::size_t q = 0; q < K; ++q) out[q] = sol(0, q);
     return out;
   }
-  Vec best() const { return fit(steps_.size()); }
+  Vec best() const { return fit(std::min(steps_.size(), window_)); }
   // max(|best − fit without the coarsest level|, |best − previous best|).
   Vec error() const {
     Vec e{};
@@ -59,11 +62,12 @@ class Extrapolation {
       e.fill(std::numeric_limits<double>::infinity());
       return e;
     }
-    const Vec a = fit(n), b = fit(n - 1);
+    const std::size_t w = std::min(n, window_);
+    const Vec a = fit(w), b = fit(w - 1);
     for (std::size_t q = 0; q < K; ++q) e[q] = std::abs(a[q] - b[q]);
     if (n >= 3) {
       // the previous best: all levels but the finest
-      Extrapolation prev(exps_);
+      Extrapolation prev(exps_, window_);
       for (std::size_t k = 0; k + 1 < n; ++k) prev.add(steps_[k], values_[k]);
       const Vec c = prev.best();
       for (std::size_t q = 0; q < K; ++q) e[q] = std::max(e[q], std::abs(a[q] - c[q]));
@@ -74,6 +78,7 @@ class Extrapolation {
 
  private:
   std::vector<double> exps_;
+  std::size_t window_;
   std::vector<double> steps_;
   std::vector<Vec> values_;
 };

@@ -3,7 +3,7 @@ add_library(stringimpact_spectral
 )
 add_library(stringimpact::spectral ALIAS stringimpact_spectral)
 target_include_directories(stringimpact_spectral PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stringimpact_spectral PUBLIC stringimpact::core PkgConfig::FFTW3)
+target_link_libraries(stringimpact_spectral PUBLIC stringimpact::core stringimpact::fftw3)
 
 add_executable(spectral_tests tests/spectral_test.cpp)
 target_link_libraries(spectral_tests PRIVATE stringimpact::spectral stringimpact::characteristics
