@@ -89,8 +89,23 @@ double force_zero(const History& h, int k) {
 
 }  // namespace
 
-MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots) {
-  (void)want_snapshots;
+namespace {
+
+// What a snapshot run needs: the contact end from a first pass (the point flies freely
+// after it, so the grid can go on until every requested slice is covered), and the slices.
+struct SnapshotPlan {
+  double free_after = std::numeric_limits<double>::infinity();
+  std::vector<double> times;
+  int points = 201;
+};
+
+// A field value wanted on a snapshot slice, at characteristic coordinates (α, β).
+struct Sample {
+  double alpha, beta;
+  std::size_t snap, index;
+};
+
+MocRun grid_run(const Scene& scene, double dt, bool record_trace, const SnapshotPlan* plan) {
   if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("moc: time step must be positive");
   const double rho = scene.string.density;
   const double a = scene.string.wave_speed();
@@ -158,14 +173,39 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
   const long long check_every = std::max<long long>(1, planned / 16);
   double w_dot_prev = 0;  // l'' of the last step, for the predictor
   int end_mid = -1;       // index of the first mid-step with f ≤ 0
+
+  // Snapshots: each slice t = t_s is sampled as the grid's rows (right of the point) and
+  // columns (left of it) sweep past its samples; bilinear in (α, β) in regular cells,
+  // linear on the half of the crossed cell. Needs the previous row and column.
+  std::vector<Sample> right_pending, left_pending;  // sorted by α, resp. β (descending)
+  std::vector<double> row_old, col_old;
+  std::size_t scheduled = 0;
+  if (plan) {
+    out.snapshots.resize(plan->times.size());
+    for (std::size_t k = 0; k < plan->times.size(); ++k) {
+      out.snapshots[k].t = plan->times[k];
+      out.snapshots[k].x.assign(plan->points, 0.0);
+      out.snapshots[k].u.assign(plan->points, 0.0);
+    }
+  }
+  std::vector<std::size_t> order(plan ? plan->times.size() : 0);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  if (plan)
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t p, std::size_t q) { return plan->times[p] < plan->times[q]; });
+  auto snapshots_done = [&] {
+    return !plan || (scheduled == order.size() && right_pending.empty() && left_pending.empty());
+  };
   long long n = 0;
   for (;; ++n) {
     if (n >= max_steps)
       throw SolverError("moc: more than " + std::to_string(max_steps) +
                         " time steps needed; raise --tol/lower --resolution or t_max");
     const double t_next = (n + 1) * dt;  // direct computation avoids drift of t += dt
+    const bool free_flight = plan && n * dt >= plan->free_after;  // the point has left
 
     // Predict l_{n+1}, hence the cell sizes A0 = Δα, B0 = Δβ of the new row/column.
+    if (free_flight) w_dot_prev = 0;
     const double dl_pred = dt * s.w + 0.5 * dt * dt * w_dot_prev;
     const double A0 = dt + dl_pred / a, B0 = dt - dl_pred / a;
 
@@ -175,6 +215,11 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
     // For h = 0 the diamond rule is u_N = u_E + u_W − u_S: the new row equals the old.
     const std::size_t N = row.size() - 1;  // = n
     const double row_old_N1 = N >= 1 ? row[N - 1] : 0, col_old_N1 = N >= 1 ? col[N - 1] : 0;
+    const double diag_old = row[N];  // the string at P_n (= u0_n while in contact)
+    if (plan && !snapshots_done()) {
+      row_old = row;
+      col_old = col;
+    }
     if (kappa > 0) {
       if (drow.size() < N + 1) { drow.resize(2 * N + 2); dcol.resize(2 * N + 2); }
       double Sr = row[0], Er = 0, dEr = 0, Sc = col[0], Ec = 0, dEc = 0;
@@ -203,10 +248,16 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
 
     // The point: implicit step in (u0, u0', l, l'), fixed-point iteration.
     const double u0n = s.u0, vn = s.v, wn = s.w;
-    double W = wn + dt * w_dot_prev, U = u0n, V = vn, A = A0, B = B0, uE = 0, uW = 0;
-    bool converged = false;
+    double W = free_flight ? wn : wn + dt * w_dot_prev, U = u0n, V = vn, A = A0, B = B0, uE = 0, uW = 0;
+    bool converged = free_flight;
+    if (free_flight) {
+      uE = rowN;
+      uW = colN;
+      V = vn;
+      U = u0n + dt * vn;
+    }
     double last_change = std::numeric_limits<double>::infinity();
-    for (int it = 0; it < 100; ++it) {
+    for (int it = 0; it < (free_flight ? 0 : 100); ++it) {
       const double dl = 0.5 * dt * (wn + W);
       A = dt + dl / a;
       B = dt - dl / a;
@@ -268,8 +319,12 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
         col[j] += dcol[j] * dB;
       }
     }
-    row.push_back(U);
-    col.push_back(U);
+    // The string at P_{n+1}: the point's u0 while in contact; after it, the diamond rule
+    // across the (now ordinary) diagonal cell.
+    const double u_diag =
+        free_flight ? uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW) : U;
+    row.push_back(u_diag);
+    col.push_back(u_diag);
     alpha.push_back(alpha.back() + A);
     beta.push_back(beta.back() + B);
     width_a.push_back(A);
@@ -287,10 +342,67 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
       if (record_trace) out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
     }
 
+    if (plan) {
+      // Schedule the slices the point has now passed: l(t_s) splits them into the part
+      // right of the point (met by rows) and left of it (met by columns).
+      while (scheduled < order.size() && plan->times[order[scheduled]] <= t_next) {
+        const std::size_t k = order[scheduled++];
+        const double ts = plan->times[k];
+        const double ls = hist.at(ts).l;
+        Snapshot& snap = out.snapshots[k];
+        for (int q = 0; q < plan->points; ++q) {
+          const double x = -a * ts + 2 * a * ts * q / (plan->points - 1);
+          snap.x[q] = x + x0;
+          const Sample smp{ts + x / a, ts - x / a, k, static_cast<std::size_t>(q)};
+          (x >= ls ? right_pending : left_pending).push_back(smp);
+        }
+        std::sort(right_pending.begin(), right_pending.end(),
+                  [](const Sample& p, const Sample& q) { return p.alpha > q.alpha; });
+        std::sort(left_pending.begin(), left_pending.end(),
+                  [](const Sample& p, const Sample& q) { return p.beta > q.beta; });
+      }
+      const double a_n = alpha[N], a_n1 = alpha[N + 1], b_n = beta[N], b_n1 = beta[N + 1];
+      while (!right_pending.empty() && right_pending.back().alpha <= a_n1) {
+        const Sample smp = right_pending.back();
+        right_pending.pop_back();
+        const double xi = std::clamp((smp.alpha - a_n) / A, 0.0, 1.0);
+        const std::size_t j = std::min<std::size_t>(
+            N, std::upper_bound(beta.begin(), beta.end(), smp.beta) - beta.begin() - 1);
+        double u;
+        if (j >= N) {  // the right half of the crossed cell: S, E, N
+          const double eta = (smp.beta - b_n) / B;
+          u = row_old[N] + xi * (row[N] - row_old[N]) + eta * (row[N + 1] - row[N]);
+        } else {
+          const double eta = std::clamp((smp.beta - beta[j]) / (beta[j + 1] - beta[j]), 0.0, 1.0);
+          u = (1 - xi) * (1 - eta) * row_old[j] + xi * (1 - eta) * row[j] +
+              (1 - xi) * eta * row_old[j + 1] + xi * eta * row[j + 1];
+        }
+        out.snapshots[smp.snap].u[smp.index] = u;
+      }
+      while (!left_pending.empty() && left_pending.back().beta <= b_n1) {
+        const Sample smp = left_pending.back();
+        left_pending.pop_back();
+        const double eta = std::clamp((smp.beta - b_n) / B, 0.0, 1.0);
+        const std::size_t i = std::min<std::size_t>(
+            N, std::upper_bound(alpha.begin(), alpha.end(), smp.alpha) - alpha.begin() - 1);
+        double u;
+        if (i >= N) {  // the left half of the crossed cell: S, W, N
+          const double xi = (smp.alpha - a_n) / A;
+          u = col_old[N] + eta * (col[N] - col_old[N]) + xi * (col[N + 1] - col[N]);
+        } else {
+          const double xi = std::clamp((smp.alpha - alpha[i]) / (alpha[i + 1] - alpha[i]), 0.0, 1.0);
+          u = (1 - eta) * (1 - xi) * col_old[i] + (1 - eta) * xi * col_old[i + 1] +
+              eta * (1 - xi) * col[i] + eta * xi * col[i + 1];
+        }
+        out.snapshots[smp.snap].u[smp.index] = u;
+      }
+    }
+
     const int k = static_cast<int>(hist.f.size()) - 1;
-    if (end_mid < 0 && k > 0 && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
-    if (end_mid >= 0 && k >= end_mid + kInterp / 2) break;  // enough points past the zero
-    if (end_mid < 0 && t_next >= t_max + (kInterp / 2) * dt) break;
+    if (!free_flight && end_mid < 0 && k > 0 && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
+    const bool contact_done = (end_mid >= 0 && k >= end_mid + kInterp / 2) ||  // points past the zero
+                              (end_mid < 0 && t_next >= t_max + (kInterp / 2) * dt);
+    if (contact_done && snapshots_done()) break;
   }
   check_balance(s);
 
@@ -321,6 +433,20 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
       !std::isfinite(out.end.l) || !std::isfinite(out.end.u0))
     throw SolverError("moc: non-finite state; the scene is outside the scheme's reach");
   return out;
+}
+
+}  // namespace
+
+MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots) {
+  MocRun run = grid_run(scene, dt, record_trace, nullptr);
+  if (want_snapshots && !scene.output.snapshot_times.empty()) {
+    SnapshotPlan plan;
+    plan.free_after = run.ended ? run.end.t : std::numeric_limits<double>::infinity();
+    plan.times = scene.output.snapshot_times;
+    plan.points = scene.output.snapshot_points;
+    run.snapshots = grid_run(scene, dt, false, &plan).snapshots;
+  }
+  return run;
 }
 
 Support MocSolver::supports(const Scene& scene) const {
@@ -366,7 +492,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     const int N = *opt.resolution;
     const double dt = mu / N;
     MocRun coarse = moc_run(scene, 2 * dt);
-    MocRun fine = moc_run(scene, dt, opt.record_trace);
+    MocRun fine = moc_run(scene, dt, opt.record_trace, opt.record_trace);
     const auto sc = scales(fine);
     const auto a = summary_vector(coarse), b = summary_vector(fine);
     double err = 0;
@@ -425,9 +551,10 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     err = best_err;
     n_per = best_n_per;
     if (opt.record_trace) {
-      MocRun tr = moc_run(scene, mu / (n_per), true);
+      MocRun tr = moc_run(scene, mu / (n_per), true, true);
       work += tr.cells;
       runs.back().trace = std::move(tr.trace);
+      runs.back().snapshots = std::move(tr.snapshots);
     }
     PointState e;
     e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
@@ -442,6 +569,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
   o.trace = fin.trace;
+  o.snapshots = fin.snapshots;
   o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;

@@ -225,6 +225,81 @@ TEST(MocSeedConclusions, CentralContactTimeTendsToPiOverRootBeta) {
   EXPECT_GT(o.contact.restitution, 0.998);
 }
 
+// ---- snapshots: the field on a time slice -------------------------------------------
+
+TEST(MocSnapshots, FieldMatchesTheH0ClosedFormAndContinuity) {
+  // h = 0: each side carries the point's deflection outwards unchanged, u(x, t) = u0(τ)
+  // with a (t − τ) = |x − l(τ)| (the retarded time of x).
+  si::Scene s = canonical(0, 30, 3);
+  s.output.snapshot_times = {1.0, 2.5};
+  s.output.snapshot_points = 41;
+  const auto r = moc_run(s, 1.0 / 256, false, true);
+  ASSERT_EQ(r.snapshots.size(), 2u);
+  const double a = s.string.wave_speed();
+  for (const auto& snap : r.snapshots) {
+    ASSERT_EQ(snap.x.size(), 41u);
+    const double l_t = si::validation::h0_state(s, snap.t).l;
+    double worst = 0;
+    for (std::size_t q = 0; q < snap.x.size(); ++q) {
+      const double x = snap.x[q];
+      auto miss = [&](double tau) {  // a (t − τ) − |x − l(τ)|, increasing towards τ = 0
+        return a * (snap.t - tau) - std::abs(x - si::validation::h0_state(s, tau).l);
+      };
+      double lo = 0, hi = snap.t;
+      if (miss(lo) < 0) continue;  // outside the light cone
+      for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (miss(mid) > 0 ? lo : hi) = mid;
+      }
+      const double exact = si::validation::h0_state(s, 0.5 * (lo + hi)).u0;
+      worst = std::max(worst, std::abs(snap.u[q] - exact));
+      (void)l_t;
+    }
+    EXPECT_LT(worst, 2e-5) << "t = " << snap.t;
+  }
+}
+
+TEST(MocSnapshots, AfterSeparationTheStringCarriesTheEnergyThePointLost) {
+  si::Scene s = canonical(1, 45, 100);
+  const double t = 6.0, d = 0.02;  // after t* ≈ 4.24: the string rings on alone
+  s.output.snapshot_times = {t - d, t - d / 2, t, t + d / 2, t + d};
+  s.output.snapshot_points = 2401;
+  const auto r = moc_run(s, 1.0 / 512, false, true);
+  ASSERT_TRUE(r.ended);
+  ASSERT_EQ(r.snapshots.size(), 5u);
+  // E_string = ∫ ½(ρ u_t² + T u_x² + k u²) dx on the slice t, u_t by central differences
+  // between neighbouring slices. Kinks (the fronts, where |u_x| ≈ 2.4, and the ones the
+  // contact left) make that error O(δ): two spacings, extrapolated, remove it.
+  auto at = [](const si::Snapshot& sn, double x) {  // linear interpolation, 0 outside
+    if (x <= sn.x.front() || x >= sn.x.back()) return 0.0;
+    const double h = sn.x[1] - sn.x[0];
+    const std::size_t q = static_cast<std::size_t>((x - sn.x.front()) / h);
+    const double f = (x - sn.x[q]) / h;
+    return (1 - f) * sn.u[q] + f * sn.u[q + 1];
+  };
+  const auto& now = r.snapshots[2];
+  const double rho = s.string.density, T = s.string.tension, k = s.string.support_stiffness;
+  const double dx = now.x[1] - now.x[0];
+  auto energy = [&](const si::Snapshot& before, const si::Snapshot& after, double delta) {
+    double e = 0;
+    for (std::size_t q = 0; q + 1 < now.x.size(); ++q) {
+      const double xm = 0.5 * (now.x[q] + now.x[q + 1]);
+      const double ux = (now.u[q + 1] - now.u[q]) / dx, um = 0.5 * (now.u[q] + now.u[q + 1]);
+      const double ut = (at(after, xm) - at(before, xm)) / (2 * delta);
+      e += 0.5 * (rho * ut * ut + T * ux * ux + k * um * um) * dx;
+    }
+    return e;
+  };
+  const double e_wide = energy(r.snapshots[0], r.snapshots[4], d);
+  const double e_narrow = energy(r.snapshots[1], r.snapshots[3], d / 2);
+  const double e = 2 * e_narrow - e_wide;
+  const double lost = si::initial_energy(s) - si::point_energy(s, r.end);
+  std::printf("string energy on the slice t = %g: %.6f (δ = %g: %.6f, δ/2: %.6f); the point lost %.6f\n",
+              t, e, d, e_wide, e_narrow, lost);
+  // What is left (0.3% here) is the O(δ²) of the difference quotients at the kinks.
+  EXPECT_NEAR(e, lost, 5e-3 * lost);
+}
+
 // ---- it says so when it cannot --------------------------------------------------------
 
 TEST(MocSupport, RefusesBoundedStringsWithAReason) {
