@@ -1,2 +1,5 @@
 add_executable(bench_moc bench_moc.cpp)
 target_link_libraries(bench_moc PRIVATE stringimpact::registry)
+
+add_executable(bench_spectral bench_spectral.cpp)
+target_link_libraries(bench_spectral PRIVATE stringimpact::registry)

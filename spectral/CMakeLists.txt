@@ -1,5 +1,6 @@
 add_library(stringimpact_spectral
   spectral.cpp
+  fourier.cpp
 )
 add_library(stringimpact::spectral ALIAS stringimpact_spectral)
 target_include_directories(stringimpact_spectral PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,784 @@
+// spectral/spectral.cpp — Fourier modes with exact dispersion; see spectral.hpp for the scheme.
 #include "spectral/spectral.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "core/richardson.hpp"
+#include "spectral/fourier.hpp"
+
 namespace stringimpact::spectral {
-Support SpectralSolver::supports(const Scene&) const { return Support::no("spectral: not implemented yet"); }
-Outcome SpectralSolver::solve(const Scene&, const SolverOptions&) const { throw SolverError("spectral: not implemented yet"); }
+namespace {
+
+using cplx = std::complex<double>;
+constexpr double pi = std::numbers::pi;
+constexpr int kQ = 8;        // Gauss–Legendre nodes per step
+constexpr int kDeg = 3;      // degree of the force / l'' polynomial (4 is unstable: see block())
+constexpr int kInterp = 8;   // points of the end-of-contact interpolation (degree 7)
+constexpr double kPhase = 3.0;            // max (ω + a|k|) Δt
+constexpr long long kMaxModes = 1 << 21;  // memory limit
+constexpr double kMaxWork = 2e10;         // mode updates: beyond this we refuse
+
+// 8-point Gauss–Legendre on [0, 1].
+constexpr std::array<double, kQ> gauss_x = {
+    0.019855071751231856, 0.10166676129318664, 0.2372337950418355, 0.4082826787521751,
+    0.5917173212478249,   0.7627662049581645,  0.8983332387068134, 0.9801449282487681};
+constexpr std::array<double, kQ> gauss_w = {
+    0.050614268145188126, 0.11119051722668724, 0.15685332293894363, 0.18134189168918100,
+    0.18134189168918100,  0.15685332293894363, 0.11119051722668724, 0.050614268145188126};
+
+// Σ_{n>x−1} 1/n² = ψ1(x), the trigamma function, x ≥ 1.
+double trigamma(double x) {
+  double s = 0;
+  while (x < 10) { s += 1 / (x * x); x += 1; }
+  const double r = 1 / x, r2 = r * r;
+  return s + r + r2 / 2 + r * r2 * (1.0 / 6 - r2 * (1.0 / 30 - r2 * (1.0 / 42 - r2 / 30)));
+}
+
+// Lagrange basis on the nodes θ_j = j − key (j = 0 … kDeg), in the step's time θ ∈ [0, 1].
+struct Basis {
+  std::array<std::array<double, kDeg + 1>, kDeg + 1> c{};  // monomial coefficients c[j][p]
+  std::array<std::array<double, kQ>, kDeg + 1> val{}, ll{};  // ℓ_j, ∫∫ℓ_j at Gauss nodes
+  std::array<double, kDeg + 1> il1{}, ll1{}, d1{};  // ∫_0^1 ℓ, ∫_0^1 (1−θ)ℓ, ℓ'(1)
+  explicit Basis(int key = kDeg - 1) {
+    for (int j = 0; j <= kDeg; ++j) {
+      std::array<double, kDeg + 1> p{};
+      p[0] = 1;
+      double den = 1;
+      int deg = 0;
+      for (int i = 0; i <= kDeg; ++i) {
+        if (i == j) continue;
+        const double oi = i - key;
+        for (int q = deg + 1; q >= 1; --q) p[q] = p[q - 1] - oi * p[q];
+        p[0] *= -oi;
+        ++deg;
+        den *= (j - i);
+      }
+      for (int q = 0; q <= kDeg; ++q) c[j][q] = p[q] / den;
+      for (int g = 0; g < kQ; ++g) {
+        val[j][g] = value(j, gauss_x[g]);
+        ll[j][g] = second_integral(j, gauss_x[g]);
+      }
+      il1[j] = integral(j, 1);
+      ll1[j] = second_integral(j, 1);
+      double d = 0;
+      for (int q = 1; q <= kDeg; ++q) d += q * c[j][q];
+      d1[j] = d;
+    }
+  }
+  double value(int j, double th) const {
+    double s = 0;
+    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q];
+    return s;
+  }
+  double integral(int j, double th) const {  // ∫_0^θ ℓ_j
+    double s = 0;
+    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q] / (q + 1);
+    return s * th;
+  }
+  double second_integral(int j, double th) const {  // ∫_0^θ (θ − σ) ℓ_j(σ) dσ
+    double s = 0;
+    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q] / ((q + 1) * (q + 2));
+    return s * th * th;
+  }
+};
+
+// Lagrange interpolation (for the end of contact), as in moc.cpp.
+double lagrange(const double* xs, const double* ys, int n, double x) {
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    double w = 1;
+    for (int j = 0; j < n; ++j)
+      if (j != k) w *= (x - xs[j]) / (xs[k] - xs[j]);
+    sum += w * ys[k];
+  }
+  return sum;
+}
+int window_start(int centre, int width, int size) {
+  return std::clamp(centre - width / 2, 0, std::max(0, size - width));
+}
+
+// The sums a kink correction needs at one point: Σ_{1≤|n|≤M/2} e^{ik d}/(L(ik)²) and its
+// x-derivative, for a kink at distance d.
+struct KinkSums {
+  double value = 0, slope = 0;
+};
+
+class Runner {
+ public:
+  Runner(const Scene& scene, const SpectralSettings& st);
+  SpectralRun run();
+
+ private:
+  // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb.
+  void block(int n0, int nb);
+  // Modes advanced over step n (node n → n+1) for nvec right-hand sides; sums at x = l_end.
+  void pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& coef,
+            const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
+            double* sux, double* sut, KinkSums& right, KinkSums& left, bool fronts);
+  const Basis& basis(int n) const { return bases_[std::min(n, kDeg - 1)]; }
+  int node_start(int n) const { return std::max(0, n + 1 - kDeg); }
+  double slope_jump(double F, double w) const { return F / (rho_ * (a_ * a_ - w * w)); }
+  double kink_tail() const { return -L_ * trigamma(Mh_ + 1) / (2 * pi * pi); }
+  double string_energy(double& momentum, double F, double w, double t) const;
+  void snapshot(double ts, int n);
+
+  const Scene& scene_;
+  SpectralSettings st_;
+  double rho_, a_, m_, h_, mu_, v1_, w0_, L_, dk_, dt_, t_limit_, t_max_;
+  int Mh_;
+  bool corr_;
+  double jR_, jL_;  // slope jumps at the fronts (constant)
+  std::array<Basis, kDeg> bases_;
+  std::vector<double> om_, cw_, sw_, wsw_;  // ω, cos ωΔt, sin(ωΔt)/ω, ω sin ωΔt
+  std::vector<double> Ks_, Kc_;             // Δt w_g sin(ω(1−θ_g)Δt)/ω, Δt w_g cos(…)
+  std::vector<cplx> U_, Ud_, U2_, Ud2_, U0_, Ud0_;  // [v * (Mh+1) + n]
+  std::vector<double> u0_, v_, l_, w_, F_, G_;      // nodal history
+  std::vector<double> snap_times_;
+  std::size_t next_snap_ = 0;
+  SpectralRun out_;
+  long long work_ = 0;
+};
+
+Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), st_(st) {
+  rho_ = scene.string.density;
+  a_ = scene.string.wave_speed();
+  m_ = scene.impactor.mass;
+  h_ = scene.string.support_frequency();
+  mu_ = scene.mass_ratio_time();
+  v1_ = scene.impactor.normal_speed;
+  w0_ = scene.impactor.tangential_speed;
+  t_max_ = scene.run.t_max;
+  corr_ = st.kink_correction;
+  if (st.modes < 8 || st.modes % 2) throw SolverError("spectral: modes must be even and ≥ 8");
+  if (st.modes > kMaxModes)
+    throw SolverError("spectral: " + std::to_string(st.modes) + " modes exceed the memory limit " +
+                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+  if (!(st.horizon > 0)) throw SolverError("spectral: the box horizon must be positive");
+  Mh_ = st.modes / 2;
+  L_ = 2.2 * a_ * st.horizon;
+  t_limit_ = 0.49 * L_ / a_;  // the fronts stay 2 % of the box apart
+  dk_ = 2 * pi / L_;
+  const double kmax = dk_ * Mh_;
+  dt_ = kPhase / (std::sqrt(a_ * a_ * kmax * kmax + h_ * h_) + a_ * kmax);
+  dt_ = std::min({dt_, mu_ / 8, st.horizon / 48});
+  const double steps = std::min(t_max_, t_limit_) / dt_ + kInterp;
+  if (steps * (Mh_ + 1) * 6.0 > kMaxWork)
+    throw SolverError("spectral: " + std::to_string(st.modes) + " modes over " +
+                      std::to_string(static_cast<long long>(steps)) +
+                      " steps exceed the work limit; loosen --tol or lower t_max");
+  jR_ = -v1_ / (a_ - w0_);
+  jL_ = -v1_ / (a_ + w0_);
+  for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
+
+  const std::size_t n1 = Mh_ + 1;
+  om_.resize(n1); cw_.resize(n1); sw_.resize(n1); wsw_.resize(n1);
+  Ks_.resize(n1 * kQ); Kc_.resize(n1 * kQ);
+  for (std::size_t n = 0; n < n1; ++n) {
+    const double k = dk_ * n, om = std::sqrt(a_ * a_ * k * k + h_ * h_);
+    om_[n] = om;
+    cw_[n] = std::cos(om * dt_);
+    sw_[n] = om > 0 ? std::sin(om * dt_) / om : dt_;
+    wsw_[n] = om * std::sin(om * dt_);
+    for (int g = 0; g < kQ; ++g) {
+      const double r = (1 - gauss_x[g]) * dt_;
+      Ks_[n * kQ + g] = dt_ * gauss_w[g] * (om > 0 ? std::sin(om * r) / om : r);
+      Kc_[n * kQ + g] = dt_ * gauss_w[g] * std::cos(om * r);
+    }
+  }
+  snap_times_ = scene.output.snapshot_times;
+  std::sort(snap_times_.begin(), snap_times_.end());
+}
+
+void Runner::pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& coef,
+                  const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
+                  double* sux, double* sut, KinkSums& right, KinkSums& left, bool fronts) {
+  const std::size_t n1 = Mh_ + 1;
+  std::array<cplx, kQ> b, p;
+  for (int g = 0; g < kQ; ++g) { b[g] = std::polar(1.0, -dk_ * lg[g]); p[g] = 1; }
+  const cplx be = std::polar(1.0, dk_ * l_end);
+  const double dR = l_end - a_ * t_end, dL = l_end + a_ * t_end;
+  const cplx bR = std::polar(1.0, dk_ * dR), bL = std::polar(1.0, dk_ * dL);
+  cplx pe = 1, pR = 1, pL = 1;
+  std::array<double, kDeg + 2> acc_u{}, acc_x{}, acc_t{};
+  double fR = 0, fRx = 0, fL = 0, fLx = 0;
+  for (std::size_t n = 0; n < n1; ++n) {
+    if (n % 256 == 0 && n) {  // renormalise the recurrences (rounding drift)
+      for (int g = 0; g < kQ; ++g) p[g] = std::polar(1.0, -dk_ * lg[g] * double(n));
+      pe = std::polar(1.0, dk_ * l_end * double(n));
+      pR = std::polar(1.0, dk_ * dR * double(n));
+      pL = std::polar(1.0, dk_ * dL * double(n));
+    }
+    std::array<cplx, kQ> A, B;
+    const double* ks = &Ks_[n * kQ];
+    const double* kc = &Kc_[n * kQ];
+    for (int g = 0; g < kQ; ++g) {
+      A[g] = ks[g] * p[g];
+      B[g] = kc[g] * p[g];
+      p[g] *= b[g];
+    }
+    const double k = dk_ * n, wt = n ? 2.0 : 1.0;
+    for (int v = 0; v < nvec; ++v) {
+      cplx fu = 0, fv = 0;
+      for (int g = 0; g < kQ; ++g) { fu += coef[v][g] * A[g]; fv += coef[v][g] * B[g]; }
+      const std::size_t i = v * n1 + n;
+      const cplx u = U_[i], ud = Ud_[i];
+      const cplx un = cw_[n] * u + sw_[n] * ud + fu;
+      const cplx udn = -wsw_[n] * u + cw_[n] * ud + fv;
+      U2_[i] = un;
+      Ud2_[i] = udn;
+      const cplx e = un * pe;
+      acc_u[v] += wt * e.real();
+      acc_t[v] += wt * (udn * pe).real();
+      acc_x[v] -= wt * k * e.imag();
+    }
+    if (fronts && n) {
+      const double ik2 = 2 / (L_ * k * k), ik1 = 2 / (L_ * k);
+      fR -= ik2 * pR.real(); fRx -= ik1 * pR.imag() * -1.0;
+      fL -= ik2 * pL.real(); fLx -= ik1 * pL.imag() * -1.0;
+    }
+    pR *= bR;
+    pL *= bL;
+    pe *= be;
+  }
+  for (int v = 0; v < nvec; ++v) { su[v] = acc_u[v]; sux[v] = acc_x[v]; sut[v] = acc_t[v]; }
+  // Σ_{1≤|n|≤M/2} e^{ikd}/(L(ik)²) = −(2/L)Σ cos(kd)/k²; its derivative (2/L)Σ sin(kd)/k.
+  right = {fR, fRx};
+  left = {fL, fLx};
+  std::swap(U_, U2_);
+  std::swap(Ud_, Ud2_);
+  work_ += static_cast<long long>(n1) * nvec;
+}
+
+void Runner::block(int n0, int nb) {
+  const std::size_t n1 = Mh_ + 1;
+  const int nvec = nb + 1;
+  // Save the modes at the block start (base) and zero the response vectors.
+  U0_.assign(U_.begin(), U_.begin() + n1);
+  Ud0_.assign(Ud_.begin(), Ud_.begin() + n1);
+  for (int j = n0 + 1; j <= n0 + nb; ++j)
+    if (static_cast<int>(F_.size()) <= j) {
+      // Guesses: the force is solved for exactly; l'' is extrapolated (cubic).
+      const std::size_t k = G_.size();
+      F_.push_back(F_.back());
+      G_.push_back(k >= 4 ? 4 * G_[k - 1] - 6 * G_[k - 2] + 4 * G_[k - 3] - G_[k - 4] : G_.back());
+      u0_.push_back(0); v_.push_back(0); l_.push_back(0); w_.push_back(0);
+    }
+  auto unknown = [&](int node) { return node > n0 && node <= n0 + nb ? node - n0 : 0; };
+  const double V0 = scene_.impactor.speed();
+  const double Gscale = V0 / mu_ * std::max(1.0, V0 / a_);
+  double last_change = std::numeric_limits<double>::infinity();
+  std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
+  std::vector<KinkSums> kr(nb), kl(nb);
+  std::vector<std::array<double, kDeg + 2>> u0a(nb + 1), va(nb + 1);
+  bool converged = false;
+  for (int it = 0; it < 60; ++it) {
+    // Restart the block from its saved initial modes.
+    std::fill(U_.begin(), U_.end(), cplx{});
+    std::fill(Ud_.begin(), Ud_.end(), cplx{});
+    std::copy(U0_.begin(), U0_.end(), U_.begin());
+    std::copy(Ud0_.begin(), Ud0_.end(), Ud_.begin());
+    u0a[0] = {}; va[0] = {};
+    u0a[0][0] = u0_[n0];
+    va[0][0] = v_[n0];
+    for (int i = 0; i < nb; ++i) {
+      const int n = n0 + i, s0 = node_start(n);
+      const Basis& B = basis(n - s0);
+      // The point: l on the step from l''; u0, u0' affine in the unknown forces.
+      std::array<double, kQ> lg;
+      double lend = l_[n] + dt_ * w_[n], wend = w_[n];
+      for (int g = 0; g < kQ; ++g) lg[g] = l_[n] + dt_ * w_[n] * gauss_x[g];
+      std::array<std::array<double, kQ>, kDeg + 2> coef{};
+      u0a[i + 1] = u0a[i];
+      va[i + 1] = va[i];
+      for (int v = 0; v < nvec; ++v) u0a[i + 1][v] += dt_ * va[i][v];
+      for (int j = 0; j <= kDeg; ++j) {
+        const int node = s0 + j, v = unknown(node);
+        const double Fk = v ? 1.0 : F_[node];
+        for (int g = 0; g < kQ; ++g) {
+          lg[g] += dt_ * dt_ * B.ll[j][g] * G_[node];
+          coef[v][g] -= B.val[j][g] * Fk / (rho_ * L_);
+        }
+        lend += dt_ * dt_ * B.ll1[j] * G_[node];
+        wend += dt_ * B.il1[j] * G_[node];
+        u0a[i + 1][v] += dt_ * dt_ * B.ll1[j] * Fk / m_;
+        va[i + 1][v] += dt_ * B.il1[j] * Fk / m_;
+      }
+      if (!(std::abs(wend) < a_))
+        throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+      l_[n + 1] = lend;
+      w_[n + 1] = wend;
+      pass(nvec, coef, lg, lend, (n + 1) * dt_, &su[i * nvec], &sux[i * nvec], &sut[i * nvec], kr[i], kl[i],
+           corr_);
+    }
+    // Continuity at every node of the block, differentiated along the path so that the
+    // equation is of the second kind in F (the displacement form is a first-kind Volterra
+    // equation, for which the multistep force polynomial is unstable):
+    //   u0' = d/dt u(l(t), t) = ⟨u_t⟩ + l'⟨u_x⟩   at x = l,
+    // with the tails of the kinks: [u_x]' Σ_{|n|>M/2} 1/(L(ik)²) at the point (through F'),
+    // and (l' ∓ a) × the slope tails at the fronts.
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
+    Eigen::VectorXd rhs(nb);
+    for (int i = 0; i < nb; ++i) {
+      const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
+      const double w = w_[node];
+      std::array<double, kDeg + 2> row{};
+      for (int v = 0; v < nvec; ++v)
+        row[v] = sut[i * nvec + v] + w * sux[i * nvec + v] - va[i + 1][v];
+      if (corr_) {
+        const double t = node * dt_, c2 = a_ * a_ - w * w, tail = kink_tail();
+        auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
+        row[0] += jR_ * (w - a_) * (dslope(l_[node] - a_ * t) - kr[i].slope) +
+                  jL_ * (w + a_) * (dslope(l_[node] + a_ * t) - kl[i].slope);
+        const Basis& B = basis(n - s0);
+        for (int j = 0; j <= kDeg; ++j) {  // F' at the node, from the step's polynomial
+          const int nd = s0 + j, v = unknown(nd);
+          row[v] += tail * B.d1[j] / dt_ / (rho_ * c2) * (v ? 1.0 : F_[nd]);
+        }
+        row[i + 1] += tail * 2 * w * G_[node] / (rho_ * c2 * c2);
+      }
+      rhs(i) = -row[0];
+      for (int v = 1; v < nvec; ++v) A(i, v - 1) = row[v];
+    }
+    const Eigen::VectorXd Fs = A.fullPivLu().solve(rhs);
+    for (int i = 0; i < nb; ++i) F_[n0 + i + 1] = Fs(i);
+    // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
+    double change = 0;
+    for (int i = 0; i < nb; ++i) {
+      const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
+      double ux = sux[i * nvec];
+      for (int v = 1; v < nvec; ++v) ux += sux[i * nvec + v] * F_[n0 + v];
+      const double F = F_[node], w = w_[node];
+      if (corr_) {
+        const double t = node * dt_;
+        const Basis& B = basis(n - s0);
+        double Fd = 0;
+        for (int j = 0; j <= kDeg; ++j) Fd += B.d1[j] * F_[s0 + j] / dt_;
+        const double c2 = a_ * a_ - w * w, J1 = slope_jump(F, w);
+        const double J1d = Fd / (rho_ * c2) + 2 * F * w * G_[node] / (rho_ * c2 * c2);
+        const double J2 = -(G_[node] * J1 + 2 * w * J1d) / c2;
+        auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
+        ux += J2 * kink_tail() + jR_ * (dslope(l_[node] - a_ * t) - kr[i].slope) +
+              jL_ * (dslope(l_[node] + a_ * t) - kl[i].slope);
+      }
+      const double Gn = -F / m_ * ux;
+      change = std::max(change, std::abs(Gn - G_[node]));
+      G_[node] = Gn;
+    }
+    if (!std::isfinite(change)) break;
+    if (change <= 1e-15 * Gscale || (it > 0 && change >= last_change && change < 1e-11 * Gscale)) {
+      converged = true;
+      break;
+    }
+    last_change = change;
+  }
+  if (!converged) throw SolverError("spectral: the implicit point step did not converge");
+  // Commit: combine the response vectors into the modes; point state at the nodes.
+  for (std::size_t n = 0; n < n1; ++n) {
+    cplx u = U_[n], ud = Ud_[n];
+    for (int v = 1; v < nvec; ++v) {
+      u += F_[n0 + v] * U_[v * n1 + n];
+      ud += F_[n0 + v] * Ud_[v * n1 + n];
+    }
+    U_[n] = u;
+    Ud_[n] = ud;
+  }
+  for (int i = 1; i <= nb; ++i) {
+    double u0 = u0a[i][0], v = va[i][0];
+    for (int k = 1; k < nvec; ++k) { u0 += u0a[i][k] * F_[n0 + k]; v += va[i][k] * F_[n0 + k]; }
+    u0_[n0 + i] = u0;
+    v_[n0 + i] = v;
+  }
+}
+
+// E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
+// plus the tails of the kink functions (their diagonal part).
+double Runner::string_energy(double& momentum, double F, double w, double t) const {
+  (void)t;
+  double e = 0, p = 0;
+  for (int n = 0; n <= Mh_; ++n) {
+    const double wt = n ? 2.0 : 1.0, k = dk_ * n;
+    const cplx u = U_[n], ud = Ud_[n];
+    e += wt * (std::norm(ud) + om_[n] * om_[n] * std::norm(u));
+    p += wt * (std::conj(ud) * cplx(0, k) * u).real();
+  }
+  e *= 0.5 * rho_ * L_;
+  p *= -rho_ * L_;
+  if (corr_) {
+    const double psi = trigamma(Mh_ + 1), J1 = slope_jump(F, w);
+    const double c = rho_ * L_ * psi / (4 * pi * pi);
+    e += c * (J1 * J1 * (a_ * a_ + w * w) + 2 * a_ * a_ * (jR_ * jR_ + jL_ * jL_));
+    p += 2 * c * (w * J1 * J1 + a_ * (jR_ * jR_ - jL_ * jL_));
+  }
+  momentum = p;
+  return e;
+}
+
+// u(x, ts) for ts in (t_n, t_{n+1}]: the modes advanced from node n by a partial step (U2_, Ud2_
+// hold the modes at node n), then the remainder by c2r and the kinks in closed form.
+void Runner::snapshot(double ts, int n) {
+  const std::size_t n1 = Mh_ + 1;
+  const double th = (ts - n * dt_) / dt_, tau = th * dt_;
+  const int s0 = node_start(n);
+  const Basis& B = basis(n - s0);
+  // Point at ts and the force.
+  double lt = l_[n] + tau * w_[n], wt = w_[n], Ft = 0;
+  std::array<double, kQ> lg, fg;
+  for (int g = 0; g < kQ; ++g) { lg[g] = l_[n] + tau * w_[n] * gauss_x[g]; fg[g] = 0; }
+  for (int j = 0; j <= kDeg; ++j) {
+    lt += dt_ * dt_ * B.second_integral(j, th) * G_[s0 + j];
+    wt += dt_ * B.integral(j, th) * G_[s0 + j];
+    Ft += B.value(j, th) * F_[s0 + j];
+    for (int g = 0; g < kQ; ++g) {
+      lg[g] += dt_ * dt_ * B.second_integral(j, th * gauss_x[g]) * G_[s0 + j];
+      fg[g] += B.value(j, th * gauss_x[g]) * F_[s0 + j];
+    }
+  }
+  std::vector<cplx> c(n1);
+  for (std::size_t m = 0; m < n1; ++m) {
+    const double k = dk_ * m, om = om_[m];
+    cplx u = std::cos(om * tau) * U2_[m] +
+             (om > 0 ? std::sin(om * tau) / om : tau) * Ud2_[m];
+    for (int g = 0; g < kQ; ++g) {
+      const double r = (1 - gauss_x[g]) * tau;
+      u += tau * gauss_w[g] * (om > 0 ? std::sin(om * r) / om : r) *
+           (-fg[g] / (rho_ * L_)) * std::polar(1.0, -k * lg[g]);
+    }
+    c[m] = u;
+  }
+  // Subtract the kink functions' modes, synthesise the remainder, add the kinks back.
+  const double J1 = corr_ ? slope_jump(Ft, wt) : 0, jr = corr_ ? jR_ : 0, jl = corr_ ? jL_ : 0;
+  const double xR = a_ * ts, xL = -a_ * ts;
+  for (std::size_t m = 1; m < n1; ++m) {
+    const double k = dk_ * m;
+    const double f = -1 / (L_ * k * k);
+    c[m] -= f * (J1 * std::polar(1.0, -k * lt) + jr * std::polar(1.0, -k * xR) +
+                 jl * std::polar(1.0, -k * xL));
+  }
+  const int P = std::max(2, scene_.output.snapshot_points);
+  Snapshot s;
+  s.t = ts;
+  s.x.resize(P);
+  s.u.resize(P);
+  const FourierGrid& grid = FourierGrid::get(4 * static_cast<int>(n1));
+  const std::vector<double> g = grid.synthesize(c, -L_ / 2, L_);
+  const int Ng = grid.size();
+  const double hx = L_ / Ng, x0 = scene_.impactor.position;
+  for (int i = 0; i < P; ++i) {
+    const double x = xL + (xR - xL) * i / (P - 1);
+    const double pos = (x + L_ / 2) / hx;
+    const int j0 = static_cast<int>(std::floor(pos)) - 3;
+    double xs[kInterp], ys[kInterp];
+    for (int q = 0; q < kInterp; ++q) {
+      xs[q] = j0 + q;
+      ys[q] = g[((j0 + q) % Ng + Ng) % Ng];
+    }
+    double u = lagrange(xs, ys, kInterp, pos);
+    u += J1 * kink_function(2, x - lt, L_) + jr * kink_function(2, x - xR, L_) +
+         jl * kink_function(2, x - xL, L_);
+    s.x[i] = x + x0;
+    s.u[i] = std::abs(x) <= a_ * ts ? u : 0.0;
+  }
+  s.u.front() = s.u.back() = 0;  // the fronts: u = 0 exactly
+  out_.snapshots.push_back(std::move(s));
+}
+
+SpectralRun Runner::run() {
+  const std::size_t n1 = Mh_ + 1;
+  const int nv = kDeg + 1;
+  U_.assign(n1 * nv, {}); Ud_.assign(n1 * nv, {});
+  U2_.assign(n1 * nv, {}); Ud2_.assign(n1 * nv, {});
+  const double F0 = 2 * rho_ * a_ * v1_;  // string at rest: no incoming wave
+  u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0};
+  G_ = {-(F0 / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_)};  // ⟨u_x⟩(0+) from d'Alembert
+  const double E0 = initial_energy(scene_), P0 = m_ * w0_, Ps = momentum_scale(scene_);
+  const double x0 = scene_.impactor.position;
+  out_.box_length = L_;
+  out_.dt = dt_;
+  auto check = [&](int n) {
+    double p = 0;
+    const double es = string_energy(p, F_[n], w_[n], n * dt_);
+    const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
+    out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
+    out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0) / Ps);
+    if (st_.record_trace)
+      out_.trace.push(n * dt_, u0_[n], v_[n], l_[n] + x0, w_[n], F_[n], es, ep);
+  };
+  if (st_.record_trace) check(0);
+  const long long planned = static_cast<long long>(std::min(t_max_, t_limit_) / dt_) + kInterp;
+  const long long check_every = std::max<long long>(1, planned / 16);
+  int end_node = -1;  // first node with F ≤ 0
+  int n = 0;
+  while (true) {
+    const int nb = n == 0 ? kDeg : 1;
+    if ((n + nb) * dt_ > t_limit_) {
+      out_.box_exceeded = true;
+      break;
+    }
+    // Keep the modes at node n (for snapshots inside the step).
+    const bool snap_here = st_.want_snapshots && next_snap_ < snap_times_.size() &&
+                           snap_times_[next_snap_] <= (n + nb) * dt_;
+    std::vector<cplx> Us, Uds;
+    if (snap_here) { Us.assign(U_.begin(), U_.begin() + n1); Uds.assign(Ud_.begin(), Ud_.begin() + n1); }
+    block(n, nb);
+    while (snap_here && next_snap_ < snap_times_.size() && snap_times_[next_snap_] <= (n + nb) * dt_) {
+      // Inside the start block (t ≤ 4Δt) the intermediate modes are not kept: no snapshot
+      // there (reported by the missing entry, never a wrong field).
+      if (nb == 1 && snap_times_[next_snap_] > n * dt_) {
+        std::copy(Us.begin(), Us.end(), U2_.begin());
+        std::copy(Uds.begin(), Uds.end(), Ud2_.begin());
+        snapshot(snap_times_[next_snap_], n);
+      }
+      ++next_snap_;
+    }
+    for (int j = n + 1; j <= n + nb; ++j) {
+      if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]))
+        throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+      // Energies need the modes, which exist only at the block's last node.
+      if (j == n + nb && (j % check_every == 0 || st_.record_trace || nb > 1)) check(j);
+      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0) end_node = j;
+    }
+    n += nb;
+    if (end_node >= 0 && n >= end_node + kInterp / 2) break;
+    if (end_node < 0 && n * dt_ >= t_max_ + (kInterp / 2) * dt_) break;
+  }
+  check(n);
+  out_.steps = n;
+  out_.work = work_;
+  const int N = n + 1;
+  std::vector<double> t(N);
+  for (int j = 0; j < N; ++j) t[j] = j * dt_;
+  auto state_at = [&](double time) {
+    const int c = static_cast<int>(std::lower_bound(t.begin(), t.end(), time) - t.begin());
+    const int w = std::min(kInterp, N), s = window_start(c, w, N);
+    PointState p;
+    p.t = time;
+    p.u0 = lagrange(&t[s], &u0_[s], w, time);
+    p.v = lagrange(&t[s], &v_[s], w, time);
+    p.l = lagrange(&t[s], &l_[s], w, time);
+    p.w = lagrange(&t[s], &w_[s], w, time);
+    return p;
+  };
+  if (end_node >= 0 && !out_.box_exceeded) {
+    // The zero of the degree-7 interpolant of F between nodes end_node − 1 and end_node.
+    const int w = std::min(kInterp, N), s = window_start(end_node, w, N);
+    auto Fi = [&](double x) { return lagrange(&t[s], &F_[s], w, x); };
+    double lo = t[end_node - 1], hi = t[end_node], flo = Fi(lo), fhi = Fi(hi);
+    double ts = lo + (hi - lo) * F_[end_node - 1] / (F_[end_node - 1] - F_[end_node]);
+    if (flo > 0 && fhi <= 0) {
+      int side = 0;  // Illinois regula falsi
+      for (int it = 0; it < 200 && hi - lo > 1e-16 * std::max(1.0, std::abs(hi)); ++it) {
+        const double x = (lo * fhi - hi * flo) / (fhi - flo), fx = Fi(x);
+        if (fx == 0) { lo = hi = x; break; }
+        if (fx > 0) { lo = x; flo = fx; if (side == -1) fhi *= 0.5; side = -1; }
+        else { hi = x; fhi = fx; if (side == +1) flo *= 0.5; side = +1; }
+      }
+      ts = 0.5 * (lo + hi);
+    }
+    if (ts <= t_max_) {
+      out_.ended = true;
+      out_.end = state_at(ts);
+    }
+  }
+  if (!out_.ended && !out_.box_exceeded) out_.end = state_at(std::min(t_max_, t.back()));
+  if (out_.box_exceeded && end_node < 0) out_.end = state_at(t.back());
+  if (st_.record_trace) {
+    Trace& tr = out_.trace;
+    std::size_t keep = 0;
+    while (keep < tr.t.size() && tr.t[keep] < out_.end.t) ++keep;
+    for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                    &tr.string_energy, &tr.point_energy})
+      v->resize(keep);
+    const double ep = 0.5 * m_ * (out_.end.v * out_.end.v + out_.end.w * out_.end.w);
+    const double f_end = out_.ended ? 0.0 : (keep ? tr.contact_force.back() : 0.0);
+    tr.push(out_.end.t, out_.end.u0, out_.end.v, out_.end.l + x0, out_.end.w, f_end,
+            keep ? tr.string_energy.back() + tr.point_energy.back() - ep : E0 - ep, ep);
+  }
+  // Snapshots after the end of the run are not computed (the run stops at the contact end).
+  out_.end.l += x0;
+  if (!std::isfinite(out_.end.t) || !std::isfinite(out_.end.v) || !std::isfinite(out_.end.w) ||
+      !std::isfinite(out_.end.l) || !std::isfinite(out_.end.u0))
+    throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+  return std::move(out_);
+}
+
+}  // namespace
+
+double kink_function(int p, double x, double L) {
+  const double y = x / L - std::floor(x / L);
+  if (p == 2) return -L * (y * y - y + 1.0 / 6) / 2;
+  if (p == 3) return -L * L * (y * y * y - 1.5 * y * y + 0.5 * y) / 6;
+  throw SolverError("kink_function: p must be 2 or 3");
+}
+
+SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
+  return Runner(scene, settings).run();
+}
+
+Support SpectralSolver::supports(const Scene& scene) const {
+  if (!scene.string.infinite())
+    return Support::no(
+        "spectral: bounded strings (left_end/right_end) are not supported yet (the periodic "
+        "Fourier basis needs an infinite string; a sine basis comes with a later issue)");
+  if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
+    return Support::no("spectral: |tangential_speed| must be below the wave speed");
+  if (!(scene.impactor.normal_speed > 0))
+    return Support::no("spectral: normal_speed must be positive (moving into the string)");
+  return Support::yes();
+}
+
+namespace {
+std::array<double, 5> summary_vector(const SpectralRun& r) {
+  return {r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
+}
+}  // namespace
+
+Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
+  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
+  const double t_max = scene.run.t_max;
+  // Horizon: a guess of the contact time (τ* ≈ π/√β for a stiff support), grown on demand.
+  double H = beta > 0 ? std::min(t_max, 1.5 * pi * mu / std::sqrt(beta)) : t_max;
+  H = std::max(H, std::min(t_max, 0.5 * mu));
+  // Coarsest M: 8 points per min(μ a, a/h) — the length scales of the field.
+  auto first_modes = [&](double horizon) {
+    const double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
+    const double L = 2.2 * a * horizon;
+    int M = 64;
+    while (M * ell < L) M *= 2;
+    return M;
+  };
+  Outcome o;
+  o.solver = std::string(name);
+  o.cost.path = "fourier-kink-subtracted";
+  auto scales = [&](const SpectralRun& r) {
+    const double ts = std::max(r.end.t, mu * 1e-3);
+    return std::array<double, 5>{ts, V0, V0, V0 * ts, V0 * mu};
+  };
+  SpectralSettings st;
+  st.horizon = H;
+  auto run_sized = [&](int modes, bool trace, bool snaps) {
+    // Run; if the box was too small before the contact ended, grow it and say so.
+    for (int grow = 0; grow < 12; ++grow) {
+      st.modes = modes;
+      st.record_trace = trace;
+      st.want_snapshots = snaps;
+      SpectralRun r = spectral_run(scene, st);
+      if (!r.box_exceeded) return std::pair{r, grow > 0};
+      st.horizon = std::min(t_max, 2 * st.horizon);
+      modes *= 2;  // keep the resolution per length
+    }
+    throw SolverError("spectral: the box could not be sized for the contact");
+  };
+  const bool snaps = !scene.output.snapshot_times.empty();
+  Extrapolation<5> table({2, 3, 4, 5, 6});
+  std::vector<SpectralRun> runs;
+  long long work = 0;
+  int M = first_modes(H);
+  if (opt.resolution) {
+    M = std::max(8, *opt.resolution + (*opt.resolution % 2));
+    auto [fine, grew] = run_sized(M, opt.record_trace, snaps);
+    if (grew) M = static_cast<int>(std::lround(fine.box_length / (2.2 * a * H) * M));
+    SpectralSettings cs = st;
+    cs.modes = std::max(8, (st.modes / 2) & ~1);
+    cs.record_trace = cs.want_snapshots = false;
+    const SpectralRun coarse = spectral_run(scene, cs);
+    const auto sc = scales(fine);
+    const auto va = summary_vector(coarse), vb = summary_vector(fine);
+    double err = 0;
+    for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
+    if (coarse.ended != fine.ended) err = 1;
+    o.accuracy.error_estimate = err;
+    o.accuracy.method = "mode-halving (order 2, not extrapolated)";
+    o.cost.resolution = st.modes;
+    o.cost.work = coarse.work + fine.work;
+    runs.push_back(std::move(fine));
+    o.contact = summarize(scene, runs.back().end, runs.back().ended);
+  } else {
+    const double tol = opt.effective_tol();
+    double err = std::numeric_limits<double>::infinity();
+    std::array<double, 5> best{};
+    for (int level = 0; level < 14; ++level) {
+      auto [r, grew] = run_sized(M, false, false);
+      work += r.work;
+      M = st.modes;
+      if (level == 0 || grew) {
+        // Size the box to the contact actually found (plus margin), then start the table.
+        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
+        if (need < 0.8 * st.horizon) {
+          const double ratio = need / st.horizon;
+          st.horizon = need;
+          M = std::max(64, 2 * static_cast<int>(std::ceil(M * ratio / 2)));
+          auto [r2, g2] = run_sized(M, false, false);
+          (void)g2;
+          work += r2.work;
+          r = std::move(r2);
+          M = st.modes;
+        }
+        table.clear();
+        runs.clear();
+      }
+      if (!runs.empty() && r.ended != runs.back().ended) { table.clear(); runs.clear(); }
+      table.add(1.0 / M, summary_vector(r));
+      runs.push_back(std::move(r));
+      if (table.size() >= 2) {
+        best = table.best();
+        const auto sc = scales(runs.back());
+        const auto e = table.error();
+        err = 0;
+        for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
+        if (err < tol && table.size() >= 3) break;
+      }
+      if (opt.progress)
+        std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M, err);
+      // The next level must stay inside the work limit; otherwise report what we have.
+      const double steps_next = 2 * runs.back().steps;
+      if (2LL * M > kMaxModes || steps_next * (M + 1) * 6.0 > kMaxWork) {
+        if (table.size() < 2)
+          throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
+        break;
+      }
+      M *= 2;
+    }
+    if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
+    if (opt.record_trace || snaps) {
+      st.modes = M;
+      st.record_trace = opt.record_trace;
+      st.want_snapshots = snaps;
+      SpectralRun tr = spectral_run(scene, st);
+      work += tr.work;
+      runs.back().trace = std::move(tr.trace);
+      runs.back().snapshots = std::move(tr.snapshots);
+    }
+    PointState e;
+    e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
+    o.contact = summarize(scene, e, runs.back().ended);
+    o.accuracy.error_estimate = err;
+    o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
+    o.cost.resolution = M;
+    o.cost.work = work;
+    o.cost.levels = static_cast<int>(table.size());
+  }
+  SpectralRun& fin = runs.back();
+  o.diagnostics.energy_drift = fin.energy_drift;
+  o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
+  o.trace = std::move(fin.trace);
+  o.snapshots = std::move(fin.snapshots);
+  o.cost.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return o;
+}
+
 }  // namespace stringimpact::spectral
