@@ -1,5 +1,8 @@
 add_executable(bench_moc bench_moc.cpp)
 target_link_libraries(bench_moc PRIVATE stringimpact::registry)
 
+add_executable(bench_integral bench_integral.cpp)
+target_link_libraries(bench_integral PRIVATE stringimpact::registry)
+
 add_executable(bench_spectral bench_spectral.cpp)
 target_link_libraries(bench_spectral PRIVATE stringimpact::registry)

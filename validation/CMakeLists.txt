@@ -9,3 +9,14 @@ target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::b
 add_executable(validation_tests tests/analytic_test.cpp)
 target_link_libraries(validation_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(validation_tests)
+
+# The convolution-integral solver (issue 4): exact references, order, fast path, field.
+add_executable(integral_tests tests/integral_test.cpp)
+target_link_libraries(integral_tests PRIVATE stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")
+
+# Every registered solver against every other on a β × angle grid (app/registry, so new
+# solvers join automatically).
+add_executable(cross_check_tests tests/cross_check_test.cpp)
+target_link_libraries(cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
+gtest_discover_tests(cross_check_tests PROPERTIES LABELS "integral;cross-check")

@@ -83,7 +83,10 @@ struct H0Rhs {
   }
 };
 
+}  // namespace
+
 // Integrates (l, l') over the sorted times `ts` (ts[0] may be 0); fills l and l'.
+// Declared in analytic.hpp: the integral solver's h = 0 path shares it.
 void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector<double>& l,
                   std::vector<double>& w) {
   namespace odeint = boost::numeric::odeint;
@@ -113,6 +116,8 @@ void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector
   odeint::integrate_times(stepper, H0Rhs{g.a * g.a, g.mu, g.v1}, x, times.begin(), times.end(),
                           dt0, observer);
 }
+
+namespace {
 
 PointState h0_point(const Groups& g, double t, double l, double w) {
   PointState s;

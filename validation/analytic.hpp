@@ -13,6 +13,7 @@
 #pragma once
 
 #include <string_view>
+#include <vector>
 
 #include "core/contact.hpp"
 #include "core/scene.hpp"
@@ -27,6 +28,12 @@ PointState h0_state(const Scene& scene, double t);
 double h0_tangential_velocity(const Scene& scene, double t);
 // The limit v* of l'(t) as t → ∞: ln(v*/v2) = (v*² − v1² − v2²)/(2a²).
 double h0_terminal_tangential_velocity(const Scene& scene);
+// l(t) and l'(t) at the sorted times `ts` (ts[0] may be 0) for an h = 0 scene, by
+// Boost.Odeint (dense-output Dormand–Prince, tolerance 1e-14) on the reduced law
+// l'' = −μ u0''² l'/(a² − l'²), u0'' = (v1/μ) e^{−t/μ}. l includes impactor.position.
+// Shared by the `analytic` solver and the h = 0 path of the `integral` solver.
+void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector<double>& l,
+                  std::vector<double>& w);
 
 // ---- 2. central impact, Klein–Gordon, infinite ------------------------------------
 // Dimensionless: τ = t/μ, β = hμ, w = u0/(μ v1).

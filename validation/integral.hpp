@@ -1,12 +1,127 @@
-// validation/integral.hpp — the convolution-integral solver (under construction; issue 4).
+// validation/integral.hpp — the convolution-integral solver: seed 000, eqs. (4) and (8).
+//
+// EQUATIONS
+//   The string's deflection is the retarded convolution of the point's force history,
+//     u(x,t) = −μ ∫₀ᵗ u0''(s) J0(h √((t−s)² − (x−l(s))²/a²)) θ(a(t−s) − |x−l(s)|) ds,
+//   μ = m/(2ρa), h = √(k/ρ)                                                     (eq. 4)
+//   and continuity u(l(t),t) = u0(t) with the tangential jump condition gives system (8).
+//   Solved here in the nonsingular second-kind form of physics.md ("Integral form"),
+//   y = √((t−s)² − (l(t)−l(s))²/a²), G(y) = J1(hy)/y (→ h/2 as y → 0):
+//     u0''(t) = −u0'(t)/μ + h ∫₀ᵗ u0''(s) G(y) [(t−s) − (l(t)−l(s)) l'(t)/a²] ds
+//     l''(t)  = −μ u0'' [ u0'' l'/(a² − l'²) − (h/a²) ∫₀ᵗ u0''(s) G(y) (l(t)−l(s)) ds ]
+//   with u0' = −v1 + ∫ u0'', u0 = ∫ u0', l fully coupled (the kernel depends on l).
+//   Contact ends at the first zero of the contact force m u0''.
+//
+// UNKNOWNS
+//   Nodal values on t_n = nΔt: f_n = u0''(t_n), u0'_n, u0_n, l_n, l'_n, l''_n. Memory is
+//   one-dimensional (the point's history); the field is never stored.
+//
+// SCHEME
+//   Trapezoidal rule for both integrals (the kernel vanishes at s = t, so f_n enters only
+//   through u0'_n) and for the ODEs u0' = ∫f, l'' → l', l. Each step is implicit in
+//   (f_n, l_n, l'_n): for a trial l_n the two kernel sums over the history are formed
+//   (O(n) Bessel evaluations), (f_n, l'_n) follow from a scalar fixed point, and l_n is
+//   updated by the trapezoid until it no longer changes (rounding level; 2–3 rounds).
+//   Paths, chosen from the scene (reported in Outcome::cost.path):
+//     "fast-convolution"  v2 = 0 ⇒ l ≡ 0 and the kernel is J1(h(t−s)), a convolution;
+//                         the history sum is done online by divide and conquer with FFTW
+//                         products (Hairer–Lubich–Schlichte), O(N log² N).
+//     "direct-quadrature" v2 ≠ 0, h > 0: O(N²) kernel evaluations.
+//     "h0-ode"            h = 0: the kernel vanishes, u0' = −v1 e^{−t/μ} exactly and
+//                         l'' = −μ u0''² l'/(a² − l'²) is integrated by Boost.Odeint
+//                         (validation::h0_integrate, shared with `analytic`). No end.
+//   Contact end: the nodal force is interpolated by a degree-7 polynomial and its zero
+//   found by regula falsi (not rounded to the grid); the state there is interpolated
+//   likewise (error O(Δt⁸)). Bessel functions: glibc j0/j1 (bench_integral compares
+//   them with Boost.Math in accuracy and speed).
+//
+// ORDER
+//   Second order, with an error expansion in even powers of Δt (trapezoid on smooth
+//   integrands: the kernel is entire in y²). Richardson extrapolation over Δt, Δt/2, …
+//   (core/richardson.hpp, exponents 2, 4, 6, …) raises it by two per level; the tests
+//   measure both.
+//
+// STABILITY
+//   The trapezoidal Volterra step is A-stable for this equation; accuracy needs hΔt ≲ 1
+//   and Δt ≲ μ, so Δt ≤ min(μ, 1/h, π/√(hμ)·μ)/n as for moc. As l' → a the factor
+//   a² − l'² → 0: the solver refuses |v2| ≥ a and stops with SolverError if |l'| reaches a.
+//   Work is guarded: more than `max_kernel_evals` Bessel evaluations (or FFT work of
+//   that size) is a SolverError with the reason, never a hang.
+//
+// SUPPORTED SCENES
+//   Infinite string, any h ≥ 0, any angle with |v2| < a. Bounded strings are refused
+//   (image sources not implemented). Re-contact after the end is not modelled.
+//
+// RESOLUTION
+//   --resolution N: N time steps per μ = m/(2ρa); error estimated from N/2 (order 2).
+//   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
+//   error of the contact summary (t*, u0', l', l, u0; scales as moc) is below TOL.
+//
+// FIELD AND DIAGNOSTICS
+//   u(x,t) (and u_x, u_t, by differentiating (4), boundary term included) is evaluated on
+//   request by composite Gauss–Legendre over [0, τ(x,t)], τ the retarded time
+//   a(t−τ) = |x − l(τ)|, with the nodal force interpolated (degree 7). For t beyond the
+//   end of contact the string rings freely: the same formula with the force cut at t*.
+//   Snapshots (scene [output] snapshot_times) are taken across the light cone |x−x0| ≤ at.
+//   Diagnostics: the string's energy ∫½ρ(u_t² + a²u_x² + h²u²) and wave momentum
+//   −ρ∫u_t u_x are integrated from the reconstructed field at the end time (finest level),
+//   and compared with E0 − ½m|v|² and m v2 − m l'. Trace: the string energy column is
+//   E0 − point energy (the field is not reconstructed at every step).
+//
+// REFERENCES
+//   Seed 000, eqs. (4), (7), (8); physics.md ("Integral form", "Balance laws");
+//   E. Hairer, Ch. Lubich, M. Schlichte, SIAM J. Sci. Stat. Comput. 6 (1985) 532–541
+//   (fast numerical solution of nonlinear Volterra convolution equations);
+//   P. Linz, Analytical and Numerical Methods for Volterra Equations (SIAM 1985), ch. 7.
 #pragma once
+
 #include <string_view>
+#include <vector>
+
+#include "core/contact.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
+
 namespace stringimpact::validation {
+
+enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode };
+std::string_view path_name(IntegralPath p);  // "fast-convolution", …
+// The path Auto resolves to for this scene.
+IntegralPath choose_path(const Scene& scene);
+
+// One run on one grid (Δt fixed): the building block the solver extrapolates.
+struct IntegralRun {
+  IntegralPath path = IntegralPath::Auto;
+  bool ended = false;
+  PointState end;             // state at the contact end (interpolated) or at t_max
+  double dt = 0;              // grid step of the history below
+  // Nodal history (t_n = nΔt), l measured from impactor.position; a few nodes past the end.
+  std::vector<double> f, v, u0, l, w;
+  long long kernel_evals = 0; // Bessel evaluations (direct) or kernel samples (fast)
+  long long fft_work = 0;     // Σ FFT sizes × log2 (fast path)
+};
+
+// Runs one grid. `max_work` bounds kernel evaluations + FFT work (SolverError beyond).
+IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path = IntegralPath::Auto,
+                         long long max_work = 1'000'000'000);
+
+// The reconstructed field at (x, t) (absolute x) from a run's history, eq. (4).
+struct FieldValue {
+  double u = 0, u_x = 0, u_t = 0;
+};
+FieldValue reconstruct_field(const Scene& scene, const IntegralRun& run, double x, double t);
+// String energy and wave momentum (−ρ∫u_t u_x) at time t, integrated from the field.
+struct StringBalance {
+  double energy = 0, momentum = 0;
+};
+StringBalance string_balance(const Scene& scene, const IntegralRun& run, double t);
+
 struct IntegralSolver {
   static constexpr std::string_view name = "integral";
+  IntegralPath path = IntegralPath::Auto;       // force a path (tests, bench)
+  long long max_work = 1'000'000'000;           // per level; see STABILITY
   Support supports(const Scene& scene) const;
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };
+
 }  // namespace stringimpact::validation

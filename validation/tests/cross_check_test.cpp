@@ -1,0 +1,124 @@
+// validation/tests/cross_check_test.cpp — every registered solver that supports the
+// scene, on a grid of β × impact angle in the canonical scene (ρ = T = 1, m = 2, V0 = a,
+// k = β²): τ*, K, φ*, z* must agree pairwise within the solvers' combined error
+// estimates. New solvers (spectral, once it supports these scenes) join automatically: a
+// solver that claims support but throws, or misses the others, fails the test with the
+// table of differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/registry.hpp"
+#include "core/contact.hpp"
+
+namespace si = stringimpact;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+si::Scene canonical(double beta, double phi_deg) {
+  si::Scene s;
+  s.string.density = 1;
+  s.string.tension = 1;
+  s.string.support_stiffness = beta * beta;
+  s.impactor.mass = 2;
+  s.impactor.normal_speed = std::cos(phi_deg * pi / 180);
+  s.impactor.tangential_speed = phi_deg == 0 ? 0.0 : std::sin(phi_deg * pi / 180);
+  // Large against every τ* of the grid (≤ 12), small enough to bound the work of solvers
+  // that size their domain by t_max (the light cone |x| < a t_max).
+  s.run.t_max = 40;
+  return s;
+}
+
+struct Row {
+  std::string solver;
+  double tau, K, phi, z, err;
+  // Absolute error bounds implied by the relative estimate `err` of the summary vector
+  // (t*, u0', l', l, u0 with scales t*, V0, V0, V0 t*, V0 μ; here V0 = μ = 1).
+  double d_tau() const { return err * std::max(tau, 1e-3); }
+  double d_K() const { return 3 * err; }  // K = u0'² + l'²: |δK| ≤ 2(|u0'|+|l'|) err ≤ 2√2 err
+  double d_phi(const si::ContactSummary& c) const {
+    const double v = c.normal_velocity, w = c.tangential_velocity;
+    return err * (std::abs(v) + std::abs(w)) / (v * v + w * w) * 180 / pi;
+  }
+  double d_z() const { return err * std::max(tau, 1e-3); }
+  si::ContactSummary c;
+};
+
+// STRINGIMPACT_CROSS_CHECK_SOLVERS="moc,integral" restricts the comparison; unset, every
+// registered solver takes part except `spectral`: at these tolerances it needs minutes per
+// scene and fails on stiff or grazing scenes (issue 3 is open). Its own tests compare it
+// with moc on the default scene.
+bool selected(const std::string& name) {
+  const char* env = std::getenv("STRINGIMPACT_CROSS_CHECK_SOLVERS");
+  if (!env || !*env) return name != "spectral";
+  const std::string list = std::string(",") + env + ",";
+  return list.find("," + name + ",") != std::string::npos;
+}
+
+}  // namespace
+
+TEST(CrossCheck, SolversAgreeOnTheBetaAngleGrid) {
+  std::ostringstream table;
+  table.setf(std::ios::scientific);
+  table.precision(3);
+  table << "beta  phi0  pair              |dtau|/allow  |dK|/allow  |dphi|/allow  |dz|/allow\n";
+  bool ok = true;
+  int compared = 0;
+  for (double beta : {0.3, 1.0, 10.0}) {
+    for (double phi0 : {0.0, 20.0, 45.0, 70.0}) {
+      const si::Scene s = canonical(beta, phi0);
+      std::vector<Row> rows;
+      for (const si::SolverEntry& e : si::solver_registry()) {
+        if (!selected(e.name) || !e.supports(s)) continue;
+        si::SolverOptions opt;
+        opt.tol = 1e-7;
+        si::Outcome o;
+        try {
+          o = e.solve(s, opt);
+        } catch (const si::SolverError& err) {
+          ADD_FAILURE() << e.name << " supports beta=" << beta << " phi0=" << phi0
+                        << " but failed: " << err.what();
+          continue;
+        }
+        Row r{e.name, o.contact.duration, o.contact.restitution, o.contact.reflection_angle_deg,
+              o.contact.slide, o.accuracy.error_estimate, o.contact};
+        EXPECT_TRUE(o.contact.ended) << e.name;
+        rows.push_back(r);
+      }
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        for (std::size_t j = i + 1; j < rows.size(); ++j) {
+          const Row &A = rows[i], &B = rows[j];
+          const double floor = 1e-11;  // rounding
+          const double q_tau = std::abs(A.tau - B.tau) / (A.d_tau() + B.d_tau() + floor);
+          const double q_K = std::abs(A.K - B.K) / (A.d_K() + B.d_K() + floor);
+          const double q_phi = std::abs(A.phi - B.phi) / (A.d_phi(A.c) + B.d_phi(B.c) + floor);
+          const double q_z = std::abs(A.z - B.z) / (A.d_z() + B.d_z() + floor);
+          char line[256];
+          std::snprintf(line, sizeof line, "%-5g %-5g %-8s/%-8s %12.3g %11.3g %13.3g %11.3g\n",
+                        beta, phi0, A.solver.c_str(), B.solver.c_str(), q_tau, q_K, q_phi, q_z);
+          table << line;
+          if (q_tau > 1 || q_K > 1 || q_phi > 1 || q_z > 1) ok = false;
+          ++compared;
+        }
+      }
+      for (const Row& r : rows) {
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "      %-10s tau*=%.12f K=%.12f phi*=%.9f z*=%.9f est=%.2e\n",
+                      r.solver.c_str(), r.tau, r.K, r.phi, r.z, r.err);
+        table << line;
+      }
+    }
+  }
+  EXPECT_GE(compared, 12) << "fewer than two solvers on some scenes";
+  EXPECT_TRUE(ok) << "differences / combined error estimates (> 1 fails):\n" << table.str();
+  if (ok) std::printf("%s", table.str().c_str());
+}
