@@ -2,7 +2,8 @@
 //
 // What it measures and why:
 //  1. For tolerances 1e-4 … 1e-10, `moc` in process: the wall time (median of repeats),
-//     the error it reports, and the error it achieved against a reference run at 1e-12.
+//     the error it reports, and the error it achieved against an independent reference:
+//     the `integral` solver (system (8), Volterra) at 1e-11.
 //     A researcher choosing --tol wants to know both what a digit costs and whether the
 //     reported error can be trusted.
 //  2. The whole `stringimpact run --tol 1e-9 --json` process (exec + parse + solve +
@@ -74,11 +75,13 @@ int main(int argc, char** argv) {
   const si::SolverEntry* moc = si::find_solver("moc");
   if (!moc) return 1;
 
+  const si::SolverEntry* integral = si::find_solver("integral");
+  if (!integral) return 1;
   si::SolverOptions ref_opt;
-  ref_opt.tol = 1e-12;
-  const si::Outcome ref = moc->solve(scene, ref_opt);
+  ref_opt.tol = 1e-11;
+  const si::Outcome ref = integral->solve(scene, ref_opt);
   std::printf("moc work-precision, default scene (beta = 1, phi0 = 45 deg, V0 = a)\n");
-  std::printf("reference: moc at tol 1e-12: tau* = %.15f, K = %.15f (estimate %.1e)\n\n",
+  std::printf("reference: integral at tol 1e-11: tau* = %.15f, K = %.15f (estimate %.1e)\n\n",
               ref.contact.duration, ref.contact.restitution, ref.accuracy.error_estimate);
   std::printf("%8s %12s %12s %12s %12s %8s %10s\n", "tol", "wall_ms", "err_tau*", "err_K",
               "estimate", "N/mu", "cells");

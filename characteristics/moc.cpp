@@ -550,6 +550,10 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     }
     err = best_err;
     n_per = best_n_per;
+    // Rounding accumulates along the run: against the independent `integral` solver the
+    // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps. The estimate
+    // is not allowed below that floor, 2e-15 per step of the finest level.
+    err = std::max(err, 2e-15 * std::max(runs.back().end.t, mu) / (mu / n_per));
     if (opt.record_trace) {
       MocRun tr = moc_run(scene, mu / (n_per), true, true);
       work += tr.cells;
