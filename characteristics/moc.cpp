@@ -515,6 +515,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     // (rounding has been reached): then the best level so far is kept.
     double best_err = std::numeric_limits<double>::infinity();
     int best_n_per = n_per;
+    int stalled = 0, best_levels = 1;
     for (int level = 0; level < 10; ++level) {
       const double dt = mu / n_per;
       MocRun r = moc_run(scene, dt, false);
@@ -533,11 +534,22 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
         const auto e = table.error();
         err = 0;
         for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-        if (err > 10 * best_err) break;  // past the rounding floor: keep the best so far
+        // With three levels or fewer there is little evidence that the expansion is in
+        // its asymptotic range; a factor 3 covers the worst case measured (central
+        // impact, β = 0.01: true error 1.8× the raw estimate).
+        if (table.size() <= 3) err *= 3;
+        // Past the rounding floor (the estimate jumps up while the best is already near
+        // the floor, see below): keep the best so far.
+        const double floor = 2e-15 * std::max(runs.back().end.t, mu) / dt;
+        if (err > 10 * best_err && best_err < 100 * floor) break;
         if (err <= best_err) {
           best_err = err;
           best = table.best();
           best_n_per = n_per;
+          best_levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
+          stalled = 0;
+        } else if (++stalled >= 2) {
+          break;  // two levels without improvement: more work buys nothing
         }
         if (err < tol && table.size() >= 3) break;
         if (err < 0.1 * tol) break;
@@ -567,7 +579,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
     o.cost.resolution = n_per;
     o.cost.work = work;
-    o.cost.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
+    o.cost.levels = best_levels;
   }
   const MocRun& fin = runs.back();
   o.diagnostics.energy_drift = fin.energy_drift;

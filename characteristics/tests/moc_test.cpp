@@ -82,7 +82,7 @@ TEST_P(MocCentral, MatchesLaplaceOracle) {
   const double err = std::abs(o.contact.duration - ref.tau_star) / ref.tau_star;
   EXPECT_GE(std::max(o.accuracy.error_estimate, 1e-12), 0.5 * err);
 }
-INSTANTIATE_TEST_SUITE_P(Betas, MocCentral, ::testing::Values(100.0, 1.0, 0.1));
+INSTANTIATE_TEST_SUITE_P(Betas, MocCentral, ::testing::Values(100.0, 1.0, 0.1, 0.01));
 
 // ---- declared order: 2, measured by halving Δt on the raw scheme ------------------------
 

@@ -115,3 +115,39 @@ TEST(SpectralSupport, RefusesBoundedStrings) {
   EXPECT_FALSE(sup);
   EXPECT_NE(sup.reason.find("bounded"), std::string::npos);
 }
+
+TEST(SpectralExplore, DISABLED_CentralConvergence) {
+  for (double beta : {100.0, 1.0, 0.1}) {
+    const auto ref = si::validation::central_impact_end(beta);
+    std::printf("beta %g: oracle tau* %.12f K %.12f\n", beta, ref.tau_star, ref.w_dot * ref.w_dot);
+    const double H = std::min(1000.0, 1.15 * ref.tau_star + 0.05);
+    for (int M = 256; M <= 16384; M *= 2) {
+      try {
+        const auto r = run(canonical(beta, 0), M, H);
+        std::printf("  M %6d dt %.2e: dtau %+.3e dK %+.3e ended %d work %lld\n", M, r.dt,
+                    r.end.t - ref.tau_star, r.end.v * r.end.v - ref.w_dot * ref.w_dot, r.ended,
+                    r.work);
+      } catch (const std::exception& e) { std::printf("  M %d: %s\n", M, e.what()); }
+    }
+  }
+}
+
+TEST(SpectralExplore, DISABLED_CentralForce) {
+  const double beta = 1;
+  const auto ref = si::validation::central_impact_end(beta);
+  const double H = 1.15 * ref.tau_star + 0.05;
+  for (int M : {1024}) {
+    SpectralSettings st;
+    st.modes = M;
+    st.horizon = H;
+    st.record_trace = true;
+    const auto r = spectral_run(canonical(beta, 0), st);
+    const auto& tr = r.trace;
+    std::printf("M %d\n", M);
+    for (std::size_t i = 0; i + 1 < tr.t.size(); i += (i > 200 && i < 300) ? 1 : 1000000) {
+      const double f = si::validation::central_force(beta, tr.t[i]);
+      std::printf("  t %.4f F/2 %.8f err %+.3e\n", tr.t[i], tr.contact_force[i] / 2,
+                  tr.contact_force[i] / 2 - f);
+    }
+  }
+}
