@@ -144,7 +144,7 @@ TEST(SpectralExplore, DISABLED_CentralForce) {
     const auto r = spectral_run(canonical(beta, 0), st);
     const auto& tr = r.trace;
     std::printf("M %d\n", M);
-    for (std::size_t i = 0; i + 1 < tr.t.size(); i += (i > 200 && i < 300) ? 1 : 1000000) {
+    for (std::size_t i = 200; i < 260 && i + 1 < tr.t.size(); ++i) {
       const double f = si::validation::central_force(beta, tr.t[i]);
       std::printf("  t %.4f F/2 %.8f err %+.3e\n", tr.t[i], tr.contact_force[i] / 2,
                   tr.contact_force[i] / 2 - f);

@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "app/registry.hpp"
+#include "characteristics/moc.hpp"
 #include "core/contact.hpp"
+#include "validation/integral.hpp"
 
 namespace si = stringimpact;
 
@@ -121,4 +123,25 @@ TEST(CrossCheck, SolversAgreeOnTheBetaAngleGrid) {
   EXPECT_GE(compared, 12) << "fewer than two solvers on some scenes";
   EXPECT_TRUE(ok) << "differences / combined error estimates (> 1 fails):\n" << table.str();
   if (ok) std::printf("%s", table.str().c_str());
+}
+
+// The field itself: u(x, t) rebuilt from the convolution integral (4) against the
+// characteristic grid's snapshot, on the default scene during and after the contact.
+TEST(CrossCheck, IntegralFieldMatchesCharacteristicSnapshots) {
+  si::Scene s = si::default_scene();
+  s.output.snapshot_times = {1.5, 3.0, 6.0};  // t* ≈ 4.24: the last is after separation
+  s.output.snapshot_points = 41;
+  const auto grid = si::characteristics::moc_run(s, 1.0 / 256, false, true);
+  const auto hist = si::validation::integral_run(s, 1.0 / 256);
+  ASSERT_EQ(grid.snapshots.size(), 3u);
+  for (const auto& snap : grid.snapshots) {
+    double worst = 0, scale = 0;
+    for (std::size_t q = 0; q < snap.x.size(); ++q) {
+      const double u = si::validation::reconstruct_field(s, hist, snap.x[q], snap.t).u;
+      worst = std::max(worst, std::abs(u - snap.u[q]));
+      scale = std::max(scale, std::abs(u));
+    }
+    std::printf("t = %.1f: max |u_integral − u_moc| = %.2e (max |u| = %.3f)\n", snap.t, worst, scale);
+    EXPECT_LT(worst, 1e-5 * scale) << "t = " << snap.t;
+  }
 }
