@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/richardson.hpp"
+#include "core/roots.hpp"
 
 namespace stringimpact::characteristics {
 namespace {
@@ -68,23 +69,7 @@ double force_zero(const History& h, int k) {
   if (!(flo > 0) || fhi > 0) {  // interpolant disagrees with the data: fall back to linear
     return lo + (hi - lo) * h.f[k - 1] / (h.f[k - 1] - h.f[k]);
   }
-  // Illinois-modified regula falsi: converges superlinearly, never leaves the bracket.
-  int side = 0;
-  for (int it = 0; it < 200 && hi - lo > 1e-16 * std::max(1.0, std::abs(hi)); ++it) {
-    const double x = (lo * fhi - hi * flo) / (fhi - flo);
-    const double fx = F(x);
-    if (fx > 0) {
-      lo = x; flo = fx;
-      if (side == -1) fhi *= 0.5;
-      side = -1;
-    } else {
-      hi = x; fhi = fx;
-      if (side == +1) flo *= 0.5;
-      side = +1;
-    }
-    if (fx == 0) return x;
-  }
-  return 0.5 * (lo + hi);
+  return falling_root(F, lo, hi, flo, fhi);
 }
 
 }  // namespace

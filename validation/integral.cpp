@@ -1,6 +1,8 @@
 // validation/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
 #include "validation/integral.hpp"
 
+#include "core/roots.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -111,22 +113,7 @@ double force_zero(const IntegralRun& r, int k) {
   double lo = (k - 1) * r.dt, hi = k * r.dt;
   double flo = F(lo), fhi = F(hi);
   if (!(flo > 0) || fhi > 0) return lo + (hi - lo) * r.f[k - 1] / (r.f[k - 1] - r.f[k]);
-  int side = 0;  // Illinois-modified regula falsi: superlinear, never leaves the bracket
-  for (int it = 0; it < 200 && hi - lo > 1e-16 * std::max(1.0, std::abs(hi)); ++it) {
-    const double x = (lo * fhi - hi * flo) / (fhi - flo);
-    const double fx = F(x);
-    if (fx == 0) return x;
-    if (fx > 0) {
-      lo = x; flo = fx;
-      if (side == -1) fhi *= 0.5;
-      side = -1;
-    } else {
-      hi = x; fhi = fx;
-      if (side == +1) flo *= 0.5;
-      side = +1;
-    }
-  }
-  return 0.5 * (lo + hi);
+  return falling_root(F, lo, hi, flo, fhi);
 }
 
 // Stop rule shared by the marching paths: a few nodes past the first force zero (for
