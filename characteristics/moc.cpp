@@ -346,41 +346,33 @@ MocRun grid_run(const Scene& scene, double dt, bool record_trace, const Snapshot
         std::sort(left_pending.begin(), left_pending.end(),
                   [](const Sample& p, const Sample& q) { return p.beta > q.beta; });
       }
-      const double a_n = alpha[N], a_n1 = alpha[N + 1], b_n = beta[N], b_n1 = beta[N + 1];
-      while (!right_pending.empty() && right_pending.back().alpha <= a_n1) {
-        const Sample smp = right_pending.back();
-        right_pending.pop_back();
-        const double xi = std::clamp((smp.alpha - a_n) / A, 0.0, 1.0);
-        const std::size_t j = std::min<std::size_t>(
-            N, std::upper_bound(beta.begin(), beta.end(), smp.beta) - beta.begin() - 1);
-        double u;
-        if (j >= N) {  // the right half of the crossed cell: S, E, N
-          const double eta = (smp.beta - b_n) / B;
-          u = row_old[N] + xi * (row[N] - row_old[N]) + eta * (row[N + 1] - row[N]);
-        } else {
-          const double eta = std::clamp((smp.beta - beta[j]) / (beta[j + 1] - beta[j]), 0.0, 1.0);
-          u = (1 - xi) * (1 - eta) * row_old[j] + xi * (1 - eta) * row[j] +
-              (1 - xi) * eta * row_old[j + 1] + xi * eta * row[j + 1];
+      // The samples the new row (right: sweep coordinate α, position along the row β) or
+      // the new column (left: sweep β, position α) has passed. Within the crossed cell
+      // the half on the sample's side is linear through the point's two nodes.
+      auto sweep = [&](std::vector<Sample>& pending, double Sample::*sweep_c, double Sample::*pos_c,
+                       double lo, double width, const std::vector<double>& grid, double pos_width,
+                       const std::vector<double>& old_line, const std::vector<double>& new_line) {
+        while (!pending.empty() && pending.back().*sweep_c <= lo + width) {
+          const Sample smp = pending.back();
+          pending.pop_back();
+          const double sw = std::clamp((smp.*sweep_c - lo) / width, 0.0, 1.0);
+          const double pos = smp.*pos_c;
+          const std::size_t j = std::min<std::size_t>(
+              N, std::upper_bound(grid.begin(), grid.end(), pos) - grid.begin() - 1);
+          double u;
+          if (j >= N) {
+            const double ps = (pos - grid[N]) / pos_width;
+            u = old_line[N] + sw * (new_line[N] - old_line[N]) + ps * (new_line[N + 1] - new_line[N]);
+          } else {
+            const double ps = std::clamp((pos - grid[j]) / (grid[j + 1] - grid[j]), 0.0, 1.0);
+            u = (1 - sw) * (1 - ps) * old_line[j] + sw * (1 - ps) * new_line[j] +
+                (1 - sw) * ps * old_line[j + 1] + sw * ps * new_line[j + 1];
+          }
+          out.snapshots[smp.snap].u[smp.index] = u;
         }
-        out.snapshots[smp.snap].u[smp.index] = u;
-      }
-      while (!left_pending.empty() && left_pending.back().beta <= b_n1) {
-        const Sample smp = left_pending.back();
-        left_pending.pop_back();
-        const double eta = std::clamp((smp.beta - b_n) / B, 0.0, 1.0);
-        const std::size_t i = std::min<std::size_t>(
-            N, std::upper_bound(alpha.begin(), alpha.end(), smp.alpha) - alpha.begin() - 1);
-        double u;
-        if (i >= N) {  // the left half of the crossed cell: S, W, N
-          const double xi = (smp.alpha - a_n) / A;
-          u = col_old[N] + eta * (col[N] - col_old[N]) + xi * (col[N + 1] - col[N]);
-        } else {
-          const double xi = std::clamp((smp.alpha - alpha[i]) / (alpha[i + 1] - alpha[i]), 0.0, 1.0);
-          u = (1 - eta) * (1 - xi) * col_old[i] + (1 - eta) * xi * col_old[i + 1] +
-              eta * (1 - xi) * col[i] + eta * xi * col[i + 1];
-        }
-        out.snapshots[smp.snap].u[smp.index] = u;
-      }
+      };
+      sweep(right_pending, &Sample::alpha, &Sample::beta, alpha[N], A, beta, B, row_old, row);
+      sweep(left_pending, &Sample::beta, &Sample::alpha, beta[N], B, alpha, A, col_old, col);
     }
 
     const int k = static_cast<int>(hist.f.size()) - 1;
