@@ -10,7 +10,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/richardson.hpp"
+#include "core/levels.hpp"
 #include "core/roots.hpp"
 
 namespace stringimpact::characteristics {
@@ -434,135 +434,75 @@ Support MocSolver::supports(const Scene& scene) const {
   return Support::yes();
 }
 
-namespace {
-
-// The quantities extrapolated and compared, each with its scale for relative errors.
-std::array<double, 5> summary_vector(const MocRun& r) {
-  return {r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
-}
-
-}  // namespace
-
 Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
   if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
   const double mu = scene.mass_ratio_time();
   const double beta_ = scene.beta();
   const double V0 = scene.impactor.speed();
-  // Natural step scale in units of μ: resolve μ, the support period and the short
-  // contact of a stiff support (τ* ≈ π/√β).
-  const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
-                                     beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
   Outcome o;
   o.solver = std::string(name);
   o.cost.path = "fitted-grid";
-
-  auto scales = [&](const MocRun& r) {
-    const double ts = std::max(r.end.t, mu * 1e-3);
-    return std::array<double, 5>{ts, V0, V0, V0 * ts, V0 * mu};
+  auto level_run = [](const MocRun& r, double dt) {
+    return LevelRun{r.ended, r.end, r.cells, r.end.t / dt};
   };
 
-  Extrapolation<5> table({2, 3, 4, 5, 6, 7, 8});
-  std::vector<MocRun> runs;
+  MocRun fin;  // the finest run: its diagnostics, trace and snapshots are reported
   if (opt.resolution) {
-    // Raw knob: N steps per μ (scaled by the natural scale); error estimated from N/2.
+    // Raw knob: N steps per μ, no extrapolation; the error estimated from N/2.
     const int N = *opt.resolution;
     const double dt = mu / N;
-    MocRun coarse = moc_run(scene, 2 * dt);
-    MocRun fine = moc_run(scene, dt, opt.record_trace, opt.record_trace);
-    const auto sc = scales(fine);
-    const auto a = summary_vector(coarse), b = summary_vector(fine);
-    double err = 0;
-    for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(b[q] - a[q]) / 3 / sc[q]);
-    if (coarse.ended != fine.ended) err = 1;
-    o.accuracy.error_estimate = err;
+    const MocRun coarse = moc_run(scene, 2 * dt);
+    fin = moc_run(scene, dt, opt.record_trace, opt.record_trace);
+    o.accuracy.error_estimate =
+        step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
     o.accuracy.method = "step-halving (order 2, not extrapolated)";
     o.cost.resolution = N;
-    o.cost.work = coarse.cells + fine.cells;
+    o.cost.work = coarse.cells + fin.cells;
     o.cost.levels = 1;
-    runs.push_back(std::move(fine));
-    o.contact = summarize(scene, runs.back().end, runs.back().ended);
+    o.contact = summarize(scene, fin.end, fin.ended);
   } else {
-    const double tol = opt.effective_tol();
-    int n_per = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));  // steps per μ
-    double err = std::numeric_limits<double>::infinity();
-    std::array<double, 5> best{};
-    long long work = 0;
-    // Levels double the steps until the estimate meets the tolerance, or stops improving
-    // (rounding has been reached): then the best level so far is kept.
-    double best_err = std::numeric_limits<double>::infinity();
-    int best_n_per = n_per;
-    int stalled = 0, best_levels = 1;
-    for (int level = 0; level < 10; ++level) {
-      const double dt = mu / n_per;
-      MocRun r = moc_run(scene, dt, false);
-      work += r.cells;
-      if (!runs.empty() && r.ended != runs.back().ended) {
-        // Event structure changed between levels (e.g. an end near t_max): restart
-        // the table from this level.
-        table.clear();
-        runs.clear();
-        best_err = std::numeric_limits<double>::infinity();
-      }
-      table.add(dt, summary_vector(r));
-      runs.push_back(std::move(r));
-      if (table.size() >= 2) {
-        const auto sc = scales(runs.back());
-        const auto e = table.error();
-        err = 0;
-        for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-        // With three levels or fewer there is little evidence that the expansion is in
-        // its asymptotic range; a factor 3 covers the worst case measured (central
-        // impact, β = 0.01: true error 1.8× the raw estimate).
-        if (table.size() <= 3) err *= 3;
-        // Past the rounding floor (the estimate jumps up while the best is already near
-        // the floor, see below): keep the best so far.
-        const double floor = 2e-15 * std::max(runs.back().end.t, mu) / dt;
-        if (err > 10 * best_err && best_err < 100 * floor) break;
-        if (err <= best_err) {
-          best_err = err;
-          best = table.best();
-          best_n_per = n_per;
-          best_levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
-          stalled = 0;
-        } else if (++stalled >= 2) {
-          break;  // two levels without improvement: more work buys nothing
-        }
-        if (err < tol && table.size() >= 3) break;
-        if (err < 0.1 * tol) break;
-      }
-      if (opt.progress)
-        std::fprintf(stderr, "moc: level %d, %d steps/μ, error estimate %.2e\n", level, n_per, err);
-      if (static_cast<double>(runs.back().cells) * 4 > 4e10)
-        break;  // the next level would exceed ~1e10 cell updates
-      n_per *= 2;
-    }
-    err = best_err;
-    n_per = best_n_per;
+    LevelSettings set;
+    set.solver = "moc";
+    set.exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
+    // Resolve μ, the support period and the short contact of a stiff support (τ* ≈ π/√β).
+    const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
+                                       beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
+    set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+    set.tol = opt.effective_tol();
+    set.mu = mu;
+    set.V0 = V0;
     // Rounding accumulates along the run: against the independent `integral` solver the
-    // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps. The estimate
-    // is not allowed below that floor, 2e-15 per step of the finest level.
-    err = std::max(err, 2e-15 * std::max(runs.back().end.t, mu) / (mu / n_per));
+    // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps.
+    set.rounding_per_step = 2e-15;
+    // With three levels or fewer there is little evidence that the expansion is in its
+    // asymptotic range; a factor 3 covers the worst case measured (central impact,
+    // β = 0.01: true error 1.8× the raw estimate).
+    set.short_table_factor = 3;
+    set.max_work = 1e10;
+    set.progress = opt.progress;
+    const LevelSummary sum = extrapolate_levels(set, [&](int n) {
+      fin = moc_run(scene, mu / n);
+      return level_run(fin, mu / n);
+    });
+    long long work = sum.work;
     if (opt.record_trace) {
-      MocRun tr = moc_run(scene, mu / (n_per), true, true);
+      MocRun tr = moc_run(scene, mu / sum.n, true, true);
       work += tr.cells;
-      runs.back().trace = std::move(tr.trace);
-      runs.back().snapshots = std::move(tr.snapshots);
+      fin.trace = std::move(tr.trace);
+      fin.snapshots = std::move(tr.snapshots);
     }
-    PointState e;
-    e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
-    o.contact = summarize(scene, e, runs.back().ended);
-    o.accuracy.error_estimate = err;
+    o.contact = summarize(scene, sum.best, sum.ended);
+    o.accuracy.error_estimate = sum.error;
     o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
-    o.cost.resolution = n_per;
+    o.cost.resolution = sum.n;
     o.cost.work = work;
-    o.cost.levels = best_levels;
+    o.cost.levels = sum.levels;
   }
-  const MocRun& fin = runs.back();
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
-  o.trace = fin.trace;
-  o.snapshots = fin.snapshots;
+  o.trace = std::move(fin.trace);
+  o.snapshots = std::move(fin.snapshots);
   o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;

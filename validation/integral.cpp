@@ -1,6 +1,7 @@
 // validation/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
 #include "validation/integral.hpp"
 
+#include "core/levels.hpp"
 #include "core/roots.hpp"
 
 #include <fftw3.h>
@@ -419,9 +420,6 @@ IntegralRun run_h0(const Scene& scene, double dt) {
 }
 
 // The quantities extrapolated, and their scales for relative errors (as moc).
-std::array<double, 5> summary_vector(const IntegralRun& r) {
-  return {r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
-}
 
 }  // namespace
 
@@ -617,82 +615,49 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
     o.cost.work = static_cast<long long>(fin.f.size());
     o.cost.levels = 1;
   } else {
-    auto scales = [&](const IntegralRun& r) {
-      const double ts = std::max(r.end.t, p.mu * 1e-3);
-      return std::array<double, 5>{ts, p.V0, p.V0, p.V0 * ts, p.V0 * p.mu};
+    auto level_run = [](const IntegralRun& r) {
+      return LevelRun{r.ended, r.end, r.kernel_evals + r.fft_work, r.end.t / r.dt};
     };
     long long work = 0;
     if (opt.resolution) {
       const int N = *opt.resolution;
       const double dt = p.mu / N;
-      IntegralRun coarse = integral_run(scene, 2 * dt, chosen, max_work);
+      const IntegralRun coarse = integral_run(scene, 2 * dt, chosen, max_work);
       fin = integral_run(scene, dt, chosen, max_work);
-      const auto sc = scales(fin);
-      const auto a = summary_vector(coarse), b = summary_vector(fin);
-      double err = 0;
-      for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(b[q] - a[q]) / 3 / sc[q]);
-      if (coarse.ended != fin.ended) err = 1;
-      o.accuracy.error_estimate = err;
+      o.accuracy.error_estimate = step_halving_error(level_run(coarse), level_run(fin), p.mu, p.V0);
       o.accuracy.method = "step-halving (order 2, not extrapolated)";
       o.cost.resolution = N;
-      work = coarse.kernel_evals + coarse.fft_work + fin.kernel_evals + fin.fft_work;
+      work = level_run(coarse).work + level_run(fin).work;
       o.cost.levels = 1;
       o.contact = summarize(scene, fin.end, fin.ended);
     } else {
-      const double tol = opt.effective_tol();
+      LevelSettings set;
+      set.solver = "integral";
+      set.exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
       // Resolve μ, the support period and the short contact of a stiff support (as moc).
       const double scale_tau =
           std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                     beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
-      int n_per = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
-      Extrapolation<5> table({2, 4, 6, 8, 10, 12, 14});
-      double err = std::numeric_limits<double>::infinity();
-      std::array<double, 5> best{};
-      long long prev_work = 0;
-      bool have_prev = false, prev_ended = false;
-      for (int level = 0; level < 14; ++level) {
-        if (have_prev) {
-          // The next level's cost, known from this one: refuse rather than hang.
-          const double growth = chosen == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
-          const double predicted = growth * static_cast<double>(prev_work);
-          if (predicted > static_cast<double>(max_work))
-            throw SolverError("integral: reaching --tol " + std::to_string(tol) + " needs ~" +
-                              std::to_string(static_cast<long long>(predicted)) +
-                              " kernel evaluations at " + std::to_string(n_per) +
-                              " steps per mu (limit " + std::to_string(max_work) +
-                              "; error estimate so far " + std::to_string(err) +
-                              "); loosen --tol");
-        }
-        const double dt = p.mu / n_per;
-        IntegralRun r = integral_run(scene, dt, chosen, max_work);
-        prev_work = r.kernel_evals + r.fft_work;
-        work += prev_work;
-        if (have_prev && r.ended != prev_ended) table.clear();  // event structure changed
-        have_prev = true;
-        prev_ended = r.ended;
-        table.add(dt, summary_vector(r));
-        fin = std::move(r);
-        if (table.size() >= 2) {
-          best = table.best();
-          const auto sc = scales(fin);
-          const auto e = table.error();
-          err = 0;
-          for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-          if (err < tol && table.size() >= 3) break;
-          if (err < 0.1 * tol) break;
-        }
-        if (opt.progress)
-          std::fprintf(stderr, "integral: level %d, %d steps/mu, error estimate %.2e\n", level,
-                       n_per, err);
-        if (level + 1 < 14) n_per *= 2;
-      }
-      PointState e;
-      e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
-      o.contact = summarize(scene, e, fin.ended);
-      o.accuracy.error_estimate = err;
+      set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+      set.tol = opt.effective_tol();
+      set.mu = p.mu;
+      set.V0 = p.V0;
+      set.max_levels = 14;
+      // The next level's cost, known from this one: refuse rather than hang.
+      set.work_growth = chosen == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
+      set.max_work = static_cast<double>(max_work);
+      set.throw_over_work = true;
+      set.progress = opt.progress;
+      const LevelSummary sum = extrapolate_levels(set, [&](int n) {
+        fin = integral_run(scene, p.mu / n, chosen, max_work);
+        return level_run(fin);
+      });
+      work = sum.work;
+      o.contact = summarize(scene, sum.best, sum.ended);
+      o.accuracy.error_estimate = sum.error;
       o.accuracy.method = "richardson (even powers)";
-      o.cost.resolution = n_per;
-      o.cost.levels = static_cast<int>(table.size());
+      o.cost.resolution = sum.n;
+      o.cost.levels = sum.levels;
     }
     o.cost.work = work;
   }

@@ -1,0 +1,147 @@
+// core/levels.hpp — the tolerance-driven driver shared by the grid solvers.
+//
+// A solver supplies `run_at(n)`: one run at resolution n (its own unit: steps per μ,
+// modes, …) returning the end state. The driver doubles n level by level, extrapolates the
+// contact summary to zero step (core/richardson.hpp) and stops when the estimate of the
+// relative error meets the tolerance — or when more levels no longer help: two levels
+// without improvement, or an estimate that jumps while already near the rounding floor.
+// It keeps the best level's result, and never reports an estimate below that floor.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/contact.hpp"
+#include "core/richardson.hpp"
+#include "core/solver.hpp"
+
+namespace stringimpact {
+
+// The quantities extrapolated and compared: t*, u0'(t*), l'(t*), l(t*), u0(t*).
+inline std::array<double, 5> summary_vector(const PointState& e) {
+  return {e.t, e.v, e.w, e.l, e.u0};
+}
+inline PointState from_summary_vector(const std::array<double, 5>& q) {
+  PointState e;
+  e.t = q[0]; e.v = q[1]; e.w = q[2]; e.l = q[3]; e.u0 = q[4];
+  return e;
+}
+// Their scales for relative errors: the duration, V0, V0, V0 t*, V0 μ.
+inline std::array<double, 5> summary_scales(const PointState& e, double mu, double V0) {
+  const double ts = std::max(e.t, mu * 1e-3);
+  return {ts, V0, V0, V0 * ts, V0 * mu};
+}
+inline double relative_error(const std::array<double, 5>& diff, const PointState& e, double mu,
+                             double V0) {
+  const auto sc = summary_scales(e, mu, V0);
+  double err = 0;
+  for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(diff[q]) / sc[q]);
+  return err;
+}
+
+// One run's result as the driver sees it.
+struct LevelRun {
+  bool ended = false;
+  PointState end;
+  long long work = 0;
+  double steps = 0;  // time steps of the run (for the rounding floor)
+};
+
+struct LevelSettings {
+  const char* solver = "";            // for progress lines and messages
+  std::vector<double> exponents;      // error expansion in the step
+  int n_start = 8;                    // resolution of level 0
+  double tol = SolverOptions::default_tol;
+  double mu = 1, V0 = 1;              // scales of the summary
+  int max_levels = 10;
+  double rounding_per_step = 0;       // floor of the estimate: this × steps of the finest
+  double short_table_factor = 1;      // estimate × this while the table has ≤ 3 levels
+  double work_growth = 4;             // the next level costs this × the last
+  double max_work = 4e10;             // stop (keep the best) before exceeding this …
+  bool throw_over_work = false;       // … or refuse with a SolverError
+  bool progress = false;
+};
+
+struct LevelSummary {
+  PointState best;      // extrapolated end state
+  bool ended = false;
+  double error = std::numeric_limits<double>::infinity();
+  int n = 0;            // resolution of the best level
+  int levels = 0;       // levels in its fit
+  long long work = 0;   // total over all levels run
+};
+
+template <class RunAt>
+LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
+  Extrapolation<5> table(set.exponents);
+  LevelSummary out;
+  bool have_prev = false, prev_ended = false;
+  int n = set.n_start, stalled = 0;
+  for (int level = 0; level < set.max_levels; ++level) {
+    const LevelRun r = run_at(n);
+    out.work += r.work;
+    if (have_prev && r.ended != prev_ended) {
+      table.clear();  // the event structure changed (an end near t_max): restart the table
+      out.error = std::numeric_limits<double>::infinity();
+    }
+    have_prev = true;
+    prev_ended = r.ended;
+    table.add(1.0 / n, summary_vector(r.end));
+    const double floor = set.rounding_per_step * r.steps;
+    double err = std::numeric_limits<double>::infinity();
+    if (table.size() >= 2) {
+      err = relative_error(table.error(), r.end, set.mu, set.V0);
+      if (table.size() <= 3) err *= set.short_table_factor;
+      err = std::max(err, floor);
+      if (err > 10 * out.error && out.error < 100 * floor) break;  // past the rounding floor
+      if (err <= out.error) {
+        out.error = err;
+        out.best = from_summary_vector(table.best());
+        out.ended = r.ended;
+        out.n = n;
+        out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
+        stalled = 0;
+      } else if (++stalled >= 2) {
+        break;  // two levels without improvement: more work buys nothing
+      }
+      if (err < set.tol && table.size() >= 3) break;
+      if (err < 0.1 * set.tol) break;
+    } else if (level == 0) {
+      out.best = r.end;  // a single level: the plain result, error unknown
+      out.ended = r.ended;
+      out.n = n;
+      out.levels = 1;
+    }
+    if (set.progress)
+      std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e\n", set.solver, level,
+                   n, err);
+    const double predicted = static_cast<double>(r.work) * set.work_growth;
+    if (predicted > set.max_work) {
+      if (!set.throw_over_work) break;
+      throw SolverError(std::string(set.solver) + ": reaching --tol " + std::to_string(set.tol) +
+                        " needs ~" + std::to_string(static_cast<long long>(predicted)) +
+                        " units of work at resolution " + std::to_string(2 * n) + " (limit " +
+                        std::to_string(static_cast<long long>(set.max_work)) +
+                        "; error estimate so far " + std::to_string(err) + "); loosen --tol");
+    }
+    n *= 2;
+  }
+  return out;
+}
+
+// The raw knob: the error of a run at n estimated from one at n/2, for order p.
+inline double step_halving_error(const LevelRun& coarse, const LevelRun& fine, double mu,
+                                 double V0, double p = 2) {
+  if (coarse.ended != fine.ended) return 1;
+  std::array<double, 5> d{};
+  const auto a = summary_vector(coarse.end), b = summary_vector(fine.end);
+  for (int q = 0; q < 5; ++q) d[q] = (b[q] - a[q]) / (std::pow(2.0, p) - 1);
+  return relative_error(d, fine.end, mu, V0);
+}
+
+}  // namespace stringimpact
