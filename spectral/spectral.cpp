@@ -25,9 +25,13 @@ constexpr double pi = std::numbers::pi;
 constexpr int kQ = 8;        // Gauss–Legendre nodes per step
 constexpr int kDeg = 3;      // degree of the force / l'' polynomial (4 is unstable: see block())
 constexpr int kInterp = 8;   // points of the end-of-contact interpolation (degree 7)
-constexpr double kPhase = 3.0;            // max (ω + a|k|) Δt
+constexpr double kPhase = 4.0;  // max (ω + a|k|) Δt: 3 rings at the cut-off (see the header)
 constexpr long long kMaxModes = 1 << 21;  // memory limit
 constexpr double kMaxWork = 2e10;         // mode updates: beyond this we refuse
+// Scenes refused by supports() (measured with --tol 1e-6 against moc, V0 = a, see spectral.hpp):
+constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 and is off by 5× its
+                                          // estimate at β = 10; 0.87 works at β = 10
+constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
 
 // 8-point Gauss–Legendre on [0, 1].
 constexpr std::array<double, kQ> gauss_x = {
@@ -130,7 +134,7 @@ class Runner {
   int node_start(int n) const { return std::max(0, n + 1 - kDeg); }
   double slope_jump(double F, double w) const { return F / (rho_ * (a_ * a_ - w * w)); }
   double kink_tail() const { return -L_ * trigamma(Mh_ + 1) / (2 * pi * pi); }
-  double string_energy(double& momentum, double F, double w, double t) const;
+  double string_energy(double& momentum, double F, double w, double l, double t) const;
   void snapshot(double ts, int n);
 
   const Scene& scene_;
@@ -139,6 +143,11 @@ class Runner {
   int Mh_;
   bool corr_;
   double jR_, jL_;  // slope jumps at the fronts (constant)
+  // Jumps of u_xx at the fronts: J2R(t) = q0R_ + q1R_ t, J2L(t) = q0L_ + q1L_ t (spectral.hpp:
+  // the d'Alembert wave emitted at t = 0, plus the Klein–Gordon transport along the front).
+  double q0R_ = 0, q1R_ = 0, q0L_ = 0, q1L_ = 0;
+  double front2R(double t) const { return q0R_ + q1R_ * t; }
+  double front2L(double t) const { return q0L_ + q1L_ * t; }
   std::array<Basis, kDeg> bases_;
   std::vector<double> om_, cw_, sw_, wsw_;  // ω, cos ωΔt, sin(ωΔt)/ω, ω sin ωΔt
   std::vector<double> Ks_, Kc_;             // Δt w_g sin(ω(1−θ_g)Δt)/ω, Δt w_g cos(…)
@@ -179,6 +188,20 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
                       " steps exceed the work limit; loosen --tol or lower t_max");
   jR_ = -v1_ / (a_ - w0_);
   jL_ = -v1_ / (a_ + w0_);
+  {
+    // Near the right front u = f(t − x/a) with u0(t) = f(t − l/a), f'' = (u0'' + f' l''/a)/(1 − l'/a)²,
+    // f' = u0'/(1 − l'/a); on the left u = g(t + x/a) likewise. Along a front the Klein–Gordon
+    // term changes u_xx linearly in t: d/dt u_xx(inside) = ±h² s/(2a), s the inside slope.
+    const double F0 = 2 * rho_ * a_ * v1_, acc = F0 / m_;
+    const double G0 = -acc * v1_ * w0_ / (a_ * a_ - w0_ * w0_);
+    const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
+    const double fpp = (acc + (-v1_ / cR) * G0 / a_) / (cR * cR);
+    const double gpp = (acc - (-v1_ / cL) * G0 / a_) / (cL * cL);
+    q0R_ = -fpp / (a_ * a_);
+    q1R_ = h_ * h_ * jR_ / (2 * a_);
+    q0L_ = gpp / (a_ * a_);
+    q1L_ = -h_ * h_ * jL_ / (2 * a_);
+  }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
 
   const std::size_t n1 = Mh_ + 1;
@@ -338,8 +361,11 @@ void Runner::block(int n0, int nb) {
       if (corr_) {
         const double t = node * dt_, c2 = a_ * a_ - w * w, tail = kink_tail();
         auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
-        row[0] += jR_ * (w - a_) * (dslope(l_[node] - a_ * t) - kr[i].slope) +
-                  jL_ * (w + a_) * (dslope(l_[node] + a_ * t) - kl[i].slope);
+        const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
+        row[0] += (w - a_) * (jR_ * (dslope(dR) - kr[i].slope) +
+                              front2R(t) * (kink_function(2, dR, L_) - kr[i].value)) +
+                  (w + a_) * (jL_ * (dslope(dL) - kl[i].slope) +
+                              front2L(t) * (kink_function(2, dL, L_) - kl[i].value));
         const Basis& B = basis(n - s0);
         for (int j = 0; j <= kDeg; ++j) {  // F' at the node, from the step's polynomial
           const int nd = s0 + j, v = unknown(nd);
@@ -368,8 +394,11 @@ void Runner::block(int n0, int nb) {
         const double J1d = Fd / (rho_ * c2) + 2 * F * w * G_[node] / (rho_ * c2 * c2);
         const double J2 = -(G_[node] * J1 + 2 * w * J1d) / c2;
         auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
-        ux += J2 * kink_tail() + jR_ * (dslope(l_[node] - a_ * t) - kr[i].slope) +
-              jL_ * (dslope(l_[node] + a_ * t) - kl[i].slope);
+        const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
+        ux += J2 * kink_tail() + jR_ * (dslope(dR) - kr[i].slope) +
+              jL_ * (dslope(dL) - kl[i].slope) +
+              front2R(t) * (kink_function(2, dR, L_) - kr[i].value) +
+              front2L(t) * (kink_function(2, dL, L_) - kl[i].value);
       }
       const double Gn = -F / m_ * ux;
       change = std::max(change, std::abs(Gn - G_[node]));
@@ -402,23 +431,43 @@ void Runner::block(int n0, int nb) {
 }
 
 // E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
-// plus the tails of the kink functions (their diagonal part).
-double Runner::string_energy(double& momentum, double F, double w, double t) const {
-  (void)t;
+// plus the tails |n| > M/2 of the three slope kinks (point, fronts), cross terms included:
+// with kink i of jump J_i at X_i moving at X_i', T(Δ) = Σ_{n>M/2} cos(k_n Δ)/k_n²,
+//   E_tail = (ρ/L) Σ_ij J_i J_j (X_i'X_j' + a²) T(X_i − X_j),
+//   P_tail = (ρ/L) Σ_ij J_i J_j (X_i' + X_j') T(X_i − X_j).
+// (The cross terms matter while the fronts are still near the point.)
+double Runner::string_energy(double& momentum, double F, double w, double l, double t) const {
   double e = 0, p = 0;
+  const std::array<double, 3> X = {l, a_ * t, -a_ * t}, V = {w, a_, -a_};
+  const std::array<double, 3> J = {slope_jump(F, w), jR_, jL_};
+  std::array<double, 3> trunc{};  // Σ_{1≤n≤M/2} cos(kΔ)/k² for Δ = X0−X1, X0−X2, X1−X2
+  const std::array<double, 3> D = {X[0] - X[1], X[0] - X[2], X[1] - X[2]};
   for (int n = 0; n <= Mh_; ++n) {
     const double wt = n ? 2.0 : 1.0, k = dk_ * n;
     const cplx u = U_[n], ud = Ud_[n];
     e += wt * (std::norm(ud) + om_[n] * om_[n] * std::norm(u));
     p += wt * (std::conj(ud) * cplx(0, k) * u).real();
+    if (corr_ && n)
+      for (int q = 0; q < 3; ++q) trunc[q] += std::cos(k * D[q]) / (k * k);
   }
   e *= 0.5 * rho_ * L_;
   p *= -rho_ * L_;
   if (corr_) {
-    const double psi = trigamma(Mh_ + 1), J1 = slope_jump(F, w);
-    const double c = rho_ * L_ * psi / (4 * pi * pi);
-    e += c * (J1 * J1 * (a_ * a_ + w * w) + 2 * a_ * a_ * (jR_ * jR_ + jL_ * jL_));
-    p += 2 * c * (w * J1 * J1 + a_ * (jR_ * jR_ - jL_ * jL_));
+    const double T0 = L_ * L_ * trigamma(Mh_ + 1) / (4 * pi * pi);
+    auto T = [&](int i, int j) {
+      if (i == j) return T0;
+      const int q = i + j - 1;  // (0,1) → 0, (0,2) → 1, (1,2) → 2
+      return -0.5 * L_ * kink_function(2, D[q], L_) - trunc[q];
+    };
+    double et = 0, pt = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        const double c = J[i] * J[j] * T(i, j);
+        et += c * (V[i] * V[j] + a_ * a_);
+        pt += c * (V[i] + V[j]);
+      }
+    e += rho_ / L_ * et;
+    p += rho_ / L_ * pt;
   }
   momentum = p;
   return e;
@@ -459,11 +508,14 @@ void Runner::snapshot(double ts, int n) {
   // Subtract the kink functions' modes, synthesise the remainder, add the kinks back.
   const double J1 = corr_ ? slope_jump(Ft, wt) : 0, jr = corr_ ? jR_ : 0, jl = corr_ ? jL_ : 0;
   const double xR = a_ * ts, xL = -a_ * ts;
+  const double j2r = corr_ ? front2R(ts) : 0, j2l = corr_ ? front2L(ts) : 0;
   for (std::size_t m = 1; m < n1; ++m) {
     const double k = dk_ * m;
-    const double f = -1 / (L_ * k * k);
+    const double f = -1 / (L_ * k * k);          // 1/(L (ik)²)
+    const cplx f3(0, 1 / (L_ * k * k * k));      // 1/(L (ik)³)
     c[m] -= f * (J1 * std::polar(1.0, -k * lt) + jr * std::polar(1.0, -k * xR) +
-                 jl * std::polar(1.0, -k * xL));
+                 jl * std::polar(1.0, -k * xL)) +
+            f3 * (j2r * std::polar(1.0, -k * xR) + j2l * std::polar(1.0, -k * xL));
   }
   const int P = std::max(2, scene_.output.snapshot_points);
   Snapshot s;
@@ -485,7 +537,8 @@ void Runner::snapshot(double ts, int n) {
     }
     double u = lagrange(xs, ys, kInterp, pos);
     u += J1 * kink_function(2, x - lt, L_) + jr * kink_function(2, x - xR, L_) +
-         jl * kink_function(2, x - xL, L_);
+         jl * kink_function(2, x - xL, L_) + j2r * kink_function(3, x - xR, L_) +
+         j2l * kink_function(3, x - xL, L_);
     s.x[i] = x + x0;
     s.u[i] = std::abs(x) <= a_ * ts ? u : 0.0;
   }
@@ -507,7 +560,7 @@ SpectralRun Runner::run() {
   out_.dt = dt_;
   auto check = [&](int n) {
     double p = 0;
-    const double es = string_energy(p, F_[n], w_[n], n * dt_);
+    const double es = string_energy(p, F_[n], w_[n], l_[n], n * dt_);
     const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
     out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
     out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0) / Ps);
@@ -634,6 +687,19 @@ Support SpectralSolver::supports(const Scene& scene) const {
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
   if (!(scene.impactor.normal_speed > 0))
     return Support::no("spectral: normal_speed must be positive (moving into the string)");
+  // Measured limits (spectral.hpp, SUPPORTED SCENES): near-grazing impacts, and stiff supports
+  // at larger angles, fail or return errors above the estimate.
+  const double g = std::abs(scene.impactor.tangential_speed) / scene.string.wave_speed();
+  if (g > kMaxGrazing)
+    return Support::no("spectral: |tangential_speed|/wave_speed = " + std::to_string(g) +
+                       " is above " + std::to_string(kMaxGrazing) +
+                       " (near-grazing: the point step fails as l' approaches a); use moc");
+  if (scene.beta() * g > kMaxBetaGrazing)
+    return Support::no("spectral: beta * |tangential_speed|/wave_speed = " +
+                       std::to_string(scene.beta() * g) + " is above " +
+                       std::to_string(kMaxBetaGrazing) +
+                       " (stiff support at a large angle: the implicit point step does not "
+                       "converge); use moc");
   return Support::yes();
 }
 
