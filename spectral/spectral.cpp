@@ -805,7 +805,10 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
         const auto e = table.error();
         err = 0;
         for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-        if (err < tol && table.size() >= 3) break;
+        // Convergence in M is irregular below M ≈ 4096 on skew scenes: with fewer than
+        // four levels the estimate fell short of the true error (bench_spectral, tol
+        // 1e-3: estimate 8.3e-5, error 3.4e-4), so four are required.
+        if (err < tol && table.size() >= 4) break;
       }
       if (opt.progress)
         std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M, err);
