@@ -391,24 +391,9 @@ MocRun grid_run(const Scene& scene, double dt, bool record_trace, const Snapshot
     }
   }
   if (!out.ended) out.end = hist.at(t_max);
-  if (record_trace) {
-    // The run went a few steps past the end (for the interpolation): cut the series
-    // there, and close it with the interpolated end state.
-    Trace& tr = out.trace;
-    std::size_t keep = 0;
-    while (keep < tr.t.size() && tr.t[keep] < out.end.t) ++keep;
-    for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
-                    &tr.string_energy, &tr.point_energy})
-      v->resize(keep);
-    const double ep = 0.5 * m * (out.end.v * out.end.v + out.end.w * out.end.w);
-    const double f_end = out.ended ? 0.0 : (keep ? tr.contact_force.back() : 0.0);
-    tr.push(out.end.t, out.end.u0, out.end.v, out.end.l + x0, out.end.w, f_end,
-            keep ? tr.string_energy.back() + tr.point_energy.back() - ep : E0 - ep, ep);
-  }
   out.end.l += x0;
-  if (!std::isfinite(out.end.t) || !std::isfinite(out.end.v) || !std::isfinite(out.end.w) ||
-      !std::isfinite(out.end.l) || !std::isfinite(out.end.u0))
-    throw SolverError("moc: non-finite state; the scene is outside the scheme's reach");
+  if (record_trace) finish_trace(out.trace, scene, out.end, out.ended);
+  require_finite(out.end, "moc");
   return out;
 }
 

@@ -53,4 +53,24 @@ double initial_energy(const Scene& scene) {
 
 double momentum_scale(const Scene& scene) { return scene.impactor.mass * scene.impactor.speed(); }
 
+void finish_trace(Trace& tr, const Scene& scene, const PointState& end, bool ended) {
+  std::size_t keep = 0;
+  while (keep < tr.t.size() && tr.t[keep] < end.t) ++keep;
+  for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                  &tr.string_energy, &tr.point_energy})
+    v->resize(keep);
+  const double ep = point_energy(scene, end);
+  const double f_end = ended ? 0.0 : (keep ? tr.contact_force.back() : 0.0);
+  const double es =
+      keep ? tr.string_energy.back() + tr.point_energy.back() - ep : initial_energy(scene) - ep;
+  tr.push(end.t, end.u0, end.v, end.l, end.w, f_end, es, ep);
+}
+
+void require_finite(const PointState& s, std::string_view solver) {
+  if (!std::isfinite(s.t) || !std::isfinite(s.v) || !std::isfinite(s.w) || !std::isfinite(s.l) ||
+      !std::isfinite(s.u0))
+    throw SolverError(std::string(solver) +
+                      ": non-finite state; the scene is outside the scheme's reach");
+}
+
 }  // namespace stringimpact

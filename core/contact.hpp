@@ -3,6 +3,8 @@
 // dimensionless groups of seed 000, energies, and the balance-law bookkeeping.
 #pragma once
 
+#include <string_view>
+
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -31,5 +33,13 @@ double point_energy(const Scene& scene, const PointState& s);
 double initial_energy(const Scene& scene);
 // m V0: the scale for relative wave-momentum drift (P* itself is m v2 at t = 0).
 double momentum_scale(const Scene& scene);
+
+// A trace recorded a few steps past the end (for the end-of-contact interpolation): cut it
+// back to end.t and close it with the end state (absolute l). At the end the string's
+// energy is the last recorded total minus the point's energy there.
+void finish_trace(Trace& trace, const Scene& scene, const PointState& end, bool ended);
+
+// Throws SolverError("<solver>: non-finite state; …") unless every component is finite.
+void require_finite(const PointState& s, std::string_view solver);
 
 }  // namespace stringimpact

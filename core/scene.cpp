@@ -395,4 +395,18 @@ void validate(const Scene& sc) {
                      "must be >= 2, got " + std::to_string(sc.output.snapshot_points));
 }
 
+Scene canonical_scene(double beta, double angle_deg, double t_max, double speed) {
+  Scene s;
+  s.string.density = 1;
+  s.string.tension = 1;
+  s.string.support_stiffness = beta * beta;
+  s.impactor.mass = 2;
+  const double phi = angle_deg * std::numbers::pi / 180;
+  s.impactor.normal_speed = speed * std::cos(phi);
+  s.impactor.tangential_speed = angle_deg == 0 ? 0.0 : speed * std::sin(phi);
+  s.impactor.form = VelocityForm::SpeedAngle;
+  s.run.t_max = t_max;
+  return s;
+}
+
 }  // namespace stringimpact

@@ -79,6 +79,10 @@ class SceneError : public std::runtime_error {
 const std::string& default_scene_toml();
 Scene default_scene();
 
+// Seed 000's canonical scene: ρ = T = 1, m = 2 (so a = 1, μ = 1, t = τ, l = z),
+// k = β², impact speed V0 = speed·a at angle_deg from the normal.
+Scene canonical_scene(double beta, double angle_deg, double t_max = 1000, double speed = 1);
+
 // Parse TOML text, apply `--set section.key=value` overrides, validate.
 // Throws SceneError naming the key and the reason.
 // `source` names the text in messages (a file path or "<default scene>").

@@ -645,23 +645,10 @@ SpectralRun Runner::run() {
   }
   if (!out_.ended && !out_.box_exceeded) out_.end = state_at(std::min(t_max_, t.back()));
   if (out_.box_exceeded && end_node < 0) out_.end = state_at(t.back());
-  if (st_.record_trace) {
-    Trace& tr = out_.trace;
-    std::size_t keep = 0;
-    while (keep < tr.t.size() && tr.t[keep] < out_.end.t) ++keep;
-    for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
-                    &tr.string_energy, &tr.point_energy})
-      v->resize(keep);
-    const double ep = 0.5 * m_ * (out_.end.v * out_.end.v + out_.end.w * out_.end.w);
-    const double f_end = out_.ended ? 0.0 : (keep ? tr.contact_force.back() : 0.0);
-    tr.push(out_.end.t, out_.end.u0, out_.end.v, out_.end.l + x0, out_.end.w, f_end,
-            keep ? tr.string_energy.back() + tr.point_energy.back() - ep : E0 - ep, ep);
-  }
   // Snapshots after the end of the run are not computed (the run stops at the contact end).
   out_.end.l += x0;
-  if (!std::isfinite(out_.end.t) || !std::isfinite(out_.end.v) || !std::isfinite(out_.end.w) ||
-      !std::isfinite(out_.end.l) || !std::isfinite(out_.end.u0))
-    throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
+  require_finite(out_.end, "spectral");
   return std::move(out_);
 }
 

@@ -18,16 +18,7 @@ using namespace si::spectral;
 
 namespace {
 si::Scene canonical(double beta, double angle_deg, double t_max = 1000) {
-  si::Scene s;
-  s.string.density = 1;
-  s.string.tension = 1;
-  s.string.support_stiffness = beta * beta;
-  s.impactor.mass = 2;
-  const double phi = angle_deg * std::numbers::pi / 180;
-  s.impactor.normal_speed = std::cos(phi);
-  s.impactor.tangential_speed = std::sin(phi);
-  s.run.t_max = t_max;
-  return s;
+  return si::canonical_scene(beta, angle_deg, t_max);
 }
 SpectralRun run(const si::Scene& s, int M, double H) {
   SpectralSettings st;

@@ -26,17 +26,9 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 si::Scene canonical(double beta, double phi_deg) {
-  si::Scene s;
-  s.string.density = 1;
-  s.string.tension = 1;
-  s.string.support_stiffness = beta * beta;
-  s.impactor.mass = 2;
-  s.impactor.normal_speed = std::cos(phi_deg * pi / 180);
-  s.impactor.tangential_speed = phi_deg == 0 ? 0.0 : std::sin(phi_deg * pi / 180);
-  // Large against every τ* of the grid (≤ 12), small enough to bound the work of solvers
-  // that size their domain by t_max (the light cone |x| < a t_max).
-  s.run.t_max = 40;
-  return s;
+  // t_max: large against every τ* of the grid (≤ 12), small enough to bound the work of
+  // solvers that size their domain by t_max (the light cone |x| < a t_max).
+  return si::canonical_scene(beta, phi_deg, 40);
 }
 
 struct Row {

@@ -20,15 +20,7 @@ constexpr double pi = std::numbers::pi;
 
 // Canonical units: ρ = T = 1, m = 2, so a = 1, μ = 1 and t = τ, l = z.
 si::Scene canonical(double beta, double phi_deg, double V0 = 1, double t_max = 1e4) {
-  si::Scene s;
-  s.string.density = 1;
-  s.string.tension = 1;
-  s.string.support_stiffness = beta * beta;
-  s.impactor.mass = 2;
-  s.impactor.normal_speed = V0 * std::cos(phi_deg * pi / 180);
-  s.impactor.tangential_speed = phi_deg == 0 ? 0.0 : V0 * std::sin(phi_deg * pi / 180);
-  s.run.t_max = t_max;
-  return s;
+  return si::canonical_scene(beta, phi_deg, t_max, V0);
 }
 
 si::SolverOptions tol_opt(double tol) {
