@@ -1,4 +1,4 @@
-// validation/analytic.cpp — exact references (physics.md, "Exact results" 1 and 2)
+// validation/analytic.cpp — exact references (physics.md, "Exact results" 1, 2 and 3)
 // and the `analytic` solver built on them.
 #include "validation/analytic.hpp"
 
@@ -378,12 +378,191 @@ double central_force_talbot(double beta, double tau, int nodes) {
   return r / M * sum;
 }
 
+// ---- 3. central impact, bounded fixed–fixed string -------------------------------------
+
+namespace {
+
+// p(s) = Σ c_k s^k by Horner.
+double horner(const std::vector<double>& c, double s) {
+  double r = 0;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) r = r * s + *it;
+  return r;
+}
+
+// The method of steps, per unit V. Interval n is [2n, 2n+2), s = τ − 2n; there
+// g = e^{−αs} P_n(s) and u0'/V = g(τ) − g(τ−2) = e^{−αs} D_n(s), D_n = P_n − P_{n−1}
+// (P_{−1} = 0). From the delay equation, e^{−αs}P_n' = e^{−αs}(P_{n−1}' − 2αP_{n−1}), so
+// D_n[k] = −2α P_{n−1}[k−1]/k for k ≥ 1 (kept as such, not as a difference), and the jump
+// −1 of g at τ = 2n gives D_n[0] = e^{−2α} P_{n−1}(2) − 1 − P_{n−1}[0].
+// The force −(g(τ) + g(τ−2)) is e^{−αs} Q_n(s), Q_n = −(2P_{n−1} + D_n).
+struct BoundedSteps {
+  double alpha;
+  std::vector<std::vector<double>> P, D;
+
+  explicit BoundedSteps(double a) : alpha(a) {
+    P.push_back({-1.0});
+    D.push_back({-1.0});
+  }
+  void extend_to(std::size_t n) {
+    while (P.size() <= n) {
+      const std::vector<double>& p = P.back();
+      std::vector<double> d(p.size() + 1);
+      d[0] = std::exp(-2 * alpha) * horner(p, 2.0) - 1 - p[0];
+      for (std::size_t k = 1; k <= p.size(); ++k) d[k] = -2 * alpha * p[k - 1] / double(k);
+      std::vector<double> q(d);
+      for (std::size_t k = 0; k < p.size(); ++k) q[k] += p[k];
+      D.push_back(std::move(d));
+      P.push_back(std::move(q));
+    }
+  }
+  std::vector<double> force_poly(std::size_t n) const {
+    std::vector<double> q(D[n].size());
+    for (std::size_t k = 0; k < q.size(); ++k) q[k] = -D[n][k];
+    if (n > 0)
+      for (std::size_t k = 0; k < P[n - 1].size(); ++k) q[k] -= 2 * P[n - 1][k];
+    return q;
+  }
+  // u0'/V on interval n at s.
+  double w_dot(std::size_t n, double s) const { return std::exp(-alpha * s) * horner(D[n], s); }
+  double force(std::size_t n, double s) const {
+    return std::exp(-alpha * s) * horner(force_poly(n), s);
+  }
+  // w = ∫_0^τ u0'/V. Integrating the delay equation across the jumps (g' has −δ(τ−2n), and
+  // the delayed term the same for n ≥ 1) gives u0'/V + α(G(τ) + G(τ−2)) = −1, G = ∫_0^τ g,
+  // so G_k(s) = −(1 + u0'/V)/α − G_{k−1}(s), G_0(s) = expm1(−αs)/α, and w = G_n − G_{n−1}.
+  double w(std::size_t n, double s) const {
+    double Gprev = 0, G = std::expm1(-alpha * s) / alpha;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const double Gk = -(1 + w_dot(k, s)) / alpha - G;
+      Gprev = G;
+      G = Gk;
+    }
+    return G - Gprev;
+  }
+};
+
+// All real roots of the polynomial c in [a, b], ascending: the roots of c' split [a, b]
+// into monotone pieces, each with at most one root (found by bisection to adjacent doubles).
+std::vector<double> poly_roots_in(const std::vector<double>& c, double a, double b) {
+  std::vector<double> out;
+  std::size_t deg = c.size();
+  while (deg > 0 && c[deg - 1] == 0) --deg;
+  if (deg <= 1) return out;  // constant (or zero): no isolated roots
+  --deg;
+  std::vector<double> dc(deg);
+  for (std::size_t k = 1; k <= deg; ++k) dc[k - 1] = double(k) * c[k];
+  std::vector<double> pts{a};
+  for (double x : poly_roots_in(dc, a, b))
+    if (x > pts.back() && x < b) pts.push_back(x);
+  pts.push_back(b);
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    double x0 = pts[i], x1 = pts[i + 1];
+    double f0 = horner(c, x0), f1 = horner(c, x1);
+    if (f0 == 0) {
+      if (out.empty() || out.back() != x0) out.push_back(x0);
+      continue;
+    }
+    if (f1 == 0) {
+      out.push_back(x1);
+      continue;
+    }
+    if ((f0 < 0) == (f1 < 0)) continue;
+    for (int it = 0; it < 400; ++it) {
+      const double xm = 0.5 * (x0 + x1);
+      if (xm <= x0 || xm >= x1) break;
+      const double fm = horner(c, xm);
+      if (fm == 0) {
+        x0 = x1 = xm;
+        break;
+      }
+      if ((fm < 0) == (f0 < 0)) {
+        x0 = xm;
+        f0 = fm;
+      } else {
+        x1 = xm;
+      }
+    }
+    // The endpoint with the smaller |c|.
+    out.push_back(std::abs(horner(c, x0)) <= std::abs(horner(c, x1)) ? x0 : x1);
+  }
+  return out;
+}
+
+// Beyond this many reflections the search for τ3 gives up (τ3 ≈ π√β for large β, so this
+// covers β up to ~10⁶).
+constexpr std::size_t bounded_max_intervals = 4096;
+
+// (interval, s) of τ ≥ 0.
+std::pair<std::size_t, double> bounded_split(double tau) {
+  const double nf = std::floor(tau / 2);
+  if (!(nf < double(bounded_max_intervals)))
+    throw SolverError("analytic: bounded string: tau = " + std::to_string(tau) +
+                      " is beyond the " + std::to_string(bounded_max_intervals) +
+                      " reflection intervals supported");
+  const auto n = static_cast<std::size_t>(nf);
+  return {n, std::max(0.0, tau - 2 * nf)};
+}
+
+}  // namespace
+
+BoundedCentralValue bounded_central(double beta, double tau) {
+  if (tau <= 0) return {0.0, -1.0, 1.0};
+  const auto [n, s] = bounded_split(tau);
+  BoundedSteps st(1 / beta);
+  st.extend_to(n);
+  return {st.w(n, s), st.w_dot(n, s), st.force(n, s)};
+}
+
+BoundedCentralEnd bounded_central_end(double beta) {
+  if (!(beta > 0) || !std::isfinite(beta))
+    throw SolverError("analytic: bounded string needs 0 < beta < inf, got " + std::to_string(beta));
+  BoundedSteps st(1 / beta);
+  for (std::size_t n = 0; n < bounded_max_intervals; ++n) {
+    st.extend_to(n);
+    // The force is > 0 at s = 0+ (1 at τ = 0; for n ≥ 1 it jumped up by 2 from a value
+    // > 0), so its first root in (0, 2] is where it falls to zero.
+    for (double s : poly_roots_in(st.force_poly(n), 0.0, 2.0)) {
+      if (s > 0) return {2.0 * double(n) + s, st.w_dot(n, s)};
+    }
+  }
+  throw SolverError("analytic: bounded string: no end of contact within " +
+                    std::to_string(bounded_max_intervals) + " reflection intervals for beta = " +
+                    std::to_string(beta));
+}
+
 // ---- the solver ------------------------------------------------------------------------
 
+namespace {
+
+// The bounded scene the analytic solver covers: both ends fixed, the point at the middle,
+// no support, central impact. Empty if covered, otherwise the reason.
+std::string bounded_refusal(const Scene& scene) {
+  const auto& str = scene.string;
+  if (!str.left_end || !str.right_end)
+    return "analytic: no exact reduction for a semi-infinite string (only one fixed end); "
+           "use moc";
+  const double lft = *str.left_end, rgt = *str.right_end, x0 = scene.impactor.position;
+  if (!(lft < x0 && x0 < rgt))
+    return "analytic: the impact point must lie strictly between the fixed ends";
+  if (std::abs((x0 - lft) - (rgt - x0)) > 1e-12 * (rgt - lft))
+    return "analytic: on a bounded string only an impact at the middle (left_end and "
+           "right_end symmetric about impactor.position) has an exact reduction; use moc";
+  if (str.support_stiffness != 0)
+    return "analytic: no exact reduction for a bounded string on an elastic support "
+           "(support_stiffness > 0); use moc";
+  if (scene.impactor.tangential_speed != 0)
+    return "analytic: no exact reduction for skew impact on a bounded string "
+           "(tangential_speed != 0); use moc";
+  return {};
+}
+
+}  // namespace
+
 Support AnalyticSolver::supports(const Scene& scene) const {
-  if (!scene.string.infinite())
-    return Support::no("analytic: exact reductions exist only for the infinite string (the "
-                       "scene has a fixed end); use moc");
+  if (!scene.string.infinite()) {
+    std::string why = bounded_refusal(scene);
+    return why.empty() ? Support::yes() : Support::no(std::move(why));
+  }
   if (scene.string.support_stiffness == 0) return Support::yes();
   if (scene.impactor.tangential_speed == 0) return Support::yes();
   return Support::no(
@@ -407,7 +586,50 @@ Outcome AnalyticSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   const double E0 = initial_energy_of(g);
   constexpr int trace_points = 200;
 
-  if (scene.string.support_stiffness == 0) {
+  if (!scene.string.infinite()) {
+    // Central impact at the middle of a fixed–fixed string, no support: the method of
+    // steps on the delay equation (physics.md, "Exact results" 3).
+    out.cost.path = "bounded-method-of-steps";
+    out.accuracy.method = "exact";
+    const double L = 0.5 * (*scene.string.right_end - *scene.string.left_end);
+    const double tscale = L / g.a;              // t = τ L/c
+    const double beta = g.m / (2 * g.rho * L);  // 1/α
+    const double V = g.v1;
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    const double t3 = tscale * e.tau3;
+    const bool ended = t3 <= t_max;
+    const double t_end = ended ? t3 : t_max;
+    auto state = [&](double t, const BoundedCentralValue& c) {
+      PointState s;
+      s.t = t;
+      s.u0 = tscale * V * c.w;
+      s.v = V * c.w_dot;
+      s.l = scene.impactor.position;
+      s.w = 0;
+      return s;
+    };
+    BoundedCentralValue cv = bounded_central(beta, t_end / tscale);
+    if (ended) {
+      cv.w_dot = e.K;
+      cv.force = 0;
+    }
+    // Polynomial values by Horner on [0, 2] (well conditioned for the low degrees reached
+    // before τ3) and a root bisected to adjacent doubles: ~1e-13 on K.
+    out.accuracy.error_estimate = 1e-12;
+    out.contact = summarize(scene, state(t_end, cv), ended);
+    out.cost.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
+    if (opt.record_trace) {
+      const double fscale = 2 * g.rho * g.a * V;  // m u0'' = 2ρcV · force
+      for (int i = 0; i <= trace_points; ++i) {
+        const double t = t_end * i / trace_points;
+        const BoundedCentralValue c = i == trace_points ? cv : bounded_central(beta, t / tscale);
+        const PointState s = state(t, c);
+        const double ep = point_energy_of(g, s);
+        out.trace.push(s.t, s.u0, s.v, s.l, s.w, fscale * c.force, E0 - ep, ep);
+      }
+      out.cost.work += trace_points;
+    }
+  } else if (scene.string.support_stiffness == 0) {
     // h = 0: the contact never ends; report the exact state at t_max.
     out.cost.path = "h0-closed-form";
     out.accuracy.method = "exact";

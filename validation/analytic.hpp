@@ -10,6 +10,9 @@
 //     from ±iβ plus the residues of the trapped mode at ±iω*, ω*² = (√(1+4β²) − 1)/2,
 //     so it is accurate for every βτ (a fixed Talbot contour is not; see physics.md).
 //     The end of contact is the first zero of the force w''(τ).
+//  3. Central impact at the middle of a bounded fixed–fixed string, no support (seed 001):
+//     the delay equation solved exactly by the method of steps (polynomial × e^{−αs} per
+//     reflection interval); τ3 is the first zero of the force between its jumps.
 #pragma once
 
 #include <string_view>
@@ -57,9 +60,35 @@ CentralEnd central_impact_end(double beta);
 // where the contour encloses ±iβ, ±iω*; see physics.md).
 double central_force_talbot(double beta, double tau, int nodes = 32);
 
+// ---- 3. central impact, bounded fixed–fixed string, no support ---------------------
+// String on [−L, L], point at 0 (physics.md, "Exact results" 3, seed 001). With
+// c = √(T/ρ), τ = c t/L, α = 2ρL/m, β = 1/α, and g = df/dτ (u = f(t − x/c) − f(t + x/c − 2L/c)
+// on 0 ≤ x ≤ L): g'(τ) + α g(τ) = g'(τ−2) − α g(τ−2), g = 0 for τ < 0, g jumps by −V at every
+// τ = 2n; u0' = g(τ) − g(τ−2). Solved exactly by the method of steps: on [2n, 2n+2),
+// g = V e^{−αs} P_n(s), s = τ − 2n, with P_0 = −1,
+//   P_n' = P_{n−1}' − 2α P_{n−1},  P_n(0) = e^{−2α} P_{n−1}(2) − 1,
+// kept as polynomial coefficients in s (degree n), so values are exact to rounding.
+// All quantities are dimensionless and per unit V.
+struct BoundedCentralValue {
+  double w = 0;      // u0 c/(V L) = ∫_0^τ u0'/V dτ
+  double w_dot = 0;  // u0'/V
+  // The contact force normalised to 1 at τ = 0+: m u0''/(2ρcV) = −(g(τ) + g(τ−2))/V, so
+  // d(u0'/V)/dτ = α·force. It jumps by +2 at every τ = 2n (n ≥ 1); the value returned at
+  // τ = 2n exactly is the one after the jump (right-continuous).
+  double force = 0;
+};
+BoundedCentralValue bounded_central(double beta, double tau);
+// τ3: the first τ > 0 where the force falls to zero (between jumps; a zero reached exactly
+// at τ = 2n + 2, the critical β_n, counts as the end), and K = u0'(τ3)/V.
+struct BoundedCentralEnd {
+  double tau3, K;
+};
+BoundedCentralEnd bounded_central_end(double beta);
+
 // ---- the solver ---------------------------------------------------------------------
-// Covers: infinite string with h = 0 (any angle), and central impact on the infinite
-// Klein–Gordon string. Refuses the rest with the reason.
+// Covers: infinite string with h = 0 (any angle), central impact on the infinite
+// Klein–Gordon string, and central impact at the middle of a bounded fixed–fixed string
+// without support (3.). Refuses the rest with the reason.
 struct AnalyticSolver {
   static constexpr std::string_view name = "analytic";
   Support supports(const Scene& scene) const;

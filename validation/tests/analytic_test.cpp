@@ -424,3 +424,245 @@ TEST(AnalyticSolver, CentralImpactInCanonicalAndOtherUnits) {
     EXPECT_NEAR(o.contact.normal_velocity, central_impact(1.0, 2.0).w_dot, 1e-15);
   }
 }
+
+// ---- 4. central impact on a bounded fixed–fixed string (physics.md, Exact results 3) ---------
+
+namespace {
+
+// The Laguerre closed form of physics.md in long double (independent of the method of steps).
+long double laguerre(int n, long double x) {
+  if (n < 0) return 0;
+  long double l0 = 1, l1 = 1 - x;
+  if (n == 0) return l0;
+  for (int k = 1; k < n; ++k) {
+    const long double l2 = ((2 * k + 1 - x) * l1 - k * l0) / (k + 1);
+    l0 = l1;
+    l1 = l2;
+  }
+  return l1;
+}
+// u0'/V = −(e^{−ατ} + Σ_{n ≥ 1} e^{−q}(L_n(2q) − L_{n−1}(2q)) θ(q)), q = α(τ − 2n).
+long double cf_w_dot(long double alpha, long double tau) {
+  long double sum = std::exp(-alpha * tau);
+  for (int n = 1; 2 * n < tau; ++n) {
+    const long double q = alpha * (tau - 2 * n);
+    sum += std::exp(-q) * (laguerre(n, 2 * q) - laguerre(n - 1, 2 * q));
+  }
+  return -sum;
+}
+// The force ∝ 1 + Σ_{k=1}^{n} F_k(α, τ), F_k = e^{2kα}(L_k(y) + L_{k−1}(y)), y = 2ατ − 4αk:
+// on [2n, 2n+2] (the left limit at 2n + 2). It is e^{ατ} × the normalised force.
+long double cf_force(long double alpha, long double tau, int n) {
+  long double f = 1;
+  for (int k = 1; k <= n; ++k) {
+    const long double y = 2 * alpha * tau - 4 * alpha * k;
+    f += std::exp(2 * k * alpha) * (laguerre(k, y) + laguerre(k - 1, y));
+  }
+  return f;
+}
+struct CfEnd {
+  long double tau3, K;
+};
+// First zero of the closed-form force: scan each [2n, 2n+2] in steps 1e-3, bisect in long double.
+CfEnd cf_end(long double beta) {
+  const long double alpha = 1 / beta;
+  for (int n = 0; n < 200; ++n) {
+    const int steps = 2000;
+    long double t0 = 2.0L * n, f0 = cf_force(alpha, t0, n);
+    for (int i = 1; i <= steps; ++i) {
+      const long double t1 = 2.0L * n + 2.0L * i / steps;
+      const long double f1 = cf_force(alpha, t1, n);
+      if (f1 <= 0) {
+        long double a = t0, b = t1;
+        for (int it = 0; it < 200 && b - a > 1e-17L * b; ++it) {
+          const long double m = 0.5L * (a + b);
+          if (cf_force(alpha, m, n) > 0) a = m; else b = m;
+        }
+        const long double ts = 0.5L * (a + b);
+        return {ts, cf_w_dot(alpha, ts)};
+      }
+      t0 = t1;
+      f0 = f1;
+    }
+    (void)f0;
+  }
+  return {-1, 0};
+}
+
+// The canonical scene of seed 001: ρ = 1, T = 1, ends at ±1, m = 2β, V = 1 (t = τ).
+si::Scene bounded_scene(double beta, double V = 1, double rho = 1, double T = 1, double L = 1,
+                        double x0 = 0, double t_max = 1e4) {
+  si::Scene s = make_scene(V, 0, 0, rho, T, 2 * rho * L * beta, t_max);
+  s.impactor.position = x0;
+  s.string.left_end = x0 - L;
+  s.string.right_end = x0 + L;
+  return s;
+}
+
+const double bounded_betas[] = {0.5, 1.0, 2.0, 5.0, 10.0};
+
+}  // namespace
+
+TEST(BoundedCentral, EndAgreesWithLaguerreClosedForm) {
+  std::printf("  %6s %22s %22s %10s %10s\n", "beta", "tau3", "K = u0'(tau3)/V", "dtau3", "dK");
+  for (double beta : bounded_betas) {
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    const CfEnd c = cf_end(beta);
+    std::printf("  %6.2f %22.15f %22.15f %10.2e %10.2e\n", beta, e.tau3, e.K,
+                double(e.tau3 - c.tau3), double(e.K - c.K));
+    EXPECT_NEAR(e.tau3, double(c.tau3), 1e-9) << "beta = " << beta;
+    EXPECT_NEAR(e.K, double(c.K), 1e-9) << "beta = " << beta;
+    EXPECT_GT(e.K, 0.0);   // the point leaves the string moving away from it
+    EXPECT_LE(e.K, 1.0);   // and with no more than its impact speed
+    EXPECT_GE(e.tau3, 2.0);  // no support: the force stays > 0 until the first reflection
+  }
+}
+
+TEST(BoundedCentral, ValuesAgreeWithLaguerreClosedForm) {
+  for (double beta : bounded_betas) {
+    const long double alpha = 1.0L / beta;
+    for (double tau = 0.0137; tau < 24; tau += 0.173) {
+      const BoundedCentralValue v = bounded_central(beta, tau);
+      const int n = int(std::floor(tau / 2));
+      EXPECT_NEAR(v.w_dot, double(cf_w_dot(alpha, tau)), 1e-12) << beta << " " << tau;
+      const double f_cf = double(cf_force(alpha, tau, n) * std::exp(-alpha * tau));
+      EXPECT_NEAR(v.force, f_cf, 1e-12 * std::max(1.0, std::abs(f_cf))) << beta << " " << tau;
+    }
+  }
+}
+
+TEST(BoundedCentral, SelfConsistency) {
+  for (double beta : bounded_betas) {
+    const double alpha = 1 / beta;
+    // Before the first reflection it is the h = 0 infinite string (μ = β in τ).
+    EXPECT_NEAR(bounded_central(beta, 1.3).w_dot, -std::exp(-1.3 / beta), 1e-15);
+    EXPECT_NEAR(bounded_central(beta, 1.3).w, beta * std::expm1(-1.3 / beta), 1e-15);
+    // The force jumps by +2 at τ = 2n; u0' is continuous there.
+    for (int n = 1; n <= 4; ++n) {
+      const BoundedCentralValue a = bounded_central(beta, std::nextafter(2.0 * n, 0.0));
+      const BoundedCentralValue b = bounded_central(beta, 2.0 * n);
+      EXPECT_NEAR(b.force - a.force, 2.0, 1e-12);
+      EXPECT_NEAR(b.w_dot, a.w_dot, 1e-12);
+      EXPECT_NEAR(b.w, a.w, 1e-12);
+    }
+    // d(u0'/V)/dτ = α·force and w = ∫ u0'/V (piecewise Gauss–Kronrod between the jumps).
+    double w = 0;
+    for (int n = 0; n < 6; ++n) {
+      const double t0 = 2.0 * n;
+      for (double s : {0.31, 1.07, 1.9}) {
+        const double h = 1e-5;
+        const double d = (bounded_central(beta, t0 + s + h).w_dot -
+                          bounded_central(beta, t0 + s - h).w_dot) / (2 * h);
+        EXPECT_NEAR(d, alpha * bounded_central(beta, t0 + s).force, 1e-7 * std::max(1.0, alpha));
+      }
+      w += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(
+          [&](double t) { return bounded_central(beta, t).w_dot; }, t0, t0 + 2.0, 0, 1e-14);
+      EXPECT_NEAR(bounded_central(beta, std::nextafter(t0 + 2.0, 0.0)).w, w, 1e-12)
+          << beta << " " << n;
+    }
+  }
+}
+
+TEST(BoundedCentral, FirstCriticalRatio) {
+  // τ3 jumps where the force reaches zero exactly at τ = 4: bisect on β in [1.5, 2].
+  auto interval = [](double beta) { return int(std::floor(bounded_central_end(beta).tau3 / 2)); };
+  double lo = 1.5, hi = 2.0;
+  ASSERT_EQ(interval(lo), 1);
+  ASSERT_GE(interval(hi), 2);
+  while (hi - lo > 1e-14) {
+    const double mid = 0.5 * (lo + hi);
+    (interval(mid) == 1 ? lo : hi) = mid;
+  }
+  const double beta1 = 0.5 * (lo + hi);
+  const double below = bounded_central_end(lo).tau3, above = bounded_central_end(hi).tau3;
+  std::printf("  beta1 = %.15f  tau3 just below = %.12f  just above = %.12f  jump = %.12f\n",
+              beta1, below, above, above - below);
+  // Independent: 1 + F_1(α1, 4) = 0, i.e. 4α1 − 2 = e^{−2α1} (bisection in long double).
+  long double a = 0.5L, b = 1.0L;
+  for (int it = 0; it < 200; ++it) {
+    const long double m = 0.5L * (a + b);
+    (cf_force(m, 4.0L, 1) > 0 ? a : b) = m;  // 1 + e^{2α}(2 − 4α): > 0 for α small
+  }
+  EXPECT_NEAR(beta1, double(1 / (0.5L * (a + b))), 1e-12);
+  EXPECT_NEAR(beta1, 1.73, 0.01);
+  EXPECT_NEAR(below, 4.0, 1e-10);  // the jump starts at τ = 2n + 2
+  EXPECT_GT(above - below, 0.5);
+}
+
+TEST(BoundedCentral, Solver) {
+  const AnalyticSolver solver;
+  // Canonical units: t = τ.
+  for (double beta : bounded_betas) {
+    const si::Scene s = bounded_scene(beta);
+    ASSERT_TRUE(solver.supports(s));
+    si::SolverOptions opt;
+    opt.record_trace = true;
+    const si::Outcome o = solver.solve(s, opt);
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    EXPECT_TRUE(o.contact.ended);
+    EXPECT_EQ(o.cost.path, "bounded-method-of-steps");
+    EXPECT_DOUBLE_EQ(o.contact.duration, e.tau3);
+    EXPECT_DOUBLE_EQ(o.contact.normal_velocity, e.K);
+    EXPECT_NEAR(o.contact.deflection, bounded_central(beta, e.tau3).w, 1e-14);
+    EXPECT_EQ(o.contact.slide, 0.0);
+    EXPECT_NEAR(o.trace.contact_force.front(), 2.0, 1e-14);  // 2ρcV
+    EXPECT_NEAR(o.trace.contact_force.back(), 0.0, 1e-14);
+    for (std::size_t i = 0; i < o.trace.t.size(); ++i) {
+      EXPECT_GE(o.trace.string_energy[i], -1e-13);
+      EXPECT_GT(o.trace.contact_force[i], -1e-11);
+    }
+  }
+  // Other units: ρ = 2, T = 8 (c = 2), L = 1.5 about x = 3, V = 0.7: t = τ L/c.
+  {
+    const double beta = 2.0, V = 0.7, L = 1.5, c = 2.0;
+    const si::Scene s = bounded_scene(beta, V, 2.0, 8.0, L, 3.0);
+    const si::Outcome o = solver.solve(s, {});
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    EXPECT_TRUE(o.contact.ended);
+    EXPECT_NEAR(o.contact.duration, e.tau3 * L / c, 1e-14);
+    EXPECT_NEAR(o.contact.normal_velocity, V * e.K, 1e-15);
+    EXPECT_NEAR(o.contact.deflection, V * L / c * bounded_central(beta, e.tau3).w, 1e-14);
+    EXPECT_NEAR(o.contact.restitution, e.K * e.K, 1e-14);
+  }
+  // t_max before the end.
+  {
+    const si::Scene s = bounded_scene(5.0, 1, 1, 1, 1, 0, 3.0);
+    const si::Outcome o = solver.solve(s, {});
+    EXPECT_FALSE(o.contact.ended);
+    EXPECT_DOUBLE_EQ(o.contact.duration, 3.0);
+    EXPECT_NEAR(o.contact.normal_velocity, bounded_central(5.0, 3.0).w_dot, 1e-15);
+  }
+  // Refusals, each with its reason.
+  auto refused = [&](const si::Scene& s, const char* word) {
+    const si::Support no = solver.supports(s);
+    EXPECT_FALSE(no);
+    EXPECT_NE(no.reason.find(word), std::string::npos) << no.reason;
+    EXPECT_THROW(solver.solve(s, {}), si::SolverError);
+  };
+  si::Scene off = bounded_scene(1.0);
+  off.impactor.position = 0.25;
+  refused(off, "middle");
+  si::Scene supported = bounded_scene(1.0);
+  supported.string.support_stiffness = 1.0;
+  refused(supported, "support");
+  si::Scene skew = bounded_scene(1.0);
+  skew.impactor.tangential_speed = 0.2;
+  refused(skew, "skew");
+  si::Scene semi = bounded_scene(1.0);
+  semi.string.left_end.reset();
+  refused(semi, "semi-infinite");
+}
+
+TEST(BoundedCentral, GridAgreesWithLaguerreClosedForm) {
+  // β ∈ [0.1, 28] (the seed's figure), away from the jumps: the same root to 1e-9.
+  int n_checked = 0;
+  for (double beta = 0.1; beta <= 28.0; beta += 0.37) {
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    const CfEnd c = cf_end(beta);
+    if (std::abs(e.tau3 - double(c.tau3)) > 1e-6) continue;  // straddles a jump (not expected)
+    EXPECT_NEAR(e.tau3, double(c.tau3), 1e-9) << beta;
+    EXPECT_NEAR(e.K, double(c.K), 1e-9) << beta;
+    ++n_checked;
+  }
+  EXPECT_GE(n_checked, 70);
+}
