@@ -10,29 +10,12 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/interpolation.hpp"
 #include "core/levels.hpp"
 #include "core/roots.hpp"
 
 namespace stringimpact::characteristics {
 namespace {
-
-// Lagrange interpolation through (xs[k], ys[k]), k < n, evaluated at x.
-double lagrange(const double* xs, const double* ys, int n, double x) {
-  double sum = 0;
-  for (int k = 0; k < n; ++k) {
-    double w = 1;
-    for (int j = 0; j < n; ++j)
-      if (j != k) w *= (x - xs[j]) / (xs[k] - xs[j]);
-    sum += w * ys[k];
-  }
-  return sum;
-}
-
-// A window of `width` consecutive indices of [0, size) centred on `centre`.
-int window_start(int centre, int width, int size) {
-  int s = centre - width / 2;
-  return std::clamp(s, 0, std::max(0, size - width));
-}
 
 constexpr int kInterp = 8;  // points of the end-of-contact interpolation (degree 7)
 

@@ -1,6 +1,9 @@
 // spectral/spectral.cpp — Fourier modes with exact dispersion; see spectral.hpp for the scheme.
 #include "spectral/spectral.hpp"
 
+#include "core/interpolation.hpp"
+#include "core/roots.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -96,21 +99,6 @@ struct Basis {
     return s * th * th;
   }
 };
-
-// Lagrange interpolation (for the end of contact), as in moc.cpp.
-double lagrange(const double* xs, const double* ys, int n, double x) {
-  double sum = 0;
-  for (int k = 0; k < n; ++k) {
-    double w = 1;
-    for (int j = 0; j < n; ++j)
-      if (j != k) w *= (x - xs[j]) / (xs[k] - xs[j]);
-    sum += w * ys[k];
-  }
-  return sum;
-}
-int window_start(int centre, int width, int size) {
-  return std::clamp(centre - width / 2, 0, std::max(0, size - width));
-}
 
 // The sums a kink correction needs at one point: Σ_{1≤|n|≤M/2} e^{ik d}/(L(ik)²) and its
 // x-derivative, for a kink at distance d.
@@ -628,16 +616,7 @@ SpectralRun Runner::run() {
     auto Fi = [&](double x) { return lagrange(&t[s], &F_[s], w, x); };
     double lo = t[end_node - 1], hi = t[end_node], flo = Fi(lo), fhi = Fi(hi);
     double ts = lo + (hi - lo) * F_[end_node - 1] / (F_[end_node - 1] - F_[end_node]);
-    if (flo > 0 && fhi <= 0) {
-      int side = 0;  // Illinois regula falsi
-      for (int it = 0; it < 200 && hi - lo > 1e-16 * std::max(1.0, std::abs(hi)); ++it) {
-        const double x = (lo * fhi - hi * flo) / (fhi - flo), fx = Fi(x);
-        if (fx == 0) { lo = hi = x; break; }
-        if (fx > 0) { lo = x; flo = fx; if (side == -1) fhi *= 0.5; side = -1; }
-        else { hi = x; fhi = fx; if (side == +1) flo *= 0.5; side = +1; }
-      }
-      ts = 0.5 * (lo + hi);
-    }
+    if (flo > 0 && fhi <= 0) ts = falling_root(Fi, lo, hi, flo, fhi);
     if (ts <= t_max_) {
       out_.ended = true;
       out_.end = state_at(ts);
