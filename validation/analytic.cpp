@@ -539,20 +539,19 @@ namespace {
 std::string bounded_refusal(const Scene& scene) {
   const auto& str = scene.string;
   if (!str.left_end || !str.right_end)
-    return "analytic: no exact reduction for a semi-infinite string (only one fixed end); "
-           "use moc";
+    return "analytic: no exact reduction for a semi-infinite string (only one fixed end)";
   const double lft = *str.left_end, rgt = *str.right_end, x0 = scene.impactor.position;
   if (!(lft < x0 && x0 < rgt))
     return "analytic: the impact point must lie strictly between the fixed ends";
   if (std::abs((x0 - lft) - (rgt - x0)) > 1e-12 * (rgt - lft))
     return "analytic: on a bounded string only an impact at the middle (left_end and "
-           "right_end symmetric about impactor.position) has an exact reduction; use moc";
+           "right_end symmetric about impactor.position) has an exact reduction";
   if (str.support_stiffness != 0)
     return "analytic: no exact reduction for a bounded string on an elastic support "
-           "(support_stiffness > 0); use moc";
+           "(support_stiffness > 0)";
   if (scene.impactor.tangential_speed != 0)
     return "analytic: no exact reduction for skew impact on a bounded string "
-           "(tangential_speed != 0); use moc";
+           "(tangential_speed != 0)";
   return {};
 }
 

@@ -583,7 +583,7 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t)
 Support IntegralSolver::supports(const Scene& scene) const {
   if (!scene.string.infinite())
     return Support::no("integral: bounded strings (left_end/right_end) are not supported: image "
-                       "sources not implemented; use moc");
+                       "sources not implemented");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("integral: |tangential_speed| must be below the wave speed");
   return Support::yes();
