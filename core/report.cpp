@@ -208,6 +208,22 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
         {"levels", o.cost.levels},
         {"path", o.cost.path}}},
   };
+  // Every contact; a solver that simulated only the first lists it alone.
+  json list = json::array();
+  if (o.contacts.empty()) {
+    list.push_back({{"start", 0.0}, {"end", c.duration}, {"ended", c.ended},
+                    {"normal_velocity", c.normal_velocity},
+                    {"tangential_velocity", c.tangential_velocity},
+                    {"restitution", c.restitution}});
+  } else {
+    for (const ContactRecord& r : o.contacts)
+      list.push_back({{"start", r.start}, {"end", r.end}, {"ended", r.ended},
+                      {"normal_velocity", r.normal_velocity},
+                      {"tangential_velocity", r.tangential_velocity},
+                      {"restitution", r.restitution}});
+  }
+  j["contacts"] = std::move(list);
+  j["contacts_complete"] = o.contacts_complete;
   check_finite(j, "");
   return j;
 }
@@ -226,6 +242,9 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
       {"z* = 2 rho l(t*)/m", g(d.z_star)},
       {"u0'(t*)", g(c.normal_velocity)},
       {"l'(t*)", g(c.tangential_velocity)},
+      {"contacts", o.contacts.empty() ? std::string("1 (only the first simulated)")
+                                      : std::to_string(o.contacts.size()) +
+                                            (o.contacts_complete ? "" : " (more may follow)")},
       {"error estimate", g(o.accuracy.error_estimate, 3) +
                              (o.accuracy.method.empty() ? "" : " (" + o.accuracy.method + ")")},
       {"energy drift", g(o.diagnostics.energy_drift, 3)},

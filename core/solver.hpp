@@ -50,6 +50,16 @@ struct ContactSummary {
   double reflection_angle_deg = 0; // φ* = atan(l'(t*)/u0'(t*))
 };
 
+// One contact of a run that may have several (a bounded string can catch the point
+// again after it has left). Velocities and K at the end of that contact.
+struct ContactRecord {
+  double start = 0, end = 0;        // times; end = t_max if the contact had not ended
+  bool ended = false;
+  double normal_velocity = 0;       // u0' at the end
+  double tangential_velocity = 0;   // l' at the end
+  double restitution = 0;           // (l'² + u0'²)/(v1² + v2²) at the end
+};
+
 struct Accuracy {
   double error_estimate = 0;       // relative error the solver believes it made
   std::string method;              // how it was estimated ("richardson", "exact", ...)
@@ -88,7 +98,12 @@ struct Snapshot {
 
 struct Outcome {
   std::string solver;
-  ContactSummary contact;
+  ContactSummary contact;             // the first contact (the earlier contract)
+  // Every contact in [0, t_max], in order. Empty means "only the first was simulated";
+  // the report then lists `contact` alone. A solver that follows the point after the
+  // first separation fills it and sets contacts_complete.
+  std::vector<ContactRecord> contacts;
+  bool contacts_complete = false;     // true: no further contact is possible, or t_max reached
   Accuracy accuracy;
   Diagnostics diagnostics;
   Cost cost;
