@@ -19,52 +19,18 @@ namespace {
 
 constexpr int kInterp = 8;  // points of the end-of-contact interpolation (degree 7)
 
-struct History {
-  std::vector<double> t, u0, v, l, w;  // nodal values
-  std::vector<double> tf, f;           // contact force at mid-steps
-  void push(double t_, double u0_, double v_, double l_, double w_) {
-    t.push_back(t_); u0.push_back(u0_); v.push_back(v_); l.push_back(l_); w.push_back(w_);
-  }
-  PointState at(double time) const {
-    const int n = static_cast<int>(t.size());
-    const auto it = std::lower_bound(t.begin(), t.end(), time);
-    const int c = static_cast<int>(it - t.begin());
-    const int w0 = std::min(kInterp, n);
-    const int s = window_start(c, w0, n);
-    PointState p;
-    p.t = time;
-    p.u0 = lagrange(&t[s], &u0[s], w0, time);
-    p.v = lagrange(&t[s], &v[s], w0, time);
-    p.l = lagrange(&t[s], &l[s], w0, time);
-    p.w = lagrange(&t[s], &w[s], w0, time);
-    return p;
-  }
-};
-
-// The zero of the interpolated force between mid-steps k−1 (f > 0) and k (f ≤ 0).
-double force_zero(const History& h, int k) {
-  const int n = static_cast<int>(h.f.size());
-  const int w0 = std::min(kInterp, n);
-  const int s = window_start(k, w0, n);
-  auto F = [&](double x) { return lagrange(&h.tf[s], &h.f[s], w0, x); };
-  double lo = h.tf[k - 1], hi = h.tf[k];
-  double flo = F(lo), fhi = F(hi);
-  if (!(flo > 0) || fhi > 0) {  // interpolant disagrees with the data: fall back to linear
-    return lo + (hi - lo) * h.f[k - 1] / (h.f[k - 1] - h.f[k]);
-  }
-  return falling_root(F, lo, hi, flo, fhi);
-}
-
 }  // namespace
 
 namespace {
 
-// What a snapshot run needs: the contact end from a first pass (the point flies freely
-// after it, so the grid can go on until every requested slice is covered), and the slices.
-struct SnapshotPlan {
-  double free_after = std::numeric_limits<double>::infinity();
-  std::vector<double> times;
-  int points = 201;
+constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
+constexpr int kRing = 10;     // checkpoints kept for rewinding to an event
+
+// A characteristic line carrying a jump in a derivative of u: α = value (moving left) or
+// β = value (moving right). Steps land on them, so they lie on grid lines.
+struct Kink {
+  double value;
+  int order;
 };
 
 // A field value wanted on a snapshot slice, at characteristic coordinates (α, β).
@@ -73,10 +39,149 @@ struct Sample {
   std::size_t snap, index;
 };
 
-MocRun grid_run(const Scene& scene, double dt, bool record_trace, const SnapshotPlan* plan) {
+// Sorted insertion; a line already present keeps the lower order.
+void insert_kink(std::vector<Kink>& v, double value, int order, double eps) {
+  if (order > kMaxOrder) return;
+  auto it = std::lower_bound(v.begin(), v.end(), value,
+                             [](const Kink& k, double x) { return k.value < x; });
+  if (it != v.end() && std::abs(it->value - value) <= eps) {
+    it->order = std::min(it->order, order);
+    return;
+  }
+  if (it != v.begin() && std::abs(std::prev(it)->value - value) <= eps) {
+    std::prev(it)->order = std::min(std::prev(it)->order, order);
+    return;
+  }
+  v.insert(it, Kink{value, order});
+}
+
+// Lagrange interpolation and its derivative at x.
+std::pair<double, double> lagrange_d(const double* xs, const double* ys, int n, double x) {
+  double val = 0, der = 0;
+  for (int k = 0; k < n; ++k) {
+    double w = 1, dw = 0;
+    for (int j = 0; j < n; ++j) {
+      if (j == k) continue;
+      const double den = xs[k] - xs[j], f = (x - xs[j]) / den;
+      dw = dw * f + w / den;
+      w *= f;
+    }
+    val += w * ys[k];
+    der += dw * ys[k];
+  }
+  return {val, der};
+}
+
+struct History {
+  std::vector<double> t, u0, v, l, w, us;  // nodal values (us: the string at the point)
+  std::vector<double> tf, f;               // contact force at mid-steps (0 in flight)
+  std::vector<std::size_t> breaks;         // nodes where the point's motion is not smooth
+  void push(double t_, double u0_, double v_, double l_, double w_, double us_) {
+    t.push_back(t_); u0.push_back(u0_); v.push_back(v_); l.push_back(l_); w.push_back(w_);
+    us.push_back(us_);
+  }
+  void truncate(std::size_t nodes) {
+    for (auto* x : {&t, &u0, &v, &l, &w, &us}) x->resize(nodes);
+    tf.resize(nodes - 1);
+    f.resize(nodes - 1);
+    while (!breaks.empty() && breaks.back() >= nodes) breaks.pop_back();
+  }
+  // The smooth piece of nodes [lo, hi) containing node c (breaks split pieces).
+  std::pair<int, int> piece(int c) const {
+    int lo = 0, hi = static_cast<int>(t.size());
+    for (std::size_t b : breaks) {
+      const int bi = static_cast<int>(b);
+      if (bi <= c) lo = bi;
+      else { hi = bi + 1; break; }
+    }
+    return {lo, hi};
+  }
+  // The state at `time` by interpolation within the piece [lo, hi) of nodes.
+  PointState at(double time, int lo, int hi) const {
+    const int n = hi - lo;
+    const auto it = std::lower_bound(t.begin() + lo, t.begin() + hi, time);
+    const int c = static_cast<int>(it - t.begin()) - lo;
+    const int w0 = std::min(kInterp, n);
+    const int s = lo + window_start(c, w0, n);
+    PointState p;
+    p.t = time;
+    p.u0 = lagrange(&t[s], &u0[s], w0, time);
+    p.v = lagrange(&t[s], &v[s], w0, time);
+    p.l = lagrange(&t[s], &l[s], w0, time);
+    p.w = lagrange(&t[s], &w[s], w0, time);
+    return p;
+  }
+  PointState at(double time) const {
+    const auto it = std::upper_bound(t.begin(), t.end(), time);
+    const int c = std::max(0, static_cast<int>(it - t.begin()) - 1);
+    const auto [lo, hi] = piece(c);
+    return at(time, lo, hi);
+  }
+};
+
+// The zero of the contact force between mid-steps k−1 (f > 0) and k (f ≤ 0). The force is
+// interpolated within smooth pieces; a break between the two samples (a wave front
+// reaching the point) may itself be the end: the force jumps below zero there.
+double force_zero(const History& h, int k) {
+  // Steps s lie in the piece of node s; samples of one piece are steps [lo, hi−1).
+  auto fit = [&](int step) {
+    const auto [lo, hi] = h.piece(step);
+    const int n = std::max(1, hi - 1 - lo);
+    const int w0 = std::min(kInterp, n);
+    const int s = lo + window_start(step - lo, w0, n);
+    return std::pair{s, w0};
+  };
+  const double lo_t = h.tf[k - 1], hi_t = h.tf[k];
+  const auto [s1, w1] = fit(k - 1);
+  const auto [s2, w2] = fit(k);
+  auto F1 = [&](double x) { return lagrange(&h.tf[s1], &h.f[s1], w1, x); };
+  auto F2 = [&](double x) { return lagrange(&h.tf[s2], &h.f[s2], w2, x); };
+  if (h.piece(k - 1) == h.piece(k)) {  // one smooth piece: the window centred on k
+    const double flo = F2(lo_t), fhi = F2(hi_t);
+    if (!(flo > 0) || fhi > 0) return lo_t + (hi_t - lo_t) * h.f[k - 1] / (h.f[k - 1] - h.f[k]);
+    return falling_root(F2, lo_t, hi_t, flo, fhi);
+  }
+  // A break at node k (time t_k) separates the samples.
+  const double tb = h.t[k];
+  const double f1b = F1(tb);
+  if (f1b <= 0) {
+    const double flo = F1(lo_t);
+    if (flo > 0) return falling_root(F1, lo_t, tb, flo, f1b);
+    return lo_t;
+  }
+  const double f2b = F2(tb);
+  if (f2b <= 0) return tb;  // the force jumps below zero as the front arrives
+  const double f2hi = F2(hi_t);
+  if (f2hi > 0) return hi_t;
+  return falling_root(F2, tb, hi_t, f2b, f2hi);
+}
+
+struct RunPlan {
+  bool record_trace = false;
+  bool first_contact_only = false;
+  std::vector<double> snapshot_times;
+  int snapshot_points = 201;
+};
+
+// Everything a rewind restores.
+struct Checkpoint {
+  std::size_t nodes = 0, trace_n = 0, jr = 0, jl = 0, scheduled = 0;
+  std::vector<double> row, col;
+  PointState s;
+  double w_dot_prev = 0, t_recontact_armed = 0;
+  long long lattice = 0, cells = 0;
+  bool contact = true, armed = false;
+  int end_mid = -1, contact_first_step = 0;
+  std::vector<Kink> in_a, in_b, out_a, out_b;
+  std::vector<Sample> right_pending, left_pending;
+  std::vector<Snapshot> snaps;  // only when snapshots are being taken
+};
+
+MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("moc: time step must be positive");
   const double rho = scene.string.density;
   const double a = scene.string.wave_speed();
+  const double T = scene.string.tension;
   const double m = scene.impactor.mass;
   const double h = scene.string.support_frequency();
   const double kappa = 0.25 * h * h;  // u_αβ = −κ u
@@ -84,242 +189,456 @@ MocRun grid_run(const Scene& scene, double dt, bool record_trace, const Snapshot
   const double t_max = scene.run.t_max;
   const double x0 = scene.impactor.position;
   const double V0 = scene.impactor.speed();
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool has_R = scene.string.right_end.has_value(), has_L = scene.string.left_end.has_value();
+  const bool bounded = has_R || has_L;
+  // c = 2d/a: a right-moving line β = b reaches the right end at α = b + c_R and comes back
+  // as the left-moving line α = b + c_R (odd reflection); likewise at the left end.
+  const double cR = has_R ? 2 * (*scene.string.right_end - x0) / a : inf;
+  const double cL = has_L ? 2 * (x0 - *scene.string.left_end) / a : inf;
+  const double eps = 1e-7 * dt;  // lines closer than this are one line
+  const bool snapshots = !plan.snapshot_times.empty();
+  // Rewinds are needed only to go on past the end of a contact.
+  const bool go_on = snapshots || (bounded && !plan.first_contact_only);
 
-  const long long max_steps = 400000;  // ~8e10 cell updates: beyond that we refuse
+  const long long max_steps = 2000000;
   const long long planned = static_cast<long long>(std::ceil(t_max / dt)) + kInterp;
 
-  // Grid coordinates of the point's characteristics; l is measured from x0.
   std::vector<double> alpha{0.0}, beta{0.0};
-  // Last row (α = α_n; index j over β_j) and last column (β = β_n; index i over α_i).
-  std::vector<double> row{0.0}, col{0.0}, drow, dcol;
-  std::vector<double> width_a{0.0}, width_b{0.0};  // cell widths, for the inner loop
+  std::vector<double> row{0.0}, col{0.0}, drow{0.0}, dcol{0.0}, row_save, col_save;
+  std::vector<double> width_a{0.0}, width_b{0.0};
   const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 1 << 20));
   for (auto* v : {&alpha, &beta, &row, &col, &width_a, &width_b}) v->reserve(reserve);
+  std::size_t jr = 0, jl = 0;  // first node inside the string on the row / column
 
   MocRun out;
   History hist;
   PointState s = initial_state(scene);
   s.l = 0;  // internal coordinate
-  hist.push(0, s.u0, s.v, s.l, s.w);
+  hist.push(0, s.u0, s.v, s.l, s.w, s.u0);
 
   const double E0 = initial_energy(scene);
   const double P0 = m * s.w;
   const double Pscale = momentum_scale(scene);
 
-  // String energy and wave momentum on the null staircase through P_n (exact balance:
-  // on the continuum they equal the values on the time slice t_n).
-  auto string_balance = [&](double& energy, double& momentum) {
-    double eR = 0, pR = 0, eL = 0, pL = 0;
-    const std::size_t n = row.size() - 1;
-    for (std::size_t j = 1; j <= n; ++j) {
-      const double B = beta[j] - beta[j - 1], du = row[j] - row[j - 1];
-      const double uu = 0.5 * B * (row[j] * row[j] + row[j - 1] * row[j - 1]);
-      eR += du * du / B + kappa * uu;
-      pR += du * du / B - kappa * uu;
+  std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
+  auto add_out_b = [&](double b, int order) {  // a right-moving line leaves the point
+    if (order > kMaxOrder) return;
+    out_b.push_back({b, order});
+    if (has_R) insert_kink(in_a, b + cR, order, eps);
+  };
+  auto add_out_a = [&](double al, int order) {
+    if (order > kMaxOrder) return;
+    out_a.push_back({al, order});
+    if (has_L) insert_kink(in_b, al + cL, order, eps);
+  };
+  add_out_a(0, 1);  // the fronts x = x0 ∓ a t
+  add_out_b(0, 1);
+
+  // The boundary on the row α (right end) and on the column β (left end).
+  auto bound_r = [&](double al) { return has_R ? al - cR : -inf; };
+  auto bound_l = [&](double be) { return has_L ? be - cL : -inf; };
+
+  // String energy and wave momentum on the null staircase through P_n, cut at the ends.
+  auto staircase = [&](const std::vector<double>& line, const std::vector<double>& coord,
+                       std::size_t j0, double b, double& e, double& p) {
+    const std::size_t n = line.size() - 1;
+    double prev_c = coord[j0], prev_u = line[j0];
+    std::size_t start = j0 + 1;
+    if (b > 0) { prev_c = b; prev_u = 0; start = j0; }
+    for (std::size_t j = start; j <= n; ++j) {
+      const double B = coord[j] - prev_c, du = line[j] - prev_u;
+      if (B > 0) {
+        const double uu = 0.5 * B * (line[j] * line[j] + prev_u * prev_u);
+        e += du * du / B + kappa * uu;
+        p += du * du / B - kappa * uu;
+      }
+      prev_c = coord[j];
+      prev_u = line[j];
     }
-    for (std::size_t i = 1; i <= n; ++i) {
-      const double A = alpha[i] - alpha[i - 1], du = col[i] - col[i - 1];
-      const double uu = 0.5 * A * (col[i] * col[i] + col[i - 1] * col[i - 1]);
-      eL += du * du / A + kappa * uu;
-      pL += du * du / A - kappa * uu;
-    }
-    energy = a * rho * (eR + eL);
-    momentum = rho * (pR - pL);
   };
   auto check_balance = [&](const PointState& p) {
-    double es = 0, gs = 0;
-    string_balance(es, gs);
+    double eR = 0, pR = 0, eL = 0, pL = 0;
+    staircase(row, beta, jr, bound_r(alpha.back()), eR, pR);
+    staircase(col, alpha, jl, bound_l(beta.back()), eL, pL);
+    const double es = a * rho * (eR + eL), gs = rho * (pR - pL);
     const double ep = 0.5 * m * (p.v * p.v + p.w * p.w);
     out.energy_drift = std::max(out.energy_drift, std::abs(es + ep - E0) / E0);
-    out.wave_momentum_drift =
-        std::max(out.wave_momentum_drift, std::abs(m * p.w + gs - P0) / Pscale);
+    // The ends break translation invariance: wave momentum is conserved only until a
+    // reflection reaches the staircase.
+    if (!(bound_r(alpha.back()) > 0) && !(bound_l(beta.back()) > 0))
+      out.wave_momentum_drift =
+          std::max(out.wave_momentum_drift, std::abs(m * p.w + gs - P0) / Pscale);
     return std::pair{es, ep};
   };
-  // At t = 0 the string is at rest: no incoming wave, so m u0'' = 2ρa v1.
-  if (record_trace) out.trace.push(0, s.u0, s.v, x0, s.w, -g * m * s.v, 0, 0.5 * m * (s.v * s.v + s.w * s.w));
+  if (plan.record_trace)
+    out.trace.push(0, s.u0, s.v, x0, s.w, -g * m * s.v, 0, 0.5 * m * (s.v * s.v + s.w * s.w));
 
   const long long check_every = std::max<long long>(1, planned / 16);
-  double w_dot_prev = 0;  // l'' of the last step, for the predictor
-  int end_mid = -1;       // index of the first mid-step with f ≤ 0
+  double w_dot_prev = 0;
+  bool contact = true, armed = false;
+  int end_mid = -1, contact_first_step = 0;
+  long long lattice = 1;       // the next regular node is t = lattice · dt
+  double forced_t = -1;        // land on this time (an event found after the fact)
+  enum class Pending { none, separation, recontact } pending = Pending::none;
+  bool first_done = false, complete = false, closed = false;  // closed: past t_max
+  double first_t = 0;
+  int first_class = 0;
+  ContactRecord current{0, 0, false, 0, 0, 0};
 
-  // Snapshots: each slice t = t_s is sampled as the grid's rows (right of the point) and
-  // columns (left of it) sweep past its samples; bilinear in (α, β) in regular cells,
-  // linear on the half of the crossed cell. Needs the previous row and column.
-  std::vector<Sample> right_pending, left_pending;  // sorted by α, resp. β (descending)
+  // Snapshots: each slice is sampled as rows (right of the point) and columns (left of it)
+  // sweep past its samples; bilinear in (α, β) in regular cells, linear next to the point
+  // and next to an end.
+  std::vector<Sample> right_pending, left_pending;
   std::vector<double> row_old, col_old;
   std::size_t scheduled = 0;
-  if (plan) {
-    out.snapshots.resize(plan->times.size());
-    for (std::size_t k = 0; k < plan->times.size(); ++k) {
-      out.snapshots[k].t = plan->times[k];
-      out.snapshots[k].x.assign(plan->points, 0.0);
-      out.snapshots[k].u.assign(plan->points, 0.0);
-    }
+  out.snapshots.resize(plan.snapshot_times.size());
+  for (std::size_t k = 0; k < plan.snapshot_times.size(); ++k) {
+    out.snapshots[k].t = plan.snapshot_times[k];
+    out.snapshots[k].x.assign(plan.snapshot_points, 0.0);
+    out.snapshots[k].u.assign(plan.snapshot_points, 0.0);
   }
-  std::vector<std::size_t> order(plan ? plan->times.size() : 0);
+  std::vector<std::size_t> order(plan.snapshot_times.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  if (plan)
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t p, std::size_t q) { return plan->times[p] < plan->times[q]; });
+  std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) {
+    return plan.snapshot_times[p] < plan.snapshot_times[q];
+  });
   auto snapshots_done = [&] {
-    return !plan || (scheduled == order.size() && right_pending.empty() && left_pending.empty());
+    return scheduled == order.size() && right_pending.empty() && left_pending.empty();
   };
-  long long n = 0;
-  for (;; ++n) {
-    if (n >= max_steps)
+
+  std::vector<Checkpoint> ring(go_on ? kRing : 0);
+  auto save = [&](Checkpoint& c) {
+    c.nodes = alpha.size(); c.trace_n = out.trace.t.size(); c.jr = jr; c.jl = jl;
+    c.scheduled = scheduled; c.row = row; c.col = col; c.s = s; c.w_dot_prev = w_dot_prev;
+    c.lattice = lattice; c.cells = out.cells; c.contact = contact; c.armed = armed;
+    c.end_mid = end_mid; c.contact_first_step = contact_first_step;
+    c.in_a = in_a; c.in_b = in_b; c.out_a = out_a; c.out_b = out_b;
+    if (snapshots) { c.right_pending = right_pending; c.left_pending = left_pending; c.snaps = out.snapshots; }
+  };
+  auto restore = [&](const Checkpoint& c) {
+    for (auto* v : {&alpha, &beta, &width_a, &width_b}) v->resize(c.nodes);
+    hist.truncate(c.nodes);
+    if (plan.record_trace) {
+      Trace& tr = out.trace;
+      for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                      &tr.string_energy, &tr.point_energy})
+        v->resize(c.trace_n);
+    }
+    jr = c.jr; jl = c.jl; scheduled = c.scheduled; row = c.row; col = c.col; s = c.s;
+    w_dot_prev = c.w_dot_prev; lattice = c.lattice; out.cells = c.cells; contact = c.contact;
+    armed = c.armed; end_mid = c.end_mid; contact_first_step = c.contact_first_step;
+    in_a = c.in_a; in_b = c.in_b; out_a = c.out_a; out_b = c.out_b;
+    if (snapshots) { right_pending = c.right_pending; left_pending = c.left_pending; out.snapshots = c.snaps; }
+  };
+  // Rewind to the last node at or before time tt; returns false if the ring is too short.
+  auto rewind_to = [&](double tt) {
+    const std::size_t nodes_now = alpha.size();
+    for (int back = 0; back < kRing; ++back) {
+      if (static_cast<long long>(nodes_now) - 1 - back < 0) break;
+      const std::size_t node = nodes_now - 1 - back;
+      if (hist.t[node] <= tt + eps) {
+        const Checkpoint& c = ring[node % kRing];
+        if (c.nodes != node + 1) return false;
+        restore(c);
+        return true;
+      }
+    }
+    return false;
+  };
+
+  // One-sided interpolation of a line (values at coord[j], j ≥ j0, plus the boundary point
+  // (b, 0) when b ≥ the piece's start) at x, within the smooth piece between kinks.
+  auto line_at = [&](const std::vector<double>& line, const std::vector<double>& coord,
+                     std::size_t j0, double b, const std::vector<Kink>& kinks, double x) {
+    double lo = -inf, hi = inf;
+    for (const Kink& k : kinks) {
+      if (k.value <= x + eps) lo = std::max(lo, k.value);
+      else hi = std::min(hi, k.value);
+    }
+    std::array<double, 6> xs{}, ys{};
+    int n = 0;
+    if (b >= lo - eps && b > -inf) { xs[n] = b; ys[n] = 0; ++n; }
+    for (std::size_t j = j0; j < line.size() && n < 6; ++j) {
+      if (coord[j] < lo - eps) continue;
+      if (coord[j] > hi + eps) break;
+      if (n > 0 && coord[j] <= xs[n - 1] + eps) continue;
+      xs[n] = coord[j]; ys[n] = line[j]; ++n;
+    }
+    if (n == 0) throw SolverError("moc: no grid values next to an end (resolution too coarse)");
+    return lagrange_d(xs.data(), ys.data(), n, x);
+  };
+
+  // The new row α_N + A0 (right of the point) in place, with d/dA; returns the first node
+  // inside the string. `old` is the row at α_N.
+  auto advance = [&](std::vector<double>& line, std::vector<double>& dline,
+                     const std::vector<double>& old, const std::vector<double>& coord,
+                     const std::vector<double>& width, std::size_t j_old, double b_old,
+                     double b_new, const std::vector<Kink>& kinks, double A0) {
+    const std::size_t N = line.size() - 1;
+    if (dline.size() < N + 1) dline.resize(2 * N + 2);
+    const bool active = b_new > eps;
+    if (!active && kappa == 0) {
+      std::fill(dline.begin(), dline.begin() + N + 1, 0.0);
+      return std::size_t{0};
+    }
+    const double kA = 0.5 * kappa * A0;
+    std::size_t j = 1;
+    double Sr = old[0], Er = 0, dEr = 0;
+    if (active) {
+      std::size_t j0 = j_old;
+      while (j0 <= N && coord[j0] <= b_new + eps) ++j0;
+      if (j0 + 2 > N) throw SolverError("moc: the point is within two grid cells of an end; refine");
+      for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
+      const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
+      const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
+      const double cr = coord[j0] - bb, Wr = old[j0];
+      const double Nr = Wr - p - kA * cr * Wr;
+      const double dNr = -dp - 0.5 * kappa * (cr - A0) * Wr;
+      line[j0] = Nr; dline[j0] = dNr;
+      Sr = Wr; Er = Nr; dEr = dNr;
+      j = j0 + 1;
+      for (std::size_t q = j_old; q < j0; ++q) line[q] = 0;  // now beyond the end
+      for (; j <= N; ++j) {
+        const double c = width[j], W = line[j], sr = Er + W;
+        const double Nn = sr - Sr - kA * c * sr;
+        const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
+        line[j] = Nn; dline[j] = dNn; Sr = W; Er = Nn; dEr = dNn;
+      }
+      return j0;
+    }
+    dline[0] = 0;
+    for (; j <= N; ++j) {
+      const double c = width[j], W = line[j], sr = Er + W;
+      const double Nn = sr - Sr - kA * c * sr;
+      const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
+      line[j] = Nn; dline[j] = dNn; Sr = W; Er = Nn; dEr = dNn;
+    }
+    return std::size_t{0};
+  };
+
+  long long steps = 0;
+  for (;; ++steps) {
+    if (steps >= max_steps)
       throw SolverError("moc: more than " + std::to_string(max_steps) +
                         " time steps needed; raise --tol/lower --resolution or t_max");
-    const double t_next = (n + 1) * dt;  // direct computation avoids drift of t += dt
-    const bool free_flight = plan && n * dt >= plan->free_after;  // the point has left
+    const std::size_t N = row.size() - 1;
+    const int n = static_cast<int>(N);
+    if (go_on) save(ring[N % kRing]);
+    const double t_n = hist.t.back();
 
-    // Predict l_{n+1}, hence the cell sizes A0 = Δα, B0 = Δβ of the new row/column.
-    if (free_flight) w_dot_prev = 0;
-    const double dl_pred = dt * s.w + 0.5 * dt * dt * w_dot_prev;
-    const double A0 = dt + dl_pred / a, B0 = dt - dl_pred / a;
+    // The step: to the next regular node, to an event time, or onto an incoming kink.
+    double dt_s = lattice * dt - t_n;
+    bool to_lattice = true;
+    if (forced_t >= 0) { dt_s = forced_t - t_n; to_lattice = std::abs(forced_t - lattice * dt) <= eps; }
+    if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = lattice * dt - t_n; }
+    if (!contact) w_dot_prev = 0;
+    double dl_pred = dt_s * s.w + 0.5 * dt_s * dt_s * w_dot_prev;
+    double A0 = dt_s + dl_pred / a, B0 = dt_s - dl_pred / a;
+    enum class Land { time, alpha, beta } land = Land::time;
+    double A_fix = 0, B_fix = 0;
+    {
+      const double ta = in_a.empty() ? inf : (in_a.front().value - alpha[N]) / A0;
+      const double tb = in_b.empty() ? inf : (in_b.front().value - beta[N]) / B0;
+      const double th = std::min(ta, tb);
+      if (th <= 1 + 1e-7) {
+        if (th > 1 - 1e-7 && forced_t < 0) to_lattice = true;
+        else to_lattice = false;
+        if (ta <= tb) { land = Land::alpha; A_fix = in_a.front().value - alpha[N]; A0 = A_fix; }
+        else { land = Land::beta; B_fix = in_b.front().value - beta[N]; B0 = B_fix; }
+      }
+    }
+    const bool hits_forced = forced_t >= 0 && land == Land::time;
 
-    // New row at α_{n+1} (right region) and new column at β_{n+1} (left region), in
-    // place, with their derivatives with respect to the cell size A (resp. B). The two
-    // recurrences are independent: one loop carries both so their latencies overlap.
-    // For h = 0 the diamond rule is u_N = u_E + u_W − u_S: the new row equals the old.
-    const std::size_t N = row.size() - 1;  // = n
     const double row_old_N1 = N >= 1 ? row[N - 1] : 0, col_old_N1 = N >= 1 ? col[N - 1] : 0;
-    const double diag_old = row[N];  // the string at P_n (= u0_n while in contact)
-    if (plan && !snapshots_done()) {
-      row_old = row;
-      col_old = col;
+    const double diag_old = hist.us.back();
+    if (snapshots && !snapshots_done()) { row_old = row; col_old = col; }
+    const double br_old = bound_r(alpha[N]), bl_old = bound_l(beta[N]);
+    const bool keep = bounded || go_on;
+    if (keep) { row_save = row; col_save = col; }
+    std::size_t jr_new = jr, jl_new = jl;
+    auto advance_both = [&](double Ap, double Bp) {
+      if (keep) { row = row_save; col = col_save; }
+      jr_new = advance(row, drow, row_save.empty() ? row : row_save, beta, width_b, jr, br_old,
+                       bound_r(alpha[N] + Ap), out_b, Ap);
+      jl_new = advance(col, dcol, col_save.empty() ? col : col_save, alpha, width_a, jl, bl_old,
+                       bound_l(beta[N] + Bp), out_a, Bp);
+    };
+    if (!keep) {
+      // Infinite string: no copies; `advance` reads the old values before overwriting.
+      jr_new = advance(row, drow, row, beta, width_b, 0, -inf, -inf, out_b, A0);
+      jl_new = advance(col, dcol, col, alpha, width_a, 0, -inf, -inf, out_a, B0);
+    } else {
+      advance_both(A0, B0);
     }
-    if (kappa > 0) {
-      if (drow.size() < N + 1) { drow.resize(2 * N + 2); dcol.resize(2 * N + 2); }
-      double Sr = row[0], Er = 0, dEr = 0, Sc = col[0], Ec = 0, dEc = 0;
-      const double kA = 0.5 * kappa * A0, kB = 0.5 * kappa * B0;
-      for (std::size_t j = 1; j <= N; ++j) {
-        const double cr = width_b[j], cc = width_a[j];  // β_j − β_{j−1}, α_j − α_{j−1}
-        const double Wr = row[j], sr = Er + Wr;
-        const double Nr = sr - Sr - kA * cr * sr;
-        const double dNr = dEr * (1 - kA * cr) - 0.5 * kappa * cr * sr;
-        const double Wc = col[j], sc = Ec + Wc;
-        const double Nc = sc - Sc - kB * cc * sc;
-        const double dNc = dEc * (1 - kB * cc) - 0.5 * kappa * cc * sc;
-        row[j] = Nr; drow[j] = dNr; Sr = Wr; Er = Nr; dEr = dNr;
-        col[j] = Nc; dcol[j] = dNc; Sc = Wc; Ec = Nc; dEc = dNc;
-      }
-    }
-    const double rowN = row[N], colN = col[N];
-    // Values for the quadrature correction of the crossed cell (second differences on
-    // each side of the point): the new row/column one node off the point, the old ones
-    // (saved before the in-place update) and the point one step back.
-    const bool curved = kappa > 0 && N >= 1;
-    const double rowN1 = curved ? row[N - 1] : 0, colN1 = curved ? col[N - 1] : 0;
-    const double drowN1 = curved ? drow[N - 1] : 0, dcolN1 = curved ? dcol[N - 1] : 0;
-    const double drowN = kappa > 0 ? drow[N] : 0.0, dcolN = kappa > 0 ? dcol[N] : 0.0;
-    out.cells += 2 * static_cast<long long>(N) + 1;
 
-    // The point: implicit step in (u0, u0', l, l'), fixed-point iteration.
     const double u0n = s.u0, vn = s.v, wn = s.w;
-    double W = free_flight ? wn : wn + dt * w_dot_prev, U = u0n, V = vn, A = A0, B = B0, uE = 0, uW = 0;
-    bool converged = free_flight;
-    if (free_flight) {
-      uE = rowN;
-      uW = colN;
-      V = vn;
-      U = u0n + dt * vn;
-    }
-    double last_change = std::numeric_limits<double>::infinity();
-    for (int it = 0; it < (free_flight ? 0 : 100); ++it) {
-      const double dl = 0.5 * dt * (wn + W);
-      A = dt + dl / a;
-      B = dt - dl / a;
-      if (!(A > 0) || !(B > 0))
-        throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
-      uE = rowN + drowN * (A - A0);
-      uW = colN + dcolN * (B - B0);
-      const double kAB = kappa * A * B;
-      // ∫∫ u over the two halves T± of the crossed cell: the vertex rule on each
-      // triangle, plus its O(Δ⁴) correction from one-sided second derivatives
-      // (u_αβ = −κu from the equation), plus the sliver between the curved path and
-      // the cell diagonal (area −l''Δt³/(6a) moves from T+ to T−). Without them the
-      // error expansion gains a Δt³ term.
-      double corr_p = 0, corr_m = 0;
-      if (curved) {
-        const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
-        const double r1 = rowN1 + drowN1 * (A - A0), c1 = colN1 + dcolN1 * (B - B0);
-        const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
-        const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
-        const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
-        const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
-        const double u_mid = 0.5 * (u0n + U);
-        corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
-        corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
-        const double sliver = -(W - wn) * dt * dt / (6 * a);
-        corr_p -= sliver * u_mid;
-        corr_m += sliver * u_mid;
+    double U = u0n, V = vn, W = wn, A = A0, B = B0, uE = 0, uW = 0;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      const double rowN = row[N], colN = col[N];
+      const bool curved = kappa > 0 && N >= 1;
+      const double rowN1 = curved ? row[N - 1] : 0, colN1 = curved ? col[N - 1] : 0;
+      const double drowN1 = curved ? drow[N - 1] : 0, dcolN1 = curved ? dcol[N - 1] : 0;
+      const double drowN = drow[N], dcolN = dcol[N];
+      W = contact ? wn + dt_s * w_dot_prev : wn;
+      U = u0n; V = vn;
+      bool converged = !contact;
+      double last_change = inf;
+      auto sizes = [&](double Wc) {
+        const double hw = 0.5 * (wn + Wc) / a;  // dl/(a dt)
+        if (land == Land::alpha) { A = A_fix; dt_s = A / (1 + hw); B = dt_s * (1 - hw); }
+        else if (land == Land::beta) { B = B_fix; dt_s = B / (1 - hw); A = dt_s * (1 + hw); }
+        else { A = dt_s * (1 + hw); B = dt_s * (1 - hw); }
+      };
+      if (!contact) {
+        sizes(wn);
+        uE = rowN + drowN * (A - A0);
+        uW = colN + dcolN * (B - B0);
+        U = u0n + dt_s * vn;
       }
-      const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
-      const double cc = 1 + kAB / 3;
-      const double Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt * vn)) / (1 + 0.5 * g * cc * dt);
-      const double Un = u0n + 0.5 * dt * (vn + Vn);
-      const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;  // ⟨u_α⟩ right
-      const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;  // ⟨u_β⟩ left
-      const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + W);
-      const double cp = 1 + wh / a, cm = 1 - wh / a;
-      const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
-      const double Wn = wn - (Vn - vn) * mean_slope;
-      const double change = std::abs(Wn - W) + std::abs(Vn - V);
-      U = Un; V = Vn; W = Wn;
-      if (!std::isfinite(change)) break;
-      // Converged at rounding level: tiny, or no longer decreasing while already small.
-      if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
-        converged = true;
-        break;
+      for (int it = 0; it < (contact ? 100 : 0); ++it) {
+        sizes(W);
+        if (!(A > 0) || !(B > 0))
+          throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
+        uE = rowN + drowN * (A - A0);
+        uW = colN + dcolN * (B - B0);
+        const double kAB = kappa * A * B;
+        double corr_p = 0, corr_m = 0;
+        if (curved) {
+          const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
+          const double r1 = rowN1 + drowN1 * (A - A0), c1 = colN1 + dcolN1 * (B - B0);
+          const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
+          const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
+          const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
+          const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
+          const double u_mid = 0.5 * (u0n + U);
+          corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
+          corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
+          const double sliver = -(W - wn) * dt_s * dt_s / (6 * a);
+          corr_p -= sliver * u_mid;
+          corr_m += sliver * u_mid;
+        }
+        const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
+        const double cc = 1 + kAB / 3;
+        const double Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
+        const double Un = u0n + 0.5 * dt_s * (vn + Vn);
+        const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;
+        const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;
+        const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + W);
+        const double cp = 1 + wh / a, cm = 1 - wh / a;
+        const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
+        const double Wn = wn - (Vn - vn) * mean_slope;
+        const double change = std::abs(Wn - W) + std::abs(Vn - V);
+        U = Un; V = Vn; W = Wn;
+        if (!std::isfinite(change)) break;
+        if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
+          converged = true;
+          break;
+        }
+        last_change = change;
       }
-      last_change = change;
+      if (!converged) throw SolverError("moc: the implicit point step did not converge");
+      sizes(W);
+      // The ends' boundary cells depend on the cell sizes through the first inside node:
+      // if the final sizes move an end across a node, redo the lines with them.
+      if (!keep) break;
+      std::size_t jr_chk = jr, jl_chk = jl;
+      {
+        const double bn = bound_r(alpha[N] + A);
+        if (bn > eps) { jr_chk = jr; while (jr_chk <= N && beta[jr_chk] <= bn + eps) ++jr_chk; }
+        const double bm = bound_l(beta[N] + B);
+        if (bm > eps) { jl_chk = jl; while (jl_chk <= N && alpha[jl_chk] <= bm + eps) ++jl_chk; }
+        const bool act_r = bound_r(alpha[N] + A0) > eps, act_l = bound_l(beta[N] + B0) > eps;
+        const bool same_r = (bn > eps) == act_r && (!act_r || jr_chk == jr_new);
+        const bool same_l = (bm > eps) == act_l && (!act_l || jl_chk == jl_new);
+        if (same_r && same_l) break;
+      }
+      A0 = A; B0 = B;
+      advance_both(A0, B0);
     }
-    if (!converged) throw SolverError("moc: the implicit point step did not converge");
-    const double dl = 0.5 * dt * (wn + W);
-    A = dt + dl / a;
-    B = dt - dl / a;
+    if (land == Land::alpha) A = A_fix;
+    if (land == Land::beta) B = B_fix;
 
-    // Commit: correct the row and column to the final cell sizes, append the point.
-    if (kappa > 0) {
+    // Commit.
+    {
       const double dA = A - A0, dB = B - B0;
-      for (std::size_t j = 1; j <= N; ++j) {
-        row[j] += drow[j] * dA;
-        col[j] += dcol[j] * dB;
-      }
+      if (dA != 0) for (std::size_t j = jr_new; j <= N; ++j) row[j] += drow[j] * dA;
+      if (dB != 0) for (std::size_t j = jl_new; j <= N; ++j) col[j] += dcol[j] * dB;
     }
-    // The string at P_{n+1}: the point's u0 while in contact; after it, the diamond rule
-    // across the (now ordinary) diagonal cell.
-    const double u_diag =
-        free_flight ? uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW) : U;
-    row.push_back(u_diag);
-    col.push_back(u_diag);
-    alpha.push_back(alpha.back() + A);
-    beta.push_back(beta.back() + B);
+    jr = jr_new; jl = jl_new;
+    const double u_str = contact ? U : uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW);
+    row.push_back(u_str);
+    col.push_back(u_str);
+    alpha.push_back(land == Land::alpha ? in_a.front().value : alpha.back() + A);
+    beta.push_back(land == Land::beta ? in_b.front().value : beta.back() + B);
     width_a.push_back(A);
     width_b.push_back(B);
-
-    w_dot_prev = (W - wn) / dt;
-    const double force = m * (V - vn) / dt;  // at t_{n+1/2}
+    if (to_lattice) ++lattice;
+    const double t_next = t_n + dt_s;
+    const double dl = 0.5 * dt_s * (wn + W);
+    if (contact) w_dot_prev = (W - wn) / dt_s;
+    const double force = contact ? m * (V - vn) / dt_s : 0.0;
     s = PointState{t_next, U, V, s.l + dl, W};
-    hist.push(t_next, U, V, s.l, W);
-    hist.tf.push_back(t_next - 0.5 * dt);
+    hist.push(t_next, U, V, s.l, W, u_str);
+    hist.tf.push_back(t_n + 0.5 * dt_s);
     hist.f.push_back(force);
+    out.cells += static_cast<long long>(2 * N + 1 - jr - jl);
+    const std::size_t node = N + 1;
 
-    if ((n + 1) % check_every == 0 || record_trace) {
-      auto [es, ep] = check_balance(s);
-      if (record_trace) out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
+    // Kinks that reached the point: in contact the point reflects them (same order) and
+    // passes them on one order smoother; in flight they pass unchanged.
+    bool broke = false;
+    while (!in_a.empty() && in_a.front().value <= alpha[node] + eps) {
+      const Kink k = in_a.front();
+      in_a.erase(in_a.begin());
+      if (contact) {
+        add_out_b(beta[node], k.order);
+        add_out_a(alpha[node], k.order + 1);
+        broke = broke || k.order <= 2;
+      } else {
+        add_out_a(alpha[node], k.order);
+      }
+    }
+    while (!in_b.empty() && in_b.front().value <= beta[node] + eps) {
+      const Kink k = in_b.front();
+      in_b.erase(in_b.begin());
+      if (contact) {
+        add_out_a(alpha[node], k.order);
+        add_out_b(beta[node], k.order + 1);
+        broke = broke || k.order <= 2;
+      } else {
+        add_out_b(beta[node], k.order);
+      }
+    }
+    if (broke && (hist.breaks.empty() || hist.breaks.back() != node)) {
+      hist.breaks.push_back(node);
+      // The force may have reached zero in the half step before the front arrived, where
+      // no mid-step sample sees it: extrapolate the piece that ends here.
+      const int kb = static_cast<int>(node);
+      if (contact && end_mid < 0 && kb - 1 > contact_first_step && hist.f[kb - 1] > 0) {
+        const auto [lo, hi] = hist.piece(kb - 1);
+        const int ns = std::max(1, hi - 1 - lo);
+        const int w0 = std::min(kInterp, ns);
+        const int s0 = lo + window_start(kb - 1 - lo, w0, ns);
+        if (lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]) <= 0) end_mid = kb;
+      }
     }
 
-    if (plan) {
-      // Schedule the slices the point has now passed: l(t_s) splits them into the part
-      // right of the point (met by rows) and left of it (met by columns).
-      while (scheduled < order.size() && plan->times[order[scheduled]] <= t_next) {
+    if ((static_cast<long long>(node) % check_every) == 0 || plan.record_trace) {
+      auto [es, ep] = check_balance(s);
+      if (plan.record_trace) out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
+    }
+
+    if (snapshots) {
+      while (scheduled < order.size() && plan.snapshot_times[order[scheduled]] <= t_next) {
         const std::size_t k = order[scheduled++];
-        const double ts = plan->times[k];
+        const double ts = plan.snapshot_times[k];
         const double ls = hist.at(ts).l;
         Snapshot& snap = out.snapshots[k];
-        for (int q = 0; q < plan->points; ++q) {
-          const double x = -a * ts + 2 * a * ts * q / (plan->points - 1);
+        const double xa = std::max(-a * ts, has_L ? *scene.string.left_end - x0 : -inf);
+        const double xb = std::min(a * ts, has_R ? *scene.string.right_end - x0 : inf);
+        for (int q = 0; q < plan.snapshot_points; ++q) {
+          const double x = xa + (xb - xa) * q / (plan.snapshot_points - 1);
           snap.x[q] = x + x0;
           const Sample smp{ts + x / a, ts - x / a, k, static_cast<std::size_t>(q)};
           (x >= ls ? right_pending : left_pending).push_back(smp);
@@ -329,21 +648,21 @@ MocRun grid_run(const Scene& scene, double dt, bool record_trace, const Snapshot
         std::sort(left_pending.begin(), left_pending.end(),
                   [](const Sample& p, const Sample& q) { return p.beta > q.beta; });
       }
-      // The samples the new row (right: sweep coordinate α, position along the row β) or
-      // the new column (left: sweep β, position α) has passed. Within the crossed cell
-      // the half on the sample's side is linear through the point's two nodes.
       auto sweep = [&](std::vector<Sample>& pending, double Sample::*sweep_c, double Sample::*pos_c,
                        double lo, double width, const std::vector<double>& grid, double pos_width,
-                       const std::vector<double>& old_line, const std::vector<double>& new_line) {
+                       const std::vector<double>& old_line, const std::vector<double>& new_line,
+                       std::size_t j_in, double b_new) {
         while (!pending.empty() && pending.back().*sweep_c <= lo + width) {
           const Sample smp = pending.back();
           pending.pop_back();
           const double sw = std::clamp((smp.*sweep_c - lo) / width, 0.0, 1.0);
           const double pos = smp.*pos_c;
           const std::size_t j = std::min<std::size_t>(
-              N, std::upper_bound(grid.begin(), grid.end(), pos) - grid.begin() - 1);
+              N, std::upper_bound(grid.begin(), grid.begin() + N + 1, pos) - grid.begin() - 1);
           double u;
-          if (j >= N) {
+          if (b_new > eps && pos < grid[j_in]) {  // next to an end: linear from the end
+            u = pos <= b_new ? 0.0 : new_line[j_in] * (pos - b_new) / (grid[j_in] - b_new);
+          } else if (j >= N) {
             const double ps = (pos - grid[N]) / pos_width;
             u = old_line[N] + sw * (new_line[N] - old_line[N]) + ps * (new_line[N + 1] - new_line[N]);
           } else {
@@ -354,53 +673,195 @@ MocRun grid_run(const Scene& scene, double dt, bool record_trace, const Snapshot
           out.snapshots[smp.snap].u[smp.index] = u;
         }
       };
-      sweep(right_pending, &Sample::alpha, &Sample::beta, alpha[N], A, beta, B, row_old, row);
-      sweep(left_pending, &Sample::beta, &Sample::alpha, beta[N], B, alpha, A, col_old, col);
+      sweep(right_pending, &Sample::alpha, &Sample::beta, alpha[N], A, beta, B, row_old, row, jr,
+            bound_r(alpha[node]));
+      sweep(left_pending, &Sample::beta, &Sample::alpha, beta[N], B, alpha, A, col_old, col, jl,
+            bound_l(beta[node]));
     }
 
+    // Events.
+    if (hits_forced) {
+      forced_t = -1;
+      if (pending == Pending::separation) {
+        contact = false;
+        armed = false;
+        add_out_a(alpha[node], 3);
+        add_out_b(beta[node], 3);
+        if (hist.breaks.empty() || hist.breaks.back() != node) hist.breaks.push_back(node);
+      } else if (pending == Pending::recontact) {
+        contact = true;
+        s.u0 = u_str;  // the point meets the string
+        hist.u0.back() = u_str;
+        end_mid = -1;
+        contact_first_step = static_cast<int>(node);
+        w_dot_prev = 0;
+        add_out_a(alpha[node], 1);
+        add_out_b(beta[node], 1);
+        if (hist.breaks.empty() || hist.breaks.back() != node) hist.breaks.push_back(node);
+        current = ContactRecord{t_next, 0, false, 0, 0, 0};
+      }
+      pending = Pending::none;
+    }
+
+    bool finished = false;
     const int k = static_cast<int>(hist.f.size()) - 1;
-    if (!free_flight && end_mid < 0 && k > 0 && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
-    const bool contact_done = (end_mid >= 0 && k >= end_mid + kInterp / 2) ||  // points past the zero
-                              (end_mid < 0 && t_next >= t_max + (kInterp / 2) * dt);
-    if (contact_done && snapshots_done()) break;
+    if (contact && pending == Pending::none && !closed) {
+      if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
+      if (end_mid >= 0 && k >= end_mid + kInterp / 2) {
+        const double t_star = force_zero(hist, end_mid);
+        if (t_star <= t_max) {
+          // Interpolate within the piece the end lies in (left of a break at the end).
+          const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t_star - eps);
+          const int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+          const auto [lo, hi] = hist.piece(c);
+          const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
+          current.end = t_star;
+          current.ended = true;
+          current.normal_velocity = e.v;
+          current.tangential_velocity = e.w;
+          current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
+          out.contacts.push_back(current);
+          if (!first_done) {
+            first_done = true;
+            out.ended = true;
+            out.end = e;
+            first_t = t_star;
+            first_class = 0;
+            for (std::size_t b : hist.breaks) if (hist.t[b] < t_star - eps) ++first_class;
+          }
+          if (!go_on) {
+            finished = true;
+          } else {
+            if (!rewind_to(t_star)) throw SolverError("moc: cannot rewind to the end of contact");
+            if (std::abs(hist.t.back() - t_star) <= eps) {
+              contact = false;  // the end falls on a node
+              armed = false;
+              const std::size_t nd = alpha.size() - 1;
+              add_out_a(alpha[nd], 3);
+              add_out_b(beta[nd], 3);
+              if (hist.breaks.empty() || hist.breaks.back() != nd) hist.breaks.push_back(nd);
+            } else {
+              forced_t = t_star;
+              pending = Pending::separation;
+            }
+            if (!bounded && snapshots) complete = true;  // no second contact on an infinite string
+          }
+        } else {
+          end_mid = -1;  // the zero lies past t_max
+        }
+      }
+      if (!finished && pending == Pending::none && contact && t_next >= t_max + (kInterp / 2) * dt) {
+        // Still in contact at t_max.
+        const PointState e = hist.at(t_max);
+        current.end = t_max;
+        current.ended = false;
+        current.normal_velocity = e.v;
+        current.tangential_velocity = e.w;
+        current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
+        out.contacts.push_back(current);
+        if (!first_done) { first_done = true; out.ended = false; out.end = e; first_t = t_max; }
+        complete = true;
+        closed = true;  // go on (in contact) only for the snapshots
+      }
+      if (closed && (!snapshots || snapshots_done())) finished = true;
+    } else if (!contact && pending == Pending::none && !complete) {
+      // Free flight: does the string catch the point again?
+      const double gap = u_str - U;  // > 0: the string is above the point
+      if (gap < 0) armed = true;
+      if (armed && gap > 0 && bounded) {
+        // The crossing time from the gap at the last flight nodes.
+        const std::size_t nn = hist.t.size();
+        std::array<double, 4> ts{}, gs{};
+        int q = 0;
+        const std::size_t lo_node = hist.breaks.empty() ? 0 : hist.breaks.back();
+        for (std::size_t i = nn >= 4 ? nn - 4 : 0; i < nn; ++i) {
+          if (i < lo_node) continue;
+          ts[q] = hist.t[i]; gs[q] = -(hist.us[i] - hist.u0[i]); ++q;
+        }
+        auto G = [&](double x) { return lagrange(ts.data(), gs.data(), q, x); };
+        const double tlo = hist.t[nn - 2], thi = hist.t[nn - 1];
+        double t_r;
+        const double glo = G(tlo), ghi = G(thi);
+        if (glo > 0 && ghi <= 0) t_r = falling_root(G, tlo, thi, glo, ghi);
+        else t_r = tlo + (thi - tlo) * glo / (glo - ghi);
+        if (!rewind_to(tlo)) throw SolverError("moc: cannot rewind to the new contact");
+        forced_t = std::max(t_r, tlo + 1e-6 * dt);
+        pending = Pending::recontact;
+      } else if (bounded) {
+        // No further contact is possible once the point moves away above the highest the
+        // string can reach there, or leaves the string.
+        const double xa = s.l + x0;
+        const double Lft = has_L ? *scene.string.left_end : -inf;
+        const double Rgt = has_R ? *scene.string.right_end : inf;
+        if (xa <= Lft || xa >= Rgt) {
+          complete = true;
+        } else if (s.v >= 0 && s.u0 > 0) {
+          const double Es = std::max(0.0, E0 - 0.5 * m * (s.v * s.v + s.w * s.w));
+          double bound2 = inf;
+          if (has_L && has_R) bound2 = 2 * Es / T * (xa - Lft) * (Rgt - xa) / (Rgt - Lft);
+          else if (has_L) bound2 = 2 * Es / T * (xa - Lft);
+          else if (has_R) bound2 = 2 * Es / T * (Rgt - xa);
+          if (h > 0) bound2 = std::min(bound2, Es / std::sqrt(T * scene.string.support_stiffness));
+          if (s.u0 * s.u0 > bound2 * (1 + 1e-9)) complete = true;
+        }
+      }
+      if (t_next >= t_max) complete = true;
+    }
+    if (!finished && first_done && plan.first_contact_only) finished = true;
+    if (!finished && first_done && (complete || !bounded) && (!snapshots || snapshots_done()) &&
+        pending == Pending::none && !contact)
+      finished = true;
+    if (!finished && complete && !contact && (!snapshots || snapshots_done())) finished = true;
+    if (!finished && closed && (!snapshots || snapshots_done())) finished = true;
+    if (finished) break;
   }
   check_balance(s);
-
-  if (end_mid >= 0) {
-    const double t_star = force_zero(hist, end_mid);
-    if (t_star <= t_max) {
-      out.ended = true;
-      out.end = hist.at(t_star);
-    }
-  }
-  if (!out.ended) out.end = hist.at(t_max);
+  (void)first_t;
+  out.event_class = first_class;
+  out.contacts_complete = bounded && complete;
+  if (!first_done) { out.ended = false; out.end = hist.at(t_max); }
   out.end.l += x0;
-  if (record_trace) finish_trace(out.trace, scene, out.end, out.ended);
+  if (plan.record_trace) finish_trace(out.trace, scene, out.end, out.ended);
   require_finite(out.end, "moc");
   return out;
 }
 
 }  // namespace
 
-MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots) {
-  MocRun run = grid_run(scene, dt, record_trace, nullptr);
-  if (want_snapshots && !scene.output.snapshot_times.empty()) {
-    SnapshotPlan plan;
-    plan.free_after = run.ended ? run.end.t : std::numeric_limits<double>::infinity();
-    plan.times = scene.output.snapshot_times;
-    plan.points = scene.output.snapshot_points;
-    run.snapshots = grid_run(scene, dt, false, &plan).snapshots;
+MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots,
+               bool first_contact_only) {
+  RunPlan plan;
+  plan.record_trace = record_trace;
+  plan.first_contact_only = first_contact_only;
+  if (want_snapshots) {
+    plan.snapshot_times = scene.output.snapshot_times;
+    plan.snapshot_points = scene.output.snapshot_points;
   }
-  return run;
+  return grid_run(scene, dt, plan);
 }
 
 Support MocSolver::supports(const Scene& scene) const {
-  if (!scene.string.infinite())
-    return Support::no("moc: bounded strings (left_end/right_end) are not supported yet");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   return Support::yes();
 }
+
+namespace {
+
+// The time step for n steps per μ. With an end, Δt divides the round trip 2d/a to it, so
+// that a point at rest sees the reflections arrive on grid nodes (exactly so for a central
+// impact, where both ends align).
+double step_for(const Scene& scene, double mu, int n) {
+  const double dt = mu / n;
+  const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
+  double c = std::numeric_limits<double>::infinity();
+  if (scene.string.right_end) c = std::min(c, 2 * (*scene.string.right_end - x0) / a);
+  if (scene.string.left_end) c = std::min(c, 2 * (x0 - *scene.string.left_end) / a);
+  if (!std::isfinite(c)) return dt;
+  return c / std::ceil(c / dt - 1e-9);
+}
+
+}  // namespace
 
 Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
@@ -412,15 +873,16 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   o.solver = std::string(name);
   o.cost.path = "fitted-grid";
   auto level_run = [](const MocRun& r, double dt) {
-    return LevelRun{r.ended, r.end, r.cells, r.end.t / dt};
+    return LevelRun{r.ended, r.end, r.cells, r.end.t / dt, r.event_class};
   };
+  const bool bounded = !scene.string.infinite();
 
   MocRun fin;  // the finest run: its diagnostics, trace and snapshots are reported
   if (opt.resolution) {
     // Raw knob: N steps per μ, no extrapolation; the error estimated from N/2.
     const int N = *opt.resolution;
-    const double dt = mu / N;
-    const MocRun coarse = moc_run(scene, 2 * dt);
+    const double dt = step_for(scene, mu, N);
+    const MocRun coarse = moc_run(scene, 2 * dt, false, false, true);
     fin = moc_run(scene, dt, opt.record_trace, opt.record_trace);
     o.accuracy.error_estimate =
         step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
@@ -437,6 +899,15 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                                        beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
     set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+    // With an end, resolve the distance to it: at least 8 steps on the way there.
+    {
+      const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
+      double d = std::numeric_limits<double>::infinity();
+      if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
+      if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
+      if (std::isfinite(d))
+        set.n_start = std::max(set.n_start, static_cast<int>(std::ceil(8 * mu * a / d)));
+    }
     set.tol = opt.effective_tol();
     set.mu = mu;
     set.V0 = V0;
@@ -449,16 +920,26 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     set.short_table_factor = 3;
     set.max_work = 1e10;
     set.progress = opt.progress;
+    int n_fin = 0;
     const LevelSummary sum = extrapolate_levels(set, [&](int n) {
-      fin = moc_run(scene, mu / n);
-      return level_run(fin, mu / n);
+      const double dt = step_for(scene, mu, n);
+      fin = moc_run(scene, dt, false, false, true);
+      n_fin = n;
+      return level_run(fin, dt);
     });
     long long work = sum.work;
-    if (opt.record_trace) {
-      MocRun tr = moc_run(scene, mu / sum.n, true, true);
+    // The levels follow the first contact only; the later contacts, the trace and the
+    // snapshots come from one more run at the best level's step.
+    if (opt.record_trace || (bounded && !opt.first_contact_only) || sum.n != n_fin) {
+      MocRun tr = moc_run(scene, step_for(scene, mu, sum.n), opt.record_trace, opt.record_trace,
+                          opt.first_contact_only);
       work += tr.cells;
       fin.trace = std::move(tr.trace);
       fin.snapshots = std::move(tr.snapshots);
+      fin.contacts = std::move(tr.contacts);
+      fin.contacts_complete = tr.contacts_complete;
+      fin.energy_drift = tr.energy_drift;
+      fin.wave_momentum_drift = tr.wave_momentum_drift;
     }
     o.contact = summarize(scene, sum.best, sum.ended);
     o.accuracy.error_estimate = sum.error;
@@ -466,6 +947,17 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     o.cost.resolution = sum.n;
     o.cost.work = work;
     o.cost.levels = sum.levels;
+  }
+  // Later contacts are the finest run's (not extrapolated); the first is the summary's.
+  if (bounded && !fin.contacts.empty()) {
+    o.contacts = fin.contacts;
+    ContactRecord& first = o.contacts.front();
+    first.end = o.contact.duration;
+    first.ended = o.contact.ended;
+    first.normal_velocity = o.contact.normal_velocity;
+    first.tangential_velocity = o.contact.tangential_velocity;
+    first.restitution = o.contact.restitution;
+    o.contacts_complete = fin.contacts_complete;
   }
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;

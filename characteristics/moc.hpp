@@ -50,9 +50,43 @@
 //   fails to converge (never NaN).
 //
 // SUPPORTED SCENES
-//   Infinite string, any h ≥ 0, any impact angle with |v2| < a. Bounded strings: not yet
-//   (refused with the reason).
+//   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
+//   with |v2| < a, any impact position between the ends.
 //
+// FIXED ENDS
+//   The grid covers only the light cone, cut at the ends: a bounded string costs what an
+//   infinite one does until a reflection reaches the point. The end x = d is the line
+//   α − β = 2d/a; the first node inside it on each new row comes from the boundary cell
+//   whose outer corner lies on the end (u = 0) and whose old corner is interpolated along
+//   the previous row (one-sided Lagrange, 6 points including the end, never across a kink).
+//   Kinks — lines carrying a jump in u_x, u_xx or u_xxx: the fronts, their reflections at
+//   the ends, and what the point reflects or emits (at a separation, at a new contact) —
+//   are tracked, and the step is shortened to land on each one as it reaches the point, so
+//   they stay on grid lines. Δt divides 2d/a: for a point at rest (central impact) every
+//   reflection arrives on a regular node and the error keeps its smooth expansion (measured
+//   against the exact method of steps: 1e-12 at --tol 1e-9). When the point slides
+//   (off-centre or skew impacts), the landing steps make the error depend on Δt less
+//   smoothly: order 2 holds, Richardson gains less (measured: the estimate falls ≈ 6× per
+//   level instead of ≥ 16×).
+//   A force that falls to zero in the half step before a front arrives is caught by
+//   extrapolating the force up to the front; a front that drives the force below zero ends
+//   the contact at its arrival.
+//
+// REPEATED CONTACTS (bounded and semi-infinite strings)
+//   After the first separation the point flies freely (the grid goes on along its path); a
+//   new contact starts where the string catches up with it (the gap is interpolated from
+//   the last nodes and the step redone to land on the crossing); the end of each contact is
+//   located as the first one is, by rewinding to the node before the zero of the force and
+//   landing on it. The run stops at t_max or when no further contact is possible: the point
+//   moves away above the largest displacement the string's energy allows there,
+//   u(x)² ≤ (2E_s/T)(x − x_L)(x_R − x)/(x_R − x_L) (and ≤ E_s/√(Tk) with a support), or it
+//   has left the span. The Richardson levels follow the first contact only; the later
+//   contacts come from one more run at the best level's step (order 2, not extrapolated:
+//   measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1). On an infinite
+//   string only the first contact is simulated.
+//   Energy (string on the null staircase cut at the ends, plus point) is checked all along;
+//   the wave momentum only until a reflection reaches the staircase.
+
 // RESOLUTION
 //   --resolution N: N time steps per μ = m/(2ρa), no extrapolation; the error estimate
 //   comes from a second run at N/2 (order 2 assumed).
@@ -78,13 +112,17 @@ struct MocRun {
   PointState end;          // state at the contact end (interpolated) or at t_max
   double energy_drift = 0, wave_momentum_drift = 0;
   long long cells = 0;     // grid-cell updates
+  int event_class = 0;     // breaks (wave fronts reaching the point) before the first end
+  std::vector<ContactRecord> contacts;  // every contact simulated
+  bool contacts_complete = false;       // bounded string: no further contact, or t_max
   Trace trace;             // filled if asked
   std::vector<Snapshot> snapshots;
 };
 
 // Run the fitted-grid scheme with time step dt. Throws SolverError if it cannot.
+// first_contact_only: stop at the end of the first contact even on a bounded string.
 MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
-               bool want_snapshots = false);
+               bool want_snapshots = false, bool first_contact_only = false);
 
 struct MocSolver {
   static constexpr std::string_view name = "moc";

@@ -50,6 +50,9 @@ struct LevelRun {
   PointState end;
   long long work = 0;
   double steps = 0;  // time steps of the run (for the rounding floor)
+  // Which piece of the solution the end fell in (e.g. how many reflected waves reached the
+  // point before it). Levels that disagree cannot be extrapolated together.
+  int event_class = 0;
 };
 
 struct LevelSettings {
@@ -81,16 +84,19 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   Extrapolation<5> table(set.exponents);
   LevelSummary out;
   bool have_prev = false, prev_ended = false;
+  int prev_class = 0;
   int n = set.n_start, stalled = 0;
   for (int level = 0; level < set.max_levels; ++level) {
     const LevelRun r = run_at(n);
     out.work += r.work;
-    if (have_prev && r.ended != prev_ended) {
-      table.clear();  // the event structure changed (an end near t_max): restart the table
+    if (have_prev && (r.ended != prev_ended || r.event_class != prev_class)) {
+      // The event structure changed (an end near t_max, or near a wave's arrival): restart.
+      table.clear();
       out.error = std::numeric_limits<double>::infinity();
     }
     have_prev = true;
     prev_ended = r.ended;
+    prev_class = r.event_class;
     table.add(1.0 / n, summary_vector(r.end));
     const double floor = set.rounding_per_step * r.steps;
     double err = std::numeric_limits<double>::infinity();

@@ -25,6 +25,7 @@ struct SolverOptions {
   std::optional<int> resolution;     // raw knob; when set, `tol` is ignored
   bool record_trace = false;         // keep the time series (costs memory)
   bool progress = false;             // report progress on stderr for long runs
+  bool first_contact_only = false;   // stop at the first separation (bounded strings)
   static constexpr double default_tol = 1e-6;
   double effective_tol() const { return tol.value_or(default_tol); }
 };

@@ -293,10 +293,11 @@ TEST(MocSnapshots, AfterSeparationTheStringCarriesTheEnergyThePointLost) {
 
 // ---- it says so when it cannot --------------------------------------------------------
 
-TEST(MocSupport, RefusesBoundedStringsWithAReason) {
+TEST(MocSupport, RefusesSlidingAtTheWaveSpeedWithAReason) {
   si::Scene s = canonical(1, 45);
-  s.string.right_end = 1.0;
+  s.impactor.form = si::VelocityForm::Components;
+  s.impactor.tangential_speed = s.string.wave_speed();
   const auto sup = MocSolver{}.supports(s);
   EXPECT_FALSE(sup.ok);
-  EXPECT_NE(sup.reason.find("bounded"), std::string::npos);
+  EXPECT_NE(sup.reason.find("wave speed"), std::string::npos);
 }

@@ -1,0 +1,161 @@
+// Tests of the characteristic solver on strings with fixed ends (issue 5): the second
+// paper's central impact against the exact method of steps, the energy balance across
+// repeated contacts, one-sided (semi-infinite) strings and general scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "characteristics/moc.hpp"
+#include "validation/analytic.hpp"
+
+namespace si = stringimpact;
+using si::characteristics::moc_run;
+using si::characteristics::MocSolver;
+
+namespace {
+
+// Seed 001's canonical scene: ρ = T = 1 (c = 1), ends at ±1 (L = 1), mass 2β, V = 1, so
+// t = τ and u0'/V is the paper's K.
+si::Scene bounded(double beta, double t_max = 100) {
+  si::Scene s = si::canonical_scene(0, 0, t_max);
+  s.impactor.mass = 2 * beta;
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  return s;
+}
+
+si::Outcome solve(const si::Scene& s, double tol) {
+  si::SolverOptions o;
+  o.tol = tol;
+  return MocSolver{}.solve(s, o);
+}
+
+}  // namespace
+
+class MocBoundedCentral : public ::testing::TestWithParam<double> {};
+
+TEST_P(MocBoundedCentral, MatchesTheMethodOfSteps) {
+  const double beta = GetParam();
+  const auto ref = si::validation::bounded_central_end(beta);
+  const auto o = solve(bounded(beta), 1e-9);
+  ASSERT_TRUE(o.contact.ended);
+  std::printf("beta %-4g tau3 moc %.12f exact %.12f | K moc %.12f exact %.12f | est %.1e\n", beta,
+              o.contact.duration, ref.tau3, o.contact.normal_velocity, ref.K,
+              o.accuracy.error_estimate);
+  EXPECT_NEAR(o.contact.duration, ref.tau3, 1e-7);
+  EXPECT_NEAR(o.contact.normal_velocity, ref.K, 1e-7);
+  // The estimate is honest.
+  const double err = std::abs(o.contact.duration - ref.tau3) / ref.tau3;
+  EXPECT_GE(std::max(o.accuracy.error_estimate, 1e-12), 0.5 * err);
+}
+INSTANTIATE_TEST_SUITE_P(Betas, MocBoundedCentral, ::testing::Values(0.5, 1.0, 2.0, 5.0, 10.0));
+
+// Just past the first critical ratio β1 the contact survives the wave that returns at
+// τ = 4 and lasts to ≈ 4.58; just below it ends at ≈ 4. moc sees the same jump.
+TEST(MocBoundedCentral, JumpsAtTheFirstCriticalRatio) {
+  const double beta1 = 1.728332188762;
+  const auto below = solve(bounded(beta1 - 1e-4), 1e-9);
+  const auto above = solve(bounded(beta1 + 1e-4), 1e-9);
+  const auto ref_below = si::validation::bounded_central_end(beta1 - 1e-4);
+  const auto ref_above = si::validation::bounded_central_end(beta1 + 1e-4);
+  std::printf("beta1 -/+ 1e-4: tau3 moc %.10f / %.10f, exact %.10f / %.10f\n",
+              below.contact.duration, above.contact.duration, ref_below.tau3, ref_above.tau3);
+  EXPECT_LT(below.contact.duration, 4.0 + 1e-9);
+  EXPECT_GT(above.contact.duration, 4.5);
+  EXPECT_NEAR(below.contact.duration, ref_below.tau3, 1e-7);
+  EXPECT_NEAR(above.contact.duration, ref_above.tau3, 1e-7);
+}
+
+// After separation the point flies, the string rings and catches it again (β = 1: a
+// second contact at τ ≈ 4.249). Energy is conserved through every contact and flight, to
+// the scheme's order: the drift falls by ≥ 4 per halving of Δt.
+TEST(MocBoundedRepeated, EnergyConservedAcrossContactsAndSeparations) {
+  const si::Scene s = bounded(1.0, 100);
+  double prev_drift = 0;
+  std::vector<si::ContactRecord> prev;
+  for (double dt : {1.0 / 256, 1.0 / 512, 1.0 / 1024}) {
+    const auto r = moc_run(s, dt, true, false);
+    ASSERT_GE(r.contacts.size(), 2u);
+    EXPECT_TRUE(r.contacts_complete);
+    // Total energy along the trace, including the instants of every event.
+    const double E0 = 0.5 * s.impactor.mass * 1.0;
+    double worst = 0;
+    for (std::size_t i = 0; i < r.trace.t.size(); ++i)
+      worst = std::max(worst, std::abs(r.trace.string_energy[i] + r.trace.point_energy[i] - E0) / E0);
+    std::printf("dt 1/%-5.0f contacts %zu: [%.9f, %.9f] [%.9f, %.9f] energy drift %.2e (trace %.2e)\n",
+                1 / dt, r.contacts.size(), r.contacts[0].start, r.contacts[0].end,
+                r.contacts[1].start, r.contacts[1].end, r.energy_drift, worst);
+    EXPECT_LT(r.energy_drift, 1e-6);
+    EXPECT_LT(worst, 1e-6);
+    if (prev_drift > 0) {
+      EXPECT_LT(r.energy_drift, prev_drift / 4);
+    }
+    // Each contact converges (order 2: differences shrink by ≈ 4).
+    if (!prev.empty()) {
+      EXPECT_NEAR(r.contacts[1].start, prev[1].start, 3e-5 * 256 * 256 * dt * dt * 4);
+      EXPECT_NEAR(r.contacts[1].end, prev[1].end, 3e-5 * 256 * 256 * dt * dt * 4);
+    }
+    // Between contacts the point flies freely: the string energy then equals what the
+    // point has lost; the point leaves each contact moving away.
+    for (const auto& c : r.contacts) {
+      EXPECT_GT(c.end, c.start);
+      if (c.ended) {
+        EXPECT_GT(c.normal_velocity, 0);
+      }
+    }
+    for (std::size_t k = 1; k < r.contacts.size(); ++k)
+      EXPECT_GT(r.contacts[k].start, r.contacts[k - 1].end);
+    prev_drift = r.energy_drift;
+    prev = r.contacts;
+  }
+}
+
+// A semi-infinite string is simulated as infinite until the reflection reaches the point:
+// if the contact ends before it can, the result is the infinite string's, bit for bit up
+// to rounding, and the grid never grows past the end.
+TEST(MocBoundedSemiInfinite, InfiniteUntilTheReflectionReturns) {
+  si::Scene inf = si::canonical_scene(2, 30, 100);  // t* ≈ 2.64 on the infinite string
+  si::Scene semi = inf;
+  semi.string.right_end = 2.0;  // the reflection is back at the point at t ≈ 4
+  const double dt = 1.0 / 256;
+  const auto a = moc_run(inf, dt, false, false, true), b = moc_run(semi, dt, false, false, true);
+  ASSERT_TRUE(a.ended);
+  ASSERT_LT(a.end.t, 3.5);
+  EXPECT_NEAR(b.end.t, a.end.t, 1e-13);
+  EXPECT_NEAR(b.end.v, a.end.v, 1e-13);
+  EXPECT_NEAR(b.end.w, a.end.w, 1e-13);
+  // Where the end does matter (it is closer), the answer changes and still converges.
+  semi.string.right_end = 0.3;
+  const auto c1 = solve(semi, 1e-6);
+  std::printf("semi-infinite, end at 0.3: tau* %.10f (infinite %.10f), est %.1e, energy drift %.1e\n",
+              c1.contact.duration, a.end.t, c1.accuracy.error_estimate, c1.diagnostics.energy_drift);
+  EXPECT_GT(std::abs(c1.contact.duration - a.end.t), 1e-3);
+  EXPECT_LT(c1.accuracy.error_estimate, 1e-5);
+  EXPECT_LT(c1.diagnostics.energy_drift, 1e-5);
+}
+
+// Off-centre skew impact on a supported string with both ends: no exact solution, but the
+// energy balance holds, and the contact summary converges as Δt is halved.
+TEST(MocBoundedGeneral, OffCentreSkewWithSupportConvergesAndConservesEnergy) {
+  si::Scene s = si::canonical_scene(1, 30, 100);
+  s.string.left_end = -0.8;
+  s.string.right_end = 1.3;
+  s.impactor.position = 0.1;
+  double prev_t = 0, prev_diff = 0;
+  for (double dt : {1.0 / 128, 1.0 / 256, 1.0 / 512}) {
+    const auto r = moc_run(s, dt, false, false, true);
+    ASSERT_TRUE(r.ended);
+    std::printf("dt 1/%-4.0f t* %.10f u0' %.10f l' %.10f energy drift %.2e\n", 1 / dt, r.end.t,
+                r.end.v, r.end.w, r.energy_drift);
+    EXPECT_LT(r.energy_drift, 1e-4);
+    if (prev_t > 0) {
+      const double diff = std::abs(r.end.t - prev_t);
+      if (prev_diff > 0) {
+        EXPECT_LT(diff, prev_diff / 3) << "not converging at order 2";
+      }
+      prev_diff = diff;
+    }
+    prev_t = r.end.t;
+  }
+}
