@@ -921,23 +921,91 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     set.max_work = 1e10;
     set.progress = opt.progress;
     int n_fin = 0;
+    // On a bounded string every level follows all the contacts, so that the later ones are
+    // extrapolated too; the stopping rule looks at the first.
+    const bool all = bounded && !opt.first_contact_only;
+    std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
     const LevelSummary sum = extrapolate_levels(set, [&](int n) {
       const double dt = step_for(scene, mu, n);
-      fin = moc_run(scene, dt, false, false, true);
+      fin = moc_run(scene, dt, false, false, !all);
       n_fin = n;
+      if (all) per_level.emplace_back(n, fin.contacts);
       return level_run(fin, dt);
     });
     long long work = sum.work;
-    // The levels follow the first contact only; the later contacts, the trace and the
-    // snapshots come from one more run at the best level's step.
-    if (opt.record_trace || (bounded && !opt.first_contact_only) || sum.n != n_fin) {
+    // The later contacts: extrapolated over the finest levels that agree on the sequence
+    // of contacts; more levels are added while their estimate exceeds the tolerance.
+    auto later = [&](int n_best) {
+      std::vector<const std::vector<ContactRecord>*> use;
+      const std::vector<ContactRecord>* ref = nullptr;
+      std::vector<int> ns;
+      for (auto it = per_level.rbegin(); it != per_level.rend(); ++it) {
+        if (it->first > n_best) continue;
+        if (!ref) ref = &it->second;
+        const auto& c = it->second;
+        bool same = c.size() == ref->size();
+        for (std::size_t k = 0; same && k < c.size(); ++k) same = c[k].ended == (*ref)[k].ended;
+        if (!same || use.size() == 6) break;
+        use.push_back(&c);
+        ns.push_back(it->first);
+      }
+      double worst = 0;
+      if (!ref) return worst;
+      fin.contacts = *ref;
+      for (std::size_t k = 1; k < ref->size(); ++k) {
+        ContactRecord& c = fin.contacts[k];
+        if (use.size() < 2) {
+          c.error_estimate = std::numeric_limits<double>::infinity();
+          worst = c.error_estimate;
+          continue;
+        }
+        Extrapolation<4> tab(set.exponents);
+        for (std::size_t q = use.size(); q-- > 0;) {
+          const ContactRecord& r = (*use[q])[k];
+          tab.add(1.0 / ns[q], {r.start, r.end, r.normal_velocity, r.tangential_velocity});
+        }
+        const auto bst = tab.best(), e = tab.error();
+        c.start = bst[0]; c.end = bst[1]; c.normal_velocity = bst[2]; c.tangential_velocity = bst[3];
+        c.restitution = (bst[2] * bst[2] + bst[3] * bst[3]) / (V0 * V0);
+        const double ts = std::max(c.end, mu * 1e-3);
+        c.error_estimate = std::max({e[0] / ts, e[1] / ts, e[2] / V0, e[3] / V0}) *
+                           (use.size() <= 3 ? set.short_table_factor : 1.0);
+        worst = std::max(worst, c.error_estimate);
+      }
+      return worst;
+    };
+    if (all) {
+      int n = n_fin, best_n = n_fin;
+      double worst = later(n_fin);
+      for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
+        if (static_cast<double>(fin.cells) * 4 > set.max_work) break;
+        n *= 2;
+        const MocRun r = moc_run(scene, step_for(scene, mu, n), false, false, false);
+        work += r.cells;
+        per_level.emplace_back(n, r.contacts);
+        fin.cells = r.cells;
+        const double w = later(n);
+        if (w > worst) break;  // no longer improving
+        worst = w;
+        best_n = n;
+        fin.energy_drift = r.energy_drift;
+        fin.wave_momentum_drift = r.wave_momentum_drift;
+        fin.contacts_complete = r.contacts_complete;
+      }
+      later(best_n);
+    }
+    // The trace and the snapshots (and the diagnostics, if the best level was not the
+    // last) come from one more run at the best level's step.
+    if (opt.record_trace || sum.n != n_fin) {
+      const auto keep_contacts = fin.contacts;
+      const bool keep_complete = fin.contacts_complete;
       MocRun tr = moc_run(scene, step_for(scene, mu, sum.n), opt.record_trace, opt.record_trace,
                           opt.first_contact_only);
       work += tr.cells;
       fin.trace = std::move(tr.trace);
       fin.snapshots = std::move(tr.snapshots);
-      fin.contacts = std::move(tr.contacts);
-      fin.contacts_complete = tr.contacts_complete;
+      fin.contacts = all ? keep_contacts : std::move(tr.contacts);
+      fin.contacts_complete = all ? keep_complete : tr.contacts_complete;
       fin.energy_drift = tr.energy_drift;
       fin.wave_momentum_drift = tr.wave_momentum_drift;
     }
@@ -948,7 +1016,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     o.cost.work = work;
     o.cost.levels = sum.levels;
   }
-  // Later contacts are the finest run's (not extrapolated); the first is the summary's.
+  // The first contact is the summary's.
   if (bounded && !fin.contacts.empty()) {
     o.contacts = fin.contacts;
     ContactRecord& first = o.contacts.front();
@@ -957,6 +1025,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     first.normal_velocity = o.contact.normal_velocity;
     first.tangential_velocity = o.contact.tangential_velocity;
     first.restitution = o.contact.restitution;
+    first.error_estimate = o.accuracy.error_estimate;
     o.contacts_complete = fin.contacts_complete;
   }
   o.diagnostics.energy_drift = fin.energy_drift;

@@ -214,13 +214,15 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
     list.push_back({{"start", 0.0}, {"end", c.duration}, {"ended", c.ended},
                     {"normal_velocity", c.normal_velocity},
                     {"tangential_velocity", c.tangential_velocity},
-                    {"restitution", c.restitution}});
+                    {"restitution", c.restitution},
+                    {"error_estimate", o.accuracy.error_estimate}});
   } else {
     for (const ContactRecord& r : o.contacts)
       list.push_back({{"start", r.start}, {"end", r.end}, {"ended", r.ended},
                       {"normal_velocity", r.normal_velocity},
                       {"tangential_velocity", r.tangential_velocity},
-                      {"restitution", r.restitution}});
+                      {"restitution", r.restitution},
+                      {"error_estimate", std::isfinite(r.error_estimate) ? r.error_estimate : -1.0}});
   }
   j["contacts"] = std::move(list);
   j["contacts_complete"] = o.contacts_complete;

@@ -59,6 +59,7 @@ struct ContactRecord {
   double normal_velocity = 0;       // u0' at the end
   double tangential_velocity = 0;   // l' at the end
   double restitution = 0;           // (l'² + u0'²)/(v1² + v2²) at the end
+  double error_estimate = 0;        // relative, as Accuracy::error_estimate (0: not estimated)
 };
 
 struct Accuracy {
