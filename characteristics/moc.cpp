@@ -850,15 +850,17 @@ namespace {
 
 // The time step for n steps per μ. With an end, Δt divides the round trip 2d/a to it, so
 // that a point at rest sees the reflections arrive on grid nodes (exactly so for a central
-// impact, where both ends align).
-double step_for(const Scene& scene, double mu, int n) {
+// impact, where both ends align). The division count is fixed at the base resolution
+// n_base and doubles with n = n_base·2^k, so the levels' steps halve exactly.
+double step_for(const Scene& scene, double mu, int n, int n_base) {
   const double dt = mu / n;
   const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
   double c = std::numeric_limits<double>::infinity();
   if (scene.string.right_end) c = std::min(c, 2 * (*scene.string.right_end - x0) / a);
   if (scene.string.left_end) c = std::min(c, 2 * (x0 - *scene.string.left_end) / a);
   if (!std::isfinite(c)) return dt;
-  return c / std::ceil(c / dt - 1e-9);
+  const double k0 = std::ceil(c * n_base / mu - 1e-9);
+  return c / (k0 * (static_cast<double>(n) / n_base));
 }
 
 }  // namespace
@@ -881,7 +883,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   if (opt.resolution) {
     // Raw knob: N steps per μ, no extrapolation; the error estimated from N/2.
     const int N = *opt.resolution;
-    const double dt = step_for(scene, mu, N);
+    const double dt = step_for(scene, mu, N, N);
     const MocRun coarse = moc_run(scene, 2 * dt, false, false, true);
     fin = moc_run(scene, dt, opt.record_trace, opt.record_trace);
     o.accuracy.error_estimate =
@@ -926,7 +928,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     const bool all = bounded && !opt.first_contact_only;
     std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
     const LevelSummary sum = extrapolate_levels(set, [&](int n) {
-      const double dt = step_for(scene, mu, n);
+      const double dt = step_for(scene, mu, n, set.n_start);
       fin = moc_run(scene, dt, false, false, !all);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
@@ -980,7 +982,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
       for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
         if (static_cast<double>(fin.cells) * 4 > set.max_work) break;
         n *= 2;
-        const MocRun r = moc_run(scene, step_for(scene, mu, n), false, false, false);
+        const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false);
         work += r.cells;
         per_level.emplace_back(n, r.contacts);
         fin.cells = r.cells;
@@ -999,7 +1001,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     if (opt.record_trace || sum.n != n_fin) {
       const auto keep_contacts = fin.contacts;
       const bool keep_complete = fin.contacts_complete;
-      MocRun tr = moc_run(scene, step_for(scene, mu, sum.n), opt.record_trace, opt.record_trace,
+      MocRun tr = moc_run(scene, step_for(scene, mu, sum.n, set.n_start), opt.record_trace, opt.record_trace,
                           opt.first_contact_only);
       work += tr.cells;
       fin.trace = std::move(tr.trace);
