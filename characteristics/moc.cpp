@@ -156,9 +156,32 @@ double force_zero(const History& h, int k) {
   return falling_root(F2, tb, hi_t, f2b, f2hi);
 }
 
+// The end decided at the front arriving at node k: the zero of the force of the piece
+// before it, near the front. It may lie a little past the front when this run's force is
+// still positive there but the extrapolated one is not (the decision is MocSolver's).
+double front_zero(const History& h, int k) {
+  const auto [lo, hi] = h.piece(k - 1);
+  const int n = std::max(1, hi - 1 - lo);
+  const int w0 = std::min(kInterp, n);
+  const int s = lo + window_start(k - 1 - lo, w0, n);
+  auto F = [&](double x) { return lagrange(&h.tf[s], &h.f[s], w0, x); };
+  const double tb = h.t[k], t0 = h.tf[k - 1], span = tb - t0;
+  const double fb = F(tb);
+  if (fb <= 0) {
+    const double f0 = F(t0);
+    return f0 > 0 ? falling_root(F, t0, tb, f0, fb) : t0;
+  }
+  const double t1 = tb + 4 * span, f1 = F(t1);
+  if (f1 < 0) return falling_root(F, tb, t1, fb, f1);
+  return tb;
+}
+
 struct RunPlan {
   bool record_trace = false;
   bool first_contact_only = false;
+  // Per front reaching the point during the first contact (in order): −1 decide from this
+  // run's force, 0 the contact goes on, 1 it ends as the front arrives (see MocSolver::solve).
+  std::vector<int> decide;
   std::vector<double> snapshot_times;
   int snapshot_points = 201;
 };
@@ -278,6 +301,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   double w_dot_prev = 0;
   bool contact = true, armed = false;
   int end_mid = -1, contact_first_step = 0;
+  int end_at_front = -1;       // the end was decided at the front arriving at this node
   long long lattice = 1;       // the next regular node is t = lattice · dt
   double forced_t = -1;        // land on this time (an event found after the fact)
   enum class Pending { none, separation, recontact } pending = Pending::none;
@@ -620,7 +644,17 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         const int ns = std::max(1, hi - 1 - lo);
         const int w0 = std::min(kInterp, ns);
         const int s0 = lo + window_start(kb - 1 - lo, w0, ns);
-        if (lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]) <= 0) end_mid = kb;
+        const double f_left = lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]);
+        bool ends = f_left <= 0;
+        if (!first_done) {
+          const std::size_t ord = out.fronts.size();
+          if (ord < plan.decide.size() && plan.decide[ord] >= 0) ends = plan.decide[ord] == 1;
+          out.fronts.push_back({hist.t[node], f_left, ends});
+        }
+        if (ends) {
+          end_mid = kb;
+          end_at_front = kb;
+        }
       }
     }
 
@@ -693,6 +727,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         s.u0 = u_str;  // the point meets the string
         hist.u0.back() = u_str;
         end_mid = -1;
+        end_at_front = -1;
         contact_first_step = static_cast<int>(node);
         w_dot_prev = 0;
         add_out_a(alpha[node], 1);
@@ -708,11 +743,12 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     if (contact && pending == Pending::none && !closed) {
       if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
       if (end_mid >= 0 && k >= end_mid + kInterp / 2) {
-        const double t_star = force_zero(hist, end_mid);
+        const double t_star = end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
         if (t_star <= t_max) {
           // Interpolate within the piece the end lies in (left of a break at the end).
           const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t_star - eps);
-          const int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+          int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+          if (end_at_front == end_mid) c = std::min(c, end_mid - 1);  // the piece before the front
           const auto [lo, hi] = hist.piece(c);
           const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
           current.end = t_star;
@@ -727,7 +763,11 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
             out.end = e;
             first_t = t_star;
             first_class = 0;
-            for (std::size_t b : hist.breaks) if (hist.t[b] < t_star - eps) ++first_class;
+            for (std::size_t b : hist.breaks) {
+              const bool before = end_at_front == end_mid ? static_cast<int>(b) < end_mid
+                                                          : hist.t[b] < t_star - eps;
+              if (before) ++first_class;
+            }
           }
           if (!go_on) {
             finished = true;
@@ -829,8 +869,9 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
 }  // namespace
 
 MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots,
-               bool first_contact_only) {
+               bool first_contact_only, const std::vector<int>& decide) {
   RunPlan plan;
+  plan.decide = decide;
   plan.record_trace = record_trace;
   plan.first_contact_only = first_contact_only;
   if (want_snapshots) {
@@ -927,13 +968,53 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     // extrapolated too; the stopping rule looks at the first.
     const bool all = bounded && !opt.first_contact_only;
     std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
-    const LevelSummary sum = extrapolate_levels(set, [&](int n) {
-      const double dt = step_for(scene, mu, n, set.n_start);
-      fin = moc_run(scene, dt, false, false, !all);
-      n_fin = n;
-      if (all) per_level.emplace_back(n, fin.contacts);
-      return level_run(fin, dt);
-    });
+    std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
+    // Near a critical mass ratio the force just before a reflection arrives is close to
+    // zero, and each level decides from its own force whether the contact ends there. The
+    // decision is made instead from the force extrapolated over the levels, and the levels
+    // are run again with it imposed, so that they all follow the same branch.
+    std::vector<int> decide;
+    LevelSummary sum;
+    long long work_all = 0;
+    for (int pass = 0; pass < 4; ++pass) {
+      per_level.clear();
+      fronts.clear();
+      sum = extrapolate_levels(set, [&](int n) {
+        const double dt = step_for(scene, mu, n, set.n_start);
+        fin = moc_run(scene, dt, false, false, !all, decide);
+        n_fin = n;
+        if (all) per_level.emplace_back(n, fin.contacts);
+        fronts.emplace_back(n, fin.fronts);
+        return level_run(fin, dt);
+      });
+      work_all += sum.work;
+      if (!bounded) break;
+      const std::vector<FrontArrival>* best = nullptr;
+      for (const auto& [n, f] : fronts)
+        if (n == sum.n) best = &f;
+      if (!best) break;
+      int target = -1, actual = -1;
+      for (std::size_t i = 0; i < best->size(); ++i) {
+        if ((*best)[i].ended && actual < 0) actual = static_cast<int>(i);
+        Extrapolation<1> tab(set.exponents);
+        for (const auto& [n, f] : fronts)
+          if (n <= sum.n && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
+            tab.add(1.0 / n, {f[i].force_before});
+        const double F = tab.size() >= 2 ? tab.best()[0] : (*best)[i].force_before;
+        if (F <= 0 && target < 0) target = static_cast<int>(i);
+      }
+      if (target == actual) break;
+      std::vector<int> next;
+      if (target >= 0) {
+        next.assign(target + 1, 0);
+        next[target] = 1;
+      } else {
+        next.assign(actual + 1, 0);
+      }
+      if (next == decide) break;
+      decide = std::move(next);
+    }
+    sum.work = work_all;
     long long work = sum.work;
     // The later contacts: extrapolated over the finest levels that agree on the sequence
     // of contacts; more levels are added while their estimate exceeds the tolerance.
@@ -982,7 +1063,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
       for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
         if (static_cast<double>(fin.cells) * 4 > set.max_work) break;
         n *= 2;
-        const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false);
+        const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
         work += r.cells;
         per_level.emplace_back(n, r.contacts);
         fin.cells = r.cells;
@@ -1002,7 +1083,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
       const auto keep_contacts = fin.contacts;
       const bool keep_complete = fin.contacts_complete;
       MocRun tr = moc_run(scene, step_for(scene, mu, sum.n, set.n_start), opt.record_trace, opt.record_trace,
-                          opt.first_contact_only);
+                          opt.first_contact_only, decide);
       work += tr.cells;
       fin.trace = std::move(tr.trace);
       fin.snapshots = std::move(tr.snapshots);

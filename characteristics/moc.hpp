@@ -106,6 +106,13 @@
 
 namespace stringimpact::characteristics {
 
+// A front (a reflection) reaching the point during the first contact: the force just
+// before it (extrapolated from the piece that ends there) and whether the run ended there.
+struct FrontArrival {
+  double t = 0, force_before = 0;
+  bool ended = false;
+};
+
 // One run on one grid: Δt fixed. The building block the solver extrapolates.
 struct MocRun {
   bool ended = false;
@@ -113,6 +120,7 @@ struct MocRun {
   double energy_drift = 0, wave_momentum_drift = 0;
   long long cells = 0;     // grid-cell updates
   int event_class = 0;     // breaks (wave fronts reaching the point) before the first end
+  std::vector<FrontArrival> fronts;     // during the first contact
   std::vector<ContactRecord> contacts;  // every contact simulated
   bool contacts_complete = false;       // bounded string: no further contact, or t_max
   Trace trace;             // filled if asked
@@ -121,8 +129,11 @@ struct MocRun {
 
 // Run the fitted-grid scheme with time step dt. Throws SolverError if it cannot.
 // first_contact_only: stop at the end of the first contact even on a bounded string.
+// decide: per front reaching the point in the first contact, −1 (or absent) to decide from
+// this run's force whether the contact ends as it arrives, 0 to go on, 1 to end there.
 MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
-               bool want_snapshots = false, bool first_contact_only = false);
+               bool want_snapshots = false, bool first_contact_only = false,
+               const std::vector<int>& decide = {});
 
 struct MocSolver {
   static constexpr std::string_view name = "moc";
