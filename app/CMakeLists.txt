@@ -22,3 +22,17 @@ target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli PROPERTIES LABELS "cli")
+
+# critical / sweep (issue 5): the jump finder and the one-key sweep, as a library so that the
+# tests can call them with any solver.
+add_library(stringimpact_critical critical.cpp sweep.cpp)
+add_library(stringimpact::critical ALIAS stringimpact_critical)
+target_include_directories(stringimpact_critical PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(stringimpact_critical PUBLIC stringimpact::core)
+target_link_libraries(stringimpact PRIVATE stringimpact::critical)
+
+add_executable(critical_tests tests/critical_test.cpp)
+target_link_libraries(critical_tests PRIVATE stringimpact::critical stringimpact::registry
+  GTest::gtest_main)
+gtest_discover_tests(critical_tests PROPERTIES LABELS "critical")
+target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

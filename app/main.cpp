@@ -3,6 +3,11 @@
 //   stringimpact run [SCENE.toml] [--solver NAME] [--set section.key=value]...
 //                    [--tol TOL | --resolution N] [--json] [--output DIR [--force]] [--progress]
 //   stringimpact solvers [SCENE.toml] [--set ...]
+//   stringimpact critical [SCENE.toml] --vary KEY --from A --to B [--solver NAME] [--set ...]
+//                    [--tol TOL] [--xtol XTOL] [--samples N] [--min-jump J] [--json] [--progress]
+//   stringimpact sweep [SCENE.toml] --vary KEY --from A --to B [--points N] [--solver NAME]
+//                    [--set ...] [--tol TOL] [--x-scale S] [--x-label NAME] --output DIR
+//                    [--force] [--progress]
 //   stringimpact --version
 //
 // Exit codes: 0 success; 2 bad input (usage, scene, solver choice, output directory);
@@ -10,8 +15,10 @@
 // or to the output directory; messages go to stderr.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -20,7 +27,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/critical.hpp"
 #include "app/registry.hpp"
+#include "app/sweep.hpp"
 #include "core/report.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
@@ -191,6 +200,218 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
   return exit_ok;
 }
 
+
+// ---- critical and sweep: one scene key varied over [from, to] ----------------------------
+
+struct VaryArgs {
+  std::string scene_path;
+  std::string solver = std::string(si::solver_registry().front().name);
+  std::vector<std::string> sets;
+  std::string key;
+  double from = 0, to = 0;
+  double tol = 0, xtol = 0, min_jump = 0;
+  int samples = si::CriticalOptions{}.samples;
+  int points = si::SweepOptions{}.points;
+  double x_scale = 1;
+  std::string x_label;
+  bool json = false, progress = false, force = false;
+  std::string output;
+  CLI::Option *tol_opt = nullptr, *xtol_opt = nullptr, *min_jump_opt = nullptr;
+};
+
+// A solver failure at one value: exit 3, naming the value.
+struct ValueFailure {
+  std::string what;
+};
+
+// The common checks of critical and sweep (exit 2 on any; nothing solved, nothing written):
+// the options, the scene, the key and the scan values, the solver and its support at every
+// scan value. Returns 0 and fills the outputs, or the exit code.
+int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si::Scene& base,
+                 const si::SolverEntry*& entry, si::SolverOptions& sopt,
+                 si::CriticalOptions& copt) {
+  if (a.tol_opt->count()) {
+    if (!(std::isfinite(a.tol) && a.tol > 0 && a.tol < 1))
+      return fail(exit_input, "--tol must be a finite number in (0, 1), got " + num(a.tol));
+    sopt.tol = a.tol;
+  }
+  copt.noise = sopt.effective_tol();
+  copt.xtol = copt.noise;
+  if (a.xtol_opt && a.xtol_opt->count()) {
+    if (!(std::isfinite(a.xtol) && a.xtol > 0 && a.xtol < 1))
+      return fail(exit_input, "--xtol must be a finite number in (0, 1), got " + num(a.xtol));
+    copt.xtol = a.xtol;
+  }
+  if (a.min_jump_opt && a.min_jump_opt->count()) {
+    if (!(std::isfinite(a.min_jump) && a.min_jump > 0))
+      return fail(exit_input, "--min-jump must be a finite number > 0, got " + num(a.min_jump));
+    copt.min_jump = a.min_jump;
+  }
+  if (a.progress)
+    copt.progress = [](const std::string& msg) { std::cerr << msg << "\n" << std::flush; };
+  try {
+    base = load_scene(a.scene_path, a.sets);
+    if (!a.output.empty()) si::check_output_dir(a.output, a.force);
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  std::vector<double> xs;
+  si::ScanStats st;
+  try {
+    xs = si::scan_values(base, a.key, a.from, a.to, scan_points, &st);
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e) + (e.key() == a.key ? " (" + verb + " --vary " + a.key +
+                                                                   " over [--from, --to])"
+                                                             : ""));
+  }
+  entry = si::find_solver(a.solver);
+  if (!entry)
+    return fail(exit_input, "unknown solver '" + a.solver + "'; available: " +
+                                names_of(all_solvers()));
+  for (double x : xs) {
+    const si::Scene sc = si::with_value(base, a.key, x);
+    if (const si::Support s = ask_support(*entry, sc); !s) {
+      std::vector<const si::SolverEntry*> able;
+      for (const auto* e : all_solvers())
+        if (e != entry && ask_support(*e, sc)) able.push_back(e);
+      std::string msg = "solver '" + entry->name + "' does not support this scene at " + a.key +
+                        " = " + num(x) + ": " + s.reason;
+      msg += able.empty() ? "\n  no other solver supports it either (registered: " +
+                                names_of(all_solvers()) + ")"
+                          : "\n  solvers that do: " + names_of(able) + " (use --solver NAME)";
+      return fail(exit_input, msg);
+    }
+  }
+  if (st.open_from)
+    std::cerr << "stringimpact: note: " << a.key << " = " << num(a.from)
+              << " is not a valid scene; the scan starts half a step inside, at "
+              << num(st.first) << "\n";
+  if (st.open_to)
+    std::cerr << "stringimpact: note: " << a.key << " = " << num(a.to)
+              << " is not a valid scene; the scan ends half a step inside, at "
+              << num(st.last) << "\n";
+  return exit_ok;
+}
+
+// One solve; a contact that has not ended by t_max is a failure too (its "duration" would
+// be t_max, a false plateau).
+si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
+                        const si::SolverOptions& opt, const std::string& key) {
+  const double x = si::value_of(sc, key);
+  try {
+    si::Outcome o = entry.solve(sc, opt);
+    if (!o.contact.ended)
+      throw si::SolverError("the contact had not ended by run.t_max = " + num(sc.run.t_max) +
+                            " (raise it, e.g. --set run.t_max=" + num(4 * sc.run.t_max) + ")");
+    if (!std::isfinite(o.contact.duration))
+      throw si::SolverError("non-finite contact duration");
+    return o;
+  } catch (const si::SolverError& e) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    throw ValueFailure{"solver '" + entry.name + "' failed at " + key + " = " + buf + ": " +
+                       e.what()};
+  }
+}
+
+int critical(const VaryArgs& a) {
+  si::Scene base;
+  const si::SolverEntry* entry = nullptr;
+  si::SolverOptions sopt;
+  si::CriticalOptions copt;
+  if (a.samples < 5)
+    return fail(exit_input, "--samples must be >= 5, got " + std::to_string(a.samples));
+  copt.samples = a.samples;
+  if (int rc = prepare_vary(a, "critical", a.samples, base, entry, sopt, copt); rc != exit_ok)
+    return rc;
+
+  std::vector<si::Jump> jumps;
+  si::ScanStats st;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    jumps = si::find_jumps(
+        base, a.key, a.from, a.to,
+        [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key).contact.duration; },
+        copt, &st);
+  } catch (const ValueFailure& f) {
+    return fail(exit_solver, f.what);
+  } catch (const si::SolverError& e) {
+    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+  std::string text;
+  try {
+    if (a.json) {
+      text = si::jumps_to_json(jumps, a.key, entry->name).dump(2) + "\n";
+    } else {
+      text = "jumps of the contact duration in " + a.key + " over [" + num(st.first) + ", " +
+             num(st.last) + "] (solver " + entry->name + ", " + std::to_string(a.samples) +
+             " samples, bracket <= " + num(copt.xtol) + " relative, smallest jump " +
+             num(st.floor) + ")\n";
+      text += si::jumps_table(jumps, a.key);
+      std::ostringstream os;
+      os << "  " << jumps.size() << " jump(s); " << st.evaluations << " solves ("
+         << st.candidates << " intervals refined, " << st.rejected << " found smooth) in "
+         << std::setprecision(3) << dt.count() << " s\n";
+      text += os.str();
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return fail(exit_solver, std::string("bad number in the result: ") + e.what());
+  }
+  std::cout << text << std::flush;
+  return exit_ok;
+}
+
+int sweep(const VaryArgs& a) {
+  si::Scene base;
+  const si::SolverEntry* entry = nullptr;
+  si::SolverOptions sopt;
+  si::SweepOptions wopt;
+  if (a.points < 2)
+    return fail(exit_input, "--points must be >= 2, got " + std::to_string(a.points));
+  if (!(std::isfinite(a.x_scale) && a.x_scale != 0))
+    return fail(exit_input, "--x-scale must be a finite nonzero number, got " + num(a.x_scale));
+  wopt.points = a.points;
+  wopt.x_scale = a.x_scale;
+  wopt.x_label = a.x_label;
+  if (int rc = prepare_vary(a, "sweep", a.points, base, entry, sopt, wopt.critical);
+      rc != exit_ok)
+    return rc;
+
+  si::SweepResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    r = si::run_sweep(
+        base, a.key, a.from, a.to,
+        [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key); }, wopt);
+  } catch (const ValueFailure& f) {
+    return fail(exit_solver, f.what);
+  } catch (const si::SolverError& e) {
+    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+  try {
+    const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name);
+    std::ostringstream os;
+    os << "sweep of " << a.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
+       << "] (solver " << entry->name << "): " << r.rows.size() << " rows, " << r.jumps.size()
+       << " jump(s) of the contact duration, " << r.stats.evaluations << " solves in "
+       << std::setprecision(3) << dt.count() << " s\n"
+       << si::jumps_table(r.jumps, a.key);
+    std::cout << os.str() << std::flush;
+    for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
+  } catch (const si::SolverError& e) {
+    return fail(exit_solver, "solver '" + entry->name + "' produced a bad outcome: " + e.what());
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  return exit_ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -223,6 +444,45 @@ int main(int argc, char** argv) {
   ls_cmd->add_option("--set", ls_sets, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);
 
+  // critical and sweep share their options.
+  VaryArgs ca, wa;
+  const auto vary_options = [](CLI::App* cmd, VaryArgs& v) {
+    cmd->add_option("scene", v.scene_path, "scene file (TOML); default: the built-in scene");
+    cmd->add_option("--vary", v.key, "the scene key to vary (section.key)")->required();
+    cmd->add_option("--from", v.from, "first value of KEY")->required();
+    cmd->add_option("--to", v.to, "last value of KEY (> --from)")->required();
+    cmd->add_option("--solver", v.solver, "solver name (see `stringimpact solvers`)")
+        ->capture_default_str();
+    cmd->add_option("--set", v.sets, "override a scene key: section.key=value (repeatable)")
+        ->allow_extra_args(false);
+    v.tol_opt = cmd->add_option("--tol", v.tol, "solver's target relative accuracy, in (0, 1)");
+    cmd->add_flag("--progress", v.progress, "report progress on stderr");
+  };
+  CLI::App* crit_cmd = app.add_subcommand(
+      "critical", "find the values of a scene key where the contact duration jumps");
+  vary_options(crit_cmd, ca);
+  ca.xtol_opt = crit_cmd->add_option(
+      "--xtol", ca.xtol, "relative width of the final bracket on KEY; default: --tol");
+  crit_cmd->add_option("--samples", ca.samples, "coarse scan points over [A, B], >= 5")
+      ->capture_default_str();
+  ca.min_jump_opt = crit_cmd->add_option(
+      "--min-jump", ca.min_jump, "smallest jump reported; default: 10 * tol * max duration");
+  crit_cmd->add_flag("--json", ca.json, "print a JSON list on stdout");
+
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep", "the contact summary over a range of one scene key, as CSV and plot");
+  vary_options(sweep_cmd, wa);
+  sweep_cmd->add_option("--points", wa.points, "values of KEY, equally spaced, >= 2")
+      ->capture_default_str();
+  sweep_cmd->add_option("--x-scale", wa.x_scale, "plot and write x = S * KEY")
+      ->capture_default_str();
+  sweep_cmd->add_option("--x-label", wa.x_label, "name of x on the plot");
+  CLI::Option* sweep_out =
+      sweep_cmd->add_option("--output", wa.output, "write sweep.csv, jumps.json, sweep.png to DIR")
+          ->required();
+  sweep_cmd->add_flag("--force", wa.force, "allow --output into a non-empty directory")
+      ->needs(sweep_out);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -233,6 +493,8 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(ra);
     if (*ls_cmd) return list_solvers(ls_scene, ls_sets);
+    if (*crit_cmd) return critical(ca);
+    if (*sweep_cmd) return sweep(wa);
   } catch (const std::exception& e) {
     return fail(exit_internal, std::string("internal error: ") + e.what());
   }

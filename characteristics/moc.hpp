@@ -70,7 +70,13 @@
 //   level instead of ≥ 16×).
 //   A force that falls to zero in the half step before a front arrives is caught by
 //   extrapolating the force up to the front; a front that drives the force below zero ends
-//   the contact at its arrival.
+//   the contact at its arrival. Near a critical mass ratio (seed 001) the force just
+//   before a front is close to zero and a single level's O(Δt²) error can flip the
+//   decision "the contact ends here / goes on". The solver therefore extrapolates that
+//   force over the levels, decides from the extrapolated value, and reruns the levels with
+//   the decision imposed (ending at the zero of the force of the piece before the front,
+//   even if it lies slightly past it on a coarse level). Measured: β1 = 1.72833218868
+//   from `critical` with moc at --tol 1e-9, 9e-11 from the method of steps.
 //
 // REPEATED CONTACTS (bounded and semi-infinite strings)
 //   After the first separation the point flies freely (the grid goes on along its path); a

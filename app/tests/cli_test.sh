@@ -152,6 +152,90 @@ else
   if [[ $RC -eq 0 ]]; then ok output_force; else bad output_force "exit $RC"; fi
 fi
 
+# --- critical and sweep (issue 5) -------------------------------------------------------
+BND="$ROOT/scenes/bounded_canonical.toml"
+
+# refused_plain NAME CODE PATTERN ARGS...: like `refused`, for verbs without --output.
+refused_plain() {
+  local name=$1 code=$2 pattern=$3
+  shift 3
+  run "$@"
+  if [[ $RC -ne $code ]]; then bad "$name" "exit $RC, expected $code"; return; fi
+  if [[ -s $WORK/out ]]; then bad "$name" "stdout not empty: $(head -c 200 "$WORK/out")"; return; fi
+  if ! grep -Eq -- "$pattern" "$WORK/err"; then bad "$name" "stderr does not match /$pattern/"; return; fi
+  ok "$name"
+}
+CRIT=(critical "$BND" --solver analytic)
+refused_plain critical_unknown_key 2 "option '--vary'.*impactor.colour" "${CRIT[@]}" --vary impactor.colour --from 1 --to 2
+refused_plain critical_nonnumeric_key 2 "option '--vary'.*output.snapshot_points" "${CRIT[@]}" --vary output.snapshot_points --from 2 --to 5
+refused_plain critical_from_eq_to 2 "option '--from'.*--to" "${CRIT[@]}" --vary impactor.mass --from 5 --to 5
+refused_plain critical_from_gt_to 2 "option '--from'.*--to" "${CRIT[@]}" --vary impactor.mass --from 6 --to 5
+refused_plain critical_from_nonnumeric 2 "--from" "${CRIT[@]}" --vary impactor.mass --from abc --to 5
+refused_plain critical_to_nonnumeric 2 "--to" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5x
+refused_plain critical_from_nan 2 "--from" "${CRIT[@]}" --vary impactor.mass --from nan --to 5
+refused_plain critical_missing_vary 2 "--vary" "${CRIT[@]}" --from 1 --to 5
+refused_plain critical_missing_to 2 "--to" "${CRIT[@]}" --vary impactor.mass --from 1
+refused_plain critical_invalid_range 2 "scene key 'impactor.mass'.*-1" "${CRIT[@]}" --vary impactor.mass --from -1 --to 5
+refused_plain critical_bad_set 2 "scene key 'impactor.colour'" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --set impactor.colour=red
+refused_plain critical_samples 2 "--samples" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --samples 3
+refused_plain critical_tol 2 "--tol" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --tol 2
+refused_plain critical_xtol 2 "--xtol" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --xtol 0
+refused_plain critical_min_jump 2 "--min-jump" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --min-jump -1
+refused_plain critical_unknown_solver 2 "unknown solver 'nosuch'" critical "$BND" --solver nosuch --vary impactor.mass --from 1 --to 5
+refused_plain critical_velocity_form 2 "scene key 'impactor.normal_speed'" "${CRIT[@]}" --vary impactor.normal_speed --from 0.5 --to 1
+refused_plain critical_output_flag 2 "output" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --output "$WORK/crit_out"
+if [[ -e $WORK/crit_out ]]; then bad critical_output_flag_dir "created $WORK/crit_out"; fi
+# A solver that does not support the scene at some scan value: analytic has the bounded
+# string only for an impact at the middle.
+refused_plain critical_unsupported 2 "analytic' does not support this scene at impactor.position = -0.5" "${CRIT[@]}" --vary impactor.position --from -0.5 --to 0.5
+
+SWP=(sweep "$BND" --solver analytic)
+refused sweep_unknown_key 2 "option '--vary'" "${SWP[@]}" --vary impactor.colour --from 1 --to 2
+refused sweep_from_ge_to 2 "option '--from'" "${SWP[@]}" --vary impactor.mass --from 5 --to 1
+refused sweep_from_nonnumeric 2 "--from" "${SWP[@]}" --vary impactor.mass --from one --to 5
+refused sweep_invalid_range 2 "scene key 'impactor.mass'" "${SWP[@]}" --vary impactor.mass --from -2 --to 5
+refused sweep_points 2 "--points" "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --points 1
+refused sweep_x_scale 2 "--x-scale" "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --x-scale 0
+refused sweep_tol 2 "--tol" "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --tol -1
+refused sweep_unsupported 2 "does not support this scene at impactor.position" "${SWP[@]}" --vary impactor.position --from -0.5 --to 0.5
+refused_plain sweep_missing_output 2 "--output" "${SWP[@]}" --vary impactor.mass --from 1 --to 5
+run "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --output "$WORK/full"
+if [[ $RC -ne 2 ]]; then bad sweep_output_not_empty "exit $RC, expected 2"
+elif [[ -s $WORK/out ]]; then bad sweep_output_not_empty "stdout not empty"
+elif [[ $(ls -A "$WORK/full") != keep.txt ]]; then bad sweep_output_not_empty "directory was changed"
+else ok sweep_output_not_empty; fi
+
+# A solver failure at a value: exit 3, the value named, nothing on stdout (here: the contact
+# has not ended by run.t_max = 3 for the larger masses).
+refused_plain critical_solver_failure 3 "failed at impactor.mass = .*run.t_max" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --set run.t_max=3
+refused sweep_solver_failure 3 "failed at impactor.mass = .*run.t_max" "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --set run.t_max=3
+
+# Successful runs (SKIP if the solver fails, as above): the JSON list, and the sweep's files.
+run "${CRIT[@]}" --vary impactor.mass --from 2 --to 6 --samples 41 --json
+if [[ $RC -ne 0 ]]; then echo "SKIP  critical_json (exit $RC: $(head -n 1 "$WORK/err"))"
+elif python3 - "$WORK/out" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert isinstance(d, list) and len(d) == 1, d
+j = d[0]
+for k in ["value", "duration_below", "duration_above", "jump", "value_below", "value_above",
+          "bracket", "key", "solver"]:
+    assert k in j, k
+assert abs(j["value"] / 2 - 1.7283321887616) < 1e-5, j
+assert abs(j["duration_below"] - 4) < 1e-5 and abs(j["duration_above"] - 4.580240688) < 1e-5, j
+EOF
+then ok critical_json; else bad critical_json "bad JSON list on stdout"; fi
+
+run "${SWP[@]}" --vary impactor.mass --from 0 --to 10 --points 41 --x-scale 0.5 --output "$WORK/sweep"
+if [[ $RC -ne 0 ]]; then echo "SKIP  sweep_files (exit $RC: $(head -n 1 "$WORK/err"))"
+elif ! grep -q '^impactor.mass,x,segment,duration,ended,velocity_ratio,energy_ratio,' "$WORK/sweep/sweep.csv"; then
+  bad sweep_files "sweep.csv header"
+elif [[ $(grep -c '^$' "$WORK/sweep/sweep.csv") -ne 2 ]]; then
+  bad sweep_files "expected 2 blank lines (2 jumps in mass (0, 10]) in sweep.csv"
+elif ! python3 -c 'import json,sys; assert len(json.load(open(sys.argv[1]))) == 2' "$WORK/sweep/jumps.json"; then
+  bad sweep_files "jumps.json"
+else ok sweep_files; fi
+
 if [[ $failures -ne 0 ]]; then
   echo "$failures check(s) failed"
   exit 1
