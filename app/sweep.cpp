@@ -20,38 +20,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string g17(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+std::string g17(double x) { return format_g17(x); }
 
 std::string gfmt(double x, int digits = 10) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
-}
-
-// The same helpers as core/report.cpp's plot_timeseries (private there).
-bool on_path(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream ss(path);
-  std::string dir;
-  while (std::getline(ss, dir, ':')) {
-    if (dir.empty()) continue;
-    if (::access((fs::path(dir) / exe).c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
-
-std::string gp_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '\\' || c == '"') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::string x_label(const SweepResult& r, const SweepOptions& opt) {
@@ -61,8 +35,8 @@ std::string x_label(const SweepResult& r, const SweepOptions& opt) {
 
 bool plot_sweep(const fs::path& csv, const fs::path& png, const std::string& title,
                 const std::string& xlabel) {
-  if (!on_path("gnuplot")) return false;
-  const std::string f = gp_quote(fs::absolute(csv).string());
+  if (!gnuplot_available()) return false;
+  const std::string f = gnuplot_quote(fs::absolute(csv).string());
   // `skip 3`: the two comment lines and the header (skip counts raw lines); the blank
   // lines break the curves at the jumps.
   const std::string script =
@@ -71,13 +45,13 @@ bool plot_sweep(const fs::path& csv, const fs::path& png, const std::string& tit
       "} else {\n"
       "  set terminal png size 1200,1000 noenhanced\n"
       "}\n"
-      "set output " + gp_quote(fs::absolute(png).string()) + "\n"
+      "set output " + gnuplot_quote(fs::absolute(png).string()) + "\n"
       "set datafile separator ','\n"
       "set grid\n"
       "set key left top\n"
       "set autoscale xfix\n"
-      "set xlabel " + gp_quote(xlabel) + "\n"
-      "set multiplot layout 2,1 title " + gp_quote(title) + "\n"
+      "set xlabel " + gnuplot_quote(xlabel) + "\n"
+      "set multiplot layout 2,1 title " + gnuplot_quote(title) + "\n"
       "set title 'duration of the first contact'\n"
       "set ylabel 't*'\n"
       "plot " + f + " skip 3 using 2:4 with lines lw 2 title 't*'\n"
@@ -88,23 +62,10 @@ bool plot_sweep(const fs::path& csv, const fs::path& png, const std::string& tit
       f + " skip 3 using 2:7 with lines lw 2 title 'energy ratio (restitution)'\n"
       "unset multiplot\n"
       "set output\n";
-  auto* old = std::signal(SIGPIPE, SIG_IGN);
-  FILE* pipe = ::popen("gnuplot >/dev/null 2>&1", "w");
-  bool ok = false;
-  if (pipe) {
-    std::fputs(script.c_str(), pipe);
-    ok = ::pclose(pipe) == 0;
-  }
-  std::signal(SIGPIPE, old);
-  return ok && fs::exists(png);
+  return run_gnuplot(script, png);
 }
 
-void write_file(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
+void write_file(const fs::path& p, const std::string& text) { write_text_file(p, text); }
 
 }  // namespace
 

@@ -109,6 +109,28 @@ std::string gp_quote(const std::string& s) {
   return out + "\"";
 }
 
+}  // namespace
+
+std::string format_g17(double x) { return g17(x); }
+void write_text_file(const fs::path& p, const std::string& text) { write_file(p, text); }
+bool gnuplot_available() { return on_path("gnuplot"); }
+std::string gnuplot_quote(const std::string& s) { return gp_quote(s); }
+bool run_gnuplot(const std::string& script, const fs::path& png) {
+  if (!gnuplot_available()) return false;
+  // A gnuplot that dies early must not kill us with SIGPIPE.
+  auto* old = std::signal(SIGPIPE, SIG_IGN);
+  FILE* pipe = ::popen("gnuplot >/dev/null 2>&1", "w");
+  bool ok = false;
+  if (pipe) {
+    std::fputs(script.c_str(), pipe);
+    ok = ::pclose(pipe) == 0;
+  }
+  std::signal(SIGPIPE, old);
+  return ok && fs::exists(png);
+}
+
+namespace {
+
 // Plots the time series with gnuplot if it is installed; false if it did not work.
 bool plot_timeseries(const fs::path& csv, const fs::path& png, const std::string& title) {
   if (!on_path("gnuplot")) return false;
@@ -137,16 +159,7 @@ bool plot_timeseries(const fs::path& csv, const fs::path& png, const std::string
       f + " skip 1 using 1:($7+$8) with lines title 'total'\n"
       "unset multiplot\n"
       "set output\n";
-  // A gnuplot that dies early must not kill us with SIGPIPE.
-  auto* old = std::signal(SIGPIPE, SIG_IGN);
-  FILE* pipe = ::popen("gnuplot >/dev/null 2>&1", "w");
-  bool ok = false;
-  if (pipe) {
-    std::fputs(script.c_str(), pipe);
-    ok = ::pclose(pipe) == 0;
-  }
-  std::signal(SIGPIPE, old);
-  return ok && fs::exists(png);
+  return run_gnuplot(script, png);
 }
 
 }  // namespace

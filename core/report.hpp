@@ -40,4 +40,13 @@ void check_output_dir(const std::filesystem::path& dir, bool force);
 std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, bool force,
                                                  const Scene& scene, const Outcome& outcome);
 
+// Small helpers for the other writers (app/sweep): "%.17g"; write a whole file (throws
+// std::runtime_error naming it); gnuplot on PATH; a double-quoted gnuplot string; run a
+// gnuplot script, true if it succeeded and `png` exists (SIGPIPE ignored meanwhile).
+std::string format_g17(double x);
+void write_text_file(const std::filesystem::path& p, const std::string& text);
+bool gnuplot_available();
+std::string gnuplot_quote(const std::string& s);
+bool run_gnuplot(const std::string& script, const std::filesystem::path& png);
+
 }  // namespace stringimpact
