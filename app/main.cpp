@@ -318,6 +318,7 @@ int critical(const VaryArgs& a) {
   si::Scene base;
   const si::SolverEntry* entry = nullptr;
   si::SolverOptions sopt;
+  sopt.first_contact_only = true;  // only the first contact's duration is compared
   si::CriticalOptions copt;
   if (a.samples < 5)
     return fail(exit_input, "--samples must be >= 5, got " + std::to_string(a.samples));
@@ -368,6 +369,7 @@ int sweep(const VaryArgs& a) {
   si::Scene base;
   const si::SolverEntry* entry = nullptr;
   si::SolverOptions sopt;
+  sopt.first_contact_only = true;  // the sweep reports the first contact
   si::SweepOptions wopt;
   if (a.points < 2)
     return fail(exit_input, "--points must be >= 2, got " + std::to_string(a.points));

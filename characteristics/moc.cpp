@@ -194,7 +194,7 @@ struct Checkpoint {
   double w_dot_prev = 0, t_recontact_armed = 0;
   long long lattice = 0, cells = 0;
   bool contact = true, armed = false;
-  int end_mid = -1, contact_first_step = 0;
+  int end_mid = -1, contact_first_step = 0, cross_node = -1;
   std::vector<Kink> in_a, in_b, out_a, out_b;
   std::vector<Sample> right_pending, left_pending;
   std::vector<Snapshot> snaps;  // only when snapshots are being taken
@@ -243,6 +243,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   const double E0 = initial_energy(scene);
   const double P0 = m * s.w;
   const double Pscale = momentum_scale(scene);
+  const double f_noise = 1e-12 * m * V0 * g;  // the initial force is m V0/μ
 
   std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
   auto add_out_b = [&](double b, int order) {  // a right-moving line leaves the point
@@ -302,6 +303,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   bool contact = true, armed = false;
   int end_mid = -1, contact_first_step = 0;
   int end_at_front = -1;       // the end was decided at the front arriving at this node
+  int cross_node = -1;         // in flight: the first node where the string is above the point
   long long lattice = 1;       // the next regular node is t = lattice · dt
   double forced_t = -1;        // land on this time (an event found after the fact)
   enum class Pending { none, separation, recontact } pending = Pending::none;
@@ -336,7 +338,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     c.nodes = alpha.size(); c.trace_n = out.trace.t.size(); c.jr = jr; c.jl = jl;
     c.scheduled = scheduled; c.row = row; c.col = col; c.s = s; c.w_dot_prev = w_dot_prev;
     c.lattice = lattice; c.cells = out.cells; c.contact = contact; c.armed = armed;
-    c.end_mid = end_mid; c.contact_first_step = contact_first_step;
+    c.end_mid = end_mid; c.contact_first_step = contact_first_step; c.cross_node = cross_node;
     c.in_a = in_a; c.in_b = in_b; c.out_a = out_a; c.out_b = out_b;
     if (snapshots) { c.right_pending = right_pending; c.left_pending = left_pending; c.snaps = out.snapshots; }
   };
@@ -352,6 +354,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     jr = c.jr; jl = c.jl; scheduled = c.scheduled; row = c.row; col = c.col; s = c.s;
     w_dot_prev = c.w_dot_prev; lattice = c.lattice; out.cells = c.cells; contact = c.contact;
     armed = c.armed; end_mid = c.end_mid; contact_first_step = c.contact_first_step;
+    cross_node = c.cross_node;
     in_a = c.in_a; in_b = c.in_b; out_a = c.out_a; out_b = c.out_b;
     if (snapshots) { right_pending = c.right_pending; left_pending = c.left_pending; out.snapshots = c.snaps; }
   };
@@ -621,6 +624,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         broke = broke || k.order <= 2;
       } else {
         add_out_a(alpha[node], k.order);
+        broke = broke || k.order <= 2;  // the gap to the string has a kink here
       }
     }
     while (!in_b.empty() && in_b.front().value <= beta[node] + eps) {
@@ -632,6 +636,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         broke = broke || k.order <= 2;
       } else {
         add_out_b(beta[node], k.order);
+        broke = broke || k.order <= 2;
       }
     }
     if (broke && (hist.breaks.empty() || hist.breaks.back() != node)) {
@@ -741,7 +746,11 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     bool finished = false;
     const int k = static_cast<int>(hist.f.size()) - 1;
     if (contact && pending == Pending::none && !closed) {
-      if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0) end_mid = k;
+      // A sign change of a force at rounding level (a light point that has come to rest on
+      // an unsupported string: the force decays like e^{−t/μ}) is not an end.
+      if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
+          std::max(hist.f[k - 1], -hist.f[k]) > f_noise)
+        end_mid = k;
       if (end_mid >= 0 && k >= end_mid + kInterp / 2) {
         const double t_star = end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
         if (t_star <= t_max) {
@@ -808,22 +817,33 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
       // Free flight: does the string catch the point again?
       const double gap = u_str - U;  // > 0: the string is above the point
       if (gap < 0) armed = true;
-      if (armed && gap > 0 && bounded) {
-        // The crossing time from the gap at the last flight nodes.
-        const std::size_t nn = hist.t.size();
-        std::array<double, 4> ts{}, gs{};
-        int q = 0;
-        const std::size_t lo_node = hist.breaks.empty() ? 0 : hist.breaks.back();
-        for (std::size_t i = nn >= 4 ? nn - 4 : 0; i < nn; ++i) {
-          if (i < lo_node) continue;
-          ts[q] = hist.t[i]; gs[q] = -(hist.us[i] - hist.u0[i]); ++q;
+      if (armed && gap > 0 && bounded && cross_node < 0) cross_node = static_cast<int>(node);
+      const int nn = static_cast<int>(hist.t.size());
+      // Decide a few steps past the crossing (the string passes through the point meanwhile,
+      // which the passive flight does not feel), or at once if a front comes in between.
+      const bool decide_now = cross_node >= 0 &&
+          (nn - 1 >= cross_node + kInterp / 2 - 1 ||
+           (!hist.breaks.empty() && static_cast<int>(hist.breaks.back()) > cross_node));
+      if (decide_now) {
+        // The crossing time from the gap within its smooth piece, by a degree ≤ 7 fit
+        // centred on the crossing.
+        const auto [lo, hi0] = hist.piece(cross_node - 1);
+        const int hi = std::min(hi0, nn);
+        const int np = hi - lo;
+        const int w0 = std::min(kInterp, np);
+        const int st = lo + window_start(cross_node - lo, w0, np);
+        std::array<double, kInterp> ts{}, gs{};
+        for (int i = 0; i < w0; ++i) {
+          ts[i] = hist.t[st + i];
+          gs[i] = hist.u0[st + i] - hist.us[st + i];  // > 0 while the point is above
         }
-        auto G = [&](double x) { return lagrange(ts.data(), gs.data(), q, x); };
-        const double tlo = hist.t[nn - 2], thi = hist.t[nn - 1];
+        auto G = [&](double x) { return lagrange(ts.data(), gs.data(), w0, x); };
+        const double tlo = hist.t[cross_node - 1], thi = hist.t[cross_node];
         double t_r;
         const double glo = G(tlo), ghi = G(thi);
         if (glo > 0 && ghi <= 0) t_r = falling_root(G, tlo, thi, glo, ghi);
         else t_r = tlo + (thi - tlo) * glo / (glo - ghi);
+        cross_node = -1;
         if (!rewind_to(tlo)) throw SolverError("moc: cannot rewind to the new contact");
         forced_t = std::max(t_r, tlo + 1e-6 * dt);
         pending = Pending::recontact;
@@ -1060,8 +1080,8 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     if (all) {
       int n = n_fin, best_n = n_fin;
       double worst = later(n_fin);
-      for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
-        if (static_cast<double>(fin.cells) * 4 > set.max_work) break;
+      for (int extra = 0; extra < 3 && worst > set.tol; ++extra) {
+        if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
         n *= 2;
         const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
         work += r.cells;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -379,12 +380,16 @@ double central_force_talbot(double beta, double tau, int nodes) {
 }
 
 // ---- 3. central impact, bounded fixed–fixed string -------------------------------------
+// Templates on the arithmetic type T: double for everything public, long double for the
+// rounding check bounded_central_contacts_long_double. With T = double the operations are
+// those of the original double code, so bounded_central_end is unchanged bit for bit.
 
 namespace {
 
 // p(s) = Σ c_k s^k by Horner.
-double horner(const std::vector<double>& c, double s) {
-  double r = 0;
+template <class T>
+T horner(const std::vector<T>& c, T s) {
+  T r = 0;
   for (auto it = c.rbegin(); it != c.rend(); ++it) r = r * s + *it;
   return r;
 }
@@ -395,69 +400,79 @@ double horner(const std::vector<double>& c, double s) {
 // D_n[k] = −2α P_{n−1}[k−1]/k for k ≥ 1 (kept as such, not as a difference), and the jump
 // −1 of g at τ = 2n gives D_n[0] = e^{−2α} P_{n−1}(2) − 1 − P_{n−1}[0].
 // The force −(g(τ) + g(τ−2)) is e^{−αs} Q_n(s), Q_n = −(2P_{n−1} + D_n).
-struct BoundedSteps {
-  double alpha;
-  std::vector<std::vector<double>> P, D;
+template <class T>
+struct BoundedStepsT {
+  T alpha;
+  std::vector<std::vector<T>> P, D;
 
-  explicit BoundedSteps(double a) : alpha(a) {
-    P.push_back({-1.0});
-    D.push_back({-1.0});
+  explicit BoundedStepsT(T a) : alpha(a) {
+    P.push_back({T(-1)});
+    D.push_back({T(-1)});
   }
   void extend_to(std::size_t n) {
+    using std::exp;
     while (P.size() <= n) {
-      const std::vector<double>& p = P.back();
-      std::vector<double> d(p.size() + 1);
-      d[0] = std::exp(-2 * alpha) * horner(p, 2.0) - 1 - p[0];
-      for (std::size_t k = 1; k <= p.size(); ++k) d[k] = -2 * alpha * p[k - 1] / double(k);
-      std::vector<double> q(d);
+      const std::vector<T>& p = P.back();
+      std::vector<T> d(p.size() + 1);
+      d[0] = exp(-2 * alpha) * horner(p, T(2)) - 1 - p[0];
+      for (std::size_t k = 1; k <= p.size(); ++k) d[k] = -2 * alpha * p[k - 1] / T(k);
+      std::vector<T> q(d);
       for (std::size_t k = 0; k < p.size(); ++k) q[k] += p[k];
       D.push_back(std::move(d));
       P.push_back(std::move(q));
     }
   }
-  std::vector<double> force_poly(std::size_t n) const {
-    std::vector<double> q(D[n].size());
+  std::vector<T> force_poly(std::size_t n) const {
+    std::vector<T> q(D[n].size());
     for (std::size_t k = 0; k < q.size(); ++k) q[k] = -D[n][k];
     if (n > 0)
       for (std::size_t k = 0; k < P[n - 1].size(); ++k) q[k] -= 2 * P[n - 1][k];
     return q;
   }
   // u0'/V on interval n at s.
-  double w_dot(std::size_t n, double s) const { return std::exp(-alpha * s) * horner(D[n], s); }
-  double force(std::size_t n, double s) const {
-    return std::exp(-alpha * s) * horner(force_poly(n), s);
+  T w_dot(std::size_t n, T s) const {
+    using std::exp;
+    return exp(-alpha * s) * horner(D[n], s);
+  }
+  T force(std::size_t n, T s) const {
+    using std::exp;
+    return exp(-alpha * s) * horner(force_poly(n), s);
   }
   // w = ∫_0^τ u0'/V. Integrating the delay equation across the jumps (g' has −δ(τ−2n), and
   // the delayed term the same for n ≥ 1) gives u0'/V + α(G(τ) + G(τ−2)) = −1, G = ∫_0^τ g,
   // so G_k(s) = −(1 + u0'/V)/α − G_{k−1}(s), G_0(s) = expm1(−αs)/α, and w = G_n − G_{n−1}.
-  double w(std::size_t n, double s) const {
-    double Gprev = 0, G = std::expm1(-alpha * s) / alpha;
+  T w(std::size_t n, T s) const {
+    using std::expm1;
+    T Gprev = 0, G = expm1(-alpha * s) / alpha;
     for (std::size_t k = 1; k <= n; ++k) {
-      const double Gk = -(1 + w_dot(k, s)) / alpha - G;
+      const T Gk = -(1 + w_dot(k, s)) / alpha - G;
       Gprev = G;
       G = Gk;
     }
     return G - Gprev;
   }
 };
+using BoundedSteps = BoundedStepsT<double>;
 
 // All real roots of the polynomial c in [a, b], ascending: the roots of c' split [a, b]
-// into monotone pieces, each with at most one root (found by bisection to adjacent doubles).
-std::vector<double> poly_roots_in(const std::vector<double>& c, double a, double b) {
-  std::vector<double> out;
+// into monotone pieces, each with at most one root (found by bisection to adjacent values).
+template <class T>
+std::vector<T> poly_roots_in(const std::vector<T>& c, T a, T b) {
+  using std::abs;
+  std::vector<T> out;
   std::size_t deg = c.size();
   while (deg > 0 && c[deg - 1] == 0) --deg;
   if (deg <= 1) return out;  // constant (or zero): no isolated roots
   --deg;
-  std::vector<double> dc(deg);
-  for (std::size_t k = 1; k <= deg; ++k) dc[k - 1] = double(k) * c[k];
-  std::vector<double> pts{a};
-  for (double x : poly_roots_in(dc, a, b))
+  std::vector<T> dc(deg);
+  for (std::size_t k = 1; k <= deg; ++k) dc[k - 1] = T(k) * c[k];
+  std::vector<T> pts{a};
+  for (T x : poly_roots_in(dc, a, b))
     if (x > pts.back() && x < b) pts.push_back(x);
   pts.push_back(b);
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    double x0 = pts[i], x1 = pts[i + 1];
-    double f0 = horner(c, x0), f1 = horner(c, x1);
+    T x0 = pts[i], x1 = pts[i + 1];
+    T f0 = horner(c, x0), f1 = horner(c, x1);
     if (f0 == 0) {
       if (out.empty() || out.back() != x0) out.push_back(x0);
       continue;
@@ -468,9 +483,9 @@ std::vector<double> poly_roots_in(const std::vector<double>& c, double a, double
     }
     if ((f0 < 0) == (f1 < 0)) continue;
     for (int it = 0; it < 400; ++it) {
-      const double xm = 0.5 * (x0 + x1);
+      const T xm = T(0.5) * (x0 + x1);
       if (xm <= x0 || xm >= x1) break;
-      const double fm = horner(c, xm);
+      const T fm = horner(c, xm);
       if (fm == 0) {
         x0 = x1 = xm;
         break;
@@ -483,7 +498,7 @@ std::vector<double> poly_roots_in(const std::vector<double>& c, double a, double
       }
     }
     // The endpoint with the smaller |c|.
-    out.push_back(std::abs(horner(c, x0)) <= std::abs(horner(c, x1)) ? x0 : x1);
+    out.push_back(abs(horner(c, x0)) <= abs(horner(c, x1)) ? x0 : x1);
   }
   return out;
 }
@@ -528,6 +543,507 @@ BoundedCentralEnd bounded_central_end(double beta) {
   throw SolverError("analytic: bounded string: no end of contact within " +
                     std::to_string(bounded_max_intervals) + " reflection intervals for beta = " +
                     std::to_string(beta));
+}
+
+// ---- 3b. every contact on the bounded string -----------------------------------------------
+
+namespace {
+
+constexpr std::size_t bounded_max_contacts = 100000;
+constexpr std::size_t bounded_max_pieces = 200000;  // sub-intervals in one reflection interval
+constexpr std::size_t bounded_max_degree = 1000;    // s^{k+1} stays finite for s ≤ 2
+constexpr double bounded_max_rounding = 1e-6;
+
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
+// φ_k(z) = ∫_0^1 e^{−zt} t^k dt for k = 0..K, z ≥ 0. Upward, φ_k = (k φ_{k−1} − e^{−z})/z
+// multiplies errors by k/z, so it is used for k ≤ z; above, φ_K from the positive series
+// e^{−z} Σ_j z^j/((K+1)…(K+1+j)) (ratio z/(K+1+j) < 1) and downward φ_{k−1} = (zφ_k + e^{−z})/k.
+template <class T>
+void phi_table(std::size_t K, T z, std::vector<T>& ph) {
+  using std::exp;
+  using std::expm1;
+  ph.assign(K + 1, T(0));
+  if (z == 0) {
+    for (std::size_t k = 0; k <= K; ++k) ph[k] = T(1) / T(k + 1);
+    return;
+  }
+  const T ez = exp(-z);
+  const std::size_t kup = z >= T(K) ? K : static_cast<std::size_t>(z);
+  ph[0] = -expm1(-z) / z;
+  for (std::size_t k = 1; k <= kup; ++k) ph[k] = (T(k) * ph[k - 1] - ez) / z;
+  if (kup < K) {
+    T term = T(1) / T(K + 1), sum = term;
+    for (std::size_t j = 1; j < 100000; ++j) {
+      term *= z / T(K + 1 + j);
+      sum += term;
+      if (term <= std::numeric_limits<T>::epsilon() * sum) break;
+    }
+    ph[K] = ez * sum;
+    for (std::size_t k = K; k > kup + 1; --k) ph[k - 1] = (z * ph[k] + ez) / T(k);
+  }
+}
+
+// ∫_0^s e^{−ασ} c(σ) dσ = Σ_k c_k s^{k+1} φ_k(αs).
+template <class T>
+T exp_poly_integral(const std::vector<T>& c, T alpha, T s) {
+  if (s == 0 || c.empty()) return 0;
+  thread_local std::vector<T> ph;
+  phi_table(c.size() - 1, alpha * s, ph);
+  T sum = 0, sp = s;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    sum += c[k] * sp * ph[k];
+    sp *= s;
+  }
+  return sum;
+}
+
+// e^{−αs} Σ|c_k| s^k: the scale of the terms Horner adds up for e^{−αs} c(s).
+template <class T>
+T horner_scale(const std::vector<T>& c, T alpha, T s) {
+  using std::abs;
+  using std::exp;
+  T r = 0;
+  for (auto it = c.rbegin(); it != c.rend(); ++it) r = r * s + abs(*it);
+  return exp(-alpha * s) * r;
+}
+
+template <class T>
+struct HPiece {
+  T s0, s1;
+  bool contact;
+  std::vector<T> p, d;
+  T w0, us0, v0;
+};
+
+template <class T>
+struct HEvent {
+  T start, end;
+  bool ended;
+  T v_start, approach, v_end, w_start, w_end;
+};
+
+template <class T>
+struct HistoryT {
+  T beta = 0, alpha = 0, tau_max = 0;
+  std::vector<std::vector<HPiece<T>>> iv;
+  std::vector<HEvent<T>> contacts;
+  bool escaped = false;
+  T tau_stop = 0;
+  int grazes = 0;
+  T rounding = 0;
+};
+
+// A root of f in [a, b] with f(a), f(b) of opposite signs, to full precision.
+template <class T, class F>
+T bracketed_root(F f, T a, T b, T fa, T fb) {
+  std::uintmax_t max_iter = 200;
+  const auto r = boost::math::tools::toms748_solve(f, a, b, fa, fb,
+                                                   boost::math::tools::eps_tolerance<T>(),
+                                                   max_iter);
+  return T(0.5) * (r.first + r.second);
+}
+
+template <class T>
+HistoryT<T> run_history(T beta, T tau_max, std::size_t max_iv) {
+  using std::abs;
+  using std::exp;
+  using std::sqrt;
+  if (!(beta > 0) || !(beta < std::numeric_limits<T>::infinity()))
+    throw SolverError("analytic: bounded string needs 0 < beta < inf, got " +
+                      num(double(beta)));
+  if (!(tau_max > 0) || !(tau_max < std::numeric_limits<T>::infinity()))
+    throw SolverError("analytic: bounded string needs 0 < tau_max < inf, got " +
+                      num(double(tau_max)));
+  const T eps = std::numeric_limits<T>::epsilon();
+  HistoryT<T> h;
+  h.beta = beta;
+  h.alpha = T(1) / beta;
+  h.tau_max = tau_max;
+  const T alpha = h.alpha;
+  auto too_many_intervals = [&]() {
+    return SolverError("analytic: bounded string: more than " +
+                       std::to_string(max_iv) +
+                       " reflection intervals (tau > " + std::to_string(2 * max_iv) +
+                       ") before t_max for beta = " + num(double(beta)) +
+                       "; use a shorter t_max");
+  };
+  auto note_piece = [&](const HPiece<T>& pc) {
+    const T r = eps * T(pc.p.size()) *
+                std::max(horner_scale(pc.p, alpha, pc.s0), horner_scale(pc.p, alpha, pc.s1));
+    h.rounding = std::max(h.rounding, r);
+    if (pc.p.size() > bounded_max_degree + 1 || h.rounding > T(bounded_max_rounding))
+      throw SolverError("analytic: bounded string: the exact polynomial pieces lose precision "
+                        "beyond tau = " + num(double(2 * T(h.iv.size() - 1) + pc.s0)) +
+                        " (degree " + std::to_string(pc.p.size() - 1) + ", rounding bound " +
+                        num(double(h.rounding)) + ") for beta = " + num(double(beta)) +
+                        "; use a shorter t_max");
+    if (h.iv.back().size() >= bounded_max_pieces)
+      throw SolverError("analytic: bounded string: more than " +
+                        std::to_string(bounded_max_pieces) +
+                        " sub-intervals in one reflection interval for beta = " +
+                        num(double(beta)));
+    h.iv.back().push_back(pc);
+  };
+
+  // 1. The first contact: the same steps and root search as bounded_central_end.
+  BoundedStepsT<T> st(T(1) / beta);
+  HEvent<T> ev{T(0), T(0), false, T(-1), T(1), T(0), T(0), T(0)};
+  std::size_t n = 0;
+  T s = 0;
+  for (;; ++n) {
+    if (n >= max_iv) throw too_many_intervals();
+    st.extend_to(n);
+    const T t0 = T(2) * T(n);
+    T s_end = -1;
+    for (T r : poly_roots_in(st.force_poly(n), T(0), T(2))) {
+      if (r > 0) {
+        s_end = r;
+        break;
+      }
+    }
+    h.iv.emplace_back();
+    const T w0 = n == 0 ? T(0) : st.w(n, T(0));
+    HPiece<T> pc{T(0), T(2), true, st.P[n], st.D[n], w0, w0, T(0)};
+    if (s_end > 0 && t0 + s_end <= tau_max) {
+      pc.s1 = s_end;
+      note_piece(pc);
+      ev.end = t0 + s_end;
+      ev.ended = true;
+      ev.v_end = st.w_dot(n, s_end);
+      ev.w_end = st.w(n, s_end);
+      s = s_end;
+      break;
+    }
+    if (t0 + 2 >= tau_max) {
+      pc.s1 = tau_max - t0;
+      note_piece(pc);
+      ev.end = tau_max;
+      ev.v_end = st.w_dot(n, tau_max - t0);
+      ev.w_end = st.w(n, tau_max - t0);
+      h.contacts.push_back(ev);
+      h.tau_stop = tau_max;
+      return h;
+    }
+    note_piece(pc);
+  }
+  h.contacts.push_back(ev);
+
+  // 2. Flight and later contacts, sub-interval by sub-interval.
+  bool in_contact = false;
+  T v = ev.v_end, w = ev.w_end, us = w;  // point velocity and position, string middle
+  T tau_f = ev.end, w_f = w;              // the current flight's start
+  bool at_separation = true;              // gap = gap' = 0 here
+  std::size_t k_in = 0;                   // the incoming piece (interval n − 1)
+  while (true) {
+    if (s >= 2) {
+      ++n;
+      if (n >= max_iv) throw too_many_intervals();
+      h.iv.emplace_back();
+      s = 0;
+      k_in = 0;
+    }
+    const T t0 = T(2) * T(n);
+    if (t0 + s >= tau_max) {  // (only reached exactly at an interval end)
+      h.tau_stop = tau_max;
+      break;
+    }
+    const std::vector<HPiece<T>>& inc = h.iv[n - 1];
+    while (k_in + 1 < inc.size() && inc[k_in].s1 <= s) ++k_in;
+    const std::vector<T>& q = inc[k_in].p;
+    T s1 = std::min(inc[k_in].s1, T(2));
+    const bool capped = tau_max - t0 <= s1;
+    if (capped) s1 = tau_max - t0;
+
+    if (in_contact) {
+      // d(σ) = e^{αs} v − 2α (Q(σ) − Q(s)), p = d + q, force ∝ d − 2p = −(d + 2q).
+      std::vector<T> d(q.size() + 1, T(0));
+      for (std::size_t k = 0; k < q.size(); ++k) d[k + 1] = -2 * alpha * q[k] / T(k + 1);
+      d[0] = exp(alpha * s) * v - horner(d, s);
+      std::vector<T> p(d), fp(d.size());
+      for (std::size_t k = 0; k < q.size(); ++k) p[k] += q[k];
+      for (std::size_t k = 0; k < d.size(); ++k) fp[k] = -d[k] - (k < q.size() ? 2 * q[k] : T(0));
+      T se = -1;
+      if (horner(fp, s) <= 0) {
+        se = s;
+      } else {
+        for (T r : poly_roots_in(fp, s, s1)) {
+          if (r > s) {
+            se = r;
+            break;
+          }
+        }
+      }
+      const T s_stop = se >= 0 ? se : s1;
+      if (s_stop > s) {
+        note_piece(HPiece<T>{s, s_stop, true, p, d, w, w, T(0)});
+        w += exp_poly_integral(d, alpha, s_stop) - exp_poly_integral(d, alpha, s);
+        v = exp(-alpha * s_stop) * horner(d, s_stop);
+      }
+      if (se >= 0) {
+        HEvent<T>& c = h.contacts.back();
+        if (se == s && c.start == t0 + s) {  // zero length: a graze, not a contact
+          h.contacts.pop_back();
+          ++h.grazes;
+        } else {
+          c.end = t0 + se;
+          c.ended = true;
+          c.v_end = v;
+          c.w_end = w;
+        }
+        s = se;
+        in_contact = false;
+        tau_f = t0 + se;
+        w_f = w;
+        us = w;
+        at_separation = true;
+        continue;
+      }
+      s = s1;
+      if (capped) {
+        HEvent<T>& c = h.contacts.back();
+        c.end = tau_max;
+        c.v_end = v;
+        c.w_end = w;
+        h.tau_stop = tau_max;
+        break;
+      }
+      continue;
+    }
+
+    // Flight: p = −q, the point on a line, the string's middle by u_s' = 2 e^{−αs} p.
+    std::vector<T> p(q.size());
+    for (std::size_t k = 0; k < q.size(); ++k) p[k] = -q[k];
+    const T vf = v, tf = tau_f, wf = w_f;
+    auto wpt = [&](T x) { return wf + vf * ((t0 + x) - tf); };
+    // Escape: moving away and above every displacement the string's energy allows.
+    bool escape_here = false;
+    T tau_esc = 0;
+    if (vf > 0) {
+      const T bound = sqrt(std::max(T(0), beta * (1 - vf * vf))) * (1 + T(1e-9)) + T(1e-12);
+      tau_esc = tf + (bound - wf) / vf;
+      if (tau_esc <= t0 + s) {
+        h.escaped = true;
+        h.tau_stop = std::max(tau_esc, tf);
+        break;
+      }
+      if (tau_esc < t0 + s1) {
+        s1 = tau_esc - t0;
+        escape_here = true;
+      }
+    }
+    const T Is = exp_poly_integral(p, alpha, s);
+    auto gapd = [&](T x) { return vf - 2 * exp(-alpha * x) * horner(p, x); };
+    auto gap = [&](T x) { return wpt(x) - (us + 2 * (exp_poly_integral(p, alpha, x) - Is)); };
+    T sc = -1;
+    {
+      // gap' jumps only at sub-interval starts. A gap at rounding level there (0 right after a
+      // separation; ~1e-16 after a flight too short to open it, just below a critical β) with
+      // gap' < 0 means the string takes the point at once, at s (the true root lies within
+      // gap/|gap'| of it).
+      const T gd = gapd(s);
+      const T tol_d = 64 * eps * (1 + abs(vf) + 2 * abs(exp(-alpha * s) * horner(p, s)));
+      const T tol_g = 64 * eps * (1 + abs(wf) + abs(us) + abs(vf * ((t0 + s) - tf)));
+      const T g_s = at_separation ? T(0) : gap(s);
+      if (g_s <= tol_g && gd < -tol_d) sc = s;
+    }
+    if (sc < 0) {
+      // Monotone pieces of gap' (roots of gap'' ∝ p' − αp), then of gap (roots of gap').
+      std::vector<T> r(p.size(), T(0));
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        r[k] = -alpha * p[k];
+        if (k + 1 < p.size()) r[k] += T(k + 1) * p[k + 1];
+      }
+      std::vector<T> pts{s};
+      for (T x : poly_roots_in(r, s, s1))
+        if (x > pts.back() && x < s1) pts.push_back(x);
+      pts.push_back(s1);
+      std::vector<T> mono{s};
+      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+        const T x0 = pts[i], x1 = pts[i + 1];
+        const T f0 = gapd(x0), f1 = gapd(x1);
+        if ((f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0)) {
+          const T x = bracketed_root(gapd, x0, x1, f0, f1);
+          if (x > mono.back() && x < x1) mono.push_back(x);
+        }
+        if (x1 > mono.back()) mono.push_back(x1);
+      }
+      T g0 = gap(mono[0]);
+      const T slack = T(1e-9) * (1 + abs(wf) + abs(vf) * (t0 + s1 - tf));
+      for (std::size_t j = 0; j + 1 < mono.size(); ++j) {
+        const T g1 = gap(mono[j + 1]);
+        if (g0 > 0 && g1 <= 0) {
+          sc = g1 == 0 ? mono[j + 1] : bracketed_root(gap, mono[j], mono[j + 1], g0, g1);
+          break;
+        }
+        if (g1 < -slack)
+          throw SolverError("analytic: bounded string: the string passed the point unnoticed "
+                            "at tau = " + num(double(t0 + mono[j + 1])) + " for beta = " +
+                            num(double(beta)) + " (internal error)");
+        g0 = g1;
+      }
+    }
+    const T s_stop = sc >= 0 ? sc : s1;
+    if (s_stop > s) {
+      note_piece(HPiece<T>{s, s_stop, false, p, {}, wpt(s), us, vf});
+      us += 2 * (exp_poly_integral(p, alpha, s_stop) - Is);
+    }
+    w = wpt(s_stop);
+    s = s_stop;
+    at_separation = false;
+    if (sc >= 0) {
+      if (h.contacts.size() >= bounded_max_contacts)
+        throw SolverError("analytic: bounded string: more than " +
+                          std::to_string(bounded_max_contacts) + " contacts before t_max for "
+                          "beta = " + num(double(beta)) + "; use a shorter t_max");
+      h.contacts.push_back(HEvent<T>{t0 + sc, t0 + sc, false, vf, -gapd(sc), vf, w, w});
+      in_contact = true;
+      us = w;
+      continue;
+    }
+    if (escape_here) {
+      h.escaped = true;
+      h.tau_stop = tau_esc;
+      break;
+    }
+    if (capped) {
+      h.tau_stop = tau_max;
+      break;
+    }
+  }
+  while (!h.iv.empty() && h.iv.back().empty()) h.iv.pop_back();  // stopped at an interval start
+  return h;
+}
+
+template <class T>
+std::vector<ContactRecord> records_of(const HistoryT<T>& h) {
+  std::vector<ContactRecord> out;
+  out.reserve(h.contacts.size());
+  for (const HEvent<T>& c : h.contacts) {
+    ContactRecord r;
+    r.start = double(c.start);
+    r.end = double(c.end);
+    r.ended = c.ended;
+    r.normal_velocity = double(c.v_end);
+    r.tangential_velocity = 0;
+    r.restitution = double(c.v_end * c.v_end);
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+BoundedHistory bounded_central_history(double beta, double tau_max, std::size_t max_intervals) {
+  const HistoryT<double> h =
+      run_history<double>(beta, tau_max, std::min(max_intervals, bounded_max_intervals));
+  BoundedHistory out;
+  out.beta = beta;
+  out.tau_max = tau_max;
+  out.alpha = h.alpha;
+  out.escaped = h.escaped;
+  out.tau_stop = h.tau_stop;
+  out.grazes = h.grazes;
+  out.rounding_bound = h.rounding;
+  for (const HEvent<double>& c : h.contacts)
+    out.contacts.push_back({c.start, c.end, c.ended, c.v_start, c.approach, c.v_end, c.w_start,
+                            c.w_end});
+  out.intervals.reserve(h.iv.size());
+  for (const auto& iv : h.iv) {
+    std::vector<BoundedHistory::Piece> ps;
+    ps.reserve(iv.size());
+    for (const HPiece<double>& pc : iv)
+      ps.push_back({pc.s0, pc.s1, pc.contact, pc.p, pc.d, pc.w0, pc.us0, pc.v0,
+                    2 * double(out.intervals.size()) + pc.s0});
+    out.intervals.push_back(std::move(ps));
+  }
+  return out;
+}
+
+std::vector<ContactRecord> bounded_central_contacts(double beta, double tau_max) {
+  return records_of(run_history<double>(beta, tau_max, bounded_max_intervals));
+}
+
+std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, double tau_max) {
+  return records_of(run_history<long double>(beta, tau_max, bounded_max_intervals));
+}
+
+std::size_t BoundedHistory::pieces() const {
+  std::size_t k = 0;
+  for (const auto& iv : intervals) k += iv.size();
+  return k;
+}
+
+namespace {
+
+// The piece of `h` holding τ (right-continuous, or from below with `left`), and its s.
+// Pieces are found by their start times 2n + s0, computed as the engine computed the event
+// times, so that an event time selects the piece on the intended side.
+std::pair<const BoundedHistory::Piece*, double> locate(const BoundedHistory& h, double tau,
+                                                       bool left) {
+  if (!(tau <= h.tau_stop) || h.intervals.empty())
+    throw SolverError("analytic: bounded history: tau = " + num(tau) +
+                      " is beyond the end of the computed history (" + num(h.tau_stop) + ")");
+  auto before = [&](const BoundedHistory::Piece& pc) { return left ? pc.tau0 < tau : pc.tau0 <= tau; };
+  // The last interval whose first piece starts before τ, then its last such piece.
+  std::size_t lo = 0, hi = h.intervals.size();
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (before(h.intervals[mid].front())) lo = mid; else hi = mid;
+  }
+  const auto& iv = h.intervals[lo];
+  std::size_t a = 0, b = iv.size();
+  while (b - a > 1) {
+    const std::size_t mid = (a + b) / 2;
+    if (before(iv[mid])) a = mid; else b = mid;
+  }
+  return {&iv[a], tau - 2 * double(lo)};
+}
+
+}  // namespace
+
+double BoundedHistory::g(double tau, bool left) const {
+  if (tau < 0 || (left && tau == 0)) return 0;
+  const auto [pc, s] = locate(*this, tau, left);
+  return std::exp(-alpha * s) * horner(pc->p, s);
+}
+
+BoundedPointState BoundedHistory::at(double tau, bool left) const {
+  BoundedPointState r;
+  if (tau < 0 || (left && tau == 0)) return r;  // at rest before the impact
+  const auto [pc, s] = locate(*this, tau, left);
+  const double e = std::exp(-alpha * s);
+  r.contact = pc->contact;
+  if (pc->contact) {
+    r.w_dot = e * horner(pc->d, s);
+    r.w = pc->w0 + exp_poly_integral(pc->d, alpha, s) - exp_poly_integral(pc->d, alpha, pc->s0);
+    r.string_w = r.w;
+    r.force = e * (horner(pc->d, s) - 2 * horner(pc->p, s));
+  } else {
+    r.w_dot = pc->v0;
+    r.w = pc->w0 + pc->v0 * (s - pc->s0);
+    r.string_w =
+        pc->us0 + 2 * (exp_poly_integral(pc->p, alpha, s) - exp_poly_integral(pc->p, alpha, pc->s0));
+    r.force = 0;
+  }
+  return r;
+}
+
+std::vector<double> BoundedHistory::breakpoints() const {
+  std::vector<double> out;
+  for (std::size_t n = 0; n < intervals.size(); ++n) {
+    const double t0 = 2 * double(n);
+    for (const Piece& pc : intervals[n]) {
+      const double t = t0 + pc.s0;
+      if (t > 0 && t < tau_stop && (out.empty() || t > out.back())) out.push_back(t);
+    }
+    if (t0 + 2 < tau_stop && (out.empty() || t0 + 2 > out.back())) out.push_back(t0 + 2);
+  }
+  return out;
 }
 
 // ---- the solver ------------------------------------------------------------------------
@@ -617,6 +1133,24 @@ Outcome AnalyticSolver::solve(const Scene& scene, const SolverOptions& opt) cons
     out.accuracy.error_estimate = 1e-12;
     out.contact = summarize(scene, state(t_end, cv), ended);
     out.cost.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
+    // Every contact in [0, t_max] (3b.): contacts[0] is the contact above, bit for bit.
+    const BoundedHistory hist = bounded_central_history(beta, t_max / tscale);
+    for (const BoundedContactEvent& c : hist.contacts) {
+      ContactRecord r;
+      r.start = tscale * c.start;
+      r.end = c.ended ? tscale * c.end : t_max;
+      r.ended = c.ended;
+      r.normal_velocity = V * c.v_end;
+      r.tangential_velocity = 0;
+      r.restitution = c.v_end * c.v_end;
+      // As for the first contact: exact pieces, roots to full precision (long double agrees
+      // to ~1e-14 in τ over β in (0, 28]).
+      r.error_estimate = out.accuracy.error_estimate;
+      out.contacts.push_back(r);
+    }
+    out.contacts.front().end = t_end;  // the same number as contact.duration
+    out.contacts_complete = true;      // t_max reached, or no further contact possible
+    out.cost.work += static_cast<long long>(hist.pieces());
     if (opt.record_trace) {
       const double fscale = 2 * g.rho * g.a * V;  // m u0'' = 2ρcV · force
       for (int i = 0; i <= trace_points; ++i) {

@@ -12,9 +12,12 @@
 //     The end of contact is the first zero of the force w''(τ).
 //  3. Central impact at the middle of a bounded fixed–fixed string, no support (seed 001):
 //     the delay equation solved exactly by the method of steps (polynomial × e^{−αs} per
-//     reflection interval); τ3 is the first zero of the force between its jumps.
+//     reflection interval); τ3 is the first zero of the force between its jumps. After the
+//     first separation the point and the string are followed through every later contact
+//     (3b., bounded_central_history).
 #pragma once
 
+#include <cstddef>
 #include <string_view>
 #include <vector>
 
@@ -85,10 +88,121 @@ struct BoundedCentralEnd {
 };
 BoundedCentralEnd bounded_central_end(double beta);
 
+// ---- 3b. every contact on the bounded string (issue 5) -------------------------------------
+// The same string, followed past the first separation: the point flies freely, the string
+// rings, and the string may catch the point again. Dimensionless as above (τ = c t/L,
+// velocities per V, displacements per V L/c, energies per ρ L V²; the point's mass is 2β).
+//
+// Equations. On 0 ≤ x ≤ L every solution with u(L) = 0 is u = f(t − x/c) − f(t + x/c − 2L/c),
+// and by symmetry u(−x) = u(x); g = df/dτ is the wave leaving the middle, g(τ − 2) the one
+// arriving there (reflected, with its sign flipped, by the end). At the middle
+//   ∂u(0, τ)/∂τ = g(τ) − g(τ − 2),   force m u0''/(2ρcV) = −(g(τ) + g(τ − 2)) = c u_x(0+)/V
+// (m u0'' = T [u_x] = 2T u_x(0+)).
+//  - In contact (u0 = u(0, τ), force ≥ 0): with v = u0'/V, v' = α·force and g = v + g(τ − 2),
+//    so v' = −α(v + 2 g(τ − 2)) (the delay equation of above, written for v).
+//  - In flight (force 0, so u_x(0±) = 0): g(τ) = −g(τ − 2) (the outgoing wave is the one that
+//    came through from the other half), the point moves on a line, u0' = v constant, and the
+//    string's middle moves by u_s' = g − g(τ − 2) = −2 g(τ − 2).
+// Representation. Every jump or kink of g is at an event (contact start, separation) or at an
+// earlier one plus 2k, so on each reflection interval [2n, 2n + 2), s = τ − 2n, g is piecewise
+// g = e^{−αs} p(s) with polynomials p on sub-intervals whose ends are the previous interval's
+// ends plus this interval's events (the first contact is the single piece P_n of above on each
+// interval). On a sub-interval where g(τ − 2) = e^{−αs} q(s):
+//  - contact: v = e^{−αs} d(s), d(s) = e^{α s0} v(s0) − 2α (Q(s) − Q(s0)), Q' = q; p = d + q;
+//    force = e^{−αs} (d − 2p)(s) = −e^{−αs}(d + 2q)(s); u0 grows by ∫ e^{−αs} d.
+//  - flight: p = −q; u_s grows by 2 ∫ e^{−αs} p; the gap u0 − u_s has
+//    gap' = v − 2 e^{−αs} p(s), gap'' = −2 e^{−αs} (p' − α p)(s).
+//  Integrals ∫_0^s e^{−ασ} σ^k dσ = s^{k+1} φ_k(αs), φ_k(z) = ∫_0^1 e^{−zt} t^k dt, by the
+//  stable directions of φ_k = (k φ_{k−1} − e^{−z})/z (upward for k ≤ z; downward from the
+//  positive series e^{−z} Σ_j z^j/((k+1)…(k+1+j)) above), so every value is exact to rounding.
+// Events (the same force and gap definitions, on each sub-interval):
+//  - separation: the first zero of the force polynomial d − 2p after the start (a zero exactly at
+//    the sub-interval's end counts, as for τ3; a force ≤ 0 right after a jump of g(τ − 2) ends
+//    the contact there). v and u0 are continuous; the flight starts with gap = gap' = 0.
+//  - contact: the first τ where the gap falls from > 0 to ≤ 0. The roots of the polynomial
+//    p' − αp split the sub-interval where gap' is monotone; their roots of gap' (bracketed,
+//    TOMS 748 to full precision) split it where the gap is monotone, so each piece has at most
+//    one root, bracketed the same way. A new contact starts with v continuous, g jumping by the
+//    approach speed u_s' − u0' (= the force right after the start, > 0). gap' jumps only at
+//    sub-interval starts; there a gap within rounding of 0 (exactly 0 right after a
+//    separation, ~1e-16 after a flight too short to open it just below a critical β_n) with
+//    gap' < 0 starts the contact at once (the true root is within gap/|gap'| of it).
+//  - A contact whose force is ≤ 0 at the instant it starts (a graze at rounding level) is not
+//    listed (BoundedHistory::grazes). Near-grazes of positive length are listed: at the lower
+//    edge of a window below, the second contact shrinks continuously to a touch.
+// Stops: at τ_max; or, with the point moving away (v > 0), once u0 exceeds the bound
+// |u(0, τ)| ≤ √(E_string·L/T) = √(β (1 − v²)) (dimensionless; ½T∫u_x² ≥ ½T u(0)²(1/d_L + 1/d_R)
+// with d_L = d_R = L, and E_string = E_total − the point's kinetic energy): no contact is then
+// possible any more (escaped = true). Limits (SolverError, never a hang): 4096 reflection
+// intervals, 100000 contacts, 200000 sub-intervals per interval, polynomial degree 1000, and a
+// rounding bound (eps × Horner amplification of g) above 1e-6.
+// Measured (validation/tests, BoundedContacts.*): for β in (0, 28] and τ ≤ 100 there are one
+// or two contacts, and the run always stops by the bound (τ_stop < 17.4). Two in the windows
+// β ∈ (0.98941, β_1), (3.05450, β_2), (5.90116, β_3), (9.55205, β_4), (14.01146, 16.25293),
+// (19.28062, 21.91418), (25.36000, 28] with β_1 = 1.72833, β_2 = 4.15116, β_3 = 7.37137,
+// β_4 = 11.40510 the critical ratios: the first contact ends before the reflection arriving at
+// τ = 2n + 2, which catches the point soon after (just below β_n: at once, with approach 2,
+// and the two contacts together end where the single one does just above β_n). Checks: energy
+// β u0'² + 2∫_{τ−2}^{τ} g² = β to 1.4e-15; the string's middle against a direct image-source
+// sum to 8.5e-14; re-contact times against the image sum to 8.2e-14; long double to 1.1e-14.
+struct BoundedContactEvent {
+  double start = 0, end = 0;  // τ; end = τ_max when !ended
+  bool ended = false;
+  double v_start = 0;   // u0'/V at the start (continuous; −1 for the first contact)
+  double approach = 0;  // u_s' − u0' at the start (> 0): the relative speed of the impact
+  double v_end = 0;     // u0'/V at the end (or at τ_max)
+  double w_start = 0, w_end = 0;  // u0 c/(V L) there
+};
+struct BoundedPointState {
+  double w = 0, w_dot = 0;  // the point: u0 c/(V L), u0'/V
+  double force = 0;         // m u0''/(2ρcV) (0 in flight)
+  double string_w = 0;      // u(0, τ) c/(V L) (= w in contact)
+  bool contact = false;
+};
+class BoundedHistory {
+ public:
+  double beta = 0, tau_max = 0;
+  std::vector<BoundedContactEvent> contacts;  // in order; contacts[0] is bounded_central_end
+  bool escaped = false;   // stopped because no further contact is possible
+  double tau_stop = 0;    // where the march stopped: τ_max, or where u0 passed the bound
+  int grazes = 0;         // zero-length touches not listed
+  double rounding_bound = 0;  // max over pieces of eps·(deg + 1)·e^{−αs} Σ|p_k| s^k
+  std::size_t pieces() const;
+  // The outgoing wave g(τ) per V (0 for τ < 0), and the point and string middle, for
+  // 0 ≤ τ ≤ tau_stop: right-continuous at events and reflections; `left` gives the limit from
+  // below. Beyond tau_stop: SolverError.
+  double g(double tau, bool left = false) const;
+  BoundedPointState at(double tau, bool left = false) const;
+  // Every sub-interval end in (0, tau_stop), ascending (where g may jump or kink).
+  std::vector<double> breakpoints() const;
+
+  struct Piece {  // on [s0, s1) of one interval: g = e^{−αs} p(s); contact: u0'/V = e^{−αs} d(s)
+    double s0 = 0, s1 = 0;
+    bool contact = false;
+    std::vector<double> p, d;
+    double w0 = 0, us0 = 0, v0 = 0;  // at s0: point, string middle, flight velocity
+    double tau0 = 0;                 // 2n + s0 as the event times were computed
+  };
+  std::vector<std::vector<Piece>> intervals;  // intervals[n] covers [2n, 2n + 2)
+  double alpha = 0;
+};
+// max_intervals (at most 4096) lowers the interval limit, for tests of the limit.
+BoundedHistory bounded_central_history(double beta, double tau_max,
+                                       std::size_t max_intervals = 4096);
+// Every contact in [0, τ_max] (dimensionless: start/end in τ, normal_velocity = u0'/V at the
+// end, tangential_velocity = 0, restitution = (u0'/V)² at the end). contacts[0] has
+// end = bounded_central_end(beta).tau3 and normal_velocity = .K, bit for bit.
+std::vector<ContactRecord> bounded_central_contacts(double beta, double tau_max);
+// The same computed in long double arithmetic (a rounding check for the tests).
+std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, double tau_max);
+
 // ---- the solver ---------------------------------------------------------------------
 // Covers: infinite string with h = 0 (any angle), central impact on the infinite
 // Klein–Gordon string, and central impact at the middle of a bounded fixed–fixed string
-// without support (3.). Refuses the rest with the reason.
+// without support (3.). Refuses the rest with the reason. On the bounded string it also lists
+// every contact in [0, t_max] (Outcome::contacts, from bounded_central_history, with
+// contacts_complete = true; the trace still covers the first contact only); elsewhere only
+// the first contact is simulated (contacts empty). Outcome::contact is always the first.
 struct AnalyticSolver {
   static constexpr std::string_view name = "analytic";
   Support supports(const Scene& scene) const;

@@ -275,6 +275,7 @@ TEST(CriticalBeta1, MocAgreesWithAnalytic) {
     EXPECT_NE(entry, nullptr);
     si::SolverOptions sopt;
     sopt.tol = tol;
+    sopt.first_contact_only = true;
     si::CriticalOptions copt;
     copt.noise = tol;
     copt.xtol = 1e-10;

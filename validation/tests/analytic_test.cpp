@@ -2,11 +2,14 @@
 // themselves, against independent inversions, and against the physics they encode.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <iostream>
+#include <iterator>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -665,4 +668,467 @@ TEST(BoundedCentral, GridAgreesWithLaguerreClosedForm) {
     ++n_checked;
   }
   EXPECT_GE(n_checked, 70);
+}
+
+// ---- 5. every contact on the bounded string (issue 5) -----------------------------------------
+
+namespace {
+
+// Seed 001's canonical scene from core's canonical_scene: ρ = 1, T = 1, ends ±1, position 0,
+// speed 1, angle 0, mass 2β, no support (then t = τ, u0' = u0'/V).
+si::Scene canonical_bounded(double beta, double t_max = 100) {
+  si::Scene s = si::canonical_scene(0, 0, t_max);
+  s.impactor.mass = 2 * beta;
+  s.string.left_end = -1;
+  s.string.right_end = 1;
+  si::validate(s);
+  return s;
+}
+
+// The string's energy per ρLV² from the wave alone: ∫½(ρu_t² + Tu_x²) over [−L, L] =
+// 2 ∫_{τ−2}^{τ} g² (both halves; on 0 ≤ x ≤ L, u_t² + u_x² = 2(g(τ−x)² + g(τ+x−2)²)).
+// Gauss–Kronrod between the breakpoints of g (its nodes are interior, so the pieces are smooth).
+double string_energy_from_wave(const BoundedHistory& h, double tau) {
+  std::vector<double> cuts{std::max(0.0, tau - 2)};
+  for (double b : h.breakpoints())
+    if (b > cuts.back() && b < tau) cuts.push_back(b);
+  cuts.push_back(tau);
+  double e = 0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {
+    double err = 0;
+    e += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(
+        [&](double x) {
+          const double g = h.g(x);
+          return g * g;
+        },
+        cuts[i], cuts[i + 1], 8, 1e-15, &err);
+  }
+  return 2 * e;
+}
+
+// The point's velocity u0'/V at any τ ≥ 0: the history up to where it stopped, then the
+// free flight that follows (constant velocity). With `flight` (a separation), as if the point
+// flew on freely from that separation (the string's free motion, continued past a contact).
+double point_velocity(const BoundedHistory& h, double tau,
+                      const BoundedContactEvent* flight = nullptr) {
+  if (flight && tau >= flight->end) return flight->v_end;
+  return tau <= h.tau_stop ? h.at(tau).w_dot : h.contacts.back().v_end;
+}
+
+// u(0, τ) c/(VL) summed directly over the image sources: the point's force −m u0'' on the
+// string at x = 0 has images of sign (−1)^j at x = 2jL (fixed ends), each a step of height
+// impulse/(2ρc) inside its light cone: u(0, τ) = −β Σ_j (−1)^j (1 + u0'(τ − 2|j|)/V).
+// Independent of the wave g and of the flight equations.
+double string_middle_by_images(const BoundedHistory& h, double tau,
+                               const BoundedContactEvent* flight = nullptr) {
+  double sum = 1 + point_velocity(h, tau, flight);
+  for (int j = 1; 2.0 * j <= tau; ++j)
+    sum += 2 * (j % 2 ? -1.0 : 1.0) * (1 + point_velocity(h, tau - 2.0 * j, flight));
+  return -h.beta * sum;
+}
+
+// Its τ-derivative in flight: −2 Σ_{j≥1} (−1)^j force(τ − 2j) (u0'' = α·force, βα = 1).
+double string_middle_velocity_by_images(const BoundedHistory& h, double tau) {
+  double sum = 0;
+  for (int j = 1; 2.0 * j <= tau; ++j) sum += -2 * (j % 2 ? -1.0 : 1.0) * h.at(tau - 2.0 * j).force;
+  return sum;
+}
+
+// The contact count for τ ≤ 100 at β = 0.01 k, k = 1..2800, as runs of equal counts.
+struct Window {
+  double lo, hi;
+  std::size_t count;
+};
+std::vector<Window> scan_contact_counts() {
+  std::vector<Window> runs;
+  for (int k = 1; k <= 2800; ++k) {
+    const double beta = 0.01 * k;
+    const std::size_t c = bounded_central_contacts(beta, 100).size();
+    if (runs.empty() || runs.back().count != c) runs.push_back({beta, beta, c});
+    runs.back().hi = beta;
+  }
+  return runs;
+}
+
+// β_n: where τ3 jumps from [2n, 2n + 2] to beyond 2n + 2 (bisection, as in FirstCriticalRatio).
+double critical_beta(int n, double lo, double hi) {
+  auto interval = [](double beta) { return int(std::floor(bounded_central_end(beta).tau3 / 2)); };
+  EXPECT_EQ(interval(lo), n);
+  EXPECT_GT(interval(hi), n);
+  while (hi - lo > 1e-13 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (interval(mid) == n ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+const double repeated_betas[] = {1.0, 1.5, 1.7, 3.5, 6.5, 10.0, 15.0, 20.0, 26.0};
+const double single_betas[] = {0.05, 0.5, 2.0, 5.0, 12.0};
+
+}  // namespace
+
+TEST(BoundedContacts, ScanOfBetaForRepeatedContacts) {
+  const std::vector<Window> runs = scan_contact_counts();
+  std::printf("  contacts for tau <= 100, beta = 0.01 k:\n");
+  std::size_t windows = 0, max_count = 0;
+  for (const Window& w : runs) {
+    std::printf("    beta in [%5.2f, %5.2f]: %zu\n", w.lo, w.hi, w.count);
+    max_count = std::max(max_count, w.count);
+    if (w.count >= 2) ++windows;
+  }
+  // Alternating windows of one and two contacts, seven windows of two in (0, 28], none more.
+  EXPECT_EQ(max_count, 2u);
+  EXPECT_EQ(windows, 7u);
+  ASSERT_EQ(runs.size(), 14u);
+  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].count, i % 2 ? 2u : 1u) << i;
+  // The first window opens just below β = 0.99 and every window of two closes at a critical
+  // β_n (the first contact then ends exactly when the reflection at τ = 2n + 2 arrives).
+  EXPECT_NEAR(runs[1].lo, 0.99, 1e-9);
+  const double beta_n[] = {critical_beta(1, 1.5, 2.0), critical_beta(2, 4.0, 4.3),
+                           critical_beta(3, 7.2, 7.5), critical_beta(4, 11.2, 11.6)};
+  for (int n = 1; n <= 4; ++n) {
+    std::printf("    beta_%d = %.13f\n", n, beta_n[n - 1]);
+    EXPECT_LE(runs[2 * n - 1].hi, beta_n[n - 1]);
+    EXPECT_GT(runs[2 * n - 1].hi + 0.01, beta_n[n - 1]);
+  }
+  EXPECT_NEAR(beta_n[0], 1.7283321887616, 1e-11);
+}
+
+TEST(BoundedContacts, FirstContactIsBoundedCentralEnd) {
+  for (double beta : {0.05, 0.5, 1.0, 1.7, 2.0, 3.5, 10.0, 26.0}) {
+    const BoundedHistory h = bounded_central_history(beta, 100);
+    const BoundedCentralEnd e = bounded_central_end(beta);
+    ASSERT_FALSE(h.contacts.empty());
+    EXPECT_EQ(h.contacts[0].start, 0.0);
+    EXPECT_EQ(h.contacts[0].end, e.tau3) << beta;  // bit for bit
+    EXPECT_EQ(h.contacts[0].v_end, e.K) << beta;
+    EXPECT_TRUE(h.contacts[0].ended);
+    EXPECT_EQ(h.contacts[0].v_start, -1.0);
+    EXPECT_EQ(h.contacts[0].approach, 1.0);
+    EXPECT_NEAR(h.contacts[0].w_end, bounded_central(beta, e.tau3).w, 1e-14 * (1 + beta));
+    const std::vector<si::ContactRecord> r = bounded_central_contacts(beta, 100);
+    ASSERT_EQ(r.size(), h.contacts.size());
+    EXPECT_EQ(r[0].end, e.tau3);
+    EXPECT_EQ(r[0].normal_velocity, e.K);
+    EXPECT_EQ(r[0].restitution, e.K * e.K);
+    EXPECT_EQ(r[0].tangential_velocity, 0.0);
+    // During the first contact the history is bounded_central.
+    for (double tau = 0.0173; tau < e.tau3; tau += 0.211) {
+      const BoundedPointState p = h.at(tau);
+      const BoundedCentralValue b = bounded_central(beta, tau);
+      EXPECT_TRUE(p.contact);
+      EXPECT_NEAR(p.w_dot, b.w_dot, 1e-14) << beta << " " << tau;
+      EXPECT_NEAR(p.w, b.w, 1e-13 * (1 + beta)) << beta << " " << tau;
+      EXPECT_NEAR(p.force, b.force, 1e-13) << beta << " " << tau;
+    }
+  }
+}
+
+TEST(BoundedContacts, ContinuityAtEveryEvent) {
+  for (double beta : repeated_betas) {
+    const BoundedHistory h = bounded_central_history(beta, 100);
+    ASSERT_EQ(h.contacts.size(), 2u) << beta;
+    for (std::size_t k = 0; k < h.contacts.size(); ++k) {
+      const BoundedContactEvent& c = h.contacts[k];
+      ASSERT_TRUE(c.ended);
+      EXPECT_GT(c.end, c.start);
+      if (k > 0) {
+        // The string's middle has reached the point from below, the point's state is
+        // continuous, and the force starts at the approach speed.
+        const BoundedPointState a = h.at(c.start, true), b = h.at(c.start);
+        EXPECT_FALSE(a.contact);
+        EXPECT_TRUE(b.contact);
+        EXPECT_NEAR(a.string_w, a.w, 1e-13) << beta;
+        EXPECT_NEAR(b.w, a.w, 1e-13) << beta;
+        EXPECT_NEAR(b.w_dot, a.w_dot, 1e-14) << beta;
+        EXPECT_EQ(a.w_dot, c.v_start);
+        EXPECT_GT(c.approach, 0.0);
+        EXPECT_NEAR(b.force, c.approach, 1e-13) << beta;
+        EXPECT_GT(c.start, h.contacts[k - 1].end);
+      }
+      const BoundedPointState a = h.at(c.end, true), b = h.at(c.end);
+      EXPECT_TRUE(a.contact);
+      EXPECT_FALSE(b.contact);
+      EXPECT_NEAR(a.force, 0.0, 1e-13) << beta;  // separation: the force falls to zero
+      EXPECT_NEAR(b.w, a.w, 1e-13) << beta;
+      EXPECT_NEAR(b.w_dot, a.w_dot, 1e-14) << beta;
+      EXPECT_NEAR(b.string_w, b.w, 1e-14);
+      EXPECT_EQ(b.w_dot, c.v_end);
+      EXPECT_GT(c.v_end, 0.0);  // every contact ends with the point moving away
+    }
+    // Contacts push, flights keep the point above the string.
+    for (double tau = 0.0071; tau < h.tau_stop; tau += 0.0137) {
+      const BoundedPointState p = h.at(tau);
+      if (p.contact) {
+        EXPECT_GE(p.force, -1e-13) << beta << " " << tau;
+        EXPECT_EQ(p.string_w, p.w);
+      } else {
+        EXPECT_EQ(p.force, 0.0);
+        EXPECT_GE(p.w - p.string_w, -1e-13) << beta << " " << tau;
+      }
+    }
+  }
+}
+
+TEST(BoundedContacts, EnergyIsConservedThroughEveryContactAndSeparation) {
+  double worst = 0;
+  for (const double* list : {std::begin(repeated_betas), std::begin(single_betas)}) {
+    const std::size_t len = list == std::begin(repeated_betas) ? std::size(repeated_betas)
+                                                               : std::size(single_betas);
+    for (std::size_t i = 0; i < len; ++i) {
+      const double beta = list[i];
+      const BoundedHistory h = bounded_central_history(beta, 100);
+      std::vector<double> taus;
+      for (double tau = 0.013; tau < h.tau_stop; tau += 0.0931) taus.push_back(tau);
+      for (const BoundedContactEvent& c : h.contacts) {
+        if (c.start > 0) taus.push_back(c.start);
+        taus.push_back(c.end);
+      }
+      taus.push_back(h.tau_stop);
+      for (double tau : taus) {
+        const double v = h.at(tau).w_dot;
+        const double E = beta * v * v + string_energy_from_wave(h, tau);  // initial: β
+        worst = std::max(worst, std::abs(E - beta) / beta);
+        EXPECT_NEAR(E, beta, 1e-12 * beta) << "beta = " << beta << " tau = " << tau;
+      }
+    }
+  }
+  std::printf("  max |E - E0|/E0 over the contacts, separations and a grid: %.2e\n", worst);
+}
+
+TEST(BoundedContacts, StringMiddleAgreesWithImageSources) {
+  for (double beta : repeated_betas) {
+    const BoundedHistory h = bounded_central_history(beta, 100);
+    double worst = 0;
+    for (double tau = 0.0093; tau < h.tau_stop; tau += 0.0117) {
+      const double d = h.at(tau).string_w - string_middle_by_images(h, tau);
+      worst = std::max(worst, std::abs(d));
+      EXPECT_NEAR(d, 0.0, 1e-12 * (1 + beta)) << beta << " " << tau;
+    }
+    EXPECT_LT(worst, 1e-12 * (1 + beta));
+    std::printf("  beta = %5.2f: max |u(0) - image sum| = %.1e over [0, %.3f]\n", beta, worst,
+                h.tau_stop);
+  }
+}
+
+// The re-contact time found independently: the first zero of the point's line minus the image
+// sum, scanned in steps of 1e-3 after the separation and bisected; and the approach speed.
+TEST(BoundedContacts, RecontactTimeFromImageSources) {
+  for (double beta : repeated_betas) {
+    const BoundedHistory h = bounded_central_history(beta, 100);
+    ASSERT_EQ(h.contacts.size(), 2u);
+    const BoundedContactEvent &c0 = h.contacts[0], &c1 = h.contacts[1];
+    auto gap = [&](double tau) {  // the point's line minus the freely ringing string
+      return c0.w_end + c0.v_end * (tau - c0.end) - string_middle_by_images(h, tau, &c0);
+    };
+    double lo = c0.end + 1e-3, hi = lo;
+    ASSERT_GT(gap(lo), 0.0);
+    while (gap(hi) > 0) {
+      lo = hi;
+      hi += 1e-3;
+      ASSERT_LT(hi, 100.0) << beta;
+    }
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (gap(mid) > 0 ? lo : hi) = mid;
+    }
+    const double tc = 0.5 * (lo + hi);
+    const double approach = string_middle_velocity_by_images(h, c1.start) - c0.v_end;
+    std::printf("  beta = %5.2f: re-contact at %.15f (images %.15f, diff %.1e), approach %.12f "
+                "(images, diff %.1e)\n",
+                beta, c1.start, tc, tc - c1.start, c1.approach, approach - c1.approach);
+    EXPECT_NEAR(tc, c1.start, 2e-12) << beta;
+    EXPECT_NEAR(approach, c1.approach, 1e-12) << beta;
+  }
+}
+
+// After the last separation the run stops where the point passes the energy bound. The image
+// sum, continued with the point's free flight, confirms that nothing touches it up to τ = 100.
+TEST(BoundedContacts, NoContactAfterTheStop) {
+  for (const double* list : {std::begin(repeated_betas), std::begin(single_betas)}) {
+    const std::size_t len = list == std::begin(repeated_betas) ? std::size(repeated_betas)
+                                                               : std::size(single_betas);
+    for (std::size_t i = 0; i < len; ++i) {
+      const double beta = list[i];
+      const BoundedHistory h = bounded_central_history(beta, 100);
+      ASSERT_TRUE(h.escaped) << beta;
+      EXPECT_LT(h.tau_stop, 100.0);
+      const BoundedContactEvent& c = h.contacts.back();
+      const double w_stop = c.w_end + c.v_end * (h.tau_stop - c.end);
+      EXPECT_GT(c.v_end, 0.0);
+      EXPECT_GT(w_stop * w_stop, beta * (1 - c.v_end * c.v_end));  // above the bound
+      EXPECT_NEAR(h.at(h.tau_stop).w, w_stop, 1e-13 * (1 + beta));
+      for (double tau = c.end + 1e-3; tau <= 100; tau += 7e-3) {
+        const double w = c.w_end + c.v_end * (tau - c.end);
+        ASSERT_GT(w - string_middle_by_images(h, tau), 0.0) << beta << " " << tau;
+      }
+    }
+  }
+}
+
+// Just below β_n the first contact ends just before τ = 2n + 2 and the arriving reflection
+// catches the point at once; just above, the first contact runs through. The two contacts
+// together must then end where the single one does.
+TEST(BoundedContacts, TwoContactsJoinIntoOneAtTheCriticalRatio) {
+  const double betas[] = {critical_beta(1, 1.5, 2.0), critical_beta(2, 4.0, 4.3),
+                          critical_beta(3, 7.2, 7.5)};
+  for (int n = 1; n <= 3; ++n) {
+    const double bn = betas[n - 1], d = 1e-9 * bn;
+    const BoundedHistory below = bounded_central_history(bn - d, 100);
+    const BoundedCentralEnd above = bounded_central_end(bn + d);
+    ASSERT_EQ(below.contacts.size(), 2u) << n;
+    EXPECT_EQ(bounded_central_contacts(bn + d, 100).size(), 1u) << n;
+    const BoundedContactEvent &c0 = below.contacts[0], &c1 = below.contacts[1];
+    std::printf("  n = %d: beta_n = %.13f  below: [0, %.9f] [%.9f, %.9f]  above: tau3 = %.9f\n",
+                n, bn, c0.end, c1.start, c1.end, above.tau3);
+    EXPECT_NEAR(c0.end, 2.0 * n + 2, 1e-6);
+    EXPECT_NEAR(c1.start, 2.0 * n + 2, 1e-6);
+    EXPECT_NEAR(c1.approach, 2.0, 1e-5);  // the jump of the arriving front: 2V
+    EXPECT_NEAR(c1.end, above.tau3, 1e-6);
+    EXPECT_NEAR(c1.v_end, above.K, 1e-6);
+  }
+}
+
+TEST(BoundedContacts, LongDoubleAgrees) {
+  double worst_t = 0, worst_v = 0;
+  for (double beta = 0.05; beta <= 28.0; beta += 0.173) {
+    const std::vector<si::ContactRecord> a = bounded_central_contacts(beta, 100),
+                                         b = bounded_central_contacts_long_double(beta, 100);
+    ASSERT_EQ(a.size(), b.size()) << beta;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      worst_t = std::max({worst_t, std::abs(a[k].start - b[k].start), std::abs(a[k].end - b[k].end)});
+      worst_v = std::max(worst_v, std::abs(a[k].normal_velocity - b[k].normal_velocity));
+    }
+  }
+  std::printf("  double vs long double: max |d tau| = %.2e, max |d u0'/V| = %.2e\n", worst_t,
+              worst_v);
+  EXPECT_LT(worst_t, 1e-12);
+  EXPECT_LT(worst_v, 1e-13);
+}
+
+TEST(BoundedContacts, Limits) {
+  EXPECT_THROW(bounded_central_history(1.0, -1.0), si::SolverError);
+  EXPECT_THROW(bounded_central_history(0.0, 10.0), si::SolverError);
+  EXPECT_THROW(bounded_central_history(1.0, std::numeric_limits<double>::infinity()),
+               si::SolverError);
+  // A first contact longer than the interval limit: a clear error, not a hang.
+  try {
+    bounded_central_history(1e4, 1e3, 20);
+    ADD_FAILURE() << "no error";
+  } catch (const si::SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("reflection intervals"), std::string::npos) << e.what();
+  }
+  const BoundedHistory h = bounded_central_history(1.0, 100);
+  EXPECT_NO_THROW(h.at(h.tau_stop));
+  EXPECT_THROW(h.at(h.tau_stop + 1e-9), si::SolverError);
+  // τ_max inside the second contact, in the flight before it, and before the first end.
+  {
+    const BoundedHistory c = bounded_central_history(1.0, 4.3);
+    ASSERT_EQ(c.contacts.size(), 2u);
+    EXPECT_FALSE(c.escaped);
+    EXPECT_EQ(c.tau_stop, 4.3);
+    EXPECT_FALSE(c.contacts[1].ended);
+    EXPECT_EQ(c.contacts[1].end, 4.3);
+    EXPECT_EQ(c.contacts[1].start, h.contacts[1].start);
+    EXPECT_NEAR(c.contacts[1].v_end, h.at(4.3).w_dot, 1e-15);
+  }
+  {
+    const BoundedHistory c = bounded_central_history(1.0, 4.0);
+    ASSERT_EQ(c.contacts.size(), 1u);
+    EXPECT_FALSE(c.escaped);
+    EXPECT_EQ(c.tau_stop, 4.0);
+    EXPECT_TRUE(c.contacts[0].ended);
+  }
+  {
+    const BoundedHistory c = bounded_central_history(1.0, 2.5);
+    ASSERT_EQ(c.contacts.size(), 1u);
+    EXPECT_FALSE(c.contacts[0].ended);
+    EXPECT_EQ(c.contacts[0].end, 2.5);
+    EXPECT_EQ(c.contacts[0].v_end, bounded_central(1.0, 2.5).w_dot);
+  }
+}
+
+TEST(BoundedContacts, SolverListsEveryContact) {
+  const AnalyticSolver solver;
+  // The canonical scene at β = 1: two contacts.
+  {
+    const si::Outcome o = solver.solve(canonical_bounded(1.0), {});
+    const BoundedCentralEnd e = bounded_central_end(1.0);
+    EXPECT_TRUE(o.contacts_complete);
+    ASSERT_EQ(o.contacts.size(), 2u);
+    EXPECT_EQ(o.contacts[0].start, 0.0);
+    EXPECT_EQ(o.contacts[0].end, o.contact.duration);
+    EXPECT_EQ(o.contacts[0].end, e.tau3);
+    EXPECT_EQ(o.contacts[0].normal_velocity, o.contact.normal_velocity);
+    EXPECT_NEAR(o.contacts[0].restitution, o.contact.restitution, 1e-15);
+    const si::ContactRecord& c = o.contacts[1];
+    std::printf("  beta = 1: contact 1 [0, %.15f] u0' = %.15f; contact 2 [%.15f, %.15f] "
+                "u0' = %.15f K = %.15f\n",
+                o.contacts[0].end, o.contacts[0].normal_velocity, c.start, c.end,
+                c.normal_velocity, c.restitution);
+    EXPECT_TRUE(c.ended);
+    EXPECT_EQ(c.tangential_velocity, 0.0);
+    EXPECT_EQ(c.error_estimate, o.accuracy.error_estimate);
+    EXPECT_NEAR(c.restitution, c.normal_velocity * c.normal_velocity, 1e-16);
+    // Pinned (this code; the checks above are the independent ones).
+    EXPECT_NEAR(c.start, 4.249246469884, 1e-11);
+    EXPECT_NEAR(c.end, 4.325685511199, 1e-11);
+    EXPECT_NEAR(c.normal_velocity, 0.698875581996, 1e-11);
+    EXPECT_NEAR(o.contacts[0].normal_velocity, 0.687618939801, 1e-11);
+  }
+  // Other units: ρ = 2, T = 8 (c = 2), L = 1.5 about x = 3, V = 0.7, β = 3.5: t = τ L/c.
+  {
+    const double beta = 3.5, V = 0.7, L = 1.5, c = 2.0;
+    si::Scene s = canonical_bounded(beta);
+    s.string.density = 2;
+    s.string.tension = 8;
+    s.impactor.mass = 2 * 2 * L * beta;
+    s.impactor.position = 3;
+    s.string.left_end = 3 - L;
+    s.string.right_end = 3 + L;
+    s.impactor.normal_speed = V;
+    s.run.t_max = 50;
+    const si::Outcome o = solver.solve(s, {});
+    const BoundedHistory h = bounded_central_history(beta, 50 * c / L);
+    ASSERT_EQ(o.contacts.size(), 2u);
+    EXPECT_TRUE(o.contacts_complete);
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_NEAR(o.contacts[k].start, h.contacts[k].start * L / c, 1e-14);
+      EXPECT_NEAR(o.contacts[k].end, h.contacts[k].end * L / c, 1e-14);
+      EXPECT_NEAR(o.contacts[k].normal_velocity, V * h.contacts[k].v_end, 1e-15);
+      EXPECT_NEAR(o.contacts[k].restitution, h.contacts[k].v_end * h.contacts[k].v_end, 1e-15);
+    }
+    EXPECT_EQ(o.contacts[0].end, o.contact.duration);
+  }
+  // t_max inside the second contact: listed as not ended, at t_max.
+  {
+    const si::Outcome o = solver.solve(canonical_bounded(1.0, 4.3), {});
+    ASSERT_EQ(o.contacts.size(), 2u);
+    EXPECT_TRUE(o.contacts_complete);
+    EXPECT_FALSE(o.contacts[1].ended);
+    EXPECT_EQ(o.contacts[1].end, 4.3);
+    EXPECT_TRUE(o.contact.ended);
+  }
+  // t_max before the first end.
+  {
+    const si::Outcome o = solver.solve(canonical_bounded(5.0, 3.0), {});
+    ASSERT_EQ(o.contacts.size(), 1u);
+    EXPECT_FALSE(o.contacts[0].ended);
+    EXPECT_EQ(o.contacts[0].end, 3.0);
+    EXPECT_EQ(o.contacts[0].end, o.contact.duration);
+    EXPECT_EQ(o.contacts[0].normal_velocity, o.contact.normal_velocity);
+  }
+  // One contact only.
+  {
+    const si::Outcome o = solver.solve(canonical_bounded(2.0), {});
+    ASSERT_EQ(o.contacts.size(), 1u);
+    EXPECT_TRUE(o.contacts_complete);
+    EXPECT_EQ(o.contacts[0].end, o.contact.duration);
+  }
+  // The infinite string: only the first contact is simulated (contacts left empty).
+  {
+    const si::Outcome o = solver.solve(central_scene(1.0), {});
+    EXPECT_TRUE(o.contacts.empty());
+    EXPECT_FALSE(o.contacts_complete);
+  }
 }
