@@ -20,3 +20,8 @@ gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")
 add_executable(cross_check_tests tests/cross_check_test.cpp)
 target_link_libraries(cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(cross_check_tests PROPERTIES LABELS "integral;cross-check")
+
+# Strings with fixed ends: moc's every contact against the exact method of steps.
+add_executable(bounded_cross_check_tests tests/bounded_cross_check_test.cpp)
+target_link_libraries(bounded_cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
+gtest_discover_tests(bounded_cross_check_tests PROPERTIES LABELS "cross-check;bounded")

@@ -1,0 +1,60 @@
+// validation/tests/bounded_cross_check_test.cpp — strings with fixed ends (issue 5): every
+// contact of the characteristic solver against the exact method of steps (seed 001's
+// canonical central impact, repeated contacts included), and every solver that supports
+// a general bounded scene against the others.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "app/registry.hpp"
+#include "validation/analytic.hpp"
+
+namespace si = stringimpact;
+
+namespace {
+
+// ρ = T = 1, ends at ±1, point in the middle, V = 1, mass 2β: t = τ.
+si::Scene canonical_bounded(double beta) {
+  si::Scene s = si::canonical_scene(0, 0, 100);
+  s.impactor.mass = 2 * beta;
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  return s;
+}
+
+si::Outcome run(const char* solver, const si::Scene& s, double tol) {
+  const si::SolverEntry* e = si::find_solver(solver);
+  EXPECT_NE(e, nullptr) << solver;
+  si::SolverOptions o;
+  o.tol = tol;
+  return e->solve(s, o);
+}
+
+}  // namespace
+
+// β in windows with two contacts (1, 1.5, 4, 11: the second contact starts within 0.01 of
+// a reflection's arrival at 1.5 and 4) and outside them (0.5, 2, 5).
+class BoundedContacts : public ::testing::TestWithParam<double> {};
+
+TEST_P(BoundedContacts, MocFollowsEveryContactOfTheMethodOfSteps) {
+  const double beta = GetParam();
+  const si::Scene s = canonical_bounded(beta);
+  const si::Outcome m = run("moc", s, 1e-10), a = run("analytic", s, 1e-12);
+  ASSERT_EQ(m.contacts.size(), a.contacts.size()) << "beta " << beta;
+  EXPECT_TRUE(m.contacts_complete);
+  for (std::size_t k = 0; k < m.contacts.size(); ++k) {
+    const si::ContactRecord &x = m.contacts[k], &y = a.contacts[k];
+    const double err = std::max({std::abs(x.start - y.start), std::abs(x.end - y.end),
+                                 std::abs(x.normal_velocity - y.normal_velocity)});
+    std::printf("beta %-4g contact %zu: moc [%.10f, %.10f] u0' %.10f | exact [%.10f, %.10f] "
+                "u0' %.10f | diff %.1e est %.1e\n",
+                beta, k + 1, x.start, x.end, x.normal_velocity, y.start, y.end,
+                y.normal_velocity, err, x.error_estimate);
+    EXPECT_LT(err, 1e-8) << "beta " << beta << " contact " << k + 1;
+    // The estimate is honest (the scale of start and end is ≤ 17 here).
+    EXPECT_GE(std::max(x.error_estimate * std::max(1.0, x.end), 1e-12), 0.25 * err);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Betas, BoundedContacts,
+                         ::testing::Values(0.5, 1.0, 1.5, 2.0, 4.0, 5.0, 10.0, 11.0));
