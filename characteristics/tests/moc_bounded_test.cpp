@@ -159,3 +159,44 @@ TEST(MocBoundedGeneral, OffCentreSkewWithSupportConvergesAndConservesEnergy) {
     prev_t = r.end.t;
   }
 }
+
+// Snapshots on a bounded string: zero at the ends, and after the (single) contact the
+// string energy on the slice — reflections included — is what the point lost.
+TEST(MocBoundedSnapshots, ZeroAtTheEndsAndTheEnergyThePointLost) {
+  si::Scene s = si::canonical_scene(1, 20, 50);
+  s.string.support_stiffness = 0.5;
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.5;
+  s.impactor.position = 0.2;
+  const double t = 6.0, d = 0.02;  // the contact ends at t* ≈ 3.39
+  s.output.snapshot_times = {t - d, t - d / 2, t, t + d / 2, t + d};
+  s.output.snapshot_points = 2501;
+  const auto r = moc_run(s, 1.0 / 512, false, true);
+  ASSERT_TRUE(r.ended);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  ASSERT_EQ(r.snapshots.size(), 5u);
+  const auto& now = r.snapshots[2];
+  EXPECT_DOUBLE_EQ(now.x.front(), -1.0);
+  EXPECT_DOUBLE_EQ(now.x.back(), 1.5);
+  EXPECT_EQ(now.u.front(), 0.0);
+  EXPECT_EQ(now.u.back(), 0.0);
+  const double rho = s.string.density, T = s.string.tension, k = s.string.support_stiffness;
+  const double dx = now.x[1] - now.x[0];
+  // u_t by central differences between slices; the kinks make that O(δ): two spacings,
+  // extrapolated, remove it.
+  auto energy = [&](const si::Snapshot& before, const si::Snapshot& after, double delta) {
+    double e = 0;
+    for (std::size_t q = 0; q + 1 < now.x.size(); ++q) {
+      const double ux = (now.u[q + 1] - now.u[q]) / dx, um = 0.5 * (now.u[q] + now.u[q + 1]);
+      const double ut = 0.5 * ((after.u[q] + after.u[q + 1]) - (before.u[q] + before.u[q + 1])) /
+                        (2 * delta);
+      e += 0.5 * (rho * ut * ut + T * ux * ux + k * um * um) * dx;
+    }
+    return e;
+  };
+  const double e = 2 * energy(r.snapshots[1], r.snapshots[3], d / 2) -
+                   energy(r.snapshots[0], r.snapshots[4], d);
+  const double lost = si::initial_energy(s) - si::point_energy(s, r.end);
+  std::printf("bounded: string energy on the slice t = %g: %.6f; the point lost %.6f\n", t, e, lost);
+  EXPECT_NEAR(e, lost, 5e-3 * lost);  // what is left: O(δ²) at the kinks
+}
