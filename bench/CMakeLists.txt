@@ -6,3 +6,6 @@ target_link_libraries(bench_integral PRIVATE stringimpact::registry)
 
 add_executable(bench_spectral bench_spectral.cpp)
 target_link_libraries(bench_spectral PRIVATE stringimpact::registry)
+
+add_executable(bench_bounded bench_bounded.cpp)
+target_link_libraries(bench_bounded PRIVATE stringimpact::registry stringimpact::critical)
