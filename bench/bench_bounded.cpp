@@ -32,11 +32,7 @@ double median(std::vector<double> v) {
 }
 
 si::Scene canonical(double beta) {
-  si::Scene s = si::canonical_scene(0, 0, 100);
-  s.impactor.mass = 2 * beta;
-  s.string.left_end = -1.0;
-  s.string.right_end = 1.0;
-  return s;
+  return si::canonical_bounded_scene(beta);
 }
 
 }  // namespace

@@ -395,6 +395,14 @@ void validate(const Scene& sc) {
                      "must be >= 2, got " + std::to_string(sc.output.snapshot_points));
 }
 
+Scene canonical_bounded_scene(double beta, double t_max) {
+  Scene s = canonical_scene(0, 0, t_max);
+  s.impactor.mass = 2 * beta;
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  return s;
+}
+
 Scene canonical_scene(double beta, double angle_deg, double t_max, double speed) {
   Scene s;
   s.string.density = 1;

@@ -82,6 +82,9 @@ Scene default_scene();
 // Seed 000's canonical scene: ρ = T = 1, m = 2 (so a = 1, μ = 1, t = τ, l = z),
 // k = β², impact speed V0 = speed·a at angle_deg from the normal.
 Scene canonical_scene(double beta, double angle_deg, double t_max = 1000, double speed = 1);
+// Seed 001's canonical bounded scene: ρ = T = 1 (c = 1), fixed ends at ±1 (L = 1), the point
+// in the middle, central, V = 1, no support, mass 2β (β = m/(2ρL)); then t = τ, u0' = u0'/V.
+Scene canonical_bounded_scene(double beta, double t_max = 100);
 
 // Parse TOML text, apply `--set section.key=value` overrides, validate.
 // Throws SceneError naming the key and the reason.

@@ -18,11 +18,7 @@ namespace {
 // Seed 001's canonical scene: ρ = T = 1 (c = 1), ends at ±1 (L = 1), mass 2β, V = 1, so
 // t = τ and u0'/V is the paper's K.
 si::Scene bounded(double beta, double t_max = 100) {
-  si::Scene s = si::canonical_scene(0, 0, t_max);
-  s.impactor.mass = 2 * beta;
-  s.string.left_end = -1.0;
-  s.string.right_end = 1.0;
-  return s;
+  return si::canonical_bounded_scene(beta, t_max);
 }
 
 si::Outcome solve(const si::Scene& s, double tol) {

@@ -677,10 +677,7 @@ namespace {
 // Seed 001's canonical scene from core's canonical_scene: ρ = 1, T = 1, ends ±1, position 0,
 // speed 1, angle 0, mass 2β, no support (then t = τ, u0' = u0'/V).
 si::Scene canonical_bounded(double beta, double t_max = 100) {
-  si::Scene s = si::canonical_scene(0, 0, t_max);
-  s.impactor.mass = 2 * beta;
-  s.string.left_end = -1;
-  s.string.right_end = 1;
+  si::Scene s = si::canonical_bounded_scene(beta, t_max);
   si::validate(s);
   return s;
 }

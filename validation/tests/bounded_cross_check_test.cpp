@@ -16,11 +16,7 @@ namespace {
 
 // ρ = T = 1, ends at ±1, point in the middle, V = 1, mass 2β: t = τ.
 si::Scene canonical_bounded(double beta) {
-  si::Scene s = si::canonical_scene(0, 0, 100);
-  s.impactor.mass = 2 * beta;
-  s.string.left_end = -1.0;
-  s.string.right_end = 1.0;
-  return s;
+  return si::canonical_bounded_scene(beta);
 }
 
 si::Outcome run(const char* solver, const si::Scene& s, double tol) {
