@@ -881,7 +881,19 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   out.contacts_complete = bounded && complete;
   if (!first_done) { out.ended = false; out.end = hist.at(t_max); }
   out.end.l += x0;
-  if (plan.record_trace) finish_trace(out.trace, scene, out.end, out.ended);
+  if (plan.record_trace) {
+    if (bounded && go_on) {
+      // Every contact was followed: keep the whole run up to t_max.
+      Trace& tr = out.trace;
+      std::size_t keep = 0;
+      while (keep < tr.t.size() && tr.t[keep] <= t_max) ++keep;
+      for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                      &tr.string_energy, &tr.point_energy})
+        v->resize(keep);
+    } else {
+      finish_trace(out.trace, scene, out.end, out.ended);
+    }
+  }
   require_finite(out.end, "moc");
   return out;
 }

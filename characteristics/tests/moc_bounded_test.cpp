@@ -76,6 +76,7 @@ TEST(MocBoundedRepeated, EnergyConservedAcrossContactsAndSeparations) {
     EXPECT_TRUE(r.contacts_complete);
     // Total energy along the trace, including the instants of every event.
     const double E0 = 0.5 * s.impactor.mass * 1.0;
+    ASSERT_GT(r.trace.t.back(), r.contacts[1].end);  // the trace covers both contacts
     double worst = 0;
     for (std::size_t i = 0; i < r.trace.t.size(); ++i)
       worst = std::max(worst, std::abs(r.trace.string_energy[i] + r.trace.point_energy[i] - E0) / E0);
