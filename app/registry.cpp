@@ -13,13 +13,15 @@ const std::vector<SolverEntry>& solver_registry() {
   static const std::vector<SolverEntry> entries = {
       make_entry<characteristics::MocSolver>(
           "method of characteristics on a grid fitted to the point, Richardson-extrapolated "
-          "(infinite string, any h, any angle)"),
+          "(infinite, semi-infinite or fixed-fixed string, any h, any angle, repeated contacts)"),
       make_entry<spectral::SpectralSolver>(
-          "FFTW Fourier modes with exact Klein-Gordon dispersion and kink subtraction"),
+          "FFTW Fourier modes (sine modes, DST, with fixed ends) with exact Klein-Gordon "
+          "dispersion and kink subtraction"),
       make_entry<validation::IntegralSolver>(
           "the convolution integral (seed 000 eqs. 4/8) as a second-kind Volterra system"),
       make_entry<validation::AnalyticSolver>(
-          "exact solutions: h = 0 at any angle, and central impact on the Klein-Gordon string"),
+          "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
+          "central impact on a fixed-fixed string without support (every contact)"),
   };
   return entries;
 }

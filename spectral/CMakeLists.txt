@@ -1,12 +1,13 @@
 add_library(stringimpact_spectral
   spectral.cpp
+  bounded.cpp
   fourier.cpp
 )
 add_library(stringimpact::spectral ALIAS stringimpact_spectral)
 target_include_directories(stringimpact_spectral PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stringimpact_spectral PUBLIC stringimpact::core stringimpact::fftw3)
 
-add_executable(spectral_tests tests/spectral_test.cpp)
+add_executable(spectral_tests tests/spectral_test.cpp tests/bounded_test.cpp)
 target_link_libraries(spectral_tests PRIVATE stringimpact::spectral stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(spectral_tests PROPERTIES LABELS "spectral")

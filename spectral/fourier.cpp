@@ -17,16 +17,19 @@ std::mutex& planner_mutex() {  // the FFTW planner is not thread-safe
   return m;
 }
 const char* wisdom_file() { return std::getenv("STRINGIMPACT_FFTW_WISDOM"); }
-}  // namespace
-
-FourierGrid::FourierGrid(int N) : n_(N) {
-  // Planned on scratch arrays (FFTW_ESTIMATE never touches them); executed later with the
-  // new-array interface on the caller's buffers.
+void load_wisdom_once() {  // under planner_mutex
   static bool wisdom_loaded = false;
   if (!wisdom_loaded) {
     if (const char* f = wisdom_file()) fftw_import_wisdom_from_filename(f);
     wisdom_loaded = true;
   }
+}
+}  // namespace
+
+FourierGrid::FourierGrid(int N) : n_(N) {
+  // Planned on scratch arrays (FFTW_ESTIMATE never touches them); executed later with the
+  // new-array interface on the caller's buffers.
+  load_wisdom_once();
   double* r = fftw_alloc_real(N);
   fftw_complex* c = fftw_alloc_complex(N / 2 + 1);
   const unsigned flags = wisdom_file() ? FFTW_MEASURE : FFTW_ESTIMATE;
@@ -90,6 +93,56 @@ std::vector<std::complex<double>> FourierGrid::analyze(const std::vector<double>
   fftw_free(in);
   fftw_free(out);
   return c;
+}
+
+SineGrid::SineGrid(int n) : n_(n) {
+  load_wisdom_once();
+  double* a = fftw_alloc_real(n);
+  double* b = fftw_alloc_real(n);
+  const unsigned flags = wisdom_file() ? FFTW_MEASURE : FFTW_ESTIMATE;
+  plan_ = fftw_plan_r2r_1d(n, a, b, FFTW_RODFT00, flags);
+  fftw_free(a);
+  fftw_free(b);
+  if (!plan_)
+    throw std::runtime_error("spectral: FFTW could not plan a DST-I of size " +
+                             std::to_string(n));
+  if (const char* f = wisdom_file()) fftw_export_wisdom_to_filename(f);
+}
+
+SineGrid::~SineGrid() { fftw_destroy_plan(static_cast<fftw_plan>(plan_)); }
+
+const SineGrid& SineGrid::get(int n) {
+  if (n < 1) throw std::invalid_argument("SineGrid: n must be positive");
+  std::lock_guard<std::mutex> lock(planner_mutex());
+  static std::map<int, std::unique_ptr<SineGrid>> cache;
+  auto& slot = cache[n];
+  if (!slot) slot.reset(new SineGrid(n));
+  return *slot;
+}
+
+std::vector<double> SineGrid::synthesize(const std::vector<double>& b) const {
+  // RODFT00: Y_k = 2 Σ_j X_j sin(π (j + 1)(k + 1)/(n + 1)); X_{m−1} = b_m/2.
+  double* in = fftw_alloc_real(n_);
+  double* out = fftw_alloc_real(n_);
+  for (int m = 0; m < n_; ++m) in[m] = m < static_cast<int>(b.size()) ? 0.5 * b[m] : 0.0;
+  fftw_execute_r2r(static_cast<fftw_plan>(plan_), in, out);
+  std::vector<double> u(out, out + n_);
+  fftw_free(in);
+  fftw_free(out);
+  return u;
+}
+
+std::vector<double> SineGrid::analyze(const std::vector<double>& u) const {
+  if (static_cast<int>(u.size()) != n_) throw std::invalid_argument("SineGrid: size mismatch");
+  double* in = fftw_alloc_real(n_);
+  double* out = fftw_alloc_real(n_);
+  for (int j = 0; j < n_; ++j) in[j] = u[j];
+  fftw_execute_r2r(static_cast<fftw_plan>(plan_), in, out);
+  std::vector<double> b(n_);
+  for (int m = 0; m < n_; ++m) b[m] = out[m] / (n_ + 1);
+  fftw_free(in);
+  fftw_free(out);
+  return b;
 }
 
 }  // namespace stringimpact::spectral

@@ -18,87 +18,20 @@
 #include <Eigen/Dense>
 
 #include "core/richardson.hpp"
+#include "spectral/bounded.hpp"
+#include "spectral/detail.hpp"
 #include "spectral/fourier.hpp"
 
 namespace stringimpact::spectral {
 namespace {
 
 using cplx = std::complex<double>;
+using namespace detail;
 constexpr double pi = std::numbers::pi;
-constexpr int kQ = 8;        // Gauss–Legendre nodes per step
-constexpr int kDeg = 3;      // degree of the force / l'' polynomial (4 is unstable: see block())
-constexpr int kInterp = 8;   // points of the end-of-contact interpolation (degree 7)
-constexpr double kPhase = 4.0;  // max (ω + a|k|) Δt: 3 rings at the cut-off (see the header)
-constexpr long long kMaxModes = 1 << 21;  // memory limit
-constexpr double kMaxWork = 2e10;         // mode updates: beyond this we refuse
 // Scenes refused by supports() (measured with --tol 1e-6 against moc, V0 = a, see spectral.hpp):
 constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 and is off by 5× its
                                           // estimate at β = 10; 0.87 works at β = 10
 constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
-
-// 8-point Gauss–Legendre on [0, 1].
-constexpr std::array<double, kQ> gauss_x = {
-    0.019855071751231856, 0.10166676129318664, 0.2372337950418355, 0.4082826787521751,
-    0.5917173212478249,   0.7627662049581645,  0.8983332387068134, 0.9801449282487681};
-constexpr std::array<double, kQ> gauss_w = {
-    0.050614268145188126, 0.11119051722668724, 0.15685332293894363, 0.18134189168918100,
-    0.18134189168918100,  0.15685332293894363, 0.11119051722668724, 0.050614268145188126};
-
-// Σ_{n>x−1} 1/n² = ψ1(x), the trigamma function, x ≥ 1.
-double trigamma(double x) {
-  double s = 0;
-  while (x < 10) { s += 1 / (x * x); x += 1; }
-  const double r = 1 / x, r2 = r * r;
-  return s + r + r2 / 2 + r * r2 * (1.0 / 6 - r2 * (1.0 / 30 - r2 * (1.0 / 42 - r2 / 30)));
-}
-
-// Lagrange basis on the nodes θ_j = j − key (j = 0 … kDeg), in the step's time θ ∈ [0, 1].
-struct Basis {
-  std::array<std::array<double, kDeg + 1>, kDeg + 1> c{};  // monomial coefficients c[j][p]
-  std::array<std::array<double, kQ>, kDeg + 1> val{}, ll{};  // ℓ_j, ∫∫ℓ_j at Gauss nodes
-  std::array<double, kDeg + 1> il1{}, ll1{}, d1{};  // ∫_0^1 ℓ, ∫_0^1 (1−θ)ℓ, ℓ'(1)
-  explicit Basis(int key = kDeg - 1) {
-    for (int j = 0; j <= kDeg; ++j) {
-      std::array<double, kDeg + 1> p{};
-      p[0] = 1;
-      double den = 1;
-      int deg = 0;
-      for (int i = 0; i <= kDeg; ++i) {
-        if (i == j) continue;
-        const double oi = i - key;
-        for (int q = deg + 1; q >= 1; --q) p[q] = p[q - 1] - oi * p[q];
-        p[0] *= -oi;
-        ++deg;
-        den *= (j - i);
-      }
-      for (int q = 0; q <= kDeg; ++q) c[j][q] = p[q] / den;
-      for (int g = 0; g < kQ; ++g) {
-        val[j][g] = value(j, gauss_x[g]);
-        ll[j][g] = second_integral(j, gauss_x[g]);
-      }
-      il1[j] = integral(j, 1);
-      ll1[j] = second_integral(j, 1);
-      double d = 0;
-      for (int q = 1; q <= kDeg; ++q) d += q * c[j][q];
-      d1[j] = d;
-    }
-  }
-  double value(int j, double th) const {
-    double s = 0;
-    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q];
-    return s;
-  }
-  double integral(int j, double th) const {  // ∫_0^θ ℓ_j
-    double s = 0;
-    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q] / (q + 1);
-    return s * th;
-  }
-  double second_integral(int j, double th) const {  // ∫_0^θ (θ − σ) ℓ_j(σ) dσ
-    double s = 0;
-    for (int q = kDeg; q >= 0; --q) s = s * th + c[j][q] / ((q + 1) * (q + 2));
-    return s * th * th;
-  }
-};
 
 // The sums a kink correction needs at one point: Σ_{1≤|n|≤M/2} e^{ik d}/(L(ik)²) and its
 // x-derivative, for a kink at distance d.
@@ -641,14 +574,11 @@ double kink_function(int p, double x, double L) {
 }
 
 SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
+  if (!scene.string.infinite()) return bounded_run(scene, settings);
   return Runner(scene, settings).run();
 }
 
 Support SpectralSolver::supports(const Scene& scene) const {
-  if (!scene.string.infinite())
-    return Support::no(
-        "spectral: bounded strings (left_end/right_end) are not supported yet (the periodic "
-        "Fourier basis needs an infinite string; a sine basis comes with a later issue)");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
   if (!(scene.impactor.normal_speed > 0))
@@ -678,6 +608,7 @@ std::array<double, 5> summary_vector(const SpectralRun& r) {
 Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
   if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
+  if (!scene.string.infinite()) return bounded_solve(scene, opt);
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
   const double t_max = scene.run.t_max;

@@ -1,18 +1,23 @@
-// spectral/spectral.hpp — Fourier modes on a periodic box, exact Klein–Gordon dispersion,
-// the point coupled through continuity, and the kink under the point subtracted.
+// spectral/spectral.hpp — Fourier modes with the exact Klein–Gordon dispersion, the point
+// coupled through continuity, the kinks subtracted in closed form: complex modes on a
+// periodic box for the infinite string (spectral.cpp), a sine basis for a string with fixed
+// ends (bounded.cpp; a semi-infinite string gets a virtual far end).
 //
 // EQUATIONS
 //   String:  ρ (u_tt − a² u_xx + h² u) = −F(t) δ(x − l(t)),  F = m u0''  (contact force)
+//            fixed ends: u(left_end, t) = u(right_end, t) = 0
 //   Point:   u(l(t), t) = u0(t)                              (continuity; determines F)
 //            l'' = −u0'' ⟨u_x⟩     (⟨u_x⟩: mean of the one-sided slopes, physics.md)
-//   Contact ends at the first zero of F.
+//   Contact ends at the first zero of F (only the first contact is simulated:
+//   Outcome::contacts stays empty, contacts_complete false).
 //
 // UNKNOWNS
-//   The coefficients û_n(t), û_n'(t), n = 0 … M/2, of u = Σ û_n e^{i k_n x}, k_n = 2πn/L, on
-//   the periodic box [x0 − L/2, x0 + L/2]; the point (u0, u0', l, l'); F and l'' at the
-//   time nodes t_j = j Δt.
+//   Infinite: û_n(t), û_n'(t), n = 0 … M/2, of u = Σ û_n e^{i k_n x}, k_n = 2πn/L, on the
+//   periodic box [x0 − L/2, x0 + L/2]. Fixed ends [x_l, x_r], D = x_r − x_l: b_n(t), b_n'(t),
+//   n = 1 … M, of u = Σ b_n sin(k_n (x − x_l)), k_n = nπ/D. Both: the point (u0, u0', l, l');
+//   F and l'' at the time nodes.
 //
-// SCHEME
+// SCHEME (infinite string)
 //   Box. L = 2.2 a H for a horizon H; the light cone |x − x0| ≤ a t (outside it u ≡ 0) stays
 //   10 % inside the box for t ≤ H, so nothing wraps round. The run refuses to step past H
 //   (box_exceeded); the solver sizes H from the contact time (first level) or t_max, and
@@ -43,6 +48,53 @@
 //   Snapshots: the remainder's modes → c2r FFT on a 4× padded grid → degree-7 interpolation
 //   to the requested points, plus the kink functions in closed form.
 //
+// SCHEME (fixed ends: sine basis, bounded.cpp)
+//   Modes. u = Σ_{n=1}^{M} b_n sin(k_n y), y = x − x_l, k_n = nπ/D: the odd 2D-periodic
+//   extension of the string, so u = 0 at both ends for every truncation. Each mode obeys
+//   b_n'' + ω_n² b_n = −(2/(ρD)) F(t) sin(k_n y_l(t)), ω_n² = a²k_n² + h² (the exact
+//   Klein–Gordon dispersion), integrated exactly as on the infinite string (Duhamel, free
+//   part exact, 8-point Gauss on the step, F and l'' cubic in t); Δt = 4/(ω_max + a k_max),
+//   k_max = Mπ/D, also ≤ μ/8, and rounded down to divide the round trip 2d/a to the nearer
+//   end (a point at rest, e.g. a central impact, meets the first reflections on a node).
+//   Coupling: as on the infinite string (continuity in velocity form, one linear equation
+//   per node, l'' iterated; the first kDeg steps of every segment one implicit block).
+//   Fronts and reflections. In the odd extension (the circle of length 2D) an end needs no
+//   bookkeeping: every front has an image (−[u_x], same [u_xx], opposite velocity), and a
+//   front reflects by its image taking over. The solver tracks the fronts on the circle
+//   (position, slope jump, u_xx jump A + B t with the Klein–Gordon transport B = ±h²[u_x]/(2a))
+//   and the point's own kink with its image at −y_l. When a front meets the point (an
+//   "arrival": predicted from the point's motion, the step shortened so that it ends exactly
+//   there, checked after the step and redone if one was missed), the force jumps: the massive
+//   point reflects a slope kink totally, ΔF = 2ρa(a ∓ l')J for a front of jump J arriving
+//   from the left/right, and ⟨u_x⟩ and l'' jump with it. The point emits a new front each way;
+//   their slope and u_xx jumps follow from continuity along the path, written with the
+//   outgoing/incoming local waves on each side (u = f(t − x/a) + g(t + x/a) on the right,
+//   mirrored on the left: the jump algebra across a characteristic is the same for h > 0):
+//   f'(1 − r) + g'(1 + r) = u0', f''(1 − r)² − f'l''/a + g''(1 + r)² + g'l''/a = u0'', r = l'/a.
+//   Only values before the arrival and l''_+ enter (no iteration; an earlier version took
+//   [u_xx] from the point-source formula (1/2ρa)(ΔF'/(a ∓ l')² ± Δ(F l'')/(a ∓ l')³), which
+//   needs F'_+ and converged only at first order through it, measured). The arriving front
+//   goes on and merges with the new one on its path. The arrival node is doubled: the old
+//   values end a segment, the new ones start the next, and no polynomial (F, l'', the end
+//   interpolation) reaches across it. If the force jumps to ≤ 0 the contact ends there.
+//   Kink correction: the tails Σ_{n>M} of the point's kink (self, as on the infinite string),
+//   of its image (slope jump −[u_x] at distance 2y_l, moving at −l', through F and F' in the
+//   unknowns) and of every front (on the side of the point it is on) enter the continuity
+//   equation and ⟨u_x⟩; the energy gets the slope-jump tails with all cross terms.
+//   End of contact: the zero of a degree-7 least-squares polynomial through 32 nodes of F in
+//   the segment (F after an arrival rings at the cut-off frequency, period ≈ π steps, at
+//   O(M⁻³); interpolating 8 nodes made τ* converge irregularly: skew off-centre case below,
+//   τ* errors 1.1e-4, −1.9e-4, −6.6e-6, 1.1e-6 at M = 256 … 2048 with interpolation, −3.9e-5,
+//   −1.3e-5, −3.1e-7, 1.4e-7 with the fit; u0', which integrates F, never saw the ringing).
+//   Snapshots: the modes advanced to the time, the kinks' sine coefficients subtracted, the
+//   remainder synthesised by FFTW's DST-I (FFTW_RODFT00) on a 4× padded grid, degree-7
+//   interpolation (odd reflection at the ends), the kinks added back in closed form; on
+//   max(left_end, x0 − at) … min(right_end, x0 + at); none after the contact ends (within
+//   3e-10 of the exact d'Alembert field, central h = 0, M = 1024, also at an arrival).
+//   Semi-infinite string: the same on [end, virtual end], the virtual end 1.1 a H beyond the
+//   impact point; the run stops (box_exceeded) before anything reflected from it could reach
+//   the point, and the solver moves it out, as the infinite string's box.
+//
 // ORDER
 //   In M (measured, spectral_tests SpectralOrder, h = 0 at 30°, M = 256 … 2048): without the
 //   correction l' (through ⟨u_x⟩) converges like 1/M (order 0.91 … 0.97) and u0 at order
@@ -51,12 +103,31 @@
 //   in τ* and K; the energy and momentum balances at 3rd order. Time discretisation error
 //   O(Δt⁴) ~ O(M⁻⁴). --tol extrapolates over M, 2M, 4M, … with exponents 2, 3, 4, …
 //   (conservative: the leading term is M⁻³).
+//   Fixed ends: 3 in M (spectral_tests SpectralBounded.ThirdOrderInModes: central β = 1, one
+//   arrival before the end, K errors 8.7e-8, 1.06e-8, 1.28e-9, 1.60e-10 at M = 128 … 1024,
+//   orders 3.04, 3.05, 3.00). Skew impacts leave ringing after an arrival at O(M⁻³) with a
+//   large constant (the u_xxx jumps of the new fronts are not subtracted): u0' and l'
+//   converge at order ~3.3, τ* less regularly (see the end of contact). Energy balance at
+//   order ~2.5.
+//   F itself is only O(M⁻²) within a few steps of an arrival and of t = 0 (the approaching
+//   fronts' u_xxx jumps act at grid distance: e.g. F before the arrival at τ = 4, β = 1.7283:
+//   5.2e-6, 1.3e-6, 3.2e-7 at M = 256 … 1024), which τ* inherits when the end is that close
+//   to an arrival: --tol therefore extrapolates with exponents 2, 3, 4, … (conservative, as
+//   on the infinite string) and needs three levels; levels that saw a different number of
+//   arrivals are not extrapolated together. Near a critical mass ratio (the force reaches 0
+//   at an arrival) the answer jumps between branches: the force just before each arrival is
+//   compared between levels, and --tol refines until its sign is settled (β1 ± 1e-5: 0.1 s,
+//   0.5 s; ± 1e-7: 5.5 s, 29 s), or fails with the reason at the work limit. --resolution
+//   reports an estimate of 1 when the branch is not settled between M/2 and M.
 //
 // STABILITY
 //   None needed for the modes (exact propagators). The coupling of the point to the
 //   truncated series is weakly damped at the cut-off frequency: with the phase bound 1.5
 //   instead of 4 it grows (measured), at 3 it rings at ~1e-4 of the force (β = 1, M = 1024),
-//   at 4 it stays at ~1e-8. (The same holds without the correction, which is stable at 4.)
+//   at 4 it stays at ~1e-8. Without the kink correction (kink_correction = false, a test
+//   setting) the scheme is NOT stable at 4: on the infinite and on the bounded string alike
+//   the force is wrong within ~5 steps and the contact "ends" spuriously (measured at h = 0,
+//   30° and central β = 0, 1: t* ≈ 0.04 … 0.1 for M = 256, 512).
 //   The implicit point step is an iteration on l'' that contracts like Δt²; it stops with
 //   SolverError if it does not converge. As |l'| → a the factor a² − l'² → 0: refused at
 //   |v2| ≥ a, SolverError if reached.
@@ -67,8 +138,21 @@
 //   and 1 ("reached the wave speed") and at β = 10 is off by 1.3e-6 in τ* (5× its
 //   estimate); β = 100 at φ0 = 45°, 70°, 85° fails ("the implicit point step did not
 //   converge") after 10–25 s, while β = 100 at 30° (β |v2|/a = 50), β = 30 at 30°, β = 10 at
-//   60° agree with moc to 1e-7. Bounded strings are refused (a sine basis comes with a later
-//   issue).
+//   60° agree with moc to 1e-7.
+//   Fixed ends (both, or one: semi-infinite), central, off-centre and skew, any h ≥ 0, with
+//   the same limits on |v2|/a and β|v2|/a (measured on the infinite string, not re-measured
+//   here). Measured: the central oracle (validation::bounded_central_end) at β = 0.5 … 10
+//   at --tol 1e-7: τ3 within 4.6e-9, K within 5.6e-10 (0.9 s for all five); skew off-centre
+//   on a support ([−1, 1.5], x0 = 0.2, β = 1, 30°) against moc at --tol 1e-9: --tol 1e-4 →
+//   0.5 s, τ* off by 6.1e-7, u0' 1.8e-7; --tol 1e-6 → 1.2 s (M = 2048), τ* 6.4e-7 (estimate
+//   3.3e-7 relative = 9.7e-7), u0', l' 1.1e-8; semi-infinite ([−1, ∞), β = 0.5, 20°)
+//   against moc (both --tol 1e-8): τ* within 1.1e-8, u0', l' 2e-9 (5.7 s; --tol 1e-6:
+//   0.4 s). Only the first contact. Fails with SolverError (never a NaN) if the point
+//   reaches an end or the wave speed, if more than 256 fronts would have to be tracked (many
+//   arrivals off-centre: each adds one), or over the work limit (checked as the run goes:
+//   the contact time is not known ahead).
+//   Not evaluated on a string with an end: the wave momentum (not conserved there: the ends
+//   take it up; wave_momentum_drift is reported 0).
 //   Accepted but slow: convergence in M is irregular at larger angles with a soft support —
 //   β = 1 at 55° needs M = 32768 (~30 s) for --tol 1e-6 (τ* correct to 4e-8); β = 0.1 at 30°
 //   ~40 s (τ* relative error 2.8e-7), at 45° over a minute. The default scene (β = 1, 45°)
@@ -79,6 +163,10 @@
 //   contact; Δt = 4/(ω_max + a k_max), k_max = πM/L (also ≤ μ/8 and ≤ H/48). The error
 //   estimate compares with M/2. --tol TOL: M0, 2M0, 4M0, … (M0 resolves μ a and a/h with 8
 //   points) until the extrapolated estimate is below TOL.
+//   Fixed ends: --resolution M: M sine modes on [left_end, right_end] (semi-infinite: on the
+//   string up to the virtual end); the estimate compares with M/2 (difference / 3, order 2:
+//   conservative, see ORDER).
+//   --tol: M0 resolves μa, a/h and the distance to the nearer end with 8 modes each.
 //   FFTW wisdom is loaded from and saved to $STRINGIMPACT_FFTW_WISDOM if set.
 //
 // REFERENCES
@@ -99,8 +187,9 @@ namespace stringimpact::spectral {
 
 // Settings of one run at one resolution (the building block the solver extrapolates).
 struct SpectralSettings {
-  int modes = 256;              // M: Fourier modes in the box (even)
-  double horizon = 0;           // H: box sized so the light cone fits until t = H
+  int modes = 256;              // M: Fourier modes in the box (even); fixed ends: sine modes
+  double horizon = 0;           // H: box sized so the light cone fits until t = H (fixed
+                                // ends: unused; semi-infinite: places the virtual end)
   bool kink_correction = true;  // subtract the known kinks (off: plain Fourier series)
   bool record_trace = false;
   bool want_snapshots = false;  // scene.output.snapshot_times
@@ -109,16 +198,23 @@ struct SpectralSettings {
 struct SpectralRun {
   bool ended = false;
   bool box_exceeded = false;  // stopped at the horizon before the contact ended (< t_max)
+  int events = 0;               // bounded: reflected fronts' arrivals at the point processed
+  bool ended_at_event = false;  // bounded: the force fell to ≤ 0 at an arrival
+  // bounded: the least force just before an arrival (processed, or the one that stopped the
+  // run after the end), relative to 2ρa v1; +inf without arrivals. Its sign decides which
+  // branch the contact is on near a critical mass ratio.
+  double min_arrival_force = 1e300;
   PointState end;             // at the contact end (interpolated) or at t_max
   double energy_drift = 0, wave_momentum_drift = 0;
-  double box_length = 0, dt = 0;
+  double box_length = 0, dt = 0;  // fixed ends: box_length = 2D, the odd extension
   long long steps = 0;
   long long work = 0;  // mode updates (modes × steps × iterations)
   Trace trace;
   std::vector<Snapshot> snapshots;
 };
 
-// Throws SolverError if it cannot (work limit, divergence, |l'| → a).
+// Throws SolverError if it cannot (work limit, divergence, |l'| → a). Dispatches on the
+// scene: the periodic box for an infinite string, the sine basis for one with a fixed end.
 SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings);
 
 // The periodic kink function with unit jump of its (p−1)-th derivative at 0 (p = 2: a

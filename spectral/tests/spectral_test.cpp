@@ -1,6 +1,7 @@
 // Tests of the Fourier spectral solver: kink functions vs an r2c FFT, the h = 0 closed form,
 // the central-impact oracle (β = 100, 1, 0.1), the default scene against moc, balance laws,
-// order in M with and without the kink correction, snapshots against moc, refusals.
+// order in M with and without the kink correction, snapshots against moc, refusals. Strings
+// with fixed ends (the sine basis): bounded_test.cpp.
 // Fixed resolutions where the --tol path would take seconds (whole suite ~3 s).
 #include <gtest/gtest.h>
 
@@ -157,15 +158,6 @@ TEST(SpectralOrder, InModesWithAndWithoutCorrection) {
       EXPECT_LT(min_u, 2.0);
     }
   }
-}
-
-TEST(SpectralSupport, RefusesBoundedStrings) {
-  si::Scene s = canonical(1, 0);
-  s.string.left_end = -1;
-  s.string.right_end = 1;
-  const auto sup = SpectralSolver{}.supports(s);
-  EXPECT_FALSE(sup);
-  EXPECT_NE(sup.reason.find("bounded"), std::string::npos);
 }
 
 

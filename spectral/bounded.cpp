@@ -1,0 +1,1151 @@
+// spectral/bounded.cpp — the sine basis on a string with fixed ends (and, with a virtual far
+// end, on a semi-infinite string); see spectral.hpp for the scheme.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/contact.hpp"
+#include "core/interpolation.hpp"
+#include "core/richardson.hpp"
+#include "core/roots.hpp"
+#include "spectral/bounded.hpp"
+#include "spectral/detail.hpp"
+#include "spectral/fourier.hpp"
+
+namespace stringimpact::spectral {
+namespace {
+
+using cplx = std::complex<double>;
+using namespace detail;
+constexpr double pi = std::numbers::pi;
+constexpr std::size_t kMaxFronts = 256;    // fronts tracked on the circle (images included)
+constexpr double kEventReach = 1.2;        // an arrival this far past a block's end is pulled in
+constexpr int kFitWindow = 32;             // nodes of the least-squares fit of F at its zero
+constexpr int kDegFit = 7;
+using Coef = std::array<std::array<double, kQ>, kDeg + 2>;
+
+// cos ωh, sin(ωh)/ω, ω sin ωh and the Duhamel weights of one step length h, per mode.
+struct StepTable {
+  double h = -1;
+  std::vector<double> cw, sw, wsw, Ks, Kc;
+};
+
+// A front (a slope kink travelling at ±a) on the circle y ∈ [0, 2D) of the odd extension of
+// the string; the images of the physical fronts are fronts of their own (−J, same u_xx jump,
+// opposite velocity), so a reflection at an end needs no bookkeeping.
+struct Front {
+  double x0 = 0, t0 = 0;  // position at t0 (unreduced)
+  double v = 0;           // ±a
+  double J = 0;           // slope jump [u_x], right minus left
+  double A = 0, B = 0;    // [u_xx] = A + B t (Klein–Gordon transport: B = ±h²J/(2a))
+  double target = 0;      // rel = X − y_l at its next arrival at the point (a multiple of 2D)
+  double pos(double t) const { return x0 + v * (t - t0); }
+  double J2(double t) const { return A + B * t; }
+};
+
+class BoundedRunner {
+ public:
+  BoundedRunner(const Scene& scene, const SpectralSettings& st);
+  SpectralRun run();
+
+ private:
+  void make_table(StepTable& tab, double h) const;
+  const StepTable& table_for(double h);
+  Basis step_basis(int n, double h) const;
+  int window_first(int n) const { return std::max(seg_, n + 1 - kDeg); }
+  // [u_x] kink slope at the point from front f, on the side it is on (before/after arrival).
+  double side_slope(const Front& f, double rel) const {
+    const double d = f.target - rel;
+    return (f.v > 0 ? 0.5 : -0.5) - d / L_;
+  }
+  double arrival_gap(const Front& f, int n) const { return f.target - (f.pos(t_[n]) - l_[n]); }
+  bool passed(const Front& f, double gap) const { return f.v > 0 ? gap < -ev_tol_ : gap > ev_tol_; }
+  double predict_arrival(const Front& f, int n) const;
+  double end_position(int n0, int nb, double H, double& w_end) const;
+  void block(int n0, int nb, double H, int ev);
+  void pass(int nvec, const Coef& coef, const std::array<double, kQ>& lg, double yend,
+            const StepTable& tab, int nd, const double* dist, double* tk, double* tkp,
+            double* su, double* sux, double* sut);
+  bool process_event(int e, const std::vector<int>& arrivals);
+  double string_energy(int node) const;
+  void snapshot(double ts, int n0);
+  double self_tail() const { return -L_ * trigamma(N_ + 1) / (2 * pi * pi); }
+
+  const Scene& scene_;
+  SpectralSettings st_;
+  double rho_, a_, m_, h_, mu_, v1_, w0_, V0_, t_max_, x0_;
+  double xl_, D_, L_, y0_, dk_, dt_, fscale_, ev_tol_;
+  double phys_l_, phys_r_;      // the physical string (±inf on an open side)
+  bool virt_r_ = false, virt_l_ = false;  // semi-infinite: which end is virtual
+  int N_;
+  bool corr_;
+  double F0_;
+  std::vector<double> om_, ik_, ik2_;
+  StepTable std_table_, ev_table_;
+  std::vector<Front> fronts_;
+  std::vector<double> b_, bd_, b2_, bd2_, b0_, bd0_;   // [v * N + i], mode n = i + 1
+  std::vector<double> t_, u0_, v_, l_, w_, F_, G_, ux_;  // nodal history (l in y = x − xl)
+  std::vector<int> seg_starts_;
+  int seg_ = 0;
+  int events_ = 0;
+  std::vector<double> snap_times_;
+  std::size_t next_snap_ = 0;
+  SpectralRun out_;
+  long long work_ = 0;
+};
+
+BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
+    : scene_(scene), st_(st) {
+  rho_ = scene.string.density;
+  a_ = scene.string.wave_speed();
+  m_ = scene.impactor.mass;
+  h_ = scene.string.support_frequency();
+  mu_ = scene.mass_ratio_time();
+  v1_ = scene.impactor.normal_speed;
+  w0_ = scene.impactor.tangential_speed;
+  V0_ = scene.impactor.speed();
+  t_max_ = scene.run.t_max;
+  x0_ = scene.impactor.position;
+  corr_ = st.kink_correction;
+  const double inf = std::numeric_limits<double>::infinity();
+  phys_l_ = scene.string.left_end ? *scene.string.left_end : -inf;
+  phys_r_ = scene.string.right_end ? *scene.string.right_end : inf;
+  if (scene.string.infinite()) throw SolverError("spectral: the sine basis needs a fixed end");
+  // A semi-infinite string gets a virtual end where nothing reflected from it can reach the
+  // point before t = H (run() stops there: box_exceeded).
+  double xl = phys_l_, xr = phys_r_;
+  if (!scene.string.right_end || !scene.string.left_end) {
+    if (!(st.horizon > 0)) throw SolverError("spectral: the virtual end needs a positive horizon");
+    if (!scene.string.right_end) { xr = x0_ + 1.1 * a_ * st.horizon; virt_r_ = true; }
+    else { xl = x0_ - 1.1 * a_ * st.horizon; virt_l_ = true; }
+  }
+  xl_ = xl;
+  D_ = xr - xl;
+  L_ = 2 * D_;
+  y0_ = x0_ - xl_;
+  if (!(y0_ > 0 && y0_ < D_))
+    throw SolverError("spectral: the impact point must lie between the ends");
+  if (st.modes < 8) throw SolverError("spectral: modes must be ≥ 8");
+  if (st.modes > kMaxModes)
+    throw SolverError("spectral: " + std::to_string(st.modes) + " modes exceed the memory limit " +
+                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+  N_ = st.modes;
+  dk_ = pi / D_;
+  const double kmax = dk_ * N_;
+  dt_ = kPhase / (std::sqrt(a_ * a_ * kmax * kmax + h_ * h_) + a_ * kmax);
+  dt_ = std::min(dt_, mu_ / 8);
+  {
+    // Δt divides the round trip to the nearer end, so that a point at rest (central impact)
+    // meets the first reflections on a node.
+    const double c = 2 * std::min(y0_, D_ - y0_) / a_;
+    dt_ = c / std::ceil(c / dt_ - 1e-9);
+  }
+  ev_tol_ = 1e-9 * a_ * dt_;
+  fscale_ = 2 / (rho_ * D_);
+  om_.resize(N_);
+  ik_.resize(N_);
+  ik2_.resize(N_);
+  for (int i = 0; i < N_; ++i) {
+    const double k = dk_ * (i + 1);
+    om_[i] = std::sqrt(a_ * a_ * k * k + h_ * h_);
+    ik_[i] = 1 / k;
+    ik2_[i] = 1 / (k * k);
+  }
+  make_table(std_table_, dt_);
+  // The fronts emitted at t = 0 (as on the infinite string, spectral.cpp): near the right
+  // front u = f(t − x/a) with u0 = f(t − l/a); f'' = (u0'' + f' l''/a)/(1 − l'/a)².
+  F0_ = 2 * rho_ * a_ * v1_;
+  const double acc = F0_ / m_;
+  const double G0 = -acc * v1_ * w0_ / (a_ * a_ - w0_ * w0_);
+  const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
+  const double fpp = (acc + (-v1_ / cR) * G0 / a_) / (cR * cR);
+  const double gpp = (acc - (-v1_ / cL) * G0 / a_) / (cL * cL);
+  const double jR = -v1_ / (a_ - w0_), jL = -v1_ / (a_ + w0_);
+  const double AR = -fpp / (a_ * a_), BR = h_ * h_ * jR / (2 * a_);
+  const double AL = gpp / (a_ * a_), BL = -h_ * h_ * jL / (2 * a_);
+  const double rel_img = -2 * y0_;  // images at −y0: first arrivals after one reflection
+  fronts_.push_back({y0_, 0, a_, jR, AR, BR, L_});
+  fronts_.push_back({y0_, 0, -a_, jL, AL, BL, -L_});
+  fronts_.push_back({-y0_, 0, -a_, -jR, AR, BR, L_ * (std::ceil(rel_img / L_) - 1)});
+  fronts_.push_back({-y0_, 0, a_, -jL, AL, BL, L_ * (std::floor(rel_img / L_) + 1)});
+  snap_times_ = scene.output.snapshot_times;
+  std::sort(snap_times_.begin(), snap_times_.end());
+}
+
+void BoundedRunner::make_table(StepTable& tab, double h) const {
+  tab.h = h;
+  tab.cw.resize(N_); tab.sw.resize(N_); tab.wsw.resize(N_);
+  tab.Ks.resize(std::size_t(N_) * kQ); tab.Kc.resize(std::size_t(N_) * kQ);
+  for (int i = 0; i < N_; ++i) {
+    const double om = om_[i];
+    tab.cw[i] = std::cos(om * h);
+    tab.sw[i] = std::sin(om * h) / om;
+    tab.wsw[i] = om * std::sin(om * h);
+    for (int g = 0; g < kQ; ++g) {
+      const double r = (1 - gauss_x[g]) * h;
+      tab.Ks[i * kQ + g] = h * gauss_w[g] * std::sin(om * r) / om;
+      tab.Kc[i * kQ + g] = h * gauss_w[g] * std::cos(om * r);
+    }
+  }
+}
+
+const StepTable& BoundedRunner::table_for(double h) {
+  if (h == dt_) return std_table_;
+  if (ev_table_.h != h) make_table(ev_table_, h);
+  return ev_table_;
+}
+
+// The polynomial of F and l'' on step n → n + 1 (length h): the kDeg + 1 nodes of the
+// segment nearest to it, at their offsets in units of h.
+Basis BoundedRunner::step_basis(int n, double h) const {
+  const int s0 = window_first(n);
+  Basis::Nodes off{};
+  for (int j = 0; j <= kDeg; ++j) {
+    const int node = s0 + j;
+    off[j] = node == n ? 0.0 : node == n + 1 ? 1.0 : (t_[node] - t_[n]) / h;
+  }
+  return Basis(off);
+}
+
+// Time from node n to the next arrival of front f, with l'' held at its node value.
+double BoundedRunner::predict_arrival(const Front& f, int n) const {
+  const double gap = arrival_gap(f, n), w = w_[n], G = G_[n];
+  const double s_lin = gap / (f.v - w);
+  if (!(s_lin > 0) || s_lin > 4 * kDeg * dt_) return s_lin;  // far: the linear estimate will do
+  double s = s_lin;
+  for (int it = 0; it < 3; ++it) {
+    const double phi = (f.v - w) * s - 0.5 * G * s * s - gap;
+    const double sn = s - phi / (f.v - w - G * s);
+    if (!(sn > 0) || sn > 2 * s_lin) break;  // keep the estimate where the model is poor
+    s = sn;
+  }
+  return s;
+}
+
+// y_l and l' at the end of a block of nb steps of total length H from node n0 (the current
+// l'' node values; for nb = 1 the step's nodes, for a start block its single cubic).
+double BoundedRunner::end_position(int n0, int nb, double H, double& w_end) const {
+  const double hb = H / nb;
+  const int s0 = window_first(n0);
+  Basis::Nodes off{};
+  if (nb == 1) {
+    for (int j = 0; j <= kDeg; ++j) {
+      const int node = s0 + j;
+      off[j] = node == n0 ? 0.0 : node == n0 + 1 ? 1.0 : (t_[node] - t_[n0]) / hb;
+    }
+  } else {
+    off = Basis::uniform(0);
+  }
+  const Basis B(off);
+  double y = l_[n0] + H * w_[n0], w = w_[n0];
+  for (int j = 0; j <= kDeg; ++j) {
+    y += hb * hb * B.second_integral(j, nb) * G_[s0 + j];
+    w += hb * B.integral(j, nb) * G_[s0 + j];
+  }
+  w_end = w;
+  return y;
+}
+
+void BoundedRunner::pass(int nvec, const Coef& coef, const std::array<double, kQ>& lg,
+                         double yend, const StepTable& tab, int nd, const double* dist,
+                         double* tk, double* tkp, double* su, double* sux, double* sut) {
+  const std::size_t N = N_;
+  std::array<cplx, kQ> bq, pq;
+  for (int g = 0; g < kQ; ++g) pq[g] = bq[g] = std::polar(1.0, dk_ * lg[g]);
+  const cplx be = std::polar(1.0, dk_ * yend);
+  cplx pe = be;
+  constexpr int kMaxD = 1 + static_cast<int>(kMaxFronts);
+  std::array<cplx, kMaxD> bk, pk;
+  for (int q = 0; q < nd; ++q) pk[q] = bk[q] = std::polar(1.0, dk_ * dist[q]);
+  std::array<double, kDeg + 2> acc_u{}, acc_x{}, acc_t{};
+  std::array<double, kMaxD> sk{}, skp{};
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i % 256 == 0 && i) {  // renormalise the recurrences (rounding drift)
+      const double n = double(i + 1);
+      for (int g = 0; g < kQ; ++g) pq[g] = std::polar(1.0, dk_ * lg[g] * n);
+      pe = std::polar(1.0, dk_ * yend * n);
+      for (int q = 0; q < nd; ++q) pk[q] = std::polar(1.0, dk_ * dist[q] * n);
+    }
+    std::array<double, kQ> A, B;
+    const double* ks = &tab.Ks[i * kQ];
+    const double* kc = &tab.Kc[i * kQ];
+    for (int g = 0; g < kQ; ++g) {
+      const double s = pq[g].imag();
+      A[g] = ks[g] * s;
+      B[g] = kc[g] * s;
+      pq[g] *= bq[g];
+    }
+    const double se = pe.imag(), ce = pe.real(), k = dk_ * double(i + 1);
+    const double cw = tab.cw[i], sw = tab.sw[i], wsw = tab.wsw[i];
+    for (int v = 0; v < nvec; ++v) {
+      double fu = 0, fv = 0;
+      for (int g = 0; g < kQ; ++g) { fu += coef[v][g] * A[g]; fv += coef[v][g] * B[g]; }
+      const std::size_t j = v * N + i;
+      const double u = b_[j], ud = bd_[j];
+      const double un = cw * u + sw * ud + fu;
+      const double udn = -wsw * u + cw * ud + fv;
+      b2_[j] = un;
+      bd2_[j] = udn;
+      acc_u[v] += un * se;
+      acc_t[v] += udn * se;
+      acc_x[v] += k * un * ce;
+    }
+    for (int q = 0; q < nd; ++q) {
+      sk[q] += ik2_[i] * pk[q].real();
+      skp[q] += ik_[i] * pk[q].imag();
+      pk[q] *= bk[q];
+    }
+    pe *= be;
+  }
+  for (int v = 0; v < nvec; ++v) { su[v] = acc_u[v]; sux[v] = acc_x[v]; sut[v] = acc_t[v]; }
+  // The truncated kink sums Σ_{1≤|n|≤N} e^{ikd}/(L(ik)²) = −(2/L) Σ cos(kd)/k² and their
+  // d-derivative (2/L) Σ sin(kd)/k, k = 2πn/L = nπ/D.
+  for (int q = 0; q < nd; ++q) { tk[q] = -2 / L_ * sk[q]; tkp[q] = 2 / L_ * skp[q]; }
+  std::swap(b_, b2_);
+  std::swap(bd_, bd2_);
+  work_ += static_cast<long long>(N) * nvec;
+}
+
+void BoundedRunner::block(int n0, int nb, double H, int ev) {
+  const std::size_t N = N_;
+  const int nvec = nb + 1;
+  b0_.assign(b_.begin(), b_.begin() + N);
+  bd0_.assign(bd_.begin(), bd_.begin() + N);
+  // New nodes with guesses: F is solved for exactly; l'' extrapolated in the segment.
+  const int last = n0 + nb;
+  for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(last + 1);
+  for (int j = n0 + 1; j <= last; ++j) {
+    F_[j] = F_[n0];
+    G_[j] = G_[n0];
+    ux_[j] = ux_[n0];
+    const int k = n0 - seg_;
+    if (k >= kDeg) {
+      const double tj = t_[n0] + (j - n0) * H / nb;
+      G_[j] = lagrange(&t_[n0 - kDeg], &G_[n0 - kDeg], kDeg + 1, tj);
+    }
+  }
+  auto unknown = [&](int node) { return node > n0 && node <= last ? node - n0 : 0; };
+  const double Gscale = V0_ / mu_ * std::max(1.0, V0_ / a_);
+  const int nf = static_cast<int>(fronts_.size()), nd = corr_ ? 1 + nf : 0;
+  std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
+  std::vector<double> dist(1 + nf), tk((1 + nf) * nb), tkp((1 + nf) * nb);
+  std::vector<std::array<double, kDeg + 2>> u0a(nb + 1), va(nb + 1);
+  std::vector<Basis> bases(nb);
+  std::vector<double> front_x(nb);
+  const double tail = self_tail();
+  double last_change = std::numeric_limits<double>::infinity();
+  bool converged = false;
+  for (int it = 0; it < 60; ++it) {
+    const double hb = H / nb;
+    for (int i = 1; i <= nb; ++i) t_[n0 + i] = i == nb ? t_[n0] + H : t_[n0] + i * hb;
+    const StepTable& tab = table_for(hb);
+    std::fill(b_.begin(), b_.end(), 0.0);
+    std::fill(bd_.begin(), bd_.end(), 0.0);
+    std::copy(b0_.begin(), b0_.end(), b_.begin());
+    std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
+    u0a[0] = {};
+    va[0] = {};
+    u0a[0][0] = u0_[n0];
+    va[0][0] = v_[n0];
+    for (int i = 0; i < nb; ++i) {
+      const int n = n0 + i, s0 = window_first(n);
+      bases[i] = step_basis(n, hb);
+      const Basis& B = bases[i];
+      // The point on the step: y_l from l''; u0, u0' affine in the unknown forces.
+      std::array<double, kQ> lg;
+      double lend = l_[n] + hb * w_[n], wend = w_[n];
+      for (int g = 0; g < kQ; ++g) lg[g] = l_[n] + hb * w_[n] * gauss_x[g];
+      Coef coef{};
+      u0a[i + 1] = u0a[i];
+      va[i + 1] = va[i];
+      for (int v = 0; v < nvec; ++v) u0a[i + 1][v] += hb * va[i][v];
+      for (int j = 0; j <= kDeg; ++j) {
+        const int node = s0 + j, v = unknown(node);
+        const double Fk = v ? 1.0 : F_[node];
+        for (int g = 0; g < kQ; ++g) {
+          lg[g] += hb * hb * B.ll[j][g] * G_[node];
+          coef[v][g] -= B.val[j][g] * Fk * fscale_;
+        }
+        lend += hb * hb * B.ll1[j] * G_[node];
+        wend += hb * B.il1[j] * G_[node];
+        u0a[i + 1][v] += hb * hb * B.ll1[j] * Fk / m_;
+        va[i + 1][v] += hb * B.il1[j] * Fk / m_;
+      }
+      if (!(std::abs(wend) < a_))
+        throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+      if (!(lend > 0 && lend < D_))
+        throw SolverError("spectral: the point reached a fixed end of the string");
+      l_[n + 1] = lend;
+      w_[n + 1] = wend;
+      const double te = t_[n + 1];
+      dist[0] = 2 * lend;  // the point's image at −y_l
+      for (int f = 0; f < nf; ++f) dist[1 + f] = lend - fronts_[f].pos(te);
+      pass(nvec, coef, lg, lend, tab, nd, dist.data(), &tk[i * (1 + nf)], &tkp[i * (1 + nf)],
+           &su[i * nvec], &sux[i * nvec], &sut[i * nvec]);
+    }
+    // Continuity at every node, differentiated along the path (u0' = ⟨u_t⟩ + l'⟨u_x⟩ at
+    // y = y_l), with the tails of the kinks: the point's own (through F'), its image at −y_l
+    // (slope jump −[u_x], the same u_xx jump, moving at −l'), and every front at its
+    // distance, on the side of the point it is on.
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
+    Eigen::VectorXd rhs(nb);
+    for (int i = 0; i < nb; ++i) {
+      const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
+      const Basis& B = bases[i];
+      const double w = w_[node], y = l_[node], t = t_[node], G = G_[node];
+      std::array<double, kDeg + 2> row{};
+      for (int v = 0; v < nvec; ++v)
+        row[v] = sut[i * nvec + v] + w * sux[i * nvec + v] - va[i + 1][v];
+      if (corr_) {
+        const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
+        const double* tq = &tk[i * (1 + nf)];
+        const double* tqp = &tkp[i * (1 + nf)];
+        std::array<double, kDeg + 2> eFd{};  // F' at the node as a combination of the unknowns
+        for (int j = 0; j <= kDeg; ++j) {
+          const int nd_ = s0 + j, v = unknown(nd_);
+          eFd[v] += B.d1[j] / hb * (v ? 1.0 : F_[nd_]);
+        }
+        // [u_x] = αF, [u_x]' = αF' + βF, [u_xx] = −(l''[u_x] + 2l'[u_x]')/c².
+        const double T2 = kink_function(2, 2 * y, L_) - tq[0];
+        const double T2p = (0.5 - 2 * y / L_) - tqp[0];
+        const double cFd = tail * al - T2 * al - 4 * w * w * T2 * al / c2;
+        const double cF = tail * be - T2 * be - 2 * w * T2p * al -
+                          2 * w * T2 * (G * al + 2 * w * be) / c2;
+        for (int v = 0; v < nvec; ++v) row[v] += cFd * eFd[v];
+        row[i + 1] += cF;
+        double sx = 0, st = 0;
+        for (int f = 0; f < nf; ++f) {
+          const Front& fr = fronts_[f];
+          const double rel = fr.pos(t) - y;
+          const double S = side_slope(fr, rel) - tqp[1 + f];
+          const double R = kink_function(2, rel, L_) - tq[1 + f];
+          const double c = fr.J * S + fr.J2(t) * R;
+          sx += c;
+          st += (w - fr.v) * c;
+        }
+        front_x[i] = sx;
+        row[0] += st;
+      }
+      rhs(i) = -row[0];
+      for (int v = 1; v < nvec; ++v) A(i, v - 1) = row[v];
+    }
+    const Eigen::VectorXd Fs = A.fullPivLu().solve(rhs);
+    for (int i = 0; i < nb; ++i) F_[n0 + i + 1] = Fs(i);
+    double change = 0;
+    // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
+    for (int i = 0; i < nb; ++i) {
+      const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
+      double ux = sux[i * nvec];
+      for (int v = 1; v < nvec; ++v) ux += sux[i * nvec + v] * F_[n0 + v];
+      const double F = F_[node], w = w_[node], y = l_[node], G = G_[node];
+      if (corr_) {
+        const Basis& B = bases[i];
+        double Fd = 0;
+        for (int j = 0; j <= kDeg; ++j) Fd += B.d1[j] * F_[s0 + j] / hb;
+        const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
+        const double J1 = al * F, J1d = al * Fd + be * F, J2 = -(G * J1 + 2 * w * J1d) / c2;
+        const double T2 = kink_function(2, 2 * y, L_) - tk[i * (1 + nf)];
+        const double T2p = (0.5 - 2 * y / L_) - tkp[i * (1 + nf)];
+        ux += J2 * tail - J1 * T2p + J2 * T2 + front_x[i];
+      }
+      ux_[node] = ux;
+      const double Gn = -F / m_ * ux;
+      change = std::max(change, std::abs(Gn - G_[node]) / Gscale);
+      G_[node] = Gn;
+    }
+    if (ev >= 0) {  // the block ends where front ev meets the point
+      const Front& fr = fronts_[ev];
+      double Hn = H;
+      for (int k = 0; k < 8; ++k) {
+        double we = 0;
+        const double y = end_position(n0, nb, Hn, we);
+        const double phi = fr.pos(t_[n0] + Hn) - y - fr.target;
+        Hn -= phi / (fr.v - we);
+        if (std::abs(phi) < 1e-15 * D_) break;
+      }
+      if (!(Hn > 0) || !std::isfinite(Hn))
+        throw SolverError("spectral: could not place a reflected front's arrival on a step");
+      change = std::max(change, std::abs(Hn - H) / dt_);
+      H = Hn;
+    }
+    if (!std::isfinite(change)) break;
+    // Done when the change is at rounding, or when the observed contraction says the next
+    // one would be (the iteration contracts like Δt²: this saves a pass per step), or when it
+    // has stopped decreasing at the rounding floor (a 2-cycle in the last bits; the floor
+    // grows with the force: 1.8e-11 measured at β = 100, where F ≈ 8.5 F0).
+    const double ratio = it > 0 ? change / last_change : 1.0;
+    if (change <= 1e-15 || (ratio < 0.1 && change * ratio <= 1e-15) ||
+        (it > 0 && change >= last_change && change < 1e-9)) {
+      converged = true;
+      break;
+    }
+    last_change = change;
+  }
+  if (!converged) throw SolverError("spectral: the implicit point step did not converge");
+  // Commit: combine the response vectors into the modes; point state at the nodes.
+  for (std::size_t i = 0; i < N; ++i) {
+    double u = b_[i], ud = bd_[i];
+    for (int v = 1; v < nvec; ++v) {
+      u += F_[n0 + v] * b_[v * N + i];
+      ud += F_[n0 + v] * bd_[v * N + i];
+    }
+    b_[i] = u;
+    bd_[i] = ud;
+  }
+  for (int i = 1; i <= nb; ++i) {
+    double u0 = u0a[i][0], v = va[i][0];
+    for (int k = 1; k < nvec; ++k) { u0 += u0a[i][k] * F_[n0 + k]; v += va[i][k] * F_[n0 + k]; }
+    u0_[n0 + i] = u0;
+    v_[n0 + i] = v;
+  }
+}
+
+// Fronts meeting the point at node e. Near the point, on each side, u is an outgoing and an
+// incoming wave: right u = f(t − x/a) + g(t + x/a), left u = p(t + x/a) + q(t − x/a) (with
+// h > 0 the jumps across a characteristic obey the same algebra: [u_t, u_xt, u_tt] =
+// (∓a, ∓a, a²)·[u_x, u_xx, u_xx]). An arriving front jumps the incoming wave's derivatives
+// (g from the right, q from the left); continuity along the path,
+//   f'(1 − r) + g'(1 + r) = u0',   f''(1 − r)² − f'l''/a + g''(1 + r)² + g'l''/a = u0''
+// (r = l'/a; mirrored on the left), then fixes the outgoing jumps: the slopes (Δf' =
+// −Δg'(1 + r)/(1 − r): the massive point reflects a slope kink totally, so the force jumps
+// by ΔF = 2ρa(a ± l')J for a front of jump J from the left/right), and the u_xx jumps from
+// Δu0'' = ΔF/m and the jump of l'' (l''_+ = −(F_+/m)⟨u_x⟩_+). The point emits a right- and a
+// left-moving front carrying the outgoing jumps less those of the arriving fronts, which go
+// on along the same paths (and merge with them). Only values before the arrival and l''_+
+// enter: no iteration. Node e is duplicated: e keeps the values before the arrival (ending a
+// segment), e + 1 the values after (starting one). Returns false if the force falls to ≤ 0:
+// the contact ends at the arrival.
+bool BoundedRunner::process_event(int e, const std::vector<int>& arrivals) {
+  const double te = t_[e], y = l_[e], w = w_[e], r = w / a_;
+  const double Fm = F_[e], Gm = G_[e], c2 = a_ * a_ - w * w;
+  // One-sided slopes before, and the waves' derivatives they imply.
+  const double J1m = Fm / (rho_ * c2), uxr = ux_[e] + 0.5 * J1m, uxl = ux_[e] - 0.5 * J1m;
+  const double u0d = v_[e];
+  const double gm = 0.5 * (u0d + (1 - r) * a_ * uxr), fm = gm - a_ * uxr;
+  const double qm = 0.5 * (u0d - (1 + r) * a_ * uxl), pm = qm + a_ * uxl;
+  double dg1 = 0, dg2 = 0, dq1 = 0, dq2 = 0, JinR = 0, J2inR = 0, JinL = 0, J2inL = 0;
+  for (int c : arrivals) {
+    Front& f = fronts_[c];
+    const double J2 = f.J2(te);
+    if (f.v < 0) {  // from the right: g(t + x/a), new values to the right of the front
+      dg1 += a_ * f.J;
+      dg2 += a_ * a_ * J2;
+      JinL += f.J;  // goes on to the left
+      J2inL += J2;
+    } else {        // from the left: q(t − x/a), new values to the left of the front
+      dq1 += a_ * f.J;
+      dq2 -= a_ * a_ * J2;
+      JinR += f.J;
+      J2inR += J2;
+    }
+    f.target += f.v > 0 ? L_ : -L_;
+  }
+  ++events_;
+  const double df1 = -dg1 * (1 + r) / (1 - r), dp1 = -dq1 * (1 - r) / (1 + r);
+  const double fp = fm + df1, gp = gm + dg1, pp = pm + dp1, qp = qm + dq1;
+  const double uxr_p = (gp - fp) / a_, uxl_p = (pp - qp) / a_;
+  const double Fp = rho_ * c2 * (uxr_p - uxl_p), dF = Fp - Fm;
+  const double uxp = 0.5 * (uxr_p + uxl_p), Gp = -Fp / m_ * uxp;
+  if (!(Fp > 0)) return false;
+  const double df2 = (dF / m_ + (fp * Gp - fm * Gm) / a_ - (gp * Gp - gm * Gm) / a_ -
+                      dg2 * (1 + r) * (1 + r)) / ((1 - r) * (1 - r));
+  const double dp2 = (dF / m_ - (pp * Gp - pm * Gm) / a_ + (qp * Gp - qm * Gm) / a_ -
+                      dq2 * (1 - r) * (1 - r)) / ((1 + r) * (1 + r));
+  for (auto* h : {&t_, &u0_, &v_, &l_, &w_}) h->push_back((*h)[e]);
+  F_.push_back(Fp);
+  G_.push_back(Gp);
+  ux_.push_back(uxp);
+  seg_ = e + 1;
+  seg_starts_.push_back(seg_);
+  // The new fronts: the outgoing jumps (right [·] = outside − inside = −Δf''/a², Δf'/a; left
+  // [·] = inside − outside = Δp''/a², Δp'/a) less the arriving fronts going on with them.
+  const double jR = df1 / a_ - JinR, jL = dp1 / a_ - JinL;
+  const double J2R = -df2 / (a_ * a_) - J2inR, J2L = dp2 / (a_ * a_) - J2inL;
+  const double BR = h_ * h_ * jR / (2 * a_), BL = -h_ * h_ * jL / (2 * a_);
+  const double AR = J2R - BR * te, AL = J2L - BL * te;
+  const double rel_img = -2 * y;
+  const std::size_t first_new = fronts_.size();
+  fronts_.push_back({y, te, a_, jR, AR, BR, L_});
+  fronts_.push_back({y, te, -a_, jL, AL, BL, -L_});
+  fronts_.push_back({-y, te, -a_, -jR, AR, BR, L_ * (std::ceil(rel_img / L_) - 1)});
+  fronts_.push_back({-y, te, a_, -jL, AL, BL, L_ * (std::floor(rel_img / L_) + 1)});
+  // Merge fronts on the same path into the new one; drop fronts that carry nothing.
+  std::vector<bool> gone(fronts_.size(), false);
+  for (std::size_t j = first_new; j < fronts_.size(); ++j)
+    for (std::size_t i = 0; i < first_new; ++i) {
+      if (gone[i] || fronts_[i].v != fronts_[j].v) continue;
+      const double apart = std::remainder(fronts_[i].pos(te) - fronts_[j].pos(te), L_);
+      if (std::abs(apart) > 1e-9 * D_) continue;
+      fronts_[j].J += fronts_[i].J;
+      fronts_[j].A += fronts_[i].A;
+      fronts_[j].B += fronts_[i].B;
+      gone[i] = true;
+    }
+  const double Js = V0_ / a_, J2s = Js / std::min(mu_ * a_, D_);
+  std::vector<Front> kept;
+  for (std::size_t i = 0; i < fronts_.size(); ++i) {
+    const Front& f = fronts_[i];
+    if (gone[i]) continue;
+    if (std::abs(f.J) <= 1e-13 * Js && std::abs(f.J2(te)) <= 1e-12 * J2s) continue;
+    kept.push_back(f);
+  }
+  fronts_ = std::move(kept);
+  if (fronts_.size() > kMaxFronts)
+    throw SolverError("spectral: more than " + std::to_string(kMaxFronts) +
+                      " reflected fronts to track before the contact ended; lower t_max");
+  return true;
+}
+
+// E_string = (ρD/4) Σ (b'² + ω² b²) plus the tails n > N of the slope kinks (the point, its
+// image and every front on the circle of length 2D, cross terms included), halved: the circle
+// holds the string and its odd image (spectral.cpp, Runner::string_energy).
+double BoundedRunner::string_energy(int node) const {
+  double e = 0;
+  for (int i = 0; i < N_; ++i) e += bd_[i] * bd_[i] + om_[i] * om_[i] * b_[i] * b_[i];
+  e *= 0.25 * rho_ * D_;
+  if (!corr_) return e;
+  const double t = t_[node], y = l_[node], w = w_[node];
+  std::vector<double> X = {y, -y}, V = {w, -w};
+  const double J1 = F_[node] / (rho_ * (a_ * a_ - w * w));
+  std::vector<double> J = {J1, -J1};
+  for (const Front& f : fronts_) {
+    X.push_back(f.pos(t));
+    V.push_back(f.v);
+    J.push_back(f.J);
+  }
+  const std::size_t K = X.size();
+  const double T0 = L_ * L_ * trigamma(N_ + 1) / (4 * pi * pi);
+  double et = 0;
+  for (std::size_t i = 0; i < K; ++i) {
+    et += J[i] * J[i] * (V[i] * V[i] + a_ * a_) * T0;
+    for (std::size_t j = i + 1; j < K; ++j) {
+      if (J[i] == 0 || J[j] == 0) continue;
+      const double d = X[i] - X[j];
+      const cplx b = std::polar(1.0, dk_ * d);
+      cplx p = b;
+      double tr = 0;
+      for (int n = 0; n < N_; ++n) {
+        if (n % 256 == 0 && n) p = std::polar(1.0, dk_ * d * double(n + 1));
+        tr += p.real() * ik2_[n];
+        p *= b;
+      }
+      const double T = -0.5 * L_ * kink_function(2, d, L_) - tr;
+      et += 2 * J[i] * J[j] * (V[i] * V[j] + a_ * a_) * T;
+    }
+  }
+  return e + 0.5 * rho_ / L_ * et;
+}
+
+// u(x, ts) for ts in (t_{n0}, end of the block from n0]: the modes at node n0 (b0_) advanced by
+// Duhamel over the block's steps (Gauss nodes on each), the kinks' sine coefficients
+// subtracted, the remainder synthesised by the DST-I on a 4× padded grid and interpolated
+// (degree 7, odd reflection at the ends), the kinks added back in closed form.
+void BoundedRunner::snapshot(double ts, int n0) {
+  const int P = std::max(2, scene_.output.snapshot_points);
+  Snapshot s;
+  s.t = ts;
+  s.x.resize(P);
+  s.u.assign(P, 0.0);
+  const double xa = std::max(phys_l_, x0_ - a_ * ts), xb = std::min(phys_r_, x0_ + a_ * ts);
+  for (int i = 0; i < P; ++i) s.x[i] = xa + (xb - xa) * i / (P - 1);
+  if (!(ts > 0)) {
+    for (int i = 0; i < P; ++i) s.x[i] = x0_;
+    out_.snapshots.push_back(std::move(s));
+    return;
+  }
+  // Gauss nodes over [t_{n0}, ts], step by step; F and y_l there.
+  struct Q { double s, w, F, y; };
+  std::vector<Q> q;
+  double yt = 0, wt = 0, Ft = 0, Fdt = 0, Gt = 0;
+  for (int n = n0; n + 1 < static_cast<int>(t_.size()) && t_[n] < ts; ++n) {
+    const double h = t_[n + 1] - t_[n], tb = std::min(t_[n + 1], ts), th_b = (tb - t_[n]) / h;
+    const Basis B = step_basis(n, h);
+    const int s0 = window_first(n);
+    auto at = [&](double th, double& F, double& y) {
+      F = 0;
+      y = l_[n] + h * w_[n] * th;
+      for (int j = 0; j <= kDeg; ++j) {
+        F += B.value(j, th) * F_[s0 + j];
+        y += h * h * B.second_integral(j, th) * G_[s0 + j];
+      }
+    };
+    for (int g = 0; g < kQ; ++g) {
+      Q e;
+      e.s = t_[n] + (tb - t_[n]) * gauss_x[g];
+      e.w = (tb - t_[n]) * gauss_w[g];
+      at(th_b * gauss_x[g], e.F, e.y);
+      q.push_back(e);
+    }
+    at(th_b, Ft, yt);
+    wt = w_[n];
+    Fdt = Gt = 0;
+    for (int j = 0; j <= kDeg; ++j) {
+      wt += h * B.integral(j, th_b) * G_[s0 + j];
+      Fdt += B.derivative(j, th_b) * F_[s0 + j] / h;
+      Gt += B.value(j, th_b) * G_[s0 + j];
+    }
+  }
+  const double tau = ts - t_[n0];
+  std::vector<double> r(N_);
+  for (int i = 0; i < N_; ++i) {
+    const double om = om_[i], k = dk_ * (i + 1);
+    double u = std::cos(om * tau) * b0_[i] + std::sin(om * tau) / om * bd0_[i];
+    for (const Q& e : q)
+      u -= e.w * std::sin(om * (ts - e.s)) / om * fscale_ * e.F * std::sin(k * e.y);
+    r[i] = u;
+  }
+  // The kinks at ts: the point and its image, and the fronts (all on the circle).
+  std::vector<double> X, J, J2;
+  const double J1 = corr_ ? Ft / (rho_ * (a_ * a_ - wt * wt)) : 0;
+  const double c2 = a_ * a_ - wt * wt;
+  const double J1d = corr_ ? Fdt / (rho_ * c2) + 2 * Ft * wt * Gt / (rho_ * c2 * c2) : 0;
+  const double J2p = corr_ ? -(Gt * J1 + 2 * wt * J1d) / c2 : 0;
+  if (corr_) {
+    X = {yt, -yt};
+    J = {J1, -J1};
+    J2 = {J2p, J2p};
+    for (const Front& f : fronts_) {
+      X.push_back(f.pos(ts));
+      J.push_back(f.J);
+      J2.push_back(f.J2(ts));
+    }
+  }
+  for (int i = 0; i < N_; ++i) {
+    const double k = dk_ * (i + 1);
+    double c = 0;
+    for (std::size_t p = 0; p < X.size(); ++p)
+      c -= 2 * J[p] * std::sin(k * X[p]) / (L_ * k * k) +
+           2 * J2[p] * std::cos(k * X[p]) / (L_ * k * k * k);
+    r[i] -= c;
+  }
+  const int Ng = 4 * (N_ + 1) - 1;
+  const std::vector<double> g = SineGrid::get(Ng).synthesize(r);
+  const double hy = D_ / (Ng + 1);
+  auto grid = [&](int j) {  // u on the padded grid, odd about both ends
+    const int M2 = 2 * (Ng + 1);
+    j = ((j % M2) + M2) % M2;
+    if (j == 0 || j == Ng + 1) return 0.0;
+    return j <= Ng ? g[j - 1] : -g[M2 - j - 1];
+  };
+  for (int i = 0; i < P; ++i) {
+    const double y = s.x[i] - xl_, pos = y / hy;
+    const int j0 = static_cast<int>(std::floor(pos)) - 3;
+    double xs[kInterp], ys[kInterp];
+    for (int k = 0; k < kInterp; ++k) {
+      xs[k] = j0 + k;
+      ys[k] = grid(j0 + k);
+    }
+    double u = lagrange(xs, ys, kInterp, pos);
+    for (std::size_t p = 0; p < X.size(); ++p)
+      u += J[p] * kink_function(2, y - X[p], L_) + J2[p] * kink_function(3, y - X[p], L_);
+    s.u[i] = std::abs(s.x[i] - x0_) <= a_ * ts ? u : 0.0;
+  }
+  // Each end of the grid is a fixed end or a front that has not reached one: u = 0 there.
+  s.u.front() = s.u.back() = 0;
+  out_.snapshots.push_back(std::move(s));
+}
+
+SpectralRun BoundedRunner::run() {
+  const std::size_t N = N_;
+  const int nv = kDeg + 1;
+  b_.assign(N * nv, 0.0); bd_.assign(N * nv, 0.0);
+  b2_.assign(N * nv, 0.0); bd2_.assign(N * nv, 0.0);
+  const double G0 = -(F0_ / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_);  // ⟨u_x⟩(0+), d'Alembert
+  t_ = {0}; u0_ = {0}; v_ = {-v1_}; l_ = {y0_}; w_ = {w0_}; F_ = {F0_}; G_ = {G0};
+  ux_ = {v1_ * w0_ / (a_ * a_ - w0_ * w0_)};
+  seg_starts_ = {0};
+  seg_ = 0;
+  const double E0 = initial_energy(scene_);
+  out_.box_length = L_;
+  out_.dt = dt_;
+  auto check = [&](int n) {
+    const double es = string_energy(n);
+    const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
+    out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
+    if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + xl_, w_[n], F_[n], es, ep);
+  };
+  if (st_.record_trace) check(0);
+  // The balance is checked every kCheckEvery steps (the contact time is not known ahead).
+  constexpr int kCheckEvery = 32;
+  const double check_dt = kCheckEvery * dt_;
+  double next_check = check_dt;
+  int end_node = -1, event_end = -1;
+  int n = 0;
+  while (true) {
+    // Fronts meeting the point at this node.
+    std::vector<int> arrivals;
+    for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+      const double gap = arrival_gap(fronts_[f], n);
+      if (std::abs(gap) <= ev_tol_) arrivals.push_back(f);
+      else if (passed(fronts_[f], gap))
+        throw SolverError("spectral: internal: a reflected front passed the point unnoticed");
+    }
+    if (!arrivals.empty()) {
+      out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
+      if (end_node >= 0 || t_[n] > t_max_) break;
+      if (!process_event(n, arrivals)) { event_end = n; break; }
+      ++n;
+    }
+    if (end_node >= 0 && n >= end_node + kFitWindow / 2) break;
+    if (end_node < 0 && t_[n] >= t_max_ + (kInterp / 2) * dt_) break;
+    // Semi-infinite: stop before anything reflected from the virtual end can reach the point
+    // (the first such signal is the initial front; margin: a start block, 3 × 1.2 steps).
+    const double reach = a_ * (t_[n] + 5 * dt_);
+    if ((virt_r_ && reach >= 2 * D_ - y0_ - l_[n]) || (virt_l_ && reach >= y0_ + l_[n])) {
+      out_.box_exceeded = true;
+      break;
+    }
+    if (work_ > kMaxWork)
+      throw SolverError("spectral: " + std::to_string(N_) + " modes over " + std::to_string(n) +
+                        " steps exceed the work limit before the contact ended; loosen --tol "
+                        "or lower t_max");
+    const int nb = n == seg_ ? kDeg : 1;
+    double H = nb * dt_;
+    int ev = -1;
+    for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+      const double s = predict_arrival(fronts_[f], n);
+      if (s > 0 && s <= kEventReach * nb * dt_ && (ev < 0 || s < H)) { H = s; ev = f; }
+    }
+    bool placed = false;
+    for (int attempt = 0; attempt < 4 && !placed; ++attempt) {
+      block(n, nb, H, ev);
+      int miss = -1;
+      double s_miss = std::numeric_limits<double>::infinity();
+      const double Hb = t_[n + nb] - t_[n];
+      for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+        if (f == ev) continue;
+        const double gap = arrival_gap(fronts_[f], n + nb);
+        if (!passed(fronts_[f], gap)) continue;
+        const double s = Hb - std::abs(gap) / std::abs(fronts_[f].v - w_[n + nb]);
+        if (s < s_miss) { s_miss = s; miss = f; }
+      }
+      if (miss < 0) { placed = true; break; }
+      // An arrival inside the block the prediction missed: redo the block ending there.
+      for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(n + 1);
+      std::copy(b0_.begin(), b0_.end(), b_.begin());
+      std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
+      ev = miss;
+      H = std::max(s_miss, 1e-6 * dt_);
+    }
+    if (!placed)
+      throw SolverError("spectral: could not place a reflected front's arrival on a step");
+    for (int j = n + 1; j <= n + nb; ++j) {
+      if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]) || !std::isfinite(v_[j]))
+        throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0) end_node = j;
+    }
+    if (st_.record_trace || t_[n + nb] >= next_check || nb > 1) {
+      check(n + nb);
+      while (next_check <= t_[n + nb]) next_check += check_dt;
+    }
+    // Snapshots in (t_n, t_{n+nb}] from the modes at node n; none after the step in which the
+    // force fell to zero (the run goes on a few steps with the point attached, for the fit of
+    // the end, which a free string would not see).
+    while (st_.want_snapshots && next_snap_ < snap_times_.size() &&
+           snap_times_[next_snap_] <= t_[n + nb]) {
+      const double ts = snap_times_[next_snap_];
+      if ((ts > t_[n] || n == 0) && (end_node < 0 || ts <= t_[end_node])) snapshot(ts, n);
+      ++next_snap_;
+    }
+    n += nb;
+  }
+  check(static_cast<int>(t_.size()) - 1);
+  out_.steps = static_cast<long long>(t_.size()) - 1;
+  out_.work = work_;
+  out_.events = events_;
+  const int last = static_cast<int>(t_.size()) - 1;
+  // The segment [lo, hi] (between arrivals) holding node j; interpolation stays inside it.
+  auto segment = [&](int j, int& lo, int& hi) {
+    lo = 0;
+    hi = last;
+    for (int s : seg_starts_) {
+      if (s <= j) lo = s;
+      else { hi = s - 1; break; }
+    }
+  };
+  auto state_at = [&](double time, int lo, int hi) {
+    const auto it = std::lower_bound(t_.begin() + lo, t_.begin() + hi + 1, time);
+    const int c = static_cast<int>(it - t_.begin());
+    const int w = std::min(kInterp, hi - lo + 1), s = lo + window_start(c - lo, w, hi - lo + 1);
+    PointState p;
+    p.t = time;
+    p.u0 = lagrange(&t_[s], &u0_[s], w, time);
+    p.v = lagrange(&t_[s], &v_[s], w, time);
+    p.l = lagrange(&t_[s], &l_[s], w, time);
+    p.w = lagrange(&t_[s], &w_[s], w, time);
+    return p;
+  };
+  if (event_end >= 0) {
+    // The force fell to ≤ 0 at an arrival: the contact ends there, on the node.
+    PointState p;
+    p.t = t_[event_end]; p.u0 = u0_[event_end]; p.v = v_[event_end];
+    p.l = l_[event_end]; p.w = w_[event_end];
+    if (p.t <= t_max_) { out_.ended = true; out_.ended_at_event = true; out_.end = p; }
+  } else if (end_node >= 0 && !out_.box_exceeded) {
+    int lo, hi;
+    segment(end_node, lo, hi);
+    // The zero of F: a least-squares polynomial (degree kDegFit) through up to kFitWindow
+    // nodes around it, which filters the ringing at the cut-off frequency a k_max (period
+    // ≈ π steps) that an arrival leaves in F at O(M⁻³) and that made τ* converge irregularly;
+    // u0' (F integrated) does not see it. Degree-7 interpolation where the segment is short.
+    const int w = std::min(kFitWindow, hi - lo + 1);
+    const int s = lo + window_start(end_node - lo, w, hi - lo + 1);
+    std::function<double(double)> Fi;
+    if (w >= 2 * kDegFit) {
+      const double tc = t_[end_node], sc = t_[s + w - 1] - t_[s];
+      Eigen::MatrixXd V(w, kDegFit + 1);
+      Eigen::VectorXd rhs(w);
+      for (int r = 0; r < w; ++r) {
+        const double x = (t_[s + r] - tc) / sc;
+        double p = 1;
+        for (int c = 0; c <= kDegFit; ++c) { V(r, c) = p; p *= x; }
+        rhs(r) = F_[s + r];
+      }
+      const Eigen::VectorXd coef = V.colPivHouseholderQr().solve(rhs);
+      Fi = [coef, tc, sc](double t) {
+        const double x = (t - tc) / sc;
+        double v = 0;
+        for (int c = kDegFit; c >= 0; --c) v = v * x + coef(c);
+        return v;
+      };
+    } else {
+      const int wi = std::min(kInterp, hi - lo + 1);
+      const int si = lo + window_start(end_node - lo, wi, hi - lo + 1);
+      Fi = [this, si, wi](double t) { return lagrange(&t_[si], &F_[si], wi, t); };
+    }
+    // The filtered zero may lie a node either side of the nodes' sign change.
+    int a0 = end_node - 1, a1 = end_node;
+    for (int k = 0; k < 3 && !(Fi(t_[a0]) > 0); ++k) a0 = std::max(s, a0 - 1);
+    for (int k = 0; k < 3 && !(Fi(t_[a1]) <= 0); ++k) a1 = std::min(s + w - 1, a1 + 1);
+    const double lo_t = t_[a0], hi_t = t_[a1];
+    const double flo = Fi(lo_t), fhi = Fi(hi_t);
+    double ts = t_[end_node - 1] + (t_[end_node] - t_[end_node - 1]) * F_[end_node - 1] /
+                                       (F_[end_node - 1] - F_[end_node]);
+    if (flo > 0 && fhi <= 0) ts = falling_root(Fi, lo_t, hi_t, flo, fhi);
+    if (ts <= t_max_) {
+      out_.ended = true;
+      out_.end = state_at(ts, lo, hi);
+    }
+  }
+  if (!out_.ended) {
+    const double time = std::min(t_max_, t_.back());
+    int j = static_cast<int>(std::lower_bound(t_.begin(), t_.end(), time) - t_.begin());
+    j = std::min(j, last);
+    int lo, hi;
+    segment(j, lo, hi);
+    out_.end = state_at(time, lo, hi);
+  }
+  out_.end.l += xl_;
+  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
+  require_finite(out_.end, "spectral");
+  return std::move(out_);
+}
+
+}  // namespace
+
+SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings) {
+  return BoundedRunner(scene, settings).run();
+}
+
+}  // namespace stringimpact::spectral
+
+namespace stringimpact::spectral {
+
+Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
+  const double t_max = scene.run.t_max, x0 = scene.impactor.position;
+  const auto& str = scene.string;
+  const bool semi = !str.left_end || !str.right_end;
+  double dmin = std::numeric_limits<double>::infinity();  // to the nearer fixed end
+  if (str.left_end) dmin = x0 - *str.left_end;
+  if (str.right_end) dmin = std::min(dmin, *str.right_end - x0);
+  // Semi-infinite: the horizon H places the virtual end (a guess of the contact time, grown
+  // on demand, as the box of the infinite string).
+  double H = beta > 0 ? std::min(t_max, 1.5 * pi * mu / std::sqrt(beta)) : t_max;
+  H = std::max(H, std::min(t_max, std::max(0.5 * mu, 2.5 * dmin / a)));
+  auto length = [&](double horizon) {
+    if (!semi) return *str.right_end - *str.left_end;
+    return (str.left_end ? x0 - *str.left_end : *str.right_end - x0) + 1.1 * a * horizon;
+  };
+  // Coarsest M: 8 modes per min(μa, a/h, distance to the nearer end).
+  const double ell = std::min({mu * a, h > 0 ? a / h : mu * a, dmin}) / 8;
+  auto first_modes = [&](double horizon) {
+    int M = 64;
+    while (M * ell < length(horizon)) M *= 2;
+    return M;
+  };
+  Outcome o;
+  o.solver = "spectral";
+  o.cost.path = semi ? "sine-kink-subtracted-virtual-end" : "sine-kink-subtracted";
+  SpectralSettings st;
+  st.horizon = H;
+  auto run_sized = [&](int modes, bool trace, bool snaps) {
+    // Semi-infinite: if something reflected from the virtual end would reach the point before
+    // the run is over, move the end out (same modes per length) and say so.
+    for (int grow = 0; grow < 12; ++grow) {
+      st.modes = modes;
+      st.record_trace = trace;
+      st.want_snapshots = snaps;
+      SpectralRun r = bounded_run(scene, st);
+      if (!r.box_exceeded) return std::pair{r, grow > 0};
+      const double D0 = length(st.horizon);
+      st.horizon = std::min(t_max, 2 * st.horizon);
+      modes = static_cast<int>(std::ceil(modes * length(st.horizon) / D0));
+    }
+    throw SolverError("spectral: the virtual end could not be placed beyond the contact");
+  };
+  auto scales = [&](const SpectralRun& r) {
+    const double ts = std::max(r.end.t, mu * 1e-3);
+    return std::array<double, 5>{ts, V0, V0, V0 * ts, V0 * mu};
+  };
+  auto summary = [](const SpectralRun& r) {
+    return std::array<double, 5>{r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
+  };
+  // Levels that saw a different number of arrivals (or ended at one) are different pieces
+  // of the solution: they are not extrapolated together.
+  auto event_class = [](const SpectralRun& r) { return 2 * r.events + (r.ended_at_event ? 1 : 0); };
+  const bool snaps = !scene.output.snapshot_times.empty();
+  std::vector<SpectralRun> runs;
+  // Near a critical mass ratio the force just before an arrival is near zero, and its error
+  // (O(M⁻²) there: the approaching fronts' u_xxx jumps are not subtracted) decides whether
+  // the contact ends before the arrival or goes on: all levels can agree on the wrong branch
+  // (measured: β1 + 1e-7 ended at τ = 4.0000001 on M ≤ 512 instead of 4.58). Until that
+  // force is clearly larger than its change between the last two levels, refine on.
+  std::vector<double> arrival_force;  // min_arrival_force of every level (kept over restarts)
+  auto branch_uncertain = [&]() {
+    const std::size_t k = arrival_force.size();
+    if (k < 2) return false;
+    const double a = arrival_force[k - 1], b = arrival_force[k - 2];
+    if (!(a < 1e299) || !(b < 1e299)) return false;
+    return std::abs(a) < 2 * std::abs(a - b);
+  };
+  auto uncertain_reason = [&]() {
+    return std::string("spectral: the force just before a reflected front's arrival is ") +
+           std::to_string(arrival_force.back()) + " × 2ρa·v1, within the resolution of 0 (a "
+           "critical mass ratio: whether the contact ends before the arrival or goes on could "
+           "not be decided within the work limit)";
+  };
+  if (opt.resolution) {
+    const int M = std::max(8, *opt.resolution);
+    auto [fine, grew] = run_sized(M, opt.record_trace, snaps);
+    (void)grew;
+    SpectralSettings cs = st;
+    cs.modes = std::max(8, st.modes / 2);
+    cs.record_trace = cs.want_snapshots = false;
+    const SpectralRun coarse = bounded_run(scene, cs);
+    const auto sc = scales(fine);
+    const auto va = summary(coarse), vb = summary(fine);
+    double err = 0;
+    for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
+    if (coarse.ended != fine.ended || event_class(coarse) != event_class(fine)) err = 1;
+    {
+      const double a = fine.min_arrival_force, b = coarse.min_arrival_force;
+      if (a < 1e299 && b < 1e299 && std::abs(a) < 2 * std::abs(a - b)) err = 1;  // branch?
+    }
+    o.accuracy.error_estimate = err;
+    o.accuracy.method = "mode-halving (order 2, not extrapolated)";
+    o.cost.resolution = st.modes;
+    o.cost.work = coarse.work + fine.work;
+    runs.push_back(std::move(fine));
+    o.contact = summarize(scene, runs.back().end, runs.back().ended);
+  } else {
+    const double tol = opt.effective_tol();
+    Extrapolation<5> table({2, 3, 4, 5, 6});
+    double err = std::numeric_limits<double>::infinity();
+    std::array<double, 5> best{};
+    long long work = 0;
+    int M = first_modes(H);
+    for (int level = 0; level < 14; ++level) {
+      auto [r, grew] = run_sized(M, false, false);
+      work += r.work;
+      M = st.modes;
+      if (semi && (level == 0 || grew)) {
+        // Place the virtual end for the contact actually found (plus margin), then start.
+        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
+        if (need < 0.8 * st.horizon) {
+          const double D0 = length(st.horizon);
+          st.horizon = need;
+          M = std::max(64, static_cast<int>(std::ceil(M * length(need) / D0)));
+          auto [r2, g2] = run_sized(M, false, false);
+          (void)g2;
+          work += r2.work;
+          r = std::move(r2);
+          M = st.modes;
+        }
+        table.clear();
+        runs.clear();
+      }
+      arrival_force.push_back(r.min_arrival_force);
+      if (!runs.empty() &&
+          (r.ended != runs.back().ended || event_class(r) != event_class(runs.back()))) {
+        table.clear();
+        runs.clear();
+      }
+      table.add(1.0 / M, summary(r));
+      runs.push_back(std::move(r));
+      if (table.size() >= 2) {
+        best = table.best();
+        const auto sc = scales(runs.back());
+        const auto e = table.error();
+        err = 0;
+        for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
+        // Three levels at least: the first difference alone has been seen to fall short
+        // of the error where an arrival and the end of contact are close.
+        if (err < tol && table.size() >= 3 && !branch_uncertain()) break;
+      }
+      if (opt.progress)
+        std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M, err);
+      const double steps_next = 2.0 * runs.back().steps;
+      if (2LL * M > kMaxModes || steps_next * (2.0 * M) * 6.0 > kMaxWork) {
+        if (table.size() < 2)
+          throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
+        break;
+      }
+      M *= 2;
+    }
+    if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
+    if (branch_uncertain())
+      throw SolverError(uncertain_reason());
+    if (opt.record_trace || snaps) {
+      st.modes = M;
+      st.record_trace = opt.record_trace;
+      st.want_snapshots = snaps;
+      SpectralRun tr = bounded_run(scene, st);
+      work += tr.work;
+      runs.back().trace = std::move(tr.trace);
+      runs.back().snapshots = std::move(tr.snapshots);
+    }
+    PointState e;
+    e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
+    o.contact = summarize(scene, e, runs.back().ended);
+    o.accuracy.error_estimate = err;
+    o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
+    o.cost.resolution = M;
+    o.cost.work = work;
+    o.cost.levels = static_cast<int>(table.size());
+  }
+  SpectralRun& fin = runs.back();
+  o.diagnostics.energy_drift = fin.energy_drift;
+  // Wave momentum is not conserved on a string with a fixed end (the ends take it up), and
+  // is not evaluated here (reported 0; spectral.hpp).
+  o.diagnostics.wave_momentum_drift = 0;
+  o.trace = std::move(fin.trace);
+  o.snapshots = std::move(fin.snapshots);
+  o.cost.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return o;
+}
+
+}  // namespace stringimpact::spectral

@@ -1,0 +1,18 @@
+// spectral/bounded.hpp — the sine-basis runner and driver behind SpectralSolver for strings
+// with a fixed end (spectral.hpp describes the scheme). Internal to spectral/.
+#pragma once
+
+#include "core/scene.hpp"
+#include "core/solver.hpp"
+#include "spectral/spectral.hpp"
+
+namespace stringimpact::spectral {
+
+// One run at one resolution on a string with one or two fixed ends (settings.horizon sizes
+// the virtual end of a semi-infinite string; ignored with both ends). Throws SolverError.
+SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings);
+
+// The tolerance / resolution driver for such strings (levels in M, Richardson).
+Outcome bounded_solve(const Scene& scene, const SolverOptions& opt);
+
+}  // namespace stringimpact::spectral
