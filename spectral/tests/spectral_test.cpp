@@ -124,40 +124,34 @@ TEST(SpectralDefault, AgreesWithMoc) {
   EXPECT_LT(r.diagnostics.wave_momentum_drift, 1e-6);
 }
 
-TEST(SpectralOrder, InModesWithAndWithoutCorrection) {
-  // Errors of u0 and l' at t = 2 against the h = 0 closed form (skew, 30°), M = 256 … 2048.
-  // Without the kink correction ⟨u_x⟩ at the point converges like 1/M (l' first order);
-  // with it, u0 and l' converge at third order.
+TEST(SpectralOrder, InModesWithTheKinkCorrection) {
+  // Errors of u0 and l' at t = 2 against the h = 0 closed form (skew, 30°), M = 256 … 2048:
+  // with the kink correction u0 and l' converge at third order. (Without it the scheme is
+  // not stable: the contact "ends" spuriously within a few steps — spectral.hpp — so there
+  // is no order to measure.)
   si::Scene s = canonical(0, 30, 2.0);
-  for (bool corr : {false, true}) {
-    double prev_u = 0, prev_v = 0, min_u = 99, min_v = 99;
-    for (int M : {256, 512, 1024, 2048}) {
-      SpectralSettings st;
-      st.modes = M;
-      st.horizon = 2.0;
-      st.kink_correction = corr;
-      const auto r = spectral_run(s, st);
-      const auto ex = si::validation::h0_state(s, r.end.t);
-      const double eu = std::abs(r.end.u0 - ex.u0), ev = std::abs(r.end.w - ex.w);
-      if (prev_u > 0) {
-        const double ou = std::log2(prev_u / eu), ov = std::log2(prev_v / ev);
-        std::printf("correction %d, M %4d: u0 error %.2e (order %.2f), l' error %.2e (order %.2f)\n",
-                    corr, M, eu, ou, ev, ov);
-        min_u = std::min(min_u, ou);
-        min_v = std::min(min_v, ov);
-      }
-      prev_u = eu;
-      prev_v = ev;
+  double prev_u = 0, prev_v = 0, min_u = 99, min_v = 99;
+  for (int M : {256, 512, 1024, 2048}) {
+    SpectralSettings st;
+    st.modes = M;
+    st.horizon = 2.0;
+    st.kink_correction = true;
+    const auto r = spectral_run(s, st);
+    ASSERT_FALSE(r.ended) << "h = 0: the contact never ends";
+    const auto ex = si::validation::h0_state(s, r.end.t);
+    const double eu = std::abs(r.end.u0 - ex.u0), ev = std::abs(r.end.w - ex.w);
+    if (prev_u > 0) {
+      const double ou = std::log2(prev_u / eu), ov = std::log2(prev_v / ev);
+      std::printf("M %4d: u0 error %.2e (order %.2f), l' error %.2e (order %.2f)\n", M, eu, ou,
+                  ev, ov);
+      min_u = std::min(min_u, ou);
+      min_v = std::min(min_v, ov);
     }
-    if (corr) {
-      EXPECT_GT(min_u, 2.8);
-      EXPECT_GT(min_v, 2.8);
-    } else {
-      EXPECT_GT(min_v, 0.8);
-      EXPECT_LT(min_v, 1.2);
-      EXPECT_LT(min_u, 2.0);
-    }
+    prev_u = eu;
+    prev_v = ev;
   }
+  EXPECT_GT(min_u, 2.8);
+  EXPECT_GT(min_v, 2.8);
 }
 
 
