@@ -314,6 +314,22 @@ si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
   }
 }
 
+// Runs a scan over scene values; a failure at a value is exit 3 (naming the value), an
+// invalid scene exit 2.
+template <class F>
+int scan_guarded(const si::SolverEntry& entry, F&& scan) {
+  try {
+    scan();
+  } catch (const ValueFailure& f) {
+    return fail(exit_solver, f.what);
+  } catch (const si::SolverError& e) {
+    return fail(exit_solver, "solver '" + entry.name + "' failed: " + e.what());
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  return exit_ok;
+}
+
 int critical(const VaryArgs& a) {
   si::Scene base;
   const si::SolverEntry* entry = nullptr;
@@ -329,18 +345,14 @@ int critical(const VaryArgs& a) {
   std::vector<si::Jump> jumps;
   si::ScanStats st;
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    jumps = si::find_jumps(
-        base, a.key, a.from, a.to,
-        [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key).contact.duration; },
-        copt, &st);
-  } catch (const ValueFailure& f) {
-    return fail(exit_solver, f.what);
-  } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
-  } catch (const si::SceneError& e) {
-    return fail(exit_input, describe(e));
-  }
+  if (int rc = scan_guarded(*entry, [&] {
+        jumps = si::find_jumps(
+            base, a.key, a.from, a.to,
+            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key).contact.duration; },
+            copt, &st);
+      });
+      rc != exit_ok)
+    return rc;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
   std::string text;
   try {
@@ -384,17 +396,13 @@ int sweep(const VaryArgs& a) {
 
   si::SweepResult r;
   const auto t0 = std::chrono::steady_clock::now();
-  try {
-    r = si::run_sweep(
-        base, a.key, a.from, a.to,
-        [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key); }, wopt);
-  } catch (const ValueFailure& f) {
-    return fail(exit_solver, f.what);
-  } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
-  } catch (const si::SceneError& e) {
-    return fail(exit_input, describe(e));
-  }
+  if (int rc = scan_guarded(*entry, [&] {
+        r = si::run_sweep(
+            base, a.key, a.from, a.to,
+            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key); }, wopt);
+      });
+      rc != exit_ok)
+    return rc;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
   try {
     const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name);

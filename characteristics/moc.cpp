@@ -615,30 +615,25 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     // Kinks that reached the point: in contact the point reflects them (same order) and
     // passes them on one order smoother; in flight they pass unchanged.
     bool broke = false;
-    while (!in_a.empty() && in_a.front().value <= alpha[node] + eps) {
-      const Kink k = in_a.front();
-      in_a.erase(in_a.begin());
-      if (contact) {
-        add_out_b(beta[node], k.order);
-        add_out_a(alpha[node], k.order + 1);
-        broke = broke || k.order <= 2;
-      } else {
-        add_out_a(alpha[node], k.order);
-        broke = broke || k.order <= 2;  // the gap to the string has a kink here
+    // `in`: the incoming family (α-lines from the right, β-lines from the left), `here` its
+    // coordinate at the node; `same`/`other` emit a line of the same/other family.
+    auto arrive = [&](std::vector<Kink>& in, double here, auto&& same, auto&& other) {
+      while (!in.empty() && in.front().value <= here + eps) {
+        const Kink k = in.front();
+        in.erase(in.begin());
+        if (contact) {
+          other(k.order);      // reflected by the point
+          same(k.order + 1);   // passed on, one order smoother
+        } else {
+          same(k.order);       // in flight the point does not feel it...
+        }
+        broke = broke || k.order <= 2;  // ...but the gap to the string has a kink here
       }
-    }
-    while (!in_b.empty() && in_b.front().value <= beta[node] + eps) {
-      const Kink k = in_b.front();
-      in_b.erase(in_b.begin());
-      if (contact) {
-        add_out_a(alpha[node], k.order);
-        add_out_b(beta[node], k.order + 1);
-        broke = broke || k.order <= 2;
-      } else {
-        add_out_b(beta[node], k.order);
-        broke = broke || k.order <= 2;
-      }
-    }
+    };
+    arrive(in_a, alpha[node], [&](int o) { add_out_a(alpha[node], o); },
+           [&](int o) { add_out_b(beta[node], o); });
+    arrive(in_b, beta[node], [&](int o) { add_out_b(beta[node], o); },
+           [&](int o) { add_out_a(alpha[node], o); });
     if (broke && (hist.breaks.empty() || hist.breaks.back() != node)) {
       hist.breaks.push_back(node);
       // The force may have reached zero in the half step before the front arrived, where
