@@ -761,6 +761,12 @@ double critical_beta(int n, double lo, double hi) {
 
 const double repeated_betas[] = {1.0, 1.5, 1.7, 3.5, 6.5, 10.0, 15.0, 20.0, 26.0};
 const double single_betas[] = {0.05, 0.5, 2.0, 5.0, 12.0};
+// Both lists, repeated-contact values first.
+std::vector<double> all_betas() {
+  std::vector<double> v(std::begin(repeated_betas), std::end(repeated_betas));
+  v.insert(v.end(), std::begin(single_betas), std::end(single_betas));
+  return v;
+}
 
 }  // namespace
 
@@ -869,11 +875,8 @@ TEST(BoundedContacts, ContinuityAtEveryEvent) {
 
 TEST(BoundedContacts, EnergyIsConservedThroughEveryContactAndSeparation) {
   double worst = 0;
-  for (const double* list : {std::begin(repeated_betas), std::begin(single_betas)}) {
-    const std::size_t len = list == std::begin(repeated_betas) ? std::size(repeated_betas)
-                                                               : std::size(single_betas);
-    for (std::size_t i = 0; i < len; ++i) {
-      const double beta = list[i];
+  {
+    for (const double beta : all_betas()) {
       const BoundedHistory h = bounded_central_history(beta, 100);
       std::vector<double> taus;
       for (double tau = 0.013; tau < h.tau_stop; tau += 0.0931) taus.push_back(tau);
@@ -942,11 +945,8 @@ TEST(BoundedContacts, RecontactTimeFromImageSources) {
 // After the last separation the run stops where the point passes the energy bound. The image
 // sum, continued with the point's free flight, confirms that nothing touches it up to τ = 100.
 TEST(BoundedContacts, NoContactAfterTheStop) {
-  for (const double* list : {std::begin(repeated_betas), std::begin(single_betas)}) {
-    const std::size_t len = list == std::begin(repeated_betas) ? std::size(repeated_betas)
-                                                               : std::size(single_betas);
-    for (std::size_t i = 0; i < len; ++i) {
-      const double beta = list[i];
+  {
+    for (const double beta : all_betas()) {
       const BoundedHistory h = bounded_central_history(beta, 100);
       ASSERT_TRUE(h.escaped) << beta;
       EXPECT_LT(h.tau_stop, 100.0);
