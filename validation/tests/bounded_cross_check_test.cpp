@@ -54,3 +54,32 @@ TEST_P(BoundedContacts, MocFollowsEveryContactOfTheMethodOfSteps) {
 }
 INSTANTIATE_TEST_SUITE_P(Betas, BoundedContacts,
                          ::testing::Values(0.5, 1.0, 1.5, 2.0, 4.0, 5.0, 10.0, 11.0));
+
+// No exact solution: an off-centre skew impact on a supported string with unequal ends, and a
+// semi-infinite one. The two independent solvers that handle them agree within their combined
+// error estimates.
+TEST(BoundedGeneral, MocAndSpectralAgree) {
+  si::Scene s = si::canonical_scene(1, 30, 100);
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.5;
+  s.impactor.position = 0.2;
+  si::Scene semi = si::canonical_scene(2, 20, 100);
+  semi.string.right_end = 0.6;
+  for (const si::Scene& sc : {s, semi}) {
+    const si::Outcome m = run("moc", sc, 1e-7), p = run("spectral", sc, 1e-6);
+    ASSERT_TRUE(m.contact.ended);
+    ASSERT_TRUE(p.contact.ended);
+    const double bound = 3 * (m.accuracy.error_estimate + p.accuracy.error_estimate);
+    const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
+    const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
+    const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
+    std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
+                m.contact.duration, p.contact.duration, m.contact.normal_velocity,
+                p.contact.normal_velocity, m.contact.tangential_velocity,
+                p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
+    EXPECT_LT(dt, bound);
+    EXPECT_LT(dv, bound);
+    EXPECT_LT(dw, bound);
+    EXPECT_LT(std::max({dt, dv, dw}), 1e-5);
+  }
+}
