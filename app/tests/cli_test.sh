@@ -120,22 +120,38 @@ walk(d)
 EOF
 }
 
-# json_run NAME ARGS...: if the run succeeds, its stdout must pass check_json; SKIP if not.
+# json_run NAME ARGS...: the run must succeed and its stdout pass check_json.
 json_run() {
   local name=$1
   shift
   run "$@"
-  if [[ $RC -ne 0 ]]; then echo "SKIP  $name (exit $RC: $(head -n 1 "$WORK/err"))"; return; fi
+  if [[ $RC -ne 0 ]]; then bad $name "exit $RC"; return; fi
   if check_json "$WORK/out" 2>"$WORK/err"; then ok "$name"; else bad "$name" "bad JSON on stdout"; fi
 }
 json_run json_default run --json
 json_run json_central_analytic run "$ROOT/scenes/central_beta1.toml" --solver analytic --json
 json_run json_h0_analytic run "$ROOT/scenes/h0_skew30.toml" --solver analytic --json
 
+# A bounded string (seed 001, β = 1): two contacts, listed in "contacts"; "contact" is the first.
+run run "$ROOT/scenes/bounded_canonical.toml" --json
+if [[ $RC -ne 0 ]]; then bad json_bounded_contacts "exit $RC"
+elif python3 - "$WORK/out" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["contacts"]
+assert len(c) == 2 and d["contacts_complete"] is True, c
+for k in ["start", "end", "ended", "normal_velocity", "tangential_velocity", "restitution"]:
+    assert all(k in x for x in c), k
+assert c[0]["end"] == d["contact"]["duration"] and c[0]["start"] == 0, c[0]
+assert abs(c[0]["end"] - 3.067667641618) < 1e-9 and abs(c[1]["start"] - 4.2492464699) < 1e-8, c
+assert c[1]["start"] > c[0]["end"], c
+EOF
+then ok json_bounded_contacts; else bad json_bounded_contacts "contacts list"; fi
+
 # --output writes the files, and summary.json is the --json record.
 run run --output "$WORK/result" --set 'output.snapshot_times=[0.5,1]'
 if [[ $RC -ne 0 ]]; then
-  echo "SKIP  output_files (exit $RC: $(head -n 1 "$WORK/err"))"
+  bad output_files "exit $RC"
 else
   header=$(head -n 1 "$WORK/result/timeseries.csv" 2>/dev/null)
   if [[ $header != "t,u0,u0_dot,l,l_dot,contact_force,string_energy,point_energy" ]]; then
@@ -210,9 +226,9 @@ else ok sweep_output_not_empty; fi
 refused_plain critical_solver_failure 3 "failed at impactor.mass = .*run.t_max" "${CRIT[@]}" --vary impactor.mass --from 1 --to 5 --set run.t_max=3
 refused sweep_solver_failure 3 "failed at impactor.mass = .*run.t_max" "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --set run.t_max=3
 
-# Successful runs (SKIP if the solver fails, as above): the JSON list, and the sweep's files.
+# Successful runs: the JSON list, and the sweep's files.
 run "${CRIT[@]}" --vary impactor.mass --from 2 --to 6 --samples 41 --json
-if [[ $RC -ne 0 ]]; then echo "SKIP  critical_json (exit $RC: $(head -n 1 "$WORK/err"))"
+if [[ $RC -ne 0 ]]; then bad critical_json "exit $RC"
 elif python3 - "$WORK/out" <<'EOF'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -227,7 +243,7 @@ EOF
 then ok critical_json; else bad critical_json "bad JSON list on stdout"; fi
 
 run "${SWP[@]}" --vary impactor.mass --from 0 --to 10 --points 41 --x-scale 0.5 --output "$WORK/sweep"
-if [[ $RC -ne 0 ]]; then echo "SKIP  sweep_files (exit $RC: $(head -n 1 "$WORK/err"))"
+if [[ $RC -ne 0 ]]; then bad sweep_files "exit $RC"
 elif ! grep -q '^impactor.mass,x,segment,duration,ended,velocity_ratio,energy_ratio,' "$WORK/sweep/sweep.csv"; then
   bad sweep_files "sweep.csv header"
 elif [[ $(grep -c '^$' "$WORK/sweep/sweep.csv") -ne 2 ]]; then
