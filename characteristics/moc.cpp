@@ -415,7 +415,11 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     if (active) {
       std::size_t j0 = j_old;
       while (j0 <= N && coord[j0] <= b_new + eps) ++j0;
-      if (j0 + 2 > N) throw SolverError("moc: the point is within two grid cells of an end; refine");
+      if (j0 + 2 > N)
+        throw SolverError("moc: the point came within two grid cells of an end at t = " +
+                          std::to_string(hist.t.back()) +
+                          ": it slides onto a fixed end (outside the model), or the end is closer "
+                          "than the resolution resolves");
       for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
       const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
       const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
@@ -446,6 +450,9 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
 
   long long steps = 0;
   for (;; ++steps) {
+    if (out.cells > 20000000000LL)
+      throw SolverError("moc: more than 2e10 grid-cell updates needed (t_max = " +
+                        std::to_string(t_max) + "); lower run.t_max or raise --tol");
     if (steps >= max_steps)
       throw SolverError("moc: more than " + std::to_string(max_steps) +
                         " time steps needed; raise --tol/lower --resolution or t_max");
@@ -645,7 +652,9 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         const int w0 = std::min(kInterp, ns);
         const int s0 = lo + window_start(kb - 1 - lo, w0, ns);
         const double f_left = lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]);
-        bool ends = f_left <= 0;
+        // A force at rounding level before the front (a light point at rest on an unsupported
+        // string) has no sign to trust; the exact one is positive.
+        bool ends = f_left <= -f_noise;
         if (!first_done) {
           const std::size_t ord = out.fronts.size();
           if (ord < plan.decide.size() && plan.decide[ord] >= 0) ends = plan.decide[ord] == 1;
@@ -1001,6 +1010,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
     // decision is made instead from the force extrapolated over the levels, and the levels
     // are run again with it imposed, so that they all follow the same branch.
     std::vector<int> decide;
+    const double f_noise = 1e-12 * 2 * scene.string.density * scene.string.wave_speed() * V0;
     LevelSummary sum;
     long long work_all = 0;
     for (int pass = 0; pass < 4; ++pass) {
@@ -1028,7 +1038,7 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
           if (n <= sum.n && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
             tab.add(1.0 / n, {f[i].force_before});
         const double F = tab.size() >= 2 ? tab.best()[0] : (*best)[i].force_before;
-        if (F <= 0 && target < 0) target = static_cast<int>(i);
+        if (F <= -f_noise && target < 0) target = static_cast<int>(i);
       }
       if (target == actual) break;
       std::vector<int> next;

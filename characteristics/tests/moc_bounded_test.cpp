@@ -197,3 +197,29 @@ TEST(MocBoundedSnapshots, ZeroAtTheEndsAndTheEnergyThePointLost) {
   std::printf("bounded: string energy on the slice t = %g: %.6f; the point lost %.6f\n", t, e, lost);
   EXPECT_NEAR(e, lost, 5e-3 * lost);  // what is left: O(δ²) at the kinks
 }
+
+// What moc cannot do it says: a heavy skew point slides onto a fixed end (outside the
+// model) — a SolverError naming the end and the time, not NaN or a hang. A light point that
+// comes to rest on an unsupported string (force e^{−t/μ}, below rounding) does not "end" its
+// contact on rounding noise when the reflection arrives.
+TEST(MocBoundedLimits, SlidingOntoAnEndIsRefusedAndRestingIsNotAnEnd) {
+  si::Scene s = si::canonical_scene(0, 57, 60);
+  s.impactor.mass = 4.2;
+  s.string.left_end = -0.94;
+  s.string.right_end = 1.13;
+  s.impactor.position = 0.26;
+  try {
+    solve(s, 1e-6);
+    ADD_FAILURE() << "expected a SolverError";
+  } catch (const si::SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("end"), std::string::npos) << e.what();
+  }
+  si::Scene light = si::canonical_scene(0, 0, 60);
+  light.impactor.mass = 0.11;
+  light.impactor.position = 1.04;
+  light.string.right_end = 1.84;  // the reflection is back at t = 1.6; the point rests by then
+  const auto o = solve(light, 1e-6);
+  EXPECT_GT(o.contact.duration, 1.6);
+  EXPECT_GT(o.contact.normal_velocity, 0.3);
+  EXPECT_LT(o.accuracy.error_estimate, 1e-5);
+}
