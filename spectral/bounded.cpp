@@ -32,13 +32,6 @@ constexpr std::size_t kMaxFronts = 256;    // fronts tracked on the circle (imag
 constexpr double kEventReach = 1.2;        // an arrival this far past a block's end is pulled in
 constexpr int kFitWindow = 32;             // nodes of the least-squares fit of F at its zero
 constexpr int kDegFit = 7;
-using Coef = std::array<std::array<double, kQ>, kDeg + 2>;
-
-// cos ωh, sin(ωh)/ω, ω sin ωh and the Duhamel weights of one step length h, per mode.
-struct StepTable {
-  double h = -1;
-  std::vector<double> cw, sw, wsw, Ks, Kc;
-};
 
 // A front (a slope kink travelling at ±a) on the circle y ∈ [0, 2D) of the odd extension of
 // the string; the images of the physical fronts are fronts of their own (−J, same u_xx jump,
@@ -136,9 +129,7 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   if (!(y0_ > 0 && y0_ < D_))
     throw SolverError("spectral: the impact point must lie between the ends");
   if (st.modes < 8) throw SolverError("spectral: modes must be ≥ 8");
-  if (st.modes > kMaxModes)
-    throw SolverError("spectral: " + std::to_string(st.modes) + " modes exceed the memory limit " +
-                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+  check_mode_limit(st.modes);
   N_ = st.modes;
   dk_ = pi / D_;
   const double kmax = dk_ * N_;
@@ -165,14 +156,7 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   // The fronts emitted at t = 0 (as on the infinite string, spectral.cpp): near the right
   // front u = f(t − x/a) with u0 = f(t − l/a); f'' = (u0'' + f' l''/a)/(1 − l'/a)².
   F0_ = 2 * rho_ * a_ * v1_;
-  const double acc = F0_ / m_;
-  const double G0 = -acc * v1_ * w0_ / (a_ * a_ - w0_ * w0_);
-  const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
-  const double fpp = (acc + (-v1_ / cR) * G0 / a_) / (cR * cR);
-  const double gpp = (acc - (-v1_ / cL) * G0 / a_) / (cL * cL);
-  const double jR = -v1_ / (a_ - w0_), jL = -v1_ / (a_ + w0_);
-  const double AR = -fpp / (a_ * a_), BR = h_ * h_ * jR / (2 * a_);
-  const double AL = gpp / (a_ * a_), BL = -h_ * h_ * jL / (2 * a_);
+  const auto [jR, jL, AR, BR, AL, BL] = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
   const double rel_img = -2 * y0_;  // images at −y0: first arrivals after one reflection
   fronts_.push_back({y0_, 0, a_, jR, AR, BR, L_});
   fronts_.push_back({y0_, 0, -a_, jL, AL, BL, -L_});
@@ -182,6 +166,8 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   std::sort(snap_times_.begin(), snap_times_.end());
 }
 
+// The step table of length h (as make_step_table, but with the Duhamel weight rounded as
+// h w_g sin(ωr) / ω: every sine mode has ω > 0).
 void BoundedRunner::make_table(StepTable& tab, double h) const {
   tab.h = h;
   tab.cw.resize(N_); tab.sw.resize(N_); tab.wsw.resize(N_);
@@ -339,7 +325,8 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
   const int nf = static_cast<int>(fronts_.size()), nd = corr_ ? 1 + nf : 0;
   std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
   std::vector<double> dist(1 + nf), tk((1 + nf) * nb), tkp((1 + nf) * nb);
-  std::vector<std::array<double, kDeg + 2>> u0a(nb + 1), va(nb + 1);
+  std::vector<Affine> u0a(nb + 1), va(nb + 1);
+  auto load = [&](double x) { return x * fscale_; };
   std::vector<Basis> bases(nb);
   std::vector<double> front_x(nb);
   const double tail = self_tail();
@@ -349,40 +336,17 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
     const double hb = H / nb;
     for (int i = 1; i <= nb; ++i) t_[n0 + i] = i == nb ? t_[n0] + H : t_[n0] + i * hb;
     const StepTable& tab = table_for(hb);
-    std::fill(b_.begin(), b_.end(), 0.0);
-    std::fill(bd_.begin(), bd_.end(), 0.0);
-    std::copy(b0_.begin(), b0_.end(), b_.begin());
-    std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
-    u0a[0] = {};
-    va[0] = {};
-    u0a[0][0] = u0_[n0];
-    va[0][0] = v_[n0];
+    restart_block(b_, bd_, b0_, bd0_, u0a[0], va[0], u0_[n0], v_[n0]);
     for (int i = 0; i < nb; ++i) {
       const int n = n0 + i, s0 = window_first(n);
       bases[i] = step_basis(n, hb);
       const Basis& B = bases[i];
       // The point on the step: y_l from l''; u0, u0' affine in the unknown forces.
       std::array<double, kQ> lg;
-      double lend = l_[n] + hb * w_[n], wend = w_[n];
-      for (int g = 0; g < kQ; ++g) lg[g] = l_[n] + hb * w_[n] * gauss_x[g];
-      Coef coef{};
-      u0a[i + 1] = u0a[i];
-      va[i + 1] = va[i];
-      for (int v = 0; v < nvec; ++v) u0a[i + 1][v] += hb * va[i][v];
-      for (int j = 0; j <= kDeg; ++j) {
-        const int node = s0 + j, v = unknown(node);
-        const double Fk = v ? 1.0 : F_[node];
-        for (int g = 0; g < kQ; ++g) {
-          lg[g] += hb * hb * B.ll[j][g] * G_[node];
-          coef[v][g] -= B.val[j][g] * Fk * fscale_;
-        }
-        lend += hb * hb * B.ll1[j] * G_[node];
-        wend += hb * B.il1[j] * G_[node];
-        u0a[i + 1][v] += hb * hb * B.ll1[j] * Fk / m_;
-        va[i + 1][v] += hb * B.il1[j] * Fk / m_;
-      }
-      if (!(std::abs(wend) < a_))
-        throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+      double lend, wend;
+      Coef coef;
+      point_step(B, s0, hb, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
+                 coef, u0a[i], va[i], u0a[i + 1], va[i + 1]);
       if (!(lend > 0 && lend < D_))
         throw SolverError("spectral: the point reached a fixed end of the string");
       l_[n + 1] = lend;
@@ -397,15 +361,12 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
     // y = y_l), with the tails of the kinks: the point's own (through F'), its image at −y_l
     // (slope jump −[u_x], the same u_xx jump, moving at −l'), and every front at its
     // distance, on the side of the point it is on.
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
-    Eigen::VectorXd rhs(nb);
+    std::vector<Affine> rows(nb);
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
       const Basis& B = bases[i];
       const double w = w_[node], y = l_[node], t = t_[node], G = G_[node];
-      std::array<double, kDeg + 2> row{};
-      for (int v = 0; v < nvec; ++v)
-        row[v] = sut[i * nvec + v] + w * sux[i * nvec + v] - va[i + 1][v];
+      Affine row = continuity_row(sut, sux, va[i + 1], i, nvec, w);
       if (corr_) {
         const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
         const double* tq = &tk[i * (1 + nf)];
@@ -436,22 +397,18 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
         front_x[i] = sx;
         row[0] += st;
       }
-      rhs(i) = -row[0];
-      for (int v = 1; v < nvec; ++v) A(i, v - 1) = row[v];
+      rows[i] = row;
     }
-    const Eigen::VectorXd Fs = A.fullPivLu().solve(rhs);
-    for (int i = 0; i < nb; ++i) F_[n0 + i + 1] = Fs(i);
+    solve_forces(rows, n0, F_);
     double change = 0;
     // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
-      double ux = sux[i * nvec];
-      for (int v = 1; v < nvec; ++v) ux += sux[i * nvec + v] * F_[n0 + v];
+      double ux = mean_slope(sux, i, nvec, F_, n0);
       const double F = F_[node], w = w_[node], y = l_[node], G = G_[node];
       if (corr_) {
         const Basis& B = bases[i];
-        double Fd = 0;
-        for (int j = 0; j <= kDeg; ++j) Fd += B.d1[j] * F_[s0 + j] / hb;
+        const double Fd = force_rate(B, F_, s0, hb);
         const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
         const double J1 = al * F, J1d = al * Fd + be * F, J2 = -(G * J1 + 2 * w * J1d) / c2;
         const double T2 = kink_function(2, 2 * y, L_) - tk[i * (1 + nf)];
@@ -493,21 +450,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
   }
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
   // Commit: combine the response vectors into the modes; point state at the nodes.
-  for (std::size_t i = 0; i < N; ++i) {
-    double u = b_[i], ud = bd_[i];
-    for (int v = 1; v < nvec; ++v) {
-      u += F_[n0 + v] * b_[v * N + i];
-      ud += F_[n0 + v] * bd_[v * N + i];
-    }
-    b_[i] = u;
-    bd_[i] = ud;
-  }
-  for (int i = 1; i <= nb; ++i) {
-    double u0 = u0a[i][0], v = va[i][0];
-    for (int k = 1; k < nvec; ++k) { u0 += u0a[i][k] * F_[n0 + k]; v += va[i][k] * F_[n0 + k]; }
-    u0_[n0 + i] = u0;
-    v_[n0 + i] = v;
-  }
+  commit_block(b_, bd_, N, n0, nb, F_, u0a, va, u0_, v_);
 }
 
 // Fronts meeting the point at node e. Near the point, on each side, u is an outgoing and an
@@ -877,13 +820,7 @@ SpectralRun BoundedRunner::run() {
     const auto it = std::lower_bound(t_.begin() + lo, t_.begin() + hi + 1, time);
     const int c = static_cast<int>(it - t_.begin());
     const int w = std::min(kInterp, hi - lo + 1), s = lo + window_start(c - lo, w, hi - lo + 1);
-    PointState p;
-    p.t = time;
-    p.u0 = lagrange(&t_[s], &u0_[s], w, time);
-    p.v = lagrange(&t_[s], &v_[s], w, time);
-    p.l = lagrange(&t_[s], &l_[s], w, time);
-    p.w = lagrange(&t_[s], &w_[s], w, time);
-    return p;
+    return interpolate_state(t_, u0_, v_, l_, w_, s, w, time);
   };
   if (event_end >= 0) {
     // The force fell to ≤ 0 at an arrival: the contact ends there, on the node.
@@ -973,7 +910,7 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
   if (str.right_end) dmin = std::min(dmin, *str.right_end - x0);
   // Semi-infinite: the horizon H places the virtual end (a guess of the contact time, grown
   // on demand, as the box of the infinite string).
-  double H = beta > 0 ? std::min(t_max, 1.5 * pi * mu / std::sqrt(beta)) : t_max;
+  double H = contact_time_guess(beta, mu, t_max);
   H = std::max(H, std::min(t_max, std::max(0.5 * mu, 2.5 * dmin / a)));
   auto length = [&](double horizon) {
     if (!semi) return *str.right_end - *str.left_end;
@@ -991,27 +928,17 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
   o.cost.path = semi ? "sine-kink-subtracted-virtual-end" : "sine-kink-subtracted";
   SpectralSettings st;
   st.horizon = H;
-  auto run_sized = [&](int modes, bool trace, bool snaps) {
-    // Semi-infinite: if something reflected from the virtual end would reach the point before
-    // the run is over, move the end out (same modes per length) and say so.
-    for (int grow = 0; grow < 12; ++grow) {
-      st.modes = modes;
-      st.record_trace = trace;
-      st.want_snapshots = snaps;
-      SpectralRun r = bounded_run(scene, st);
-      if (!r.box_exceeded) return std::pair{r, grow > 0};
-      const double D0 = length(st.horizon);
-      st.horizon = std::min(t_max, 2 * st.horizon);
-      modes = static_cast<int>(std::ceil(modes * length(st.horizon) / D0));
-    }
-    throw SolverError("spectral: the virtual end could not be placed beyond the contact");
-  };
-  auto scales = [&](const SpectralRun& r) {
-    const double ts = std::max(r.end.t, mu * 1e-3);
-    return std::array<double, 5>{ts, V0, V0, V0 * ts, V0 * mu};
-  };
-  auto summary = [](const SpectralRun& r) {
-    return std::array<double, 5>{r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
+  auto run = [&](const SpectralSettings& s) { return bounded_run(scene, s); };
+  // Semi-infinite: if something reflected from the virtual end would reach the point before
+  // the run is over, move the end out (same modes per length) and say so.
+  auto sized = [&](int modes, bool trace, bool snaps) {
+    return run_sized(
+        st, modes, trace, snaps, t_max, run,
+        [&](int m, double old) {
+          const double D0 = length(old);
+          return static_cast<int>(std::ceil(m * length(st.horizon) / D0));
+        },
+        "spectral: the virtual end could not be placed beyond the contact");
   };
   // Levels that saw a different number of arrivals (or ended at one) are different pieces
   // of the solution: they are not extrapolated together.
@@ -1039,112 +966,43 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
   };
   if (opt.resolution) {
     const int M = std::max(8, *opt.resolution);
-    auto [fine, grew] = run_sized(M, opt.record_trace, snaps);
+    auto [fine, grew] = sized(M, opt.record_trace, snaps);
     (void)grew;
     SpectralSettings cs = st;
     cs.modes = std::max(8, st.modes / 2);
     cs.record_trace = cs.want_snapshots = false;
     const SpectralRun coarse = bounded_run(scene, cs);
-    const auto sc = scales(fine);
-    const auto va = summary(coarse), vb = summary(fine);
-    double err = 0;
-    for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
+    double err = halving_error(coarse, fine, mu, V0);
     if (coarse.ended != fine.ended || event_class(coarse) != event_class(fine)) err = 1;
     {
       const double a = fine.min_arrival_force, b = coarse.min_arrival_force;
       if (a < 1e299 && b < 1e299 && std::abs(a) < 2 * std::abs(a - b)) err = 1;  // branch?
     }
-    o.accuracy.error_estimate = err;
-    o.accuracy.method = "mode-halving (order 2, not extrapolated)";
-    o.cost.resolution = st.modes;
-    o.cost.work = coarse.work + fine.work;
+    const long long work = coarse.work + fine.work;
     runs.push_back(std::move(fine));
-    o.contact = summarize(scene, runs.back().end, runs.back().ended);
+    report_halving(o, scene, err, st.modes, work, runs.back());
   } else {
-    const double tol = opt.effective_tol();
-    Extrapolation<5> table({2, 3, 4, 5, 6});
-    double err = std::numeric_limits<double>::infinity();
-    std::array<double, 5> best{};
-    long long work = 0;
-    int M = first_modes(H);
-    for (int level = 0; level < 14; ++level) {
-      auto [r, grew] = run_sized(M, false, false);
-      work += r.work;
-      M = st.modes;
-      if (semi && (level == 0 || grew)) {
-        // Place the virtual end for the contact actually found (plus margin), then start.
-        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
-        if (need < 0.8 * st.horizon) {
-          const double D0 = length(st.horizon);
-          st.horizon = need;
-          M = std::max(64, static_cast<int>(std::ceil(M * length(need) / D0)));
-          auto [r2, g2] = run_sized(M, false, false);
-          (void)g2;
-          work += r2.work;
-          r = std::move(r2);
-          M = st.modes;
-        }
-        table.clear();
-        runs.clear();
-      }
-      arrival_force.push_back(r.min_arrival_force);
-      if (!runs.empty() &&
-          (r.ended != runs.back().ended || event_class(r) != event_class(runs.back()))) {
-        table.clear();
-        runs.clear();
-      }
-      table.add(1.0 / M, summary(r));
-      runs.push_back(std::move(r));
-      if (table.size() >= 2) {
-        best = table.best();
-        const auto sc = scales(runs.back());
-        const auto e = table.error();
-        err = 0;
-        for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-        // Three levels at least: the first difference alone has been seen to fall short
-        // of the error where an arrival and the end of contact are close.
-        if (err < tol && table.size() >= 3 && !branch_uncertain()) break;
-      }
-      if (opt.progress)
-        std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M, err);
-      const double steps_next = 2.0 * runs.back().steps;
-      if (2LL * M > kMaxModes || steps_next * (2.0 * M) * 6.0 > kMaxWork) {
-        if (table.size() < 2)
-          throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
-        break;
-      }
-      M *= 2;
-    }
-    if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
-    if (branch_uncertain())
-      throw SolverError(uncertain_reason());
-    if (opt.record_trace || snaps) {
-      st.modes = M;
-      st.record_trace = opt.record_trace;
-      st.want_snapshots = snaps;
-      SpectralRun tr = bounded_run(scene, st);
-      work += tr.work;
-      runs.back().trace = std::move(tr.trace);
-      runs.back().snapshots = std::move(tr.snapshots);
-    }
-    PointState e;
-    e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
-    o.contact = summarize(scene, e, runs.back().ended);
-    o.accuracy.error_estimate = err;
-    o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
-    o.cost.resolution = M;
-    o.cost.work = work;
-    o.cost.levels = static_cast<int>(table.size());
+    Levels lv = richardson_levels(
+        first_modes(H), opt, st, t_max, mu, V0, [&](int m) { return sized(m, false, false); },
+        semi,
+        [&](int m, double old, double need) {
+          const double D0 = length(old);
+          return std::max(64, static_cast<int>(std::ceil(m * length(need) / D0)));
+        },
+        [&](const SpectralRun& r) { arrival_force.push_back(r.min_arrival_force); },
+        [&](const SpectralRun& r, const SpectralRun& prev) {
+          return event_class(r) == event_class(prev);
+        },
+        // Three levels at least: the first difference alone has been seen to fall short of
+        // the error where an arrival and the end of contact are close.
+        3, [&] { return !branch_uncertain(); }, [](int m) { return 2.0 * m; });
+    if (branch_uncertain()) throw SolverError(uncertain_reason());
+    report_levels(o, scene, opt, snaps, st, run, lv);
+    runs = std::move(lv.runs);
   }
-  SpectralRun& fin = runs.back();
-  o.diagnostics.energy_drift = fin.energy_drift;
   // Wave momentum is not conserved on a string with a fixed end (the ends take it up), and
   // is not evaluated here (reported 0; spectral.hpp).
-  o.diagnostics.wave_momentum_drift = 0;
-  o.trace = std::move(fin.trace);
-  o.snapshots = std::move(fin.snapshots);
-  o.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  finish_outcome(o, runs.back(), 0, start);
   return o;
 }
 

@@ -3,7 +3,27 @@
 // polynomials, the trigamma tail of the kink sums. Not part of the solver's interface.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include <chrono>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <Eigen/Dense>
+
+#include "core/contact.hpp"
+#include "core/interpolation.hpp"
+#include "core/richardson.hpp"
+#include "core/solver.hpp"
+#include "spectral/spectral.hpp"
 
 namespace stringimpact::spectral::detail {
 
@@ -90,5 +110,364 @@ struct Basis {
     return s * th * th;
   }
 };
+
+// cos ωh, sin(ωh)/ω, ω sin ωh and the Duhamel weights (h w_g sin(ω(1−θ_g)h)/ω, h w_g
+// cos(…)) of one step length h, per mode (ω = 0: the limits).
+struct StepTable {
+  double h = -1;
+  std::vector<double> cw, sw, wsw, Ks, Kc;
+};
+
+inline void make_step_table(StepTable& tab, const std::vector<double>& om, double h) {
+  const std::size_t n1 = om.size();
+  tab.h = h;
+  tab.cw.resize(n1); tab.sw.resize(n1); tab.wsw.resize(n1);
+  tab.Ks.resize(n1 * kQ); tab.Kc.resize(n1 * kQ);
+  for (std::size_t n = 0; n < n1; ++n) {
+    const double w = om[n];
+    tab.cw[n] = std::cos(w * h);
+    tab.sw[n] = w > 0 ? std::sin(w * h) / w : h;
+    tab.wsw[n] = w * std::sin(w * h);
+    for (int g = 0; g < kQ; ++g) {
+      const double r = (1 - gauss_x[g]) * h;
+      tab.Ks[n * kQ + g] = h * gauss_w[g] * (w > 0 ? std::sin(w * r) / w : r);
+      tab.Kc[n * kQ + g] = h * gauss_w[g] * std::cos(w * r);
+    }
+  }
+}
+
+// The fronts emitted at t = 0: slope jumps jR, jL and u_xx jumps A + B t (d'Alembert, plus
+// the Klein–Gordon transport along the front). Near the right front u = f(t − x/a) with
+// u0(t) = f(t − l/a), f'' = (u0'' + f' l''/a)/(1 − l'/a)², f' = u0'/(1 − l'/a); on the left
+// u = g(t + x/a) likewise; along a front d/dt u_xx(inside) = ±h² s/(2a), s the inside slope.
+struct InitialFronts {
+  double jR, jL, AR, BR, AL, BL;
+};
+inline InitialFronts initial_fronts(double rho, double a, double m, double h, double v1,
+                                    double w0) {
+  const double F0 = 2 * rho * a * v1, acc = F0 / m;
+  const double G0 = -acc * v1 * w0 / (a * a - w0 * w0);
+  const double cR = 1 - w0 / a, cL = 1 + w0 / a;
+  const double fpp = (acc + (-v1 / cR) * G0 / a) / (cR * cR);
+  const double gpp = (acc - (-v1 / cL) * G0 / a) / (cL * cL);
+  InitialFronts f;
+  f.jR = -v1 / (a - w0);
+  f.jL = -v1 / (a + w0);
+  f.AR = -fpp / (a * a);
+  f.BR = h * h * f.jR / (2 * a);
+  f.AL = gpp / (a * a);
+  f.BL = -h * h * f.jL / (2 * a);
+  return f;
+}
+
+inline void check_mode_limit(long long modes) {
+  if (modes > kMaxModes)
+    throw SolverError("spectral: " + std::to_string(modes) + " modes exceed the memory limit " +
+                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+}
+
+// The point's state at `time` from the degree-(w − 1) interpolant on nodes s … s + w − 1.
+inline PointState interpolate_state(const std::vector<double>& t, const std::vector<double>& u0,
+                                    const std::vector<double>& v, const std::vector<double>& l,
+                                    const std::vector<double>& w, int s, int n, double time) {
+  PointState p;
+  p.t = time;
+  p.u0 = lagrange(&t[s], &u0[s], n, time);
+  p.v = lagrange(&t[s], &v[s], n, time);
+  p.l = lagrange(&t[s], &l[s], n, time);
+  p.w = lagrange(&t[s], &w[s], n, time);
+  return p;
+}
+
+// The point's polynomials on a block: u0 and u0' at the block's nodes, affine in the unknown
+// forces (entry 0 the known part, entry v the coefficient of the block's v-th force).
+using Affine = std::array<double, kDeg + 2>;
+using Coef = std::array<std::array<double, kQ>, kDeg + 2>;
+
+// Restart a block from its saved initial modes (U0, Ud0: the base vector) with zero response
+// vectors, and the point's affine state at the block start. T: the mode scalar (complex
+// Fourier or real sine coefficients).
+template <class T>
+void restart_block(std::vector<T>& U, std::vector<T>& Ud, const std::vector<T>& U0,
+                   const std::vector<T>& Ud0, Affine& u0a, Affine& va, double u0, double v) {
+  std::fill(U.begin(), U.end(), T{});
+  std::fill(Ud.begin(), Ud.end(), T{});
+  std::copy(U0.begin(), U0.end(), U.begin());
+  std::copy(Ud0.begin(), Ud0.end(), Ud.begin());
+  u0a = {};
+  va = {};
+  u0a[0] = u0;
+  va[0] = v;
+}
+
+// One step (length h) of the point inside a block: l at the Gauss nodes and at the step end,
+// l' at the end, the Duhamel coefficients of the force (load(x): the force density of a unit
+// force x on the modes), and u0, u0' at the step end (from those at its start), affine in the
+// unknown forces. unknown(node) is the node's force index in the block (0: known).
+template <class Unknown, class Load>
+void point_step(const Basis& B, int s0, double h, double m, double a, double l, double w,
+                const std::vector<double>& F, const std::vector<double>& G, int nvec,
+                const Unknown& unknown, const Load& load, std::array<double, kQ>& lg,
+                double& lend, double& wend, Coef& coef, const Affine& u0a_prev,
+                const Affine& va_prev, Affine& u0a, Affine& va) {
+  lend = l + h * w;
+  wend = w;
+  for (int g = 0; g < kQ; ++g) lg[g] = l + h * w * gauss_x[g];
+  coef = {};
+  u0a = u0a_prev;
+  va = va_prev;
+  for (int v = 0; v < nvec; ++v) u0a[v] += h * va_prev[v];
+  for (int j = 0; j <= kDeg; ++j) {
+    const int node = s0 + j, v = unknown(node);
+    const double Fk = v ? 1.0 : F[node];
+    for (int g = 0; g < kQ; ++g) {
+      lg[g] += h * h * B.ll[j][g] * G[node];
+      coef[v][g] -= load(B.val[j][g] * Fk);
+    }
+    lend += h * h * B.ll1[j] * G[node];
+    wend += h * B.il1[j] * G[node];
+    u0a[v] += h * h * B.ll1[j] * Fk / m;
+    va[v] += h * B.il1[j] * Fk / m;
+  }
+  if (!(std::abs(wend) < a))
+    throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+}
+
+// The continuity row of node i of a block before the kink tails: u0' = ⟨u_t⟩ + l'⟨u_x⟩ at
+// the point, affine in the unknown forces (su*: the sums of pass(), nvec per node).
+inline Affine continuity_row(const std::vector<double>& sut, const std::vector<double>& sux,
+                             const Affine& va, int i, int nvec, double w) {
+  Affine row{};
+  for (int v = 0; v < nvec; ++v) row[v] = sut[i * nvec + v] + w * sux[i * nvec + v] - va[v];
+  return row;
+}
+
+// Solve the block's continuity rows (row[0] the known part) for its forces F[n0 + 1 …].
+inline void solve_forces(const std::vector<Affine>& rows, int n0, std::vector<double>& F) {
+  const int nb = static_cast<int>(rows.size()), nvec = nb + 1;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
+  Eigen::VectorXd rhs(nb);
+  for (int i = 0; i < nb; ++i) {
+    rhs(i) = -rows[i][0];
+    for (int v = 1; v < nvec; ++v) A(i, v - 1) = rows[i][v];
+  }
+  const Eigen::VectorXd Fs = A.fullPivLu().solve(rhs);
+  for (int i = 0; i < nb; ++i) F[n0 + i + 1] = Fs(i);
+}
+
+// ⟨u_x⟩ at node i of the block from the pass sums, with the solved forces.
+inline double mean_slope(const std::vector<double>& sux, int i, int nvec,
+                         const std::vector<double>& F, int n0) {
+  double ux = sux[i * nvec];
+  for (int v = 1; v < nvec; ++v) ux += sux[i * nvec + v] * F[n0 + v];
+  return ux;
+}
+
+// F' at the end of a step of length h, from the step's polynomial on nodes s0 … s0 + kDeg.
+inline double force_rate(const Basis& B, const std::vector<double>& F, int s0, double h) {
+  double Fd = 0;
+  for (int j = 0; j <= kDeg; ++j) Fd += B.d1[j] * F[s0 + j] / h;
+  return Fd;
+}
+
+// Commit a converged block: combine the response vectors (stride n1) into the modes with the
+// solved forces F[n0 + v], and the point's u0, u0' at the block's nodes.
+template <class T>
+void commit_block(std::vector<T>& U, std::vector<T>& Ud, std::size_t n1, int n0, int nb,
+                  const std::vector<double>& F, const std::vector<Affine>& u0a,
+                  const std::vector<Affine>& va, std::vector<double>& u0,
+                  std::vector<double>& v) {
+  const int nvec = nb + 1;
+  for (std::size_t n = 0; n < n1; ++n) {
+    T u = U[n], ud = Ud[n];
+    for (int k = 1; k < nvec; ++k) {
+      u += F[n0 + k] * U[k * n1 + n];
+      ud += F[n0 + k] * Ud[k * n1 + n];
+    }
+    U[n] = u;
+    Ud[n] = ud;
+  }
+  for (int i = 1; i <= nb; ++i) {
+    double x = u0a[i][0], y = va[i][0];
+    for (int k = 1; k < nvec; ++k) { x += u0a[i][k] * F[n0 + k]; y += va[i][k] * F[n0 + k]; }
+    u0[n0 + i] = x;
+    v[n0 + i] = y;
+  }
+}
+
+// ---- The level drivers of spectral.cpp (SpectralSolver::solve) and bounded.cpp
+// (bounded_solve): Richardson extrapolation in 1/M over runs at M, 2M, 4M, …
+
+using Summary = std::array<double, 5>;  // t*, u0', l', l, u0 at the contact end
+
+inline Summary summary_vector(const SpectralRun& r) {
+  return {r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
+}
+
+// Scales of the summary's entries (relative errors), V0 the impact speed.
+inline Summary error_scales(const SpectralRun& r, double mu, double V0) {
+  const double ts = std::max(r.end.t, mu * 1e-3);
+  return Summary{ts, V0, V0, V0 * ts, V0 * mu};
+}
+
+// The first horizon: a guess of the contact time (τ* ≈ π/√β for a stiff support).
+inline double contact_time_guess(double beta, double mu, double t_max) {
+  return beta > 0 ? std::min(t_max, 1.5 * std::numbers::pi * mu / std::sqrt(beta)) : t_max;
+}
+
+// Run at `modes`; while the run ran out of its box (box_exceeded) before the contact ended,
+// grow the horizon (grow_modes(modes, old horizon) gives the modes for the grown box, after
+// st.horizon has been doubled, capped at t_max) and run again. Returns the run and whether
+// it had to grow.
+template <class Run, class GrowModes>
+std::pair<SpectralRun, bool> run_sized(SpectralSettings& st, int modes, bool trace, bool snaps,
+                                       double t_max, const Run& run, const GrowModes& grow_modes,
+                                       const char* failure) {
+  for (int grow = 0; grow < 12; ++grow) {
+    st.modes = modes;
+    st.record_trace = trace;
+    st.want_snapshots = snaps;
+    SpectralRun r = run(st);
+    if (!r.box_exceeded) return std::pair{r, grow > 0};
+    const double old = st.horizon;
+    st.horizon = std::min(t_max, 2 * st.horizon);
+    modes = grow_modes(modes, old);
+  }
+  throw SolverError(failure);
+}
+
+// The error estimate of a fixed resolution: the difference to the run at half the modes,
+// as for order 2 (not extrapolated).
+inline double halving_error(const SpectralRun& coarse, const SpectralRun& fine, double mu,
+                            double V0) {
+  const auto sc = error_scales(fine, mu, V0);
+  const auto va = summary_vector(coarse), vb = summary_vector(fine);
+  double err = 0;
+  for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
+  return err;
+}
+
+inline void report_halving(Outcome& o, const Scene& scene, double err, int modes,
+                           long long work, const SpectralRun& fine) {
+  o.accuracy.error_estimate = err;
+  o.accuracy.method = "mode-halving (order 2, not extrapolated)";
+  o.cost.resolution = modes;
+  o.cost.work = work;
+  o.contact = summarize(scene, fine.end, fine.ended);
+}
+
+struct Levels {
+  std::vector<SpectralRun> runs;  // the levels of the table (the finest last)
+  Summary best{};
+  double err = std::numeric_limits<double>::infinity();
+  int M = 0;                      // the finest modes
+  long long work = 0;
+  std::size_t levels = 0;
+};
+
+// What the two runners do differently between levels.
+//   run(M) → (run, grew)                         (run_sized)
+//   resize: whether the box is sized to the contact found on the first level (and on growth)
+//   resized_modes(M, old horizon, new horizon)   the modes for the resized box
+//   on_run(r)                                    sees every level's run
+//   same_piece(r, prev)                          besides `ended`: may r be extrapolated with prev
+//   min_levels, accept()                         convergence: err < tol, ≥ min_levels, accept()
+//   next_modes(M)                                the mode count in the work estimate of level 2M
+template <class Run, class ResizedModes, class OnRun, class SamePiece, class Accept, class NextModes>
+Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, double t_max,
+                         double mu, double V0, const Run& run, bool resize,
+                         const ResizedModes& resized_modes, const OnRun& on_run,
+                         const SamePiece& same_piece, std::size_t min_levels,
+                         const Accept& accept, const NextModes& next_modes) {
+  const double tol = opt.effective_tol();
+  Extrapolation<5> table({2, 3, 4, 5, 6});
+  Levels out;
+  for (int level = 0; level < 14; ++level) {
+    auto [r, grew] = run(M);
+    out.work += r.work;
+    M = st.modes;
+    if (resize && (level == 0 || grew)) {
+      // Size the box to the contact actually found (plus margin), then start the table.
+      const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
+      if (need < 0.8 * st.horizon) {
+        const double old = st.horizon;
+        st.horizon = need;
+        M = resized_modes(M, old, need);
+        auto [r2, g2] = run(M);
+        (void)g2;
+        out.work += r2.work;
+        r = std::move(r2);
+        M = st.modes;
+      }
+      table.clear();
+      out.runs.clear();
+    }
+    on_run(r);
+    if (!out.runs.empty() && (r.ended != out.runs.back().ended || !same_piece(r, out.runs.back()))) {
+      table.clear();
+      out.runs.clear();
+    }
+    table.add(1.0 / M, summary_vector(r));
+    out.runs.push_back(std::move(r));
+    if (table.size() >= 2) {
+      out.best = table.best();
+      const auto sc = error_scales(out.runs.back(), mu, V0);
+      const auto e = table.error();
+      out.err = 0;
+      for (int q = 0; q < 5; ++q) out.err = std::max(out.err, e[q] / sc[q]);
+      if (out.err < tol && table.size() >= min_levels && accept()) break;
+    }
+    if (opt.progress)
+      std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M,
+                   out.err);
+    // The next level must stay inside the work limit; otherwise report what we have.
+    const double steps_next = 2.0 * out.runs.back().steps;
+    if (2LL * M > kMaxModes || steps_next * next_modes(M) * 6.0 > kMaxWork) {
+      if (table.size() < 2)
+        throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
+      break;
+    }
+    M *= 2;
+  }
+  if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
+  out.M = M;
+  out.levels = table.size();
+  return out;
+}
+
+// The trace and snapshots (if asked for) from a run at the finest level's modes, and the
+// extrapolated contact.
+template <class Run>
+void report_levels(Outcome& o, const Scene& scene, const SolverOptions& opt, bool snaps,
+                   SpectralSettings& st, const Run& run, Levels& lv) {
+  if (opt.record_trace || snaps) {
+    st.modes = lv.M;
+    st.record_trace = opt.record_trace;
+    st.want_snapshots = snaps;
+    SpectralRun tr = run(st);
+    lv.work += tr.work;
+    lv.runs.back().trace = std::move(tr.trace);
+    lv.runs.back().snapshots = std::move(tr.snapshots);
+  }
+  PointState e;
+  e.t = lv.best[0]; e.v = lv.best[1]; e.w = lv.best[2]; e.l = lv.best[3]; e.u0 = lv.best[4];
+  o.contact = summarize(scene, e, lv.runs.back().ended);
+  o.accuracy.error_estimate = lv.err;
+  o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
+  o.cost.resolution = lv.M;
+  o.cost.work = lv.work;
+  o.cost.levels = static_cast<int>(lv.levels);
+}
+
+// The final run's diagnostics, trace and snapshots; the wall time since start.
+inline void finish_outcome(Outcome& o, SpectralRun& fin, double wave_momentum_drift,
+                           std::chrono::steady_clock::time_point start) {
+  o.diagnostics.energy_drift = fin.energy_drift;
+  o.diagnostics.wave_momentum_drift = wave_momentum_drift;
+  o.trace = std::move(fin.trace);
+  o.snapshots = std::move(fin.snapshots);
+  o.cost.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 }  // namespace stringimpact::spectral::detail

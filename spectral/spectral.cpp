@@ -48,7 +48,7 @@ class Runner {
   // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb.
   void block(int n0, int nb);
   // Modes advanced over step n (node n → n+1) for nvec right-hand sides; sums at x = l_end.
-  void pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& coef,
+  void pass(int nvec, const Coef& coef,
             const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
             double* sux, double* sut, KinkSums& right, KinkSums& left, bool fronts);
   const Basis& basis(int n) const { return bases_[std::min(n, kDeg - 1)]; }
@@ -70,8 +70,8 @@ class Runner {
   double front2R(double t) const { return q0R_ + q1R_ * t; }
   double front2L(double t) const { return q0L_ + q1L_ * t; }
   std::array<Basis, kDeg> bases_;
-  std::vector<double> om_, cw_, sw_, wsw_;  // ω, cos ωΔt, sin(ωΔt)/ω, ω sin ωΔt
-  std::vector<double> Ks_, Kc_;             // Δt w_g sin(ω(1−θ_g)Δt)/ω, Δt w_g cos(…)
+  std::vector<double> om_;  // ω
+  StepTable tab_;           // of the step Δt
   std::vector<cplx> U_, Ud_, U2_, Ud2_, U0_, Ud0_;  // [v * (Mh+1) + n]
   std::vector<double> u0_, v_, l_, w_, F_, G_;      // nodal history
   std::vector<double> snap_times_;
@@ -91,9 +91,7 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
   t_max_ = scene.run.t_max;
   corr_ = st.kink_correction;
   if (st.modes < 8 || st.modes % 2) throw SolverError("spectral: modes must be even and ≥ 8");
-  if (st.modes > kMaxModes)
-    throw SolverError("spectral: " + std::to_string(st.modes) + " modes exceed the memory limit " +
-                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+  check_mode_limit(st.modes);
   if (!(st.horizon > 0)) throw SolverError("spectral: the box horizon must be positive");
   Mh_ = st.modes / 2;
   L_ = 2.2 * a_ * st.horizon;
@@ -107,44 +105,29 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
     throw SolverError("spectral: " + std::to_string(st.modes) + " modes over " +
                       std::to_string(static_cast<long long>(steps)) +
                       " steps exceed the work limit; loosen --tol or lower t_max");
-  jR_ = -v1_ / (a_ - w0_);
-  jL_ = -v1_ / (a_ + w0_);
   {
-    // Near the right front u = f(t − x/a) with u0(t) = f(t − l/a), f'' = (u0'' + f' l''/a)/(1 − l'/a)²,
-    // f' = u0'/(1 − l'/a); on the left u = g(t + x/a) likewise. Along a front the Klein–Gordon
-    // term changes u_xx linearly in t: d/dt u_xx(inside) = ±h² s/(2a), s the inside slope.
-    const double F0 = 2 * rho_ * a_ * v1_, acc = F0 / m_;
-    const double G0 = -acc * v1_ * w0_ / (a_ * a_ - w0_ * w0_);
-    const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
-    const double fpp = (acc + (-v1_ / cR) * G0 / a_) / (cR * cR);
-    const double gpp = (acc - (-v1_ / cL) * G0 / a_) / (cL * cL);
-    q0R_ = -fpp / (a_ * a_);
-    q1R_ = h_ * h_ * jR_ / (2 * a_);
-    q0L_ = gpp / (a_ * a_);
-    q1L_ = -h_ * h_ * jL_ / (2 * a_);
+    const InitialFronts f = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
+    jR_ = f.jR;
+    jL_ = f.jL;
+    q0R_ = f.AR;
+    q1R_ = f.BR;
+    q0L_ = f.AL;
+    q1L_ = f.BL;
   }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
 
   const std::size_t n1 = Mh_ + 1;
-  om_.resize(n1); cw_.resize(n1); sw_.resize(n1); wsw_.resize(n1);
-  Ks_.resize(n1 * kQ); Kc_.resize(n1 * kQ);
+  om_.resize(n1);
   for (std::size_t n = 0; n < n1; ++n) {
-    const double k = dk_ * n, om = std::sqrt(a_ * a_ * k * k + h_ * h_);
-    om_[n] = om;
-    cw_[n] = std::cos(om * dt_);
-    sw_[n] = om > 0 ? std::sin(om * dt_) / om : dt_;
-    wsw_[n] = om * std::sin(om * dt_);
-    for (int g = 0; g < kQ; ++g) {
-      const double r = (1 - gauss_x[g]) * dt_;
-      Ks_[n * kQ + g] = dt_ * gauss_w[g] * (om > 0 ? std::sin(om * r) / om : r);
-      Kc_[n * kQ + g] = dt_ * gauss_w[g] * std::cos(om * r);
-    }
+    const double k = dk_ * n;
+    om_[n] = std::sqrt(a_ * a_ * k * k + h_ * h_);
   }
+  make_step_table(tab_, om_, dt_);
   snap_times_ = scene.output.snapshot_times;
   std::sort(snap_times_.begin(), snap_times_.end());
 }
 
-void Runner::pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& coef,
+void Runner::pass(int nvec, const Coef& coef,
                   const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
                   double* sux, double* sut, KinkSums& right, KinkSums& left, bool fronts) {
   const std::size_t n1 = Mh_ + 1;
@@ -164,8 +147,8 @@ void Runner::pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& 
       pL = std::polar(1.0, dk_ * dL * double(n));
     }
     std::array<cplx, kQ> A, B;
-    const double* ks = &Ks_[n * kQ];
-    const double* kc = &Kc_[n * kQ];
+    const double* ks = &tab_.Ks[n * kQ];
+    const double* kc = &tab_.Kc[n * kQ];
     for (int g = 0; g < kQ; ++g) {
       A[g] = ks[g] * p[g];
       B[g] = kc[g] * p[g];
@@ -177,8 +160,8 @@ void Runner::pass(int nvec, const std::array<std::array<double, kQ>, kDeg + 2>& 
       for (int g = 0; g < kQ; ++g) { fu += coef[v][g] * A[g]; fv += coef[v][g] * B[g]; }
       const std::size_t i = v * n1 + n;
       const cplx u = U_[i], ud = Ud_[i];
-      const cplx un = cw_[n] * u + sw_[n] * ud + fu;
-      const cplx udn = -wsw_[n] * u + cw_[n] * ud + fv;
+      const cplx un = tab_.cw[n] * u + tab_.sw[n] * ud + fu;
+      const cplx udn = -tab_.wsw[n] * u + tab_.cw[n] * ud + fv;
       U2_[i] = un;
       Ud2_[i] = udn;
       const cplx e = un * pe;
@@ -224,42 +207,21 @@ void Runner::block(int n0, int nb) {
   double last_change = std::numeric_limits<double>::infinity();
   std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
   std::vector<KinkSums> kr(nb), kl(nb);
-  std::vector<std::array<double, kDeg + 2>> u0a(nb + 1), va(nb + 1);
+  std::vector<Affine> u0a(nb + 1), va(nb + 1);
+  auto load = [&](double x) { return x / (rho_ * L_); };
   bool converged = false;
   for (int it = 0; it < 60; ++it) {
     // Restart the block from its saved initial modes.
-    std::fill(U_.begin(), U_.end(), cplx{});
-    std::fill(Ud_.begin(), Ud_.end(), cplx{});
-    std::copy(U0_.begin(), U0_.end(), U_.begin());
-    std::copy(Ud0_.begin(), Ud0_.end(), Ud_.begin());
-    u0a[0] = {}; va[0] = {};
-    u0a[0][0] = u0_[n0];
-    va[0][0] = v_[n0];
+    restart_block(U_, Ud_, U0_, Ud0_, u0a[0], va[0], u0_[n0], v_[n0]);
     for (int i = 0; i < nb; ++i) {
       const int n = n0 + i, s0 = node_start(n);
       const Basis& B = basis(n - s0);
       // The point: l on the step from l''; u0, u0' affine in the unknown forces.
       std::array<double, kQ> lg;
-      double lend = l_[n] + dt_ * w_[n], wend = w_[n];
-      for (int g = 0; g < kQ; ++g) lg[g] = l_[n] + dt_ * w_[n] * gauss_x[g];
-      std::array<std::array<double, kQ>, kDeg + 2> coef{};
-      u0a[i + 1] = u0a[i];
-      va[i + 1] = va[i];
-      for (int v = 0; v < nvec; ++v) u0a[i + 1][v] += dt_ * va[i][v];
-      for (int j = 0; j <= kDeg; ++j) {
-        const int node = s0 + j, v = unknown(node);
-        const double Fk = v ? 1.0 : F_[node];
-        for (int g = 0; g < kQ; ++g) {
-          lg[g] += dt_ * dt_ * B.ll[j][g] * G_[node];
-          coef[v][g] -= B.val[j][g] * Fk / (rho_ * L_);
-        }
-        lend += dt_ * dt_ * B.ll1[j] * G_[node];
-        wend += dt_ * B.il1[j] * G_[node];
-        u0a[i + 1][v] += dt_ * dt_ * B.ll1[j] * Fk / m_;
-        va[i + 1][v] += dt_ * B.il1[j] * Fk / m_;
-      }
-      if (!(std::abs(wend) < a_))
-        throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+      double lend, wend;
+      Coef coef;
+      point_step(B, s0, dt_, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
+                 coef, u0a[i], va[i], u0a[i + 1], va[i + 1]);
       l_[n + 1] = lend;
       w_[n + 1] = wend;
       pass(nvec, coef, lg, lend, (n + 1) * dt_, &su[i * nvec], &sux[i * nvec], &sut[i * nvec], kr[i], kl[i],
@@ -271,14 +233,11 @@ void Runner::block(int n0, int nb) {
     //   u0' = d/dt u(l(t), t) = ⟨u_t⟩ + l'⟨u_x⟩   at x = l,
     // with the tails of the kinks: [u_x]' Σ_{|n|>M/2} 1/(L(ik)²) at the point (through F'),
     // and (l' ∓ a) × the slope tails at the fronts.
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nb, nb);
-    Eigen::VectorXd rhs(nb);
+    std::vector<Affine> rows(nb);
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
       const double w = w_[node];
-      std::array<double, kDeg + 2> row{};
-      for (int v = 0; v < nvec; ++v)
-        row[v] = sut[i * nvec + v] + w * sux[i * nvec + v] - va[i + 1][v];
+      Affine row = continuity_row(sut, sux, va[i + 1], i, nvec, w);
       if (corr_) {
         const double t = node * dt_, c2 = a_ * a_ - w * w, tail = kink_tail();
         auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
@@ -294,23 +253,19 @@ void Runner::block(int n0, int nb) {
         }
         row[i + 1] += tail * 2 * w * G_[node] / (rho_ * c2 * c2);
       }
-      rhs(i) = -row[0];
-      for (int v = 1; v < nvec; ++v) A(i, v - 1) = row[v];
+      rows[i] = row;
     }
-    const Eigen::VectorXd Fs = A.fullPivLu().solve(rhs);
-    for (int i = 0; i < nb; ++i) F_[n0 + i + 1] = Fs(i);
+    solve_forces(rows, n0, F_);
     // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
     double change = 0;
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
-      double ux = sux[i * nvec];
-      for (int v = 1; v < nvec; ++v) ux += sux[i * nvec + v] * F_[n0 + v];
+      double ux = mean_slope(sux, i, nvec, F_, n0);
       const double F = F_[node], w = w_[node];
       if (corr_) {
         const double t = node * dt_;
         const Basis& B = basis(n - s0);
-        double Fd = 0;
-        for (int j = 0; j <= kDeg; ++j) Fd += B.d1[j] * F_[s0 + j] / dt_;
+        const double Fd = force_rate(B, F_, s0, dt_);
         const double c2 = a_ * a_ - w * w, J1 = slope_jump(F, w);
         const double J1d = Fd / (rho_ * c2) + 2 * F * w * G_[node] / (rho_ * c2 * c2);
         const double J2 = -(G_[node] * J1 + 2 * w * J1d) / c2;
@@ -334,21 +289,7 @@ void Runner::block(int n0, int nb) {
   }
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
   // Commit: combine the response vectors into the modes; point state at the nodes.
-  for (std::size_t n = 0; n < n1; ++n) {
-    cplx u = U_[n], ud = Ud_[n];
-    for (int v = 1; v < nvec; ++v) {
-      u += F_[n0 + v] * U_[v * n1 + n];
-      ud += F_[n0 + v] * Ud_[v * n1 + n];
-    }
-    U_[n] = u;
-    Ud_[n] = ud;
-  }
-  for (int i = 1; i <= nb; ++i) {
-    double u0 = u0a[i][0], v = va[i][0];
-    for (int k = 1; k < nvec; ++k) { u0 += u0a[i][k] * F_[n0 + k]; v += va[i][k] * F_[n0 + k]; }
-    u0_[n0 + i] = u0;
-    v_[n0 + i] = v;
-  }
+  commit_block(U_, Ud_, n1, n0, nb, F_, u0a, va, u0_, v_);
 }
 
 // E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
@@ -535,13 +476,7 @@ SpectralRun Runner::run() {
   auto state_at = [&](double time) {
     const int c = static_cast<int>(std::lower_bound(t.begin(), t.end(), time) - t.begin());
     const int w = std::min(kInterp, N), s = window_start(c, w, N);
-    PointState p;
-    p.t = time;
-    p.u0 = lagrange(&t[s], &u0_[s], w, time);
-    p.v = lagrange(&t[s], &v_[s], w, time);
-    p.l = lagrange(&t[s], &l_[s], w, time);
-    p.w = lagrange(&t[s], &w_[s], w, time);
-    return p;
+    return interpolate_state(t, u0_, v_, l_, w_, s, w, time);
   };
   if (end_node >= 0 && !out_.box_exceeded) {
     // The zero of the degree-7 interpolant of F between nodes end_node − 1 and end_node.
@@ -599,12 +534,6 @@ Support SpectralSolver::supports(const Scene& scene) const {
   return Support::yes();
 }
 
-namespace {
-std::array<double, 5> summary_vector(const SpectralRun& r) {
-  return {r.end.t, r.end.v, r.end.w, r.end.l, r.end.u0};
-}
-}  // namespace
-
 Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
   if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
@@ -612,8 +541,8 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
   const double t_max = scene.run.t_max;
-  // Horizon: a guess of the contact time (τ* ≈ π/√β for a stiff support), grown on demand.
-  double H = beta > 0 ? std::min(t_max, 1.5 * pi * mu / std::sqrt(beta)) : t_max;
+  // Horizon: a guess of the contact time, grown on demand.
+  double H = contact_time_guess(beta, mu, t_max);
   H = std::max(H, std::min(t_max, 0.5 * mu));
   // Coarsest M: 8 points per min(μ a, a/h) — the length scales of the field.
   auto first_modes = [&](double horizon) {
@@ -626,124 +555,46 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   Outcome o;
   o.solver = std::string(name);
   o.cost.path = "fourier-kink-subtracted";
-  auto scales = [&](const SpectralRun& r) {
-    const double ts = std::max(r.end.t, mu * 1e-3);
-    return std::array<double, 5>{ts, V0, V0, V0 * ts, V0 * mu};
-  };
   SpectralSettings st;
   st.horizon = H;
-  auto run_sized = [&](int modes, bool trace, bool snaps) {
-    // Run; if the box was too small before the contact ended, grow it and say so.
-    for (int grow = 0; grow < 12; ++grow) {
-      st.modes = modes;
-      st.record_trace = trace;
-      st.want_snapshots = snaps;
-      SpectralRun r = spectral_run(scene, st);
-      if (!r.box_exceeded) return std::pair{r, grow > 0};
-      st.horizon = std::min(t_max, 2 * st.horizon);
-      modes *= 2;  // keep the resolution per length
-    }
-    throw SolverError("spectral: the box could not be sized for the contact");
+  auto run = [&](const SpectralSettings& s) { return spectral_run(scene, s); };
+  // Run; if the box was too small before the contact ended, grow it (keeping the resolution
+  // per length) and say so.
+  auto sized = [&](int modes, bool trace, bool snaps) {
+    return run_sized(st, modes, trace, snaps, t_max, run, [](int m, double) { return 2 * m; },
+                     "spectral: the box could not be sized for the contact");
   };
   const bool snaps = !scene.output.snapshot_times.empty();
-  Extrapolation<5> table({2, 3, 4, 5, 6});
   std::vector<SpectralRun> runs;
-  long long work = 0;
   int M = first_modes(H);
   if (opt.resolution) {
     M = std::max(8, *opt.resolution + (*opt.resolution % 2));
-    auto [fine, grew] = run_sized(M, opt.record_trace, snaps);
+    auto [fine, grew] = sized(M, opt.record_trace, snaps);
     if (grew) M = static_cast<int>(std::lround(fine.box_length / (2.2 * a * H) * M));
     SpectralSettings cs = st;
     cs.modes = std::max(8, (st.modes / 2) & ~1);
     cs.record_trace = cs.want_snapshots = false;
     const SpectralRun coarse = spectral_run(scene, cs);
-    const auto sc = scales(fine);
-    const auto va = summary_vector(coarse), vb = summary_vector(fine);
-    double err = 0;
-    for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
+    double err = halving_error(coarse, fine, mu, V0);
     if (coarse.ended != fine.ended) err = 1;
-    o.accuracy.error_estimate = err;
-    o.accuracy.method = "mode-halving (order 2, not extrapolated)";
-    o.cost.resolution = st.modes;
-    o.cost.work = coarse.work + fine.work;
+    const long long work = coarse.work + fine.work;
     runs.push_back(std::move(fine));
-    o.contact = summarize(scene, runs.back().end, runs.back().ended);
+    report_halving(o, scene, err, st.modes, work, runs.back());
   } else {
-    const double tol = opt.effective_tol();
-    double err = std::numeric_limits<double>::infinity();
-    std::array<double, 5> best{};
-    for (int level = 0; level < 14; ++level) {
-      auto [r, grew] = run_sized(M, false, false);
-      work += r.work;
-      M = st.modes;
-      if (level == 0 || grew) {
-        // Size the box to the contact actually found (plus margin), then start the table.
-        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
-        if (need < 0.8 * st.horizon) {
-          const double ratio = need / st.horizon;
-          st.horizon = need;
-          M = std::max(64, 2 * static_cast<int>(std::ceil(M * ratio / 2)));
-          auto [r2, g2] = run_sized(M, false, false);
-          (void)g2;
-          work += r2.work;
-          r = std::move(r2);
-          M = st.modes;
-        }
-        table.clear();
-        runs.clear();
-      }
-      if (!runs.empty() && r.ended != runs.back().ended) { table.clear(); runs.clear(); }
-      table.add(1.0 / M, summary_vector(r));
-      runs.push_back(std::move(r));
-      if (table.size() >= 2) {
-        best = table.best();
-        const auto sc = scales(runs.back());
-        const auto e = table.error();
-        err = 0;
-        for (int q = 0; q < 5; ++q) err = std::max(err, e[q] / sc[q]);
-        // Convergence in M is irregular below M ≈ 4096 on skew scenes: with fewer than
-        // four levels the estimate fell short of the true error (bench_spectral, tol
-        // 1e-3: estimate 8.3e-5, error 3.4e-4), so four are required.
-        if (err < tol && table.size() >= 4) break;
-      }
-      if (opt.progress)
-        std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M, err);
-      // The next level must stay inside the work limit; otherwise report what we have.
-      const double steps_next = 2 * runs.back().steps;
-      if (2LL * M > kMaxModes || steps_next * (M + 1) * 6.0 > kMaxWork) {
-        if (table.size() < 2)
-          throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
-        break;
-      }
-      M *= 2;
-    }
-    if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
-    if (opt.record_trace || snaps) {
-      st.modes = M;
-      st.record_trace = opt.record_trace;
-      st.want_snapshots = snaps;
-      SpectralRun tr = spectral_run(scene, st);
-      work += tr.work;
-      runs.back().trace = std::move(tr.trace);
-      runs.back().snapshots = std::move(tr.snapshots);
-    }
-    PointState e;
-    e.t = best[0]; e.v = best[1]; e.w = best[2]; e.l = best[3]; e.u0 = best[4];
-    o.contact = summarize(scene, e, runs.back().ended);
-    o.accuracy.error_estimate = err;
-    o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
-    o.cost.resolution = M;
-    o.cost.work = work;
-    o.cost.levels = static_cast<int>(table.size());
+    Levels lv = richardson_levels(
+        M, opt, st, t_max, mu, V0, [&](int m) { return sized(m, false, false); }, true,
+        [](int m, double old, double need) {
+          return std::max(64, 2 * static_cast<int>(std::ceil(m * (need / old) / 2)));
+        },
+        [](const SpectralRun&) {}, [](const SpectralRun&, const SpectralRun&) { return true; },
+        // Convergence in M is irregular below M ≈ 4096 on skew scenes: with fewer than four
+        // levels the estimate fell short of the true error (bench_spectral, tol 1e-3:
+        // estimate 8.3e-5, error 3.4e-4), so four are required.
+        4, [] { return true; }, [](int m) { return m + 1.0; });
+    report_levels(o, scene, opt, snaps, st, run, lv);
+    runs = std::move(lv.runs);
   }
-  SpectralRun& fin = runs.back();
-  o.diagnostics.energy_drift = fin.energy_drift;
-  o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
-  o.trace = std::move(fin.trace);
-  o.snapshots = std::move(fin.snapshots);
-  o.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  finish_outcome(o, runs.back(), runs.back().wave_momentum_drift, start);
   return o;
 }
 
