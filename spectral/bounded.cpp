@@ -785,7 +785,11 @@ SpectralRun BoundedRunner::run() {
     for (int j = n + 1; j <= n + nb; ++j) {
       if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]) || !std::isfinite(v_[j]))
         throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
-      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0) end_node = j;
+      // A sign change at rounding level (a light point at rest on an unsupported string,
+      // its force decaying like e^{−t/μ}) is not an end.
+      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0 &&
+          std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
+        end_node = j;
     }
     if (st_.record_trace || t_[n + nb] >= next_check || nb > 1) {
       check(n + nb);
@@ -956,6 +960,8 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
     if (k < 2) return false;
     const double a = arrival_force[k - 1], b = arrival_force[k - 2];
     if (!(a < 1e299) || !(b < 1e299)) return false;
+    // Forces at rounding level have no sign to settle (the exact one is positive there).
+    if (std::max(std::abs(a), std::abs(b)) < 1e-10) return false;
     return std::abs(a) < 2 * std::abs(a - b);
   };
   auto uncertain_reason = [&]() {
