@@ -311,6 +311,15 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   double first_t = 0;
   int first_class = 0;
   ContactRecord current{0, 0, false, 0, 0, 0};
+  // The current contact ends (or is cut at t_max) in state e.
+  auto close_contact = [&](const PointState& e, double t_end, bool ended) {
+    current.end = t_end;
+    current.ended = ended;
+    current.normal_velocity = e.v;
+    current.tangential_velocity = e.w;
+    current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
+    out.contacts.push_back(current);
+  };
 
   // Snapshots: each slice is sampled as rows (right of the point) and columns (left of it)
   // sweep past its samples; bilinear in (α, β) in regular cells, linear next to the point
@@ -764,12 +773,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
           if (end_at_front == end_mid) c = std::min(c, end_mid - 1);  // the piece before the front
           const auto [lo, hi] = hist.piece(c);
           const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
-          current.end = t_star;
-          current.ended = true;
-          current.normal_velocity = e.v;
-          current.tangential_velocity = e.w;
-          current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
-          out.contacts.push_back(current);
+          close_contact(e, t_star, true);
           if (!first_done) {
             first_done = true;
             out.ended = true;
@@ -806,12 +810,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
       if (!finished && pending == Pending::none && contact && t_next >= t_max + (kInterp / 2) * dt) {
         // Still in contact at t_max.
         const PointState e = hist.at(t_max);
-        current.end = t_max;
-        current.ended = false;
-        current.normal_velocity = e.v;
-        current.tangential_velocity = e.w;
-        current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
-        out.contacts.push_back(current);
+        close_contact(e, t_max, false);
         if (!first_done) { first_done = true; out.ended = false; out.end = e; first_t = t_max; }
         complete = true;
         closed = true;  // go on (in contact) only for the snapshots

@@ -418,13 +418,13 @@ Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, 
       out.err = 0;
       for (int q = 0; q < 5; ++q) out.err = std::max(out.err, e[q] / sc[q]);
       if (out.err < tol && table.size() >= min_levels && accept()) break;
-      // Two levels in a row that do not halve the best estimate while it is far above the
+      // Three levels in a row that do not halve the best estimate while it is far above the
       // tolerance: more modes buy nothing here (seen for very light points on bounded
       // strings); say so rather than spin on at ever higher cost.
       if (out.err < 0.5 * best_err) {
         best_err = out.err;
         stalled = 0;
-      } else if (++stalled >= 2 && best_err > 100 * tol) {
+      } else if (++stalled >= 3 && best_err > 100 * tol) {
         throw SolverError("spectral: the error estimate stopped falling (best " +
                           std::to_string(best_err) + ", now " + std::to_string(out.err) + " at " +
                           std::to_string(M) + " modes): this scene is beyond the solver's reach "
