@@ -110,6 +110,20 @@ struct RunArgs {
   CLI::Option* res_opt = nullptr;
 };
 
+// Writes a verb's results; a non-finite number in them is the solver's fault (exit 3), a
+// bad output directory bad input (exit 2).
+template <class F>
+int report_guarded(const si::SolverEntry& entry, F&& report) {
+  try {
+    report();
+  } catch (const si::SolverError& e) {
+    return fail(exit_solver, "solver '" + entry.name + "' produced a bad outcome: " + e.what());
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  return exit_ok;
+}
+
 int run(const RunArgs& a) {
   // 1. Everything that can be checked is checked before the solver runs.
   si::SolverOptions opt;
@@ -162,7 +176,7 @@ int run(const RunArgs& a) {
   if (outcome.solver.empty()) outcome.solver = entry->name;
 
   // 3. Report. A non-finite number in the outcome is a SolverError from the writers.
-  try {
+  return report_guarded(*entry, [&] {
     std::vector<std::filesystem::path> written;
     std::string text;
     if (a.json)
@@ -172,12 +186,7 @@ int run(const RunArgs& a) {
     if (!a.output.empty()) written = si::write_outputs(a.output, a.force, scene, outcome);
     std::cout << text << std::flush;
     for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
-  } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry->name + "' produced a bad outcome: " + e.what());
-  } catch (const si::SceneError& e) {
-    return fail(exit_input, describe(e));
-  }
-  return exit_ok;
+  });
 }
 
 int list_solvers(const std::string& scene_path, const std::vector<std::string>& sets) {
@@ -404,7 +413,7 @@ int sweep(const VaryArgs& a) {
       rc != exit_ok)
     return rc;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-  try {
+  return report_guarded(*entry, [&] {
     const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name);
     std::ostringstream os;
     os << "sweep of " << a.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
@@ -414,12 +423,7 @@ int sweep(const VaryArgs& a) {
        << si::jumps_table(r.jumps, a.key);
     std::cout << os.str() << std::flush;
     for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
-  } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry->name + "' produced a bad outcome: " + e.what());
-  } catch (const si::SceneError& e) {
-    return fail(exit_input, describe(e));
-  }
-  return exit_ok;
+  });
 }
 
 }  // namespace
