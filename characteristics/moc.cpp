@@ -102,14 +102,7 @@ struct History {
     const auto it = std::lower_bound(t.begin() + lo, t.begin() + hi, time);
     const int c = static_cast<int>(it - t.begin()) - lo;
     const int w0 = std::min(kInterp, n);
-    const int s = lo + window_start(c, w0, n);
-    PointState p;
-    p.t = time;
-    p.u0 = lagrange(&t[s], &u0[s], w0, time);
-    p.v = lagrange(&t[s], &v[s], w0, time);
-    p.l = lagrange(&t[s], &l[s], w0, time);
-    p.w = lagrange(&t[s], &w[s], w0, time);
-    return p;
+    return interpolate_state(t, u0, v, l, w, lo + window_start(c, w0, n), w0, time);
   }
   PointState at(double time) const {
     const auto it = std::upper_bound(t.begin(), t.end(), time);

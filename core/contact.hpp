@@ -5,6 +5,9 @@
 
 #include <string_view>
 
+#include <vector>
+
+#include "core/interpolation.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -17,6 +20,20 @@ struct PointState {
 
 // The state at t = 0: u0 = 0, u0' = −v1, l = position, l' = v2.
 PointState initial_state(const Scene& scene);
+
+// The point's state at `time` from the degree-(n − 1) interpolant of node histories on
+// nodes s … s + n − 1 (the solvers' end-of-contact and output interpolation).
+inline PointState interpolate_state(const std::vector<double>& t, const std::vector<double>& u0,
+                                    const std::vector<double>& v, const std::vector<double>& l,
+                                    const std::vector<double>& w, int s, int n, double time) {
+  PointState p;
+  p.t = time;
+  p.u0 = lagrange(&t[s], &u0[s], n, time);
+  p.v = lagrange(&t[s], &v[s], n, time);
+  p.l = lagrange(&t[s], &l[s], n, time);
+  p.w = lagrange(&t[s], &w[s], n, time);
+  return p;
+}
 
 // K, φ* and the rest from the state at the end of contact (or at t_max).
 ContactSummary summarize(const Scene& scene, const PointState& end, bool ended);

@@ -166,19 +166,6 @@ inline void check_mode_limit(long long modes) {
                       std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
 }
 
-// The point's state at `time` from the degree-(w − 1) interpolant on nodes s … s + w − 1.
-inline PointState interpolate_state(const std::vector<double>& t, const std::vector<double>& u0,
-                                    const std::vector<double>& v, const std::vector<double>& l,
-                                    const std::vector<double>& w, int s, int n, double time) {
-  PointState p;
-  p.t = time;
-  p.u0 = lagrange(&t[s], &u0[s], n, time);
-  p.v = lagrange(&t[s], &v[s], n, time);
-  p.l = lagrange(&t[s], &l[s], n, time);
-  p.w = lagrange(&t[s], &w[s], n, time);
-  return p;
-}
-
 // The point's polynomials on a block: u0 and u0' at the block's nodes, affine in the unknown
 // forces (entry 0 the known part, entry v the coefficient of the block's v-th force).
 using Affine = std::array<double, kDeg + 2>;
