@@ -301,7 +301,6 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   double forced_t = -1;        // land on this time (an event found after the fact)
   enum class Pending { none, separation, recontact } pending = Pending::none;
   bool first_done = false, complete = false, closed = false;  // closed: past t_max
-  double first_t = 0;
   int first_class = 0;
   ContactRecord current{0, 0, false, 0, 0, 0};
   // The current contact ends (or is cut at t_max) in state e.
@@ -478,8 +477,7 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
       const double tb = in_b.empty() ? inf : (in_b.front().value - beta[N]) / B0;
       const double th = std::min(ta, tb);
       if (th <= 1 + 1e-7) {
-        if (th > 1 - 1e-7 && forced_t < 0) to_lattice = true;
-        else to_lattice = false;
+        to_lattice = th > 1 - 1e-7 && forced_t < 0;  // the kink arrives on the regular node
         if (ta <= tb) { land = Land::alpha; A_fix = in_a.front().value - alpha[N]; A0 = A_fix; }
         else { land = Land::beta; B_fix = in_b.front().value - beta[N]; B0 = B_fix; }
       }
@@ -490,18 +488,18 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     const double diag_old = hist.us.back();
     if (snapshots && !snapshots_done()) { row_old = row; col_old = col; }
     const double br_old = bound_r(alpha[N]), bl_old = bound_l(beta[N]);
-    const bool keep = bounded || go_on;
+    const bool keep = bounded;  // the ends' boundary cells may need the lines redone
     if (keep) { row_save = row; col_save = col; }
     std::size_t jr_new = jr, jl_new = jl;
     auto advance_both = [&](double Ap, double Bp) {
       if (keep) { row = row_save; col = col_save; }
-      jr_new = advance(row, drow, row_save.empty() ? row : row_save, beta, width_b, jr, br_old,
-                       bound_r(alpha[N] + Ap), out_b, Ap);
-      jl_new = advance(col, dcol, col_save.empty() ? col : col_save, alpha, width_a, jl, bl_old,
-                       bound_l(beta[N] + Bp), out_a, Bp);
+      jr_new = advance(row, drow, row_save, beta, width_b, jr, br_old, bound_r(alpha[N] + Ap),
+                       out_b, Ap);
+      jl_new = advance(col, dcol, col_save, alpha, width_a, jl, bl_old, bound_l(beta[N] + Bp),
+                       out_a, Bp);
     };
     if (!keep) {
-      // Infinite string: no ends, no copies. The row and the column in one loop, in place,
+      // No ends: no copies. The row and the column in one loop, in place,
       // so that their two recurrences' latencies overlap (≈ 1.7× faster than one after the
       // other); for h = 0 the diamond rule leaves both unchanged.
       jr_new = jl_new = 0;
@@ -799,7 +797,6 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
             first_done = true;
             out.ended = true;
             out.end = e;
-            first_t = t_star;
             first_class = 0;
             for (std::size_t b : hist.breaks) {
               const bool before = end_at_front == end_mid ? static_cast<int>(b) < end_mid
@@ -822,7 +819,8 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
               forced_t = t_star;
               pending = Pending::separation;
             }
-            if (!bounded && snapshots) complete = true;  // no second contact on an infinite string
+            // Only the snapshots keep the run going: no second contact is looked for.
+            if (!bounded || plan.first_contact_only) complete = true;
           }
         } else {
           end_mid = -1;  // the zero lies past t_max
@@ -832,11 +830,10 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
         // Still in contact at t_max.
         const PointState e = hist.at(t_max);
         close_contact(e, t_max, false);
-        if (!first_done) { first_done = true; out.ended = false; out.end = e; first_t = t_max; }
+        if (!first_done) { first_done = true; out.ended = false; out.end = e; }
         complete = true;
         closed = true;  // go on (in contact) only for the snapshots
       }
-      if (closed && (!snapshots || snapshots_done())) finished = true;
     } else if (!contact && pending == Pending::none && !complete) {
       // Free flight: does the string catch the point again?
       const double gap = u_str - U;  // > 0: the string is above the point
@@ -891,18 +888,14 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
       }
       if (t_next >= t_max) complete = true;
     }
-    if (!finished && first_done && plan.first_contact_only) finished = true;
-    if (!finished && first_done && (complete || !bounded) && (!snapshots || snapshots_done()) &&
-        pending == Pending::none && !contact)
-      finished = true;
-    if (!finished && complete && !contact && (!snapshots || snapshots_done())) finished = true;
-    if (!finished && closed && (!snapshots || snapshots_done())) finished = true;
+    // Done once nothing more is looked for (no further contact, or t_max) and every snapshot
+    // slice has been swept.
+    if (((complete && !contact) || closed) && (!snapshots || snapshots_done())) finished = true;
     if (finished) break;
   }
   check_balance(s);
-  (void)first_t;
   out.event_class = first_class;
-  out.contacts_complete = bounded && complete;
+  out.contacts_complete = bounded && complete && !plan.first_contact_only;
   if (!first_done) { out.ended = false; out.end = hist.at(t_max); }
   out.end.l += x0;
   if (plan.record_trace) {
