@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -265,6 +266,10 @@ Scene scene_from_table(const toml::table& doc) {
     if (!arr)
       throw SceneError("output.snapshot_times",
                        "expected an array of numbers, got " + type_name(*n) + where(*n));
+    if (arr->size() > static_cast<std::size_t>(OutputParams::max_snapshot_times))
+      throw SceneError("output.snapshot_times",
+                       "at most " + std::to_string(OutputParams::max_snapshot_times) +
+                           " snapshot times, got " + std::to_string(arr->size()) + where(*n));
     for (std::size_t i = 0; i < arr->size(); ++i)
       sc.output.snapshot_times.push_back(
           as_number((*arr)[i], "output.snapshot_times"));
@@ -274,9 +279,11 @@ Scene scene_from_table(const toml::table& doc) {
     if (!i) throw SceneError("output.snapshot_points",
                              "expected an integer, got " + type_name(*n) + where(*n));
     const std::int64_t v = i->get();
-    if (v < 2 || v > std::numeric_limits<int>::max())
-      throw SceneError("output.snapshot_points", "must be an integer >= 2, got " +
-                                                     std::to_string(v));
+    if (v < 2 || v > OutputParams::max_snapshot_points)
+      throw SceneError("output.snapshot_points",
+                       "must be an integer in [2, " +
+                           std::to_string(OutputParams::max_snapshot_points) + "], got " +
+                           std::to_string(v) + where(*n));
     sc.output.snapshot_points = static_cast<int>(v);
   }
 
@@ -334,12 +341,22 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
 }
 
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  // An ifstream opens a directory and reads it as empty text ("missing required key").
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(st))
+    throw SceneError(path, "is a directory, not a scene file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, "cannot open the scene file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read at most the limit (a pipe or a device such as /dev/zero has no size to ask).
+  std::string text(max_scene_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw SceneError(path, "cannot read the scene file");
-  return parse_scene(ss.str(), overrides, path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_scene_bytes)
+    throw SceneError(path, "the scene file is larger than " + std::to_string(max_scene_bytes) +
+                               " bytes (a scene is a short TOML file)");
+  return parse_scene(text, overrides, path);
 }
 
 void validate(const Scene& sc) {
@@ -390,9 +407,24 @@ void validate(const Scene& sc) {
     finite("output.snapshot_times", t);
     if (t < 0) throw SceneError("output.snapshot_times", "times must be >= 0, got " + fmt(t));
   }
-  if (sc.output.snapshot_points < 2)
+  const OutputParams& o = sc.output;
+  if (o.snapshot_points < 2 || o.snapshot_points > OutputParams::max_snapshot_points)
     throw SceneError("output.snapshot_points",
-                     "must be >= 2, got " + std::to_string(sc.output.snapshot_points));
+                     "must be an integer in [2, " +
+                         std::to_string(OutputParams::max_snapshot_points) + "], got " +
+                         std::to_string(o.snapshot_points));
+  if (o.snapshot_times.size() > static_cast<std::size_t>(OutputParams::max_snapshot_times))
+    throw SceneError("output.snapshot_times",
+                     "at most " + std::to_string(OutputParams::max_snapshot_times) +
+                         " snapshot times, got " + std::to_string(o.snapshot_times.size()));
+  if (static_cast<long long>(o.snapshot_points) * static_cast<long long>(o.snapshot_times.size()) >
+      OutputParams::max_snapshot_values)
+    throw SceneError("output.snapshot_points",
+                     std::to_string(o.snapshot_points) + " points at " +
+                         std::to_string(o.snapshot_times.size()) +
+                         " snapshot times exceed the limit of " +
+                         std::to_string(OutputParams::max_snapshot_values) +
+                         " values (points x times) per run");
 }
 
 Scene canonical_bounded_scene(double beta, double t_max) {

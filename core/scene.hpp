@@ -8,6 +8,7 @@
 // physics.md (density 1, tension 1, mass 2) make t = τ and l = z.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -51,6 +52,11 @@ struct RunParams {
 struct OutputParams {
   std::vector<double> snapshot_times;  // u(x, t) written at these times
   int snapshot_points = 201;           // points per snapshot across the light cone
+  // Documented limits (README, "Scene files"): a snapshot is a CSV of ~40 bytes a point, so
+  // the largest set is ~40 MB, and solvers size their buffers from these before running.
+  static constexpr int max_snapshot_points = 100000;
+  static constexpr int max_snapshot_times = 100;
+  static constexpr long long max_snapshot_values = 1000000;  // points × times
 };
 
 struct Scene {
@@ -93,7 +99,9 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
                   std::string_view source = "<scene>");
 
 // Read a scene file and parse it as parse_scene does (source = the path).
-// An unreadable file is a SceneError with key = the path.
+// An unreadable file, a directory, or a file over max_scene_bytes is a SceneError with
+// key = the path.
+inline constexpr std::size_t max_scene_bytes = 1 << 20;
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // Validate physical sanity; throws SceneError. parse_scene calls it.
