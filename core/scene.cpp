@@ -12,7 +12,18 @@
 #include <numbers>
 #include <sstream>
 
+// toml++ 3.3.0 (Debian 12) asserts preconditions that malformed input breaks: a table header
+// such as `[#x]` or `[[[1]]]` reaches parse_key() with a character that starts no key
+// (fixed upstream, marzer/tomlplusplus#301). Without NDEBUG that is an abort; with NDEBUG its
+// TOML_ASSERT_ASSUME becomes __builtin_assume on clang (and gcc >= 13): undefined behaviour.
+// There the parser's own error path right after the assertion reports a parse_error, so
+// toml++'s assertions are made to do nothing, in every build; the fuzzer (under ASan) watches
+// what they guarded (found by fuzz/scene_fuzzer; fuzz/regressions/toml_*).
+#pragma push_macro("NDEBUG")
+#undef NDEBUG
+#define TOML_ASSERT(expr) static_assert(true)
 #include <toml++/toml.h>
+#pragma pop_macro("NDEBUG")
 
 namespace stringimpact {
 
