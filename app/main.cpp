@@ -2,17 +2,21 @@
 //
 //   stringimpact run [SCENE.toml] [--solver NAME] [--set section.key=value]...
 //                    [--tol TOL | --resolution N] [--json] [--output DIR [--force]] [--progress]
+//                    [--strict]
 //   stringimpact solvers [SCENE.toml] [--set ...]
 //   stringimpact critical [SCENE.toml] --vary KEY --from A --to B [--solver NAME] [--set ...]
 //                    [--tol TOL] [--xtol XTOL] [--samples N] [--min-jump J] [--json] [--progress]
+//                    [--strict]
 //   stringimpact sweep [SCENE.toml] --vary KEY --from A --to B [--points N] [--solver NAME]
 //                    [--set ...] [--tol TOL] [--x-scale S] [--x-label NAME] --output DIR
-//                    [--force] [--progress]
+//                    [--force] [--progress] [--strict]
 //   stringimpact --version
 //
 // Exit codes: 0 success; 2 bad input (usage, scene, solver choice, output directory);
-// 3 the solver failed; 1 an internal error. On any error nothing is written to stdout
-// or to the output directory; messages go to stderr.
+// 3 the solver failed, or (--strict) the tolerance was not met; 1 an internal error. On any
+// error but the last nothing is written to stdout or to the output directory; messages go to
+// stderr. With --strict an unmet tolerance prints its warning, prints and writes the results
+// as without --strict, and exits 3.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -106,6 +110,7 @@ struct RunArgs {
   std::string output;
   bool force = false;
   bool progress = false;
+  bool strict = false;
   CLI::Option* tol_opt = nullptr;
   CLI::Option* res_opt = nullptr;
 };
@@ -143,7 +148,7 @@ int run(const RunArgs& a) {
   si::Scene scene;
   try {
     scene = load_scene(a.scene_path, a.sets);
-    if (!a.output.empty()) si::check_output_dir(a.output, a.force);
+    if (!a.output.empty()) si::check_output_dir(a.output, a.force);  // a printable path too
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
   }
@@ -174,19 +179,30 @@ int run(const RunArgs& a) {
     return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
   }
   if (outcome.solver.empty()) outcome.solver = entry->name;
+  si::settle_tolerance(outcome, opt);
+  if (a.progress) std::cerr << si::done_line(outcome) << "\n";
+  const std::string unmet = si::tolerance_warning(outcome);
+  if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
 
-  // 3. Report. A non-finite number in the outcome is a SolverError from the writers.
-  return report_guarded(*entry, [&] {
+  // 3. Report. A non-finite number in the outcome is a SolverError from the writers. An
+  // unmet tolerance with --strict: the record is printed and written all the same, exit 3.
+  const int rc = report_guarded(*entry, [&] {
     std::vector<std::filesystem::path> written;
+    std::vector<std::string> messages;
     std::string text;
     if (a.json)
       text = si::outcome_to_json(scene, outcome).dump(2) + "\n";
     else
       text = si::outcome_summary(scene, outcome);
-    if (!a.output.empty()) written = si::write_outputs(a.output, a.force, scene, outcome);
+    if (!a.output.empty())
+      written = si::write_outputs(a.output, a.force, scene, outcome, &messages);
     std::cout << text << std::flush;
+    for (const auto& m : messages) std::cerr << m << "\n";
     for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
   });
+  if (rc == exit_ok && a.strict && !unmet.empty())
+    return fail(exit_solver, "--strict: the tolerance was not met");
+  return rc;
 }
 
 int list_solvers(const std::string& scene_path, const std::vector<std::string>& sets) {
@@ -223,7 +239,7 @@ struct VaryArgs {
   int points = si::SweepOptions{}.points;
   double x_scale = 1;
   std::string x_label;
-  bool json = false, progress = false, force = false;
+  bool json = false, progress = false, force = false, strict = false;
   std::string output;
   CLI::Option *tol_opt = nullptr, *xtol_opt = nullptr, *min_jump_opt = nullptr;
 };
@@ -302,13 +318,45 @@ int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si
   return exit_ok;
 }
 
+// Whether the tolerance was met, over the solves of a scan (settle_tolerance on each).
+struct ToleranceTally {
+  long long solves = 0, unmet = 0;
+  double worst = 0, worst_value = 0, tol = 0;  // the largest unmet estimate, and where
+  std::string solver;
+
+  void add(const si::Outcome& o, double value) {
+    ++solves;
+    if (!o.accuracy.tolerance_met || *o.accuracy.tolerance_met) return;
+    const double e = si::tolerance_estimate(o);
+    if (unmet++ == 0 || !(e <= worst)) {
+      worst = e;
+      worst_value = value;
+    }
+    tol = o.accuracy.requested_tol.value_or(0);
+    solver = o.solver;
+  }
+  // The one warning line of a scan, or "".
+  std::string warning(const std::string& key) const {
+    if (unmet == 0) return "";
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "largest error estimate %.2g > --tol %.3g at %s = %.17g",
+                  worst, tol, key.c_str(), worst_value);
+    return "the tolerance was not met at " + std::to_string(unmet) + " of " +
+           std::to_string(solves) + " solves: " + buf + " (solver " + solver + ")";
+  }
+};
+
 // One solve; a contact that has not ended by t_max is a failure too (its "duration" would
-// be t_max, a false plateau).
+// be t_max, a false plateau). The tolerance is settled and counted in `tally`.
 si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
-                        const si::SolverOptions& opt, const std::string& key) {
+                        const si::SolverOptions& opt, const std::string& key,
+                        ToleranceTally& tally) {
   const double x = si::value_of(sc, key);
   try {
     si::Outcome o = entry.solve(sc, opt);
+    if (o.solver.empty()) o.solver = entry.name;
+    si::settle_tolerance(o, opt);
+    tally.add(o, x);
     if (!o.contact.ended)
       throw si::SolverError("the contact had not ended by run.t_max = " + num(sc.run.t_max) +
                             " (raise it, e.g. --set run.t_max=" + num(4 * sc.run.t_max) + ")");
@@ -353,15 +401,20 @@ int critical(const VaryArgs& a) {
 
   std::vector<si::Jump> jumps;
   si::ScanStats st;
+  ToleranceTally tally;
   const auto t0 = std::chrono::steady_clock::now();
   if (int rc = scan_guarded(*entry, [&] {
         jumps = si::find_jumps(
             base, a.key, a.from, a.to,
-            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key).contact.duration; },
+            [&](const si::Scene& sc) {
+              return solve_ended(*entry, sc, sopt, a.key, tally).contact.duration;
+            },
             copt, &st);
       });
       rc != exit_ok)
     return rc;
+  const std::string unmet = tally.warning(a.key);
+  if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
   std::string text;
   try {
@@ -383,6 +436,8 @@ int critical(const VaryArgs& a) {
     return fail(exit_solver, std::string("bad number in the result: ") + e.what());
   }
   std::cout << text << std::flush;
+  if (a.strict && !unmet.empty())
+    return fail(exit_solver, "--strict: the tolerance was not met");
   return exit_ok;
 }
 
@@ -396,6 +451,11 @@ int sweep(const VaryArgs& a) {
     return fail(exit_input, "--points must be >= 2, got " + std::to_string(a.points));
   if (!(std::isfinite(a.x_scale) && a.x_scale != 0))
     return fail(exit_input, "--x-scale must be a finite nonzero number, got " + num(a.x_scale));
+  try {
+    si::check_printable("--x-label", a.x_label);  // it reaches the plot and sweep.csv
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
   wopt.points = a.points;
   wopt.x_scale = a.x_scale;
   wopt.x_label = a.x_label;
@@ -404,17 +464,22 @@ int sweep(const VaryArgs& a) {
     return rc;
 
   si::SweepResult r;
+  ToleranceTally tally;
   const auto t0 = std::chrono::steady_clock::now();
   if (int rc = scan_guarded(*entry, [&] {
         r = si::run_sweep(
             base, a.key, a.from, a.to,
-            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key); }, wopt);
+            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key, tally); },
+            wopt);
       });
       rc != exit_ok)
     return rc;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-  return report_guarded(*entry, [&] {
-    const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name);
+  const std::string unmet = tally.warning(a.key);
+  if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
+  const int rc = report_guarded(*entry, [&] {
+    std::vector<std::string> messages;
+    const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name, &messages);
     std::ostringstream os;
     os << "sweep of " << a.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
        << "] (solver " << entry->name << "): " << r.rows.size() << " rows, " << r.jumps.size()
@@ -422,8 +487,12 @@ int sweep(const VaryArgs& a) {
        << std::setprecision(3) << dt.count() << " s\n"
        << si::jumps_table(r.jumps, a.key);
     std::cout << os.str() << std::flush;
+    for (const auto& m : messages) std::cerr << m << "\n";
     for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
   });
+  if (rc == exit_ok && a.strict && !unmet.empty())
+    return fail(exit_solver, "--strict: the tolerance was not met");
+  return rc;
 }
 
 }  // namespace
@@ -450,6 +519,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--force", ra.force, "allow --output into a non-empty directory")
       ->needs(out_opt);
   run_cmd->add_flag("--progress", ra.progress, "report progress on stderr");
+  run_cmd->add_flag("--strict", ra.strict, "exit 3 if the tolerance was not met");
 
   std::string ls_scene;
   std::vector<std::string> ls_sets;
@@ -471,6 +541,7 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     v.tol_opt = cmd->add_option("--tol", v.tol, "solver's target relative accuracy, in (0, 1)");
     cmd->add_flag("--progress", v.progress, "report progress on stderr");
+    cmd->add_flag("--strict", v.strict, "exit 3 if the tolerance was not met at some value");
   };
   CLI::App* crit_cmd = app.add_subcommand(
       "critical", "find the values of a scene key where the contact duration jumps");

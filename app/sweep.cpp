@@ -1,16 +1,10 @@
 // app/sweep.cpp — `stringimpact sweep` (see sweep.hpp).
 #include "app/sweep.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "core/report.hpp"
 
@@ -33,39 +27,33 @@ std::string x_label(const SweepResult& r, const SweepOptions& opt) {
   return opt.x_scale == 1 ? r.key : gfmt(opt.x_scale) + " * " + r.key;
 }
 
-bool plot_sweep(const fs::path& csv, const fs::path& png, const std::string& title,
-                const std::string& xlabel) {
-  if (!gnuplot_available()) return false;
-  const std::string f = gnuplot_quote(fs::absolute(csv).string());
-  // `skip 3`: the two comment lines and the header (skip counts raw lines); the blank
-  // lines break the curves at the jumps.
-  const std::string script =
-      "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-      "  set terminal pngcairo size 1200,1000 noenhanced\n"
-      "} else {\n"
-      "  set terminal png size 1200,1000 noenhanced\n"
-      "}\n"
-      "set output " + gnuplot_quote(fs::absolute(png).string()) + "\n"
-      "set datafile separator ','\n"
-      "set grid\n"
-      "set key left top\n"
-      "set autoscale xfix\n"
-      "set xlabel " + gnuplot_quote(xlabel) + "\n"
-      "set multiplot layout 2,1 title " + gnuplot_quote(title) + "\n"
-      "set title 'duration of the first contact'\n"
-      "set ylabel 't*'\n"
-      "plot " + f + " skip 3 using 2:4 with lines lw 2 title 't*'\n"
-      "set title 'at the end of the first contact'\n"
-      "set ylabel 'ratio'\n"
-      "set key right bottom\n"
-      "plot " + f + " skip 3 using 2:6 with lines lw 2 title \"u0'(t*)/V0 (seed 001's K)\", " +
-      f + " skip 3 using 2:7 with lines lw 2 title 'energy ratio (restitution)'\n"
-      "unset multiplot\n"
-      "set output\n";
-  return run_gnuplot(script, png);
-}
-
-void write_file(const fs::path& p, const std::string& text) { write_text_file(p, text); }
+// The gnuplot script of the sweep: fixed text. Its data is 'sweep.csv' in the working
+// directory (DIR), its output ARG1, the page title ARG2 and the x label ARG3 (string
+// variables: never read as commands; noenhanced: no markup). `skip 3`: the two comment lines
+// and the header (skip counts raw lines); the blank lines break the curves at the jumps.
+const char* const sweep_script =
+    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+    "  set terminal pngcairo size 1200,1000 noenhanced\n"
+    "} else {\n"
+    "  set terminal png size 1200,1000 noenhanced\n"
+    "}\n"
+    "set output ARG1\n"
+    "set datafile separator ','\n"
+    "set grid\n"
+    "set key left top\n"
+    "set autoscale xfix\n"
+    "set xlabel ARG3 noenhanced\n"
+    "set multiplot layout 2,1 title ARG2 noenhanced\n"
+    "set title 'duration of the first contact' noenhanced\n"
+    "set ylabel 't*' noenhanced\n"
+    "plot 'sweep.csv' skip 3 using 2:4 with lines lw 2 title 't*'\n"
+    "set title 'at the end of the first contact' noenhanced\n"
+    "set ylabel 'ratio' noenhanced\n"
+    "set key right bottom\n"
+    "plot 'sweep.csv' skip 3 using 2:6 with lines lw 2 title \"u0'(t*)/V0 (seed 001's K)\", "
+    "'sweep.csv' skip 3 using 2:7 with lines lw 2 title 'energy ratio (restitution)'\n"
+    "unset multiplot\n"
+    "set output\n";
 
 }  // namespace
 
@@ -157,21 +145,33 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
 }
 
 std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepResult& r,
-                                  const SweepOptions& opt, const std::string& solver) {
+                                  const SweepOptions& opt, const std::string& solver,
+                                  std::vector<std::string>* messages) {
   check_output_dir(dir, force);
+  check_printable("--x-label", opt.x_label);
   const std::string csv = sweep_csv(r, opt, solver);
   const std::string json = jumps_to_json(r.jumps, r.key, solver).dump(2) + "\n";
-  fs::create_directories(dir);
+  OutputDir out(dir);
+  out.remove_previous();  // summary.json and jumps.json first
   std::vector<fs::path> written;
-  write_file(dir / "sweep.csv", csv);
+  out.write("sweep.csv", csv);
   written.push_back(dir / "sweep.csv");
-  write_file(dir / "jumps.json", json);
+  if (r.rows.size() >= 2) {
+    const std::string title = "stringimpact sweep (" + solver + "): " + r.key + " from " +
+                              gfmt(r.stats.first, 6) + " to " + gfmt(r.stats.last, 6);
+    std::string msg;
+    if (out.plot("sweep.png", sweep_script, {title, x_label(r, opt)}, msg) ==
+        PlotStatus::written) {
+      written.push_back(dir / "sweep.png");
+    } else if (messages) {
+      messages->push_back("stringimpact: " + msg);
+    } else {
+      std::fprintf(stderr, "stringimpact: %s\n", msg.c_str());
+    }
+  }
+  out.write("jumps.json", json);  // last: its presence means the set is complete
   written.push_back(dir / "jumps.json");
-  const std::string title = "stringimpact sweep (" + solver + "): " + r.key + " from " +
-                            gfmt(r.stats.first, 6) + " to " + gfmt(r.stats.last, 6);
-  if (r.rows.size() >= 2 && plot_sweep(dir / "sweep.csv", dir / "sweep.png", title,
-                                        x_label(r, opt)))
-    written.push_back(dir / "sweep.png");
+  out.sync();
   return written;
 }
 

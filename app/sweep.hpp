@@ -1,5 +1,5 @@
 // app/sweep.hpp — `stringimpact sweep`: one scene key over a range, the contact summary at
-// every point, written as sweep.csv (+ sweep.png with gnuplot, + jumps.json).
+// every point, written as sweep.csv (+ sweep.png with gnuplot) and, last, jumps.json.
 //
 // The jumps of the contact duration are located as `critical` does (app/critical.hpp) on the
 // sweep's own points; the two ends of each final bracket are added as rows, and a blank line
@@ -20,7 +20,8 @@ namespace stringimpact {
 struct SweepOptions {
   int points = 201;          // equally spaced values of [from, to] (open ends as in critical)
   double x_scale = 1;        // the plotted abscissa x = x_scale · value
-  std::string x_label;       // its name on the plot; default: the key (times the scale)
+  std::string x_label;       // its name on the plot (printable: check_printable); default:
+                             // the key (times the scale)
   CriticalOptions critical;  // xtol, noise, min_jump, progress for the jump location
 };
 
@@ -50,10 +51,15 @@ SweepResult run_sweep(const Scene& base, const std::string& key, double from, do
 // K). A blank line between segments. Throws SolverError on a non-finite number.
 std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::string& solver);
 
-// Writes sweep.csv, jumps.json and (gnuplot on PATH) sweep.png into `dir` (checked with
-// check_output_dir first; all content built before anything is created). Returns the files.
+// Writes sweep.csv, sweep.png (gnuplot on PATH) and, last, jumps.json into `dir` (checked
+// with check_output_dir first, and opt.x_label with check_printable; all content built before
+// anything is created), each file atomically (core/report.hpp, OutputDir); our files of a
+// previous run are removed first (jumps.json and summary.json before the others). Returns
+// the files written. A note or warning about the plot is appended to `messages` as a whole
+// line, or printed on stderr if it is null.
 std::vector<std::filesystem::path> write_sweep(const std::filesystem::path& dir, bool force,
                                                const SweepResult& r, const SweepOptions& opt,
-                                               const std::string& solver);
+                                               const std::string& solver,
+                                               std::vector<std::string>* messages = nullptr);
 
 }  // namespace stringimpact

@@ -65,6 +65,8 @@ struct ContactRecord {
 struct Accuracy {
   double error_estimate = 0;       // relative error the solver believes it made
   std::string method;              // how it was estimated ("richardson", "exact", ...)
+  std::optional<double> requested_tol{};  // the tolerance asked for; none with --resolution
+  std::optional<bool> tolerance_met{};    // error estimates <= requested_tol (settle_tolerance)
 };
 
 struct Diagnostics {
