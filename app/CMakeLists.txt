@@ -22,6 +22,14 @@ target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli PROPERTIES LABELS "cli")
+# Issue 9: no user string is executed (gnuplot), output directories are atomic, never followed
+# out through a link, never a mix of two runs. The kill -9 test takes a minute or two: "slow".
+add_test(NAME cli_hostile_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hostile_output_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_hostile_output PROPERTIES LABELS "cli" TIMEOUT 300)
+add_test(NAME cli_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_kill PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 
 # critical / sweep (issue 5): the jump finder and the one-key sweep, as a library so that the
 # tests can call them with any solver.

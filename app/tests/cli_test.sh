@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # app/tests/cli_test.sh BIN — the command-line contract of `stringimpact`:
-# exit codes (0 ok, 2 bad input, 3 solver failure), nothing on stdout and nothing
-# written to --output on error, and --json printing exactly one JSON object.
+# exit codes (0 ok, 2 bad input, 3 solver failure or, with --strict, an unmet tolerance),
+# nothing on stdout and nothing written to --output on error, --json printing exactly one
+# JSON object, and accuracy.requested_tol / tolerance_met with the warning when unmet.
+# (Hostile strings and output directories: hostile_output_test.sh and kill_test.sh.)
 # Run by ctest (label "cli") with the path of the built binary.
 set -uo pipefail
 
@@ -99,7 +101,7 @@ contract = {
     "contact": ["ended", "duration", "normal_velocity", "tangential_velocity", "slide",
                 "restitution", "reflection_angle_deg", "deflection"],
     "dimensionless": ["beta", "tau_star", "z_star", "impact_angle_deg"],
-    "accuracy": ["error_estimate", "method"],
+    "accuracy": ["error_estimate", "method", "requested_tol", "tolerance_met"],
     "diagnostics": ["energy_drift", "wave_momentum_drift"],
     "cost": ["wall_seconds", "resolution", "work", "levels", "path"],
 }
@@ -167,6 +169,48 @@ else
   run run --output "$WORK/result" --force
   if [[ $RC -eq 0 ]]; then ok output_force; else bad output_force "exit $RC"; fi
 fi
+
+# --- the tolerance: said when it is not met (issue 9) -------------------------------------
+# tol_json FILE EXPR: the JSON record in FILE satisfies the python expression EXPR on `a`
+# (its "accuracy").
+tol_json() {
+  python3 -c 'import json, sys; a = json.load(open(sys.argv[1]))["accuracy"]; sys.exit(0 if eval(sys.argv[2]) else 1)' "$1" "$2"
+}
+run run --tol 1e-300 --json
+if [[ $RC -ne 0 ]]; then bad tol_unmet "exit $RC, expected 0 (without --strict)"
+elif ! tol_json "$WORK/out" 'a["tolerance_met"] is False and a["requested_tol"] == 1e-300'; then bad tol_unmet "accuracy: $(head -c 300 "$WORK/out")"
+elif [[ $(grep -c . "$WORK/err") -ne 1 ]] || ! grep -Eq '^stringimpact: warning: the tolerance was not met: error estimate [0-9.e+-]+ > --tol 1e-300 \(solver moc\)$' "$WORK/err"; then
+  bad tol_unmet "not one warning line on stderr"
+else ok tol_unmet; fi
+run run --tol 1e-300 --json --strict
+if [[ $RC -ne 3 ]]; then bad tol_unmet_strict "exit $RC, expected 3"
+elif ! tol_json "$WORK/out" 'a["tolerance_met"] is False'; then bad tol_unmet_strict "the record is still printed with --strict"
+elif ! grep -q "warning: the tolerance was not met" "$WORK/err"; then bad tol_unmet_strict "no warning"
+else ok tol_unmet_strict; fi
+run run --tol 1e-300
+if [[ $RC -eq 0 ]] && grep -Eq '^  tolerance met +NO \(estimate [0-9.e+-]+ > 1e-300\)$' "$WORK/out"; then ok tol_unmet_table
+else bad tol_unmet_table "exit $RC; table: $(grep -i toler "$WORK/out")"; fi
+run run --tol 1e-300 --strict --output "$WORK/strict_out"
+if [[ $RC -eq 3 ]] && tol_json "$WORK/strict_out/summary.json" 'a["tolerance_met"] is False'; then ok tol_unmet_strict_output
+else bad tol_unmet_strict_output "exit $RC"; fi
+run run --json --strict
+if [[ $RC -ne 0 ]]; then bad tol_default_met "exit $RC"
+elif ! tol_json "$WORK/out" 'a["tolerance_met"] is True and a["requested_tol"] == 1e-6 and a["error_estimate"] <= 1e-6'; then bad tol_default_met "accuracy"
+elif grep -q warning "$WORK/err"; then bad tol_default_met "a warning on stderr"
+else ok tol_default_met; fi
+run run --tol 1e-8
+if [[ $RC -eq 0 ]] && grep -Eq '^  tolerance met +yes \(estimate [0-9.e+-]+ <= 1e-08\)$' "$WORK/out"; then ok tol_met_table
+else bad tol_met_table "table: $(grep -i toler "$WORK/out")"; fi
+run run --resolution 16 --json --strict
+if [[ $RC -eq 0 ]] && tol_json "$WORK/out" 'a["tolerance_met"] is None and a["requested_tol"] is None' && ! grep -q warning "$WORK/err"; then
+  ok tol_resolution_null
+else bad tol_resolution_null "exit $RC"; fi
+run run --tol 1e-8 --progress
+if [[ $RC -eq 0 ]] && [[ $(tail -n 1 "$WORK/err") =~ ^moc:\ done:\ resolution\ [0-9]+,\ [0-9]+\ levels?,\ error\ estimate\ [0-9.e+-]+\ \(tolerance\ 1e-08\ met\),\ [0-9.e+-]+\ s$ ]]; then
+  ok progress_done_line
+else bad progress_done_line "last stderr line: $(tail -n 1 "$WORK/err")"; fi
+run run --tol 1e-300 --progress
+if grep -q "^moc: done: .*(tolerance 1e-300 NOT met)" "$WORK/err"; then ok progress_done_unmet; else bad progress_done_unmet "no done line"; fi
 
 # --- critical and sweep (issue 5) -------------------------------------------------------
 BND="$ROOT/scenes/bounded_canonical.toml"
@@ -251,6 +295,25 @@ elif [[ $(grep -c '^$' "$WORK/sweep/sweep.csv") -ne 2 ]]; then
 elif ! python3 -c 'import json,sys; assert len(json.load(open(sys.argv[1]))) == 2' "$WORK/sweep/jumps.json"; then
   bad sweep_files "jumps.json"
 else ok sweep_files; fi
+
+# The tolerance over a scan: one warning line, --strict exits 3 with the results printed and
+# written as without it. (analytic estimates 1e-12: --tol 1e-300 cannot be met.)
+CRIT_T=("${CRIT[@]}" --vary impactor.mass --from 2 --to 6 --samples 41 --xtol 1e-6 --min-jump 0.01 --tol 1e-300)
+run "${CRIT_T[@]}" --json
+if [[ $RC -eq 0 ]] && grep -q '^stringimpact: warning: the tolerance was not met at [0-9]* of [0-9]* solves: largest error estimate .* > --tol 1e-300 at impactor.mass = ' "$WORK/err" \
+   && python3 -c 'import json,sys; assert len(json.load(open(sys.argv[1]))) == 1' "$WORK/out"; then
+  ok critical_tol_unmet
+else bad critical_tol_unmet "exit $RC"; fi
+run "${CRIT_T[@]}" --json --strict
+if [[ $RC -eq 3 ]] && python3 -c 'import json,sys; assert len(json.load(open(sys.argv[1]))) == 1' "$WORK/out"; then
+  ok critical_tol_unmet_strict
+else bad critical_tol_unmet_strict "exit $RC"; fi
+run "${CRIT[@]}" --vary impactor.mass --from 2 --to 6 --samples 41 --strict
+if [[ $RC -eq 0 ]] && ! grep -q warning "$WORK/err"; then ok critical_tol_met_strict; else bad critical_tol_met_strict "exit $RC"; fi
+run "${SWP[@]}" --vary impactor.mass --from 1 --to 5 --points 11 --tol 1e-300 --strict --output "$WORK/sweep_strict"
+if [[ $RC -eq 3 && -s $WORK/sweep_strict/jumps.json && -s $WORK/sweep_strict/sweep.csv ]] && grep -q "warning: the tolerance was not met at" "$WORK/err"; then
+  ok sweep_tol_unmet_strict
+else bad sweep_tol_unmet_strict "exit $RC"; fi
 
 if [[ $failures -ne 0 ]]; then
   echo "$failures check(s) failed"
