@@ -7,8 +7,11 @@
 #   sweep.csv   impactor.mass, x = beta, segment, duration (= tau3, since c = L = 1), ended,
 #               velocity_ratio (= K = u0'(tau3)/V, seed 001), energy_ratio (= K^2 here), ...;
 #               a blank line separates the branches between the jumps of tau3
-#   jumps.json  the jumps (critical mass ratios), located to 1e-12 relative
 #   sweep.png   tau3(beta) above, K(beta) and the energy ratio below (if gnuplot is installed)
+#   jumps.json  the jumps (critical mass ratios), located to 1e-12 relative; written last, so
+#               its presence means the set is complete
+# --strict: if a solve misses --tol 1e-12 the sweep says so on stderr and exits 3 (the files
+# are written all the same).
 # The binary: $STRINGIMPACT, default build/stringimpact (bash scripts/setup.sh builds it).
 # OUTDIR must not exist or be empty, unless --force.
 set -euo pipefail
@@ -30,5 +33,5 @@ fi
 # scene, so the first point is half a step inside (beta = 0.01).
 exec "$BIN" sweep scenes/bounded_canonical.toml --solver analytic \
   --vary impactor.mass --from 0 --to 56 --points 1401 --tol 1e-12 \
-  --x-scale 0.5 --x-label 'beta = m/(2 rho L)' \
+  --x-scale 0.5 --x-label 'beta = m/(2 rho L)' --strict \
   --output "$OUT" "${force[@]}"
