@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/solver.hpp"
+#include "core/units.hpp"
 
 namespace stringimpact {
 
@@ -18,11 +19,26 @@ struct SolverEntry {
   std::function<Outcome(const Scene&, const SolverOptions&)> solve;
 };
 
+// The entry asks and solves in canonical units (core/units.hpp) and converts back, so that
+// no solver depends on the units the user chose or on where the impact happens.
 template <Solver S>
 SolverEntry make_entry(std::string summary) {
   return {std::string(S::name), std::move(summary),
-          [](const Scene& sc) { return S{}.supports(sc); },
-          [](const Scene& sc, const SolverOptions& o) { return S{}.solve(sc, o); }};
+          [](const Scene& sc) {
+            UnitScales u;
+            return S{}.supports(to_canonical(sc, u));
+          },
+          [](const Scene& sc, const SolverOptions& o) {
+            UnitScales u;
+            Outcome out;
+            try {
+              out = S{}.solve(to_canonical(sc, u), o);
+            } catch (const SolverError& e) {
+              throw SolverError(e.what() + units_note(u));  // its times are in μ
+            }
+            from_canonical(out, u);
+            return out;
+          }};
 }
 
 const std::vector<SolverEntry>& solver_registry();

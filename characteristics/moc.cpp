@@ -8,8 +8,11 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
+#include <string>
 
+#include "core/budget.hpp"
 #include "core/interpolation.hpp"
 #include "core/levels.hpp"
 #include "core/roots.hpp"
@@ -23,6 +26,11 @@ constexpr int kInterp = 8;  // points of the end-of-contact interpolation (degre
 
 namespace {
 
+constexpr long long kMaxSteps = 2000000;  // time steps of one run
+constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 s here)
+// The stiffest support resolved: the step must resolve 1/h = μ/β, the contact lasts
+// ~π/√β μ, so a run costs ~(π√β)² cells per level (β = 1e6: 9 s at --tol 1e-6, estimate 3e-4).
+constexpr double kMaxBeta = 1e6;
 constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
 constexpr int kRing = 10;     // checkpoints kept for rewinding to an event
 
@@ -177,6 +185,7 @@ struct RunPlan {
   std::vector<int> decide;
   std::vector<double> snapshot_times;
   int snapshot_points = 201;
+  double max_cells = kMaxCells;  // the run's budget of grid-cell updates
 };
 
 // Everything a rewind restores.
@@ -217,8 +226,10 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
   // Rewinds are needed only to go on past the end of a contact.
   const bool go_on = snapshots || (bounded && !plan.first_contact_only);
 
-  const long long max_steps = 2000000;
-  const long long planned = static_cast<long long>(std::ceil(t_max / dt)) + kInterp;
+  // t_max/dt can exceed any integer (t_max = 1e18): clamp in floating point before casting.
+  const long long planned =
+      static_cast<long long>(std::min(std::ceil(t_max / dt), static_cast<double>(kMaxSteps))) +
+      kInterp;
 
   std::vector<double> alpha{0.0}, beta{0.0};
   std::vector<double> row{0.0}, col{0.0}, drow{0.0}, dcol{0.0}, row_save, col_save;
@@ -451,11 +462,15 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
 
   long long steps = 0;
   for (;; ++steps) {
-    if (out.cells > 20000000000LL)
-      throw SolverError("moc: more than 2e10 grid-cell updates needed (t_max = " +
-                        std::to_string(t_max) + "); lower run.t_max or raise --tol");
-    if (steps >= max_steps)
-      throw SolverError("moc: more than " + std::to_string(max_steps) +
+    // Backstops only: MocSolver::solve predicts the work and refuses before it starts.
+    if (static_cast<double>(out.cells) > plan.max_cells)
+      throw SolverError("moc: stopped at t = " + detail::sci(hist.t.back()) + " mu after " +
+                        detail::sci(static_cast<double>(out.cells)) +
+                        " grid-cell updates, its budget (the limit is " + detail::sci(kMaxCells) +
+                        " a solve, ~20 s here): the contact lasts longer than predicted; lower "
+                        "run.t_max, or --resolution");
+    if (steps >= kMaxSteps)
+      throw SolverError("moc: more than " + std::to_string(kMaxSteps) +
                         " time steps needed; raise --tol/lower --resolution or t_max");
     const std::size_t N = row.size() - 1;
     const int n = static_cast<int>(N);
@@ -779,9 +794,17 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
     const int k = static_cast<int>(hist.f.size()) - 1;
     if (contact && pending == Pending::none && !closed) {
       // A sign change of a force at rounding level (a light point that has come to rest on
-      // an unsupported string: the force decays like e^{−t/μ}) is not an end.
+      // an unsupported string: the force decays like e^{−t/μ}) is not an end. The force is
+      // judged over the last few steps, not the two around the change: at the end of a long
+      // contact on a soft support it crosses zero so slowly that one step moves it by less
+      // than the rounding level (β = 5e-4 at 16 steps per μ: 3e-12 of the initial force).
+      const auto above_noise = [&] {
+        for (int j = std::max(contact_first_step, k - kInterp); j <= k; ++j)
+          if (std::abs(hist.f[j]) > f_noise) return true;
+        return false;
+      };
       if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
-          std::max(hist.f[k - 1], -hist.f[k]) > f_noise)
+          above_noise())
         end_mid = k;
       if (end_mid >= 0 && k >= end_mid + kInterp / 2) {
         const double t_star = end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
@@ -918,8 +941,9 @@ MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
 }  // namespace
 
 MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots,
-               bool first_contact_only, const std::vector<int>& decide) {
+               bool first_contact_only, const std::vector<int>& decide, double max_cells) {
   RunPlan plan;
+  plan.max_cells = max_cells;
   plan.decide = decide;
   plan.record_trace = record_trace;
   plan.first_contact_only = first_contact_only;
@@ -933,6 +957,11 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
 Support MocSolver::supports(const Scene& scene) const {
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
+  if (!(scene.beta() <= kMaxBeta))
+    return Support::no("moc: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
+                       " is above the largest moc resolves, " + detail::sci(kMaxBeta) +
+                       " (the contact, ~pi/sqrt(beta) mu, would need more than 1e10 cells "
+                       "at h dt <= 1)");
   return Support::yes();
 }
 
@@ -942,7 +971,7 @@ namespace {
 // that a point at rest sees the reflections arrive on grid nodes (exactly so for a central
 // impact, where both ends align). The division count is fixed at the base resolution
 // n_base and doubles with n = n_base·2^k, so the levels' steps halve exactly.
-double step_for(const Scene& scene, double mu, int n, int n_base) {
+double step_for(const Scene& scene, double mu, double n, double n_base) {
   const double dt = mu / n;
   const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
   double c = std::numeric_limits<double>::infinity();
@@ -950,7 +979,34 @@ double step_for(const Scene& scene, double mu, int n, int n_base) {
   if (scene.string.left_end) c = std::min(c, 2 * (x0 - *scene.string.left_end) / a);
   if (!std::isfinite(c)) return dt;
   const double k0 = std::ceil(c * n_base / mu - 1e-9);
-  return c / (k0 * (static_cast<double>(n) / n_base));
+  return c / (k0 * (n / n_base));
+}
+
+// Grid-cell updates of a run over [0, t_run] with step dt: at step n the row and the column
+// hold min(n, 2d/(a dt)) nodes, d the distance to the end on that side (infinite: n).
+double predicted_cells(const Scene& scene, double dt, double t_run) {
+  const double S = t_run / dt, a = scene.string.wave_speed(), x0 = scene.impactor.position;
+  const auto side = [&](const std::optional<double>& end) {
+    const double w = end ? 2 * std::abs(*end - x0) / (a * dt) : S;
+    return S <= w ? 0.5 * S * S : 0.5 * w * w + (S - w) * w;
+  };
+  return side(scene.string.right_end) + side(scene.string.left_end);
+}
+
+// The work of a solve's runs at n steps per μ covering [0, t_run]: `runs` runs of that
+// size (a run and its check at half the resolution: 1.25), infinite past the step limit.
+WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs) {
+  WorkModel m;
+  m.solver = "moc";
+  m.unit = "grid-cell updates";
+  m.limit = kMaxCells;
+  m.limit_note = "~20 s here; and at most " + std::to_string(kMaxSteps) + " time steps a run";
+  m.work = [&scene, mu, n_base, runs](double n, double t_run) {
+    const double dt = step_for(scene, mu, n, n_base > 0 ? n_base : n);
+    if (t_run / dt > static_cast<double>(kMaxSteps)) return std::numeric_limits<double>::infinity();
+    return runs * predicted_cells(scene, dt, t_run);
+  };
+  return m;
 }
 
 }  // namespace
@@ -973,9 +1029,23 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   if (opt.resolution) {
     // Raw knob: N steps per μ, no extrapolation; the error estimated from N/2.
     const int N = *opt.resolution;
+    refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
+                     run_length_lower_bound(scene, opt.record_trace));
     const double dt = step_for(scene, mu, N, N);
-    const MocRun coarse = moc_run(scene, 2 * dt, false, false, true);
-    fin = moc_run(scene, dt, opt.record_trace, opt.record_trace);
+    // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
+    // run at N's (steps and cells per step both double), known before that run starts.
+    const MocRun coarse = moc_run(scene, 2 * dt, false, false, true, {}, 0.2 * kMaxCells);
+    const double predicted = 4.0 * static_cast<double>(coarse.cells);
+    if (predicted > 0.8 * kMaxCells) {
+      const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
+      throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
+                        detail::sci(predicted) + " grid-cell updates (measured at " +
+                        std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
+                        " (~20 s here); the largest --resolution that fits is about " +
+                        std::to_string(static_cast<long long>(fit)));
+    }
+    fin = moc_run(scene, dt, opt.record_trace, opt.record_trace, false, {},
+                  kMaxCells - static_cast<double>(coarse.cells));
     o.accuracy.error_estimate =
         step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
     o.accuracy.method = "step-halving (order 2, not extrapolated)";
@@ -999,6 +1069,36 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
       if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
       if (std::isfinite(d))
         set.n_start = std::max(set.n_start, static_cast<int>(std::ceil(8 * mu * a / d)));
+    }
+    const double t_lb = run_length_lower_bound(scene, opt.record_trace);
+    refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start, t_lb);
+    // Between the lower bound and the limit, a probe at a quarter of the resolution, on a
+    // sixteenth of the budget, measures the first level's work before it runs (a skew or
+    // bounded contact can last several times the bound).
+    if (set.n_start >= 8 &&
+        moc_work_model(scene, mu, set.n_start, 1).work(set.n_start, t_lb) > kMaxCells / 16) {
+      const int n_probe = set.n_start / 4;
+      const double budget = kMaxCells / 16;
+      double probe = 2 * budget;
+      double t_probe = 0;
+      try {
+        const MocRun r = moc_run(scene, step_for(scene, mu, n_probe, set.n_start), false, false,
+                                 true, {}, budget);
+        probe = static_cast<double>(r.cells);
+        t_probe = r.end.t;
+      } catch (const SolverError&) {
+        // Over its budget, or the probe's coarse step failed: judge by the budget alone.
+      }
+      if (16 * probe > kMaxCells)
+        throw SolverError(
+            "moc: refused before the first level: a probe at " + std::to_string(n_probe) +
+            " steps per mu " +
+            (t_probe > 0 ? "ended its contact at t = " + detail::sci(t_probe) + " mu and needed " +
+                               detail::sci(probe)
+                         : "ran past its budget of " + detail::sci(budget)) +
+            " grid-cell updates, so the coarsest level (" + std::to_string(set.n_start) +
+            " steps per mu) needs ~" + detail::sci(16 * probe) + ", over the limit of " +
+            detail::sci(kMaxCells) + " (~20 s here), whatever --tol; lower run.t_max");
     }
     set.tol = opt.effective_tol();
     set.mu = mu;

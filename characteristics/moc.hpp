@@ -137,9 +137,10 @@ struct MocRun {
 // first_contact_only: stop at the end of the first contact even on a bounded string.
 // decide: per front reaching the point in the first contact, −1 (or absent) to decide from
 // this run's force whether the contact ends as it arrives, 0 to go on, 1 to end there.
+// max_cells: the run stops with SolverError past this many grid-cell updates (its budget).
 MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
                bool want_snapshots = false, bool first_contact_only = false,
-               const std::vector<int>& decide = {});
+               const std::vector<int>& decide = {}, double max_cells = 1e10);
 
 struct MocSolver {
   static constexpr std::string_view name = "moc";

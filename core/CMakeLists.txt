@@ -2,6 +2,7 @@ add_library(stringimpact_core
   scene.cpp
   contact.cpp
   report.cpp
+  units.cpp
 )
 add_library(stringimpact::core ALIAS stringimpact_core)
 target_include_directories(stringimpact_core PUBLIC ${PROJECT_SOURCE_DIR})

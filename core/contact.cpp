@@ -1,5 +1,6 @@
 #include "core/contact.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -64,6 +65,16 @@ void finish_trace(Trace& tr, const Scene& scene, const PointState& end, bool end
   const double es =
       keep ? tr.string_energy.back() + tr.point_energy.back() - ep : initial_energy(scene) - ep;
   tr.push(end.t, end.u0, end.v, end.l, end.w, f_end, es, ep);
+}
+
+double contact_duration_lower_bound(const Scene& scene) {
+  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
+  double t = scene.run.t_max;
+  if (beta > 0) t = std::min(t, 0.9 * mu * std::max(std::numbers::pi / std::sqrt(beta), 1.84 / beta));
+  const double x0 = scene.impactor.position;
+  if (scene.string.right_end) t = std::min(t, (*scene.string.right_end - x0) / a);
+  if (scene.string.left_end) t = std::min(t, (x0 - *scene.string.left_end) / a);
+  return t;
 }
 
 void require_finite(const PointState& s, std::string_view solver) {

@@ -56,6 +56,15 @@ double momentum_scale(const Scene& scene);
 // energy is the last recorded total minus the point's energy there.
 void finish_trace(Trace& trace, const Scene& scene, const PointState& end, bool ended);
 
+// A lower bound on the duration of the first contact, in the scene's time unit, for
+// predicting a run's work before it starts. On the infinite string the exact central impact
+// lasts τ*(β) ≥ max(π/√β, 1.84/β) (measured against `analytic` for β = 1e-3 … 1e5, ratio
+// 1.00–1.39) and a skew impact lasts longer (moc: β = 1e-3 … 1e4 with φ0 ≤ 85° at V0 = a,
+// and β = 0.01, 1, 100 with V0 = 0.01a … 3a); 0.9 of that bound, in μ, is returned. A fixed end can end the contact when its reflection arrives, not before
+// d/a (d the distance to the nearer end). Never more than run.t_max; h = 0 on the infinite
+// string: t_max (the contact never ends).
+double contact_duration_lower_bound(const Scene& scene);
+
 // Throws SolverError("<solver>: non-finite state; …") unless every component is finite.
 void require_finite(const PointState& s, std::string_view solver);
 

@@ -414,6 +414,16 @@ void validate(const Scene& sc) {
     throw SceneError(polar ? "impactor.speed" : "impactor.tangential_speed",
                      "|tangential speed| must be below the wave speed a = sqrt(T/rho) = " +
                          fmt(a) + ", got " + fmt(p.tangential_speed));
+  // Squares of the speeds (energies, K) must neither underflow nor overflow in double
+  // precision once the solvers have scaled them by a: a documented limit, not a NaN later.
+  const double ratio = p.speed() / a;
+  if (!(p.normal_speed / a >= min_speed_ratio) || !(ratio <= max_speed_ratio))
+    throw SceneError(polar ? "impactor.speed" : "impactor.normal_speed",
+                     "the normal speed and the speed must lie within [" + fmt(min_speed_ratio) +
+                         ", " + fmt(max_speed_ratio) +
+                         "] times the wave speed a = " + fmt(a) +
+                         " (squared speeds would leave double precision), got normal speed " +
+                         fmt(p.normal_speed) + ", speed " + fmt(p.speed()));
   positive("run.t_max", sc.run.t_max);
 
   if (s.left_end) finite("string.left_end", *s.left_end);

@@ -104,6 +104,9 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
 inline constexpr std::size_t max_scene_bytes = 1 << 20;
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// The documented range of normal_speed/a and speed/a (README, "Scene files").
+inline constexpr double min_speed_ratio = 1e-100, max_speed_ratio = 1e100;
+
 // Validate physical sanity; throws SceneError. parse_scene calls it.
 void validate(const Scene& scene);
 

@@ -1,0 +1,71 @@
+#include "core/units.hpp"
+
+#include <cstdio>
+
+namespace stringimpact {
+
+Scene to_canonical(const Scene& sc, UnitScales& u) {
+  const double a = sc.string.wave_speed(), mu = sc.mass_ratio_time();
+  u.time = mu;
+  u.length = a * mu;
+  u.speed = a;
+  u.mass = sc.impactor.mass / 2;
+  u.origin = sc.impactor.position;
+
+  Scene c = sc;
+  c.string.density = 1;
+  c.string.tension = 1;
+  const double beta = sc.beta();
+  c.string.support_stiffness = beta * beta;
+  // Distances to the ends first, then scaled: x − x0 is exact where x and x0 are close.
+  if (sc.string.left_end) c.string.left_end = (*sc.string.left_end - u.origin) / u.length;
+  if (sc.string.right_end) c.string.right_end = (*sc.string.right_end - u.origin) / u.length;
+  c.impactor.mass = 2;
+  c.impactor.position = 0;
+  c.impactor.normal_speed = sc.impactor.normal_speed / a;
+  c.impactor.tangential_speed = sc.impactor.tangential_speed / a;
+  c.run.t_max = sc.run.t_max / mu;
+  for (double& t : c.output.snapshot_times) t /= mu;
+  return c;
+}
+
+void from_canonical(Outcome& o, const UnitScales& u) {
+  ContactSummary& c = o.contact;
+  c.duration *= u.time;
+  c.normal_velocity *= u.speed;
+  c.tangential_velocity *= u.speed;
+  c.slide *= u.length;
+  c.deflection *= u.length;
+  for (ContactRecord& r : o.contacts) {
+    r.start *= u.time;
+    r.end *= u.time;
+    r.normal_velocity *= u.speed;
+    r.tangential_velocity *= u.speed;
+  }
+  Trace& tr = o.trace;
+  for (double& x : tr.t) x *= u.time;
+  for (double& x : tr.u0) x *= u.length;
+  for (double& x : tr.u0_dot) x *= u.speed;
+  for (double& x : tr.l) x = u.origin + x * u.length;
+  for (double& x : tr.l_dot) x *= u.speed;
+  for (double& x : tr.contact_force) x *= u.force();
+  for (double& x : tr.string_energy) x *= u.energy();
+  for (double& x : tr.point_energy) x *= u.energy();
+  for (Snapshot& s : o.snapshots) {
+    s.t *= u.time;
+    for (double& x : s.x) x = u.origin + x * u.length;
+    for (double& x : s.u) x *= u.length;
+  }
+}
+
+std::string units_note(const UnitScales& u) {
+  if (u.time == 1 && u.length == 1 && u.origin == 0) return {};
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                " [the solver works in units of mu = %.6g and a mu = %.6g, from the impact at "
+                "x = %.17g]",
+                u.time, u.length, u.origin);
+  return buf;
+}
+
+}  // namespace stringimpact
