@@ -41,7 +41,12 @@ no_pwned() {
   local found
   found=$(find "$WORK" "$ROOT" /tmp "${HOME:-/nonexistent}" -maxdepth 5 -name "*$TAG*" \
             -not -name "*_dir_*" 2>/dev/null | head -5)
-  if [[ -n $found ]]; then bad "$1" "a command ran: $found"; return 1; fi
+  if [[ -n $found ]]; then
+    bad "$1" "a command ran: $found"
+    # Removed where we may (the tag is this run's own), so that later checks stand alone.
+    find "$WORK" -name "*$TAG*" -not -name "*_dir_*" -exec rm -rf -- {} + 2>/dev/null
+    return 1
+  fi
   return 0
 }
 

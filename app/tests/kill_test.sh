@@ -5,8 +5,9 @@
 # Two configurations with many large snapshots (10 × 100000 points, and 4 × 100000 at other
 # times) are run once to completion as references. Then TRIALS runs (default 10), alternating
 # the two and all with --force into one directory, are killed with SIGKILL: a third at a random
-# moment of the whole run, the rest at a random moment after the first temporary file appears
-# (the writing phase, where a cut matters). After each kill, in that directory:
+# moment of the whole run, the rest at a random moment after the writing has begun
+# (the first change in the directory: the writing phase, where a cut matters). After each
+# kill, in that directory:
 #   - every CSV under its final name is byte-identical to one of the references' (so it ends
 #     with a newline and has all its rows); every timeseries.png ends with PNG's IEND chunk;
 #   - if summary.json is there it parses, and every file of its run is there and is that
@@ -105,6 +106,7 @@ for ((i = 1; i <= TRIALS; i++)); do
   mode=$((i % 3 == 0 ? 0 : 1))  # 0: anywhere in the run; 1: in the writing phase
   force=()
   [[ -d $D ]] && force=(--force)
+  before=$(ls -la --full-time "$D" 2>/dev/null)
   "$BIN" "${COMMON[@]}" "${conf[@]}" --output "$D" "${force[@]}" >/dev/null 2>&1 &
   pid=$!
   if ((mode == 0)); then
@@ -115,9 +117,9 @@ for ((i = 1; i <= TRIALS; i++)); do
     sleep "$delay"
     what="at ${delay} s"
   else
-    # Wait for the first temporary of this run (or the end), then a random part of the
-    # writing phase.
-    while kill -0 "$pid" 2>/dev/null && ! compgen -G "$D/.*.tmp-$pid" >/dev/null; do
+    # Wait for the first change in DIR (a file removed or created: the writing has begun),
+    # or the end, then a random part of the writing phase.
+    while kill -0 "$pid" 2>/dev/null && [[ $(ls -la --full-time "$D" 2>/dev/null) == "$before" ]]; do
       sleep 0.005
     done
     delay=$(printf '0.%03d' $((RANDOM % W)))
