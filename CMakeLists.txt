@@ -10,13 +10,22 @@ endif()
 
 option(STRINGIMPACT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(STRINGIMPACT_WERROR "Treat warnings as errors" OFF)
+# The libFuzzer target fuzz/scene_fuzzer (clang only; scripts/fuzz.sh). The fuzz regression
+# test (fuzz_regression_tests) is built either way.
+option(STRINGIMPACT_FUZZ "Build the libFuzzer target for the scene parser (needs clang)" OFF)
+if(STRINGIMPACT_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "STRINGIMPACT_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_CXX_COMPILER=clang++, or run scripts/fuzz.sh")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(STRINGIMPACT_WERROR)
   add_compile_options(-Werror)
 endif()
 if(STRINGIMPACT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -fno-sanitize-recover=all: a UBSan report ends the process, so that it fails the test.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -49,3 +58,4 @@ add_subdirectory(characteristics)
 add_subdirectory(spectral)
 add_subdirectory(app)
 add_subdirectory(bench)
+add_subdirectory(fuzz)
