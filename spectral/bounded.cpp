@@ -33,6 +33,17 @@ constexpr double kEventReach = 1.2;        // an arrival this far past a block's
 constexpr int kFitWindow = 32;             // nodes of the least-squares fit of F at its zero
 constexpr int kDegFit = 7;
 
+// The step of a run at N sine modes on [0, D] with the point at y0: the phase (ω + a k)Δt of
+// every mode ≤ kPhase, Δt ≤ μ/8, and Δt divides the round trip to the nearer end, so that a
+// point at rest (central impact) meets the first reflections on a node.
+double sine_step(double a, double h, double mu, double N, double D, double y0) {
+  const double kmax = pi / D * N;
+  double dt = kPhase / (std::sqrt(a * a * kmax * kmax + h * h) + a * kmax);
+  dt = std::min(dt, mu / 8);
+  const double c = 2 * std::min(y0, D - y0) / a;
+  return c / std::ceil(c / dt - 1e-9);
+}
+
 // A front (a slope kink travelling at ±a) on the circle y ∈ [0, 2D) of the odd extension of
 // the string; the images of the physical fronts are fronts of their own (−J, same u_xx jump,
 // opposite velocity), so a reflection at an end needs no bookkeeping.
@@ -61,7 +72,9 @@ class BoundedRunner {
     const double d = f.target - rel;
     return (f.v > 0 ? 0.5 : -0.5) - d / L_;
   }
-  double arrival_gap(const Front& f, int n) const { return f.target - (f.pos(t_[n]) - l_[n]); }
+  // The point's position y_l on the box (l_ holds the slide y_l − y0, exact from 0).
+  double yl(int n) const { return y0_ + l_[n]; }
+  double arrival_gap(const Front& f, int n) const { return f.target - (f.pos(t_[n]) - yl(n)); }
   bool passed(const Front& f, double gap) const { return f.v > 0 ? gap < -ev_tol_ : gap > ev_tol_; }
   double predict_arrival(const Front& f, int n) const;
   double end_position(int n0, int nb, double H, double& w_end) const;
@@ -82,6 +95,7 @@ class BoundedRunner {
   bool virt_r_ = false, virt_l_ = false;  // semi-infinite: which end is virtual
   int N_;
   bool corr_;
+  bool symmetric_ = false;
   double F0_;
   std::vector<double> om_, ik_, ik2_;
   StepTable std_table_, ev_table_;
@@ -129,19 +143,16 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   if (!(y0_ > 0 && y0_ < D_))
     throw SolverError("spectral: the impact point must lie between the ends");
   if (st.modes < 8) throw SolverError("spectral: modes must be ≥ 8");
-  check_mode_limit(st.modes);
+  check_memory(st.modes, (std::to_string(st.modes) + " sine modes").c_str());
   N_ = st.modes;
   dk_ = pi / D_;
-  const double kmax = dk_ * N_;
-  dt_ = kPhase / (std::sqrt(a_ * a_ * kmax * kmax + h_ * h_) + a_ * kmax);
-  dt_ = std::min(dt_, mu_ / 8);
-  {
-    // Δt divides the round trip to the nearer end, so that a point at rest (central impact)
-    // meets the first reflections on a node.
-    const double c = 2 * std::min(y0_, D_ - y0_) / a_;
-    dt_ = c / std::ceil(c / dt_ - 1e-9);
-  }
+  dt_ = sine_step(a_, h_, mu_, N_, D_, y0_);
   ev_tol_ = 1e-9 * a_ * dt_;
+  // Central (v2 = 0) in the middle of a string with two fixed ends: symmetric under the mirror
+  // through the point, so l ≡ 0 and ⟨u_x⟩ = 0 there exactly (spectral.cpp, Runner: the rebound
+  // amplifies the rounding noise of the computed one).
+  symmetric_ = w0_ == 0 && scene.string.left_end && scene.string.right_end &&
+               x0_ - *scene.string.left_end == *scene.string.right_end - x0_;
   fscale_ = 2 / (rho_ * D_);
   om_.resize(N_);
   ik_.resize(N_);
@@ -233,7 +244,7 @@ double BoundedRunner::end_position(int n0, int nb, double H, double& w_end) cons
     off = Basis::uniform(0);
   }
   const Basis B(off);
-  double y = l_[n0] + H * w_[n0], w = w_[n0];
+  double y = yl(n0) + H * w_[n0], w = w_[n0];
   for (int j = 0; j <= kDeg; ++j) {
     y += hb * hb * B.second_integral(j, nb) * G_[s0 + j];
     w += hb * B.integral(j, nb) * G_[s0 + j];
@@ -347,14 +358,16 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
       Coef coef;
       point_step(B, s0, hb, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
                  coef, u0a[i], va[i], u0a[i + 1], va[i + 1]);
-      if (!(lend > 0 && lend < D_))
+      const double yend = y0_ + lend;  // lend, lg: the slide
+      if (!(yend > 0 && yend < D_))
         throw SolverError("spectral: the point reached a fixed end of the string");
       l_[n + 1] = lend;
       w_[n + 1] = wend;
+      for (double& y : lg) y += y0_;
       const double te = t_[n + 1];
-      dist[0] = 2 * lend;  // the point's image at −y_l
-      for (int f = 0; f < nf; ++f) dist[1 + f] = lend - fronts_[f].pos(te);
-      pass(nvec, coef, lg, lend, tab, nd, dist.data(), &tk[i * (1 + nf)], &tkp[i * (1 + nf)],
+      dist[0] = 2 * yend;  // the point's image at −y_l
+      for (int f = 0; f < nf; ++f) dist[1 + f] = yend - fronts_[f].pos(te);
+      pass(nvec, coef, lg, yend, tab, nd, dist.data(), &tk[i * (1 + nf)], &tkp[i * (1 + nf)],
            &su[i * nvec], &sux[i * nvec], &sut[i * nvec]);
     }
     // Continuity at every node, differentiated along the path (u0' = ⟨u_t⟩ + l'⟨u_x⟩ at
@@ -365,7 +378,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
       const Basis& B = bases[i];
-      const double w = w_[node], y = l_[node], t = t_[node], G = G_[node];
+      const double w = w_[node], y = yl(node), t = t_[node], G = G_[node];
       Affine row = continuity_row(sut, sux, va[i + 1], i, nvec, w);
       if (corr_) {
         const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
@@ -405,7 +418,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
     for (int i = 0; i < nb; ++i) {
       const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
       double ux = mean_slope(sux, i, nvec, F_, n0);
-      const double F = F_[node], w = w_[node], y = l_[node], G = G_[node];
+      const double F = F_[node], w = w_[node], y = yl(node), G = G_[node];
       if (corr_) {
         const Basis& B = bases[i];
         const double Fd = force_rate(B, F_, s0, hb);
@@ -415,6 +428,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
         const double T2p = (0.5 - 2 * y / L_) - tkp[i * (1 + nf)];
         ux += J2 * tail - J1 * T2p + J2 * T2 + front_x[i];
       }
+      if (symmetric_) ux = 0;
       ux_[node] = ux;
       const double Gn = -F / m_ * ux;
       change = std::max(change, std::abs(Gn - G_[node]) / Gscale);
@@ -469,7 +483,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
 // segment), e + 1 the values after (starting one). Returns false if the force falls to ≤ 0:
 // the contact ends at the arrival.
 bool BoundedRunner::process_event(int e, const std::vector<int>& arrivals) {
-  const double te = t_[e], y = l_[e], w = w_[e], r = w / a_;
+  const double te = t_[e], y = yl(e), w = w_[e], r = w / a_;
   const double Fm = F_[e], Gm = G_[e], c2 = a_ * a_ - w * w;
   // One-sided slopes before, and the waves' derivatives they imply.
   const double J1m = Fm / (rho_ * c2), uxr = ux_[e] + 0.5 * J1m, uxl = ux_[e] - 0.5 * J1m;
@@ -557,7 +571,7 @@ double BoundedRunner::string_energy(int node) const {
   for (int i = 0; i < N_; ++i) e += bd_[i] * bd_[i] + om_[i] * om_[i] * b_[i] * b_[i];
   e *= 0.25 * rho_ * D_;
   if (!corr_) return e;
-  const double t = t_[node], y = l_[node], w = w_[node];
+  const double t = t_[node], y = yl(node), w = w_[node];
   std::vector<double> X = {y, -y}, V = {w, -w};
   const double J1 = F_[node] / (rho_ * (a_ * a_ - w * w));
   std::vector<double> J = {J1, -J1};
@@ -616,7 +630,7 @@ void BoundedRunner::snapshot(double ts, int n0) {
     const int s0 = window_first(n);
     auto at = [&](double th, double& F, double& y) {
       F = 0;
-      y = l_[n] + h * w_[n] * th;
+      y = yl(n) + h * w_[n] * th;
       for (int j = 0; j <= kDeg; ++j) {
         F += B.value(j, th) * F_[s0 + j];
         y += h * h * B.second_integral(j, th) * G_[s0 + j];
@@ -704,7 +718,7 @@ SpectralRun BoundedRunner::run() {
   b_.assign(N * nv, 0.0); bd_.assign(N * nv, 0.0);
   b2_.assign(N * nv, 0.0); bd2_.assign(N * nv, 0.0);
   const double G0 = -(F0_ / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_);  // ⟨u_x⟩(0+), d'Alembert
-  t_ = {0}; u0_ = {0}; v_ = {-v1_}; l_ = {y0_}; w_ = {w0_}; F_ = {F0_}; G_ = {G0};
+  t_ = {0}; u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0_}; G_ = {G0};
   ux_ = {v1_ * w0_ / (a_ * a_ - w0_ * w0_)};
   seg_starts_ = {0};
   seg_ = 0;
@@ -715,7 +729,7 @@ SpectralRun BoundedRunner::run() {
     const double es = string_energy(n);
     const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
     out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
-    if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + xl_, w_[n], F_[n], es, ep);
+    if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + x0_, w_[n], F_[n], es, ep);
   };
   if (st_.record_trace) check(0);
   // The balance is checked every kCheckEvery steps (the contact time is not known ahead).
@@ -724,6 +738,7 @@ SpectralRun BoundedRunner::run() {
   double next_check = check_dt;
   int end_node = -1, event_end = -1;
   int n = 0;
+  ProgressClock clock(st_.progress);
   while (true) {
     // Fronts meeting the point at this node.
     std::vector<int> arrivals;
@@ -744,14 +759,17 @@ SpectralRun BoundedRunner::run() {
     // Semi-infinite: stop before anything reflected from the virtual end can reach the point
     // (the first such signal is the initial front; margin: a start block, 3 × 1.2 steps).
     const double reach = a_ * (t_[n] + 5 * dt_);
-    if ((virt_r_ && reach >= 2 * D_ - y0_ - l_[n]) || (virt_l_ && reach >= y0_ + l_[n])) {
+    if ((virt_r_ && reach >= 2 * D_ - y0_ - yl(n)) || (virt_l_ && reach >= y0_ + yl(n))) {
       out_.box_exceeded = true;
       break;
     }
-    if (work_ > kMaxWork)
-      throw SolverError("spectral: " + std::to_string(N_) + " modes over " + std::to_string(n) +
-                        " steps exceed the work limit before the contact ended; loosen --tol "
-                        "or lower t_max");
+    check_budget(work_, st_.max_work, N_, t_[n], t_max_);
+    if (run_bytes(N_, n, st_.record_trace) > kMaxBytes)
+      throw SolverError("spectral: the nodal history of " + std::to_string(n) +
+                        " steps reached the memory limit");
+    if (clock.due())
+      std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level, N_,
+                   t_[n], t_max_);
     const int nb = n == seg_ ? kDeg : 1;
     double H = nb * dt_;
     int ev = -1;
@@ -886,7 +904,7 @@ SpectralRun BoundedRunner::run() {
     segment(j, lo, hi);
     out_.end = state_at(time, lo, hi);
   }
-  out_.end.l += xl_;
+  out_.end.l += x0_;
   if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
   require_finite(out_.end, "spectral");
   return std::move(out_);
@@ -902,36 +920,103 @@ SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings) {
 
 namespace stringimpact::spectral {
 
+namespace {
+
+using namespace detail;
+
+// The length of the sine box at horizon H: the string, or (semi-infinite) the string up to a
+// virtual end 1.1 a H beyond the impact point; and the point's distance from the box's left end.
+double sine_length(const Scene& scene, double H, double* y0 = nullptr) {
+  const auto& str = scene.string;
+  const double x0 = scene.impactor.position, a = str.wave_speed();
+  const double xl = str.left_end ? *str.left_end : x0 - 1.1 * a * H;
+  const double xr = str.right_end ? *str.right_end : x0 + 1.1 * a * H;
+  if (y0) *y0 = x0 - xl;
+  return xr - xl;
+}
+
+double nearer_end(const Scene& scene) {
+  const auto& str = scene.string;
+  const double x0 = scene.impactor.position;
+  double d = std::numeric_limits<double>::infinity();
+  if (str.left_end) d = x0 - *str.left_end;
+  if (str.right_end) d = std::min(d, *str.right_end - x0);
+  return d;
+}
+
+// The coarsest --tol level: 8 modes per min(μa, a/h, distance to the nearer end); the
+// horizon (semi-infinite: where the virtual end goes) a guess of the contact time, grown on
+// demand; the run's length for predictions: contact_duration_lower_bound.
+Plan plan_sine(const Scene& scene) {
+  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
+  const double dmin = nearer_end(scene);
+  Plan p;
+  p.H0 = std::max(contact_time_guess(beta, mu, t_max),
+                  std::min(t_max, std::max(0.5 * mu, 2.5 * dmin / a)));
+  const double ell = std::min({mu * a, h > 0 ? a / h : mu * a, dmin}) / 8;
+  const double D = sine_length(scene, p.H0);
+  p.M0 = 64;
+  while (p.M0 * ell < D && p.M0 < 1e300) p.M0 *= 2;
+  p.T = contact_duration_lower_bound(scene);
+  return p;
+}
+
+// The cost of run_sized at N modes from horizon H over a run of length T (BoundedRunner::run:
+// the fit of the end takes kFitWindow/2 steps more; semi-infinite: the run stops when a
+// signal from the virtual end could reach the point, ~2.2 H, and is redone with the end
+// moved out twice as far, the modes per length kept).
+RunCost predict_sine(const Scene& scene, double N, double H, double T, bool trace) {
+  const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
+  const bool semi = !scene.string.left_end || !scene.string.right_end;
+  T = std::min(T, t_max);
+  RunCost c;
+  for (int grow = 0; grow < 12; ++grow) {
+    double y0 = 0;
+    const double D = sine_length(scene, H, &y0);
+    const double dt = sine_step(a, h, mu, N, D, y0), tail = (kFitWindow / 2 + 1) * dt;
+    const double t_limit = semi ? 2.2 * H - 5 * dt : std::numeric_limits<double>::infinity();
+    const bool exceeded = T + tail > t_limit;
+    const double steps = exceeded ? t_limit / dt : (T + tail) / dt;
+    c.work += N * 2 * kItersPerStep * steps;
+    c.bytes = std::max(c.bytes, run_bytes(N, steps, trace));
+    c.modes = N;
+    c.horizon = H;
+    c.steps = steps;
+    c.box = D;
+    if (!exceeded) break;
+    const double H2 = std::min(t_max, 2 * H);
+    N = std::ceil(N * sine_length(scene, H2) / D);
+    H = H2;
+  }
+  return c;
+}
+
+}  // namespace
+
+std::string bounded_refusal(const Scene& scene) {
+  return coarsest_refusal(scene, plan_sine, predict_sine);
+}
+
 Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
-  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
-  const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
-  const double t_max = scene.run.t_max, x0 = scene.impactor.position;
+  const double mu = scene.mass_ratio_time(), V0 = scene.impactor.speed();
+  const double t_max = scene.run.t_max;
   const auto& str = scene.string;
   const bool semi = !str.left_end || !str.right_end;
-  double dmin = std::numeric_limits<double>::infinity();  // to the nearer fixed end
-  if (str.left_end) dmin = x0 - *str.left_end;
-  if (str.right_end) dmin = std::min(dmin, *str.right_end - x0);
-  // Semi-infinite: the horizon H places the virtual end (a guess of the contact time, grown
-  // on demand, as the box of the infinite string).
-  double H = contact_time_guess(beta, mu, t_max);
-  H = std::max(H, std::min(t_max, std::max(0.5 * mu, 2.5 * dmin / a)));
-  auto length = [&](double horizon) {
-    if (!semi) return *str.right_end - *str.left_end;
-    return (str.left_end ? x0 - *str.left_end : *str.right_end - x0) + 1.1 * a * horizon;
-  };
-  // Coarsest M: 8 modes per min(μa, a/h, distance to the nearer end).
-  const double ell = std::min({mu * a, h > 0 ? a / h : mu * a, dmin}) / 8;
-  auto first_modes = [&](double horizon) {
-    int M = 64;
-    while (M * ell < length(horizon)) M *= 2;
-    return M;
+  const Plan plan = plan_sine(scene);
+  const double H = plan.H0;
+  auto length = [&](double horizon) { return sine_length(scene, horizon); };
+  auto resized = [&](double m, double old, double need) {
+    return std::max(64.0, std::ceil(m * length(need) / length(old)));
   };
   Outcome o;
   o.solver = "spectral";
   o.cost.path = semi ? "sine-kink-subtracted-virtual-end" : "sine-kink-subtracted";
   SpectralSettings st;
   st.horizon = H;
+  st.progress = opt.progress;
   auto run = [&](const SpectralSettings& s) { return bounded_run(scene, s); };
   // Semi-infinite: if something reflected from the virtual end would reach the point before
   // the run is over, move the end out (same modes per length) and say so.
@@ -971,12 +1056,16 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
            "not be decided within the work limit)";
   };
   if (opt.resolution) {
-    const int M = std::max(8, *opt.resolution);
-    auto [fine, grew] = sized(M, opt.record_trace, snaps);
+    const long long Mreq = std::max(8LL, static_cast<long long>(*opt.resolution));
+    auto coarse_modes = [](double m) { return std::max(8.0, std::floor(m / 2)); };
+    check_resolution(scene, *opt.resolution, Mreq, plan.H0, plan.T, opt.record_trace, predict_sine, coarse_modes);
+    st.max_work = kMaxWork;
+    auto [fine, grew] = sized(static_cast<int>(Mreq), opt.record_trace, snaps);
     (void)grew;
     SpectralSettings cs = st;
-    cs.modes = std::max(8, st.modes / 2);
+    cs.modes = static_cast<int>(coarse_modes(st.modes));
     cs.record_trace = cs.want_snapshots = false;
+    cs.max_work = kMaxWork - static_cast<double>(fine.work);
     const SpectralRun coarse = bounded_run(scene, cs);
     double err = halving_error(coarse, fine, mu, V0);
     if (coarse.ended != fine.ended || event_class(coarse) != event_class(fine)) err = 1;
@@ -988,20 +1077,23 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
     runs.push_back(std::move(fine));
     report_halving(o, scene, err, st.modes, work, runs.back());
   } else {
+    const bool rerun = opt.record_trace || snaps;
+    check_first_levels(scene, opt, plan, semi, rerun, predict_sine, resized);
     Levels lv = richardson_levels(
-        first_modes(H), opt, st, t_max, mu, V0, [&](int m) { return sized(m, false, false); },
-        semi,
-        [&](int m, double old, double need) {
-          const double D0 = length(old);
-          return std::max(64, static_cast<int>(std::ceil(m * length(need) / D0)));
-        },
+        static_cast<int>(plan.M0), opt, st, t_max, mu, V0,
+        [&](int m) { return sized(m, false, false); }, semi,
+        [&](int m, double old, double need) { return static_cast<int>(resized(m, old, need)); },
         [&](const SpectralRun& r) { arrival_force.push_back(r.min_arrival_force); },
         [&](const SpectralRun& r, const SpectralRun& prev) {
           return event_class(r) == event_class(prev);
         },
         // Three levels at least: the first difference alone has been seen to fall short of
         // the error where an arrival and the end of contact are close.
-        3, [&] { return !branch_uncertain(); }, [](int m) { return 2.0 * m; });
+        3, [&] { return !branch_uncertain(); },
+        [&](int m, const SpectralRun& r) {
+          return next_level_cost(scene, predict_sine, m, st.horizon, r, opt.record_trace);
+        },
+        rerun);
     if (branch_uncertain()) throw SolverError(uncertain_reason());
     report_levels(o, scene, opt, snaps, st, run, lv);
     runs = std::move(lv.runs);

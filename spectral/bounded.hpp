@@ -2,6 +2,8 @@
 // with a fixed end (spectral.hpp describes the scheme). Internal to spectral/.
 #pragma once
 
+#include <string>
+
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 #include "spectral/spectral.hpp"
@@ -11,6 +13,10 @@ namespace stringimpact::spectral {
 // One run at one resolution on a string with one or two fixed ends (settings.horizon sizes
 // the virtual end of a semi-infinite string; ignored with both ends). Throws SolverError.
 SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings);
+
+// Empty if the coarsest level of bounded_solve fits the work and memory limits; otherwise
+// why not (SpectralSolver::supports).
+std::string bounded_refusal(const Scene& scene);
 
 // The tolerance / resolution driver for such strings (levels in M, Richardson).
 Outcome bounded_solve(const Scene& scene, const SolverOptions& opt);

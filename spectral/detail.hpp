@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <chrono>
+#include <climits>
 #include <cstdio>
 #include <limits>
 #include <numbers>
@@ -31,8 +32,18 @@ constexpr int kQ = 8;           // Gauss–Legendre nodes per step
 constexpr int kDeg = 3;         // degree of the force / l'' polynomial (4 is unstable)
 constexpr int kInterp = 8;      // points of the end-of-contact interpolation (degree 7)
 constexpr double kPhase = 4.0;  // max (ω + a|k|) Δt: 3 rings at the cut-off (spectral.hpp)
-constexpr long long kMaxModes = 1 << 21;  // memory limit
-constexpr double kMaxWork = 2e10;         // mode updates: beyond this we refuse
+// ---- Work and memory limits (spectral.hpp, "WORK AND MEMORY LIMITS"). The work is counted in
+// mode updates (one mode advanced over one step for one right-hand side: the time loop costs
+// O(M) per step and iteration, no FFT in it), reported as Outcome::cost.work.
+constexpr double kMaxWork = 1e9;     // per solve: every level, box growth, the trace rerun
+constexpr double kMaxBytes = 2.0 * 1024 * 1024 * 1024;  // the memory of one run
+constexpr double kItersPerStep = 3;  // point-step iterations per step, for predictions
+                                     // (measured 3.0–3.3 once Δt resolves μ; more when coarse)
+// Bytes a runner allocates per mode coefficient (periodic: M/2 + 1 complex coefficients; sine:
+// M real ones) — the four mode arrays of kDeg + 1 vectors, the block's saved modes, ω, the
+// step tables, a snapshot's padded grid — and per time step (the nodal history; the trace).
+constexpr double kBytesPerCoefficient = 576;
+constexpr double kBytesPerStep = 64, kBytesPerTraceStep = 64;
 
 // 8-point Gauss–Legendre on [0, 1].
 constexpr std::array<double, kQ> gauss_x = {
@@ -160,10 +171,64 @@ inline InitialFronts initial_fronts(double rho, double a, double m, double h, do
   return f;
 }
 
-inline void check_mode_limit(long long modes) {
-  if (modes > kMaxModes)
-    throw SolverError("spectral: " + std::to_string(modes) + " modes exceed the memory limit " +
-                      std::to_string(kMaxModes) + "; loosen --tol or lower t_max");
+// The exception of a run that reached its work budget (SpectralSettings::max_work): the level
+// driver keeps the levels it has, a single run reports it.
+class WorkLimitError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
+inline std::string g3(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+
+// The predicted cost of a run (or of a run with its box growth, run_sized): work in mode
+// updates, the memory of the largest run, and the final run's modes, horizon and steps.
+struct RunCost {
+  double work = 0, bytes = 0;
+  double modes = 0, horizon = 0, steps = 0, box = 0;  // box: its length
+};
+
+// Memory of a run with `coefficients` mode coefficients over `steps` steps.
+inline double run_bytes(double coefficients, double steps, bool trace) {
+  return coefficients * kBytesPerCoefficient +
+         steps * (kBytesPerStep + (trace ? kBytesPerTraceStep : 0));
+}
+
+// Refuses a run before it allocates more than the memory limit (the runners' constructors).
+inline void check_memory(double coefficients, const char* what) {
+  const double bytes = run_bytes(coefficients, 0, false);
+  if (bytes > kMaxBytes)
+    throw SolverError(std::string("spectral: ") + what + " need ~" + g3(bytes / (1 << 30)) +
+                      " GiB for the modes alone, over the memory limit " +
+                      g3(kMaxBytes / (1 << 30)) + " GiB");
+}
+
+// Progress lines (SolverOptions::progress) on stderr during a run, at most one a second.
+class ProgressClock {
+ public:
+  explicit ProgressClock(bool on) : on_(on), last_(std::chrono::steady_clock::now()) {}
+  bool due() {
+    if (!on_) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(1)) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// The budget check of a run, every block: over it, a WorkLimitError that says where.
+inline void check_budget(long long work, double max_work, int modes, double t, double t_max) {
+  if (static_cast<double>(work) > max_work)
+    throw WorkLimitError("spectral: the run at " + std::to_string(modes) + " modes reached its "
+                         "work budget (" + g3(max_work) + " mode updates) at t = " + g3(t) +
+                         " of t_max = " + g3(t_max) + " before the contact ended");
 }
 
 // The point's polynomials on a block: u0 and u0' at the block's nodes, affine in the unknown
@@ -343,6 +408,138 @@ inline void report_halving(Outcome& o, const Scene& scene, double err, int modes
   o.contact = summarize(scene, fine.end, fine.ended);
 }
 
+// ---- Predicting the work before it is done. Each runner supplies
+//   predict(M, H, T, trace) → RunCost   a run_sized at M modes from horizon H, over a run of
+//                                       length T (the contact, or t_max), box growth included
+// and the solver asks, before any run: does the coarsest level fit (supports())? do the
+// first two levels (--tol: the least that estimates an error) fit? does --resolution N
+// (the run at N and the one at N/2 for the estimate) fit? T is core's
+// contact_duration_lower_bound(scene): the predictions are lower bounds of the work, so a
+// refusal never turns away a run that would have fitted.
+
+struct Plan {
+  double M0 = 0;  // modes of the coarsest --tol level (may exceed int: then refused)
+  double H0 = 0;  // its horizon
+  double T = 0;   // the run's length, at least: contact_duration_lower_bound(scene)
+};
+
+inline std::string fit_text(const RunCost& c, double work) {
+  std::string s(1, '~');  // (appended piecewise: GCC 12 warns falsely on "~" + string)
+  s.append(g3(work)).append(" mode updates");
+  if (work > kMaxWork) s.append(" (work limit ").append(g3(kMaxWork)).append(")");
+  if (c.bytes > kMaxBytes)
+    s.append(" and ~").append(g3(c.bytes / (1 << 30))).append(" GiB (memory limit ")
+        .append(g3(kMaxBytes / (1 << 30))).append(" GiB)");
+  return s;
+}
+
+// supports(): the coarsest level alone, over the shortest run the scene allows. Empty if it
+// fits; otherwise the reason, with the largest run.t_max that would fit.
+template <class PlanF, class Predict>
+std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predict& predict) {
+  const Plan p = plan(scene);
+  const RunCost c = predict(scene, p.M0, p.H0, p.T, false);
+  if (c.work <= kMaxWork && c.bytes <= kMaxBytes) return {};
+  const double mu = scene.mass_ratio_time();
+  auto fits = [&](double t_max) {
+    Scene s = scene;
+    s.run.t_max = t_max;
+    const Plan q = plan(s);
+    const RunCost d = predict(s, q.M0, q.H0, q.T, false);
+    return d.work <= kMaxWork && d.bytes <= kMaxBytes;
+  };
+  std::string advice;
+  double lo = scene.run.t_max * 1e-9, hi = scene.run.t_max;
+  if (!fits(lo)) {
+    advice = "no run.t_max makes it fit";
+  } else {
+    for (int i = 0; i < 60 && hi > lo * (1 + 1e-3); ++i) {
+      const double mid = std::sqrt(lo * hi);
+      (fits(mid) ? lo : hi) = mid;
+    }
+    advice = "run.t_max <= " + g3(lo / mu) + " mu fits (the state at t_max is then reported)";
+  }
+  const double a = scene.string.wave_speed();
+  const bool by_t_max = p.T >= scene.run.t_max;
+  return "spectral: the run lasts at least " + g3(p.T / mu) + " mu (mu = m/(2 rho a); " +
+         (by_t_max ? std::string("run.t_max: the contact does not end sooner")
+                   : "the contact cannot end sooner at beta = " + g3(scene.beta())) +
+         "), too long for the Fourier modes: the coarsest level (" + g3(c.modes) +
+         " modes for a box " + g3(c.box / (a * mu)) + " a mu long, ~" + g3(c.steps) +
+         " steps) alone needs " + fit_text(c, c.work) + "; " + advice;
+}
+
+// --tol: the first two levels (the least that estimates an error), the box resized to the
+// contact after the first (resized(M, old H, new H)) as richardson_levels does, and the
+// trace rerun at the second if asked for. Throws the refusal.
+template <class Predict, class Resized>
+void check_first_levels(const Scene& scene, const SolverOptions& opt, const Plan& p, bool resize,
+                        bool rerun, const Predict& predict, const Resized& resized) {
+  const RunCost c0 = predict(scene, p.M0, p.H0, p.T, false);
+  double work = c0.work, M1 = c0.modes, H1 = c0.horizon;
+  if (resize) {
+    const double need = std::min(scene.run.t_max, 1.15 * p.T);
+    if (need < 0.8 * H1) {
+      M1 = resized(M1, H1, need);
+      H1 = need;
+      work += predict(scene, M1, H1, p.T, false).work;
+    }
+  }
+  const RunCost c1 = predict(scene, 2 * M1, H1, p.T, rerun && opt.record_trace);
+  work += c1.work * (rerun ? 2 : 1);
+  if (work <= kMaxWork && c1.bytes <= kMaxBytes) return;
+  throw SolverError("spectral: --tol " + g3(opt.effective_tol()) + " needs at least two levels " +
+                    "(" + g3(c0.modes) + " and " + g3(c1.modes) + " modes over a run of at least " +
+                    g3(p.T / scene.mass_ratio_time()) + " mu, ~" + g3(c1.steps) + " steps" +
+                    (rerun ? ", and the trace rerun" : "") +
+                    "): " + fit_text(c1, work) + "; lower run.t_max or use another solver");
+}
+
+// --resolution N: the run at N (box growth included) and the one at N/2 on the final box.
+template <class Predict, class Coarse>
+RunCost resolution_cost(const Scene& scene, double N, double H0, double T, bool trace,
+                        const Predict& predict, const Coarse& coarse_modes) {
+  RunCost f = predict(scene, N, H0, T, trace);
+  const RunCost c = predict(scene, coarse_modes(f.modes), f.horizon, T, false);
+  f.work += c.work;
+  return f;
+}
+template <class Predict, class Coarse>
+void check_resolution(const Scene& scene, long long given, long long N, double H0, double T,
+                      bool trace, const Predict& predict, const Coarse& coarse_modes) {
+  const RunCost f = resolution_cost(scene, double(N), H0, T, trace, predict, coarse_modes);
+  auto fits = [](const RunCost& c) { return c.work <= kMaxWork && c.bytes <= kMaxBytes; };
+  if (fits(f)) return;
+  std::string advice;
+  if (!fits(resolution_cost(scene, 8, H0, T, trace, predict, coarse_modes))) {
+    advice = "no --resolution fits a run this long: lower run.t_max";
+  } else {
+    long long lo = 8, hi = N;  // lo fits, hi does not
+    while (hi - lo > 1) {
+      const long long mid = lo + (hi - lo) / 2;
+      (fits(resolution_cost(scene, double(mid), H0, T, trace, predict, coarse_modes)) ? lo : hi) =
+          mid;
+    }
+    advice = "the largest --resolution that fits is " + std::to_string(lo);
+  }
+  throw SolverError("spectral: --resolution " + std::to_string(given) + " needs " + fit_text(f, f.work) +
+                    " (" + g3(f.modes) + " modes over ~" + g3(f.steps) + " steps of a run of at least " +
+                    g3(T / scene.mass_ratio_time()) + " mu = m/(2 rho a), and the run at half the "
+                    "modes for the error estimate); " + advice);
+}
+
+// The next level's cost: the prediction at 2M over the run just seen (its length), calibrated
+// by the measured work of that run against the prediction at M.
+template <class Predict>
+RunCost next_level_cost(const Scene& scene, const Predict& predict, int M, double H,
+                        const SpectralRun& r, bool trace) {
+  const double T = r.ended ? r.end.t : scene.run.t_max;
+  const RunCost now = predict(scene, double(M), H, T, false);
+  RunCost next = predict(scene, 2.0 * M, H, T, trace);
+  if (now.work > 0 && r.work > 0) next.work *= static_cast<double>(r.work) / now.work;
+  return next;
+}
+
 struct Levels {
   std::vector<SpectralRun> runs;  // the levels of the table (the finest last)
   Summary best{};
@@ -350,6 +547,7 @@ struct Levels {
   int M = 0;                      // the finest modes
   long long work = 0;
   std::size_t levels = 0;
+  std::string stopped;            // why the levels stopped short of --tol, or empty
 };
 
 // What the two runners do differently between levels.
@@ -359,45 +557,70 @@ struct Levels {
 //   on_run(r)                                    sees every level's run
 //   same_piece(r, prev)                          besides `ended`: may r be extrapolated with prev
 //   min_levels, accept()                         convergence: err < tol, ≥ min_levels, accept()
-//   next_modes(M)                                the mode count in the work estimate of level 2M
-template <class Run, class ResizedModes, class OnRun, class SamePiece, class Accept, class NextModes>
+//   next_cost(M, r)                              the predicted cost of level 2M after r at M
+//   rerun                                        the trace / snapshots are recomputed at the
+//                                                finest level (report_levels): reserved
+// Work: each run gets what is left of kMaxWork as its budget; before a level the driver
+// predicts its cost and stops (keeping the best table) if it would not fit, or refuses when
+// fewer than two levels could be run. The reason is kept in Levels::stopped.
+template <class Run, class ResizedModes, class OnRun, class SamePiece, class Accept, class NextCost>
 Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, double t_max,
                          double mu, double V0, const Run& run, bool resize,
                          const ResizedModes& resized_modes, const OnRun& on_run,
                          const SamePiece& same_piece, std::size_t min_levels,
-                         const Accept& accept, const NextModes& next_modes) {
+                         const Accept& accept, const NextCost& next_cost, bool rerun) {
   const double tol = opt.effective_tol();
   Extrapolation<5> table({2, 3, 4, 5, 6});
   double best_err = std::numeric_limits<double>::infinity();
-  int stalled = 0;
+  int stalled = 0, M_fin = M;
   Levels out;
+  auto stop = [&](const std::string& why) {
+    out.stopped = "stopped at the work limit, error estimate " + g3(out.err) +
+                  (out.err > tol ? " above" : " within") + " --tol " + g3(tol) + ": " + why;
+    if (opt.progress) std::fprintf(stderr, "spectral: %s\n", out.stopped.c_str());
+  };
   for (int level = 0; level < 14; ++level) {
-    auto [r, grew] = run(M);
-    out.work += r.work;
-    M = st.modes;
-    if (resize && (level == 0 || grew)) {
-      // Size the box to the contact actually found (plus margin), then start the table.
-      const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
-      if (need < 0.8 * st.horizon) {
-        const double old = st.horizon;
-        st.horizon = need;
-        M = resized_modes(M, old, need);
-        auto [r2, g2] = run(M);
-        (void)g2;
-        out.work += r2.work;
-        r = std::move(r2);
-        M = st.modes;
+    st.level = level;
+    st.progress = opt.progress;
+    std::pair<SpectralRun, bool> rg;
+    try {
+      st.max_work = kMaxWork - static_cast<double>(out.work);
+      rg = run(M);
+      out.work += rg.first.work;
+      M = st.modes;
+      if (resize && (level == 0 || rg.second)) {
+        // Size the box to the contact actually found (plus margin), then start the table.
+        const SpectralRun& r = rg.first;
+        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
+        if (need < 0.8 * st.horizon) {
+          const double old = st.horizon;
+          st.horizon = need;
+          M = resized_modes(M, old, need);
+          st.max_work = kMaxWork - static_cast<double>(out.work);
+          auto r2 = run(M);
+          out.work += r2.first.work;
+          rg.first = std::move(r2.first);
+          M = st.modes;
+        }
+        table.clear();
+        out.runs.clear();
       }
-      table.clear();
-      out.runs.clear();
+    } catch (const WorkLimitError& e) {
+      if (table.size() < 2) throw;
+      stop(e.what());
+      break;
     }
+    SpectralRun r = std::move(rg.first);
     on_run(r);
     if (!out.runs.empty() && (r.ended != out.runs.back().ended || !same_piece(r, out.runs.back()))) {
       table.clear();
       out.runs.clear();
     }
     table.add(1.0 / M, summary_vector(r));
+    const double t_run = r.ended ? r.end.t : std::min(t_max, r.end.t);
+    const long long w_run = r.work;
     out.runs.push_back(std::move(r));
+    M_fin = M;
     if (table.size() >= 2) {
       out.best = table.best();
       const auto sc = error_scales(out.runs.back(), mu, V0);
@@ -419,19 +642,28 @@ Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, 
       }
     }
     if (opt.progress)
-      std::fprintf(stderr, "spectral: level %d, %d modes, error estimate %.2e\n", level, M,
-                   out.err);
-    // The next level must stay inside the work limit; otherwise report what we have.
-    const double steps_next = 2.0 * out.runs.back().steps;
-    if (2LL * M > kMaxModes || steps_next * next_modes(M) * 6.0 > kMaxWork) {
+      std::fprintf(stderr,
+                   "spectral: level %d, %d modes, t = %.4g of %.4g, error estimate %.2e, work "
+                   "%.3g (total %.3g of the limit %.3g)\n",
+                   level, M, t_run, t_max, out.err, double(w_run), double(out.work), kMaxWork);
+    // The next level must stay inside the work limit (with its trace rerun); otherwise report
+    // what we have, or refuse if that is not yet an estimate.
+    const RunCost nx = next_cost(M, out.runs.back());
+    const double need = nx.work * (rerun ? 2 : 1);
+    if (double(out.work) + need > kMaxWork || nx.bytes > kMaxBytes || 2.0 * M > INT_MAX) {
+      const std::string why = "the next level (" + g3(nx.modes) + " modes, ~" + g3(nx.steps) +
+                              " steps) would need " + fit_text(nx, double(out.work) + need) +
+                              " in all, " + g3(double(out.work)) + " spent";
       if (table.size() < 2)
-        throw SolverError("spectral: the tolerance needs more modes than the work limit allows");
+        throw SolverError("spectral: --tol " + g3(tol) + " needs at least two levels to estimate "
+                          "the error: " + why + "; lower run.t_max or use another solver");
+      stop(why);
       break;
     }
     M *= 2;
   }
   if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
-  out.M = M;
+  out.M = M_fin;
   out.levels = table.size();
   return out;
 }
@@ -445,6 +677,7 @@ void report_levels(Outcome& o, const Scene& scene, const SolverOptions& opt, boo
     st.modes = lv.M;
     st.record_trace = opt.record_trace;
     st.want_snapshots = snaps;
+    st.max_work = kMaxWork - static_cast<double>(lv.work);
     SpectralRun tr = run(st);
     lv.work += tr.work;
     lv.runs.back().trace = std::move(tr.trace);
@@ -455,6 +688,7 @@ void report_levels(Outcome& o, const Scene& scene, const SolverOptions& opt, boo
   o.contact = summarize(scene, e, lv.runs.back().ended);
   o.accuracy.error_estimate = lv.err;
   o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
+  if (!lv.stopped.empty()) o.accuracy.method += "; " + lv.stopped;
   o.cost.resolution = lv.M;
   o.cost.work = lv.work;
   o.cost.levels = static_cast<int>(lv.levels);

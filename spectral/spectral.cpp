@@ -32,6 +32,19 @@ constexpr double pi = std::numbers::pi;
 constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 and is off by 5× its
                                           // estimate at β = 10; 0.87 works at β = 10
 constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
+constexpr double kMaxBeta = 1e4;          // β: measured against analytic (spectral.hpp)
+
+// The box and the step of a run at M modes with horizon H (Runner; predict_periodic): the box
+// L = 2.2 a H holds the light cone up to t_limit with the fronts 2 % of it apart, and Δt keeps
+// the phase (ω + a|k|)Δt of every mode ≤ kPhase (also ≤ μ/8 and ≤ H/48).
+struct PeriodicGrid {
+  double L, t_limit, dt;
+};
+PeriodicGrid periodic_grid(double a, double h, double mu, double M, double H) {
+  const double L = 2.2 * a * H, kmax = 2 * pi / L * std::floor(M / 2);
+  const double dt = kPhase / (std::sqrt(a * a * kmax * kmax + h * h) + a * kmax);
+  return {L, 0.49 * L / a, std::min({dt, mu / 8, H / 48})};
+}
 
 // The sums a kink correction needs at one point: Σ_{1≤|n|≤M/2} e^{ik d}/(L(ik)²) and its
 // x-derivative, for a kink at distance d.
@@ -63,6 +76,8 @@ class Runner {
   double rho_, a_, m_, h_, mu_, v1_, w0_, L_, dk_, dt_, t_limit_, t_max_;
   int Mh_;
   bool corr_;
+  bool never_ends_ = false;
+  bool symmetric_ = false;
   double jR_, jL_;  // slope jumps at the fronts (constant)
   // Jumps of u_xx at the fronts: J2R(t) = q0R_ + q1R_ t, J2L(t) = q0L_ + q1L_ t (spectral.hpp:
   // the d'Alembert wave emitted at t = 0, plus the Klein–Gordon transport along the front).
@@ -91,20 +106,26 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
   t_max_ = scene.run.t_max;
   corr_ = st.kink_correction;
   if (st.modes < 8 || st.modes % 2) throw SolverError("spectral: modes must be even and ≥ 8");
-  check_mode_limit(st.modes);
   if (!(st.horizon > 0)) throw SolverError("spectral: the box horizon must be positive");
   Mh_ = st.modes / 2;
-  L_ = 2.2 * a_ * st.horizon;
-  t_limit_ = 0.49 * L_ / a_;  // the fronts stay 2 % of the box apart
+  check_memory(Mh_ + 1.0, (std::to_string(st.modes) + " Fourier modes").c_str());
+  {
+    const PeriodicGrid g = periodic_grid(a_, h_, mu_, st.modes, st.horizon);
+    L_ = g.L;
+    t_limit_ = g.t_limit;
+    dt_ = g.dt;
+  }
   dk_ = 2 * pi / L_;
-  const double kmax = dk_ * Mh_;
-  dt_ = kPhase / (std::sqrt(a_ * a_ * kmax * kmax + h_ * h_) + a_ * kmax);
-  dt_ = std::min({dt_, mu_ / 8, st.horizon / 48});
-  const double steps = std::min(t_max_, t_limit_) / dt_ + kInterp;
-  if (steps * (Mh_ + 1) * 6.0 > kMaxWork)
-    throw SolverError("spectral: " + std::to_string(st.modes) + " modes over " +
-                      std::to_string(static_cast<long long>(steps)) +
-                      " steps exceed the work limit; loosen --tol or lower t_max");
+  // h = 0: the force is 2ρa·v1·e^{−t/μ} > 0 at any angle (physics.md, exact result 1), so the
+  // contact never ends; a sign change of the computed force, once it has decayed to the
+  // truncation error, is not an end.
+  never_ends_ = h_ == 0;
+  // A central impact (v2 = 0) is symmetric under x → −x: l ≡ 0 and ⟨u_x⟩ = 0 at the point,
+  // exactly. The computed ⟨u_x⟩ is then rounding noise, which the rebound amplifies — with
+  // u0' > 0 the symmetric motion is unstable, l'' ≈ (F/m) u0' l'/a² grows at a rate up to
+  // (v1/a)²/μ (measured: at v1 = 30a the noise drove the point to the wave speed) —, so it is
+  // set to 0.
+  symmetric_ = w0_ == 0;
   {
     const InitialFronts f = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
     jR_ = f.jR;
@@ -276,6 +297,7 @@ void Runner::block(int n0, int nb) {
               front2R(t) * (kink_function(2, dR, L_) - kr[i].value) +
               front2L(t) * (kink_function(2, dL, L_) - kl[i].value);
       }
+      if (symmetric_) ux = 0;
       const double Gn = -F / m_ * ux;
       change = std::max(change, std::abs(Gn - G_[node]));
       G_[node] = Gn;
@@ -434,12 +456,20 @@ SpectralRun Runner::run() {
   const long long check_every = std::max<long long>(1, planned / 16);
   int end_node = -1;  // first node with F ≤ 0
   int n = 0;
+  ProgressClock clock(st_.progress);
   while (true) {
     const int nb = n == 0 ? kDeg : 1;
     if ((n + nb) * dt_ > t_limit_) {
       out_.box_exceeded = true;
       break;
     }
+    check_budget(work_, st_.max_work, st_.modes, n * dt_, t_max_);
+    if (run_bytes(n1, n + nb, st_.record_trace) > kMaxBytes)
+      throw SolverError("spectral: the nodal history of " + std::to_string(n) +
+                        " steps reached the memory limit");
+    if (clock.due())
+      std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level,
+                   st_.modes, n * dt_, t_max_);
     // Keep the modes at node n (for snapshots inside the step).
     const bool snap_here = st_.want_snapshots && next_snap_ < snap_times_.size() &&
                            snap_times_[next_snap_] <= (n + nb) * dt_;
@@ -461,7 +491,10 @@ SpectralRun Runner::run() {
         throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
       // Energies need the modes, which exist only at the block's last node.
       if (j == n + nb && (j % check_every == 0 || st_.record_trace || nb > 1)) check(j);
-      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0) end_node = j;
+      // A sign change at rounding level (a force decaying like e^{−t/μ}) is not an end.
+      if (end_node < 0 && !never_ends_ && F_[j] <= 0 && F_[j - 1] > 0 &&
+          std::max(F_[j - 1], -F_[j]) > 1e-12 * F0)
+        end_node = j;
     }
     n += nb;
     if (end_node >= 0 && n >= end_node + kInterp / 2) break;
@@ -513,50 +546,135 @@ SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
   return Runner(scene, settings).run();
 }
 
+namespace {
+
+// The coarsest --tol level: the box for the first horizon (a guess of the contact time, grown
+// on demand), 8 points per min(μa, a/h) — the length scales of the field — and the run's
+// length for predictions: contact_duration_lower_bound (core/contact.hpp).
+Plan plan_periodic(const Scene& scene) {
+  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
+  Plan p;
+  p.H0 = std::max(contact_time_guess(beta, mu, t_max), std::min(t_max, 0.5 * mu));
+  const double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
+  const double L = 2.2 * a * p.H0;
+  p.M0 = 64;
+  while (p.M0 * ell < L && p.M0 < 1e300) p.M0 *= 2;
+  p.T = contact_duration_lower_bound(scene);
+  return p;
+}
+
+// The cost of run_sized at M modes from horizon H over a run of length T (the contact end or
+// t_max): each run that reaches the box's horizon first costs its full box, and is run again
+// with the box and the modes doubled (Runner::run, run_sized).
+RunCost predict_periodic(const Scene& scene, double M, double H, double T, bool trace) {
+  const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed();
+  const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
+  T = std::min(T, t_max);
+  RunCost c;
+  for (int grow = 0; grow < 12; ++grow) {
+    const PeriodicGrid g = periodic_grid(a, h, mu, M, H);
+    const double n1 = std::floor(M / 2) + 1, tail = (kInterp / 2 + 1) * g.dt;
+    const bool exceeded = T + tail > g.t_limit;
+    const double steps = exceeded ? g.t_limit / g.dt : (T + tail) / g.dt;
+    c.work += n1 * 2 * kItersPerStep * steps;
+    c.bytes = std::max(c.bytes, run_bytes(n1, steps, trace));
+    c.modes = M;
+    c.horizon = H;
+    c.steps = steps;
+    c.box = g.L;
+    if (!exceeded) break;
+    H = std::min(t_max, 2 * H);
+    M *= 2;
+  }
+  return c;
+}
+
+// The modes for a box resized from horizon `old` to `need` (the same modes per length).
+double resized_periodic(double m, double old, double need) {
+  return std::max(64.0, 2 * std::ceil(m * (need / old) / 2));
+}
+
+// Below this speed (relative to a) the problem is linear to rounding: the nonlinear terms
+// (l'' ∝ V0², the factor a² − l'²) are V0/a smaller than the linear ones. Slower impacts are
+// solved at this speed and scaled back (lengths and velocities ∝ V0, times unchanged, K and
+// φ* unchanged), so that no square of a speed underflows (V0 = 1e-200 a: E0 = 0 and K = 0/0).
+constexpr double kLinearSpeed = 1e-30;
+
+void scale_outcome(Outcome& o, const Scene& scene, double s) {
+  const double x0 = scene.impactor.position;
+  auto& c = o.contact;
+  c.normal_velocity *= s;
+  c.tangential_velocity *= s;
+  c.slide *= s;
+  c.deflection *= s;
+  auto& tr = o.trace;
+  for (double& x : tr.u0) x *= s;
+  for (double& x : tr.u0_dot) x *= s;
+  for (double& x : tr.l) x = x0 + (x - x0) * s;
+  for (double& x : tr.l_dot) x *= s;
+  for (double& x : tr.contact_force) x *= s;
+  for (double& x : tr.string_energy) x *= s * s;
+  for (double& x : tr.point_energy) x *= s * s;
+  for (auto& snap : o.snapshots)
+    for (double& u : snap.u) u *= s;
+}
+
+}  // namespace
+
 Support SpectralSolver::supports(const Scene& scene) const {
-  if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
+  const double a = scene.string.wave_speed();
+  if (!(std::abs(scene.impactor.tangential_speed) < a))
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
   if (!(scene.impactor.normal_speed > 0))
     return Support::no("spectral: normal_speed must be positive (moving into the string)");
   // Measured limits (spectral.hpp, SUPPORTED SCENES): near-grazing impacts, and stiff supports
   // at larger angles, fail or return errors above the estimate.
-  const double g = std::abs(scene.impactor.tangential_speed) / scene.string.wave_speed();
+  const double g = std::abs(scene.impactor.tangential_speed) / a;
   if (g > kMaxGrazing)
-    return Support::no("spectral: |tangential_speed|/wave_speed = " + std::to_string(g) +
-                       " is above " + std::to_string(kMaxGrazing) +
+    return Support::no("spectral: |tangential_speed|/wave_speed = " + g3(g) + " is above " +
+                       g3(kMaxGrazing) +
                        " (near-grazing: the point step fails as l' approaches a); use moc");
+  if (!(scene.beta() <= kMaxBeta))
+    return Support::no("spectral: beta = h m/(2 rho a) = " + g3(scene.beta()) + " is above " +
+                       g3(kMaxBeta) + " (a stiff support: the modes must resolve a/h over the "
+                       "box, so the work grows like beta; measured against analytic up to " +
+                       g3(kMaxBeta) + "); use moc or analytic");
   if (scene.beta() * g > kMaxBetaGrazing)
     return Support::no("spectral: beta * |tangential_speed|/wave_speed = " +
-                       std::to_string(scene.beta() * g) + " is above " +
-                       std::to_string(kMaxBetaGrazing) +
+                       g3(scene.beta() * g) + " is above " + g3(kMaxBetaGrazing) +
                        " (stiff support at a large angle: the implicit point step does not "
                        "converge); use moc");
+  const std::string why = scene.string.infinite()
+                              ? coarsest_refusal(scene, plan_periodic, predict_periodic)
+                              : bounded_refusal(scene);
+  if (!why.empty()) return Support::no(why);
   return Support::yes();
 }
 
 Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  const auto start = std::chrono::steady_clock::now();
   if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
+  const double a = scene.string.wave_speed(), V0 = scene.impactor.speed();
+  if (V0 < kLinearSpeed * a) {
+    Scene fast = scene;
+    const double s = kLinearSpeed * a / V0;
+    fast.impactor.normal_speed *= s;
+    fast.impactor.tangential_speed *= s;
+    Outcome o = solve(fast, opt);
+    scale_outcome(o, scene, 1 / s);
+    return o;
+  }
+  const auto start = std::chrono::steady_clock::now();
   if (!scene.string.infinite()) return bounded_solve(scene, opt);
-  const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
-  const double h = scene.string.support_frequency(), V0 = scene.impactor.speed();
+  const double mu = scene.mass_ratio_time();
   const double t_max = scene.run.t_max;
-  // Horizon: a guess of the contact time, grown on demand.
-  double H = contact_time_guess(beta, mu, t_max);
-  H = std::max(H, std::min(t_max, 0.5 * mu));
-  // Coarsest M: 8 points per min(μ a, a/h) — the length scales of the field.
-  auto first_modes = [&](double horizon) {
-    const double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
-    const double L = 2.2 * a * horizon;
-    int M = 64;
-    while (M * ell < L) M *= 2;
-    return M;
-  };
+  const Plan plan = plan_periodic(scene);
   Outcome o;
   o.solver = std::string(name);
   o.cost.path = "fourier-kink-subtracted";
   SpectralSettings st;
-  st.horizon = H;
+  st.horizon = plan.H0;
+  st.progress = opt.progress;
   auto run = [&](const SpectralSettings& s) { return spectral_run(scene, s); };
   // Run; if the box was too small before the contact ended, grow it (keeping the resolution
   // per length) and say so.
@@ -566,14 +684,24 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   };
   const bool snaps = !scene.output.snapshot_times.empty();
   std::vector<SpectralRun> runs;
-  int M = first_modes(H);
   if (opt.resolution) {
-    M = std::max(8, *opt.resolution + (*opt.resolution % 2));
+    const long long R = *opt.resolution;
+    const long long Mreq = std::max(8LL, R + (R % 2));
+    auto coarse_modes = [](double m) { return std::max(8.0, 2 * std::floor(m / 4)); };
+    // (the runner takes an even M: an odd --resolution is rounded up, in the advice too)
+    auto predict_even = [](const Scene& sc, double m, double H, double T, bool tr) {
+      return predict_periodic(sc, m + std::fmod(m, 2.0), H, T, tr);
+    };
+    check_resolution(scene, R, Mreq, plan.H0, plan.T, opt.record_trace, predict_even,
+                     coarse_modes);
+    int M = static_cast<int>(Mreq);
+    st.max_work = kMaxWork;
     auto [fine, grew] = sized(M, opt.record_trace, snaps);
-    if (grew) M = static_cast<int>(std::lround(fine.box_length / (2.2 * a * H) * M));
+    (void)grew;
     SpectralSettings cs = st;
-    cs.modes = std::max(8, (st.modes / 2) & ~1);
+    cs.modes = static_cast<int>(coarse_modes(st.modes));
     cs.record_trace = cs.want_snapshots = false;
+    cs.max_work = kMaxWork - static_cast<double>(fine.work);
     const SpectralRun coarse = spectral_run(scene, cs);
     double err = halving_error(coarse, fine, mu, V0);
     if (coarse.ended != fine.ended) err = 1;
@@ -581,16 +709,23 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
     runs.push_back(std::move(fine));
     report_halving(o, scene, err, st.modes, work, runs.back());
   } else {
+    const bool rerun = opt.record_trace || snaps;
+    check_first_levels(scene, opt, plan, true, rerun, predict_periodic, resized_periodic);
     Levels lv = richardson_levels(
-        M, opt, st, t_max, mu, V0, [&](int m) { return sized(m, false, false); }, true,
+        static_cast<int>(plan.M0), opt, st, t_max, mu, V0,
+        [&](int m) { return sized(m, false, false); }, true,
         [](int m, double old, double need) {
-          return std::max(64, 2 * static_cast<int>(std::ceil(m * (need / old) / 2)));
+          return static_cast<int>(resized_periodic(m, old, need));
         },
         [](const SpectralRun&) {}, [](const SpectralRun&, const SpectralRun&) { return true; },
         // Convergence in M is irregular below M ≈ 4096 on skew scenes: with fewer than four
         // levels the estimate fell short of the true error (bench_spectral, tol 1e-3:
         // estimate 8.3e-5, error 3.4e-4), so four are required.
-        4, [] { return true; }, [](int m) { return m + 1.0; });
+        4, [] { return true; },
+        [&](int m, const SpectralRun& r) {
+          return next_level_cost(scene, predict_periodic, m, st.horizon, r, opt.record_trace);
+        },
+        rerun);
     report_levels(o, scene, opt, snaps, st, run, lv);
     runs = std::move(lv.runs);
   }

@@ -193,6 +193,9 @@ struct SpectralSettings {
   bool kink_correction = true;  // subtract the known kinks (off: plain Fourier series)
   bool record_trace = false;
   bool want_snapshots = false;  // scene.output.snapshot_times
+  double max_work = 1e9;        // work budget of the run (mode updates): SolverError beyond
+  bool progress = false;        // a line on stderr at most once a second (SolverOptions)
+  int level = 0;                // for the progress lines
 };
 
 struct SpectralRun {
