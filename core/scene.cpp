@@ -410,6 +410,20 @@ void validate(const Scene& sc) {
                      "the normal speed v1 must be > 0 (moving into the string), got " +
                          fmt(p.normal_speed));
   const double a = s.wave_speed();
+  // The derived groups every solver uses must be finite too: finite keys can still overflow
+  // them (tension 1e300 over density 1e-300; found by the invariants of fuzz/harness.cpp).
+  if (!std::isfinite(a) || !(a > 0))
+    throw SceneError("string.tension", "the wave speed a = sqrt(T/rho) = " + fmt(a) +
+                                           " is out of double range (T/rho), T = " +
+                                           fmt(s.tension) + ", rho = " + fmt(s.density));
+  const double h = s.support_frequency(), mu = sc.mass_ratio_time();
+  if (!std::isfinite(h) || !std::isfinite(h * mu))
+    throw SceneError("string.support_stiffness",
+                     "h = sqrt(k/rho) = " + fmt(h) + " and beta = h m/(2 rho a) = " +
+                         fmt(h * mu) + " must be finite, got k = " + fmt(s.support_stiffness));
+  if (!std::isfinite(mu) || !(mu > 0))
+    throw SceneError("impactor.mass", "the time unit mu = m/(2 rho a) = " + fmt(mu) +
+                                          " is out of double range, m = " + fmt(p.mass));
   if (!(std::abs(p.tangential_speed) < a))
     throw SceneError(polar ? "impactor.speed" : "impactor.tangential_speed",
                      "|tangential speed| must be below the wave speed a = sqrt(T/rho) = " +
