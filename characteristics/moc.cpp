@@ -31,6 +31,8 @@ constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 
 // The stiffest support resolved: the step must resolve 1/h = μ/β, the contact lasts
 // ~π/√β μ, so a run costs ~(π√β)² cells per level (β = 1e6: 9 s at --tol 1e-6, estimate 3e-4).
 constexpr double kMaxBeta = 1e6;
+// The nearest end resolved, in aμ (8 steps on the way there: 8e6 steps per μ at most).
+constexpr double kMinEndDistance = 1e-6;
 constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
 constexpr int kRing = 10;     // checkpoints kept for rewinding to an event
 
@@ -957,6 +959,20 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
 Support MocSolver::supports(const Scene& scene) const {
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
+  {
+    // The step resolves the distance to the nearer end (8 steps on the way there).
+    const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed(),
+                 x0 = scene.impactor.position;
+    double d = std::numeric_limits<double>::infinity();
+    if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
+    if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
+    if (!(d >= kMinEndDistance * a * mu))
+      return Support::no("moc: the nearer fixed end is " + detail::sci(d / (a * mu)) +
+                         " a mu from the impact (mu = m/(2 rho a)), closer than moc resolves, " +
+                         detail::sci(kMinEndDistance) +
+                         " a mu: a point this heavy for the span (m/(2 rho d) > " +
+                         detail::sci(1 / kMinEndDistance) + ") needs more than 8e6 steps per mu");
+  }
   if (!(scene.beta() <= kMaxBeta))
     return Support::no("moc: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
                        " is above the largest moc resolves, " + detail::sci(kMaxBeta) +

@@ -85,6 +85,7 @@ inline void refuse_over_work(const Scene& scene, const SolverOptions& opt, const
     }
   } else {
     double lo = 0, hi = t_run;  // the longest run that fits at this resolution
+    while (hi > 1e-300 && !(model.work(n, 0.5 * hi) <= model.limit)) hi *= 0.5;
     for (int k = 0; k < 60; ++k) {
       const double mid = 0.5 * (lo + hi);
       (model.work(n, mid) <= model.limit ? lo : hi) = mid;

@@ -129,12 +129,15 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     const double predicted = static_cast<double>(r.work) * set.work_growth;
     if (predicted > set.max_work) {
       if (!set.throw_over_work) break;
-      throw SolverError(std::string(set.solver) + ": reaching --tol " + std::to_string(set.tol) +
-                        " needs ~" + std::to_string(static_cast<long long>(predicted)) +
-                        " units of work at resolution " + std::to_string(2 * n) + " (limit " +
-                        std::to_string(static_cast<long long>(set.max_work)) +
-                        "; error estimate so far " + std::to_string(err) + "); loosen --tol");
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "%s: refused before level %d: reaching --tol %.3g needs the next level, "
+                    "resolution %.0f, predicted at ~%.2g units of work (the limit is %.2g a "
+                    "level); the error estimate so far is %.2g: loosen --tol to at least that",
+                    set.solver, level + 1, set.tol, 2.0 * n, predicted, set.max_work, err);
+      throw SolverError(buf);
     }
+    if (n > std::numeric_limits<int>::max() / 2) break;  // the resolution is an int
     n *= 2;
   }
   return out;

@@ -2,6 +2,8 @@
 // and the `analytic` solver built on them.
 #include "validation/analytic.hpp"
 
+#include "core/budget.hpp"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -21,6 +23,10 @@
 #include <boost/numeric/odeint.hpp>
 
 namespace stringimpact::validation {
+
+// The range of β over which the central-impact Laplace inversion is checked (supports()).
+constexpr double kMinCentralBeta = 1e-14, kMaxCentralBeta = 1e6;
+constexpr double kMinBoundedBeta = 1e-20;  // seed 001's β = m/(2ρL), fixed–fixed string
 
 namespace {
 
@@ -1068,6 +1074,12 @@ std::string bounded_refusal(const Scene& scene) {
   if (scene.impactor.tangential_speed != 0)
     return "analytic: no exact reduction for skew impact on a bounded string "
            "(tangential_speed != 0)";
+  // The method of steps is checked down to β = 1e-20 (τ3 → 2); far below it the decay
+  // e^{−τ/β} of each piece recurses without end (β = 1e-200).
+  const double beta = scene.impactor.mass / (2 * str.density * 0.5 * (rgt - lft));
+  if (!(beta >= kMinBoundedBeta))
+    return "analytic: on a bounded string beta = m/(2 rho L) = " + detail::sci(beta) +
+           " is below the smallest checked, " + detail::sci(kMinBoundedBeta);
   return {};
 }
 
@@ -1079,7 +1091,16 @@ Support AnalyticSolver::supports(const Scene& scene) const {
     return why.empty() ? Support::yes() : Support::no(std::move(why));
   }
   if (scene.string.support_stiffness == 0) return Support::yes();
-  if (scene.impactor.tangential_speed == 0) return Support::yes();
+  if (scene.impactor.tangential_speed == 0) {
+    // The contour inversion is checked over this range (τ*β → 1.8411837813 as β → 0, and
+    // against `integral` up to 1e6); below 1e-15 it returns a wrong τ*, above 1e7 it fails.
+    const double beta = scene.beta();
+    if (!(beta >= kMinCentralBeta && beta <= kMaxCentralBeta))
+      return Support::no("analytic: the central-impact inversion is exact for beta = h m/(2 rho "
+                         "a) in [" + detail::sci(kMinCentralBeta) + ", " +
+                         detail::sci(kMaxCentralBeta) + "], got " + detail::sci(beta));
+    return Support::yes();
+  }
   return Support::no(
       "analytic: no exact reduction for skew impact on a supported string (h > 0 and v2 ≠ 0); "
       "use moc");

@@ -1,6 +1,8 @@
 // validation/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
 #include "validation/integral.hpp"
 
+#include "core/budget.hpp"
+
 #include "core/levels.hpp"
 #include "core/roots.hpp"
 
@@ -26,6 +28,9 @@ namespace stringimpact::validation {
 namespace {
 
 constexpr int kInterp = 8;  // points of the history interpolation (degree 7)
+// The stiffest support resolved (β = 1e6: 3.8 s at --tol 1e-6, τ* and K within 1e-11 of
+// `analytic`); beyond it the first level alone exceeds the work limit.
+constexpr double kMaxBeta = 1e6;
 
 struct Params {
   double rho, a, a2, h, m, mu, v1, v2, V0, x0, t_max;
@@ -586,8 +591,39 @@ Support IntegralSolver::supports(const Scene& scene) const {
                        "sources not implemented");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("integral: |tangential_speed| must be below the wave speed");
+  if (!(scene.beta() <= kMaxBeta))
+    return Support::no("integral: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
+                       " is above the largest it resolves, " + detail::sci(kMaxBeta) +
+                       " (the step must resolve 1/h = mu/beta over a contact of ~pi/sqrt(beta) "
+                       "mu)");
   return Support::yes();
 }
+
+namespace {
+
+// The work (kernel evaluations + FFT work) of `runs` runs at n steps per μ over [0, t_run],
+// from below: the direct quadrature evaluates the kernel at least once per pair of nodes
+// (measured: 1.2–1.6 N² with the rounds in l), the fast convolution at least N log₂² N / 2
+// (measured 0.8–1.3 N log₂² N); the h = 0 path keeps at most 2e5 nodes whatever n.
+WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limit, double runs) {
+  WorkModel m;
+  m.solver = "integral";
+  m.unit = "kernel evaluations";
+  m.limit = limit;
+  m.limit_note = "a level; ~40 ns each here";
+  const double mu = scene.mass_ratio_time();
+  m.work = [path, mu, runs](double n, double t_run) {
+    const double N = std::max(2.0, t_run / mu * n);
+    switch (path) {
+      case IntegralPath::H0Ode: return 0.0;
+      case IntegralPath::FastConvolution: return runs * 0.5 * N * std::log2(N) * std::log2(N);
+      default: return runs * 0.5 * N * N;
+    }
+  };
+  return m;
+}
+
+}  // namespace
 
 Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
@@ -619,8 +655,11 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
       return LevelRun{r.ended, r.end, r.kernel_evals + r.fft_work, r.end.t / r.dt};
     };
     long long work = 0;
+    const double t_lb = run_length_lower_bound(scene, false);
     if (opt.resolution) {
       const int N = *opt.resolution;
+      refuse_over_work(scene, opt, integral_work_model(scene, chosen, static_cast<double>(max_work), 1),
+                       N, t_lb);
       const double dt = p.mu / N;
       const IntegralRun coarse = integral_run(scene, 2 * dt, chosen, max_work);
       fin = integral_run(scene, dt, chosen, max_work);
@@ -639,6 +678,8 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
           std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                     beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
       set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+      refuse_over_work(scene, opt, integral_work_model(scene, chosen, static_cast<double>(max_work), 1),
+                       set.n_start, t_lb);
       set.tol = opt.effective_tol();
       set.mu = p.mu;
       set.V0 = p.V0;
