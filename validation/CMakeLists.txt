@@ -25,3 +25,9 @@ gtest_discover_tests(cross_check_tests PROPERTIES LABELS "integral;cross-check")
 add_executable(bounded_cross_check_tests tests/bounded_cross_check_test.cpp)
 target_link_libraries(bounded_cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(bounded_cross_check_tests PROPERTIES LABELS "cross-check;bounded")
+
+# Issue 9's hostile scenes through the registry (the CLI's path): refused before working,
+# unsupported with the limit named, or right (the same numbers in other units and places).
+add_executable(hostile_tests tests/hostile_test.cpp)
+target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
+gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
