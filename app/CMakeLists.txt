@@ -44,3 +44,8 @@ target_link_libraries(critical_tests PRIVATE stringimpact::critical stringimpact
   GTest::gtest_main)
 gtest_discover_tests(critical_tests PROPERTIES LABELS "critical")
 target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 9's hostile scenes and command lines: exit 0 with a right answer or 2/3 with the
+# reason, refused before the work.
+add_test(NAME cli_reproducers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reproducers_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# app/tests/reproducers_test.sh BIN — issue 9's hostile scenes and command lines, as a user
+# types them: each ends in exit 0 with a right answer, or exit 2/3 with the reason, and never
+# in exit 1 (internal error) or a NaN. Refusals must come before the work: every command runs
+# under `timeout 10` (a guard against a hang, not a speed goal — bench/ measures speed), and
+# a refusal must say it was refused before starting (predicted) or name the limit.
+# Run by ctest (label "cli") with the path of the built binary.
+set -uo pipefail
+
+BIN=${1:?usage: reproducers_test.sh path/to/stringimpact}
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+BND="$ROOT/scenes/bounded_canonical.toml"
+failures=0
+
+# expect CODE PATTERN ARGS...: exit CODE, and PATTERN (grep -E) in stderr (CODE 0: in stdout).
+expect() {
+  local code=$1 pattern=$2
+  shift 2
+  timeout 10 "$BIN" "$@" >"$WORK/out" 2>"$WORK/err"
+  local rc=$?
+  local where="$WORK/err"
+  [[ $code == 0 ]] && where="$WORK/out"
+  if [[ $rc != "$code" ]]; then
+    echo "FAIL  $*: exit $rc, expected $code"
+    sed 's/^/      stderr: /' "$WORK/err" | head -5
+    failures=$((failures + 1))
+  elif ! grep -Eq -- "$pattern" "$where"; then
+    echo "FAIL  $*: no /$pattern/ in $(basename "$where")"
+    sed 's/^/      /' "$where" | head -5
+    failures=$((failures + 1))
+  elif grep -qi 'nan' "$WORK/out"; then
+    echo "FAIL  $*: NaN in the output"
+    failures=$((failures + 1))
+  else
+    echo "ok    $* -> $rc"
+  fi
+}
+
+# Sizes that cannot be allocated or run are predicted and refused (was exit 1, vector::reserve).
+expect 0 '"ended": true' run --set run.t_max=1e18 --json
+expect 3 'refused before' run --set impactor.mass=1e-17
+expect 3 'refused before' run --set string.tension=1e36
+# Squares of the speed would underflow: refused as bad input (was K -nan with exit 0).
+expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200
+expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200 --json
+# A support stiffer than any solver resolves: not supported, the limit named (was K = 7.03).
+expect 2 'beta = .* above the largest moc resolves, 1e\+06' run --set string.support_stiffness=1e308
+expect 2 'above the largest moc resolves' run --set string.support_stiffness=1e30
+# The impact far from the origin: the slide is kept (z* was 16).
+expect 0 'z\* = 2 rho l\(t\*\)/m +2\.17643' run --set impactor.position=1e17
+expect 0 '"z_star": 2\.17643' run --set impactor.position=1e17 --solver integral --json
+# Snapshot points have a documented limit.
+expect 2 "scene key 'output.snapshot_points'.*100000" run --set output.snapshot_points=2147483647
+expect 2 "scene key 'output.snapshot_points'" run --set output.snapshot_points=10000000
+# A directory as the scene.
+expect 2 'is a directory' run "$WORK"
+# Refuse in seconds: the work is predicted, and the message fits what the user gave.
+expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 1000000
+expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 2147483647
+expect 3 'refused.*largest --resolution that fits' run --solver integral --resolution 1000000
+expect 3 'refused before.*lower run.t_max' run --set impactor.mass=1e-6
+expect 3 'refused before' run "$BND" --set string.density=1e9
+expect 3 'largest --resolution that fits' run --solver spectral --resolution 2147483647
+# Nothing said "raise --tol" when --resolution was given.
+timeout 10 "$BIN" run --resolution 1000000 >/dev/null 2>"$WORK/err"
+if grep -q -- '--tol' "$WORK/err"; then
+  echo "FAIL  --resolution refusal mentions --tol"; failures=$((failures + 1))
+else
+  echo "ok    the --resolution refusal does not mention --tol"
+fi
+# Heavy and light points on a bounded string.
+expect 2 'closer than moc resolves' run "$BND" --set impactor.mass=1e9
+expect 2 'below the smallest checked' run "$BND" --solver analytic --set impactor.mass=1e-300
+
+if ((failures)); then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "all reproducers behave"
