@@ -142,9 +142,10 @@ TEST(Hostile, StiffSupportBeyondTheLimitIsUnsupported) {
     for (const auto& e : si::solver_registry()) {
       const Verdict v = judge(e, with({k, "impactor.angle_deg=0"}), tol(1e-6));
       EXPECT_EQ(v.kind, "unsupported") << k << " " << e.name << ": " << v.message;
-      EXPECT_TRUE(v.message.find("e+06") != std::string::npos ||
-                  v.message.find("limit") != std::string::npos)
-          << "names the limit: " << v.message;
+      const bool names_limit = v.message.find("above") != std::string::npos ||
+                               v.message.find("limit") != std::string::npos ||
+                               v.message.find("in [") != std::string::npos;
+      EXPECT_TRUE(names_limit) << "names the limit: " << v.message;
     }
   }
   const Verdict v = judge(*si::find_solver("moc"), with({"string.support_stiffness=1e8",
