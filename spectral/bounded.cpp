@@ -151,8 +151,7 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   // Central (v2 = 0) in the middle of a string with two fixed ends: symmetric under the mirror
   // through the point, so l ≡ 0 and ⟨u_x⟩ = 0 there exactly (spectral.cpp, Runner: the rebound
   // amplifies the rounding noise of the computed one).
-  symmetric_ = w0_ == 0 && scene.string.left_end && scene.string.right_end &&
-               x0_ - *scene.string.left_end == *scene.string.right_end - x0_;
+  symmetric_ = symmetric_impact(scene);
   fscale_ = 2 / (rho_ * D_);
   om_.resize(N_);
   ik_.resize(N_);
@@ -979,7 +978,7 @@ RunCost predict_sine(const Scene& scene, double N, double H, double T, bool trac
     const double t_limit = semi ? 2.2 * H - 5 * dt : std::numeric_limits<double>::infinity();
     const bool exceeded = T + tail > t_limit;
     const double steps = exceeded ? t_limit / dt : (T + tail) / dt;
-    c.work += N * 2 * kItersPerStep * steps;
+    c.work += N * 2 * point_iterations(scene) * steps;
     c.bytes = std::max(c.bytes, run_bytes(N, steps, trace));
     c.modes = N;
     c.horizon = H;

@@ -38,7 +38,8 @@ constexpr double kPhase = 4.0;  // max (ω + a|k|) Δt: 3 rings at the cut-off (
 constexpr double kMaxWork = 1e9;     // per solve: every level, box growth, the trace rerun
 constexpr double kMaxBytes = 2.0 * 1024 * 1024 * 1024;  // the memory of one run
 constexpr double kItersPerStep = 3;  // point-step iterations per step, for predictions
-                                     // (measured 3.0–3.3 once Δt resolves μ; more when coarse)
+                                     // (measured 3.0–3.7 once Δt resolves μ; more when coarse;
+                                     // 1 for a symmetric impact: point_iterations)
 // Bytes a runner allocates per mode coefficient (periodic: M/2 + 1 complex coefficients; sine:
 // M real ones) — the four mode arrays of kDeg + 1 vectors, the block's saved modes, ω, the
 // step tables, a snapshot's padded grid — and per time step (the nodal history; the trace).
@@ -170,6 +171,21 @@ inline InitialFronts initial_fronts(double rho, double a, double m, double h, do
   f.BL = -h * h * f.jL / (2 * a);
   return f;
 }
+
+// A central impact (v2 = 0) on the infinite string, or in the middle of one with two fixed
+// ends, is symmetric under the mirror through the point: l ≡ 0 and ⟨u_x⟩ = 0 there exactly
+// (spectral.hpp, STABILITY). The runners then set l'' = 0, and the point step needs one pass.
+inline bool symmetric_impact(const Scene& s) {
+  if (s.impactor.tangential_speed != 0) return false;
+  const auto& str = s.string;
+  if (str.infinite()) return true;
+  return str.left_end && str.right_end &&
+         s.impactor.position - *str.left_end == *str.right_end - s.impactor.position;
+}
+
+// Point-step iterations per step, for predictions: one pass for a symmetric impact (the force
+// is solved exactly for a given path), kItersPerStep otherwise (measured 3.0–3.7).
+inline double point_iterations(const Scene& s) { return symmetric_impact(s) ? 1 : kItersPerStep; }
 
 // The exception of a run that reached its work budget (SpectralSettings::max_work): the level
 // driver keeps the levels it has, a single run reports it.
@@ -461,12 +477,12 @@ std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predic
   }
   const double a = scene.string.wave_speed();
   const bool by_t_max = p.T >= scene.run.t_max;
-  return "spectral: the run lasts at least " + g3(p.T / mu) + " mu (mu = m/(2 rho a); " +
-         (by_t_max ? std::string("run.t_max: the contact does not end sooner")
-                   : "the contact cannot end sooner at beta = " + g3(scene.beta())) +
-         "), too long for the Fourier modes: the coarsest level (" + g3(c.modes) +
-         " modes for a box " + g3(c.box / (a * mu)) + " a mu long, ~" + g3(c.steps) +
-         " steps) alone needs " + fit_text(c, c.work) + "; " + advice;
+  return "spectral: the coarsest level alone (" + g3(c.modes) + " modes for a box " +
+         g3(c.box / (a * mu)) + " a mu long, ~" + g3(c.steps) + " steps over a run of at least " +
+         g3(p.T / mu) + " mu = m/(2 rho a): " +
+         (by_t_max ? std::string("run.t_max, the contact does not end sooner")
+                   : "the shortest contact at beta = " + g3(scene.beta())) +
+         ") needs " + fit_text(c, c.work) + "; " + advice;
 }
 
 // --tol: the first two levels (the least that estimates an error), the box resized to the
@@ -489,10 +505,11 @@ void check_first_levels(const Scene& scene, const SolverOptions& opt, const Plan
   work += c1.work * (rerun ? 2 : 1);
   if (work <= kMaxWork && c1.bytes <= kMaxBytes) return;
   throw SolverError("spectral: --tol " + g3(opt.effective_tol()) + " needs at least two levels " +
-                    "(" + g3(c0.modes) + " and " + g3(c1.modes) + " modes over a run of at least " +
-                    g3(p.T / scene.mass_ratio_time()) + " mu, ~" + g3(c1.steps) + " steps" +
-                    (rerun ? ", and the trace rerun" : "") +
-                    "): " + fit_text(c1, work) + "; lower run.t_max or use another solver");
+                    "(the first at " + g3(c0.modes) + " modes, the second at " + g3(c1.modes) +
+                    " once the box is sized to the contact, ~" + g3(c1.steps) + " steps over a "
+                    "run of at least " + g3(p.T / scene.mass_ratio_time()) + " mu = m/(2 rho a)" +
+                    (rerun ? ", and the trace rerun" : "") + "): " + fit_text(c1, work) +
+                    "; lower run.t_max or use another solver");
 }
 
 // --resolution N: the run at N (box growth included) and the one at N/2 on the final box.

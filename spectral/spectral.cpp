@@ -32,7 +32,7 @@ constexpr double pi = std::numbers::pi;
 constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 and is off by 5× its
                                           // estimate at β = 10; 0.87 works at β = 10
 constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
-constexpr double kMaxBeta = 1e4;          // β: measured against analytic (spectral.hpp)
+constexpr double kMaxBeta = 1e4;  // β: measured against analytic (spectral.hpp)
 
 // The box and the step of a run at M modes with horizon H (Runner; predict_periodic): the box
 // L = 2.2 a H holds the light cone up to t_limit with the fronts 2 % of it apart, and Δt keeps
@@ -125,7 +125,7 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
   // u0' > 0 the symmetric motion is unstable, l'' ≈ (F/m) u0' l'/a² grows at a rate up to
   // (v1/a)²/μ (measured: at v1 = 30a the noise drove the point to the wave speed) —, so it is
   // set to 0.
-  symmetric_ = w0_ == 0;
+  symmetric_ = symmetric_impact(scene);
   {
     const InitialFronts f = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
     jR_ = f.jR;
@@ -303,7 +303,11 @@ void Runner::block(int n0, int nb) {
       G_[node] = Gn;
     }
     if (!std::isfinite(change)) break;
-    if (change <= 1e-15 * Gscale || (it > 0 && change >= last_change && change < 1e-11 * Gscale)) {
+    // Done at rounding, or when the change has stopped decreasing at the rounding floor (a
+    // 2-cycle in the last bits of the mode sums, which grows with M and the force: 2.5e-11
+    // Gscale at β = 100, 30°, M = 8192, where 1e-11 here made the step fail; the bounded
+    // runner's floor, 1e-9, is used).
+    if (change <= 1e-15 * Gscale || (it > 0 && change >= last_change && change < 1e-9 * Gscale)) {
       converged = true;
       break;
     }
@@ -555,7 +559,10 @@ Plan plan_periodic(const Scene& scene) {
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
   Plan p;
-  p.H0 = std::max(contact_time_guess(beta, mu, t_max), std::min(t_max, 0.5 * mu));
+  // (No floor: an earlier H ≥ μ/2 made the first box up to 10× the contact on stiff supports,
+  // β = 1e4, and its run 100× the work of one sized to the contact; a guess too short only
+  // costs a box growth, a quarter of the next run.)
+  p.H0 = contact_time_guess(beta, mu, t_max);
   const double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
   const double L = 2.2 * a * p.H0;
   p.M0 = 64;
@@ -577,7 +584,7 @@ RunCost predict_periodic(const Scene& scene, double M, double H, double T, bool 
     const double n1 = std::floor(M / 2) + 1, tail = (kInterp / 2 + 1) * g.dt;
     const bool exceeded = T + tail > g.t_limit;
     const double steps = exceeded ? g.t_limit / g.dt : (T + tail) / g.dt;
-    c.work += n1 * 2 * kItersPerStep * steps;
+    c.work += n1 * 2 * point_iterations(scene) * steps;
     c.bytes = std::max(c.bytes, run_bytes(n1, steps, trace));
     c.modes = M;
     c.horizon = H;

@@ -2,13 +2,16 @@
 // DST-I against closed-form sine coefficients, the bounded central oracle (physics.md, Exact
 // results 3) at β = 0.5 … 10, the order in M, snapshots against the d'Alembert solution, an
 // off-centre skew impact on a support (energy balance, self-convergence), a semi-infinite
-// string, and the refusals. Whole file ~6 s on the 2-core development machine (Release).
+// string, and the refusals; the work limits and hostile scenes of issue 9 (SpectralBoundedLimits).
+// Whole file ~6 s on the 2-core development machine (Release).
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "spectral/fourier.hpp"
 #include "spectral/spectral.hpp"
@@ -288,4 +291,137 @@ TEST(SpectralBounded, FailsWithAReason) {
     const std::string what = e.what();
     EXPECT_NE(what.find("spectral:"), std::string::npos) << what;
   }
+}
+
+// ---- Issue 9 on strings with fixed ends (spectral.hpp, WORK AND MEMORY LIMITS): refusals
+// before the work, hostile scenes answered or refused in seconds, never a NaN. Scenes in the
+// canonical units the CLI passes (ρ = T = 1, m = 2: a = μ = 1, x from the impact point).
+namespace {
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+}  // namespace
+
+TEST(SpectralBoundedLimits, HugeResolutionRefusedAtOnce) {
+  for (int R : {2147483647, 1000000}) {
+    si::SolverOptions o;
+    o.resolution = R;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string why;
+    try {
+      (void)SpectralSolver{}.solve(bounded_canonical(1), o);
+    } catch (const si::SolverError& e) {
+      why = e.what();
+    }
+    std::printf("bounded --resolution %d: %.3f s: %s\n", R, seconds_since(t0), why.c_str());
+    EXPECT_LT(seconds_since(t0), 1.0);
+    EXPECT_TRUE(has(why, "spectral: --resolution " + std::to_string(R) + " needs ~")) << why;
+    EXPECT_TRUE(has(why, "the largest --resolution that fits is ")) << why;
+    EXPECT_FALSE(has(why, "--tol")) << why;
+  }
+}
+
+// The reproducers on scenes/bounded_canonical.toml (β = m/(2ρL) = 1, τ3 = 3.0677, K = 0.6876):
+// density 1e9 ran 50 s before failing; each now answers or refuses in well under 5 s.
+TEST(SpectralBoundedLimits, HostileScenesAnswerOrRefuseQuickly) {
+  const auto ref = si::validation::bounded_central_end(1);
+  struct Case {
+    const char* what;
+    si::Scene scene;
+    const char* refusal;  // nullptr: solved, the canonical numbers
+  };
+  std::vector<Case> cases;
+  {  // density 1e9: a = μ = 3.16e-5, aμ = 1e-9: ends at ±1e9 aμ, t_max 3.16e6 μ, V0 = 3.16e4 a
+    si::Scene s = bounded_canonical(1, 100 / std::sqrt(1e-9));
+    s.string.left_end = -1e9;
+    s.string.right_end = 1e9;
+    s.impactor.normal_speed = 1 / std::sqrt(1e-9);
+    cases.push_back({"density 1e9", s, "no run.t_max makes it fit"});
+  }
+  {  // mass 1e-6: aμ = μ = 5e-7: ends at ±2e6 aμ, t_max 2e8 μ
+    si::Scene s = bounded_canonical(1, 2e8);
+    s.string.left_end = -2e6;
+    s.string.right_end = 2e6;
+    cases.push_back({"mass 1e-6", s, "the coarsest level alone"});
+  }
+  {  // support_stiffness 1e30: β = h m/(2ρa) = 1e15
+    si::Scene s = bounded_canonical(1);
+    s.string.support_stiffness = 1e30;
+    cases.push_back({"support_stiffness 1e30", s, "is above 1e+04"});
+  }
+  {  // tension 1e36: a = 1e18, μ = 1e-18, aμ = 1: the same string, t_max 1e20 μ, V0 = 1e-18 a
+    si::Scene s = bounded_canonical(1, 1e20);
+    s.impactor.normal_speed = 1e-18;
+    cases.push_back({"tension 1e36", s, nullptr});
+  }
+  cases.push_back({"t_max 1e18", bounded_canonical(1, 1e18), nullptr});
+  for (const Case& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto sup = SpectralSolver{}.supports(c.scene);
+    std::string result = sup.reason;
+    if (c.refusal) {
+      EXPECT_FALSE(sup) << c.what;
+      EXPECT_TRUE(has(sup.reason, c.refusal)) << c.what << ": " << sup.reason;
+    } else {
+      ASSERT_TRUE(sup) << c.what << ": " << sup.reason;
+      si::SolverOptions o;
+      o.tol = 1e-6;
+      const auto out = SpectralSolver{}.solve(c.scene, o);
+      const double V = c.scene.impactor.normal_speed;
+      ASSERT_TRUE(out.contact.ended) << c.what;
+      EXPECT_NEAR(out.contact.duration, ref.tau3, 1e-6) << c.what;
+      EXPECT_NEAR(out.contact.normal_velocity / V, ref.K, 1e-6) << c.what;
+      EXPECT_EQ(out.contact.slide, 0.0) << c.what;  // central in the middle: l ≡ 0
+      EXPECT_LT(out.accuracy.error_estimate, 1e-6) << c.what;
+      result = "solved, tau3 " + std::to_string(out.contact.duration);
+    }
+    const double secs = seconds_since(t0);
+    std::printf("bounded %s: %.3f s: %s\n", c.what, secs, result.c_str());
+    EXPECT_LT(secs, 5.0) << c.what;
+  }
+}
+
+// V0 = 1e-200 a: no NaN (K was 0/0); the numbers of the linear limit, scaled. Off-centre and
+// skew, so that the slide is not zero by symmetry; the off-centre scene shifted to x0 = 0, as
+// the CLI's canonical units put it (the slide is l(t*) − x0: at x0 = 0.2 a slide of 1e-20
+// would be lost to the rounding of l).
+TEST(SpectralBoundedLimits, TinySpeedNoNaN) {
+  si::Scene s = off_centre_scene();
+  s.string.left_end = *s.string.left_end - s.impactor.position;
+  s.string.right_end = *s.string.right_end - s.impactor.position;
+  s.impactor.position = 0;
+  si::SolverOptions o;
+  o.tol = 1e-4;
+  const auto ref = SpectralSolver{}.solve(s, o);
+  s.impactor.normal_speed *= 1e-200;
+  s.impactor.tangential_speed *= 1e-200;
+  const auto tiny = SpectralSolver{}.solve(s, o);
+  ASSERT_TRUE(tiny.contact.ended);
+  EXPECT_TRUE(std::isfinite(tiny.contact.restitution));
+  EXPECT_TRUE(std::isfinite(tiny.diagnostics.energy_drift));
+  // Linear at 1e-200: not the numbers of V0 = a (the nonlinear terms are ~V0/a), so compared
+  // with the linear limit computed at 1e-20 a.
+  s.impactor.normal_speed *= 1e180;
+  s.impactor.tangential_speed *= 1e180;
+  const auto lin = SpectralSolver{}.solve(s, o);
+  EXPECT_NEAR(tiny.contact.duration, lin.contact.duration, 1e-12);
+  EXPECT_NEAR(tiny.contact.restitution, lin.contact.restitution, 1e-12);
+  EXPECT_NEAR(tiny.contact.normal_velocity * 1e200, lin.contact.normal_velocity * 1e20, 1e-12);
+  EXPECT_NEAR(tiny.contact.slide * 1e200, lin.contact.slide * 1e20, 1e-12);
+  EXPECT_GT(tiny.contact.slide * 1e200, 0.1);  // v2 t* = 0.5 × 2.9 at first order
+  EXPECT_GT(std::abs(ref.contact.duration - lin.contact.duration), 1e-6);  // nonlinear at a
+}
+
+// --progress: a line per level from the shared driver, on the sine basis too.
+TEST(SpectralBoundedLimits, ProgressLines) {
+  si::SolverOptions o;
+  o.tol = 1e-6;
+  o.progress = true;
+  testing::internal::CaptureStderr();
+  const auto out = SpectralSolver{}.solve(bounded_canonical(1), o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_TRUE(out.contact.ended);
+  EXPECT_TRUE(has(err, "spectral: level 0, ")) << err;
+  EXPECT_TRUE(has(err, "error estimate")) << err;
+  EXPECT_TRUE(has(err, "of the limit 1e+09")) << err;
 }

@@ -1,13 +1,17 @@
 // Tests of the Fourier spectral solver: kink functions vs an r2c FFT, the h = 0 closed form,
 // the central-impact oracle (β = 100, 1, 0.1), the default scene against moc, balance laws,
-// order in M with and without the kink correction, snapshots against moc, refusals. Strings
-// with fixed ends (the sine basis): bounded_test.cpp.
+// order in M with and without the kink correction, snapshots against moc, refusals; the work and
+// memory limits and hostile scenes (issue 9: SpectralLimits). Strings with fixed ends (the sine
+// basis): bounded_test.cpp.
 // Fixed resolutions where the --tol path would take seconds (whole suite ~3 s).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "characteristics/moc.hpp"
 #include "spectral/fourier.hpp"
@@ -194,4 +198,217 @@ TEST(SpectralSupport, RefusesMeasuredFailures) {
   const auto stiff = sol.supports(canonical(100, 45));
   EXPECT_FALSE(stiff);
   EXPECT_NE(stiff.reason.find("stiff"), std::string::npos);
+}
+
+// ---- Issue 9: the work and memory predicted before the work (spectral.hpp, WORK AND MEMORY
+// LIMITS), refusals at once, never a NaN. Scenes in canonical units (ρ = T = 1, m = 2: a = μ =
+// 1), as the CLI gives them to the solver.
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// The SolverError's message of a solve, or "" if it returned.
+std::string refusal(const si::Scene& s, const si::SolverOptions& o) {
+  try {
+    (void)SpectralSolver{}.solve(s, o);
+  } catch (const si::SolverError& e) {
+    return e.what();
+  }
+  return "";
+}
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+}  // namespace
+
+// The contact that never ends (h = 0 on the infinite string, t_max = 100: the issue's
+// `--set string.support_stiffness=0 --set run.t_max=100`, which printed nothing for minutes):
+// no spurious end where the force e^{−t} has decayed to the truncation error, the levels stop
+// before one that would exceed the work limit and say so, progress on stderr, and the state
+// at t_max within the estimate of the closed form. (--tol 1e-4 meets its tolerance with the
+// same four levels; --tol 1e-6 shows the stop. ~15 s on the loaded 2-core machine.)
+TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
+  const si::Scene s = canonical(0, 45, 100);
+  si::SolverOptions o;
+  o.tol = 1e-6;
+  o.progress = true;
+  testing::internal::CaptureStderr();
+  const auto out = SpectralSolver{}.solve(s, o);
+  const std::string err = testing::internal::GetCapturedStderr();
+  std::printf("h = 0, t_max 100: est %.2e, M %lld, levels %d, work %.3g, %.1f s\n[%s]\n",
+              out.accuracy.error_estimate, out.cost.resolution, out.cost.levels,
+              double(out.cost.work), out.cost.wall_seconds, out.accuracy.method.c_str());
+  EXPECT_FALSE(out.contact.ended);
+  EXPECT_DOUBLE_EQ(out.contact.duration, 100);
+  EXPECT_LE(out.cost.work, 1e9);
+  EXPECT_GE(out.cost.levels, 3);
+  EXPECT_TRUE(has(out.accuracy.method, "stopped at the work limit")) << out.accuracy.method;
+  EXPECT_GT(out.accuracy.error_estimate, *o.tol);  // the estimate stands above --tol
+  EXPECT_LT(out.accuracy.error_estimate, 1e-4);
+  const auto ex = si::validation::h0_state(s, 100);
+  const double est = out.accuracy.error_estimate;  // relative to V0 = 1 and V0 t* = 100
+  EXPECT_LE(std::abs(out.contact.normal_velocity - ex.v), est);
+  EXPECT_LE(std::abs(out.contact.tangential_velocity - ex.w), est);
+  EXPECT_LE(std::abs(out.contact.slide - ex.l), est * 100);
+  EXPECT_LE(std::abs(out.contact.deflection - ex.u0), est);
+  // A line per level, and the stop.
+  EXPECT_TRUE(has(err, "spectral: level 0, 2048 modes, t = 100 of 100, error estimate")) << err;
+  EXPECT_TRUE(has(err, "spectral: level 3, 16384 modes, t = 100 of 100")) << err;
+  EXPECT_TRUE(has(err, "spectral: stopped at the work limit")) << err;
+}
+
+// --resolution 2147483647 and 1000000 took 30 s before failing: refused at once, with the
+// predicted work (and memory), the limit, and the largest --resolution that fits — not
+// "loosen --tol".
+TEST(SpectralLimits, HugeResolutionRefusedAtOnce) {
+  const si::Scene s = si::default_scene();
+  for (int R : {2147483647, 1000000}) {
+    si::SolverOptions o;
+    o.resolution = R;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string why = refusal(s, o);
+    const double secs = seconds_since(t0);
+    std::printf("--resolution %d: %.3f s: %s\n", R, secs, why.c_str());
+    EXPECT_LT(secs, 1.0);
+    EXPECT_TRUE(has(why, "spectral: --resolution " + std::to_string(R) + " needs ~")) << why;
+    EXPECT_TRUE(has(why, "mode updates (work limit 1e+09)")) << why;
+    EXPECT_FALSE(has(why, "--tol")) << why;
+    const std::string key = "the largest --resolution that fits is ";
+    ASSERT_TRUE(has(why, key)) << why;
+    const long long K = std::stoll(why.substr(why.find(key) + key.size()));
+    EXPECT_GT(K, 8192);  // the default scene's --tol 1e-6 runs 8192 (README)
+    EXPECT_LT(K, 1000000);
+    if (R == 2147483647) {
+      EXPECT_TRUE(has(why, "GiB (memory limit 2 GiB)")) << why;
+    }
+  }
+}
+
+// A long contact (β = 0.003 at 30°: τ* > 600) whose first two --tol levels exceed the limit is
+// refused at once with the tolerance and t_max to change; one whose coarsest level alone does
+// (β = 0.001, central) is not supported, naming the t_max that would fit. Central β = 0.01 and
+// 0.003 run and stop at the limit (spectral.hpp measurements; not run here: 12 s, 31 s).
+TEST(SpectralLimits, LongContactsRefusedBeforeTheWork) {
+  {
+    const si::Scene s = canonical(0.003, 30, 1e4);
+    EXPECT_TRUE(SpectralSolver{}.supports(s));
+    si::SolverOptions o;
+    o.tol = 1e-4;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string why = refusal(s, o);
+    std::printf("beta 0.003: %.3f s: %s\n", seconds_since(t0), why.c_str());
+    EXPECT_LT(seconds_since(t0), 1.0);
+    EXPECT_TRUE(has(why, "--tol 0.0001 needs at least two levels")) << why;
+    EXPECT_TRUE(has(why, "work limit 1e+09")) << why;
+    EXPECT_TRUE(has(why, "run.t_max")) << why;
+  }
+  {
+    const si::Scene s = canonical(0.001, 0, 1e4);
+    const auto sup = SpectralSolver{}.supports(s);
+    std::printf("beta 0.001: %s\n", sup.reason.c_str());
+    EXPECT_FALSE(sup);
+    EXPECT_TRUE(has(sup.reason, "the coarsest level alone")) << sup.reason;
+    EXPECT_TRUE(has(sup.reason, "work limit 1e+09")) << sup.reason;
+    EXPECT_TRUE(has(sup.reason, "mu fits")) << sup.reason;
+    // solve() refuses it the same way (a SolverError), before any work.
+    EXPECT_TRUE(has(refusal(s, si::SolverOptions{}), "the coarsest level alone"));
+  }
+}
+
+// Stiff supports: the work grows like β (M ∝ √β, steps ∝ √β). Measured against analytic
+// (spectral.hpp, SUPPORTED SCENES): β = 100 … 2e4 agree within the estimate (0.8 s at 100,
+// 13–19 s from 1e3), β = 1e5 needs 2e9 for two levels (refused at once), 1e6 1e12 for the
+// coarsest one: β > 1e4 is refused up front with the limit named. (β = 100 against the
+// oracle, with its estimate: SpectralCentral.)
+TEST(SpectralLimits, StiffSupportLimitNamed) {
+  const SpectralSolver sol;
+  EXPECT_TRUE(sol.supports(canonical(1e4, 0)));
+  for (double beta : {1.01e4, 1e5, 1e6, 1e15}) {
+    const auto no = sol.supports(canonical(beta, 0));
+    EXPECT_FALSE(no) << beta;
+    EXPECT_TRUE(has(no.reason, "is above 1e+04")) << no.reason;
+  }
+  // The default scene on k = 1e30: β = 1e15, refused for β first (not for the angle).
+  EXPECT_TRUE(has(sol.supports(canonical(1e15, 45)).reason, "beta = h m/(2 rho a) = 1e+15"));
+}
+
+// Speeds far below a: K was 0/0 (V0 = 1e-200: every squared speed underflows). Solved in the
+// linear regime and scaled back: the same τ*, K, φ* as at 1e-20 a, velocities ∝ V0.
+TEST(SpectralLimits, TinySpeedNoNaN) {
+  si::SolverOptions o;
+  o.tol = 1e-4;
+  o.record_trace = true;
+  const auto tiny = SpectralSolver{}.solve(si::canonical_scene(1, 45, 1000, 1e-200), o);
+  const auto ref = SpectralSolver{}.solve(si::canonical_scene(1, 45, 1000, 1e-20), o);
+  const auto& c = tiny.contact;
+  ASSERT_TRUE(c.ended);
+  for (double x : {c.duration, c.restitution, c.reflection_angle_deg, c.normal_velocity,
+                   c.tangential_velocity, c.slide, c.deflection, tiny.accuracy.error_estimate,
+                   tiny.diagnostics.energy_drift, tiny.diagnostics.wave_momentum_drift})
+    EXPECT_TRUE(std::isfinite(x));
+  EXPECT_NEAR(c.duration, ref.contact.duration, 1e-12);
+  EXPECT_NEAR(c.restitution, ref.contact.restitution, 1e-12);
+  EXPECT_NEAR(c.reflection_angle_deg, ref.contact.reflection_angle_deg, 1e-9);
+  EXPECT_NEAR(c.normal_velocity / 1e-200, ref.contact.normal_velocity / 1e-20, 1e-12);
+  EXPECT_NEAR(c.slide / 1e-200, ref.contact.slide / 1e-20, 1e-12);
+  EXPECT_NEAR(tiny.accuracy.error_estimate, ref.accuracy.error_estimate,
+              1e-6 * ref.accuracy.error_estimate);
+  ASSERT_FALSE(tiny.trace.empty());
+  for (double e : tiny.trace.string_energy) EXPECT_TRUE(std::isfinite(e));
+}
+
+// A central impact is symmetric: l ≡ 0, and the rebound no longer amplifies rounding noise in
+// l' (at v1 = 30a it reached the wave speed); it is linear in v1 at any speed.
+TEST(SpectralLimits, CentralImpactLinearInSpeed) {
+  si::SolverOptions o;
+  o.tol = 1e-6;
+  const auto one = SpectralSolver{}.solve(canonical(1, 0), o);
+  for (double v : {30.0, 1e50}) {
+    const auto fast = SpectralSolver{}.solve(si::canonical_scene(1, 0, 1000, v), o);
+    EXPECT_NEAR(fast.contact.duration, one.contact.duration, 1e-12) << v;
+    EXPECT_NEAR(fast.contact.normal_velocity / v, one.contact.normal_velocity, 1e-14) << v;
+    EXPECT_EQ(fast.contact.tangential_velocity, 0.0) << v;
+    EXPECT_EQ(fast.contact.slide, 0.0) << v;
+  }
+}
+
+// Hostile scenes of issue 9 (default scene), as the CLI passes them in canonical units: each
+// ends in a right answer or a reason, in under 5 s.
+TEST(SpectralLimits, HostileScenesAnswerOrRefuseQuickly) {
+  struct Case {
+    const char* what;
+    si::Scene scene;
+    bool solves;
+  };
+  const std::vector<Case> cases = {
+      {"support_stiffness 1e30 (beta 1e15)", canonical(1e15, 45), false},
+      {"mass 1e-6 (beta 5e-7, t_max 2e8 mu)", canonical(5e-7, 45, 2e8), false},
+      {"mass 1e-17 (beta 5e-18, t_max 2e19 mu)", canonical(5e-18, 45, 2e19), false},
+      {"tension 1e36 (beta 1e-18, t_max 1e20 mu, V0 1e-18 a)",
+       si::canonical_scene(1e-18, 45, 1e20, 1e-18), false},
+      {"t_max 1e18", canonical(1, 45, 1e18), true},
+      {"h = 0, t_max 1e18", canonical(0, 45, 1e18), false},
+  };
+  for (const Case& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto sup = SpectralSolver{}.supports(c.scene);
+    std::string result;
+    if (sup) {
+      si::SolverOptions o;
+      o.tol = 1e-4;
+      const auto out = SpectralSolver{}.solve(c.scene, o);
+      EXPECT_TRUE(std::isfinite(out.contact.duration) && std::isfinite(out.contact.restitution));
+      EXPECT_TRUE(out.contact.ended) << c.what;
+      EXPECT_NEAR(out.contact.duration, 4.235274793, 1e-4 * 4.24) << c.what;  // README, moc
+      EXPECT_NEAR(out.contact.restitution, 0.3771598106, 1e-4) << c.what;
+      result = "solved";
+    } else {
+      result = sup.reason;
+      EXPECT_TRUE(has(sup.reason, "spectral: ")) << sup.reason;
+    }
+    const double secs = seconds_since(t0);
+    std::printf("%s: %.3f s: %s\n", c.what, secs, result.c_str());
+    EXPECT_EQ(static_cast<bool>(sup), c.solves) << c.what << ": " << result;
+    EXPECT_LT(secs, 5.0) << c.what;
+  }
 }
