@@ -52,6 +52,34 @@ endif()
 enable_testing()
 include(GoogleTest)
 
+# stringimpact_test_labels(TARGET LABELS l1;l2... [SLOW test...]): the labels of the tests that
+# gtest_discover_tests found in TARGET, plus "slow" on the tests named (ctest names without
+# "  # GetParam() = ...", e.g. "Betas/BoundedContacts.MocFollowsEveryContactOfTheMethodOfSteps/10").
+# "slow": over 10 s under the sanitizers; .ci/run's sanitizer pass runs `ctest -LE slow`. Set
+# from a ctest include file because gtest_discover_tests (CMake 3.25) keeps only the first of
+# several LABELS; names that no longer exist are ignored. Call after gtest_discover_tests.
+function(stringimpact_test_labels target)
+  cmake_parse_arguments(arg "" "" "LABELS;SLOW" ${ARGN})
+  set(slow "")
+  foreach(t IN LISTS arg_SLOW)
+    string(APPEND slow " [==[${t}]==]")
+  endforeach()
+  set(slow_labels ${arg_LABELS} slow)
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+  file(WRITE "${file}" "set(_slow${slow})
+foreach(_t IN LISTS ${target}_TESTS)
+  string(REGEX REPLACE \"  # GetParam\\\\(\\\\) = .*\" \"\" _n \"\${_t}\")
+  list(FIND _slow \"\${_n}\" _i)
+  if(_i GREATER -1)
+    set_tests_properties(\"\${_t}\" PROPERTIES LABELS [==[${slow_labels}]==])
+  elseif(NOT [==[${arg_LABELS}]==] STREQUAL \"\")
+    set_tests_properties(\"\${_t}\" PROPERTIES LABELS [==[${arg_LABELS}]==])
+  endif()
+endforeach()
+")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(validation)
 add_subdirectory(characteristics)

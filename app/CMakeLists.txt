@@ -43,6 +43,7 @@ add_executable(critical_tests tests/critical_test.cpp)
 target_link_libraries(critical_tests PRIVATE stringimpact::critical stringimpact::registry
   GTest::gtest_main)
 gtest_discover_tests(critical_tests PROPERTIES LABELS "critical")
+stringimpact_test_labels(critical_tests LABELS "critical" SLOW Solvers/CanonicalJumps.AllSixInMassUpTo56/moc)
 target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Issue 9's hostile scenes and command lines: exit 0 with a right answer or 2/3 with the
 # reason, refused before the work.

@@ -9,6 +9,8 @@ add_executable(characteristics_tests tests/moc_test.cpp)
 target_link_libraries(characteristics_tests PRIVATE stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(characteristics_tests PROPERTIES LABELS "moc")
+stringimpact_test_labels(characteristics_tests LABELS "moc" SLOW
+  MocSnapshots.AfterSeparationTheStringCarriesTheEnergyThePointLost)
 
 add_executable(characteristics_bounded_tests tests/moc_bounded_test.cpp)
 target_link_libraries(characteristics_bounded_tests PRIVATE stringimpact::characteristics

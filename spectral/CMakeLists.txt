@@ -11,3 +11,5 @@ add_executable(spectral_tests tests/spectral_test.cpp tests/bounded_test.cpp)
 target_link_libraries(spectral_tests PRIVATE stringimpact::spectral stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(spectral_tests PROPERTIES LABELS "spectral")
+stringimpact_test_labels(spectral_tests LABELS "spectral" SLOW SpectralCentral.MatchesLaplaceOracle
+  SpectralBounded.SemiInfinite SpectralSnapshots.AgreeWithMoc)

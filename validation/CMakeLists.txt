@@ -20,14 +20,20 @@ gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")
 add_executable(cross_check_tests tests/cross_check_test.cpp)
 target_link_libraries(cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(cross_check_tests PROPERTIES LABELS "integral;cross-check")
+stringimpact_test_labels(cross_check_tests LABELS "integral;cross-check")
 
 # Strings with fixed ends: moc's every contact against the exact method of steps.
 add_executable(bounded_cross_check_tests tests/bounded_cross_check_test.cpp)
 target_link_libraries(bounded_cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(bounded_cross_check_tests PROPERTIES LABELS "cross-check;bounded")
+stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" SLOW
+  BoundedGeneral.MocAndSpectralAgree
+  Betas/BoundedContacts.MocFollowsEveryContactOfTheMethodOfSteps/10
+  Betas/BoundedContacts.MocFollowsEveryContactOfTheMethodOfSteps/11)
 
 # Issue 9's hostile scenes through the registry (the CLI's path): refused before working,
 # unsupported with the limit named, or right (the same numbers in other units and places).
 add_executable(hostile_tests tests/hostile_test.cpp)
 target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
+stringimpact_test_labels(hostile_tests LABELS "hostile" SLOW Hostile.FarImpactPositionKeepsTheSlide)
