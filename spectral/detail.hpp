@@ -475,13 +475,20 @@ std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predic
     }
     advice = "run.t_max <= " + g3(lo / mu) + " mu fits (the state at t_max is then reported)";
   }
-  const double a = scene.string.wave_speed();
+  const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
   const bool by_t_max = p.T >= scene.run.t_max;
+  std::string end_note;  // a fixed end bounds the contact from below too (d/a)
+  if (!scene.string.infinite()) {
+    double d = std::numeric_limits<double>::infinity();
+    if (scene.string.left_end) d = x0 - *scene.string.left_end;
+    if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
+    end_note = " with the nearer fixed end " + g3(d / (a * mu)) + " a mu away";
+  }
   return "spectral: the coarsest level alone (" + g3(c.modes) + " modes for a box " +
          g3(c.box / (a * mu)) + " a mu long, ~" + g3(c.steps) + " steps over a run of at least " +
          g3(p.T / mu) + " mu = m/(2 rho a): " +
          (by_t_max ? std::string("run.t_max, the contact does not end sooner")
-                   : "the shortest contact at beta = " + g3(scene.beta())) +
+                   : "the shortest contact at beta = " + g3(scene.beta()) + end_note) +
          ") needs " + fit_text(c, c.work) + "; " + advice;
 }
 

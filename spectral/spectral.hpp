@@ -131,16 +131,53 @@
 //   The implicit point step is an iteration on l'' that contracts like Δt²; it stops with
 //   SolverError if it does not converge. As |l'| → a the factor a² − l'² → 0: refused at
 //   |v2| ≥ a, SolverError if reached.
+//   The rebound (u0' > 0) is unstable in l: l'' ≈ (F/m) u0' l'/a² grows at a rate up to
+//   (v1/a)²/μ. For a central impact (v2 = 0; on a bounded string with the point in the
+//   middle) l ≡ 0 exactly by symmetry and ⟨u_x⟩ is set to 0 (its computed value is rounding
+//   noise, which this instability drove to the wave speed at v1 = 30a); central impacts are
+//   then linear in v1 at any speed. A skew impact with v1 ≫ a is physically driven to the
+//   wave speed (v1 = 10a at 2.8°: SolverError, as moc).
+//   h = 0 on the infinite string: the force is 2ρa·v1·e^{−t/μ} > 0 (physics.md, exact result
+//   1), so no end is looked for (a computed sign change once it has decayed to the truncation
+//   error ended the contact spuriously at t ≈ 1 … 11 for M = 512 … 8192, t_max = 100). On
+//   h > 0 and bounded strings a sign change at rounding level (≤ 1e-12·2ρa v1) is not an end.
+//   The point step's 2-cycle test ("the change stopped decreasing") accepts below 1e-9 Gscale
+//   on both strings (the mode sums' rounding reached 2.5e-11 Gscale at β = 100, M = 8192).
+//   Tiny speeds: below V0 = 1e-30 a the problem is linear to rounding (the nonlinear terms are
+//   V0/a smaller); it is solved at 1e-30 a and scaled back, so that no squared speed
+//   underflows (V0 = 1e-200 a gave E0 = 0 and K = 0/0). The bounded runner keeps the slide
+//   l − x0 apart from the box coordinate (at V0 = 1e-18 a the rounding of the coordinate was
+//   90 × the slide: an estimate of 92).
 //
 // SUPPORTED SCENES
-//   Infinite string, any h ≥ 0, with |v2|/a ≤ 0.9 and β |v2|/a ≤ 60. Refused with the reason
-//   (measured, --tol 1e-6 vs moc, V0 = a): |v2|/a = 0.94 (φ0 = 70°) fails at once at β = 0.1
-//   and 1 ("reached the wave speed") and at β = 10 is off by 1.3e-6 in τ* (5× its
-//   estimate); β = 100 at φ0 = 45°, 70°, 85° fails ("the implicit point step did not
-//   converge") after 10–25 s, while β = 100 at 30° (β |v2|/a = 50), β = 30 at 30°, β = 10 at
-//   60° agree with moc to 1e-7.
+//   Infinite string, any 0 ≤ β ≤ 1e4 (β = h m/(2ρa)), with |v2|/a ≤ 0.9 and β |v2|/a ≤ 60,
+//   and whose coarsest level fits the work and memory limits (WORK AND MEMORY LIMITS).
+//   Refused with the reason (measured, --tol 1e-6 vs moc, V0 = a): |v2|/a = 0.94 (φ0 = 70°)
+//   fails at once at β = 0.1 and 1 ("reached the wave speed") and at β = 10 is off by 1.3e-6
+//   in τ* (5× its estimate); β = 100 at φ0 = 45°, 70°, 85° fails ("the implicit point step did
+//   not converge") after 10–25 s, while β = 100 at 30° (β |v2|/a = 50), β = 30 at 30°, β = 10
+//   at 60° agree with moc to 1e-7. (That failure was the point step's 2-cycle test, whose
+//   floor 1e-11 Gscale lay below the rounding of the mode sums at large M and force; with the
+//   floor at 1e-9, as on the bounded string, β = 100 at 45° and 70° converge and agree with moc
+//   to 1e-9 and 1e-8 relative in τ* at M = 16384 — the limits on |v2|/a and β|v2|/a stand until
+//   they are re-measured.)
+//   Stiff supports (central impact against analytic, --tol 1e-6, the work limit 1e9; wall
+//   times on the shared 2-core machine): the modes must resolve a/h over a box that holds the
+//   contact (≈ π/√β μ), so M ∝ √β, the steps ∝ √β and the work ∝ β. τ* relative and K
+//   errors: β = 100: +1.6e-8, −8.6e-11 (estimate 3.6e-8, M = 6400, 0.8 s); 1000: +8.4e-9,
+//   +1.4e-12 (1.4e-8, 13 s); 2000: −3.1e-8, +1.2e-10 (1.7e-7, 16 s); 5000: +4.7e-9, −1.9e-10
+//   (4.3e-7, 3 levels, 16 s); 1e4: −2.5e-7, −2e-13 (3.1e-7, 2 levels, 19 s); 2e4: −5.9e-7,
+//   −7e-11 (8.2e-7, 2 levels, 15 s); 1e5: the first two levels need 2e9 (refused at once);
+//   1e6: the coarsest level alone 1.1e12. β > 1e4 is refused in supports() (kMaxBeta,
+//   spectral.cpp): from 1e4 the estimate rests on two levels, beyond 2e4 soon on none.
+//   Soft supports (long contacts, τ* ≈ 1.84/β μ; the box ∝ τ*, so the work ∝ τ*²): central,
+//   t_max = 1e4, against analytic: β = 0.1: τ* −4.4e-9 (estimate 1.2e-7, 4.7 s); β = 0.03:
+//   −2.1e-7 (3.6e-6, stopped at the work limit, 9.5 s); β = 0.01: −4.5e-5 (3.7e-4, stopped,
+//   5.8 s); β = 0.003: +3.9e-4 (4.1e-4, two levels, 24 s); β = 0.001: the coarsest level
+//   alone is over the limit, refused by supports(). At 30°, β = 0.003: the first two levels
+//   need 2.5e9, refused at once.
 //   Fixed ends (both, or one: semi-infinite), central, off-centre and skew, any h ≥ 0, with
-//   the same limits on |v2|/a and β|v2|/a (measured on the infinite string, not re-measured
+//   the same limits on β, |v2|/a and β|v2|/a (measured on the infinite string, not re-measured
 //   here). Measured: the central oracle (validation::bounded_central_end) at β = 0.5 … 10
 //   at --tol 1e-7: τ3 within 4.6e-9, K within 5.6e-10 (0.9 s for all five); skew off-centre
 //   on a support ([−1, 1.5], x0 = 0.2, β = 1, 30°) against moc at --tol 1e-9: --tol 1e-4 →
@@ -149,25 +186,64 @@
 //   against moc (both --tol 1e-8): τ* within 1.1e-8, u0', l' 2e-9 (5.7 s; --tol 1e-6:
 //   0.4 s). Only the first contact. Fails with SolverError (never a NaN) if the point
 //   reaches an end or the wave speed, if more than 256 fronts would have to be tracked (many
-//   arrivals off-centre: each adds one), or over the work limit (checked as the run goes:
-//   the contact time is not known ahead).
+//   arrivals off-centre: each adds one), or at a run's work budget (the contact time is not
+//   known ahead; the predictions use a lower bound of it).
+//   A string much longer than μa (a light point, m ≪ ρ × the string) needs 8 modes per μa
+//   over the whole string: bounded_canonical with density 1e9 (1.7e10 modes) or mass 1e-6 is
+//   refused by supports() ("no run.t_max makes it fit"); analytic takes the central ones.
 //   Not evaluated on a string with an end: the wave momentum (not conserved there: the ends
 //   take it up; wave_momentum_drift is reported 0).
-//   Accepted but slow: convergence in M is irregular at larger angles with a soft support —
-//   β = 1 at 55° needs M = 32768 (~30 s) for --tol 1e-6 (τ* correct to 4e-8); β = 0.1 at 30°
-//   ~40 s (τ* relative error 2.8e-7), at 45° over a minute. The default scene (β = 1, 45°)
-//   takes ~4 s (M = 8192, τ* within 1.3e-7 of moc).
+//   Slow, and stopped at the work limit at --tol 1e-6 (errors against moc --tol 1e-9): β = 1
+//   at 55°: 17 s, estimate 1.3e-6 (τ* off by 1.4e-7 relative); β = 0.1 at 30°: 10 s, estimate
+//   9.7e-6 (6.2e-7); at 45°: 13 s, estimate 1.2e-5 (1.0e-5). The default scene (β = 1, 45°)
+//   meets 1e-6: 4.3 s (M = 8192, τ* 3e-8 relative from moc). h = 0 at 45° with t_max = 100
+//   (the contact never ends; the box holds the light cone up to t_max): --tol 1e-4 meets it in
+//   12 s (M = 16384, work 5.3e8; K within 2.4e-7, z* within 5e-7 of analytic); --tol 1e-6
+//   stops there at the work limit (estimate 1.7e-5).
 //
 // RESOLUTION
 //   --resolution M: M Fourier modes (M/2 + 1 complex coefficients) on the box sized for the
 //   contact; Δt = 4/(ω_max + a k_max), k_max = πM/L (also ≤ μ/8 and ≤ H/48). The error
 //   estimate compares with M/2. --tol TOL: M0, 2M0, 4M0, … (M0 resolves μ a and a/h with 8
-//   points) until the extrapolated estimate is below TOL.
+//   points) until the extrapolated estimate is below TOL, or the next level would not fit
+//   the work limit.
 //   Fixed ends: --resolution M: M sine modes on [left_end, right_end] (semi-infinite: on the
 //   string up to the virtual end); the estimate compares with M/2 (difference / 3, order 2:
 //   conservative, see ORDER).
 //   --tol: M0 resolves μa, a/h and the distance to the nearer end with 8 modes each.
 //   FFTW wisdom is loaded from and saved to $STRINGIMPACT_FFTW_WISDOM if set.
+//
+// WORK AND MEMORY LIMITS (detail.hpp)
+//   Work is counted in mode updates (one mode coefficient advanced over one step for one
+//   right-hand side; Outcome::cost.work): the time loop is O(M) per step and iteration (direct
+//   sums at the point, no FFT: not M log M), so a run costs ≈ (coefficients) × 2 ×
+//   (point-step iterations: 3, or 1 for a symmetric impact) × (steps), with steps ≈ T/Δt ∝ M. Limit: 1e9 per solve (every level, every box growth, the
+//   trace rerun) — ~25 s on one core (4e7 updates/s measured on a skew scene; central ones
+//   take one point-step pass a step instead of ~3, so the limit then covers 3× the steps).
+//   Memory: 576 bytes per mode coefficient (the mode arrays, step tables, a snapshot's padded
+//   grid) plus 64 per step (the nodal history; 64 more with a trace); limit 2 GiB per run.
+//   Predicted before the work, from the scene and the resolution, with the run's length T =
+//   contact_duration_lower_bound(scene) (core/contact.hpp; t_max at most), the box growth of
+//   a run that outlives its box included (each costs its full box, then the box and the
+//   modes double). T is a lower bound, so the predictions are too (the contact, e.g. 4.24
+//   for the default scene against T = 2.83): a refusal never turns away a run that fits.
+//   - supports(): the coarsest --tol level alone. Over: "no", with the largest run.t_max (in
+//     μ) that would fit, or that none does.
+//   - --tol: the first two levels (the least that estimates an error), the box resized to the
+//     contact after the first, and the trace rerun if asked for. Over: SolverError at once.
+//   - --resolution N: the run at N and the one at N/2. Over: SolverError at once, naming the
+//     largest N that fits (e.g. the default scene: 24940; --resolution 1e6 or 2147483647 are
+//     refused in < 0.1 s).
+//   - Between levels: the next level's cost is predicted (the prediction at 2M calibrated by
+//     the measured work of the level at M); if it (twice, with a trace rerun) would take the
+//     total over the limit, the driver stops and returns the best table, its estimate
+//     standing (accuracy.method ends with "stopped at the work limit, …" and the reason), or
+//     refuses if fewer than two levels ran.
+//   - During a run: a budget (what is left of the limit) and the history's memory are
+//     checked every step (SolverError if over: a prediction that fell short).
+//   --progress: a line per level ("spectral: level 2, 4096 modes, t = 100 of 100, error
+//   estimate 1.0e-04, work 1.0e+08 (total 1.4e+08 of the limit 1e+09)") and, during a run,
+//   at most one a second ("spectral: level 3, 16384 modes, t = 37.5 of 100").
 //
 // REFERENCES
 //   Seed 000 (eqs. 1–3), seed 001 (balance laws); physics.md ("Numerical notes": Fourier
