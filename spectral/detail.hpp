@@ -430,8 +430,9 @@ inline void report_halving(Outcome& o, const Scene& scene, double err, int modes
 // and the solver asks, before any run: does the coarsest level fit (supports())? do the
 // first two levels (--tol: the least that estimates an error) fit? does --resolution N
 // (the run at N and the one at N/2 for the estimate) fit? T is core's
-// contact_duration_lower_bound(scene): the predictions are lower bounds of the work, so a
-// refusal never turns away a run that would have fitted.
+// contact_duration_lower_bound(scene): the predictions err low, so a refusal does not turn
+// away a run that would have fitted (and one that passes may still stop at the limit between
+// levels, with the reason).
 
 struct Plan {
   double M0 = 0;  // modes of the coarsest --tol level (may exceed int: then refused)
@@ -513,7 +514,8 @@ void check_first_levels(const Scene& scene, const SolverOptions& opt, const Plan
   if (work <= kMaxWork && c1.bytes <= kMaxBytes) return;
   throw SolverError("spectral: --tol " + g3(opt.effective_tol()) + " needs at least two levels " +
                     "(the first at " + g3(c0.modes) + " modes, the second at " + g3(c1.modes) +
-                    " once the box is sized to the contact, ~" + g3(c1.steps) + " steps over a "
+                    (resize ? " once the box is sized to the contact" : "") + ", ~" +
+                    g3(c1.steps) + " steps over a "
                     "run of at least " + g3(p.T / scene.mass_ratio_time()) + " mu = m/(2 rho a)" +
                     (rerun ? ", and the trace rerun" : "") + "): " + fit_text(c1, work) +
                     "; lower run.t_max or use another solver");

@@ -127,7 +127,8 @@
 //   at 4 it stays at ~1e-8. Without the kink correction (kink_correction = false, a test
 //   setting) the scheme is NOT stable at 4: on the infinite and on the bounded string alike
 //   the force is wrong within ~5 steps and the contact "ends" spuriously (measured at h = 0,
-//   30° and central β = 0, 1: t* ≈ 0.04 … 0.1 for M = 256, 512).
+//   30° and central β = 0, 1: t* ≈ 0.04 … 0.1 for M = 256, 512; at h = 0 on the infinite
+//   string no end is looked for any more, the force is as wrong).
 //   The implicit point step is an iteration on l'' that contracts like Δt²; it stops with
 //   SolverError if it does not converge. As |l'| → a the factor a² − l'² → 0: refused at
 //   |v2| ≥ a, SolverError if reached.
