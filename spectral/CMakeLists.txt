@@ -12,4 +12,5 @@ target_link_libraries(spectral_tests PRIVATE stringimpact::spectral stringimpact
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(spectral_tests PROPERTIES LABELS "spectral")
 stringimpact_test_labels(spectral_tests LABELS "spectral" SLOW SpectralCentral.MatchesLaplaceOracle
-  SpectralBounded.SemiInfinite SpectralSnapshots.AgreeWithMoc)
+  SpectralBounded.SemiInfinite SpectralSnapshots.AgreeWithMoc
+  SpectralLimits.NeverEndingContactStopsAtTheWorkLimit)
