@@ -653,6 +653,13 @@ Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, 
       const auto e = table.error();
       out.err = 0;
       for (int q = 0; q < 5; ++q) out.err = std::max(out.err, e[q] / sc[q]);
+    }
+    if (opt.progress)  // every level, the last included
+      std::fprintf(stderr,
+                   "spectral: level %d, %d modes, t = %.4g of %.4g, error estimate %.2e, work "
+                   "%.3g (total %.3g of the limit %.3g)\n",
+                   level, M, t_run, t_max, out.err, double(w_run), double(out.work), kMaxWork);
+    if (table.size() >= 2) {
       if (out.err < tol && table.size() >= min_levels && accept()) break;
       // Three levels in a row that do not halve the best estimate while it is far above the
       // tolerance: more modes buy nothing here (seen for very light points on bounded
@@ -667,11 +674,6 @@ Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, 
                           "at --tol " + std::to_string(tol) + "; moc handles it");
       }
     }
-    if (opt.progress)
-      std::fprintf(stderr,
-                   "spectral: level %d, %d modes, t = %.4g of %.4g, error estimate %.2e, work "
-                   "%.3g (total %.3g of the limit %.3g)\n",
-                   level, M, t_run, t_max, out.err, double(w_run), double(out.work), kMaxWork);
     // The next level must stay inside the work limit (with its trace rerun); otherwise report
     // what we have, or refuse if that is not yet an estimate.
     const RunCost nx = next_cost(M, out.runs.back());

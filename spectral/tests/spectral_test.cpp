@@ -253,7 +253,7 @@ TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
   EXPECT_LE(std::abs(out.contact.deflection - ex.u0), est);
   // A line per level, and the stop.
   EXPECT_TRUE(has(err, "spectral: level 0, 2048 modes, t = 100 of 100, error estimate")) << err;
-  EXPECT_TRUE(has(err, "spectral: level 3, 16384 modes, t = 100 of 100")) << err;
+  EXPECT_TRUE(has(err, "spectral: level 3, 16384 modes, t = 100 of 100")) << err;  // the last
   EXPECT_TRUE(has(err, "spectral: stopped at the work limit")) << err;
 }
 
