@@ -10,6 +10,7 @@ endif()
 
 option(STRINGIMPACT_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(STRINGIMPACT_WERROR "Treat warnings as errors" OFF)
+option(STRINGIMPACT_BENCH "Build the benchmarks (bench/)" ON)  # .ci/run's sanitizer build: OFF
 # The libFuzzer target fuzz/scene_fuzzer (clang only; scripts/fuzz.sh). The fuzz regression
 # test (fuzz_regression_tests) is built either way.
 option(STRINGIMPACT_FUZZ "Build the libFuzzer target for the scene parser (needs clang)" OFF)
@@ -85,5 +86,7 @@ add_subdirectory(validation)
 add_subdirectory(characteristics)
 add_subdirectory(spectral)
 add_subdirectory(app)
-add_subdirectory(bench)
+if(STRINGIMPACT_BENCH)
+  add_subdirectory(bench)
+endif()
 add_subdirectory(fuzz)
