@@ -36,4 +36,3 @@ stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" 
 add_executable(hostile_tests tests/hostile_test.cpp)
 target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
-stringimpact_test_labels(hostile_tests LABELS "hostile" SLOW Hostile.FarImpactPositionKeepsTheSlide)
