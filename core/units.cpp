@@ -15,8 +15,8 @@ Scene to_canonical(const Scene& sc, UnitScales& u) {
   Scene c = sc;
   c.string.density = 1;
   c.string.tension = 1;
-  const double beta = sc.beta();
-  c.string.support_stiffness = beta * beta;
+  // k' = β² = (k/ρ) μ², written so that a canonical scene maps to itself bit for bit.
+  c.string.support_stiffness = sc.string.support_stiffness / sc.string.density * mu * mu;
   // Distances to the ends first, then scaled: x − x0 is exact where x and x0 are close.
   if (sc.string.left_end) c.string.left_end = (*sc.string.left_end - u.origin) / u.length;
   if (sc.string.right_end) c.string.right_end = (*sc.string.right_end - u.origin) / u.length;
