@@ -1016,12 +1016,14 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs)
   m.solver = "moc";
   m.unit = "grid-cell updates";
   m.limit = kMaxCells;
-  m.limit_note = "~20 s here; and at most " + std::to_string(kMaxSteps) + " time steps a run";
+  m.limit_note = "~20 s here";
   m.work = [&scene, mu, n_base, runs](double n, double t_run) {
-    const double dt = step_for(scene, mu, n, n_base > 0 ? n_base : n);
-    if (t_run / dt > static_cast<double>(kMaxSteps)) return std::numeric_limits<double>::infinity();
-    return runs * predicted_cells(scene, dt, t_run);
+    return runs * predicted_cells(scene, step_for(scene, mu, n, n_base > 0 ? n_base : n), t_run);
   };
+  m.steps = [&scene, mu, n_base](double n, double t_run) {
+    return t_run / step_for(scene, mu, n, n_base > 0 ? n_base : n);
+  };
+  m.max_steps = static_cast<double>(kMaxSteps);
   return m;
 }
 

@@ -28,6 +28,12 @@ struct WorkModel {
   double limit = 1e10;                              // in that unit
   std::string limit_note;                           // e.g. "~20 s on 2 cores"
   std::function<double(double n, double t_run)> work;
+  // Optionally, the time steps of the longest run and their limit (moc: 2e6 a run).
+  std::function<double(double n, double t_run)> steps;
+  double max_steps = 0;
+  bool fits(double n, double t_run) const {
+    return work(n, t_run) <= limit && (!steps || steps(n, t_run) <= max_steps);
+  }
 };
 
 // What every run of a solve covers at least: the first contact (core/contact.hpp) and, when
@@ -52,8 +58,8 @@ inline std::string sci(double x) {
 // and are also given in μ = m/(2ρa).
 inline void refuse_over_work(const Scene& scene, const SolverOptions& opt, const WorkModel& model,
                              double n, double t_run) {
+  if (model.fits(n, t_run)) return;
   const double work = model.work(n, t_run);
-  if (work <= model.limit) return;
   using detail::sci;
   const double mu = scene.mass_ratio_time();
   const auto res = [](double x) {
@@ -68,27 +74,28 @@ inline void refuse_over_work(const Scene& scene, const SolverOptions& opt, const
   const double beta = scene.beta();
   if (beta > 0 && beta < 0.1 && t_run < scene.run.t_max)
     msg += ", ~1.84/beta mu on a soft support, beta = " + sci(beta);
-  msg += "), which at resolution " + res(n) + " needs " +
-         (std::isfinite(work) ? "~" + sci(work) + " " + model.unit : "more than the limit") +
-         "; the limit is " + sci(model.limit) + " " + model.unit +
-         (model.limit_note.empty() ? "" : " (" + model.limit_note + ")");
+  msg += "), which at resolution " + res(n) + " needs ~" + sci(work) + " " + model.unit;
+  if (model.steps) msg += " over ~" + sci(model.steps(n, t_run)) + " time steps";
+  msg += "; the limit is " + sci(model.limit) + " " + model.unit;
+  if (model.steps) msg += " and " + sci(model.max_steps) + " time steps a run";
+  if (!model.limit_note.empty()) msg += " (" + model.limit_note + ")";
   if (opt.resolution) {
-    if (!(model.work(1, t_run) <= model.limit)) {
+    if (!model.fits(1, t_run)) {
       msg += "; no --resolution fits: lower run.t_max";
     } else {
       double lo = 1, hi = n;  // the largest resolution that fits
       while (hi - lo > 1) {
         const double mid = std::floor(lo + (hi - lo) / 2);
-        (model.work(mid, t_run) <= model.limit ? lo : hi) = mid;
+        (model.fits(mid, t_run) ? lo : hi) = mid;
       }
       msg += "; the largest --resolution that fits is " + res(lo);
     }
   } else {
     double lo = 0, hi = t_run;  // the longest run that fits at this resolution
-    while (hi > 1e-300 && !(model.work(n, 0.5 * hi) <= model.limit)) hi *= 0.5;
+    while (hi > 1e-300 && !model.fits(n, 0.5 * hi)) hi *= 0.5;
     for (int k = 0; k < 60; ++k) {
       const double mid = 0.5 * (lo + hi);
-      (model.work(n, mid) <= model.limit ? lo : hi) = mid;
+      (model.fits(n, mid) ? lo : hi) = mid;
     }
     msg += "; even the coarsest level is over, whatever --tol: lower run.t_max to at most ~" +
            sci(lo / mu) + " mu (the state there is reported, the contact not ended)";
