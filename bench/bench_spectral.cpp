@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 
 #include "app/registry.hpp"
 #include "core/scene.hpp"
@@ -76,12 +77,18 @@ int main(int argc, char** argv) {
       st.modes = M;
       st.horizon = 2.0;
       st.kink_correction = q == 0;
-      const auto r = si::spectral::spectral_run(h0, st);
-      const auto ex = si::validation::h0_state(h0, r.end.t);
-      e[2 * q] = std::abs(r.end.u0 - ex.u0);
-      e[2 * q + 1] = std::abs(r.end.w - ex.w);
+      // Without the correction the scheme is unstable (spectral.hpp): a failure is a result.
+      try {
+        const auto r = si::spectral::spectral_run(h0, st);
+        const auto ex = si::validation::h0_state(h0, r.end.t);
+        e[2 * q] = std::abs(r.end.u0 - ex.u0);
+        e[2 * q + 1] = std::abs(r.end.w - ex.w);
+      } catch (const si::SolverError&) {
+        e[2 * q] = e[2 * q + 1] = std::numeric_limits<double>::quiet_NaN();
+      }
     }
     std::printf("%8d %12.2e %12.2e %12.2e %12.2e\n", M, e[0], e[1], e[2], e[3]);
   }
+  std::printf("(nan: the run failed, the point reaching the wave speed)\n");
   return 0;
 }
