@@ -48,6 +48,10 @@
 //   solver chooses Δt ≤ min(μ, 1/h, t*)/n. As l' → a the left cells shrink like (1 − l'/a);
 //   the solver refuses scenes with |v2| ≥ a and stops with an error if the iteration
 //   fails to converge (never NaN).
+//   Limits, refused before any work (core/budget.hpp): β ≤ 1e6 and fixed ends no closer
+//   than 1e-6 aμ (supports()); at most 1e10 grid-cell updates a solve and 2e6 steps a run,
+//   predicted from a lower bound of the contact's duration and, near the limit, a probe at a
+//   quarter of the first level's resolution (--resolution N: the run at N/2 goes first).
 //
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle

@@ -15,6 +15,10 @@
 //     reflection interval); τ3 is the first zero of the force between its jumps. After the
 //     first separation the point and the string are followed through every later contact
 //     (3b., bounded_central_history).
+// ACCURACY AND LIMITS (the `analytic` solver's supports())
+//   Exact to ~1e-12 (quadrature and root tolerances). Reduction 2 is checked for β in
+//   [1e-14, 1e6] (τ*β → 1.8411837813 as β → 0; against `integral` up to 1e6): outside it
+//   the scene is refused. Reduction 3 for seed 001's β = m/(2ρL) ≥ 1e-20.
 #pragma once
 
 #include <cstddef>

@@ -45,8 +45,10 @@
 //   The trapezoidal Volterra step is A-stable for this equation; accuracy needs hΔt ≲ 1
 //   and Δt ≲ μ, so Δt ≤ min(μ, 1/h, π/√(hμ)·μ)/n as for moc. As l' → a the factor
 //   a² − l'² → 0: the solver refuses |v2| ≥ a and stops with SolverError if |l'| reaches a.
-//   Work is guarded: more than `max_kernel_evals` Bessel evaluations (or FFT work of
-//   that size) is a SolverError with the reason, never a hang.
+//   Work is guarded: more than `max_work` Bessel evaluations (or FFT work of that size) a
+//   level is a SolverError with the reason, never a hang; the first run's work is predicted
+//   (direct N²/2, fast N log₂² N/2, N the steps over a lower bound of the contact) and
+//   refused before it starts. β ≤ 1e6 (supports()).
 //
 // SUPPORTED SCENES
 //   Infinite string, any h ≥ 0, any angle with |v2| < a. Bounded strings are refused
