@@ -1010,7 +1010,7 @@ double predicted_cells(const Scene& scene, double dt, double t_run) {
 }
 
 // The work of a solve's runs at n steps per μ covering [0, t_run]: `runs` runs of that
-// size (a run and its check at half the resolution: 1.25), infinite past the step limit.
+// size (a run and its check at half the resolution: 1.25), and the steps of one run.
 WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs) {
   WorkModel m;
   m.solver = "moc";
