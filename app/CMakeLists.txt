@@ -50,3 +50,7 @@ target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PRO
 add_test(NAME cli_reproducers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reproducers_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
+# The README's solver table comes from the solvers' traits (`solvers --markdown`).
+add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
+  $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")

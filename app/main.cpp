@@ -3,7 +3,7 @@
 //   stringimpact run [SCENE.toml] [--solver NAME] [--set section.key=value]...
 //                    [--tol TOL | --resolution N] [--json] [--output DIR [--force]] [--progress]
 //                    [--strict]
-//   stringimpact solvers [SCENE.toml] [--set ...]
+//   stringimpact solvers [SCENE.toml] [--set ...] [--json | --markdown]
 //   stringimpact critical [SCENE.toml] --vary KEY --from A --to B [--solver NAME] [--set ...]
 //                    [--tol TOL] [--xtol XTOL] [--samples N] [--min-jump J] [--json] [--progress]
 //                    [--strict]
@@ -205,12 +205,21 @@ int run(const RunArgs& a) {
   return rc;
 }
 
-int list_solvers(const std::string& scene_path, const std::vector<std::string>& sets) {
+int list_solvers(const std::string& scene_path, const std::vector<std::string>& sets, bool json,
+                 bool markdown) {
+  if (markdown) {
+    std::cout << si::solvers_markdown() << std::flush;
+    return exit_ok;
+  }
   si::Scene scene;
   try {
     scene = load_scene(scene_path, sets);
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
+  }
+  if (json) {
+    std::cout << si::solvers_json(scene).dump(2) << "\n" << std::flush;
+    return exit_ok;
   }
   const std::string which = scene_path.empty() ? "the default scene" : scene_path;
   bool first = true;
@@ -525,6 +534,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> ls_sets;
   CLI::App* ls_cmd = app.add_subcommand("solvers", "list the solvers and whether they support a scene");
   ls_cmd->add_option("scene", ls_scene, "scene file (TOML); default: the built-in scene");
+  bool ls_json = false, ls_markdown = false;
+  ls_cmd->add_flag("--json", ls_json, "print the solvers as one JSON list (traits, and support for the scene)");
+  ls_cmd->add_flag("--markdown", ls_markdown, "print the README's solver table")
+      ->excludes(ls_cmd->get_option("--json"));
   ls_cmd->add_option("--set", ls_sets, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);
 
@@ -577,7 +590,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return run(ra);
-    if (*ls_cmd) return list_solvers(ls_scene, ls_sets);
+    if (*ls_cmd) return list_solvers(ls_scene, ls_sets, ls_json, ls_markdown);
     if (*crit_cmd) return critical(ca);
     if (*sweep_cmd) return sweep(wa);
   } catch (const std::exception& e) {

@@ -956,6 +956,22 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
   return grid_run(scene, dt, plan);
 }
 
+SolverTraits MocSolver::traits() {
+  SolverTraits t;
+  t.name = std::string(name);
+  t.summary =
+      "method of characteristics on a grid fitted to the point, Richardson-extrapolated "
+      "(infinite, semi-infinite or fixed-fixed string, any h, any angle, repeated contacts)";
+  t.description =
+      "method of characteristics on a grid fitted to the point (`characteristics/moc.hpp`); "
+      "infinite, semi-infinite and fixed–fixed strings, repeated contacts";
+  t.order = 2;
+  t.error_exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
+  t.resolution_unit = "time steps per μ = m/(2ρa)";
+  t.order_note = "2, Richardson-extrapolated";
+  return t;
+}
+
 Support MocSolver::supports(const Scene& scene) const {
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");

@@ -148,6 +148,7 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
 
 struct MocSolver {
   static constexpr std::string_view name = "moc";
+  static SolverTraits traits();
   Support supports(const Scene& scene) const;
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };

@@ -2,6 +2,7 @@
 //
 // A solver is any type S with
 //   static constexpr std::string_view name;
+//   static SolverTraits traits();                 // order, resolution unit, … as data
 //   Support supports(const Scene&) const;        // yes, or "no, because …"
 //   Outcome solve(const Scene&, const SolverOptions&) const;
 // One driver (app/registry) runs any of them; the conformance tests in
@@ -12,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/scene.hpp"
@@ -122,9 +124,26 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What a solver declares about itself, as data: the registry, `stringimpact solvers
+// [--json|--markdown]`, the README's solver table and the conformance suite read it.
+struct SolverTraits {
+  std::string name;
+  std::string summary;                  // one line, for listings and messages
+  std::string description;              // what it discretises and where (the README's table)
+  // The declared order of one run in 1/n (n the resolution); none for an exact solver.
+  std::optional<double> order;
+  std::vector<double> error_exponents;  // the error expansion Richardson uses (empty: none)
+  std::string resolution_unit;          // the unit of --resolution ("" when it has none)
+  std::string order_note;               // order and accuracy in words (the README's table)
+  // Conformance cases (validation/conformance.hpp) it cannot do, with the reason; the suite
+  // reports them as skipped.
+  std::vector<std::pair<std::string, std::string>> skips;
+};
+
 template <class S>
 concept Solver = requires(const S s, const Scene& scene, const SolverOptions& opt) {
   { S::name } -> std::convertible_to<std::string_view>;
+  { S::traits() } -> std::same_as<SolverTraits>;
   { s.supports(scene) } -> std::same_as<Support>;
   { s.solve(scene, opt) } -> std::same_as<Outcome>;
 };

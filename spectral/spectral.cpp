@@ -629,6 +629,27 @@ void scale_outcome(Outcome& o, const Scene& scene, double s) {
 
 }  // namespace
 
+SolverTraits SpectralSolver::traits() {
+  SolverTraits t;
+  t.name = std::string(name);
+  t.summary =
+      "FFTW Fourier modes (sine modes, DST, with fixed ends) with exact Klein-Gordon "
+      "dispersion and kink subtraction";
+  t.description =
+      "Fourier modes (FFTW r2c) advanced with the exact Klein–Gordon dispersion, the kink under "
+      "the point subtracted in closed form (`spectral/spectral.hpp`); with fixed ends sine modes "
+      "(FFTW's DST, `spectral/bounded.hpp`), reflected fronts landed on and subtracted too; "
+      "first contact only";
+  t.order = 3;
+  t.error_exponents = {2, 3, 4, 5, 6};
+  t.resolution_unit = "modes M";
+  t.order_note =
+      "≈ 3 in M with the kink subtraction (unstable without it), Richardson in 1/M; seconds "
+      "per scene at 1e-6; β ≤ 1e4; 1e9 mode updates a solve and 2 GiB a run, predicted before "
+      "working (stops at the best level within them, or refuses)";
+  return t;
+}
+
 Support SpectralSolver::supports(const Scene& scene) const {
   const double a = scene.string.wave_speed();
   if (!(std::abs(scene.impactor.tangential_speed) < a))

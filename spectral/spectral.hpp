@@ -304,6 +304,7 @@ double kink_function(int p, double x, double L);
 
 struct SpectralSolver {
   static constexpr std::string_view name = "spectral";
+  static SolverTraits traits();
   Support supports(const Scene& scene) const;
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };

@@ -1085,6 +1085,22 @@ std::string bounded_refusal(const Scene& scene) {
 
 }  // namespace
 
+SolverTraits AnalyticSolver::traits() {
+  SolverTraits t;
+  t.name = std::string(name);
+  t.summary =
+      "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
+      "central impact on a fixed-fixed string without support (every contact)";
+  t.description =
+      "exact reductions (`validation/analytic.hpp`): h = 0 at any angle (closed form + "
+      "Boost.Odeint for l), central impact on the Klein–Gordon string (Laplace inversion on a "
+      "contour folded onto the branch cuts, plus the trapped-mode residues), central impact in "
+      "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
+      "method of steps, every contact)";
+  t.order_note = "exact (≈1e-12)";
+  return t;
+}
+
 Support AnalyticSolver::supports(const Scene& scene) const {
   if (!scene.string.infinite()) {
     std::string why = bounded_refusal(scene);

@@ -209,6 +209,7 @@ std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, dou
 // the first contact is simulated (contacts empty). Outcome::contact is always the first.
 struct AnalyticSolver {
   static constexpr std::string_view name = "analytic";
+  static SolverTraits traits();
   Support supports(const Scene& scene) const;
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };

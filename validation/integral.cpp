@@ -585,6 +585,21 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t)
   return b;
 }
 
+SolverTraits IntegralSolver::traits() {
+  SolverTraits t;
+  t.name = std::string(name);
+  t.summary = "the convolution integral (seed 000 eqs. 4/8) as a second-kind Volterra system";
+  t.description =
+      "the convolution integral, seed 000 eqs. (4)/(8), as a second-kind Volterra system "
+      "(`validation/integral.hpp`); central impact switches to an FFT convolution "
+      "(O(N log² N)), h = 0 to the ODE";
+  t.order = 2;
+  t.error_exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
+  t.resolution_unit = "time steps per μ";
+  t.order_note = "2 (trapezoid), Richardson in even powers";
+  return t;
+}
+
 Support IntegralSolver::supports(const Scene& scene) const {
   if (!scene.string.infinite())
     return Support::no("integral: bounded strings (left_end/right_end) are not supported: image "

@@ -120,6 +120,7 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& run, double 
 
 struct IntegralSolver {
   static constexpr std::string_view name = "integral";
+  static SolverTraits traits();
   IntegralPath path = IntegralPath::Auto;       // force a path (tests, bench)
   long long max_work = 1'000'000'000;           // per level; see STABILITY
   Support supports(const Scene& scene) const;
