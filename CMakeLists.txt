@@ -83,6 +83,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(validation)
+add_subdirectory(convolution)
 add_subdirectory(characteristics)
 add_subdirectory(spectral)
 add_subdirectory(app)

@@ -2,7 +2,8 @@ add_library(stringimpact_registry registry.cpp)
 add_library(stringimpact::registry ALIAS stringimpact_registry)
 target_include_directories(stringimpact_registry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
-  stringimpact::characteristics stringimpact::spectral stringimpact::validation)
+  stringimpact::characteristics stringimpact::spectral stringimpact::validation
+  stringimpact::convolution)
 
 add_executable(stringimpact main.cpp)
 target_link_libraries(stringimpact PRIVATE stringimpact::registry CLI11::CLI11)

@@ -7,7 +7,7 @@
 #include "characteristics/moc.hpp"
 #include "spectral/spectral.hpp"
 #include "validation/analytic.hpp"
-#include "validation/integral.hpp"
+#include "convolution/integral.hpp"
 
 namespace stringimpact {
 
@@ -17,7 +17,7 @@ std::deque<SolverEntry>& entries() {
   static std::deque<SolverEntry> list = {
       make_entry<characteristics::MocSolver>(),
       make_entry<spectral::SpectralSolver>(),
-      make_entry<validation::IntegralSolver>(),
+      make_entry<convolution::IntegralSolver>(),
       make_entry<validation::AnalyticSolver>(),
   };
   return list;

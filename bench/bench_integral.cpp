@@ -27,10 +27,11 @@
 #include "app/registry.hpp"
 #include "core/scene.hpp"
 #include "validation/analytic.hpp"
-#include "validation/integral.hpp"
+#include "convolution/integral.hpp"
 
 namespace si = stringimpact;
 namespace sv = stringimpact::validation;
+namespace sconv = stringimpact::convolution;
 
 namespace {
 
@@ -116,15 +117,15 @@ int main(int argc, char** argv) {
               oracle.tau_star, oracle.w_dot * oracle.w_dot);
   std::printf("   %-18s %11s %13s %13s %13s %8s %12s\n", "path", "wall [s]", "|dtau|/tau", "|dK|",
               "estimate", "N/mu", "work");
-  for (sv::IntegralPath p : {sv::IntegralPath::FastConvolution, sv::IntegralPath::DirectQuadrature}) {
-    if (quick && p == sv::IntegralPath::DirectQuadrature) continue;
-    sv::IntegralSolver s;
+  for (sconv::IntegralPath p : {sconv::IntegralPath::FastConvolution, sconv::IntegralPath::DirectQuadrature}) {
+    if (quick && p == sconv::IntegralPath::DirectQuadrature) continue;
+    sconv::IntegralSolver s;
     s.path = p;
     s.max_work = 20'000'000'000LL;
     si::SolverOptions o;
     o.tol = 1e-6;
     si::Outcome out;
-    const int reps = p == sv::IntegralPath::FastConvolution ? repeats : 1;
+    const int reps = p == sconv::IntegralPath::FastConvolution ? repeats : 1;
     const double wall = time_median(reps, [&] { out = s.solve(central(beta), o); });
     std::printf("   %-18s %11.4f %13.2e %13.2e %13.2e %8lld %12lld\n", out.cost.path.c_str(), wall,
                 std::abs(out.contact.duration - oracle.tau_star) / oracle.tau_star,
@@ -136,12 +137,12 @@ int main(int argc, char** argv) {
     std::printf("   single runs (no extrapolation, no diagnostics), steps per mu -> wall [s]:\n");
     for (int n : {8, 16, 32, 64}) {
       const double wf = time_median(repeats, [&] {
-        sink = sv::integral_run(central(beta), 1.0 / n, sv::IntegralPath::FastConvolution).end.t;
+        sink = sconv::integral_run(central(beta), 1.0 / n, sconv::IntegralPath::FastConvolution).end.t;
       });
       double wd = -1;
       if (!quick)
         wd = time_median(1, [&] {
-          sink = sv::integral_run(central(beta), 1.0 / n, sv::IntegralPath::DirectQuadrature,
+          sink = sconv::integral_run(central(beta), 1.0 / n, sconv::IntegralPath::DirectQuadrature,
                                   20'000'000'000LL).end.t;
         });
       std::printf("     N/mu = %3d (%6d steps): fast %.4f   direct %.4f\n", n,

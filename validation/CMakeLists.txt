@@ -1,19 +1,13 @@
 add_library(stringimpact_validation
   analytic.cpp
-  integral.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
 target_include_directories(stringimpact_validation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::boost stringimpact::fftw3)
+target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::boost)
 
 add_executable(validation_tests tests/analytic_test.cpp)
 target_link_libraries(validation_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(validation_tests)
-
-# The convolution-integral solver (issue 4): exact references, order, fast path, field.
-add_executable(integral_tests tests/integral_test.cpp)
-target_link_libraries(integral_tests PRIVATE stringimpact::validation GTest::gtest_main)
-gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")
 
 # Every registered solver against every other on a β × angle grid (app/registry, so new
 # solvers join automatically).

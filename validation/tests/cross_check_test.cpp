@@ -17,7 +17,7 @@
 #include "app/registry.hpp"
 #include "characteristics/moc.hpp"
 #include "core/contact.hpp"
-#include "validation/integral.hpp"
+#include "convolution/integral.hpp"
 
 namespace si = stringimpact;
 
@@ -124,12 +124,12 @@ TEST(CrossCheck, IntegralFieldMatchesCharacteristicSnapshots) {
   s.output.snapshot_times = {1.5, 3.0, 6.0};  // t* ≈ 4.24: the last is after separation
   s.output.snapshot_points = 41;
   const auto grid = si::characteristics::moc_run(s, 1.0 / 256, false, true);
-  const auto hist = si::validation::integral_run(s, 1.0 / 256);
+  const auto hist = si::convolution::integral_run(s, 1.0 / 256);
   ASSERT_EQ(grid.snapshots.size(), 3u);
   for (const auto& snap : grid.snapshots) {
     double worst = 0, scale = 0;
     for (std::size_t q = 0; q < snap.x.size(); ++q) {
-      const double u = si::validation::reconstruct_field(s, hist, snap.x[q], snap.t).u;
+      const double u = si::convolution::reconstruct_field(s, hist, snap.x[q], snap.t).u;
       worst = std::max(worst, std::abs(u - snap.u[q]));
       scale = std::max(scale, std::abs(u));
     }

@@ -1,4 +1,4 @@
-// validation/integral.hpp — the convolution-integral solver: seed 000, eqs. (4) and (8).
+// convolution/integral.hpp — the convolution-integral solver: seed 000, eqs. (4) and (8).
 //
 // EQUATIONS
 //   The string's deflection is the retarded convolution of the point's force history,
@@ -84,7 +84,7 @@
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
-namespace stringimpact::validation {
+namespace stringimpact::convolution {
 
 enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode };
 std::string_view path_name(IntegralPath p);  // "fast-convolution", …
@@ -127,4 +127,4 @@ struct IntegralSolver {
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };
 
-}  // namespace stringimpact::validation
+}  // namespace stringimpact::convolution

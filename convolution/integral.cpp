@@ -1,5 +1,5 @@
-// validation/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
-#include "validation/integral.hpp"
+// convolution/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
+#include "convolution/integral.hpp"
 
 #include "core/budget.hpp"
 
@@ -24,7 +24,7 @@
 #include "core/richardson.hpp"
 #include "validation/analytic.hpp"
 
-namespace stringimpact::validation {
+namespace stringimpact::convolution {
 namespace {
 
 constexpr int kInterp = 8;  // points of the history interpolation (degree 7)
@@ -412,7 +412,7 @@ IntegralRun run_h0(const Scene& scene, double dt) {
   if (nodes > 20'000'000) throw SolverError("integral: h0 history too long; raise the step");
   std::vector<double> ts(nodes), L, W;
   for (long long j = 0; j < nodes; ++j) ts[j] = j * dt;
-  h0_integrate(scene, ts, L, W);
+  validation::h0_integrate(scene, ts, L, W);
   for (long long j = 0; j < nodes; ++j) {
     const double e = std::exp(-ts[j] / p.mu);
     push_node(r, p.v1 / p.mu * e, -p.v1 * e, p.mu * p.v1 * std::expm1(-ts[j] / p.mu),
@@ -420,7 +420,7 @@ IntegralRun run_h0(const Scene& scene, double dt) {
   }
   r.kernel_evals = 0;
   r.ended = false;  // perfectly inelastic: the contact never ends
-  r.end = h0_state(scene, p.t_max);
+  r.end = validation::h0_state(scene, p.t_max);
   return r;
 }
 
@@ -591,7 +591,7 @@ SolverTraits IntegralSolver::traits() {
   t.summary = "the convolution integral (seed 000 eqs. 4/8) as a second-kind Volterra system";
   t.description =
       "the convolution integral, seed 000 eqs. (4)/(8), as a second-kind Volterra system "
-      "(`validation/integral.hpp`); central impact switches to an FFT convolution "
+      "(`convolution/integral.hpp`); central impact switches to an FFT convolution "
       "(O(N log² N)), h = 0 to the ODE";
   t.order = 2;
   t.error_exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
@@ -756,4 +756,4 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   return o;
 }
 
-}  // namespace stringimpact::validation
+}  // namespace stringimpact::convolution

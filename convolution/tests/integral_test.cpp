@@ -1,4 +1,4 @@
-// validation/tests/integral_test.cpp — the convolution-integral solver against the exact
+// convolution/tests/integral_test.cpp — the convolution-integral solver against the exact
 // references (h = 0 closed form, central Laplace oracle), its measured order, the fast
 // path against the direct quadrature, the reconstructed field, and its guards.
 #include <gtest/gtest.h>
@@ -9,9 +9,10 @@
 #include <vector>
 
 #include "validation/analytic.hpp"
-#include "validation/integral.hpp"
+#include "convolution/integral.hpp"
 
 namespace si = stringimpact;
+using namespace stringimpact::convolution;
 using namespace stringimpact::validation;
 
 namespace {

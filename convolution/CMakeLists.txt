@@ -1,0 +1,14 @@
+# The convolution-integral solver (seed 000 eqs. 4/8 as a second-kind Volterra system).
+add_library(stringimpact_convolution
+  integral.cpp
+)
+add_library(stringimpact::convolution ALIAS stringimpact_convolution)
+target_include_directories(stringimpact_convolution PUBLIC ${PROJECT_SOURCE_DIR})
+# validation: the h = 0 reduction (h0_integrate) is shared with the `analytic` solver.
+target_link_libraries(stringimpact_convolution PUBLIC stringimpact::core stringimpact::validation
+  Boost::boost stringimpact::fftw3)
+
+# Exact references, order, fast path, field.
+add_executable(integral_tests tests/integral_test.cpp)
+target_link_libraries(integral_tests PRIVATE stringimpact::convolution GTest::gtest_main)
+gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")
