@@ -25,3 +25,8 @@ gtest_discover_tests(core_tests)
 add_executable(report_tests tests/report_test.cpp)
 target_link_libraries(report_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(report_tests PROPERTIES LABELS "report")
+
+# The driver on a toy discretisation with a known error expansion.
+add_executable(driver_tests tests/driver_test.cpp)
+target_link_libraries(driver_tests PRIVATE stringimpact::core GTest::gtest_main)
+gtest_discover_tests(driver_tests PROPERTIES LABELS "driver")

@@ -1,0 +1,166 @@
+// core/tests/driver_test.cpp — the driver (core/driver.hpp) on a toy discretisation whose
+// error expansion is known exactly: the end state is the exact one plus c₂/n² + c₃/n³. The
+// driver must extrapolate it to the tolerance with an estimate that bounds the true error,
+// estimate the raw --resolution error by halving, record through the observer only on the
+// rerun, refuse over the work limit before any run, and say when the tolerance is out of
+// reach.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/driver.hpp"
+#include "core/scene.hpp"
+
+namespace si = stringimpact;
+
+namespace {
+
+// The "exact" end state of the default scene for this toy: any fixed numbers will do.
+si::PointState exact_end() {
+  si::PointState e;
+  e.t = 4.0;
+  e.v = 0.3;
+  e.w = 0.5;
+  e.l = 2.0;
+  e.u0 = -0.4;
+  return e;
+}
+
+struct Toy {
+  static constexpr std::string_view name = "toy";
+  double c2 = 0.7, c3 = -0.4;
+  int start = 8;
+  mutable int runs = 0, observed_runs = 0;
+  static si::SolverTraits traits() {
+    si::SolverTraits t;
+    t.name = "toy";
+    t.summary = "a run whose error is c2/n^2 + c3/n^3";
+    t.order = 2;
+    t.error_exponents = {2, 3, 4};
+    t.resolution_unit = "steps per mu";
+    return t;
+  }
+  si::Support supports(const si::Scene&) const { return si::Support::yes(); }
+  int start_resolution(const si::Scene&) const { return start; }
+  si::WorkModel work_model(const si::Scene&) const {
+    si::WorkModel m;
+    m.solver = "toy";
+    m.unit = "steps";
+    m.limit = 1e6;
+    m.work = [](double n, double t_run) { return n * t_run; };
+    return m;
+  }
+  si::RunResult run(const si::Scene&, int n, si::RunObserver& obs) const {
+    ++runs;
+    si::RunResult r;
+    const double e = c2 / (double(n) * n) + c3 / (double(n) * n * n);
+    r.end = exact_end();
+    r.end.t += e;
+    r.end.v += e;
+    r.end.w -= e;
+    r.ended = true;
+    r.work = 4L * n;
+    r.steps = 4.0 * n;
+    if (obs.active()) {
+      ++observed_runs;
+      for (int k = 0; k <= 4 * n; ++k) {
+        si::PointState s = r.end;
+        s.t = r.end.t * k / (4.0 * n);
+        obs.point(s.t, s, 1.0, 0.0);
+      }
+    }
+    return r;
+  }
+};
+
+si::SolverOptions tol(double t) {
+  si::SolverOptions o;
+  o.tol = t;
+  return o;
+}
+
+}  // namespace
+
+static_assert(si::Discretisation<Toy>);
+static_assert(si::Solver<si::Driven<Toy>>);
+
+TEST(Driver, ExtrapolatesToTheToleranceAndTheEstimateBoundsTheError) {
+  const si::Scene sc = si::default_scene();
+  for (double t : {1e-4, 1e-7, 1e-10}) {
+    const Toy toy;
+    const si::Outcome o = si::drive(toy, sc, tol(t));
+    const double err = std::abs(o.contact.duration - exact_end().t) / exact_end().t;
+    EXPECT_LE(o.accuracy.error_estimate, t) << t;
+    EXPECT_LE(err, o.accuracy.error_estimate) << t;  // the one honesty rule
+    EXPECT_GE(o.cost.levels, 2);
+    EXPECT_EQ(toy.observed_runs, 0) << "no trace asked: nothing observed";
+  }
+}
+
+TEST(Driver, ResolutionIsEstimatedByHalving) {
+  const si::Scene sc = si::default_scene();
+  const Toy toy{0.7, 0.0};  // pure second order: halving is exact
+  si::SolverOptions o;
+  o.resolution = 64;
+  const si::Outcome out = si::drive(toy, sc, o);
+  // The estimate is relative, the largest over the summary (u0' in units of V0 = 1 here):
+  // c2/n² exactly, recovered from n and n/2.
+  const double err = std::abs(out.contact.normal_velocity - exact_end().v);
+  EXPECT_NEAR(out.accuracy.error_estimate, err, 1e-3 * err);
+  EXPECT_EQ(out.cost.resolution, 64);
+  EXPECT_EQ(toy.runs, 2);
+}
+
+TEST(Driver, TraceComesFromOneRerunAtTheChosenResolution) {
+  const si::Scene sc = si::default_scene();
+  const Toy toy;
+  si::SolverOptions o = tol(1e-8);
+  o.record_trace = true;
+  const si::Outcome out = si::drive(toy, sc, o);
+  EXPECT_EQ(toy.observed_runs, 1);
+  ASSERT_FALSE(out.trace.empty());
+  // Cut at the run's own end and closed with it.
+  EXPECT_EQ(out.trace.contact_force.back(), 0.0);
+  EXPECT_LE(out.trace.t.back(), exact_end().t + 1.0);
+  EXPECT_NEAR(out.trace.point_energy.back(), 0.5 * 2 * (0.3 * 0.3 + 0.5 * 0.5), 1e-3);
+}
+
+TEST(Driver, RefusesOverTheWorkLimitBeforeAnyRun) {
+  si::Scene sc = si::default_scene();
+  const Toy toy;
+  si::SolverOptions o;
+  o.resolution = 10000000;  // n · t_run > 1e6
+  try {
+    (void)si::drive(toy, sc, o);
+    FAIL() << "not refused";
+  } catch (const si::SolverError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
+    EXPECT_NE(m.find("the largest --resolution that fits is"), std::string::npos) << m;
+  }
+  EXPECT_EQ(toy.runs, 0);
+}
+
+TEST(Driver, AnUnreachableToleranceIsReportedNotHidden) {
+  const si::Scene sc = si::default_scene();
+  Toy toy;
+  toy.c3 = 0;
+  toy.c2 = 0.7;
+  // Noise at 1e-9 alternating from level to level, which no extrapolation removes: the
+  // estimate stalls above 1e-12 and still bounds the error. (A bias equal on every level
+  // would be invisible to any extrapolation: that is what the conformance suite's exact
+  // references are for.)
+  struct Noisy : Toy {
+    si::RunResult run(const si::Scene& s, int n, si::RunObserver& obs) const {
+      si::RunResult r = Toy::run(s, n, obs);
+      r.end.t += (__builtin_ctz(static_cast<unsigned>(n / 8)) % 2 ? 1 : -1) * 4e-9;  // ± by level
+      return r;
+    }
+  };
+  static_assert(si::Discretisation<Noisy>);
+  const si::Outcome o = si::drive(Noisy{}, sc, tol(1e-12));
+  EXPECT_GT(o.accuracy.error_estimate, 1e-12);
+  const double err = std::abs(o.contact.duration - exact_end().t) / exact_end().t;
+  EXPECT_LE(err, o.accuracy.error_estimate);
+}
