@@ -1122,145 +1122,186 @@ Support AnalyticSolver::supports(const Scene& scene) const {
       "use moc");
 }
 
+namespace {
+
+// What the three reductions share: the solver's name, exact drifts, the trace's length.
+struct Reduction {
+  const Scene& scene;
+  const SolverOptions& opt;
+  Groups g;
+  double t_max, E0;
+  static constexpr int trace_points = 200;
+  Outcome out;
+  Reduction(const Scene& sc, const SolverOptions& o)
+      : scene(sc), opt(o), g(groups(sc)), t_max(sc.run.t_max), E0(initial_energy_of(g)) {
+    out.solver = std::string(AnalyticSolver::name);
+    out.cost.resolution = 0;
+    out.cost.levels = 1;
+    // Every reduction is exact; energy and wave momentum are conserved by construction, so
+    // the drifts are reported as 0 (nothing is discretised).
+    out.diagnostics.energy_drift = 0;
+    out.diagnostics.wave_momentum_drift = 0;
+  }
+};
+
+// 3. Central impact at the middle of a fixed–fixed string, no support: the method of
+// steps on the delay equation (physics.md, "Exact results" 3), every contact.
+Outcome solve_bounded_central(const Scene& scene, const SolverOptions& opt) {
+  Reduction r(scene, opt);
+  const Groups& g = r.g;
+  const double t_max = r.t_max, E0 = r.E0;
+  constexpr int trace_points = Reduction::trace_points;
+  Outcome& out = r.out;
+  // Central impact at the middle of a fixed–fixed string, no support: the method of
+  // steps on the delay equation (physics.md, "Exact results" 3).
+  out.cost.path = "bounded-method-of-steps";
+  out.accuracy.method = "exact";
+  const double L = 0.5 * (*scene.string.right_end - *scene.string.left_end);
+  const double tscale = L / g.a;              // t = τ L/c
+  const double beta = g.m / (2 * g.rho * L);  // 1/α
+  const double V = g.v1;
+  const BoundedCentralEnd e = bounded_central_end(beta);
+  const double t3 = tscale * e.tau3;
+  const bool ended = t3 <= t_max;
+  const double t_end = ended ? t3 : t_max;
+  auto state = [&](double t, const BoundedCentralValue& c) {
+    PointState s;
+    s.t = t;
+    s.u0 = tscale * V * c.w;
+    s.v = V * c.w_dot;
+    s.l = scene.impactor.position;
+    s.w = 0;
+    return s;
+  };
+  BoundedCentralValue cv = bounded_central(beta, t_end / tscale);
+  if (ended) {
+    cv.w_dot = e.K;
+    cv.force = 0;
+  }
+  // Polynomial values by Horner on [0, 2] (well conditioned for the low degrees reached
+  // before τ3) and a root bisected to adjacent doubles: ~1e-13 on K.
+  out.accuracy.error_estimate = 1e-12;
+  out.contact = summarize(scene, state(t_end, cv), ended);
+  out.cost.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
+  // Every contact in [0, t_max] (3b.): contacts[0] is the contact above, bit for bit.
+  const BoundedHistory hist = bounded_central_history(beta, t_max / tscale);
+  for (const BoundedContactEvent& c : hist.contacts) {
+    ContactRecord r;
+    r.start = tscale * c.start;
+    r.end = c.ended ? tscale * c.end : t_max;
+    r.ended = c.ended;
+    r.normal_velocity = V * c.v_end;
+    r.tangential_velocity = 0;
+    r.restitution = c.v_end * c.v_end;
+    // As for the first contact: exact pieces, roots to full precision (long double agrees
+    // to ~1e-14 in τ over β in (0, 28]).
+    r.error_estimate = out.accuracy.error_estimate;
+    out.contacts.push_back(r);
+  }
+  out.contacts.front().end = t_end;  // the same number as contact.duration
+  out.contacts_complete = true;      // t_max reached, or no further contact possible
+  out.cost.work += static_cast<long long>(hist.pieces());
+  if (opt.record_trace) {
+    const double fscale = 2 * g.rho * g.a * V;  // m u0'' = 2ρcV · force
+    for (int i = 0; i <= trace_points; ++i) {
+      const double t = t_end * i / trace_points;
+      const BoundedCentralValue c = i == trace_points ? cv : bounded_central(beta, t / tscale);
+      const PointState s = state(t, c);
+      const double ep = point_energy_of(g, s);
+      out.trace.push(s.t, s.u0, s.v, s.l, s.w, fscale * c.force, E0 - ep, ep);
+    }
+    out.cost.work += trace_points;
+  }
+  return out;
+}
+
+// 1. h = 0, any angle: the contact never ends; the exact state at t_max.
+Outcome solve_h0(const Scene& scene, const SolverOptions& opt) {
+  Reduction r(scene, opt);
+  const Groups& g = r.g;
+  const double t_max = r.t_max, E0 = r.E0;
+  constexpr int trace_points = Reduction::trace_points;
+  Outcome& out = r.out;
+  // h = 0: the contact never ends; report the exact state at t_max.
+  out.cost.path = "h0-closed-form";
+  out.accuracy.method = "exact";
+  // u0, u0' closed form; l' by Newton to rounding; l by Odeint at tolerance 1e-14,
+  // which the tests check against the closed-form l' to 1e-12.
+  out.accuracy.error_estimate = 1e-12;
+  std::vector<double> ts;
+  if (opt.record_trace) {
+    for (int i = 0; i <= trace_points; ++i) ts.push_back(t_max * i / trace_points);
+  } else {
+    ts.push_back(t_max);
+  }
+  std::vector<double> l, w;
+  h0_integrate(scene, ts, l, w);
+  if (opt.record_trace) {
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const PointState s = h0_point(g, ts[i], l[i], w[i]);
+      const double f = g.m * (g.v1 / g.mu) * std::exp(-ts[i] / g.mu);
+      const double ep = point_energy_of(g, s);
+      out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+    }
+  }
+  out.contact = summarize(scene, h0_point(g, t_max, l.back(), w.back()), false);
+  out.cost.work = static_cast<long long>(ts.size());
+  return out;
+}
+
+// 2. Central impact on the infinite Klein–Gordon string: the contour inversion.
+Outcome solve_central(const Scene& scene, const SolverOptions& opt) {
+  Reduction r(scene, opt);
+  const Groups& g = r.g;
+  const double t_max = r.t_max, E0 = r.E0;
+  constexpr int trace_points = Reduction::trace_points;
+  Outcome& out = r.out;
+  // Central impact on the Klein–Gordon string.
+  out.cost.path = "central-laplace-contour";
+  out.accuracy.method = "laplace-contour";
+  const CentralEnd e = central_impact_end(g.beta);
+  const double t_star = g.mu * e.tau_star;
+  const bool ended = t_star <= t_max;
+  const double t_end = ended ? t_star : t_max;
+  const double tau_end = t_end / g.mu;
+  const CentralValue cv = ended ? CentralValue{central_impact(g.beta, tau_end).w, e.w_dot, 0.0}
+                                : central_impact(g.beta, tau_end);
+  auto state = [&](double t, const CentralValue& c) {
+    PointState s;
+    s.t = t;
+    s.u0 = g.mu * g.v1 * c.w;
+    s.v = g.v1 * c.w_dot;
+    s.l = scene.impactor.position;
+    s.w = 0;
+    return s;
+  };
+  // Quadrature tolerance 1e-13 relative to the L1 norm of the cut integrand plus the
+  // root tolerance 1e-14 on τ*: ~1e-12 on K is an honest bound.
+  out.accuracy.error_estimate = 1e-12;
+  out.contact = summarize(scene, state(t_end, cv), ended);
+  out.cost.work = 1;
+  if (opt.record_trace) {
+    for (int i = 0; i <= trace_points; ++i) {
+      const double t = t_end * i / trace_points;
+      const CentralValue c = i == trace_points ? cv : central_impact(g.beta, t / g.mu);
+      const PointState s = state(t, c);
+      const double f = g.m * (g.v1 / g.mu) * c.force;
+      const double ep = point_energy_of(g, s);
+      out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+    }
+    out.cost.work += trace_points;
+  }
+  return out;
+}
+
+}  // namespace
+
 Outcome AnalyticSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   const auto start = std::chrono::steady_clock::now();
   if (Support s = supports(scene); !s) throw SolverError(s.reason);
-  const Groups g = groups(scene);
-  const double t_max = scene.run.t_max;
-  Outcome out;
-  out.solver = std::string(name);
-  out.cost.resolution = 0;
-  out.cost.levels = 1;
-  // Both reductions are exact; energy and wave momentum are conserved by construction,
-  // so the drifts are reported as 0 (nothing is discretised).
-  out.diagnostics.energy_drift = 0;
-  out.diagnostics.wave_momentum_drift = 0;
-  const double E0 = initial_energy_of(g);
-  constexpr int trace_points = 200;
-
-  if (!scene.string.infinite()) {
-    // Central impact at the middle of a fixed–fixed string, no support: the method of
-    // steps on the delay equation (physics.md, "Exact results" 3).
-    out.cost.path = "bounded-method-of-steps";
-    out.accuracy.method = "exact";
-    const double L = 0.5 * (*scene.string.right_end - *scene.string.left_end);
-    const double tscale = L / g.a;              // t = τ L/c
-    const double beta = g.m / (2 * g.rho * L);  // 1/α
-    const double V = g.v1;
-    const BoundedCentralEnd e = bounded_central_end(beta);
-    const double t3 = tscale * e.tau3;
-    const bool ended = t3 <= t_max;
-    const double t_end = ended ? t3 : t_max;
-    auto state = [&](double t, const BoundedCentralValue& c) {
-      PointState s;
-      s.t = t;
-      s.u0 = tscale * V * c.w;
-      s.v = V * c.w_dot;
-      s.l = scene.impactor.position;
-      s.w = 0;
-      return s;
-    };
-    BoundedCentralValue cv = bounded_central(beta, t_end / tscale);
-    if (ended) {
-      cv.w_dot = e.K;
-      cv.force = 0;
-    }
-    // Polynomial values by Horner on [0, 2] (well conditioned for the low degrees reached
-    // before τ3) and a root bisected to adjacent doubles: ~1e-13 on K.
-    out.accuracy.error_estimate = 1e-12;
-    out.contact = summarize(scene, state(t_end, cv), ended);
-    out.cost.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
-    // Every contact in [0, t_max] (3b.): contacts[0] is the contact above, bit for bit.
-    const BoundedHistory hist = bounded_central_history(beta, t_max / tscale);
-    for (const BoundedContactEvent& c : hist.contacts) {
-      ContactRecord r;
-      r.start = tscale * c.start;
-      r.end = c.ended ? tscale * c.end : t_max;
-      r.ended = c.ended;
-      r.normal_velocity = V * c.v_end;
-      r.tangential_velocity = 0;
-      r.restitution = c.v_end * c.v_end;
-      // As for the first contact: exact pieces, roots to full precision (long double agrees
-      // to ~1e-14 in τ over β in (0, 28]).
-      r.error_estimate = out.accuracy.error_estimate;
-      out.contacts.push_back(r);
-    }
-    out.contacts.front().end = t_end;  // the same number as contact.duration
-    out.contacts_complete = true;      // t_max reached, or no further contact possible
-    out.cost.work += static_cast<long long>(hist.pieces());
-    if (opt.record_trace) {
-      const double fscale = 2 * g.rho * g.a * V;  // m u0'' = 2ρcV · force
-      for (int i = 0; i <= trace_points; ++i) {
-        const double t = t_end * i / trace_points;
-        const BoundedCentralValue c = i == trace_points ? cv : bounded_central(beta, t / tscale);
-        const PointState s = state(t, c);
-        const double ep = point_energy_of(g, s);
-        out.trace.push(s.t, s.u0, s.v, s.l, s.w, fscale * c.force, E0 - ep, ep);
-      }
-      out.cost.work += trace_points;
-    }
-  } else if (scene.string.support_stiffness == 0) {
-    // h = 0: the contact never ends; report the exact state at t_max.
-    out.cost.path = "h0-closed-form";
-    out.accuracy.method = "exact";
-    // u0, u0' closed form; l' by Newton to rounding; l by Odeint at tolerance 1e-14,
-    // which the tests check against the closed-form l' to 1e-12.
-    out.accuracy.error_estimate = 1e-12;
-    std::vector<double> ts;
-    if (opt.record_trace) {
-      for (int i = 0; i <= trace_points; ++i) ts.push_back(t_max * i / trace_points);
-    } else {
-      ts.push_back(t_max);
-    }
-    std::vector<double> l, w;
-    h0_integrate(scene, ts, l, w);
-    if (opt.record_trace) {
-      for (std::size_t i = 0; i < ts.size(); ++i) {
-        const PointState s = h0_point(g, ts[i], l[i], w[i]);
-        const double f = g.m * (g.v1 / g.mu) * std::exp(-ts[i] / g.mu);
-        const double ep = point_energy_of(g, s);
-        out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
-      }
-    }
-    out.contact = summarize(scene, h0_point(g, t_max, l.back(), w.back()), false);
-    out.cost.work = static_cast<long long>(ts.size());
-  } else {
-    // Central impact on the Klein–Gordon string.
-    out.cost.path = "central-laplace-contour";
-    out.accuracy.method = "laplace-contour";
-    const CentralEnd e = central_impact_end(g.beta);
-    const double t_star = g.mu * e.tau_star;
-    const bool ended = t_star <= t_max;
-    const double t_end = ended ? t_star : t_max;
-    const double tau_end = t_end / g.mu;
-    const CentralValue cv = ended ? CentralValue{central_impact(g.beta, tau_end).w, e.w_dot, 0.0}
-                                  : central_impact(g.beta, tau_end);
-    auto state = [&](double t, const CentralValue& c) {
-      PointState s;
-      s.t = t;
-      s.u0 = g.mu * g.v1 * c.w;
-      s.v = g.v1 * c.w_dot;
-      s.l = scene.impactor.position;
-      s.w = 0;
-      return s;
-    };
-    // Quadrature tolerance 1e-13 relative to the L1 norm of the cut integrand plus the
-    // root tolerance 1e-14 on τ*: ~1e-12 on K is an honest bound.
-    out.accuracy.error_estimate = 1e-12;
-    out.contact = summarize(scene, state(t_end, cv), ended);
-    out.cost.work = 1;
-    if (opt.record_trace) {
-      for (int i = 0; i <= trace_points; ++i) {
-        const double t = t_end * i / trace_points;
-        const CentralValue c = i == trace_points ? cv : central_impact(g.beta, t / g.mu);
-        const PointState s = state(t, c);
-        const double f = g.m * (g.v1 / g.mu) * c.force;
-        const double ep = point_energy_of(g, s);
-        out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
-      }
-      out.cost.work += trace_points;
-    }
-  }
+  Outcome out = !scene.string.infinite()           ? solve_bounded_central(scene, opt)
+                : scene.string.support_stiffness == 0 ? solve_h0(scene, opt)
+                                                      : solve_central(scene, opt);
   out.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
