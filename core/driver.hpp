@@ -25,6 +25,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <concepts>
@@ -111,6 +112,66 @@ concept Discretisation =
       { d.run(scene, n, obs) } -> std::same_as<RunResult>;
     };
 
+// --tol without extrapolation, for a discretisation whose levels converge unevenly
+// (traits().extrapolate = false): n doubles from start_resolution until the estimate of the
+// finest level, 2 max(|d_k|, |d_{k−1}|)/(2^p − 1) with d_k the relative difference of the
+// summaries at n_k and n_{k−1} (more where the differences shrink slower than 2^−p), is at
+// most --tol, or the next level would pass the work
+// limit (then the finest so far stands, its estimate said). Never the level with the
+// smallest estimate: among uneven estimates the smallest understates.
+struct PlainLevels {
+  double error = std::numeric_limits<double>::infinity();
+  int n = 0, levels = 0;
+  long long work = 0;
+};
+template <class D>
+PlainLevels plain_levels(const D& d, const Scene& scene, const SolverOptions& opt,
+                         const WorkModel& model, double t_lb, double p, RunResult& fin) {
+  const double mu = scene.mass_ratio_time(), V0 = scene.impactor.speed();
+  const double tol = opt.effective_tol(), factor = 2 / (std::pow(2.0, p) - 1);
+  RunObserver quiet;
+  PlainLevels out;
+  int n = d.start_resolution(scene);
+  RunResult prev;
+  double d_prev = std::numeric_limits<double>::infinity();
+  for (int level = 0; level < 24; ++level) {
+    fin = d.run(scene, n, quiet);
+    out.work += fin.work;
+    out.n = n;
+    out.levels = level + 1;
+    if (level > 0) {
+      double dk = 1;  // runs that disagree on the ending (or the event structure) say nothing
+      if (fin.ended == prev.ended && fin.event_class == prev.event_class) {
+        const auto a = summary_vector(prev.end), b = summary_vector(fin.end);
+        std::array<double, 5> diff{};
+        for (int q = 0; q < 5; ++q) diff[q] = b[q] - a[q];
+        dk = relative_error(diff, fin.end, mu, V0);
+      }
+      // Slower than the declared order (the differences shrink by r > 2^−p), the tail
+      // beyond the finest level is d r/(1 − r): r measured from the last two, clipped to
+      // [2^−p, 0.9].
+      const double r = level > 1 && d_prev > 0
+                           ? std::clamp(dk / d_prev, std::pow(2.0, -p), 0.9)
+                           : std::pow(2.0, -p);
+      const double tail = r / (1 - r) * (std::pow(2.0, p) - 1);
+      out.error = factor * std::max(1.0, tail) * std::max(dk, level > 1 ? d_prev : dk);
+      d_prev = dk;
+    }
+    if (opt.progress)
+      std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e\n",
+                   std::string(D::name).c_str(), level, n, out.error);
+    if (level >= 2 && out.error <= tol) break;
+    // The next level's work: this one's, measured, times the model's growth (the model alone
+    // knows only a lower bound of the run's length).
+    const double growth = model.work(2.0 * n, t_lb) / std::max(1.0, model.work(n, t_lb));
+    if (n > std::numeric_limits<int>::max() / 2 || static_cast<double>(fin.work) * growth > model.limit)
+      break;
+    prev = fin;
+    n *= 2;
+  }
+  return out;
+}
+
 template <Discretisation D>
 Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
@@ -154,6 +215,19 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
     o.accuracy.method = "step-halving (order " + detail::sci(p) + ", not extrapolated)";
     n_used = N;
     o.cost.levels = 1;
+  } else if (!traits.extrapolate) {
+    refuse_over_work(scene, opt, model, d.start_resolution(scene), t_lb);
+    const PlainLevels pl = plain_levels(d, scene, opt, model, t_lb, p, fin);
+    work = pl.work;
+    o.contact = summarize(scene, fin.end, fin.ended);
+    o.accuracy.error_estimate = std::max(pl.error, floor_per_step * fin.steps);
+    o.accuracy.method = "level differences (order " + detail::sci(p) + ", not extrapolated)";
+    n_used = pl.n;
+    o.cost.levels = pl.levels;
+    if (rec.active()) {
+      fin = d.run(scene, pl.n, rec);
+      work += fin.work;
+    }
   } else {
     LevelSettings set;
     set.solver = o.solver.c_str();

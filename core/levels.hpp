@@ -143,13 +143,19 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   return out;
 }
 
-// The raw knob: the error of a run at n estimated from one at n/2, for order p.
+// The raw knob: the error of a run at n estimated from one at n/2, for order p. The
+// asymptotic estimate |f − c|/(2^p − 1) is exact only in the limit: before it, the next
+// term of the expansion makes it understate by a little (measured by the conformance
+// suite's order case: moc on central impact, error 1.003 × the asymptotic estimate at
+// --resolution 32, 64, 128), so the estimate is twice it: still below the unextrapolated
+// difference |f − c| for p ≥ 2.
+inline constexpr double step_halving_safety = 2;
 inline double step_halving_error(const LevelRun& coarse, const LevelRun& fine, double mu,
                                  double V0, double p = 2) {
   if (coarse.ended != fine.ended) return 1;
   std::array<double, 5> d{};
   const auto a = summary_vector(coarse.end), b = summary_vector(fine.end);
-  for (int q = 0; q < 5; ++q) d[q] = (b[q] - a[q]) / (std::pow(2.0, p) - 1);
+  for (int q = 0; q < 5; ++q) d[q] = step_halving_safety * (b[q] - a[q]) / (std::pow(2.0, p) - 1);
   return relative_error(d, fine.end, mu, V0);
 }
 

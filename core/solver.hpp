@@ -133,11 +133,22 @@ struct SolverTraits {
   // The declared order of one run in 1/n (n the resolution); none for an exact solver.
   std::optional<double> order;
   std::vector<double> error_exponents;  // the error expansion Richardson uses (empty: none)
+  // false: the levels converge unevenly (measured), so --tol does not extrapolate; the answer
+  // is the finest level and its estimate twice the larger of its last two differences
+  // (core/driver.hpp, plain_levels).
+  bool extrapolate = true;
   std::string resolution_unit;          // the unit of --resolution ("" when it has none)
   std::string order_note;               // order and accuracy in words (the README's table)
   // Conformance cases (validation/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;
+  // Rows of a case it is known to fail, said rather than hidden: the suite reports them as
+  // "known-failure" with the reason (and does not fail on them). `scene` is a part of the
+  // row's scene description (validation/conformance.cpp, describe()).
+  struct KnownFailure {
+    std::string case_name, scene, reason;
+  };
+  std::vector<KnownFailure> known_failures;
 };
 
 template <class S>

@@ -105,9 +105,10 @@ TEST(Driver, ResolutionIsEstimatedByHalving) {
   o.resolution = 64;
   const si::Outcome out = si::drive(toy, sc, o);
   // The estimate is relative, the largest over the summary (u0' in units of V0 = 1 here):
-  // c2/n² exactly, recovered from n and n/2.
+  // c2/n² exactly, recovered from n and n/2, times the safety factor of the step-halving
+  // estimate (core/levels.hpp).
   const double err = std::abs(out.contact.normal_velocity - exact_end().v);
-  EXPECT_NEAR(out.accuracy.error_estimate, err, 1e-3 * err);
+  EXPECT_NEAR(out.accuracy.error_estimate, si::step_halving_safety * err, 1e-3 * err);
   EXPECT_EQ(out.cost.resolution, 64);
   EXPECT_EQ(toy.runs, 2);
 }
