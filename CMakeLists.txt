@@ -43,12 +43,16 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_library(FFTW3_STATIC_LIBRARY NAMES libfftw3.a HINTS ${FFTW3_LIBRARY_DIRS})
 add_library(stringimpact_fftw3 INTERFACE)
 add_library(stringimpact::fftw3 ALIAS stringimpact_fftw3)
+# Installed (cmake/install.cmake), it is what the consumer's pkg-config finds, looked up
+# again by the package config: no path of this machine is baked into the package.
 if(FFTW3_STATIC_LIBRARY)
-  target_include_directories(stringimpact_fftw3 INTERFACE ${FFTW3_INCLUDE_DIRS})
-  target_link_libraries(stringimpact_fftw3 INTERFACE ${FFTW3_STATIC_LIBRARY} m)
+  target_include_directories(stringimpact_fftw3 INTERFACE $<BUILD_INTERFACE:${FFTW3_INCLUDE_DIRS}>)
+  target_link_libraries(stringimpact_fftw3 INTERFACE $<BUILD_INTERFACE:${FFTW3_STATIC_LIBRARY}>
+    $<BUILD_INTERFACE:m>)
 else()
-  target_link_libraries(stringimpact_fftw3 INTERFACE PkgConfig::FFTW3)
+  target_link_libraries(stringimpact_fftw3 INTERFACE $<BUILD_INTERFACE:PkgConfig::FFTW3>)
 endif()
+target_link_libraries(stringimpact_fftw3 INTERFACE $<INSTALL_INTERFACE:PkgConfig::stringimpact_fftw3>)
 
 enable_testing()
 include(GoogleTest)
@@ -91,3 +95,8 @@ if(STRINGIMPACT_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(fuzz)
+
+# `cmake --install BUILD --prefix P`: headers, libraries, the CLI and the CMake package
+# (find_package(stringimpact CONFIG)); the ctest test `package` builds
+# examples/out-of-tree-solver against it. Last, so that it sees every library target.
+include(cmake/install.cmake)

@@ -1,6 +1,7 @@
 add_library(stringimpact_registry registry.cpp)
 add_library(stringimpact::registry ALIAS stringimpact_registry)
-target_include_directories(stringimpact_registry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_registry PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
   stringimpact::convolution)
@@ -36,7 +37,8 @@ set_tests_properties(cli_kill PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # tests can call them with any solver.
 add_library(stringimpact_critical critical.cpp sweep.cpp)
 add_library(stringimpact::critical ALIAS stringimpact_critical)
-target_include_directories(stringimpact_critical PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_critical PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_critical PUBLIC stringimpact::core)
 target_link_libraries(stringimpact PRIVATE stringimpact::critical)
 

@@ -2,7 +2,8 @@ add_library(stringimpact_characteristics
   moc.cpp
 )
 add_library(stringimpact::characteristics ALIAS stringimpact_characteristics)
-target_include_directories(stringimpact_characteristics PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_characteristics PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_characteristics PUBLIC stringimpact::core)
 
 add_executable(characteristics_tests tests/moc_test.cpp)

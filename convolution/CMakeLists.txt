@@ -3,7 +3,8 @@ add_library(stringimpact_convolution
   integral.cpp
 )
 add_library(stringimpact::convolution ALIAS stringimpact_convolution)
-target_include_directories(stringimpact_convolution PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_convolution PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 # validation: the h = 0 reduction (h0_integrate) is shared with the `analytic` solver.
 target_link_libraries(stringimpact_convolution PUBLIC stringimpact::core stringimpact::validation
   Boost::boost stringimpact::fftw3)

@@ -5,7 +5,8 @@ add_library(stringimpact_core
   units.cpp
 )
 add_library(stringimpact::core ALIAS stringimpact_core)
-target_include_directories(stringimpact_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen)
 # toml++ in its header-only mode (Debian's CMake target forces the shared library): the

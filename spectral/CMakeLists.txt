@@ -4,7 +4,8 @@ add_library(stringimpact_spectral
   fourier.cpp
 )
 add_library(stringimpact::spectral ALIAS stringimpact_spectral)
-target_include_directories(stringimpact_spectral PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_spectral PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_spectral PUBLIC stringimpact::core stringimpact::fftw3)
 
 add_executable(spectral_tests tests/spectral_test.cpp tests/bounded_test.cpp)

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# cmake/package_test.sh BUILD_DIR EXAMPLE_DIR [cmake arguments for the example...]
+#
+# The ctest test `package` (label "package"): installs BUILD_DIR into a temporary prefix,
+# configures and builds the example project EXAMPLE_DIR against it with find_package
+# (CMAKE_PREFIX_PATH = the prefix, nothing else of this tree), and runs the example's ctest.
+# Any step failing fails the test. The prefix is removed afterwards (kept when
+# STRINGIMPACT_KEEP_PACKAGE_TEST=1, for a look at the install tree).
+set -euo pipefail
+
+build=$1
+example=$2
+shift 2
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/stringimpact-package.XXXXXX")
+if [[ ${STRINGIMPACT_KEEP_PACKAGE_TEST:-0} == 1 ]]; then
+  echo "package_test: keeping $tmp"
+else
+  trap 'rm -rf "$tmp"' EXIT
+fi
+prefix=$tmp/prefix
+
+step() { echo "package_test: $*"; }
+
+step "cmake --install $build --prefix $prefix"
+cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" || {
+  cat "$tmp/install.log"
+  exit 1
+}
+echo "  $(grep -c '^-- Installing' "$tmp/install.log") files installed"
+
+# No path of the source or build tree may leak into the installed package.
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_abs=$(cd "$build" && pwd)
+if grep -rlF -e "$src/" -e "$build_abs" "$prefix/lib/cmake" >/dev/null; then
+  echo "package_test: the installed CMake files name the source or build tree:" >&2
+  grep -rnF -e "$src/" -e "$build_abs" "$prefix/lib/cmake" >&2
+  exit 1
+fi
+
+step "cmake -S $example -B $tmp/example-build -DCMAKE_PREFIX_PATH=$prefix $*"
+cmake -S "$example" -B "$tmp/example-build" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DSTRINGIMPACT_EXAMPLE_WERROR=ON "$@"
+step "cmake --build $tmp/example-build"
+cmake --build "$tmp/example-build" -j2
+step "ctest --test-dir $tmp/example-build"
+ctest --test-dir "$tmp/example-build" --output-on-failure -V
