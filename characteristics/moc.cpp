@@ -31,6 +31,7 @@ constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 
 // The stiffest support resolved: the step must resolve 1/h = μ/β, the contact lasts
 // ~π/√β μ, so a run costs ~(π√β)² cells per level (β = 1e6: 9 s at --tol 1e-6, estimate 3e-4).
 constexpr double kMaxBeta = 1e6;
+constexpr double kMaxBoundedSlide = 0.9;  // |v2|/a on a string with an end (supports)
 // The nearest end resolved, in aμ (8 steps on the way there: 8e6 steps per μ at most).
 constexpr double kMinEndDistance = 1e-6;
 constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
@@ -969,12 +970,29 @@ SolverTraits MocSolver::traits() {
   t.error_exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
   t.resolution_unit = "time steps per μ = m/(2ρa)";
   t.order_note = "2, Richardson-extrapolated";
+  // Measured (conformance cross-check, and by hand: spectral at --tol 1e-8 gives l' =
+  // -0.1142745661 with estimate 2.8e-8; moc at --tol 1e-6 and 1e-10 alike -0.1142740630 with
+  // estimate 1.48e-7, stalled): on a sliding point between unequal ends the levels stop
+  // improving and the estimate understates 3.4×. Issue 11 (the extremes) is to fix it.
+  t.known_failures = {
+      {"cross-check", "beta=1 phi0=30 ends -1/1.5 x0=0.2",
+       "sliding point between unequal ends: the levels stall at an estimate of 1.5e-7 and the "
+       "answer is 5e-7 off spectral's at --tol 1e-8 (issue 11)"}};
   return t;
 }
 
 Support MocSolver::supports(const Scene& scene) const {
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
+  if (!scene.string.infinite() &&
+      std::abs(scene.impactor.tangential_speed) > kMaxBoundedSlide * scene.string.wave_speed())
+    return Support::no("moc: on a string with a fixed end, |tangential_speed|/wave_speed = " +
+                       detail::sci(std::abs(scene.impactor.tangential_speed) /
+                                   scene.string.wave_speed()) +
+                       " is above " + detail::sci(kMaxBoundedSlide) +
+                       ": the point slides onto the end or the point step overshoots the wave "
+                       "speed there (measured on the conformance grid at phi0 = 75 deg; not yet "
+                       "handled)");
   {
     // The step resolves the distance to the nearer end (8 steps on the way there).
     const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed(),

@@ -2,7 +2,8 @@ add_library(stringimpact_validation
   analytic.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
-target_include_directories(stringimpact_validation PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(stringimpact_validation PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::boost)
 
 add_executable(validation_tests tests/analytic_test.cpp)
@@ -30,3 +31,16 @@ stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" 
 add_executable(hostile_tests tests/hostile_test.cpp)
 target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
+
+# The conformance cases (issue 10), as a library so that the `validate` verb (issue 12) runs the
+# same cases; conformance_tests runs every registered solver × every case (label "conformance").
+add_library(stringimpact_conformance conformance.cpp)
+add_library(stringimpact::conformance ALIAS stringimpact_conformance)
+target_include_directories(stringimpact_conformance PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
+target_link_libraries(stringimpact_conformance PUBLIC stringimpact::registry)
+
+add_executable(conformance_tests tests/conformance_test.cpp)
+target_link_libraries(conformance_tests PRIVATE stringimpact::conformance GTest::gtest_main)
+gtest_discover_tests(conformance_tests PROPERTIES LABELS "conformance" TIMEOUT 900)
+stringimpact_test_labels(conformance_tests LABELS "conformance")

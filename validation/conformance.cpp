@@ -1,0 +1,652 @@
+// validation/conformance.cpp — the conformance cases (see the header for the cases and the rule).
+#include "validation/conformance.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "core/contact.hpp"
+#include "core/levels.hpp"
+#include "core/scene.hpp"
+#include "validation/analytic.hpp"
+
+namespace stringimpact::conformance {
+
+namespace {
+
+constexpr const char* kH0 = "h0-exact";
+constexpr const char* kCentral = "central-infinite";
+constexpr const char* kBounded = "central-bounded";
+constexpr const char* kBalance = "balance";
+constexpr const char* kOrder = "order";
+constexpr const char* kSupports = "supports-honest";
+constexpr const char* kCross = "cross-check";
+
+// The components of the summary vector (core/levels.hpp) and their scales' names.
+constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
+
+std::string fmt(const char* f, double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+std::string g(double x) { return fmt("%.6g", x); }
+std::string e2(double x) { return fmt("%.2e", x); }
+
+bool contains(const std::string& s, const char* part) { return s.find(part) != std::string::npos; }
+
+std::string describe(const Scene& s) {
+  std::string d = "beta=" + g(s.beta()) + " phi0=" + g(s.impactor.angle_deg());
+  if (s.string.infinite()) return d + " infinite";
+  d += " ends";
+  d += s.string.left_end ? " " + g(*s.string.left_end) : " -inf";
+  d += s.string.right_end ? "/" + g(*s.string.right_end) : "/inf";
+  if (s.impactor.position != 0) d += " x0=" + g(s.impactor.position);
+  return d + " m=" + g(s.impactor.mass);
+}
+
+// ---- solving, with failures as data ------------------------------------------------------
+
+struct Solve {
+  bool ok = false;       // solved, every reported number finite
+  bool refused = false;  // a SolverError saying "refused": a prediction of the work
+  std::string error;     // why not ok
+  Outcome out;
+};
+
+bool finite_outcome(const Outcome& o, std::string& what) {
+  const ContactSummary& c = o.contact;
+  const std::array<std::pair<const char*, double>, 10> xs = {{
+      {"duration", c.duration},
+      {"normal_velocity", c.normal_velocity},
+      {"tangential_velocity", c.tangential_velocity},
+      {"slide", c.slide},
+      {"deflection", c.deflection},
+      {"restitution", c.restitution},
+      {"reflection_angle_deg", c.reflection_angle_deg},
+      {"energy_drift", o.diagnostics.energy_drift},
+      {"wave_momentum_drift", o.diagnostics.wave_momentum_drift},
+      // +inf is an honest "not estimated"; NaN or a negative estimate is not.
+      {"error_estimate", std::isnan(o.accuracy.error_estimate) || o.accuracy.error_estimate < 0
+                             ? std::numeric_limits<double>::quiet_NaN()
+                             : 0.0},
+  }};
+  for (const auto& [name, x] : xs)
+    if (!std::isfinite(x)) {
+      what = std::string("non-finite ") + name + " (" + g(x) + ")";
+      return false;
+    }
+  return true;
+}
+
+// Solvers are deterministic: a process that runs several cases or solvers (the `validate`
+// verb; cross-checks compare every pair) solves each (solver, scene, options) once.
+using CacheKey = std::tuple<std::string, std::vector<double>, double, int, bool>;
+CacheKey cache_key(const std::string& solver, const Scene& s, const SolverOptions& o) {
+  const StringParams& st = s.string;
+  const ImpactorParams& im = s.impactor;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> v = {st.density, st.tension, st.support_stiffness,
+                           st.left_end.value_or(nan), st.right_end.value_or(nan), im.mass,
+                           im.normal_speed, im.tangential_speed, im.position, s.run.t_max};
+  // NaN never equals itself in a std::map's ordering; mark a missing end by a flag instead.
+  for (double& x : v)
+    if (std::isnan(x)) x = -std::numeric_limits<double>::infinity();
+  return {solver, v, o.effective_tol(), o.resolution.value_or(0), o.first_contact_only};
+}
+
+Solve solve(const SolverEntry& e, const Scene& s, const SolverOptions& o) {
+  static std::mutex mutex;
+  static std::map<CacheKey, Solve> cache;
+  const bool cacheable = !o.record_trace && s.output.snapshot_times.empty();
+  const CacheKey key = cache_key(e.name, s, o);
+  if (cacheable) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  Solve r;
+  try {
+    r.out = e.solve(s, o);
+    r.ok = finite_outcome(r.out, r.error);
+  } catch (const SolverError& x) {
+    r.error = x.what();
+    r.refused = contains(r.error, "refused");
+  } catch (const std::exception& x) {
+    r.error = std::string("unexpected exception (not a SolverError): ") + x.what();
+  }
+  if (cacheable) {
+    std::lock_guard<std::mutex> lock(mutex);
+    cache.emplace(key, r);
+  }
+  return r;
+}
+
+Support supports(const SolverEntry& e, const Scene& s) {
+  try {
+    return e.supports(s);
+  } catch (const std::exception& x) {
+    return Support::no(std::string("supports() threw: ") + x.what());
+  }
+}
+
+SolverOptions options(double tol) {
+  SolverOptions o;
+  o.tol = tol;
+  return o;
+}
+double case_tol(bool quick) { return quick ? 1e-4 : SolverOptions::default_tol; }
+
+// ---- rows -------------------------------------------------------------------------------
+
+struct Rows {
+  std::string case_name, solver;
+  std::vector<CaseResult> rows;
+
+  CaseResult& add(std::string quantity, std::string verdict, std::string detail) {
+    CaseResult r;
+    r.case_name = case_name;
+    r.solver = solver;
+    r.quantity = std::move(quantity);
+    r.verdict = std::move(verdict);
+    r.detail = std::move(detail);
+    rows.push_back(std::move(r));
+    return rows.back();
+  }
+  void skip(std::string quantity, std::string why) { add(std::move(quantity), "skip", std::move(why)); }
+  void fail(std::string quantity, std::string why) { add(std::move(quantity), "fail", std::move(why)); }
+  // The one rule: error ≤ estimate (+ the references' own accuracy).
+  void check(std::string quantity, double value, double reference, double error,
+             double estimate, std::string detail, double slack = reference_accuracy) {
+    const bool ok = error <= estimate + slack;  // false for a NaN on either side
+    CaseResult& r = add(std::move(quantity), ok ? "pass" : "fail", std::move(detail));
+    r.value = value;
+    r.reference = reference;
+    r.error = error;
+    r.estimate = estimate;
+    if (!ok) r.detail += "; error " + e2(error) + " > estimate " + e2(estimate);
+  }
+  // A solve that did not produce numbers: a refusal for the work is a skip (a prediction,
+  // not a lie), anything else a failure.
+  void not_solved(const std::string& quantity, const Scene& s, const Solve& r) {
+    if (r.refused)
+      skip(quantity, describe(s) + ": refused for its work: " + r.error);
+    else
+      fail(quantity, describe(s) + ": supported but not solved: " + r.error);
+  }
+};
+
+PointState end_state(const ContactSummary& c) {
+  PointState e;
+  e.t = c.duration;
+  e.v = c.normal_velocity;
+  e.w = c.tangential_velocity;
+  e.l = c.slide;
+  e.u0 = c.deflection;
+  return e;
+}
+
+// The bound on |ΔK| that an estimate e on u0' and l' (relative to V0) implies.
+double restitution_bound(const ContactSummary& c, double V0, double e) {
+  return (2 * (std::abs(c.normal_velocity) + std::abs(c.tangential_velocity)) / V0 + 2 * e) * e;
+}
+
+std::string estimate_note(const Outcome& o, double tol) {
+  std::string n = "estimate " + e2(o.accuracy.error_estimate) + " (" + o.accuracy.method + ")";
+  if (o.accuracy.error_estimate > tol) n += ", above --tol " + e2(tol);
+  return n;
+}
+
+// Every quantity of the summary vector against an exact end state, one row each.
+void check_state(Rows& rows, const Scene& s, const Outcome& o, const PointState& ref,
+                 const std::vector<int>& which, const std::string& where, double tol) {
+  const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
+  const auto sc = summary_scales(ref, mu, V0);
+  const auto got = summary_vector(end_state(o.contact)), want = summary_vector(ref);
+  static constexpr std::array<const char*, 5> scale_name = {"t*", "V0", "V0", "V0 t*", "V0 mu"};
+  for (int q : which)
+    rows.check(kComponent[q], got[q], want[q], std::abs(got[q] - want[q]) / sc[q],
+               o.accuracy.error_estimate,
+               where + ": relative to " + scale_name[q] + ", " + estimate_note(o, tol));
+}
+
+// ---- the cases --------------------------------------------------------------------------
+
+Scene h0_scene(double angle) { return canonical_scene(0, angle, 3.0, 0.8); }
+
+// The exact state at t_max of an h = 0 scene: u0, u0' closed form, l' from the implicit
+// closed form (Newton), l by Odeint at 1e-14 (validation::h0_state).
+PointState h0_reference(const Scene& s) {
+  const double t = s.run.t_max;
+  PointState ref = validation::h0_state(s, t);
+  ref.w = validation::h0_tangential_velocity(s, t);
+  ref.l -= s.impactor.position;  // the slide
+  ref.t = t;
+  return ref;
+}
+
+// Central impact on the infinite string, β: scene and exact end (t*, u0', u0 at t*).
+Scene central_scene(double beta) {
+  const double tau = validation::central_impact_end(beta).tau_star;
+  return canonical_scene(beta, 0, std::ceil(2 * tau + 2));
+}
+PointState central_reference(const Scene& s) {
+  const double beta = s.beta(), mu = s.mass_ratio_time(), v1 = s.impactor.normal_speed;
+  const validation::CentralEnd e = validation::central_impact_end(beta);
+  PointState ref;
+  ref.t = mu * e.tau_star;
+  ref.v = v1 * e.w_dot;
+  ref.u0 = mu * v1 * validation::central_impact(beta, e.tau_star).w;
+  return ref;
+}
+
+void case_h0(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = case_tol(quick);
+  const std::vector<double> angles = quick ? std::vector<double>{30} : std::vector<double>{0, 30, 60};
+  for (double angle : angles) {
+    const Scene s = h0_scene(angle);
+    const std::string where = describe(s) + " V0=0.8a t=" + g(s.run.t_max);
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("state", where + ": not supported: " + sup.reason);
+      continue;
+    }
+    const Solve r = solve(e, s, options(tol));
+    if (!r.ok) {
+      rows.not_solved("state", s, r);
+      continue;
+    }
+    if (r.out.contact.ended) {
+      rows.fail("ended", where + ": the contact ended at t = " + g(r.out.contact.duration) +
+                             "; at h = 0 it never ends");
+      continue;
+    }
+    // t is t_max by definition here: u0', l', l, u0.
+    check_state(rows, s, r.out, h0_reference(s), {1, 2, 3, 4}, where, tol);
+  }
+}
+
+void case_central(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = case_tol(quick);
+  const std::vector<double> betas = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
+  for (double beta : betas) {
+    const Scene s = central_scene(beta);
+    const std::string where = describe(s);
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("end", where + ": not supported: " + sup.reason);
+      continue;
+    }
+    const Solve r = solve(e, s, options(tol));
+    if (!r.ok) {
+      rows.not_solved("end", s, r);
+      continue;
+    }
+    if (!r.out.contact.ended) {
+      rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
+      continue;
+    }
+    const PointState ref = central_reference(s);
+    check_state(rows, s, r.out, ref, {0, 1}, where, tol);
+    const double V0 = s.impactor.speed(), K = ref.v * ref.v / (V0 * V0);
+    const double est = r.out.accuracy.error_estimate;
+    rows.check("K", r.out.contact.restitution, K, std::abs(r.out.contact.restitution - K),
+               restitution_bound(r.out.contact, V0, est),
+               where + ": absolute; the bound (2(|u0'|+|l'|)/V0 + 2e)e of the estimate e = " +
+                   e2(est));
+  }
+}
+
+void case_bounded(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = case_tol(quick);
+  const std::vector<double> betas = quick ? std::vector<double>{1} : std::vector<double>{0.5, 1, 5};
+  for (double beta : betas) {
+    const validation::BoundedCentralEnd ref = validation::bounded_central_end(beta);
+    const Scene s = canonical_bounded_scene(beta, std::ceil(2 * ref.tau3 + 4));
+    const std::string where = describe(s) + " (seed 001, first contact)";
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("end", where + ": not supported: " + sup.reason);
+      continue;
+    }
+    SolverOptions o = options(tol);
+    o.first_contact_only = true;
+    const Solve r = solve(e, s, o);
+    if (!r.ok) {
+      rows.not_solved("end", s, r);
+      continue;
+    }
+    if (!r.out.contact.ended) {
+      rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
+      continue;
+    }
+    // c = L = V = 1: t = τ, u0'/V = u0'.
+    const double est = r.out.accuracy.error_estimate;
+    const ContactSummary& c = r.out.contact;
+    rows.check("t*", c.duration, ref.tau3, std::abs(c.duration - ref.tau3) / ref.tau3, est,
+               where + ": tau3, relative to t*, " + estimate_note(r.out, tol));
+    rows.check("K", c.normal_velocity, ref.K, std::abs(c.normal_velocity - ref.K), est,
+               where + ": K = u0'/V, relative to V0, " + estimate_note(r.out, tol));
+  }
+}
+
+void case_balance(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = case_tol(quick);
+  const Scene s = default_scene();
+  const std::string where = "default scene (" + describe(s) + ")";
+  if (const Support sup = supports(e, s); !sup) {
+    rows.skip("drift", where + ": not supported: " + sup.reason);
+    return;
+  }
+  const Solve r = solve(e, s, options(tol));
+  if (!r.ok) {
+    rows.not_solved("drift", s, r);
+    return;
+  }
+  const double est = r.out.accuracy.error_estimate;
+  const double bound = std::max(balance_factor * est, balance_floor);
+  const std::string rule = where + ": drift <= max(" + g(balance_factor) + " x estimate " +
+                           e2(est) + ", " + g(balance_floor) + ")";
+  rows.check("energy drift", r.out.diagnostics.energy_drift, 0, r.out.diagnostics.energy_drift,
+             bound, rule, 0);
+  rows.check("wave-momentum drift", r.out.diagnostics.wave_momentum_drift, 0,
+             r.out.diagnostics.wave_momentum_drift, bound, rule, 0);
+}
+
+void case_order(Rows& rows, const SolverEntry& e, bool quick) {
+  if (!e.traits.order) {
+    rows.skip("order", "exact solver: no declared order (traits().order is none)");
+    return;
+  }
+  const double declared = *e.traits.order;
+  // The reference case: central impact β = 1, else h = 0 at 30°.
+  Scene s = central_scene(1);
+  PointState ref;
+  std::string where;
+  if (supports(e, s)) {
+    ref = central_reference(s);
+    where = describe(s);
+  } else {
+    s = h0_scene(30);
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("order", "supports neither central impact beta=1 nor h = 0 at 30 deg: " + sup.reason);
+      return;
+    }
+    ref = h0_reference(s);
+    where = describe(s) + " V0=0.8a t=" + g(s.run.t_max);
+  }
+  const double tol = case_tol(quick);
+  const Solve base = solve(e, s, options(tol));
+  if (!base.ok) {
+    rows.not_solved("order", s, base);
+    return;
+  }
+  const int n = static_cast<int>(std::max<long long>(1, base.out.cost.resolution / 2));
+  const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
+  const auto want = summary_vector(ref);
+  std::array<double, 3> err{};
+  std::string runs;
+  for (int k = 0; k < 3; ++k) {
+    SolverOptions o;
+    o.resolution = n << k;
+    const Solve r = solve(e, s, o);
+    const std::string q = "--resolution " + std::to_string(n << k);
+    if (!r.ok) {
+      rows.not_solved(q, s, r);
+      return;
+    }
+    const auto got = summary_vector(end_state(r.out.contact));
+    std::array<double, 5> d{};
+    int worst = 0;
+    for (int c = 0; c < 5; ++c) d[c] = got[c] - want[c];
+    err[k] = relative_error(d, ref, mu, V0);
+    const auto sc = summary_scales(ref, mu, V0);
+    for (int c = 0; c < 5; ++c)
+      if (std::abs(d[c]) / sc[c] > std::abs(d[worst]) / sc[worst]) worst = c;
+    // The one rule holds at every resolution too (the estimate there is step-halving).
+    rows.check(q, got[worst], want[worst], err[k], r.out.accuracy.error_estimate,
+               where + ": error of the summary vector (largest: " + kComponent[worst] +
+                   ") against the exact end, " + estimate_note(r.out, 1));
+    runs += (k ? ", " : "") + std::to_string(n << k) + ": " + e2(err[k]);
+  }
+  const double floor = 100 * reference_accuracy;
+  if (err[2] <= floor) {
+    rows.fail("order", where + ": the error at " + std::to_string(4 * n) + " is at the "
+              "references' accuracy (" + runs + "): no order measurable from this base");
+    return;
+  }
+  const double p1 = std::log2(err[0] / err[1]), p2 = std::log2(err[1] / err[2]);
+  const double observed = std::min(p1, p2);
+  CaseResult& r = rows.add("order", observed >= declared - order_margin ? "pass" : "fail",
+                           where + ": errors at n = " + runs + " (n = half the --tol " + e2(tol) +
+                               " resolution " + std::to_string(base.out.cost.resolution) +
+                               "); observed orders " + fmt("%.3f", p1) + ", " + fmt("%.3f", p2) +
+                               "; pass if both >= declared " + g(declared) + " - " +
+                               g(order_margin));
+  r.value = observed;
+  r.reference = declared;
+  r.error = std::max(0.0, declared - observed);
+  r.estimate = order_margin;
+}
+
+// The supports-honest grid: β × φ0 × string.
+std::vector<Scene> supports_grid(bool quick) {
+  std::vector<Scene> out;
+  const std::vector<double> betas = quick ? std::vector<double>{0, 3} : std::vector<double>{0, 0.3, 3};
+  const std::vector<double> angles = quick ? std::vector<double>{0, 40} : std::vector<double>{0, 40, 75};
+  for (double beta : betas)
+    for (double angle : angles)
+      for (int kind = 0; kind < 3; ++kind) {
+        Scene s = canonical_scene(beta, angle, 20);
+        if (kind == 1) {
+          s.string.left_end = -1.0;
+          s.string.right_end = 1.0;
+        } else if (kind == 2) {
+          s.string.left_end = -1.0;
+          s.string.right_end = 1.5;
+        }
+        out.push_back(s);
+      }
+  return out;
+}
+
+void case_supports(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = 1e-3;
+  for (const Scene& s : supports_grid(quick)) {
+    const std::string where = describe(s) + " t_max=" + g(s.run.t_max);
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("solves", where + ": not supported: " + sup.reason);
+      continue;
+    }
+    const Solve r = solve(e, s, options(tol));
+    if (r.ok) {
+      CaseResult& c = rows.add("solves", "pass", where + ": solved, " + estimate_note(r.out, tol));
+      c.value = r.out.contact.duration;
+      c.estimate = std::isfinite(r.out.accuracy.error_estimate) ? r.out.accuracy.error_estimate : 0;
+    } else if (r.refused) {
+      rows.add("solves", "pass", where + ": refused for its work (allowed): " + r.error);
+    } else {
+      rows.fail("solves", where + ": supported but not solved: " + r.error);
+    }
+  }
+}
+
+std::vector<Scene> cross_grid(bool quick) {
+  std::vector<Scene> out;
+  const std::vector<double> betas = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
+  for (double beta : betas)
+    for (double angle : {0.0, 45.0}) out.push_back(canonical_scene(beta, angle, 100));
+  // bounded_cross_check_test's general scenes: skew on a support with unequal ends, off
+  // centre; and semi-infinite.
+  Scene b = canonical_scene(1, 30, 100);
+  b.string.left_end = -1.0;
+  b.string.right_end = 1.5;
+  b.impactor.position = 0.2;
+  out.push_back(b);
+  if (!quick) {
+    Scene semi = canonical_scene(2, 20, 100);
+    semi.string.right_end = 0.6;
+    out.push_back(semi);
+  }
+  return out;
+}
+
+void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTraits& traits,
+                const std::string& case_name);
+
+void case_cross(Rows& rows, const SolverEntry& e, bool quick) {
+  const double tol = case_tol(quick);
+  for (const Scene& s : cross_grid(quick)) {
+    const std::string where = describe(s);
+    if (const Support sup = supports(e, s); !sup) {
+      rows.skip("agreement", where + ": not supported: " + sup.reason);
+      continue;
+    }
+    SolverOptions o = options(tol);
+    o.first_contact_only = true;
+    const Solve mine = solve(e, s, o);
+    if (!mine.ok) {
+      rows.not_solved("agreement", s, mine);
+      continue;
+    }
+    const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
+    const PointState me = end_state(mine.out.contact);
+    int others = 0;
+    for (const SolverEntry& other : solver_registry()) {
+      if (other.name == e.name || !supports(other, s)) continue;
+      ++others;
+      const std::string q = "vs " + other.name;
+      const Solve theirs = solve(other, s, o);
+      if (!theirs.ok) {
+        rows.skip(q, where + ": " + other.name + (theirs.refused ? " refused: " : " failed: ") +
+                         theirs.error + " (its own cases report it)");
+        continue;
+      }
+      if (theirs.out.contact.ended != mine.out.contact.ended) {
+        rows.fail(q, where + ": the contact " + (mine.out.contact.ended ? "ended" : "did not end") +
+                         " here and " + (theirs.out.contact.ended ? "ended" : "did not end") +
+                         " in " + other.name);
+        continue;
+      }
+      const auto a = summary_vector(me), b = summary_vector(end_state(theirs.out.contact));
+      const auto sc = summary_scales(me, mu, V0);
+      std::array<double, 5> d{};
+      int worst = 0;
+      for (int c = 0; c < 5; ++c) {
+        d[c] = a[c] - b[c];
+        if (std::abs(d[c]) / sc[c] > std::abs(d[worst]) / sc[worst]) worst = c;
+      }
+      const double est = mine.out.accuracy.error_estimate + theirs.out.accuracy.error_estimate;
+      const std::size_t at = rows.rows.size();
+      rows.check(q, a[worst], b[worst], relative_error(d, me, mu, V0), est,
+                 where + ": largest difference in " + kComponent[worst] +
+                     " (relative, summary scales); estimates " +
+                     e2(mine.out.accuracy.error_estimate) + " + " +
+                     e2(theirs.out.accuracy.error_estimate) + " (" + other.name + ")");
+      mark_known(rows.rows, at, other.traits, kCross);  // the other side may know it
+    }
+    if (others == 0) rows.skip("agreement", where + ": no other registered solver supports it");
+  }
+}
+
+// A failing row that `traits` declares a known failure of `case_name` becomes
+// "known-failure", its reason appended.
+void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTraits& traits,
+                const std::string& case_name) {
+  for (std::size_t i = from; i < rows.size(); ++i) {
+    CaseResult& r = rows[i];
+    if (r.verdict != "fail") continue;
+    for (const SolverTraits::KnownFailure& k : traits.known_failures)
+      if (k.case_name == case_name && contains(r.detail, k.scene.c_str())) {
+        r.verdict = "known-failure";
+        r.detail += "; known failure declared by " + traits.name + ": " + k.reason;
+        break;
+      }
+  }
+}
+
+using CaseFn = void (*)(Rows&, const SolverEntry&, bool);
+const std::vector<std::pair<std::string, CaseFn>>& cases() {
+  static const std::vector<std::pair<std::string, CaseFn>> list = {
+      {kH0, case_h0},           {kCentral, case_central}, {kBounded, case_bounded},
+      {kBalance, case_balance}, {kOrder, case_order},     {kSupports, case_supports},
+      {kCross, case_cross},
+  };
+  return list;
+}
+
+}  // namespace
+
+std::vector<std::string> case_names() {
+  std::vector<std::string> out;
+  for (const auto& c : cases()) out.push_back(c.first);
+  return out;
+}
+
+std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& name, bool quick) {
+  const auto& list = cases();
+  const auto it = std::find_if(list.begin(), list.end(), [&](const auto& c) { return c.first == name; });
+  if (it == list.end()) {
+    std::string known;
+    for (const auto& c : list) known += (known.empty() ? "" : ", ") + c.first;
+    throw std::invalid_argument("conformance: unknown case '" + name + "' (cases: " + known + ")");
+  }
+  Rows rows{name, solver.name, {}};
+  for (const auto& [c, why] : solver.traits.skips)
+    if (c == name) {
+      rows.skip("case", "declared in " + solver.name + "'s traits().skips: " + why);
+      return rows.rows;
+    }
+  try {
+    it->second(rows, solver, quick);
+  } catch (const std::exception& x) {  // a reference or the suite itself, not the solver
+    rows.fail("case", std::string("the case could not be run: ") + x.what());
+  }
+  mark_known(rows.rows, 0, solver.traits, name);
+  if (rows.rows.empty()) rows.skip("case", "no rows");
+  return rows.rows;
+}
+
+std::vector<CaseResult> run_all(const SolverEntry& solver, bool quick) {
+  std::vector<CaseResult> out;
+  for (const std::string& name : case_names()) {
+    auto rows = run_case(solver, name, quick);
+    out.insert(out.end(), rows.begin(), rows.end());
+  }
+  return out;
+}
+
+std::string case_verdict(const std::vector<CaseResult>& rows) {
+  bool pass = false;
+  for (const CaseResult& r : rows) {
+    if (r.verdict == "fail") return "fail";
+    if (r.verdict == "pass") pass = true;
+  }
+  return pass ? "pass" : "skip";
+}
+
+std::string format_table(const std::vector<CaseResult>& rows) {
+  std::string out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-17s %-9s %-20s %-18s %-18s %-9s %-9s %-5s %s\n", "case",
+                "solver", "quantity", "value", "reference", "error", "estimate", "verdict",
+                "detail");
+  out += line;
+  for (const CaseResult& r : rows) {
+    std::snprintf(line, sizeof line, "%-17s %-9s %-20s %-18.12g %-18.12g %-9.2e %-9.2e %-7s ",
+                  r.case_name.c_str(), r.solver.c_str(), r.quantity.c_str(), r.value, r.reference,
+                  r.error, r.estimate, r.verdict.c_str());
+    out += line;
+    out += r.detail;
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace stringimpact::conformance

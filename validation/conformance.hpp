@@ -1,0 +1,76 @@
+// validation/conformance.hpp — the conformance cases every registered solver is held to
+// (issue 10, "One conformance suite"), as a library: the gtest suite
+// (validation/tests/conformance_test.cpp) and the `validate` verb call the same cases.
+//
+// CASES (case_names(); each row of a case is a CaseResult):
+//   h0-exact          h = 0, φ0 = 0°, 30°, 60° (V0 = 0.8a, t_max = 3μ): u0, u0', l, l' at t_max
+//                     against validation::h0_state (l' from the implicit closed form, Newton).
+//   central-infinite  central impact on the infinite Klein–Gordon string, β = 0.1, 1, 10:
+//                     t*, u0'(t*) and K against validation::central_impact_end.
+//   central-bounded   seed 001's canonical bounded central impact (canonical_bounded_scene),
+//                     β = 0.5, 1, 5, first contact: τ3 and K = u0'/V against
+//                     validation::bounded_central_end (the method of steps).
+//   balance           the default scene: energy and wave-momentum drift ≤
+//                     max(balance_factor × estimate, balance_floor).
+//   order             the declared traits().order measured by halving: runs at --resolution
+//                     n, 2n, 4n on central impact β = 1 (else h = 0 at 30°), errors against the
+//                     exact reference; pass if both observed orders ≥ declared − order_margin.
+//                     n is half the resolution the --tol solve of that scene settles on (so in
+//                     the asymptotic range the extrapolation itself relied on). Exact solvers
+//                     (no declared order) skip it.
+//   supports-honest   β ∈ {0, 0.3, 3} × φ0 ∈ {0°, 40°, 75°} × {infinite, fixed ends ±1,
+//                     fixed ends −1/1.5}, --tol 1e-3: a scene supports() accepts is solved
+//                     with finite numbers, or refused for its work ("refused" in the message).
+//   cross-check       β ∈ {0.1, 1, 10} × φ0 ∈ {0°, 45°} (infinite) and two bounded scenes (off-
+//                     centre skew on a support with unequal ends; semi-infinite): the solver
+//                     against every other registered solver that supports the scene.
+//
+// THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
+// in the solver's own relative scales (core/levels.hpp, relative_error: t* relative to t*,
+// velocities to V0, l to V0 t*, u0 to V0 μ); `estimate` is the solver's
+// accuracy.error_estimate (for K = (u0'² + l'²)/V0², not a component of that vector, the bound it
+// implies: (2(|u0'| + |l'|)/V0 + 2e) e; for a cross-check the sum of the two solvers'
+// estimates). The exact references are good to reference_accuracy (validation/analytic.hpp:
+// ≈ 1e-12), which is added to the estimate: an error below that cannot be measured.
+//
+// VERDICTS: "pass", "fail", "known-failure" (a failing row the solver declares in
+// traits().known_failures, with the reason: reported, not failed on), or "skip" (with the reason): the solver's supports() says no for
+// the scene, it refuses the solve for its work, the case is in its traits().skips, or it has no
+// declared order (the order case). A case whose every row is "skip" is skipped.
+// Tolerance: --tol 1e-6 (quick: 1e-4) unless the case says otherwise.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "app/registry.hpp"
+
+namespace stringimpact::conformance {
+
+struct CaseResult {
+  std::string case_name, solver, quantity;
+  double value = 0, reference = 0, error = 0, estimate = 0;
+  std::string verdict;  // "pass", "fail", "known-failure", "skip"
+  std::string detail;   // the scene, the reason for a skip or a failure
+};
+
+// The rule's constants (see the header).
+inline constexpr double reference_accuracy = 1e-12;  // of validation/analytic.hpp's references
+inline constexpr double balance_factor = 100;        // drift ≤ max(factor × estimate, floor)
+inline constexpr double balance_floor = 1e-6;
+inline constexpr double order_margin = 0.3;          // observed ≥ declared − margin
+
+std::vector<std::string> case_names();
+// Throws std::invalid_argument for an unknown case name. Never throws for a solver's failure:
+// that is a "fail" row.
+std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& name,
+                                 bool quick = false);
+std::vector<CaseResult> run_all(const SolverEntry& solver, bool quick = false);
+
+// "fail" if any row fails, else "pass" if any passes, else "skip".
+std::string case_verdict(const std::vector<CaseResult>& rows);
+// The rows as a fixed-width table (case, solver, quantity, value, reference, error,
+// estimate, verdict, detail), one line a row.
+std::string format_table(const std::vector<CaseResult>& rows);
+
+}  // namespace stringimpact::conformance
