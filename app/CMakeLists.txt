@@ -4,7 +4,7 @@ target_include_directories(stringimpact_registry PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
-  stringimpact::convolution)
+  stringimpact::convolution stringimpact::fd)
 
 add_executable(stringimpact main.cpp)
 target_link_libraries(stringimpact PRIVATE stringimpact::registry CLI11::CLI11)

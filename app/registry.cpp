@@ -8,6 +8,7 @@
 #include "spectral/spectral.hpp"
 #include "validation/analytic.hpp"
 #include "convolution/integral.hpp"
+#include "fd/fd.hpp"
 
 namespace stringimpact {
 
@@ -19,6 +20,7 @@ std::deque<SolverEntry>& entries() {
       make_entry<spectral::SpectralSolver>(),
       make_entry<convolution::IntegralSolver>(),
       make_entry<validation::AnalyticSolver>(),
+      make_entry<fd::FdSolver>(),
   };
   return list;
 }
