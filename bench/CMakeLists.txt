@@ -9,3 +9,7 @@ target_link_libraries(bench_spectral PRIVATE stringimpact::registry)
 
 add_executable(bench_bounded bench_bounded.cpp)
 target_link_libraries(bench_bounded PRIVATE stringimpact::registry stringimpact::critical)
+
+# Every registered solver (read from the registry), work–precision and equal-error times.
+add_executable(bench_solvers bench_solvers.cpp)
+target_link_libraries(bench_solvers PRIVATE stringimpact::registry)

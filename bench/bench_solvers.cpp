@@ -1,0 +1,147 @@
+// bench/bench_solvers.cpp — work–precision of every registered solver, read from the
+// registry (a solver added there, in-tree or by register_solver, is benched with no edit
+// here).
+//
+// For each scene (the default scene; central impact at β = 1; a bounded central impact) and
+// each solver that supports it: --tol 1e-3 … 1e-8, the solve time (median of repeats), the
+// error it claims and the error it made against the `analytic` reference (exact to ~1e-12,
+// on the default scene moc at --tol 1e-11). Then, per scene, the time each solver needs to
+// reach the error moc reaches at --tol 1e-6 (the cheapest level that does; "—" when none
+// does), and its ratio to moc's time.
+//
+// Usage: bench_solvers [--repeats N] [--max-seconds S]  (S: skip tighter tolerances of a
+// solver once one solve took longer; default 5)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "app/registry.hpp"
+#include "core/levels.hpp"
+#include "core/scene.hpp"
+
+namespace si = stringimpact;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The error of an outcome against a reference outcome, in the summary's relative scales.
+double error_against(const si::Scene& s, const si::Outcome& o, const si::Outcome& ref) {
+  const auto state = [](const si::ContactSummary& c) {
+    si::PointState e;
+    e.t = c.duration;
+    e.v = c.normal_velocity;
+    e.w = c.tangential_velocity;
+    e.l = c.slide;
+    e.u0 = c.deflection;
+    return e;
+  };
+  const si::PointState a = state(o.contact), b = state(ref.contact);
+  const auto va = si::summary_vector(a), vb = si::summary_vector(b);
+  std::array<double, 5> d{};
+  for (int q = 0; q < 5; ++q) d[q] = va[q] - vb[q];
+  return si::relative_error(d, b, s.mass_ratio_time(), s.impactor.speed());
+}
+
+struct Point {
+  std::string solver;
+  double tol = 0, error = 0, estimate = 0, seconds = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 3;
+  double max_seconds = 5;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--max-seconds") && i + 1 < argc) max_seconds = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: bench_solvers [--repeats N] [--max-seconds S]\n");
+      return 2;
+    }
+  }
+  struct Case {
+    const char* name;
+    si::Scene scene;
+    const char* reference;
+    double ref_tol;
+  };
+  si::Scene bounded = si::canonical_bounded_scene(1, 100);
+  const std::vector<Case> cases = {
+      {"default scene (beta 1, 45 deg)", si::default_scene(), "moc", 1e-11},
+      {"central impact, beta 1", si::canonical_scene(1, 0, 10), "analytic", 1e-12},
+      {"bounded central impact, beta 1 (seed 001)", bounded, "analytic", 1e-12},
+  };
+  const double tols[] = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+  for (const Case& c : cases) {
+    si::SolverOptions ro;
+    ro.tol = c.ref_tol;
+    ro.first_contact_only = true;
+    const si::Outcome ref = si::find_solver(c.reference)->solve(c.scene, ro);
+    std::printf("\n== %s (reference: %s, estimate %.1e)\n", c.name, c.reference,
+                ref.accuracy.error_estimate);
+    std::printf("%-10s %-8s %-10s %-10s %-10s\n", "solver", "--tol", "error", "estimate", "seconds");
+    std::vector<Point> pts;
+    for (const si::SolverEntry& e : si::solver_registry()) {
+      if (!e.supports(c.scene)) {
+        std::printf("%-10s refuses: %.160s\n", e.name.c_str(), e.supports(c.scene).reason.c_str());
+        continue;
+      }
+      if (!e.traits.order) continue;  // exact: no work–precision trade
+      for (double tol : tols) {
+        si::SolverOptions o;
+        o.tol = tol;
+        o.first_contact_only = true;
+        std::vector<double> times;
+        si::Outcome out;
+        bool ok = true;
+        for (int r = 0; r < repeats && ok; ++r) {
+          const auto t0 = std::chrono::steady_clock::now();
+          try {
+            out = e.solve(c.scene, o);
+          } catch (const std::exception& x) {
+            std::printf("%-10s %-8.0e stops: %.160s\n", e.name.c_str(), tol, x.what());
+            ok = false;
+          }
+          times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          if (times.back() > max_seconds) break;
+        }
+        if (!ok) break;
+        Point p{e.name, tol, error_against(c.scene, out, ref), out.accuracy.error_estimate, median(times)};
+        std::printf("%-10s %-8.0e %-10.2e %-10.2e %-10.4f\n", p.solver.c_str(), tol, p.error,
+                    p.estimate, p.seconds);
+        pts.push_back(p);
+        if (p.seconds > max_seconds) break;
+      }
+    }
+    // Equal error: the error moc reaches at --tol 1e-6.
+    double target = -1, moc_time = 0;
+    for (const Point& p : pts)
+      if (p.solver == "moc" && p.tol == 1e-6) target = p.error, moc_time = p.seconds;
+    if (target < 0) continue;
+    std::printf("-- to reach moc's error at --tol 1e-6 (%.2e, %.4f s):\n", target, moc_time);
+    for (const si::SolverEntry& e : si::solver_registry()) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Point& p : pts)
+        if (p.solver == e.name && p.error <= std::max(target, 1e-12)) best = std::min(best, p.seconds);
+      bool any = false;
+      for (const Point& p : pts) any = any || p.solver == e.name;
+      if (!any) continue;
+      if (std::isfinite(best))
+        std::printf("   %-10s %.4f s  (%.1f x moc)\n", e.name.c_str(), best, best / moc_time);
+      else
+        std::printf("   %-10s —  (not reached at --tol 1e-8 or within %g s)\n", e.name.c_str(), max_seconds);
+    }
+  }
+  return 0;
+}
