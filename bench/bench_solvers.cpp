@@ -5,9 +5,8 @@
 // For each scene (the default scene; central impact at β = 1; a bounded central impact) and
 // each solver that supports it: --tol 1e-3 … 1e-8, the solve time (median of repeats), the
 // error it claims and the error it made against the `analytic` reference (exact to ~1e-12,
-// on the default scene moc at --tol 1e-11). Then, per scene, the time each solver needs to
-// reach the error moc reaches at --tol 1e-6 (the cheapest level that does; "—" when none
-// does), and its ratio to moc's time.
+// on the default scene moc at --tol 1e-11). Then, per scene, each solver's most accurate
+// point against the time moc needs for an error at least as small: the ratio at equal error.
 //
 // Usage: bench_solvers [--repeats N] [--max-seconds S]  (S: skip tighter tolerances of a
 // solver once one solve took longer; default 5)
@@ -124,23 +123,24 @@ int main(int argc, char** argv) {
         if (p.seconds > max_seconds) break;
       }
     }
-    // Equal error: the error moc reaches at --tol 1e-6.
-    double target = -1, moc_time = 0;
-    for (const Point& p : pts)
-      if (p.solver == "moc" && p.tol == 1e-6) target = p.error, moc_time = p.seconds;
-    if (target < 0) continue;
-    std::printf("-- to reach moc's error at --tol 1e-6 (%.2e, %.4f s):\n", target, moc_time);
+    // Equal error: for each solver's most accurate point (error E, time T), the time moc
+    // needs for an error ≤ E (its cheapest point that reaches it), and T over that.
+    std::printf("-- at equal error (each solver's most accurate point against moc's cheapest "
+                "point at least as accurate):\n");
     for (const si::SolverEntry& e : si::solver_registry()) {
-      double best = std::numeric_limits<double>::infinity();
+      const Point* best = nullptr;
       for (const Point& p : pts)
-        if (p.solver == e.name && p.error <= std::max(target, 1e-12)) best = std::min(best, p.seconds);
-      bool any = false;
-      for (const Point& p : pts) any = any || p.solver == e.name;
-      if (!any) continue;
-      if (std::isfinite(best))
-        std::printf("   %-10s %.4f s  (%.1f x moc)\n", e.name.c_str(), best, best / moc_time);
+        if (p.solver == e.name && (!best || p.error < best->error)) best = &p;
+      if (!best) continue;
+      double moc_time = std::numeric_limits<double>::infinity();
+      for (const Point& p : pts)
+        if (p.solver == "moc" && p.error <= best->error) moc_time = std::min(moc_time, p.seconds);
+      if (std::isfinite(moc_time))
+        std::printf("   %-10s error %.2e in %.4f s; moc %.4f s: ratio %.0f\n", e.name.c_str(),
+                    best->error, best->seconds, moc_time, best->seconds / moc_time);
       else
-        std::printf("   %-10s —  (not reached at --tol 1e-8 or within %g s)\n", e.name.c_str(), max_seconds);
+        std::printf("   %-10s error %.2e in %.4f s; moc does not reach it here\n", e.name.c_str(),
+                    best->error, best->seconds);
     }
   }
   return 0;
