@@ -57,12 +57,32 @@ struct Front {
   double J2(double t) const { return A + B * t; }
 };
 
-class BoundedRunner {
+// One run in the sine basis (fixed ends; a semi-infinite string gets a virtual far end):
+// what it swaps against PeriodicRunner (spectral.cpp) is the basis, and with it the
+// reflected fronts it must land on and subtract.
+class SineRunner {
  public:
-  BoundedRunner(const Scene& scene, const SpectralSettings& st);
+  SineRunner(const Scene& scene, const SpectralSettings& st);
   SpectralRun run();
 
  private:
+  // The loop's own state: where the force changed sign, where an arrival ended the contact,
+  // and when the balance is checked next (every kCheckEvery steps: the contact time is not
+  // known ahead).
+  static constexpr int kCheckEvery = 32;
+  struct Stepping {
+    int end_node = -1, event_end = -1;
+    double check_dt = 0, next_check = 0;
+  };
+  void start();
+  void check(int n);
+  bool advance(int& n, Stepping& sp, ProgressClock& clock);
+  void place_block(int n, int nb);
+  void segment(int j, int& lo, int& hi) const;
+  PointState state_at(double time, int lo, int hi) const;
+  void close_at_event(int event_end);
+  void close_at_zero(int end_node);
+  void state_at_t_max();
   void make_table(StepTable& tab, double h) const;
   const StepTable& table_for(double h);
   Basis step_basis(int n, double h) const;
@@ -108,10 +128,11 @@ class BoundedRunner {
   std::vector<double> snap_times_;
   std::size_t next_snap_ = 0;
   SpectralRun out_;
+  double E0_ = 0;  // the energy at 0+
   long long work_ = 0;
 };
 
-BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
+SineRunner::SineRunner(const Scene& scene, const SpectralSettings& st)
     : scene_(scene), st_(st) {
   rho_ = scene.string.density;
   a_ = scene.string.wave_speed();
@@ -149,7 +170,7 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
   dt_ = sine_step(a_, h_, mu_, N_, D_, y0_);
   ev_tol_ = 1e-9 * a_ * dt_;
   // Central (v2 = 0) in the middle of a string with two fixed ends: symmetric under the mirror
-  // through the point, so l ≡ 0 and ⟨u_x⟩ = 0 there exactly (spectral.cpp, Runner: the rebound
+  // through the point, so l ≡ 0 and ⟨u_x⟩ = 0 there exactly (spectral.cpp, PeriodicRunner: the rebound
   // amplifies the rounding noise of the computed one).
   symmetric_ = symmetric_impact(scene);
   fscale_ = 2 / (rho_ * D_);
@@ -178,7 +199,7 @@ BoundedRunner::BoundedRunner(const Scene& scene, const SpectralSettings& st)
 
 // The step table of length h (as make_step_table, but with the Duhamel weight rounded as
 // h w_g sin(ωr) / ω: every sine mode has ω > 0).
-void BoundedRunner::make_table(StepTable& tab, double h) const {
+void SineRunner::make_table(StepTable& tab, double h) const {
   tab.h = h;
   tab.cw.resize(N_); tab.sw.resize(N_); tab.wsw.resize(N_);
   tab.Ks.resize(std::size_t(N_) * kQ); tab.Kc.resize(std::size_t(N_) * kQ);
@@ -195,7 +216,7 @@ void BoundedRunner::make_table(StepTable& tab, double h) const {
   }
 }
 
-const StepTable& BoundedRunner::table_for(double h) {
+const StepTable& SineRunner::table_for(double h) {
   if (h == dt_) return std_table_;
   if (ev_table_.h != h) make_table(ev_table_, h);
   return ev_table_;
@@ -203,7 +224,7 @@ const StepTable& BoundedRunner::table_for(double h) {
 
 // The polynomial of F and l'' on step n → n + 1 (length h): the kDeg + 1 nodes of the
 // segment nearest to it, at their offsets in units of h.
-Basis BoundedRunner::step_basis(int n, double h) const {
+Basis SineRunner::step_basis(int n, double h) const {
   const int s0 = window_first(n);
   Basis::Nodes off{};
   for (int j = 0; j <= kDeg; ++j) {
@@ -214,7 +235,7 @@ Basis BoundedRunner::step_basis(int n, double h) const {
 }
 
 // Time from node n to the next arrival of front f, with l'' held at its node value.
-double BoundedRunner::predict_arrival(const Front& f, int n) const {
+double SineRunner::predict_arrival(const Front& f, int n) const {
   const double gap = arrival_gap(f, n), w = w_[n], G = G_[n];
   const double s_lin = gap / (f.v - w);
   if (!(s_lin > 0) || s_lin > 4 * kDeg * dt_) return s_lin;  // far: the linear estimate will do
@@ -230,7 +251,7 @@ double BoundedRunner::predict_arrival(const Front& f, int n) const {
 
 // y_l and l' at the end of a block of nb steps of total length H from node n0 (the current
 // l'' node values; for nb = 1 the step's nodes, for a start block its single cubic).
-double BoundedRunner::end_position(int n0, int nb, double H, double& w_end) const {
+double SineRunner::end_position(int n0, int nb, double H, double& w_end) const {
   const double hb = H / nb;
   const int s0 = window_first(n0);
   Basis::Nodes off{};
@@ -252,7 +273,7 @@ double BoundedRunner::end_position(int n0, int nb, double H, double& w_end) cons
   return y;
 }
 
-void BoundedRunner::pass(int nvec, const Coef& coef, const std::array<double, kQ>& lg,
+void SineRunner::pass(int nvec, const Coef& coef, const std::array<double, kQ>& lg,
                          double yend, const StepTable& tab, int nd, const double* dist,
                          double* tk, double* tkp, double* su, double* sux, double* sut) {
   const std::size_t N = N_;
@@ -312,7 +333,7 @@ void BoundedRunner::pass(int nvec, const Coef& coef, const std::array<double, kQ
   work_ += static_cast<long long>(N) * nvec;
 }
 
-void BoundedRunner::block(int n0, int nb, double H, int ev) {
+void SineRunner::block(int n0, int nb, double H, int ev) {
   const std::size_t N = N_;
   const int nvec = nb + 1;
   b0_.assign(b_.begin(), b_.begin() + N);
@@ -481,7 +502,7 @@ void BoundedRunner::block(int n0, int nb, double H, int ev) {
 // enter: no iteration. Node e is duplicated: e keeps the values before the arrival (ending a
 // segment), e + 1 the values after (starting one). Returns false if the force falls to ≤ 0:
 // the contact ends at the arrival.
-bool BoundedRunner::process_event(int e, const std::vector<int>& arrivals) {
+bool SineRunner::process_event(int e, const std::vector<int>& arrivals) {
   const double te = t_[e], y = yl(e), w = w_[e], r = w / a_;
   const double Fm = F_[e], Gm = G_[e], c2 = a_ * a_ - w * w;
   // One-sided slopes before, and the waves' derivatives they imply.
@@ -564,8 +585,8 @@ bool BoundedRunner::process_event(int e, const std::vector<int>& arrivals) {
 
 // E_string = (ρD/4) Σ (b'² + ω² b²) plus the tails n > N of the slope kinks (the point, its
 // image and every front on the circle of length 2D, cross terms included), halved: the circle
-// holds the string and its odd image (spectral.cpp, Runner::string_energy).
-double BoundedRunner::string_energy(int node) const {
+// holds the string and its odd image (spectral.cpp, PeriodicRunner::string_energy).
+double SineRunner::string_energy(int node) const {
   double e = 0;
   for (int i = 0; i < N_; ++i) e += bd_[i] * bd_[i] + om_[i] * om_[i] * b_[i] * b_[i];
   e *= 0.25 * rho_ * D_;
@@ -606,7 +627,7 @@ double BoundedRunner::string_energy(int node) const {
 // Duhamel over the block's steps (Gauss nodes on each), the kinks' sine coefficients
 // subtracted, the remainder synthesised by the DST-I on a 4× padded grid and interpolated
 // (degree 7, odd reflection at the ends), the kinks added back in closed form.
-void BoundedRunner::snapshot(double ts, int n0) {
+void SineRunner::snapshot(double ts, int n0) {
   const int P = std::max(2, scene_.output.snapshot_points);
   Snapshot s;
   s.t = ts;
@@ -711,7 +732,32 @@ void BoundedRunner::snapshot(double ts, int n0) {
   out_.snapshots.push_back(std::move(s));
 }
 
-SpectralRun BoundedRunner::run() {
+// The run: the start, blocks of steps until the contact's end (or t_max, or the box's
+// reach), then the end state.
+SpectralRun SineRunner::run() {
+  start();
+  Stepping sp;
+  sp.check_dt = kCheckEvery * dt_;
+  sp.next_check = sp.check_dt;
+  ProgressClock clock(st_.progress);
+  int n = 0;
+  while (advance(n, sp, clock)) {
+  }
+  check(static_cast<int>(t_.size()) - 1);
+  out_.steps = static_cast<long long>(t_.size()) - 1;
+  out_.work = work_;
+  out_.events = events_;
+  if (sp.event_end >= 0) close_at_event(sp.event_end);
+  else if (sp.end_node >= 0 && !out_.box_exceeded) close_at_zero(sp.end_node);
+  if (!out_.ended) state_at_t_max();
+  out_.end.l += x0_;
+  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
+  require_finite(out_.end, "spectral");
+  return std::move(out_);
+}
+
+// t = 0: no modes excited; the point's history starts with its 0+ state (d'Alembert).
+void SineRunner::start() {
   const std::size_t N = N_;
   const int nv = kDeg + 1;
   b_.assign(N * nv, 0.0); bd_.assign(N * nv, 0.0);
@@ -721,198 +767,203 @@ SpectralRun BoundedRunner::run() {
   ux_ = {v1_ * w0_ / (a_ * a_ - w0_ * w0_)};
   seg_starts_ = {0};
   seg_ = 0;
-  const double E0 = initial_energy(scene_);
+  E0_ = initial_energy(scene_);
   out_.box_length = L_;
   out_.dt = dt_;
-  auto check = [&](int n) {
-    const double es = string_energy(n);
-    const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
-    out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
-    if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + x0_, w_[n], F_[n], es, ep);
-  };
   if (st_.record_trace) check(0);
-  // The balance is checked every kCheckEvery steps (the contact time is not known ahead).
-  constexpr int kCheckEvery = 32;
-  const double check_dt = kCheckEvery * dt_;
-  double next_check = check_dt;
-  int end_node = -1, event_end = -1;
-  int n = 0;
-  ProgressClock clock(st_.progress);
-  while (true) {
-    // Fronts meeting the point at this node.
-    std::vector<int> arrivals;
-    for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
-      const double gap = arrival_gap(fronts_[f], n);
-      if (std::abs(gap) <= ev_tol_) arrivals.push_back(f);
-      else if (passed(fronts_[f], gap))
-        throw SolverError("spectral: internal: a reflected front passed the point unnoticed");
-    }
-    if (!arrivals.empty()) {
-      out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
-      if (end_node >= 0 || t_[n] > t_max_) break;
-      if (!process_event(n, arrivals)) { event_end = n; break; }
-      ++n;
-    }
-    if (end_node >= 0 && n >= end_node + kFitWindow / 2) break;
-    if (end_node < 0 && t_[n] >= t_max_ + (kInterp / 2) * dt_) break;
-    // Semi-infinite: stop before anything reflected from the virtual end can reach the point
-    // (the first such signal is the initial front; margin: a start block, 3 × 1.2 steps).
-    const double reach = a_ * (t_[n] + 5 * dt_);
-    if ((virt_r_ && reach >= 2 * D_ - y0_ - yl(n)) || (virt_l_ && reach >= y0_ + yl(n))) {
-      out_.box_exceeded = true;
-      break;
-    }
-    check_budget(work_, st_.max_work, N_, t_[n], t_max_);
-    if (run_bytes(N_, n, st_.record_trace) > kMaxBytes)
-      throw SolverError("spectral: the nodal history of " + std::to_string(n) +
-                        " steps reached the memory limit");
-    if (clock.due())
-      std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level, N_,
-                   t_[n], t_max_);
-    const int nb = n == seg_ ? kDeg : 1;
-    double H = nb * dt_;
-    int ev = -1;
-    for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
-      const double s = predict_arrival(fronts_[f], n);
-      if (s > 0 && s <= kEventReach * nb * dt_ && (ev < 0 || s < H)) { H = s; ev = f; }
-    }
-    bool placed = false;
-    for (int attempt = 0; attempt < 4 && !placed; ++attempt) {
-      block(n, nb, H, ev);
-      int miss = -1;
-      double s_miss = std::numeric_limits<double>::infinity();
-      const double Hb = t_[n + nb] - t_[n];
-      for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
-        if (f == ev) continue;
-        const double gap = arrival_gap(fronts_[f], n + nb);
-        if (!passed(fronts_[f], gap)) continue;
-        const double s = Hb - std::abs(gap) / std::abs(fronts_[f].v - w_[n + nb]);
-        if (s < s_miss) { s_miss = s; miss = f; }
-      }
-      if (miss < 0) { placed = true; break; }
-      // An arrival inside the block the prediction missed: redo the block ending there.
-      for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(n + 1);
-      std::copy(b0_.begin(), b0_.end(), b_.begin());
-      std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
-      ev = miss;
-      H = std::max(s_miss, 1e-6 * dt_);
-    }
-    if (!placed)
-      throw SolverError("spectral: could not place a reflected front's arrival on a step");
-    for (int j = n + 1; j <= n + nb; ++j) {
-      if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]) || !std::isfinite(v_[j]))
-        throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
-      // A sign change at rounding level (a light point at rest on an unsupported string,
-      // its force decaying like e^{−t/μ}) is not an end.
-      if (end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0 &&
-          std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
-        end_node = j;
-    }
-    if (st_.record_trace || t_[n + nb] >= next_check || nb > 1) {
-      check(n + nb);
-      while (next_check <= t_[n + nb]) next_check += check_dt;
-    }
-    // Snapshots in (t_n, t_{n+nb}] from the modes at node n; none after the step in which the
-    // force fell to zero (the run goes on a few steps with the point attached, for the fit of
-    // the end, which a free string would not see).
-    while (st_.want_snapshots && next_snap_ < snap_times_.size() &&
-           snap_times_[next_snap_] <= t_[n + nb]) {
-      const double ts = snap_times_[next_snap_];
-      if ((ts > t_[n] || n == 0) && (end_node < 0 || ts <= t_[end_node])) snapshot(ts, n);
-      ++next_snap_;
-    }
-    n += nb;
+}
+
+// The balance (and the trace) at node n.
+void SineRunner::check(int n) {
+  const double es = string_energy(n);
+  const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
+  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0_) / E0_);
+  if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + x0_, w_[n], F_[n], es, ep);
+}
+
+// One pass of the loop from node n: the arrivals there, the stop rules, one block of steps
+// (landing on a front's arrival when one falls inside), the force's sign, the balance and
+// the snapshots. False when the run is over.
+bool SineRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
+  // Fronts meeting the point at this node.
+  std::vector<int> arrivals;
+  for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+    const double gap = arrival_gap(fronts_[f], n);
+    if (std::abs(gap) <= ev_tol_) arrivals.push_back(f);
+    else if (passed(fronts_[f], gap))
+      throw SolverError("spectral: internal: a reflected front passed the point unnoticed");
   }
-  check(static_cast<int>(t_.size()) - 1);
-  out_.steps = static_cast<long long>(t_.size()) - 1;
-  out_.work = work_;
-  out_.events = events_;
+  if (!arrivals.empty()) {
+    out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
+    if (sp.end_node >= 0 || t_[n] > t_max_) return false;
+    if (!process_event(n, arrivals)) { sp.event_end = n; return false; }
+    ++n;
+  }
+  if (sp.end_node >= 0 && n >= sp.end_node + kFitWindow / 2) return false;
+  if (sp.end_node < 0 && t_[n] >= t_max_ + (kInterp / 2) * dt_) return false;
+  // Semi-infinite: stop before anything reflected from the virtual end can reach the point
+  // (the first such signal is the initial front; margin: a start block, 3 × 1.2 steps).
+  const double reach = a_ * (t_[n] + 5 * dt_);
+  if ((virt_r_ && reach >= 2 * D_ - y0_ - yl(n)) || (virt_l_ && reach >= y0_ + yl(n))) {
+    out_.box_exceeded = true;
+    return false;
+  }
+  check_budget(work_, st_.max_work, N_, t_[n], t_max_);
+  if (run_bytes(N_, n, st_.record_trace) > kMaxBytes)
+    throw SolverError("spectral: the nodal history of " + std::to_string(n) +
+                      " steps reached the memory limit");
+  if (clock.due())
+    std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level, N_,
+                 t_[n], t_max_);
+  const int nb = n == seg_ ? kDeg : 1;
+  place_block(n, nb);
+  for (int j = n + 1; j <= n + nb; ++j) {
+    if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]) || !std::isfinite(v_[j]))
+      throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+    // A sign change at rounding level (a light point at rest on an unsupported string,
+    // its force decaying like e^{−t/μ}) is not an end.
+    if (sp.end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0 &&
+        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
+      sp.end_node = j;
+  }
+  if (st_.record_trace || t_[n + nb] >= sp.next_check || nb > 1) {
+    check(n + nb);
+    while (sp.next_check <= t_[n + nb]) sp.next_check += sp.check_dt;
+  }
+  // Snapshots in (t_n, t_{n+nb}] from the modes at node n; none after the step in which the
+  // force fell to zero (the run goes on a few steps with the point attached, for the fit of
+  // the end, which a free string would not see).
+  while (st_.want_snapshots && next_snap_ < snap_times_.size() &&
+         snap_times_[next_snap_] <= t_[n + nb]) {
+    const double ts = snap_times_[next_snap_];
+    if ((ts > t_[n] || n == 0) && (sp.end_node < 0 || ts <= t_[sp.end_node])) snapshot(ts, n);
+    ++next_snap_;
+  }
+  n += nb;
+  return true;
+}
+
+// The block of nb steps from node n, shortened to end on the first front's arrival the
+// prediction sees inside it; an arrival it missed makes the block be redone ending there.
+void SineRunner::place_block(int n, int nb) {
+  double H = nb * dt_;
+  int ev = -1;
+  for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+    const double s = predict_arrival(fronts_[f], n);
+    if (s > 0 && s <= kEventReach * nb * dt_ && (ev < 0 || s < H)) { H = s; ev = f; }
+  }
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    block(n, nb, H, ev);
+    int miss = -1;
+    double s_miss = std::numeric_limits<double>::infinity();
+    const double Hb = t_[n + nb] - t_[n];
+    for (int f = 0; f < static_cast<int>(fronts_.size()); ++f) {
+      if (f == ev) continue;
+      const double gap = arrival_gap(fronts_[f], n + nb);
+      if (!passed(fronts_[f], gap)) continue;
+      const double s = Hb - std::abs(gap) / std::abs(fronts_[f].v - w_[n + nb]);
+      if (s < s_miss) { s_miss = s; miss = f; }
+    }
+    if (miss < 0) return;
+    // An arrival inside the block the prediction missed: redo the block ending there.
+    for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(n + 1);
+    std::copy(b0_.begin(), b0_.end(), b_.begin());
+    std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
+    ev = miss;
+    H = std::max(s_miss, 1e-6 * dt_);
+  }
+  throw SolverError("spectral: could not place a reflected front's arrival on a step");
+}
+
+// The segment [lo, hi] (between arrivals) holding node j; interpolation stays inside it.
+void SineRunner::segment(int j, int& lo, int& hi) const {
   const int last = static_cast<int>(t_.size()) - 1;
-  // The segment [lo, hi] (between arrivals) holding node j; interpolation stays inside it.
-  auto segment = [&](int j, int& lo, int& hi) {
-    lo = 0;
-    hi = last;
-    for (int s : seg_starts_) {
-      if (s <= j) lo = s;
-      else { hi = s - 1; break; }
-    }
-  };
-  auto state_at = [&](double time, int lo, int hi) {
-    const auto it = std::lower_bound(t_.begin() + lo, t_.begin() + hi + 1, time);
-    const int c = static_cast<int>(it - t_.begin());
-    const int w = std::min(kInterp, hi - lo + 1), s = lo + window_start(c - lo, w, hi - lo + 1);
-    return interpolate_state(t_, u0_, v_, l_, w_, s, w, time);
-  };
-  if (event_end >= 0) {
-    // The force fell to ≤ 0 at an arrival: the contact ends there, on the node.
-    PointState p;
-    p.t = t_[event_end]; p.u0 = u0_[event_end]; p.v = v_[event_end];
-    p.l = l_[event_end]; p.w = w_[event_end];
-    if (p.t <= t_max_) { out_.ended = true; out_.ended_at_event = true; out_.end = p; }
-  } else if (end_node >= 0 && !out_.box_exceeded) {
-    int lo, hi;
-    segment(end_node, lo, hi);
-    // The zero of F: a least-squares polynomial (degree kDegFit) through up to kFitWindow
-    // nodes around it, which filters the ringing at the cut-off frequency a k_max (period
-    // ≈ π steps) that an arrival leaves in F at O(M⁻³) and that made τ* converge irregularly;
-    // u0' (F integrated) does not see it. Degree-7 interpolation where the segment is short.
-    const int w = std::min(kFitWindow, hi - lo + 1);
-    const int s = lo + window_start(end_node - lo, w, hi - lo + 1);
-    std::function<double(double)> Fi;
-    if (w >= 2 * kDegFit) {
-      const double tc = t_[end_node], sc = t_[s + w - 1] - t_[s];
-      Eigen::MatrixXd V(w, kDegFit + 1);
-      Eigen::VectorXd rhs(w);
-      for (int r = 0; r < w; ++r) {
-        const double x = (t_[s + r] - tc) / sc;
-        double p = 1;
-        for (int c = 0; c <= kDegFit; ++c) { V(r, c) = p; p *= x; }
-        rhs(r) = F_[s + r];
-      }
-      const Eigen::VectorXd coef = V.colPivHouseholderQr().solve(rhs);
-      Fi = [coef, tc, sc](double t) {
-        const double x = (t - tc) / sc;
-        double v = 0;
-        for (int c = kDegFit; c >= 0; --c) v = v * x + coef(c);
-        return v;
-      };
-    } else {
-      const int wi = std::min(kInterp, hi - lo + 1);
-      const int si = lo + window_start(end_node - lo, wi, hi - lo + 1);
-      Fi = [this, si, wi](double t) { return lagrange(&t_[si], &F_[si], wi, t); };
-    }
-    // The filtered zero may lie a node either side of the nodes' sign change.
-    int a0 = end_node - 1, a1 = end_node;
-    for (int k = 0; k < 3 && !(Fi(t_[a0]) > 0); ++k) a0 = std::max(s, a0 - 1);
-    for (int k = 0; k < 3 && !(Fi(t_[a1]) <= 0); ++k) a1 = std::min(s + w - 1, a1 + 1);
-    const double lo_t = t_[a0], hi_t = t_[a1];
-    const double flo = Fi(lo_t), fhi = Fi(hi_t);
-    double ts = t_[end_node - 1] + (t_[end_node] - t_[end_node - 1]) * F_[end_node - 1] /
-                                       (F_[end_node - 1] - F_[end_node]);
-    if (flo > 0 && fhi <= 0) ts = falling_root(Fi, lo_t, hi_t, flo, fhi);
-    if (ts <= t_max_) {
-      out_.ended = true;
-      out_.end = state_at(ts, lo, hi);
-    }
+  lo = 0;
+  hi = last;
+  for (int s : seg_starts_) {
+    if (s <= j) lo = s;
+    else { hi = s - 1; break; }
   }
-  if (!out_.ended) {
-    const double time = std::min(t_max_, t_.back());
-    int j = static_cast<int>(std::lower_bound(t_.begin(), t_.end(), time) - t_.begin());
-    j = std::min(j, last);
-    int lo, hi;
-    segment(j, lo, hi);
-    out_.end = state_at(time, lo, hi);
+}
+
+PointState SineRunner::state_at(double time, int lo, int hi) const {
+  const auto it = std::lower_bound(t_.begin() + lo, t_.begin() + hi + 1, time);
+  const int c = static_cast<int>(it - t_.begin());
+  const int w = std::min(kInterp, hi - lo + 1), s = lo + window_start(c - lo, w, hi - lo + 1);
+  return interpolate_state(t_, u0_, v_, l_, w_, s, w, time);
+}
+
+// The force fell to ≤ 0 at an arrival: the contact ends there, on the node.
+void SineRunner::close_at_event(int event_end) {
+  PointState p;
+  p.t = t_[event_end]; p.u0 = u0_[event_end]; p.v = v_[event_end];
+  p.l = l_[event_end]; p.w = w_[event_end];
+  if (p.t <= t_max_) { out_.ended = true; out_.ended_at_event = true; out_.end = p; }
+}
+
+// The zero of F after node end_node − 1: a least-squares polynomial (degree kDegFit) through
+// up to kFitWindow nodes around it, which filters the ringing at the cut-off frequency
+// a k_max (period ≈ π steps) that an arrival leaves in F at O(M⁻³) and that made τ* converge
+// irregularly; u0' (F integrated) does not see it. Degree-7 interpolation where the segment
+// is short.
+void SineRunner::close_at_zero(int end_node) {
+  int lo, hi;
+  segment(end_node, lo, hi);
+  const int w = std::min(kFitWindow, hi - lo + 1);
+  const int s = lo + window_start(end_node - lo, w, hi - lo + 1);
+  std::function<double(double)> Fi;
+  if (w >= 2 * kDegFit) {
+    const double tc = t_[end_node], sc = t_[s + w - 1] - t_[s];
+    Eigen::MatrixXd V(w, kDegFit + 1);
+    Eigen::VectorXd rhs(w);
+    for (int r = 0; r < w; ++r) {
+      const double x = (t_[s + r] - tc) / sc;
+      double p = 1;
+      for (int c = 0; c <= kDegFit; ++c) { V(r, c) = p; p *= x; }
+      rhs(r) = F_[s + r];
+    }
+    const Eigen::VectorXd coef = V.colPivHouseholderQr().solve(rhs);
+    Fi = [coef, tc, sc](double t) {
+      const double x = (t - tc) / sc;
+      double v = 0;
+      for (int c = kDegFit; c >= 0; --c) v = v * x + coef(c);
+      return v;
+    };
+  } else {
+    const int wi = std::min(kInterp, hi - lo + 1);
+    const int si = lo + window_start(end_node - lo, wi, hi - lo + 1);
+    Fi = [this, si, wi](double t) { return lagrange(&t_[si], &F_[si], wi, t); };
   }
-  out_.end.l += x0_;
-  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
-  require_finite(out_.end, "spectral");
-  return std::move(out_);
+  // The filtered zero may lie a node either side of the nodes' sign change.
+  int a0 = end_node - 1, a1 = end_node;
+  for (int k = 0; k < 3 && !(Fi(t_[a0]) > 0); ++k) a0 = std::max(s, a0 - 1);
+  for (int k = 0; k < 3 && !(Fi(t_[a1]) <= 0); ++k) a1 = std::min(s + w - 1, a1 + 1);
+  const double lo_t = t_[a0], hi_t = t_[a1];
+  const double flo = Fi(lo_t), fhi = Fi(hi_t);
+  double ts = t_[end_node - 1] + (t_[end_node] - t_[end_node - 1]) * F_[end_node - 1] /
+                                     (F_[end_node - 1] - F_[end_node]);
+  if (flo > 0 && fhi <= 0) ts = falling_root(Fi, lo_t, hi_t, flo, fhi);
+  if (ts <= t_max_) {
+    out_.ended = true;
+    out_.end = state_at(ts, lo, hi);
+  }
+}
+
+// No end: the state at t_max (or where the run stopped, before it).
+void SineRunner::state_at_t_max() {
+  const int last = static_cast<int>(t_.size()) - 1;
+  const double time = std::min(t_max_, t_.back());
+  int j = static_cast<int>(std::lower_bound(t_.begin(), t_.end(), time) - t_.begin());
+  j = std::min(j, last);
+  int lo, hi;
+  segment(j, lo, hi);
+  out_.end = state_at(time, lo, hi);
 }
 
 }  // namespace
 
 SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings) {
-  return BoundedRunner(scene, settings).run();
+  return SineRunner(scene, settings).run();
 }
 
 }  // namespace stringimpact::spectral
@@ -961,7 +1012,7 @@ Plan plan_sine(const Scene& scene) {
   return p;
 }
 
-// The cost of run_sized at N modes from horizon H over a run of length T (BoundedRunner::run:
+// The cost of run_sized at N modes from horizon H over a run of length T (SineRunner::run:
 // the fit of the end takes kFitWindow/2 steps more; semi-infinite: the run stops when a
 // signal from the virtual end could reach the point, ~2.2 H, and is redone with the end
 // moved out twice as far, the modes per length kept).

@@ -34,7 +34,7 @@ constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 a
 constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
 constexpr double kMaxBeta = 1e4;  // β: measured against analytic (spectral.hpp)
 
-// The box and the step of a run at M modes with horizon H (Runner; predict_periodic): the box
+// The box and the step of a run at M modes with horizon H (PeriodicRunner; predict_periodic): the box
 // L = 2.2 a H holds the light cone up to t_limit with the fronts 2 % of it apart, and Δt keeps
 // the phase (ω + a|k|)Δt of every mode ≤ kPhase (also ≤ μ/8 and ≤ H/48).
 struct PeriodicGrid {
@@ -52,9 +52,11 @@ struct KinkSums {
   double value = 0, slope = 0;
 };
 
-class Runner {
+// One run in the periodic Fourier basis on a box that the light cone never leaves (the
+// infinite string): what it swaps against SineRunner (bounded.cpp) is the basis.
+class PeriodicRunner {
  public:
-  Runner(const Scene& scene, const SpectralSettings& st);
+  PeriodicRunner(const Scene& scene, const SpectralSettings& st);
   SpectralRun run();
 
  private:
@@ -95,7 +97,7 @@ class Runner {
   long long work_ = 0;
 };
 
-Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), st_(st) {
+PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) : scene_(scene), st_(st) {
   rho_ = scene.string.density;
   a_ = scene.string.wave_speed();
   m_ = scene.impactor.mass;
@@ -148,7 +150,7 @@ Runner::Runner(const Scene& scene, const SpectralSettings& st) : scene_(scene), 
   std::sort(snap_times_.begin(), snap_times_.end());
 }
 
-void Runner::pass(int nvec, const Coef& coef,
+void PeriodicRunner::pass(int nvec, const Coef& coef,
                   const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
                   double* sux, double* sut, KinkSums& right, KinkSums& left, bool fronts) {
   const std::size_t n1 = Mh_ + 1;
@@ -208,7 +210,7 @@ void Runner::pass(int nvec, const Coef& coef,
   work_ += static_cast<long long>(n1) * nvec;
 }
 
-void Runner::block(int n0, int nb) {
+void PeriodicRunner::block(int n0, int nb) {
   const std::size_t n1 = Mh_ + 1;
   const int nvec = nb + 1;
   // Save the modes at the block start (base) and zero the response vectors.
@@ -324,7 +326,7 @@ void Runner::block(int n0, int nb) {
 //   E_tail = (ρ/L) Σ_ij J_i J_j (X_i'X_j' + a²) T(X_i − X_j),
 //   P_tail = (ρ/L) Σ_ij J_i J_j (X_i' + X_j') T(X_i − X_j).
 // (The cross terms matter while the fronts are still near the point.)
-double Runner::string_energy(double& momentum, double F, double w, double l, double t) const {
+double PeriodicRunner::string_energy(double& momentum, double F, double w, double l, double t) const {
   double e = 0, p = 0;
   const std::array<double, 3> X = {l, a_ * t, -a_ * t}, V = {w, a_, -a_};
   const std::array<double, 3> J = {slope_jump(F, w), jR_, jL_};
@@ -363,7 +365,7 @@ double Runner::string_energy(double& momentum, double F, double w, double l, dou
 
 // u(x, ts) for ts in (t_n, t_{n+1}]: the modes advanced from node n by a partial step (U2_, Ud2_
 // hold the modes at node n), then the remainder by c2r and the kinks in closed form.
-void Runner::snapshot(double ts, int n) {
+void PeriodicRunner::snapshot(double ts, int n) {
   const std::size_t n1 = Mh_ + 1;
   const double th = (ts - n * dt_) / dt_, tau = th * dt_;
   const int s0 = node_start(n);
@@ -434,7 +436,7 @@ void Runner::snapshot(double ts, int n) {
   out_.snapshots.push_back(std::move(s));
 }
 
-SpectralRun Runner::run() {
+SpectralRun PeriodicRunner::run() {
   const std::size_t n1 = Mh_ + 1;
   const int nv = kDeg + 1;
   U_.assign(n1 * nv, {}); Ud_.assign(n1 * nv, {});
@@ -547,7 +549,7 @@ double kink_function(int p, double x, double L) {
 
 SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
   if (!scene.string.infinite()) return bounded_run(scene, settings);
-  return Runner(scene, settings).run();
+  return PeriodicRunner(scene, settings).run();
 }
 
 namespace {
@@ -573,7 +575,7 @@ Plan plan_periodic(const Scene& scene) {
 
 // The cost of run_sized at M modes from horizon H over a run of length T (the contact end or
 // t_max): each run that reaches the box's horizon first costs its full box, and is run again
-// with the box and the modes doubled (Runner::run, run_sized).
+// with the box and the modes doubled (PeriodicRunner::run, run_sized).
 RunCost predict_periodic(const Scene& scene, double M, double H, double T, bool trace) {
   const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), t_max = scene.run.t_max;

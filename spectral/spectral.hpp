@@ -1,7 +1,7 @@
 // spectral/spectral.hpp — Fourier modes with the exact Klein–Gordon dispersion, the point
 // coupled through continuity, the kinks subtracted in closed form: complex modes on a
-// periodic box for the infinite string (spectral.cpp, `Runner`), a sine basis for a string
-// with fixed ends (bounded.cpp, `BoundedRunner`; a semi-infinite string gets a virtual far
+// periodic box for the infinite string (spectral.cpp, `PeriodicRunner`), a sine basis for a string
+// with fixed ends (bounded.cpp, `SineRunner`; a semi-infinite string gets a virtual far
 // end). The reasons and measurements behind each choice: docs/spectral-notes.md.
 //
 // EQUATIONS
