@@ -35,16 +35,7 @@ double median(std::vector<double> v) {
 
 // The error of an outcome against a reference outcome, in the summary's relative scales.
 double error_against(const si::Scene& s, const si::Outcome& o, const si::Outcome& ref) {
-  const auto state = [](const si::ContactSummary& c) {
-    si::PointState e;
-    e.t = c.duration;
-    e.v = c.normal_velocity;
-    e.w = c.tangential_velocity;
-    e.l = c.slide;
-    e.u0 = c.deflection;
-    return e;
-  };
-  const si::PointState a = state(o.contact), b = state(ref.contact);
+  const si::PointState a = si::end_state(o.contact), b = si::end_state(ref.contact);
   const auto va = si::summary_vector(a), vb = si::summary_vector(b);
   std::array<double, 5> d{};
   for (int q = 0; q < 5; ++q) d[q] = va[q] - vb[q];

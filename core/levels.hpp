@@ -31,6 +31,17 @@ inline PointState from_summary_vector(const std::array<double, 5>& q) {
   e.t = q[0]; e.v = q[1]; e.w = q[2]; e.l = q[3]; e.u0 = q[4];
   return e;
 }
+// The end state a contact summary reports (t*, u0', l', the slide, u0): what two solves are
+// compared by.
+inline PointState end_state(const ContactSummary& c) {
+  PointState e;
+  e.t = c.duration;
+  e.v = c.normal_velocity;
+  e.w = c.tangential_velocity;
+  e.l = c.slide;
+  e.u0 = c.deflection;
+  return e;
+}
 // Their scales for relative errors: the duration, V0, V0, V0 t*, V0 μ.
 inline std::array<double, 5> summary_scales(const PointState& e, double mu, double V0) {
   const double ts = std::max(e.t, mu * 1e-3);

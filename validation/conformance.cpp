@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -185,14 +186,27 @@ struct Rows {
   }
 };
 
-PointState end_state(const ContactSummary& c) {
-  PointState e;
-  e.t = c.duration;
-  e.v = c.normal_velocity;
-  e.w = c.tangential_velocity;
-  e.l = c.slide;
-  e.u0 = c.deflection;
-  return e;
+
+// A case's solve of scene s: the outcome, or none with the row said (not supported: a skip;
+// refused for its work: a skip; otherwise a failure).
+std::optional<Outcome> attempt(Rows& rows, const SolverEntry& e, const Scene& s,
+                               const std::string& quantity, const std::string& where,
+                               const SolverOptions& o) {
+  if (const Support sup = supports(e, s); !sup) {
+    rows.skip(quantity, where + ": not supported: " + sup.reason);
+    return std::nullopt;
+  }
+  Solve r = solve(e, s, o);
+  if (!r.ok) {
+    rows.not_solved(quantity, s, r);
+    return std::nullopt;
+  }
+  return std::move(r.out);
+}
+SolverOptions first_contact(double tol) {
+  SolverOptions o = options(tol);
+  o.first_contact_only = true;
+  return o;
 }
 
 // The bound on |ΔK| that an estimate e on u0' and l' (relative to V0) implies.
@@ -255,22 +269,15 @@ void case_h0(Rows& rows, const SolverEntry& e, bool quick) {
   for (double angle : angles) {
     const Scene s = h0_scene(angle);
     const std::string where = describe(s) + " V0=0.8a t=" + g(s.run.t_max);
-    if (const Support sup = supports(e, s); !sup) {
-      rows.skip("state", where + ": not supported: " + sup.reason);
-      continue;
-    }
-    const Solve r = solve(e, s, options(tol));
-    if (!r.ok) {
-      rows.not_solved("state", s, r);
-      continue;
-    }
-    if (r.out.contact.ended) {
-      rows.fail("ended", where + ": the contact ended at t = " + g(r.out.contact.duration) +
+    const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
+    if (!out) continue;
+    if (out->contact.ended) {
+      rows.fail("ended", where + ": the contact ended at t = " + g(out->contact.duration) +
                              "; at h = 0 it never ends");
       continue;
     }
     // t is t_max by definition here: u0', l', l, u0.
-    check_state(rows, s, r.out, h0_reference(s), {1, 2, 3, 4}, where, tol);
+    check_state(rows, s, *out, h0_reference(s), {1, 2, 3, 4}, where, tol);
   }
 }
 
@@ -280,19 +287,13 @@ void case_central(Rows& rows, const SolverEntry& e, bool quick) {
   for (double beta : betas) {
     const Scene s = central_scene(beta);
     const std::string where = describe(s);
-    if (const Support sup = supports(e, s); !sup) {
-      rows.skip("end", where + ": not supported: " + sup.reason);
-      continue;
-    }
-    const Solve r = solve(e, s, options(tol));
-    if (!r.ok) {
-      rows.not_solved("end", s, r);
-      continue;
-    }
-    if (!r.out.contact.ended) {
+    const std::optional<Outcome> out = attempt(rows, e, s, "end", where, options(tol));
+    if (!out) continue;
+    if (!out->contact.ended) {
       rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
       continue;
     }
+    const Solve r{true, false, {}, *out};
     const PointState ref = central_reference(s);
     check_state(rows, s, r.out, ref, {0, 1}, where, tol);
     const double V0 = s.impactor.speed(), K = ref.v * ref.v / (V0 * V0);
@@ -311,17 +312,9 @@ void case_bounded(Rows& rows, const SolverEntry& e, bool quick) {
     const validation::BoundedCentralEnd ref = validation::bounded_central_end(beta);
     const Scene s = canonical_bounded_scene(beta, std::ceil(2 * ref.tau3 + 4));
     const std::string where = describe(s) + " (seed 001, first contact)";
-    if (const Support sup = supports(e, s); !sup) {
-      rows.skip("end", where + ": not supported: " + sup.reason);
-      continue;
-    }
-    SolverOptions o = options(tol);
-    o.first_contact_only = true;
-    const Solve r = solve(e, s, o);
-    if (!r.ok) {
-      rows.not_solved("end", s, r);
-      continue;
-    }
+    const std::optional<Outcome> out = attempt(rows, e, s, "end", where, first_contact(tol));
+    if (!out) continue;
+    const Solve r{true, false, {}, *out};
     if (!r.out.contact.ended) {
       rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
       continue;
@@ -340,15 +333,9 @@ void case_balance(Rows& rows, const SolverEntry& e, bool quick) {
   const double tol = case_tol(quick);
   const Scene s = default_scene();
   const std::string where = "default scene (" + describe(s) + ")";
-  if (const Support sup = supports(e, s); !sup) {
-    rows.skip("drift", where + ": not supported: " + sup.reason);
-    return;
-  }
-  const Solve r = solve(e, s, options(tol));
-  if (!r.ok) {
-    rows.not_solved("drift", s, r);
-    return;
-  }
+  const std::optional<Outcome> out = attempt(rows, e, s, "drift", where, options(tol));
+  if (!out) return;
+  const Solve r{true, false, {}, *out};
   const double est = r.out.accuracy.error_estimate;
   const double bound = std::max(balance_factor * est, balance_floor);
   const std::string rule = where + ": drift <= max(" + g(balance_factor) + " x estimate " +
@@ -504,17 +491,10 @@ void case_cross(Rows& rows, const SolverEntry& e, bool quick) {
   const double tol = case_tol(quick);
   for (const Scene& s : cross_grid(quick)) {
     const std::string where = describe(s);
-    if (const Support sup = supports(e, s); !sup) {
-      rows.skip("agreement", where + ": not supported: " + sup.reason);
-      continue;
-    }
-    SolverOptions o = options(tol);
-    o.first_contact_only = true;
-    const Solve mine = solve(e, s, o);
-    if (!mine.ok) {
-      rows.not_solved("agreement", s, mine);
-      continue;
-    }
+    const SolverOptions o = first_contact(tol);
+    const std::optional<Outcome> out = attempt(rows, e, s, "agreement", where, o);
+    if (!out) continue;
+    const Solve mine{true, false, {}, *out};
     const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
     const PointState me = end_state(mine.out.contact);
     int others = 0;

@@ -48,15 +48,6 @@ struct Agreement {
   double bound = 0;       // the sum of the two estimates, plus the reference's 1e-12
 };
 
-inline stringimpact::PointState end_of(const stringimpact::ContactSummary& c) {
-  stringimpact::PointState e;
-  e.t = c.duration;
-  e.v = c.normal_velocity;
-  e.w = c.tangential_velocity;
-  e.l = c.slide;
-  e.u0 = c.deflection;
-  return e;
-}
 
 inline Agreement agree_with_analytic(const stringimpact::Scene& scene, double tol) {
   using namespace stringimpact;
@@ -65,7 +56,7 @@ inline Agreement agree_with_analytic(const stringimpact::Scene& scene, double to
   Agreement a;
   a.mine = registered().solve(scene, opt);
   a.exact = find_solver("analytic")->solve(scene, opt);
-  const PointState x = end_of(a.mine.contact), y = end_of(a.exact.contact);
+  const PointState x = end_state(a.mine.contact), y = end_state(a.exact.contact);
   const auto p = summary_vector(x), q = summary_vector(y);
   std::array<double, 5> d{};
   for (int i = 0; i < 5; ++i) d[i] = p[i] - q[i];
