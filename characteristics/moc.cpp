@@ -1264,247 +1264,307 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs)
   return m;
 }
 
-}  // namespace
+LevelRun level_run(const MocRun& r, double dt) {
+  return LevelRun{r.ended, r.end, r.cells, r.end.t / dt, r.event_class};
+}
 
-Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  const auto start = std::chrono::steady_clock::now();
-  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
-  const double mu = scene.mass_ratio_time();
-  const double beta_ = scene.beta();
+// --resolution N: the raw knob, N steps per μ, no extrapolation; the error estimated from
+// a run at N/2. Fills o's accuracy, cost and contact; returns the run at N.
+MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double mu, Outcome& o) {
   const double V0 = scene.impactor.speed();
-  Outcome o;
-  o.solver = std::string(name);
-  o.cost.path = "fitted-grid";
-  auto level_run = [](const MocRun& r, double dt) {
-    return LevelRun{r.ended, r.end, r.cells, r.end.t / dt, r.event_class};
-  };
-  const bool bounded = !scene.string.infinite();
-
-  MocRun fin;  // the finest run: its diagnostics, trace and snapshots are reported
-  if (opt.resolution) {
-    // Raw knob: N steps per μ, no extrapolation; the error estimated from N/2.
-    const int N = *opt.resolution;
-    refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
-                     run_length_lower_bound(scene, opt.record_trace));
-    const double dt = step_for(scene, mu, N, N);
-    // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
-    // run at N's (steps and cells per step both double), known before that run starts.
-    const MocRun coarse = moc_run(scene, 2 * dt, false, false, true, {}, 0.2 * kMaxCells);
-    const double predicted = 4.0 * static_cast<double>(coarse.cells);
-    if (predicted > 0.8 * kMaxCells) {
-      const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
-      throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
-                        detail::sci(predicted) + " grid-cell updates (measured at " +
-                        std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
-                        " (~20 s here); the largest --resolution that fits is about " +
-                        std::to_string(static_cast<long long>(fit)));
-    }
-    fin = moc_run(scene, dt, opt.record_trace, opt.record_trace, false, {},
-                  kMaxCells - static_cast<double>(coarse.cells));
-    o.accuracy.error_estimate =
-        step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
-    o.accuracy.method = "step-halving (order 2, not extrapolated)";
-    o.cost.resolution = N;
-    o.cost.work = coarse.cells + fin.cells;
-    o.cost.levels = 1;
-    o.contact = summarize(scene, fin.end, fin.ended);
-  } else {
-    LevelSettings set;
-    set.solver = "moc";
-    set.exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
-    // Resolve μ, the support period and the short contact of a stiff support (τ* ≈ π/√β).
-    const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
-                                       beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
-    set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
-    // With an end, resolve the distance to it: at least 8 steps on the way there.
-    {
-      const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
-      double d = std::numeric_limits<double>::infinity();
-      if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
-      if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
-      if (std::isfinite(d))
-        set.n_start = std::max(set.n_start, static_cast<int>(std::ceil(8 * mu * a / d)));
-    }
-    const double t_lb = run_length_lower_bound(scene, opt.record_trace);
-    refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start, t_lb);
-    // Between the lower bound and the limit, a probe at a quarter of the resolution, on a
-    // sixteenth of the budget, measures the first level's work before it runs (a skew or
-    // bounded contact can last several times the bound).
-    if (set.n_start >= 8 &&
-        moc_work_model(scene, mu, set.n_start, 1).work(set.n_start, t_lb) > kMaxCells / 16) {
-      const int n_probe = set.n_start / 4;
-      const double budget = kMaxCells / 16;
-      double probe = 2 * budget;
-      double t_probe = 0;
-      try {
-        const MocRun r = moc_run(scene, step_for(scene, mu, n_probe, set.n_start), false, false,
-                                 true, {}, budget);
-        probe = static_cast<double>(r.cells);
-        t_probe = r.end.t;
-      } catch (const SolverError&) {
-        // Over its budget, or the probe's coarse step failed: judge by the budget alone.
-      }
-      if (16 * probe > kMaxCells)
-        throw SolverError(
-            "moc: refused before the first level: a probe at " + std::to_string(n_probe) +
-            " steps per mu " +
-            (t_probe > 0 ? "ended its contact at t = " + detail::sci(t_probe) + " mu and needed " +
-                               detail::sci(probe)
-                         : "ran past its budget of " + detail::sci(budget)) +
-            " grid-cell updates, so the coarsest level (" + std::to_string(set.n_start) +
-            " steps per mu) needs ~" + detail::sci(16 * probe) + ", over the limit of " +
-            detail::sci(kMaxCells) + " (~20 s here), whatever --tol; lower run.t_max");
-    }
-    set.tol = opt.effective_tol();
-    set.mu = mu;
-    set.V0 = V0;
-    // Rounding accumulates along the run: against the independent `integral` solver the
-    // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps.
-    set.rounding_per_step = 2e-15;
-    // With three levels or fewer there is little evidence that the expansion is in its
-    // asymptotic range; a factor 3 covers the worst case measured (central impact,
-    // β = 0.01: true error 1.8× the raw estimate).
-    set.short_table_factor = 3;
-    set.max_work = 1e10;
-    set.progress = opt.progress;
-    int n_fin = 0;
-    // On a bounded string every level follows all the contacts, so that the later ones are
-    // extrapolated too; the stopping rule looks at the first.
-    const bool all = bounded && !opt.first_contact_only;
-    std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
-    std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
-    // Near a critical mass ratio the force just before a reflection arrives is close to
-    // zero, and each level decides from its own force whether the contact ends there. The
-    // decision is made instead from the force extrapolated over the levels, and the levels
-    // are run again with it imposed, so that they all follow the same branch.
-    std::vector<int> decide;
-    const double f_noise = 1e-12 * 2 * scene.string.density * scene.string.wave_speed() * V0;
-    LevelSummary sum;
-    long long work_all = 0;
-    for (int pass = 0; pass < 4; ++pass) {
-      per_level.clear();
-      fronts.clear();
-      sum = extrapolate_levels(set, [&](int n) {
-        const double dt = step_for(scene, mu, n, set.n_start);
-        fin = moc_run(scene, dt, false, false, !all, decide);
-        n_fin = n;
-        if (all) per_level.emplace_back(n, fin.contacts);
-        fronts.emplace_back(n, fin.fronts);
-        return level_run(fin, dt);
-      });
-      work_all += sum.work;
-      if (!bounded) break;
-      const std::vector<FrontArrival>* best = nullptr;
-      for (const auto& [n, f] : fronts)
-        if (n == sum.n) best = &f;
-      if (!best) break;
-      int target = -1, actual = -1;
-      for (std::size_t i = 0; i < best->size(); ++i) {
-        if ((*best)[i].ended && actual < 0) actual = static_cast<int>(i);
-        Extrapolation<1> tab(set.exponents);
-        for (const auto& [n, f] : fronts)
-          if (n <= sum.n && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
-            tab.add(1.0 / n, {f[i].force_before});
-        const double F = tab.size() >= 2 ? tab.best()[0] : (*best)[i].force_before;
-        if (F <= -f_noise && target < 0) target = static_cast<int>(i);
-      }
-      if (target == actual) break;
-      std::vector<int> next;
-      if (target >= 0) {
-        next.assign(target + 1, 0);
-        next[target] = 1;
-      } else {
-        next.assign(actual + 1, 0);
-      }
-      if (next == decide) break;
-      decide = std::move(next);
-    }
-    sum.work = work_all;
-    long long work = sum.work;
-    // The later contacts: extrapolated over the finest levels that agree on the sequence
-    // of contacts; more levels are added while their estimate exceeds the tolerance.
-    auto later = [&](int n_best) {
-      std::vector<const std::vector<ContactRecord>*> use;
-      const std::vector<ContactRecord>* ref = nullptr;
-      std::vector<int> ns;
-      for (auto it = per_level.rbegin(); it != per_level.rend(); ++it) {
-        if (it->first > n_best) continue;
-        if (!ref) ref = &it->second;
-        const auto& c = it->second;
-        bool same = c.size() == ref->size();
-        for (std::size_t k = 0; same && k < c.size(); ++k) same = c[k].ended == (*ref)[k].ended;
-        if (!same || use.size() == 6) break;
-        use.push_back(&c);
-        ns.push_back(it->first);
-      }
-      double worst = 0;
-      if (!ref) return worst;
-      fin.contacts = *ref;
-      for (std::size_t k = 1; k < ref->size(); ++k) {
-        ContactRecord& c = fin.contacts[k];
-        if (use.size() < 2) {
-          c.error_estimate = std::numeric_limits<double>::infinity();
-          worst = c.error_estimate;
-          continue;
-        }
-        Extrapolation<4> tab(set.exponents);
-        for (std::size_t q = use.size(); q-- > 0;) {
-          const ContactRecord& r = (*use[q])[k];
-          tab.add(1.0 / ns[q], {r.start, r.end, r.normal_velocity, r.tangential_velocity});
-        }
-        const auto bst = tab.best(), e = tab.error();
-        c.start = bst[0]; c.end = bst[1]; c.normal_velocity = bst[2]; c.tangential_velocity = bst[3];
-        c.restitution = (bst[2] * bst[2] + bst[3] * bst[3]) / (V0 * V0);
-        const double ts = std::max(c.end, mu * 1e-3);
-        c.error_estimate = std::max({e[0] / ts, e[1] / ts, e[2] / V0, e[3] / V0}) *
-                           (use.size() <= 3 ? set.short_table_factor : 1.0);
-        worst = std::max(worst, c.error_estimate);
-      }
-      return worst;
-    };
-    if (all) {
-      int n = n_fin, best_n = n_fin;
-      double worst = later(n_fin);
-      for (int extra = 0; extra < 3 && worst > set.tol; ++extra) {
-        if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
-        n *= 2;
-        const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
-        work += r.cells;
-        per_level.emplace_back(n, r.contacts);
-        fin.cells = r.cells;
-        const double w = later(n);
-        if (w > worst) break;  // no longer improving
-        worst = w;
-        best_n = n;
-        fin.energy_drift = r.energy_drift;
-        fin.wave_momentum_drift = r.wave_momentum_drift;
-        fin.contacts_complete = r.contacts_complete;
-      }
-      later(best_n);
-    }
-    // The trace and the snapshots (and the diagnostics, if the best level was not the
-    // last) come from one more run at the best level's step.
-    if (opt.record_trace || sum.n != n_fin) {
-      const auto keep_contacts = fin.contacts;
-      const bool keep_complete = fin.contacts_complete;
-      MocRun tr = moc_run(scene, step_for(scene, mu, sum.n, set.n_start), opt.record_trace, opt.record_trace,
-                          opt.first_contact_only, decide);
-      work += tr.cells;
-      fin.trace = std::move(tr.trace);
-      fin.snapshots = std::move(tr.snapshots);
-      fin.contacts = all ? keep_contacts : std::move(tr.contacts);
-      fin.contacts_complete = all ? keep_complete : tr.contacts_complete;
-      fin.energy_drift = tr.energy_drift;
-      fin.wave_momentum_drift = tr.wave_momentum_drift;
-    }
-    o.contact = summarize(scene, sum.best, sum.ended);
-    o.accuracy.error_estimate = sum.error;
-    o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
-    o.cost.resolution = sum.n;
-    o.cost.work = work;
-    o.cost.levels = sum.levels;
+  const int N = *opt.resolution;
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
+                   run_length_lower_bound(scene, opt.record_trace));
+  const double dt = step_for(scene, mu, N, N);
+  // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
+  // run at N's (steps and cells per step both double), known before that run starts.
+  const MocRun coarse = moc_run(scene, 2 * dt, false, false, true, {}, 0.2 * kMaxCells);
+  const double predicted = 4.0 * static_cast<double>(coarse.cells);
+  if (predicted > 0.8 * kMaxCells) {
+    const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
+    throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
+                      detail::sci(predicted) + " grid-cell updates (measured at " +
+                      std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
+                      " (~20 s here); the largest --resolution that fits is about " +
+                      std::to_string(static_cast<long long>(fit)));
   }
-  // The first contact is the summary's.
+  MocRun fin = moc_run(scene, dt, opt.record_trace, opt.record_trace, false, {},
+                       kMaxCells - static_cast<double>(coarse.cells));
+  o.accuracy.error_estimate =
+      step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
+  o.accuracy.method = "step-halving (order 2, not extrapolated)";
+  o.cost.resolution = N;
+  o.cost.work = coarse.cells + fin.cells;
+  o.cost.levels = 1;
+  o.contact = summarize(scene, fin.end, fin.ended);
+  return fin;
+}
+
+// The coarsest level of --tol: resolve μ, the support period and the short contact of a
+// stiff support (τ* ≈ π/√β), and with an end the distance to it (at least 8 steps on the
+// way there).
+int first_level(const Scene& scene, double mu) {
+  const double beta_ = scene.beta();
+  const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
+                                     beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
+  int n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+  {
+    const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
+    double d = std::numeric_limits<double>::infinity();
+    if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
+    if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
+    if (std::isfinite(d)) n_start = std::max(n_start, static_cast<int>(std::ceil(8 * mu * a / d)));
+  }
+  return n_start;
+}
+
+// Between the lower bound and the limit, a probe at a quarter of the resolution, on a
+// sixteenth of the budget, measures the first level's work before it runs (a skew or
+// bounded contact can last several times the bound). Throws if the first level would not fit.
+void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) {
+  if (!(n_start >= 8 && moc_work_model(scene, mu, n_start, 1).work(n_start, t_lb) > kMaxCells / 16))
+    return;
+  const int n_probe = n_start / 4;
+  const double budget = kMaxCells / 16;
+  double probe = 2 * budget;
+  double t_probe = 0;
+  try {
+    const MocRun r = moc_run(scene, step_for(scene, mu, n_probe, n_start), false, false, true,
+                             {}, budget);
+    probe = static_cast<double>(r.cells);
+    t_probe = r.end.t;
+  } catch (const SolverError&) {
+    // Over its budget, or the probe's coarse step failed: judge by the budget alone.
+  }
+  if (16 * probe > kMaxCells)
+    throw SolverError(
+        "moc: refused before the first level: a probe at " + std::to_string(n_probe) +
+        " steps per mu " +
+        (t_probe > 0 ? "ended its contact at t = " + detail::sci(t_probe) + " mu and needed " +
+                           detail::sci(probe)
+                     : "ran past its budget of " + detail::sci(budget)) +
+        " grid-cell updates, so the coarsest level (" + std::to_string(n_start) +
+        " steps per mu) needs ~" + detail::sci(16 * probe) + ", over the limit of " +
+        detail::sci(kMaxCells) + " (~20 s here), whatever --tol; lower run.t_max");
+}
+
+// --tol: Richardson levels until the estimate of the first contact meets the tolerance;
+// on a bounded string the later contacts extrapolated over the levels too, and the fronts'
+// decisions near a critical mass ratio made from the extrapolated force.
+class ToleranceSolve {
+ public:
+  ToleranceSolve(const Scene& scene, const SolverOptions& opt, double mu);
+  // Fills o's contact, accuracy and cost; returns the run whose diagnostics, trace and
+  // snapshots are reported.
+  MocRun run(Outcome& o);
+
+ private:
+  void run_levels();
+  bool redecide();
+  double later(int n_best);
+  void refine_later();
+  void rerun_for_output();
+
+  const Scene& scene;
+  const SolverOptions& opt;
+  const double mu, V0;
+  const bool bounded;
+  // On a bounded string every level follows all the contacts, so that the later ones are
+  // extrapolated too; the stopping rule looks at the first.
+  const bool all;
+  LevelSettings set;
+  MocRun fin;  // the finest run
+  int n_fin = 0;
+  std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
+  std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
+  // Near a critical mass ratio the force just before a reflection arrives is close to
+  // zero, and each level decides from its own force whether the contact ends there. The
+  // decision is made instead from the force extrapolated over the levels, and the levels
+  // are run again with it imposed, so that they all follow the same branch.
+  std::vector<int> decide;
+  LevelSummary sum;
+  long long work = 0;
+};
+
+ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, double mu_)
+    : scene(scene_),
+      opt(opt_),
+      mu(mu_),
+      V0(scene.impactor.speed()),
+      bounded(!scene.string.infinite()),
+      all(bounded && !opt.first_contact_only) {
+  set.solver = "moc";
+  set.exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
+  set.n_start = first_level(scene, mu);
+  const double t_lb = run_length_lower_bound(scene, opt.record_trace);
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start, t_lb);
+  probe_first_level(scene, mu, set.n_start, t_lb);
+  set.tol = opt.effective_tol();
+  set.mu = mu;
+  set.V0 = V0;
+  // Rounding accumulates along the run: against the independent `integral` solver the
+  // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps.
+  set.rounding_per_step = 2e-15;
+  // With three levels or fewer there is little evidence that the expansion is in its
+  // asymptotic range; a factor 3 covers the worst case measured (central impact,
+  // β = 0.01: true error 1.8× the raw estimate).
+  set.short_table_factor = 3;
+  set.max_work = 1e10;
+  set.progress = opt.progress;
+}
+
+MocRun ToleranceSolve::run(Outcome& o) {
+  run_levels();
+  if (all) refine_later();
+  rerun_for_output();
+  o.contact = summarize(scene, sum.best, sum.ended);
+  o.accuracy.error_estimate = sum.error;
+  o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
+  o.cost.resolution = sum.n;
+  o.cost.work = work;
+  o.cost.levels = sum.levels;
+  return std::move(fin);
+}
+
+// The levels, rerun (at most three more passes) while the fronts' decisions change.
+void ToleranceSolve::run_levels() {
+  long long work_all = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    per_level.clear();
+    fronts.clear();
+    sum = extrapolate_levels(set, [&](int n) {
+      const double dt = step_for(scene, mu, n, set.n_start);
+      fin = moc_run(scene, dt, false, false, !all, decide);
+      n_fin = n;
+      if (all) per_level.emplace_back(n, fin.contacts);
+      fronts.emplace_back(n, fin.fronts);
+      return level_run(fin, dt);
+    });
+    work_all += sum.work;
+    if (!bounded) break;
+    if (!redecide()) break;
+  }
+  sum.work = work_all;
+  work = sum.work;
+}
+
+// The fronts reaching the point in the first contact: decide from the force before each,
+// extrapolated over the levels, whether the contact ends there. True if the levels must be
+// run again with the new decision imposed.
+bool ToleranceSolve::redecide() {
+  const double f_noise = 1e-12 * 2 * scene.string.density * scene.string.wave_speed() * V0;
+  const std::vector<FrontArrival>* best = nullptr;
+  for (const auto& [n, f] : fronts)
+    if (n == sum.n) best = &f;
+  if (!best) return false;
+  int target = -1, actual = -1;
+  for (std::size_t i = 0; i < best->size(); ++i) {
+    if ((*best)[i].ended && actual < 0) actual = static_cast<int>(i);
+    Extrapolation<1> tab(set.exponents);
+    for (const auto& [n, f] : fronts)
+      if (n <= sum.n && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
+        tab.add(1.0 / n, {f[i].force_before});
+    const double F = tab.size() >= 2 ? tab.best()[0] : (*best)[i].force_before;
+    if (F <= -f_noise && target < 0) target = static_cast<int>(i);
+  }
+  if (target == actual) return false;
+  std::vector<int> next;
+  if (target >= 0) {
+    next.assign(target + 1, 0);
+    next[target] = 1;
+  } else {
+    next.assign(actual + 1, 0);
+  }
+  if (next == decide) return false;
+  decide = std::move(next);
+  return true;
+}
+
+// The later contacts: extrapolated over the finest levels up to n_best that agree on the
+// sequence of contacts, into fin.contacts; returns the worst estimate.
+double ToleranceSolve::later(int n_best) {
+  std::vector<const std::vector<ContactRecord>*> use;
+  const std::vector<ContactRecord>* ref = nullptr;
+  std::vector<int> ns;
+  for (auto it = per_level.rbegin(); it != per_level.rend(); ++it) {
+    if (it->first > n_best) continue;
+    if (!ref) ref = &it->second;
+    const auto& c = it->second;
+    bool same = c.size() == ref->size();
+    for (std::size_t k = 0; same && k < c.size(); ++k) same = c[k].ended == (*ref)[k].ended;
+    if (!same || use.size() == 6) break;
+    use.push_back(&c);
+    ns.push_back(it->first);
+  }
+  double worst = 0;
+  if (!ref) return worst;
+  fin.contacts = *ref;
+  for (std::size_t k = 1; k < ref->size(); ++k) {
+    ContactRecord& c = fin.contacts[k];
+    if (use.size() < 2) {
+      c.error_estimate = std::numeric_limits<double>::infinity();
+      worst = c.error_estimate;
+      continue;
+    }
+    Extrapolation<4> tab(set.exponents);
+    for (std::size_t q = use.size(); q-- > 0;) {
+      const ContactRecord& r = (*use[q])[k];
+      tab.add(1.0 / ns[q], {r.start, r.end, r.normal_velocity, r.tangential_velocity});
+    }
+    const auto bst = tab.best(), e = tab.error();
+    c.start = bst[0]; c.end = bst[1]; c.normal_velocity = bst[2]; c.tangential_velocity = bst[3];
+    c.restitution = (bst[2] * bst[2] + bst[3] * bst[3]) / (V0 * V0);
+    const double ts = std::max(c.end, mu * 1e-3);
+    c.error_estimate = std::max({e[0] / ts, e[1] / ts, e[2] / V0, e[3] / V0}) *
+                       (use.size() <= 3 ? set.short_table_factor : 1.0);
+    worst = std::max(worst, c.error_estimate);
+  }
+  return worst;
+}
+
+// More levels (at most three) for the later contacts while their estimate exceeds the
+// tolerance and still improves.
+void ToleranceSolve::refine_later() {
+  int n = n_fin, best_n = n_fin;
+  double worst = later(n_fin);
+  for (int extra = 0; extra < 3 && worst > set.tol; ++extra) {
+    if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
+    n *= 2;
+    const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
+    work += r.cells;
+    per_level.emplace_back(n, r.contacts);
+    fin.cells = r.cells;
+    const double w = later(n);
+    if (w > worst) break;  // no longer improving
+    worst = w;
+    best_n = n;
+    fin.energy_drift = r.energy_drift;
+    fin.wave_momentum_drift = r.wave_momentum_drift;
+    fin.contacts_complete = r.contacts_complete;
+  }
+  later(best_n);
+}
+
+// The trace and the snapshots (and the diagnostics, if the best level was not the last)
+// come from one more run at the best level's step.
+void ToleranceSolve::rerun_for_output() {
+  if (!(opt.record_trace || sum.n != n_fin)) return;
+  const auto keep_contacts = fin.contacts;
+  const bool keep_complete = fin.contacts_complete;
+  MocRun tr = moc_run(scene, step_for(scene, mu, sum.n, set.n_start), opt.record_trace,
+                      opt.record_trace, opt.first_contact_only, decide);
+  work += tr.cells;
+  fin.trace = std::move(tr.trace);
+  fin.snapshots = std::move(tr.snapshots);
+  fin.contacts = all ? keep_contacts : std::move(tr.contacts);
+  fin.contacts_complete = all ? keep_complete : tr.contacts_complete;
+  fin.energy_drift = tr.energy_drift;
+  fin.wave_momentum_drift = tr.wave_momentum_drift;
+}
+
+// The finest run's contacts (the first one the summary's), diagnostics, trace and snapshots.
+void report(const Scene& scene, MocRun& fin, Outcome& o) {
+  const bool bounded = !scene.string.infinite();
   if (bounded && !fin.contacts.empty()) {
     o.contacts = fin.contacts;
     ContactRecord& first = o.contacts.front();
@@ -1520,6 +1580,21 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
   o.trace = std::move(fin.trace);
   o.snapshots = std::move(fin.snapshots);
+}
+
+}  // namespace
+
+Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
+  const auto start = std::chrono::steady_clock::now();
+  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
+  const double mu = scene.mass_ratio_time();
+  Outcome o;
+  o.solver = std::string(name);
+  o.cost.path = "fitted-grid";
+  // The finest run: its diagnostics, trace and snapshots are reported.
+  MocRun fin = opt.resolution ? solve_at_resolution(scene, opt, mu, o)
+                              : ToleranceSolve(scene, opt, mu).run(o);
+  report(scene, fin, o);
   o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;

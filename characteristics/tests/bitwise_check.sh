@@ -62,6 +62,9 @@ cases=(
   # near the first critical ratio beta1 = 1.728332188762 (mass 2 beta): the decided fronts
   "critical_below_tol1e-9|-|$S/bounded_canonical.toml --set impactor.mass=3.456464377524 --tol 1e-9"
   "critical_above_tol1e-9|-|$S/bounded_canonical.toml --set impactor.mass=3.456864377524 --tol 1e-9"
+  # refusals: the messages
+  "refused_resolution|-|--resolution 2000000"
+  "unsupported_slide|-|$S/bounded_canonical.toml --set impactor.angle_deg=80"
   "critical_near|o|$S/bounded_canonical.toml --set impactor.mass=3.4566643775 --tol 1e-7"
 )
 
