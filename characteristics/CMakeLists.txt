@@ -1,5 +1,6 @@
 add_library(stringimpact_characteristics
   moc.cpp
+  grid.cpp
 )
 add_library(stringimpact::characteristics ALIAS stringimpact_characteristics)
 target_include_directories(stringimpact_characteristics PUBLIC

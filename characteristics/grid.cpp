@@ -1,0 +1,1123 @@
+// characteristics/grid.cpp — the fitted characteristic grid: one run with a fixed step (the
+// class MocGrid); see moc.hpp for the scheme, moc.cpp for the solver that drives it.
+#include "characteristics/grid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/budget.hpp"
+#include "core/contact.hpp"
+#include "core/interpolation.hpp"
+#include "core/roots.hpp"
+
+namespace stringimpact::characteristics {
+namespace {
+
+constexpr int kInterp = 8;  // points of the end-of-contact interpolation (degree 7)
+constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
+constexpr int kRing = 10;     // checkpoints kept for rewinding to an event
+
+// A characteristic line carrying a jump in a derivative of u: α = value (moving left) or
+// β = value (moving right). Steps land on them, so they lie on grid lines.
+struct Kink {
+  double value;
+  int order;
+};
+
+// A field value wanted on a snapshot slice, at characteristic coordinates (α, β).
+struct Sample {
+  double alpha, beta;
+  std::size_t snap, index;
+};
+
+// Sorted insertion; a line already present keeps the lower order.
+void insert_kink(std::vector<Kink>& v, double value, int order, double eps) {
+  if (order > kMaxOrder) return;
+  auto it = std::lower_bound(v.begin(), v.end(), value,
+                             [](const Kink& k, double x) { return k.value < x; });
+  if (it != v.end() && std::abs(it->value - value) <= eps) {
+    it->order = std::min(it->order, order);
+    return;
+  }
+  if (it != v.begin() && std::abs(std::prev(it)->value - value) <= eps) {
+    std::prev(it)->order = std::min(std::prev(it)->order, order);
+    return;
+  }
+  v.insert(it, Kink{value, order});
+}
+
+// Lagrange interpolation and its derivative at x.
+std::pair<double, double> lagrange_d(const double* xs, const double* ys, int n, double x) {
+  double val = 0, der = 0;
+  for (int k = 0; k < n; ++k) {
+    double w = 1, dw = 0;
+    for (int j = 0; j < n; ++j) {
+      if (j == k) continue;
+      const double den = xs[k] - xs[j], f = (x - xs[j]) / den;
+      dw = dw * f + w / den;
+      w *= f;
+    }
+    val += w * ys[k];
+    der += dw * ys[k];
+  }
+  return {val, der};
+}
+
+struct History {
+  std::vector<double> t, u0, v, l, w, us;  // nodal values (us: the string at the point)
+  std::vector<double> tf, f;               // contact force at mid-steps (0 in flight)
+  std::vector<std::size_t> breaks;         // nodes where the point's motion is not smooth
+  void push(double t_, double u0_, double v_, double l_, double w_, double us_) {
+    t.push_back(t_); u0.push_back(u0_); v.push_back(v_); l.push_back(l_); w.push_back(w_);
+    us.push_back(us_);
+  }
+  void truncate(std::size_t nodes) {
+    for (auto* x : {&t, &u0, &v, &l, &w, &us}) x->resize(nodes);
+    tf.resize(nodes - 1);
+    f.resize(nodes - 1);
+    while (!breaks.empty() && breaks.back() >= nodes) breaks.pop_back();
+  }
+  // The smooth piece of nodes [lo, hi) containing node c (breaks split pieces).
+  std::pair<int, int> piece(int c) const {
+    int lo = 0, hi = static_cast<int>(t.size());
+    for (std::size_t b : breaks) {
+      const int bi = static_cast<int>(b);
+      if (bi <= c) lo = bi;
+      else { hi = bi + 1; break; }
+    }
+    return {lo, hi};
+  }
+  // The state at `time` by interpolation within the piece [lo, hi) of nodes.
+  PointState at(double time, int lo, int hi) const {
+    const int n = hi - lo;
+    const auto it = std::lower_bound(t.begin() + lo, t.begin() + hi, time);
+    const int c = static_cast<int>(it - t.begin()) - lo;
+    const int w0 = std::min(kInterp, n);
+    return interpolate_state(t, u0, v, l, w, lo + window_start(c, w0, n), w0, time);
+  }
+  PointState at(double time) const {
+    const auto it = std::upper_bound(t.begin(), t.end(), time);
+    const int c = std::max(0, static_cast<int>(it - t.begin()) - 1);
+    const auto [lo, hi] = piece(c);
+    return at(time, lo, hi);
+  }
+};
+
+// The zero of the contact force between mid-steps k−1 (f > 0) and k (f ≤ 0). The force is
+// interpolated within smooth pieces; a break between the two samples (a wave front
+// reaching the point) may itself be the end: the force jumps below zero there.
+double force_zero(const History& h, int k) {
+  // Steps s lie in the piece of node s; samples of one piece are steps [lo, hi−1).
+  auto fit = [&](int step) {
+    const auto [lo, hi] = h.piece(step);
+    const int n = std::max(1, hi - 1 - lo);
+    const int w0 = std::min(kInterp, n);
+    const int s = lo + window_start(step - lo, w0, n);
+    return std::pair{s, w0};
+  };
+  const double lo_t = h.tf[k - 1], hi_t = h.tf[k];
+  const auto [s1, w1] = fit(k - 1);
+  const auto [s2, w2] = fit(k);
+  auto F1 = [&](double x) { return lagrange(&h.tf[s1], &h.f[s1], w1, x); };
+  auto F2 = [&](double x) { return lagrange(&h.tf[s2], &h.f[s2], w2, x); };
+  if (h.piece(k - 1) == h.piece(k)) {  // one smooth piece: the window centred on k
+    const double flo = F2(lo_t), fhi = F2(hi_t);
+    if (!(flo > 0) || fhi > 0) return lo_t + (hi_t - lo_t) * h.f[k - 1] / (h.f[k - 1] - h.f[k]);
+    return falling_root(F2, lo_t, hi_t, flo, fhi);
+  }
+  // A break at node k (time t_k) separates the samples.
+  const double tb = h.t[k];
+  const double f1b = F1(tb);
+  if (f1b <= 0) {
+    const double flo = F1(lo_t);
+    if (flo > 0) return falling_root(F1, lo_t, tb, flo, f1b);
+    return lo_t;
+  }
+  const double f2b = F2(tb);
+  if (f2b <= 0) return tb;  // the force jumps below zero as the front arrives
+  const double f2hi = F2(hi_t);
+  if (f2hi > 0) return hi_t;
+  return falling_root(F2, tb, hi_t, f2b, f2hi);
+}
+
+// The end decided at the front arriving at node k: the zero of the force of the piece
+// before it, near the front. It may lie a little past the front when this run's force is
+// still positive there but the extrapolated one is not (the decision is MocSolver's).
+double front_zero(const History& h, int k) {
+  const auto [lo, hi] = h.piece(k - 1);
+  const int n = std::max(1, hi - 1 - lo);
+  const int w0 = std::min(kInterp, n);
+  const int s = lo + window_start(k - 1 - lo, w0, n);
+  auto F = [&](double x) { return lagrange(&h.tf[s], &h.f[s], w0, x); };
+  const double tb = h.t[k], t0 = h.tf[k - 1], span = tb - t0;
+  const double fb = F(tb);
+  if (fb <= 0) {
+    const double f0 = F(t0);
+    return f0 > 0 ? falling_root(F, t0, tb, f0, fb) : t0;
+  }
+  const double t1 = tb + 4 * span, f1 = F(t1);
+  if (f1 < 0) return falling_root(F, tb, t1, fb, f1);
+  return tb;
+}
+
+// The state of a run that a rewind restores: the last row and column, the point, the
+// kinks in flight, the contact's bookkeeping and the snapshot slices being swept.
+struct GridState {
+  std::size_t jr = 0, jl = 0;  // first node inside the string on the row / column
+  std::size_t scheduled = 0;   // snapshot slices scheduled so far (in time order)
+  std::vector<double> row{0.0}, col{0.0};
+  PointState s;
+  double w_dot_prev = 0;
+  long long lattice = 1;  // the next regular node is t = lattice · dt
+  long long cells = 0;    // grid-cell updates
+  bool contact = true, armed = false;
+  int end_mid = -1, contact_first_step = 0;
+  int cross_node = -1;  // in flight: the first node where the string is above the point
+  std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
+  std::vector<Sample> right_pending, left_pending;
+  std::vector<Snapshot> snaps;  // empty unless snapshots are being taken
+};
+
+// Everything a rewind restores: the state, and the lengths of the node lists and the trace.
+struct Checkpoint {
+  std::size_t nodes = 0, trace_n = 0;
+  GridState state;
+};
+
+// One run on the fitted grid with step dt: the grid (its node coordinates, the history of
+// the point) and the state (GridState, copied to checkpoints and back on a rewind). Each
+// step goes through the phases below in order: choose the step, advance the row and the
+// column, solve the point step, commit, let the kinks arrive, check the balance, sweep the
+// snapshots, then the events (separation, end of contact, new contact).
+class MocGrid : GridState {
+ public:
+  MocGrid(const Scene& scene, double dt, const RunPlan& plan);
+  MocRun run();
+
+ private:
+  enum class Land { time, alpha, beta };
+  enum class Pending { none, separation, recontact };
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+
+  // One time step; true once the run is finished.
+  bool step(long long steps);
+  void check_limits(long long steps) const;
+  // The phases of a step.
+  void choose_step();
+  void advance_lines();
+  void advance_fused();
+  void advance_both(double Ap, double Bp);
+  std::size_t advance_line(std::vector<double>& line, std::vector<double>& dline,
+                           const std::vector<double>& old, const std::vector<double>& coord,
+                           const std::vector<double>& width, std::size_t j_old, double b_old,
+                           double b_new, const std::vector<Kink>& kinks, double A0_) const;
+  std::pair<double, double> line_at(const std::vector<double>& line,
+                                    const std::vector<double>& coord, std::size_t j0, double b,
+                                    const std::vector<Kink>& kinks, double x) const;
+  void step_point();
+  bool iterate_point();
+  void sizes(double Wc);
+  bool ends_unmoved() const;
+  void commit();
+  void arrive_kinks();
+  void front_reaches_point();
+  void take_snapshots();
+  void schedule_snapshots();
+  void sweep(std::vector<Sample>& pending, double Sample::*sweep_c, double Sample::*pos_c,
+             double lo, double width, const std::vector<double>& grid, double pos_width,
+             const std::vector<double>& old_line, const std::vector<double>& new_line,
+             std::size_t j_in, double b_new);
+  // Events.
+  void land_forced();
+  void separate(std::size_t nd);
+  void recontact();
+  bool contact_events();
+  bool end_contact();
+  void record_first_end(const PointState& e, double t_star);
+  void cut_at_t_max();
+  void flight_events();
+  void find_recontact(int nn);
+  bool no_further_contact() const;
+  void close_contact(const PointState& e, double t_end, bool ended);
+  // Kinks leaving the point.
+  void add_out_b(double b, int order);
+  void add_out_a(double al, int order);
+  // Balance and output.
+  void staircase(const std::vector<double>& line, const std::vector<double>& coord,
+                 std::size_t j0, double b, double& e, double& p) const;
+  std::pair<double, double> check_balance(const PointState& p);
+  bool snapshots_done() const {
+    return scheduled == order.size() && right_pending.empty() && left_pending.empty();
+  }
+  MocRun finish();
+  // Checkpoints.
+  void save(Checkpoint& c) const;
+  void restore(const Checkpoint& c);
+  bool rewind_to(double tt);
+
+  // The boundary on the row α (right end) and on the column β (left end).
+  double bound_r(double al) const { return has_R ? al - cR : -inf; }
+  double bound_l(double be) const { return has_L ? be - cL : -inf; }
+
+  const Scene& scene;
+  const RunPlan& plan;
+  const double dt;
+  const double rho, a, T, m, h;
+  const double kappa;  // u_αβ = −κ u
+  const double g;      // 1/μ
+  const double t_max, x0, V0;
+  const bool has_R, has_L, bounded;
+  // c = 2d/a: a right-moving line β = b reaches the right end at α = b + c_R and comes back
+  // as the left-moving line α = b + c_R (odd reflection); likewise at the left end.
+  const double cR, cL;
+  const double eps;  // lines closer than this are one line
+  const bool snapshots;
+  const bool go_on;  // rewinds are needed only to go on past the end of a contact
+  const long long planned;
+  const long long check_every;
+  double E0 = 0, P0 = 0, Pscale = 0, f_noise = 0;
+
+  // The grid: node coordinates and cell widths along the point's path, scratch lines.
+  std::vector<double> alpha{0.0}, beta{0.0};
+  std::vector<double> drow{0.0}, dcol{0.0}, row_save, col_save;
+  std::vector<double> width_a{0.0}, width_b{0.0};
+  std::vector<double> row_old, col_old;  // the lines before the step (snapshots)
+  std::vector<std::size_t> order;        // snapshot slices in time order
+  std::vector<Checkpoint> ring;
+
+  MocRun out;
+  History hist;
+
+  // The run's events (not rewound).
+  int end_at_front = -1;  // the end was decided at the front arriving at this node
+  double forced_t = -1;   // land on this time (an event found after the fact)
+  Pending pending = Pending::none;
+  bool first_done = false, complete = false, closed = false;  // closed: past t_max
+  int first_class = 0;
+  ContactRecord current{0, 0, false, 0, 0, 0};
+
+  // The step under way (set by choose_step, read by the later phases).
+  std::size_t N = 0, node = 0;
+  int n = 0;
+  double t_n = 0, dt_s = 0;
+  bool to_lattice = true, hits_forced = false;
+  Land land = Land::time;
+  double A_fix = 0, B_fix = 0, A0 = 0, B0 = 0;
+  double row_old_N1 = 0, col_old_N1 = 0, diag_old = 0, br_old = 0, bl_old = 0;
+  std::size_t jr_new = 0, jl_new = 0;
+  double u0n = 0, vn = 0, wn = 0, U = 0, V = 0, W = 0, A = 0, B = 0, uE = 0, uW = 0;
+  double u_str = 0, t_next = 0, force = 0;
+};
+
+MocGrid::MocGrid(const Scene& scene_, double dt_, const RunPlan& plan_)
+    : scene(scene_),
+      plan(plan_),
+      dt(dt_),
+      rho(scene.string.density),
+      a(scene.string.wave_speed()),
+      T(scene.string.tension),
+      m(scene.impactor.mass),
+      h(scene.string.support_frequency()),
+      kappa(0.25 * h * h),
+      g(2 * rho * a / m),
+      t_max(scene.run.t_max),
+      x0(scene.impactor.position),
+      V0(scene.impactor.speed()),
+      has_R(scene.string.right_end.has_value()),
+      has_L(scene.string.left_end.has_value()),
+      bounded(has_R || has_L),
+      cR(has_R ? 2 * (*scene.string.right_end - x0) / a : inf),
+      cL(has_L ? 2 * (x0 - *scene.string.left_end) / a : inf),
+      eps(1e-7 * dt),
+      snapshots(!plan.snapshot_times.empty()),
+      go_on(snapshots || (bounded && !plan.first_contact_only)),
+      // t_max/dt can exceed any integer (t_max = 1e18): clamp in floating point first.
+      planned(static_cast<long long>(
+                  std::min(std::ceil(t_max / dt), static_cast<double>(kMaxSteps))) +
+              kInterp),
+      check_every(std::max<long long>(1, planned / 16)) {
+  const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 1 << 20));
+  for (auto* v : {&alpha, &beta, &row, &col, &width_a, &width_b}) v->reserve(reserve);
+
+  s = initial_state(scene);
+  s.l = 0;  // internal coordinate
+  hist.push(0, s.u0, s.v, s.l, s.w, s.u0);
+
+  E0 = initial_energy(scene);
+  P0 = m * s.w;
+  Pscale = momentum_scale(scene);
+  f_noise = 1e-12 * m * V0 * g;  // the initial force is m V0/μ
+
+  add_out_a(0, 1);  // the fronts x = x0 ∓ a t
+  add_out_b(0, 1);
+  if (plan.record_trace)
+    out.trace.push(0, s.u0, s.v, x0, s.w, -g * m * s.v, 0, 0.5 * m * (s.v * s.v + s.w * s.w));
+
+  // Snapshots: each slice is sampled as rows (right of the point) and columns (left of it)
+  // sweep past its samples; bilinear in (α, β) in regular cells, linear next to the point
+  // and next to an end.
+  snaps.resize(plan.snapshot_times.size());
+  for (std::size_t k = 0; k < plan.snapshot_times.size(); ++k) {
+    snaps[k].t = plan.snapshot_times[k];
+    snaps[k].x.assign(plan.snapshot_points, 0.0);
+    snaps[k].u.assign(plan.snapshot_points, 0.0);
+  }
+  order.resize(plan.snapshot_times.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) {
+    return plan.snapshot_times[p] < plan.snapshot_times[q];
+  });
+  ring.resize(go_on ? kRing : 0);
+}
+
+MocRun MocGrid::run() {
+  for (long long steps = 0;; ++steps)
+    if (step(steps)) break;
+  return finish();
+}
+
+bool MocGrid::step(long long steps) {
+  check_limits(steps);
+  N = row.size() - 1;
+  n = static_cast<int>(N);
+  if (go_on) save(ring[N % kRing]);
+  t_n = hist.t.back();
+  choose_step();
+  advance_lines();
+  step_point();
+  commit();
+  arrive_kinks();
+  if ((static_cast<long long>(node) % check_every) == 0 || plan.record_trace) {
+    auto [es, ep] = check_balance(s);
+    if (plan.record_trace) out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
+  }
+  if (snapshots) take_snapshots();
+  if (hits_forced) land_forced();
+
+  bool finished = false;
+  if (contact && pending == Pending::none && !closed) finished = contact_events();
+  else if (!contact && pending == Pending::none && !complete) flight_events();
+  // Done once nothing more is looked for (no further contact, or t_max) and every snapshot
+  // slice has been swept.
+  if (((complete && !contact) || closed) && (!snapshots || snapshots_done())) finished = true;
+  return finished;
+}
+
+// Backstops only: MocSolver::solve predicts the work and refuses before it starts.
+void MocGrid::check_limits(long long steps) const {
+  if (static_cast<double>(cells) > plan.max_cells)
+    throw SolverError("moc: stopped at t = " + detail::sci(hist.t.back()) + " mu after " +
+                      detail::sci(static_cast<double>(cells)) +
+                      " grid-cell updates, its budget (the limit is " + detail::sci(kMaxCells) +
+                      " a solve, ~20 s here): the contact lasts longer than predicted; lower "
+                      "run.t_max, or --resolution");
+  if (steps >= kMaxSteps)
+    throw SolverError("moc: more than " + std::to_string(kMaxSteps) +
+                      " time steps needed; raise --tol/lower --resolution or t_max");
+}
+
+// The step: to the next regular node, to an event time, or onto an incoming kink.
+void MocGrid::choose_step() {
+  dt_s = lattice * dt - t_n;
+  to_lattice = true;
+  if (forced_t >= 0) { dt_s = forced_t - t_n; to_lattice = std::abs(forced_t - lattice * dt) <= eps; }
+  if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = lattice * dt - t_n; }
+  if (!contact) w_dot_prev = 0;
+  double dl_pred = dt_s * s.w + 0.5 * dt_s * dt_s * w_dot_prev;
+  A0 = dt_s + dl_pred / a;
+  B0 = dt_s - dl_pred / a;
+  land = Land::time;
+  A_fix = 0;
+  B_fix = 0;
+  {
+    const double ta = in_a.empty() ? inf : (in_a.front().value - alpha[N]) / A0;
+    const double tb = in_b.empty() ? inf : (in_b.front().value - beta[N]) / B0;
+    const double th = std::min(ta, tb);
+    if (th <= 1 + 1e-7) {
+      to_lattice = th > 1 - 1e-7 && forced_t < 0;  // the kink arrives on the regular node
+      if (ta <= tb) { land = Land::alpha; A_fix = in_a.front().value - alpha[N]; A0 = A_fix; }
+      else { land = Land::beta; B_fix = in_b.front().value - beta[N]; B0 = B_fix; }
+    }
+  }
+  hits_forced = forced_t >= 0 && land == Land::time;
+}
+
+// The new row and column for the predicted cell sizes (A0, B0), with their derivatives.
+void MocGrid::advance_lines() {
+  row_old_N1 = N >= 1 ? row[N - 1] : 0;
+  col_old_N1 = N >= 1 ? col[N - 1] : 0;
+  diag_old = hist.us.back();
+  if (snapshots && !snapshots_done()) { row_old = row; col_old = col; }
+  br_old = bound_r(alpha[N]);
+  bl_old = bound_l(beta[N]);
+  // With ends, the boundary cells may need the lines redone: keep the old ones.
+  if (bounded) { row_save = row; col_save = col; }
+  jr_new = jr;
+  jl_new = jl;
+  if (!bounded) advance_fused();
+  else advance_both(A0, B0);
+}
+
+// No ends: no copies. The row and the column in one loop, in place, so that their two
+// recurrences' latencies overlap (≈ 1.7× faster than one after the other); for h = 0 the
+// diamond rule leaves both unchanged.
+void MocGrid::advance_fused() {
+  jr_new = jl_new = 0;
+  if (drow.size() < N + 1) { drow.resize(2 * N + 2); dcol.resize(2 * N + 2); }
+  drow[0] = dcol[0] = 0;
+  if (kappa == 0) {
+    std::fill(drow.begin(), drow.begin() + N + 1, 0.0);
+    std::fill(dcol.begin(), dcol.begin() + N + 1, 0.0);
+  } else {
+    double Sr = row[0], Er = 0, dEr = 0, Sc = col[0], Ec = 0, dEc = 0;
+    const double kA = 0.5 * kappa * A0, kB = 0.5 * kappa * B0;
+    for (std::size_t j = 1; j <= N; ++j) {
+      const double cr = width_b[j], cc = width_a[j];
+      const double Wr = row[j], sr = Er + Wr;
+      const double Nr = sr - Sr - kA * cr * sr;
+      const double dNr = dEr * (1 - kA * cr) - 0.5 * kappa * cr * sr;
+      const double Wc = col[j], sc = Ec + Wc;
+      const double Nc = sc - Sc - kB * cc * sc;
+      const double dNc = dEc * (1 - kB * cc) - 0.5 * kappa * cc * sc;
+      row[j] = Nr; drow[j] = dNr; Sr = Wr; Er = Nr; dEr = dNr;
+      col[j] = Nc; dcol[j] = dNc; Sc = Wc; Ec = Nc; dEc = dNc;
+    }
+  }
+}
+
+// With ends: the row and the column from the saved ones, for the cell sizes (Ap, Bp).
+void MocGrid::advance_both(double Ap, double Bp) {
+  if (bounded) { row = row_save; col = col_save; }
+  jr_new = advance_line(row, drow, row_save, beta, width_b, jr, br_old, bound_r(alpha[N] + Ap),
+                        out_b, Ap);
+  jl_new = advance_line(col, dcol, col_save, alpha, width_a, jl, bl_old, bound_l(beta[N] + Bp),
+                        out_a, Bp);
+}
+
+// One-sided interpolation of a line (values at coord[j], j ≥ j0, plus the boundary point
+// (b, 0) when b ≥ the piece's start) at x, within the smooth piece between kinks.
+std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
+                                           const std::vector<double>& coord, std::size_t j0,
+                                           double b, const std::vector<Kink>& kinks,
+                                           double x) const {
+  double lo = -inf, hi = inf;
+  for (const Kink& k : kinks) {
+    if (k.value <= x + eps) lo = std::max(lo, k.value);
+    else hi = std::min(hi, k.value);
+  }
+  std::array<double, 6> xs{}, ys{};
+  int np = 0;
+  if (b >= lo - eps && b > -inf) { xs[np] = b; ys[np] = 0; ++np; }
+  for (std::size_t j = j0; j < line.size() && np < 6; ++j) {
+    if (coord[j] < lo - eps) continue;
+    if (coord[j] > hi + eps) break;
+    if (np > 0 && coord[j] <= xs[np - 1] + eps) continue;
+    xs[np] = coord[j]; ys[np] = line[j]; ++np;
+  }
+  if (np == 0) throw SolverError("moc: no grid values next to an end (resolution too coarse)");
+  return lagrange_d(xs.data(), ys.data(), np, x);
+}
+
+// The new row α_N + A0_ (right of the point) in place, with d/dA; returns the first node
+// inside the string. `old` is the row at α_N.
+std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>& dline,
+                                  const std::vector<double>& old,
+                                  const std::vector<double>& coord,
+                                  const std::vector<double>& width, std::size_t j_old,
+                                  double b_old, double b_new, const std::vector<Kink>& kinks,
+                                  double A0_) const {
+  const std::size_t NL = line.size() - 1;
+  if (dline.size() < NL + 1) dline.resize(2 * NL + 2);
+  const bool active = b_new > eps;
+  if (!active && kappa == 0) {
+    std::fill(dline.begin(), dline.begin() + NL + 1, 0.0);
+    return std::size_t{0};
+  }
+  const double kA = 0.5 * kappa * A0_;
+  std::size_t j = 1;
+  double Sr = old[0], Er = 0, dEr = 0;
+  if (active) {
+    std::size_t j0 = j_old;
+    while (j0 <= NL && coord[j0] <= b_new + eps) ++j0;
+    if (j0 + 2 > NL)
+      throw SolverError("moc: the point came within two grid cells of an end at t = " +
+                        std::to_string(hist.t.back()) +
+                        ": it slides onto a fixed end (outside the model), or the end is closer "
+                        "than the resolution resolves");
+    for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
+    const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
+    const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
+    const double cr = coord[j0] - bb, Wr = old[j0];
+    const double Nr = Wr - p - kA * cr * Wr;
+    const double dNr = -dp - 0.5 * kappa * (cr - A0_) * Wr;
+    line[j0] = Nr; dline[j0] = dNr;
+    Sr = Wr; Er = Nr; dEr = dNr;
+    j = j0 + 1;
+    for (std::size_t q = j_old; q < j0; ++q) line[q] = 0;  // now beyond the end
+    for (; j <= NL; ++j) {
+      const double c = width[j], Wj = line[j], sr = Er + Wj;
+      const double Nn = sr - Sr - kA * c * sr;
+      const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
+      line[j] = Nn; dline[j] = dNn; Sr = Wj; Er = Nn; dEr = dNn;
+    }
+    return j0;
+  }
+  dline[0] = 0;
+  for (; j <= NL; ++j) {
+    const double c = width[j], Wj = line[j], sr = Er + Wj;
+    const double Nn = sr - Sr - kA * c * sr;
+    const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
+    line[j] = Nn; dline[j] = dNn; Sr = Wj; Er = Nn; dEr = dNn;
+  }
+  return std::size_t{0};
+}
+
+// The cell sizes for the point's velocity Wc at the end of the step.
+void MocGrid::sizes(double Wc) {
+  const double hw = 0.5 * (wn + Wc) / a;  // dl/(a dt)
+  if (land == Land::alpha) { A = A_fix; dt_s = A / (1 + hw); B = dt_s * (1 - hw); }
+  else if (land == Land::beta) { B = B_fix; dt_s = B / (1 - hw); A = dt_s * (1 + hw); }
+  else { A = dt_s * (1 + hw); B = dt_s * (1 - hw); }
+}
+
+// The implicit point step; with ends, redone (at most twice) if its cell sizes move an end
+// across a node.
+void MocGrid::step_point() {
+  u0n = s.u0;
+  vn = s.v;
+  wn = s.w;
+  U = u0n; V = vn; W = wn; A = A0; B = B0; uE = 0; uW = 0;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (!iterate_point()) throw SolverError("moc: the implicit point step did not converge");
+    sizes(W);
+    // The ends' boundary cells depend on the cell sizes through the first inside node:
+    // if the final sizes move an end across a node, redo the lines with them.
+    if (!bounded) break;
+    if (ends_unmoved()) break;
+    A0 = A; B0 = B;
+    advance_both(A0, B0);
+  }
+  if (land == Land::alpha) A = A_fix;
+  if (land == Land::beta) B = B_fix;
+}
+
+// The fixed-point iteration of the point step in (U, V, W) and the cell sizes (A, B);
+// false if it did not converge. In flight the point moves freely.
+bool MocGrid::iterate_point() {
+  const double rowN = row[N], colN = col[N];
+  const bool curved = kappa > 0 && N >= 1;
+  const double rowN1 = curved ? row[N - 1] : 0, colN1 = curved ? col[N - 1] : 0;
+  const double drowN1 = curved ? drow[N - 1] : 0, dcolN1 = curved ? dcol[N - 1] : 0;
+  const double drowN = drow[N], dcolN = dcol[N];
+  W = contact ? wn + dt_s * w_dot_prev : wn;
+  U = u0n; V = vn;
+  bool converged = !contact;
+  double last_change = inf;
+  if (!contact) {
+    sizes(wn);
+    uE = rowN + drowN * (A - A0);
+    uW = colN + dcolN * (B - B0);
+    U = u0n + dt_s * vn;
+  }
+  for (int it = 0; it < (contact ? 100 : 0); ++it) {
+    sizes(W);
+    if (!(A > 0) || !(B > 0))
+      throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
+    uE = rowN + drowN * (A - A0);
+    uW = colN + dcolN * (B - B0);
+    const double kAB = kappa * A * B;
+    double corr_p = 0, corr_m = 0;
+    if (curved) {
+      const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
+      const double r1 = rowN1 + drowN1 * (A - A0), c1 = colN1 + dcolN1 * (B - B0);
+      const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
+      const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
+      const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
+      const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
+      const double u_mid = 0.5 * (u0n + U);
+      corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
+      corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
+      const double sliver = -(W - wn) * dt_s * dt_s / (6 * a);
+      corr_p -= sliver * u_mid;
+      corr_m += sliver * u_mid;
+    }
+    const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
+    const double cc = 1 + kAB / 3;
+    const double Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
+    const double Un = u0n + 0.5 * dt_s * (vn + Vn);
+    const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;
+    const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;
+    const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + W);
+    const double cp = 1 + wh / a, cm = 1 - wh / a;
+    const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
+    const double Wn = wn - (Vn - vn) * mean_slope;
+    const double change = std::abs(Wn - W) + std::abs(Vn - V);
+    U = Un; V = Vn; W = Wn;
+    if (!std::isfinite(change)) break;
+    if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
+      converged = true;
+      break;
+    }
+    last_change = change;
+  }
+  return converged;
+}
+
+// Whether the final cell sizes leave the first inside node on each side where the
+// predicted ones put it.
+bool MocGrid::ends_unmoved() const {
+  std::size_t jr_chk = jr, jl_chk = jl;
+  const double bn = bound_r(alpha[N] + A);
+  if (bn > eps) { jr_chk = jr; while (jr_chk <= N && beta[jr_chk] <= bn + eps) ++jr_chk; }
+  const double bm = bound_l(beta[N] + B);
+  if (bm > eps) { jl_chk = jl; while (jl_chk <= N && alpha[jl_chk] <= bm + eps) ++jl_chk; }
+  const bool act_r = bound_r(alpha[N] + A0) > eps, act_l = bound_l(beta[N] + B0) > eps;
+  const bool same_r = (bn > eps) == act_r && (!act_r || jr_chk == jr_new);
+  const bool same_l = (bm > eps) == act_l && (!act_l || jl_chk == jl_new);
+  return same_r && same_l;
+}
+
+// The lines corrected to the final cell sizes, the new node P_{N+1} and the point's state.
+void MocGrid::commit() {
+  {
+    const double dA = A - A0, dB = B - B0;
+    if (jr_new == 0 && jl_new == 0 && dA != 0 && dB != 0) {
+      for (std::size_t j = 1; j <= N; ++j) {  // one loop for both (as the update above)
+        row[j] += drow[j] * dA;
+        col[j] += dcol[j] * dB;
+      }
+    } else {
+      if (dA != 0) for (std::size_t j = jr_new; j <= N; ++j) row[j] += drow[j] * dA;
+      if (dB != 0) for (std::size_t j = jl_new; j <= N; ++j) col[j] += dcol[j] * dB;
+    }
+  }
+  jr = jr_new; jl = jl_new;
+  u_str = contact ? U : uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW);
+  row.push_back(u_str);
+  col.push_back(u_str);
+  alpha.push_back(land == Land::alpha ? in_a.front().value : alpha.back() + A);
+  beta.push_back(land == Land::beta ? in_b.front().value : beta.back() + B);
+  width_a.push_back(A);
+  width_b.push_back(B);
+  if (to_lattice) ++lattice;
+  t_next = t_n + dt_s;
+  const double dl = 0.5 * dt_s * (wn + W);
+  if (contact) w_dot_prev = (W - wn) / dt_s;
+  force = contact ? m * (V - vn) / dt_s : 0.0;
+  s = PointState{t_next, U, V, s.l + dl, W};
+  hist.push(t_next, U, V, s.l, W, u_str);
+  hist.tf.push_back(t_n + 0.5 * dt_s);
+  hist.f.push_back(force);
+  cells += static_cast<long long>(2 * N + 1 - jr - jl);
+  node = N + 1;
+}
+
+// Kinks that reached the point: in contact the point reflects them (same order) and
+// passes them on one order smoother; in flight they pass unchanged.
+void MocGrid::arrive_kinks() {
+  bool broke = false;
+  // `in`: the incoming family (α-lines from the right, β-lines from the left), `here` its
+  // coordinate at the node; `same`/`other` emit a line of the same/other family.
+  auto arrive = [&](std::vector<Kink>& in, double here, auto&& same, auto&& other) {
+    while (!in.empty() && in.front().value <= here + eps) {
+      const Kink k = in.front();
+      in.erase(in.begin());
+      if (contact) {
+        other(k.order);      // reflected by the point
+        same(k.order + 1);   // passed on, one order smoother
+      } else {
+        same(k.order);       // in flight the point does not feel it...
+      }
+      broke = broke || k.order <= 2;  // ...but the gap to the string has a kink here
+    }
+  };
+  arrive(in_a, alpha[node], [&](int o) { add_out_a(alpha[node], o); },
+         [&](int o) { add_out_b(beta[node], o); });
+  arrive(in_b, beta[node], [&](int o) { add_out_b(beta[node], o); },
+         [&](int o) { add_out_a(alpha[node], o); });
+  if (broke && (hist.breaks.empty() || hist.breaks.back() != node)) {
+    hist.breaks.push_back(node);
+    front_reaches_point();
+  }
+}
+
+// A front reached the point in contact. The force may have reached zero in the half step
+// before it arrived, where no mid-step sample sees it: extrapolate the piece that ends
+// here; the plan may impose the decision instead (MocSolver::solve).
+void MocGrid::front_reaches_point() {
+  const int kb = static_cast<int>(node);
+  if (contact && end_mid < 0 && kb - 1 > contact_first_step && hist.f[kb - 1] > 0) {
+    const auto [lo, hi] = hist.piece(kb - 1);
+    const int ns = std::max(1, hi - 1 - lo);
+    const int w0 = std::min(kInterp, ns);
+    const int s0 = lo + window_start(kb - 1 - lo, w0, ns);
+    const double f_left = lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]);
+    // A force at rounding level before the front (a light point at rest on an unsupported
+    // string) has no sign to trust; the exact one is positive.
+    bool ends = f_left <= -f_noise;
+    if (!first_done) {
+      const std::size_t ord = out.fronts.size();
+      if (ord < plan.decide.size() && plan.decide[ord] >= 0) ends = plan.decide[ord] == 1;
+      out.fronts.push_back({hist.t[node], f_left, ends});
+    }
+    if (ends) {
+      end_mid = kb;
+      end_at_front = kb;
+    }
+  }
+}
+
+void MocGrid::take_snapshots() {
+  schedule_snapshots();
+  sweep(right_pending, &Sample::alpha, &Sample::beta, alpha[N], A, beta, B, row_old, row, jr,
+        bound_r(alpha[node]));
+  sweep(left_pending, &Sample::beta, &Sample::alpha, beta[N], B, alpha, A, col_old, col, jl,
+        bound_l(beta[node]));
+}
+
+// The slices whose time has been reached: their samples, right or left of the point.
+void MocGrid::schedule_snapshots() {
+  while (scheduled < order.size() && plan.snapshot_times[order[scheduled]] <= t_next) {
+    const std::size_t k = order[scheduled++];
+    const double ts = plan.snapshot_times[k];
+    const double ls = hist.at(ts).l;
+    Snapshot& snap = snaps[k];
+    const double xa = std::max(-a * ts, has_L ? *scene.string.left_end - x0 : -inf);
+    const double xb = std::min(a * ts, has_R ? *scene.string.right_end - x0 : inf);
+    for (int q = 0; q < plan.snapshot_points; ++q) {
+      const double x = xa + (xb - xa) * q / (plan.snapshot_points - 1);
+      snap.x[q] = x + x0;
+      const Sample smp{ts + x / a, ts - x / a, k, static_cast<std::size_t>(q)};
+      (x >= ls ? right_pending : left_pending).push_back(smp);
+    }
+    std::sort(right_pending.begin(), right_pending.end(),
+              [](const Sample& p, const Sample& q) { return p.alpha > q.alpha; });
+    std::sort(left_pending.begin(), left_pending.end(),
+              [](const Sample& p, const Sample& q) { return p.beta > q.beta; });
+  }
+}
+
+// The samples the new line has swept past, from the old and the new line.
+void MocGrid::sweep(std::vector<Sample>& pending_, double Sample::*sweep_c,
+                    double Sample::*pos_c, double lo, double width,
+                    const std::vector<double>& grid, double pos_width,
+                    const std::vector<double>& old_line, const std::vector<double>& new_line,
+                    std::size_t j_in, double b_new) {
+  while (!pending_.empty() && pending_.back().*sweep_c <= lo + width) {
+    const Sample smp = pending_.back();
+    pending_.pop_back();
+    const double sw = std::clamp((smp.*sweep_c - lo) / width, 0.0, 1.0);
+    const double pos = smp.*pos_c;
+    const std::size_t j = std::min<std::size_t>(
+        N, std::upper_bound(grid.begin(), grid.begin() + N + 1, pos) - grid.begin() - 1);
+    double u;
+    if (b_new > eps && pos < grid[j_in]) {  // next to an end: linear from the end
+      u = pos <= b_new ? 0.0 : new_line[j_in] * (pos - b_new) / (grid[j_in] - b_new);
+    } else if (j >= N) {
+      const double ps = (pos - grid[N]) / pos_width;
+      u = old_line[N] + sw * (new_line[N] - old_line[N]) + ps * (new_line[N + 1] - new_line[N]);
+    } else {
+      const double ps = std::clamp((pos - grid[j]) / (grid[j + 1] - grid[j]), 0.0, 1.0);
+      u = (1 - sw) * (1 - ps) * old_line[j] + sw * (1 - ps) * new_line[j] +
+          (1 - sw) * ps * old_line[j + 1] + sw * ps * new_line[j + 1];
+    }
+    snaps[smp.snap].u[smp.index] = u;
+  }
+}
+
+// The step landed on the time of an event found after the fact.
+void MocGrid::land_forced() {
+  forced_t = -1;
+  if (pending == Pending::separation) separate(node);
+  else if (pending == Pending::recontact) recontact();
+  pending = Pending::none;
+}
+
+// The point leaves the string at node nd: it emits u_xxx kinks.
+void MocGrid::separate(std::size_t nd) {
+  contact = false;
+  armed = false;
+  add_out_a(alpha[nd], 3);
+  add_out_b(beta[nd], 3);
+  if (hist.breaks.empty() || hist.breaks.back() != nd) hist.breaks.push_back(nd);
+}
+
+// The string catches the point at the new node: a new contact starts, emitting fronts.
+void MocGrid::recontact() {
+  contact = true;
+  s.u0 = u_str;  // the point meets the string
+  hist.u0.back() = u_str;
+  end_mid = -1;
+  end_at_front = -1;
+  contact_first_step = static_cast<int>(node);
+  w_dot_prev = 0;
+  add_out_a(alpha[node], 1);
+  add_out_b(beta[node], 1);
+  if (hist.breaks.empty() || hist.breaks.back() != node) hist.breaks.push_back(node);
+  current = ContactRecord{t_next, 0, false, 0, 0, 0};
+}
+
+// In contact: has the force crossed zero (then, a few steps on, end the contact there), or
+// has t_max been reached? True if the run is finished.
+bool MocGrid::contact_events() {
+  bool finished = false;
+  const int k = static_cast<int>(hist.f.size()) - 1;
+  // A sign change of a force at rounding level (a light point that has come to rest on
+  // an unsupported string: the force decays like e^{−t/μ}) is not an end. The force is
+  // judged over the last few steps, not the two around the change: at the end of a long
+  // contact on a soft support it crosses zero so slowly that one step moves it by less
+  // than the rounding level (β = 5e-4 at 16 steps per μ: 3e-12 of the initial force).
+  const auto above_noise = [&] {
+    for (int j = std::max(contact_first_step, k - kInterp); j <= k; ++j)
+      if (std::abs(hist.f[j]) > f_noise) return true;
+    return false;
+  };
+  if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
+      above_noise())
+    end_mid = k;
+  if (end_mid >= 0 && k >= end_mid + kInterp / 2) finished = end_contact();
+  if (!finished && pending == Pending::none && contact && t_next >= t_max + (kInterp / 2) * dt)
+    cut_at_t_max();
+  return finished;
+}
+
+// The contact ends at the zero of the force near mid-step end_mid: record it, then rewind
+// to the node before it and land on it (if the run goes on). True if the run is finished.
+bool MocGrid::end_contact() {
+  const double t_star =
+      end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
+  if (!(t_star <= t_max)) {
+    end_mid = -1;  // the zero lies past t_max
+    return false;
+  }
+  // Interpolate within the piece the end lies in (left of a break at the end).
+  const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t_star - eps);
+  int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+  if (end_at_front == end_mid) c = std::min(c, end_mid - 1);  // the piece before the front
+  const auto [lo, hi] = hist.piece(c);
+  const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
+  close_contact(e, t_star, true);
+  if (!first_done) record_first_end(e, t_star);
+  if (!go_on) return true;
+  if (!rewind_to(t_star)) throw SolverError("moc: cannot rewind to the end of contact");
+  if (std::abs(hist.t.back() - t_star) <= eps) {
+    separate(alpha.size() - 1);  // the end falls on a node
+  } else {
+    forced_t = t_star;
+    pending = Pending::separation;
+  }
+  // Only the snapshots keep the run going: no second contact is looked for.
+  if (!bounded || plan.first_contact_only) complete = true;
+  return false;
+}
+
+// The first contact's end: the run's result, and its event class (the breaks before it).
+void MocGrid::record_first_end(const PointState& e, double t_star) {
+  first_done = true;
+  out.ended = true;
+  out.end = e;
+  first_class = 0;
+  for (std::size_t b : hist.breaks) {
+    const bool before = end_at_front == end_mid ? static_cast<int>(b) < end_mid
+                                                : hist.t[b] < t_star - eps;
+    if (before) ++first_class;
+  }
+}
+
+// Still in contact at t_max.
+void MocGrid::cut_at_t_max() {
+  const PointState e = hist.at(t_max);
+  close_contact(e, t_max, false);
+  if (!first_done) { first_done = true; out.ended = false; out.end = e; }
+  complete = true;
+  closed = true;  // go on (in contact) only for the snapshots
+}
+
+// Free flight: does the string catch the point again, or can it no longer?
+void MocGrid::flight_events() {
+  const double gap = u_str - U;  // > 0: the string is above the point
+  if (gap < 0) armed = true;
+  if (armed && gap > 0 && bounded && cross_node < 0) cross_node = static_cast<int>(node);
+  const int nn = static_cast<int>(hist.t.size());
+  // Decide a few steps past the crossing (the string passes through the point meanwhile,
+  // which the passive flight does not feel), or at once if a front comes in between.
+  const bool decide_now = cross_node >= 0 &&
+      (nn - 1 >= cross_node + kInterp / 2 - 1 ||
+       (!hist.breaks.empty() && static_cast<int>(hist.breaks.back()) > cross_node));
+  if (decide_now) find_recontact(nn);
+  else if (bounded && no_further_contact()) complete = true;
+  if (t_next >= t_max) complete = true;
+}
+
+// The crossing time from the gap within its smooth piece, by a degree ≤ 7 fit centred on
+// the crossing; rewind to the node before it and land on it.
+void MocGrid::find_recontact(int nn) {
+  const auto [lo, hi0] = hist.piece(cross_node - 1);
+  const int hi = std::min(hi0, nn);
+  const int np = hi - lo;
+  const int w0 = std::min(kInterp, np);
+  const int st = lo + window_start(cross_node - lo, w0, np);
+  std::array<double, kInterp> ts{}, gs{};
+  for (int i = 0; i < w0; ++i) {
+    ts[i] = hist.t[st + i];
+    gs[i] = hist.u0[st + i] - hist.us[st + i];  // > 0 while the point is above
+  }
+  auto G = [&](double x) { return lagrange(ts.data(), gs.data(), w0, x); };
+  const double tlo = hist.t[cross_node - 1], thi = hist.t[cross_node];
+  double t_r;
+  const double glo = G(tlo), ghi = G(thi);
+  if (glo > 0 && ghi <= 0) t_r = falling_root(G, tlo, thi, glo, ghi);
+  else t_r = tlo + (thi - tlo) * glo / (glo - ghi);
+  cross_node = -1;
+  if (!rewind_to(tlo)) throw SolverError("moc: cannot rewind to the new contact");
+  forced_t = std::max(t_r, tlo + 1e-6 * dt);
+  pending = Pending::recontact;
+}
+
+// No further contact is possible once the point moves away above the highest the string
+// can reach there, or leaves the string.
+bool MocGrid::no_further_contact() const {
+  const double xa = s.l + x0;
+  const double Lft = has_L ? *scene.string.left_end : -inf;
+  const double Rgt = has_R ? *scene.string.right_end : inf;
+  if (xa <= Lft || xa >= Rgt) return true;
+  if (s.v >= 0 && s.u0 > 0) {
+    const double Es = std::max(0.0, E0 - 0.5 * m * (s.v * s.v + s.w * s.w));
+    double bound2 = inf;
+    if (has_L && has_R) bound2 = 2 * Es / T * (xa - Lft) * (Rgt - xa) / (Rgt - Lft);
+    else if (has_L) bound2 = 2 * Es / T * (xa - Lft);
+    else if (has_R) bound2 = 2 * Es / T * (Rgt - xa);
+    if (h > 0) bound2 = std::min(bound2, Es / std::sqrt(T * scene.string.support_stiffness));
+    if (s.u0 * s.u0 > bound2 * (1 + 1e-9)) return true;
+  }
+  return false;
+}
+
+// The current contact ends (or is cut at t_max) in state e.
+void MocGrid::close_contact(const PointState& e, double t_end, bool ended) {
+  current.end = t_end;
+  current.ended = ended;
+  current.normal_velocity = e.v;
+  current.tangential_velocity = e.w;
+  current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
+  out.contacts.push_back(current);
+}
+
+void MocGrid::add_out_b(double b, int order_) {  // a right-moving line leaves the point
+  if (order_ > kMaxOrder) return;
+  out_b.push_back({b, order_});
+  if (has_R) insert_kink(in_a, b + cR, order_, eps);
+}
+
+void MocGrid::add_out_a(double al, int order_) {
+  if (order_ > kMaxOrder) return;
+  out_a.push_back({al, order_});
+  if (has_L) insert_kink(in_b, al + cL, order_, eps);
+}
+
+// String energy and wave momentum on the null staircase through P_n, cut at the ends.
+void MocGrid::staircase(const std::vector<double>& line, const std::vector<double>& coord,
+                        std::size_t j0, double b, double& e, double& p) const {
+  const std::size_t nl = line.size() - 1;
+  double prev_c = coord[j0], prev_u = line[j0];
+  std::size_t start = j0 + 1;
+  if (b > 0) { prev_c = b; prev_u = 0; start = j0; }
+  for (std::size_t j = start; j <= nl; ++j) {
+    const double Bj = coord[j] - prev_c, du = line[j] - prev_u;
+    if (Bj > 0) {
+      const double uu = 0.5 * Bj * (line[j] * line[j] + prev_u * prev_u);
+      e += du * du / Bj + kappa * uu;
+      p += du * du / Bj - kappa * uu;
+    }
+    prev_c = coord[j];
+    prev_u = line[j];
+  }
+}
+
+std::pair<double, double> MocGrid::check_balance(const PointState& p) {
+  double eR = 0, pR = 0, eL = 0, pL = 0;
+  staircase(row, beta, jr, bound_r(alpha.back()), eR, pR);
+  staircase(col, alpha, jl, bound_l(beta.back()), eL, pL);
+  const double es = a * rho * (eR + eL), gs = rho * (pR - pL);
+  const double ep = 0.5 * m * (p.v * p.v + p.w * p.w);
+  out.energy_drift = std::max(out.energy_drift, std::abs(es + ep - E0) / E0);
+  // The ends break translation invariance: wave momentum is conserved only until a
+  // reflection reaches the staircase.
+  if (!(bound_r(alpha.back()) > 0) && !(bound_l(beta.back()) > 0))
+    out.wave_momentum_drift =
+        std::max(out.wave_momentum_drift, std::abs(m * p.w + gs - P0) / Pscale);
+  return std::pair{es, ep};
+}
+
+MocRun MocGrid::finish() {
+  check_balance(s);
+  out.cells = cells;
+  out.snapshots = std::move(snaps);
+  out.event_class = first_class;
+  out.contacts_complete = bounded && complete && !plan.first_contact_only;
+  if (!first_done) { out.ended = false; out.end = hist.at(t_max); }
+  out.end.l += x0;
+  if (plan.record_trace) {
+    if (bounded && go_on) {
+      // Every contact was followed: keep the whole run up to t_max.
+      Trace& tr = out.trace;
+      std::size_t keep = 0;
+      while (keep < tr.t.size() && tr.t[keep] <= t_max) ++keep;
+      for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                      &tr.string_energy, &tr.point_energy})
+        v->resize(keep);
+    } else {
+      finish_trace(out.trace, scene, out.end, out.ended);
+    }
+  }
+  require_finite(out.end, "moc");
+  return std::move(out);
+}
+
+void MocGrid::save(Checkpoint& c) const {
+  c.nodes = alpha.size();
+  c.trace_n = out.trace.t.size();
+  c.state = static_cast<const GridState&>(*this);
+}
+
+void MocGrid::restore(const Checkpoint& c) {
+  for (auto* v : {&alpha, &beta, &width_a, &width_b}) v->resize(c.nodes);
+  hist.truncate(c.nodes);
+  if (plan.record_trace) {
+    Trace& tr = out.trace;
+    for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
+                    &tr.string_energy, &tr.point_energy})
+      v->resize(c.trace_n);
+  }
+  static_cast<GridState&>(*this) = c.state;
+}
+
+// Rewind to the last node at or before time tt; returns false if the ring is too short.
+bool MocGrid::rewind_to(double tt) {
+  const std::size_t nodes_now = alpha.size();
+  for (int back = 0; back < kRing; ++back) {
+    if (static_cast<long long>(nodes_now) - 1 - back < 0) break;
+    const std::size_t nd = nodes_now - 1 - back;
+    if (hist.t[nd] <= tt + eps) {
+      const Checkpoint& c = ring[nd % kRing];
+      if (c.nodes != nd + 1) return false;
+      restore(c);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("moc: time step must be positive");
+  return MocGrid(scene, dt, plan).run();
+}
+
+}  // namespace stringimpact::characteristics

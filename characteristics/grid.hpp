@@ -1,0 +1,32 @@
+// characteristics/grid.hpp — one run of the fitted characteristic grid (grid.cpp: the class
+// MocGrid), as MocSolver (moc.cpp) drives it: the run's plan and the limits of a run and of
+// a solve. The scheme is described in moc.hpp. Not part of the solver's interface.
+#pragma once
+
+#include <vector>
+
+#include "characteristics/moc.hpp"
+#include "core/scene.hpp"
+
+namespace stringimpact::characteristics {
+
+inline constexpr long long kMaxSteps = 2000000;  // time steps of one run
+inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 s here)
+
+
+struct RunPlan {
+  bool record_trace = false;
+  bool first_contact_only = false;
+  // Per front reaching the point during the first contact (in order): −1 decide from this
+  // run's force, 0 the contact goes on, 1 it ends as the front arrives (see MocSolver::solve).
+  std::vector<int> decide;
+  std::vector<double> snapshot_times;
+  int snapshot_points = 201;
+  double max_cells = kMaxCells;  // the run's budget of grid-cell updates
+};
+
+// One run on the fitted grid with time step dt (moc_run builds the plan from its
+// arguments). Throws SolverError if it cannot.
+MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan);
+
+}  // namespace stringimpact::characteristics
