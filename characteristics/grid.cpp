@@ -18,7 +18,7 @@
 namespace stringimpact::characteristics {
 namespace {
 
-constexpr int kInterp = 8;  // points of the end-of-contact interpolation (degree 7)
+constexpr int kInterp = 8;    // points of the end-of-contact interpolation (degree 7)
 constexpr int kMaxOrder = 3;  // kinks tracked: jumps in u_x (order 1), u_xx (2), u_xxx (3)
 constexpr int kRing = 10;     // checkpoints kept for rewinding to an event
 
@@ -408,7 +408,8 @@ bool MocGrid::step(long long steps) {
   return finished;
 }
 
-// Backstops only: MocSolver::solve predicts the work and refuses before it starts.
+// Backstops only: MocSolver::solve predicts the work and refuses before it starts
+// (refuse_over_work, probe_first_level, the --resolution check at N/2; moc.cpp).
 void MocGrid::check_limits(long long steps) const {
   if (static_cast<double>(cells) > plan.max_cells)
     throw SolverError("moc: stopped at t = " + detail::sci(hist.t.back()) + " mu after " +
@@ -425,7 +426,10 @@ void MocGrid::check_limits(long long steps) const {
 void MocGrid::choose_step() {
   dt_s = lattice * dt - t_n;
   to_lattice = true;
-  if (forced_t >= 0) { dt_s = forced_t - t_n; to_lattice = std::abs(forced_t - lattice * dt) <= eps; }
+  if (forced_t >= 0) {
+    dt_s = forced_t - t_n;
+    to_lattice = std::abs(forced_t - lattice * dt) <= eps;
+  }
   if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = lattice * dt - t_n; }
   if (!contact) w_dot_prev = 0;
   double dl_pred = dt_s * s.w + 0.5 * dt_s * dt_s * w_dot_prev;
@@ -748,7 +752,7 @@ void MocGrid::arrive_kinks() {
 
 // A front reached the point in contact. The force may have reached zero in the half step
 // before it arrived, where no mid-step sample sees it: extrapolate the piece that ends
-// here; the plan may impose the decision instead (MocSolver::solve).
+// here; the plan may impose the decision instead (ToleranceSolve::redecide, moc.cpp).
 void MocGrid::front_reaches_point() {
   const int kb = static_cast<int>(node);
   if (contact && end_mid < 0 && kb - 1 > contact_first_step && hist.f[kb - 1] > 0) {

@@ -13,12 +13,13 @@ namespace stringimpact::characteristics {
 inline constexpr long long kMaxSteps = 2000000;  // time steps of one run
 inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 s here)
 
-
+// What one run does besides the first contact: the trace, snapshots, the later contacts.
 struct RunPlan {
   bool record_trace = false;
   bool first_contact_only = false;
   // Per front reaching the point during the first contact (in order): −1 decide from this
-  // run's force, 0 the contact goes on, 1 it ends as the front arrives (see MocSolver::solve).
+  // run's force, 0 the contact goes on, 1 it ends as the front arrives (set by
+  // ToleranceSolve::redecide, moc.cpp).
   std::vector<int> decide;
   std::vector<double> snapshot_times;
   int snapshot_points = 201;

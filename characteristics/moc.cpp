@@ -413,7 +413,8 @@ void ToleranceSolve::refine_later() {
   for (int extra = 0; extra < 3 && worst > set.tol; ++extra) {
     if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
     n *= 2;
-    const MocRun r = moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
+    const MocRun r =
+        moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
     work += r.cells;
     per_level.emplace_back(n, r.contacts);
     fin.cells = r.cells;

@@ -90,10 +90,13 @@
 //   landing on it. The run stops at t_max or when no further contact is possible: the point
 //   moves away above the largest displacement the string's energy allows there,
 //   u(x)² ≤ (2E_s/T)(x − x_L)(x_R − x)/(x_R − x_L) (and ≤ E_s/√(Tk) with a support), or it
-//   has left the span. The Richardson levels follow the first contact only; the later
-//   contacts come from one more run at the best level's step (order 2, not extrapolated:
-//   measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1). On an infinite
-//   string only the first contact is simulated.
+//   has left the span. Every Richardson level follows all the contacts (the stopping rule
+//   looks at the first); the later contacts are extrapolated over the finest levels that
+//   agree on the sequence of contacts (at most six), and up to three more levels are run
+//   while their estimate is above the tolerance and still falls (one level alone is order
+//   2: measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1; at --tol 1e-10
+//   every contact within 2.2e-10 of the method of steps, README). On an infinite string only
+//   the first contact is simulated.
 //   Energy (string on the null staircase cut at the ends, plus point) is checked all along;
 //   the wave momentum only until a reflection reaches the staircase.
 
@@ -102,6 +105,24 @@
 //   comes from a second run at N/2 (order 2 assumed).
 //   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
 //   error of the contact summary is below TOL.
+//
+// CODE
+//   grid.cpp: one run at a fixed Δt, the class MocGrid. Its data are the grid along the
+//   point's path (the nodes' α, β and cell widths, the point's history) and the state a
+//   rewind restores (GridState: the last row and column, the point, the kinks in flight,
+//   the contact's bookkeeping, the snapshot slices); a checkpoint is a copy of that state
+//   plus the node count and the trace's length, one per node for the last 10 nodes. A
+//   step runs its phases in order: choose the step (a regular node, an event time, or
+//   landing on an incoming kink), advance the row and the column, the implicit point step,
+//   commit the new node, the kinks arriving at the point, the balance and the trace, the
+//   snapshots, then the events (separation, end of contact by rewinding to its zero,
+//   re-contact).
+//   moc.cpp: MocSolver. --resolution runs N/2 then N (solve_at_resolution); --tol
+//   (ToleranceSolve) sizes and probes the first level, runs the Richardson levels, redecides
+//   the fronts near a critical mass ratio from the extrapolated force and reruns, extends
+//   the later contacts' levels, and reruns the best level for the trace and snapshots.
+//   characteristics/tests/bitwise_check.sh REF NEW compares two builds' outputs byte for
+//   byte (for refactors that must not change a digit).
 //
 // REFERENCES
 //   Seed 000 (eqs. 1–3); physics.md (jump conditions, fitted grids); Lousto,
