@@ -7,6 +7,7 @@
 # for the cases marked with output, `--output DIR` (every file but *.png compared, with
 # timing fields removed from summary.json). Prints one line per case, exits 1 on any
 # difference. Meant for refactors of the moc solver that must keep numbers bit-identical.
+# ONLY=REGEX runs the cases whose name matches. A whole run takes about a minute.
 set -u
 ref=$1; new=$2
 src=${3:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -56,6 +57,10 @@ cases=(
   "snapshots_bounded|o|$S/bounded_canonical.toml --set output.snapshot_times=[0.5,3.0,10.0,40.0]"
   "snapshots_bounded_skew|o|$BND --set output.snapshot_times=[1.0,2.5,4.0]"
   "snapshots_bounded_skew_err|o|$BND --set output.snapshot_times=[2.0,7.5,30.0]"  # fails (end)
+  # a support with κ = h²/4 not a power of two (0.005) on a bounded string: two contacts
+  "bounded_supported|o|$S/bounded_canonical.toml --set string.support_stiffness=0.02"
+  "bounded_supported_snap|o|$S/bounded_canonical.toml --set string.support_stiffness=0.02 --set output.snapshot_times=[2.0,4.2,8.0] --resolution 64"
+  "bounded_supported_skew|o|$BND --set string.support_stiffness=0.3 --resolution 48"
   "long_contact|o|--set string.support_stiffness=0.0001 --set impactor.angle_deg=0"
   "bounded_light|o|$S/bounded_canonical.toml --set impactor.mass=0.05"
   "bounded_light_tol1e-8|-|$S/bounded_canonical.toml --set impactor.mass=0.05 --tol 1e-8"
