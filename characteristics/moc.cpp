@@ -450,15 +450,7 @@ void ToleranceSolve::rerun_for_output() {
 void report(const Scene& scene, MocRun& fin, Outcome& o) {
   const bool bounded = !scene.string.infinite();
   if (bounded && !fin.contacts.empty()) {
-    o.contacts = fin.contacts;
-    ContactRecord& first = o.contacts.front();
-    first.end = o.contact.duration;
-    first.ended = o.contact.ended;
-    first.normal_velocity = o.contact.normal_velocity;
-    first.tangential_velocity = o.contact.tangential_velocity;
-    first.restitution = o.contact.restitution;
-    first.error_estimate = o.accuracy.error_estimate;
-    o.contacts_complete = fin.contacts_complete;
+    set_contacts(o, fin.contacts, fin.contacts_complete);
   }
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;

@@ -32,6 +32,18 @@ ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) 
   return c;
 }
 
+void set_contacts(Outcome& o, const std::vector<ContactRecord>& contacts, bool complete) {
+  o.contacts = contacts;
+  ContactRecord& first = o.contacts.front();
+  first.end = o.contact.duration;
+  first.ended = o.contact.ended;
+  first.normal_velocity = o.contact.normal_velocity;
+  first.tangential_velocity = o.contact.tangential_velocity;
+  first.restitution = o.contact.restitution;
+  first.error_estimate = o.accuracy.error_estimate;
+  o.contacts_complete = complete;
+}
+
 Dimensionless dimensionless(const Scene& scene, const ContactSummary& c) {
   Dimensionless d;
   const double rho = scene.string.density, a = scene.string.wave_speed(),

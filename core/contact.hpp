@@ -38,6 +38,10 @@ inline PointState interpolate_state(const std::vector<double>& t, const std::vec
 // K, φ* and the rest from the state at the end of contact (or at t_max).
 ContactSummary summarize(const Scene& scene, const PointState& end, bool ended);
 
+// The contacts of the run o reports, the first of them made the summary's (o.contact and
+// o.accuracy: the extrapolated answer, where the run's own record is one level's).
+void set_contacts(Outcome& o, const std::vector<ContactRecord>& contacts, bool complete);
+
 // β, τ* = 2ρa t*/m, z* = 2ρ l(t*)/m (slide, measured from the start), φ0.
 struct Dimensionless {
   double beta = 0, tau_star = 0, z_star = 0, impact_angle_deg = 0;

@@ -270,15 +270,7 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
     }
   }
   if (!fin.contacts.empty()) {
-    o.contacts = fin.contacts;
-    ContactRecord& first = o.contacts.front();
-    first.end = o.contact.duration;
-    first.ended = o.contact.ended;
-    first.normal_velocity = o.contact.normal_velocity;
-    first.tangential_velocity = o.contact.tangential_velocity;
-    first.restitution = o.contact.restitution;
-    first.error_estimate = o.accuracy.error_estimate;
-    o.contacts_complete = fin.contacts_complete;
+    set_contacts(o, fin.contacts, fin.contacts_complete);
   }
   o.diagnostics = fin.diagnostics;
   if (opt.record_trace) {
