@@ -18,8 +18,11 @@
 //   error estimated by halving with the declared order; the trace and snapshot rerun at the
 //   chosen resolution (observers, so the levels themselves record nothing); the Outcome, with
 //   `contacts` (first = `contact`) and the honesty rules: an estimate is never below the
-//   rounding floor; one that stalled above --tol (noise) is doubled, since the smallest of
-//   noisy estimates understates; a run that cannot be estimated says so (infinite).
+//   rounding floor; the table's estimate and the step-halving one are doubled (each
+//   understated a little on a reference: richardson_safety, step_halving_safety), and one
+//   that stalled above --tol (noise) is doubled again, since the smallest of noisy estimates
+//   understates; a run that cannot be estimated says so (infinite). With
+//   traits().extrapolate = false, --tol takes plain levels instead (plain_levels).
 //
 // Driven<D> makes a discretisation a Solver (core/solver.hpp) for the registry.
 #pragma once
@@ -172,6 +175,8 @@ PlainLevels plain_levels(const D& d, const Scene& scene, const SolverOptions& op
   return out;
 }
 
+inline constexpr double richardson_safety = 2;  // on the --tol estimate (drive, below)
+
 template <Discretisation D>
 Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
@@ -234,7 +239,11 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
     set.exponents = traits.error_exponents.empty() ? std::vector<double>{p, p + 1, p + 2}
                                                    : traits.error_exponents;
     set.n_start = d.start_resolution(scene);
-    set.tol = opt.effective_tol();
+    // The difference of the last two extrapolants understates the error of the better one
+    // by a little at times (measured: the out-of-tree example's explicit midpoint over
+    // φ0 = 10°…70° at --tol 1e-7, by up to 8%): the estimate is twice it, and the levels go
+    // on until twice it meets --tol.
+    set.tol = opt.effective_tol() / richardson_safety;
     set.mu = mu;
     set.V0 = V0;
     set.rounding_per_step = floor_per_step;
@@ -256,7 +265,7 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
     o.contact = summarize(scene, sum.best, sum.ended);
     // Stalled above the tolerance, the levels' estimates are noise and the best of them is
     // their smallest, which understates as often as not: report twice it.
-    o.accuracy.error_estimate = sum.error <= set.tol ? sum.error : 2 * sum.error;
+    o.accuracy.error_estimate = richardson_safety * (sum.error <= set.tol ? sum.error : 2 * sum.error);
     o.accuracy.method = "richardson (error exponents " + detail::sci(set.exponents.front()) +
                         ", " + detail::sci(set.exponents.size() > 1 ? set.exponents[1] : p + 1) +
                         ", …)";

@@ -29,7 +29,7 @@ add_executable(h0_euler_demo main.cpp)
 target_link_libraries(h0_euler_demo PRIVATE h0_euler)
 
 add_executable(h0_euler_tests h0_euler_test.cpp)
-target_link_libraries(h0_euler_tests PRIVATE h0_euler GTest::gtest_main)
+target_link_libraries(h0_euler_tests PRIVATE h0_euler stringimpact::critical GTest::gtest_main)
 
 enable_testing()
 include(GoogleTest)

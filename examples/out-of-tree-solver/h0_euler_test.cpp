@@ -1,7 +1,11 @@
 // h0_euler_test.cpp — the example's tests: the conformance suite passes on h0-euler (no case
-// "fail"), and h0-euler agrees with the built-in `analytic` solver within the two estimates.
+// "fail"), h0-euler agrees with the built-in `analytic` solver within the two estimates, and
+// the `sweep` verb's library function runs it like any built-in solver.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "app/sweep.hpp"
 #include "example_checks.hpp"
 
 using namespace stringimpact;
@@ -51,4 +55,33 @@ TEST(H0Euler, RefusesBeforeWorking) {
   } catch (const SolverError& e) {
     EXPECT_NE(std::string(e.what()).find("refused before starting"), std::string::npos) << e.what();
   }
+}
+
+// The verbs' library functions take any registered solver: `sweep` (run_sweep) over the
+// impact angle with h0-euler, every row against analytic's within the two estimates.
+TEST(H0Euler, SweepsThroughTheLibrary) {
+  SolverOptions opt;
+  opt.tol = 1e-7;
+  const auto through = [&](const SolverEntry& e) {
+    return [&e, &opt](const Scene& s) { return e.solve(s, opt); };
+  };
+  SweepOptions so;
+  so.points = 5;
+  const Scene base = h0euler::h0_default_scene();
+  const SweepResult mine =
+      run_sweep(base, "impactor.angle_deg", 10, 70, through(h0euler::registered()), so);
+  const SweepResult exact =
+      run_sweep(base, "impactor.angle_deg", 10, 70, through(*find_solver("analytic")), so);
+  ASSERT_EQ(mine.rows.size(), 5u);
+  ASSERT_EQ(exact.rows.size(), mine.rows.size());
+  for (std::size_t i = 0; i < mine.rows.size(); ++i) {
+    const Outcome& a = mine.rows[i].outcome;
+    const Outcome& b = exact.rows[i].outcome;
+    EXPECT_EQ(mine.rows[i].value, exact.rows[i].value);
+    const double V0 = mine.rows[i].speed;
+    EXPECT_LE(std::abs(a.contact.tangential_velocity - b.contact.tangential_velocity) / V0,
+              a.accuracy.error_estimate + b.accuracy.error_estimate + 1e-12)
+        << "angle " << mine.rows[i].value;
+  }
+  EXPECT_TRUE(mine.jumps.empty());  // h = 0: the contact never ends, nothing jumps
 }
