@@ -654,53 +654,106 @@ T bracketed_root(F f, T a, T b, T fa, T fb) {
   return T(0.5) * (r.first + r.second);
 }
 
+// What the history loop does after a piece: go on with the next one, or stop.
+enum class Next { go_on, stop };
+
+// A flight on interval n (t0 = 2n) from s: the point on the line w_f + v_f (τ − τ_f), the
+// string's middle us + 2 ∫_s^x e^{−ασ} p (Is = ∫_0^s e^{−ασ} p), and the gap between them.
 template <class T>
-HistoryT<T> run_history(T beta, T tau_max, std::size_t max_iv) {
-  using std::abs;
-  using std::exp;
-  using std::sqrt;
+struct FlightT {
+  T t0, alpha, vf, tf, wf, us, Is;
+  const std::vector<T>& p;
+  T wpt(T x) const { return wf + vf * ((t0 + x) - tf); }
+  T gapd(T x) const {
+    using std::exp;
+    return vf - 2 * exp(-alpha * x) * horner(p, x);
+  }
+  T gap(T x) const { return wpt(x) - (us + 2 * (exp_poly_integral(p, alpha, x) - Is)); }
+};
+
+// The exact method-of-steps history of a central impact on a bounded string (seed 001): the
+// first contact, then sub-interval by sub-interval a contact piece or a flight piece (escape
+// test, re-contact root search). One builder per history: run() moves the result out.
+template <class T>
+class HistoryBuilder {
+ public:
+  HistoryBuilder(T beta_, T tau_max_, std::size_t max_iv_)
+      : beta(validated(beta_, tau_max_)), tau_max(tau_max_), max_iv(max_iv_),
+        alpha(T(1) / beta), st(T(1) / beta) {
+    h.beta = beta;
+    h.alpha = alpha;
+    h.tau_max = tau_max;
+  }
+  HistoryT<T> run();
+
+ private:
+  static T validated(T beta, T tau_max);
+  SolverError too_many_intervals() const;
+  void note_piece(const HPiece<T>& pc);
+  bool first_contact();
+  Next contact_piece(T t0, const std::vector<T>& q, T s1, bool capped);
+  Next flight_piece(T t0, const std::vector<T>& q, T s1, bool capped);
+  T recontact(const FlightT<T>& f, T s1) const;
+
+  const T beta, tau_max;
+  const std::size_t max_iv;
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T alpha;
+  HistoryT<T> h;
+  BoundedStepsT<T> st;
+  std::size_t n = 0;  // the current reflection interval [2n, 2n+2)
+  T s = 0;            // the position in it
+  bool in_contact = false;
+  T v = 0, w = 0, us = 0;      // point velocity and position, string middle
+  T tau_f = 0, w_f = 0;        // the current flight's start
+  bool at_separation = true;   // gap = gap' = 0 here
+  std::size_t k_in = 0;        // the incoming piece (interval n − 1)
+};
+
+template <class T>
+T HistoryBuilder<T>::validated(T beta, T tau_max) {
   if (!(beta > 0) || !(beta < std::numeric_limits<T>::infinity()))
     throw SolverError("analytic: bounded string needs 0 < beta < inf, got " +
                       num(double(beta)));
   if (!(tau_max > 0) || !(tau_max < std::numeric_limits<T>::infinity()))
     throw SolverError("analytic: bounded string needs 0 < tau_max < inf, got " +
                       num(double(tau_max)));
-  const T eps = std::numeric_limits<T>::epsilon();
-  HistoryT<T> h;
-  h.beta = beta;
-  h.alpha = T(1) / beta;
-  h.tau_max = tau_max;
-  const T alpha = h.alpha;
-  auto too_many_intervals = [&]() {
-    return SolverError("analytic: bounded string: more than " +
-                       std::to_string(max_iv) +
-                       " reflection intervals (tau > " + std::to_string(2 * max_iv) +
-                       ") before t_max for beta = " + num(double(beta)) +
-                       "; use a shorter t_max");
-  };
-  auto note_piece = [&](const HPiece<T>& pc) {
-    const T r = eps * T(pc.p.size()) *
-                std::max(horner_scale(pc.p, alpha, pc.s0), horner_scale(pc.p, alpha, pc.s1));
-    h.rounding = std::max(h.rounding, r);
-    if (pc.p.size() > bounded_max_degree + 1 || h.rounding > T(bounded_max_rounding))
-      throw SolverError("analytic: bounded string: the exact polynomial pieces lose precision "
-                        "beyond tau = " + num(double(2 * T(h.iv.size() - 1) + pc.s0)) +
-                        " (degree " + std::to_string(pc.p.size() - 1) + ", rounding bound " +
-                        num(double(h.rounding)) + ") for beta = " + num(double(beta)) +
-                        "; use a shorter t_max");
-    if (h.iv.back().size() >= bounded_max_pieces)
-      throw SolverError("analytic: bounded string: more than " +
-                        std::to_string(bounded_max_pieces) +
-                        " sub-intervals in one reflection interval for beta = " +
-                        num(double(beta)));
-    h.iv.back().push_back(pc);
-  };
+  return beta;
+}
 
-  // 1. The first contact: the same steps and root search as bounded_central_end.
-  BoundedStepsT<T> st(T(1) / beta);
+template <class T>
+SolverError HistoryBuilder<T>::too_many_intervals() const {
+  return SolverError("analytic: bounded string: more than " +
+                     std::to_string(max_iv) +
+                     " reflection intervals (tau > " + std::to_string(2 * max_iv) +
+                     ") before t_max for beta = " + num(double(beta)) +
+                     "; use a shorter t_max");
+}
+
+template <class T>
+void HistoryBuilder<T>::note_piece(const HPiece<T>& pc) {
+  const T r = eps * T(pc.p.size()) *
+              std::max(horner_scale(pc.p, alpha, pc.s0), horner_scale(pc.p, alpha, pc.s1));
+  h.rounding = std::max(h.rounding, r);
+  if (pc.p.size() > bounded_max_degree + 1 || h.rounding > T(bounded_max_rounding))
+    throw SolverError("analytic: bounded string: the exact polynomial pieces lose precision "
+                      "beyond tau = " + num(double(2 * T(h.iv.size() - 1) + pc.s0)) +
+                      " (degree " + std::to_string(pc.p.size() - 1) + ", rounding bound " +
+                      num(double(h.rounding)) + ") for beta = " + num(double(beta)) +
+                      "; use a shorter t_max");
+  if (h.iv.back().size() >= bounded_max_pieces)
+    throw SolverError("analytic: bounded string: more than " +
+                      std::to_string(bounded_max_pieces) +
+                      " sub-intervals in one reflection interval for beta = " +
+                      num(double(beta)));
+  h.iv.back().push_back(pc);
+}
+
+// 1. The first contact: the same steps and root search as bounded_central_end. True when it
+// lasts to tau_max (the history is then complete); else the flight state starts at its end.
+template <class T>
+bool HistoryBuilder<T>::first_contact() {
   HEvent<T> ev{T(0), T(0), false, T(-1), T(1), T(0), T(0), T(0)};
-  std::size_t n = 0;
-  T s = 0;
   for (;; ++n) {
     if (n >= max_iv) throw too_many_intervals();
     st.extend_to(n);
@@ -733,18 +786,199 @@ HistoryT<T> run_history(T beta, T tau_max, std::size_t max_iv) {
       ev.w_end = st.w(n, tau_max - t0);
       h.contacts.push_back(ev);
       h.tau_stop = tau_max;
-      return h;
+      return true;
     }
     note_piece(pc);
   }
   h.contacts.push_back(ev);
+  v = ev.v_end;
+  w = ev.w_end;
+  us = w;
+  tau_f = ev.end;
+  w_f = w;
+  return false;
+}
 
-  // 2. Flight and later contacts, sub-interval by sub-interval.
-  bool in_contact = false;
-  T v = ev.v_end, w = ev.w_end, us = w;  // point velocity and position, string middle
-  T tau_f = ev.end, w_f = w;              // the current flight's start
-  bool at_separation = true;              // gap = gap' = 0 here
-  std::size_t k_in = 0;                   // the incoming piece (interval n − 1)
+// A contact piece on [s, s1] of interval n (t0 = 2n) against the incoming wave q.
+template <class T>
+Next HistoryBuilder<T>::contact_piece(T t0, const std::vector<T>& q, T s1, bool capped) {
+  using std::exp;
+  // d(σ) = e^{αs} v − 2α (Q(σ) − Q(s)), p = d + q, force ∝ d − 2p = −(d + 2q).
+  std::vector<T> d(q.size() + 1, T(0));
+  for (std::size_t k = 0; k < q.size(); ++k) d[k + 1] = -2 * alpha * q[k] / T(k + 1);
+  d[0] = exp(alpha * s) * v - horner(d, s);
+  std::vector<T> p(d), fp(d.size());
+  for (std::size_t k = 0; k < q.size(); ++k) p[k] += q[k];
+  for (std::size_t k = 0; k < d.size(); ++k) fp[k] = -d[k] - (k < q.size() ? 2 * q[k] : T(0));
+  T se = -1;
+  if (horner(fp, s) <= 0) {
+    se = s;
+  } else {
+    for (T r : poly_roots_in(fp, s, s1)) {
+      if (r > s) {
+        se = r;
+        break;
+      }
+    }
+  }
+  const T s_stop = se >= 0 ? se : s1;
+  if (s_stop > s) {
+    note_piece(HPiece<T>{s, s_stop, true, p, d, w, w, T(0)});
+    w += exp_poly_integral(d, alpha, s_stop) - exp_poly_integral(d, alpha, s);
+    v = exp(-alpha * s_stop) * horner(d, s_stop);
+  }
+  if (se >= 0) {
+    HEvent<T>& c = h.contacts.back();
+    if (se == s && c.start == t0 + s) {  // zero length: a graze, not a contact
+      h.contacts.pop_back();
+      ++h.grazes;
+    } else {
+      c.end = t0 + se;
+      c.ended = true;
+      c.v_end = v;
+      c.w_end = w;
+    }
+    s = se;
+    in_contact = false;
+    tau_f = t0 + se;
+    w_f = w;
+    us = w;
+    at_separation = true;
+    return Next::go_on;
+  }
+  s = s1;
+  if (capped) {
+    HEvent<T>& c = h.contacts.back();
+    c.end = tau_max;
+    c.v_end = v;
+    c.w_end = w;
+    h.tau_stop = tau_max;
+    return Next::stop;
+  }
+  return Next::go_on;
+}
+
+// The first root of the gap in (s, s1] of the flight f, −1 if none: monotone pieces of gap'
+// (roots of gap'' ∝ p' − αp), then of gap (roots of gap').
+template <class T>
+T HistoryBuilder<T>::recontact(const FlightT<T>& f, T s1) const {
+  using std::abs;
+  const std::vector<T>& p = f.p;
+  const T t0 = f.t0, vf = f.vf, tf = f.tf, wf = f.wf;
+  auto gapd = [&f](T x) { return f.gapd(x); };
+  auto gap = [&f](T x) { return f.gap(x); };
+  T sc = -1;
+  std::vector<T> r(p.size(), T(0));
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    r[k] = -alpha * p[k];
+    if (k + 1 < p.size()) r[k] += T(k + 1) * p[k + 1];
+  }
+  std::vector<T> pts{s};
+  for (T x : poly_roots_in(r, s, s1))
+    if (x > pts.back() && x < s1) pts.push_back(x);
+  pts.push_back(s1);
+  std::vector<T> mono{s};
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const T x0 = pts[i], x1 = pts[i + 1];
+    const T f0 = gapd(x0), f1 = gapd(x1);
+    if ((f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0)) {
+      const T x = bracketed_root(gapd, x0, x1, f0, f1);
+      if (x > mono.back() && x < x1) mono.push_back(x);
+    }
+    if (x1 > mono.back()) mono.push_back(x1);
+  }
+  T g0 = gap(mono[0]);
+  const T slack = T(1e-9) * (1 + abs(wf) + abs(vf) * (t0 + s1 - tf));
+  for (std::size_t j = 0; j + 1 < mono.size(); ++j) {
+    const T g1 = gap(mono[j + 1]);
+    if (g0 > 0 && g1 <= 0) {
+      sc = g1 == 0 ? mono[j + 1] : bracketed_root(gap, mono[j], mono[j + 1], g0, g1);
+      break;
+    }
+    if (g1 < -slack)
+      throw SolverError("analytic: bounded string: the string passed the point unnoticed "
+                        "at tau = " + num(double(t0 + mono[j + 1])) + " for beta = " +
+                        num(double(beta)) + " (internal error)");
+    g0 = g1;
+  }
+  return sc;
+}
+
+// A flight piece on [s, s1] of interval n (t0 = 2n) against the incoming wave q.
+template <class T>
+Next HistoryBuilder<T>::flight_piece(T t0, const std::vector<T>& q, T s1, bool capped) {
+  using std::abs;
+  using std::exp;
+  using std::sqrt;
+  // Flight: p = −q, the point on a line, the string's middle by u_s' = 2 e^{−αs} p.
+  std::vector<T> p(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) p[k] = -q[k];
+  const T vf = v, tf = tau_f, wf = w_f;
+  // Escape: moving away and above every displacement the string's energy allows.
+  bool escape_here = false;
+  T tau_esc = 0;
+  if (vf > 0) {
+    const T bound = sqrt(std::max(T(0), beta * (1 - vf * vf))) * (1 + T(1e-9)) + T(1e-12);
+    tau_esc = tf + (bound - wf) / vf;
+    if (tau_esc <= t0 + s) {
+      h.escaped = true;
+      h.tau_stop = std::max(tau_esc, tf);
+      return Next::stop;
+    }
+    if (tau_esc < t0 + s1) {
+      s1 = tau_esc - t0;
+      escape_here = true;
+    }
+  }
+  const T Is = exp_poly_integral(p, alpha, s);
+  const FlightT<T> f{t0, alpha, vf, tf, wf, us, Is, p};
+  T sc = -1;
+  {
+    // gap' jumps only at sub-interval starts. A gap at rounding level there (0 right after a
+    // separation; ~1e-16 after a flight too short to open it, just below a critical β) with
+    // gap' < 0 means the string takes the point at once, at s (the true root lies within
+    // gap/|gap'| of it).
+    const T gd = f.gapd(s);
+    const T tol_d = 64 * eps * (1 + abs(vf) + 2 * abs(exp(-alpha * s) * horner(p, s)));
+    const T tol_g = 64 * eps * (1 + abs(wf) + abs(us) + abs(vf * ((t0 + s) - tf)));
+    const T g_s = at_separation ? T(0) : f.gap(s);
+    if (g_s <= tol_g && gd < -tol_d) sc = s;
+  }
+  if (sc < 0) sc = recontact(f, s1);
+  const T s_stop = sc >= 0 ? sc : s1;
+  if (s_stop > s) {
+    note_piece(HPiece<T>{s, s_stop, false, p, {}, f.wpt(s), us, vf});
+    us += 2 * (exp_poly_integral(p, alpha, s_stop) - Is);
+  }
+  w = f.wpt(s_stop);
+  s = s_stop;
+  at_separation = false;
+  if (sc >= 0) {
+    if (h.contacts.size() >= bounded_max_contacts)
+      throw SolverError("analytic: bounded string: more than " +
+                        std::to_string(bounded_max_contacts) + " contacts before t_max for "
+                        "beta = " + num(double(beta)) + "; use a shorter t_max");
+    h.contacts.push_back(HEvent<T>{t0 + sc, t0 + sc, false, vf, -f.gapd(sc), vf, w, w});
+    in_contact = true;
+    us = w;
+    return Next::go_on;
+  }
+  if (escape_here) {
+    h.escaped = true;
+    h.tau_stop = tau_esc;
+    return Next::stop;
+  }
+  if (capped) {
+    h.tau_stop = tau_max;
+    return Next::stop;
+  }
+  return Next::go_on;
+}
+
+// 2. Flight and later contacts, sub-interval by sub-interval.
+template <class T>
+HistoryT<T> HistoryBuilder<T>::run() {
+  if (first_contact()) return std::move(h);
   while (true) {
     if (s >= 2) {
       ++n;
@@ -764,165 +998,17 @@ HistoryT<T> run_history(T beta, T tau_max, std::size_t max_iv) {
     T s1 = std::min(inc[k_in].s1, T(2));
     const bool capped = tau_max - t0 <= s1;
     if (capped) s1 = tau_max - t0;
-
-    if (in_contact) {
-      // d(σ) = e^{αs} v − 2α (Q(σ) − Q(s)), p = d + q, force ∝ d − 2p = −(d + 2q).
-      std::vector<T> d(q.size() + 1, T(0));
-      for (std::size_t k = 0; k < q.size(); ++k) d[k + 1] = -2 * alpha * q[k] / T(k + 1);
-      d[0] = exp(alpha * s) * v - horner(d, s);
-      std::vector<T> p(d), fp(d.size());
-      for (std::size_t k = 0; k < q.size(); ++k) p[k] += q[k];
-      for (std::size_t k = 0; k < d.size(); ++k) fp[k] = -d[k] - (k < q.size() ? 2 * q[k] : T(0));
-      T se = -1;
-      if (horner(fp, s) <= 0) {
-        se = s;
-      } else {
-        for (T r : poly_roots_in(fp, s, s1)) {
-          if (r > s) {
-            se = r;
-            break;
-          }
-        }
-      }
-      const T s_stop = se >= 0 ? se : s1;
-      if (s_stop > s) {
-        note_piece(HPiece<T>{s, s_stop, true, p, d, w, w, T(0)});
-        w += exp_poly_integral(d, alpha, s_stop) - exp_poly_integral(d, alpha, s);
-        v = exp(-alpha * s_stop) * horner(d, s_stop);
-      }
-      if (se >= 0) {
-        HEvent<T>& c = h.contacts.back();
-        if (se == s && c.start == t0 + s) {  // zero length: a graze, not a contact
-          h.contacts.pop_back();
-          ++h.grazes;
-        } else {
-          c.end = t0 + se;
-          c.ended = true;
-          c.v_end = v;
-          c.w_end = w;
-        }
-        s = se;
-        in_contact = false;
-        tau_f = t0 + se;
-        w_f = w;
-        us = w;
-        at_separation = true;
-        continue;
-      }
-      s = s1;
-      if (capped) {
-        HEvent<T>& c = h.contacts.back();
-        c.end = tau_max;
-        c.v_end = v;
-        c.w_end = w;
-        h.tau_stop = tau_max;
-        break;
-      }
-      continue;
-    }
-
-    // Flight: p = −q, the point on a line, the string's middle by u_s' = 2 e^{−αs} p.
-    std::vector<T> p(q.size());
-    for (std::size_t k = 0; k < q.size(); ++k) p[k] = -q[k];
-    const T vf = v, tf = tau_f, wf = w_f;
-    auto wpt = [&](T x) { return wf + vf * ((t0 + x) - tf); };
-    // Escape: moving away and above every displacement the string's energy allows.
-    bool escape_here = false;
-    T tau_esc = 0;
-    if (vf > 0) {
-      const T bound = sqrt(std::max(T(0), beta * (1 - vf * vf))) * (1 + T(1e-9)) + T(1e-12);
-      tau_esc = tf + (bound - wf) / vf;
-      if (tau_esc <= t0 + s) {
-        h.escaped = true;
-        h.tau_stop = std::max(tau_esc, tf);
-        break;
-      }
-      if (tau_esc < t0 + s1) {
-        s1 = tau_esc - t0;
-        escape_here = true;
-      }
-    }
-    const T Is = exp_poly_integral(p, alpha, s);
-    auto gapd = [&](T x) { return vf - 2 * exp(-alpha * x) * horner(p, x); };
-    auto gap = [&](T x) { return wpt(x) - (us + 2 * (exp_poly_integral(p, alpha, x) - Is)); };
-    T sc = -1;
-    {
-      // gap' jumps only at sub-interval starts. A gap at rounding level there (0 right after a
-      // separation; ~1e-16 after a flight too short to open it, just below a critical β) with
-      // gap' < 0 means the string takes the point at once, at s (the true root lies within
-      // gap/|gap'| of it).
-      const T gd = gapd(s);
-      const T tol_d = 64 * eps * (1 + abs(vf) + 2 * abs(exp(-alpha * s) * horner(p, s)));
-      const T tol_g = 64 * eps * (1 + abs(wf) + abs(us) + abs(vf * ((t0 + s) - tf)));
-      const T g_s = at_separation ? T(0) : gap(s);
-      if (g_s <= tol_g && gd < -tol_d) sc = s;
-    }
-    if (sc < 0) {
-      // Monotone pieces of gap' (roots of gap'' ∝ p' − αp), then of gap (roots of gap').
-      std::vector<T> r(p.size(), T(0));
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        r[k] = -alpha * p[k];
-        if (k + 1 < p.size()) r[k] += T(k + 1) * p[k + 1];
-      }
-      std::vector<T> pts{s};
-      for (T x : poly_roots_in(r, s, s1))
-        if (x > pts.back() && x < s1) pts.push_back(x);
-      pts.push_back(s1);
-      std::vector<T> mono{s};
-      for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-        const T x0 = pts[i], x1 = pts[i + 1];
-        const T f0 = gapd(x0), f1 = gapd(x1);
-        if ((f0 < 0 && f1 > 0) || (f0 > 0 && f1 < 0)) {
-          const T x = bracketed_root(gapd, x0, x1, f0, f1);
-          if (x > mono.back() && x < x1) mono.push_back(x);
-        }
-        if (x1 > mono.back()) mono.push_back(x1);
-      }
-      T g0 = gap(mono[0]);
-      const T slack = T(1e-9) * (1 + abs(wf) + abs(vf) * (t0 + s1 - tf));
-      for (std::size_t j = 0; j + 1 < mono.size(); ++j) {
-        const T g1 = gap(mono[j + 1]);
-        if (g0 > 0 && g1 <= 0) {
-          sc = g1 == 0 ? mono[j + 1] : bracketed_root(gap, mono[j], mono[j + 1], g0, g1);
-          break;
-        }
-        if (g1 < -slack)
-          throw SolverError("analytic: bounded string: the string passed the point unnoticed "
-                            "at tau = " + num(double(t0 + mono[j + 1])) + " for beta = " +
-                            num(double(beta)) + " (internal error)");
-        g0 = g1;
-      }
-    }
-    const T s_stop = sc >= 0 ? sc : s1;
-    if (s_stop > s) {
-      note_piece(HPiece<T>{s, s_stop, false, p, {}, wpt(s), us, vf});
-      us += 2 * (exp_poly_integral(p, alpha, s_stop) - Is);
-    }
-    w = wpt(s_stop);
-    s = s_stop;
-    at_separation = false;
-    if (sc >= 0) {
-      if (h.contacts.size() >= bounded_max_contacts)
-        throw SolverError("analytic: bounded string: more than " +
-                          std::to_string(bounded_max_contacts) + " contacts before t_max for "
-                          "beta = " + num(double(beta)) + "; use a shorter t_max");
-      h.contacts.push_back(HEvent<T>{t0 + sc, t0 + sc, false, vf, -gapd(sc), vf, w, w});
-      in_contact = true;
-      us = w;
-      continue;
-    }
-    if (escape_here) {
-      h.escaped = true;
-      h.tau_stop = tau_esc;
-      break;
-    }
-    if (capped) {
-      h.tau_stop = tau_max;
-      break;
-    }
+    const Next next = in_contact ? contact_piece(t0, q, s1, capped)
+                                 : flight_piece(t0, q, s1, capped);
+    if (next == Next::stop) break;
   }
   while (!h.iv.empty() && h.iv.back().empty()) h.iv.pop_back();  // stopped at an interval start
-  return h;
+  return std::move(h);
+}
+
+template <class T>
+HistoryT<T> run_history(T beta, T tau_max, std::size_t max_iv) {
+  return HistoryBuilder<T>(beta, tau_max, max_iv).run();
 }
 
 template <class T>
