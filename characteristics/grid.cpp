@@ -12,6 +12,7 @@
 
 #include "core/budget.hpp"
 #include "core/contact.hpp"
+#include "core/roots.hpp"
 #include "core/interpolation.hpp"
 #include "core/roots.hpp"
 
@@ -220,7 +221,14 @@ class MocGrid : GridState {
                                     const std::vector<double>& coord, std::size_t j0, double b,
                                     const std::vector<Kink>& kinks, double x) const;
   void step_point();
+  struct PointInputs {  // what the point step reads from the lines, fixed during the step
+    double rowN = 0, colN = 0, rowN1 = 0, colN1 = 0, drowN1 = 0, dcolN1 = 0, drowN = 0,
+           dcolN = 0;
+    bool curved = false;
+  };
+  double point_map(double Wc, const PointInputs& in, double& Un, double& Vn);
   bool iterate_point();
+  bool solve_point_bracketed(const PointInputs& in);
   void sizes(double Wc);
   bool ends_unmoved() const;
   void commit();
@@ -612,64 +620,143 @@ void MocGrid::step_point() {
 
 // The fixed-point iteration of the point step in (U, V, W) and the cell sizes (A, B);
 // false if it did not converge. In flight the point moves freely.
+// The point step's map W ↦ W' at the trial l'(t_{n+1}) = Wc: the cell sizes for Wc, the
+// diamond values uE, uW on the point's characteristics, u0' and u0 from the impulse balance
+// (Un, Vn), and l' from l'' = −u0''⟨u_x⟩ with the one-sided slopes from the incoming
+// values. Its fixed point is the step.
+double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& Vn) {
+  sizes(Wc);
+  if (!(A > 0) || !(B > 0))
+    throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
+  uE = in.rowN + in.drowN * (A - A0);
+  uW = in.colN + in.dcolN * (B - B0);
+  const double kAB = kappa * A * B;
+  double corr_p = 0, corr_m = 0;
+  if (in.curved) {
+    const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
+    const double r1 = in.rowN1 + in.drowN1 * (A - A0), c1 = in.colN1 + in.dcolN1 * (B - B0);
+    const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
+    const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
+    const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
+    const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
+    const double u_mid = 0.5 * (u0n + U);
+    corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
+    corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
+    const double sliver = -(Wc - wn) * dt_s * dt_s / (6 * a);
+    corr_p -= sliver * u_mid;
+    corr_m += sliver * u_mid;
+  }
+  const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
+  const double cc = 1 + kAB / 3;
+  Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
+  Un = u0n + 0.5 * dt_s * (vn + Vn);
+  const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;
+  const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;
+  const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + Wc);
+  const double cp = 1 + wh / a, cm = 1 - wh / a;
+  const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
+  return wn - (Vn - vn) * mean_slope;
+}
+
 bool MocGrid::iterate_point() {
-  const double rowN = row[N], colN = col[N];
-  const bool curved = kappa > 0 && N >= 1;
-  const double rowN1 = curved ? row[N - 1] : 0, colN1 = curved ? col[N - 1] : 0;
-  const double drowN1 = curved ? drow[N - 1] : 0, dcolN1 = curved ? dcol[N - 1] : 0;
-  const double drowN = drow[N], dcolN = dcol[N];
+  PointInputs in;
+  in.rowN = row[N];
+  in.colN = col[N];
+  in.curved = kappa > 0 && N >= 1;
+  in.rowN1 = in.curved ? row[N - 1] : 0;
+  in.colN1 = in.curved ? col[N - 1] : 0;
+  in.drowN1 = in.curved ? drow[N - 1] : 0;
+  in.dcolN1 = in.curved ? dcol[N - 1] : 0;
+  in.drowN = drow[N];
+  in.dcolN = dcol[N];
   W = contact ? wn + dt_s * w_dot_prev : wn;
   U = u0n; V = vn;
   bool converged = !contact;
   double last_change = inf;
   if (!contact) {
     sizes(wn);
-    uE = rowN + drowN * (A - A0);
-    uW = colN + dcolN * (B - B0);
+    uE = in.rowN + in.drowN * (A - A0);
+    uW = in.colN + in.dcolN * (B - B0);
     U = u0n + dt_s * vn;
   }
-  for (int it = 0; it < (contact ? 100 : 0); ++it) {
-    sizes(W);
-    if (!(A > 0) || !(B > 0))
-      throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
-    uE = rowN + drowN * (A - A0);
-    uW = colN + dcolN * (B - B0);
-    const double kAB = kappa * A * B;
-    double corr_p = 0, corr_m = 0;
-    if (curved) {
-      const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
-      const double r1 = rowN1 + drowN1 * (A - A0), c1 = colN1 + dcolN1 * (B - B0);
-      const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
-      const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
-      const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
-      const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
-      const double u_mid = 0.5 * (u0n + U);
-      corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
-      corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
-      const double sliver = -(W - wn) * dt_s * dt_s / (6 * a);
-      corr_p -= sliver * u_mid;
-      corr_m += sliver * u_mid;
+  std::string overshoot;  // an iterate past the wave speed: the fixed point overshot
+  try {
+    for (int it = 0; it < (contact ? 100 : 0); ++it) {
+      double Un, Vn;
+      const double Wn = point_map(W, in, Un, Vn);
+      const double change = std::abs(Wn - W) + std::abs(Vn - V);
+      U = Un; V = Vn; W = Wn;
+      if (!std::isfinite(change)) break;
+      if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
+        converged = true;
+        break;
+      }
+      last_change = change;
     }
-    const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
-    const double cc = 1 + kAB / 3;
-    const double Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
-    const double Un = u0n + 0.5 * dt_s * (vn + Vn);
-    const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;
-    const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;
-    const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + W);
-    const double cp = 1 + wh / a, cm = 1 - wh / a;
-    const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
-    const double Wn = wn - (Vn - vn) * mean_slope;
-    const double change = std::abs(Wn - W) + std::abs(Vn - V);
-    U = Un; V = Vn; W = Wn;
-    if (!std::isfinite(change)) break;
-    if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
-      converged = true;
-      break;
-    }
-    last_change = change;
+  } catch (const SolverError& e) {
+    overshoot = e.what();
+  }
+  if (contact && !converged) {
+    converged = solve_point_bracketed(in);
+    if (!converged && !overshoot.empty()) throw SolverError(overshoot);
   }
   return converged;
+}
+
+// Where the fixed-point iteration of the point step does not contract (a grazing point,
+// l' → a: the slope ahead grows like 1/(a − l') and the map's derivative with it), the
+// step is the root of W ↦ point_map(W) − W, bracketed inside |W| < a (eq. 2 keeps l' there)
+// and found by Illinois regula falsi; U, V and the cell sizes are then the root's.
+bool MocGrid::solve_point_bracketed(const PointInputs& in) {
+  const double w_max = a * (1 - 1e-13);
+  // For a trial W, U settled first (the curved corrections read the trial U; they are
+  // O(A³), two passes settle it), so that the map is a function of W alone.
+  const auto f = [&](double Wc) {
+    double Un, Vn;
+    U = u0n;
+    point_map(Wc, in, Un, Vn);
+    U = Un;
+    const double Wn = point_map(Wc, in, Un, Vn);
+    U = Un;
+    return Wn - Wc;
+  };
+  const auto safe = [&](double Wc, double& out) {
+    try {
+      out = f(Wc);
+      return std::isfinite(out);
+    } catch (const SolverError&) {
+      return false;
+    }
+  };
+  double lo = std::clamp(wn, -w_max, w_max), flo;
+  if (!safe(lo, flo)) return false;
+  if (flo == 0) return safe(lo, flo);
+  const double dir = flo > 0 ? 1 : -1;
+  const double edge = dir * w_max;
+  double step = 1e-6 * a + 1e-3 * std::abs(edge - lo), hi = lo, fhi = flo;
+  bool bracketed = false;
+  for (int k = 0; k < 200; ++k) {
+    hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
+    if (!safe(hi, fhi)) return false;
+    if ((fhi > 0) != (flo > 0) || fhi == 0) { bracketed = true; break; }
+    if (hi == edge) break;
+    lo = hi; flo = fhi;
+    step *= 2;
+  }
+  if (!bracketed) return false;
+  // falling_root wants f(lo) > 0 ≥ f(hi).
+  double x0 = lo, x1 = hi, f0 = flo, f1 = fhi;
+  if (f0 <= 0) { std::swap(x0, x1); std::swap(f0, f1); }
+  const double root = falling_root([&](double w) { double r; return safe(w, r) ? r : 0.0; },
+                                   x0, x1, f0, f1);
+  double r;
+  if (!safe(root, r)) return false;
+  // The map once more at the root (U settled by the last evaluation): W, U, V and the
+  // members it sets are the root's.
+  double Un, Vn;
+  W = point_map(root, in, Un, Vn);
+  U = Un; V = Vn;
+  return std::abs(W - root) <= 1e-9 * V0;
 }
 
 // Whether the final cell sizes leave the first inside node on each side where the

@@ -53,6 +53,31 @@ TEST_P(MocH0, MatchesClosedFormAtSeveralTimes) {
 }
 INSTANTIATE_TEST_SUITE_P(Angles, MocH0, ::testing::Values(0.0, 30.0, 60.0));
 
+// Grazing (issue 11): at V0 = a the slope ahead of the point grows like 2/(π/2 − φ0) and the
+// point step's fixed-point map stops contracting; the bracketed step (grid.cpp,
+// solve_point_bracketed) takes over. u0' and l' at t = 5 against the closed form, at every
+// tolerance the measured error within the claimed estimate.
+class MocGrazing : public ::testing::TestWithParam<double> {};
+
+TEST_P(MocGrazing, MatchesClosedFormUpTo8999Degrees) {
+  const double angle = GetParam(), t = 5;
+  const si::Scene s = canonical(0, angle, t);
+  const double v1 = s.impactor.normal_speed, V0 = s.impactor.speed();
+  const double v_ref = -v1 * std::exp(-t), w_ref = si::validation::h0_tangential_velocity(s, t);
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    const auto o = solve(s, tol);
+    ASSERT_FALSE(o.contact.ended);
+    const double ev = std::abs(o.contact.normal_velocity - v_ref) / V0;
+    const double ew = std::abs(o.contact.tangential_velocity - w_ref) / V0;
+    std::printf("phi0 %.2f tol %.0e: u0' error %.2e, l' error %.2e, estimate %.2e, %.4f s\n",
+                angle, tol, ev, ew, o.accuracy.error_estimate, o.cost.wall_seconds);
+    EXPECT_LE(std::max(ev, ew), o.accuracy.error_estimate + 1e-12) << "tol " << tol;
+    EXPECT_LE(o.accuracy.error_estimate, tol) << "tol " << tol;
+    EXPECT_LT(o.contact.tangential_velocity, s.string.wave_speed());
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Angles, MocGrazing, ::testing::Values(85.0, 89.0, 89.9, 89.99));
+
 // ---- central impact on the Klein–Gordon string: the Laplace oracle ---------------------
 
 class MocCentral : public ::testing::TestWithParam<double> {};
