@@ -730,25 +730,27 @@ bool MocGrid::solve_point_bracketed(const PointInputs& in) {
   };
   double lo = std::clamp(wn, -w_max, w_max), flo;
   if (!safe(lo, flo)) return false;
-  if (flo == 0) return safe(lo, flo);
-  const double dir = flo > 0 ? 1 : -1;
-  const double edge = dir * w_max;
-  double step = 1e-6 * a + 1e-3 * std::abs(edge - lo), hi = lo, fhi = flo;
-  bool bracketed = false;
-  for (int k = 0; k < 200; ++k) {
-    hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
-    if (!safe(hi, fhi)) return false;
-    if ((fhi > 0) != (flo > 0) || fhi == 0) { bracketed = true; break; }
-    if (hi == edge) break;
-    lo = hi; flo = fhi;
-    step *= 2;
+  double root = lo;  // flo = 0: the start is the root
+  if (flo != 0) {
+    const double dir = flo > 0 ? 1 : -1;
+    const double edge = dir * w_max;
+    double step = 1e-6 * a + 1e-3 * std::abs(edge - lo), hi = lo, fhi = flo;
+    bool bracketed = false;
+    for (int k = 0; k < 200; ++k) {
+      hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
+      if (!safe(hi, fhi)) return false;
+      if ((fhi > 0) != (flo > 0) || fhi == 0) { bracketed = true; break; }
+      if (hi == edge) break;
+      lo = hi; flo = fhi;
+      step *= 2;
+    }
+    if (!bracketed) return false;
+    // falling_root wants f(lo) > 0 ≥ f(hi). An evaluation that fails reads as a root; the
+    // check at the root below then refuses it.
+    double x0 = lo, x1 = hi, f0 = flo, f1 = fhi;
+    if (f0 <= 0) { std::swap(x0, x1); std::swap(f0, f1); }
+    root = falling_root([&](double w) { double r; return safe(w, r) ? r : 0.0; }, x0, x1, f0, f1);
   }
-  if (!bracketed) return false;
-  // falling_root wants f(lo) > 0 ≥ f(hi).
-  double x0 = lo, x1 = hi, f0 = flo, f1 = fhi;
-  if (f0 <= 0) { std::swap(x0, x1); std::swap(f0, f1); }
-  const double root = falling_root([&](double w) { double r; return safe(w, r) ? r : 0.0; },
-                                   x0, x1, f0, f1);
   double r;
   if (!safe(root, r)) return false;
   // The map once more at the root (U settled by the last evaluation): W, U, V and the

@@ -58,13 +58,17 @@ struct Grid {
 Grid make_grid(const Scene& scene, double n, double cfl) {
   const Ends ends(scene);
   const double dx0 = length_scale(scene) / n;
+  const auto cells = [](double d, double dx) {  // cells of at most dx over d
+    const double c = std::ceil(d / dx);
+    if (!(c < static_cast<double>(kMaxNodes)))
+      throw SolverError("fd: the span needs more than 1e12 cells at this resolution");
+    return c;
+  };
   Grid g;
   g.dx = dx0;
   if (ends.left && ends.right) {
     const double D = *ends.left + *ends.right, r = *ends.left / D;
-    double N = std::ceil(D / dx0);
-    if (!(N < static_cast<double>(kMaxNodes)))
-      throw SolverError("fd: the span needs more than 1e12 cells at this resolution");
+    double N = cells(D, dx0);
     long long jl = -1;
     for (int q = 1; q <= 64 && jl < 0; ++q) {
       const double p = std::round(r * q);
@@ -78,18 +82,12 @@ Grid make_grid(const Scene& scene, double n, double cfl) {
     g.x_off = jl * g.dx - *ends.left;
     g.left = -jl;
     g.right = static_cast<long long>(N) - jl;
-  } else if (ends.right) {
-    const double J = std::max(1.0, std::ceil(*ends.right / dx0));
-    if (!(J < static_cast<double>(kMaxNodes)))
-      throw SolverError("fd: the span needs more than 1e12 cells at this resolution");
-    g.dx = *ends.right / J;
-    g.right = static_cast<long long>(J);
-  } else if (ends.left) {
-    const double J = std::max(1.0, std::ceil(*ends.left / dx0));
-    if (!(J < static_cast<double>(kMaxNodes)))
-      throw SolverError("fd: the span needs more than 1e12 cells at this resolution");
-    g.dx = *ends.left / J;
-    g.left = -static_cast<long long>(J);
+  } else if (ends.left || ends.right) {  // one end: the grid divides the distance to it
+    const double d = ends.right ? *ends.right : *ends.left;
+    const double J = std::max(1.0, cells(d, dx0));
+    g.dx = d / J;
+    if (ends.right) g.right = static_cast<long long>(J);
+    else g.left = -static_cast<long long>(J);
   }
   g.dt = cfl * g.dx / scene.string.wave_speed();
   return g;
@@ -529,7 +527,6 @@ Support FdDiscretisation::supports(const Scene& scene) const {
         "leaves grid-scale waves as it slides across cells, and they bias l'' by O(1) (measured: "
         "l' off by 1e-2 at every resolution from one-sided slopes, 7e-5 to 8e-4 and not "
         "converging from Riemann invariants; fd/fd.hpp); use moc, spectral or integral");
-  (void)a;
   if (!(scene.beta() <= kMaxBeta))
     return Support::no("fd: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
                        " is above the largest fd resolves, " + detail::sci(kMaxBeta) +
