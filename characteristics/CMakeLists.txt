@@ -14,6 +14,11 @@ gtest_discover_tests(characteristics_tests PROPERTIES LABELS "moc")
 stringimpact_test_labels(characteristics_tests LABELS "moc" SLOW
   MocSnapshots.AfterSeparationTheStringCarriesTheEnergyThePointLost)
 
+add_executable(characteristics_graded_tests tests/moc_graded_test.cpp)
+target_link_libraries(characteristics_graded_tests PRIVATE stringimpact::characteristics
+  stringimpact::validation stringimpact::convolution GTest::gtest_main)
+gtest_discover_tests(characteristics_graded_tests PROPERTIES LABELS "moc")
+
 add_executable(characteristics_bounded_tests tests/moc_bounded_test.cpp)
 target_link_libraries(characteristics_bounded_tests PRIVATE stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)

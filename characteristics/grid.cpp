@@ -17,6 +17,37 @@
 #include "core/roots.hpp"
 
 namespace stringimpact::characteristics {
+
+// The graded map (moc.hpp): with y = 1 + t/L, z = ln y solves g(z) = z + (e^z − 1)/W − s = 0,
+// s = σ/L. g is increasing and convex in z, and both s and ln(1 + W s) bound the root from
+// above, so Newton from the smaller of them converges monotonically (to rounding in a few
+// iterations; e^z never overflows).
+double StepMap::time(double k) const {
+  if (!graded()) return k * dt;
+  const double L = growth_length, W = max_ratio, sg = k * dt / L;
+  if (!std::isfinite(W)) return L * std::expm1(sg);
+  double z = std::min(sg, std::log1p(W * sg));
+  for (int it = 0; it < 60; ++it) {
+    const double ez = std::exp(z);
+    const double dz = (z + (ez - 1) / W - sg) / (1 + ez / W);
+    z -= dz;
+    if (!(std::abs(dz) > 1e-16 * std::max(1.0, z))) break;
+  }
+  return L * std::expm1(z);
+}
+
+double StepMap::index(double t) const {
+  if (!graded()) return t / dt;
+  const double L = growth_length, W = max_ratio;
+  return L * (std::log1p(t / L) + (std::isfinite(W) ? t / (L * W) : 0.0)) / dt;
+}
+
+double StepMap::step_at(double t) const {
+  if (!graded()) return dt;
+  const double y = 1 + t / growth_length, W = max_ratio;
+  return dt * (std::isfinite(W) ? y * W / (y + W) : y);
+}
+
 namespace {
 
 constexpr int kInterp = 8;    // points of the end-of-contact interpolation (degree 7)
@@ -174,7 +205,7 @@ struct GridState {
   std::vector<double> row{0.0}, col{0.0};
   PointState s;
   double w_dot_prev = 0;
-  long long lattice = 1;  // the next regular node is t = lattice · dt
+  long long lattice = 1;  // the next regular node is t = map.time(lattice)
   long long cells = 0;    // grid-cell updates
   bool contact = true, armed = false;
   int end_mid = -1, contact_first_step = 0;
@@ -197,7 +228,7 @@ struct Checkpoint {
 // snapshots, then the events (separation, end of contact, new contact).
 class MocGrid : GridState {
  public:
-  MocGrid(const Scene& scene, double dt, const RunPlan& plan);
+  MocGrid(const Scene& scene, const StepMap& map, const RunPlan& plan);
   MocRun run();
 
  private:
@@ -247,6 +278,7 @@ class MocGrid : GridState {
   bool contact_events();
   bool end_contact();
   void record_first_end(const PointState& e, double t_star);
+  double end_rounding(double t_star) const;
   void cut_at_t_max();
   void flight_events();
   void find_recontact(int nn);
@@ -274,7 +306,8 @@ class MocGrid : GridState {
 
   const Scene& scene;
   const RunPlan& plan;
-  const double dt;
+  const StepMap map;
+  const double dt;  // the first (smallest) step
   const double rho, a, T, m, h;
   const double kappa;  // u_αβ = −κ u
   const double g;      // 1/μ
@@ -322,10 +355,11 @@ class MocGrid : GridState {
   double u_str = 0, t_next = 0, force = 0;
 };
 
-MocGrid::MocGrid(const Scene& scene_, double dt_, const RunPlan& plan_)
+MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
     : scene(scene_),
       plan(plan_),
-      dt(dt_),
+      map(map_),
+      dt(map_.dt),
       rho(scene.string.density),
       a(scene.string.wave_speed()),
       T(scene.string.tension),
@@ -346,7 +380,7 @@ MocGrid::MocGrid(const Scene& scene_, double dt_, const RunPlan& plan_)
       go_on(snapshots || (bounded && !plan.first_contact_only)),
       // t_max/dt can exceed any integer (t_max = 1e18): clamp in floating point first.
       planned(static_cast<long long>(
-                  std::min(std::ceil(t_max / dt), static_cast<double>(kMaxSteps))) +
+                  std::min(std::ceil(map.index(t_max)), static_cast<double>(kMaxSteps))) +
               kInterp),
       check_every(std::max<long long>(1, planned / 16)) {
   const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 1 << 20));
@@ -432,13 +466,13 @@ void MocGrid::check_limits(long long steps) const {
 
 // The step: to the next regular node, to an event time, or onto an incoming kink.
 void MocGrid::choose_step() {
-  dt_s = lattice * dt - t_n;
+  dt_s = map.time(lattice) - t_n;
   to_lattice = true;
   if (forced_t >= 0) {
     dt_s = forced_t - t_n;
-    to_lattice = std::abs(forced_t - lattice * dt) <= eps;
+    to_lattice = std::abs(forced_t - map.time(lattice)) <= eps;
   }
-  if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = lattice * dt - t_n; }
+  if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = map.time(lattice) - t_n; }
   if (!contact) w_dot_prev = 0;
   double dl_pred = dt_s * s.w + 0.5 * dt_s * dt_s * w_dot_prev;
   A0 = dt_s + dl_pred / a;
@@ -965,16 +999,26 @@ bool MocGrid::contact_events() {
   // judged over the last few steps, not the two around the change: at the end of a long
   // contact on a soft support it crosses zero so slowly that one step moves it by less
   // than the rounding level (β = 5e-4 at 16 steps per μ: 3e-12 of the initial force).
+  // On graded steps the rounding level is the force's own (end_rounding): a defect of
+  // values of size |u0| over the step, which falls as the step grows (β = 1e-5: the force
+  // crosses zero at 6e-11 of the initial force, below 1e-12 for ten steps at 128 steps per
+  // μ), and with the normal speed (grazing: φ0 = 89.99°, v1 = 1.7e-4 V0).
+  const auto noise = [&](int j) {
+    if (!map.graded()) return f_noise;
+    return 100 * std::numeric_limits<double>::epsilon() * 2 * rho * a * std::abs(hist.u0[j]) /
+           (hist.t[j + 1] - hist.t[j]);
+  };
   const auto above_noise = [&] {
     for (int j = std::max(contact_first_step, k - kInterp); j <= k; ++j)
-      if (std::abs(hist.f[j]) > f_noise) return true;
+      if (std::abs(hist.f[j]) > noise(j)) return true;
     return false;
   };
   if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
       above_noise())
     end_mid = k;
   if (end_mid >= 0 && k >= end_mid + kInterp / 2) finished = end_contact();
-  if (!finished && pending == Pending::none && contact && t_next >= t_max + (kInterp / 2) * dt)
+  if (!finished && pending == Pending::none && contact &&
+      t_next >= t_max + (kInterp / 2) * map.step_at(t_max))
     cut_at_t_max();
   return finished;
 }
@@ -995,7 +1039,10 @@ bool MocGrid::end_contact() {
   const auto [lo, hi] = hist.piece(c);
   const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
   close_contact(e, t_star, true);
-  if (!first_done) record_first_end(e, t_star);
+  if (!first_done) {
+    record_first_end(e, t_star);
+    out.end_rounding = end_rounding(t_star);
+  }
   if (!go_on) return true;
   if (!rewind_to(t_star)) throw SolverError("moc: cannot rewind to the end of contact");
   if (std::abs(hist.t.back() - t_star) <= eps) {
@@ -1007,6 +1054,37 @@ bool MocGrid::end_contact() {
   // Only the snapshots keep the run going: no second contact is looked for.
   if (!bounded || plan.first_contact_only) complete = true;
   return false;
+}
+
+// The rounding floor of the end time, relative: the zero of the force moves by δf/|f'|, δf
+// the force's noise. The force is a defect of field values over the step, and the field
+// carries rounding accumulated along its lines, so δf is measured, not modelled: the
+// fourth differences of the force samples around the zero (white noise of deviation σ has
+// fourth differences of deviation √70 σ; the smooth part's, ~f⁗Δt⁴, only adds to it),
+// taken at 3σ. Negligible where the force falls steeply; at the end of a long contact on a
+// soft support it crosses zero so slowly that this is the floor (central β = 1e-3 at 2048
+// steps per μ: σ = 1e-12 of m V0/μ, f' = 8e-10, so the zero moves by ~1e-3 μ in 1843 μ).
+// Only samples of the smooth piece the zero lies in are used (a front arriving makes the
+// force kink); an end decided at a front's arrival is that arrival, no zero to move.
+double MocGrid::end_rounding(double t_star) const {
+  if (end_at_front == end_mid) return 0;
+  const int k = end_mid, nf = static_cast<int>(hist.f.size());
+  const auto [plo, phi] = hist.piece(k);  // nodes [plo, phi): mid-steps plo … phi − 2
+  const int lo = std::max({contact_first_step, k - 8, plo}),
+            hi = std::min({nf - 1, k + 4, phi - 2});
+  if (hi - lo < 6) return 0;
+  double s2 = 0;
+  int cnt = 0;
+  for (int j = lo; j + 4 <= hi; ++j) {
+    const double d4 = hist.f[j] - 4 * hist.f[j + 1] + 6 * hist.f[j + 2] - 4 * hist.f[j + 3] +
+                      hist.f[j + 4];
+    s2 += d4 * d4;
+    ++cnt;
+  }
+  const double sigma = std::sqrt(s2 / (70.0 * cnt));
+  const double slope = (hist.f[hi] - hist.f[lo]) / (hist.tf[hi] - hist.tf[lo]);
+  if (!(std::abs(slope) > 0)) return 0;
+  return 3 * sigma / std::abs(slope) / std::max(t_star, 1e-3 / g);
 }
 
 // The first contact's end: the run's result, and its event class (the breaks before it).
@@ -1208,9 +1286,10 @@ bool MocGrid::rewind_to(double tt) {
 
 }  // namespace
 
-MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("moc: time step must be positive");
-  return MocGrid(scene, dt, plan).run();
+MocRun grid_run(const Scene& scene, const StepMap& steps, const RunPlan& plan) {
+  if (!(steps.dt > 0) || !std::isfinite(steps.dt))
+    throw SolverError("moc: time step must be positive");
+  return MocGrid(scene, steps, plan).run();
 }
 
 }  // namespace stringimpact::characteristics

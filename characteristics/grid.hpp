@@ -26,8 +26,8 @@ struct RunPlan {
   double max_cells = kMaxCells;  // the run's budget of grid-cell updates
 };
 
-// One run on the fitted grid with time step dt (moc_run builds the plan from its
-// arguments). Throws SolverError if it cannot.
-MocRun grid_run(const Scene& scene, double dt, const RunPlan& plan);
+// One run on the fitted grid on the regular nodes of `steps` (moc_run builds the plan from
+// its arguments). Throws SolverError if it cannot.
+MocRun grid_run(const Scene& scene, const StepMap& steps, const RunPlan& plan);
 
 }  // namespace stringimpact::characteristics

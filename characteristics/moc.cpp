@@ -26,10 +26,13 @@ constexpr double kMaxBeta = 1e6;
 constexpr double kMaxBoundedSlide = 0.9;  // |v2|/a on a string with an end (supports)
 // The nearest end resolved, in aμ (8 steps on the way there: 8e6 steps per μ at most).
 constexpr double kMinEndDistance = 1e-6;
+// Graded steps (step_for): below this β, growing on this scale in μ.
+constexpr double kGradedBeta = 0.1;
+constexpr double kGrowth = 4.0;
 
 }  // namespace
 
-MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots,
+MocRun moc_run(const Scene& scene, const StepMap& steps, bool record_trace, bool want_snapshots,
                bool first_contact_only, const std::vector<int>& decide, double max_cells) {
   RunPlan plan;
   plan.max_cells = max_cells;
@@ -40,7 +43,15 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
     plan.snapshot_times = scene.output.snapshot_times;
     plan.snapshot_points = scene.output.snapshot_points;
   }
-  return grid_run(scene, dt, plan);
+  return grid_run(scene, steps, plan);
+}
+
+MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snapshots,
+               bool first_contact_only, const std::vector<int>& decide, double max_cells) {
+  StepMap steps;
+  steps.dt = dt;
+  return moc_run(scene, steps, record_trace, want_snapshots, first_contact_only, decide,
+                 max_cells);
 }
 
 SolverTraits MocSolver::traits() {
@@ -103,27 +114,40 @@ Support MocSolver::supports(const Scene& scene) const {
 
 namespace {
 
-// The time step for n steps per μ. With an end, Δt divides the round trip 2d/a to it, so
+// The regular nodes for n steps per μ. With an end, Δt divides the round trip 2d/a to it, so
 // that a point at rest sees the reflections arrive on grid nodes (exactly so for a central
 // impact, where both ends align). The division count is fixed at the base resolution
 // n_base and doubles with n = n_base·2^k, so the levels' steps halve exactly.
-double step_for(const Scene& scene, double mu, double n, double n_base) {
-  const double dt = mu / n;
+// On an infinite string over a soft support (β < kGradedBeta) the steps are graded
+// (StepMap): Δσ = μ/n at the start, growing on the scale L = kGrowth μ to 1/(β n) μ = 1/(h n),
+// so a long contact costs ~n (ln(τ*/μ) + β τ*/μ) steps instead of n τ*/μ.
+StepMap step_for(const Scene& scene, double mu, double n, double n_base) {
+  StepMap m;
+  m.dt = mu / n;
   const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
   double c = std::numeric_limits<double>::infinity();
   if (scene.string.right_end) c = std::min(c, 2 * (*scene.string.right_end - x0) / a);
   if (scene.string.left_end) c = std::min(c, 2 * (x0 - *scene.string.left_end) / a);
-  if (!std::isfinite(c)) return dt;
+  if (!std::isfinite(c)) {
+    const double beta_ = scene.beta();
+    if (beta_ > 0 && beta_ < kGradedBeta) {
+      m.growth_length = kGrowth * mu;
+      m.max_ratio = 1 / beta_;
+    }
+    return m;
+  }
   const double k0 = std::ceil(c * n_base / mu - 1e-9);
-  return c / (k0 * (n / n_base));
+  m.dt = c / (k0 * (n / n_base));
+  return m;
 }
 
-// Grid-cell updates of a run over [0, t_run] with step dt: at step n the row and the column
-// hold min(n, 2d/(a dt)) nodes, d the distance to the end on that side (infinite: n).
-double predicted_cells(const Scene& scene, double dt, double t_run) {
-  const double S = t_run / dt, a = scene.string.wave_speed(), x0 = scene.impactor.position;
+// Grid-cell updates of a run over [0, t_run]: at step k the row and the column hold
+// min(k, 2d/(a dt)) nodes, d the distance to the end on that side (infinite: k).
+double predicted_cells(const Scene& scene, const StepMap& steps, double t_run) {
+  const double S = steps.index(t_run), a = scene.string.wave_speed(),
+               x0 = scene.impactor.position;
   const auto side = [&](const std::optional<double>& end) {
-    const double w = end ? 2 * std::abs(*end - x0) / (a * dt) : S;
+    const double w = end ? 2 * std::abs(*end - x0) / (a * steps.dt) : S;
     return S <= w ? 0.5 * S * S : 0.5 * w * w + (S - w) * w;
   };
   return side(scene.string.right_end) + side(scene.string.left_end);
@@ -141,14 +165,15 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs)
     return runs * predicted_cells(scene, step_for(scene, mu, n, n_base > 0 ? n_base : n), t_run);
   };
   m.steps = [&scene, mu, n_base](double n, double t_run) {
-    return t_run / step_for(scene, mu, n, n_base > 0 ? n_base : n);
+    return step_for(scene, mu, n, n_base > 0 ? n_base : n).index(t_run);
   };
   m.max_steps = static_cast<double>(kMaxSteps);
   return m;
 }
 
-LevelRun level_run(const MocRun& r, double dt) {
-  return LevelRun{r.ended, r.end, r.cells, r.end.t / dt, r.event_class};
+LevelRun level_run(const MocRun& r, const StepMap& steps) {
+  return LevelRun{r.ended, r.end, r.cells, steps.index(r.end.t), r.event_class,
+                  r.end_rounding};
 }
 
 // --resolution N: the raw knob, N steps per μ, no extrapolation; the error estimated from
@@ -158,10 +183,12 @@ MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double 
   const int N = *opt.resolution;
   refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
                    run_length_lower_bound(scene, opt.record_trace));
-  const double dt = step_for(scene, mu, N, N);
+  const StepMap dt = step_for(scene, mu, N, N);
+  StepMap dt2 = dt;
+  dt2.dt *= 2;
   // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
   // run at N's (steps and cells per step both double), known before that run starts.
-  const MocRun coarse = moc_run(scene, 2 * dt, false, false, true, {}, 0.2 * kMaxCells);
+  const MocRun coarse = moc_run(scene, dt2, false, false, true, {}, 0.2 * kMaxCells);
   const double predicted = 4.0 * static_cast<double>(coarse.cells);
   if (predicted > 0.8 * kMaxCells) {
     const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
@@ -174,7 +201,7 @@ MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double 
   MocRun fin = moc_run(scene, dt, opt.record_trace, opt.record_trace, false, {},
                        kMaxCells - static_cast<double>(coarse.cells));
   o.accuracy.error_estimate =
-      step_halving_error(level_run(coarse, 2 * dt), level_run(fin, dt), mu, V0);
+      step_halving_error(level_run(coarse, dt2), level_run(fin, dt), mu, V0);
   o.accuracy.method = "step-halving (order 2, not extrapolated)";
   o.cost.resolution = N;
   o.cost.work = coarse.cells + fin.cells;
@@ -316,7 +343,7 @@ void ToleranceSolve::run_levels() {
     per_level.clear();
     fronts.clear();
     sum = extrapolate_levels(set, [&](int n) {
-      const double dt = step_for(scene, mu, n, set.n_start);
+      const StepMap dt = step_for(scene, mu, n, set.n_start);
       fin = moc_run(scene, dt, false, false, !all, decide);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);

@@ -53,6 +53,25 @@
 //   predicted from a lower bound of the contact's duration and, near the limit, a probe at a
 //   quarter of the first level's resolution (--resolution N: the run at N/2 goes first).
 //
+// GRADED STEPS (infinite strings, 0 < β < 0.1)
+//   On a soft support the motion has a fast phase (scale μ: u0' relaxes like e^{−t/μ}) and a
+//   slow one (scale 1/h = μ/β). The regular nodes are then t_k = T(kΔσ) (StepMap): Δσ = μ/n
+//   at the start, the step growing on the scale L = 4μ (dt/dσ = yW/(y + W), y = 1 + t/L) up to
+//   W = 1/β times that, i.e. n steps per 1/h. The map is fixed for a solve and only Δσ halves
+//   between levels, so the error still expands smoothly in Δσ (measured order 2.00 on
+//   central impact at β = 1e-3; moc_graded_test) and Richardson applies as before. A contact
+//   of τ* costs ~n(L ln(τ*/L) + βτ*) steps instead of nτ*/μ: central impact at β = 1e-3
+//   (τ* = 1843.5 μ) went from 12 s to 3 ms at --tol 1e-6. L = 4μ keeps the step below ~1.4μ
+//   until the fast transient has decayed below rounding (t ≈ 40μ); past that the trapezoidal
+//   point step's factor (1 − Δt/2μ)/(1 + Δt/2μ) is near −1 and the transient's rounding-level
+//   residue alternates from step to step. That residue, and the rounding the field carries,
+//   are the floor of such runs: the end of a long contact is the zero of a force falling
+//   slowly (at β = 1e-3 by 1e-9 of m V0/μ per μ), so the run measures the force's noise (its
+//   fourth differences around the zero) and reports δτ = 3σ/|f'| as the floor of its estimate
+//   (the levels stop there: ~4e-9 at β = 1e-3, ~4e-8 at β = 1e-5, said as "tolerance not met"
+//   below). The force's noise level on graded steps is its own (100 ε 2ρa|u0|/Δt), not the
+//   uniform runs' 1e-12 m V0/μ, which at grazing (φ0 = 89.99°) hid a contact's end.
+//
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
 //   with |v2| < a, any impact position between the ends.
@@ -104,7 +123,9 @@
 //   --resolution N: N time steps per μ = m/(2ρa), no extrapolation; the error estimate
 //   comes from a second run at N/2 (order 2 assumed).
 //   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
-//   error of the contact summary is below TOL.
+//   error of the contact summary is below TOL. Where later levels stop helping (rounding),
+//   the best level is kept, and its estimate is raised to its distance from the last level
+//   run (less that level's own floor) when they disagree (core/levels.hpp).
 //
 // CODE
 //   grid.cpp: one run at a fixed Δt, the class MocGrid. Its data are the grid along the
@@ -144,6 +165,22 @@ struct FrontArrival {
   bool ended = false;
 };
 
+// The regular nodes of a run: t_k = T(k Δσ). Uniform (growth_length = 0): t_k = k Δσ.
+// Graded: the step grows from Δσ (it resolves μ, the fast phase) to max_ratio·Δσ (the slow
+// phase of a soft support, scale 1/h), through the smooth map
+//   ln y + (y − 1)/W = σ/L,   y = 1 + t/L,   so dt/dσ = yW/(y + W),
+// L = growth_length, W = max_ratio (W = ∞: geometric growth). The map is the same at every
+// level (only Δσ halves), so the error still expands smoothly in Δσ and Richardson applies.
+struct StepMap {
+  double dt = 0;             // Δσ
+  double growth_length = 0;  // L (scene time); 0: uniform steps
+  double max_ratio = 1;      // W
+  bool graded() const { return growth_length > 0; }
+  double time(double k) const;    // T(k Δσ)
+  double index(double t) const;   // T⁻¹(t)/Δσ (fractional)
+  double step_at(double t) const; // the local step, (dt/dσ) Δσ
+};
+
 // One run on one grid: Δt fixed. The building block the solver extrapolates.
 struct MocRun {
   bool ended = false;
@@ -151,6 +188,7 @@ struct MocRun {
   double energy_drift = 0, wave_momentum_drift = 0;
   long long cells = 0;     // grid-cell updates
   int event_class = 0;     // breaks (wave fronts reaching the point) before the first end
+  double end_rounding = 0; // the rounding floor of the first end's time (relative)
   std::vector<FrontArrival> fronts;     // during the first contact
   std::vector<ContactRecord> contacts;  // every contact simulated
   bool contacts_complete = false;       // bounded string: no further contact, or t_max
@@ -164,6 +202,10 @@ struct MocRun {
 // this run's force whether the contact ends as it arrives, 0 to go on, 1 to end there.
 // max_cells: the run stops with SolverError past this many grid-cell updates (its budget).
 MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
+               bool want_snapshots = false, bool first_contact_only = false,
+               const std::vector<int>& decide = {}, double max_cells = 1e10);
+// The same on the regular nodes of `steps` (a graded grid).
+MocRun moc_run(const Scene& scene, const StepMap& steps, bool record_trace = false,
                bool want_snapshots = false, bool first_contact_only = false,
                const std::vector<int>& decide = {}, double max_cells = 1e10);
 

@@ -64,6 +64,7 @@ struct LevelRun {
   // Which piece of the solution the end fell in (e.g. how many reflected waves reached the
   // point before it). Levels that disagree cannot be extrapolated together.
   int event_class = 0;
+  double floor = 0;  // the run's own rounding floor of the summary, relative (if it knows it)
 };
 
 struct LevelSettings {
@@ -97,6 +98,10 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   bool have_prev = false, prev_ended = false;
   int prev_class = 0;
   int n = set.n_start, stalled = 0;
+  // The last level's extrapolated summary (for the check after the loop).
+  std::array<double, 5> last{};
+  int last_n = 0;
+  double last_floor = 0;
   for (int level = 0; level < set.max_levels; ++level) {
     const LevelRun r = run_at(n);
     out.work += r.work;
@@ -109,7 +114,10 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     prev_ended = r.ended;
     prev_class = r.event_class;
     table.add(1.0 / n, summary_vector(r.end));
-    const double floor = set.rounding_per_step * r.steps;
+    last = table.best();
+    last_n = n;
+    const double floor = std::max(set.rounding_per_step * r.steps, r.floor);
+    last_floor = floor;
     double err = std::numeric_limits<double>::infinity();
     if (table.size() >= 2) {
       err = relative_error(table.error(), r.end, set.mu, set.V0);
@@ -150,6 +158,18 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     }
     if (n > std::numeric_limits<int>::max() / 2) break;  // the resolution is an int
     n *= 2;
+  }
+  // Stopped at a best level before the last one run: the levels after it disagreed with the
+  // best estimate's expansion, so the best answer is only as good as its distance to the
+  // last level's, less that level's own rounding floor (measured, moc on central impact at
+  // β = 1e-3 before the floor was measured: estimate 1.0e-10 at the best level, true error
+  // 5.9e-10, the level after it 1.1e-9 away).
+  if (last_n > 0 && last_n != out.n && std::isfinite(out.error) && out.levels > 1) {
+    std::array<double, 5> d{};
+    const auto b = summary_vector(out.best);
+    for (int q = 0; q < 5; ++q) d[q] = last[q] - b[q];
+    out.error =
+        std::max(out.error, relative_error(d, out.best, set.mu, set.V0) - last_floor);
   }
   return out;
 }

@@ -40,8 +40,11 @@ expect() {
 
 # Sizes that cannot be allocated or run are predicted and refused (was exit 1, vector::reserve).
 expect 0 '"ended": true' run --set run.t_max=1e18 --json
-expect 3 'refused before' run --set impactor.mass=1e-17
-expect 3 'refused before' run --set string.tension=1e36
+# Contacts ~1e17 mu long (mass 1e-17, tension 1e36: beta ~ 1e-18) were refused before the
+# work; moc's graded steps (issue 11) now reach t_max in ~1 s: answered, the state at t_max.
+expect 0 '"ended": false' run --set impactor.mass=1e-17 --json
+expect 0 '"ended": false' run --set string.tension=1e36 --json
+expect 3 'refused before' run --set impactor.mass=1e-17 --solver integral
 # Squares of the speed would underflow: refused as bad input (was K -nan with exit 0).
 expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200
 expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200 --json
@@ -60,7 +63,12 @@ expect 2 'is a directory' run "$WORK"
 expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 1000000
 expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 2147483647
 expect 3 'refused.*largest --resolution that fits' run --solver integral --resolution 1000000
-expect 3 'refused before.*lower run.t_max' run --set impactor.mass=1e-6
+# A contact 4.2e6 mu long (beta = 5e-7): integral refuses it up front, naming run.t_max;
+# moc answers it (graded steps), central impact matching the closed form (Laplace contour).
+expect 3 'refused before.*lower run.t_max' run --set impactor.mass=1e-6 --solver integral
+expect 0 'tau\* = 2 rho a t\*/m +42018' run --set impactor.mass=1e-6
+expect 0 'tau\* = 2 rho a t\*/m +3682369\.9' run --set impactor.mass=1e-6 --set impactor.angle_deg=0
+expect 0 'tau\* = 2 rho a t\*/m +3682369\.9' run --set impactor.mass=1e-6 --set impactor.angle_deg=0 --solver analytic
 expect 3 'refused before' run "$BND" --set string.density=1e9
 expect 3 'largest --resolution that fits' run --solver spectral --resolution 2147483647
 # Nothing said "raise --tol" when --resolution was given.

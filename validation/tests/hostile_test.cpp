@@ -68,12 +68,19 @@ bool finite(const si::ContactSummary& c) {
 }  // namespace
 
 // Sizes that cannot be run are refused from the prediction (the reserve overflowed at
-// t_max = 1e18; mass 1e-17 and tension 1e36 make the contact ~1e17 μ long).
+// t_max = 1e18; mass 1e-17 and tension 1e36 make the contact ~1e17 μ long). moc's graded
+// steps (issue 11) answer them instead: then the answer is finite and claims its tolerance.
 TEST(Hostile, HugeRunsAreRefusedBeforeWorking) {
   for (const char* set : {"impactor.mass=1e-17", "string.tension=1e36", "impactor.mass=1e-6"}) {
     const si::Scene sc = with({set});
     for (const auto& e : si::solver_registry()) {
       const Verdict v = judge(e, sc, tol(1e-6));
+      if (e.name == "moc") {
+        ASSERT_EQ(v.kind, "solved") << set << ": " << v.message;
+        EXPECT_TRUE(finite(v.outcome.contact)) << set;
+        EXPECT_LE(v.outcome.accuracy.error_estimate, 1e-6) << set;
+        continue;
+      }
       EXPECT_TRUE(v.kind == "unsupported" || v.kind == "refused")
           << set << " " << e.name << ": " << v.kind << " " << v.message;
     }
