@@ -17,9 +17,11 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
+#include <utility>
+#include <vector>
 #include <string>
 
-#include <boost/math/quadrature/gauss.hpp>
 
 #include "core/richardson.hpp"
 #include "validation/analytic.hpp"
@@ -463,49 +465,224 @@ IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long 
 // ---- field reconstruction from eq. (4) -------------------------------------------------
 
 namespace {
-using Gauss = boost::math::quadrature::gauss<double, 16>;
 
-// Nodes of the 16-point rule on [lo, hi] split into `panels`.
-template <class F>
-void gauss_panels(double lo, double hi, int panels, F&& fn) {
-  const auto& x = Gauss::abscissa();
-  const auto& w = Gauss::weights();
-  const double width = (hi - lo) / panels;
-  for (int k = 0; k < panels; ++k) {
-    const double c = lo + (k + 0.5) * width, hw = 0.5 * width;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (x[i] == 0) {
-        fn(c, hw * w[i]);
-      } else {
-        fn(c + hw * x[i], hw * w[i]);
-        fn(c - hw * x[i], hw * w[i]);
-      }
+// Adaptive Gauss–Kronrod (G7/K15, QUADPACK's qk15) of a K-vector integrand: the initial
+// cuts are bisected, the worst interval first, until in every component (the first
+// `controlled`; the others are only integrated along) the summed error
+// estimate is ≤ rel × Σ∫|f| (or `max_intervals`). An interval's estimate is QUADPACK's:
+// ∫|f| · min(1, (200 |K15 − G7| / ∫|f|)^1.5). The cuts carry what the rule cannot find by
+// itself: a feature narrower than the gaps between its nodes.
+constexpr std::array<double, 8> kXgk = {
+    0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
+    0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
+    0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
+    0.207784955007898467600689403773245, 0.0};
+constexpr std::array<double, 8> kWgk = {
+    0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
+    0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
+    0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
+    0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
+// G7 weights of the nodes kXgk[1], [3], [5], [7] (= 0).
+constexpr std::array<double, 4> kWg = {
+    0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
+    0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+
+template <std::size_t K>
+using Vec = std::array<double, K>;
+
+template <std::size_t K>
+struct Quad {
+  Vec<K> value{}, error{}, absval{};
+  long long evals = 0;
+  bool converged = true;
+};
+
+template <std::size_t K>
+struct QuadPiece {
+  double lo, hi;
+  Vec<K> value, error, absval;
+};
+
+template <std::size_t K, class F>
+QuadPiece<K> gk15(F& f, double lo, double hi) {
+  const double c = 0.5 * (lo + hi), hw = 0.5 * (hi - lo);
+  QuadPiece<K> q{lo, hi, {}, {}, {}};
+  Vec<K> gauss{};
+  const Vec<K> fc = f(c);
+  for (std::size_t k = 0; k < K; ++k) {
+    q.value[k] = kWgk[7] * fc[k];
+    q.absval[k] = kWgk[7] * std::abs(fc[k]);
+    gauss[k] = kWg[3] * fc[k];
+  }
+  for (int i = 0; i < 7; ++i) {
+    const Vec<K> fp = f(c + hw * kXgk[i]), fm = f(c - hw * kXgk[i]);
+    for (std::size_t k = 0; k < K; ++k) {
+      q.value[k] += kWgk[i] * (fp[k] + fm[k]);
+      q.absval[k] += kWgk[i] * (std::abs(fp[k]) + std::abs(fm[k]));
+      if (i % 2 == 1) gauss[k] += kWg[i / 2] * (fp[k] + fm[k]);
     }
   }
+  for (std::size_t k = 0; k < K; ++k) {
+    q.value[k] *= hw;
+    q.absval[k] *= std::abs(hw);
+    // QUADPACK's scaling of |K15 − G7| (the error of G7) to an estimate of K15's own.
+    const double diff = std::abs(q.value[k] - gauss[k] * hw);
+    q.error[k] = q.absval[k] > 0 ? q.absval[k] * std::min(1.0, std::pow(200 * diff / q.absval[k], 1.5))
+                                 : diff;
+  }
+  return q;
+}
+
+template <std::size_t K, class F>
+Quad<K> adaptive_gk(F&& f, const std::vector<double>& cuts, double rel, int max_intervals,
+                    std::size_t controlled = K) {
+  std::vector<QuadPiece<K>> pieces;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+    if (cuts[i + 1] > cuts[i]) pieces.push_back(gk15<K>(f, cuts[i], cuts[i + 1]));
+  Quad<K> out;
+  out.evals = 15 * static_cast<long long>(pieces.size());
+  const auto totals = [&] {
+    out.value = {}; out.error = {}; out.absval = {};
+    for (const auto& q : pieces)
+      for (std::size_t k = 0; k < K; ++k) {
+        out.value[k] += q.value[k];
+        out.error[k] += q.error[k];
+        out.absval[k] += q.absval[k];
+      }
+  };
+  totals();
+  const auto done = [&] {
+    for (std::size_t k = 0; k < controlled; ++k)
+      if (out.error[k] > rel * out.absval[k]) return false;
+    return true;
+  };
+  // The worst interval: its error relative to the totals (a linear scan; the pieces are
+  // few, a few hundred at most on the scenes measured).
+  while (!done()) {
+    if (static_cast<int>(pieces.size()) >= max_intervals) {
+      out.converged = false;
+      break;
+    }
+    std::size_t worst = 0;
+    double wmax = -1;
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      double w = 0;
+      for (std::size_t k = 0; k < controlled; ++k)
+        if (out.absval[k] > 0) w += pieces[i].error[k] / out.absval[k];
+      if (w > wmax) { wmax = w; worst = i; }
+    }
+    const double lo = pieces[worst].lo, hi = pieces[worst].hi, mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) {  // at rounding: nothing left to split
+      out.converged = false;
+      break;
+    }
+    const QuadPiece<K> left = gk15<K>(f, lo, mid), right = gk15<K>(f, mid, hi);
+    out.evals += 30;
+    for (std::size_t k = 0; k < K; ++k) {
+      out.value[k] += left.value[k] + right.value[k] - pieces[worst].value[k];
+      out.error[k] += left.error[k] + right.error[k] - pieces[worst].error[k];
+      out.absval[k] += left.absval[k] + right.absval[k] - pieces[worst].absval[k];
+    }
+    pieces[worst] = left;
+    pieces.push_back(right);
+  }
+  totals();  // exact sums, free of the running updates' rounding
+  return out;
 }
 
 // Time scale on which the force varies: μ, or 1/h for a stiff support.
 double variation_scale(const Params& p) { return p.h > 0 ? std::min(p.mu, 1 / p.h) : p.mu; }
 
-int panel_count(double len, double scale) {
-  return std::clamp(static_cast<int>(std::ceil(2 * len / scale)), 1, 32);
+// Initial cuts of [0, T] in retarded time: geometric from 0 (the force's transient on
+// min(μ, 1/h), and the Klein–Gordon waves' chirp at the front), then at most T/16 apart.
+std::vector<double> graded_cuts(const Params& p, double T) {
+  const double scale = variation_scale(p), widest = std::max(T / 16, scale);
+  std::vector<double> c{0.0};
+  for (double w = scale / 8; c.back() < T; w *= 2) c.push_back(std::min(T, c.back() + std::min(w, widest)));
+  return c;
 }
+
+// The cuts below tau, and tau.
+std::vector<double> cuts_below(const std::vector<double>& cuts, double tau) {
+  std::vector<double> c;
+  for (double x : cuts) {
+    if (x >= tau) break;
+    c.push_back(x);
+  }
+  c.push_back(tau);
+  return c;
+}
+
+// Caps on the adaptive rules' intervals: they bound the balance's cost (≲ 2e6 evaluations a
+// side and level) where the Klein–Gordon waves oscillate many times over the contact (β ≳ 1e4); past
+// them the quadrature's error estimate says how far it got, and the drift includes it.
+constexpr int kMaxInner = 100, kMaxOuter = 100;
+constexpr double kFieldRel = 1e-12;  // reconstruct_field's relative tolerance
+
+struct FieldQuad {
+  FieldValue f;
+  double error = 0;   // the quadrature's estimate, in the units of u_t (a u_x, h u alike)
+  bool converged = true;
+  long long evals = 0;
+};
+
+// The field at (xr, t), xr from x0, from the history over retarded times [0, tau]: u, u_x,
+// u_t by eq. (4) and its derivatives. `edge`: tau is the retarded time of (xr, t) itself (the
+// limit moves with (x, t)), so the boundary term enters.
+FieldQuad field_at(const Params& p, const IntegralRun& r, double xr, double t, double tau,
+                   bool edge, const std::vector<double>& cuts, double rel) {
+  const int size = static_cast<int>(r.f.size());
+  FieldQuad out;
+  if (tau > 0) {
+    auto integrand = [&](double s) -> Vec<3> {
+      const Interp I(s, r.dt, size);
+      const double fs = I(r.f), ls = I(r.l), dx = xr - ls;
+      const double Y = std::sqrt(std::max(0.0, (t - s - dx / p.a) * (t - s + dx / p.a)));
+      if (p.h > 0) {
+        const double G = kernel_G(p.h, Y);
+        return {fs * ::j0(p.h * Y), fs * G * dx, fs * G * (t - s)};
+      }
+      return {fs, 0.0, 0.0};
+    };
+    const Quad<3> q = adaptive_gk<3>(integrand, cuts_below(cuts, tau), rel, kMaxInner);
+    out.f.u = -p.mu * q.value[0];
+    out.f.u_x = -p.mu * (p.h / p.a2) * q.value[1];
+    out.f.u_t = p.mu * p.h * q.value[2];
+    out.error = p.mu * (p.h * q.error[0] + (p.h / p.a) * q.error[1] + p.h * q.error[2]);
+    out.converged = q.converged;
+    out.evals = q.evals;
+  }
+  if (edge) {
+    const Interp I(tau, r.dt, size);
+    const double ft = I(r.f), wt = I(r.w), lt = I(r.l);
+    const double sx = xr >= lt ? 1.0 : -1.0;
+    const double c = p.a - sx * wt;
+    out.f.u_x += p.mu * sx * ft / c;
+    out.f.u_t -= p.mu * ft * p.a / c;
+  }
+  return out;
+}
+
+// The end of the forcing: the contact end, or the last time the history covers.
+double forcing_end(const Params& p, const IntegralRun& r) {
+  const double t_last = (static_cast<int>(r.f.size()) - 1) * r.dt;
+  return r.ended ? r.end.t : std::min(p.t_max, t_last);
+}
+
 }  // namespace
 
 FieldValue reconstruct_field(const Scene& scene, const IntegralRun& r, double x, double t) {
   const Params p = params(scene);
   const int size = static_cast<int>(r.f.size());
   if (size < 2) throw SolverError("integral: empty history");
-  const double t_last = (size - 1) * r.dt;
-  const double tc = r.ended ? r.end.t : std::min(p.t_max, t_last);  // forcing stops here
+  const double tc = forcing_end(p, r);  // forcing stops here
   if (!r.ended && t > tc * (1 + 1e-14))
     throw SolverError("integral: field asked at t beyond the computed contact history");
   const double xr = x - p.x0;
   const double sigma = std::min(t, tc);
   auto L = [&](double s) { return Interp(s, r.dt, size)(r.l); };
   auto g = [&](double s) { return p.a * (t - s) - std::abs(xr - L(s)); };  // decreasing
-  FieldValue out;
-  if (!(g(0) > 0)) return out;  // outside the light cone
+  if (!(g(0) > 0)) return {};  // outside the light cone
   double tau = sigma;
   bool moving_limit = true;  // τ depends on (x, t): the boundary term appears
   if (g(sigma) >= 0) {
@@ -532,56 +709,88 @@ FieldValue reconstruct_field(const Scene& scene, const IntegralRun& r, double x,
       if (std::abs(gt) <= 1e-16 * p.a * std::max(1.0, t)) break;
     }
   }
-  double Iu = 0, Ix = 0, It = 0;
-  gauss_panels(0.0, tau, panel_count(tau, variation_scale(p)), [&](double s, double wq) {
-    const Interp I(s, r.dt, size);
-    const double fs = I(r.f), ls = I(r.l), dx = xr - ls;
-    const double Y = std::sqrt(std::max(0.0, (t - s - dx / p.a) * (t - s + dx / p.a)));
-    Iu += wq * fs * (p.h > 0 ? ::j0(p.h * Y) : 1.0);
-    if (p.h > 0) {
-      const double G = kernel_G(p.h, Y);
-      Ix += wq * fs * G * dx;
-      It += wq * fs * G * (t - s);
-    }
-  });
-  out.u = -p.mu * Iu;
-  out.u_x = -p.mu * (p.h / p.a2) * Ix;
-  out.u_t = p.mu * p.h * It;
-  if (moving_limit) {
-    const Interp I(tau, r.dt, size);
-    const double ft = I(r.f), wt = I(r.w), lt = I(r.l);
-    const double sx = xr >= lt ? 1.0 : -1.0;
-    const double c = p.a - sx * wt;
-    out.u_x += p.mu * sx * ft / c;
-    out.u_t -= p.mu * ft * p.a / c;
-  }
-  return out;
+  return field_at(p, r, xr, t, tau, moving_limit, graded_cuts(p, tc), kFieldRel).f;
 }
 
-StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t) {
+StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t, double rel) {
   const Params p = params(scene);
+  if (r.f.size() < 2) throw SolverError("integral: empty history");
   const int size = static_cast<int>(r.f.size());
-  const double tc = r.ended ? r.end.t : std::min(p.t_max, (size - 1) * r.dt);
-  // The field is smooth between the fronts x0 ± at and the kinks: the point while in
-  // contact, the characteristics from the end point afterwards.
-  std::vector<double> cuts;
-  if (t <= tc) {
-    cuts = {-p.a * t, Interp(t, r.dt, size)(r.l), p.a * t};
-  } else {
-    const double lc = r.end.l - p.x0;
-    cuts = {-p.a * t, lc - p.a * (t - tc), lc + p.a * (t - tc), p.a * t};
-  }
+  const double tc = forcing_end(p, r);
+  if (!r.ended && t > tc * (1 + 1e-14))
+    throw SolverError("integral: balance asked at t beyond the computed contact history");
+  const double sigma = std::min(t, tc);
+  const std::vector<double> cuts = graded_cuts(p, sigma);
   StringBalance b;
-  const double scale = variation_scale(p);
-  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
-    const double lo = cuts[k], hi = cuts[k + 1];
-    if (!(hi > lo)) continue;
-    gauss_panels(lo, hi, panel_count((hi - lo) / p.a, scale), [&](double xr, double wq) {
-      const FieldValue F = reconstruct_field(scene, r, xr + p.x0, t);
-      b.energy += wq * 0.5 * p.rho * (F.u_t * F.u_t + p.a2 * F.u_x * F.u_x + p.h * p.h * F.u * F.u);
-      b.momentum -= wq * p.rho * F.u_t * F.u_x;
-    });
+  long long inner_evals = 0;
+  bool inner_ok = true;
+  // The string left of and right of the point, parametrised by the retarded time s of its
+  // points: x±(s) = l(s) ± a(t − s), |dx±/ds| = a ∓ l'(s). The field's kinks (the front, the
+  // point, the characteristics from the end of contact) are the ends of these pieces, and
+  // the force's structure in time is the integrand's structure in s.
+  // Central impact (l ≡ 0): the two sides are mirror images; the left is the right's.
+  const bool mirror = std::all_of(r.l.begin(), r.l.end(), [](double x) { return x == 0; }) &&
+                      std::all_of(r.w.begin(), r.w.end(), [](double x) { return x == 0; });
+  // Components: energy and momentum densities × |dx/ds| right, left, then the first-order
+  // effect of the inner rules' errors on them (integrated along, not controlled).
+  auto sides = [&](double s) -> Vec<8> {
+    const Interp I(s, r.dt, size);
+    const double ls = I(r.l), ws = I(r.w);
+    Vec<8> out{};
+    for (int k = 0; k < (mirror ? 1 : 2); ++k) {
+      const double sx = k == 0 ? 1.0 : -1.0;
+      const double xr = ls + sx * p.a * (t - s), jac = p.a - sx * ws;
+      const FieldQuad F = field_at(p, r, xr, t, s, true, cuts, rel);
+      const FieldValue& v = F.f;
+      inner_evals += F.evals;
+      inner_ok = inner_ok && F.converged;
+      out[2 * k] = 0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u) * jac;
+      out[2 * k + 1] = -p.rho * v.u_t * v.u_x * jac;
+      const double mag = std::abs(v.u_t) + p.a * std::abs(v.u_x) + p.h * std::abs(v.u);
+      out[4 + 2 * k] = p.rho * mag * F.error * jac;
+      out[5 + 2 * k] = p.rho * mag / p.a * F.error * jac;
+    }
+    if (mirror) {
+      out[2] = out[0];
+      out[3] = -out[1];
+      out[6] = out[4];
+      out[7] = out[5];
+    }
+    return out;
+  };
+  const Quad<8> q = adaptive_gk<8>(sides, cuts, rel, kMaxOuter, 4);
+  b.energy = q.value[0] + q.value[2];
+  b.momentum = q.value[1] + q.value[3];
+  b.energy_error = q.error[0] + q.error[2] + q.value[4] + q.value[6];
+  b.momentum_error = q.error[1] + q.error[3] + q.value[5] + q.value[7];
+  bool ok = q.converged;
+  long long evals = q.evals + inner_evals;
+  if (t > tc) {
+    // Between the characteristics from the end point the string rings freely: the whole
+    // history is inside the cone of every x there.
+    const double lc = r.end.l - p.x0, half = p.a * (t - tc);
+    const std::vector<double> full = graded_cuts(p, tc);
+    auto middle = [&](double xr) -> Vec<2> {
+      const FieldQuad F = field_at(p, r, xr, t, tc, false, full, rel);
+      const FieldValue& v = F.f;
+      inner_evals += F.evals;
+      inner_ok = inner_ok && F.converged;
+      return {0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u),
+              -p.rho * v.u_t * v.u_x};
+    };
+    std::vector<double> xc;
+    for (int k = 0; k <= 16; ++k) xc.push_back(lc - half + 2 * half * k / 16);
+    inner_evals = 0;
+    const Quad<2> m = adaptive_gk<2>(middle, xc, rel, kMaxOuter);
+    b.energy += m.value[0];
+    b.momentum += m.value[1];
+    b.energy_error += m.error[0];
+    b.momentum_error += m.error[1];
+    ok = ok && m.converged;
+    evals += m.evals + inner_evals;
   }
+  b.converged = ok && inner_ok;
+  b.evaluations = evals;
   return b;
 }
 
@@ -597,12 +806,8 @@ SolverTraits IntegralSolver::traits() {
   t.error_exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
   t.resolution_unit = "time steps per μ";
   t.order_note = "2 (trapezoid), Richardson in even powers";
-  // Measured by the conformance suite: on the default scene the energy drift is 1.2e-4 and
-  // the wave-momentum drift 8.3e-5 while the estimate of the answer is 1.1e-8.
-  t.skips = {{"balance",
-              "its energy and wave-momentum diagnostics come from the finest level's own "
-              "quadrature (first order in the step), not from the extrapolated answer: 1e-4 "
-              "where the answer is good to 1e-8 (to be computed to the run's accuracy)"}};
+  // The balance case runs: the drift is the levels' residuals extrapolated like the answer
+  // (default scene, --tol 1e-6: energy 2.3e-8, wave momentum 1.2e-8, estimate 1.1e-8).
   return t;
 }
 
@@ -644,6 +849,56 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
   return m;
 }
 
+// The balance residuals of one run at its end, signed: (E_string + E_point − E0)/E0 and
+// (m l' − ρ∫u_t u_x − m v2)/(m V0), the string's share from the field (string_balance).
+struct BalanceResidual {
+  double energy = 0, momentum = 0;
+  double energy_quad = 0, momentum_quad = 0;  // the quadrature's error estimates, same scales
+};
+BalanceResidual balance_residual(const Scene& scene, const IntegralRun& r, double rel) {
+  const Params p = params(scene);
+  const StringBalance b = string_balance(scene, r, r.end.t, rel);
+  const double E0 = initial_energy(scene), P = momentum_scale(scene);
+  return {(b.energy + point_energy(scene, r.end) - E0) / E0,
+          (p.m * r.end.w + b.momentum - p.m * p.v2) / P, b.energy_error / E0,
+          b.momentum_error / P};
+}
+
+// The quadrature of the balance: well below the run's accuracy (its estimate is a bound of
+// the G7 error; the K15 value used is far better), and not below rounding.
+double balance_rel(const SolverOptions& opt) {
+  return opt.resolution ? 1e-10 : std::clamp(1e-3 * opt.effective_tol(), 1e-13, 1e-8);
+}
+
+// Each level's residual is O(Δt²) (the level's own history and end state) with the same
+// even-power expansion as its answer: extrapolated over the levels the answer was
+// extrapolated over (at most kBalanceLevels, the finest being the answer's), it is the
+// balance of the answer, to about the answer's accuracy.
+constexpr int kBalanceLevels = 3;
+constexpr double kMaxBalanceOscillation = 2000;  // h t*
+BalanceResidual extrapolated_balance(const Scene& scene,
+                                     const std::vector<std::pair<int, IntegralRun>>& runs,
+                                     const LevelSummary& sum, const std::vector<double>& exps,
+                                     double rel) {
+  int last = static_cast<int>(runs.size()) - 1;
+  while (last > 0 && runs[last].first != sum.n) --last;
+  // Where the waves oscillate thousands of times over the contact (β ≳ 1e5) the rules stop
+  // at their caps and the bound is loose whatever the levels: the finest level alone.
+  const Params p = params(scene);
+  const int wanted = p.h * runs[last].second.end.t > kMaxBalanceOscillation ? 1 : kBalanceLevels;
+  const int used = std::clamp(std::min(sum.levels, wanted), 1, last + 1);
+  Extrapolation<2> table(exps);
+  double qe = 0, qm = 0;
+  for (int k = last - used + 1; k <= last; ++k) {
+    const BalanceResidual b = balance_residual(scene, runs[k].second, rel);
+    table.add(1.0 / runs[k].first, {b.energy, b.momentum});
+    qe = std::max(qe, b.energy_quad);
+    qm = std::max(qm, b.momentum_quad);
+  }
+  const auto best = table.best();
+  return {best[0], best[1], qe, qm};
+}
+
 }  // namespace
 
 Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
@@ -658,6 +913,7 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   if (opt.resolution && *opt.resolution < 1) throw SolverError("integral: --resolution must be >= 1");
 
   IntegralRun fin;
+  std::optional<BalanceResidual> drift;
   if (chosen == IntegralPath::H0Ode) {
     // Nothing is discretised but the history kept for the trace, snapshots and the
     // balance check (closed-form force, Odeint l on a grid of μ/64).
@@ -710,10 +966,15 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
       set.max_work = static_cast<double>(max_work);
       set.throw_over_work = true;
       set.progress = opt.progress;
+      // Every level is kept (their histories add up to less than twice the finest's) for
+      // the balance residuals, extrapolated below over the levels of the answer.
+      std::vector<std::pair<int, IntegralRun>> runs;
       const LevelSummary sum = extrapolate_levels(set, [&](int n) {
-        fin = integral_run(scene, p.mu / n, chosen, max_work);
-        return level_run(fin);
+        runs.emplace_back(n, integral_run(scene, p.mu / n, chosen, max_work));
+        return level_run(runs.back().second);
       });
+      drift = extrapolated_balance(scene, runs, sum, set.exponents, balance_rel(opt));
+      fin = std::move(runs.back().second);
       work = sum.work;
       o.contact = summarize(scene, sum.best, sum.ended);
       o.accuracy.error_estimate = sum.error;
@@ -724,16 +985,13 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
     o.cost.work = work;
   }
 
-  // Balance laws at the end time, from the field reconstructed on the finest level and
-  // that level's own point state (not the extrapolated one, so the two are consistent).
+  // Balance laws at the end time (see FIELD AND DIAGNOSTICS): --tol extrapolates each
+  // level's residual like the answer; one run (--resolution, h = 0) reports its own.
+  if (!drift) drift = balance_residual(scene, fin, balance_rel(opt));
+  // The quadrature's own error is added: the drift is a bound, never flattered by it.
+  o.diagnostics.energy_drift = std::abs(drift->energy) + drift->energy_quad;
+  o.diagnostics.wave_momentum_drift = std::abs(drift->momentum) + drift->momentum_quad;
   const double E0 = initial_energy(scene);
-  {
-    const StringBalance b = string_balance(scene, fin, fin.end.t);
-    const double ep = point_energy(scene, fin.end);
-    o.diagnostics.energy_drift = std::abs(b.energy + ep - E0) / E0;
-    o.diagnostics.wave_momentum_drift =
-        std::abs(p.m * fin.end.w + b.momentum - p.m * p.v2) / momentum_scale(scene);
-  }
   for (double ts : scene.output.snapshot_times) {
     Snapshot snap;
     snap.t = ts;

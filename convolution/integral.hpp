@@ -66,8 +66,15 @@
 //   end of contact the string rings freely: the same formula with the force cut at t*.
 //   Snapshots (scene [output] snapshot_times) are taken across the light cone |x−x0| ≤ at.
 //   Diagnostics: the string's energy ∫½ρ(u_t² + a²u_x² + h²u²) and wave momentum
-//   −ρ∫u_t u_x are integrated from the reconstructed field at the end time (finest level),
-//   and compared with E0 − ½m|v|² and m v2 − m l'. Trace: the string energy column is
+//   −ρ∫u_t u_x at the end time, integrated from the reconstructed field (string_balance:
+//   adaptive Gauss–Kronrod in the retarded time s of the string's points, x = l(s) ± a(t − s),
+//   the inner integrals of eq. (4) adaptive too), are compared with E0 − ½m|v|² and
+//   m v2 − m l'. Each level's residual is O(Δt²), like its answer; with --tol the residuals
+//   of the answer's last (≤ 3) levels are extrapolated in the same even powers, so the drift
+//   is computed to about the answer's accuracy (default scene, --tol 1e-6: 2.3e-8 with the
+//   estimate 1.1e-8). The quadrature's own error estimate is added to the drift, so where
+//   its interval caps bind (β ≳ 1e5, thousands of Klein–Gordon oscillations) the drift is a
+//   loose bound, not a flattering number. Trace: the string energy column is
 //   E0 − point energy (the field is not reconstructed at every step).
 //
 // REFERENCES
@@ -112,11 +119,18 @@ struct FieldValue {
   double u = 0, u_x = 0, u_t = 0;
 };
 FieldValue reconstruct_field(const Scene& scene, const IntegralRun& run, double x, double t);
-// String energy and wave momentum (−ρ∫u_t u_x) at time t, integrated from the field.
+// String energy and wave momentum (−ρ∫u_t u_x) at time t, integrated from the field by
+// adaptive Gauss–Kronrod (in the retarded time s of the string's points, x = l(s) ± a(t − s),
+// and, after the contact, in x between the characteristics from its end) to the relative
+// tolerance `rel`; the quadrature's own error estimates with them.
 struct StringBalance {
   double energy = 0, momentum = 0;
+  double energy_error = 0, momentum_error = 0;  // of the quadrature (not of the history)
+  bool converged = true;                        // every adaptive rule met `rel`
+  long long evaluations = 0;                    // integrand evaluations (inner ones included)
 };
-StringBalance string_balance(const Scene& scene, const IntegralRun& run, double t);
+StringBalance string_balance(const Scene& scene, const IntegralRun& run, double t,
+                             double rel = 1e-10);
 
 struct IntegralSolver {
   static constexpr std::string_view name = "integral";

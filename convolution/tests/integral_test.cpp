@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "validation/analytic.hpp"
@@ -248,6 +250,54 @@ TEST(Integral, BalanceDriftsConvergeAtSecondOrder) {
   EXPECT_LT(re, 4.5);
   EXPECT_GT(rp, 3.5);
   EXPECT_LT(rp, 4.5);
+}
+
+// The balance is computed to the run's accuracy (issue 11): the drift of a --tol solve is
+// each level's residual extrapolated like the answer, so it is within 10x the answer's own
+// error estimate, at an angle and on a long soft-support contact (beta = 1e-4, t* = 1.8e4 mu)
+// where the first-order field quadrature gave 1.2e-4 and 0.96.
+TEST(Integral, BalanceDriftIsWithinTheRunsAccuracy) {
+  const std::vector<si::Scene> scenes = {si::default_scene(), canonical(1e-4, 0, 1, 1e6)};
+  for (const si::Scene& s : scenes) {
+    const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+    ASSERT_TRUE(o.contact.ended);
+    const double est = o.accuracy.error_estimate;
+    std::printf("[balance] beta %g phi0 %g: energy drift %.2e, wave-momentum drift %.2e, "
+                "estimate %.2e\n",
+                s.beta(), s.impactor.angle_deg(), o.diagnostics.energy_drift,
+                o.diagnostics.wave_momentum_drift, est);
+    EXPECT_GT(o.diagnostics.energy_drift, 0);
+    EXPECT_LE(o.diagnostics.energy_drift, 10 * est) << "beta " << s.beta();
+    EXPECT_LE(o.diagnostics.wave_momentum_drift, 10 * est) << "beta " << s.beta();
+  }
+}
+
+// After the contact the string rings freely: its energy and wave momentum, integrated from
+// the field (the characteristics from the end point and the free middle), stay constant up
+// to the history's own O(dt^2) (the nodal l' is the trapezoid's, not the derivative of the
+// interpolated l that eq. (4) differentiates): measured 2.7e-6 at dt = 1/64, 1.7e-7 at 1/256.
+TEST(Integral, StringBalanceIsConservedAfterContact) {
+  double prev_e = 0, prev_p = 0;
+  for (double dt : {1.0 / 64, 1.0 / 256}) {
+    const si::Scene s = si::default_scene();
+    const IntegralRun run = integral_run(s, dt);
+    ASSERT_TRUE(run.ended);
+    const StringBalance at = string_balance(s, run, run.end.t, 1e-11);
+    const StringBalance later = string_balance(s, run, run.end.t + 2.5, 1e-11);
+    EXPECT_TRUE(at.converged && later.converged);
+    EXPECT_GT(at.energy, 0.5);  // K = 0.377: most of the energy is in the string
+    const double de = std::abs(later.energy - at.energy) / at.energy;
+    const double dp = std::abs(later.momentum - at.momentum) / std::abs(at.momentum);
+    std::printf("[free] dt %g: energy change %.2e, momentum change %.2e\n", dt, de, dp);
+    EXPECT_LT(de, 1e-5);
+    EXPECT_LT(dp, 1e-5);
+    if (prev_e > 0) {  // second order: 16x for dt / 4
+      EXPECT_LT(de, prev_e / 10);
+      EXPECT_LT(dp, prev_p / 10);
+    }
+    prev_e = de;
+    prev_p = dp;
+  }
 }
 
 TEST(Integral, TraceIsConsistent) {
