@@ -899,6 +899,56 @@ BalanceResidual extrapolated_balance(const Scene& scene,
   return {best[0], best[1], qe, qm};
 }
 
+// The skew (direct, O(N²)) path: a skew contact can last several times the lower bound
+// (β = 1e-3: ≥ 1843 μ central, longer skew), so the lower bound alone lets through solves
+// whose second or third level is over the limit, found only after ~10 s of the levels
+// below it. A probe at a quarter of the first level's resolution, on 1/64 of the limit,
+// measures the contact and its work; the work scales as N², so the levels every --tol solve
+// must run are predicted from it before any of them starts:
+//   level 1 (2 n_start): always (an error estimate needs two levels);
+//   level 2 (4 n_start): for --tol ≤ 1e-5 (the driver stops at two levels only when their
+//     estimate is below tol/10; measured on skew scenes, β = 1e-2…1e2, φ0 = 45…89°: the
+//     two-level estimate is ≥ 3.6e-5, and every --tol ≤ 1e-4 solve ran ≥ 3 levels).
+// Past the limit (with a margin of 0.8 for the probe's coarse step) the solve is refused
+// with the prediction. Levels beyond these depend on the error constants, which vary too
+// much between scenes to be predicted from a probe this coarse; the driver refuses those
+// before each level (core/levels.hpp, throw_over_work).
+void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, double tol,
+                           long long max_work) {
+  const double mu = scene.mass_ratio_time();
+  const int n_probe = std::max(1, n_start / 4);
+  const long long budget = max_work / 64;
+  const int n_req = tol <= 1e-5 ? 4 * n_start : 2 * n_start;
+  const double scale = static_cast<double>(n_req) / n_probe;
+  const auto refuse = [&](const std::string& measured, double predicted) {
+    throw SolverError("integral: refused before starting: " + measured + ", so the level at " +
+                      std::to_string(n_req) + " steps per mu that --tol " + detail::sci(tol) +
+                      " needs at least (" + (n_req == 4 * n_start ? "three" : "two") +
+                      " levels) is predicted at ~" + detail::sci(predicted) +
+                      " kernel evaluations; the limit is " +
+                      detail::sci(static_cast<double>(max_work)) +
+                      " a level (~40 ns each here); lower run.t_max" +
+                      (n_req == 4 * n_start ? " or loosen --tol above 1e-5" : ""));
+  };
+  IntegralRun probe;
+  try {
+    probe = integral_run(scene, mu / n_probe, path, budget);
+  } catch (const SolverError& e) {
+    if (std::string(e.what()).find("work limit") == std::string::npos) return;  // let the levels say
+    refuse("a probe at " + std::to_string(n_probe) + " steps per mu ran past its budget of " +
+               detail::sci(static_cast<double>(budget)) + " kernel evaluations",
+           static_cast<double>(budget) * scale * scale);
+  }
+  const double predicted = static_cast<double>(probe.kernel_evals) * scale * scale;
+  if (0.8 * predicted > static_cast<double>(max_work))
+    refuse("a probe at " + std::to_string(n_probe) + " steps per mu " +
+               (probe.ended ? "ended the contact at t = " + detail::sci(probe.end.t / mu) + " mu"
+                            : "reached run.t_max") +
+               " with " + detail::sci(static_cast<double>(probe.kernel_evals)) +
+               " kernel evaluations (the work grows as the steps squared)",
+           predicted);
+}
+
 }  // namespace
 
 Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
@@ -957,6 +1007,8 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
       set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
       refuse_over_work(scene, opt, integral_work_model(scene, chosen, static_cast<double>(max_work), 1),
                        set.n_start, t_lb);
+      if (chosen == IntegralPath::DirectQuadrature)
+        probe_required_levels(scene, chosen, set.n_start, opt.effective_tol(), max_work);
       set.tol = opt.effective_tol();
       set.mu = p.mu;
       set.V0 = p.V0;

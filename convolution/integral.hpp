@@ -48,7 +48,10 @@
 //   Work is guarded: more than `max_work` Bessel evaluations (or FFT work of that size) a
 //   level is a SolverError with the reason, never a hang; the first run's work is predicted
 //   (direct N²/2, fast N log₂² N/2, N the steps over a lower bound of the contact) and
-//   refused before it starts. β ≤ 1e6 (supports()).
+//   refused before it starts. On the skew path a probe at a quarter of the first level's
+//   resolution (1/64 of the limit) measures the contact's length and work, and the levels
+//   every --tol solve needs (two; three for --tol ≤ 1e-5) are predicted from it and refused
+//   up front when over the limit. β ≤ 1e6 (supports()).
 //
 // SUPPORTED SCENES
 //   Infinite string, any h ≥ 0, any angle with |v2| < a. Bounded strings are refused

@@ -328,3 +328,23 @@ TEST(Integral, WorkLimitIsAnErrorNotAHang) {
   EXPECT_THROW(small.solve(canonical(0.01, 0), huge), si::SolverError);  // fast path too
   EXPECT_THROW(integral_run(si::default_scene(), 0.0), si::SolverError);
 }
+
+// A skew contact on a soft support (beta = 1e-3, phi0 = 45 and 85 deg: the contact lasts
+// ~2e3 mu) whose third level is over the limit is refused before any level runs, with the
+// prediction and the limit; the levels below it took ~9 s before (issue 11).
+TEST(Integral, RefusesAnOverLimitSkewSolveUpFront) {
+  for (double phi : {45.0, 85.0}) {
+    const si::Scene s = canonical(1e-3, phi, 1, 1e6);
+    try {
+      IntegralSolver{}.solve(s, tol_opt(1e-6));
+      ADD_FAILURE() << "phi0 " << phi << ": solved, expected a refusal";
+    } catch (const si::SolverError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
+      EXPECT_NE(m.find("the limit is 1e+09"), std::string::npos) << m;
+      EXPECT_NE(m.find("kernel evaluations"), std::string::npos) << m;
+    }
+  }
+  // What it can do still runs: the default scene, and beta = 1e-2 at 45 deg (t* = 212 mu).
+  EXPECT_TRUE(IntegralSolver{}.solve(si::default_scene(), tol_opt(1e-6)).contact.ended);
+}
