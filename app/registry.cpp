@@ -1,7 +1,9 @@
 // app/registry.cpp — every built-in solver. Adding one: one line below.
 #include "app/registry.hpp"
 
+#include <algorithm>
 #include <deque>
+#include <limits>
 #include <stdexcept>
 
 #include "characteristics/moc.hpp"
@@ -14,7 +16,7 @@ namespace stringimpact {
 
 namespace {
 std::deque<SolverEntry>& entries() {
-  // The first entry is the default of `stringimpact run`.
+  // The order of listings; `--solver auto` (the default) ranks them by their traits.
   static std::deque<SolverEntry> list = {
       make_entry<characteristics::MocSolver>(),
       make_entry<spectral::SpectralSolver>(),
@@ -34,8 +36,72 @@ const SolverEntry* find_solver(std::string_view name) {
   return nullptr;
 }
 
+Support support_of(const SolverEntry& e, const Scene& scene) {
+  try {
+    return e.supports(scene);
+  } catch (const std::exception& ex) {  // a stub or a bug that throws counts as "no"
+    return Support::no(std::string("supports() failed: ") + ex.what());
+  }
+}
+
+std::vector<const SolverEntry*> auto_order() {
+  std::vector<const SolverEntry*> out;
+  for (const auto& e : solver_registry()) out.push_back(&e);
+  // stable: registration order among equals (and among the unranked).
+  std::stable_sort(out.begin(), out.end(), [](const SolverEntry* x, const SolverEntry* y) {
+    const auto key = [](const SolverEntry* e) {
+      return std::pair{!e->traits.exact,
+                       e->traits.auto_rank.value_or(std::numeric_limits<int>::max())};
+    };
+    return key(x) < key(y);
+  });
+  return out;
+}
+
+namespace {
+
+// Why auto took `e`, given the ranked solvers before it that refused.
+std::string choice_note(const SolverEntry& e, bool scan) {
+  const std::string what = scan ? "every scene of the scan" : "the scene";
+  if (e.traits.exact) return "an exact reduction of " + what;
+  if (e.traits.auto_rank)
+    return "no exact reduction of " + what + "; the fastest solver that supports " +
+           (scan ? "them all" : "it");
+  return "no ranked solver supports " + what + "; the first that does";
+}
+
+}  // namespace
+
+AutoChoice choose_solver(const std::vector<Scene>& scenes) {
+  AutoChoice c;
+  std::string reasons;
+  for (const SolverEntry* e : auto_order()) {
+    std::string why;
+    for (const Scene& sc : scenes)
+      if (const Support s = support_of(*e, sc); !s) {
+        why = s.reason;
+        break;
+      }
+    if (why.empty()) {
+      c.entry = e;
+      c.note = choice_note(*e, scenes.size() > 1);
+      return c;
+    }
+    reasons += "\n  " + e->name + ": " + why;
+  }
+  c.note = "no registered solver supports " +
+           std::string(scenes.size() > 1 ? "every scene of the scan" : "this scene") + ":" +
+           reasons;
+  return c;
+}
+
+AutoChoice choose_solver(const Scene& scene) { return choose_solver(std::vector<Scene>{scene}); }
+
 void register_solver(SolverEntry entry) {
   if (entry.name.empty()) throw std::invalid_argument("register_solver: a solver needs a name");
+  if (entry.name == auto_solver_name)
+    throw std::invalid_argument("register_solver: '" + entry.name +
+                                "' is reserved (--solver auto chooses among the solvers)");
   if (find_solver(entry.name))
     throw std::invalid_argument("register_solver: a solver named '" + entry.name +
                                 "' is registered already");
@@ -46,14 +112,9 @@ void register_solver(SolverEntry entry) {
 
 nlohmann::json solvers_json(const Scene& scene) {
   nlohmann::json list = nlohmann::json::array();
-  bool first = true;
+  const SolverEntry* chosen = choose_solver(scene).entry;
   for (const auto& e : solver_registry()) {
-    Support s;
-    try {
-      s = e.supports(scene);
-    } catch (const std::exception& ex) {  // a stub or a bug that throws counts as "no"
-      s = Support::no(std::string("supports() failed: ") + ex.what());
-    }
+    const Support s = support_of(e, scene);
     const SolverTraits& t = e.traits;
     nlohmann::json j = {{"name", e.name},
                         {"summary", e.summary},
@@ -63,24 +124,26 @@ nlohmann::json solvers_json(const Scene& scene) {
                                                 ? nlohmann::json(nullptr)
                                                 : nlohmann::json(t.resolution_unit)},
                         {"order_note", t.order_note},
-                        {"default", first},
+                        {"default", &e == chosen},
+                        {"exact", t.exact},
+                        {"auto_rank", t.auto_rank ? nlohmann::json(*t.auto_rank)
+                                                  : nlohmann::json(nullptr)},
                         {"supports", s.ok},
                         {"reason", s.ok ? nlohmann::json(nullptr) : nlohmann::json(s.reason)}};
     list.push_back(std::move(j));
-    first = false;
   }
   return list;
 }
 
 std::string solvers_markdown() {
   std::string out = "| name | what | `--resolution` unit | order |\n|---|---|---|---|\n";
-  bool first = true;
+  const SolverEntry* chosen =
+      choose_solver(parse_scene(default_scene_toml(), {}, "<default scene>")).entry;
   for (const auto& e : solver_registry()) {
     const SolverTraits& t = e.traits;
-    out += "| `" + e.name + "`" + (first ? " (default)" : "") + " | " +
+    out += "| `" + e.name + "`" + (&e == chosen ? " (default)" : "") + " | " +
            (t.description.empty() ? t.summary : t.description) + " | " +
            (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " |\n";
-    first = false;
   }
   return out;
 }

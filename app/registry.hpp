@@ -1,7 +1,7 @@
 // app/registry.hpp — the run-time choice of solver (CLI, sweeps, bench, conformance suite).
 //
-// The registry is open: the built-in solvers are registered first (moc, the default, then
-// spectral, integral, analytic), and a program that links `stringimpact::registry` may add
+// The registry is open: the built-in solvers are registered first (moc, spectral, integral,
+// analytic, fd; the default of every verb is `--solver auto`, choose_solver below), and a program that links `stringimpact::registry` may add
 // its own with register_solver() before it uses the registry; every verb and the
 // conformance suite then take it like a built-in one. Adding a built-in solver: one line in
 // registry.cpp.
@@ -56,6 +56,32 @@ SolverEntry make_entry(S solver = S{}) {
 const std::deque<SolverEntry>& solver_registry();
 const SolverEntry* find_solver(std::string_view name);  // nullptr if unknown
 
+// supports() of an entry; a stub or a bug that throws counts as "no" (with what it threw).
+Support support_of(const SolverEntry& entry, const Scene& scene);
+
+// ---- `--solver auto`: the default of run, sweep and critical --------------------------------
+// "Model only what the scene needs": an exact reduction when the scene has one (the `analytic`
+// solver: h = 0; central impact on an infinite string; central impact on a bounded string
+// without support), otherwise the fastest solver that supports the scene. Data-driven, from the
+// traits (core/solver.hpp): among the solvers whose supports() says yes, the first by
+//   (not traits.exact, traits.auto_rank (none: after every ranked one), registration order).
+// The tolerance does not enter: no built-in solver's speed order changes with it, and none
+// declares a tolerance it cannot reach. A solver that then fails is not replaced by the next
+// (the failure is reported, exit 3), so that auto never hides one.
+inline constexpr std::string_view auto_solver_name = "auto";
+// Every registered solver in the order auto tries them.
+std::vector<const SolverEntry*> auto_order();
+struct AutoChoice {
+  const SolverEntry* entry = nullptr;  // nullptr: no registered solver supports the scene(s)
+  std::string note;                    // why this one, in words; or, with none, every reason
+};
+// The solver auto takes for `scene`.
+AutoChoice choose_solver(const Scene& scene);
+// The solver auto takes for a scan (sweep, critical): the first in auto_order() that supports
+// every one of `scenes`, so that a scan is computed by one solver throughout (a switch of
+// solver inside a scan would put each solver's own error into the jumps it looks for).
+AutoChoice choose_solver(const std::vector<Scene>& scenes);
+
 // Adds a solver (throws std::invalid_argument if the name is taken or empty). Call before
 // the registry is used from several threads; entries are never removed.
 void register_solver(SolverEntry entry);
@@ -65,11 +91,12 @@ void register_solver(S solver = S{}) {
 }
 
 // The solvers as data, for a scene: a list of {"name", "summary", "order" (null: exact),
-// "error_exponents", "resolution_unit" (null: none), "order_note", "default", "supports",
-// "reason" (null when supported)}: `stringimpact solvers --json`.
+// "error_exponents", "resolution_unit" (null: none), "order_note", "default" (true for the one
+// `--solver auto`, the default, takes for this scene), "exact", "auto_rank" (null: none),
+// "supports", "reason" (null when supported)}: `stringimpact solvers --json`.
 nlohmann::json solvers_json(const Scene& scene);
 // The README's solver table (markdown): `stringimpact solvers --markdown`; a test keeps the
-// README equal to it.
+// README equal to it. "(default)" marks the solver auto takes for the default scene.
 std::string solvers_markdown();
 
 }  // namespace stringimpact

@@ -56,6 +56,12 @@ SolverTraits MocSolver::traits() {
   t.error_exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
   t.resolution_unit = "time steps per μ = m/(2ρa)";
   t.order_note = "2, Richardson-extrapolated";
+  // --solver auto: the fastest general solver. Measured (cost.wall_seconds, this build, one
+  // core): default scene at --tol 1e-4 / 1e-6 / 1e-8: moc 0.0008 / 0.0014 / 0.0068 s,
+  // integral 0.009 / 0.014 / 0.03 s, spectral 0.45 / 5.7 / 23 s (process wall); beta 1e-4:
+  // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
+  // change with the tolerance.
+  t.auto_rank = 10;
   // Measured (conformance cross-check, and by hand: spectral at --tol 1e-8 gives l' =
   // -0.1142745661 with estimate 2.8e-8; moc at --tol 1e-6 and 1e-10 alike -0.1142740630 with
   // estimate 1.48e-7, stalled): on a sliding point between unequal ends the levels stop

@@ -597,6 +597,7 @@ SolverTraits IntegralSolver::traits() {
   t.error_exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
   t.resolution_unit = "time steps per μ";
   t.order_note = "2 (trapezoid), Richardson in even powers";
+  t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
   // Measured by the conformance suite: on the default scene the energy drift is 1.2e-4 and
   // the wave-momentum drift 8.3e-5 while the estimate of the answer is 1.1e-8.
   t.skips = {{"balance",

@@ -104,6 +104,11 @@ struct Snapshot {
 
 struct Outcome {
   std::string solver;
+  // How the solver was chosen: "user" (named with --solver, or called directly) or "auto"
+  // (--solver auto), and in words why auto took it ("" for "user"). Set by the CLI, not by
+  // the solver; the JSON record's "solver_choice" and the summary's "solver choice".
+  std::string solver_choice = "user";
+  std::string solver_choice_note;
   ContactSummary contact;             // the first contact (the earlier contract)
   // Every contact in [0, t_max], in order. Empty means "only the first was simulated";
   // the report then lists `contact` alone. A solver that follows the point after the
@@ -149,6 +154,14 @@ struct SolverTraits {
     std::string case_name, scene, reason;
   };
   std::vector<KnownFailure> known_failures;
+  // How `--solver auto` (the default of run, sweep and critical; app/registry.hpp,
+  // choose_solver) ranks it among the solvers that support a scene: an exact reduction first,
+  // then the general solvers by auto_rank, lowest first (the declared speed order: moc is the
+  // fastest general solver, then integral, then spectral). No rank: never chosen while a
+  // ranked solver supports the scene (fd, the teaching solver, and out-of-tree solvers unless
+  // they declare one); chosen, in registration order, only when none does.
+  bool exact = false;                   // an exact reduction (no discretisation): taken first
+  std::optional<int> auto_rank;
 };
 
 template <class S>

@@ -511,6 +511,8 @@ SolverTraits FdDiscretisation::traits() {
   // such levels understated (conformance, central-infinite at β = 0.1: error 8.6e-5 where it
   // claimed 6.7e-5), so --tol takes the finest level and a conservative difference.
   t.extrapolate = false;
+  // No auto_rank: the teaching baseline (first order, slow); --solver auto takes it only
+  // where no ranked solver supports the scene.
   t.resolution_unit = "grid cells per a·min(μ, 1/h)";
   t.order_note =
       "1 (the grid rings from the impact), Richardson in 1/n; 2e9 cell updates a run, "

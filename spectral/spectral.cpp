@@ -649,6 +649,7 @@ SolverTraits SpectralSolver::traits() {
       "≈ 3 in M with the kink subtraction (unstable without it), Richardson in 1/M; seconds "
       "per scene at 1e-6; β ≤ 1e4; 1e9 mode updates a solve and 2 GiB a run, predicted before "
       "working (stops at the best level within them, or refuses)";
+  t.auto_rank = 30;  // --solver auto: after moc and integral (seconds where they take ms; moc.cpp)
   return t;
 }
 

@@ -1184,6 +1184,8 @@ SolverTraits AnalyticSolver::traits() {
       "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
       "method of steps, every contact)";
   t.order_note = "exact (≈1e-12)";
+  t.exact = true;  // --solver auto takes it wherever supports() says yes
+  t.auto_rank = 0;
   return t;
 }
 
