@@ -291,9 +291,10 @@ std::vector<Jump> find_jumps(const Scene& base, const std::string& key, double f
 }
 
 nlohmann::ordered_json jumps_to_json(const std::vector<Jump>& jumps, const std::string& key,
-                             const std::string& solver) {
+                                     const std::string& solver,
+                                     const std::string& solver_choice) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const Jump& j : jumps)
+  for (const Jump& j : jumps) {
     list.push_back({{"value", j.value},
                     {"duration_below", j.duration_below},
                     {"duration_above", j.duration_above},
@@ -303,6 +304,8 @@ nlohmann::ordered_json jumps_to_json(const std::vector<Jump>& jumps, const std::
                     {"bracket", j.bracket()},
                     {"key", key},
                     {"solver", solver}});
+    if (!solver_choice.empty()) list.back()["solver_choice"] = solver_choice;
+  }
   return list;
 }
 

@@ -105,9 +105,11 @@ std::vector<Jump> find_jumps(const Scene& base, const std::string& key, double f
                              const CriticalOptions& opt, ScanStats* stats = nullptr);
 
 // The `critical --json` list: [{"value", "duration_below", "duration_above", "jump",
-// "value_below", "value_above", "bracket", "key", "solver"}, …].
+// "value_below", "value_above", "bracket", "key", "solver", "solver_choice"}, …];
+// "solver_choice" ("auto" or "user") only when `solver_choice` is not empty.
 nlohmann::ordered_json jumps_to_json(const std::vector<Jump>& jumps, const std::string& key,
-                             const std::string& solver);
+                                     const std::string& solver,
+                                     const std::string& solver_choice = "");
 // The readable table.
 std::string jumps_table(const std::vector<Jump>& jumps, const std::string& key);
 

@@ -1,6 +1,6 @@
 // app/main.cpp — the command-line program.
 //
-//   stringimpact run [SCENE.toml] [--solver NAME] [--set section.key=value]...
+//   stringimpact run [SCENE.toml] [--solver NAME|auto] [--set section.key=value]...
 //                    [--tol TOL | --resolution N] [--json] [--output DIR [--force]] [--progress]
 //                    [--strict]
 //   stringimpact solvers [SCENE.toml] [--set ...] [--json | --markdown]
@@ -11,6 +11,11 @@
 //                    [--set ...] [--tol TOL] [--x-scale S] [--x-label NAME] --output DIR
 //                    [--force] [--progress] [--strict]
 //   stringimpact --version
+//
+// --solver auto, the default of run, critical and sweep: an exact reduction when the scene has
+// one, otherwise the fastest solver that supports it, by the solvers' traits (app/registry.hpp,
+// choose_solver); for critical and sweep one solver for the whole scan. The JSON record's
+// "solver" is the solver used and "solver_choice" "auto" or "user".
 //
 // Exit codes: 0 success; 2 bad input (usage, scene, solver choice, output directory);
 // 3 the solver failed, or (--strict) the tolerance was not met; 1 an internal error. On any
@@ -88,11 +93,33 @@ std::vector<const si::SolverEntry*> all_solvers() {
 
 // supports() must answer, but a stub or a bug that throws counts as "no".
 si::Support ask_support(const si::SolverEntry& e, const si::Scene& scene) {
-  try {
-    return e.supports(scene);
-  } catch (const std::exception& ex) {
-    return si::Support::no(std::string("supports() failed: ") + ex.what());
+  return si::support_of(e, scene);
+}
+
+bool is_auto(const std::string& solver) { return solver == si::auto_solver_name; }
+
+// The solvers that support every one of `scenes`, but `except`.
+std::vector<const si::SolverEntry*> able_for(const std::vector<si::Scene>& scenes,
+                                             const si::SolverEntry* except) {
+  std::vector<const si::SolverEntry*> able;
+  for (const auto* e : si::auto_order()) {
+    if (e == except) continue;
+    bool ok = true;
+    for (const auto& sc : scenes) ok = ok && ask_support(*e, sc);
+    if (ok) able.push_back(e);
   }
+  return able;
+}
+
+// What a solver failure says when auto chose the solver: the others that would do.
+std::string auto_failure_note(const std::string& choice, const std::vector<si::Scene>& scenes,
+                              const si::SolverEntry* entry) {
+  if (choice != "auto") return "";
+  const auto able = able_for(scenes, entry);
+  return "\n  (" + entry->name + " was chosen by --solver auto" +
+         (able.empty() ? "; no other solver supports the scene)"
+                       : "; others that support the scene: " + names_of(able) +
+                             ", use --solver NAME)");
 }
 
 si::Scene load_scene(const std::string& path, const std::vector<std::string>& sets) {
@@ -102,7 +129,7 @@ si::Scene load_scene(const std::string& path, const std::vector<std::string>& se
 
 struct RunArgs {
   std::string scene_path;
-  std::string solver = std::string(si::solver_registry().front().name);
+  std::string solver = std::string(si::auto_solver_name);
   std::vector<std::string> sets;
   double tol = 0;
   int resolution = 0;
@@ -153,10 +180,18 @@ int run(const RunArgs& a) {
     return fail(exit_input, describe(e));
   }
 
-  const si::SolverEntry* entry = si::find_solver(a.solver);
-  if (!entry)
+  const si::SolverEntry* entry = nullptr;
+  std::string choice = "user", choice_note;
+  if (is_auto(a.solver)) {
+    const si::AutoChoice c = si::choose_solver(scene);
+    if (!c.entry) return fail(exit_input, "--solver auto: " + c.note);
+    entry = c.entry;
+    choice = "auto";
+    choice_note = c.note;
+  } else if (!(entry = si::find_solver(a.solver))) {
     return fail(exit_input, "unknown solver '" + a.solver + "'; available: " +
-                                names_of(all_solvers()));
+                                names_of(all_solvers()) + ", or auto");
+  }
   if (const si::Support s = ask_support(*entry, scene); !s) {
     std::vector<const si::SolverEntry*> able;
     for (const auto* e : all_solvers())
@@ -176,9 +211,12 @@ int run(const RunArgs& a) {
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
     if (outcome.cost.wall_seconds == 0) outcome.cost.wall_seconds = dt.count();
   } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what());
+    return fail(exit_solver, "solver '" + entry->name + "' failed: " + e.what() +
+                                 auto_failure_note(choice, {scene}, entry));
   }
   if (outcome.solver.empty()) outcome.solver = entry->name;
+  outcome.solver_choice = choice;
+  outcome.solver_choice_note = choice_note;
   si::settle_tolerance(outcome, opt);
   if (a.progress) std::cerr << si::done_line(outcome) << "\n";
   const std::string unmet = si::tolerance_warning(outcome);
@@ -222,15 +260,17 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
     return exit_ok;
   }
   const std::string which = scene_path.empty() ? "the default scene" : scene_path;
-  bool first = true;
+  const si::AutoChoice c = si::choose_solver(scene);
   for (const auto& e : si::solver_registry()) {
     const si::Support s = ask_support(e, scene);
-    std::cout << e.name << (first ? " (default)" : "") << "\n"
+    std::cout << e.name << (&e == c.entry ? " (default: --solver auto takes it here)" : "")
+              << "\n"
               << "    " << e.summary << "\n"
               << "    " << which << ": " << (s ? "supported" : "not supported: " + s.reason)
               << "\n";
-    first = false;
   }
+  std::cout << "auto (the default)\n    " << which << ": "
+            << (c.entry ? c.entry->name + " (" + c.note + ")" : c.note) << "\n";
   return exit_ok;
 }
 
@@ -239,7 +279,7 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
 
 struct VaryArgs {
   std::string scene_path;
-  std::string solver = std::string(si::solver_registry().front().name);
+  std::string solver = std::string(si::auto_solver_name);
   std::vector<std::string> sets;
   std::string key;
   double from = 0, to = 0;
@@ -261,9 +301,11 @@ struct ValueFailure {
 // The common checks of critical and sweep (exit 2 on any; nothing solved, nothing written):
 // the options, the scene, the key and the scan values, the solver and its support at every
 // scan value. Returns 0 and fills the outputs, or the exit code.
+// With --solver auto the solver is chosen once for the scan (choose_solver over every scan
+// value); `choice` is "auto" or "user", `note` auto's reason.
 int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si::Scene& base,
-                 const si::SolverEntry*& entry, si::SolverOptions& sopt,
-                 si::CriticalOptions& copt) {
+                 const si::SolverEntry*& entry, std::string& choice, std::string& note,
+                 si::SolverOptions& sopt, si::CriticalOptions& copt) {
   if (a.tol_opt->count()) {
     if (!(std::isfinite(a.tol) && a.tol > 0 && a.tol < 1))
       return fail(exit_input, "--tol must be a finite number in (0, 1), got " + num(a.tol));
@@ -298,10 +340,22 @@ int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si
                                                                    " over [--from, --to])"
                                                              : ""));
   }
-  entry = si::find_solver(a.solver);
-  if (!entry)
+  choice = "user";
+  if (is_auto(a.solver)) {
+    std::vector<si::Scene> scenes;
+    for (double x : xs) scenes.push_back(si::with_value(base, a.key, x));
+    const si::AutoChoice c = si::choose_solver(scenes);
+    if (!c.entry)
+      return fail(exit_input, "--solver auto: " + c.note + "\n  (" + verb + " --vary " + a.key +
+                                  " over [" + num(a.from) + ", " + num(a.to) +
+                                  "]: one solver for the whole scan)");
+    entry = c.entry;
+    choice = "auto";
+    note = c.note;
+  } else if (!(entry = si::find_solver(a.solver))) {
     return fail(exit_input, "unknown solver '" + a.solver + "'; available: " +
-                                names_of(all_solvers()));
+                                names_of(all_solvers()) + ", or auto");
+  }
   for (double x : xs) {
     const si::Scene sc = si::with_value(base, a.key, x);
     if (const si::Support s = ask_support(*entry, sc); !s) {
@@ -380,16 +434,29 @@ si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
   }
 }
 
+// How a scan names its solver: "moc", or "moc, chosen by --solver auto for the whole scan".
+std::string scan_solver_label(const si::SolverEntry& entry, const std::string& choice) {
+  return choice == "auto" ? entry.name + ", chosen by --solver auto for the whole scan"
+                          : entry.name;
+}
+std::string scan_failure_note(const si::SolverEntry& entry, const std::string& choice) {
+  return choice == "auto" ? "\n  (" + entry.name +
+                                " was chosen by --solver auto for the whole scan; "
+                                "`stringimpact solvers` lists the others, use --solver NAME)"
+                          : "";
+}
+
 // Runs a scan over scene values; a failure at a value is exit 3 (naming the value), an
 // invalid scene exit 2.
+// `note` follows a solver failure (auto's choice, or "").
 template <class F>
-int scan_guarded(const si::SolverEntry& entry, F&& scan) {
+int scan_guarded(const si::SolverEntry& entry, const std::string& note, F&& scan) {
   try {
     scan();
   } catch (const ValueFailure& f) {
-    return fail(exit_solver, f.what);
+    return fail(exit_solver, f.what + note);
   } catch (const si::SolverError& e) {
-    return fail(exit_solver, "solver '" + entry.name + "' failed: " + e.what());
+    return fail(exit_solver, "solver '" + entry.name + "' failed: " + e.what() + note);
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
   }
@@ -405,14 +472,16 @@ int critical(const VaryArgs& a) {
   if (a.samples < 5)
     return fail(exit_input, "--samples must be >= 5, got " + std::to_string(a.samples));
   copt.samples = a.samples;
-  if (int rc = prepare_vary(a, "critical", a.samples, base, entry, sopt, copt); rc != exit_ok)
+  std::string choice, note;
+  if (int rc = prepare_vary(a, "critical", a.samples, base, entry, choice, note, sopt, copt);
+      rc != exit_ok)
     return rc;
 
   std::vector<si::Jump> jumps;
   si::ScanStats st;
   ToleranceTally tally;
   const auto t0 = std::chrono::steady_clock::now();
-  if (int rc = scan_guarded(*entry, [&] {
+  if (int rc = scan_guarded(*entry, scan_failure_note(*entry, choice), [&] {
         jumps = si::find_jumps(
             base, a.key, a.from, a.to,
             [&](const si::Scene& sc) {
@@ -428,10 +497,11 @@ int critical(const VaryArgs& a) {
   std::string text;
   try {
     if (a.json) {
-      text = si::jumps_to_json(jumps, a.key, entry->name).dump(2) + "\n";
+      text = si::jumps_to_json(jumps, a.key, entry->name, choice).dump(2) + "\n";
     } else {
       text = "jumps of the contact duration in " + a.key + " over [" + num(st.first) + ", " +
-             num(st.last) + "] (solver " + entry->name + ", " + std::to_string(a.samples) +
+             num(st.last) + "] (solver " + scan_solver_label(*entry, choice) + ", " +
+             std::to_string(a.samples) +
              " samples, bracket <= " + num(copt.xtol) + " relative, smallest jump " +
              num(st.floor) + ")\n";
       text += si::jumps_table(jumps, a.key);
@@ -468,14 +538,16 @@ int sweep(const VaryArgs& a) {
   wopt.points = a.points;
   wopt.x_scale = a.x_scale;
   wopt.x_label = a.x_label;
-  if (int rc = prepare_vary(a, "sweep", a.points, base, entry, sopt, wopt.critical);
+  if (int rc = prepare_vary(a, "sweep", a.points, base, entry, wopt.solver_choice,
+                            wopt.solver_choice_note, sopt, wopt.critical);
       rc != exit_ok)
     return rc;
+  const std::string& choice = wopt.solver_choice;
 
   si::SweepResult r;
   ToleranceTally tally;
   const auto t0 = std::chrono::steady_clock::now();
-  if (int rc = scan_guarded(*entry, [&] {
+  if (int rc = scan_guarded(*entry, scan_failure_note(*entry, choice), [&] {
         r = si::run_sweep(
             base, a.key, a.from, a.to,
             [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key, tally); },
@@ -491,7 +563,8 @@ int sweep(const VaryArgs& a) {
     const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name, &messages);
     std::ostringstream os;
     os << "sweep of " << a.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
-       << "] (solver " << entry->name << "): " << r.rows.size() << " rows, " << r.jumps.size()
+       << "] (solver " << scan_solver_label(*entry, choice) << "): " << r.rows.size()
+       << " rows, " << r.jumps.size()
        << " jump(s) of the contact duration, " << r.stats.evaluations << " solves in "
        << std::setprecision(3) << dt.count() << " s\n"
        << si::jumps_table(r.jumps, a.key);

@@ -103,7 +103,10 @@ SweepResult run_sweep(const Scene& base, const std::string& key, double from, do
 
 std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::string& solver) {
   std::string out = "# stringimpact sweep: " + r.key + " from " + g17(r.stats.first) + " to " +
-                    g17(r.stats.last) + ", solver " + solver + "; x = " + g17(opt.x_scale) +
+                    g17(r.stats.last) + ", solver " + solver +
+                    (opt.solver_choice == "auto" ? " (--solver auto: " + opt.solver_choice_note + ")"
+                                                 : "") +
+                    "; x = " + g17(opt.x_scale) +
                     " * " + r.key + " (" + x_label(r, opt) + ")\n";
   out += "# " + std::to_string(r.jumps.size()) +
          " jump(s) of the duration; a blank line separates the branches\n";
@@ -150,7 +153,8 @@ std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepRe
   check_output_dir(dir, force);
   check_printable("--x-label", opt.x_label);
   const std::string csv = sweep_csv(r, opt, solver);
-  const std::string json = jumps_to_json(r.jumps, r.key, solver).dump(2) + "\n";
+  const std::string json =
+      jumps_to_json(r.jumps, r.key, solver, opt.solver_choice).dump(2) + "\n";
   OutputDir out(dir);
   out.remove_previous();  // summary.json and jumps.json first
   std::vector<fs::path> written;

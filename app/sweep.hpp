@@ -23,6 +23,10 @@ struct SweepOptions {
   std::string x_label;       // its name on the plot (printable: check_printable); default:
                              // the key (times the scale)
   CriticalOptions critical;  // xtol, noise, min_jump, progress for the jump location
+  // How the solver was chosen ("auto", "user"; "" unsaid) and auto's reason: said in
+  // sweep.csv's first line and as "solver_choice" in jumps.json.
+  std::string solver_choice;
+  std::string solver_choice_note;
 };
 
 struct SweepRow {

@@ -6,7 +6,7 @@
 //     the `integral` solver (system (8), Volterra) at 1e-11.
 //     A researcher choosing --tol wants to know both what a digit costs and whether the
 //     reported error can be trusted.
-//  2. The whole `stringimpact run --tol 1e-9 --json` process (exec + parse + solve +
+//  2. The whole `stringimpact run --solver moc --tol 1e-9 --json` process (exec + parse + solve +
 //     print), median over repeats: the target is 1e-9 on τ* in under 5 ms.
 //
 // Usage: bench_moc [--exe PATH_TO_stringimpact] [--repeats N] [--csv FILE]
@@ -111,14 +111,14 @@ int main(int argc, char** argv) {
 
   std::vector<double> proc;
   for (int r = 0; r < repeats; ++r) {
-    const double t = time_process(exe, {"run", "--tol", "1e-9", "--json"});
+    const double t = time_process(exe, {"run", "--solver", "moc", "--tol", "1e-9", "--json"});
     if (t < 0) {
       std::printf("\nwhole process: could not run '%s' (pass --exe)\n", exe.c_str());
       return 0;
     }
     proc.push_back(t);
   }
-  std::printf("\nwhole process `stringimpact run --tol 1e-9 --json`: median %.2f ms, min %.2f ms "
+  std::printf("\nwhole process `stringimpact run --solver moc --tol 1e-9 --json`: median %.2f ms, min %.2f ms "
               "over %d runs (target: < 5 ms)\n",
               median(proc) * 1e3, *std::min_element(proc.begin(), proc.end()) * 1e3, repeats);
   return 0;

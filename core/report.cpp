@@ -237,6 +237,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   const Dimensionless d = dimensionless(sc, c);
   json j = {
       {"solver", o.solver},
+      {"solver_choice", o.solver_choice},
       {"scene", scene_to_json(sc)},
       {"contact",
        {{"ended", c.ended},
@@ -296,6 +297,9 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
   const Dimensionless d = dimensionless(sc, c);
   std::vector<std::pair<std::string, std::string>> rows = {
       {"solver", o.solver},
+      {"solver choice", o.solver_choice + (o.solver_choice_note.empty()
+                                               ? std::string()
+                                               : " (" + o.solver_choice_note + ")")},
       {"beta = h m/(2 rho a)", g(d.beta)},
       {"phi0 (impact angle)", g(d.impact_angle_deg) + " deg"},
       {"contact ended", c.ended ? "yes" : "no (state at t_max)"},

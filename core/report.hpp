@@ -2,7 +2,7 @@
 // files written with --output, and whether the tolerance was met.
 //
 // The JSON field names are a public contract (README.md, "JSON record"):
-//   {"solver", "scene", "contact", "dimensionless", "accuracy", "diagnostics", "cost",
+//   {"solver", "solver_choice", "scene", "contact", "dimensionless", "accuracy", "diagnostics", "cost",
 //    "contacts", "contacts_complete"}.
 // Non-finite numbers never appear: a NaN or an infinity in an Outcome is a solver bug,
 // reported as SolverError rather than written.

@@ -37,7 +37,7 @@ refused() {
 }
 
 # --- bad input: exit 2, nothing written ------------------------------------------------
-refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic" run --solver nosuch
+refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic.*or auto" run --solver nosuch
 refused unknown_scene_key 2 "scene key 'impactor.colour'" run --set impactor.colour=red
 refused unknown_scene_section 2 "scene key 'colour'" run --set colour.red=1
 refused bad_scene_value 2 "scene key 'impactor.mass'" run --set impactor.mass=-1
@@ -105,7 +105,7 @@ contract = {
     "diagnostics": ["energy_drift", "wave_momentum_drift"],
     "cost": ["wall_seconds", "resolution", "work", "levels", "path"],
 }
-missing = [k for k in ["solver", "scene", *contract] if k not in d]
+missing = [k for k in ["solver", "solver_choice", "scene", *contract] if k not in d]
 missing += [f"{s}.{k}" for s, ks in contract.items() if s in d for k in ks if k not in d[s]]
 assert not missing, f"missing fields: {missing}"
 for s in ["string", "impactor", "run", "output"]:
@@ -135,7 +135,7 @@ json_run json_central_analytic run "$ROOT/scenes/central_beta1.toml" --solver an
 json_run json_h0_analytic run "$ROOT/scenes/h0_skew30.toml" --solver analytic --json
 
 # A bounded string (seed 001, β = 1): two contacts, listed in "contacts"; "contact" is the first.
-run run "$ROOT/scenes/bounded_canonical.toml" --json
+run run "$ROOT/scenes/bounded_canonical.toml" --solver moc --json
 if [[ $RC -ne 0 ]]; then bad json_bounded_contacts "exit $RC"
 elif python3 - "$WORK/out" <<'EOF'
 import json, sys
@@ -171,45 +171,46 @@ else
 fi
 
 # --- the tolerance: said when it is not met (issue 9) -------------------------------------
+# (moc named: its estimates and messages are the ones checked.)
 # tol_json FILE EXPR: the JSON record in FILE satisfies the python expression EXPR on `a`
 # (its "accuracy").
 tol_json() {
   python3 -c 'import json, sys; a = json.load(open(sys.argv[1]))["accuracy"]; sys.exit(0 if eval(sys.argv[2]) else 1)' "$1" "$2"
 }
-run run --tol 1e-300 --json
+run run --solver moc --tol 1e-300 --json
 if [[ $RC -ne 0 ]]; then bad tol_unmet "exit $RC, expected 0 (without --strict)"
 elif ! tol_json "$WORK/out" 'a["tolerance_met"] is False and a["requested_tol"] == 1e-300'; then bad tol_unmet "accuracy: $(head -c 300 "$WORK/out")"
 elif [[ $(grep -c . "$WORK/err") -ne 1 ]] || ! grep -Eq '^stringimpact: warning: the tolerance was not met: error estimate [0-9.e+-]+ > --tol 1e-300 \(solver moc\)$' "$WORK/err"; then
   bad tol_unmet "not one warning line on stderr"
 else ok tol_unmet; fi
-run run --tol 1e-300 --json --strict
+run run --solver moc --tol 1e-300 --json --strict
 if [[ $RC -ne 3 ]]; then bad tol_unmet_strict "exit $RC, expected 3"
 elif ! tol_json "$WORK/out" 'a["tolerance_met"] is False'; then bad tol_unmet_strict "the record is still printed with --strict"
 elif ! grep -q "warning: the tolerance was not met" "$WORK/err"; then bad tol_unmet_strict "no warning"
 else ok tol_unmet_strict; fi
-run run --tol 1e-300
+run run --solver moc --tol 1e-300
 if [[ $RC -eq 0 ]] && grep -Eq '^  tolerance met +NO \(estimate [0-9.e+-]+ > 1e-300\)$' "$WORK/out"; then ok tol_unmet_table
 else bad tol_unmet_table "exit $RC; table: $(grep -i toler "$WORK/out")"; fi
-run run --tol 1e-300 --strict --output "$WORK/strict_out"
+run run --solver moc --tol 1e-300 --strict --output "$WORK/strict_out"
 if [[ $RC -eq 3 ]] && tol_json "$WORK/strict_out/summary.json" 'a["tolerance_met"] is False'; then ok tol_unmet_strict_output
 else bad tol_unmet_strict_output "exit $RC"; fi
-run run --json --strict
+run run --solver moc --json --strict
 if [[ $RC -ne 0 ]]; then bad tol_default_met "exit $RC"
 elif ! tol_json "$WORK/out" 'a["tolerance_met"] is True and a["requested_tol"] == 1e-6 and a["error_estimate"] <= 1e-6'; then bad tol_default_met "accuracy"
 elif grep -q warning "$WORK/err"; then bad tol_default_met "a warning on stderr"
 else ok tol_default_met; fi
-run run --tol 1e-8
+run run --solver moc --tol 1e-8
 if [[ $RC -eq 0 ]] && grep -Eq '^  tolerance met +yes \(estimate [0-9.e+-]+ <= 1e-08\)$' "$WORK/out"; then ok tol_met_table
 else bad tol_met_table "table: $(grep -i toler "$WORK/out")"; fi
-run run --resolution 16 --json --strict
+run run --solver moc --resolution 16 --json --strict
 if [[ $RC -eq 0 ]] && tol_json "$WORK/out" 'a["tolerance_met"] is None and a["requested_tol"] is None' && ! grep -q warning "$WORK/err"; then
   ok tol_resolution_null
 else bad tol_resolution_null "exit $RC"; fi
-run run --tol 1e-8 --progress
+run run --solver moc --tol 1e-8 --progress
 if [[ $RC -eq 0 ]] && [[ $(tail -n 1 "$WORK/err") =~ ^moc:\ done:\ resolution\ [0-9]+,\ [0-9]+\ levels?,\ error\ estimate\ [0-9.e+-]+\ \(tolerance\ 1e-08\ met\),\ [0-9.e+-]+\ s$ ]]; then
   ok progress_done_line
 else bad progress_done_line "last stderr line: $(tail -n 1 "$WORK/err")"; fi
-run run --tol 1e-300 --progress
+run run --solver moc --tol 1e-300 --progress
 if grep -q "^moc: done: .*(tolerance 1e-300 NOT met)" "$WORK/err"; then ok progress_done_unmet; else bad progress_done_unmet "no done line"; fi
 
 # --- critical and sweep (issue 5) -------------------------------------------------------

@@ -25,7 +25,7 @@ ok() { echo "ok    $1"; }
 bad() { echo "FAIL  $1: $2"; failures=$((failures + 1)); }
 
 # --resolution 4: the solve is cheap; the snapshots (1e6 values in all) make the files large.
-COMMON=(run --resolution 4 --set output.snapshot_points=100000)
+COMMON=(run --solver moc --resolution 4 --set output.snapshot_points=100000)
 CONF_A=(--set 'output.snapshot_times=[0.5,1,1.5,2,2.5,3,3.5,4,4.5,5]')
 CONF_B=(--set 'output.snapshot_times=[0.25,0.75,1.25,1.75]')
 

@@ -39,39 +39,39 @@ expect() {
 }
 
 # Sizes that cannot be allocated or run are predicted and refused (was exit 1, vector::reserve).
-expect 0 '"ended": true' run --set run.t_max=1e18 --json
-expect 3 'refused before' run --set impactor.mass=1e-17
-expect 3 'refused before' run --set string.tension=1e36
+expect 0 '"ended": true' run --solver moc --set run.t_max=1e18 --json
+expect 3 'refused before' run --solver moc --set impactor.mass=1e-17
+expect 3 'refused before' run --solver moc --set string.tension=1e36
 # Squares of the speed would underflow: refused as bad input (was K -nan with exit 0).
-expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200
-expect 2 "scene key 'impactor.speed'.*1e-100" run --set impactor.speed=1e-200 --json
+expect 2 "scene key 'impactor.speed'.*1e-100" run --solver moc --set impactor.speed=1e-200
+expect 2 "scene key 'impactor.speed'.*1e-100" run --solver moc --set impactor.speed=1e-200 --json
 # A support stiffer than any solver resolves: not supported, the limit named (was K = 7.03).
-expect 2 'beta = .* above the largest moc resolves, 1e\+06' run --set string.support_stiffness=1e308
-expect 2 'above the largest moc resolves' run --set string.support_stiffness=1e30
+expect 2 'beta = .* above the largest moc resolves, 1e\+06' run --solver moc --set string.support_stiffness=1e308
+expect 2 'above the largest moc resolves' run --solver moc --set string.support_stiffness=1e30
 # The impact far from the origin: the slide is kept (z* was 16).
-expect 0 'z\* = 2 rho l\(t\*\)/m +2\.17643' run --set impactor.position=1e17
+expect 0 'z\* = 2 rho l\(t\*\)/m +2\.17643' run --solver moc --set impactor.position=1e17
 expect 0 '"z_star": 2\.17643' run --set impactor.position=1e17 --solver integral --json
 # Snapshot points have a documented limit.
-expect 2 "scene key 'output.snapshot_points'.*100000" run --set output.snapshot_points=2147483647
-expect 2 "scene key 'output.snapshot_points'" run --set output.snapshot_points=10000000
+expect 2 "scene key 'output.snapshot_points'.*100000" run --solver moc --set output.snapshot_points=2147483647
+expect 2 "scene key 'output.snapshot_points'" run --solver moc --set output.snapshot_points=10000000
 # A directory as the scene.
-expect 2 'is a directory' run "$WORK"
+expect 2 'is a directory' run --solver moc "$WORK"
 # Refuse in seconds: the work is predicted, and the message fits what the user gave.
-expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 1000000
-expect 3 'refused.*largest --resolution that fits is [0-9]+' run --resolution 2147483647
+expect 3 'refused.*largest --resolution that fits is [0-9]+' run --solver moc --resolution 1000000
+expect 3 'refused.*largest --resolution that fits is [0-9]+' run --solver moc --resolution 2147483647
 expect 3 'refused.*largest --resolution that fits' run --solver integral --resolution 1000000
-expect 3 'refused before.*lower run.t_max' run --set impactor.mass=1e-6
-expect 3 'refused before' run "$BND" --set string.density=1e9
+expect 3 'refused before.*lower run.t_max' run --solver moc --set impactor.mass=1e-6
+expect 3 'refused before' run --solver moc "$BND" --set string.density=1e9
 expect 3 'largest --resolution that fits' run --solver spectral --resolution 2147483647
 # Nothing said "raise --tol" when --resolution was given.
-timeout 10 "$BIN" run --resolution 1000000 >/dev/null 2>"$WORK/err"
+timeout 10 "$BIN" run --solver moc --resolution 1000000 >/dev/null 2>"$WORK/err"
 if grep -q -- '--tol' "$WORK/err"; then
   echo "FAIL  --resolution refusal mentions --tol"; failures=$((failures + 1))
 else
   echo "ok    the --resolution refusal does not mention --tol"
 fi
 # Heavy and light points on a bounded string.
-expect 2 'closer than moc resolves' run "$BND" --set impactor.mass=1e9
+expect 2 'closer than moc resolves' run --solver moc "$BND" --set impactor.mass=1e9
 expect 2 'below the smallest checked' run "$BND" --solver analytic --set impactor.mass=1e-300
 
 if ((failures)); then
