@@ -53,6 +53,10 @@ target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PRO
 add_test(NAME cli_reproducers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reproducers_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
+# --solver auto, the default (issue 11): which solver it takes, and that its record is that solver's.
+add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_auto PROPERTIES LABELS "cli" TIMEOUT 300)
 # The README's solver table comes from the solvers' traits (`solvers --markdown`).
 add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
   $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
