@@ -57,6 +57,11 @@ set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_auto PROPERTIES LABELS "cli" TIMEOUT 300)
+# scripts/figure-skew.sh (issue 11) on a 3-angle grid: the CSV's header, its rows against direct
+# runs, the failing cells, OUTDIR's rules. About 15 s.
+add_test(NAME figure_skew COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figure_skew_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(figure_skew PROPERTIES LABELS "cli" TIMEOUT 300)
 # The README's solver table comes from the solvers' traits (`solvers --markdown`).
 add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
   $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
