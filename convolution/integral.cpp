@@ -806,6 +806,7 @@ SolverTraits IntegralSolver::traits() {
   t.error_exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
   t.resolution_unit = "time steps per μ";
   t.order_note = "2 (trapezoid), Richardson in even powers";
+  t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
   // The balance case runs: the drift is the levels' residuals extrapolated like the answer
   // (default scene, --tol 1e-6: energy 2.3e-8, wave momentum 1.2e-8, estimate 1.1e-8).
   return t;
