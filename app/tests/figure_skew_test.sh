@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # app/tests/figure_skew_test.sh BIN — scripts/figure-skew.sh on a 3-angle grid (SKEW_ANGLES):
 # skew.csv's header and rows, each row equal to a direct `stringimpact run`; a cell that runs
-# too long (beta = 0.01 at phi0 = 89.9 deg: more than 10 s, SKEW_TIMEOUT=5) and one that fails
-# (a wrapper binary exiting 3) are NaN rows and rows of skew-failures.csv, the script exits 3
+# too long (a wrapper binary sleeping at beta = 0.01, phi0 = 89.9 deg, SKEW_TIMEOUT=5; moc itself
+# answers that cell in ~0.05 s since its graded steps) and one that fails (a wrapper exiting 3) are NaN rows and rows of skew-failures.csv, the script exits 3
 # and still writes the picture; OUTDIR is refused when not empty (without --force) and --force
 # replaces only the script's files; bad SKEW_ANGLES are refused (exit 2).
 # Run by ctest (label "cli") with the path of the built binary.
@@ -22,9 +22,23 @@ bad() {
   failures=$((failures + 1))
 }
 
+# A binary that runs past the limit at one cell (beta = 0.01, phi0 = 89.9 deg), the real one
+# elsewhere.
+cat >"$WORK/slow" <<EOF
+#!/usr/bin/env bash
+s=0; a=0
+for x in "\$@"; do
+  [[ \$x == string.support_stiffness=0.0001 ]] && s=1
+  [[ \$x == impactor.angle_deg=89.9 ]] && a=1
+done
+(( s && a )) && exec sleep 60
+exec "$BIN" "\$@"
+EOF
+chmod +x "$WORK/slow"
+
 # fig OUTDIR [--force]: the script with the test's grid; status in $RC, stderr in $WORK/err.
 fig() {
-  STRINGIMPACT=$BIN SKEW_ANGLES="0 45 89.9" SKEW_TIMEOUT=5 bash "$SCRIPT" "$@" >"$WORK/out" 2>"$WORK/err"
+  STRINGIMPACT=$WORK/slow SKEW_ANGLES="0 45 89.9" SKEW_TIMEOUT=5 bash "$SCRIPT" "$@" >"$WORK/out" 2>"$WORK/err"
   RC=$?
 }
 
