@@ -340,7 +340,7 @@ class MocGrid : GridState {
   Pending pending = Pending::none;
   bool first_done = false, complete = false, closed = false;  // closed: past t_max
   int first_class = 0;
-  ContactRecord current{0, 0, false, 0, 0, 0};
+  ContactRecord current{0, 0, false, 0, 0, 0, 0, ""};
 
   // The step under way (set by choose_step, read by the later phases).
   std::size_t N = 0, node = 0;
@@ -986,7 +986,7 @@ void MocGrid::recontact() {
   add_out_a(alpha[node], 1);
   add_out_b(beta[node], 1);
   if (hist.breaks.empty() || hist.breaks.back() != node) hist.breaks.push_back(node);
-  current = ContactRecord{t_next, 0, false, 0, 0, 0};
+  current = ContactRecord{t_next, 0, false, 0, 0, 0, 0, ""};
 }
 
 // In contact: has the force crossed zero (then, a few steps on, end the contact there), or

@@ -19,6 +19,7 @@ PointState initial_state(const Scene& scene) {
 ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) {
   ContactSummary c;
   c.ended = ended;
+  c.end_reason = ended ? "force_zero" : "t_max";
   c.duration = end.t;
   c.normal_velocity = end.v;
   c.tangential_velocity = end.w;
@@ -37,6 +38,7 @@ void set_contacts(Outcome& o, const std::vector<ContactRecord>& contacts, bool c
   ContactRecord& first = o.contacts.front();
   first.end = o.contact.duration;
   first.ended = o.contact.ended;
+  first.end_reason = o.contact.end_reason;
   first.normal_velocity = o.contact.normal_velocity;
   first.tangential_velocity = o.contact.tangential_velocity;
   first.restitution = o.contact.restitution;

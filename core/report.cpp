@@ -231,6 +231,12 @@ nlohmann::json scene_to_json(const Scene& sc) {
             {"snapshot_points", sc.output.snapshot_points}}}};
 }
 
+namespace {
+std::string end_reason(bool ended, const std::string& reason) {
+  return !reason.empty() ? reason : ended ? "force_zero" : "t_max";
+}
+}  // namespace
+
 nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   using nlohmann::json;
   const ContactSummary& c = o.contact;
@@ -241,6 +247,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
       {"scene", scene_to_json(sc)},
       {"contact",
        {{"ended", c.ended},
+        {"end_reason", end_reason(c.ended, c.end_reason)},
         {"duration", c.duration},
         {"normal_velocity", c.normal_velocity},
         {"tangential_velocity", c.tangential_velocity},
@@ -274,6 +281,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   json list = json::array();
   if (o.contacts.empty()) {
     list.push_back({{"start", 0.0}, {"end", c.duration}, {"ended", c.ended},
+                    {"end_reason", end_reason(c.ended, c.end_reason)},
                     {"normal_velocity", c.normal_velocity},
                     {"tangential_velocity", c.tangential_velocity},
                     {"restitution", c.restitution},
@@ -281,6 +289,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   } else {
     for (const ContactRecord& r : o.contacts)
       list.push_back({{"start", r.start}, {"end", r.end}, {"ended", r.ended},
+                      {"end_reason", end_reason(r.ended, r.end_reason)},
                       {"normal_velocity", r.normal_velocity},
                       {"tangential_velocity", r.tangential_velocity},
                       {"restitution", r.restitution},

@@ -51,6 +51,10 @@ struct ContactSummary {
   double deflection = 0;           // u0(t*)
   double restitution = 0;          // K = (l'² + u0'²)/(v1² + v2²)
   double reflection_angle_deg = 0; // φ* = atan(l'(t*)/u0'(t*))
+  // Why the contact ended: "force_zero" (the contact force fell to zero) or "t_max" (it had
+  // not ended: the state at t_max). Issue 11 adds "left_span" (the point slides off at a
+  // fixed end); no solver reports it yet: moc stops with an error there. Empty: from `ended`.
+  std::string end_reason;
 };
 
 // One contact of a run that may have several (a bounded string can catch the point
@@ -62,6 +66,7 @@ struct ContactRecord {
   double tangential_velocity = 0;   // l' at the end
   double restitution = 0;           // (l'² + u0'²)/(v1² + v2²) at the end
   double error_estimate = 0;        // relative, as Accuracy::error_estimate (0: not estimated)
+  std::string end_reason;           // as ContactSummary::end_reason (empty: from `ended`)
 };
 
 struct Accuracy {

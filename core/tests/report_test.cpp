@@ -51,7 +51,7 @@ class Scratch : public ::testing::Test {
 si::Outcome outcome_with(double estimate) {
   si::Outcome o;
   o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0};
+  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
   o.accuracy.error_estimate = estimate;
   o.accuracy.method = "richardson";
   o.cost.resolution = 128;

@@ -351,7 +351,7 @@ namespace {
 si::Outcome fake_outcome() {
   si::Outcome o;
   o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0};
+  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
   o.accuracy = {1e-7, "exact"};
   o.cost.resolution = 10;
   o.trace.push(0, 0, -1, 0, 0.5, 0, 0, 1);
