@@ -223,7 +223,10 @@ int first_level(const Scene& scene, double mu) {
   const double beta_ = scene.beta();
   const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                                      beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
-  int n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+  // A stiff support (beta >= 100): 4 steps per 1/h at the coarsest level are enough to start
+  // the table (measured: central beta = 1e2, 1e4 within the estimate at every --tol).
+  const double per_scale = beta_ >= 100 ? 4.0 : 8.0;
+  int n_start = std::max(4, static_cast<int>(std::ceil(per_scale / scale_tau)));
   {
     const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
     double d = std::numeric_limits<double>::infinity();
