@@ -1058,10 +1058,11 @@ bool MocGrid::end_contact() {
 
 // The rounding floor of the end time, relative: the zero of the force moves by δf/|f'|, δf
 // the force's noise. The force is a defect of field values over the step, and the field
-// carries rounding accumulated along its lines, so δf is measured, not modelled: the
-// fourth differences of the force samples around the zero (white noise of deviation σ has
-// fourth differences of deviation √70 σ; the smooth part's, ~f⁗Δt⁴, only adds to it),
-// taken at 3σ. Negligible where the force falls steeply; at the end of a long contact on a
+// carries rounding accumulated along its lines, so δf is measured, not modelled: the sixth
+// differences of the force samples around the zero (white noise of deviation σ has sixth
+// differences of deviation √924 σ; the smooth part's, ~f⁽⁶⁾Δt⁶, only adds to it; fourth
+// differences let the smooth part raise the floor of seed 001's bounded scene at --tol 1e-10
+// to 1e-10, where the error is 1e-13), taken at 3σ. Negligible where the force falls steeply; at the end of a long contact on a
 // soft support it crosses zero so slowly that this is the floor (central β = 1e-3 at 2048
 // steps per μ: σ = 1e-12 of m V0/μ, f' = 8e-10, so the zero moves by ~1e-3 μ in 1843 μ).
 // Only samples of the smooth piece the zero lies in are used (a front arriving makes the
@@ -1072,16 +1073,16 @@ double MocGrid::end_rounding(double t_star) const {
   const auto [plo, phi] = hist.piece(k);  // nodes [plo, phi): mid-steps plo … phi − 2
   const int lo = std::max({contact_first_step, k - 8, plo}),
             hi = std::min({nf - 1, k + 4, phi - 2});
-  if (hi - lo < 6) return 0;
+  if (hi - lo < 8) return 0;
   double s2 = 0;
   int cnt = 0;
-  for (int j = lo; j + 4 <= hi; ++j) {
-    const double d4 = hist.f[j] - 4 * hist.f[j + 1] + 6 * hist.f[j + 2] - 4 * hist.f[j + 3] +
-                      hist.f[j + 4];
-    s2 += d4 * d4;
+  for (int j = lo; j + 6 <= hi; ++j) {
+    const double* f = &hist.f[j];
+    const double d6 = f[0] - 6 * f[1] + 15 * f[2] - 20 * f[3] + 15 * f[4] - 6 * f[5] + f[6];
+    s2 += d6 * d6;
     ++cnt;
   }
-  const double sigma = std::sqrt(s2 / (70.0 * cnt));
+  const double sigma = std::sqrt(s2 / (924.0 * cnt));
   const double slope = (hist.f[hi] - hist.f[lo]) / (hist.tf[hi] - hist.tf[lo]);
   if (!(std::abs(slope) > 0)) return 0;
   return 3 * sigma / std::abs(slope) / std::max(t_star, 1e-3 / g);

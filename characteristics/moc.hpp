@@ -67,7 +67,7 @@
 //   residue alternates from step to step. That residue, and the rounding the field carries,
 //   are the floor of such runs: the end of a long contact is the zero of a force falling
 //   slowly (at β = 1e-3 by 1e-9 of m V0/μ per μ), so the run measures the force's noise (its
-//   fourth differences around the zero) and reports δτ = 3σ/|f'| as the floor of its estimate
+//   sixth differences around the zero) and reports δτ = 3σ/|f'| as the floor of its estimate
 //   (the levels stop there: ~4e-9 at β = 1e-3, ~4e-8 at β = 1e-5, said as "tolerance not met"
 //   below). The force's noise level on graded steps is its own (100 ε 2ρa|u0|/Δt), not the
 //   uniform runs' 1e-12 m V0/μ, which at grazing (φ0 = 89.99°) hid a contact's end.
