@@ -418,8 +418,19 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
 }
 
 MocRun MocGrid::run() {
-  for (long long steps = 0;; ++steps)
-    if (step(steps)) break;
+  for (long long steps = 0;; ++steps) {
+    try {
+      if (step(steps)) break;
+    } catch (const SolverError& e) {
+      // A later contact (after the first has ended: the run's result) cannot be followed,
+      // e.g. the point slides onto a fixed end: the first contact stands, the list of
+      // contacts stops here and says why.
+      if (!first_done || !bounded) throw;
+      out.later_failure = e.what();
+      complete = false;
+      break;
+    }
+  }
   return finish();
 }
 
@@ -1227,7 +1238,7 @@ std::pair<double, double> MocGrid::check_balance(const PointState& p) {
 }
 
 MocRun MocGrid::finish() {
-  check_balance(s);
+  if (out.later_failure.empty()) check_balance(s);  // else the lines are mid-step
   out.cells = cells;
   out.snapshots = std::move(snaps);
   out.event_class = first_class;

@@ -461,6 +461,7 @@ void ToleranceSolve::refine_later() {
     fin.energy_drift = r.energy_drift;
     fin.wave_momentum_drift = r.wave_momentum_drift;
     fin.contacts_complete = r.contacts_complete;
+    fin.later_failure = r.later_failure;
   }
   later(best_n);
 }
@@ -488,6 +489,10 @@ void report(const Scene& scene, MocRun& fin, Outcome& o) {
   if (bounded && !fin.contacts.empty()) {
     set_contacts(o, fin.contacts, fin.contacts_complete);
   }
+  o.contacts_note = fin.later_failure.empty()
+                        ? ""
+                        : "the contacts after the first stop at one moc could not follow: " +
+                              fin.later_failure;
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
   o.trace = std::move(fin.trace);

@@ -115,7 +115,10 @@
 //   while their estimate is above the tolerance and still falls (one level alone is order
 //   2: measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1; at --tol 1e-10
 //   every contact within 2.2e-10 of the method of steps, README). On an infinite string only
-//   the first contact is simulated.
+//   the first contact is simulated. A later contact that a run cannot follow (the point
+//   sliding onto a fixed end, or reaching the wave speed there) no longer fails the solve:
+//   the first contact stands, the list of contacts stops with the reason (contacts_note) and
+//   contacts_complete is false.
 //   Energy (string on the null staircase cut at the ends, plus point) is checked all along;
 //   the wave momentum only until a reflection reaches the staircase.
 
@@ -192,6 +195,7 @@ struct MocRun {
   std::vector<FrontArrival> fronts;     // during the first contact
   std::vector<ContactRecord> contacts;  // every contact simulated
   bool contacts_complete = false;       // bounded string: no further contact, or t_max
+  std::string later_failure;  // why a contact after the first could not be followed (if so)
   Trace trace;             // filled if asked
   std::vector<Snapshot> snapshots;
 };

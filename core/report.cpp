@@ -297,6 +297,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   }
   j["contacts"] = std::move(list);
   j["contacts_complete"] = o.contacts_complete;
+  if (!o.contacts_note.empty()) j["contacts_note"] = o.contacts_note;
   check_finite(j, "");
   return j;
 }
@@ -333,6 +334,11 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                 (o.cost.levels == 1 ? "" : "s") + ", work " +
                                 std::to_string(o.cost.work) + ")"},
   };
+  if (!o.contacts_note.empty()) {
+    const auto at = std::find_if(rows.begin(), rows.end(),
+                                 [](const auto& r) { return r.first == "contacts"; });
+    rows.insert(at + 1, {"contacts stop", o.contacts_note});
+  }
   std::size_t w = 0;
   for (const auto& r : rows) w = std::max(w, r.first.size());
   std::string out;

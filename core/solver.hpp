@@ -120,6 +120,9 @@ struct Outcome {
   // first separation fills it and sets contacts_complete.
   std::vector<ContactRecord> contacts;
   bool contacts_complete = false;     // true: no further contact is possible, or t_max reached
+  // Why the list of contacts stops before that (a later contact the solver could not
+  // follow); "" if it does not. The JSON's "contacts_note" (only when not empty).
+  std::string contacts_note;
   Accuracy accuracy;
   Diagnostics diagnostics;
   Cost cost;

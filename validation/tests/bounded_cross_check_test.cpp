@@ -83,3 +83,28 @@ TEST(BoundedGeneral, MocAndSpectralAgree) {
     EXPECT_LT(std::max({dt, dv, dw}), 1e-5);
   }
 }
+
+// Central impact off the middle (x0 = 0.6 on a string with ends at ∓1, mass 1.995, no
+// support): the point slides, and a level of moc's could not follow a later contact (the
+// point sliding onto the end: "came within two grid cells of an end"), which used to fail
+// the whole solve. The first contact stands (the later ones' list stops there, saying why),
+// and it agrees with spectral within the two estimates.
+TEST(BoundedGeneral, FirstContactStandsWhenALaterOneCannotBeFollowed) {
+  si::Scene s = si::canonical_scene(0, 0, 100);
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  s.impactor.position = 0.6;
+  s.impactor.mass = 1.9952623149688797;
+  const si::Outcome m = run("moc", s, 1e-6), p = run("spectral", s, 1e-6);
+  ASSERT_TRUE(m.contact.ended);
+  ASSERT_TRUE(p.contact.ended);
+  const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
+  const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
+  const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
+  std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
+              m.contact.duration, p.contact.duration, m.contact.normal_velocity,
+              p.contact.normal_velocity, m.contact.tangential_velocity,
+              p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
+  EXPECT_LE(std::max({dt, dv, dw}), m.accuracy.error_estimate + p.accuracy.error_estimate);
+  EXPECT_NE(m.contact.tangential_velocity, 0.0);  // it slides
+}
