@@ -486,6 +486,13 @@ void MocGrid::choose_step() {
   if (dt_s <= eps && forced_t < 0) { ++lattice; dt_s = map.time(lattice) - t_n; }
   if (!contact) w_dot_prev = 0;
   double dl_pred = dt_s * s.w + 0.5 * dt_s * dt_s * w_dot_prev;
+  // |l'| < a: the prediction stays inside the light cone. After a very short step (landing
+  // just past a kink) w_dot_prev is a difference over that step, noise that can put the
+  // prediction past the wave speed: a kink far ahead then looked reachable and the step
+  // landed on it, ~17 steps at once (off-centre central impact x0 = 0.3, m = 1.585, at 20
+  // steps per mu: the contact's end was stepped over).
+  const double dl_max = 0.999 * a * dt_s;
+  dl_pred = std::clamp(dl_pred, -dl_max, dl_max);
   A0 = dt_s + dl_pred / a;
   B0 = dt_s - dl_pred / a;
   land = Land::time;
