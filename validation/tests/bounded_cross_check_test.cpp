@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "app/registry.hpp"
 #include "validation/analytic.hpp"
@@ -89,22 +90,27 @@ TEST(BoundedGeneral, MocAndSpectralAgree) {
 // point sliding onto the end: "came within two grid cells of an end"), which used to fail
 // the whole solve. The first contact stands (the later ones' list stops there, saying why),
 // and it agrees with spectral within the two estimates.
+// And x0 = 0.3, m = 1.585 (issue 11's reproducer): a very short landing step left a noisy
+// slide rate, the next step's prediction passed the wave speed and the step jumped over the
+// end of the contact; the prediction is now kept inside the light cone.
 TEST(BoundedGeneral, FirstContactStandsWhenALaterOneCannotBeFollowed) {
-  si::Scene s = si::canonical_scene(0, 0, 100);
-  s.string.left_end = -1.0;
-  s.string.right_end = 1.0;
-  s.impactor.position = 0.6;
-  s.impactor.mass = 1.9952623149688797;
-  const si::Outcome m = run("moc", s, 1e-6), p = run("spectral", s, 1e-6);
-  ASSERT_TRUE(m.contact.ended);
-  ASSERT_TRUE(p.contact.ended);
-  const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
-  const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
-  const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
-  std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
-              m.contact.duration, p.contact.duration, m.contact.normal_velocity,
-              p.contact.normal_velocity, m.contact.tangential_velocity,
-              p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
-  EXPECT_LE(std::max({dt, dv, dw}), m.accuracy.error_estimate + p.accuracy.error_estimate);
-  EXPECT_NE(m.contact.tangential_velocity, 0.0);  // it slides
+  for (const auto& [x0, mass] : {std::pair{0.6, 1.9952623149688797}, std::pair{0.3, 1.585}}) {
+    si::Scene s = si::canonical_scene(0, 0, 100);
+    s.string.left_end = -1.0;
+    s.string.right_end = 1.0;
+    s.impactor.position = x0;
+    s.impactor.mass = mass;
+    const si::Outcome m = run("moc", s, 1e-6), p = run("spectral", s, 1e-6);
+    ASSERT_TRUE(m.contact.ended);
+    ASSERT_TRUE(p.contact.ended);
+    const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
+    const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
+    const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
+    std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
+                m.contact.duration, p.contact.duration, m.contact.normal_velocity,
+                p.contact.normal_velocity, m.contact.tangential_velocity,
+                p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
+    EXPECT_LE(std::max({dt, dv, dw}), m.accuracy.error_estimate + p.accuracy.error_estimate);
+    EXPECT_NE(m.contact.tangential_velocity, 0.0);  // it slides
+  }
 }
