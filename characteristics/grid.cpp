@@ -491,7 +491,7 @@ void MocGrid::choose_step() {
   // prediction past the wave speed: a kink far ahead then looked reachable and the step
   // landed on it, ~17 steps at once (off-centre central impact x0 = 0.3, m = 1.585, at 20
   // steps per mu: the contact's end was stepped over).
-  const double dl_max = 0.999 * a * dt_s;
+  const double dl_max = (1 - 1e-9) * a * dt_s;
   dl_pred = std::clamp(dl_pred, -dl_max, dl_max);
   A0 = dt_s + dl_pred / a;
   B0 = dt_s - dl_pred / a;
