@@ -4,6 +4,7 @@
 // a general bounded scene against the others.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -26,6 +27,19 @@ si::Outcome run(const char* solver, const si::Scene& s, double tol) {
   si::SolverOptions o;
   o.tol = tol;
   return e->solve(s, o);
+}
+
+// The largest difference of two solvers' first contacts (t* relative; u0', l' against V0 = 1),
+// printed with both.
+double first_contact_difference(const si::Outcome& m, const si::Outcome& p) {
+  const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
+  const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
+  const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
+  std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
+              m.contact.duration, p.contact.duration, m.contact.normal_velocity,
+              p.contact.normal_velocity, m.contact.tangential_velocity,
+              p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
+  return std::max({dt, dv, dw});
 }
 
 }  // namespace
@@ -71,17 +85,9 @@ TEST(BoundedGeneral, MocAndSpectralAgree) {
     ASSERT_TRUE(m.contact.ended);
     ASSERT_TRUE(p.contact.ended);
     const double bound = 3 * (m.accuracy.error_estimate + p.accuracy.error_estimate);
-    const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
-    const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
-    const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
-    std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
-                m.contact.duration, p.contact.duration, m.contact.normal_velocity,
-                p.contact.normal_velocity, m.contact.tangential_velocity,
-                p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
-    EXPECT_LT(dt, bound);
-    EXPECT_LT(dv, bound);
-    EXPECT_LT(dw, bound);
-    EXPECT_LT(std::max({dt, dv, dw}), 1e-5);
+    const double d = first_contact_difference(m, p);
+    EXPECT_LT(d, bound);
+    EXPECT_LT(d, 1e-5);
   }
 }
 
@@ -103,14 +109,8 @@ TEST(BoundedGeneral, FirstContactStandsWhenALaterOneCannotBeFollowed) {
     const si::Outcome m = run("moc", s, 1e-6), p = run("spectral", s, 1e-6);
     ASSERT_TRUE(m.contact.ended);
     ASSERT_TRUE(p.contact.ended);
-    const double dt = std::abs(m.contact.duration - p.contact.duration) / m.contact.duration;
-    const double dv = std::abs(m.contact.normal_velocity - p.contact.normal_velocity);
-    const double dw = std::abs(m.contact.tangential_velocity - p.contact.tangential_velocity);
-    std::printf("t* moc %.10f spectral %.10f | u0' %.10f %.10f | l' %.10f %.10f | est %.1e %.1e\n",
-                m.contact.duration, p.contact.duration, m.contact.normal_velocity,
-                p.contact.normal_velocity, m.contact.tangential_velocity,
-                p.contact.tangential_velocity, m.accuracy.error_estimate, p.accuracy.error_estimate);
-    EXPECT_LE(std::max({dt, dv, dw}), m.accuracy.error_estimate + p.accuracy.error_estimate);
+    EXPECT_LE(first_contact_difference(m, p),
+              m.accuracy.error_estimate + p.accuracy.error_estimate);
     EXPECT_NE(m.contact.tangential_velocity, 0.0);  // it slides
   }
 }
