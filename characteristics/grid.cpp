@@ -14,7 +14,6 @@
 #include "core/contact.hpp"
 #include "core/roots.hpp"
 #include "core/interpolation.hpp"
-#include "core/roots.hpp"
 
 namespace stringimpact::characteristics {
 

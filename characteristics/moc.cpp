@@ -189,12 +189,12 @@ MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double 
   const int N = *opt.resolution;
   refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
                    run_length_lower_bound(scene, opt.record_trace));
-  const StepMap dt = step_for(scene, mu, N, N);
-  StepMap dt2 = dt;
-  dt2.dt *= 2;
+  const StepMap steps = step_for(scene, mu, N, N);
+  StepMap coarse_steps = steps;  // the same map at N/2
+  coarse_steps.dt *= 2;
   // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
   // run at N's (steps and cells per step both double), known before that run starts.
-  const MocRun coarse = moc_run(scene, dt2, false, false, true, {}, 0.2 * kMaxCells);
+  const MocRun coarse = moc_run(scene, coarse_steps, false, false, true, {}, 0.2 * kMaxCells);
   const double predicted = 4.0 * static_cast<double>(coarse.cells);
   if (predicted > 0.8 * kMaxCells) {
     const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
@@ -204,10 +204,10 @@ MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double 
                       " (~20 s here); the largest --resolution that fits is about " +
                       std::to_string(static_cast<long long>(fit)));
   }
-  MocRun fin = moc_run(scene, dt, opt.record_trace, opt.record_trace, false, {},
+  MocRun fin = moc_run(scene, steps, opt.record_trace, opt.record_trace, false, {},
                        kMaxCells - static_cast<double>(coarse.cells));
   o.accuracy.error_estimate =
-      step_halving_error(level_run(coarse, dt2), level_run(fin, dt), mu, V0);
+      step_halving_error(level_run(coarse, coarse_steps), level_run(fin, steps), mu, V0);
   o.accuracy.method = "step-halving (order 2, not extrapolated)";
   o.cost.resolution = N;
   o.cost.work = coarse.cells + fin.cells;
@@ -352,12 +352,12 @@ void ToleranceSolve::run_levels() {
     per_level.clear();
     fronts.clear();
     sum = extrapolate_levels(set, [&](int n) {
-      const StepMap dt = step_for(scene, mu, n, set.n_start);
-      fin = moc_run(scene, dt, false, false, !all, decide);
+      const StepMap steps = step_for(scene, mu, n, set.n_start);
+      fin = moc_run(scene, steps, false, false, !all, decide);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
       fronts.emplace_back(n, fin.fronts);
-      return level_run(fin, dt);
+      return level_run(fin, steps);
     });
     work_all += sum.work;
     if (!bounded) break;
