@@ -503,8 +503,16 @@ void MocGrid::choose_step() {
     const double th = std::min(ta, tb);
     if (th <= 1 + 1e-7) {
       to_lattice = th > 1 - 1e-7 && forced_t < 0;  // the kink arrives on the regular node
-      if (ta <= tb) { land = Land::alpha; A_fix = in_a.front().value - alpha[N]; A0 = A_fix; }
-      else { land = Land::beta; B_fix = in_b.front().value - beta[N]; B0 = B_fix; }
+      // The other cell of the shortened step is predicted for the step's own length
+      // (th dt): left at the full step's, the line's linearisation across B0 − B (or
+      // A0 − A) spanned the whole step and, after a very short landing, put the slope
+      // behind the point off by O(1) (x0 = 0.6, m = 10 at 100 steps per mu: "the point
+      // reached the wave speed").
+      if (ta <= tb) {
+        land = Land::alpha; A_fix = in_a.front().value - alpha[N]; A0 = A_fix; B0 *= ta;
+      } else {
+        land = Land::beta; B_fix = in_b.front().value - beta[N]; B0 = B_fix; A0 *= tb;
+      }
     }
   }
   hits_forced = forced_t >= 0 && land == Land::time;
