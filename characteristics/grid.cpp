@@ -570,6 +570,8 @@ void MocGrid::advance_both(double Ap, double Bp) {
                         out_a, Bp);
 }
 
+constexpr double kEndGap = 0.2;
+
 // One-sided interpolation of a line (values at coord[j], j ≥ j0, plus the boundary point
 // (b, 0) when b ≥ the piece's start) at x, within the smooth piece between kinks.
 std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
@@ -583,11 +585,17 @@ std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
   }
   std::array<double, 6> xs{}, ys{};
   int np = 0;
-  if (b >= lo - eps && b > -inf) { xs[np] = b; ys[np] = 0; ++np; }
+  const bool have_end = b >= lo - eps && b > -inf;
+  if (have_end) { xs[np] = b; ys[np] = 0; ++np; }
   for (std::size_t j = j0; j < line.size() && np < 6; ++j) {
     if (coord[j] < lo - eps) continue;
     if (coord[j] > hi + eps) break;
     if (np > 0 && coord[j] <= xs[np - 1] + eps) continue;
+    // A node much closer to the end than to the next node would make the interpolant's
+    // slope there O(1/gap) times its values' error: the end's value stands for it.
+    if (np == 1 && have_end && j + 1 < line.size() && coord[j + 1] <= hi + eps &&
+        coord[j] - xs[0] < kEndGap * (coord[j + 1] - coord[j]))
+      continue;
     xs[np] = coord[j]; ys[np] = line[j]; ++np;
   }
   if (np == 0) throw SolverError("moc: no grid values next to an end (resolution too coarse)");

@@ -334,6 +334,13 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
 
 MocRun ToleranceSolve::run(Outcome& o) {
   run_levels();
+  // No two levels agreed on the run's events (the contact's end, or a wave's arrival, moved
+  // class at every level): there is no estimate, so no answer (seen on a bounded skew scene
+  // over a stiff support before the landing fix; a report with an infinite estimate failed).
+  if (!std::isfinite(sum.error))
+    throw SolverError("moc: no error estimate: the run's events (the contact's end, a wave's "
+                      "arrival at the point) differed at every level up to resolution " +
+                      std::to_string(sum.n) + "; try --resolution, or another solver");
   if (all) refine_later();
   rerun_for_output();
   o.contact = summarize(scene, sum.best, sum.ended);
