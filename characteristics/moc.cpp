@@ -73,14 +73,12 @@ SolverTraits MocSolver::traits() {
   // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
   // change with the tolerance.
   t.auto_rank = 10;
-  // Measured (conformance cross-check, and by hand: spectral at --tol 1e-8 gives l' =
-  // -0.1142745661 with estimate 2.8e-8; moc at --tol 1e-6 and 1e-10 alike -0.1142740630 with
-  // estimate 1.48e-7, stalled): on a sliding point between unequal ends the levels stop
-  // improving and the estimate understates 3.4×. Issue 11 (the extremes) is to fix it.
-  t.known_failures = {
-      {"cross-check", "beta=1 phi0=30 ends -1/1.5 x0=0.2",
-       "sliding point between unequal ends: the levels stall at an estimate of 1.5e-7 and the "
-       "answer is 5e-7 off spectral's at --tol 1e-8 (issue 11)"}};
+  // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
+  // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
+  // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and
+  // spectral agree on l' to 2e-10. Still weak there: at --tol 1e-6 moc's own estimate
+  // (1.5e-7) is below its error (4.2e-7, against those two); the cross-check's combined
+  // estimate (4.8e-7) covers it.
   return t;
 }
 
