@@ -50,8 +50,11 @@ int main(int argc, char** argv) {
     }
   }
   const si::SolverEntry* exact = si::find_solver("analytic");
-  std::printf("| solver | beta | tol | wall ms | err tau3 | err K | err last end | estimate | contacts |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  // "estimate" is the first contact's (accuracy.error_estimate, relative); "est last end" the
+  // last contact's own estimate (contacts.back().error_estimate, relative to its end) times
+  // that end: the bound its "err last end" is held to.
+  std::printf("| solver | beta | tol | wall ms | err tau3 | err K | err last end | est last end | estimate | contacts |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (double beta : {1.0, 10.0}) {
     const si::Scene s = canonical(beta);
     si::SolverOptions xo;
@@ -85,10 +88,15 @@ int main(int argc, char** argv) {
         char last_err[32] = "count differs";
         if (out.contacts.size() == ref.contacts.size())
           std::snprintf(last_err, sizeof last_err, "%.1e", std::abs(last - last_ref));
-        std::printf("| %s | %g | 1e-%d | %.2f | %.1e | %.1e | %s | %.1e | %zu |\n", name, beta, k,
-                    1e3 * median(times), std::abs(out.contact.duration - ref.contact.duration),
+        const double last_est = out.contacts.empty()
+                                    ? out.accuracy.error_estimate * out.contact.duration
+                                    : out.contacts.back().error_estimate * out.contacts.back().end;
+        std::printf("| %s | %g | 1e-%d | %.2f | %.1e | %.1e | %s | %.1e | %.1e | %zu |\n", name,
+                    beta, k, 1e3 * median(times),
+                    std::abs(out.contact.duration - ref.contact.duration),
                     std::abs(out.contact.normal_velocity - ref.contact.normal_velocity), last_err,
-                    out.accuracy.error_estimate, std::max<std::size_t>(1, out.contacts.size()));
+                    last_est, out.accuracy.error_estimate,
+                    std::max<std::size_t>(1, out.contacts.size()));
       }
     }
   }
