@@ -583,11 +583,24 @@ std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
     if (k.value <= x + eps) lo = std::max(lo, k.value);
     else hi = std::min(hi, k.value);
   }
+  // Six abscissae from the end (or the piece's start) on, sliding towards x while fewer than
+  // two of them lie beyond it: the end moves by a cell of the other family per step, which
+  // can be several cells of this one (a point 0.07 aμ from an end at l' = −0.55a: seven), and
+  // an interpolant of the six next to the end, extrapolated that far, was off by 0.006.
   std::array<double, 6> xs{}, ys{};
-  int np = 0;
+  int np = 0, beyond = 0;
+  const auto add = [&](double c, double v) {
+    if (np == 6) {
+      std::copy(xs.begin() + 1, xs.end(), xs.begin());
+      std::copy(ys.begin() + 1, ys.end(), ys.begin());
+      np = 5;
+    }
+    xs[np] = c; ys[np] = v; ++np;
+    if (c > x) ++beyond;
+  };
   const bool have_end = b >= lo - eps && b > -inf;
-  if (have_end) { xs[np] = b; ys[np] = 0; ++np; }
-  for (std::size_t j = j0; j < line.size() && np < 6; ++j) {
+  if (have_end) add(b, 0);
+  for (std::size_t j = j0; j < line.size() && !(np == 6 && beyond >= 2); ++j) {
     if (coord[j] < lo - eps) continue;
     if (coord[j] > hi + eps) break;
     if (np > 0 && coord[j] <= xs[np - 1] + eps) continue;
@@ -596,7 +609,7 @@ std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
     if (np == 1 && have_end && j + 1 < line.size() && coord[j + 1] <= hi + eps &&
         coord[j] - xs[0] < kEndGap * (coord[j + 1] - coord[j]))
       continue;
-    xs[np] = coord[j]; ys[np] = line[j]; ++np;
+    add(coord[j], line[j]);
   }
   if (np == 0) throw SolverError("moc: no grid values next to an end (resolution too coarse)");
   return lagrange_d(xs.data(), ys.data(), np, x);

@@ -29,6 +29,8 @@ constexpr double kMinEndDistance = 1e-6;
 // Graded steps (step_for): below this β, growing on this scale in μ.
 constexpr double kGradedBeta = 0.1;
 constexpr double kGrowth = 4.0;
+// A first level that fails in its step is retried this many times, each twice as fine.
+constexpr int kFirstLevelRetries = 3;
 
 }  // namespace
 
@@ -328,6 +330,7 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
   set.short_table_factor = 3;
   set.max_work = 1e10;
   set.progress = opt.progress;
+  set.stop_on_level_failure = true;
 }
 
 MocRun ToleranceSolve::run(Outcome& o) {
@@ -344,6 +347,7 @@ MocRun ToleranceSolve::run(Outcome& o) {
   o.contact = summarize(scene, sum.best, sum.ended);
   o.accuracy.error_estimate = sum.error;
   o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
+  if (!sum.stopped_by.empty()) o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
   o.cost.resolution = sum.n;
   o.cost.work = work;
   o.cost.levels = sum.levels;
@@ -356,14 +360,36 @@ void ToleranceSolve::run_levels() {
   for (int pass = 0; pass < 4; ++pass) {
     per_level.clear();
     fronts.clear();
-    sum = extrapolate_levels(set, [&](int n) {
+    const auto level = [&](int n) {
       const StepMap steps = step_for(scene, mu, n, set.n_start);
       fin = moc_run(scene, steps, false, false, !all, decide);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
       fronts.emplace_back(n, fin.fronts);
       return level_run(fin, steps);
-    });
+    };
+    for (int retry = 0;; ++retry) {
+      try {
+        sum = extrapolate_levels(set, level);
+        break;
+      } catch (const SolverError& e) {
+        // The coarsest level failed in its step (the point within two cells of an end, or
+        // an overshoot past the wave speed, where a finer grid resolves the approach: x0 =
+        // 0.744, m = 6.57 on ends -1/1 comes to 0.036 of the end and is thrown back): start
+        // the levels twice as fine, at most kFirstLevelRetries times, within the work limit.
+        const std::string what = e.what();
+        if (!fronts.empty() || retry >= kFirstLevelRetries ||
+            what.find("refused") != std::string::npos ||
+            what.find("budget") != std::string::npos)
+          throw;
+        set.n_start *= 2;
+        refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start,
+                         run_length_lower_bound(scene, opt.record_trace));
+        if (set.progress)
+          std::fprintf(stderr, "moc: the first level failed (%s); starting at resolution %d\n",
+                       what.c_str(), set.n_start);
+      }
+    }
     work_all += sum.work;
     if (!bounded) break;
     if (!redecide()) break;

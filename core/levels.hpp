@@ -79,6 +79,9 @@ struct LevelSettings {
   double work_growth = 4;             // the next level costs this × the last
   double max_work = 4e10;             // stop (keep the best) before exceeding this …
   bool throw_over_work = false;       // … or refuse with a SolverError
+  // A level that throws a SolverError after an earlier level gave an estimate: stop there and
+  // keep the best (LevelSummary::stopped_by says why), instead of failing the solve.
+  bool stop_on_level_failure = false;
   bool progress = false;
 };
 
@@ -89,6 +92,7 @@ struct LevelSummary {
   int n = 0;            // resolution of the best level
   int levels = 0;       // levels in its fit
   long long work = 0;   // total over all levels run
+  std::string stopped_by;  // set.stop_on_level_failure: the failed level and its reason
 };
 
 template <class RunAt>
@@ -103,7 +107,16 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   int last_n = 0;
   double last_floor = 0;
   for (int level = 0; level < set.max_levels; ++level) {
-    const LevelRun r = run_at(n);
+    LevelRun r;
+    try {
+      r = run_at(n);
+    } catch (const SolverError& e) {
+      if (!set.stop_on_level_failure || !std::isfinite(out.error)) throw;
+      out.stopped_by = "the level at resolution " + std::to_string(n) + " failed (" + e.what() +
+                       ")";
+      if (set.progress) std::fprintf(stderr, "%s: %s\n", set.solver, out.stopped_by.c_str());
+      break;
+    }
     out.work += r.work;
     if (have_prev && (r.ended != prev_ended || r.event_class != prev_class)) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.

@@ -198,22 +198,31 @@ TEST(MocBoundedSnapshots, ZeroAtTheEndsAndTheEnergyThePointLost) {
   EXPECT_NEAR(e, lost, 5e-3 * lost);  // what is left: O(δ²) at the kinks
 }
 
-// What moc cannot do it says: a heavy skew point slides onto a fixed end (outside the
-// model) — a SolverError naming the end and the time, not NaN or a hang. A light point that
-// comes to rest on an unsupported string (force e^{−t/μ}, below rounding) does not "end" its
-// contact on rounding noise when the reflection arrives.
-TEST(MocBoundedLimits, SlidingOntoAnEndIsRefusedAndRestingIsNotAnEnd) {
+// A heavy skew point sliding towards a fixed end (x0 = 0.26, v2 = 0.84a, the end 0.87 away) does
+// not reach it: the reflected wave makes the slope ahead steep and eq. (2) throws the point back
+// (l' from +0.84a to about -0.88a). The coarsest level that comes within two cells of the end
+// is rerun finer; the levels converge only to first order there, so the estimate is large and
+// says the tolerance was not met, and it covers the difference to a fine raw run (1280 steps
+// per mu). (Until issue 11 moc refused this scene: "slides onto a fixed end".) A light point
+// that comes to rest on an unsupported string (force e^{-t/mu}, below rounding) does not "end"
+// its contact on rounding noise when the reflection arrives.
+TEST(MocBoundedLimits, ANearEndThrowsThePointBackAndRestingIsNotAnEnd) {
   si::Scene s = si::canonical_scene(0, 57, 60);
   s.impactor.mass = 4.2;
   s.string.left_end = -0.94;
   s.string.right_end = 1.13;
   s.impactor.position = 0.26;
-  try {
-    solve(s, 1e-6);
-    ADD_FAILURE() << "expected a SolverError";
-  } catch (const si::SolverError& e) {
-    EXPECT_NE(std::string(e.what()).find("end"), std::string::npos) << e.what();
-  }
+  const auto near = solve(s, 1e-6);
+  si::SolverOptions fine_opt;
+  fine_opt.resolution = 1280;
+  fine_opt.first_contact_only = true;
+  const auto fine = MocSolver{}.solve(s, fine_opt);
+  const double err = std::abs(near.contact.duration - fine.contact.duration) / fine.contact.duration;
+  std::printf("near end: t* = %.6f (estimate %.2e), fine raw run %.6f: %.2e\n",
+              near.contact.duration, near.accuracy.error_estimate, fine.contact.duration, err);
+  EXPECT_LT(near.contact.tangential_velocity, -0.8 * s.impactor.tangential_speed);  // thrown back
+  EXPECT_LT(fine.contact.tangential_velocity, -0.8 * s.impactor.tangential_speed);
+  EXPECT_LE(err, near.accuracy.error_estimate);
   si::Scene light = si::canonical_scene(0, 0, 60);
   light.impactor.mass = 0.11;
   light.impactor.position = 1.04;
