@@ -6,8 +6,9 @@ target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
   stringimpact::convolution stringimpact::fd)
 
-add_executable(stringimpact main.cpp)
-target_link_libraries(stringimpact PRIVATE stringimpact::registry CLI11::CLI11)
+add_executable(stringimpact main.cpp validate.cpp)
+target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::conformance
+  CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # A static executable starts about 2 ms faster than one loading libstdc++ and friends;
 # for short runs that is most of the wall time (bench/bench_moc measures it).

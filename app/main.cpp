@@ -10,6 +10,8 @@
 //   stringimpact sweep [SCENE.toml] --vary KEY --from A --to B [--points N] [--solver NAME]
 //                    [--set ...] [--tol TOL] [--x-scale S] [--x-label NAME] --output DIR
 //                    [--force] [--progress] [--strict]
+//   stringimpact validate [--solver NAME]... [--json] [--quick] [--output DIR [--force]]
+//                    [--progress]
 //   stringimpact --version
 //
 // --solver auto, the default of run, critical and sweep: an exact reduction when the scene has
@@ -21,7 +23,8 @@
 // 3 the solver failed, or (--strict) the tolerance was not met; 1 an internal error. On any
 // error but the last nothing is written to stdout or to the output directory; messages go to
 // stderr. With --strict an unmet tolerance prints its warning, prints and writes the results
-// as without --strict, and exits 3.
+// as without --strict, and exits 3. validate (app/validate.hpp) exits 3 when a conformance row
+// fails (named on stderr, after the table and the files), 2 on an unknown --solver.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +42,7 @@
 #include "app/critical.hpp"
 #include "app/registry.hpp"
 #include "app/sweep.hpp"
+#include "app/validate.hpp"
 #include "core/report.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
@@ -654,6 +658,19 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--force", wa.force, "allow --output into a non-empty directory")
       ->needs(sweep_out);
 
+  si::ValidateArgs va;
+  CLI::App* val_cmd = app.add_subcommand(
+      "validate", "every solver on every conformance case it supports, as one table");
+  val_cmd->add_option("--solver", va.solvers, "a solver to validate (repeatable); default: all")
+      ->allow_extra_args(false);
+  val_cmd->add_flag("--json", va.json, "print the rows as one JSON list on stdout");
+  val_cmd->add_flag("--quick", va.quick, "the quick variant: fewer scenes, --tol 1e-4");
+  CLI::Option* val_out = val_cmd->add_option(
+      "--output", va.output, "also write validate.csv, validate.json and plots to DIR");
+  val_cmd->add_flag("--force", va.force, "allow --output into a non-empty directory")
+      ->needs(val_out);
+  val_cmd->add_flag("--progress", va.progress, "one line a (solver, case) on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -666,6 +683,7 @@ int main(int argc, char** argv) {
     if (*ls_cmd) return list_solvers(ls_scene, ls_sets, ls_json, ls_markdown);
     if (*crit_cmd) return critical(ca);
     if (*sweep_cmd) return sweep(wa);
+    if (*val_cmd) return si::validate_verb(va);
   } catch (const std::exception& e) {
     return fail(exit_internal, std::string("internal error: ") + e.what());
   }

@@ -351,7 +351,11 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
 
 bool is_output_name(const std::string& name) {
   static const char* const fixed[] = {"summary.json", "timeseries.csv", "timeseries.png",
-                                      "sweep.csv",    "sweep.png",      "jumps.json"};
+                                      "sweep.csv",    "sweep.png",      "jumps.json",
+                                      // stringimpact validate --output (app/validate.hpp)
+                                      "validate.csv", "validate-orders.csv",
+                                      "validate-errors.png", "validate-orders.png",
+                                      "validate.json"};
   for (const char* f : fixed)
     if (name == f) return true;
   const std::string_view n(name);
@@ -468,7 +472,7 @@ std::vector<std::string> OutputDir::remove_previous() {
   ::closedir(dp);
   // The markers of a complete set first: a kill from here on leaves no marker.
   const auto rank = [](const std::string& n) {
-    return n == "summary.json" ? 0 : n == "jumps.json" ? 1 : 2;
+    return n == "summary.json" ? 0 : n == "jumps.json" || n == "validate.json" ? 1 : 2;
   };
   std::sort(names.begin(), names.end(), [&](const std::string& a, const std::string& b) {
     return rank(a) != rank(b) ? rank(a) < rank(b) : a < b;

@@ -10,7 +10,7 @@
 // Output directories (OutputDir): every file is written to a temporary name in DIR
 // (".NAME.tmp-PID", created with O_CREAT|O_EXCL|O_NOFOLLOW), fsync'd and renamed into
 // place, so that no file under its final name is ever cut short; the file that marks a set
-// complete (summary.json for run, jumps.json for sweep) is renamed last. --force first
+// complete (summary.json for run, jumps.json for sweep, validate.json for validate) is renamed last. --force first
 // removes our files of a previous run (unlink: a link is removed, never followed), the
 // marker first. gnuplot runs without a shell, in DIR, on a script of fixed text; every
 // string it shows that came from the user (labels, titles) is a script argument (ARG2…),
@@ -75,7 +75,8 @@ std::string outcome_summary(const Scene& scene, const Outcome& outcome);
 
 // The names our writers produce (the final names; temporaries are ".NAME.tmp-PID"):
 // summary.json, timeseries.csv, timeseries.png, snapshot_<k>.csv, sweep.csv, sweep.png,
-// jumps.json. Files with other names in DIR are never touched.
+// jumps.json; validate's validate.csv, validate-orders.csv, validate-errors.png,
+// validate-orders.png, validate.json. Files with other names in DIR are never touched.
 bool is_output_name(const std::string& name);
 // One of ours or a temporary one of ours left behind (".NAME.tmp-DIGITS", ".plot.gp.tmp-…").
 bool is_output_or_temporary_name(const std::string& name);
@@ -97,7 +98,7 @@ class OutputDir {
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
 
-  // Removes our files of a previous run (summary.json, then jumps.json, then the others
+  // Removes our files of a previous run (summary.json, then jumps.json and validate.json, then the others
   // and leftover temporaries), with unlink: a symbolic link is removed, never followed.
   // Returns the names removed.
   std::vector<std::string> remove_previous();
