@@ -6,8 +6,8 @@ target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
   stringimpact::convolution stringimpact::fd)
 
-add_executable(stringimpact main.cpp validate.cpp)
-target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::conformance
+add_executable(stringimpact main.cpp)
+target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::validate
   CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # A static executable starts about 2 ms faster than one loading libstdc++ and friends;
@@ -67,3 +67,25 @@ set_tests_properties(figure_skew PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
   $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")
+
+# validate (issue 12): every solver on the conformance cases (validation/conformance.hpp), as a
+# library so that validate_tests can hand it a solver that lies.
+add_library(stringimpact_validate validate.cpp)
+add_library(stringimpact::validate ALIAS stringimpact_validate)
+target_include_directories(stringimpact_validate PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
+target_link_libraries(stringimpact_validate PUBLIC stringimpact::conformance)
+add_executable(validate_tests tests/validate_test.cpp)
+target_link_libraries(validate_tests PRIVATE stringimpact::validate GTest::gtest_main)
+gtest_discover_tests(validate_tests PROPERTIES LABELS "validate")
+# The quick run is part of the test command (about 12 s); exit 3 on a failing row fails it.
+add_test(NAME validate_quick COMMAND stringimpact validate --quick)
+set_tests_properties(validate_quick PROPERTIES LABELS "cli;validate" TIMEOUT 300)
+# The verb's JSON/CSV shapes, exit codes on bad input, --output's files (about 10 s).
+add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/validate_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_validate PROPERTIES LABELS "cli;validate" TIMEOUT 300)
+# scripts/figures.sh in its reduced mode (FIGURES_QUICK=1): every PNG and CSV, sane numbers.
+add_test(NAME figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figures_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(figures PROPERTIES LABELS "cli" TIMEOUT 300)

@@ -10,7 +10,7 @@
 #                                            the exported targets
 # and `find_package(stringimpact CONFIG REQUIRED)` (CMAKE_PREFIX_PATH=P) gives the targets
 # stringimpact::core, ::characteristics, ::spectral, ::convolution, ::validation, ::registry,
-# ::critical, ::fftw3 and, when they are part of the build, ::conformance and ::fd.
+# ::critical, ::fftw3 and, when they are part of the build, ::conformance, ::validate and ::fd.
 # Included last from the top-level CMakeLists.txt, so that every library target exists.
 
 include(GNUInstallDirs)
@@ -29,6 +29,7 @@ set(_si_libraries
   registry:stringimpact_registry:app
   critical:stringimpact_critical:app
   conformance:stringimpact_conformance:validation
+  validate:stringimpact_validate:app
   fd:stringimpact_fd:fd)
 
 set(_si_targets stringimpact_fftw3)

@@ -16,10 +16,12 @@ import math
 import os
 import subprocess
 import sys
+import textwrap
 import time
 
 BIN, WORK = sys.argv[1], sys.argv[2]
 QUICK = "--quick" in sys.argv[3:]
+PLOT_ONLY = "--plot-only" in sys.argv[3:]  # redraw from WORK's CSVs and figures.json
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIMEOUT = float(os.environ.get("FIGURES_TIMEOUT", "20"))
 TOLS = [1e-3, 1e-4, 1e-5, 1e-6] if QUICK else [10.0 ** -k for k in range(3, 13)]
@@ -383,6 +385,11 @@ def gnuplot(png, script, *args):
     return ok
 
 
+def colours(names):
+    """Each solver's gnuplot colour index, the same in every plot (its place in ORDER)."""
+    return " ".join(str(ORDER.index(n) + 1) for n in names)
+
+
 def plots(info):
     failed = 0
     for tag in ("default", "central", "bounded"):
@@ -391,14 +398,16 @@ def plots(info):
             note = f.read().splitlines()[1][2:]
         failed += not gnuplot(k + ".png", "wp.gp", k + ".csv", " ".join(info[k]["solvers"]),
                               "work-precision: " + info[k]["title"] + " (--tol 1e-3 ... " +
-                              f"{TOLS[-1]:.0e})", note)
+                              f"{TOLS[-1]:.0e})", "\n".join(textwrap.wrap(note, 150)),
+                              colours(info[k]["solvers"]))
     for tag in ("central", "bounded"):
         k = f"conv-{tag}"
         names = info[k]["solvers"]
         failed += not gnuplot(k + ".png", "conv.gp", k + ".csv", " ".join(names),
                               " ".join(f"{o:g}" for o in info[k]["orders"]),
                               "convergence: " + info[k]["title"],
-                              "N: " + "; ".join(f"{n}: {INFO[n]['resolution_unit']}" for n in names))
+                              "N: " + "; ".join(f"{n}: {INFO[n]['resolution_unit']}" for n in names),
+                              colours(names))
     for tag, what in (("default", "the default scene (beta = 1, phi0 = 45 deg, V0 = a), moc"),
                       ("bounded", "bounded canonical, beta = 1 (ends -1, 1), moc")):
         k = f"impact-{tag}"
@@ -413,4 +422,8 @@ def plots(info):
 
 if __name__ == "__main__":
     os.chdir(ROOT)
-    main()
+    if PLOT_ONLY:
+        with open(os.path.join(WORK, "figures.json")) as f:
+            plots(json.load(f))
+    else:
+        main()
