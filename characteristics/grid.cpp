@@ -934,7 +934,10 @@ void MocGrid::schedule_snapshots() {
     const double xa = std::max(-a * ts, has_L ? *scene.string.left_end - x0 : -inf);
     const double xb = std::min(a * ts, has_R ? *scene.string.right_end - x0 : inf);
     for (int q = 0; q < plan.snapshot_points; ++q) {
-      const double x = xa + (xb - xa) * q / (plan.snapshot_points - 1);
+      // The last point is the front (or the end) itself: xa + (xb - xa) q/(n - 1) can round
+      // past it, and a sample beyond the light cone read the grid's outside (u = -0.64 for 0
+      // on the default scene at t = 2.8333333333333335).
+      const double x = std::min(xb, xa + (xb - xa) * q / (plan.snapshot_points - 1));
       snap.x[q] = x + x0;
       const Sample smp{ts + x / a, ts - x / a, k, static_cast<std::size_t>(q)};
       (x >= ls ? right_pending : left_pending).push_back(smp);

@@ -275,6 +275,23 @@ TEST(MocSnapshots, FieldMatchesTheH0ClosedFormAndContinuity) {
   }
 }
 
+TEST(MocSnapshots, TheFrontsAreAtRest) {
+  // The slice's ends are the fronts x = +-a t, where the string has not moved yet. At these
+  // times (t = 2.8333333333333335 = 5 x 51/90 is one of scripts/figures.sh's) the last point's
+  // x, computed as xa + (xb - xa) q/(n - 1), once rounded past a t and read -0.64.
+  si::Scene s = canonical(1, 45, 100);
+  s.output.snapshot_times = {2.8333333333333335, 2.6111111111111112, 2.0};
+  s.output.snapshot_points = 201;
+  const auto r = moc_run(s, 1.0 / 64, false, true);
+  ASSERT_EQ(r.snapshots.size(), 3u);
+  const double a = s.string.wave_speed();
+  for (const auto& snap : r.snapshots) {
+    EXPECT_LE(snap.x.back(), a * snap.t) << "t = " << snap.t;
+    EXPECT_EQ(snap.u.front(), 0.0) << "t = " << snap.t;
+    EXPECT_EQ(snap.u.back(), 0.0) << "t = " << snap.t;
+  }
+}
+
 TEST(MocSnapshots, AfterSeparationTheStringCarriesTheEnergyThePointLost) {
   si::Scene s = canonical(1, 45, 100);
   const double t = 6.0, d = 0.02;  // after t* ≈ 4.24: the string rings on alone
