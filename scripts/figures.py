@@ -231,69 +231,79 @@ def convergence(tag, title, scene_args, ref_args):
     return names, [INFO[n]["order"] for n in names]
 
 
-def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90):
-    """u(x, t) from `run --output` snapshots: a few times with the point (few_times), and the
-    space-time map (ntimes equally spaced times up to t_end)."""
-    grid = [t_end * (k + 1) / ntimes for k in range(ntimes)]
-    times = grid + list(few_times)
-    few = len(few_times)
+class Trace:
+    """The point's trace from `run --output`'s timeseries.csv (t,u0,u0_dot,l,l_dot,contact_force,
+    ...), continued by free flight after its last row (the run stops at the contact's end on an
+    infinite string)."""
+
+    def __init__(self, path, x0):
+        with open(path) as f:
+            self.rows = [list(map(float, r)) for r in list(csv.reader(f))[1:]]
+        self.x0 = x0
+
+    def at(self, t):
+        """(x, u0, in contact) of the point at t."""
+        ts = self.rows
+        if t <= ts[-1][0]:
+            for i in range(1, len(ts)):
+                if ts[i][0] >= t:
+                    r0, r1 = ts[i - 1], ts[i]
+                    w = (t - r0[0]) / (r1[0] - r0[0]) if r1[0] > r0[0] else 0
+                    return (self.x0 + r0[3] + w * (r1[3] - r0[3]), r0[1] + w * (r1[1] - r0[1]),
+                            r1[5] > 0 or r0[5] > 0)
+        r = ts[-1]
+        return self.x0 + r[3] + r[4] * (t - r[0]), r[1] + r[2] * (t - r[0]), False
+
+    def path(self, t_end):
+        """(t, x, in contact) at every row, then 20 points of free flight to t_end."""
+        ts = self.rows
+        out = [(r[0], self.x0 + r[3], r[5] > 0) for r in ts]
+        if ts[-1][0] < t_end:
+            out += [(t, self.at(t)[0], False)
+                    for t in (ts[-1][0] + (t_end - ts[-1][0]) * q / 20 for q in range(1, 21))]
+        return out
+
+
+def run_with_snapshots(tag, scene_args, times, npts, solver):
+    """`run --output WORK/run-TAG` with the snapshot times: the record and the snapshots' (x, u)."""
     outdir = os.path.join(WORK, f"run-{tag}")
-    npts = 201
     args = [BIN, "run", *scene_args, "--solver", solver, "--tol", "1e-6", "--output", outdir,
             "--set", "output.snapshot_times=[" + ",".join(repr(t) for t in times) + "]",
             "--set", f"output.snapshot_points={npts}", "--json"]
     p = subprocess.run(args, capture_output=True, text=True, timeout=120)
     if p.returncode != 0:
         raise SystemExit(f"figures.py: impact {tag}: {p.stderr.strip()}")
-    rec = json.loads(p.stdout)
-    sc = rec["scene"]
-    a = math.sqrt(sc["string"]["tension"] / sc["string"]["density"])
-    x0 = sc["impactor"].get("position", 0.0)
-    left, right = sc["string"].get("left_end"), sc["string"].get("right_end")
-    with open(os.path.join(outdir, "timeseries.csv")) as f:
-        ts = [list(map(float, r)) for r in list(csv.reader(f))[1:]]
-    # columns t,u0,u0_dot,l,l_dot,contact_force,...
-
-    def point_at(t):
-        """(x, u0, in contact) of the point at t: the trace, or free flight after its end."""
-        if t <= ts[-1][0]:
-            for i in range(1, len(ts)):
-                if ts[i][0] >= t:
-                    r0, r1 = ts[i - 1], ts[i]
-                    w = (t - r0[0]) / (r1[0] - r0[0]) if r1[0] > r0[0] else 0
-                    return (x0 + r0[3] + w * (r1[3] - r0[3]), r0[1] + w * (r1[1] - r0[1]),
-                            r1[5] > 0 or r0[5] > 0)
-        r = ts[-1]
-        return x0 + r[3] + r[4] * (t - r[0]), r[1] + r[2] * (t - r[0]), False
-
     snaps = []
     for k in range(len(times)):
         with open(os.path.join(outdir, f"snapshot_{k}.csv")) as f:
             lines = f.read().splitlines()
-        snaps.append([tuple(map(float, l.split(","))) for l in lines[2:]])
-    # A few times, with the point.
-    pick = list(range(ntimes, ntimes + few))
+        snaps.append([tuple(map(float, l.split(","))) for l in lines[2:]])  # after "# t", "x,u"
+    return json.loads(p.stdout), snaps, os.path.join(outdir, "timeseries.csv")
+
+
+def write_snapshots(tag, solver, times, snaps, trace):
+    """The string at a few times (blocks of x,u) and the point at each (t,x,u0,in_contact)."""
     with open(os.path.join(WORK, f"impact-{tag}-snapshots.csv"), "w") as f:
-        f.write(f"# u(x, t) at {few} times ({solver} --tol 1e-6, snapshots of `run --output`), "
-                "one block a time, blocks separated by two blank lines\n")
-        for j, k in enumerate(pick):
-            f.write(("" if j == 0 else "\n\n") + f"# t = {times[k]!r}; x,u\n")
-            for x, u in snaps[k]:
+        f.write(f"# u(x, t) at {len(times)} times ({solver} --tol 1e-6, snapshots of `run "
+                "--output`), one block a time, blocks separated by two blank lines\n")
+        for j, (t, snap) in enumerate(zip(times, snaps)):
+            f.write(("" if j == 0 else "\n\n") + f"# t = {t!r}; x,u\n")
+            for x, u in snap:
                 f.write(f"{x!r},{u!r}\n")
     with open(os.path.join(WORK, f"impact-{tag}-points.csv"), "w") as f:
         f.write("# the point at those times: t,x,u0,in_contact (0: free flight)\n")
-        for k in pick:
-            x, u, c = point_at(times[k])
-            f.write(f"{times[k]!r},{x!r},{u!r},{int(c)}\n")
-    # The space-time map on a regular grid: u = 0 outside the light cone (the string at rest).
-    xmin = left if left is not None else x0 - a * t_end
-    xmax = right if right is not None else x0 + a * t_end
-    nx = 301
+        for t in times:
+            x, u, c = trace.at(t)
+            f.write(f"{t!r},{x!r},{u!r},{int(c)}\n")
+
+
+def write_spacetime(tag, times, snaps, xmin, xmax, nx=301):
+    """The space-time map on a regular grid, linear in x between each snapshot's points; u = 0
+    outside the snapshot's range, the light cone (the string at rest ahead of the fronts)."""
     with open(os.path.join(WORK, f"impact-{tag}-spacetime.csv"), "w") as f:
-        f.write(f"# u(x, t) on a {nx} x {ntimes} grid, linear in x between the {npts} points of "
+        f.write(f"# u(x, t) on a {nx} x {len(times)} grid, linear in x between the points of "
                 "each snapshot, 0 outside the light cone |x - x0| > a t; x,t,u\n")
-        for k in range(ntimes):
-            s = snaps[k]
+        for t, s in zip(times, snaps):
             j = 0
             for i in range(nx):
                 x = xmin + (xmax - xmin) * i / (nx - 1)
@@ -304,16 +314,16 @@ def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90):
                         j += 1
                     (xa, ua), (xb, ub) = s[j], s[j + 1]
                     u = ua + (ub - ua) * (x - xa) / (xb - xa) if xb > xa else ua
-                f.write(f"{x!r},{times[k]!r},{u!r}\n")
+                f.write(f"{x!r},{t!r},{u!r}\n")
             f.write("\n")
-    # The point's path: every trace row (and free flight after it); contact marked.
+
+
+def write_path(tag, trace, t_end):
+    """Index 0: the point's path t,x; index 1: its contacts, a blank line between them."""
+    rows = trace.path(t_end)
     with open(os.path.join(WORK, f"impact-{tag}-path.csv"), "w") as f:
         f.write("# index 0: the point's path t,x (the trace of `run --output`, then free flight "
                 "to the last time); index 1: its contacts (force > 0), a blank line between\n")
-        rows = [(r[0], x0 + r[3], r[5] > 0) for r in ts]
-        if ts[-1][0] < t_end:
-            rows += [(t, point_at(t)[0], False) for t in (ts[-1][0] + (t_end - ts[-1][0]) * q / 20
-                                                       for q in range(1, 21))]
         for t, x, c in rows:
             f.write(f"{t!r},{x!r}\n")
         f.write("\n\n")
@@ -324,17 +334,17 @@ def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90):
             elif was:
                 f.write("\n")
             was = c
-    # The fronts x = x0 +- a t, reflected at the fixed ends.
+
+
+def write_fronts(tag, x0, a, left, right, t_end):
+    """The fronts x = x0 +- a t from the impact, reflected at fixed ends, as x,t polylines."""
     with open(os.path.join(WORK, f"impact-{tag}-fronts.csv"), "w") as f:
-        f.write("# the wave fronts from the impact, x = x0 +- a t, reflected at fixed ends\nx,t\n")
+        f.write("# the wave fronts from the impact, x = x0 +- a t, reflected at fixed ends; x,t\n")
         for d in (1, -1):
             x, t, pts = x0, 0.0, [(x0, 0.0)]
             while t < t_end:
                 end = right if d > 0 else left
-                if end is None:
-                    pts.append((x + d * a * (t_end - t), t_end))
-                    break
-                dt = abs(end - x) / a
+                dt = abs(end - x) / a if end is not None else math.inf
                 if t + dt >= t_end:
                     pts.append((x + d * a * (t_end - t), t_end))
                     break
@@ -343,9 +353,27 @@ def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90):
             for x, t in pts:
                 f.write(f"{x!r},{t!r}\n")
             f.write("\n\n")
+
+
+def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90, npts=201):
+    """u(x, t) from `run --output` snapshots: a few times with the point (few_times), and the
+    space-time map (ntimes equally spaced times up to t_end)."""
+    grid = [t_end * (k + 1) / ntimes for k in range(ntimes)]
+    rec, snaps, ts_path = run_with_snapshots(tag, scene_args, grid + list(few_times), npts, solver)
+    sc = rec["scene"]
+    a = math.sqrt(sc["string"]["tension"] / sc["string"]["density"])
+    x0 = sc["impactor"].get("position", 0.0)
+    left, right = sc["string"].get("left_end"), sc["string"].get("right_end")
+    trace = Trace(ts_path, x0)
+    write_snapshots(tag, solver, few_times, snaps[ntimes:], trace)
+    xmin = left if left is not None else x0 - a * t_end
+    xmax = right if right is not None else x0 + a * t_end
+    write_spacetime(tag, grid, snaps[:ntimes], xmin, xmax)
+    write_path(tag, trace, t_end)
+    write_fronts(tag, x0, a, left, right, t_end)
     contacts = "; ".join(f"[{c['start']:.4g}, {c['end']:.4g}]" for c in rec["contacts"])
     log(f"impact {tag}: {ntimes} snapshots to t = {t_end:g}; contacts {contacts}")
-    return [f"{times[k]:.3g}" for k in pick], contacts, (xmin, xmax)
+    return [f"{t:.3g}" for t in few_times], contacts, (xmin, xmax)
 
 
 def main():
