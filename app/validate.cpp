@@ -121,11 +121,11 @@ set datafile separator ','
 set grid ytics
 set key below horizontal
 set title ARG2 noenhanced
-set xlabel 'solver' noenhanced
 set ylabel 'order of convergence in 1/n (n the resolution)' noenhanced
 stats 'validate-orders.csv' skip 1 using 1 nooutput
 set xrange [0.5:STATS_max + 0.5]
 set yrange [0:*]
+set offsets 0, 0, graph 0.12, 0
 plot 'validate-orders.csv' skip 1 using 1:4:xtic(2) with points pt 5 ps 2.5 lc rgb 'black' title 'declared', \
      '' skip 1 using 1:($4 - $5) with points pt 1 ps 2.5 lc rgb 'gray50' title 'declared - margin (pass line)', \
      '' skip 1 using 1:3 with points pt 7 ps 2 lc rgb 'blue' title 'observed (min of the two halvings)'
