@@ -224,8 +224,11 @@ int first_level(const Scene& scene, double mu) {
   const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                                      beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
   // A stiff support (beta >= 100): 4 steps per 1/h at the coarsest level are enough to start
-  // the table (measured: central beta = 1e2, 1e4 within the estimate at every --tol).
-  const double per_scale = beta_ >= 100 ? 4.0 : 8.0;
+  // the table (measured: central beta = 1e2, 1e4 within the estimate at every --tol); from
+  // beta = 1000, 2 (central beta = 1e3, 1e4 against analytic within the estimate at --tol 1e-4
+  // … 1e-10; beta = 1e4 at 45 … 89.99 deg the same answers to 1e-10 as with 4, and 89.99 deg
+  // in 1.9 s instead of 7.4 s, 89.9 deg 0.7 s instead of 2.6 s, on a loaded machine).
+  const double per_scale = beta_ >= 1000 ? 2.0 : beta_ >= 100 ? 4.0 : 8.0;
   int n_start = std::max(4, static_cast<int>(std::ceil(per_scale / scale_tau)));
   {
     const double a = scene.string.wave_speed(), x0 = scene.impactor.position;

@@ -33,6 +33,12 @@ constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 a
                                           // estimate at β = 10; 0.87 works at β = 10
 constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
 constexpr double kMaxBeta = 1e4;  // β: measured against analytic (spectral.hpp)
+// A skew point on an infinite string over a soft support: runs longer than this (in μ; the
+// shorter of t_max and the contact's lower bound, 0.9·1.84/β μ) are refused. Measured at
+// --tol 1e-6, V0 = a, t_max = 1e6 (whole process, this machine, loaded): β = 0.01 at 45° ran
+// 41-89 s into its work budget and failed; at 10° and 30°, 15-23 s for estimates 8e-4, 2e-3;
+// β = 0.02 (83 μ) 14-17 s for 2e-4 … 3e-3; β = 0.05 (33 μ) 25-28 s for 4e-6 … 4e-4.
+constexpr double kMaxSkewRun = 50.0;
 
 // The box and the step of a run at M modes with horizon H (PeriodicRunner; predict_periodic): the box
 // L = 2.2 a H holds the light cone up to t_limit with the fronts 2 % of it apart, and Δt keeps
@@ -676,6 +682,17 @@ Support SpectralSolver::supports(const Scene& scene) const {
                        g3(scene.beta() * g) + " is above " + g3(kMaxBetaGrazing) +
                        " (stiff support at a large angle: the implicit point step does not "
                        "converge); use moc");
+  if (scene.string.infinite() && g > 0 && scene.beta() > 0) {
+    const double mu = scene.mass_ratio_time();
+    const double run = std::min(scene.run.t_max, contact_duration_lower_bound(scene)) / mu;
+    if (run > kMaxSkewRun)
+      return Support::no("spectral: a skew point on a soft support (beta = " + g3(scene.beta()) +
+                         "): the contact lasts at least " + g3(run) +
+                         " mu = m/(2 rho a), and runs over " + g3(kMaxSkewRun) +
+                         " mu miss --tol 1e-6 by 100x or more after 15-90 s (the box grows "
+                         "with the contact; measured at beta = 0.01, 0.02); use moc or integral, "
+                         "or lower run.t_max");
+  }
   const std::string why = scene.string.infinite()
                               ? coarsest_refusal(scene, plan_periodic, predict_periodic)
                               : bounded_refusal(scene);

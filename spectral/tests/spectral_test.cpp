@@ -289,13 +289,24 @@ TEST(SpectralLimits, HugeResolutionRefusedAtOnce) {
 // 0.003 run and stop at the limit (spectral.hpp measurements; not run here: 12 s, 31 s).
 TEST(SpectralLimits, LongContactsRefusedBeforeTheWork) {
   {
-    const si::Scene s = canonical(0.003, 30, 1e4);
+    // A skew point on a soft support with a long run is refused by supports(), up front.
+    const si::Scene s = canonical(0.01, 45, 1e6);
+    const auto sup = SpectralSolver{}.supports(s);
+    std::printf("beta 0.01, 45 deg: %s\n", sup.reason.c_str());
+    EXPECT_FALSE(sup);
+    EXPECT_TRUE(has(sup.reason, "skew point on a soft support")) << sup.reason;
+    EXPECT_TRUE(has(sup.reason, "run.t_max")) << sup.reason;
+    // The same scene over a short run is supported.
+    EXPECT_TRUE(SpectralSolver{}.supports(canonical(0.01, 45, 20)));
+  }
+  {
+    const si::Scene s = canonical(0.002, 0, 1e4);
     EXPECT_TRUE(SpectralSolver{}.supports(s));
     si::SolverOptions o;
     o.tol = 1e-4;
     const auto t0 = std::chrono::steady_clock::now();
     const std::string why = refusal(s, o);
-    std::printf("beta 0.003: %.3f s: %s\n", seconds_since(t0), why.c_str());
+    std::printf("beta 0.002: %.3f s: %s\n", seconds_since(t0), why.c_str());
     EXPECT_TRUE(has(why, "--tol 0.0001 needs at least two levels")) << why;
     EXPECT_TRUE(has(why, "work limit 1e+09")) << why;
     EXPECT_TRUE(has(why, "run.t_max")) << why;
