@@ -33,6 +33,8 @@ constexpr int kInterp = 8;  // points of the history interpolation (degree 7)
 // The stiffest support resolved (β = 1e6: 3.8 s at --tol 1e-6, τ* and K within 1e-11 of
 // `analytic`); beyond it the first level alone exceeds the work limit.
 constexpr double kMaxBeta = 1e6;
+// The largest estimate a --tol answer that missed its tolerance is given with (solve).
+constexpr double kMaxStoppedEstimate = 1e-3;
 
 struct Params {
   double rho, a, a2, h, m, mu, v1, v2, V0, x0, t_max;
@@ -1016,8 +1018,13 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
       set.max_levels = 14;
       // The next level's cost, known from this one: refuse rather than hang.
       set.work_growth = chosen == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
-      set.max_work = static_cast<double>(max_work);
-      set.throw_over_work = true;
+      // A level is started only while predicted under 0.4 of the limit, and past that the
+      // levels stop at the best one (the answer says so: tolerance_met false, and the method
+      // why), so that a solve takes at most ~15 s here: with the whole limit a level and a
+      // refusal past it, the matrix of issue 11 had cells refused after 5-25 s of levels and
+      // beta = 1e4 at 45 and 89 deg past 30 s.
+      set.max_work = 0.4 * static_cast<double>(max_work);
+      set.throw_over_work = false;
       set.progress = opt.progress;
       // Every level is kept (their histories add up to less than twice the finest's) for
       // the balance residuals, extrapolated below over the levels of the answer.
@@ -1026,12 +1033,26 @@ Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
         runs.emplace_back(n, integral_run(scene, p.mu / n, chosen, max_work));
         return level_run(runs.back().second);
       });
+      // Levels this far apart at the end (stopped at the work limit, or stalled) are not in
+      // the expansion's asymptotic range and their estimate is not to be trusted: beta = 0.01
+      // at 89.99 deg (work limit) estimate 0.44, the answer 0.93 off moc's; beta = 1 at 89.99
+      // deg (stalled) 0.8 and 0.91 off. Refuse, with the reason.
+      if (!(sum.error <= kMaxStoppedEstimate) && !(sum.error <= set.tol))
+        throw SolverError(
+            "integral: refused: " +
+            (sum.stopped_by.empty() ? std::string("the levels stopped improving")
+                                    : sum.stopped_by) +
+            ", and the levels run are too far apart to trust (estimate " +
+            detail::sci(sum.error) + ", above " + detail::sci(kMaxStoppedEstimate) +
+            "): use moc");
       drift = extrapolated_balance(scene, runs, sum, set.exponents, balance_rel(opt));
       fin = std::move(runs.back().second);
       work = sum.work;
       o.contact = summarize(scene, sum.best, sum.ended);
       o.accuracy.error_estimate = sum.error;
       o.accuracy.method = "richardson (even powers)";
+      if (!sum.stopped_by.empty())
+        o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
       o.cost.resolution = sum.n;
       o.cost.levels = sum.levels;
     }

@@ -92,7 +92,8 @@ struct LevelSummary {
   int n = 0;            // resolution of the best level
   int levels = 0;       // levels in its fit
   long long work = 0;   // total over all levels run
-  std::string stopped_by;  // set.stop_on_level_failure: the failed level and its reason
+  std::string stopped_by;  // why the levels stopped before the tolerance: a failed level
+                           // (set.stop_on_level_failure) or the work limit (not throw_over_work)
 };
 
 template <class RunAt>
@@ -160,7 +161,15 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
                    n, err);
     const double predicted = static_cast<double>(r.work) * set.work_growth;
     if (predicted > set.max_work) {
-      if (!set.throw_over_work) break;
+      if (!set.throw_over_work) {
+        char note[200];
+        std::snprintf(note, sizeof note,
+                      "the next level, resolution %.0f, was predicted at ~%.2g units of work, "
+                      "over the limit of %.2g a level",
+                      2.0 * n, predicted, set.max_work);
+        out.stopped_by = note;
+        break;
+      }
       char buf[320];
       std::snprintf(buf, sizeof buf,
                     "%s: refused before level %d: reaching --tol %.3g needs the next level, "

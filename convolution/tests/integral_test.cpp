@@ -321,7 +321,15 @@ TEST(Integral, TraceIsConsistent) {
 TEST(Integral, WorkLimitIsAnErrorNotAHang) {
   IntegralSolver small;
   small.max_work = 200'000;
-  EXPECT_THROW(small.solve(si::default_scene(), tol_opt(1e-12)), si::SolverError);
+  // --tol past what the limit allows: the levels stop at the best one and say why (issue 11;
+  // until then a SolverError), with an estimate that is finite and above the tolerance.
+  const si::Outcome best = small.solve(si::default_scene(), tol_opt(1e-12));
+  EXPECT_NE(best.accuracy.method.find("stopped at the best level"), std::string::npos)
+      << best.accuracy.method;
+  EXPECT_NE(best.accuracy.method.find("over the limit"), std::string::npos);
+  EXPECT_TRUE(std::isfinite(best.accuracy.error_estimate));
+  EXPECT_GT(best.accuracy.error_estimate, 1e-12);
+  EXPECT_LE(best.cost.work, small.max_work);
   si::SolverOptions huge;
   huge.resolution = 1'000'000;
   EXPECT_THROW(small.solve(si::default_scene(), huge), si::SolverError);
