@@ -35,11 +35,12 @@ set_tests_properties(cli_kill PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 
 # critical / sweep (issue 5): the jump finder and the one-key sweep, as a library so that the
 # tests can call them with any solver.
-add_library(stringimpact_critical critical.cpp sweep.cpp)
+add_library(stringimpact_critical critical.cpp sweep.cpp points.cpp)
 add_library(stringimpact::critical ALIAS stringimpact_critical)
 target_include_directories(stringimpact_critical PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
-target_link_libraries(stringimpact_critical PUBLIC stringimpact::core)
+find_package(Threads REQUIRED)
+target_link_libraries(stringimpact_critical PUBLIC stringimpact::core Threads::Threads)
 target_link_libraries(stringimpact PRIVATE stringimpact::critical)
 
 add_executable(critical_tests tests/critical_test.cpp)

@@ -27,16 +27,22 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "app/critical.hpp"
+#include "app/points.hpp"
 #include "app/registry.hpp"
 #include "app/sweep.hpp"
 #include "core/report.hpp"
@@ -291,12 +297,34 @@ struct VaryArgs {
   bool json = false, progress = false, force = false, strict = false;
   std::string output;
   CLI::Option *tol_opt = nullptr, *xtol_opt = nullptr, *min_jump_opt = nullptr;
+  // sweep only: the grid, threads, shard (issue 12). *_set: given on the command line.
+  std::vector<std::string> grid;
+  int jobs = 0;
+  std::string shard;
+  bool tol_set = false, jobs_set = false, from_set = false, to_set = false,
+       points_set = false, x_scale_set = false;
+  bool shard_from_env = true;  // merge: false (the parts were the shards)
+  std::optional<std::string> scene_text;  // merge: the scene file's text from the manifest
 };
 
 // A solver failure at one value: exit 3, naming the value.
 struct ValueFailure {
   std::string what;
 };
+
+constexpr const char* manifest_name = "sweep-manifest.json";
+constexpr const char* journal_name = "sweep-points.jsonl";
+
+bool holds_sweep_manifest(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(std::filesystem::path(dir) / manifest_name, ec);
+}
+
+si::Scene load_vary_scene(const VaryArgs& a) {
+  if (a.scene_text)
+    return si::parse_scene(*a.scene_text, a.sets, a.scene_path.empty() ? "<scene>" : a.scene_path);
+  return load_scene(a.scene_path, a.sets);
+}
 
 // The common checks of critical and sweep (exit 2 on any; nothing solved, nothing written):
 // the options, the scene, the key and the scan values, the solver and its support at every
@@ -306,7 +334,7 @@ struct ValueFailure {
 int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si::Scene& base,
                  const si::SolverEntry*& entry, std::string& choice, std::string& note,
                  si::SolverOptions& sopt, si::CriticalOptions& copt) {
-  if (a.tol_opt->count()) {
+  if (a.tol_set) {
     if (!(std::isfinite(a.tol) && a.tol > 0 && a.tol < 1))
       return fail(exit_input, "--tol must be a finite number in (0, 1), got " + num(a.tol));
     sopt.tol = a.tol;
@@ -326,8 +354,9 @@ int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si
   if (a.progress)
     copt.progress = [](const std::string& msg) { std::cerr << msg << "\n" << std::flush; };
   try {
-    base = load_scene(a.scene_path, a.sets);
-    if (!a.output.empty()) si::check_output_dir(a.output, a.force);
+    base = load_vary_scene(a);
+    if (!a.output.empty() && !holds_sweep_manifest(a.output))
+      si::check_output_dir(a.output, a.force);  // a sweep's own DIR: checked with its manifest
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
   }
@@ -384,42 +413,54 @@ int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si
 // Whether the tolerance was met, over the solves of a scan (settle_tolerance on each).
 struct ToleranceTally {
   long long solves = 0, unmet = 0;
-  double worst = 0, worst_value = 0, tol = 0;  // the largest unmet estimate, and where
-  std::string solver;
+  double worst = 0, tol = 0;  // the largest unmet estimate, and where
+  std::string worst_where, solver;
 
-  void add(const si::Outcome& o, double value) {
+  void add(std::optional<bool> met, double e, std::optional<double> requested,
+           const std::string& solver_name, const std::string& where) {
     ++solves;
-    if (!o.accuracy.tolerance_met || *o.accuracy.tolerance_met) return;
-    const double e = si::tolerance_estimate(o);
+    if (!met || *met) return;
     if (unmet++ == 0 || !(e <= worst)) {
       worst = e;
-      worst_value = value;
+      worst_where = where;
     }
-    tol = o.accuracy.requested_tol.value_or(0);
-    solver = o.solver;
+    tol = requested.value_or(0);
+    solver = solver_name;
+  }
+  void add(const si::Outcome& o, const std::string& where) {
+    add(o.accuracy.tolerance_met, si::tolerance_estimate(o), o.accuracy.requested_tol, o.solver,
+        where);
+  }
+  void add(const si::PointRecord& r, const std::string& solver_name, const std::string& where) {
+    add(r.tolerance_met, r.tolerance_estimate, r.requested_tol, solver_name, where);
   }
   // The one warning line of a scan, or "".
-  std::string warning(const std::string& key) const {
+  std::string warning() const {
     if (unmet == 0) return "";
     char buf[160];
-    std::snprintf(buf, sizeof buf, "largest error estimate %.2g > --tol %.3g at %s = %.17g",
-                  worst, tol, key.c_str(), worst_value);
+    std::snprintf(buf, sizeof buf, "largest error estimate %.2g > --tol %.3g at ", worst, tol);
     return "the tolerance was not met at " + std::to_string(unmet) + " of " +
-           std::to_string(solves) + " solves: " + buf + " (solver " + solver + ")";
+           std::to_string(solves) + " solves: " + buf + worst_where + " (solver " + solver + ")";
   }
 };
 
+std::string g17(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+// "impactor.mass = 3.4566643619537363": a value of a scan, as messages name it.
+std::string at_value(const std::string& key, double x) { return key + " = " + g17(x); }
+
 // One solve; a contact that has not ended by t_max is a failure too (its "duration" would
-// be t_max, a false plateau). The tolerance is settled and counted in `tally`.
-si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
-                        const si::SolverOptions& opt, const std::string& key,
-                        ToleranceTally& tally) {
-  const double x = si::value_of(sc, key);
+// be t_max, a false plateau). The tolerance is settled. `where` names the point.
+si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
+                        const si::SolverOptions& opt, const std::string& where) {
   try {
     si::Outcome o = entry.solve(sc, opt);
     if (o.solver.empty()) o.solver = entry.name;
     si::settle_tolerance(o, opt);
-    tally.add(o, x);
     if (!o.contact.ended)
       throw si::SolverError("the contact had not ended by run.t_max = " + num(sc.run.t_max) +
                             " (raise it, e.g. --set run.t_max=" + num(4 * sc.run.t_max) + ")");
@@ -427,11 +468,18 @@ si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
       throw si::SolverError("non-finite contact duration");
     return o;
   } catch (const si::SolverError& e) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    throw ValueFailure{"solver '" + entry.name + "' failed at " + key + " = " + buf + ": " +
-                       e.what()};
+    throw ValueFailure{"solver '" + entry.name + "' failed at " + where + ": " + e.what()};
   }
+}
+
+// solve_point at one value of `key`, counted in `tally`.
+si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,
+                        const si::SolverOptions& opt, const std::string& key,
+                        ToleranceTally& tally) {
+  const std::string where = at_value(key, si::value_of(sc, key));
+  si::Outcome o = solve_point(entry, sc, opt, where);
+  tally.add(o, where);
+  return o;
 }
 
 // How a scan names its solver: "moc", or "moc, chosen by --solver auto for the whole scan".
@@ -491,7 +539,7 @@ int critical(const VaryArgs& a) {
       });
       rc != exit_ok)
     return rc;
-  const std::string unmet = tally.warning(a.key);
+  const std::string unmet = tally.warning();
   if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
   std::string text;
@@ -520,61 +568,577 @@ int critical(const VaryArgs& a) {
   return exit_ok;
 }
 
-int sweep(const VaryArgs& a) {
+// ---- sweep: the points (--vary or --grid), threads, shards, the journal (issue 12) --------
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// What a sweep computes, checked: its points, the solver, and the manifest that names it.
+struct SweepSetup {
   si::Scene base;
   const si::SolverEntry* entry = nullptr;
   si::SolverOptions sopt;
-  sopt.first_contact_only = true;  // the sweep reports the first contact
-  si::SweepOptions wopt;
-  if (a.points < 2)
+  si::SweepOptions wopt;  // points, x scale and label, critical's options, the solver choice
+  bool grid_mode = false;
+  std::string key;          // --vary
+  std::vector<double> xs;   // --vary: the scan values
+  si::ScanStats stats;      // --vary: from scan_values
+  si::Grid grid;            // --grid
+  std::size_t points = 0;
+  std::optional<si::Shard> shard;
+  int jobs = 1;
+  nlohmann::json manifest;  // {"format", "args", "shard", "points", "inputs"}
+
+  si::Scene scene(std::size_t i) const {
+    return grid_mode ? grid_scene(grid.point(i)) : si::with_value(base, key, xs[i]);
+  }
+  si::Scene grid_scene(const std::vector<double>& v) const {
+    si::Scene sc = base;
+    for (std::size_t k = 0; k < v.size(); ++k) sc = si::with_value(sc, grid.axes[k].key, v[k]);
+    return sc;
+  }
+  std::string where(std::size_t i) const {
+    return grid_mode ? grid_where(grid.point(i)) : at_value(key, xs[i]);
+  }
+  std::string grid_where(const std::vector<double>& v) const {
+    std::string out;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      out += (k ? ", " : "") + at_value(grid.axes[k].key, v[k]);
+    return out;
+  }
+  std::string heading() const {  // the grid's first CSV line, after "# stringimpact sweep: "
+    std::string out = "grid";
+    for (const auto& ax : grid.axes) {
+      out += ' ';
+      out += ax.spec();
+    }
+    out += "; solver ";
+    out += entry->name;
+    if (wopt.solver_choice == "auto") {
+      out += " (--solver auto: ";
+      out += wopt.solver_choice_note;
+      out += ')';
+    }
+    return out;
+  }
+};
+
+// The solver for every scene of a grid, and its support at each (exit 2 otherwise).
+int grid_solver(const VaryArgs& a, SweepSetup& s) {
+  std::vector<si::Scene> scenes;
+  for (std::size_t i = 0; i < s.points; ++i) {
+    try {
+      scenes.push_back(s.scene(i));
+    } catch (const si::SceneError& e) {
+      return fail(exit_input, describe(e) + " (--grid, at " + s.where(i) + ")");
+    }
+  }
+  s.wopt.solver_choice = "user";
+  if (is_auto(a.solver)) {
+    const si::AutoChoice c = si::choose_solver(scenes);
+    if (!c.entry)
+      return fail(exit_input, "--solver auto: " + c.note + "\n  (sweep --grid: one solver for "
+                              "the whole grid)");
+    s.entry = c.entry;
+    s.wopt.solver_choice = "auto";
+    s.wopt.solver_choice_note = c.note;
+  } else if (!(s.entry = si::find_solver(a.solver))) {
+    return fail(exit_input, "unknown solver '" + a.solver + "'; available: " +
+                                names_of(all_solvers()) + ", or auto");
+  }
+  for (std::size_t i = 0; i < s.points; ++i)
+    if (const si::Support sup = ask_support(*s.entry, scenes[i]); !sup)
+      return fail(exit_input, "solver '" + s.entry->name + "' does not support this scene at " +
+                                  s.where(i) + ": " + sup.reason + "\n  (`stringimpact solvers "
+                                  "--set ...` lists the solvers that do; use --solver NAME)");
+  return exit_ok;
+}
+
+// --grid's checks (exit 2 on any, nothing solved or written).
+int prepare_grid(const VaryArgs& a, SweepSetup& s) {
+  if (a.tol_set) {
+    if (!(std::isfinite(a.tol) && a.tol > 0 && a.tol < 1))
+      return fail(exit_input, "--tol must be a finite number in (0, 1), got " + num(a.tol));
+    s.sopt.tol = a.tol;
+  }
+  s.wopt.critical.noise = s.sopt.effective_tol();
+  s.wopt.critical.xtol = s.wopt.critical.noise;
+  try {
+    std::vector<si::GridAxis> axes;
+    for (const std::string& g : a.grid) axes.push_back(si::parse_grid_axis(g));
+    s.grid = si::make_grid(std::move(axes));
+    s.base = load_vary_scene(a);
+    if (!a.output.empty() && !holds_sweep_manifest(a.output))
+      si::check_output_dir(a.output, a.force);
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
+  s.grid_mode = true;
+  s.points = s.grid.size();
+  return grid_solver(a, s);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The manifest: what makes two sweeps the same ("args": the scene as parsed, the solver used,
+// the points, every option that changes a number written; "shard"; "points"), and the inputs
+// as given, from which `merge` sets the sweep up again.
+nlohmann::json sweep_manifest(const VaryArgs& a, const SweepSetup& s) {
+  using nlohmann::json;
+  json args = {{"version", STRINGIMPACT_VERSION},
+               {"scene", si::scene_to_json(s.base)},
+               {"solver", s.entry->name},
+               {"solver_choice", s.wopt.solver_choice},
+               {"tol", s.sopt.effective_tol()},
+               {"xtol", s.wopt.critical.xtol},
+               {"min_jump", s.wopt.critical.min_jump},
+               {"x_label", a.x_label}};
+  if (s.grid_mode) {
+    json specs = json::array();
+    for (const auto& ax : s.grid.axes) specs.push_back(ax.spec());
+    args["grid"] = specs;
+  } else {
+    args["vary"] = {{"key", a.key}, {"from", a.from}, {"to", a.to}, {"points", a.points}};
+    args["x_scale"] = a.x_scale;
+  }
+  json inputs = {{"scene_path", a.scene_path},
+                 {"scene_text", a.scene_text ? json(*a.scene_text)
+                                : a.scene_path.empty() ? json(nullptr)
+                                                       : json(read_text(a.scene_path))},
+                 {"sets", a.sets},
+                 {"solver", a.solver},
+                 {"tol", a.tol_set ? json(a.tol) : json(nullptr)},
+                 {"grid", a.grid},
+                 {"vary", a.key},
+                 {"from", a.from},
+                 {"to", a.to},
+                 {"points", a.points},
+                 {"x_scale", a.x_scale},
+                 {"x_label", a.x_label}};
+  return {{"format", "stringimpact sweep manifest 1"},
+          {"args", args},
+          {"shard", s.shard ? json{{"index", s.shard->index}, {"count", s.shard->count}}
+                            : json(nullptr)},
+          {"points", s.points},
+          {"inputs", inputs}};
+}
+
+// "" when `there` describes the same sweep as `here`, else what differs.
+std::string manifest_difference(const nlohmann::json& here, const nlohmann::json& there) {
+  if (!there.is_object() || there.value("format", "") != here["format"])
+    return "its manifest is not one of this version's";
+  const auto shown = [](const nlohmann::json& j) {
+    std::string t = j.dump();
+    return t.size() > 80 ? t.substr(0, 77) + "..." : t;
+  };
+  const nlohmann::json& a = here["args"];
+  const nlohmann::json b = there.value("args", nlohmann::json::object());
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key()) || b[it.key()] != it.value())
+      return it.key() + " differs (" + (b.contains(it.key()) ? shown(b[it.key()]) : "none") +
+             " there, " + shown(it.value()) + " here)";
+  for (auto it = b.begin(); it != b.end(); ++it)
+    if (!a.contains(it.key())) return it.key() + " differs (given there, not here)";
+  for (const char* k : {"shard", "points"})
+    if (there.value(k, nlohmann::json()) != here[k])
+      return std::string(k) + " differs (" + shown(there.value(k, nlohmann::json())) +
+             " there, " + shown(here[k]) + " here)";
+  return "";
+}
+
+// The sweep's checks: flags, then --vary's or --grid's, then shard and manifest.
+int prepare_sweep(const VaryArgs& a, SweepSetup& s) {
+  const bool grid = !a.grid.empty();
+  if (grid && (!a.key.empty() || a.from_set || a.to_set || a.points_set || a.x_scale_set))
+    return fail(exit_input, "--grid excludes --vary, --from, --to, --points and --x-scale "
+                            "(a one-key grid is --grid KEY=A:B:N)");
+  if (!grid && (a.key.empty() || !a.from_set || !a.to_set))
+    return fail(exit_input, "sweep needs --vary KEY --from A --to B, or --grid KEY=A:B:N");
+  if (a.jobs_set && a.jobs < 1)
+    return fail(exit_input, "--jobs must be >= 1, got " + std::to_string(a.jobs));
+  if (!grid && a.points < 2)
     return fail(exit_input, "--points must be >= 2, got " + std::to_string(a.points));
   if (!(std::isfinite(a.x_scale) && a.x_scale != 0))
     return fail(exit_input, "--x-scale must be a finite nonzero number, got " + num(a.x_scale));
   try {
     si::check_printable("--x-label", a.x_label);  // it reaches the plot and sweep.csv
+    if (!a.shard.empty())
+      s.shard = si::parse_shard(a.shard);
+    else if (a.shard_from_env)
+      s.shard = si::shard_from_slurm();
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
   }
-  wopt.points = a.points;
-  wopt.x_scale = a.x_scale;
-  wopt.x_label = a.x_label;
-  if (int rc = prepare_vary(a, "sweep", a.points, base, entry, wopt.solver_choice,
-                            wopt.solver_choice_note, sopt, wopt.critical);
-      rc != exit_ok)
-    return rc;
-  const std::string& choice = wopt.solver_choice;
+  s.jobs = a.jobs_set ? a.jobs : si::default_jobs();
+  s.wopt.points = a.points;
+  s.wopt.x_scale = a.x_scale;
+  s.wopt.x_label = a.x_label;
+  if (grid) {
+    if (int rc = prepare_grid(a, s); rc != exit_ok) return rc;
+  } else {
+    if (int rc = prepare_vary(a, "sweep", a.points, s.base, s.entry, s.wopt.solver_choice,
+                              s.wopt.solver_choice_note, s.sopt, s.wopt.critical);
+        rc != exit_ok)
+      return rc;
+    s.key = a.key;
+    s.xs = si::scan_values(s.base, a.key, a.from, a.to, a.points, &s.stats);
+    s.points = s.xs.size();
+  }
+  s.manifest = sweep_manifest(a, s);
+  return exit_ok;
+}
 
-  si::SweepResult r;
+// The output directory of a sweep, opened: fresh (our previous files removed, the manifest
+// written) or resumed (same manifest: the journal's valid lines kept, the marker removed).
+struct SweepDir {
+  std::unique_ptr<si::OutputDir> out;
+  std::vector<std::optional<si::PointRecord>> records;  // by point index
+  std::size_t from_journal = 0, dropped = 0;
+};
+
+void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
+  namespace fs = std::filesystem;
+  const fs::path dir = a.output;
+  bool resume = false;
+  if (holds_sweep_manifest(a.output)) {
+    nlohmann::json there;
+    try {
+      there = nlohmann::json::parse(read_text((dir / manifest_name).string()));
+    } catch (const nlohmann::json::exception&) {
+    }
+    const std::string diff = manifest_difference(s.manifest, there);
+    resume = diff.empty();
+    if (!resume && !a.force)
+      throw si::SceneError("--output", "'" + a.output + "' holds a sweep with other arguments: " +
+                                           diff + "; rerun with its arguments to resume it, or "
+                                           "use --force to discard it");
+  }
+  si::check_output_dir(dir, a.force || resume);
+  d.out = std::make_unique<si::OutputDir>(dir);
+  d.records.assign(s.points, std::nullopt);
+  if (!resume) {
+    d.out->remove_previous();
+    d.out->write(manifest_name, s.manifest.dump(2) + "\n");
+    d.out->write(journal_name, "");
+    return;
+  }
+  std::error_code ec;
+  fs::remove(dir / "jumps.json", ec);  // the marker: the set is incomplete until rewritten
+  const auto keep = [&](std::size_t i) { return i < s.points && (!s.shard || s.shard->owns(i)); };
+  si::JournalContents j = si::read_journal(dir / journal_name, keep);
+  d.out->write(journal_name, j.text);  // atomically, without a torn line
+  for (auto& r : j.records) d.records[r.index] = r;
+  d.from_journal = j.records.size();
+  d.dropped = j.dropped;
+}
+
+// Points done, to go, and an ETA on stderr: a live line on a terminal, else a line at every
+// tenth of the work or every 10 s.
+class Progress {
+ public:
+  Progress(bool on, std::size_t total, std::size_t done, std::size_t todo)
+      : on_(on), tty_(::isatty(2) == 1), total_(total), done_(done), todo_(todo) {}
+  void tick() {
+    if (!on_) return;
+    std::lock_guard<std::mutex> lock(m_);
+    ++now_;
+    const auto t = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(t - last_).count();
+    const std::size_t tenth = std::max<std::size_t>(1, todo_ / 10);
+    if (now_ < todo_ && (tty_ ? since < 0.25 : (now_ % tenth != 0 && since < 10))) return;
+    last_ = t;
+    const double el = std::chrono::duration<double>(t - start_).count();
+    const double eta = el / now_ * (todo_ - now_);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "sweep: %zu/%zu points done, %zu to go, ETA %.0f s",
+                  done_ + now_, total_, todo_ - now_, eta);
+    std::cerr << (tty_ ? "\r" : "") << buf << (tty_ ? "   " : "\n") << std::flush;
+  }
+  ~Progress() {
+    if (on_ && tty_ && now_ > 0) std::cerr << "\n" << std::flush;
+  }
+
+ private:
+  bool on_, tty_;
+  std::size_t total_, done_, todo_, now_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+  std::mutex m_;
+};
+
+// Solves the points of this shard that the journal does not have, `jobs` at a time, each
+// appended to the journal as it finishes. A failure: exit 3 (the lowest failed point).
+std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
+  std::vector<std::size_t> todo;
+  std::size_t owned = 0;
+  for (std::size_t i = 0; i < s.points; ++i) {
+    if (s.shard && !s.shard->owns(i)) continue;
+    ++owned;
+    if (!d.records[i]) todo.push_back(i);
+  }
+  if (a.progress && d.from_journal)
+    std::cerr << "sweep: resuming: " << d.from_journal << " of " << owned
+              << " points from the journal" << (d.dropped ? " (a torn line dropped)" : "") << "\n";
+  si::JournalWriter journal(std::filesystem::path(a.output) / journal_name);
+  Progress progress(a.progress, owned, owned - todo.size(), todo.size());
+  si::parallel_for(todo.size(), s.jobs, [&](std::size_t k) {
+    const std::size_t i = todo[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    const si::Outcome o = solve_point(*s.entry, s.scene(i), s.sopt, s.where(i));
+    const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
+    si::PointRecord r = si::record_of(i, o, dt.count());
+    journal.append(r);
+    d.records[i] = std::move(r);
+    progress.tick();
+  });
+  return todo.size();
+}
+
+// --vary: the jumps (bisection solves, not journaled), sweep.csv, timings.csv, the plot,
+// jumps.json; the summary on stdout.
+void finish_vary(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
+                 std::chrono::steady_clock::time_point t0) {
+  std::vector<si::Outcome> scan;
+  std::string timings = s.key + ",wall_seconds\n";
+  for (std::size_t i = 0; i < s.points; ++i) {
+    tally.add(*d.records[i], s.entry->name, s.where(i));
+    scan.push_back(si::outcome_of(*d.records[i], s.entry->name));
+    timings += g17(s.xs[i]) + "," + num(d.records[i]->wall_seconds) + "\n";
+  }
+  const si::SweepResult r = si::finish_sweep(
+      s.base, s.key, s.xs, s.stats, scan,
+      [&](const si::Scene& sc) { return solve_ended(*s.entry, sc, s.sopt, s.key, tally); },
+      s.wopt);
+  const double seconds = seconds_since(t0);
+  std::vector<std::string> messages;
+  const auto written = si::write_sweep_files(*d.out, r, s.wopt, s.entry->name,
+                                             {{"timings.csv", timings}}, &messages);
+  std::ostringstream os;
+  os << "sweep of " << s.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
+     << "] (solver " << scan_solver_label(*s.entry, s.wopt.solver_choice) << "): "
+     << r.rows.size() << " rows, " << r.jumps.size() << " jump(s) of the contact duration, "
+     << r.stats.evaluations << " solves in " << std::setprecision(3) << seconds << " s\n"
+     << si::jumps_table(r.jumps, s.key);
+  std::cout << os.str() << std::flush;
+  for (const auto& m : messages) std::cerr << m << "\n";
+  for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
+}
+
+// --grid: the jumps along the last key, then the files; the summary on stdout.
+void finish_grid(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
+                 std::chrono::steady_clock::time_point t0) {
+  si::GridSweep g;
+  g.grid = s.grid;
+  for (std::size_t i = 0; i < s.points; ++i) {
+    tally.add(*d.records[i], s.entry->name, s.where(i));
+    g.records.push_back(*d.records[i]);
+  }
+  std::mutex m;
+  g.jumps = si::grid_jumps(
+      s.grid, g.records,
+      [&](const std::vector<double>& v) {
+        const si::Outcome o = solve_point(*s.entry, s.grid_scene(v), s.sopt, s.grid_where(v));
+        std::lock_guard<std::mutex> lock(m);
+        tally.add(o, s.grid_where(v));
+        return si::record_of(0, o, 0);
+      },
+      s.wopt.critical, s.jobs, &g.stats);
+  const double seconds = seconds_since(t0);
+  std::vector<std::string> messages;
+  const auto written = si::write_grid_files(*d.out, g, s.heading(), s.entry->name,
+                                            s.wopt.solver_choice, s.wopt.x_label, &messages);
+  std::cout << "sweep of " << s.heading() << ": " << s.points << " points, " << g.jumps.size()
+            << " jump(s) of the contact duration along " << s.grid.axes.back().key << ", "
+            << s.points + g.stats.evaluations << " solves in " << std::setprecision(3) << seconds
+            << " s\n"
+            << std::flush;
+  for (const auto& m : messages) std::cerr << m << "\n";
+  for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
+}
+
+// The end of a sweep (or merge) with every point's record: the files, the warning, --strict.
+int finish_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d,
+                     std::chrono::steady_clock::time_point t0) {
   ToleranceTally tally;
+  int written = exit_ok;
+  // A solver failure at a bisection point: exit 3 (scan_guarded); a bad number in the
+  // results or a file that cannot be written: report_guarded's exit code.
+  const int rc = scan_guarded(*s.entry, scan_failure_note(*s.entry, s.wopt.solver_choice), [&] {
+    written = report_guarded(*s.entry, [&] {
+      if (s.grid_mode)
+        finish_grid(s, d, tally, t0);
+      else
+        finish_vary(s, d, tally, t0);
+    });
+  });
+  if (rc != exit_ok) return rc;
+  if (written != exit_ok) return written;
+  const std::string unmet = tally.warning();
+  if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
+  if (a.strict && !unmet.empty()) return fail(exit_solver, "--strict: the tolerance was not met");
+  return exit_ok;
+}
+
+int sweep(const VaryArgs& a) {
+  SweepSetup s;
+  if (int rc = prepare_sweep(a, s); rc != exit_ok) return rc;
+  SweepDir d;
+  try {
+    open_sweep_dir(a, s, d);
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  if (int rc = scan_guarded(*entry, scan_failure_note(*entry, choice), [&] {
-        r = si::run_sweep(
-            base, a.key, a.from, a.to,
-            [&](const si::Scene& sc) { return solve_ended(*entry, sc, sopt, a.key, tally); },
-            wopt);
-      });
+  std::size_t solved = 0;
+  if (int rc = scan_guarded(*s.entry, scan_failure_note(*s.entry, s.wopt.solver_choice),
+                            [&] { solved = solve_missing(a, s, d); });
       rc != exit_ok)
     return rc;
+  if (!s.shard) return finish_sweep_dir(a, s, d, t0);
+  ToleranceTally tally;
+  std::size_t owned = 0;
+  for (std::size_t i = 0; i < s.points; ++i)
+    if (s.shard->owns(i)) tally.add(*d.records[i], s.entry->name, s.where(i)), ++owned;
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
-  const std::string unmet = tally.warning(a.key);
+  std::cout << "shard " << s.shard->text() << " of the sweep: " << owned << " of " << s.points
+            << " points (" << solved << " solved now, " << owned - solved
+            << " from the journal) in " << std::setprecision(3) << dt.count()
+            << " s; join the parts with `stringimpact merge OUTDIR PARTDIR...`\n"
+            << std::flush;
+  const std::string unmet = tally.warning();
   if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
-  const int rc = report_guarded(*entry, [&] {
-    std::vector<std::string> messages;
-    const auto written = si::write_sweep(a.output, a.force, r, wopt, entry->name, &messages);
-    std::ostringstream os;
-    os << "sweep of " << a.key << " over [" << num(r.stats.first) << ", " << num(r.stats.last)
-       << "] (solver " << scan_solver_label(*entry, choice) << "): " << r.rows.size()
-       << " rows, " << r.jumps.size()
-       << " jump(s) of the contact duration, " << r.stats.evaluations << " solves in "
-       << std::setprecision(3) << dt.count() << " s\n"
-       << si::jumps_table(r.jumps, a.key);
-    std::cout << os.str() << std::flush;
-    for (const auto& m : messages) std::cerr << m << "\n";
-    for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
-  });
-  if (rc == exit_ok && a.strict && !unmet.empty())
-    return fail(exit_solver, "--strict: the tolerance was not met");
-  return rc;
+  if (a.strict && !unmet.empty()) return fail(exit_solver, "--strict: the tolerance was not met");
+  return exit_ok;
+}
+
+// ---- merge OUTDIR PARTDIR...: the shards of one sweep, joined ---------------------------
+
+struct MergeArgs {
+  std::string output;
+  std::vector<std::string> parts;
+  bool force = false, progress = false, strict = false;
+  int jobs = 0;
+  bool jobs_set = false;
+};
+
+// The sweep's arguments as the manifest's "inputs" gave them.
+VaryArgs args_from_inputs(const nlohmann::json& in) {
+  VaryArgs a;
+  a.scene_path = in.at("scene_path").get<std::string>();
+  if (!in.at("scene_text").is_null()) a.scene_text = in["scene_text"].get<std::string>();
+  a.sets = in.at("sets").get<std::vector<std::string>>();
+  a.solver = in.at("solver").get<std::string>();
+  if (!in.at("tol").is_null()) {
+    a.tol = in["tol"].get<double>();
+    a.tol_set = true;
+  }
+  a.grid = in.at("grid").get<std::vector<std::string>>();
+  a.key = in.at("vary").get<std::string>();
+  a.from = in.at("from").get<double>();
+  a.to = in.at("to").get<double>();
+  a.points = in.at("points").get<int>();
+  a.x_scale = in.at("x_scale").get<double>();
+  a.x_label = in.at("x_label").get<std::string>();
+  a.from_set = a.to_set = !a.key.empty();
+  a.shard_from_env = false;
+  return a;
+}
+
+nlohmann::json read_manifest(const std::string& dir) {
+  if (!holds_sweep_manifest(dir))
+    throw si::SceneError("merge", "'" + dir + "' holds no " + manifest_name +
+                                      " (not the output of `sweep --shard I/N`)");
+  try {
+    return nlohmann::json::parse(read_text((std::filesystem::path(dir) / manifest_name).string()));
+  } catch (const nlohmann::json::exception& e) {
+    throw si::SceneError("merge", "'" + dir + "/" + manifest_name + "' does not parse: " + e.what());
+  }
+}
+
+// Every part is a shard of the sweep `s` describes, all N shards once each, each complete:
+// their records into `records`. Throws SceneError("merge", reason).
+void collect_parts(const MergeArgs& m, const SweepSetup& s,
+                   std::vector<std::optional<si::PointRecord>>& records) {
+  std::vector<std::string> owner;
+  for (const std::string& part : m.parts) {
+    const nlohmann::json there = read_manifest(part);
+    const nlohmann::json sh = there.value("shard", nlohmann::json());
+    if (!sh.is_object())
+      throw si::SceneError("merge", "'" + part + "' is a whole sweep, not a shard (run without "
+                                                 "--shard or a job array)");
+    const si::Shard shard{sh.at("index").get<int>(), sh.at("count").get<int>()};
+    if (owner.empty()) owner.assign(static_cast<std::size_t>(shard.count), "");
+    nlohmann::json here = s.manifest;
+    here["shard"] = sh;
+    if (const std::string diff = manifest_difference(here, there); !diff.empty())
+      throw si::SceneError("merge", "'" + part + "' is not a shard of the same sweep as '" +
+                                        m.parts[0] + "': " + diff);
+    if (shard.count != static_cast<int>(owner.size()))
+      throw si::SceneError("merge", "'" + part + "' is shard " + shard.text() + ", '" +
+                                        m.parts[0] + "' one of " + std::to_string(owner.size()));
+    std::string& o = owner[static_cast<std::size_t>(shard.index - 1)];
+    if (!o.empty())
+      throw si::SceneError("merge", "shard " + shard.text() + " is given twice: '" + o +
+                                        "' and '" + part + "'");
+    o = part;
+    const si::JournalContents j = si::read_journal(
+        std::filesystem::path(part) / journal_name,
+        [&](std::size_t i) { return i < s.points && shard.owns(i); });
+    std::size_t want = 0;
+    for (std::size_t i = 0; i < s.points; ++i) want += shard.owns(i);
+    if (j.records.size() != want)
+      throw si::SceneError("merge", "'" + part + "' (shard " + shard.text() + ") has " +
+                                        std::to_string(j.records.size()) + " of its " +
+                                        std::to_string(want) + " points; rerun that shard "
+                                        "with the same arguments to finish it");
+    for (const auto& r : j.records) records[r.index] = r;
+  }
+  std::string missing;
+  for (std::size_t k = 0; k < owner.size(); ++k)
+    if (owner[k].empty())
+      missing += (missing.empty() ? "" : ", ") + std::to_string(k + 1) + "/" +
+                 std::to_string(owner.size());
+  if (!missing.empty()) throw si::SceneError("merge", "shard(s) " + missing + " missing");
+}
+
+int merge(const MergeArgs& m) {
+  VaryArgs a;
+  try {
+    a = args_from_inputs(read_manifest(m.parts.at(0)).at("inputs"));
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  } catch (const nlohmann::json::exception& e) {
+    return fail(exit_input, "merge: the manifest of '" + m.parts[0] + "' is not complete: " +
+                                e.what());
+  }
+  a.output = m.output;
+  a.force = m.force;
+  a.progress = m.progress;
+  a.strict = m.strict;
+  a.jobs = m.jobs;
+  a.jobs_set = m.jobs_set;
+  SweepSetup s;
+  if (int rc = prepare_sweep(a, s); rc != exit_ok) return rc;
+  std::vector<std::optional<si::PointRecord>> records(s.points);
+  SweepDir d;
+  try {
+    collect_parts(m, s, records);
+    open_sweep_dir(a, s, d);
+    std::string journal;
+    for (const auto& r : records) journal += si::journal_line(*r);
+    d.out->write(journal_name, journal);
+    d.records = std::move(records);
+  } catch (const si::SceneError& e) {
+    return fail(exit_input, describe(e));
+  } catch (const nlohmann::json::exception& e) {
+    return fail(exit_input, std::string("merge: a manifest is not complete: ") + e.what());
+  }
+  return finish_sweep_dir(a, s, d, std::chrono::steady_clock::now());
 }
 
 }  // namespace
@@ -614,13 +1178,22 @@ int main(int argc, char** argv) {
   ls_cmd->add_option("--set", ls_sets, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);
 
-  // critical and sweep share their options.
+  // critical and sweep share their options (sweep: --vary or --grid).
   VaryArgs ca, wa;
-  const auto vary_options = [](CLI::App* cmd, VaryArgs& v) {
+  struct VaryOpts {
+    CLI::Option *from = nullptr, *to = nullptr;
+  };
+  const auto vary_options = [](CLI::App* cmd, VaryArgs& v, bool required) {
     cmd->add_option("scene", v.scene_path, "scene file (TOML); default: the built-in scene");
-    cmd->add_option("--vary", v.key, "the scene key to vary (section.key)")->required();
-    cmd->add_option("--from", v.from, "first value of KEY")->required();
-    cmd->add_option("--to", v.to, "last value of KEY (> --from)")->required();
+    CLI::Option* vary = cmd->add_option("--vary", v.key, "the scene key to vary (section.key)");
+    VaryOpts o;
+    o.from = cmd->add_option("--from", v.from, "first value of KEY");
+    o.to = cmd->add_option("--to", v.to, "last value of KEY (> --from)");
+    if (required) {
+      vary->required();
+      o.from->required();
+      o.to->required();
+    }
     cmd->add_option("--solver", v.solver, "solver name (see `stringimpact solvers`)")
         ->capture_default_str();
     cmd->add_option("--set", v.sets, "override a scene key: section.key=value (repeatable)")
@@ -628,10 +1201,11 @@ int main(int argc, char** argv) {
     v.tol_opt = cmd->add_option("--tol", v.tol, "solver's target relative accuracy, in (0, 1)");
     cmd->add_flag("--progress", v.progress, "report progress on stderr");
     cmd->add_flag("--strict", v.strict, "exit 3 if the tolerance was not met at some value");
+    return o;
   };
   CLI::App* crit_cmd = app.add_subcommand(
       "critical", "find the values of a scene key where the contact duration jumps");
-  vary_options(crit_cmd, ca);
+  vary_options(crit_cmd, ca, true);
   ca.xtol_opt = crit_cmd->add_option(
       "--xtol", ca.xtol, "relative width of the final bracket on KEY; default: --tol");
   crit_cmd->add_option("--samples", ca.samples, "coarse scan points over [A, B], >= 5")
@@ -641,18 +1215,41 @@ int main(int argc, char** argv) {
   crit_cmd->add_flag("--json", ca.json, "print a JSON list on stdout");
 
   CLI::App* sweep_cmd = app.add_subcommand(
-      "sweep", "the contact summary over a range of one scene key, as CSV and plot");
-  vary_options(sweep_cmd, wa);
-  sweep_cmd->add_option("--points", wa.points, "values of KEY, equally spaced, >= 2")
-      ->capture_default_str();
-  sweep_cmd->add_option("--x-scale", wa.x_scale, "plot and write x = S * KEY")
-      ->capture_default_str();
+      "sweep", "the contact summary over a range of one scene key, or over a grid, as CSV and plot");
+  const VaryOpts wo = vary_options(sweep_cmd, wa, false);
+  CLI::Option* points_opt =
+      sweep_cmd->add_option("--points", wa.points, "values of KEY, equally spaced, >= 2")
+          ->capture_default_str();
+  CLI::Option* x_scale_opt =
+      sweep_cmd->add_option("--x-scale", wa.x_scale, "plot and write x = S * KEY")
+          ->capture_default_str();
   sweep_cmd->add_option("--x-label", wa.x_label, "name of x on the plot");
+  sweep_cmd->add_option("--grid", wa.grid,
+                        "sweep the product: KEY=A:B:N or KEY=log:A:B:N (repeatable)")
+      ->allow_extra_args(false);
+  CLI::Option* jobs_opt =
+      sweep_cmd->add_option("--jobs", wa.jobs, "threads solving points; default: all cores");
+  sweep_cmd->add_option("--shard", wa.shard,
+                        "compute only shard I of N (I/N); default: from a Slurm job array");
   CLI::Option* sweep_out =
-      sweep_cmd->add_option("--output", wa.output, "write sweep.csv, jumps.json, sweep.png to DIR")
+      sweep_cmd->add_option("--output", wa.output,
+                            "write sweep.csv, timings.csv, jumps.json, sweep.png to DIR")
           ->required();
-  sweep_cmd->add_flag("--force", wa.force, "allow --output into a non-empty directory")
+  sweep_cmd->add_flag("--force", wa.force,
+                      "allow --output into a non-empty directory (discards another sweep there)")
       ->needs(sweep_out);
+
+  MergeArgs ma;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "join the shards of a sweep (the --shard I/N part directories) into OUTDIR");
+  merge_cmd->add_option("outdir", ma.output, "the output directory, as sweep --output")
+      ->required();
+  merge_cmd->add_option("parts", ma.parts, "the part directories, one per shard")->required();
+  merge_cmd->add_flag("--force", ma.force, "allow a non-empty OUTDIR");
+  CLI::Option* merge_jobs =
+      merge_cmd->add_option("--jobs", ma.jobs, "threads for the jumps' bisections");
+  merge_cmd->add_flag("--progress", ma.progress, "report progress on stderr");
+  merge_cmd->add_flag("--strict", ma.strict, "exit 3 if the tolerance was not met at some value");
 
   try {
     app.parse(argc, argv);
@@ -664,8 +1261,26 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run(ra);
     if (*ls_cmd) return list_solvers(ls_scene, ls_sets, ls_json, ls_markdown);
-    if (*crit_cmd) return critical(ca);
-    if (*sweep_cmd) return sweep(wa);
+    if (*crit_cmd) {
+      ca.tol_set = ca.tol_opt->count() > 0;
+      ca.from_set = ca.to_set = true;
+      return critical(ca);
+    }
+    if (*sweep_cmd) {
+      wa.tol_set = wa.tol_opt->count() > 0;
+      wa.jobs_set = jobs_opt->count() > 0;
+      wa.from_set = wo.from->count() > 0;
+      wa.to_set = wo.to->count() > 0;
+      wa.points_set = points_opt->count() > 0;
+      wa.x_scale_set = x_scale_opt->count() > 0;
+      return sweep(wa);
+    }
+    if (*merge_cmd) {
+      ma.jobs_set = merge_jobs->count() > 0;
+      if (ma.jobs_set && ma.jobs < 1)
+        return fail(exit_input, "--jobs must be >= 1, got " + std::to_string(ma.jobs));
+      return merge(ma);
+    }
   } catch (const std::exception& e) {
     return fail(exit_internal, std::string("internal error: ") + e.what());
   }

@@ -60,24 +60,38 @@ const char* const sweep_script =
 SweepResult run_sweep(const Scene& base, const std::string& key, double from, double to,
                       const std::function<Outcome(const Scene&)>& solve,
                       const SweepOptions& opt) {
+  ScanStats stats;
+  const std::vector<double> xs = scan_values(base, key, from, to, opt.points, &stats);
+  std::vector<Outcome> scan;
+  const std::size_t every = std::max<std::size_t>(1, xs.size() / 10);
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    scan.push_back(solve(with_value(base, key, xs[i])));
+    if (opt.critical.progress && ((i + 1) % every == 0 || i + 1 == xs.size()))
+      opt.critical.progress("sweep: " + std::to_string(i + 1) + "/" + std::to_string(xs.size()) +
+                            " (" + key + " = " + gfmt(xs[i]) + ")");
+  }
+  return finish_sweep(base, key, xs, stats, scan, solve, opt);
+}
+
+SweepResult finish_sweep(const Scene& base, const std::string& key, const std::vector<double>& xs,
+                         const ScanStats& stats, const std::vector<Outcome>& scan,
+                         const std::function<Outcome(const Scene&)>& solve,
+                         const SweepOptions& opt) {
   SweepResult r;
   r.key = key;
-  const std::vector<double> xs = scan_values(base, key, from, to, opt.points, &r.stats);
+  r.stats = stats;
+  r.stats.evaluations += xs.size();
   std::map<double, Outcome> cache;
+  std::vector<double> ds(xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    cache.emplace(xs[i], scan[i]);
+    ds[i] = scan[i].contact.duration;
+  }
   const auto outcome_at = [&](double x) -> const Outcome& {
     auto it = cache.find(x);
     if (it == cache.end()) it = cache.emplace(x, solve(with_value(base, key, x))).first;
     return it->second;
   };
-  std::vector<double> ds(xs.size());
-  const std::size_t every = std::max<std::size_t>(1, xs.size() / 10);
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    ds[i] = outcome_at(xs[i]).contact.duration;
-    ++r.stats.evaluations;
-    if (opt.critical.progress && ((i + 1) % every == 0 || i + 1 == xs.size()))
-      opt.critical.progress("sweep: " + std::to_string(i + 1) + "/" + std::to_string(xs.size()) +
-                            " (" + key + " = " + gfmt(xs[i]) + ")");
-  }
   r.jumps = locate_jumps(
       xs, ds, [&](double x) { return outcome_at(x).contact.duration; }, opt.critical,
       &r.stats);
@@ -147,19 +161,22 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
   return out;
 }
 
-std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepResult& r,
-                                  const SweepOptions& opt, const std::string& solver,
-                                  std::vector<std::string>* messages) {
-  check_output_dir(dir, force);
+std::vector<fs::path> write_sweep_files(OutputDir& out, const SweepResult& r,
+                                        const SweepOptions& opt, const std::string& solver,
+                                        const std::vector<std::pair<std::string, std::string>>& extra,
+                                        std::vector<std::string>* messages) {
   check_printable("--x-label", opt.x_label);
   const std::string csv = sweep_csv(r, opt, solver);
   const std::string json =
       jumps_to_json(r.jumps, r.key, solver, opt.solver_choice).dump(2) + "\n";
-  OutputDir out(dir);
-  out.remove_previous();  // summary.json and jumps.json first
+  const fs::path& dir = out.path();
   std::vector<fs::path> written;
   out.write("sweep.csv", csv);
   written.push_back(dir / "sweep.csv");
+  for (const auto& [name, text] : extra) {
+    out.write(name, text);
+    written.push_back(dir / name);
+  }
   if (r.rows.size() >= 2) {
     const std::string title = "stringimpact sweep (" + solver + "): " + r.key + " from " +
                               gfmt(r.stats.first, 6) + " to " + gfmt(r.stats.last, 6);
@@ -172,6 +189,172 @@ std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepRe
     } else {
       std::fprintf(stderr, "stringimpact: %s\n", msg.c_str());
     }
+  }
+  out.write("jumps.json", json);  // last: its presence means the set is complete
+  written.push_back(dir / "jumps.json");
+  out.sync();
+  return written;
+}
+
+std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepResult& r,
+                                  const SweepOptions& opt, const std::string& solver,
+                                  std::vector<std::string>* messages) {
+  check_output_dir(dir, force);
+  check_printable("--x-label", opt.x_label);
+  (void)sweep_csv(r, opt, solver);  // a non-finite number fails here, before anything is removed
+  OutputDir out(dir);
+  out.remove_previous();  // summary.json and jumps.json first
+  return write_sweep_files(out, r, opt, solver, {}, messages);
+}
+
+// ---- --grid ---------------------------------------------------------------------------------
+
+namespace {
+
+// The gnuplot script of a grid: the duration against the last key, as points. ARG1 the
+// output, ARG2 the title, ARG3 the x label, ARG4 the x column, ARG5 the duration's column,
+// ARG6 "log" for a log x axis (all strings: never read as commands).
+const char* const grid_script =
+    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+    "  set terminal pngcairo size 1200,800 noenhanced\n"
+    "} else {\n"
+    "  set terminal png size 1200,800 noenhanced\n"
+    "}\n"
+    "set output ARG1\n"
+    "set datafile separator ','\n"
+    "set grid\n"
+    "set key off\n"
+    "xc = ARG4 + 0\n"
+    "dc = ARG5 + 0\n"
+    "if (ARG6 eq 'log') set logscale x\n"
+    "set xlabel ARG3 noenhanced\n"
+    "set ylabel 't*' noenhanced\n"
+    "set title ARG2 noenhanced\n"
+    "plot 'sweep.csv' skip 2 using (column(xc)):(column(dc)) with points pt 7 ps 0.5\n"
+    "set output\n";
+
+std::vector<double> line_values(const Grid& g, std::size_t line, double last) {
+  std::vector<double> p = g.point(line * g.values.back().size());
+  p.back() = last;
+  return p;
+}
+
+}  // namespace
+
+std::vector<GridJump> grid_jumps(const Grid& grid, const std::vector<PointRecord>& records,
+                                 const std::function<PointRecord(const std::vector<double>&)>& solve,
+                                 const CriticalOptions& opt, int jobs, ScanStats* stats) {
+  const std::vector<double>& xs = grid.values.back();
+  const std::size_t lines = grid.size() / xs.size();
+  std::vector<std::vector<GridJump>> found(lines);
+  std::vector<ScanStats> st(lines);
+  CriticalOptions quiet = opt;
+  quiet.progress = nullptr;  // lines run on several threads
+  parallel_for(lines, jobs, [&](std::size_t l) {
+    std::vector<double> ds(xs.size());
+    for (std::size_t k = 0; k < xs.size(); ++k)
+      ds[k] = records[l * xs.size() + k].contact.duration;
+    const auto f = [&](double x) { return solve(line_values(grid, l, x)).contact.duration; };
+    for (const Jump& j : locate_jumps(xs, ds, f, quiet, &st[l])) {
+      std::vector<double> at = line_values(grid, l, 0);
+      at.pop_back();
+      found[l].push_back({at, j});
+    }
+  });
+  std::vector<GridJump> out;
+  for (std::size_t l = 0; l < lines; ++l) {
+    out.insert(out.end(), found[l].begin(), found[l].end());
+    if (stats) {
+      stats->evaluations += st[l].evaluations;
+      stats->candidates += st[l].candidates;
+      stats->rejected += st[l].rejected;
+      stats->floor = std::max(stats->floor, st[l].floor);
+    }
+  }
+  return out;
+}
+
+std::string grid_csv(const GridSweep& g, const std::string& heading) {
+  std::string out = "# stringimpact sweep: ";
+  out += heading;
+  out += '\n';
+  for (const std::string& k : g.grid.keys()) out += k + ",";
+  out += "ended,end_reason,duration,normal_velocity,tangential_velocity,slide,restitution,"
+         "reflection_angle_deg,deflection,error_estimate,tolerance_met\n";
+  for (std::size_t i = 0; i < g.records.size(); ++i) {
+    const PointRecord& r = g.records[i];
+    const ContactSummary& c = r.contact;
+    std::string row;
+    for (double v : g.grid.point(i)) row += g17(v) + ",";
+    row += c.ended ? "1," : "0,";
+    row += c.end_reason;
+    for (double v : {c.duration, c.normal_velocity, c.tangential_velocity, c.slide,
+                     c.restitution, c.reflection_angle_deg, c.deflection, r.error_estimate}) {
+      if (!std::isfinite(v))
+        throw SolverError("non-finite value in the sweep at point " + std::to_string(i));
+      row += ',';
+      row += g17(v);
+    }
+    row += !r.tolerance_met ? "," : *r.tolerance_met ? ",1" : ",0";
+    out += row + "\n";
+  }
+  return out;
+}
+
+std::string grid_timings_csv(const GridSweep& g) {
+  std::string out;
+  for (const std::string& k : g.grid.keys()) out += k + ",";
+  out += "wall_seconds\n";
+  for (std::size_t i = 0; i < g.records.size(); ++i) {
+    for (double v : g.grid.point(i)) out += g17(v) + ",";
+    out += gfmt(g.records[i].wall_seconds, 6) + "\n";
+  }
+  return out;
+}
+
+nlohmann::ordered_json grid_jumps_json(const GridSweep& g, const std::string& solver,
+                                       const std::string& solver_choice) {
+  const std::vector<std::string> keys = g.grid.keys();
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const GridJump& gj : g.jumps) {
+    nlohmann::ordered_json j = jumps_to_json({gj.jump}, keys.back(), solver, solver_choice)[0];
+    if (!gj.at.empty()) {
+      nlohmann::ordered_json at = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < gj.at.size(); ++k) at[keys[k]] = gj.at[k];
+      j["at"] = at;
+    }
+    list.push_back(j);
+  }
+  return list;
+}
+
+std::vector<fs::path> write_grid_files(OutputDir& out, const GridSweep& g,
+                                       const std::string& heading, const std::string& solver,
+                                       const std::string& solver_choice,
+                                       const std::string& x_label,
+                                       std::vector<std::string>* messages) {
+  const std::string csv = grid_csv(g, heading);
+  const std::string times = grid_timings_csv(g);
+  const std::string json = grid_jumps_json(g, solver, solver_choice).dump(2) + "\n";
+  const fs::path& dir = out.path();
+  std::vector<fs::path> written;
+  out.write("sweep.csv", csv);
+  written.push_back(dir / "sweep.csv");
+  out.write("timings.csv", times);
+  written.push_back(dir / "timings.csv");
+  if (g.records.size() >= 2) {
+    const std::size_t nk = g.grid.axes.size();
+    const std::string title =
+        "stringimpact sweep (" + solver + "): " + heading.substr(0, heading.find(';'));
+    std::string msg;
+    if (out.plot("sweep.png", grid_script,
+                 {title, x_label.empty() ? g.grid.axes.back().key : x_label,
+                  std::to_string(nk), std::to_string(nk + 3),
+                  g.grid.axes.back().log ? "log" : "linear"},
+                 msg) == PlotStatus::written)
+      written.push_back(dir / "sweep.png");
+    else if (messages)
+      messages->push_back("stringimpact: " + msg);
   }
   out.write("jumps.json", json);  // last: its presence means the set is complete
   written.push_back(dir / "jumps.json");

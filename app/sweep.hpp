@@ -9,9 +9,12 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/critical.hpp"
+#include "app/points.hpp"
+#include "core/report.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -44,9 +47,17 @@ struct SweepResult {
 };
 
 // `solve` gives the outcome for a scene (it should throw SolverError for a failure).
+// run_sweep = scan_values, `solve` at each, finish_sweep.
 SweepResult run_sweep(const Scene& base, const std::string& key, double from, double to,
                       const std::function<Outcome(const Scene&)>& solve,
                       const SweepOptions& opt);
+
+// The jumps and the rows from the scan's outcomes (`scan[i]` at xs[i]; `stats` from
+// scan_values): `solve` is called for the bisection points only.
+SweepResult finish_sweep(const Scene& base, const std::string& key, const std::vector<double>& xs,
+                         const ScanStats& stats, const std::vector<Outcome>& scan,
+                         const std::function<Outcome(const Scene&)>& solve,
+                         const SweepOptions& opt);
 
 // sweep.csv: two `#` comment lines, then the header
 //   KEY,x,segment,duration,ended,velocity_ratio,energy_ratio,normal_velocity,
@@ -61,9 +72,61 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
 // previous run are removed first (jumps.json and summary.json before the others). Returns
 // the files written. A note or warning about the plot is appended to `messages` as a whole
 // line, or printed on stderr if it is null.
+// The same files into an OutputDir already prepared (nothing removed): sweep.csv, then
+// `extra` (name, text) in order (timings.csv), sweep.png, and jumps.json last.
+std::vector<std::filesystem::path> write_sweep_files(
+    OutputDir& out, const SweepResult& r, const SweepOptions& opt, const std::string& solver,
+    const std::vector<std::pair<std::string, std::string>>& extra,
+    std::vector<std::string>* messages);
+
 std::vector<std::filesystem::path> write_sweep(const std::filesystem::path& dir, bool force,
                                                const SweepResult& r, const SweepOptions& opt,
                                                const std::string& solver,
                                                std::vector<std::string>* messages = nullptr);
+
+// ---- --grid: the product of several axes (app/points.hpp) ---------------------------------
+//
+// sweep.csv: one `#` line, then the header
+//   KEY1,...,KEYk,ended,end_reason,duration,normal_velocity,tangential_velocity,slide,
+//   restitution,reflection_angle_deg,deflection,error_estimate,tolerance_met
+// (the contact fields as in the run record's "contact"), one row per point in row-major order
+// (the first key slowest). Deterministic: the solve times are in timings.csv
+// (KEY1,...,KEYk,wall_seconds, the same rows in the same order). jumps.json: the jumps of the
+// duration along the last key, on each line of the grid (the other keys fixed), located as
+// critical does on the line's points (none when the last axis has fewer than 4 points); each
+// is critical's JSON object with "at": {KEY: value} for the other keys.
+
+struct GridJump {
+  std::vector<double> at;  // the values of the other keys (all but the last)
+  Jump jump;
+};
+
+struct GridSweep {
+  Grid grid;
+  std::vector<PointRecord> records;  // by point index
+  std::vector<GridJump> jumps;       // by line, then value
+  ScanStats stats;                   // evaluations (grid points + bisections), candidates …
+};
+
+// The jumps along the last key on each line, `jobs` lines at a time. `solve` solves a point
+// (values for every key) from any thread; it is called for the bisection points only.
+std::vector<GridJump> grid_jumps(const Grid& grid, const std::vector<PointRecord>& records,
+                                 const std::function<PointRecord(const std::vector<double>&)>& solve,
+                                 const CriticalOptions& opt, int jobs, ScanStats* stats);
+
+// `heading`: the text of the first line after "# stringimpact sweep: ". Throws SolverError
+// on a non-finite number.
+std::string grid_csv(const GridSweep& g, const std::string& heading);
+std::string grid_timings_csv(const GridSweep& g);
+nlohmann::ordered_json grid_jumps_json(const GridSweep& g, const std::string& solver,
+                                       const std::string& solver_choice);
+// sweep.csv, timings.csv, sweep.png (the duration against the last key: points; log x for a
+// log: axis; `x_label` default the last key), jumps.json last, into a prepared OutputDir.
+std::vector<std::filesystem::path> write_grid_files(OutputDir& out, const GridSweep& g,
+                                                    const std::string& heading,
+                                                    const std::string& solver,
+                                                    const std::string& solver_choice,
+                                                    const std::string& x_label,
+                                                    std::vector<std::string>* messages);
 
 }  // namespace stringimpact

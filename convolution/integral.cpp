@@ -2,6 +2,7 @@
 #include "convolution/integral.hpp"
 
 #include "core/budget.hpp"
+#include "core/fftw_mutex.hpp"
 
 #include "core/levels.hpp"
 #include "core/roots.hpp"
@@ -247,10 +248,7 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
 
 // ---- fast convolution: central impact, kernel J1(h(t−s)) -----------------------------
 
-std::mutex& fftw_planner_mutex() {  // the FFTW planner is not thread-safe
-  static std::mutex m;
-  return m;
-}
+// fftw_planner_mutex (core/fftw_mutex.hpp): the FFTW planner is not thread-safe.
 
 // Cyclic products of size 2L with the fixed kernel segment k[0, 2L): plans, buffers and
 // the kernel's spectrum, one per power-of-two L.

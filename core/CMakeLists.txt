@@ -3,6 +3,7 @@ add_library(stringimpact_core
   contact.cpp
   report.cpp
   units.cpp
+  fftw_mutex.cpp
 )
 add_library(stringimpact::core ALIAS stringimpact_core)
 target_include_directories(stringimpact_core PUBLIC

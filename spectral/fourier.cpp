@@ -10,12 +10,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/fftw_mutex.hpp"
+
 namespace stringimpact::spectral {
 namespace {
-std::mutex& planner_mutex() {  // the FFTW planner is not thread-safe
-  static std::mutex m;
-  return m;
-}
+// The FFTW planner is not thread-safe: one process-wide lock (core/fftw_mutex.hpp).
+std::mutex& planner_mutex() { return fftw_planner_mutex(); }
 const char* wisdom_file() { return std::getenv("STRINGIMPACT_FFTW_WISDOM"); }
 void load_wisdom_once() {  // under planner_mutex
   static bool wisdom_loaded = false;

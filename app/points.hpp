@@ -1,0 +1,124 @@
+// app/points.hpp — the points of a sweep, how they are shared out (threads, shards), and the
+// journal that makes a sweep resumable.
+//
+// POINTS: `--vary KEY --from A --to B --points N` gives N scan values (critical's
+// scan_values); `--grid KEY=[log:]A:B:N` (repeatable) the product of the axes, point i in
+// row-major order (the first axis slowest): the order of sweep.csv whatever the parallelism.
+// SHARDS: shard I of N (1 <= I <= N) owns the points i with i mod N = I − 1 (round-robin, so
+// that a cost that grows along an axis is spread evenly). THREADS: parallel_for hands the
+// points out one at a time to J threads; results are stored by index, never by finishing order.
+// JOURNAL (DIR/sweep-points.jsonl): one line per finished point, `JSON CRC\n` with CRC the
+// CRC-32 of the JSON text in 8 hex digits, appended with one write(2) (O_APPEND) as each point
+// finishes. A line that is torn (kill -9 mid-write: no newline, or a bad CRC) is dropped on
+// reading, so a point is either fully recorded or recomputed. The numbers are written
+// round-trip exact, so a resumed sweep writes the same bytes as an uninterrupted one.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/solver.hpp"
+
+namespace stringimpact {
+
+// ---- grids ----------------------------------------------------------------------------------
+
+struct GridAxis {
+  std::string key;
+  double from = 0, to = 0;
+  int points = 1;
+  bool log = false;  // values equally spaced in log(value)
+  std::vector<double> values() const;  // exactly `from` and `to` at the ends
+  std::string spec() const;            // "KEY=log:A:B:N", numbers round-trip exact
+};
+
+// "KEY=A:B:N" or "KEY=log:A:B:N": A, B finite, N >= 1 (N = 1: A = B), A < B for N >= 2, log:
+// A > 0. KEY must be a variable key (critical.hpp). Throws SceneError("--grid", reason).
+GridAxis parse_grid_axis(const std::string& text);
+
+struct Grid {
+  std::vector<GridAxis> axes;
+  std::vector<std::vector<double>> values;  // per axis
+  std::size_t size() const;
+  std::vector<double> point(std::size_t i) const;  // one value per axis, row-major
+  std::vector<std::string> keys() const;
+};
+
+// Throws SceneError("--grid", …) for no axis, a key given twice, or more than max_points.
+inline constexpr std::size_t max_grid_points = 10'000'000;
+Grid make_grid(std::vector<GridAxis> axes);
+
+// ---- shards, threads ---------------------------------------------------------------------------
+
+struct Shard {
+  int index = 1, count = 1;  // shard `index` of `count`, 1-based
+  bool owns(std::size_t i) const { return static_cast<int>(i % count) == index - 1; }
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+// "I/N" with 1 <= I <= N. Throws SceneError("--shard", reason).
+Shard parse_shard(const std::string& text);
+// From a Slurm job array: I = SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN + 1,
+// N = SLURM_ARRAY_TASK_COUNT; none unless SLURM_ARRAY_TASK_ID is set. Throws
+// SceneError("SLURM_ARRAY_TASK_ID", …) when they are not a contiguous array (--array=1-4).
+std::optional<Shard> shard_from_slurm();
+
+// The CPUs this process may run on (sched_getaffinity), or SLURM_CPUS_PER_TASK when set.
+int default_jobs();
+
+// fn(0) … fn(n − 1) on `jobs` threads (the calling thread among them). After an exception
+// no new index is started; the one of the lowest index is rethrown once all have stopped.
+void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn);
+
+// ---- the journal ------------------------------------------------------------------------------
+
+struct PointRecord {
+  std::size_t index = 0;
+  ContactSummary contact;
+  double error_estimate = 0;               // accuracy.error_estimate
+  double tolerance_estimate = 0;           // what the tolerance is compared with
+  std::optional<double> requested_tol;
+  std::optional<bool> tolerance_met;
+  double wall_seconds = 0;                 // the solve's wall time (timings.csv only)
+};
+
+PointRecord record_of(std::size_t index, const Outcome& o, double wall_seconds);
+Outcome outcome_of(const PointRecord& r, const std::string& solver);  // contact + accuracy
+
+std::uint32_t crc32(std::string_view s);
+std::string journal_line(const PointRecord& r);  // with its newline
+// One line without its newline; nullopt when torn or not ours.
+std::optional<PointRecord> parse_journal_line(std::string_view line);
+
+struct JournalContents {
+  std::vector<PointRecord> records;  // in file order, first of each index kept
+  std::size_t dropped = 0;           // torn, invalid or repeated lines
+  std::string text;                  // the valid lines, to rewrite the file with
+};
+// `keep(index)` says whether an index belongs to this sweep. A missing file: empty.
+JournalContents read_journal(const std::filesystem::path& file,
+                             const std::function<bool(std::size_t)>& keep);
+
+// Appends lines to the journal, each with one write(2), from any thread.
+class JournalWriter {
+ public:
+  explicit JournalWriter(const std::filesystem::path& file);  // O_APPEND|O_CREAT|O_NOFOLLOW
+  ~JournalWriter();
+  JournalWriter(const JournalWriter&) = delete;
+  JournalWriter& operator=(const JournalWriter&) = delete;
+  void append(const PointRecord& r);  // throws SceneError("--output") on a failed write
+
+ private:
+  std::filesystem::path file_;
+  int fd_ = -1;
+  std::mutex mutex_;
+};
+
+}  // namespace stringimpact

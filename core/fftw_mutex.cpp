@@ -1,0 +1,11 @@
+// core/fftw_mutex.cpp — see fftw_mutex.hpp.
+#include "core/fftw_mutex.hpp"
+
+namespace stringimpact {
+
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace stringimpact
