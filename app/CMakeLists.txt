@@ -67,3 +67,8 @@ set_tests_properties(figure_skew PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
   $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")
+# Issue 12: --grid, --jobs (the same bytes for every J), --shard and merge, resume after
+# kill -9. About 15 s.
+add_test(NAME sweep_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_scale PROPERTIES LABELS "cli;sweep" TIMEOUT 300)

@@ -73,6 +73,12 @@ int fail(int code, const std::string& msg) {
 // SceneError's message, with CLI flags ("--output") named as options, not scene keys.
 std::string describe(const si::SceneError& e) {
   const std::string& key = e.key();
+  if (key == "merge" || key.rfind("SLURM_", 0) == 0) {  // not a scene key: the verb, the environment
+    const std::string prefix = "scene key '" + key + "': ";
+    std::string reason = e.what();
+    if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+    return key + ": " + reason;
+  }
   if (key.rfind("--", 0) == 0) {
     const std::string prefix = "scene key '" + key + "': ";
     std::string reason = e.what();

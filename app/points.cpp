@@ -36,6 +36,16 @@ std::string g17(double x) {
   return buf;
 }
 
+// The shortest %g that reads back as x (0.1, not 0.10000000000000001).
+std::string shortest(double x) {
+  char buf[32];
+  for (int digits = 1; digits < 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) return buf;
+  }
+  return g17(x);
+}
+
 // A number of the whole text, or nullopt.
 std::optional<double> to_double(const std::string& s) {
   if (s.empty()) return std::nullopt;
@@ -83,7 +93,7 @@ std::vector<double> GridAxis::values() const {
 }
 
 std::string GridAxis::spec() const {
-  return key + "=" + (log ? "log:" : "") + g17(from) + ":" + g17(to) + ":" +
+  return key + "=" + (log ? "log:" : "") + shortest(from) + ":" + shortest(to) + ":" +
          std::to_string(points);
 }
 

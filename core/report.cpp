@@ -350,8 +350,11 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
 // ---- output directories -------------------------------------------------------------------
 
 bool is_output_name(const std::string& name) {
-  static const char* const fixed[] = {"summary.json", "timeseries.csv", "timeseries.png",
-                                      "sweep.csv",    "sweep.png",      "jumps.json"};
+  static const char* const fixed[] = {"summary.json",        "timeseries.csv",
+                                      "timeseries.png",      "sweep.csv",
+                                      "sweep.png",           "jumps.json",
+                                      "timings.csv",         "sweep-manifest.json",
+                                      "sweep-points.jsonl"};
   for (const char* f : fixed)
     if (name == f) return true;
   const std::string_view n(name);

@@ -75,7 +75,8 @@ std::string outcome_summary(const Scene& scene, const Outcome& outcome);
 
 // The names our writers produce (the final names; temporaries are ".NAME.tmp-PID"):
 // summary.json, timeseries.csv, timeseries.png, snapshot_<k>.csv, sweep.csv, sweep.png,
-// jumps.json. Files with other names in DIR are never touched.
+// jumps.json, and a sweep's timings.csv, sweep-manifest.json, sweep-points.jsonl (its
+// journal). Files with other names in DIR are never touched.
 bool is_output_name(const std::string& name);
 // One of ours or a temporary one of ours left behind (".NAME.tmp-DIGITS", ".plot.gp.tmp-…").
 bool is_output_or_temporary_name(const std::string& name);
