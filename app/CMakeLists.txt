@@ -72,3 +72,14 @@ set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")
 add_test(NAME sweep_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(sweep_scale PROPERTIES LABELS "cli;sweep" TIMEOUT 300)
+# Issue 12, for real: two shards under GNU parallel, merged (about 3 s); a 4-task job array on
+# a single-node Slurm that the test starts and stops itself (root; about 15 s). Without the
+# packages (scripts/setup.sh installs them) they are skipped (exit 77), never passed.
+add_test(NAME sweep_gnu_parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_parallel_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_gnu_parallel PROPERTIES LABELS "cli;sweep" TIMEOUT 300
+  SKIP_RETURN_CODE 77)
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_slurm_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm" TIMEOUT 300
+  SKIP_RETURN_CODE 77)

@@ -9,7 +9,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 BUILD_DIR=${STRINGIMPACT_BUILD_DIR:-build}
 
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libboost-dev libfftw3-dev libgtest-dev
-          libtomlplusplus-dev nlohmann-json3-dev libcli11-dev gnuplot-nox python3)
+          libtomlplusplus-dev nlohmann-json3-dev libcli11-dev gnuplot-nox python3
+          parallel slurmctld slurmd slurm-client munge)  # the last line: the sweep tests (issue 12)
 
 missing=()
 for p in "${packages[@]}"; do
