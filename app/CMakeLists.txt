@@ -83,3 +83,6 @@ add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_s
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm" TIMEOUT 300
   SKIP_RETURN_CODE 77)
+add_executable(points_tests tests/points_test.cpp)
+target_link_libraries(points_tests PRIVATE stringimpact::critical GTest::gtest_main)
+gtest_discover_tests(points_tests PROPERTIES LABELS "sweep")

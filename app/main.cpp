@@ -9,13 +9,23 @@
 //                    [--strict]
 //   stringimpact sweep [SCENE.toml] --vary KEY --from A --to B [--points N] [--solver NAME]
 //                    [--set ...] [--tol TOL] [--x-scale S] [--x-label NAME] --output DIR
-//                    [--force] [--progress] [--strict]
+//                    [--force] [--progress] [--strict] [--jobs J] [--shard I/N]
+//   stringimpact sweep [SCENE.toml] --grid KEY=[log:]A:B:N [--grid ...]... [--solver NAME]
+//                    [--set ...] [--tol TOL] [--x-label NAME] --output DIR [--force]
+//                    [--progress] [--strict] [--jobs J] [--shard I/N]
+//   stringimpact merge OUTDIR PARTDIR... [--force] [--jobs J] [--progress] [--strict]
 //   stringimpact --version
 //
 // --solver auto, the default of run, critical and sweep: an exact reduction when the scene has
 // one, otherwise the fastest solver that supports it, by the solvers' traits (app/registry.hpp,
 // choose_solver); for critical and sweep one solver for the whole scan. The JSON record's
 // "solver" is the solver used and "solver_choice" "auto" or "user".
+//
+// sweep (issue 12): --jobs J threads (default: the CPUs we may use), sweep.csv the same bytes
+// for every J; --shard I/N (or a Slurm job array) computes shard I into a part directory, and
+// merge joins the parts into what the unsharded sweep writes; DIR keeps a manifest of the
+// arguments and a journal of the finished points, so a killed sweep resumes when rerun with
+// the same arguments (other arguments: refused unless --force). README, "Sweeps that scale".
 //
 // Exit codes: 0 success; 2 bad input (usage, scene, solver choice, output directory);
 // 3 the solver failed, or (--strict) the tolerance was not met; 1 an internal error. On any
@@ -806,7 +816,21 @@ struct SweepDir {
   std::unique_ptr<si::OutputDir> out;
   std::vector<std::optional<si::PointRecord>> records;  // by point index
   std::size_t from_journal = 0, dropped = 0;
+  bool fresh = false, created = false;  // not resumed; DIR did not exist before
 };
+
+// After a failure (exit 3) of a fresh sweep: nothing of it is left in DIR, as before the
+// journal (a resumed sweep keeps its journal: the points it had are still good).
+int roll_back(const std::string& output, SweepDir& d, int rc) {
+  if (!d.fresh) return rc;
+  namespace fs = std::filesystem;
+  d.out.reset();
+  std::error_code ec;
+  fs::remove(fs::path(output) / journal_name, ec);
+  fs::remove(fs::path(output) / manifest_name, ec);
+  if (d.created) fs::remove(output, ec);  // only if empty
+  return rc;
+}
 
 void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
   namespace fs = std::filesystem;
@@ -826,6 +850,9 @@ void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
                                            "use --force to discard it");
   }
   si::check_output_dir(dir, a.force || resume);
+  std::error_code ec;
+  d.created = !fs::exists(dir, ec);
+  d.fresh = !resume;
   d.out = std::make_unique<si::OutputDir>(dir);
   d.records.assign(s.points, std::nullopt);
   if (!resume) {
@@ -834,7 +861,6 @@ void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
     d.out->write(journal_name, "");
     return;
   }
-  std::error_code ec;
   fs::remove(dir / "jumps.json", ec);  // the marker: the set is incomplete until rewritten
   const auto keep = [&](std::size_t i) { return i < s.points && (!s.shard || s.shard->owns(i)); };
   si::JournalContents j = si::read_journal(dir / journal_name, keep);
@@ -982,8 +1008,8 @@ int finish_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d,
         finish_vary(s, d, tally, t0);
     });
   });
-  if (rc != exit_ok) return rc;
-  if (written != exit_ok) return written;
+  if (rc != exit_ok) return roll_back(a.output, d, rc);
+  if (written != exit_ok) return roll_back(a.output, d, written);
   const std::string unmet = tally.warning();
   if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
   if (a.strict && !unmet.empty()) return fail(exit_solver, "--strict: the tolerance was not met");
@@ -1004,7 +1030,7 @@ int sweep(const VaryArgs& a) {
   if (int rc = scan_guarded(*s.entry, scan_failure_note(*s.entry, s.wopt.solver_choice),
                             [&] { solved = solve_missing(a, s, d); });
       rc != exit_ok)
-    return rc;
+    return roll_back(a.output, d, rc);
   if (!s.shard) return finish_sweep_dir(a, s, d, t0);
   ToleranceTally tally;
   std::size_t owned = 0;

@@ -241,10 +241,11 @@ elif [[ $(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["scene
 else ok stale_snapshots; fi
 
 # A sweep over a run's directory (--force) removes the run's files too: one set per DIR.
+# (A sweep's DIR also holds its manifest, its journal and timings.csv: issue 12.)
 run "${SWEEP[@]}" --output "$S" --force
 got=$(cd "$S" && ls -A | sort | tr '\n' ' ')
-want="jumps.json notes.txt sweep.csv "
-[[ -n $REAL_GNUPLOT ]] && want="jumps.json notes.txt sweep.csv sweep.png "
+want="jumps.json notes.txt sweep-manifest.json sweep-points.jsonl sweep.csv timings.csv "
+[[ -n $REAL_GNUPLOT ]] && want="jumps.json notes.txt sweep-manifest.json sweep-points.jsonl sweep.csv sweep.png timings.csv "
 if [[ $RC -eq 0 && $got == "$want" ]]; then ok sweep_replaces_run; else bad sweep_replaces_run "exit $RC, files: $got"; fi
 
 # --- gnuplot failing, or absent -------------------------------------------------------------

@@ -77,6 +77,12 @@ refused jobs_zero "--jobs must be >= 1" "${GRID[@]}" --jobs 0
 SLURM_ARRAY_TASK_ID=5 SLURM_ARRAY_TASK_COUNT=4 SLURM_ARRAY_TASK_MIN=1 \
   refused slurm_not_contiguous "SLURM_ARRAY_TASK_ID.*not a contiguous job array" "${GRID[@]}"
 
+# A solver failure (the contact not ended by run.t_max): exit 3, the point named, nothing left.
+run sweep "$BND" --solver analytic --grid impactor.mass=1:5:9 --set run.t_max=3 --jobs 2 --output "$WORK/failed"
+if [[ $RC -eq 3 && ! -e $WORK/failed && ! -s $WORK/out ]] && grep -q "failed at impactor.mass = 2: the contact had not ended" "$WORK/err"; then
+  ok grid_solver_failure
+else bad grid_solver_failure "exit $RC"; fi
+
 # --- --jobs: the same bytes ---------------------------------------------------------------------
 for j in 1 2 3; do
   run "${GRID[@]}" --jobs $j --output "$WORK/grid_j$j"
