@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -36,14 +37,11 @@ std::string g17(double x) {
   return buf;
 }
 
-// The shortest %g that reads back as x (0.1, not 0.10000000000000001).
+// The shortest text that reads back as x (0.1, not 0.10000000000000001; 100, 1e-06).
 std::string shortest(double x) {
-  char buf[32];
-  for (int digits = 1; digits < 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) return buf;
-  }
-  return g17(x);
+  char buf[40];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return r.ec == std::errc() ? std::string(buf, r.ptr) : g17(x);
 }
 
 // A number of the whole text, or nullopt.

@@ -45,7 +45,7 @@ TEST(Grid, ParsesLinearAndLogAxes) {
   EXPECT_EQ(w.back(), 1e4);
   for (std::size_t i = 0; i < w.size(); ++i)
     EXPECT_NEAR(std::log10(w[i]), -6 + 0.25 * i, 1e-12) << i;
-  EXPECT_EQ(b.spec(), "string.support_stiffness=log:1e-06:1e+04:41");  // shortest %g
+  EXPECT_EQ(b.spec(), "string.support_stiffness=log:1e-06:10000:41");  // shortest round trip
   EXPECT_EQ(si::parse_grid_axis(b.spec()).values(), w);  // the spec reads back exactly
   EXPECT_EQ(si::parse_grid_axis("impactor.mass=2:2:1").values(), std::vector<double>{2});
 }
