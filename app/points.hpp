@@ -52,7 +52,7 @@ struct Grid {
 };
 
 // Throws SceneError("--grid", …) for no axis, a key given twice, or more than max_points.
-inline constexpr std::size_t max_grid_points = 10'000'000;
+inline constexpr std::size_t max_grid_points = 1'000'000;
 Grid make_grid(std::vector<GridAxis> axes);
 
 // ---- shards, threads ---------------------------------------------------------------------------
