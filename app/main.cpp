@@ -1173,6 +1173,98 @@ int merge(const MergeArgs& m) {
   return finish_sweep_dir(a, s, d, std::chrono::steady_clock::now());
 }
 
+// ---- the command line of critical, sweep and merge --------------------------------------
+
+// critical and sweep share their options (sweep: --vary or --grid, so not required there).
+struct VaryOpts {
+  CLI::Option *from = nullptr, *to = nullptr;
+};
+VaryOpts add_vary_options(CLI::App* cmd, VaryArgs& v, bool required) {
+  cmd->add_option("scene", v.scene_path, "scene file (TOML); default: the built-in scene");
+  CLI::Option* vary = cmd->add_option("--vary", v.key, "the scene key to vary (section.key)");
+  VaryOpts o;
+  o.from = cmd->add_option("--from", v.from, "first value of KEY");
+  o.to = cmd->add_option("--to", v.to, "last value of KEY (> --from)");
+  if (required) {
+    vary->required();
+    o.from->required();
+    o.to->required();
+  }
+  cmd->add_option("--solver", v.solver, "solver name (see `stringimpact solvers`)")
+      ->capture_default_str();
+  cmd->add_option("--set", v.sets, "override a scene key: section.key=value (repeatable)")
+      ->allow_extra_args(false);
+  v.tol_opt = cmd->add_option("--tol", v.tol, "solver's target relative accuracy, in (0, 1)");
+  cmd->add_flag("--progress", v.progress, "report progress on stderr");
+  cmd->add_flag("--strict", v.strict, "exit 3 if the tolerance was not met at some value");
+  return o;
+}
+
+CLI::App* add_critical_command(CLI::App& app, VaryArgs& ca) {
+  CLI::App* cmd = app.add_subcommand(
+      "critical", "find the values of a scene key where the contact duration jumps");
+  add_vary_options(cmd, ca, true);
+  ca.xtol_opt = cmd->add_option(
+      "--xtol", ca.xtol, "relative width of the final bracket on KEY; default: --tol");
+  cmd->add_option("--samples", ca.samples, "coarse scan points over [A, B], >= 5")
+      ->capture_default_str();
+  ca.min_jump_opt = cmd->add_option(
+      "--min-jump", ca.min_jump, "smallest jump reported; default: 10 * tol * max duration");
+  cmd->add_flag("--json", ca.json, "print a JSON list on stdout");
+  return cmd;
+}
+
+// The sweep options whose presence matters (--grid excludes some), read after parsing.
+struct SweepGiven {
+  CLI::Option *jobs = nullptr, *points = nullptr, *x_scale = nullptr;
+  VaryOpts vary;
+  void read(VaryArgs& a) const {
+    a.tol_set = a.tol_opt->count() > 0;
+    a.jobs_set = jobs->count() > 0;
+    a.from_set = vary.from->count() > 0;
+    a.to_set = vary.to->count() > 0;
+    a.points_set = points->count() > 0;
+    a.x_scale_set = x_scale->count() > 0;
+  }
+};
+
+SweepGiven add_sweep_command(CLI::App& app, VaryArgs& wa, CLI::App*& cmd) {
+  cmd = app.add_subcommand(
+      "sweep", "the contact summary over a range of one scene key, or over a grid, as CSV and plot");
+  SweepGiven g;
+  g.vary = add_vary_options(cmd, wa, false);
+  g.points = cmd->add_option("--points", wa.points, "values of KEY, equally spaced, >= 2")
+                 ->capture_default_str();
+  g.x_scale = cmd->add_option("--x-scale", wa.x_scale, "plot and write x = S * KEY")
+                  ->capture_default_str();
+  cmd->add_option("--x-label", wa.x_label, "name of x on the plot");
+  cmd->add_option("--grid", wa.grid, "sweep the product: KEY=A:B:N or KEY=log:A:B:N (repeatable)")
+      ->allow_extra_args(false);
+  g.jobs = cmd->add_option("--jobs", wa.jobs, "threads solving points; default: all cores");
+  cmd->add_option("--shard", wa.shard,
+                  "compute only shard I of N (I/N); default: from a Slurm job array");
+  CLI::Option* out = cmd->add_option("--output", wa.output,
+                                     "write sweep.csv, timings.csv, jumps.json, sweep.png to DIR")
+                         ->required();
+  cmd->add_flag("--force", wa.force,
+                "allow --output into a non-empty directory (discards another sweep there)")
+      ->needs(out);
+  return g;
+}
+
+// Returns --jobs (whether it was given matters).
+CLI::Option* add_merge_command(CLI::App& app, MergeArgs& ma, CLI::App*& cmd) {
+  cmd = app.add_subcommand(
+      "merge", "join the shards of a sweep (the --shard I/N part directories) into OUTDIR");
+  cmd->add_option("outdir", ma.output, "the output directory, as sweep --output")->required();
+  cmd->add_option("parts", ma.parts, "the part directories, one per shard")->required();
+  cmd->add_flag("--force", ma.force, "allow a non-empty OUTDIR");
+  CLI::Option* jobs = cmd->add_option("--jobs", ma.jobs, "threads for the jumps' bisections");
+  cmd->add_flag("--progress", ma.progress, "report progress on stderr");
+  cmd->add_flag("--strict", ma.strict, "exit 3 if the tolerance was not met at some value");
+  return jobs;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -1210,78 +1302,13 @@ int main(int argc, char** argv) {
   ls_cmd->add_option("--set", ls_sets, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);
 
-  // critical and sweep share their options (sweep: --vary or --grid).
   VaryArgs ca, wa;
-  struct VaryOpts {
-    CLI::Option *from = nullptr, *to = nullptr;
-  };
-  const auto vary_options = [](CLI::App* cmd, VaryArgs& v, bool required) {
-    cmd->add_option("scene", v.scene_path, "scene file (TOML); default: the built-in scene");
-    CLI::Option* vary = cmd->add_option("--vary", v.key, "the scene key to vary (section.key)");
-    VaryOpts o;
-    o.from = cmd->add_option("--from", v.from, "first value of KEY");
-    o.to = cmd->add_option("--to", v.to, "last value of KEY (> --from)");
-    if (required) {
-      vary->required();
-      o.from->required();
-      o.to->required();
-    }
-    cmd->add_option("--solver", v.solver, "solver name (see `stringimpact solvers`)")
-        ->capture_default_str();
-    cmd->add_option("--set", v.sets, "override a scene key: section.key=value (repeatable)")
-        ->allow_extra_args(false);
-    v.tol_opt = cmd->add_option("--tol", v.tol, "solver's target relative accuracy, in (0, 1)");
-    cmd->add_flag("--progress", v.progress, "report progress on stderr");
-    cmd->add_flag("--strict", v.strict, "exit 3 if the tolerance was not met at some value");
-    return o;
-  };
-  CLI::App* crit_cmd = app.add_subcommand(
-      "critical", "find the values of a scene key where the contact duration jumps");
-  vary_options(crit_cmd, ca, true);
-  ca.xtol_opt = crit_cmd->add_option(
-      "--xtol", ca.xtol, "relative width of the final bracket on KEY; default: --tol");
-  crit_cmd->add_option("--samples", ca.samples, "coarse scan points over [A, B], >= 5")
-      ->capture_default_str();
-  ca.min_jump_opt = crit_cmd->add_option(
-      "--min-jump", ca.min_jump, "smallest jump reported; default: 10 * tol * max duration");
-  crit_cmd->add_flag("--json", ca.json, "print a JSON list on stdout");
-
-  CLI::App* sweep_cmd = app.add_subcommand(
-      "sweep", "the contact summary over a range of one scene key, or over a grid, as CSV and plot");
-  const VaryOpts wo = vary_options(sweep_cmd, wa, false);
-  CLI::Option* points_opt =
-      sweep_cmd->add_option("--points", wa.points, "values of KEY, equally spaced, >= 2")
-          ->capture_default_str();
-  CLI::Option* x_scale_opt =
-      sweep_cmd->add_option("--x-scale", wa.x_scale, "plot and write x = S * KEY")
-          ->capture_default_str();
-  sweep_cmd->add_option("--x-label", wa.x_label, "name of x on the plot");
-  sweep_cmd->add_option("--grid", wa.grid,
-                        "sweep the product: KEY=A:B:N or KEY=log:A:B:N (repeatable)")
-      ->allow_extra_args(false);
-  CLI::Option* jobs_opt =
-      sweep_cmd->add_option("--jobs", wa.jobs, "threads solving points; default: all cores");
-  sweep_cmd->add_option("--shard", wa.shard,
-                        "compute only shard I of N (I/N); default: from a Slurm job array");
-  CLI::Option* sweep_out =
-      sweep_cmd->add_option("--output", wa.output,
-                            "write sweep.csv, timings.csv, jumps.json, sweep.png to DIR")
-          ->required();
-  sweep_cmd->add_flag("--force", wa.force,
-                      "allow --output into a non-empty directory (discards another sweep there)")
-      ->needs(sweep_out);
-
+  CLI::App* crit_cmd = add_critical_command(app, ca);
+  CLI::App* sweep_cmd = nullptr;
+  const SweepGiven given = add_sweep_command(app, wa, sweep_cmd);
   MergeArgs ma;
-  CLI::App* merge_cmd = app.add_subcommand(
-      "merge", "join the shards of a sweep (the --shard I/N part directories) into OUTDIR");
-  merge_cmd->add_option("outdir", ma.output, "the output directory, as sweep --output")
-      ->required();
-  merge_cmd->add_option("parts", ma.parts, "the part directories, one per shard")->required();
-  merge_cmd->add_flag("--force", ma.force, "allow a non-empty OUTDIR");
-  CLI::Option* merge_jobs =
-      merge_cmd->add_option("--jobs", ma.jobs, "threads for the jumps' bisections");
-  merge_cmd->add_flag("--progress", ma.progress, "report progress on stderr");
-  merge_cmd->add_flag("--strict", ma.strict, "exit 3 if the tolerance was not met at some value");
+  CLI::App* merge_cmd = nullptr;
+  CLI::Option* merge_jobs = add_merge_command(app, ma, merge_cmd);
 
   try {
     app.parse(argc, argv);
@@ -1299,12 +1326,7 @@ int main(int argc, char** argv) {
       return critical(ca);
     }
     if (*sweep_cmd) {
-      wa.tol_set = wa.tol_opt->count() > 0;
-      wa.jobs_set = jobs_opt->count() > 0;
-      wa.from_set = wo.from->count() > 0;
-      wa.to_set = wo.to->count() > 0;
-      wa.points_set = points_opt->count() > 0;
-      wa.x_scale_set = x_scale_opt->count() > 0;
+      given.read(wa);
       return sweep(wa);
     }
     if (*merge_cmd) {
