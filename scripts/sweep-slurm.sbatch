@@ -5,8 +5,9 @@
 #
 # Task I of the N tasks of the array computes shard I of N of `stringimpact sweep SWEEP-ARGS`
 # (the sweep reads SLURM_ARRAY_TASK_ID, _COUNT and _MIN: no --shard needed) into
-# PARTS/part-I. A task that is killed or requeued resumes where it stopped when run again
-# with the same arguments. When all have finished, `stringimpact merge OUTDIR PARTS/part-*`
+# PARTS/part-I. A task that is killed resumes where it stopped when requeued (scontrol requeue:
+# the same array variables) or run with --shard I/N; `sbatch --array=I` alone would make it
+# shard 1/1, which the part's manifest refuses. When all have finished, `stringimpact merge OUTDIR PARTS/part-*`
 # writes into OUTDIR what the unsharded sweep writes; scripts/sweep-slurm.sh submits both
 # (the merge as a job that depends on the array). STRINGIMPACT: the program (default:
 # `stringimpact` on PATH). Each task uses the CPUs Slurm gives it (--cpus-per-task: --jobs
