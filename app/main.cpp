@@ -40,6 +40,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -817,6 +818,7 @@ struct SweepDir {
   std::vector<std::optional<si::PointRecord>> records;  // by point index
   std::size_t from_journal = 0, dropped = 0;
   bool fresh = false, created = false;  // not resumed; DIR did not exist before
+  std::map<std::vector<double>, si::PointRecord> bisections;  // from the journal, and new ones
 };
 
 // After a failure (exit 3) of a fresh sweep: nothing of it is left in DIR, as before the
@@ -866,6 +868,7 @@ void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
   si::JournalContents j = si::read_journal(dir / journal_name, keep);
   d.out->write(journal_name, j.text);  // atomically, without a torn line
   for (auto& r : j.records) d.records[r.index] = r;
+  for (auto& r : j.bisections) d.bisections.emplace(*r.at, r);
   d.from_journal = j.records.size();
   d.dropped = j.dropped;
 }
@@ -913,9 +916,13 @@ std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
     ++owned;
     if (!d.records[i]) todo.push_back(i);
   }
-  if (a.progress && d.from_journal)
+  if (a.progress && (d.from_journal || !d.bisections.empty()))
     std::cerr << "sweep: resuming: " << d.from_journal << " of " << owned
-              << " points from the journal" << (d.dropped ? " (a torn line dropped)" : "") << "\n";
+              << " points from the journal" << (d.dropped ? " (a torn line dropped)" : "")
+              << (d.bisections.empty() ? ""
+                                       : ", and " + std::to_string(d.bisections.size()) +
+                                             " bisection points")
+              << "\n";
   si::JournalWriter journal(std::filesystem::path(a.output) / journal_name);
   Progress progress(a.progress, owned, owned - todo.size(), todo.size());
   si::parallel_for(todo.size(), s.jobs, [&](std::size_t k) {
@@ -931,10 +938,43 @@ std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
   return todo.size();
 }
 
-// --vary: the jumps (bisection solves, not journaled), sweep.csv, timings.csv, the plot,
-// jumps.json; the summary on stdout.
-void finish_vary(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
-                 std::chrono::steady_clock::time_point t0) {
+// The bisection solves of the jump location, journaled as they finish (from any thread), so
+// that a resumed sweep repeats none; counted in `tally` whether solved now or read back.
+class Bisections {
+ public:
+  Bisections(const std::string& output, const SweepSetup& s, SweepDir& d, ToleranceTally& tally)
+      : s_(s), d_(d), tally_(tally), journal_(std::filesystem::path(output) / journal_name) {}
+  si::PointRecord at(const std::vector<double>& v, const si::Scene& sc, const std::string& where) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      if (auto it = d_.bisections.find(v); it != d_.bisections.end()) {
+        tally_.add(it->second, s_.entry->name, where);
+        return it->second;
+      }
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const si::Outcome o = solve_point(*s_.entry, sc, s_.sopt, where);
+    si::PointRecord r = si::record_of(0, o, seconds_since(t0));
+    r.at = v;
+    journal_.append(r);
+    std::lock_guard<std::mutex> lock(m_);
+    tally_.add(o, where);
+    d_.bisections.emplace(v, r);
+    return r;
+  }
+
+ private:
+  const SweepSetup& s_;
+  SweepDir& d_;
+  ToleranceTally& tally_;
+  si::JournalWriter journal_;
+  std::mutex m_;
+};
+
+// --vary: the jumps (bisection solves), sweep.csv, timings.csv, the plot, jumps.json; the
+// summary on stdout.
+void finish_vary(const std::string& output, const SweepSetup& s, SweepDir& d,
+                 ToleranceTally& tally, std::chrono::steady_clock::time_point t0) {
   std::vector<si::Outcome> scan;
   std::string timings = s.key + ",wall_seconds\n";
   for (std::size_t i = 0; i < s.points; ++i) {
@@ -942,9 +982,13 @@ void finish_vary(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
     scan.push_back(si::outcome_of(*d.records[i], s.entry->name));
     timings += g17(s.xs[i]) + "," + num(d.records[i]->wall_seconds) + "\n";
   }
+  Bisections bisections(output, s, d, tally);
   const si::SweepResult r = si::finish_sweep(
       s.base, s.key, s.xs, s.stats, scan,
-      [&](const si::Scene& sc) { return solve_ended(*s.entry, sc, s.sopt, s.key, tally); },
+      [&](const si::Scene& sc) {
+        const double x = si::value_of(sc, s.key);
+        return si::outcome_of(bisections.at({x}, sc, at_value(s.key, x)), s.entry->name);
+      },
       s.wopt);
   const double seconds = seconds_since(t0);
   std::vector<std::string> messages;
@@ -962,22 +1006,19 @@ void finish_vary(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
 }
 
 // --grid: the jumps along the last key, then the files; the summary on stdout.
-void finish_grid(const SweepSetup& s, SweepDir& d, ToleranceTally& tally,
-                 std::chrono::steady_clock::time_point t0) {
+void finish_grid(const std::string& output, const SweepSetup& s, SweepDir& d,
+                 ToleranceTally& tally, std::chrono::steady_clock::time_point t0) {
   si::GridSweep g;
   g.grid = s.grid;
   for (std::size_t i = 0; i < s.points; ++i) {
     tally.add(*d.records[i], s.entry->name, s.where(i));
     g.records.push_back(*d.records[i]);
   }
-  std::mutex m;
+  Bisections bisections(output, s, d, tally);
   g.jumps = si::grid_jumps(
       s.grid, g.records,
       [&](const std::vector<double>& v) {
-        const si::Outcome o = solve_point(*s.entry, s.grid_scene(v), s.sopt, s.grid_where(v));
-        std::lock_guard<std::mutex> lock(m);
-        tally.add(o, s.grid_where(v));
-        return si::record_of(0, o, 0);
+        return bisections.at(v, s.grid_scene(v), s.grid_where(v));
       },
       s.wopt.critical, s.jobs, &g.stats);
   const double seconds = seconds_since(t0);
@@ -1003,9 +1044,9 @@ int finish_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d,
   const int rc = scan_guarded(*s.entry, scan_failure_note(*s.entry, s.wopt.solver_choice), [&] {
     written = report_guarded(*s.entry, [&] {
       if (s.grid_mode)
-        finish_grid(s, d, tally, t0);
+        finish_grid(a.output, s, d, tally, t0);
       else
-        finish_vary(s, d, tally, t0);
+        finish_vary(a.output, s, d, tally, t0);
     });
   });
   if (rc != exit_ok) return roll_back(a.output, d, rc);
@@ -1163,6 +1204,7 @@ int merge(const MergeArgs& m) {
     open_sweep_dir(a, s, d);
     std::string journal;
     for (const auto& r : records) journal += si::journal_line(*r);
+    for (const auto& [v, r] : d.bisections) journal += si::journal_line(r);  // a previous merge's
     d.out->write(journal_name, journal);
     d.records = std::move(records);
   } catch (const si::SceneError& e) {

@@ -284,8 +284,7 @@ std::uint32_t crc32(std::string_view s) {
 std::string journal_line(const PointRecord& r) {
   using nlohmann::json;
   const ContactSummary& c = r.contact;
-  const json j = {{"i", r.index},
-                  {"ended", c.ended},
+  json j = {{"ended", c.ended},
                   {"end_reason", c.end_reason},
                   {"duration", c.duration},
                   {"normal_velocity", c.normal_velocity},
@@ -299,7 +298,11 @@ std::string journal_line(const PointRecord& r) {
                   {"requested_tol", r.requested_tol ? json(*r.requested_tol) : json(nullptr)},
                   {"tolerance_met", r.tolerance_met ? json(*r.tolerance_met) : json(nullptr)},
                   {"wall_seconds", r.wall_seconds}};
-  const std::string text = j.dump();  // doubles round-trip exact
+  if (r.at)
+    j["b"] = *r.at;
+  else
+    j["i"] = r.index;
+  const std::string text = j.dump();  // doubles round-trip exact (keys sorted)
   char crc[16];
   std::snprintf(crc, sizeof crc, " %08x\n", crc32(text));
   return text + crc;
@@ -314,7 +317,10 @@ std::optional<PointRecord> parse_journal_line(std::string_view line) {
   try {
     const auto j = nlohmann::json::parse(text);
     PointRecord r;
-    r.index = j.at("i").get<std::size_t>();
+    if (j.contains("b"))
+      r.at = j["b"].get<std::vector<double>>();
+    else
+      r.index = j.at("i").get<std::size_t>();
     ContactSummary& c = r.contact;
     c.ended = j.at("ended").get<bool>();
     c.end_reason = j.at("end_reason").get<std::string>();
@@ -344,6 +350,7 @@ JournalContents read_journal(const fs::path& file, const std::function<bool(std:
   ss << in.rdbuf();
   const std::string all = ss.str();
   std::set<std::size_t> seen;
+  std::set<std::vector<double>> seen_at;
   std::size_t at = 0;
   while (at < all.size()) {
     const std::size_t nl = all.find('\n', at);
@@ -353,8 +360,10 @@ JournalContents read_journal(const fs::path& file, const std::function<bool(std:
     }
     const std::string_view line(all.data() + at, nl - at);
     const auto r = parse_journal_line(line);
-    if (r && keep(r->index) && seen.insert(r->index).second) {
-      out.records.push_back(*r);
+    const bool fresh = r && (r->at ? seen_at.insert(*r->at).second
+                                   : keep(r->index) && seen.insert(r->index).second);
+    if (fresh) {
+      (r->at ? out.bisections : out.records).push_back(*r);
       out.text.append(line);
       out.text += '\n';
     } else {

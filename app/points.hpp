@@ -7,7 +7,8 @@
 // SHARDS: shard I of N (1 <= I <= N) owns the points i with i mod N = I − 1 (round-robin, so
 // that a cost that grows along an axis is spread evenly). THREADS: parallel_for hands the
 // points out one at a time to J threads; results are stored by index, never by finishing order.
-// JOURNAL (DIR/sweep-points.jsonl): one line per finished point, `JSON CRC\n` with CRC the
+// JOURNAL (DIR/sweep-points.jsonl): one line per finished point (and per bisection point of
+// the jump location), `JSON CRC\n` with CRC the
 // CRC-32 of the JSON text in 8 hex digits, appended with one write(2) (O_APPEND) as each point
 // finishes. A line that is torn (kill -9 mid-write: no newline, or a bad CRC) is dropped on
 // reading, so a point is either fully recorded or recomputed. The numbers are written
@@ -78,9 +79,13 @@ int default_jobs();
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn);
 
 // ---- the journal ------------------------------------------------------------------------------
+// A line is {"i": INDEX, …} for a point of the sweep, {"b": [VALUES], …} for a bisection point.
 
 struct PointRecord {
   std::size_t index = 0;
+  // A bisection point of the jump location (not a point of the sweep): its values, one per
+  // key (--vary: one), and `index` unused. Journaled too, so that a resume repeats none.
+  std::optional<std::vector<double>> at;
   ContactSummary contact;
   double error_estimate = 0;               // accuracy.error_estimate
   double tolerance_estimate = 0;           // what the tolerance is compared with
@@ -99,6 +104,7 @@ std::optional<PointRecord> parse_journal_line(std::string_view line);
 
 struct JournalContents {
   std::vector<PointRecord> records;  // in file order, first of each index kept
+  std::vector<PointRecord> bisections;  // with `at`, first of each kept
   std::size_t dropped = 0;           // torn, invalid or repeated lines
   std::string text;                  // the valid lines, to rewrite the file with
 };

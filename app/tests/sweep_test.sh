@@ -150,9 +150,17 @@ merge_refused merge_incomplete "merge: .*gpart2_cut' \(shard 2/2\) has 5 of its 
 
 # --- the same DIR: resume with the same arguments, refuse others ---------------------------------
 run "${GRID[@]}" --output "$G1"
-if [[ $RC -eq 0 ]] && grep -q " 54 points, .* [0-9]* solves" "$WORK/out" && [[ $(wc -l <"$G1/sweep-points.jsonl") -eq 54 ]]; then
+if [[ $RC -eq 0 ]] && grep -q " 54 points, .* [0-9]* solves" "$WORK/out" && [[ $(grep -c '"i":' "$G1/sweep-points.jsonl") -eq 54 ]]; then
   ok rerun_same_arguments
 else bad rerun_same_arguments "exit $RC"; fi
+# The bisection points of the jumps are journaled too: a rerun reads them back, the same bytes.
+V1="$WORK/vary_j1"
+cp -r "$V1" "$WORK/vary_again"
+run "${VARY[@]}" --output "$WORK/vary_again" --progress
+nb=$(grep -c '"b":' "$V1/sweep-points.jsonl")
+if [[ $RC -eq 0 && $nb -gt 0 ]] && grep -q "resuming: 201 of 201 points from the journal, and $nb bisection points" "$WORK/err"; then
+  same rerun_reads_bisections "$V1" "$WORK/vary_again" sweep.csv jumps.json
+else bad rerun_reads_bisections "exit $RC, $nb bisection lines"; fi
 cp -r "$G1" "$WORK/before"
 run "${GRID[@]}" --tol 1e-8 --output "$G1"
 if [[ $RC -eq 2 && ! -s $WORK/out ]] && grep -q "option '--output'.*holds a sweep with other arguments: tol differs" "$WORK/err" \
@@ -167,6 +175,7 @@ if [[ $RC -eq 0 ]] && grep -q '"tol": 1e-05' "$G1/sweep-manifest.json" && ! cmp 
 else bad rerun_other_arguments_force "exit $RC"; fi
 
 # --- kill -9 three times, resume: the same bytes ---------------------------------------------------
+# (Journal lines: {"i": …} a point, {"b": […]} a bisection point of the jumps.)
 # About 3 s uninterrupted: moc, 20 x 80 points, 2 threads.
 KGRID=(sweep --grid string.support_stiffness=log:0.1:10:20 --grid impactor.angle_deg=0:60:80 --jobs 2)
 NK=1600
@@ -200,8 +209,8 @@ run "${KGRID[@]}" --output "$K" --progress
 if [[ $RC -ne 0 ]]; then bad kill_resume "exit $RC"
 else
   same kill_resume "$WORK/kref" "$K" sweep.csv jumps.json
-  n=$(wc -l <"$K/sweep-points.jsonl")
-  uniq=$(cut -d, -f1 "$K/sweep-points.jsonl" | sort -u | wc -l)
+  n=$(grep -c '"i":' "$K/sweep-points.jsonl")
+  uniq=$(grep -o '"i":[0-9]*' "$K/sweep-points.jsonl" | sort -u | wc -l)
   if [[ $n -eq $NK && $uniq -eq $NK ]]; then ok "kill_resume_journal ($NK lines, $NK points)"; else bad kill_resume_journal "$n lines, $uniq points"; fi
 fi
 # A torn last line (a kill mid-write) is dropped and that point solved again.
