@@ -170,6 +170,29 @@ TEST(Journal, LinesRoundTripExactlyAndTornLinesAreDropped) {
   EXPECT_FALSE(si::parse_journal_line(flipped));
 }
 
+TEST(Journal, BisectionLinesCarryTheirValues) {
+  si::PointRecord b = sample_record(0);
+  b.at = std::vector<double>{0.1, 3.4566643619537363};
+  const std::string line = si::journal_line(b);
+  EXPECT_NE(line.find("\"b\":[0.1,3.4566643619537363]"), std::string::npos) << line;
+  EXPECT_EQ(line.find("\"i\":"), std::string::npos) << line;
+  const auto back = si::parse_journal_line(std::string_view(line).substr(0, line.size() - 1));
+  ASSERT_TRUE(back && back->at);
+  EXPECT_EQ(*back->at, *b.at);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("points_test_b_" + std::to_string(::getpid()) + ".jsonl");
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << line << si::journal_line(sample_record(2)) << line;  // the repeated one dropped
+  }
+  const si::JournalContents j = si::read_journal(file, [](std::size_t) { return true; });
+  std::filesystem::remove(file);
+  ASSERT_EQ(j.records.size(), 1u);
+  ASSERT_EQ(j.bisections.size(), 1u);
+  EXPECT_EQ(j.dropped, 1u);
+  EXPECT_EQ(*j.bisections[0].at, *b.at);
+}
+
 TEST(Journal, ReadKeepsValidLinesOnceAndDropsTheRest) {
   const auto file = std::filesystem::temp_directory_path() /
                     ("points_test_" + std::to_string(::getpid()) + ".jsonl");
