@@ -44,6 +44,7 @@ cleanup() {
   rm -rf "$W"
 }
 trap cleanup EXIT
+trap 'exit 130' INT TERM HUP  # so that the EXIT trap stops the daemons on a signal too
 fail() {
   echo "FAIL  $1"
   for f in "$W"/*.log "$W"/out.parts/*.log; do
