@@ -36,11 +36,12 @@ set_tests_properties(cli_kill PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 
 # critical / sweep (issue 5): the jump finder and the one-key sweep, as a library so that the
 # tests can call them with any solver.
-add_library(stringimpact_critical critical.cpp sweep.cpp)
+add_library(stringimpact_critical critical.cpp sweep.cpp points.cpp)
 add_library(stringimpact::critical ALIAS stringimpact_critical)
 target_include_directories(stringimpact_critical PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
-target_link_libraries(stringimpact_critical PUBLIC stringimpact::core)
+find_package(Threads REQUIRED)
+target_link_libraries(stringimpact_critical PUBLIC stringimpact::core Threads::Threads)
 target_link_libraries(stringimpact PRIVATE stringimpact::critical)
 
 add_executable(critical_tests tests/critical_test.cpp)
@@ -89,3 +90,23 @@ set_tests_properties(cli_validate PROPERTIES LABELS "cli;validate" TIMEOUT 300)
 add_test(NAME figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figures_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(figures PROPERTIES LABELS "cli" TIMEOUT 300)
+
+# Issue 12: --grid, --jobs (the same bytes for every J), --shard and merge, resume after
+# kill -9. About 15 s.
+add_test(NAME sweep_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_scale PROPERTIES LABELS "cli;sweep" TIMEOUT 300)
+# Issue 12, for real: two shards under GNU parallel, merged (about 3 s); a 4-task job array on
+# a single-node Slurm that the test starts and stops itself (root; about 15 s). Without the
+# packages (scripts/setup.sh installs them) they are skipped (exit 77), never passed.
+add_test(NAME sweep_gnu_parallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_parallel_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_gnu_parallel PROPERTIES LABELS "cli;sweep" TIMEOUT 300
+  SKIP_RETURN_CODE 77)
+add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_slurm_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm" TIMEOUT 300
+  SKIP_RETURN_CODE 77)
+add_executable(points_tests tests/points_test.cpp)
+target_link_libraries(points_tests PRIVATE stringimpact::critical GTest::gtest_main)
+gtest_discover_tests(points_tests PROPERTIES LABELS "sweep")

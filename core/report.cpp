@@ -350,10 +350,13 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
 // ---- output directories -------------------------------------------------------------------
 
 bool is_output_name(const std::string& name) {
-  static const char* const fixed[] = {"summary.json", "timeseries.csv", "timeseries.png",
-                                      "sweep.csv",    "sweep.png",      "jumps.json",
+  static const char* const fixed[] = {"summary.json",        "timeseries.csv",
+                                      "timeseries.png",      "sweep.csv",
+                                      "sweep.png",           "jumps.json",
+                                      "timings.csv",         "sweep-manifest.json",
+                                      "sweep-points.jsonl",
                                       // stringimpact validate --output (app/validate.hpp)
-                                      "validate.csv", "validate-orders.csv",
+                                      "validate.csv",        "validate-orders.csv",
                                       "validate-errors.png", "validate-orders.png",
                                       "validate.json"};
   for (const char* f : fixed)
