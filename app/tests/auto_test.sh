@@ -10,16 +10,7 @@ set -uo pipefail
 BIN=${1:?usage: auto_test.sh path/to/stringimpact}
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 S="$ROOT/scenes"
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-failures=0
-
-ok() { echo "ok    $1"; }
-bad() {
-  echo "FAIL  $1: $2"
-  sed 's/^/      stderr: /' "$WORK/err" | head -8
-  failures=$((failures + 1))
-}
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
 
 # run OUT ARGS...: stdout in OUT, stderr in $WORK/err, status in $RC.
 run() {

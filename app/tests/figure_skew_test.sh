@@ -12,15 +12,7 @@ BIN=${1:?usage: figure_skew_test.sh path/to/stringimpact}
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SCRIPT="$ROOT/scripts/figure-skew.sh"
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-failures=0
-ok() { echo "ok    $1"; }
-bad() {
-  echo "FAIL  $1: $2"
-  sed 's/^/      stderr: /' "$WORK/err" | tail -8
-  failures=$((failures + 1))
-}
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
 
 # A binary that runs past the limit at one cell (beta = 0.01, phi0 = 89.9 deg), the real one
 # elsewhere.

@@ -13,15 +13,8 @@ BIN=${1:?usage: figures_test.sh path/to/stringimpact}
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SCRIPT="$ROOT/scripts/figures.sh"
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-failures=0
-ok() { echo "ok    $1"; }
-bad() {
-  echo "FAIL  $1: $2"
-  sed 's/^/      stderr: /' "$WORK/err" | tail -12
-  failures=$((failures + 1))
-}
+TESTLIB_STDERR_LINES=12
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
 
 # ---- refusals first (nothing runs) ---------------------------------------------------------
 STRINGIMPACT=$BIN bash "$SCRIPT" >"$WORK/out" 2>"$WORK/err"

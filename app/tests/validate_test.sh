@@ -10,15 +10,7 @@
 set -uo pipefail
 
 BIN=${1:?usage: validate_test.sh path/to/stringimpact}
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
-failures=0
-ok() { echo "ok    $1"; }
-bad() {
-  echo "FAIL  $1: $2"
-  sed 's/^/      stderr: /' "$WORK/err" | tail -8
-  failures=$((failures + 1))
-}
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
 v() {  # validate ARGS...: stdout in $WORK/out, stderr in $WORK/err, status in $RC
   "$BIN" validate "$@" >"$WORK/out" 2>"$WORK/err"
   RC=$?
