@@ -44,3 +44,14 @@ add_executable(conformance_tests tests/conformance_test.cpp)
 target_link_libraries(conformance_tests PRIVATE stringimpact::conformance GTest::gtest_main)
 gtest_discover_tests(conformance_tests PROPERTIES LABELS "conformance" TIMEOUT 900)
 stringimpact_test_labels(conformance_tests LABELS "conformance")
+
+# The honesty rule (issue 11) on every exact reference case (central impact at beta = 0.01, 1,
+# 100; h = 0 skew; the bounded canonical case) at every --tol 1e-4 ... 1e-10 for moc and
+# integral, the two fastest; spectral and fd at 1e-4, 1e-5 (their tight tolerances take
+# 15-50 s a solve: measured by hand with the same script, all within their estimates). Every
+# answer's measured error <= its estimate, or the test fails. About 1 min; "slow": not in the
+# sanitizer pass.
+add_test(NAME honesty COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/honesty_test.py
+  $<TARGET_FILE:stringimpact> moc:1e-4..1e-10 integral:1e-4..1e-10 spectral:1e-4..1e-5
+  fd:1e-4..1e-5)
+set_tests_properties(honesty PROPERTIES LABELS "validation;slow" TIMEOUT 900)

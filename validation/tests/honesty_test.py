@@ -1,0 +1,72 @@
+#!/usr/bin/env python3
+"""validation/tests/honesty_test.py BIN [SOLVER:TOLS ...] — the honesty rule (issue 11) on every
+exact reference case at every tolerance: for central impact on the infinite string (beta = 0.01,
+1, 100), h = 0 skew impact (scenes/h0_skew30.toml) and seed 001's bounded canonical case
+(beta = 1), each solver's `run --tol TOL --json` must have measured error <= its claimed
+estimate (+1e-12, the references' accuracy), the reference being `--solver analytic --tol
+1e-12`. The error is the largest of t* relative to t*, u0'(t*) and l'(t*) relative to V0 (the
+solvers' relative scales). A scene a solver does not support (exit 2) is skipped; a refusal or
+failure (exit 3) is reported and allowed (the rule is about answers); an answer over its estimate
+fails the test (exit 1). SOLVER:TOLS is e.g. moc:1e-4..1e-10 (every decade) or spectral:1e-4..1e-6.
+Run from anywhere; the scenes are found next to this file.
+"""
+import json, os, subprocess, sys
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+S = os.path.join(ROOT, "scenes")
+CASES = [("central beta=%g" % b, [os.path.join(S, "default.toml"), "--set", "impactor.angle_deg=0",
+                                   "--set", "string.support_stiffness=%r" % (b * b), "--set", "run.t_max=1e6"])
+         for b in (0.01, 1.0, 100.0)]
+CASES += [("h0 skew30", [os.path.join(S, "h0_skew30.toml")]),
+          ("bounded canonical beta=1", [os.path.join(S, "bounded_canonical.toml")])]
+
+
+def tols(spec):
+    lo, hi = spec.split("..")
+    a, b = int(lo.split("e-")[1]), int(hi.split("e-")[1])
+    return ["1e-%d" % k for k in range(a, b + 1)]
+
+
+def run(binary, solver, args, tol):
+    p = subprocess.run([binary, "run", *args, "--solver", solver, "--tol", tol, "--json"],
+                       capture_output=True, text=True, timeout=300)
+    last = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+    return (json.loads(p.stdout) if p.returncode == 0 else None), p.returncode, last
+
+
+def main():
+    binary = sys.argv[1]
+    specs = sys.argv[2:] or ["moc:1e-4..1e-10", "integral:1e-4..1e-10"]
+    under = answered = 0
+    for name, args in CASES:
+        ref, rc, why = run(binary, "analytic", args, "1e-12")
+        if ref is None:
+            print("FAIL  %s: no reference (%s)" % (name, why))
+            return 1
+        r = ref["contact"]
+        for spec in specs:
+            solver, span = spec.split(":")
+            for tol in tols(span):
+                o, rc, why = run(binary, solver, args, tol)
+                if rc == 2:
+                    print("skip  %-26s %-8s --tol %-6s not supported" % (name, solver, tol))
+                    break
+                if o is None:
+                    print("note  %-26s %-8s --tol %-6s exit %d: %s" % (name, solver, tol, rc, why[:100]))
+                    continue
+                c, V0 = o["contact"], 1.0
+                err = max(abs(c["duration"] - r["duration"]) / r["duration"],
+                          abs(c["normal_velocity"] - r["normal_velocity"]) / V0,
+                          abs(c["tangential_velocity"] - r["tangential_velocity"]) / V0)
+                est = o["accuracy"]["error_estimate"]
+                answered += 1
+                ok = err <= est + 1e-12
+                under += not ok
+                print("%s  %-26s %-8s --tol %-6s error %.2e estimate %.2e tolerance_met %s" % (
+                    "ok  " if ok else "FAIL", name, solver, tol, err, est, o["accuracy"]["tolerance_met"]))
+    print("%d answers, %d over their estimate" % (answered, under))
+    return 1 if under or not answered else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
