@@ -87,9 +87,11 @@ add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/valida
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_validate PROPERTIES LABELS "cli;validate" TIMEOUT 300)
 # scripts/figures.sh in its reduced mode (FIGURES_QUICK=1): every PNG and CSV, sane numbers.
+# "slow": its solves run under a timeout (FIGURES_TIMEOUT=8), and in the sanitizer build (~10x
+# slower) whole curves time out and its checks on them fail (seen in .ci/run's second pass).
 add_test(NAME figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figures_test.sh
   $<TARGET_FILE:stringimpact>)
-set_tests_properties(figures PROPERTIES LABELS "cli" TIMEOUT 300)
+set_tests_properties(figures PROPERTIES LABELS "cli;slow" TIMEOUT 300)
 
 # Issue 12: --grid, --jobs (the same bytes for every J), --shard and merge, resume after
 # kill -9. About 15 s.
