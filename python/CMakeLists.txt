@@ -1,0 +1,57 @@
+# python/ — the Python module `stringimpact` (issue 13): the C++ extension stringimpact._core
+# (pybind11, module.cpp) and the pure-Python package (stringimpact/), both in build/python/:
+#   PYTHONPATH=build/python /usr/bin/python3 -c 'import stringimpact'
+# Built only when pybind11 is found (scripts/setup.sh installs it); the ctest test `python`
+# then runs the pytest suite in python/tests with that PYTHONPATH. It is registered whenever
+# pytest is there, so that a missing module fails it rather than skips it.
+# The Python: Python_EXECUTABLE (default /usr/bin/python3, Debian's, where python3-numpy,
+# python3-pytest and python3-distributed install).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+
+set(STRINGIMPACT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+set(package_files __init__.py __init__.pyi py.typed)
+
+if(pybind11_FOUND)
+  message(STATUS "stringimpact: building the Python module for ${Python_EXECUTABLE}")
+  pybind11_add_module(stringimpact_python NO_EXTRAS module.cpp)  # no LTO: its warnings are not ours
+  # pybind11's headers are SYSTEM includes (pybind11::headers is imported): -Wall -Wextra
+  # apply to our code only.
+  target_link_libraries(stringimpact_python PRIVATE stringimpact::registry stringimpact::critical)
+  set_target_properties(stringimpact_python PROPERTIES OUTPUT_NAME _core
+    LIBRARY_OUTPUT_DIRECTORY ${STRINGIMPACT_PYTHON_DIR}/stringimpact)
+  foreach(f IN LISTS package_files)
+    add_custom_command(OUTPUT ${STRINGIMPACT_PYTHON_DIR}/stringimpact/${f}
+      COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/stringimpact/${f}
+              ${STRINGIMPACT_PYTHON_DIR}/stringimpact/${f}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stringimpact/${f})
+    list(APPEND copied ${STRINGIMPACT_PYTHON_DIR}/stringimpact/${f})
+  endforeach()
+  add_custom_target(stringimpact_python_package ALL DEPENDS ${copied})
+  add_dependencies(stringimpact_python stringimpact_python_package)
+  # cmake --install: PREFIX/lib/python3/dist-packages/stringimpact (Debian's site directory
+  # for /usr; elsewhere put PREFIX/lib/python3/dist-packages on PYTHONPATH).
+  install(TARGETS stringimpact_python LIBRARY DESTINATION lib/python3/dist-packages/stringimpact)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/stringimpact/ DESTINATION
+    lib/python3/dist-packages/stringimpact FILES_MATCHING PATTERN "*.py" PATTERN "*.pyi"
+    PATTERN "py.typed")
+else()
+  message(STATUS "stringimpact: pybind11 not found: the Python module is not built")
+endif()
+
+# The tests: whenever pybind11 or pytest is installed (a missing module is a failure).
+set(python_for_tests ${Python_EXECUTABLE})
+if(NOT python_for_tests)
+  set(python_for_tests python3)
+endif()
+execute_process(COMMAND ${python_for_tests} -c "import pytest" RESULT_VARIABLE no_pytest
+  OUTPUT_QUIET ERROR_QUIET)
+if(pybind11_FOUND OR no_pytest EQUAL 0)
+  add_test(NAME python COMMAND ${python_for_tests} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python PROPERTIES LABELS "python" TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};STRINGIMPACT_CLI=$<TARGET_FILE:stringimpact>;STRINGIMPACT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
