@@ -11,6 +11,8 @@
 //
 // Every solve releases the GIL (py::gil_scoped_release): threads solve in parallel.
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -381,6 +383,17 @@ PYBIND11_MODULE(_core, m) {
              const std::string& source) { return make_scene(text, overrides, source); },
           py::arg("text"), py::arg("overrides") = std::vector<std::string>{},
           py::arg("source") = "<scene>")
+      .def_static("from_file",
+                  [](const std::string& path) {
+                    // The CLI's reader (size limit, unreadable file: SceneError naming the
+                    // path); the text is kept for with_ and pickling.
+                    PyScene s{"", {}, path, si::parse_scene_file(path)};
+                    std::ifstream in(path, std::ios::binary);
+                    std::ostringstream text;
+                    text << in.rdbuf();
+                    s.toml = text.str();
+                    return s;
+                  })
       .def("with_overrides",
            [](const PyScene& s, const std::vector<std::string>& more) {
              std::vector<std::string> o = s.overrides;

@@ -104,18 +104,7 @@ class Scene:
 
         Raises ValueError naming the key for bad input (or naming the path when unreadable).
         """
-        path = os.fspath(path)
-        try:
-            with open(path, "rb") as f:
-                data = f.read(1 << 20 + 1)
-        except OSError as e:
-            raise ValueError(f"scene key '{path}': cannot read the scene file: {e.strerror}") \
-                from None
-        try:
-            text = data.decode("utf-8")
-        except UnicodeDecodeError:
-            raise ValueError(f"scene key '{path}': not UTF-8 text") from None
-        return cls(_core.Scene.from_toml_text(text, [], path))
+        return cls(_core.Scene.from_file(os.fspath(path)))
 
     @classmethod
     def from_toml_string(cls, text: str, source: str = "<scene>") -> "Scene":
