@@ -35,6 +35,8 @@ def main(argv):
             err = abs(r.duration - ref) / abs(ref)
             pts.append((d["cost"]["wall_seconds"], max(err, 1e-16)))
             print(f"{s.name:9s} tol {tol:7.0e}: error {err:.2e}, {d['cost']['wall_seconds']:.4f} s")
+            if d["cost"]["wall_seconds"] > 2:  # finer would take minutes
+                break
         curves[s.name] = pts
 
     import matplotlib
