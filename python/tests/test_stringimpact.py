@@ -15,7 +15,7 @@ import pytest
 
 import stringimpact as si
 
-SRC = Path(os.environ.get("STRINGIMPACT_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+SRC = Path(os.environ.get("STRINGIMPACT_SOURCE_DIR") or Path(__file__).resolve().parents[2])
 CLI = os.environ.get("STRINGIMPACT_CLI", str(SRC / "build" / "stringimpact"))
 SCENES = SRC / "scenes"
 
@@ -250,3 +250,37 @@ def test_dask_sweep_equals_serial(monkeypatch, capsys):
     with capsys.disabled():
         print(f"\n[dask] sweep of 41 points: serial {t_serial:.3f} s, 1 worker {times[1]:.3f} s, "
               f"2 workers {times[2]:.3f} s")
+
+
+def test_gil_released_during_a_solve():
+    """A Python thread keeps running while the main thread solves. Held for the solve, the GIL
+    would stop it for the whole solve: its longest pause would be about the solve's wall time.
+    Released, its pauses are the interpreter's switch interval and the OS's time slices."""
+    stop = threading.Event()
+    state = {"last": None, "gap": 0.0, "n": 0}
+
+    def spin():
+        while not stop.is_set():
+            now = time.monotonic()
+            if state["last"] is not None:
+                state["gap"] = max(state["gap"], now - state["last"])
+            state["last"] = now
+            state["n"] += 1
+
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        while state["n"] < 10:
+            time.sleep(0.001)
+        state["gap"] = 0.0
+        t0 = time.monotonic()
+        _core = si._core
+        r = _core.run(si.Scene()._s, "moc", None, 2500, False)  # no Python code around it
+        wall = time.monotonic() - t0
+        gap = state["gap"]
+    finally:
+        stop.set()
+        t.join()
+    assert r.to_dict()["solver"] == "moc"
+    assert wall > 0.05
+    assert gap < 0.5 * wall, (gap, wall)
