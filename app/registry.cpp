@@ -2,11 +2,14 @@
 #include "app/registry.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "characteristics/moc.hpp"
+#include "core/report.hpp"
 #include "spectral/spectral.hpp"
 #include "validation/analytic.hpp"
 #include "convolution/integral.hpp"
@@ -146,6 +149,22 @@ std::string solvers_markdown() {
            (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " |\n";
   }
   return out;
+}
+
+Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt) {
+  const auto num = [](double x) {
+    std::ostringstream os;
+    os << x;
+    return os.str();
+  };
+  Outcome o = entry.solve(scene, opt);
+  if (o.solver.empty()) o.solver = entry.name;
+  settle_tolerance(o, opt);
+  if (!o.contact.ended)
+    throw SolverError("the contact had not ended by run.t_max = " + num(scene.run.t_max) +
+                      " (raise it, e.g. --set run.t_max=" + num(4 * scene.run.t_max) + ")");
+  if (!std::isfinite(o.contact.duration)) throw SolverError("non-finite contact duration");
+  return o;
 }
 
 }  // namespace stringimpact

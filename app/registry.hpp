@@ -82,6 +82,12 @@ AutoChoice choose_solver(const Scene& scene);
 // solver inside a scan would put each solver's own error into the jumps it looks for).
 AutoChoice choose_solver(const std::vector<Scene>& scenes);
 
+// One point of a scan (sweep, critical; the CLI and the Python module): `entry`'s solve, its
+// tolerance settled (settle_tolerance), the solver's name filled in. A contact that has not
+// ended by run.t_max is a SolverError (its "duration" would be t_max, a false plateau), as is a
+// non-finite duration; the caller names the point in its own message.
+Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt);
+
 // Adds a solver (throws std::invalid_argument if the name is taken or empty). Call before
 // the registry is used from several threads; entries are never removed.
 void register_solver(SolverEntry entry);

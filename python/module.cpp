@@ -152,14 +152,7 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
                         const si::SolverOptions& opt, const std::string& where) {
   try {
-    si::Outcome o = entry.solve(sc, opt);
-    if (o.solver.empty()) o.solver = entry.name;
-    si::settle_tolerance(o, opt);
-    if (!o.contact.ended)
-      throw si::SolverError("the contact had not ended by run.t_max = " + g17(sc.run.t_max) +
-                            " (raise it, e.g. --set run.t_max=" + g17(4 * sc.run.t_max) + ")");
-    if (!std::isfinite(o.contact.duration)) throw si::SolverError("non-finite contact duration");
-    return o;
+    return si::solve_scan_point(entry, sc, opt);
   } catch (const si::SolverError& e) {
     throw si::SolverError("solver '" + entry.name + "' failed at " + where + ": " + e.what());
   }
