@@ -194,6 +194,19 @@ def test_grid_equals_cli(tmp_path):
     assert len(arr) == 9 and set(arr["end_reason"]) == {"force_zero"}
 
 
+def test_frames_carry_the_csv_columns():
+    import pandas as pd  # scripts/setup.sh installs python3-pandas: a missing one fails here
+    grid = ["string.support_stiffness=log:1e-2:1e2:3", "impactor.angle_deg=0:80:3"]
+    arr = si.sweep(si.Scene(), grid=grid)
+    df = si.sweep(si.Scene(), grid=grid, as_frame=True)
+    assert isinstance(df, pd.DataFrame)
+    assert tuple(df.columns) == arr.dtype.names
+    np.testing.assert_array_equal(df["duration"].to_numpy(), arr["duration"])
+    crit = si.critical(si.Scene.from_toml(SCENES / "bounded_canonical.toml"), vary="impactor.mass",
+                       start=0, stop=12, solver="analytic", tol=1e-10, as_frame=True)
+    assert isinstance(crit, pd.DataFrame) and len(crit) >= 2
+
+
 def test_threads_solve_in_parallel(capsys):
     """The GIL is released during a solve: two solves in two threads overlap in time. The
     timing ratio is printed, not asserted (no timed tests for speed goals)."""
