@@ -10,6 +10,12 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
+# Not in the sanitizer build: an ASan-instrumented extension cannot be loaded into an
+# uninstrumented python3 (the ASan runtime must come first; .ci/run's second pass failed so).
+if(STRINGIMPACT_SANITIZE)
+  message(STATUS "stringimpact: sanitizer build: the Python module and its test are left out")
+  return()
+endif()
 find_package(pybind11 CONFIG QUIET)
 
 set(STRINGIMPACT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
