@@ -81,34 +81,8 @@ declare -A stiffness=([100]=10000 [1]=1 [0.01]=0.0001)
 
 # ---- OUTDIR: checked before any run, written only at the end ---------------------------------
 names=(skew.csv skew.png skew-failures.csv)
-if [[ $OUT == *[[:cntrl:]]* ]]; then
-  echo "$me: OUTDIR contains a control character (newline, tab, ...): refused" >&2
-  exit 2
-fi
-if [[ -e $OUT || -L $OUT ]]; then
-  if [[ ! -d $OUT ]]; then
-    echo "$me: OUTDIR '$OUT' exists and is not a directory" >&2
-    exit 2
-  fi
-  if [[ -n $(ls -A -- "$OUT") ]] && ((!force)); then
-    echo "$me: OUTDIR '$OUT' is not empty; use --force to replace our files in it" >&2
-    exit 2
-  fi
-  for n in "${names[@]}"; do
-    if [[ -d $OUT/$n && ! -L $OUT/$n ]]; then
-      echo "$me: '$OUT/$n' is a directory; refusing to replace it" >&2
-      exit 2
-    fi
-  done
-  [[ -w $OUT ]] || { echo "$me: OUTDIR '$OUT' is not writable" >&2; exit 2; }
-else
-  up=$(dirname -- "$OUT")
-  while [[ ! -e $up ]]; do up=$(dirname -- "$up"); done
-  if [[ ! -d $up || ! -w $up ]]; then
-    echo "$me: cannot create OUTDIR '$OUT' ('$up' is not a writable directory)" >&2
-    exit 2
-  fi
-fi
+source scripts/outdir-lib.sh  # (the working directory is the repository root)
+check_outdir "$me" "$OUT" "$force" "${names[@]}"
 
 WORK=$(mktemp -d)
 tmp_csv=.skew.csv.tmp-$$ tmp_png=.skew.png.tmp-$$ tmp_fail=.skew-failures.csv.tmp-$$

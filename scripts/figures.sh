@@ -64,29 +64,9 @@ if [[ -n ${FIGURES_TIMEOUT:-} && ! $FIGURES_TIMEOUT =~ ^[1-9][0-9]{0,4}$ ]]; the
 fi
 
 # ---- OUTDIR: checked before any run ------------------------------------------------------------
-if [[ $OUT == *[[:cntrl:]]* ]]; then
-  echo "$me: OUTDIR contains a control character (newline, tab, ...): refused" >&2
-  exit 2
-fi
-[[ $OUT == /* ]] || OUT=$PWD/$OUT
-if [[ -e $OUT || -L $OUT ]]; then
-  if [[ ! -d $OUT ]]; then
-    echo "$me: OUTDIR '$OUT' exists and is not a directory" >&2
-    exit 2
-  fi
-  if [[ -n $(ls -A -- "$OUT") ]] && ((!force)); then
-    echo "$me: OUTDIR '$OUT' is not empty; use --force to replace our files in it" >&2
-    exit 2
-  fi
-  [[ -w $OUT ]] || { echo "$me: OUTDIR '$OUT' is not writable" >&2; exit 2; }
-else
-  up=$(dirname -- "$OUT")
-  while [[ ! -e $up ]]; do up=$(dirname -- "$up"); done
-  if [[ ! -d $up || ! -w $up ]]; then
-    echo "$me: cannot create OUTDIR '$OUT' ('$up' is not a writable directory)" >&2
-    exit 2
-  fi
-fi
+[[ $OUT == /* || $OUT == *[[:cntrl:]]* ]] || OUT=$PWD/$OUT
+source "$here/outdir-lib.sh"
+check_outdir "$me" "$OUT" "$force"
 
 WORK=$(mktemp -d)
 cleanup() {
