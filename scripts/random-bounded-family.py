@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
-# scripts/random-bounded-family.py BIN [SOLVER] — issue 11's random bounded family, run from the
-# repository root: 60 skew scenes on a fixed-fixed string (ends -1, 1; position U(-0.8, 0.8),
-# mass U(0.1, 10), phi0 U(0, 60) deg, V0 = a, support k = 1 on every other one; seed 11 in
-# random.Random) and off-centre central impact (x0 = 0.3, 0.6; 21 masses 0.1 ... 10 each), each
-# `run --tol 1e-6 --json` with SOLVER (default moc) under a 60 s limit. Prints the counts of
-# exit codes per family, a line of the answered scenes' (tolerance met, whole-process wall
-# time: median, max and the slowest scene), then one line per failure (scene, exit code, last
-# line of stderr).
+# scripts/random-bounded-family.py BIN [SOLVER [OTHER]] — issue 11's random bounded family, run
+# from the repository root: 60 skew scenes on a fixed-fixed string (ends -1, 1; position
+# U(-0.8, 0.8), mass U(0.1, 10), phi0 U(0, 60) deg, V0 = a, support k = 1 on every other one;
+# seed 11 in random.Random) and off-centre central impact (x0 = 0.3, 0.6; 21 masses 0.1 ... 10
+# each), each `run --tol 1e-6 --json` with SOLVER (default moc) under a 60 s limit. Prints the
+# counts of exit codes per family, a line of the answered scenes' (tolerance met, whole-process
+# wall time: median, max and the slowest scene), then one line per failure (scene, exit code,
+# last line of stderr). With OTHER (e.g. spectral) every scene both answer is compared: the
+# largest difference in t* (relative), u0'(t*), l'(t*) (relative to V0) against the sum of the
+# two estimates, one line a disagreement and a count.
 import json, random, subprocess, sys, collections, time, statistics
-BIN = sys.argv[1]; solver = sys.argv[2] if len(sys.argv) > 2 else "moc"
+BIN = sys.argv[1]
+solver = sys.argv[2] if len(sys.argv) > 2 else "moc"
+other = sys.argv[3] if len(sys.argv) > 3 else None
 rng = random.Random(11)
 scenes = []
 for i in range(60):
@@ -19,27 +23,45 @@ for x0 in (0.3, 0.6):
     for j in range(21):
         m = 0.1 * (100 ** (j / 20))
         scenes.append(("central", x0, m, 0.0, 0.0))
-cnt = collections.Counter(); fails = []; answered = []
-for kind, x0, m, phi, k in scenes:
-    cmd = [BIN, "run", "scenes/default.toml", "--solver", solver, "--tol", "1e-6", "--json",
+
+
+def run(name, x0, m, phi, k):
+    """(exit code, record or None, last stderr line, whole-process wall time)"""
+    cmd = [BIN, "run", "scenes/default.toml", "--solver", name, "--tol", "1e-6", "--json",
            "--set", "string.left_end=-1", "--set", "string.right_end=1",
            "--set", f"impactor.position={x0!r}", "--set", f"impactor.mass={m!r}",
            "--set", f"impactor.angle_deg={phi!r}", "--set", f"string.support_stiffness={k!r}",
            "--set", "run.t_max=100"]
+    t0 = time.monotonic()
     try:
-        t0 = time.monotonic()
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
-        wall = time.monotonic() - t0
-        rc = p.returncode
-        err = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
     except subprocess.TimeoutExpired:
-        rc = "timeout"; err = "timeout"
+        return "timeout", None, "timeout", time.monotonic() - t0
+    err = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+    rec = json.loads(p.stdout) if p.returncode == 0 else None
+    return p.returncode, rec, err, time.monotonic() - t0
+
+
+cnt = collections.Counter(); fails = []; answered = []; both = 0; disagree = []
+for kind, x0, m, phi, k in scenes:
+    rc, rec, err, wall = run(solver, x0, m, phi, k)
     cnt[(kind, rc)] += 1
-    if rc != 0:
+    if rec is None:
         fails.append((kind, x0, m, phi, k, rc, err[:200]))
-    else:
-        j = json.loads(p.stdout)
-        answered.append((wall, j["accuracy"]["tolerance_met"], kind, x0, m, phi, k))
+        continue
+    answered.append((wall, rec["accuracy"]["tolerance_met"], kind, x0, m, phi, k))
+    if other:
+        _, rec2, _, _ = run(other, x0, m, phi, k)
+        if rec2 is None:
+            continue
+        both += 1
+        a, b = rec["contact"], rec2["contact"]
+        d = max(abs(a["duration"] - b["duration"]) / b["duration"],
+                abs(a["normal_velocity"] - b["normal_velocity"]),
+                abs(a["tangential_velocity"] - b["tangential_velocity"]))  # V0 = a = 1
+        e = rec["accuracy"]["error_estimate"] + rec2["accuracy"]["error_estimate"]
+        if d > e:
+            disagree.append((kind, x0, m, phi, k, "difference %.2e > estimates %.2e" % (d, e)))
 print(dict(cnt))
 if answered:
     walls = [a[0] for a in answered]
@@ -47,3 +69,7 @@ if answered:
         len(answered), sum(1 for a in answered if a[1]), statistics.median(walls), max(walls),
         max(answered)[2:]))
 for f in fails: print(f)
+if other:
+    print("both %s and %s answered %d; %d agree within the sum of their estimates" % (
+        solver, other, both, both - len(disagree)))
+    for dd in disagree: print("disagree", dd)
