@@ -115,6 +115,18 @@ concept Discretisation =
       { d.run(scene, n, obs) } -> std::same_as<RunResult>;
     };
 
+// Optional: the order a discretisation's --resolution estimate (one halving) assumes on a
+// given scene, where it is below the declared one (fd on a string with ends).
+template <class D>
+concept HasHalvingOrder = requires(const D d, const Scene& scene) {
+  { d.halving_order(scene) } -> std::convertible_to<double>;
+};
+template <class D>
+double halving_order(const D& d, const Scene& scene, double declared) {
+  if constexpr (HasHalvingOrder<D>) return std::min(declared, static_cast<double>(d.halving_order(scene)));
+  else return declared;
+}
+
 // --tol without extrapolation, for a discretisation whose levels converge unevenly
 // (traits().extrapolate = false): n doubles from start_resolution until the estimate of the
 // finest level, 2 max(|d_k|, |d_{k−1}|)/(2^p − 1) with d_k the relative difference of the
@@ -210,14 +222,14 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
     work = coarse.work + fin.work;
     const LevelRun c{coarse.ended, coarse.end, coarse.work, coarse.steps, coarse.event_class};
     const LevelRun f{fin.ended, fin.end, fin.work, fin.steps, fin.event_class};
-    const double r = static_cast<double>(N) / Nc;
+    const double r = static_cast<double>(N) / Nc, ph = halving_order(d, scene, p);
     double err = N == Nc ? std::numeric_limits<double>::infinity()
-                         : step_halving_error(c, f, mu, V0, p) * (std::pow(2.0, p) - 1) /
-                               (std::pow(r, p) - 1);
+                         : step_halving_error(c, f, mu, V0, ph) * (std::pow(2.0, ph) - 1) /
+                               (std::pow(r, ph) - 1);
     err = std::max(err, floor_per_step * fin.steps);
     o.contact = summarize(scene, fin.end, fin.ended);
     o.accuracy.error_estimate = err;
-    o.accuracy.method = "step-halving (order " + detail::sci(p) + ", not extrapolated)";
+    o.accuracy.method = "step-halving (order " + detail::sci(ph) + ", not extrapolated)";
     n_used = N;
     o.cost.levels = 1;
   } else if (!traits.extrapolate) {

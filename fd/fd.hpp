@@ -29,6 +29,11 @@
 //   force at the first steps at n = 64: 1.99, 0.99, 1.73, 2.09 where it is 2.00 → 1.99) and
 //   the ringing decays slowly, so t* converges unevenly (9.7e-5, 7.3e-6, 2.4e-5). Error
 //   exponents for --tol: 1, 2, 3.
+//   2. With fixed ends the reflections cross the grid and the order falls to ~0.5, unevenly:
+//   seed 001's canonical scene (β = 1, ends ∓1), --resolution 64 … 4096, errors 1.7e-2,
+//   6.0e-3, 8.9e-3, 6.0e-3, 4.5e-3, 3.7e-3, 2.4e-3 (max of t* relative and u0'). The
+//   --resolution estimate assumes order 0.5 there (halving_order): at order 1 it claimed
+//   3.4e-3 at 2048.
 //
 // STABILITY
 //   CFL ν = aΔt/Δx = 0.5 (leapfrog needs ν² + (hΔt)²/4 ≤ 1). Δx = min(aμ, a/h)/n. The point
@@ -76,6 +81,9 @@ struct FdDiscretisation {
   static SolverTraits traits();
   Support supports(const Scene& scene) const;
   int start_resolution(const Scene& scene) const;
+  // The --resolution estimate's order: 1 on an infinite string, 0.5 with an end (the
+  // reflections cross the grid: see ORDER).
+  double halving_order(const Scene& scene) const { return scene.string.infinite() ? 1.0 : 0.5; }
   WorkModel work_model(const Scene& scene) const;
   RunResult run(const Scene& scene, int n, RunObserver& obs) const;
 };

@@ -73,6 +73,24 @@ TEST(FdTolerance, EstimateCoversTheErrorOnCentralImpact) {
   }
 }
 
+// --resolution with fixed ends (seed 001's canonical scene, β = 1): the order there is ~0.5
+// and uneven, and the one-halving estimate assumes it (halving_order); at the declared order 1
+// it claimed 3.4e-3 at 2048 against an error of 3.7e-3.
+TEST(FdResolution, EstimateCoversTheErrorWithFixedEnds) {
+  const va::BoundedCentralEnd ex = va::bounded_central_end(1.0);
+  const si::Scene s = si::canonical_bounded_scene(1.0);
+  for (int n : {256, 512, 1024, 2048, 4096}) {
+    si::SolverOptions o;
+    o.resolution = n;
+    const si::Outcome out = si::fd::FdSolver{}.solve(s, o);
+    const double err = std::max(std::abs(out.contact.duration - ex.tau3) / ex.tau3,
+                                std::abs(out.contact.normal_velocity - ex.K));
+    std::printf("n %d: error %.2e, estimate %.2e (%s)\n", n, err, out.accuracy.error_estimate,
+                out.accuracy.method.c_str());
+    EXPECT_LE(err, out.accuracy.error_estimate) << n;
+  }
+}
+
 // Energy on central impact: the drift shrinks at the declared order (the wave momentum is
 // zero by symmetry).
 TEST(FdBalance, DriftsShrinkWithTheGrid) {
