@@ -1,7 +1,8 @@
 // core/levels.hpp — the tolerance-driven driver shared by the grid solvers.
 //
 // A solver supplies `run_at(n)`: one run at resolution n (its own unit: steps per μ,
-// modes, …) returning the end state. The driver doubles n level by level, extrapolates the
+// modes, …) returning the end state. The driver refines n level by level (doubling, or the
+// Bulirsch sequence: LevelSettings::fine_sequence), extrapolates the
 // contact summary to zero step (core/richardson.hpp) and stops when the estimate of the
 // relative error meets the tolerance — or when more levels no longer help: two levels
 // without improvement, or an estimate that jumps while already near the rounding floor.
@@ -73,10 +74,19 @@ struct LevelSettings {
   int n_start = 8;                    // resolution of level 0
   double tol = SolverOptions::default_tol;
   double mu = 1, V0 = 1;              // scales of the summary
-  int max_levels = 10;
+  int max_levels = 10;                // n_start · 2^9 at most (either sequence)
   double rounding_per_step = 0;       // floor of the estimate: this × steps of the finest
   double short_table_factor = 1;      // estimate × this while the table has ≤ 3 levels
-  double work_growth = 4;             // the next level costs this × the last
+  double work_growth = 4;             // the next level costs this × the last (n doubled)
+  // The resolutions: n_start · 2^k (false), or n_start · 1, 3/2, 2, 3, 4, 6, … (true; the
+  // Bulirsch sequence, n_start even): the same extrapolated accuracy from a finest level
+  // 1.5× to 2× coarser, where the error expands smoothly in 1/n (moc on the default scene:
+  // 8 … 48 extrapolate τ* to 1.0e-10, 8 … 64 doubling to 3.5e-10; at --tol 1e-9 84580 cells
+  // instead of 402116).
+  bool fine_sequence = false;
+  // The estimate × this where the window's levels converge irregularly
+  // (window_is_irregular: an error component Richardson does not remove). 1: off.
+  double irregular_factor = 1;
   double max_work = 4e10;             // stop (keep the best) before exceeding this …
   bool throw_over_work = false;       // … or refuse with a SolverError
   // A level that throws a SolverError after an earlier level gave an estimate: stop there and
@@ -96,6 +106,44 @@ struct LevelSummary {
                            // (set.stop_on_level_failure) or the work limit (not throw_over_work)
 };
 
+// Whether the window's levels converge irregularly. For each triple of consecutive levels
+// the differences shrink by a ratio whose relative departure δ from the leading term's,
+// (h₀ᵖ − h₁ᵖ)/(h₁ᵖ − h₂ᵖ), falls steadily as the levels enter the asymptotic range; irregular:
+// in some quantity whose differences stand well above the rounding floor (relative
+// `floor`), |δ| grows by more than 0.02 from one triple to the next. Measured on moc's
+// sliding point between unequal ends (β = 1, φ0 = 30°, ends −1/1.5, x0 = 0.2): l'(t*) has
+// δ = −0.032, −0.076, −0.016, −0.004, −0.073, … over 8 … 1024 steps per μ, and the window
+// ending at 256 extrapolated to −0.1142741435, 4.2e-7 from the value the finer levels and
+// spectral agree on, where its fits agreed with each other to 4e-9 and the previous best to
+// 1.5e-7. The default scene's δ fall steadily (doubling: 0.20, 0.12, 0.06, 0.03, 0.015;
+// Bulirsch: 0.072, 0.047, 0.038, 0.025, 0.019, 0.013).
+template <std::size_t K>
+bool window_is_irregular(const Extrapolation<K>& table, const LevelSettings& set,
+                         const PointState& e, double floor) {
+  const std::size_t w = table.window_size();
+  if (w < 4 || set.exponents.empty()) return false;
+  const double p = set.exponents.front();
+  const auto sc = summary_scales(e, set.mu, set.V0);
+  const double noise = std::max(1e3 * floor, 1e-12);
+  for (std::size_t q = 0; q < K; ++q) {
+    double last = -1;  // |δ| of the previous triple (−1: none usable)
+    for (std::size_t k = 0; k + 2 < w; ++k) {
+      const double h0 = std::pow(table.step(k), p), h1 = std::pow(table.step(k + 1), p),
+                   h2 = std::pow(table.step(k + 2), p);
+      const double d1 = table.value(k + 1)[q] - table.value(k)[q],
+                   d2 = table.value(k + 2)[q] - table.value(k + 1)[q];
+      if (!(std::abs(d2) > noise * sc[q]) || !(std::abs(d1) > noise * sc[q])) {
+        last = -1;
+        continue;
+      }
+      const double delta = std::abs((d1 / d2) / ((h0 - h1) / (h1 - h2)) - 1);
+      if (last >= 0 && delta > last + 0.02) return true;
+      last = delta;
+    }
+  }
+  return false;
+}
+
 template <class RunAt>
 LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   Extrapolation<5> table(set.exponents);
@@ -107,7 +155,9 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   std::array<double, 5> last{};
   int last_n = 0;
   double last_floor = 0;
-  for (int level = 0; level < set.max_levels; ++level) {
+  // max_levels counts doublings: the fine sequence takes two levels for each.
+  const int max_levels = set.fine_sequence ? 2 * set.max_levels - 1 : set.max_levels;
+  for (int level = 0; level < max_levels; ++level) {
     LevelRun r;
     try {
       r = run_at(n);
@@ -136,6 +186,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     if (table.size() >= 2) {
       err = relative_error(table.error(), r.end, set.mu, set.V0);
       if (table.size() <= 3) err *= set.short_table_factor;
+      if (set.irregular_factor != 1 && window_is_irregular(table, set, r.end, floor))
+        err *= set.irregular_factor;
       err = std::max(err, floor);
       if (err > 10 * out.error && out.error < 100 * floor) break;  // past the rounding floor
       if (err <= out.error) {
@@ -159,14 +211,18 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     if (set.progress)
       std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e\n", set.solver, level,
                    n, err);
-    const double predicted = static_cast<double>(r.work) * set.work_growth;
+    const bool up_half = set.fine_sequence && level % 2 == 0;  // × 3/2 (else × 4/3 or × 2)
+    const double ratio = !set.fine_sequence ? 2.0 : up_half ? 1.5 : 4.0 / 3.0;
+    const double n_next = ratio * n;
+    const double predicted =
+        static_cast<double>(r.work) * std::pow(set.work_growth, std::log2(ratio));
     if (predicted > set.max_work) {
       if (!set.throw_over_work) {
         char note[200];
         std::snprintf(note, sizeof note,
                       "the next level, resolution %.0f, was predicted at ~%.2g units of work, "
                       "over the limit of %.2g a level",
-                      2.0 * n, predicted, set.max_work);
+                      n_next, predicted, set.max_work);
         out.stopped_by = note;
         break;
       }
@@ -175,23 +231,25 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
                     "%s: refused before level %d: reaching --tol %.3g needs the next level, "
                     "resolution %.0f, predicted at ~%.2g units of work (the limit is %.2g a "
                     "level); the error estimate so far is %.2g: loosen --tol to at least that",
-                    set.solver, level + 1, set.tol, 2.0 * n, predicted, set.max_work, err);
+                    set.solver, level + 1, set.tol, n_next, predicted, set.max_work, err);
       throw SolverError(buf);
     }
     if (n > std::numeric_limits<int>::max() / 2) break;  // the resolution is an int
-    n *= 2;
+    n = !set.fine_sequence ? 2 * n : up_half ? n / 2 * 3 : n / 3 * 4;
   }
   // Stopped at a best level before the last one run: the levels after it disagreed with the
   // best estimate's expansion, so the best answer is only as good as its distance to the
   // last level's, less that level's own rounding floor (measured, moc on central impact at
   // β = 1e-3 before the floor was measured: estimate 1.0e-10 at the best level, true error
-  // 5.9e-10, the level after it 1.1e-9 away).
+  // 5.9e-10, the level after it 1.1e-9 away). The last level's value has an error of its
+  // own: twice the distance (moc, off-centre central impact x0 = 0.6, m = 3.98 on ends ∓1:
+  // the distance was 4.08e-5, the error against spectral at --tol 1e-8 4.27e-5).
   if (last_n > 0 && last_n != out.n && std::isfinite(out.error) && out.levels > 1) {
     std::array<double, 5> d{};
     const auto b = summary_vector(out.best);
     for (int q = 0; q < 5; ++q) d[q] = last[q] - b[q];
     out.error =
-        std::max(out.error, relative_error(d, out.best, set.mu, set.V0) - last_floor);
+        std::max(out.error, 2 * relative_error(d, out.best, set.mu, set.V0) - last_floor);
   }
   return out;
 }

@@ -75,6 +75,10 @@ class Extrapolation {
     return e;
   }
   const Vec& finest() const { return values_.back(); }
+  // The levels in the window of best(), coarsest first: their steps and values.
+  std::size_t window_size() const { return std::min(steps_.size(), window_); }
+  double step(std::size_t k) const { return steps_[steps_.size() - window_size() + k]; }
+  const Vec& value(std::size_t k) const { return values_[values_.size() - window_size() + k]; }
 
  private:
   std::vector<double> exps_;

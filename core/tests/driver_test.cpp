@@ -165,3 +165,92 @@ TEST(Driver, AnUnreachableToleranceIsReportedNotHidden) {
   const double err = std::abs(o.contact.duration - exact_end().t) / exact_end().t;
   EXPECT_LE(err, o.accuracy.error_estimate);
 }
+
+// extrapolate_levels (core/levels.hpp) directly, on end states exact + 0.7/n² − 0.4/n³ +
+// 30/n⁸ (the last beyond the fits' exponents 2 … 6), plus a perturbation of one level.
+namespace levels {
+
+si::LevelRun toy_level(int n, double bump = 0) {
+  si::LevelRun r;
+  r.ended = true;
+  r.end = exact_end();
+  const double h = 1.0 / n, e = 0.7 * h * h - 0.4 * h * h * h + 30 * std::pow(h, 8);
+  r.end.t += e + bump;
+  r.end.v += 0.5 * e;
+  r.end.w -= 0.3 * e;
+  r.work = static_cast<long long>(n) * n;
+  r.steps = 4.0 * n;
+  return r;
+}
+
+si::LevelSettings toy_settings(double tol) {
+  si::LevelSettings set;
+  set.exponents = {2, 3, 4, 5, 6};
+  set.n_start = 8;
+  set.tol = tol;
+  set.mu = 1;
+  set.V0 = 1;
+  set.rounding_per_step = 1e-16;
+  return set;
+}
+
+double t_error(const si::LevelSummary& s) {
+  return std::abs(s.best.t - exact_end().t) / exact_end().t;
+}
+
+}  // namespace levels
+
+TEST(Levels, TheFineSequenceIsBulirschAndReachesTheToleranceOnACoarserFinestLevel) {
+  std::vector<int> fine_ns, doubling_ns;
+  si::LevelSettings set = levels::toy_settings(1e-9);
+  set.fine_sequence = true;
+  const si::LevelSummary f = si::extrapolate_levels(set, [&](int n) {
+    fine_ns.push_back(n);
+    return levels::toy_level(n);
+  });
+  set.fine_sequence = false;
+  const si::LevelSummary d = si::extrapolate_levels(set, [&](int n) {
+    doubling_ns.push_back(n);
+    return levels::toy_level(n);
+  });
+  const std::vector<int> bulirsch{8, 12, 16, 24, 32, 48, 64, 96, 128};
+  ASSERT_LE(fine_ns.size(), bulirsch.size());
+  for (std::size_t k = 0; k < fine_ns.size(); ++k) EXPECT_EQ(fine_ns[k], bulirsch[k]) << k;
+  for (const auto* s : {&f, &d}) {
+    EXPECT_LE(s->error, 1e-9);
+    EXPECT_LE(levels::t_error(*s), s->error);
+  }
+  std::printf("fine: finest %d, work %lld, estimate %.2e; doubling: finest %d, work %lld, "
+              "estimate %.2e\n", fine_ns.back(), f.work, f.error, doubling_ns.back(), d.work,
+              d.error);
+  EXPECT_LT(f.work, d.work);  // the point of the sequence
+}
+
+TEST(Levels, AnIrregularLevelRaisesTheEstimateAndACleanTableIsLeftAlone) {
+  // Level 64 off the expansion by 5e-6 (the 32, 64, 128 differences' ratio 5% off the
+  // h² one's): with the factor, the estimate bounds the error.
+  const auto bumped = [](int n) { return levels::toy_level(n, n == 64 ? 5e-6 : 0.0); };
+  si::LevelSettings set = levels::toy_settings(1e-14);
+  set.max_levels = 6;  // 8 … 256
+  si::Extrapolation<5> table(set.exponents);
+  for (int n = 8; n <= 256; n *= 2) table.add(1.0 / n, si::summary_vector(bumped(n).end));
+  EXPECT_TRUE(si::window_is_irregular(table, set, exact_end(), 0));
+  si::Extrapolation<5> clean_table(set.exponents);
+  for (int n = 8; n <= 256; n *= 2)
+    clean_table.add(1.0 / n, si::summary_vector(levels::toy_level(n).end));
+  EXPECT_FALSE(si::window_is_irregular(clean_table, set, exact_end(), 0));
+
+  const si::LevelSummary plain = si::extrapolate_levels(set, bumped);
+  std::printf("bumped, no factor: error %.2e, estimate %.2e at %d\n", levels::t_error(plain),
+              plain.error, plain.n);
+  set.irregular_factor = 3;
+  const si::LevelSummary raised = si::extrapolate_levels(set, bumped);
+  std::printf("bumped: error %.2e, estimate %.2e at %d\n", levels::t_error(raised),
+              raised.error, raised.n);
+  EXPECT_LE(levels::t_error(raised), raised.error);
+  const auto clean = [](int n) { return levels::toy_level(n); };
+  const si::LevelSummary with = si::extrapolate_levels(set, clean);
+  set.irregular_factor = 1;
+  const si::LevelSummary without = si::extrapolate_levels(set, clean);
+  EXPECT_DOUBLE_EQ(with.error, without.error);
+}
