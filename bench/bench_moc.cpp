@@ -9,7 +9,7 @@
 //  2. The whole `stringimpact run --solver moc --tol 1e-9 --json` process (exec + parse + solve +
 //     print), median over repeats: the target is 1e-9 on τ* in under 5 ms.
 //
-// Usage: bench_moc [--exe PATH_TO_stringimpact] [--repeats N] [--csv FILE]
+// Usage: bench_moc [--exe PATH_TO_stringimpact] [--repeats N] [--csv FILE] [--tol T (only it)]
 #include <spawn.h>
 #include <sys/wait.h>
 #include <fcntl.h>
@@ -61,13 +61,15 @@ double time_process(const std::string& exe, const std::vector<std::string>& args
 
 int main(int argc, char** argv) {
   std::string exe = "./stringimpact", csv;
+  double only_tol = 0;  // --tol T: that tolerance only (for a profiler)
   int repeats = 15;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--exe") && i + 1 < argc) exe = argv[++i];
     else if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--tol") && i + 1 < argc) only_tol = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_moc [--exe PATH] [--repeats N] [--csv FILE]\n");
+      std::fprintf(stderr, "usage: bench_moc [--exe PATH] [--repeats N] [--csv FILE] [--tol T]\n");
       return 2;
     }
   }
@@ -90,7 +92,9 @@ int main(int argc, char** argv) {
     out.open(csv);
     out << "tol,wall_seconds,error_tau,error_K,error_estimate,resolution,cells\n";
   }
-  for (double tol : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+  std::vector<double> tols{1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+  if (only_tol > 0) tols = {only_tol};
+  for (double tol : tols) {
     si::SolverOptions opt;
     opt.tol = tol;
     std::vector<double> times;

@@ -196,6 +196,13 @@ double front_zero(const History& h, int k) {
   return tb;
 }
 
+// The balance laws at a node: the string's and the point's energies, and the residuals,
+// signed and relative: (E_string + E_point − E0)/E0 and (m l' + P_string − P0)/(m V0) (the
+// second meaningful until a reflection reaches the lines).
+struct Balance {
+  double t, es, ep, energy, momentum;
+};
+
 // The state of a run that a rewind restores: the last row and column, the point, the
 // kinks in flight, the contact's bookkeeping and the snapshot slices being swept.
 struct GridState {
@@ -208,6 +215,9 @@ struct GridState {
   long long cells = 0;    // grid-cell updates
   bool contact = true, armed = false;
   int end_mid = -1, contact_first_step = 0;
+  // The balance at the (at most three) nodes after the first contact's force crossed zero,
+  // for the residuals at its end (MocRun).
+  std::vector<Balance> end_balance;
   int cross_node = -1;  // in flight: the first node where the string is above the point
   std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
   std::vector<Sample> right_pending, left_pending;
@@ -289,7 +299,9 @@ class MocGrid : GridState {
   // Balance and output.
   void staircase(const std::vector<double>& line, const std::vector<double>& coord,
                  std::size_t j0, double b, double& e, double& p) const;
+  Balance balance(const PointState& p) const;
   std::pair<double, double> check_balance(const PointState& p);
+  void residual_at_end(double t_star);
   bool snapshots_done() const {
     return scheduled == order.size() && right_pending.empty() && left_pending.empty();
   }
@@ -382,7 +394,10 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
                   std::min(std::ceil(map.index(t_max)), static_cast<double>(kMaxSteps))) +
               kInterp),
       check_every(std::max<long long>(1, planned / 16)) {
-  const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 1 << 20));
+  // Room for 512 nodes, growing by doubling past that: reserving the nodes up to t_max (4800
+  // at 48 steps per μ on the default scene, whose contact takes 204) spread each line over
+  // its own pages, and a first touch of a page costs ~8 μs on this machine.
+  const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 512));
   for (auto* v : {&alpha, &beta, &row, &col, &width_a, &width_b}) v->reserve(reserve);
 
   s = initial_state(scene);
@@ -454,6 +469,7 @@ bool MocGrid::step(long long steps) {
   bool finished = false;
   if (contact && pending == Pending::none && !closed) finished = contact_events();
   else if (!contact && pending == Pending::none && !complete) flight_events();
+  if (end_mid >= 0 && !first_done && end_balance.size() < 3) end_balance.push_back(balance(s));
   // Done once nothing more is looked for (no further contact, or t_max) and every snapshot
   // slice has been swept.
   if (((complete && !contact) || closed) && (!snapshots || snapshots_done())) finished = true;
@@ -750,7 +766,16 @@ bool MocGrid::iterate_point() {
   in.drowN = drow[N];
   in.dcolN = dcol[N];
   W = contact ? wn + dt_s * w_dot_prev : wn;
-  U = u0n; V = vn;
+  // Within a smooth piece of the contact, the quadratic through the last three nodes: its
+  // O(Δt³) start saves an iteration of the O(Δt²) linear one (the map contracts by ~Δt²:
+  // 1e-3 at 48 steps per μ on the default scene, about 5 iterations a step before).
+  if (const int c = static_cast<int>(hist.t.size()) - 1;
+      contact && c >= 2 && c - 2 >= contact_first_step &&
+      (hist.breaks.empty() || static_cast<int>(hist.breaks.back()) + 2 <= c)) {
+    const double Wq = lagrange(&hist.t[c - 2], &hist.w[c - 2], 3, t_n + dt_s);
+    if (std::abs(Wq) < (1 - 1e-9) * a) W = Wq;
+  }
+  U = u0n + dt_s * vn; V = vn;
   bool converged = !contact;
   double last_change = inf;
   if (!contact) {
@@ -767,7 +792,12 @@ bool MocGrid::iterate_point() {
       const double change = std::abs(Wn - W) + std::abs(Vn - V);
       U = Un; V = Vn; W = Wn;
       if (!std::isfinite(change)) break;
-      if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0))) {
+      // Converged: the change at rounding level, or stalled near it, or (from the third
+      // iterate on, when the changes shrink geometrically: V lags W by one) the rest of a
+      // geometric tail, change·r/(1 − r) with r its ratio, below an ulp of V0.
+      const double r = change / last_change;
+      if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0) ||
+                     (it > 1 && r < 0.1 && change * r / (1 - r) <= 1e-16 * V0))) {
         converged = true;
         break;
       }
@@ -1079,6 +1109,7 @@ bool MocGrid::end_contact() {
       end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
   if (!(t_star <= t_max)) {
     end_mid = -1;  // the zero lies past t_max
+    end_balance.clear();
     return false;
   }
   // Interpolate within the piece the end lies in (left of a break at the end).
@@ -1091,6 +1122,7 @@ bool MocGrid::end_contact() {
   if (!first_done) {
     record_first_end(e, t_star);
     out.end_rounding = end_rounding(t_star);
+    residual_at_end(t_star);
   }
   if (!go_on) return true;
   if (!rewind_to(t_star)) throw SolverError("moc: cannot rewind to the end of contact");
@@ -1260,19 +1292,40 @@ void MocGrid::staircase(const std::vector<double>& line, const std::vector<doubl
   }
 }
 
-std::pair<double, double> MocGrid::check_balance(const PointState& p) {
+// The balance at the current node (Balance).
+Balance MocGrid::balance(const PointState& p) const {
   double eR = 0, pR = 0, eL = 0, pL = 0;
   staircase(row, beta, jr, bound_r(alpha.back()), eR, pR);
   staircase(col, alpha, jl, bound_l(beta.back()), eL, pL);
   const double es = a * rho * (eR + eL), gs = rho * (pR - pL);
   const double ep = 0.5 * m * (p.v * p.v + p.w * p.w);
-  out.energy_drift = std::max(out.energy_drift, std::abs(es + ep - E0) / E0);
+  return {hist.t.back(), es, ep, (es + ep - E0) / E0, (m * p.w + gs - P0) / Pscale};
+}
+
+// The residuals at the first contact's end t*: the (up to) three nodes after the force's
+// zero, extrapolated back to t* (a quadratic through nodes within ~3 Δt of it: its error,
+// O(Δt² r''), is O(Δt⁴) for a residual r = O(Δt²) smooth in t). NaN if fewer than two.
+void MocGrid::residual_at_end(double t_star) {
+  const int np = static_cast<int>(end_balance.size());
+  if (np < 2) return;
+  double xs[3], ye[3], yp[3];
+  for (int k = 0; k < np; ++k) {
+    xs[k] = end_balance[k].t;
+    ye[k] = end_balance[k].energy;
+    yp[k] = end_balance[k].momentum;
+  }
+  out.end_energy_residual = lagrange(xs, ye, np, t_star);
+  out.end_momentum_residual = lagrange(xs, yp, np, t_star);
+}
+
+std::pair<double, double> MocGrid::check_balance(const PointState& p) {
+  const Balance b = balance(p);
+  out.energy_drift = std::max(out.energy_drift, std::abs(b.energy));
   // The ends break translation invariance: wave momentum is conserved only until a
   // reflection reaches the staircase.
   if (!(bound_r(alpha.back()) > 0) && !(bound_l(beta.back()) > 0))
-    out.wave_momentum_drift =
-        std::max(out.wave_momentum_drift, std::abs(m * p.w + gs - P0) / Pscale);
-  return std::pair{es, ep};
+    out.wave_momentum_drift = std::max(out.wave_momentum_drift, std::abs(b.momentum));
+  return std::pair{b.es, b.ep};
 }
 
 MocRun MocGrid::finish() {

@@ -286,6 +286,7 @@ class ToleranceSolve {
   double later(int n_best);
   void refine_later();
   void rerun_for_output();
+  void extrapolate_balance();
 
   const Scene& scene;
   const SolverOptions& opt;
@@ -299,6 +300,9 @@ class ToleranceSolve {
   int n_fin = 0;
   std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
   std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
+  // Per level (this pass): resolution, ended, event class, the end's balance residuals.
+  struct EndBalance { int n; bool ended; int event_class; double energy, momentum; };
+  std::vector<EndBalance> balances;
   // Near a critical mass ratio the force just before a reflection arrives is close to
   // zero, and each level decides from its own force whether the contact ends there. The
   // decision is made instead from the force extrapolated over the levels, and the levels
@@ -318,6 +322,10 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
   set.solver = "moc";
   set.exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
   set.n_start = first_level(scene, mu);
+  // On an infinite string the levels refine by 3/2 and 4/3 (core/levels.hpp); with an end
+  // they double, so that the reflections keep arriving on grid nodes (step_for).
+  set.fine_sequence = !bounded;
+  if (set.fine_sequence) set.n_start += set.n_start % 2;
   const double t_lb = run_length_lower_bound(scene, opt.record_trace);
   refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start, t_lb);
   probe_first_level(scene, mu, set.n_start, t_lb);
@@ -331,6 +339,10 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
   // asymptotic range; a factor 3 covers the worst case measured (central impact,
   // β = 0.01: true error 1.8× the raw estimate).
   set.short_table_factor = 3;
+  // Levels that converge irregularly (core/levels.hpp, window_is_irregular; reflections
+  // arriving between nodes on a bounded string): the estimate × 3 (the measured case there:
+  // error 2.9× the table's estimate).
+  set.irregular_factor = 3;
   set.max_work = 1e10;
   set.progress = opt.progress;
   set.stop_on_level_failure = true;
@@ -347,6 +359,7 @@ MocRun ToleranceSolve::run(Outcome& o) {
                       std::to_string(sum.n) + "; try --resolution, or another solver");
   if (all) refine_later();
   rerun_for_output();
+  extrapolate_balance();
   o.contact = summarize(scene, sum.best, sum.ended);
   o.accuracy.error_estimate = sum.error;
   o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
@@ -363,12 +376,15 @@ void ToleranceSolve::run_levels() {
   for (int pass = 0; pass < 4; ++pass) {
     per_level.clear();
     fronts.clear();
+    balances.clear();
     const auto level = [&](int n) {
       const StepMap steps = step_for(scene, mu, n, set.n_start);
       fin = moc_run(scene, steps, false, false, !all, decide);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
       fronts.emplace_back(n, fin.fronts);
+      balances.push_back(
+          {n, fin.ended, fin.event_class, fin.end_energy_residual, fin.end_momentum_residual});
       return level_run(fin, steps);
     };
     for (int retry = 0;; ++retry) {
@@ -515,6 +531,32 @@ void ToleranceSolve::rerun_for_output() {
   fin.contacts_complete = all ? keep_complete : tr.contacts_complete;
   fin.energy_drift = tr.energy_drift;
   fin.wave_momentum_drift = tr.wave_momentum_drift;
+}
+
+// On an infinite string the drifts reported are the balance residuals at the end of the
+// contact extrapolated over the levels of the answer (at most three, the finest the best
+// level's), like integral's: the finest level alone is as coarse as 24 steps per μ at
+// --tol 1e-6 (energy drift 1.8e-5 on the default scene, against an answer good to 1e-7).
+// They are left as the finest run's where a level has no residual at an end (t_max, or
+// an end at a front), or the levels differ in their events.
+void ToleranceSolve::extrapolate_balance() {
+  if (bounded) return;
+  int last = static_cast<int>(balances.size()) - 1;
+  while (last >= 0 && balances[last].n != sum.n) --last;
+  if (last < 0) return;
+  const int used = std::clamp(std::min(sum.levels, 3), 1, last + 1);
+  Extrapolation<2> table(set.exponents);
+  for (int k = last - used + 1; k <= last; ++k) {
+    const EndBalance& b = balances[k];
+    if (!b.ended || b.ended != balances[last].ended ||
+        b.event_class != balances[last].event_class || !std::isfinite(b.energy) ||
+        !std::isfinite(b.momentum))
+      return;
+    table.add(1.0 / b.n, {b.energy, b.momentum});
+  }
+  const auto best = table.best();
+  fin.energy_drift = std::abs(best[0]);
+  fin.wave_momentum_drift = std::abs(best[1]);
 }
 
 // The finest run's contacts (the first one the summary's), diagnostics, trace and snapshots.

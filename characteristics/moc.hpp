@@ -120,13 +120,19 @@
 //   the first contact stands, the list of contacts stops with the reason (contacts_note) and
 //   contacts_complete is false.
 //   Energy (string on the null staircase cut at the ends, plus point) is checked all along;
-//   the wave momentum only until a reflection reaches the staircase.
+//   the wave momentum only until a reflection reaches the staircase. A run reports the
+//   largest drift it saw. A --tol solve on an infinite string reports instead the residuals
+//   at the contact's end, extrapolated over (at most three of) the answer's levels: the
+//   balance of the answer, not of its coarse finest level.
 
 // RESOLUTION
 //   --resolution N: N time steps per μ = m/(2ρa), no extrapolation; the error estimate
 //   comes from a second run at N/2 (order 2 assumed).
-//   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
-//   error of the contact summary is below TOL. Where later levels stop helping (rounding),
+//   --tol TOL: levels are added until the Richardson estimate of the relative error of the
+//   contact summary is below TOL. With an end N doubles (the reflections stay on nodes); on
+//   an infinite string it follows the Bulirsch sequence N0·(1, 3/2, 2, 3, 4, 6, …), which
+//   reaches the same extrapolated accuracy from a finest level 1.5–2× coarser (default scene
+//   at --tol 1e-9: 48 steps per μ and 85k cells instead of 128 and 402k). Where later levels stop helping (rounding),
 //   the best level is kept, and its estimate is raised to its distance from the last level
 //   run (less that level's own floor) when they disagree (core/levels.hpp).
 //
@@ -144,7 +150,8 @@
 //   moc.cpp: MocSolver. --resolution runs N/2 then N (solve_at_resolution); --tol
 //   (ToleranceSolve) sizes and probes the first level, runs the Richardson levels, redecides
 //   the fronts near a critical mass ratio from the extrapolated force and reruns, extends
-//   the later contacts' levels, and reruns the best level for the trace and snapshots.
+//   the later contacts' levels, reruns the best level for the trace and snapshots, and
+//   extrapolates the end's balance residuals (infinite string).
 //   characteristics/tests/bitwise_check.sh REF NEW compares two builds' outputs byte for
 //   byte (for refactors that must not change a digit).
 //
@@ -153,6 +160,7 @@
 //   gr-qc/0503001; Haas, arXiv:0704.0797 (characteristic schemes with moving sources).
 #pragma once
 
+#include <limits>
 #include <string_view>
 
 #include "core/contact.hpp"
@@ -173,7 +181,7 @@ struct FrontArrival {
 // phase of a soft support, scale 1/h), through the smooth map
 //   ln y + (y − 1)/W = σ/L,   y = 1 + t/L,   so dt/dσ = yW/(y + W),
 // L = growth_length, W = max_ratio (W = ∞: geometric growth). The map is the same at every
-// level (only Δσ halves), so the error still expands smoothly in Δσ and Richardson applies.
+// level (only Δσ changes), so the error still expands smoothly in Δσ and Richardson applies.
 struct StepMap {
   double dt = 0;             // Δσ
   double growth_length = 0;  // L (scene time); 0: uniform steps
@@ -188,7 +196,11 @@ struct StepMap {
 struct MocRun {
   bool ended = false;
   PointState end;          // state at the contact end (interpolated) or at t_max
-  double energy_drift = 0, wave_momentum_drift = 0;
+  double energy_drift = 0, wave_momentum_drift = 0;  // max over the run's balance checks
+  // The balance residuals at the first contact's end, signed and relative (NaN if not found):
+  // smooth in Δt like the answer, so a --tol solve extrapolates them over its levels.
+  double end_energy_residual = std::numeric_limits<double>::quiet_NaN();
+  double end_momentum_residual = std::numeric_limits<double>::quiet_NaN();
   long long cells = 0;     // grid-cell updates
   int event_class = 0;     // breaks (wave fronts reaching the point) before the first end
   double end_rounding = 0; // the rounding floor of the first end's time (relative)
