@@ -31,6 +31,16 @@ constexpr double pi = std::numbers::pi;
 constexpr std::size_t kMaxFronts = 256;    // fronts tracked on the circle (images included)
 constexpr double kEventReach = 1.2;        // an arrival this far past a block's end is pulled in
 constexpr int kFitWindow = 32;             // nodes of the least-squares fit of F at its zero
+// A force below this (relative to F0 = 2ρa v1) on both sides of a zero is not resolved in
+// sign: a light point at rest on an unsupported string, its force decaying like e^{−t/μ},
+// whose computed force turns negative before a reflection arrives (x0 = 0.3, m = 0.158 on
+// ends ∓1: the levels' zeros at 12.9 … 17.6 μ, the force there 1.3e-6 … 3e-8 F0 and falling
+// with the level, extrapolated to t* = 1.4006 just before the reflection from the near end,
+// which pushes the point on to t* = 1.4832). A zero there ends the contact only once the
+// force falls clearly below zero (−this × F0); a front arriving first decides, and the force
+// at that arrival is no evidence of a critical mass ratio (whose force crosses zero at a
+// slope of order F0/μ: of order F0 Δt/μ at the nodes next to the zero).
+constexpr double kUnresolvedForce = 1e-6;
 constexpr int kDegFit = 7;
 
 // The step of a run at N sine modes on [0, D] with the point at y0: the phase (ω + a k)Δt of
@@ -72,6 +82,9 @@ class SineRunner {
   static constexpr int kCheckEvery = 32;
   struct Stepping {
     int end_node = -1, event_end = -1;
+    // The zero at end_node ends the contact: the force there was resolved in sign (not
+    // unresolved_force), or it has fallen below −kUnresolvedForce·F0 since.
+    bool end_confirmed = false;
     double check_dt = 0, next_check = 0;
   };
   void start();
@@ -95,6 +108,10 @@ class SineRunner {
   // The point's position y_l on the box (l_ holds the slide y_l − y0, exact from 0).
   double yl(int n) const { return y0_ + l_[n]; }
   double arrival_gap(const Front& f, int n) const { return f.target - (f.pos(t_[n]) - yl(n)); }
+  // The force at nodes j − 1 and j both below kUnresolvedForce × F0.
+  bool unresolved_force(int j) const {
+    return j > 0 && std::max(std::abs(F_[j]), std::abs(F_[j - 1])) < kUnresolvedForce * F0_;
+  }
   bool passed(const Front& f, double gap) const { return f.v > 0 ? gap < -ev_tol_ : gap > ev_tol_; }
   double predict_arrival(const Front& f, int n) const;
   double end_position(int n0, int nb, double H, double& w_end) const;
@@ -794,13 +811,15 @@ bool SineRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
       throw SolverError("spectral: internal: a reflected front passed the point unnoticed");
   }
   if (!arrivals.empty()) {
-    out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
+    if (!unresolved_force(n)) out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
+    if (sp.end_node >= 0 && !sp.end_confirmed) sp.end_node = -1;  // the front decides
     if (sp.end_node >= 0 || t_[n] > t_max_) return false;
     if (!process_event(n, arrivals)) { sp.event_end = n; return false; }
     ++n;
   }
-  if (sp.end_node >= 0 && n >= sp.end_node + kFitWindow / 2) return false;
-  if (sp.end_node < 0 && t_[n] >= t_max_ + (kInterp / 2) * dt_) return false;
+  if (sp.end_node >= 0 && sp.end_confirmed && n >= sp.end_node + kFitWindow / 2) return false;
+  if ((sp.end_node < 0 || !sp.end_confirmed) && t_[n] >= t_max_ + (kInterp / 2) * dt_)
+    return false;
   // Semi-infinite: stop before anything reflected from the virtual end can reach the point
   // (the first such signal is the initial front; margin: a start block, 3 × 1.2 steps).
   const double reach = a_ * (t_[n] + 5 * dt_);
@@ -823,8 +842,11 @@ bool SineRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
     // A sign change at rounding level (a light point at rest on an unsupported string,
     // its force decaying like e^{−t/μ}) is not an end.
     if (sp.end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0 &&
-        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
+        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_) {
       sp.end_node = j;
+      sp.end_confirmed = !unresolved_force(j);
+    }
+    if (sp.end_node >= 0 && F_[j] < -kUnresolvedForce * F0_) sp.end_confirmed = true;
   }
   if (st_.record_trace || t_[n + nb] >= sp.next_check || nb > 1) {
     check(n + nb);
@@ -911,7 +933,8 @@ void SineRunner::close_at_zero(int end_node) {
   segment(end_node, lo, hi);
   const int w = std::min(kFitWindow, hi - lo + 1);
   const int s = lo + window_start(end_node - lo, w, hi - lo + 1);
-  std::function<double(double)> Fi;
+  std::function<double(double)> Fi, dFi;
+  double noise = 0;
   if (w >= 2 * kDegFit) {
     const double tc = t_[end_node], sc = t_[s + w - 1] - t_[s];
     Eigen::MatrixXd V(w, kDegFit + 1);
@@ -928,6 +951,14 @@ void SineRunner::close_at_zero(int end_node) {
       double v = 0;
       for (int c = kDegFit; c >= 0; --c) v = v * x + coef(c);
       return v;
+    };
+    // The force's noise: the fit's residual (its degrees of freedom w − kDegFit − 1).
+    noise = std::sqrt((V * coef - rhs).squaredNorm() / (w - kDegFit - 1));
+    dFi = [coef, tc, sc](double t) {
+      const double x = (t - tc) / sc;
+      double v = 0;
+      for (int c = kDegFit; c >= 1; --c) v = v * x + c * coef(c);
+      return v / sc;
     };
   } else {
     const int wi = std::min(kInterp, hi - lo + 1);
@@ -946,6 +977,16 @@ void SineRunner::close_at_zero(int end_node) {
   if (ts <= t_max_) {
     out_.ended = true;
     out_.end = state_at(ts, lo, hi);
+    // The zero moves by the noise over the slope: where the force decays to nothing (a light
+    // point at rest, F ~ e^{−t/μ}) that is the whole tail, a reflection may arrive within it,
+    // and the end is not determined: past 1% of t*, the floor is 1 (x0 = 0.3, m = 0.158 at
+    // --resolution 256 … 2048: 0.25 … 0.13 of t*, where the ends at 1.02 … 1.35 miss the
+    // reflection's push and u0' is off by 0.32).
+    if (dFi && noise > 0) {
+      const double slope = std::abs(dFi(ts));
+      const double rel = slope > 0 ? 3 * noise / slope / std::max(ts, 1e-3 * mu_) : 1.0;
+      out_.end_floor = rel > 0.01 ? 1.0 : rel;
+    }
   }
 }
 
@@ -1117,7 +1158,7 @@ Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
     cs.record_trace = cs.want_snapshots = false;
     cs.max_work = kMaxWork - static_cast<double>(fine.work);
     const SpectralRun coarse = bounded_run(scene, cs);
-    double err = halving_error(coarse, fine, mu, V0);
+    double err = std::max(halving_error(coarse, fine, mu, V0), fine.end_floor);
     if (coarse.ended != fine.ended || event_class(coarse) != event_class(fine)) err = 1;
     {
       const double a = fine.min_arrival_force, b = coarse.min_arrival_force;

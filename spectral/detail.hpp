@@ -651,7 +651,7 @@ Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, 
       out.best = table.best();
       const auto sc = error_scales(out.runs.back(), mu, V0);
       const auto e = table.error();
-      out.err = 0;
+      out.err = out.runs.back().end_floor;  // 0 unless the end's zero is noisy (bounded)
       for (int q = 0; q < 5; ++q) out.err = std::max(out.err, e[q] / sc[q]);
     }
     if (opt.progress)  // every level, the last included

@@ -95,6 +95,9 @@ struct SpectralRun {
   // run after the end), relative to 2ρa v1; +inf without arrivals. Its sign decides which
   // branch the contact is on near a critical mass ratio.
   double min_arrival_force = 1e300;
+  // bounded: how far the end's time is set by the force's noise, relative to t*: 3σ/|F'(t*)|
+  // with σ the residual of the least-squares fit of F at its zero. A floor of the estimate.
+  double end_floor = 0;
   PointState end;             // at the contact end (interpolated) or at t_max
   double energy_drift = 0, wave_momentum_drift = 0;
   double box_length = 0, dt = 0;  // fixed ends: box_length = 2D, the odd extension

@@ -114,3 +114,34 @@ TEST(BoundedGeneral, FirstContactStandsWhenALaterOneCannotBeFollowed) {
     EXPECT_NE(m.contact.tangential_velocity, 0.0);  // it slides
   }
 }
+
+// A light point off the middle (x0 = 0.3, m = 0.158 on ends ∓1, no support): it comes to
+// rest on the string, its force decaying like e^{−t/μ} (μ = 0.079), until the reflection
+// from the near end arrives at t = 2 · 0.7/a = 1.4 and pushes it off. spectral used to end
+// the contact at 1.4006 on a computed force of ~1e-8 F0 turned negative (estimate 4.4e-3,
+// error 0.06 in t*, 0.32 in u0'); it now leaves a zero below 1e-6 F0 to the front, and the
+// two solvers agree on the contact past the arrival.
+TEST(BoundedGeneral, ALightPointRestsUntilTheReflectionPushesIt) {
+  si::Scene s = si::canonical_scene(0, 0, 100);
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  s.impactor.position = 0.3;
+  s.impactor.mass = 0.15848931924611137;
+  const si::Outcome m = run("moc", s, 1e-6), p = run("spectral", s, 1e-3);
+  ASSERT_TRUE(m.contact.ended);
+  ASSERT_TRUE(p.contact.ended);
+  const double d = first_contact_difference(m, p);
+  for (const si::Outcome* o : {&m, &p}) {
+    EXPECT_GT(o->contact.duration, 1.4);         // past the arrival
+    EXPECT_GT(o->contact.normal_velocity, 0.3);  // pushed off, not at rest
+  }
+  EXPECT_LE(d, m.accuracy.error_estimate + p.accuracy.error_estimate);
+  // A raw run is too coarse to leave the zero to the front (its force's noise is above
+  // 1e-6 F0): it ends early, and says that its end is not determined (estimate 1: the zero
+  // moves by more than 1% of t* within the force's noise).
+  si::SolverOptions raw;
+  raw.resolution = 512;
+  const si::Outcome r = si::find_solver("spectral")->solve(s, raw);
+  const double dr = first_contact_difference(m, r);
+  EXPECT_LE(dr, r.accuracy.error_estimate);
+}
