@@ -77,8 +77,11 @@ struct Accuracy {
 };
 
 struct Diagnostics {
-  double energy_drift = 0;         // max |E(t) − E(0)| / E(0)
-  double wave_momentum_drift = 0;  // max |P*(t) − P*(0)| / (m V0)
+  // |E(t) − E(0)| / E(0) and |P*(t) − P*(0)| / (m V0): the largest over a run, or (integral,
+  // and moc on an infinite string, at --tol) at the contact's end, extrapolated over the
+  // levels like the answer. The solver's header says which.
+  double energy_drift = 0;
+  double wave_momentum_drift = 0;
 };
 
 struct Cost {

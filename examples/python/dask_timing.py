@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """examples/python/dask_timing.py — a sweep serially and on a Dask LocalCluster of 1 and 2 worker
-processes (the rows must be equal): the default scene over impactor.angle_deg 0-60, 40 points,
-moc at --tol 1e-12. Run from the repository root: PYTHONPATH=build/python /usr/bin/python3
-examples/python/dask_timing.py (measured on the idle 2-core machine: serial 4.05 s, 1 worker
-4.29 s, 2 workers 2.32 s)."""
+processes (the rows must be equal): the default scene over impactor.angle_deg 0-60, 800
+points, moc at --tol 1e-12 (about 5 ms a point; 40 points before moc's Bulirsch levels). Run
+from the repository root: PYTHONPATH=build/python /usr/bin/python3
+examples/python/dask_timing.py (measured on the idle 2-core machine, 2026-12-19: serial 4.07 s,
+1 worker 4.45 s, 2 workers 2.48 s)."""
 import os, time, distributed, stringimpact as si
 if __name__ == "__main__":
     sc = si.Scene()
-    kw = dict(vary="impactor.angle_deg", start=0, stop=60, points=40, solver="moc", tol=1e-12)
+    kw = dict(vary="impactor.angle_deg", start=0, stop=60, points=800, solver="moc", tol=1e-12)
     t0 = time.perf_counter(); serial = si.sweep(sc, **kw); ts = time.perf_counter() - t0
     print("serial %.2f s" % ts)
     for n in (1, 2):

@@ -20,7 +20,7 @@ import io
 import json
 import math
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -381,21 +381,30 @@ def critical(scene: Any = None, vary: str = "impactor.mass", start: float = 0.0,
 
 # ---- sweep ---------------------------------------------------------------------------------
 
-def _solve_point(state: tuple, keys: List[str], values: List[float], index: int, solver: str,
-                 tol: Optional[float]) -> str:
-    """One point of a sweep (runs on a Dask worker too): its record, as a journal line."""
+def _solve_batch(state: tuple, keys: List[str], batch: List[Tuple[int, List[float]]],
+                 solver: str, tol: Optional[float]) -> List[str]:
+    """Consecutive points of a sweep as one task (on a Dask worker): their journal lines."""
     scene = _scene_from_state(*state)
-    return _core.solve_point(scene._s, keys, values, index, solver, tol)
+    return [_core.solve_point(scene._s, keys, values, index, solver, tol)
+            for index, values in batch]
+
+
+# A Dask task costs a few ms of scheduling; a moc point on the default scene is ~5 ms. The
+# points go out in at most this many tasks (batches of consecutive points), enough to keep
+# every worker of a small cluster busy to the end.
+_MAX_DASK_TASKS = 64
 
 
 def _solve_points(scene: Scene, keys: List[str], points: List[List[float]], solver: str,
                   tol: Optional[float], client: Any, jobs: int) -> List[str]:
     state = scene.__reduce__()[1]
     if client is not None:
-        futures = client.map(_solve_point, [state] * len(points), [keys] * len(points),
-                             points, list(range(len(points))), [solver] * len(points),
-                             [tol] * len(points), pure=False)
-        return client.gather(futures)  # in the order of the points
+        size = max(1, -(-len(points) // _MAX_DASK_TASKS))
+        numbered = list(enumerate(points))
+        batches = [numbered[i:i + size] for i in range(0, len(numbered), size)]
+        futures = client.map(_solve_batch, [state] * len(batches), [keys] * len(batches),
+                             batches, [solver] * len(batches), [tol] * len(batches), pure=False)
+        return [line for lines in client.gather(futures) for line in lines]  # in order
     if jobs > 1:
         from concurrent.futures import ThreadPoolExecutor  # the GIL is released while solving
         with ThreadPoolExecutor(jobs) as pool:
