@@ -67,7 +67,8 @@ expect 3 'refused.*largest --resolution that fits' run --solver integral --resol
 # moc answers it (graded steps), central impact matching the closed form (Laplace contour).
 expect 3 'refused before.*lower run.t_max' run --set impactor.mass=1e-6 --solver integral
 expect 0 'tau\* = 2 rho a t\*/m +42018' run --solver moc --set impactor.mass=1e-6
-expect 0 'tau\* = 2 rho a t\*/m +3682369\.9' run --solver moc --set impactor.mass=1e-6 --set impactor.angle_deg=0
+# (moc to its --tol 1e-6: the closed form's 3682369.912 ± 3.7)
+expect 0 'tau\* = 2 rho a t\*/m +36823(6[6-9]|7[0-3])\.[0-9]' run --solver moc --set impactor.mass=1e-6 --set impactor.angle_deg=0
 expect 0 'tau\* = 2 rho a t\*/m +3682369\.9' run --set impactor.mass=1e-6 --set impactor.angle_deg=0 --solver analytic
 expect 3 'refused before' run --solver moc "$BND" --set string.density=1e9
 expect 3 'largest --resolution that fits' run --solver spectral --resolution 2147483647
