@@ -394,11 +394,15 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
                   std::min(std::ceil(map.index(t_max)), static_cast<double>(kMaxSteps))) +
               kInterp),
       check_every(std::max<long long>(1, planned / 16)) {
-  // Room for 512 nodes, growing by doubling past that: reserving the nodes up to t_max (4800
-  // at 48 steps per μ on the default scene, whose contact takes 204) spread each line over
-  // its own pages, and a first touch of a page costs ~8 μs on this machine.
-  const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 512));
+  // Room for 256 nodes in the lines and the point's history, growing by doubling past that:
+  // reserving the nodes up to t_max (4800 at 48 steps per μ on the default scene, whose
+  // contact takes 204) spread each line over its own pages, and the first touch of a page
+  // costs ~9 μs on this machine (the default scene's first solve in a process touched 18
+  // new pages of heap, 0.17 ms of its 0.65 ms; 512 nodes: 24.6 KB a level in the lines).
+  const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 256));
   for (auto* v : {&alpha, &beta, &row, &col, &width_a, &width_b}) v->reserve(reserve);
+  for (auto* v : {&hist.t, &hist.u0, &hist.v, &hist.l, &hist.w, &hist.us, &hist.tf, &hist.f})
+    v->reserve(reserve);
 
   s = initial_state(scene);
   s.l = 0;  // internal coordinate
@@ -766,6 +770,7 @@ bool MocGrid::iterate_point() {
   in.drowN = drow[N];
   in.dcolN = dcol[N];
   W = contact ? wn + dt_s * w_dot_prev : wn;
+  double Vq = inf;  // V's start from the same quadratic
   // Within a smooth piece of the contact, the quadratic through the last three nodes: its
   // O(Δt³) start saves an iteration of the O(Δt²) linear one (the map contracts by ~Δt²:
   // 1e-3 at 48 steps per μ on the default scene, about 5 iterations a step before).
@@ -774,8 +779,10 @@ bool MocGrid::iterate_point() {
       (hist.breaks.empty() || static_cast<int>(hist.breaks.back()) + 2 <= c)) {
     const double Wq = lagrange(&hist.t[c - 2], &hist.w[c - 2], 3, t_n + dt_s);
     if (std::abs(Wq) < (1 - 1e-9) * a) W = Wq;
+    Vq = lagrange(&hist.t[c - 2], &hist.v[c - 2], 3, t_n + dt_s);
   }
   U = u0n + dt_s * vn; V = vn;
+  if (std::isfinite(Vq)) { V = Vq; U = u0n + 0.5 * dt_s * (vn + Vq); }
   bool converged = !contact;
   double last_change = inf;
   if (!contact) {
@@ -786,22 +793,48 @@ bool MocGrid::iterate_point() {
   }
   std::string overshoot;  // an iterate past the wave speed: the fixed point overshot
   try {
+    // plain: iterations since the start or the last jump; dW: the last one's change in W;
+    // rho_abs: the contraction |ρ| measured by the last two plain iterations in a row.
+    int plain = 0;
+    double dW = 0, rho_abs = inf;
     for (int it = 0; it < (contact ? 100 : 0); ++it) {
       double Un, Vn;
       const double Wn = point_map(W, in, Un, Vn);
       const double change = std::abs(Wn - W) + std::abs(Vn - V);
+      const double eV = Vn - V, eW = Wn - W;
       U = Un; V = Vn; W = Wn;
       if (!std::isfinite(change)) break;
-      // Converged: the change at rounding level, or stalled near it, or (from the third
-      // iterate on, when the changes shrink geometrically: V lags W by one) the rest of a
-      // geometric tail, change·r/(1 − r) with r its ratio, below an ulp of V0.
-      const double r = change / last_change;
+      // Converged: the change at rounding level, or stalled near it, or the rest of a
+      // geometric tail, change·r/(1 − r), below an ulp of V0, with r the ratio of the
+      // changes (from the third plain iterate on: V lags W by one) or, right after a jump,
+      // the contraction measured before it.
+      const double r = plain > 0 ? change / last_change : rho_abs;
       if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0) ||
-                     (it > 1 && r < 0.1 && change * r / (1 - r) <= 1e-16 * V0))) {
+                     ((plain > 1 || rho_abs < 0.1) && r < 0.1 &&
+                      change * r / (1 - r) <= 1e-16 * V0))) {
         converged = true;
         break;
       }
       last_change = change;
+      ++plain;
+      // Two plain iterations in a row: near its fixed point the map is close to linear,
+      // the changes in W shrink by ρ = eW/dW each, and W jumps to the limit of that
+      // geometric series (Aitken's Δ²; V along with it). With the start from the quadratic
+      // (V's too) this takes the default scene's steps from 5.0 map evaluations on average
+      // to 3.5 (624 steps over the six levels at --tol 1e-9).
+      if (plain >= 2 && dW != 0) {
+        const double rho = eW / dW;
+        rho_abs = std::abs(rho);
+        const double Wj = W + eW * rho / (1 - rho);
+        if (std::abs(rho) > 1e-6 && std::abs(rho) < 0.9 && std::abs(Wj) < (1 - 1e-9) * a) {
+          const double f = rho / (1 - rho);
+          V += eV * f; W = Wj;
+          plain = 0;
+          last_change = inf;
+          continue;
+        }
+      }
+      dW = eW;
     }
   } catch (const SolverError& e) {
     overshoot = e.what();

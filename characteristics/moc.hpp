@@ -28,7 +28,9 @@
 //   incoming one-sided slopes, averaged over the step, follow from the same identity on
 //   each half and give ⟨u_x⟩ at the midpoint; u0 and l advance by the trapezoidal rule.
 //   The step is implicit in (u0, u0', l, l') and is solved by fixed-point iteration to
-//   rounding. The new row's and column's dependence on the still-unknown cell sizes is
+//   rounding, started from the quadratic through the last three nodes and accelerated by
+//   Aitken's Δ² (3.5 evaluations a step on the default scene), and where it does not
+//   contract (grazing) by bracketed regula falsi in l'(t_{n+1}). The new row's and column's dependence on the still-unknown cell sizes is
 //   carried to first order by forward differentiation, then corrected.
 //   Contact end: the force sequence is interpolated by a degree-7 polynomial and its zero
 //   found; the state there is interpolated likewise (error O(Δt⁸), far below the scheme's).
