@@ -728,33 +728,41 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   sizes(Wc);
   if (!(A > 0) || !(B > 0))
     throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
+  // Reciprocals once: 9 divisions an evaluation instead of 27 (the map was a third of the
+  // default scene's solve; 0.349 → 0.310 ms in process at --tol 1e-9).
+  const double iA = 1 / A, iB = 1 / B, inv_a = 1 / a;
   uE = in.rowN + in.drowN * (A - A0);
   uW = in.colN + in.dcolN * (B - B0);
   const double kAB = kappa * A * B;
   double corr_p = 0, corr_m = 0;
   if (in.curved) {
     const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
+    const double iAp = 1 / Ap, iBp = 1 / Bp, sA = 2 / (A + Ap), sB = 2 / (B + Bp);
     const double r1 = in.rowN1 + in.drowN1 * (A - A0), c1 = in.colN1 + in.dcolN1 * (B - B0);
-    const double ubb_p = 2 * ((U - uE) / B - (uE - r1) / Bp) / (B + Bp);
-    const double uaa_p = 2 * ((r1 - row_old_N1) / A - (row_old_N1 - u_prev) / Ap) / (A + Ap);
-    const double uaa_m = 2 * ((U - uW) / A - (uW - c1) / Ap) / (A + Ap);
-    const double ubb_m = 2 * ((c1 - col_old_N1) / B - (col_old_N1 - u_prev) / Bp) / (B + Bp);
+    const double ubb_p = ((U - uE) * iB - (uE - r1) * iBp) * sB;
+    const double uaa_p = ((r1 - row_old_N1) * iA - (row_old_N1 - u_prev) * iAp) * sA;
+    const double uaa_m = ((U - uW) * iA - (uW - c1) * iAp) * sA;
+    const double ubb_m = ((c1 - col_old_N1) * iB - (col_old_N1 - u_prev) * iBp) * sB;
     const double u_mid = 0.5 * (u0n + U);
-    corr_p = -(A * B / 24) * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
-    corr_m = -(A * B / 24) * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
-    const double sliver = -(Wc - wn) * dt_s * dt_s / (6 * a);
+    const double ab24 = A * B * (1.0 / 24);
+    corr_p = -ab24 * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
+    corr_m = -ab24 * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
+    const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
     corr_p -= sliver * u_mid;
     corr_m += sliver * u_mid;
   }
-  const double X = uE + uW - u0n - kAB * (2 * u0n + uE + uW) / 6 - kappa * (corr_p + corr_m);
-  const double cc = 1 + kAB / 3;
+  const double k6 = kAB * (1.0 / 6);
+  const double X = uE + uW - u0n - k6 * (2 * u0n + uE + uW) - kappa * (corr_p + corr_m);
+  const double cc = 1 + 2 * k6;
   Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
   Un = u0n + 0.5 * dt_s * (vn + Vn);
-  const double p_in = (uE - u0n - kAB * (u0n + uE + Un) / 6 - kappa * corr_p) / A;
-  const double q_in = (uW - u0n - kAB * (u0n + uW + Un) / 6 - kappa * corr_m) / B;
+  const double p_in = (uE - u0n - k6 * (u0n + uE + Un) - kappa * corr_p) * iA;
+  const double q_in = (uW - u0n - k6 * (u0n + uW + Un) - kappa * corr_m) * iB;
   const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + Wc);
-  const double cp = 1 + wh / a, cm = 1 - wh / a;
-  const double mean_slope = 0.5 * ((2 * p_in - vh) / cm + (vh - 2 * q_in) / cp) / a;
+  const double cp = 1 + wh * inv_a, cm = 1 - wh * inv_a;
+  // ((2p − v)/cm + (v − 2q)/cp)/2a over one division
+  const double mean_slope =
+      0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
   return wn - (Vn - vn) * mean_slope;
 }
 
