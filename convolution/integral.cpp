@@ -167,6 +167,43 @@ void push_node(IntegralRun& r, double f, double v, double u0, double l, double w
 
 // ---- direct quadrature: l coupled, O(N²) kernel evaluations ----------------------------
 
+// The step's l'_n for fixed history sums, as the root of
+//   g(w) = w_{n−1} + (Δt/2)(l''_{n−1} + l''(w)) − w,  l''(w) = −μ f(w) (f(w) w/(a² − w²) − h Q2/a²),
+// inside |w| < a. g → +∞ as w → −a and −∞ as w → a wherever f ≠ 0 (the factor 1/(a² − w²):
+// the discrete form of the bound |l'| < a of eq. 2), so a root lies inside; it is bracketed
+// by steps from the start growing ×2 towards the sign of g, then found by Illinois regula
+// falsi (core/roots.hpp). For a grazing point, where the fixed-point iteration diverges
+// (seed 000's matrix at (v1, v2) = (2a, 0.999999a): "the point reached the wave speed").
+double inner_root(const Params& p, double base, double den, double Q1, double Q2, double wp,
+                  double ldd_prev, double dt, double w_start) {
+  const auto g = [&](double w) {
+    const double f = (base + p.h * (Q1 - w * Q2 / p.a2)) / den;
+    const double l2 = -p.mu * f * (f * w / (p.a2 - w * w) - p.h / p.a2 * Q2);
+    return wp + 0.5 * dt * (ldd_prev + l2) - w;
+  };
+  const double w_max = p.a * (1 - 1e-15);
+  double lo = std::clamp(w_start, -w_max, w_max), glo = g(lo);
+  if (glo == 0) return lo;
+  if (!std::isfinite(glo))
+    throw SolverError("integral: the implicit step (f, l') has no finite value at its start");
+  const double dir = glo > 0 ? 1 : -1, edge = dir * w_max;
+  double step = 1e-9 * p.a + 1e-6 * std::abs(edge - lo), hi = lo, ghi = glo;
+  bool bracketed = false;
+  for (int k = 0; k < 200 && hi != edge; ++k) {
+    hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
+    ghi = g(hi);
+    if (!std::isfinite(ghi)) break;
+    if ((ghi > 0) != (glo > 0) || ghi == 0) { bracketed = true; break; }
+    lo = hi; glo = ghi;
+    step *= 2;
+  }
+  if (!bracketed)
+    throw SolverError("integral: the implicit step (f, l') has no root inside |l'| < a");
+  double x0 = lo, x1 = hi, g0 = glo, g1 = ghi;
+  if (g0 <= 0) { std::swap(x0, x1); std::swap(g0, g1); }
+  return falling_root(g, x0, x1, g0, g1);
+}
+
 IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
   const Params p = params(scene);
   IntegralRun r;
@@ -184,7 +221,9 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
     const double tn = n * dt;  // direct computation avoids the drift of t += dt
     const double fp = r.f[n - 1], vp = r.v[n - 1], lp = r.l[n - 1], wp = r.w[n - 1];
     const double base = -(vp + 0.5 * dt * fp) / p.mu;
-    double ln = lp + dt * wp + 0.5 * dt * dt * ldd[n - 1];  // predictor
+    // The predictor, kept inside the light cone (a grazing point's l'' is large).
+    double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
+                                (1 - 1e-13) * p.a * dt);
     double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1];
     double last_dl = std::numeric_limits<double>::infinity();
     bool converged = false;
@@ -204,12 +243,14 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
         Q2 *= dt;
         r.kernel_evals += n;
       }
-      // (f_n, l'_n) for this l_n: scalar fixed point (contraction ~ Δt).
+      // (f_n, l'_n) for this l_n: scalar fixed point (contraction ~ Δt), or where it does
+      // not contract (grazing: l'' has the factor 1/(a² − l'²)) the bracketed root below.
       double last = std::numeric_limits<double>::infinity();
       bool inner_ok = false;
+      const double w_start = wn;
       for (int it = 0; it < 200; ++it) {
         const double c2 = p.a2 - wn * wn;
-        if (!(c2 > 0)) throw SolverError("integral: the point reached the wave speed (|l'| ≥ a)");
+        if (!(c2 > 0)) break;
         fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
         lddn = -p.mu * fn * (fn * wn / c2 - p.h / p.a2 * Q2);
         const double wnew = wp + 0.5 * dt * (ldd[n - 1] + lddn);
@@ -222,7 +263,10 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
         }
         last = change;
       }
-      if (!inner_ok) throw SolverError("integral: the implicit step (f, l') did not converge");
+      if (!inner_ok || !(std::abs(wn) < p.a)) {
+        wn = inner_root(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, w_start);
+        inner_ok = true;
+      }
       fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
       lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
       const double lnew = lp + 0.5 * dt * (wp + wn);

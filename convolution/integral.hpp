@@ -20,8 +20,10 @@
 //   Trapezoidal rule for both integrals (the kernel vanishes at s = t, so f_n enters only
 //   through u0'_n) and for the ODEs u0' = ∫f, l'' → l', l. Each step is implicit in
 //   (f_n, l_n, l'_n): for a trial l_n the two kernel sums over the history are formed
-//   (O(n) Bessel evaluations), (f_n, l'_n) follow from a scalar fixed point, and l_n is
-//   updated by the trapezoid until it no longer changes (rounding level; 2–3 rounds).
+//   (O(n) Bessel evaluations), (f_n, l'_n) follow from a scalar fixed point (where it does
+//   not contract, a grazing point with l'' ∝ 1/(a² − l'²): the bracketed root of the step's
+//   equation inside |l'| < a, which always has one there), and l_n is updated by the
+//   trapezoid until it no longer changes (rounding level; 2–3 rounds).
 //   Paths, chosen from the scene (reported in Outcome::cost.path):
 //     "fast-convolution"  v2 = 0 ⇒ l ≡ 0 and the kernel is J1(h(t−s)), a convolution;
 //                         the history sum is done online by divide and conquer with FFTW
@@ -44,7 +46,11 @@
 // STABILITY
 //   The trapezoidal Volterra step is A-stable for this equation; accuracy needs hΔt ≲ 1
 //   and Δt ≲ μ, so Δt ≤ min(μ, 1/h, π/√(hμ)·μ)/n as for moc. As l' → a the factor
-//   a² − l'² → 0: the solver refuses |v2| ≥ a and stops with SolverError if |l'| reaches a.
+//   a² − l'² → 0: the solver refuses |v2| ≥ a, and its step keeps |l'| < a. Near a the
+//   start is singular (a − l' grows like √t over the first steps) and uniform steps converge
+//   unevenly: (v1, v2) = (a, 0.99a) at β = 1 is answered (4.1268123 at --tol 1e-4, 4.0e-6
+//   from moc), 0.999a and closer are refused after the first levels ("the levels run are
+//   too far apart", or the step in l does not converge): use moc there.
 //   Work is guarded: more than `max_work` Bessel evaluations (or FFT work of that size) a
 //   level is a SolverError with the reason, never a hang; the first run's work is predicted
 //   (direct N²/2, fast N log₂² N/2, N the steps over a lower bound of the contact) and

@@ -139,3 +139,32 @@ TEST(CrossCheck, IntegralFieldMatchesCharacteristicSnapshots) {
     EXPECT_LT(worst, 1e-5 * scale) << "t = " << snap.t;
   }
 }
+
+// A point sliding at 0.99a (canonical scene, β = 1, v1 = a): the first steps' l'' has the
+// factor 1/(a² − l'²), and integral's fixed-point step in l' overshot the wave speed there
+// ("the point reached the wave speed", which eq. 2 rules out). Its step now falls back to
+// the root of the step's equation inside |l'| < a (convolution/integral.cpp, inner_root).
+// Measured: t* = 4.126812316 at --tol 1e-4 (estimate 6.9e-5; 0.13 s), moc 4.126795822 at
+// 1e-9: 4.0e-6 apart.
+TEST(CrossCheck, IntegralFollowsANearlyGrazingPointLikeMoc) {
+  si::Scene s = si::canonical_scene(1, 0, 40);
+  s.impactor.normal_speed = 1;
+  s.impactor.tangential_speed = 0.99;
+  const si::SolverEntry* integral = si::find_solver("integral");
+  const si::SolverEntry* moc = si::find_solver("moc");
+  ASSERT_TRUE(integral && moc);
+  si::SolverOptions lo, hi;
+  lo.tol = 1e-4;
+  hi.tol = 1e-9;
+  const si::Outcome r = integral->solve(s, lo);
+  const si::Outcome ref = moc->solve(s, hi);
+  const double tau = r.contact.duration, tau_ref = ref.contact.duration;
+  const double err = std::abs(tau - tau_ref) / tau_ref;
+  std::printf("integral t* = %.10f (estimate %.2e), moc %.10f: %.2e apart\n", tau,
+              r.accuracy.error_estimate, tau_ref, err);
+  EXPECT_TRUE(r.contact.ended);
+  EXPECT_LT(std::abs(r.contact.tangential_velocity), 1.0);
+  EXPECT_LE(err, r.accuracy.error_estimate + ref.accuracy.error_estimate);
+  EXPECT_LE(std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity),
+            r.accuracy.error_estimate + ref.accuracy.error_estimate);
+}
