@@ -883,24 +883,17 @@ bool MocGrid::solve_point_bracketed(const PointInputs& in) {
   if (!safe(lo, flo)) return false;
   double root = lo;  // flo = 0: the start is the root
   if (flo != 0) {
-    const double dir = flo > 0 ? 1 : -1;
-    const double edge = dir * w_max;
-    double step = 1e-6 * a + 1e-3 * std::abs(edge - lo), hi = lo, fhi = flo;
-    bool bracketed = false;
-    for (int k = 0; k < 200; ++k) {
-      hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
-      if (!safe(hi, fhi)) return false;
-      if ((fhi > 0) != (flo > 0) || fhi == 0) { bracketed = true; break; }
-      if (hi == edge) break;
-      lo = hi; flo = fhi;
-      step *= 2;
-    }
-    if (!bracketed) return false;
-    // falling_root wants f(lo) > 0 ≥ f(hi). An evaluation that fails reads as a root; the
-    // check at the root below then refuses it.
-    double x0 = lo, x1 = hi, f0 = flo, f1 = fhi;
-    if (f0 <= 0) { std::swap(x0, x1); std::swap(f0, f1); }
-    root = falling_root([&](double w) { double r; return safe(w, r) ? r : 0.0; }, x0, x1, f0, f1);
+    // An evaluation that fails ends the bracketing, and inside the bracket reads as a root:
+    // the check at the root below then refuses it.
+    const double edge = flo > 0 ? w_max : -w_max;
+    const auto found = root_towards(
+        [&](double w) {
+          double r;
+          return safe(w, r) ? r : std::numeric_limits<double>::quiet_NaN();
+        },
+        lo, flo, edge, 1e-6 * a + 1e-3 * std::abs(edge - lo));
+    if (!found) return false;
+    root = *found;
   }
   double r;
   if (!safe(root, r)) return false;

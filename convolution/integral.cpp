@@ -172,7 +172,7 @@ void push_node(IntegralRun& r, double f, double v, double u0, double l, double w
 // inside |w| < a. g → +∞ as w → −a and −∞ as w → a wherever f ≠ 0 (the factor 1/(a² − w²):
 // the discrete form of the bound |l'| < a of eq. 2), so a root lies inside; it is bracketed
 // by steps from the start growing ×2 towards the sign of g, then found by Illinois regula
-// falsi (core/roots.hpp). For a grazing point, where the fixed-point iteration diverges
+// falsi (core/roots.hpp, root_towards). For a grazing point, where the fixed-point iteration diverges
 // (seed 000's matrix at (v1, v2) = (2a, 0.999999a): "the point reached the wave speed").
 double inner_root(const Params& p, double base, double den, double Q1, double Q2, double wp,
                   double ldd_prev, double dt, double w_start) {
@@ -182,26 +182,14 @@ double inner_root(const Params& p, double base, double den, double Q1, double Q2
     return wp + 0.5 * dt * (ldd_prev + l2) - w;
   };
   const double w_max = p.a * (1 - 1e-15);
-  double lo = std::clamp(w_start, -w_max, w_max), glo = g(lo);
+  const double lo = std::clamp(w_start, -w_max, w_max), glo = g(lo);
   if (glo == 0) return lo;
   if (!std::isfinite(glo))
     throw SolverError("integral: the implicit step (f, l') has no finite value at its start");
-  const double dir = glo > 0 ? 1 : -1, edge = dir * w_max;
-  double step = 1e-9 * p.a + 1e-6 * std::abs(edge - lo), hi = lo, ghi = glo;
-  bool bracketed = false;
-  for (int k = 0; k < 200 && hi != edge; ++k) {
-    hi = dir > 0 ? std::min(lo + step, edge) : std::max(lo - step, edge);
-    ghi = g(hi);
-    if (!std::isfinite(ghi)) break;
-    if ((ghi > 0) != (glo > 0) || ghi == 0) { bracketed = true; break; }
-    lo = hi; glo = ghi;
-    step *= 2;
-  }
-  if (!bracketed)
-    throw SolverError("integral: the implicit step (f, l') has no root inside |l'| < a");
-  double x0 = lo, x1 = hi, g0 = glo, g1 = ghi;
-  if (g0 <= 0) { std::swap(x0, x1); std::swap(g0, g1); }
-  return falling_root(g, x0, x1, g0, g1);
+  const double edge = glo > 0 ? w_max : -w_max;
+  const auto root = root_towards(g, lo, glo, edge, 1e-9 * p.a + 1e-6 * std::abs(edge - lo));
+  if (!root) throw SolverError("integral: the implicit step (f, l') has no root inside |l'| < a");
+  return *root;
 }
 
 IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
