@@ -541,22 +541,20 @@ void ToleranceSolve::rerun_for_output() {
 // an end at a front), or the levels differ in their events.
 void ToleranceSolve::extrapolate_balance() {
   if (bounded) return;
-  int last = static_cast<int>(balances.size()) - 1;
-  while (last >= 0 && balances[last].n != sum.n) --last;
-  if (last < 0) return;
-  const int used = std::clamp(std::min(sum.levels, 3), 1, last + 1);
-  Extrapolation<2> table(set.exponents);
-  for (int k = last - used + 1; k <= last; ++k) {
-    const EndBalance& b = balances[k];
-    if (!b.ended || b.ended != balances[last].ended ||
-        b.event_class != balances[last].event_class || !std::isfinite(b.energy) ||
-        !std::isfinite(b.momentum))
-      return;
-    table.add(1.0 / b.n, {b.energy, b.momentum});
-  }
-  const auto best = table.best();
-  fin.energy_drift = std::abs(best[0]);
-  fin.wave_momentum_drift = std::abs(best[1]);
+  std::vector<int> ns;
+  for (const EndBalance& b : balances) ns.push_back(b.n);
+  const auto best = extrapolate_residuals(
+      ns, sum.n, std::min(sum.levels, 3), set.exponents,
+      [&](int k, int last) -> std::optional<std::array<double, 2>> {
+        const EndBalance& b = balances[k];
+        if (!b.ended || b.event_class != balances[last].event_class ||
+            !std::isfinite(b.energy) || !std::isfinite(b.momentum))
+          return std::nullopt;
+        return std::array<double, 2>{b.energy, b.momentum};
+      });
+  if (!best) return;
+  fin.energy_drift = std::abs((*best)[0]);
+  fin.wave_momentum_drift = std::abs((*best)[1]);
 }
 
 // The finest run's contacts (the first one the summary's), diagnostics, trace and snapshots.

@@ -913,23 +913,23 @@ BalanceResidual extrapolated_balance(const Scene& scene,
                                      const std::vector<std::pair<int, IntegralRun>>& runs,
                                      const LevelSummary& sum, const std::vector<double>& exps,
                                      double rel) {
-  int last = static_cast<int>(runs.size()) - 1;
-  while (last > 0 && runs[last].first != sum.n) --last;
+  std::vector<int> ns;
+  for (const auto& r : runs) ns.push_back(r.first);
   // Where the waves oscillate thousands of times over the contact (β ≳ 1e5) the rules stop
   // at their caps and the bound is loose whatever the levels: the finest level alone.
   const Params p = params(scene);
-  const int wanted = p.h * runs[last].second.end.t > kMaxBalanceOscillation ? 1 : kBalanceLevels;
-  const int used = std::clamp(std::min(sum.levels, wanted), 1, last + 1);
-  Extrapolation<2> table(exps);
+  const bool oscillating = p.h * sum.best.t > kMaxBalanceOscillation;
   double qe = 0, qm = 0;
-  for (int k = last - used + 1; k <= last; ++k) {
-    const BalanceResidual b = balance_residual(scene, runs[k].second, rel);
-    table.add(1.0 / runs[k].first, {b.energy, b.momentum});
-    qe = std::max(qe, b.energy_quad);
-    qm = std::max(qm, b.momentum_quad);
-  }
-  const auto best = table.best();
-  return {best[0], best[1], qe, qm};
+  const auto best = extrapolate_residuals(
+      ns, sum.n, std::min(sum.levels, oscillating ? 1 : kBalanceLevels), exps,
+      [&](int k, int) -> std::optional<std::array<double, 2>> {
+        const BalanceResidual b = balance_residual(scene, runs[k].second, rel);
+        qe = std::max(qe, b.energy_quad);
+        qm = std::max(qm, b.momentum_quad);
+        return std::array<double, 2>{b.energy, b.momentum};
+      });
+  if (!best) return balance_residual(scene, runs.back().second, rel);
+  return {(*best)[0], (*best)[1], qe, qm};
 }
 
 // The skew (direct, O(N²)) path: a skew contact can last several times the lower bound

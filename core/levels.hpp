@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,30 @@ bool window_is_irregular(const Extrapolation<K>& table, const LevelSettings& set
     }
   }
   return false;
+}
+
+// Balance residuals (energy, momentum) at the contact's end, extrapolated over an answer's
+// levels like the answer (moc on an infinite string, integral): `ns` holds the resolutions
+// of the levels run, in order; the window ends at the last level of resolution n_best and
+// spans at most `used` levels; residual(k, last) gives level k's pair (last: the window's
+// last level, to check k against), or nullopt where it has none (then nothing is
+// extrapolated: nullopt).
+template <class Residual>
+std::optional<std::array<double, 2>> extrapolate_residuals(const std::vector<int>& ns, int n_best,
+                                                           int used,
+                                                           const std::vector<double>& exponents,
+                                                           Residual&& residual) {
+  int last = static_cast<int>(ns.size()) - 1;
+  while (last >= 0 && ns[last] != n_best) --last;
+  if (last < 0) return std::nullopt;
+  used = std::clamp(used, 1, last + 1);
+  Extrapolation<2> table(exponents);
+  for (int k = last - used + 1; k <= last; ++k) {
+    const std::optional<std::array<double, 2>> r = residual(k, last);
+    if (!r) return std::nullopt;
+    table.add(1.0 / ns[k], *r);
+  }
+  return table.best();
 }
 
 template <class RunAt>
