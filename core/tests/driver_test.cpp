@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/driver.hpp"
+#include "core/roots.hpp"
 #include "core/scene.hpp"
 
 namespace si = stringimpact;
@@ -253,4 +255,33 @@ TEST(Levels, AnIrregularLevelRaisesTheEstimateAndACleanTableIsLeftAlone) {
   set.irregular_factor = 1;
   const si::LevelSummary without = si::extrapolate_levels(set, clean);
   EXPECT_DOUBLE_EQ(with.error, without.error);
+}
+
+// core/roots.hpp's root_towards on the shape of the grazing point steps: g(w) = c − w −
+// k w/(1 − w²) on (−1, 1), a pole of each sign at ±1 and one root inside. The root against
+// Newton's on the same function; a start at either side; no sign change before the edge;
+// no value (NaN) on the way.
+TEST(Roots, RootTowardsAnEdgeBracketsAndFindsTheRoot) {
+  const double c = 0.5, k = 1e-6;
+  const auto g = [&](double w) { return c - w - k * w / (1 - w * w); };
+  double ref = 0.5;  // Newton from the inside
+  for (int i = 0; i < 50; ++i) {
+    const double d = -1 - k * (1 + ref * ref) / ((1 - ref * ref) * (1 - ref * ref));
+    ref -= g(ref) / d;
+  }
+  ASSERT_LT(std::abs(g(ref)), 1e-15);
+  const double edge = 1 - 1e-15;
+  for (double start : {-0.999, 0.0, 0.9, 0.999999}) {
+    const double f0 = g(start);
+    const auto r = si::root_towards(g, start, f0, f0 > 0 ? edge : -edge, 1e-6);
+    ASSERT_TRUE(r.has_value()) << "start " << start;
+    EXPECT_NEAR(*r, ref, 4e-16) << "start " << start;
+  }
+  // No sign change between the start and the edge (the root lies the other way).
+  EXPECT_FALSE(si::root_towards(g, 0.0, g(0.0), -edge, 1e-6).has_value());
+  // f has no value on the way: the search ends.
+  const auto holed = [&](double w) {
+    return w > 0.3 ? std::numeric_limits<double>::quiet_NaN() : g(w);
+  };
+  EXPECT_FALSE(si::root_towards(holed, 0.0, g(0.0), edge, 1e-3).has_value());
 }
