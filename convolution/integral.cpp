@@ -172,8 +172,9 @@ void push_node(IntegralRun& r, double f, double v, double u0, double l, double w
 // inside |w| < a. g → +∞ as w → −a and −∞ as w → a wherever f ≠ 0 (the factor 1/(a² − w²):
 // the discrete form of the bound |l'| < a of eq. 2), so a root lies inside; it is bracketed
 // by steps from the start growing ×2 towards the sign of g, then found by Illinois regula
-// falsi (core/roots.hpp, root_towards). For a grazing point, where the fixed-point iteration diverges
-// (seed 000's matrix at (v1, v2) = (2a, 0.999999a): "the point reached the wave speed").
+// falsi (core/roots.hpp, root_towards). For a grazing point, where the fixed-point iteration
+// diverges (seed 000's matrix at (v1, v2) = (2a, 0.999999a): "the point reached the wave
+// speed").
 double inner_root(const Params& p, double base, double den, double Q1, double Q2, double wp,
                   double ldd_prev, double dt, double w_start) {
   const auto g = [&](double w) {
@@ -251,10 +252,8 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
         }
         last = change;
       }
-      if (!inner_ok || !(std::abs(wn) < p.a)) {
+      if (!inner_ok || !(std::abs(wn) < p.a))
         wn = inner_root(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, w_start);
-        inner_ok = true;
-      }
       fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
       lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
       const double lnew = lp + 0.5 * dt * (wp + wn);
