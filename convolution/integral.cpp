@@ -36,6 +36,9 @@ constexpr int kInterp = 8;  // points of the history interpolation (degree 7)
 constexpr double kMaxBeta = 1e6;
 // The largest estimate a --tol answer that missed its tolerance is given with (solve).
 constexpr double kMaxStoppedEstimate = 1e-3;
+// θ·N at which integral's step-halving differences fall below 2e-2 on a nearly grazing start
+// (θ = arccos(|v2|/a), N steps per μ; probe_required_levels).
+constexpr double kGrazingResolution = 3.0;
 
 struct Params {
   double rho, a, a2, h, m, mu, v1, v2, V0, x0, t_max;
@@ -941,6 +944,16 @@ BalanceResidual extrapolated_balance(const Scene& scene,
 //   level 2 (4 n_start): for --tol ≤ 1e-5 (the driver stops at two levels only when their
 //     estimate is below tol/10; measured on skew scenes, β = 1e-2…1e2, φ0 = 45…89°: the
 //     two-level estimate is ≥ 3.6e-5, and every --tol ≤ 1e-4 solve ran ≥ 3 levels).
+//   a nearly grazing start (θ = arccos(|v2|/a) small): the level at or above 2·3/θ steps
+//     per μ, compared with the driver's limit a level (0.4 of the whole). The levels'
+//     differences stay large (pre-asymptotic) until the step resolves the grazing start:
+//     the step-halving difference of τ* etc. (`--resolution N`) falls below 2e-2 near
+//     N = 3/θ steps per μ and by 4× per doubling beyond it (measured at β = 1: φ0 = 80°,
+//     85°, 89° reach 2e-2 near 17, 32, 171 steps per μ, θ·N = 3.0, 2.8, 3.0; at β = 0.01 the
+//     coarse differences are the same). A solve whose levels stop below 2·3/θ ends with
+//     levels too far apart, which the driver refuses (kMaxStoppedEstimate) after their
+//     work: β = 0.01 at φ0 = 85° … 89.99° after 1.8-6.1 s. φ0 = 80° (3/θ = 17) reaches 64
+//     and answers (tolerance not met).
 // Past the limit (with a margin of 0.8 for the probe's coarse step) the solve is refused
 // with the prediction. Levels beyond these depend on the error constants, which vary too
 // much between scenes to be predicted from a probe this coarse; the driver refuses those
@@ -979,6 +992,31 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
                " with " + detail::sci(static_cast<double>(probe.kernel_evals)) +
                " kernel evaluations (the work grows as the steps squared)",
            predicted);
+  // The grazing start (see above): the level the levels must reach to be trusted.
+  const double theta = std::acos(std::min(
+      1.0, std::abs(scene.impactor.tangential_speed) / scene.string.wave_speed()));
+  if (theta > 0) {
+    const double n_asym = kGrazingResolution / theta;
+    double n_graze = n_start;
+    while (n_graze < 2 * n_asym && n_graze < 1e12) n_graze *= 2;
+    const double per_level = 0.4 * static_cast<double>(max_work);
+    const double graze_pred = static_cast<double>(probe.kernel_evals) *
+                              std::pow(n_graze / n_probe, 2);
+    if (n_graze > n_req && 0.8 * graze_pred > per_level) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "the point starts nearly grazing (|v2|/a = %.9g, arccos = %.3g rad): the "
+                    "levels come within reach of each other only near %.3g steps per mu, so "
+                    "the level at %.0f ",
+                    std::abs(scene.impactor.tangential_speed) / scene.string.wave_speed(), theta,
+                    n_asym, n_graze);
+      throw SolverError(std::string("integral: refused before starting: ") + buf +
+                        "is predicted at ~" + detail::sci(graze_pred) +
+                        " kernel evaluations (from a probe at " + std::to_string(n_probe) +
+                        " steps per mu), over the " + detail::sci(per_level) +
+                        " a level the levels may use; use moc");
+    }
+  }
 }
 
 }  // namespace

@@ -57,7 +57,10 @@
 //   refused before it starts. On the skew path a probe at a quarter of the first level's
 //   resolution (1/64 of the limit) measures the contact's length and work, and the levels
 //   every --tol solve needs (two; three for --tol ≤ 1e-5) are predicted from it and refused
-//   up front when over the limit. β ≤ 1e6 (supports()).
+//   up front when over the limit; so is a nearly grazing start whose levels cannot reach
+//   2·3/θ steps per μ within the limit a level (θ = arccos(|v2|/a); below ~3/θ the levels
+//   are pre-asymptotic and end "too far apart": β = 0.01 at 85°-89.99° was refused so
+//   after 1.8-6.1 s). β ≤ 1e6 (supports()).
 //
 // SUPPORTED SCENES
 //   Infinite string, any h ≥ 0, any angle with |v2| < a. Bounded strings are refused

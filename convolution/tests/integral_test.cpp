@@ -356,3 +356,27 @@ TEST(Integral, RefusesAnOverLimitSkewSolveUpFront) {
   // What it can do still runs: the default scene, and beta = 1e-2 at 45 deg (t* = 212 mu).
   EXPECT_TRUE(IntegralSolver{}.solve(si::default_scene(), tol_opt(1e-6)).contact.ended);
 }
+
+// A nearly grazing start on a soft support (beta = 1e-2, phi0 = 85 and 89.99 deg): the levels
+// stay pre-asymptotic up to ~3/theta steps per mu (theta = pi/2 - phi0 here), and the level
+// at twice that is over the limit a level, so the solve is refused before its levels, not
+// after 1.8-6.1 s of them (issue 11). The same angle where that level fits still answers
+// (beta = 1 at 85 deg).
+TEST(Integral, RefusesANearlyGrazingSolveItCannotResolveUpFront) {
+  for (double phi : {85.0, 89.99}) {
+    const si::Scene s = canonical(1e-2, phi, 1, 1e9);
+    try {
+      IntegralSolver{}.solve(s, tol_opt(1e-6));
+      ADD_FAILURE() << "phi0 " << phi << ": solved, expected a refusal";
+    } catch (const si::SolverError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
+      EXPECT_NE(m.find("nearly grazing"), std::string::npos) << m;
+      EXPECT_NE(m.find("over the 4e+08 a level"), std::string::npos) << m;
+    }
+  }
+  // (Its answer against moc: CrossCheck.IntegralAnswersAGrazingStartItCanResolveLikeMoc.)
+  const si::Outcome o = IntegralSolver{}.solve(canonical(1, 85, 1, 1e9), tol_opt(1e-6));
+  EXPECT_TRUE(o.contact.ended);
+  EXPECT_LE(o.accuracy.error_estimate, 1e-6);
+}

@@ -168,3 +168,23 @@ TEST(CrossCheck, IntegralFollowsANearlyGrazingPointLikeMoc) {
   EXPECT_LE(std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity),
             r.accuracy.error_estimate + ref.accuracy.error_estimate);
 }
+
+// The nearly grazing start integral still takes (φ0 = 85°, β = 1: its levels reach 256 steps
+// per μ, past the ~2·3/θ = 69 its up-front rule asks for; probe_required_levels) agrees with
+// moc within the two estimates.
+TEST(CrossCheck, IntegralAnswersAGrazingStartItCanResolveLikeMoc) {
+  si::Scene s = si::canonical_scene(1, 85, 1e9);
+  const si::SolverEntry* integral = si::find_solver("integral");
+  const si::SolverEntry* moc = si::find_solver("moc");
+  ASSERT_TRUE(integral && moc);
+  si::SolverOptions lo, hi;
+  lo.tol = 1e-6;
+  hi.tol = 1e-9;
+  const si::Outcome r = integral->solve(s, lo);
+  const si::Outcome ref = moc->solve(s, hi);
+  const double err = std::abs(r.contact.duration - ref.contact.duration) / ref.contact.duration;
+  std::printf("integral t* = %.10f (estimate %.2e), moc %.10f: %.2e apart\n", r.contact.duration,
+              r.accuracy.error_estimate, ref.contact.duration, err);
+  EXPECT_LE(r.accuracy.error_estimate, 1e-6);
+  EXPECT_LE(err, r.accuracy.error_estimate + ref.accuracy.error_estimate);
+}
