@@ -210,7 +210,9 @@ int run(const RunArgs& a) {
   const si::SolverEntry* entry = nullptr;
   std::string choice = "user", choice_note;
   if (is_auto(a.solver)) {
-    const si::AutoChoice c = si::choose_solver(scene);
+    // At the --tol asked for (none with --resolution): registry.hpp, choose_solver.
+    const si::AutoChoice c =
+        si::choose_solver(scene, opt.resolution ? std::nullopt : opt.tol);
     if (!c.entry) return fail(exit_input, "--solver auto: " + c.note);
     entry = c.entry;
     choice = "auto";
@@ -394,7 +396,7 @@ int prepare_vary(const VaryArgs& a, const std::string& verb, int scan_points, si
   if (is_auto(a.solver)) {
     std::vector<si::Scene> scenes;
     for (double x : xs) scenes.push_back(si::with_value(base, a.key, x));
-    const si::AutoChoice c = si::choose_solver(scenes);
+    const si::AutoChoice c = si::choose_solver(scenes, sopt.tol);
     if (!c.entry)
       return fail(exit_input, "--solver auto: " + c.note + "\n  (" + verb + " --vary " + a.key +
                                   " over [" + num(a.from) + ", " + num(a.to) +
@@ -649,7 +651,8 @@ int grid_solver(const VaryArgs& a, SweepSetup& s) {
   }
   s.wopt.solver_choice = "user";
   if (is_auto(a.solver)) {
-    const si::AutoChoice c = si::choose_solver(scenes);
+    const si::AutoChoice c = si::choose_solver(
+        scenes, a.tol_set ? std::optional<double>(a.tol) : std::nullopt);
     if (!c.entry)
       return fail(exit_input, "--solver auto: " + c.note + "\n  (sweep --grid: one solver for "
                               "the whole grid)");

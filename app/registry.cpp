@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
+#include <optional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -75,9 +77,11 @@ std::string choice_note(const SolverEntry& e, bool scan) {
 
 }  // namespace
 
-AutoChoice choose_solver(const std::vector<Scene>& scenes) {
+AutoChoice choose_solver(const std::vector<Scene>& scenes, std::optional<double> tol) {
   AutoChoice c;
   std::string reasons;
+  const SolverEntry* first = nullptr;  // the first that supports them, whatever its reach
+  std::string passed;                  // the supporting ones passed over for --tol
   for (const SolverEntry* e : auto_order()) {
     std::string why;
     for (const Scene& sc : scenes)
@@ -85,12 +89,40 @@ AutoChoice choose_solver(const std::vector<Scene>& scenes) {
         why = s.reason;
         break;
       }
-    if (why.empty()) {
-      c.entry = e;
-      c.note = choice_note(*e, scenes.size() > 1);
-      return c;
+    if (!why.empty()) {
+      reasons += "\n  " + e->name + ": " + why;
+      continue;
     }
-    reasons += "\n  " + e->name + ": " + why;
+    // An unranked solver is taken only where no ranked one supports the scene(s), whatever
+    // the reach of the ranked ones (fd at --tol 1e-15 on central impact: not in place of
+    // analytic).
+    if (first && !e->traits.exact && !e->traits.auto_rank) continue;
+    if (!first) first = e;
+    if (tol && e->traits.finest_tol > *tol) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s%s (its finest --tol is %.3g)", passed.empty() ? "" : ", ",
+                    e->name.c_str(), e->traits.finest_tol);
+      passed += buf;
+      continue;
+    }
+    c.entry = e;
+    c.note = choice_note(*e, scenes.size() > 1);
+    if (!passed.empty()) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3g", *tol);
+      c.note = "the fastest solver that supports " +
+               std::string(scenes.size() > 1 ? "every scene of the scan" : "the scene") +
+               " and declares reaching --tol " + buf + "; passed over: " + passed;
+    }
+    return c;
+  }
+  if (first) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", *tol);
+    c.entry = first;
+    c.note = choice_note(*first, scenes.size() > 1) + "; no solver that supports " +
+             std::string(scenes.size() > 1 ? "them" : "it") + " declares reaching --tol " + buf;
+    return c;
   }
   c.note = "no registered solver supports " +
            std::string(scenes.size() > 1 ? "every scene of the scan" : "this scene") + ":" +
@@ -98,7 +130,9 @@ AutoChoice choose_solver(const std::vector<Scene>& scenes) {
   return c;
 }
 
-AutoChoice choose_solver(const Scene& scene) { return choose_solver(std::vector<Scene>{scene}); }
+AutoChoice choose_solver(const Scene& scene, std::optional<double> tol) {
+  return choose_solver(std::vector<Scene>{scene}, tol);
+}
 
 void register_solver(SolverEntry entry) {
   if (entry.name.empty()) throw std::invalid_argument("register_solver: a solver needs a name");
@@ -131,6 +165,8 @@ nlohmann::json solvers_json(const Scene& scene) {
                         {"exact", t.exact},
                         {"auto_rank", t.auto_rank ? nlohmann::json(*t.auto_rank)
                                                   : nlohmann::json(nullptr)},
+                        {"finest_tol", t.finest_tol > 0 ? nlohmann::json(t.finest_tol)
+                                                        : nlohmann::json(nullptr)},
                         {"supports", s.ok},
                         {"reason", s.ok ? nlohmann::json(nullptr) : nlohmann::json(s.reason)}};
     list.push_back(std::move(j));

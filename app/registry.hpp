@@ -9,6 +9,7 @@
 
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,9 +66,12 @@ Support support_of(const SolverEntry& entry, const Scene& scene);
 // without support), otherwise the fastest solver that supports the scene. Data-driven, from the
 // traits (core/solver.hpp): among the solvers whose supports() says yes, the first by
 //   (not traits.exact, traits.auto_rank (none: after every ranked one), registration order).
-// The tolerance does not enter: no built-in solver's speed order changes with it, and none
-// declares a tolerance it cannot reach. A solver that then fails is not replaced by the next
-// (the failure is reported, exit 3), so that auto never hides one.
+// With a --tol, a solver that declares it cannot reach it (traits.finest_tol > tol) is passed
+// over for the next that supports the scene and does (the default scene at --tol 1e-12: moc's
+// finest is 1e-11, so integral, which meets it); where none declares it, the first that
+// supports the scene, as without a --tol (its answer says tolerance_met: false). The speed
+// order itself does not change with the tolerance. A solver that then fails is not replaced by
+// the next (the failure is reported, exit 3), so that auto never hides one.
 inline constexpr std::string_view auto_solver_name = "auto";
 // Every registered solver in the order auto tries them.
 std::vector<const SolverEntry*> auto_order();
@@ -75,12 +79,13 @@ struct AutoChoice {
   const SolverEntry* entry = nullptr;  // nullptr: no registered solver supports the scene(s)
   std::string note;                    // why this one, in words; or, with none, every reason
 };
-// The solver auto takes for `scene`.
-AutoChoice choose_solver(const Scene& scene);
+// The solver auto takes for `scene` (at --tol `tol`, if given).
+AutoChoice choose_solver(const Scene& scene, std::optional<double> tol = std::nullopt);
 // The solver auto takes for a scan (sweep, critical): the first in auto_order() that supports
 // every one of `scenes`, so that a scan is computed by one solver throughout (a switch of
 // solver inside a scan would put each solver's own error into the jumps it looks for).
-AutoChoice choose_solver(const std::vector<Scene>& scenes);
+AutoChoice choose_solver(const std::vector<Scene>& scenes,
+                         std::optional<double> tol = std::nullopt);
 
 // One point of a scan (sweep, critical; the CLI and the Python module): `entry`'s solve, its
 // tolerance settled (settle_tolerance), the solver's name filled in. A contact that has not

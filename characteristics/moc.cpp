@@ -75,6 +75,10 @@ SolverTraits MocSolver::traits() {
   // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
   // change with the tolerance.
   t.auto_rank = 10;
+  // The default scene: --tol 1e-11 is met (estimate 5.4e-12, 96 steps per μ), --tol 1e-12
+  // is not (3.9e-12: the levels' rounding, ~3e-13 at 128 steps per μ, amplified by the
+  // six-level extrapolation; ToleranceSolve, rounding_per_step). Longer runs floor higher.
+  t.finest_tol = 1e-11;
   // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
   // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
   // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and

@@ -841,6 +841,8 @@ SolverTraits IntegralSolver::traits() {
   t.resolution_unit = "time steps per μ";
   t.order_note = "2 (trapezoid), Richardson in even powers";
   t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
+  // The default scene: --tol 1e-14 is met (estimate 8.8e-15, 0.19 s; 1e-12: 6.5e-14, 0.04 s).
+  t.finest_tol = 1e-14;
   // The balance case runs: the drift is the levels' residuals extrapolated like the answer
   // (default scene, --tol 1e-6: energy 2.3e-8, wave momentum 1.2e-8, estimate 1.1e-8).
   return t;

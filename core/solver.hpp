@@ -173,6 +173,12 @@ struct SolverTraits {
   // they declare one); chosen, in registration order, only when none does.
   bool exact = false;                   // an exact reduction (no discretisation): taken first
   std::optional<int> auto_rank;
+  // The finest --tol it reaches on the default scene (0: not declared, any): auto passes
+  // over a solver whose finest_tol is above the requested --tol when a later one that
+  // supports the scene declares it reaches it (issue 11: moc's rounding floor is ~4e-12 on
+  // the default scene; --tol 1e-12 went to moc and came back not met, where integral meets
+  // it).
+  double finest_tol = 0;
 };
 
 template <class S>

@@ -104,10 +104,10 @@ struct Choice {
 // The solver for `scenes` as the CLI chooses it ("auto": one for all), and its support at
 // every scene; ValueError otherwise (the CLI's exit 2).
 Choice choose(const std::string& solver, const std::vector<si::Scene>& scenes,
-              const std::string& where) {
+              const std::string& where, std::optional<double> tol = std::nullopt) {
   Choice c;
   if (solver == si::auto_solver_name) {
-    const si::AutoChoice a = si::choose_solver(scenes);
+    const si::AutoChoice a = si::choose_solver(scenes, tol);  // at tol, as the CLI's
     if (!a.entry) throw py::value_error("solver auto: " + a.note);
     c = {a.entry, "auto", a.note};
   } else {
@@ -131,7 +131,7 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
              std::optional<int> resolution, bool trace) {
   si::SolverOptions opt = make_options(tol, resolution);
   opt.record_trace = trace;
-  const Choice c = choose(solver, {ps.scene}, "");
+  const Choice c = choose(solver, {ps.scene}, "", resolution ? std::nullopt : tol);
   PyResult r{ps.scene, {}};
   {
     py::gil_scoped_release release;
@@ -339,7 +339,7 @@ py::object critical(const PyScene& ps, const std::string& key, double from, doub
   const std::vector<double> xs = si::scan_values(ps.scene, key, from, to, samples);
   std::vector<si::Scene> scenes;
   for (double x : xs) scenes.push_back(si::with_value(ps.scene, key, x));
-  const Choice c = choose(solver, scenes, key);
+  const Choice c = choose(solver, scenes, key, tol);
   std::vector<si::Jump> jumps;
   {
     py::gil_scoped_release release;

@@ -656,6 +656,9 @@ SolverTraits SpectralSolver::traits() {
       "per scene at 1e-6; β ≤ 1e4; 1e9 mode updates a solve and 2 GiB a run, predicted before "
       "working (stops at the best level within them, or refuses)";
   t.auto_rank = 30;  // --solver auto: after moc and integral (seconds where they take ms; moc.cpp)
+  // bench_spectral: --tol 1e-7 met on the default scene in 15.9 s (estimate 4.1e-8); 1e-8
+  // not run (minutes).
+  t.finest_tol = 1e-7;
   return t;
 }
 

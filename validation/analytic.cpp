@@ -1186,6 +1186,7 @@ SolverTraits AnalyticSolver::traits() {
   t.order_note = "exact (≈1e-12)";
   t.exact = true;  // --solver auto takes it wherever supports() says yes
   t.auto_rank = 0;
+  t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
   return t;
 }
 

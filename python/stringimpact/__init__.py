@@ -268,7 +268,7 @@ class SolverInfo:
     """One registered solver's traits (`stringimpact solvers --json`)."""
 
     __slots__ = ("name", "summary", "order", "error_exponents", "resolution_unit",
-                 "order_note", "exact", "auto_rank", "_data")
+                 "order_note", "exact", "auto_rank", "finest_tol", "_data")
 
     def __init__(self, d: Dict[str, Any]):
         self._data = d
@@ -280,6 +280,9 @@ class SolverInfo:
         self.order_note: str = d["order_note"]
         self.exact: bool = d["exact"]
         self.auto_rank: Optional[int] = d["auto_rank"]
+        # The finest --tol it declares reaching (None: not declared); auto passes over a
+        # solver whose finest_tol is above the tol asked for.
+        self.finest_tol: Optional[float] = d.get("finest_tol")
 
     def supports(self, scene: Any = None) -> bool:
         """Whether the solver supports `scene` (see support_reason for why not)."""
@@ -299,8 +302,8 @@ class SolverInfo:
 
 def solvers(scene: Any = None) -> List[SolverInfo]:
     """The registered solvers' traits, in registration order: name, summary, order (None:
-    exact), error_exponents, resolution_unit (None: none), exact, auto_rank, and
-    supports(scene). ``to_dict()`` of each adds, for `scene` (default: the default scene),
+    exact), error_exponents, resolution_unit (None: none), exact, auto_rank, finest_tol
+    (None: not declared), and supports(scene). ``to_dict()`` of each adds, for `scene` (default: the default scene),
     "default", "supports" and "reason" as `stringimpact solvers --json`.
     """
     return [SolverInfo(d) for d in _core.solvers_json(_scene_arg(scene)._s)]
