@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -340,19 +341,25 @@ TEST(Integral, WorkLimitIsAnErrorNotAHang) {
 // A skew contact on a soft support (beta = 1e-3, phi0 = 45 and 85 deg: the contact lasts
 // ~2e3 mu) whose third level is over the limit is refused before any level runs, with the
 // prediction and the limit; the levels below it took ~9 s before (issue 11).
-TEST(Integral, RefusesAnOverLimitSkewSolveUpFront) {
-  for (double phi : {45.0, 85.0}) {
-    const si::Scene s = canonical(1e-3, phi, 1, 1e6);
-    try {
-      IntegralSolver{}.solve(s, tol_opt(1e-6));
-      ADD_FAILURE() << "phi0 " << phi << ": solved, expected a refusal";
-    } catch (const si::SolverError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
-      EXPECT_NE(m.find("the limit is 1e+09"), std::string::npos) << m;
-      EXPECT_NE(m.find("kernel evaluations"), std::string::npos) << m;
-    }
+namespace {
+// The solve of `s` at --tol 1e-6 is refused before it starts, with every one of `says` in the
+// message.
+void expect_refused_up_front(const si::Scene& s, std::initializer_list<const char*> says) {
+  try {
+    IntegralSolver{}.solve(s, tol_opt(1e-6));
+    ADD_FAILURE() << "phi0 " << s.impactor.angle_deg() << ": solved, expected a refusal";
+  } catch (const si::SolverError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
+    for (const char* w : says) EXPECT_NE(m.find(w), std::string::npos) << w << " in: " << m;
   }
+}
+}  // namespace
+
+TEST(Integral, RefusesAnOverLimitSkewSolveUpFront) {
+  for (double phi : {45.0, 85.0})
+    expect_refused_up_front(canonical(1e-3, phi, 1, 1e6),
+                            {"the limit is 1e+09", "kernel evaluations"});
   // What it can do still runs: the default scene, and beta = 1e-2 at 45 deg (t* = 212 mu).
   EXPECT_TRUE(IntegralSolver{}.solve(si::default_scene(), tol_opt(1e-6)).contact.ended);
 }
@@ -363,18 +370,9 @@ TEST(Integral, RefusesAnOverLimitSkewSolveUpFront) {
 // after 1.8-6.1 s of them (issue 11). The same angle where that level fits still answers
 // (beta = 1 at 85 deg).
 TEST(Integral, RefusesANearlyGrazingSolveItCannotResolveUpFront) {
-  for (double phi : {85.0, 89.99}) {
-    const si::Scene s = canonical(1e-2, phi, 1, 1e9);
-    try {
-      IntegralSolver{}.solve(s, tol_opt(1e-6));
-      ADD_FAILURE() << "phi0 " << phi << ": solved, expected a refusal";
-    } catch (const si::SolverError& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
-      EXPECT_NE(m.find("nearly grazing"), std::string::npos) << m;
-      EXPECT_NE(m.find("over the 4e+08 a level"), std::string::npos) << m;
-    }
-  }
+  for (double phi : {85.0, 89.99})
+    expect_refused_up_front(canonical(1e-2, phi, 1, 1e9),
+                            {"nearly grazing", "over the 4e+08 a level"});
   // (Its answer against moc: CrossCheck.IntegralAnswersAGrazingStartItCanResolveLikeMoc.)
   const si::Outcome o = IntegralSolver{}.solve(canonical(1, 85, 1, 1e9), tol_opt(1e-6));
   EXPECT_TRUE(o.contact.ended);

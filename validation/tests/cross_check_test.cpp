@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,28 @@ TEST(CrossCheck, IntegralFieldMatchesCharacteristicSnapshots) {
   }
 }
 
+namespace {
+// integral at --tol `tol` against moc at 1e-9 on `s`: both outcomes and their relative
+// distance in t*, printed.
+struct IntegralVsMoc {
+  si::Outcome r, ref;
+  double err;
+};
+IntegralVsMoc integral_vs_moc(const si::Scene& s, double tol) {
+  const si::SolverEntry* integral = si::find_solver("integral");
+  const si::SolverEntry* moc = si::find_solver("moc");
+  if (!integral || !moc) throw std::runtime_error("integral or moc not registered");
+  si::SolverOptions lo, hi;
+  lo.tol = tol;
+  hi.tol = 1e-9;
+  IntegralVsMoc c{integral->solve(s, lo), moc->solve(s, hi), 0};
+  c.err = std::abs(c.r.contact.duration - c.ref.contact.duration) / c.ref.contact.duration;
+  std::printf("integral t* = %.10f (estimate %.2e), moc %.10f: %.2e apart\n",
+              c.r.contact.duration, c.r.accuracy.error_estimate, c.ref.contact.duration, c.err);
+  return c;
+}
+}  // namespace
+
 // A point sliding at 0.99a (canonical scene, β = 1, v1 = a): the first steps' l'' has the
 // factor 1/(a² − l'²), and integral's fixed-point step in l' overshot the wave speed there
 // ("the point reached the wave speed", which eq. 2 rules out). Its step now falls back to
@@ -150,18 +173,7 @@ TEST(CrossCheck, IntegralFollowsANearlyGrazingPointLikeMoc) {
   si::Scene s = si::canonical_scene(1, 0, 40);
   s.impactor.normal_speed = 1;
   s.impactor.tangential_speed = 0.99;
-  const si::SolverEntry* integral = si::find_solver("integral");
-  const si::SolverEntry* moc = si::find_solver("moc");
-  ASSERT_TRUE(integral && moc);
-  si::SolverOptions lo, hi;
-  lo.tol = 1e-4;
-  hi.tol = 1e-9;
-  const si::Outcome r = integral->solve(s, lo);
-  const si::Outcome ref = moc->solve(s, hi);
-  const double tau = r.contact.duration, tau_ref = ref.contact.duration;
-  const double err = std::abs(tau - tau_ref) / tau_ref;
-  std::printf("integral t* = %.10f (estimate %.2e), moc %.10f: %.2e apart\n", tau,
-              r.accuracy.error_estimate, tau_ref, err);
+  const auto [r, ref, err] = integral_vs_moc(s, 1e-4);
   EXPECT_TRUE(r.contact.ended);
   EXPECT_LT(std::abs(r.contact.tangential_velocity), 1.0);
   EXPECT_LE(err, r.accuracy.error_estimate + ref.accuracy.error_estimate);
@@ -173,18 +185,7 @@ TEST(CrossCheck, IntegralFollowsANearlyGrazingPointLikeMoc) {
 // per μ, past the ~2·3/θ = 69 its up-front rule asks for; probe_required_levels) agrees with
 // moc within the two estimates.
 TEST(CrossCheck, IntegralAnswersAGrazingStartItCanResolveLikeMoc) {
-  si::Scene s = si::canonical_scene(1, 85, 1e9);
-  const si::SolverEntry* integral = si::find_solver("integral");
-  const si::SolverEntry* moc = si::find_solver("moc");
-  ASSERT_TRUE(integral && moc);
-  si::SolverOptions lo, hi;
-  lo.tol = 1e-6;
-  hi.tol = 1e-9;
-  const si::Outcome r = integral->solve(s, lo);
-  const si::Outcome ref = moc->solve(s, hi);
-  const double err = std::abs(r.contact.duration - ref.contact.duration) / ref.contact.duration;
-  std::printf("integral t* = %.10f (estimate %.2e), moc %.10f: %.2e apart\n", r.contact.duration,
-              r.accuracy.error_estimate, ref.contact.duration, err);
+  const auto [r, ref, err] = integral_vs_moc(si::canonical_scene(1, 85, 1e9), 1e-6);
   EXPECT_LE(r.accuracy.error_estimate, 1e-6);
   EXPECT_LE(err, r.accuracy.error_estimate + ref.accuracy.error_estimate);
 }
