@@ -262,9 +262,7 @@ class MocGrid : GridState {
                                     const std::vector<Kink>& kinks, double x) const;
   void step_point();
   struct PointInputs {  // what the point step reads from the lines, fixed during the step
-    double rowN = 0, colN = 0, rowN1 = 0, colN1 = 0, drowN1 = 0, dcolN1 = 0, drowN = 0,
-           dcolN = 0;
-    bool curved = false;
+    double rowN = 0, colN = 0, drowN = 0, dcolN = 0;
   };
   double point_map(double Wc, const PointInputs& in, double& Un, double& Vn);
   bool iterate_point();
@@ -360,7 +358,7 @@ class MocGrid : GridState {
   bool to_lattice = true, hits_forced = false;
   Land land = Land::time;
   double A_fix = 0, B_fix = 0, A0 = 0, B0 = 0;
-  double row_old_N1 = 0, col_old_N1 = 0, diag_old = 0, br_old = 0, bl_old = 0;
+  double diag_old = 0, br_old = 0, bl_old = 0;
   std::size_t jr_new = 0, jl_new = 0;
   double u0n = 0, vn = 0, wn = 0, U = 0, V = 0, W = 0, A = 0, B = 0, uE = 0, uW = 0;
   double u_str = 0, t_next = 0, force = 0;
@@ -540,8 +538,6 @@ void MocGrid::choose_step() {
 
 // The new row and column for the predicted cell sizes (A0, B0), with their derivatives.
 void MocGrid::advance_lines() {
-  row_old_N1 = N >= 1 ? row[N - 1] : 0;
-  col_old_N1 = N >= 1 ? col[N - 1] : 0;
   diag_old = hist.us.back();
   if (snapshots && !snapshots_done()) { row_old = row; col_old = col; }
   br_old = bound_r(alpha[N]);
@@ -735,18 +731,19 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   uW = in.colN + in.dcolN * (B - B0);
   const double kAB = kappa * A * B;
   double corr_p = 0, corr_m = 0;
-  if (in.curved) {
-    const double Ap = width_a[N], Bp = width_b[N], u_prev = hist.u0[n - 1];
-    const double iAp = 1 / Ap, iBp = 1 / Bp, sA = 2 / (A + Ap), sB = 2 / (B + Bp);
-    const double r1 = in.rowN1 + in.drowN1 * (A - A0), c1 = in.colN1 + in.dcolN1 * (B - B0);
-    const double ubb_p = ((U - uE) * iB - (uE - r1) * iBp) * sB;
-    const double uaa_p = ((r1 - row_old_N1) * iA - (row_old_N1 - u_prev) * iAp) * sA;
-    const double uaa_m = ((U - uW) * iA - (uW - c1) * iAp) * sA;
-    const double ubb_m = ((c1 - col_old_N1) * iB - (col_old_N1 - u_prev) * iBp) * sB;
+  if (kappa > 0) {
+    // The two triangles of D_n carry the regular cells' error density, not the exact
+    // integral: the diamond rule's (E + W)/2 errs by A B (−A² u_αα/12 + A B u_αβ/4
+    // − B² u_ββ/12) a cell, the triangles' vertex rule by −(A B/24)(A² u_αα + A B u_αβ
+    // + B² u_ββ); the triangles summed along the point's path are a strip of width O(Δt)
+    // that the cells' Δt² error density does not cover, so an exact triangle leaves a Δt³
+    // term in the global error. With the cells' density on the triangles the correction is
+    // −(A² B²/6) u_αβ = (κ A² B²/6) u, and the error expands in Δt², Δt⁴, Δt⁵, … (measured,
+    // 2026-12-22: the Δt³ coefficient of τ* on the default scene 0.0187 → below 1e-4, of
+    // u0'(2) in central impact −0.0065 → 0; the exact-triangle correction used before, with
+    // u_αα and u_ββ from the last two steps, left −0.0065 of the −0.0103 without one).
     const double u_mid = 0.5 * (u0n + U);
-    const double ab24 = A * B * (1.0 / 24);
-    corr_p = -ab24 * (A * A * uaa_p - kappa * A * B * u_mid + B * B * ubb_p);
-    corr_m = -ab24 * (A * A * uaa_m - kappa * A * B * u_mid + B * B * ubb_m);
+    corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
     const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
     corr_p -= sliver * u_mid;
     corr_m += sliver * u_mid;
@@ -770,11 +767,6 @@ bool MocGrid::iterate_point() {
   PointInputs in;
   in.rowN = row[N];
   in.colN = col[N];
-  in.curved = kappa > 0 && N >= 1;
-  in.rowN1 = in.curved ? row[N - 1] : 0;
-  in.colN1 = in.curved ? col[N - 1] : 0;
-  in.drowN1 = in.curved ? drow[N - 1] : 0;
-  in.dcolN1 = in.curved ? dcol[N - 1] : 0;
   in.drowN = drow[N];
   in.dcolN = dcol[N];
   W = contact ? wn + dt_s * w_dot_prev : wn;

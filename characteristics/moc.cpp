@@ -66,7 +66,8 @@ SolverTraits MocSolver::traits() {
       "method of characteristics on a grid fitted to the point (`characteristics/moc.hpp`); "
       "infinite, semi-infinite and fixed–fixed strings, repeated contacts";
   t.order = 2;
-  t.error_exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
+  // With an end; on an infinite string 2, 4, 6, … (moc.hpp, ORDER; ToleranceSolve).
+  t.error_exponents = {2, 3, 4, 5, 6, 7, 8};
   t.resolution_unit = "time steps per μ = m/(2ρa)";
   t.order_note = "2, Richardson-extrapolated";
   // --solver auto: the fastest general solver. Measured (cost.wall_seconds, this build, one
@@ -75,10 +76,11 @@ SolverTraits MocSolver::traits() {
   // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
   // change with the tolerance.
   t.auto_rank = 10;
-  // The default scene: --tol 1e-11 is met (estimate 5.4e-12, 96 steps per μ), --tol 1e-12
-  // is not (3.9e-12: the levels' rounding, ~3e-13 at 128 steps per μ, amplified by the
-  // six-level extrapolation; ToleranceSolve, rounding_per_step). Longer runs floor higher.
-  t.finest_tol = 1e-11;
+  // The default scene: --tol 1e-12 is met (estimate 8.1e-13 at 64 steps per μ, the rounding
+  // floor, ToleranceSolve::rounding_per_step), but at the floor: with the mass moved by 1-9
+  // ulps, 6 of 11 solves met it (the others 1.1e-12 to 1.5e-12, tolerance_met false;
+  // 2026-12-22). Longer runs floor higher.
+  t.finest_tol = 1e-12;
   // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
   // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
   // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and
@@ -233,13 +235,17 @@ int first_level(const Scene& scene, double mu) {
   // … 1e-10; beta = 1e4 at 45 … 89.99 deg the same answers to 1e-10 as with 4, and 89.99 deg
   // in 1.9 s instead of 7.4 s, 89.9 deg 0.7 s instead of 2.6 s, on a loaded machine).
   const double per_scale = beta_ >= 1000 ? 2.0 : beta_ >= 100 ? 4.0 : 8.0;
-  int n_start = std::max(4, static_cast<int>(std::ceil(per_scale / scale_tau)));
+  // Rounded up, but not for the last ulps: a mass 1 ulp off the default scene's (β = 1 +
+  // 1e-16) took the levels from 8, 12, … to 10, 15, … and --tol 1e-12 from met at 64 steps
+  // per μ (estimate 8.1e-13) to not met at 80 (1.02e-12).
+  const auto up = [](double x) { return static_cast<int>(std::ceil(x * (1 - 1e-12))); };
+  int n_start = std::max(4, up(per_scale / scale_tau));
   {
     const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
     double d = std::numeric_limits<double>::infinity();
     if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
     if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
-    if (std::isfinite(d)) n_start = std::max(n_start, static_cast<int>(std::ceil(8 * mu * a / d)));
+    if (std::isfinite(d)) n_start = std::max(n_start, up(8 * mu * a / d));
   }
   return n_start;
 }
@@ -324,7 +330,12 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
       bounded(!scene.string.infinite()),
       all(bounded && !opt.first_contact_only) {
   set.solver = "moc";
-  set.exponents = {2, 3, 4, 5, 6, 7, 8};  // the coupling at the point adds a Δt³ term
+  // An infinite string: Δt², Δt⁴, … (the point's triangles carry the cells' error density,
+  // grid.cpp point_map; measured on the default scene, central impact and at 80°). With an end
+  // every power is kept (the reflections arriving at the point, the end cells' one-sided
+  // interpolation: not measured clean).
+  set.exponents = bounded ? std::vector<double>{2, 3, 4, 5, 6, 7, 8}
+                          : std::vector<double>{2, 4, 6, 8, 10, 12, 14};
   set.n_start = first_level(scene, mu);
   // On an infinite string the levels refine by 3/2 and 4/3 (core/levels.hpp); with an end
   // they double, so that the reflections keep arriving on grid nodes (step_for).
@@ -337,8 +348,11 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
   set.mu = mu;
   set.V0 = V0;
   // Rounding accumulates along the run: against the independent `integral` solver the
-  // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps.
-  set.rounding_per_step = 2e-15;
+  // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps. On an infinite
+  // string (even powers, a window's noise amplified ~9× instead of ~400×) the floor is
+  // reached at --tol 1e-12: the default scene with its mass moved by 1-9 ulps (nine solves)
+  // erred by up to 7.5e-13 at 271 steps (2.8e-15 a step; 2026-12-22), so 3e-15 there.
+  set.rounding_per_step = bounded ? 2e-15 : 3e-15;
   // With three levels or fewer there is little evidence that the expansion is in its
   // asymptotic range; a factor 3 covers the worst case measured (central impact,
   // β = 0.01: true error 1.8× the raw estimate).
@@ -366,7 +380,8 @@ MocRun ToleranceSolve::run(Outcome& o) {
   extrapolate_balance();
   o.contact = summarize(scene, sum.best, sum.ended);
   o.accuracy.error_estimate = sum.error;
-  o.accuracy.method = "richardson (error exponents 2, 3, 4, ...)";
+  o.accuracy.method = bounded ? "richardson (error exponents 2, 3, 4, ...)"
+                              : "richardson (error exponents 2, 4, 6, ...)";
   if (!sum.stopped_by.empty()) o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
   o.cost.resolution = sum.n;
   o.cost.work = work;

@@ -24,7 +24,10 @@
 //   equation over the two halves of D_n turns the jump condition into the exact identity
 //     m (u0'(t_{n+1}) − u0'(t_n)) = 2ρa [u_E + u_W − u0_n − u0_{n+1} − (h²/4) ∫∫_{D_n} u],
 //   i.e. the impulse on the point is the diamond rule's defect in its own cell. The
-//   integral is taken by the two-triangle rule (exact for piecewise-linear u). The
+//   integral is taken by the two-triangle rule (exact for piecewise-linear u) plus
+//   (h²/4) A²B²u/6 a triangle: the triangles then err like the regular cells around them
+//   (the same error density), so that no Δt³ term arises from the strip of triangles along
+//   the point's path (grid.cpp, point_map). The
 //   incoming one-sided slopes, averaged over the step, follow from the same identity on
 //   each half and give ⟨u_x⟩ at the midpoint; u0 and l advance by the trapezoidal rule.
 //   The step is implicit in (u0, u0', l, l') and is solved by fixed-point iteration to
@@ -37,12 +40,16 @@
 //
 // ORDER
 //   Second order in Δt (measured: 2.04 for τ*, 2.00 for K and the slide; moc_test). The
-//   error expands smoothly in Δt — the fitted grid keeps the kink on grid lines — but not
-//   in even powers only: the coupling at the point adds a Δt³ term (the field alone, with
-//   the point's motion prescribed, is clean in Δt²). Richardson extrapolation therefore
-//   uses the exponents 2, 3, 4, … over levels Δt, Δt/2, Δt/4, … (at most six in a fit),
-//   one order per level. For h = 0 the field part is exact (u_E = u_W = u0_n) and only
-//   the trapezoidal error of the point remains.
+//   error expands smoothly in Δt — the fitted grid keeps the kink on grid lines — and on an
+//   infinite string in even powers: every piece of the step is symmetric in time, and the
+//   point's triangles carry the cells' error density (SCHEME). Measured (2026-12-22, fits of
+//   c2/n² + c3/n³ + c4/n⁴ over n, 2n, 4n, 8n): the Δt³ coefficient of τ* on the default
+//   scene 0.0187 before, 1e-5 now (c2 = 0.0112); of u0'(2) in central impact −0.0065 before,
+//   0 now. Richardson extrapolation uses the exponents 2, 4, 6, … on an infinite string
+//   (two orders per level: the default scene's τ* to 2.6e-13 from levels 8 … 32, where
+//   2, 3, 4, … over 8 … 48 gave 2.4e-11) and 2, 3, 4, … with an end (the reflections and
+//   the end cells are not measured clean). For h = 0 the field part is exact (u_E = u_W =
+//   u0_n) and only the trapezoidal error of the point remains.
 //
 // STABILITY
 //   Characteristic marching has no CFL limit (cells follow the characteristics). The

@@ -121,6 +121,47 @@ TEST(MocOrder, SecondOrderInTimeStep) {
   EXPECT_LE(order(t), 2.5);  // and no better: it is a second-order scheme
 }
 
+// The expansion has no Δt³ term on an infinite string (moc.hpp, ORDER): the fit
+// e(n) = c2/n² + c3/n³ + c4/n⁴ through n = 32, 64, 128, 256 steps per μ gives c3/c2 = 9e-4
+// for τ* and 1.4e-3 for l' of the default scene, 6e-5 for u0'(2) of central impact (measured;
+// the rest is the higher terms' share of the fit). With the exact-triangle correction used
+// before: 1.67 for τ*, −0.55 for l', −0.34 for u0'(2). The fit is solved exactly, so the test
+// needs no oracle.
+TEST(MocOrder, NoThirdOrderTermOnAnInfiniteString) {
+  const auto c3_over_c2 = [](const si::Scene& s, auto&& pick) {
+    const int ns[] = {32, 64, 128, 256};
+    double y[4];
+    for (int k = 0; k < 4; ++k) {
+      const auto r = moc_run(s, 1.0 / ns[k]);
+      y[k] = pick(r);
+    }
+    // y = y∞ + c2 x² + c3 x³ + c4 x⁴, x = 1/n: 4×4 Gaussian elimination.
+    double A[4][5];
+    for (int k = 0; k < 4; ++k) {
+      const double x = 1.0 / ns[k];
+      A[k][0] = 1; A[k][1] = x * x; A[k][2] = x * x * x; A[k][3] = x * x * x * x; A[k][4] = y[k];
+    }
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double f = A[j][i] / A[i][i];
+        for (int c = i; c < 5; ++c) A[j][c] -= f * A[i][c];
+      }
+    double c[4];
+    for (int i = 3; i >= 0; --i) {
+      double v = A[i][4];
+      for (int j = i + 1; j < 4; ++j) v -= A[i][j] * c[j];
+      c[i] = v / A[i][i];
+    }
+    std::printf("c2 = %.6f, c3 = %.2e (c3/c2 = %.1e)\n", c[1], c[2], c[2] / c[1]);
+    return c[2] / c[1];
+  };
+  const si::Scene def = canonical(1, 45, 100);
+  EXPECT_LT(std::abs(c3_over_c2(def, [](const auto& r) { return r.end.t; })), 5e-3);
+  EXPECT_LT(std::abs(c3_over_c2(def, [](const auto& r) { return r.end.w; })), 1e-2);
+  const si::Scene central = canonical(1, 0, 2);  // the state at t = 2, in contact
+  EXPECT_LT(std::abs(c3_over_c2(central, [](const auto& r) { return r.end.v; })), 1e-3);
+}
+
 TEST(MocOrder, RichardsonReachesTightTolerances) {
   const si::Scene s = canonical(1, 45, 100);
   const auto coarse = solve(s, 1e-6), fine = solve(s, 1e-10);
