@@ -76,11 +76,11 @@ SolverTraits MocSolver::traits() {
   // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
   // change with the tolerance.
   t.auto_rank = 10;
-  // The default scene: --tol 1e-12 is met (estimate 8.1e-13 at 64 steps per μ, the rounding
-  // floor, ToleranceSolve::rounding_per_step), but at the floor: with the mass moved by 1-9
-  // ulps, 6 of 11 solves met it (the others 1.1e-12 to 1.5e-12, tolerance_met false;
-  // 2026-12-22). Longer runs floor higher.
-  t.finest_tol = 1e-12;
+  // Reached reliably: --tol 1e-11 (a sweep of the default scene over φ0 = 0-60°, 800 points:
+  // all met, 0.48 s). --tol 1e-12 is the rounding floor (ToleranceSolve::rounding_per_step):
+  // met on the default scene itself (estimate 8.1e-13 at 64 steps per μ, 0.47 ms), by 6 of 11
+  // variants of it with the mass moved by 1-9 ulps and by 39 of the 800 angles (2026-12-22).
+  t.finest_tol = 1e-11;
   // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
   // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
   // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and

@@ -74,27 +74,26 @@ EOF
 then ok beyond_analytic_range_next_ranked; else bad beyond_analytic_range_next_ranked "exit $RC"; fi
 
 # At a --tol a solver declares it cannot reach (traits.finest_tol), auto passes it over for
-# the next that supports the scene and declares it (issue 11): the default scene at --tol 1e-13
-# goes to integral, which meets it, where moc's answer says tolerance_met false (moc's finest is
-# 1e-12, its rounding floor); 1e-12 still goes to moc. Below every declared reach (central
-# impact at --tol 1e-15) the first that supports the scene is taken (analytic, not fd), and its
-# answer says not met.
-same_as tol_1e-12_moc --tol 1e-12 -- moc
-same_as tol_1e-13_integral --tol 1e-13 -- integral
-run "$WORK/a.json" run --tol 1e-13 --json
-run "$WORK/u.json" run --tol 1e-13 --solver moc --json
+# the next that supports the scene and declares it (issue 11): --tol 1e-12 goes to integral
+# (moc's reliable reach is 1e-11; 1e-12 is its rounding floor, met on 39 of 800 angles 0-60°),
+# and its answer meets the tolerance and agrees with moc's; 1e-11 stays with moc. Below every
+# declared reach (central impact at --tol 1e-15) the first that supports the scene is taken
+# (analytic, not fd), and its answer says not met.
+same_as tol_1e-11_moc --tol 1e-11 -- moc
+same_as tol_1e-12_integral --tol 1e-12 -- integral
+run "$WORK/a.json" run --tol 1e-12 --json
+run "$WORK/u.json" run --tol 1e-12 --solver moc --json
 if python3 - "$WORK/a.json" "$WORK/u.json" <<'EOF'
 import json, sys
 a, u = (json.load(open(p)) for p in sys.argv[1:3])
-assert a["accuracy"]["tolerance_met"] and a["accuracy"]["error_estimate"] <= 1e-13, a["accuracy"]
-assert not u["accuracy"]["tolerance_met"], u["accuracy"]
+assert a["accuracy"]["tolerance_met"] and a["accuracy"]["error_estimate"] <= 1e-12, a["accuracy"]
 # the two agree within the sum of their estimates (relative, on tau*)
 ta, tu = a["dimensionless"]["tau_star"], u["dimensionless"]["tau_star"]
 assert abs(ta - tu) <= (a["accuracy"]["error_estimate"] + u["accuracy"]["error_estimate"]) * ta, (ta, tu)
 EOF
-then ok tol_1e-13_met_where_moc_is_not; else bad tol_1e-13_met_where_moc_is_not "records"; fi
-run "$WORK/o.txt" run --tol 1e-13
-if [[ $RC -eq 0 ]] && grep -Eq '^  solver choice +auto \(.*declares reaching --tol 1e-13; passed over: moc \(its finest --tol is 1e-12\)\)$' "$WORK/o.txt"; then
+then ok tol_1e-12_met_and_agrees_with_moc; else bad tol_1e-12_met_and_agrees_with_moc "records"; fi
+run "$WORK/o.txt" run --tol 1e-12
+if [[ $RC -eq 0 ]] && grep -Eq '^  solver choice +auto \(.*declares reaching --tol 1e-12; passed over: moc \(its finest --tol is 1e-11\)\)$' "$WORK/o.txt"; then
   ok tol_choice_note
 else bad tol_choice_note "exit $RC; $(grep 'solver choice' "$WORK/o.txt")"; fi
 same_as tol_below_every_reach_analytic "$S/central_beta1.toml" --tol 1e-15 -- analytic

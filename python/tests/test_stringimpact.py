@@ -49,8 +49,8 @@ CASES = [
     (SCENES / "bounded_canonical.toml", ["--solver", "moc", "--resolution", "64"],
      dict(solver="moc", resolution=64)),
     (SCENES / "bounded_canonical.toml", ["--solver", "analytic"], dict(solver="analytic")),
-    # auto at a --tol moc declares it cannot reach (1e-13): integral, as the CLI's (issue 11)
-    (None, ["--tol", "1e-13"], dict(tol=1e-13)),
+    # auto at a --tol moc declares it cannot reach (1e-12): integral, as the CLI's (issue 11)
+    (None, ["--tol", "1e-12"], dict(tol=1e-12)),
 ]
 
 
