@@ -738,10 +738,11 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
     // + B² u_ββ); the triangles summed along the point's path are a strip of width O(Δt)
     // that the cells' Δt² error density does not cover, so an exact triangle leaves a Δt³
     // term in the global error. With the cells' density on the triangles the correction is
-    // −(A² B²/6) u_αβ = (κ A² B²/6) u, and the error expands in Δt², Δt⁴, Δt⁵, … (measured,
-    // 2026-12-22: the Δt³ coefficient of τ* on the default scene 0.0187 → below 1e-4, of
-    // u0'(2) in central impact −0.0065 → 0; the exact-triangle correction used before, with
-    // u_αα and u_ββ from the last two steps, left −0.0065 of the −0.0103 without one).
+    // −(A² B²/6) u_αβ = (κ A² B²/6) u, from the first step on, and on an infinite string the
+    // error expands in Δt², Δt⁴, … (measured, 2026-12-22: the Δt³ coefficient of τ* on the
+    // default scene 0.0187 → 1e-5, of u0'(2) in central impact −0.0065 → 1e-6; the
+    // exact-triangle correction used before, with u_αα and u_ββ from the last two steps and
+    // none on the first step, left −0.0065 of the −0.0103 without one).
     const double u_mid = 0.5 * (u0n + U);
     corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
     const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;

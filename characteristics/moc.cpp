@@ -350,7 +350,7 @@ ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, d
   // Rounding accumulates along the run: against the independent `integral` solver the
   // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps. On an infinite
   // string (even powers, a window's noise amplified ~9× instead of ~400×) the floor is
-  // reached at --tol 1e-12: the default scene with its mass moved by 1-9 ulps (nine solves)
+  // reached at --tol 1e-12: the default scene and ten variants with its mass moved by 1-9 ulps
   // erred by up to 7.5e-13 at 271 steps (2.8e-15 a step; 2026-12-22), so 3e-15 there.
   set.rounding_per_step = bounded ? 2e-15 : 3e-15;
   // With three levels or fewer there is little evidence that the expansion is in its
