@@ -39,7 +39,7 @@
 //   found; the state there is interpolated likewise (error O(Δt⁸), far below the scheme's).
 //
 // ORDER
-//   Second order in Δt (measured: 2.04 for τ*, 2.00 for K and the slide; moc_test). The
+//   Second order in Δt (measured: 2.004 for τ*, 2.001 for K and the slide; moc_test). The
 //   error expands smoothly in Δt — the fitted grid keeps the kink on grid lines — and on an
 //   infinite string in even powers: every piece of the step is symmetric in time, and the
 //   point's triangles carry the cells' error density (SCHEME). Measured (2026-12-22, fits of
