@@ -84,9 +84,9 @@ SolverTraits MocSolver::traits() {
   // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
   // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
   // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and
-  // spectral agree on l' to 2e-10. Still weak there: at --tol 1e-6 moc's own estimate
-  // (1.5e-7) is below its error (4.2e-7, against those two); the cross-check's combined
-  // estimate (4.8e-7) covers it.
+  // spectral agree on l' to 2e-10. Still weak there: at --tol 1e-6 moc's own estimate covers
+  // its error narrowly, 4.48e-7 against 4.23e-7 (it was 1.5e-7 before the irregular-window
+  // factor, core/levels.hpp; measured 2026-12-22).
   return t;
 }
 
