@@ -82,6 +82,11 @@ AutoChoice choose_solver(const std::vector<Scene>& scenes, std::optional<double>
   std::string reasons;
   const SolverEntry* first = nullptr;  // the first that supports them, whatever its reach
   std::string passed;                  // the supporting ones passed over for --tol
+  const auto tol_text = [&] {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", *tol);
+    return std::string(buf);
+  };
   for (const SolverEntry* e : auto_order()) {
     std::string why;
     for (const Scene& sc : scenes)
@@ -107,21 +112,17 @@ AutoChoice choose_solver(const std::vector<Scene>& scenes, std::optional<double>
     }
     c.entry = e;
     c.note = choice_note(*e, scenes.size() > 1);
-    if (!passed.empty()) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3g", *tol);
+    if (!passed.empty())
       c.note = "the fastest solver that supports " +
                std::string(scenes.size() > 1 ? "every scene of the scan" : "the scene") +
-               " and declares reaching --tol " + buf + "; passed over: " + passed;
-    }
+               " and declares reaching --tol " + tol_text() + "; passed over: " + passed;
     return c;
   }
-  if (first) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3g", *tol);
+  if (first) {  // reached only with a --tol: without one the first that supports them returns
     c.entry = first;
     c.note = choice_note(*first, scenes.size() > 1) + "; no solver that supports " +
-             std::string(scenes.size() > 1 ? "them" : "it") + " declares reaching --tol " + buf;
+             std::string(scenes.size() > 1 ? "them" : "it") + " declares reaching --tol " +
+             tol_text();
     return c;
   }
   c.note = "no registered solver supports " +

@@ -380,8 +380,15 @@ MocRun ToleranceSolve::run(Outcome& o) {
   extrapolate_balance();
   o.contact = summarize(scene, sum.best, sum.ended);
   o.accuracy.error_estimate = sum.error;
-  o.accuracy.method = bounded ? "richardson (error exponents 2, 3, 4, ...)"
-                              : "richardson (error exponents 2, 4, 6, ...)";
+  // The method says the exponents used (appended piecewise: gcc 12 warns, falsely, on
+  // " " + std::string).
+  o.accuracy.method = "richardson (error exponents";
+  for (int k = 0; k < 3; ++k) {
+    o.accuracy.method += ' ';
+    o.accuracy.method += std::to_string(static_cast<int>(set.exponents[k]));
+    o.accuracy.method += ',';
+  }
+  o.accuracy.method += " ...)";
   if (!sum.stopped_by.empty()) o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
   o.cost.resolution = sum.n;
   o.cost.work = work;

@@ -2,6 +2,8 @@
 // laws, its declared order, and the conclusions (a)–(d) of seed 000.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -135,25 +137,17 @@ TEST(MocOrder, NoThirdOrderTermOnAnInfiniteString) {
       const auto r = moc_run(s, 1.0 / ns[k]);
       y[k] = pick(r);
     }
-    // y = y∞ + c2 x² + c3 x³ + c4 x⁴, x = 1/n: 4×4 Gaussian elimination.
-    double A[4][5];
+    // y = y∞ + c2 x² + c3 x³ + c4 x⁴, x = 1/n (as core/richardson.hpp, Eigen's QR).
+    Eigen::Matrix4d M;
+    Eigen::Vector4d rhs;
     for (int k = 0; k < 4; ++k) {
       const double x = 1.0 / ns[k];
-      A[k][0] = 1; A[k][1] = x * x; A[k][2] = x * x * x; A[k][3] = x * x * x * x; A[k][4] = y[k];
+      M.row(k) << 1, x * x, x * x * x, x * x * x * x;
+      rhs(k) = y[k];
     }
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        const double f = A[j][i] / A[i][i];
-        for (int c = i; c < 5; ++c) A[j][c] -= f * A[i][c];
-      }
-    double c[4];
-    for (int i = 3; i >= 0; --i) {
-      double v = A[i][4];
-      for (int j = i + 1; j < 4; ++j) v -= A[i][j] * c[j];
-      c[i] = v / A[i][i];
-    }
-    std::printf("c2 = %.6f, c3 = %.2e (c3/c2 = %.1e)\n", c[1], c[2], c[2] / c[1]);
-    return c[2] / c[1];
+    const Eigen::Vector4d c = M.colPivHouseholderQr().solve(rhs);
+    std::printf("c2 = %.6f, c3 = %.2e (c3/c2 = %.1e)\n", c(1), c(2), c(2) / c(1));
+    return c(2) / c(1);
   };
   const si::Scene def = canonical(1, 45, 100);
   EXPECT_LT(std::abs(c3_over_c2(def, [](const auto& r) { return r.end.t; })), 5e-3);
