@@ -23,3 +23,6 @@ add_executable(characteristics_bounded_tests tests/moc_bounded_test.cpp)
 target_link_libraries(characteristics_bounded_tests PRIVATE stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(characteristics_bounded_tests PROPERTIES LABELS "moc")
+stringimpact_test_labels(characteristics_bounded_tests LABELS "moc" SLOW
+  MocBoundedLimits.ANearEndThrowsThePointBackAndRestingIsNotAnEnd
+  MocBoundedLimits.ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,7 +22,55 @@ namespace stringimpact::characteristics {
 // s = σ/L. g is increasing and convex in z, and both s and ln(1 + W s) bound the root from
 // above, so Newton from the smaller of them converges monotonically (to rounding in a few
 // iterations; e^z never overflows).
+namespace {
+// ∫₀ˣ erf = x erf(x) + (e^{−x²} − 1)/√π.
+double erf_integral(double x) {
+  return x * std::erf(x) + std::expm1(-x * x) / std::sqrt(std::numbers::pi);
+}
+}  // namespace
+
+// The refined map (moc.hpp): σ(t) = t + Σ (R − 1) s/2 [E((t − t1)/s) − E(−t1/s)
+// − E((t − t2)/s) + E(−t2/s)], E = ∫erf; increasing with 1 ≤ σ' ≤ 1 + Σ(R − 1), so Newton
+// safeguarded by bisection inverts it.
+static double refined_sigma(const std::vector<Refinement>& rs, double t) {
+  double s = t;
+  for (const Refinement& r : rs)
+    s += (r.R - 1) * 0.5 * r.s *
+         (erf_integral((t - r.t1) / r.s) - erf_integral(-r.t1 / r.s) -
+          erf_integral((t - r.t2) / r.s) + erf_integral(-r.t2 / r.s));
+  return s;
+}
+static double refined_rate(const std::vector<Refinement>& rs, double t) {
+  double d = 1;
+  for (const Refinement& r : rs)
+    d += (r.R - 1) * 0.5 * (std::erf((t - r.t1) / r.s) - std::erf((t - r.t2) / r.s));
+  return d;
+}
+
 double StepMap::time(double k) const {
+  if (refined()) {
+    const double target = k * dt;
+    double top = 1;
+    for (const Refinement& r : refine) top += r.R - 1;
+    // Newton inside the bracket [lo, hi]; a bisection where Newton leaves the bracket or
+    // does not halve |f| (at the stretch's edges σ'' changes sign and plain Newton can
+    // alternate between the two sides for ever).
+    double lo = target / top, hi = target, t = target,
+           f_prev = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < 200; ++it) {
+      const double f = refined_sigma(refine, t) - target;
+      if (f > 0) hi = t; else lo = t;
+      double tn = t - f / refined_rate(refine, t);
+      if (!(tn > lo && tn < hi) || std::abs(f) > 0.5 * f_prev) tn = 0.5 * (lo + hi);
+      f_prev = std::abs(f);
+      if (std::abs(tn - t) <= 4e-16 * std::max(std::abs(t), dt) || hi - lo <= 4e-16 * hi) {
+        t = tn;
+        break;
+      }
+      t = tn;
+    }
+    return t;
+  }
   if (!graded()) return k * dt;
   const double L = growth_length, W = max_ratio, sg = k * dt / L;
   if (!std::isfinite(W)) return L * std::expm1(sg);
@@ -36,12 +85,14 @@ double StepMap::time(double k) const {
 }
 
 double StepMap::index(double t) const {
+  if (refined()) return refined_sigma(refine, t) / dt;
   if (!graded()) return t / dt;
   const double L = growth_length, W = max_ratio;
   return L * (std::log1p(t / L) + (std::isfinite(W) ? t / (L * W) : 0.0)) / dt;
 }
 
 double StepMap::step_at(double t) const {
+  if (refined()) return dt / refined_rate(refine, t);
   if (!graded()) return dt;
   const double y = 1 + t / growth_length, W = max_ratio;
   return dt * (std::isfinite(W) ? y * W / (y + W) : y);
@@ -653,10 +704,11 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
     std::size_t j0 = j_old;
     while (j0 <= NL && coord[j0] <= b_new + eps) ++j0;
     if (j0 + 2 > NL)
-      throw SolverError("moc: the point came within two grid cells of an end at t = " +
-                        std::to_string(hist.t.back()) +
-                        ": it slides onto a fixed end (outside the model), or the end is closer "
-                        "than the resolution resolves");
+      throw EndGapError("moc: the point came within two grid cells of an end at t = " +
+                            std::to_string(hist.t.back()) +
+                            ": it slides onto a fixed end (outside the model), or the end is "
+                            "closer than the resolution resolves",
+                        hist.t.back(), map.step_at(hist.t.back()));
     for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
     const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
     const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
@@ -1186,7 +1238,18 @@ double MocGrid::end_rounding(double t_star) const {
   int cnt = 0;
   for (int j = lo; j + 6 <= hi; ++j) {
     const double* f = &hist.f[j];
-    const double d6 = f[0] - 6 * f[1] + 15 * f[2] - 20 * f[3] + 15 * f[4] - 6 * f[5] + f[6];
+    double d6 = f[0] - 6 * f[1] + 15 * f[2] - 20 * f[3] + 15 * f[4] - 6 * f[5] + f[6];
+    if (map.refined()) {
+      // Unequal steps (a refined stretch): the sixth divided difference times 6! h̄⁶, which
+      // is the same for equal steps; the plain sum would measure the steps' change instead.
+      const double* x = &hist.tf[j];
+      std::array<double, 7> dd{};
+      std::copy(f, f + 7, dd.begin());
+      for (int o = 1; o <= 6; ++o)
+        for (int q = 6; q >= o; --q) dd[q] = (dd[q] - dd[q - 1]) / (x[q] - x[q - o]);
+      const double hbar = (x[6] - x[0]) / 6;
+      d6 = 720 * std::pow(hbar, 6) * dd[6];
+    }
     s2 += d6 * d6;
     ++cnt;
   }

@@ -31,6 +31,8 @@ constexpr double kGradedBeta = 0.1;
 constexpr double kGrowth = 4.0;
 // A first level that fails in its step is retried this many times, each twice as fine.
 constexpr int kFirstLevelRetries = 3;
+// The largest refinement of the steps near an end (ToleranceSolve::refine_near_end).
+constexpr double kMaxRefinement = 4096;
 
 }  // namespace
 
@@ -158,6 +160,21 @@ StepMap step_for(const Scene& scene, double mu, double n, double n_base) {
 double predicted_cells(const Scene& scene, const StepMap& steps, double t_run) {
   const double S = steps.index(t_run), a = scene.string.wave_speed(),
                x0 = scene.impactor.position;
+  if (steps.refined()) {
+    // The row on a side holds the nodes of the last round trip to its end: sum, over 512
+    // stretches of the run, the steps there times the nodes then.
+    const auto side = [&](const std::optional<double>& end) {
+      const double trip = end ? 2 * std::abs(*end - x0) / a : t_run;
+      double sum = 0, k_prev = 0;
+      for (int q = 1; q <= 512; ++q) {
+        const double t = t_run * q / 512, k = steps.index(t);
+        sum += (k - k_prev) * (k - steps.index(std::max(0.0, t - trip)));
+        k_prev = k;
+      }
+      return sum;
+    };
+    return side(scene.string.right_end) + side(scene.string.left_end);
+  }
   const auto side = [&](const std::optional<double>& end) {
     const double w = end ? 2 * std::abs(*end - x0) / (a * steps.dt) : S;
     return S <= w ? 0.5 * S * S : 0.5 * w * w + (S - w) * w;
@@ -167,18 +184,22 @@ double predicted_cells(const Scene& scene, const StepMap& steps, double t_run) {
 
 // The work of a solve's runs at n steps per μ covering [0, t_run]: `runs` runs of that
 // size (a run and its check at half the resolution: 1.25), and the steps of one run.
-WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs) {
+WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs,
+                         const std::vector<Refinement>& refine = {}) {
   WorkModel m;
   m.solver = "moc";
   m.unit = "grid-cell updates";
   m.limit = kMaxCells;
   m.limit_note = "~20 s here";
-  m.work = [&scene, mu, n_base, runs](double n, double t_run) {
-    return runs * predicted_cells(scene, step_for(scene, mu, n, n_base > 0 ? n_base : n), t_run);
+  const auto map = [&scene, mu, n_base, refine](double n) {
+    StepMap s = step_for(scene, mu, n, n_base > 0 ? n_base : n);
+    s.refine = refine;
+    return s;
   };
-  m.steps = [&scene, mu, n_base](double n, double t_run) {
-    return step_for(scene, mu, n, n_base > 0 ? n_base : n).index(t_run);
+  m.work = [&scene, runs, map](double n, double t_run) {
+    return runs * predicted_cells(scene, map(n), t_run);
   };
+  m.steps = [map](double n, double t_run) { return map(n).index(t_run); };
   m.max_steps = static_cast<double>(kMaxSteps);
   return m;
 }
@@ -292,6 +313,12 @@ class ToleranceSolve {
 
  private:
   void run_levels();
+  bool refine_near_end(const EndGapError& e);
+  StepMap steps_at(int n) const {
+    StepMap m = step_for(scene, mu, n, set.n_start);
+    m.refine = refine;
+    return m;
+  }
   bool redecide();
   double later(int n_best);
   void refine_later();
@@ -318,6 +345,9 @@ class ToleranceSolve {
   // decision is made instead from the force extrapolated over the levels, and the levels
   // are run again with it imposed, so that they all follow the same branch.
   std::vector<int> decide;
+  // Where the point comes within two cells of an end (EndGapError), the steps are refined
+  // there (StepMap::refine), the same at every level.
+  std::vector<Refinement> refine;
   LevelSummary sum;
   long long work = 0;
 };
@@ -389,6 +419,16 @@ MocRun ToleranceSolve::run(Outcome& o) {
     o.accuracy.method += ',';
   }
   o.accuracy.method += " ...)";
+  if (!refine.empty()) {
+    double top = 1;
+    for (const Refinement& r : refine) top += r.R - 1;
+    char note[160];
+    std::snprintf(note, sizeof note,
+                  "; steps refined up to %.0f times near t = %.6g mu (the point came within two "
+                  "grid cells of an end)",
+                  top, refine.back().t1 + 0.5 * (refine.back().t2 - refine.back().t1));
+    o.accuracy.method += note;
+  }
   if (!sum.stopped_by.empty()) o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
   o.cost.resolution = sum.n;
   o.cost.work = work;
@@ -404,7 +444,7 @@ void ToleranceSolve::run_levels() {
     fronts.clear();
     balances.clear();
     const auto level = [&](int n) {
-      const StepMap steps = step_for(scene, mu, n, set.n_start);
+      const StepMap steps = steps_at(n);
       fin = moc_run(scene, steps, false, false, !all, decide);
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
@@ -417,6 +457,20 @@ void ToleranceSolve::run_levels() {
       try {
         sum = extrapolate_levels(set, level);
         break;
+      } catch (const EndGapError& e) {
+        // Before any estimate, a level came within two cells of an end: refine the steps
+        // there and start the levels again.
+        if (!refine_near_end(e)) {
+          if (refine.empty()) throw;
+          throw SolverError(std::string(e.what()) + ", even with the steps refined " +
+                            detail::sci(refine.back().R) +
+                            " times there (the most moc refines): the point comes closer to "
+                            "the end than it resolves, or reaches it");
+        }
+        per_level.clear();
+        fronts.clear();
+        balances.clear();
+        --retry;
       } catch (const SolverError& e) {
         // The coarsest level failed in its step (the point within two cells of an end, or
         // an overshoot past the wave speed, where a finer grid resolves the approach: x0 =
@@ -441,6 +495,29 @@ void ToleranceSolve::run_levels() {
   }
   sum.work = work_all;
   work = sum.work;
+}
+
+// A level came within two grid cells of an end at e.t, before any estimate (the point sliding
+// close to the end, where its own fronts come back ever faster: V0 = a/2 from x0 = 0.5 on
+// ends ∓1 at φ0 = 80° turns 0.0048 aμ from the end, which uniform steps first resolve at 1024
+// per μ). The steps are refined by 4 more around e.t: a stretch from 0.2 before the time to
+// 0.2 after it (in units of the contact's scale, here μ), or the last stretch widened to
+// reach 0.2 past e.t. False when the refinement would pass kMaxRefinement (a point that
+// really reaches the end) or the levels' work limit.
+bool ToleranceSolve::refine_near_end(const EndGapError& e) {
+  const double k = static_cast<double>(refine.size());
+  const double D = 0.2 * mu * std::pow(0.25, k), R = std::pow(4.0, k + 1);
+  if (R > kMaxRefinement) return false;
+  refine.push_back(Refinement{e.t - D, e.t + D, 0.5 * D, R});
+  set.patience = 3;
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, refine), set.n_start,
+                   run_length_lower_bound(scene, opt.record_trace));
+  if (set.progress)
+    std::fprintf(stderr,
+                 "moc: the point came within two cells of an end at t = %.6g mu; steps refined "
+                 "%g times more over [%.6g, %.6g] mu\n",
+                 e.t, refine.back().R, refine.back().t1, refine.back().t2);
+  return true;
 }
 
 // The fronts reaching the point in the first contact: decide from the force before each,
@@ -526,7 +603,7 @@ void ToleranceSolve::refine_later() {
     if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
     n *= 2;
     const MocRun r =
-        moc_run(scene, step_for(scene, mu, n, set.n_start), false, false, false, decide);
+        moc_run(scene, steps_at(n), false, false, false, decide);
     work += r.cells;
     per_level.emplace_back(n, r.contacts);
     fin.cells = r.cells;
@@ -548,7 +625,7 @@ void ToleranceSolve::rerun_for_output() {
   if (!(opt.record_trace || sum.n != n_fin)) return;
   const auto keep_contacts = fin.contacts;
   const bool keep_complete = fin.contacts_complete;
-  MocRun tr = moc_run(scene, step_for(scene, mu, sum.n, set.n_start), opt.record_trace,
+  MocRun tr = moc_run(scene, steps_at(sum.n), opt.record_trace,
                       opt.record_trace, opt.first_contact_only, decide);
   work += tr.cells;
   fin.trace = std::move(tr.trace);

@@ -81,6 +81,28 @@
 //   below). The force's noise level on graded steps is its own (100 ε 2ρa|u0|/Δt), not the
 //   uniform runs' 1e-12 m V0/μ, which at grazing (φ0 = 89.99°) hid a contact's end.
 //
+// REFINED STEPS (strings with an end, a point sliding close to it)
+//   A point sliding towards a fixed end sees its own fronts come back from the end ever
+//   faster (the gap shrinks by (a − l')/(a + l') a round trip) until the slope ahead, u0 over
+//   the gap, throws it back; a uniform grid must put two cells into the gap where it turns
+//   (V0 = a/2 at φ0 = 80° from x0 = 0.5 on ends ∓1, β = 1: 0.0048 aμ, first resolved at 1024
+//   steps per μ). Where a --tol solve's coarsest level comes within two grid cells of an end
+//   (EndGapError) before any estimate, the steps are refined there and the levels start
+//   again: the k-th retry adds the stretch e.t ± 0.2μ/4^k with the step 4^(k+1)× smaller
+//   (StepMap::refine; edges of half that width), at most 4096×, so the refinement narrows
+//   onto the turn as the gap there falls. The map is then fixed for the solve and only Δσ
+//   halves between levels, as on graded steps: measured order 2.00 on a refined map
+//   (moc_graded_test, MocRefinedOrder). The coarsest levels do not resolve the stretches'
+//   edges, so the driver allows three levels without improvement instead of two. Measured
+//   (2026-12-22, that scene, --tol 1e-6): φ0 = 60° 0.20 s (0.94 s uniform), 70° 0.19 s
+//   (13.6 s), 75° 9.8 s (not met before), 80°, 85° and 89° met in 9.4, 9.1 and 31 s (exit 3
+//   before); at --tol 1e-4 each in ≤ 0.3 s. The answers agree with uniform runs at up to
+//   16384 steps per μ extrapolated by Aitken's Δ² (80°: 1.09934702 against 1.09934701). The
+//   point never reaches the end there: the segment ahead stores at least T u0²/(2 gap) of the
+//   energy E, so a point can reach an end only with u0 → 0 (measured: T u0²/(2 E gap) ≤ 0.60
+//   along the 80° contact). A point that still comes within two cells at 4096× ends the
+//   solve with the end-gap error.
+//
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
 //   with |v2| < a, any impact position between the ends.
@@ -170,7 +192,9 @@
 #pragma once
 
 #include <limits>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/contact.hpp"
 #include "core/scene.hpp"
@@ -191,14 +215,34 @@ struct FrontArrival {
 //   ln y + (y − 1)/W = σ/L,   y = 1 + t/L,   so dt/dσ = yW/(y + W),
 // L = growth_length, W = max_ratio (W = ∞: geometric growth). The map is the same at every
 // level (only Δσ changes), so the error still expands smoothly in Δσ and Richardson applies.
+//
+// Refined (a string with an end, where the point slides close to it): the step shrinks by the
+// factor R over stretches [t1, t2] of time, with smooth edges of width s,
+//   dσ/dt = 1 + Σ (R − 1) p(t),   p(t) = (erf((t − t1)/s) − erf((t − t2)/s))/2,
+// fixed for a solve like the graded map (ToleranceSolve places the stretches where the
+// coarsest level came within two cells of an end). Graded and refined maps are exclusive.
+struct Refinement {
+  double t1 = 0, t2 = 0, s = 1, R = 1;
+};
 struct StepMap {
   double dt = 0;             // Δσ
   double growth_length = 0;  // L (scene time); 0: uniform steps
   double max_ratio = 1;      // W
+  std::vector<Refinement> refine;
   bool graded() const { return growth_length > 0; }
+  bool refined() const { return !refine.empty(); }
   double time(double k) const;    // T(k Δσ)
   double index(double t) const;   // T⁻¹(t)/Δσ (fractional)
   double step_at(double t) const; // the local step, (dt/dσ) Δσ
+};
+
+// A run whose point came within two grid cells of an end (at time t, after steps of
+// local_step there): a finer grid near t may resolve the gap where the point turns.
+class EndGapError : public SolverError {
+ public:
+  EndGapError(const std::string& what, double t_, double local_step_)
+      : SolverError(what), t(t_), local_step(local_step_) {}
+  double t, local_step;
 };
 
 // One run on one grid: Δt fixed. The building block the solver extrapolates.

@@ -93,6 +93,9 @@ struct LevelSettings {
   // A level that throws a SolverError after an earlier level gave an estimate: stop there and
   // keep the best (LevelSummary::stopped_by says why), instead of failing the solve.
   bool stop_on_level_failure = false;
+  // Levels without improvement before the driver stops (2; moc on a refined map, whose
+  // coarsest levels do not resolve the refinement's edges: 3).
+  int patience = 2;
   bool progress = false;
 };
 
@@ -222,8 +225,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.n = n;
         out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
         stalled = 0;
-      } else if (++stalled >= 2) {
-        break;  // two levels without improvement: more work buys nothing
+      } else if (++stalled >= set.patience) {
+        break;  // `patience` levels without improvement: more work buys nothing
       }
       if (err < set.tol && table.size() >= 3) break;
       if (err < 0.1 * set.tol) break;

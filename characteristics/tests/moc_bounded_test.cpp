@@ -200,12 +200,15 @@ TEST(MocBoundedSnapshots, ZeroAtTheEndsAndTheEnergyThePointLost) {
 
 // A heavy skew point sliding towards a fixed end (x0 = 0.26, v2 = 0.84a, the end 0.87 away) does
 // not reach it: the reflected wave makes the slope ahead steep and eq. (2) throws the point back
-// (l' from +0.84a to about -0.88a). The coarsest level that comes within two cells of the end
-// is rerun finer; the levels converge only to first order there, so the estimate is large and
-// says the tolerance was not met, and it covers the difference to a fine raw run (1280 steps
-// per mu). (Until issue 11 moc refused this scene: "slides onto a fixed end".) A light point
-// that comes to rest on an unsupported string (force e^{-t/mu}, below rounding) does not "end"
-// its contact on rounding noise when the reflection arrives.
+// (l' from +0.84a to about -0.88a). The coarsest level comes within two cells of the end, so
+// the steps are refined there (moc.hpp, REFINED STEPS) and the levels start again. The
+// reference is independent of the refinement: uniform raw runs at 5120, 10240 and 20480 steps
+// per μ, which converge at order ≈ 1.7 here (differences 1.6e-4 and 4.9e-5 in t*), extrapolated
+// by Aitken's Δ² (2.1396534; 2.139653 at --tol 1e-6, estimate 3.3e-6; uniform steps at 1280
+// per μ alone, the reference until 2026-12-22, are 6.9e-4 off). (Until issue 11 moc refused
+// this scene: "slides onto a fixed end".) A light point that comes to rest on an unsupported
+// string (force e^{-t/mu}, below rounding) does not "end" its contact on rounding noise when
+// the reflection arrives.
 TEST(MocBoundedLimits, ANearEndThrowsThePointBackAndRestingIsNotAnEnd) {
   si::Scene s = si::canonical_scene(0, 57, 60);
   s.impactor.mass = 4.2;
@@ -213,16 +216,24 @@ TEST(MocBoundedLimits, ANearEndThrowsThePointBackAndRestingIsNotAnEnd) {
   s.string.right_end = 1.13;
   s.impactor.position = 0.26;
   const auto near = solve(s, 1e-6);
-  si::SolverOptions fine_opt;
-  fine_opt.resolution = 1280;
-  fine_opt.first_contact_only = true;
-  const auto fine = MocSolver{}.solve(s, fine_opt);
-  const double err = std::abs(near.contact.duration - fine.contact.duration) / fine.contact.duration;
-  std::printf("near end: t* = %.6f (estimate %.2e), fine raw run %.6f: %.2e\n",
-              near.contact.duration, near.accuracy.error_estimate, fine.contact.duration, err);
+  double t[3];
+  for (int k = 0; k < 3; ++k) {
+    si::SolverOptions fine_opt;
+    fine_opt.resolution = 5120 << k;
+    fine_opt.first_contact_only = true;
+    const auto fine = MocSolver{}.solve(s, fine_opt);
+    EXPECT_LT(fine.contact.tangential_velocity, -0.8 * s.impactor.tangential_speed);
+    t[k] = fine.contact.duration;
+  }
+  const double d1 = t[1] - t[0], d2 = t[2] - t[1];
+  const double ref = t[2] + d2 * d2 / (d1 - d2);
+  const double err = std::abs(near.contact.duration - ref) / ref;
+  std::printf("near end: t* = %.7f (estimate %.2e), uniform %.7f %.7f %.7f, Aitken %.7f: %.2e\n",
+              near.contact.duration, near.accuracy.error_estimate, t[0], t[1], t[2], ref, err);
   EXPECT_LT(near.contact.tangential_velocity, -0.8 * s.impactor.tangential_speed);  // thrown back
-  EXPECT_LT(fine.contact.tangential_velocity, -0.8 * s.impactor.tangential_speed);
+  EXPECT_GT(d1 / d2, 2.5);  // the uniform runs are in their asymptotic range (order ≥ 1.3)
   EXPECT_LE(err, near.accuracy.error_estimate);
+  EXPECT_LT(near.accuracy.error_estimate, 1e-5);
   si::Scene light = si::canonical_scene(0, 0, 60);
   light.impactor.mass = 0.11;
   light.impactor.position = 1.04;
@@ -231,4 +242,52 @@ TEST(MocBoundedLimits, ANearEndThrowsThePointBackAndRestingIsNotAnEnd) {
   EXPECT_GT(o.contact.duration, 1.6);
   EXPECT_GT(o.contact.normal_velocity, 0.3);
   EXPECT_LT(o.accuracy.error_estimate, 1e-5);
+}
+
+// A slower, flatter slide comes closer: V0 = a/2 at φ0 = 80° from x0 = 0.5 on ends ∓1, β = 1.
+// The point turns 0.0048 aμ from the end (l' from +0.49a to −0.37a), where uniform steps first
+// resolve the gap at 1024 per μ; until the refined steps moc stopped with exit 3 ("within two
+// grid cells of an end"), as spectral still does. At --tol 1e-4 the refined levels answer in
+// 0.24 s; the reference is uniform raw runs at 4096, 8192 and 16384 steps per μ extrapolated by
+// Aitken's Δ² (1.09934702; the refined levels at --tol 1e-6: 1.09934701, estimate 9e-8). The
+// trace keeps the energy bound that forbids reaching the end with u0 ≠ 0: the segment ahead
+// stores at least T u0²/(2 gap), so u0² ≤ 2 E gap / T at every node.
+TEST(MocBoundedLimits, ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps) {
+  si::Scene s = si::canonical_scene(1, 80, 100, 0.5);
+  s.string.left_end = -1;
+  s.string.right_end = 1;
+  s.impactor.position = 0.5;
+  si::SolverOptions opt;
+  opt.tol = 1e-4;
+  opt.record_trace = true;
+  opt.first_contact_only = true;
+  const auto o = MocSolver{}.solve(s, opt);
+  ASSERT_TRUE(o.contact.ended);
+  double t[3];
+  for (int k = 0; k < 3; ++k) {
+    si::SolverOptions fine_opt;
+    fine_opt.resolution = 4096 << k;
+    fine_opt.first_contact_only = true;
+    t[k] = MocSolver{}.solve(s, fine_opt).contact.duration;
+  }
+  const double d1 = t[1] - t[0], d2 = t[2] - t[1];
+  const double ref = t[2] + d2 * d2 / (d1 - d2);
+  const double err = std::abs(o.contact.duration - ref) / ref;
+  const double E = 0.5 * s.impactor.mass * s.impactor.speed() * s.impactor.speed();
+  double l_max = 0, worst = 0;
+  for (std::size_t i = 0; i < o.trace.t.size() && o.trace.t[i] <= o.contact.duration; ++i) {
+    l_max = std::max(l_max, o.trace.l[i]);
+    const double gap = *s.string.right_end - o.trace.l[i];
+    worst = std::max(worst, s.string.tension * o.trace.u0[i] * o.trace.u0[i] / (2 * E * gap));
+  }
+  std::printf("slide to an end: t* = %.8f (estimate %.2e), uniform %.8f %.8f %.8f, Aitken %.8f: "
+              "%.2e; closest %.5f from the end; max T u0^2/(2 E gap) %.3f\n",
+              o.contact.duration, o.accuracy.error_estimate, t[0], t[1], t[2], ref, err,
+              *s.string.right_end - l_max, worst);
+  EXPECT_LE(o.accuracy.error_estimate, opt.tol);  // met
+  EXPECT_LE(err, o.accuracy.error_estimate);
+  EXPECT_LT(o.contact.tangential_velocity, -0.3 * s.impactor.speed());  // thrown back
+  EXPECT_GT(*s.string.right_end - l_max, 0.004);
+  EXPECT_LT(*s.string.right_end - l_max, 0.006);
+  EXPECT_LT(worst, 1.0);
 }

@@ -1,5 +1,6 @@
 // Graded steps (moc.hpp, "GRADED STEPS"): the map itself, the order of the scheme on it,
-// and long contacts on a soft support against the Laplace oracle at every tolerance.
+// and long contacts on a soft support against the Laplace oracle at every tolerance; and
+// the refined map (moc.hpp, "REFINED STEPS"): its inverse and the scheme's order on it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 namespace si = stringimpact;
 using si::characteristics::moc_run;
 using si::characteristics::MocSolver;
+using si::characteristics::Refinement;
 using si::characteristics::StepMap;
 
 namespace {
@@ -54,6 +56,61 @@ TEST(StepMap, InverseStepAndLimits) {
   u.dt = 0.125;
   EXPECT_EQ(u.time(12), 1.5);  // uniform: exactly k Δσ
   EXPECT_EQ(u.index(1.5), 12);
+}
+
+// The refined map: σ(t) increasing, time() its inverse at every node, step_at() its
+// derivative, and 1/R of the step inside a stretch. The nodes around k = 2523 of this map
+// (Δσ = 1/2048, the stretch a solve placed for φ0 = 80°) once made plain Newton alternate
+// between the two sides of the stretch's edge and return t = 1.23 for σ = 1.23 (index 63415).
+TEST(StepMap, RefinedInverseStepAndPlateau) {
+  StepMap m;
+  m.dt = 1.0 / 2048;
+  m.refine = {Refinement{0.7375, 1.2471479961041847, 0.1, 64}};
+  double prev = 0;
+  long long k = 1;
+  for (; k < 200000; ++k) {
+    const double t = m.time(static_cast<double>(k));
+    ASSERT_GT(t, prev) << "k " << k;
+    ASSERT_NEAR(m.index(t), static_cast<double>(k), 1e-9 * static_cast<double>(k)) << "k " << k;
+    prev = t;
+    if (t > 2) break;
+  }
+  // Inside the stretch the step is Δσ/R (to erfc of the distance to the edges over s),
+  // outside Δσ; between, the derivative of the map.
+  EXPECT_NEAR(m.step_at(1.0), m.dt / 64, 1e-3 * m.dt / 64);  // 2.5 edge widths from t2
+  EXPECT_NEAR(m.step_at(0.1), m.dt, 1e-9 * m.dt);
+  EXPECT_NEAR(m.step_at(2.0), m.dt, 1e-9 * m.dt);
+  for (double t : {0.7, 0.7375, 0.8, 1.2, 1.25, 1.3}) {
+    const double kk = m.index(t);
+    const double fd = m.time(kk + 0.5) - m.time(kk - 0.5);
+    EXPECT_NEAR(m.step_at(t), fd, 1e-5 * fd) << "t " << t;
+  }
+  // σ(2) = 2 + 63 × (t2 − t1): the stretch adds R − 1 steps per step it covers.
+  EXPECT_NEAR(m.index(2.0) * m.dt, 2 + 63 * (1.2471479961041847 - 0.7375), 1e-9);
+  std::printf("refined map: %lld nodes up to t = 2 (uniform: 4096)\n", k);
+}
+
+// Second order on a refined map, as on the uniform one: raw runs of central impact at
+// β = 1 on Δσ = μ/16, μ/32, μ/64 with the steps 8× finer over [0.5, 1.5] μ (edges 0.2 μ),
+// against the Laplace oracle.
+TEST(MocRefinedOrder, SecondOrderInTheStepOfTheMap) {
+  const si::Scene s = si::canonical_scene(1.0, 0, 100);
+  const auto ref = si::validation::central_impact_end(1.0);
+  double e[3];
+  for (int k = 0; k < 3; ++k) {
+    StepMap m;
+    m.dt = 1.0 / (16 << k);
+    m.refine = {Refinement{0.5, 1.5, 0.2, 8}};
+    const auto r = moc_run(s, m);
+    ASSERT_TRUE(r.ended);
+    e[k] = std::abs(r.end.t - ref.tau_star);
+  }
+  const double p1 = std::log2(e[0] / e[1]), p2 = std::log2(e[1] / e[2]);
+  std::printf("refined, beta 1: tau* errors %.3e %.3e %.3e, orders %.2f %.2f\n", e[0], e[1],
+              e[2], p1, p2);
+  EXPECT_GT(p1, 1.8);
+  EXPECT_GT(p2, 1.8);
+  EXPECT_LT(p2, 2.5);
 }
 
 // Second order on the graded grid, as on the uniform one: raw runs at Δσ, Δσ/2, Δσ/4
