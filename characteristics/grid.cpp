@@ -706,8 +706,8 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
     if (j0 + 2 > NL)
       throw EndGapError("moc: the point came within two grid cells of an end at t = " +
                             std::to_string(hist.t.back()) +
-                            ": it slides onto a fixed end (outside the model), or the end is "
-                            "closer than the resolution resolves",
+                            ": the gap where it turns (or meets the end, possible only with "
+                            "u0 -> 0) is narrower than the steps resolve",
                         hist.t.back(), map.step_at(hist.t.back()));
     for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
     const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;

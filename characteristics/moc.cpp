@@ -686,8 +686,17 @@ Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
   o.solver = std::string(name);
   o.cost.path = "fitted-grid";
   // The finest run: its diagnostics, trace and snapshots are reported.
-  MocRun fin = opt.resolution ? solve_at_resolution(scene, opt, mu, o)
-                              : ToleranceSolve(scene, opt, mu).run(o);
+  MocRun fin;
+  if (opt.resolution) {
+    try {
+      fin = solve_at_resolution(scene, opt, mu, o);
+    } catch (const EndGapError& e) {
+      throw SolverError(std::string(e.what()) +
+                        " (--resolution steps uniformly; --tol refines the steps near the end)");
+    }
+  } else {
+    fin = ToleranceSolve(scene, opt, mu).run(o);
+  }
   report(scene, fin, o);
   o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
