@@ -13,3 +13,8 @@ target_link_libraries(bench_bounded PRIVATE stringimpact::registry stringimpact:
 # Every registered solver (read from the registry), work–precision and equal-error times.
 add_executable(bench_solvers bench_solvers.cpp)
 target_link_libraries(bench_solvers PRIVATE stringimpact::registry)
+
+# moc's raw levels on a chosen step map (uniform, graded, refined): README's checks where no
+# other solver answers.
+add_executable(moc_levels moc_levels.cpp)
+target_link_libraries(moc_levels PRIVATE stringimpact::characteristics)
