@@ -254,12 +254,30 @@ struct Balance {
   double t, es, ep, energy, momentum;
 };
 
-// The state of a run that a rewind restores: the last row and column, the point, the
-// kinks in flight, the contact's bookkeeping and the snapshot slices being swept.
+// The last row and column. Their nodes below jr / jl (GridState) have left the string
+// through an end: zero, never written again (jr, jl only grow), so copies of the lines (the
+// saved lines of a step, the checkpoints) copy only the live part from jr / jl on
+// (copy_live). With an end the lines still hold every node of the run, and whole copies
+// (three of each line a step) were most of a long bounded run's time: V0 = a/2 at 80° from
+// x0 = 0.5 on ends ∓1 at --tol 1e-6, 28% in memmove and 16% in the kernel.
+struct GridLines {
+  std::vector<double> row{0.0}, col{0.0};
+};
+
+// dst = src on [from, end), dst's size src's; below `from` dst is left as it is (zeros, or a
+// checkpoint's stale values that are never read).
+void copy_live(std::vector<double>& dst, const std::vector<double>& src, std::size_t from) {
+  if (dst.size() != src.size()) dst.resize(src.size());
+  from = std::min(from, src.size());
+  std::copy(src.begin() + static_cast<std::ptrdiff_t>(from), src.end(),
+            dst.begin() + static_cast<std::ptrdiff_t>(from));
+}
+
+// The state of a run that a rewind restores (with the lines): the point, the kinks in
+// flight, the contact's bookkeeping and the snapshot slices being swept.
 struct GridState {
   std::size_t jr = 0, jl = 0;  // first node inside the string on the row / column
   std::size_t scheduled = 0;   // snapshot slices scheduled so far (in time order)
-  std::vector<double> row{0.0}, col{0.0};
   PointState s;
   double w_dot_prev = 0;
   long long lattice = 1;  // the next regular node is t = map.time(lattice)
@@ -279,6 +297,7 @@ struct GridState {
 struct Checkpoint {
   std::size_t nodes = 0, trace_n = 0;
   GridState state;
+  GridLines lines;  // the live part (from state.jr / state.jl on)
 };
 
 // One run on the fitted grid with step dt: the grid (its node coordinates, the history of
@@ -286,7 +305,7 @@ struct Checkpoint {
 // step goes through the phases below in order: choose the step, advance the row and the
 // column, solve the point step, commit, let the kinks arrive, check the balance, sweep the
 // snapshots, then the events (separation, end of contact, new contact).
-class MocGrid : GridState {
+class MocGrid : GridState, GridLines {
  public:
   MocGrid(const Scene& scene, const StepMap& map, const RunPlan& plan);
   MocRun run();
@@ -303,7 +322,7 @@ class MocGrid : GridState {
   void choose_step();
   void advance_lines();
   void advance_fused();
-  void advance_both(double Ap, double Bp);
+  void advance_both(double Ap, double Bp, bool redo);
   std::size_t advance_line(std::vector<double>& line, std::vector<double>& dline,
                            const std::vector<double>& old, const std::vector<double>& coord,
                            const std::vector<double>& width, std::size_t j_old, double b_old,
@@ -594,11 +613,11 @@ void MocGrid::advance_lines() {
   br_old = bound_r(alpha[N]);
   bl_old = bound_l(beta[N]);
   // With ends, the boundary cells may need the lines redone: keep the old ones.
-  if (bounded) { row_save = row; col_save = col; }
+  if (bounded) { copy_live(row_save, row, jr); copy_live(col_save, col, jl); }
   jr_new = jr;
   jl_new = jl;
   if (!bounded) advance_fused();
-  else advance_both(A0, B0);
+  else advance_both(A0, B0, false);
 }
 
 // No ends: no copies. The row and the column in one loop, in place, so that their two
@@ -628,9 +647,11 @@ void MocGrid::advance_fused() {
   }
 }
 
-// With ends: the row and the column from the saved ones, for the cell sizes (Ap, Bp).
-void MocGrid::advance_both(double Ap, double Bp) {
-  if (bounded) { row = row_save; col = col_save; }
+// With ends: the row and the column from the saved ones, for the cell sizes (Ap, Bp); redo:
+// the lines hold a first pass with other sizes, so they are restored first (on the first pass
+// they still equal the saved ones).
+void MocGrid::advance_both(double Ap, double Bp, bool redo) {
+  if (redo) { copy_live(row, row_save, jr); copy_live(col, col_save, jl); }
   jr_new = advance_line(row, drow, row_save, beta, width_b, jr, br_old, bound_r(alpha[N] + Ap),
                         out_b, Ap);
   jl_new = advance_line(col, dcol, col_save, alpha, width_a, jl, bl_old, bound_l(beta[N] + Bp),
@@ -760,7 +781,7 @@ void MocGrid::step_point() {
     if (!bounded) break;
     if (ends_unmoved()) break;
     A0 = A; B0 = B;
-    advance_both(A0, B0);
+    advance_both(A0, B0, true);
   }
   if (land == Land::alpha) A = A_fix;
   if (land == Land::beta) B = B_fix;
@@ -1447,6 +1468,8 @@ void MocGrid::save(Checkpoint& c) const {
   c.nodes = alpha.size();
   c.trace_n = out.trace.t.size();
   c.state = static_cast<const GridState&>(*this);
+  copy_live(c.lines.row, row, jr);
+  copy_live(c.lines.col, col, jl);
 }
 
 void MocGrid::restore(const Checkpoint& c) {
@@ -1458,7 +1481,11 @@ void MocGrid::restore(const Checkpoint& c) {
                     &tr.string_energy, &tr.point_energy})
       v->resize(c.trace_n);
   }
+  // The checkpoint's jr, jl are at most the current ones: below them the current lines are
+  // zero, as they were then.
   static_cast<GridState&>(*this) = c.state;
+  copy_live(row, c.lines.row, jr);
+  copy_live(col, c.lines.col, jl);
 }
 
 // Rewind to the last node at or before time tt; returns false if the ring is too short.
