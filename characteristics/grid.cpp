@@ -730,7 +730,9 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
                             ": the gap where it turns (or meets the end, possible only with "
                             "u0 -> 0) is narrower than the steps resolve",
                         hist.t.back(), map.step_at(hist.t.back()));
-    for (std::size_t q = 0; q < j0; ++q) dline[q] = 0;
+    // Below j_old the derivatives are never read (commit corrects from the first inside node
+    // on); only the nodes that leave the string now are cleared.
+    for (std::size_t q = j_old; q < j0; ++q) dline[q] = 0;
     const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
     const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
     const double cr = coord[j0] - bb, Wr = old[j0];
