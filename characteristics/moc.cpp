@@ -472,18 +472,18 @@ void ToleranceSolve::run_levels() {
         balances.clear();
         --retry;
       } catch (const SolverError& e) {
-        // The coarsest level failed in its step (the point within two cells of an end, or
-        // an overshoot past the wave speed, where a finer grid resolves the approach: x0 =
-        // 0.744, m = 6.57 on ends -1/1 comes to 0.036 of the end and is thrown back): start
-        // the levels twice as fine, at most kFirstLevelRetries times, within the work limit.
+        // The coarsest level failed in its step otherwise (an overshoot past the wave speed
+        // that a finer grid resolves; the point within two cells of an end is refined for
+        // above): start the levels twice as fine, at most kFirstLevelRetries times, within
+        // the work limit.
         const std::string what = e.what();
         if (!fronts.empty() || retry >= kFirstLevelRetries ||
             what.find("refused") != std::string::npos ||
             what.find("budget") != std::string::npos)
           throw;
         set.n_start *= 2;
-        refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start,
-                         run_length_lower_bound(scene, opt.record_trace));
+        refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, refine),
+                         set.n_start, run_length_lower_bound(scene, opt.record_trace));
         if (set.progress)
           std::fprintf(stderr, "moc: the first level failed (%s); starting at resolution %d\n",
                        what.c_str(), set.n_start);
