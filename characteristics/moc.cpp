@@ -500,10 +500,11 @@ void ToleranceSolve::run_levels() {
 // A level came within two grid cells of an end at e.t, before any estimate (the point sliding
 // close to the end, where its own fronts come back ever faster: V0 = a/2 from x0 = 0.5 on
 // ends ∓1 at φ0 = 80° turns 0.0048 aμ from the end, which uniform steps first resolve at 1024
-// per μ). The steps are refined by 4 more around e.t: a stretch from 0.2 before the time to
-// 0.2 after it (in units of the contact's scale, here μ), or the last stretch widened to
-// reach 0.2 past e.t. False when the refinement would pass kMaxRefinement (a point that
-// really reaches the end) or the levels' work limit.
+// per μ). The k-th call (k = 0, 1, …) adds the stretch e.t ± 0.2μ/4^k, edges half that wide,
+// with steps 4^(k+1)× smaller: each failure comes closer to the turn, where the gap is smaller,
+// so the stretches narrow onto it. False when the stretch would pass kMaxRefinement (a turn
+// closer to the end than that resolves, or a point that reaches it); throws (a refusal) past
+// the levels' work limit.
 bool ToleranceSolve::refine_near_end(const EndGapError& e) {
   const double k = static_cast<double>(refine.size());
   const double D = 0.2 * mu * std::pow(0.25, k), R = std::pow(4.0, k + 1);
