@@ -237,13 +237,12 @@ struct StepMap {
   double step_at(double t) const; // the local step, (dt/dσ) Δσ
 };
 
-// A run whose point came within two grid cells of an end (at time t, after steps of
-// local_step there): a finer grid near t may resolve the gap where the point turns.
+// A run whose point came within two grid cells of an end at time t: a finer grid near t may
+// resolve the gap where the point turns (ToleranceSolve refines the steps there).
 class EndGapError : public SolverError {
  public:
-  EndGapError(const std::string& what, double t_, double local_step_)
-      : SolverError(what), t(t_), local_step(local_step_) {}
-  double t, local_step;
+  EndGapError(const std::string& what, double t_) : SolverError(what), t(t_) {}
+  double t;
 };
 
 // One run on one grid: Δt fixed. The building block the solver extrapolates.
