@@ -135,9 +135,12 @@ namespace {
 // On an infinite string over a soft support (β < kGradedBeta) the steps are graded
 // (StepMap): Δσ = μ/n at the start, growing on the scale L = kGrowth μ to 1/(β n) μ = 1/(h n),
 // so a long contact costs ~n (ln(τ*/μ) + β τ*/μ) steps instead of n τ*/μ.
-StepMap step_for(const Scene& scene, double mu, double n, double n_base) {
+// With `refine` (a string with an end, ToleranceSolve::refine_near_end), the stretches refined.
+StepMap step_for(const Scene& scene, double mu, double n, double n_base,
+                 const std::vector<Refinement>& refine = {}) {
   StepMap m;
   m.dt = mu / n;
+  m.refine = refine;
   const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
   double c = std::numeric_limits<double>::infinity();
   if (scene.string.right_end) c = std::min(c, 2 * (*scene.string.right_end - x0) / a);
@@ -192,9 +195,7 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs,
   m.limit = kMaxCells;
   m.limit_note = "~20 s here";
   const auto map = [&scene, mu, n_base, refine](double n) {
-    StepMap s = step_for(scene, mu, n, n_base > 0 ? n_base : n);
-    s.refine = refine;
-    return s;
+    return step_for(scene, mu, n, n_base > 0 ? n_base : n, refine);
   };
   m.work = [&scene, runs, map](double n, double t_run) {
     return runs * predicted_cells(scene, map(n), t_run);
@@ -314,11 +315,7 @@ class ToleranceSolve {
  private:
   void run_levels();
   bool refine_near_end(const EndGapError& e);
-  StepMap steps_at(int n) const {
-    StepMap m = step_for(scene, mu, n, set.n_start);
-    m.refine = refine;
-    return m;
-  }
+  StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, refine); }
   bool redecide();
   double later(int n_best);
   void refine_later();
