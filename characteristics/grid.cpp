@@ -729,7 +729,7 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
                             std::to_string(hist.t.back()) +
                             ": the gap where it turns (or meets the end, possible only with "
                             "u0 -> 0) is narrower than the steps resolve",
-                        hist.t.back());
+                        hist.t.back(), cells);
     // Below j_old the derivatives are never read (commit corrects from the first inside node
     // on); only the nodes that leave the string now are cleared.
     for (std::size_t q = j_old; q < j0; ++q) dline[q] = 0;

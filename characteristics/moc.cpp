@@ -435,7 +435,8 @@ MocRun ToleranceSolve::run(Outcome& o) {
 
 // The levels, rerun (at most three more passes) while the fronts' decisions change.
 void ToleranceSolve::run_levels() {
-  long long work_all = 0;
+  // Every run's cells, the levels of every pass and the runs a refinement restarted.
+  long long spent = 0;
   for (int pass = 0; pass < 4; ++pass) {
     per_level.clear();
     fronts.clear();
@@ -443,6 +444,7 @@ void ToleranceSolve::run_levels() {
     const auto level = [&](int n) {
       const StepMap steps = steps_at(n);
       fin = moc_run(scene, steps, false, false, !all, decide);
+      spent += fin.cells;
       n_fin = n;
       if (all) per_level.emplace_back(n, fin.contacts);
       fronts.emplace_back(n, fin.fronts);
@@ -457,6 +459,7 @@ void ToleranceSolve::run_levels() {
       } catch (const EndGapError& e) {
         // Before any estimate, a level came within two cells of an end: refine the steps
         // there and start the levels again.
+        spent += e.cells;
         if (!refine_near_end(e)) {
           if (refine.empty()) throw;
           throw SolverError(std::string(e.what()) + ", even with the steps refined " +
@@ -486,11 +489,10 @@ void ToleranceSolve::run_levels() {
                        what.c_str(), set.n_start);
       }
     }
-    work_all += sum.work;
     if (!bounded) break;
     if (!redecide()) break;
   }
-  sum.work = work_all;
+  sum.work = spent;
   work = sum.work;
 }
 

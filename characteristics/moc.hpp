@@ -237,12 +237,15 @@ struct StepMap {
   double step_at(double t) const; // the local step, (dt/dσ) Δσ
 };
 
-// A run whose point came within two grid cells of an end at time t: a finer grid near t may
-// resolve the gap where the point turns (ToleranceSolve refines the steps there).
+// A run whose point came within two grid cells of an end at time t, after `cells` grid-cell
+// updates: a finer grid near t may resolve the gap where the point turns (ToleranceSolve
+// refines the steps there, and counts the cells in the solve's cost).
 class EndGapError : public SolverError {
  public:
-  EndGapError(const std::string& what, double t_) : SolverError(what), t(t_) {}
+  EndGapError(const std::string& what, double t_, long long cells_)
+      : SolverError(what), t(t_), cells(cells_) {}
   double t;
+  long long cells;
 };
 
 // One run on one grid: Δt fixed. The building block the solver extrapolates.
