@@ -47,11 +47,16 @@ static double refined_rate(const std::vector<Refinement>& rs, double t) {
   return d;
 }
 
+double StepMap::peak_refinement() const {
+  double top = 1;
+  for (const Refinement& r : refine) top += r.R - 1;
+  return top;
+}
+
 double StepMap::time(double k) const {
   if (refined()) {
     const double target = k * dt;
-    double top = 1;
-    for (const Refinement& r : refine) top += r.R - 1;
+    const double top = peak_refinement();
     // Newton inside the bracket [lo, hi]; a bisection where Newton leaves the bracket or
     // does not halve |f| (at the stretch's edges σ'' changes sign and plain Newton can
     // alternate between the two sides for ever).

@@ -417,8 +417,7 @@ MocRun ToleranceSolve::run(Outcome& o) {
   }
   o.accuracy.method += " ...)";
   if (!refine.empty()) {
-    double top = 1;
-    for (const Refinement& r : refine) top += r.R - 1;
+    const double top = steps_at(sum.n).peak_refinement();
     char note[160];
     std::snprintf(note, sizeof note,
                   "; steps refined up to %.0f times near t = %.6g mu (the point came within two "

@@ -232,6 +232,8 @@ struct StepMap {
   std::vector<Refinement> refine;
   bool graded() const { return growth_length > 0; }
   bool refined() const { return !refine.empty(); }
+  // The largest dσ/dt of the refined map, 1 + Σ (R − 1) (where every stretch overlaps).
+  double peak_refinement() const;
   double time(double k) const;    // T(k Δσ)
   double index(double t) const;   // T⁻¹(t)/Δσ (fractional)
   double step_at(double t) const; // the local step, (dt/dσ) Δσ
