@@ -179,6 +179,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   bool have_prev = false, prev_ended = false;
   int prev_class = 0;
   int n = set.n_start, stalled = 0;
+  // The previous level's estimate and floor (stalls and the rounding floor judged against them).
+  double prev_err = std::numeric_limits<double>::infinity(), prev_floor = 0;
   // The last level's extrapolated summary (for the check after the loop).
   std::array<double, 5> last{};
   int last_n = 0;
@@ -201,6 +203,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.
       table.clear();
       out.error = std::numeric_limits<double>::infinity();
+      prev_err = std::numeric_limits<double>::infinity();
     }
     have_prev = true;
     prev_ended = r.ended;
@@ -209,6 +212,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     last = table.best();
     last_n = n;
     const double floor = std::max(set.rounding_per_step * r.steps, r.floor);
+    prev_floor = last_floor;
     last_floor = floor;
     double err = std::numeric_limits<double>::infinity();
     if (table.size() >= 2) {
@@ -217,7 +221,23 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       if (set.irregular_factor != 1 && window_is_irregular(table, set, r.end, floor))
         err *= set.irregular_factor;
       err = std::max(err, floor);
-      if (err > 10 * out.error && out.error < 100 * floor) break;  // past the rounding floor
+      // Past the rounding floor: the estimate jumped well above the best, which lies near a
+      // floor that is rounding's. A measured floor that fell 4x or more since the last level
+      // is the samples' smooth part, not rounding (rounding does not fall as the steps
+      // shrink): moc on a bounded skew scene, x0 = -0.733, m = 9.82, phi0 = 57.9 deg, k = 1,
+      // measured 5.6e-4 at 296 steps per mu and 7.3e-5 at 592, and stopped there at 1.4e-2.
+      const bool floor_is_rounding = !(floor < 0.25 * prev_floor);
+      if (err > 10 * out.error && out.error < 100 * floor && floor_is_rounding) {
+        if (out.error > set.tol) {
+          char note[200];
+          std::snprintf(note, sizeof note,
+                        "the level at resolution %d jumped to %.2g, at the rounding floor "
+                        "(%.2g relative)",
+                        n, err, floor);
+          out.stopped_by = note;
+        }
+        break;
+      }
       if (err <= out.error) {
         out.error = err;
         out.best = from_summary_vector(table.best());
@@ -225,9 +245,24 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.n = n;
         out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
         stalled = 0;
+      } else if (err < prev_err) {
+        stalled = 0;  // worse than the best, better than the level before: still converging
       } else if (++stalled >= set.patience) {
-        break;  // `patience` levels without improvement: more work buys nothing
+        // `patience` levels in a row without improvement on the best or the level before:
+        // more work buys nothing. A level still improving on the one before does not stall:
+        // two coarse levels can agree by chance (moc, x0 = 0.735, m = 4.89, phi0 = 34.5 deg on ends -1,
+        // 1: 4.5e-3 at 148 steps per mu, then 2.3e-2, 9.8e-3, 1.6e-2, 3.5e-3, 3.6e-4, ...,
+        // 3.2e-6 at 37888; it used to stop at 148).
+        if (out.error > set.tol) {
+          char note[160];
+          std::snprintf(note, sizeof note,
+                        "%d levels up to resolution %d did not improve on the estimate",
+                        set.patience, n);
+          out.stopped_by = note;
+        }
+        break;
       }
+      prev_err = err;
       if (err < set.tol && table.size() >= 3) break;
       if (err < 0.1 * set.tol) break;
     } else if (level == 0) {
@@ -263,6 +298,9 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       throw SolverError(buf);
     }
     if (n > std::numeric_limits<int>::max() / 2) break;  // the resolution is an int
+    if (level + 1 == max_levels && out.error > set.tol && out.stopped_by.empty())
+      out.stopped_by = "the levels reached their most, " + std::to_string(max_levels) +
+                       " (resolution " + std::to_string(n) + ")";
     n = !set.fine_sequence ? 2 * n : up_half ? n / 2 * 3 : n / 3 * 4;
   }
   // Stopped at a best level before the last one run: the levels after it disagreed with the

@@ -176,8 +176,18 @@ void settle_tolerance(Outcome& o, const SolverOptions& opt) {
 std::string tolerance_warning(const Outcome& o) {
   if (!o.accuracy.tolerance_met || *o.accuracy.tolerance_met || !o.accuracy.requested_tol)
     return "";
-  return "the tolerance was not met: error estimate " + g(tolerance_estimate(o), 2) +
-         " > --tol " + g(*o.accuracy.requested_tol, 3) + " (solver " + o.solver + ")";
+  // Which contact: a later one's estimate can exceed the tolerance where the first's meets it.
+  const double worst = tolerance_estimate(o);
+  std::string which;
+  if (!(o.accuracy.error_estimate >= worst))
+    for (std::size_t k = 1; k < o.contacts.size(); ++k)
+      if (o.contacts[k].error_estimate == worst) {
+        which = "; contact " + std::to_string(k + 1) + " of " + std::to_string(o.contacts.size()) +
+                ", the first's " + g(o.accuracy.error_estimate, 2);
+        break;
+      }
+  return "the tolerance was not met: error estimate " + g(worst, 2) + " > --tol " +
+         g(*o.accuracy.requested_tol, 3) + " (solver " + o.solver + which + ")";
 }
 
 namespace {

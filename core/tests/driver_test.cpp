@@ -257,6 +257,65 @@ TEST(Levels, AnIrregularLevelRaisesTheEstimateAndACleanTableIsLeftAlone) {
   EXPECT_DOUBLE_EQ(with.error, without.error);
 }
 
+// Levels 8 and 16 that agree by chance (level 16's end state moved onto level 8's, plus
+// `d`): the levels after it are worse than that best but improve on each other, as moc's
+// did on a bounded skew scene (x0 = 0.735, m = 4.89, phi0 = 34.5 deg on ends -1, 1: 4.5e-3
+// at 148 steps per mu, then 2.3e-2, 9.8e-3, 1.6e-2, 3.5e-3, ...). `floor16` is the level's
+// measured floor at 16, falling like (16/n)^p from there (p = 0: a floor that is rounding's).
+namespace levels {
+si::LevelRun chance_level(int n, double d, double floor16, double p) {
+  si::LevelRun r = toy_level(n);
+  const double h8 = 1.0 / 8, h16 = 1.0 / 16,
+               e8 = 0.7 * h8 * h8 - 0.4 * h8 * h8 * h8 + 30 * std::pow(h8, 8),
+               e16 = 0.7 * h16 * h16 - 0.4 * h16 * h16 * h16 + 30 * std::pow(h16, 8);
+  if (n == 16) {
+    const double x = e8 - e16 + d;
+    r.end.t += x;
+    r.end.v += 0.5 * x;
+    r.end.w -= 0.3 * x;
+  }
+  r.floor = n >= 16 ? floor16 * std::pow(16.0 / n, p) : 0;
+  return r;
+}
+}  // namespace levels
+
+TEST(Levels, ACoarseChanceAgreementDoesNotStopTheLevelsWhileTheyImprove) {
+  const si::LevelSettings set = levels::toy_settings(1e-9);
+  std::vector<int> ns;
+  const si::LevelSummary s = si::extrapolate_levels(set, [&](int n) {
+    ns.push_back(n);
+    return levels::chance_level(n, 1e-5, 0, 0);
+  });
+  // The estimates after 16 go 4.9e-3, 1.7e-3, 2.4e-4, ...: the rule that counted every level
+  // worse than the best as a stall stopped at 64 with the answer of 16 (error 3.4e-3).
+  std::printf("levels up to %d, best %d, estimate %.2e, error %.2e\n", ns.back(), s.n, s.error,
+              levels::t_error(s));
+  EXPECT_GE(ns.back(), 1024);
+  EXPECT_LE(s.error, set.tol);
+  EXPECT_LE(levels::t_error(s), s.error);
+  EXPECT_TRUE(s.stopped_by.empty()) << s.stopped_by;
+}
+
+TEST(Levels, OnlyAFloorThatIsRoundingStopsTheLevelsPastIt) {
+  const si::LevelSettings set = levels::toy_settings(1e-9);
+  // A measured floor of 3e-4 at 16 that falls 8x a level is the samples' smooth part: the
+  // jump at 32 (estimate 7.2e-3, 24x the best) is not "past the floor".
+  const si::LevelSummary smooth = si::extrapolate_levels(
+      set, [](int n) { return levels::chance_level(n, 1e-5, 3e-4, 3); });
+  std::printf("falling floor: best %d, estimate %.2e, error %.2e\n", smooth.n, smooth.error,
+              levels::t_error(smooth));
+  EXPECT_LE(smooth.error, set.tol);
+  EXPECT_LE(levels::t_error(smooth), smooth.error);
+  // The same floor held at every level is rounding's: stop at the best, and say why.
+  const si::LevelSummary flat = si::extrapolate_levels(
+      set, [](int n) { return levels::chance_level(n, 1e-5, 3e-4, 0); });
+  std::printf("flat floor: best %d, estimate %.2e, error %.2e, stopped by: %s\n", flat.n,
+              flat.error, levels::t_error(flat), flat.stopped_by.c_str());
+  EXPECT_EQ(flat.n, 16);
+  EXPECT_LE(levels::t_error(flat), flat.error);
+  EXPECT_NE(flat.stopped_by.find("rounding floor"), std::string::npos) << flat.stopped_by;
+}
+
 // core/roots.hpp's root_towards on the shape of the grazing point steps: g(w) = c − w −
 // k w/(1 − w²) on (−1, 1), a pole of each sign at ±1 and one root inside. The root against
 // Newton's on the same function; a start at either side; no sign change before the edge;
