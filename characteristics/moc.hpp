@@ -93,7 +93,7 @@
 //   onto the turn as the gap there falls. The map is then fixed for the solve and only Δσ
 //   halves between levels, as on graded steps: measured order 2.00 on a refined map
 //   (moc_graded_test, MocRefinedOrder). The coarsest levels do not resolve the stretches'
-//   edges, so the driver allows three levels without improvement instead of two. Measured
+//   edges, so the driver allows three levels in a row without improvement instead of two. Measured
 //   (2026-12-22, that scene, --tol 1e-6, whole process): φ0 = 60° 0.13 s (0.94 s uniform),
 //   70° 0.84 s (13.6 s), 75° 5.4 s (not met before), 80°, 85° and 89° met in 5.2, 5.0 and
 //   16 s (exit 3 before); at --tol 1e-4 each in ≤ 1.5 s. The answers agree with uniform runs
@@ -143,8 +143,9 @@
 //   u(x)² ≤ (2E_s/T)(x − x_L)(x_R − x)/(x_R − x_L) (and ≤ E_s/√(Tk) with a support), or it
 //   has left the span. Every Richardson level follows all the contacts (the stopping rule
 //   looks at the first); the later contacts are extrapolated over the finest levels that
-//   agree on the sequence of contacts (at most six), and up to three more levels are run
-//   while their estimate is above the tolerance and still falls (one level alone is order
+//   agree on the sequence of contacts (at most six), and up to four more levels are run
+//   while their estimate is above the tolerance, until two in a row improve neither on the
+//   best nor on the one before (one level alone is order
 //   2: measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1; at --tol 1e-10
 //   every contact within 2.2e-10 of the method of steps, README). On an infinite string only
 //   the first contact is simulated. A later contact that a run cannot follow (the point
