@@ -594,12 +594,14 @@ double ToleranceSolve::later(int n_best) {
 }
 
 // More levels (at most four) for the later contacts while their estimate exceeds the
-// tolerance, until `set.patience` levels improve neither on the best nor on the level before
-// (x0 = 0.115, m = 1.40, phi0 = 21.7 deg on ends -1, 1: the second contact's 1.2e-5 at 128
-// steps per mu; the level at 256 was worse, and the solve used to stop there).
+// tolerance, until they stall (core/levels.hpp, Stall; x0 = 0.115, m = 1.40, phi0 = 21.7 deg
+// on ends -1, 1: the second contact's 1.2e-5 at 128 steps per mu; the level at 256 was worse,
+// and the solve used to stop there).
 void ToleranceSolve::refine_later() {
-  int n = n_fin, best_n = n_fin, stalled = 0;
-  double worst = later(n_fin), prev = worst;
+  int n = n_fin, best_n = n_fin;
+  double worst = later(n_fin);
+  Stall stall(set.patience);
+  stall.stops(worst, worst);
   for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
     if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
     n *= 2;
@@ -609,14 +611,8 @@ void ToleranceSolve::refine_later() {
     per_level.emplace_back(n, r.contacts);
     fin.cells = r.cells;
     const double w = later(n);
-    if (w > worst) {
-      stalled = w < prev ? 0 : stalled + 1;
-      if (stalled >= set.patience) break;  // no longer improving
-      prev = w;
-      continue;
-    }
-    prev = w;
-    stalled = 0;
+    if (stall.stops(w, worst)) break;  // no longer improving
+    if (w > worst) continue;
     worst = w;
     best_n = n;
     fin.energy_drift = r.energy_drift;

@@ -99,6 +99,27 @@ struct LevelSettings {
   bool progress = false;
 };
 
+// When more levels buy nothing: after `patience` levels in a row that improve neither on the
+// best estimate nor on the level before. A level still improving on the one before does not
+// stall: two coarse levels can agree by chance (moc, x0 = 0.735, m = 4.89, phi0 = 34.5 deg on
+// ends -1, 1: 4.5e-3 at 148 steps per mu, then 2.3e-2, 9.8e-3, 1.6e-2, 3.5e-3, 3.6e-4, ...,
+// 3.2e-6 at 37888; counting every level worse than the best, the levels stopped at 592).
+class Stall {
+ public:
+  explicit Stall(int patience) : patience_(patience) {}
+  // A level's estimate `err` against the best so far: true when the levels should stop.
+  bool stops(double err, double best) {
+    stalled_ = err <= best || err < prev_ ? 0 : stalled_ + 1;
+    prev_ = err;
+    return stalled_ >= patience_;
+  }
+  void restart() { prev_ = std::numeric_limits<double>::infinity(); }  // a new table
+
+ private:
+  int patience_, stalled_ = 0;
+  double prev_ = std::numeric_limits<double>::infinity();
+};
+
 struct LevelSummary {
   PointState best;      // extrapolated end state
   bool ended = false;
@@ -178,9 +199,9 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   LevelSummary out;
   bool have_prev = false, prev_ended = false;
   int prev_class = 0;
-  int n = set.n_start, stalled = 0;
-  // The previous level's estimate and floor (stalls and the rounding floor judged against them).
-  double prev_err = std::numeric_limits<double>::infinity(), prev_floor = 0;
+  int n = set.n_start;
+  Stall stall(set.patience);
+  double prev_floor = 0;  // the level before's (a floor that falls is not rounding's)
   // The last level's extrapolated summary (for the check after the loop).
   std::array<double, 5> last{};
   int last_n = 0;
@@ -203,7 +224,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.
       table.clear();
       out.error = std::numeric_limits<double>::infinity();
-      prev_err = std::numeric_limits<double>::infinity();
+      stall.restart();
     }
     have_prev = true;
     prev_ended = r.ended;
@@ -238,21 +259,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         }
         break;
       }
-      if (err <= out.error) {
-        out.error = err;
-        out.best = from_summary_vector(table.best());
-        out.ended = r.ended;
-        out.n = n;
-        out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
-        stalled = 0;
-      } else if (err < prev_err) {
-        stalled = 0;  // worse than the best, better than the level before: still converging
-      } else if (++stalled >= set.patience) {
-        // `patience` levels in a row without improvement on the best or the level before:
-        // more work buys nothing. A level still improving on the one before does not stall:
-        // two coarse levels can agree by chance (moc, x0 = 0.735, m = 4.89, phi0 = 34.5 deg on ends -1,
-        // 1: 4.5e-3 at 148 steps per mu, then 2.3e-2, 9.8e-3, 1.6e-2, 3.5e-3, 3.6e-4, ...,
-        // 3.2e-6 at 37888; it used to stop at 148).
+      if (stall.stops(err, out.error)) {
         if (out.error > set.tol) {
           char note[160];
           std::snprintf(note, sizeof note,
@@ -262,7 +269,13 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         }
         break;
       }
-      prev_err = err;
+      if (err <= out.error) {
+        out.error = err;
+        out.best = from_summary_vector(table.best());
+        out.ended = r.ended;
+        out.n = n;
+        out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
+      }
       if (err < set.tol && table.size() >= 3) break;
       if (err < 0.1 * set.tol) break;
     } else if (level == 0) {
