@@ -165,6 +165,10 @@ TEST(ReportTolerance, EveryContactCountsButUnestimatedOnes) {
   si::settle_tolerance(o, with_tol(1e-8));
   EXPECT_FALSE(*o.accuracy.tolerance_met);
   EXPECT_EQ(si::tolerance_estimate(o), 2e-8);
+  // The warning names the later contact that missed, and the first's own estimate.
+  EXPECT_EQ(si::tolerance_warning(o),
+            "the tolerance was not met: error estimate 2e-08 > --tol 1e-08 (solver fake; "
+            "contact 3 of 3, the first's 1e-09)");
   o.contacts.clear();
   o.accuracy.error_estimate = std::nan("");
   si::settle_tolerance(o, with_tol(1e-8));
