@@ -600,8 +600,7 @@ double ToleranceSolve::later(int n_best) {
 void ToleranceSolve::refine_later() {
   int n = n_fin, best_n = n_fin;
   double worst = later(n_fin);
-  Stall stall(set.patience);
-  stall.stops(worst, worst);
+  Stall stall(set.patience, worst);
   for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
     if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
     n *= 2;

@@ -94,15 +94,14 @@
 //   halves between levels, as on graded steps: measured order 2.00 on a refined map
 //   (moc_graded_test, MocRefinedOrder). The coarsest levels do not resolve the stretches'
 //   edges, so the driver allows three levels in a row without improvement instead of two.
-//   Measured (2026-12-22, that scene, --tol 1e-6, whole process): φ0 = 60° 0.13 s (0.94 s uniform),
-//   70° 0.84 s (13.6 s), 75° 5.4 s (not met before), 80°, 85° and 89° met in 5.2, 5.0 and
-//   16 s (exit 3 before); at --tol 1e-4 each in ≤ 1.5 s. The answers agree with uniform runs
-//   extrapolated by Aitken's Δ² within their estimates (80°: 1.09934702 against 1.09934701;
-//   the README's table). The
-//   point never reaches the end there: the segment ahead stores at least T u0²/(2 gap) of the
-//   energy E, so a point can reach an end only with u0 → 0 (measured: T u0²/(2 E gap) ≤ 0.60
-//   along the 80° contact). A point that still comes within two cells at 4096× ends the
-//   solve with the end-gap error.
+//   Measured (2026-12-22, that scene, --tol 1e-6, whole process): φ0 = 60° 0.13 s (0.94 s
+//   uniform), 70° 0.84 s (13.6 s), 75° 5.4 s (not met before), 80°, 85° and 89° met in 5.2,
+//   5.0 and 16 s (exit 3 before); at --tol 1e-4 each in ≤ 1.5 s. The answers agree with
+//   uniform runs extrapolated by Aitken's Δ² within their estimates (80°: 1.09934702 against
+//   1.09934701; the README's table). The point never reaches the end there: the segment
+//   ahead stores at least T u0²/(2 gap) of the energy E, so a point can reach an end only
+//   with u0 → 0 (measured: T u0²/(2 E gap) ≤ 0.60 along the 80° contact). A point that still
+//   comes within two cells at 4096× ends the solve with the end-gap error.
 //
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle

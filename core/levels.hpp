@@ -106,7 +106,9 @@ struct LevelSettings {
 // 3.2e-6 at 37888; counting every level worse than the best, the levels stopped at 592).
 class Stall {
  public:
-  explicit Stall(int patience) : patience_(patience) {}
+  // `first`: an estimate the levels start from (none: every level improves on the one before).
+  explicit Stall(int patience, double first = std::numeric_limits<double>::infinity())
+      : patience_(patience), prev_(first) {}
   // A level's estimate `err` against the best so far: true when the levels should stop.
   bool stops(double err, double best) {
     stalled_ = err <= best || err < prev_ ? 0 : stalled_ + 1;
@@ -117,7 +119,7 @@ class Stall {
 
  private:
   int patience_, stalled_ = 0;
-  double prev_ = std::numeric_limits<double>::infinity();
+  double prev_;
 };
 
 struct LevelSummary {
