@@ -69,7 +69,7 @@ add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests
   $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")
 
-# validate (issue 12): every solver on the conformance cases (validation/conformance.hpp), as a
+# validate (issue 12): every solver on the conformance cases (validation/conformance/conformance.hpp), as a
 # library so that validate_tests can hand it a solver that lies.
 add_library(stringimpact_validate validate.cpp)
 add_library(stringimpact::validate ALIAS stringimpact_validate)

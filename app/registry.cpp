@@ -13,7 +13,7 @@
 #include "characteristics/moc.hpp"
 #include "core/report.hpp"
 #include "spectral/spectral.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 #include "convolution/integral.hpp"
 #include "fd/fd.hpp"
 

@@ -1,5 +1,5 @@
 // app/validate.hpp — `stringimpact validate` (issue 12): every registered solver (or those
-// named) on every conformance case it supports (validation/conformance.hpp: the exact
+// named) on every conformance case it supports (validation/conformance/conformance.hpp: the exact
 // solutions, the balance laws, the declared orders by halving, the agreement between solvers),
 // as one table.
 //
@@ -33,7 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/registry.hpp"
-#include "validation/conformance.hpp"
+#include "validation/conformance/conformance.hpp"
 
 namespace stringimpact {
 

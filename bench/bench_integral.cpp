@@ -26,7 +26,7 @@
 
 #include "app/registry.hpp"
 #include "core/scene.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 #include "convolution/integral.hpp"
 
 namespace si = stringimpact;
@@ -120,8 +120,8 @@ int main(int argc, char** argv) {
   for (sconv::IntegralPath p : {sconv::IntegralPath::FastConvolution, sconv::IntegralPath::DirectQuadrature}) {
     if (quick && p == sconv::IntegralPath::DirectQuadrature) continue;
     sconv::IntegralSolver s;
-    s.path = p;
-    s.max_work = 20'000'000'000LL;
+    s.discretisation.path = p;
+    s.discretisation.max_work = 20'000'000'000LL;
     si::SolverOptions o;
     o.tol = 1e-6;
     si::Outcome out;

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "app/registry.hpp"
-#include "core/levels.hpp"
+#include "core/numerics/levels.hpp"
 #include "core/scene.hpp"
 
 namespace si = stringimpact;

@@ -13,7 +13,7 @@
 #include "app/registry.hpp"
 #include "core/scene.hpp"
 #include "spectral/spectral.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 

@@ -11,10 +11,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/budget.hpp"
+#include "core/numerics/budget.hpp"
 #include "core/contact.hpp"
-#include "core/roots.hpp"
-#include "core/interpolation.hpp"
+#include "core/numerics/roots.hpp"
+#include "core/numerics/interpolation.hpp"
 
 namespace stringimpact::characteristics {
 

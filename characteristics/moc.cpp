@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -14,8 +15,8 @@
 #include <vector>
 
 #include "characteristics/grid.hpp"
-#include "core/budget.hpp"
-#include "core/levels.hpp"
+#include "core/numerics/budget.hpp"
+#include "core/numerics/levels.hpp"
 
 namespace stringimpact::characteristics {
 namespace {
@@ -58,7 +59,7 @@ MocRun moc_run(const Scene& scene, double dt, bool record_trace, bool want_snaps
                  max_cells);
 }
 
-SolverTraits MocSolver::traits() {
+SolverTraits MocDiscretisation::traits() {
   SolverTraits t;
   t.name = std::string(name);
   t.summary =
@@ -88,11 +89,11 @@ SolverTraits MocSolver::traits() {
   // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and
   // spectral agree on l' to 2e-10. Still weak there: at --tol 1e-6 moc's own estimate covers
   // its error narrowly, 4.48e-7 against 4.23e-7 (it was 1.5e-7 before the irregular-window
-  // factor, core/levels.hpp; measured 2026-12-22).
+  // factor, core/numerics/levels.hpp; measured 2026-12-22).
   return t;
 }
 
-Support MocSolver::supports(const Scene& scene) const {
+Support MocDiscretisation::supports(const Scene& scene) const {
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   if (!scene.string.infinite() &&
@@ -205,45 +206,6 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs,
   return m;
 }
 
-LevelRun level_run(const MocRun& r, const StepMap& steps) {
-  return LevelRun{r.ended, r.end, r.cells, steps.index(r.end.t), r.event_class,
-                  r.end_rounding};
-}
-
-// --resolution N: the raw knob, N steps per μ, no extrapolation; the error estimated from
-// a run at N/2. Fills o's accuracy, cost and contact; returns the run at N.
-MocRun solve_at_resolution(const Scene& scene, const SolverOptions& opt, double mu, Outcome& o) {
-  const double V0 = scene.impactor.speed();
-  const int N = *opt.resolution;
-  refuse_over_work(scene, opt, moc_work_model(scene, mu, 0, 1.25), N,
-                   run_length_lower_bound(scene, opt.record_trace));
-  const StepMap steps = step_for(scene, mu, N, N);
-  StepMap coarse_steps = steps;  // the same map at N/2
-  coarse_steps.dt *= 2;
-  // The check at N/2 runs first, on a fifth of the budget: its work, times four, is the
-  // run at N's (steps and cells per step both double), known before that run starts.
-  const MocRun coarse = moc_run(scene, coarse_steps, false, false, true, {}, 0.2 * kMaxCells);
-  const double predicted = 4.0 * static_cast<double>(coarse.cells);
-  if (predicted > 0.8 * kMaxCells) {
-    const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse.cells)));
-    throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
-                      detail::sci(predicted) + " grid-cell updates (measured at " +
-                      std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
-                      " (~20 s here); the largest --resolution that fits is about " +
-                      std::to_string(static_cast<long long>(fit)));
-  }
-  MocRun fin = moc_run(scene, steps, opt.record_trace, opt.record_trace, false, {},
-                       kMaxCells - static_cast<double>(coarse.cells));
-  o.accuracy.error_estimate =
-      step_halving_error(level_run(coarse, coarse_steps), level_run(fin, steps), mu, V0);
-  o.accuracy.method = "step-halving (order 2, not extrapolated)";
-  o.cost.resolution = N;
-  o.cost.work = coarse.cells + fin.cells;
-  o.cost.levels = 1;
-  o.contact = summarize(scene, fin.end, fin.ended);
-  return fin;
-}
-
 // The coarsest level of --tol: resolve μ, the support period and the short contact of a
 // stiff support (τ* ≈ π/√β), and with an end the distance to it (at least 8 steps on the
 // way there).
@@ -302,36 +264,85 @@ void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) 
         detail::sci(kMaxCells) + " (~20 s here), whatever --tol; lower run.t_max");
 }
 
-// --tol: Richardson levels until the estimate of the first contact meets the tolerance;
-// on a bounded string the later contacts extrapolated over the levels too, and the fronts'
-// decisions near a critical mass ratio made from the extrapolated force.
-class ToleranceSolve {
+}  // namespace
+
+// The solve's context (core/numerics/driver.hpp, SolveContext): the step map, the fronts'
+// decisions and the levels' records that the driver's runs leave here. --resolution N runs the
+// same map at N/2 (its check, first, on a fifth of the budget) and at N; --tol sizes and probes
+// the first level (preflight), refines the steps near an end or starts finer when a first level
+// fails (retry), redecides the fronts near a critical mass ratio from the extrapolated force
+// (revise), extrapolates the later contacts over the levels (side_estimate) and the end's
+// balance residuals on an infinite string (finish).
+class MocState {
  public:
-  ToleranceSolve(const Scene& scene, const SolverOptions& opt, double mu);
-  // Fills o's contact, accuracy and cost; returns the run whose diagnostics, trace and
-  // snapshots are reported.
-  MocRun run(Outcome& o);
+  MocState(const Scene& scene, const SolverOptions& opt, LevelSettings& set)
+      : scene(scene),
+        opt(opt),
+        set(set),
+        mu(scene.mass_ratio_time()),
+        V0(scene.impactor.speed()),
+        bounded(!scene.string.infinite()),
+        all(bounded && !opt.first_contact_only) {}
+
+  RunResult run(const RunRequest& req);
+  WorkModel work_model() const {
+    // --resolution N: the map at N itself (step_for(N, N)); --tol: the map of the first level.
+    return opt.resolution ? moc_work_model(scene, mu, 0, 1)
+                          : moc_work_model(scene, mu, set.n_start, 1, refine);
+  }
+  void preflight() {
+    probe_first_level(scene, mu, set.n_start, run_length_lower_bound(scene, opt.record_trace));
+  }
+  void begin_levels() {
+    per_level.clear();
+    fronts.clear();
+    balances.clear();
+  }
+  bool retry(const SolverError& e, LevelSettings& s);
+  long long retry_work() {
+    const long long w = failed_cells;
+    failed_cells = 0;
+    return w;
+  }
+  bool revise(const LevelSummary& sum) {
+    n_best = sum.n;
+    return bounded && redecide();
+  }
+  std::optional<double> side_estimate(int n) {
+    if (!all) return std::nullopt;
+    return later(n);
+  }
+  void side_accept(const RunResult&) {
+    fin.energy_drift = side.energy_drift;
+    fin.wave_momentum_drift = side.wave_momentum_drift;
+    fin.contacts_complete = side.contacts_complete;
+    fin.later_failure = side.later_failure;
+  }
+  void finish(const LevelSummary* sum, Outcome& o);
+  std::string method_note() const;
 
  private:
-  void run_levels();
-  bool refine_near_end(const EndGapError& e);
   StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, refine); }
+  RunResult halving_run(const RunRequest& req);
+  bool refine_near_end(const EndGapError& e);
   bool redecide();
   double later(int n_best);
-  void refine_later();
-  void rerun_for_output();
-  void extrapolate_balance();
+  void extrapolate_balance(const LevelSummary& sum);
 
   const Scene& scene;
   const SolverOptions& opt;
+  LevelSettings& set;
   const double mu, V0;
   const bool bounded;
   // On a bounded string every level follows all the contacts, so that the later ones are
   // extrapolated too; the stopping rule looks at the first.
   const bool all;
-  LevelSettings set;
-  MocRun fin;  // the finest run
-  int n_fin = 0;
+  MocRun fin;   // the finest run: its contacts, diagnostics
+  MocRun side;  // the last side level
+  int n_best = 0;
+  long long coarse_cells = 0;  // --resolution: the check's
+  long long failed_cells = 0;  // the runs a refinement near an end restarted
+  int retries = 0;             // first levels retried twice as fine
   std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
   std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
   // Per level (this pass): resolution, ended, event class, the end's balance residuals.
@@ -345,169 +356,137 @@ class ToleranceSolve {
   // Where the point comes within two cells of an end (EndGapError), the steps are refined
   // there (StepMap::refine), the same at every level.
   std::vector<Refinement> refine;
-  LevelSummary sum;
-  long long work = 0;
 };
 
-ToleranceSolve::ToleranceSolve(const Scene& scene_, const SolverOptions& opt_, double mu_)
-    : scene(scene_),
-      opt(opt_),
-      mu(mu_),
-      V0(scene.impactor.speed()),
-      bounded(!scene.string.infinite()),
-      all(bounded && !opt.first_contact_only) {
-  set.solver = "moc";
-  // An infinite string: Δt², Δt⁴, … (the point's triangles carry the cells' error density,
-  // grid.cpp point_map; measured on the default scene, central impact and at 80°). With an end
-  // every power is kept (the reflections arriving at the point, the end cells' one-sided
-  // interpolation: not measured clean).
-  set.exponents = bounded ? std::vector<double>{2, 3, 4, 5, 6, 7, 8}
-                          : std::vector<double>{2, 4, 6, 8, 10, 12, 14};
-  set.n_start = first_level(scene, mu);
-  // On an infinite string the levels refine by 3/2 and 4/3 (core/levels.hpp); with an end
-  // they double, so that the reflections keep arriving on grid nodes (step_for).
-  set.fine_sequence = !bounded;
-  if (set.fine_sequence) set.n_start += set.n_start % 2;
-  const double t_lb = run_length_lower_bound(scene, opt.record_trace);
-  refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1), set.n_start, t_lb);
-  probe_first_level(scene, mu, set.n_start, t_lb);
-  set.tol = opt.effective_tol();
-  set.mu = mu;
-  set.V0 = V0;
-  // Rounding accumulates along the run: against the independent `integral` solver the
-  // extrapolated τ* stops improving near 2e-11 relative at ~17000 steps. On an infinite
-  // string (even powers, a window's noise amplified ~9× instead of ~400×) the floor is
-  // reached at --tol 1e-12: the default scene and ten variants with its mass moved by 1-9 ulps
-  // erred by up to 7.5e-13 at 271 steps (2.8e-15 a step; 2026-12-22), so 3e-15 there.
-  set.rounding_per_step = bounded ? 2e-15 : 3e-15;
-  // With three levels or fewer there is little evidence that the expansion is in its
-  // asymptotic range; a factor 3 covers the worst case measured (central impact,
-  // β = 0.01: true error 1.8× the raw estimate).
-  set.short_table_factor = 3;
-  // Levels that converge irregularly (core/levels.hpp, window_is_irregular; reflections
-  // arriving between nodes on a bounded string): the estimate × 3 (the measured case there:
-  // error 2.9× the table's estimate).
-  set.irregular_factor = 3;
-  set.max_work = 1e10;
-  set.progress = opt.progress;
-  set.stop_on_level_failure = true;
+namespace {
+
+RunResult as_result(const MocRun& r, const StepMap& steps) {
+  RunResult out;
+  out.ended = r.ended;
+  out.end = r.end;
+  out.work = r.cells;
+  out.steps = steps.index(r.end.t);
+  out.event_class = r.event_class;
+  out.floor = r.end_rounding;
+  return out;
 }
 
-MocRun ToleranceSolve::run(Outcome& o) {
-  run_levels();
-  // No two levels agreed on the run's events (the contact's end, or a wave's arrival, moved
-  // class at every level): there is no estimate, so no answer (seen on a bounded skew scene
-  // over a stiff support before the landing fix; a report with an infinite estimate failed).
-  if (!std::isfinite(sum.error))
-    throw SolverError("moc: no error estimate: the run's events (the contact's end, a wave's "
-                      "arrival at the point) differed at every level up to resolution " +
-                      std::to_string(sum.n) + "; try --resolution, or another solver");
-  if (all) refine_later();
-  rerun_for_output();
-  extrapolate_balance();
-  o.contact = summarize(scene, sum.best, sum.ended);
-  o.accuracy.error_estimate = sum.error;
-  // The method says the exponents used (appended piecewise: gcc 12 warns, falsely, on
-  // " " + std::string).
-  o.accuracy.method = "richardson (error exponents";
-  for (int k = 0; k < 3; ++k) {
-    o.accuracy.method += ' ';
-    o.accuracy.method += std::to_string(static_cast<int>(set.exponents[k]));
-    o.accuracy.method += ',';
-  }
-  o.accuracy.method += " ...)";
-  if (!refine.empty()) {
-    const double top = steps_at(sum.n).peak_refinement();
-    char note[160];
-    std::snprintf(note, sizeof note,
-                  "; steps refined up to %.0f times near t = %.6g mu (the point came within two "
-                  "grid cells of an end)",
-                  top, refine.back().t1 + 0.5 * (refine.back().t2 - refine.back().t1));
-    o.accuracy.method += note;
-  }
-  if (!sum.stopped_by.empty()) o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
-  o.cost.resolution = sum.n;
-  o.cost.work = work;
-  o.cost.levels = sum.levels;
-  return std::move(fin);
+// The trace and snapshots leave through the observer.
+void hand_over(MocRun& r, RunObserver& obs) {
+  if (obs.wants_trace()) obs.points(std::move(r.trace));
+  if (!obs.field_times().empty()) obs.fields(std::move(r.snapshots));
 }
 
-// The levels, rerun (at most three more passes) while the fronts' decisions change.
-void ToleranceSolve::run_levels() {
-  // Every run's cells, the levels of every pass and the runs a refinement restarted.
-  long long spent = 0;
-  for (int pass = 0; pass < 4; ++pass) {
-    per_level.clear();
-    fronts.clear();
-    balances.clear();
-    const auto level = [&](int n) {
-      const StepMap steps = steps_at(n);
-      fin = moc_run(scene, steps, false, false, !all, decide);
-      spent += fin.cells;
-      n_fin = n;
-      if (all) per_level.emplace_back(n, fin.contacts);
-      fronts.emplace_back(n, fin.fronts);
-      balances.push_back(
-          {n, fin.ended, fin.event_class, fin.end_energy_residual, fin.end_momentum_residual});
-      return level_run(fin, steps);
-    };
-    for (int retry = 0;; ++retry) {
-      try {
-        sum = extrapolate_levels(set, level);
-        break;
-      } catch (const EndGapError& e) {
-        // Before any estimate, a level came within two cells of an end: refine the steps
-        // there and start the levels again.
-        spent += e.cells;
-        if (!refine_near_end(e)) {
-          if (refine.empty()) throw;
-          throw SolverError(std::string(e.what()) + ", even with the steps refined " +
-                            detail::sci(refine.back().R) +
-                            " times there (the most moc refines): the point comes closer to "
-                            "the end than it resolves, or reaches it");
-        }
-        per_level.clear();
-        fronts.clear();
-        balances.clear();
-        --retry;
-      } catch (const SolverError& e) {
-        // The coarsest level failed in its step otherwise (an overshoot past the wave speed
-        // that a finer grid resolves; the point within two cells of an end is refined for
-        // above): start the levels twice as fine, at most kFirstLevelRetries times, within
-        // the work limit.
-        const std::string what = e.what();
-        if (!fronts.empty() || retry >= kFirstLevelRetries ||
-            what.find("refused") != std::string::npos ||
-            what.find("budget") != std::string::npos)
-          throw;
-        set.n_start *= 2;
-        refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, refine),
-                         set.n_start, run_length_lower_bound(scene, opt.record_trace));
-        if (set.progress)
-          std::fprintf(stderr, "moc: the first level failed (%s); starting at resolution %d\n",
-                       what.c_str(), set.n_start);
-      }
+}  // namespace
+
+// --resolution N: the check at N/2 (the same map, twice the step) first, on a fifth of the
+// budget: its work, times four, is the run at N's (steps and cells per step both double),
+// known before that run starts.
+RunResult MocState::halving_run(const RunRequest& req) {
+  const int N = req.role == RunRole::check ? req.fine_n : req.n;
+  const StepMap steps = step_for(scene, mu, N, N);
+  if (req.role == RunRole::check) {
+    StepMap coarse_steps = steps;
+    coarse_steps.dt *= 2;
+    const MocRun coarse = moc_run(scene, coarse_steps, false, false, true, {}, 0.2 * kMaxCells);
+    coarse_cells = coarse.cells;
+    RunResult out = as_result(coarse, coarse_steps);
+    out.resolution = N / 2.0;
+    return out;
+  }
+  const double predicted = 4.0 * static_cast<double>(coarse_cells);
+  if (predicted > 0.8 * kMaxCells) {
+    const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse_cells)));
+    throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
+                      detail::sci(predicted) + " grid-cell updates (measured at " +
+                      std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
+                      " (~20 s here); the largest --resolution that fits is about " +
+                      std::to_string(static_cast<long long>(fit)));
+  }
+  const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
+  fin = moc_run(scene, steps, trace, snaps, false, {},
+                kMaxCells - static_cast<double>(coarse_cells));
+  hand_over(fin, req.observer);
+  return as_result(fin, steps);
+}
+
+RunResult MocState::run(const RunRequest& req) {
+  if (req.role == RunRole::check || req.role == RunRole::answer) {
+    try {
+      return halving_run(req);
+    } catch (const EndGapError& e) {
+      throw SolverError(std::string(e.what()) +
+                        " (--resolution steps uniformly; --tol refines the steps near the end)");
     }
-    if (!bounded) break;
-    if (!redecide()) break;
   }
-  sum.work = spent;
-  work = sum.work;
+  const StepMap steps = steps_at(req.n);
+  if (req.role == RunRole::level) {
+    fin = moc_run(scene, steps, false, false, !all, decide);
+    if (all) per_level.emplace_back(req.n, fin.contacts);
+    fronts.emplace_back(req.n, fin.fronts);
+    balances.push_back({req.n, fin.ended, fin.event_class, fin.end_energy_residual,
+                        fin.end_momentum_residual});
+    return as_result(fin, steps);
+  }
+  if (req.role == RunRole::side) {
+    side = moc_run(scene, steps, false, false, false, decide);
+    per_level.emplace_back(req.n, side.contacts);
+    return as_result(side, steps);
+  }
+  // The output rerun at the best level (the trace, the snapshots and the diagnostics); the
+  // later contacts stay those extrapolated over the levels.
+  const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
+  MocRun tr = moc_run(scene, steps, trace, snaps, opt.first_contact_only, decide);
+  hand_over(tr, req.observer);
+  if (!all) {
+    fin.contacts = std::move(tr.contacts);
+    fin.contacts_complete = tr.contacts_complete;
+  }
+  fin.energy_drift = tr.energy_drift;
+  fin.wave_momentum_drift = tr.wave_momentum_drift;
+  return as_result(tr, steps);
+}
+
+// A level failed before any estimate. Within two cells of an end: refine the steps there
+// (refine_near_end). Otherwise (an overshoot past the wave speed that a finer grid resolves):
+// start the levels twice as fine, at most kFirstLevelRetries times, within the work limit.
+bool MocState::retry(const SolverError& e, LevelSettings& s) {
+  if (const auto* gap = dynamic_cast<const EndGapError*>(&e)) {
+    failed_cells = gap->cells;
+    if (refine_near_end(*gap)) return true;
+    if (refine.empty()) return false;
+    throw SolverError(std::string(e.what()) + ", even with the steps refined " +
+                      detail::sci(refine.back().R) +
+                      " times there (the most moc refines): the point comes closer to "
+                      "the end than it resolves, or reaches it");
+  }
+  const std::string what = e.what();
+  if (!fronts.empty() || retries >= kFirstLevelRetries ||
+      what.find("refused") != std::string::npos || what.find("budget") != std::string::npos)
+    return false;
+  ++retries;
+  s.n_start *= 2;
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, s.n_start, 1, refine), s.n_start,
+                   run_length_lower_bound(scene, opt.record_trace));
+  if (s.progress)
+    std::fprintf(stderr, "moc: the first level failed (%s); starting at resolution %d\n",
+                 what.c_str(), s.n_start);
+  return true;
 }
 
 // A level came within two grid cells of an end at e.t, before any estimate (the point sliding
-// close to the end, where its own fronts come back ever faster: V0 = a/2 from x0 = 0.5 on
-// ends ∓1 at φ0 = 80° turns 0.0048 aμ from the end, which uniform steps first resolve at 1024
-// per μ). The k-th call (k = 0, 1, …) adds the stretch e.t ± 0.2μ/4^k, edges half that wide,
-// with steps 4^(k+1)× smaller: each failure comes closer to the turn, where the gap is smaller,
-// so the stretches narrow onto it. False when the stretch would pass kMaxRefinement (a turn
-// closer to the end than that resolves, or a point that reaches it); throws (a refusal) past
-// the levels' work limit.
-bool ToleranceSolve::refine_near_end(const EndGapError& e) {
+// close to the end, where its own fronts come back ever faster). The k-th call (k = 0, 1, …)
+// adds the stretch e.t ± 0.2μ/4^k, edges half that wide, with steps 4^(k+1)× smaller: each
+// failure comes closer to the turn, where the gap is smaller, so the stretches narrow onto it.
+// False when the stretch would pass kMaxRefinement (a turn closer to the end than that
+// resolves, or a point that reaches it); throws (a refusal) past the levels' work limit.
+bool MocState::refine_near_end(const EndGapError& e) {
   const double k = static_cast<double>(refine.size());
   const double D = 0.2 * mu * std::pow(0.25, k), R = std::pow(4.0, k + 1);
   if (R > kMaxRefinement) return false;
   refine.push_back(Refinement{e.t - D, e.t + D, 0.5 * D, R});
+  // The coarsest levels do not resolve the stretches' edges: three levels in a row without
+  // improvement before the levels stop.
   set.patience = 3;
   refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, refine), set.n_start,
                    run_length_lower_bound(scene, opt.record_trace));
@@ -522,18 +501,18 @@ bool ToleranceSolve::refine_near_end(const EndGapError& e) {
 // The fronts reaching the point in the first contact: decide from the force before each,
 // extrapolated over the levels, whether the contact ends there. True if the levels must be
 // run again with the new decision imposed.
-bool ToleranceSolve::redecide() {
+bool MocState::redecide() {
   const double f_noise = 1e-12 * 2 * scene.string.density * scene.string.wave_speed() * V0;
   const std::vector<FrontArrival>* best = nullptr;
   for (const auto& [n, f] : fronts)
-    if (n == sum.n) best = &f;
+    if (n == n_best) best = &f;
   if (!best) return false;
   int target = -1, actual = -1;
   for (std::size_t i = 0; i < best->size(); ++i) {
     if ((*best)[i].ended && actual < 0) actual = static_cast<int>(i);
     Extrapolation<1> tab(set.exponents);
     for (const auto& [n, f] : fronts)
-      if (n <= sum.n && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
+      if (n <= n_best && f.size() > i && std::abs(f[i].t - (*best)[i].t) < 1e-9 * (1 + f[i].t))
         tab.add(1.0 / n, {f[i].force_before});
     const double F = tab.size() >= 2 ? tab.best()[0] : (*best)[i].force_before;
     if (F <= -f_noise && target < 0) target = static_cast<int>(i);
@@ -553,12 +532,12 @@ bool ToleranceSolve::redecide() {
 
 // The later contacts: extrapolated over the finest levels up to n_best that agree on the
 // sequence of contacts, into fin.contacts; returns the worst estimate.
-double ToleranceSolve::later(int n_best) {
+double MocState::later(int n_last) {
   std::vector<const std::vector<ContactRecord>*> use;
   const std::vector<ContactRecord>* ref = nullptr;
   std::vector<int> ns;
   for (auto it = per_level.rbegin(); it != per_level.rend(); ++it) {
-    if (it->first > n_best) continue;
+    if (it->first > n_last) continue;
     if (!ref) ref = &it->second;
     const auto& c = it->second;
     bool same = c.size() == ref->size();
@@ -593,59 +572,12 @@ double ToleranceSolve::later(int n_best) {
   return worst;
 }
 
-// More levels (at most four) for the later contacts while their estimate exceeds the
-// tolerance, until they stall (core/levels.hpp, Stall; x0 = 0.115, m = 1.40, phi0 = 21.7 deg
-// on ends -1, 1: the second contact's 1.2e-5 at 128 steps per mu; the level at 256 was worse,
-// and the solve used to stop there).
-void ToleranceSolve::refine_later() {
-  int n = n_fin, best_n = n_fin;
-  double worst = later(n_fin);
-  Stall stall(set.patience, worst);
-  for (int extra = 0; extra < 4 && worst > set.tol; ++extra) {
-    if (static_cast<double>(fin.cells) * 4 > 0.2 * set.max_work) break;
-    n *= 2;
-    const MocRun r =
-        moc_run(scene, steps_at(n), false, false, false, decide);
-    work += r.cells;
-    per_level.emplace_back(n, r.contacts);
-    fin.cells = r.cells;
-    const double w = later(n);
-    if (stall.stops(w, worst)) break;  // no longer improving
-    if (w > worst) continue;
-    worst = w;
-    best_n = n;
-    fin.energy_drift = r.energy_drift;
-    fin.wave_momentum_drift = r.wave_momentum_drift;
-    fin.contacts_complete = r.contacts_complete;
-    fin.later_failure = r.later_failure;
-  }
-  later(best_n);
-}
-
-// The trace and the snapshots (and the diagnostics, if the best level was not the last)
-// come from one more run at the best level's step.
-void ToleranceSolve::rerun_for_output() {
-  if (!(opt.record_trace || sum.n != n_fin)) return;
-  const auto keep_contacts = fin.contacts;
-  const bool keep_complete = fin.contacts_complete;
-  MocRun tr = moc_run(scene, steps_at(sum.n), opt.record_trace,
-                      opt.record_trace, opt.first_contact_only, decide);
-  work += tr.cells;
-  fin.trace = std::move(tr.trace);
-  fin.snapshots = std::move(tr.snapshots);
-  fin.contacts = all ? keep_contacts : std::move(tr.contacts);
-  fin.contacts_complete = all ? keep_complete : tr.contacts_complete;
-  fin.energy_drift = tr.energy_drift;
-  fin.wave_momentum_drift = tr.wave_momentum_drift;
-}
-
 // On an infinite string the drifts reported are the balance residuals at the end of the
 // contact extrapolated over the levels of the answer (at most three, the finest the best
-// level's), like integral's: the finest level alone is as coarse as 24 steps per μ at
-// --tol 1e-6 (energy drift 1.8e-5 on the default scene, against an answer good to 1e-7).
-// They are left as the finest run's where a level has no residual at an end (t_max, or
-// an end at a front), or the levels differ in their events.
-void ToleranceSolve::extrapolate_balance() {
+// level's), like integral's: the finest level alone is coarse where the answer is
+// extrapolated. They are left as the finest run's where a level has no residual at an end
+// (t_max, or an end at a front), or the levels differ in their events.
+void MocState::extrapolate_balance(const LevelSummary& sum) {
   if (bounded) return;
   std::vector<int> ns;
   for (const EndBalance& b : balances) ns.push_back(b.n);
@@ -663,47 +595,101 @@ void ToleranceSolve::extrapolate_balance() {
   fin.wave_momentum_drift = std::abs((*best)[1]);
 }
 
-// The finest run's contacts (the first one the summary's), diagnostics, trace and snapshots.
-void report(const Scene& scene, MocRun& fin, Outcome& o) {
-  const bool bounded = !scene.string.infinite();
-  if (bounded && !fin.contacts.empty()) {
-    set_contacts(o, fin.contacts, fin.contacts_complete);
+// The finest run's contacts (the first one the summary's) and diagnostics.
+void MocState::finish(const LevelSummary* sum, Outcome& o) {
+  if (sum) {
+    n_best = sum->n;
+    extrapolate_balance(*sum);
   }
+  if (bounded && !fin.contacts.empty()) set_contacts(o, fin.contacts, fin.contacts_complete);
   o.contacts_note = fin.later_failure.empty()
                         ? ""
                         : "the contacts after the first stop at one moc could not follow: " +
                               fin.later_failure;
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
-  o.trace = std::move(fin.trace);
-  o.snapshots = std::move(fin.snapshots);
 }
 
-}  // namespace
+std::string MocState::method_note() const {
+  if (refine.empty()) return {};
+  const double top = steps_at(n_best).peak_refinement();
+  char note[160];
+  std::snprintf(note, sizeof note,
+                "; steps refined up to %.0f times near t = %.6g mu (the point came within two "
+                "grid cells of an end)",
+                top, refine.back().t1 + 0.5 * (refine.back().t2 - refine.back().t1));
+  return note;
+}
 
-Outcome MocSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  const auto start = std::chrono::steady_clock::now();
-  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
-  const double mu = scene.mass_ratio_time();
-  Outcome o;
-  o.solver = std::string(name);
-  o.cost.path = "fitted-grid";
-  // The finest run: its diagnostics, trace and snapshots are reported.
-  MocRun fin;
-  if (opt.resolution) {
-    try {
-      fin = solve_at_resolution(scene, opt, mu, o);
-    } catch (const EndGapError& e) {
-      throw SolverError(std::string(e.what()) +
-                        " (--resolution steps uniformly; --tol refines the steps near the end)");
-    }
-  } else {
-    fin = ToleranceSolve(scene, opt, mu).run(o);
-  }
-  report(scene, fin, o);
-  o.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return o;
+MocContext::MocContext(const Scene& scene, const SolverOptions& opt, LevelSettings& set)
+    : s_(std::make_unique<MocState>(scene, opt, set)) {}
+MocContext::~MocContext() = default;
+MocContext::MocContext(MocContext&&) noexcept = default;
+RunResult MocContext::run(const RunRequest& req) { return s_->run(req); }
+WorkModel MocContext::work_model() const { return s_->work_model(); }
+void MocContext::preflight() { s_->preflight(); }
+void MocContext::begin_levels() { s_->begin_levels(); }
+bool MocContext::retry(const SolverError& e, LevelSettings& set) { return s_->retry(e, set); }
+long long MocContext::retry_work() { return s_->retry_work(); }
+bool MocContext::revise(const LevelSummary& sum) { return s_->revise(sum); }
+std::optional<double> MocContext::side_estimate(int n) { return s_->side_estimate(n); }
+void MocContext::side_accept(const RunResult& r) { s_->side_accept(r); }
+void MocContext::finish(const LevelSummary* sum, Outcome& o) { s_->finish(sum, o); }
+std::string MocContext::method_note() const { return s_->method_note(); }
+
+int MocDiscretisation::start_resolution(const Scene& scene) const {
+  int n = first_level(scene, scene.mass_ratio_time());
+  // On an infinite string the levels refine by 3/2 and 4/3 (core/numerics/levels.hpp): even.
+  if (scene.string.infinite()) n += n % 2;
+  return n;
+}
+
+WorkModel MocDiscretisation::work_model(const Scene& scene) const {
+  return moc_work_model(scene, scene.mass_ratio_time(), 0, 1);
+}
+
+// The policy (core/numerics/driver.hpp). The estimate is the table's, no safety factor: the
+// short-table and irregular-window factors and the rounding floor cover the reference cases
+// (the honesty test).
+DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptions&) const {
+  const bool bounded = !scene.string.infinite();
+  DriverSettings s;
+  s.path = "fitted-grid";
+  s.safety = 1;
+  s.stalled_safety = 1;
+  s.halving_order = 2;
+  s.halving_floor_per_step = 0;
+  s.passes = 4;        // the fronts' decisions revised at most three times
+  s.side.max_levels = 4;
+  s.side.work_share = 0.2;
+  s.need_estimate = true;
+  LevelSettings& set = s.levels;
+  // An infinite string: Δt², Δt⁴, … (the point's triangles carry the cells' error density,
+  // grid.cpp point_map). With an end every power is kept (the reflections arriving at the
+  // point, the end cells' one-sided interpolation).
+  set.exponents = bounded ? std::vector<double>{2, 3, 4, 5, 6, 7, 8}
+                          : std::vector<double>{2, 4, 6, 8, 10, 12, 14};
+  // On an infinite string the levels refine by 3/2 and 4/3; with an end they double, so that
+  // the reflections keep arriving on grid nodes (step_for).
+  set.fine_sequence = !bounded;
+  set.n_start = start_resolution(scene);
+  // Rounding accumulates along the run, a little more a step where even powers amplify a
+  // window's noise less (the floor is reached at tighter tolerances there).
+  set.rounding_per_step = bounded ? 2e-15 : 3e-15;
+  // With three levels or fewer there is little evidence that the expansion is in its
+  // asymptotic range.
+  set.short_table_factor = 3;
+  // Levels that converge irregularly (core/numerics/levels.hpp, window_is_irregular;
+  // reflections arriving between nodes on a bounded string): the estimate × 3.
+  set.irregular_factor = 3;
+  set.max_work = kMaxCells;
+  set.stop_on_level_failure = true;
+  return s;
+}
+
+MocContext MocDiscretisation::prepare(const Scene& scene, const SolverOptions& opt,
+                                      DriverSettings& s) const {
+  return MocContext(scene, opt, s.levels);
 }
 
 }  // namespace stringimpact::characteristics

@@ -57,7 +57,7 @@
 //   solver chooses Δt ≤ min(μ, 1/h, t*)/n. As l' → a the left cells shrink like (1 − l'/a);
 //   the solver refuses scenes with |v2| ≥ a and stops with an error if the iteration
 //   fails to converge (never NaN).
-//   Limits, refused before any work (core/budget.hpp): β ≤ 1e6 and fixed ends no closer
+//   Limits, refused before any work (core/numerics/budget.hpp): β ≤ 1e6 and fixed ends no closer
 //   than 1e-6 aμ (supports()); at most 1e10 grid-cell updates a solve and 2e6 steps a run,
 //   predicted from a lower bound of the contact's duration and, near the limit, a probe at a
 //   quarter of the first level's resolution (--resolution N: the run at N/2 goes first).
@@ -166,7 +166,7 @@
 //   reaches the same extrapolated accuracy from a finest level 1.5–2× coarser (default scene
 //   at --tol 1e-9: 48 steps per μ and 85k cells instead of 128 and 402k). Where later levels stop helping (rounding),
 //   the best level is kept, and its estimate is raised to its distance from the last level
-//   run (less that level's own floor) when they disagree (core/levels.hpp).
+//   run (less that level's own floor) when they disagree (core/numerics/levels.hpp).
 //
 // CODE
 //   grid.cpp: one run at a fixed Δt, the class MocGrid. Its data are the grid along the
@@ -193,11 +193,14 @@
 #pragma once
 
 #include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/contact.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -283,11 +286,40 @@ MocRun moc_run(const Scene& scene, const StepMap& steps, bool record_trace = fal
                bool want_snapshots = false, bool first_contact_only = false,
                const std::vector<int>& decide = {}, double max_cells = 1e10);
 
-struct MocSolver {
+// A --tol or --resolution solve's state between the driver's runs (moc.cpp: MocState).
+class MocState;
+class MocContext {
+ public:
+  MocContext(const Scene& scene, const SolverOptions& opt, LevelSettings& set);
+  ~MocContext();
+  MocContext(MocContext&&) noexcept;
+  RunResult run(const RunRequest& req);
+  WorkModel work_model() const;
+  void preflight();
+  void begin_levels();
+  bool retry(const SolverError& e, LevelSettings& set);
+  long long retry_work();
+  bool revise(const LevelSummary& sum);
+  std::optional<double> side_estimate(int n);
+  void side_accept(const RunResult& r);
+  void finish(const LevelSummary* sum, Outcome& o);
+  std::string method_note() const;
+
+ private:
+  std::unique_ptr<MocState> s_;
+};
+
+// The discretisation the driver runs (core/numerics/driver.hpp).
+struct MocDiscretisation {
   static constexpr std::string_view name = "moc";
   static SolverTraits traits();
   Support supports(const Scene& scene) const;
-  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+  int start_resolution(const Scene& scene) const;
+  WorkModel work_model(const Scene& scene) const;
+  DriverSettings settings(const Scene& scene, const SolverOptions& opt) const;
+  MocContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
+
+using MocSolver = Driven<MocDiscretisation>;
 
 }  // namespace stringimpact::characteristics

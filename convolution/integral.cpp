@@ -1,11 +1,11 @@
 // convolution/integral.cpp — system (8) as a second-kind Volterra system; see integral.hpp.
 #include "convolution/integral.hpp"
 
-#include "core/budget.hpp"
-#include "core/fftw_mutex.hpp"
+#include "core/numerics/budget.hpp"
+#include "core/numerics/fftw_mutex.hpp"
 
-#include "core/levels.hpp"
-#include "core/roots.hpp"
+#include "core/numerics/levels.hpp"
+#include "core/numerics/roots.hpp"
 
 #include <fftw3.h>
 
@@ -24,8 +24,8 @@
 #include <string>
 
 
-#include "core/richardson.hpp"
-#include "validation/analytic.hpp"
+#include "core/numerics/richardson.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace stringimpact::convolution {
 namespace {
@@ -175,7 +175,7 @@ void push_node(IntegralRun& r, double f, double v, double u0, double l, double w
 // inside |w| < a. g → +∞ as w → −a and −∞ as w → a wherever f ≠ 0 (the factor 1/(a² − w²):
 // the discrete form of the bound |l'| < a of eq. 2), so a root lies inside; it is bracketed
 // by steps from the start growing ×2 towards the sign of g, then found by Illinois regula
-// falsi (core/roots.hpp, root_towards). For a grazing point, where the fixed-point iteration
+// falsi (core/numerics/roots.hpp, root_towards). For a grazing point, where the fixed-point iteration
 // diverges (seed 000's matrix at (v1, v2) = (2a, 0.999999a): "the point reached the wave
 // speed").
 double inner_root(const Params& p, double base, double den, double Q1, double Q2, double wp,
@@ -284,7 +284,7 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
 
 // ---- fast convolution: central impact, kernel J1(h(t−s)) -----------------------------
 
-// fftw_planner_mutex (core/fftw_mutex.hpp): the FFTW planner is not thread-safe.
+// fftw_planner_mutex (core/numerics/fftw_mutex.hpp): the FFTW planner is not thread-safe.
 
 // Cyclic products of size 2L with the fixed kernel segment k[0, 2L): plans, buffers and
 // the kernel's spectrum, one per power-of-two L.
@@ -828,7 +828,7 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t,
   return b;
 }
 
-SolverTraits IntegralSolver::traits() {
+SolverTraits IntegralDiscretisation::traits() {
   SolverTraits t;
   t.name = std::string(name);
   t.summary = "the convolution integral (seed 000 eqs. 4/8) as a second-kind Volterra system";
@@ -848,7 +848,7 @@ SolverTraits IntegralSolver::traits() {
   return t;
 }
 
-Support IntegralSolver::supports(const Scene& scene) const {
+Support IntegralDiscretisation::supports(const Scene& scene) const {
   if (!scene.string.infinite())
     return Support::no("integral: bounded strings (left_end/right_end) are not supported: image "
                        "sources not implemented");
@@ -959,7 +959,7 @@ BalanceResidual extrapolated_balance(const Scene& scene,
 // Past the limit (with a margin of 0.8 for the probe's coarse step) the solve is refused
 // with the prediction. Levels beyond these depend on the error constants, which vary too
 // much between scenes to be predicted from a probe this coarse; the driver refuses those
-// before each level (core/levels.hpp, throw_over_work).
+// before each level (core/numerics/levels.hpp, throw_over_work).
 void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, double tol,
                            long long max_work) {
   const double mu = scene.mass_ratio_time();
@@ -1023,144 +1023,188 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
 
 }  // namespace
 
-Outcome IntegralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  const auto start = std::chrono::steady_clock::now();
-  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
-  const Params p = params(scene);
-  const IntegralPath chosen = path == IntegralPath::Auto ? choose_path(scene) : path;
-  const double beta_ = scene.beta();
-  Outcome o;
-  o.solver = std::string(name);
-  o.cost.path = std::string(path_name(chosen));
-  if (opt.resolution && *opt.resolution < 1) throw SolverError("integral: --resolution must be >= 1");
+namespace {
 
-  IntegralRun fin;
-  std::optional<BalanceResidual> drift;
-  if (chosen == IntegralPath::H0Ode) {
-    // Nothing is discretised but the history kept for the trace, snapshots and the
-    // balance check (closed-form force, Odeint l on a grid of μ/64).
-    const int n_per = opt.resolution ? *opt.resolution : 64;
-    const double dt = std::max(p.mu / n_per, p.t_max / 2e5);
-    fin = integral_run(scene, dt, chosen, max_work);
-    o.contact = summarize(scene, fin.end, false);
-    // As analytic: u0, u0' exact, l by Odeint at 1e-14 (checked to 1e-12 by its tests).
-    o.accuracy.error_estimate = 1e-12;
-    o.accuracy.method = "exact (closed form; l' and l by Odeint)";
-    o.cost.resolution = n_per;
-    o.cost.work = static_cast<long long>(fin.f.size());
-    o.cost.levels = 1;
-  } else {
-    auto level_run = [](const IntegralRun& r) {
-      return LevelRun{r.ended, r.end, r.kernel_evals + r.fft_work, r.end.t / r.dt};
-    };
-    long long work = 0;
-    const double t_lb = run_length_lower_bound(scene, false);
-    if (opt.resolution) {
-      const int N = *opt.resolution;
-      refuse_over_work(scene, opt, integral_work_model(scene, chosen, static_cast<double>(max_work), 1),
-                       N, t_lb);
-      const double dt = p.mu / N;
-      const IntegralRun coarse = integral_run(scene, 2 * dt, chosen, max_work);
-      fin = integral_run(scene, dt, chosen, max_work);
-      o.accuracy.error_estimate = step_halving_error(level_run(coarse), level_run(fin), p.mu, p.V0);
-      o.accuracy.method = "step-halving (order 2, not extrapolated)";
-      o.cost.resolution = N;
-      work = level_run(coarse).work + level_run(fin).work;
-      o.cost.levels = 1;
-      o.contact = summarize(scene, fin.end, fin.ended);
-    } else {
-      LevelSettings set;
-      set.solver = "integral";
-      set.exponents = {2, 4, 6, 8, 10, 12, 14};  // trapezoid on a smooth kernel: even powers
-      // Resolve μ, the support period and the short contact of a stiff support (as moc).
-      const double scale_tau =
-          std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
-                    beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
-      set.n_start = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
-      refuse_over_work(scene, opt, integral_work_model(scene, chosen, static_cast<double>(max_work), 1),
-                       set.n_start, t_lb);
-      if (chosen == IntegralPath::DirectQuadrature)
-        probe_required_levels(scene, chosen, set.n_start, opt.effective_tol(), max_work);
-      set.tol = opt.effective_tol();
-      set.mu = p.mu;
-      set.V0 = p.V0;
-      set.max_levels = 14;
-      // The next level's cost, known from this one: refuse rather than hang.
-      set.work_growth = chosen == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
-      // A level is started only while predicted under 0.4 of the limit, and past that the
-      // levels stop at the best one (the answer says so: tolerance_met false, and the method
-      // why), so that a solve takes at most ~15 s here: with the whole limit a level and a
-      // refusal past it, the matrix of issue 11 had cells refused after 5-25 s of levels and
-      // beta = 1e4 at 45 and 89 deg past 30 s.
-      set.max_work = 0.4 * static_cast<double>(max_work);
-      set.throw_over_work = false;
-      set.progress = opt.progress;
-      // Every level is kept (their histories add up to less than twice the finest's) for
-      // the balance residuals, extrapolated below over the levels of the answer.
-      std::vector<std::pair<int, IntegralRun>> runs;
-      const LevelSummary sum = extrapolate_levels(set, [&](int n) {
-        runs.emplace_back(n, integral_run(scene, p.mu / n, chosen, max_work));
-        return level_run(runs.back().second);
-      });
-      // Levels this far apart at the end (stopped at the work limit, or stalled) are not in
-      // the expansion's asymptotic range and their estimate is not to be trusted: beta = 0.01
-      // at 89.99 deg (work limit) estimate 0.44, the answer 0.93 off moc's; beta = 1 at 89.99
-      // deg (stalled) 0.8 and 0.91 off. Refuse, with the reason.
-      if (!(sum.error <= kMaxStoppedEstimate) && !(sum.error <= set.tol))
-        throw SolverError(
-            "integral: refused: " +
-            (sum.stopped_by.empty() ? std::string("the levels stopped improving")
-                                    : sum.stopped_by) +
-            ", and the levels run are too far apart to trust (estimate " +
-            detail::sci(sum.error) + ", above " + detail::sci(kMaxStoppedEstimate) +
-            "): use moc");
-      drift = extrapolated_balance(scene, runs, sum, set.exponents, balance_rel(opt));
-      fin = std::move(runs.back().second);
-      work = sum.work;
-      o.contact = summarize(scene, sum.best, sum.ended);
-      o.accuracy.error_estimate = sum.error;
-      o.accuracy.method = "richardson (even powers)";
-      if (!sum.stopped_by.empty())
-        o.accuracy.method += "; stopped at the best level: " + sum.stopped_by;
-      o.cost.resolution = sum.n;
-      o.cost.levels = sum.levels;
+RunResult as_result(const IntegralRun& r) {
+  RunResult out;
+  out.ended = r.ended;
+  out.end = r.end;
+  out.work = r.kernel_evals + r.fft_work;
+  out.steps = r.end.t / r.dt;
+  return out;
+}
+
+}  // namespace
+
+// The solve's state between the driver's runs: every --tol level's history (they add up to
+// less than twice the finest's) for the balance residuals extrapolated over the levels of the
+// answer, and the run whose history gives the trace and the snapshots.
+class IntegralState {
+ public:
+  IntegralState(const Scene& scene, const SolverOptions& opt, const LevelSettings& set,
+                IntegralPath path, long long max_work)
+      : scene(scene), opt(opt), set(set), path(path), max_work(max_work) {}
+
+  RunResult run(const RunRequest& req) {
+    const double mu = scene.mass_ratio_time();
+    switch (req.role) {
+      case RunRole::level:
+        runs.emplace_back(req.n, integral_run(scene, mu / req.n, path, max_work));
+        return as_result(runs.back().second);
+      case RunRole::check: {  // twice the answer's step
+        RunResult out = as_result(integral_run(scene, 2 * (mu / req.fine_n), path, max_work));
+        out.resolution = req.fine_n / 2.0;
+        return out;
+      }
+      case RunRole::output: {  // the level's history is kept: no new run
+        for (auto& [n, r] : runs)
+          if (n == req.n) fin = r;
+        emit(req.observer);
+        RunResult out = as_result(fin);
+        out.work = 0;
+        return out;
+      }
+      default: break;
     }
-    o.cost.work = work;
+    if (path == IntegralPath::H0Ode) {
+      // Nothing is discretised but the history kept for the trace, snapshots and the
+      // balance check (closed-form force, Odeint l on a grid of μ/n).
+      fin = integral_run(scene, std::max(mu / req.n, scene.run.t_max / 2e5), path, max_work);
+      emit(req.observer);
+      RunResult out;
+      out.end = fin.end;  // the contact does not end at h = 0
+      out.work = static_cast<long long>(fin.f.size());
+      return out;
+    }
+    fin = integral_run(scene, mu / req.n, path, max_work);
+    emit(req.observer);
+    return as_result(fin);
   }
-
+  WorkModel work_model() const {
+    return integral_work_model(scene, path, static_cast<double>(max_work), 1);
+  }
+  void preflight() {
+    if (path == IntegralPath::DirectQuadrature)
+      probe_required_levels(scene, path, set.n_start, opt.effective_tol(), max_work);
+  }
   // Balance laws at the end time (see FIELD AND DIAGNOSTICS): --tol extrapolates each
-  // level's residual like the answer; one run (--resolution, h = 0) reports its own.
-  if (!drift) drift = balance_residual(scene, fin, balance_rel(opt));
-  // The quadrature's own error is added: the drift is a bound, never flattered by it.
-  o.diagnostics.energy_drift = std::abs(drift->energy) + drift->energy_quad;
-  o.diagnostics.wave_momentum_drift = std::abs(drift->momentum) + drift->momentum_quad;
-  const double E0 = initial_energy(scene);
-  for (double ts : scene.output.snapshot_times) {
-    Snapshot snap;
-    snap.t = ts;
-    const int P = scene.output.snapshot_points;
-    for (int i = 0; i < P; ++i) {
-      const double x = p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1);
-      snap.x.push_back(x);
-      snap.u.push_back(reconstruct_field(scene, fin, x, ts).u);
-    }
-    o.snapshots.push_back(std::move(snap));
+  // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
+  // quadrature's own error is added: the drift is a bound, never flattered by it.
+  void finish(const LevelSummary* sum, Outcome& o) {
+    const BalanceResidual drift =
+        sum ? extrapolated_balance(scene, runs, *sum, set.exponents, balance_rel(opt))
+            : balance_residual(scene, fin, balance_rel(opt));
+    o.diagnostics.energy_drift = std::abs(drift.energy) + drift.energy_quad;
+    o.diagnostics.wave_momentum_drift = std::abs(drift.momentum) + drift.momentum_quad;
   }
-  if (opt.record_trace) {
+
+ private:
+  // The trace (the history up to the end, closed with the end state) and the snapshots
+  // (u on the light cone, eq. 4) from `fin`, to the observer.
+  void emit(RunObserver& obs) const {
+    const Params p = params(scene);
+    if (!obs.field_times().empty()) {
+      std::vector<Snapshot> snaps;
+      for (double ts : obs.field_times()) {
+        Snapshot snap;
+        snap.t = ts;
+        const int P = obs.field_points();
+        for (int i = 0; i < P; ++i) {
+          const double x = p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1);
+          snap.x.push_back(x);
+          snap.u.push_back(reconstruct_field(scene, fin, x, ts).u);
+        }
+        snaps.push_back(std::move(snap));
+      }
+      obs.fields(std::move(snaps));
+    }
+    if (!obs.wants_trace()) return;
+    Trace tr;
+    const double E0 = initial_energy(scene);
     const std::size_t size = fin.f.size();
     for (std::size_t n = 0; n < size && n * fin.dt < fin.end.t; ++n) {
       const PointState s{n * fin.dt, fin.u0[n], fin.v[n], fin.l[n] + p.x0, fin.w[n]};
       const double ep = point_energy(scene, s);
-      o.trace.push(s.t, s.u0, s.v, s.l, s.w, p.m * fin.f[n], E0 - ep, ep);
+      tr.push(s.t, s.u0, s.v, s.l, s.w, p.m * fin.f[n], E0 - ep, ep);
     }
     const double ep = point_energy(scene, fin.end);
     const double f_end =
         fin.ended ? 0.0 : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
-    o.trace.push(fin.end.t, fin.end.u0, fin.end.v, fin.end.l, fin.end.w, f_end, E0 - ep, ep);
+    tr.push(fin.end.t, fin.end.u0, fin.end.v, fin.end.l, fin.end.w, f_end, E0 - ep, ep);
+    obs.points(std::move(tr));
   }
-  o.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return o;
+
+  const Scene& scene;
+  const SolverOptions& opt;
+  const LevelSettings& set;
+  const IntegralPath path;
+  const long long max_work;
+  std::vector<std::pair<int, IntegralRun>> runs;
+  IntegralRun fin;
+};
+
+IntegralContext::IntegralContext(const Scene& scene, const SolverOptions& opt,
+                                 const LevelSettings& set, IntegralPath path, long long max_work)
+    : s_(std::make_unique<IntegralState>(scene, opt, set, path, max_work)) {}
+IntegralContext::~IntegralContext() = default;
+IntegralContext::IntegralContext(IntegralContext&&) noexcept = default;
+RunResult IntegralContext::run(const RunRequest& req) { return s_->run(req); }
+WorkModel IntegralContext::work_model() const { return s_->work_model(); }
+void IntegralContext::preflight() { s_->preflight(); }
+void IntegralContext::finish(const LevelSummary* sum, Outcome& o) { s_->finish(sum, o); }
+
+IntegralPath IntegralDiscretisation::chosen(const Scene& scene) const {
+  return path == IntegralPath::Auto ? choose_path(scene) : path;
+}
+
+// Resolve μ, the support period and the short contact of a stiff support (as moc).
+int IntegralDiscretisation::start_resolution(const Scene& scene) const {
+  const double beta_ = scene.beta();
+  const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
+                                     beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
+  return std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+}
+
+WorkModel IntegralDiscretisation::work_model(const Scene& scene) const {
+  return integral_work_model(scene, chosen(scene), static_cast<double>(max_work), 1);
+}
+
+// The policy (core/numerics/driver.hpp): h = 0 is exact (the closed form); otherwise the
+// levels double in even powers, the estimate the table's (no safety factor), a level started
+// only while predicted under 0.4 of the limit (past that the levels stop at the best one and
+// the answer says so), and levels that stopped too far apart refused.
+DriverSettings IntegralDiscretisation::settings(const Scene& scene,
+                                                const SolverOptions& opt) const {
+  if (opt.resolution && *opt.resolution < 1)
+    throw SolverError("integral: --resolution must be >= 1");
+  const IntegralPath c = chosen(scene);
+  DriverSettings s;
+  s.path = std::string(path_name(c));
+  if (c == IntegralPath::H0Ode) {
+    // As analytic: u0, u0' exact, l by Odeint at 1e-14 (checked to 1e-12 by its tests).
+    s.exact = DriverSettings::Exact{1e-12, "exact (closed form; l' and l by Odeint)", 64};
+    return s;
+  }
+  s.safety = 1;
+  s.stalled_safety = 1;
+  s.halving_order = 2;
+  s.halving_floor_per_step = 0;
+  s.max_stopped_estimate = kMaxStoppedEstimate;
+  s.stopped_advice = "use moc";
+  LevelSettings& set = s.levels;
+  set.exponents = traits().error_exponents;  // trapezoid on a smooth kernel: even powers
+  set.n_start = start_resolution(scene);
+  set.max_levels = 14;
+  // The next level's cost, known from this one: refuse rather than hang.
+  set.work_growth = c == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
+  set.max_work = 0.4 * static_cast<double>(max_work);
+  set.throw_over_work = false;
+  return s;
+}
+
+IntegralContext IntegralDiscretisation::prepare(const Scene& scene, const SolverOptions& opt,
+                                                DriverSettings& s) const {
+  return IntegralContext(scene, opt, s.levels, chosen(scene), max_work);
 }
 
 }  // namespace stringimpact::convolution

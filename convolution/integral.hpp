@@ -40,7 +40,7 @@
 // ORDER
 //   Second order, with an error expansion in even powers of Δt (trapezoid on smooth
 //   integrands: the kernel is entire in y²). Richardson extrapolation over Δt, Δt/2, …
-//   (core/richardson.hpp, exponents 2, 4, 6, …) raises it by two per level; the tests
+//   (core/numerics/richardson.hpp, exponents 2, 4, 6, …) raises it by two per level; the tests
 //   measure both.
 //
 // STABILITY
@@ -97,9 +97,11 @@
 #pragma once
 
 #include <string_view>
+#include <memory>
 #include <vector>
 
 #include "core/contact.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -144,13 +146,37 @@ struct StringBalance {
 StringBalance string_balance(const Scene& scene, const IntegralRun& run, double t,
                              double rel = 1e-10);
 
-struct IntegralSolver {
+// A solve's state between the driver's runs (integral.cpp: IntegralState).
+class IntegralState;
+class IntegralContext {
+ public:
+  IntegralContext(const Scene& scene, const SolverOptions& opt, const LevelSettings& set,
+                  IntegralPath path, long long max_work);
+  ~IntegralContext();
+  IntegralContext(IntegralContext&&) noexcept;
+  RunResult run(const RunRequest& req);
+  WorkModel work_model() const;
+  void preflight();
+  void finish(const LevelSummary* sum, Outcome& o);
+
+ private:
+  std::unique_ptr<IntegralState> s_;
+};
+
+// The discretisation the driver runs (core/numerics/driver.hpp).
+struct IntegralDiscretisation {
   static constexpr std::string_view name = "integral";
   static SolverTraits traits();
   IntegralPath path = IntegralPath::Auto;       // force a path (tests, bench)
   long long max_work = 1'000'000'000;           // per level; see STABILITY
   Support supports(const Scene& scene) const;
-  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+  IntegralPath chosen(const Scene& scene) const;  // the path Auto resolves to
+  int start_resolution(const Scene& scene) const;
+  WorkModel work_model(const Scene& scene) const;
+  DriverSettings settings(const Scene& scene, const SolverOptions& opt) const;
+  IntegralContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
+
+using IntegralSolver = Driven<IntegralDiscretisation>;
 
 }  // namespace stringimpact::convolution

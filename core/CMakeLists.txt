@@ -3,7 +3,7 @@ add_library(stringimpact_core
   contact.cpp
   report.cpp
   units.cpp
-  fftw_mutex.cpp
+  numerics/fftw_mutex.cpp
 )
 add_library(stringimpact::core ALIAS stringimpact_core)
 target_include_directories(stringimpact_core PUBLIC
@@ -29,6 +29,6 @@ target_link_libraries(report_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(report_tests PROPERTIES LABELS "report")
 
 # The driver on a toy discretisation with a known error expansion.
-add_executable(driver_tests tests/driver_test.cpp)
+add_executable(driver_tests numerics/tests/driver_test.cpp)
 target_link_libraries(driver_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(driver_tests PROPERTIES LABELS "driver")

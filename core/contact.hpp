@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "core/interpolation.hpp"
+#include "core/numerics/interpolation.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 

@@ -25,7 +25,7 @@ namespace stringimpact {
 struct SolverOptions {
   std::optional<double> tol;         // target relative accuracy of the contact summary
   std::optional<int> resolution;     // raw knob; when set, `tol` is ignored
-  bool record_trace = false;         // keep the time series (costs memory)
+  bool record_trace = false;         // keep the time series and the scene's snapshots (memory)
   bool progress = false;             // report progress on stderr for long runs
   bool first_contact_only = false;   // stop at the first separation (bounded strings)
   static constexpr double default_tol = 1e-6;
@@ -151,16 +151,16 @@ struct SolverTraits {
   std::vector<double> error_exponents;  // the error expansion Richardson uses (empty: none)
   // false: the levels converge unevenly (measured), so --tol does not extrapolate; the answer
   // is the finest level and its estimate twice the larger of its last two differences
-  // (core/driver.hpp, plain_levels).
+  // (core/numerics/driver.hpp, plain_levels).
   bool extrapolate = true;
   std::string resolution_unit;          // the unit of --resolution ("" when it has none)
   std::string order_note;               // order and accuracy in words (the README's table)
-  // Conformance cases (validation/conformance.hpp) it cannot do, with the reason; the suite
+  // Conformance cases (validation/conformance/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;
   // Rows of a case it is known to fail, said rather than hidden: the suite reports them as
   // "known-failure" with the reason (and does not fail on them). `scene` is a part of the
-  // row's scene description (validation/conformance.cpp, describe()).
+  // row's scene description (validation/conformance/conformance.cpp, describe()).
   struct KnownFailure {
     std::string case_name, scene, reason;
   };

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/contact.hpp"
-#include "core/interpolation.hpp"
+#include "core/numerics/interpolation.hpp"
 
 namespace stringimpact::fd {
 

@@ -55,7 +55,7 @@
 // RESOLUTION AND WORK
 //   n = grid cells per a·min(μ, 1/h); --tol starts at n = 16 (and 8 cells to the nearer end)
 //   and doubles n. Work: cell updates, predicted as Σ over steps of the cells in the window
-//   (core/budget.hpp); the limit is 2e9 a run (a few seconds here), refused before working.
+//   (core/numerics/budget.hpp); the limit is 2e9 a run (a few seconds here), refused before working.
 //
 // REFERENCES
 //   Strikwerda, Finite Difference Schemes and PDEs, ch. 8 (leapfrog for the wave equation);
@@ -65,8 +65,8 @@
 
 #include <string_view>
 
-#include "core/budget.hpp"
-#include "core/driver.hpp"
+#include "core/numerics/budget.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 

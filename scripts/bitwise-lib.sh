@@ -1,5 +1,5 @@
 # scripts/bitwise-lib.sh — sourced by the bit-identical checks of refactors
-# (characteristics/tests/bitwise_check.sh, validation/tests/analytic_bitwise_check.sh).
+# (characteristics/tests/bitwise_check.sh, validation/exact/tests/analytic_bitwise_check.sh).
 #
 # The caller sets ref and new (two stringimpact binaries) and the array `cases`, each entry
 # "name|out|verb and leading arguments|arguments" (out: o to compare the --output files too,

@@ -6,7 +6,7 @@ a timeout; a timed-out, refused or failed point is a row with its status, never 
 gnuplot scripts (scripts/gp/*.gp, fixed text) are run by figures.sh in WORK on the CSVs written
 here by fixed names; nothing here writes gnuplot code.
 
-Errors are in the solvers' relative scales (validation/conformance.hpp, core/levels.hpp
+Errors are in the solvers' relative scales (validation/conformance/conformance.hpp, core/numerics/levels.hpp
 relative_error): the largest of |dt*|/max(t*, 1e-3 mu), |du0'|/V0, |dl'|/V0, |dslide|/(V0 t*),
 |du0|/(V0 mu), against a reference end state.
 """
@@ -71,7 +71,7 @@ def scales(rec):
 
 
 def rel_error(rec, ref):
-    """The relative error of rec's end state against ref's (core/levels.hpp's scales)."""
+    """The relative error of rec's end state against ref's (core/numerics/levels.hpp's scales)."""
     mu, V0 = scales(ref)
     a, b = end_vector(rec), end_vector(ref)
     ts = max(b[0], mu * 1e-3)
@@ -176,7 +176,7 @@ def work_precision(tag, title, scene_args, exact):
         f" --json` under a {TIMEOUT:g} s timeout",
         ref_note,
         "wall_seconds = cost.wall_seconds; error = relative error of (t*, u0', l', slide, u0) in "
-        "the solvers' scales (validation/conformance.hpp); estimate = accuracy.error_estimate",
+        "the solvers' scales (validation/conformance/conformance.hpp); estimate = accuracy.error_estimate",
         "status: ok | timeout | refused | exit_N (the solver failed) | not_run (see reason)"],
         ["solver", "tol", "status", "wall_seconds", "error", "estimate", "resolution",
          "tolerance_met", "reason"], rows)

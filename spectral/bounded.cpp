@@ -15,9 +15,9 @@
 #include <Eigen/Dense>
 
 #include "core/contact.hpp"
-#include "core/interpolation.hpp"
-#include "core/richardson.hpp"
-#include "core/roots.hpp"
+#include "core/numerics/interpolation.hpp"
+#include "core/numerics/richardson.hpp"
+#include "core/numerics/roots.hpp"
 #include "spectral/bounded.hpp"
 #include "spectral/detail.hpp"
 #include "spectral/fourier.hpp"

@@ -21,8 +21,8 @@
 #include <Eigen/Dense>
 
 #include "core/contact.hpp"
-#include "core/interpolation.hpp"
-#include "core/richardson.hpp"
+#include "core/numerics/interpolation.hpp"
+#include "core/numerics/richardson.hpp"
 #include "core/solver.hpp"
 #include "spectral/spectral.hpp"
 

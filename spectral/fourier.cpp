@@ -10,11 +10,11 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/fftw_mutex.hpp"
+#include "core/numerics/fftw_mutex.hpp"
 
 namespace stringimpact::spectral {
 namespace {
-// The FFTW planner is not thread-safe: one process-wide lock (core/fftw_mutex.hpp).
+// The FFTW planner is not thread-safe: one process-wide lock (core/numerics/fftw_mutex.hpp).
 std::mutex& planner_mutex() { return fftw_planner_mutex(); }
 const char* wisdom_file() { return std::getenv("STRINGIMPACT_FFTW_WISDOM"); }
 void load_wisdom_once() {  // under planner_mutex

@@ -1,8 +1,8 @@
 // spectral/spectral.cpp — Fourier modes with exact dispersion; see spectral.hpp for the scheme.
 #include "spectral/spectral.hpp"
 
-#include "core/interpolation.hpp"
-#include "core/roots.hpp"
+#include "core/numerics/interpolation.hpp"
+#include "core/numerics/roots.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,7 +17,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/richardson.hpp"
+#include "core/numerics/richardson.hpp"
 #include "spectral/bounded.hpp"
 #include "spectral/detail.hpp"
 #include "spectral/fourier.hpp"

@@ -1,24 +1,24 @@
 add_library(stringimpact_validation
-  analytic.cpp
+  exact/analytic.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
 target_include_directories(stringimpact_validation PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::boost)
 
-add_executable(validation_tests tests/analytic_test.cpp)
+add_executable(validation_tests exact/tests/analytic_test.cpp)
 target_link_libraries(validation_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(validation_tests)
 
 # Every registered solver against every other on a β × angle grid (app/registry, so new
 # solvers join automatically).
-add_executable(cross_check_tests tests/cross_check_test.cpp)
+add_executable(cross_check_tests conformance/tests/cross_check_test.cpp)
 target_link_libraries(cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(cross_check_tests PROPERTIES LABELS "integral;cross-check")
 stringimpact_test_labels(cross_check_tests LABELS "integral;cross-check")
 
 # Strings with fixed ends: moc's every contact against the exact method of steps.
-add_executable(bounded_cross_check_tests tests/bounded_cross_check_test.cpp)
+add_executable(bounded_cross_check_tests conformance/tests/bounded_cross_check_test.cpp)
 target_link_libraries(bounded_cross_check_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(bounded_cross_check_tests PROPERTIES LABELS "cross-check;bounded")
 stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" SLOW
@@ -29,19 +29,19 @@ stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" 
 
 # Issue 9's hostile scenes through the registry (the CLI's path): refused before working,
 # unsupported with the limit named, or right (the same numbers in other units and places).
-add_executable(hostile_tests tests/hostile_test.cpp)
+add_executable(hostile_tests conformance/tests/hostile_test.cpp)
 target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
 
 # The conformance cases (issue 10), as a library so that the `validate` verb (issue 12) runs the
 # same cases; conformance_tests runs every registered solver × every case (label "conformance").
-add_library(stringimpact_conformance conformance.cpp)
+add_library(stringimpact_conformance conformance/conformance.cpp)
 add_library(stringimpact::conformance ALIAS stringimpact_conformance)
 target_include_directories(stringimpact_conformance PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 target_link_libraries(stringimpact_conformance PUBLIC stringimpact::registry)
 
-add_executable(conformance_tests tests/conformance_test.cpp)
+add_executable(conformance_tests conformance/tests/conformance_test.cpp)
 target_link_libraries(conformance_tests PRIVATE stringimpact::conformance GTest::gtest_main)
 gtest_discover_tests(conformance_tests PROPERTIES LABELS "conformance" TIMEOUT 900)
 stringimpact_test_labels(conformance_tests LABELS "conformance")
@@ -52,7 +52,7 @@ stringimpact_test_labels(conformance_tests LABELS "conformance")
 # 15-50 s a solve: measured by hand with the same script, all within their estimates). Every
 # answer's measured error <= its estimate, or the test fails. About 1 min; "slow": not in the
 # sanitizer pass.
-add_test(NAME honesty COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/honesty_test.py
+add_test(NAME honesty COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/tests/honesty_test.py
   $<TARGET_FILE:stringimpact> moc:1e-4..1e-10 integral:1e-4..1e-10 spectral:1e-4..1e-5
   fd:1e-4..1e-5)
 set_tests_properties(honesty PROPERTIES LABELS "validation;slow" TIMEOUT 900)

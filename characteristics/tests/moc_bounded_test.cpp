@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "characteristics/moc.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using si::characteristics::moc_run;

@@ -9,7 +9,7 @@
 
 #include "characteristics/moc.hpp"
 #include "convolution/integral.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using si::characteristics::moc_run;

@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "characteristics/moc.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using si::characteristics::moc_run;
@@ -137,7 +137,7 @@ TEST(MocOrder, NoThirdOrderTermOnAnInfiniteString) {
       const auto r = moc_run(s, 1.0 / ns[k]);
       y[k] = pick(r);
     }
-    // y = y∞ + c2 x² + c3 x³ + c4 x⁴, x = 1/n (as core/richardson.hpp, Eigen's QR).
+    // y = y∞ + c2 x² + c3 x³ + c4 x⁴, x = 1/n (as core/numerics/richardson.hpp, Eigen's QR).
     Eigen::Matrix4d M;
     Eigen::Vector4d rhs;
     for (int k = 0; k < 4; ++k) {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 #include "convolution/integral.hpp"
 
 namespace si = stringimpact;
@@ -194,6 +194,7 @@ TEST(Integral, FastPathEqualsDirectQuadrature) {
 TEST(Integral, FieldMatchesH0ClosedForm) {
   const si::Scene s = canonical(0, 40, 0.9, 3.0);
   si::SolverOptions opt = tol_opt(1e-10);
+  opt.record_trace = true;  // the snapshots come with the trace (the driver's recorder)
   si::Scene snap_scene = s;
   snap_scene.output.snapshot_times = {2.0};
   snap_scene.output.snapshot_points = 11;
@@ -232,7 +233,9 @@ TEST(Integral, FieldIsContinuousAtThePoint) {
   si::Scene snap = s;
   snap.output.snapshot_times = {1.0, 6.0};  // 6 > t*: the string rings freely
   snap.output.snapshot_points = 41;
-  const si::Outcome o = IntegralSolver{}.solve(snap, tol_opt(1e-6));
+  si::SolverOptions with_field = tol_opt(1e-6);
+  with_field.record_trace = true;  // the snapshots come with the trace (the driver's recorder)
+  const si::Outcome o = IntegralSolver{}.solve(snap, with_field);
   ASSERT_EQ(o.snapshots.size(), 2u);
   for (const auto& sn : o.snapshots)
     for (double u : sn.u) EXPECT_TRUE(std::isfinite(u));
@@ -321,7 +324,7 @@ TEST(Integral, TraceIsConsistent) {
 
 TEST(Integral, WorkLimitIsAnErrorNotAHang) {
   IntegralSolver small;
-  small.max_work = 200'000;
+  small.discretisation.max_work = 200'000;
   // --tol past what the limit allows: the levels stop at the best one and say why (issue 11;
   // until then a SolverError), with an estimate that is finite and above the tolerance.
   const si::Outcome best = small.solve(si::default_scene(), tol_opt(1e-12));
@@ -330,7 +333,7 @@ TEST(Integral, WorkLimitIsAnErrorNotAHang) {
   EXPECT_NE(best.accuracy.method.find("over the limit"), std::string::npos);
   EXPECT_TRUE(std::isfinite(best.accuracy.error_estimate));
   EXPECT_GT(best.accuracy.error_estimate, 1e-12);
-  EXPECT_LE(best.cost.work, small.max_work);
+  EXPECT_LE(best.cost.work, small.discretisation.max_work);
   si::SolverOptions huge;
   huge.resolution = 1'000'000;
   EXPECT_THROW(small.solve(si::default_scene(), huge), si::SolverError);

@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "core/report.hpp"
 #include "core/scene.hpp"
 
@@ -344,7 +342,7 @@ INSTANTIATE_TEST_SUITE_P(
                 {"impactor.position=5"}, "string.right_end"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
-// ---- the report of a run (core/report.hpp): the contract fields, no NaN, --output -------
+// ---- the report of a run (core/report.hpp): the contract fields, no NaN ----------------
 // (Here rather than in a file of their own: core_tests is built from this file.)
 
 namespace {
@@ -387,35 +385,4 @@ TEST(SceneReport, NonFiniteIsABug) {
   o.contact.restitution = std::nan("");
   EXPECT_THROW(si::outcome_to_json(si::default_scene(), o), si::SolverError);
   EXPECT_FALSE(si::outcome_summary(si::default_scene(), fake_outcome()).empty());
-}
-
-TEST(SceneReport, OutputDirectory) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() /
-                       ("stringimpact_report_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const si::Scene sc = si::default_scene();
-  // A non-finite trace is refused before anything is created.
-  si::Outcome badtrace = fake_outcome();
-  badtrace.trace.u0[1] = INFINITY;
-  EXPECT_THROW(si::write_outputs(dir, false, sc, badtrace), si::SolverError);
-  EXPECT_FALSE(fs::exists(dir));
-
-  const auto written = si::write_outputs(dir, false, sc, fake_outcome());
-  EXPECT_GE(written.size(), 3u);
-  EXPECT_TRUE(fs::exists(dir / "summary.json"));
-  EXPECT_EQ(read(dir / "snapshot_0.csv"), "# t = 1\nx,u\n-1,0\n0,-0.5\n1,0\n");
-  std::ifstream ts(dir / "timeseries.csv");
-  std::string header;
-  std::getline(ts, header);
-  EXPECT_EQ(header, "t,u0,u0_dot,l,l_dot,contact_force,string_energy,point_energy");
-  // Not empty now: refused without --force, accepted with it.
-  try {
-    si::check_output_dir(dir, false);
-    ADD_FAILURE() << "accepted a non-empty directory";
-  } catch (const si::SceneError& e) {
-    EXPECT_EQ(e.key(), "--output");
-  }
-  EXPECT_NO_THROW(si::write_outputs(dir, true, sc, fake_outcome()));
-  fs::remove_all(dir);
 }

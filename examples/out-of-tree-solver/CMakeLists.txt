@@ -19,7 +19,7 @@ endif()
 find_package(stringimpact CONFIG REQUIRED)
 find_package(GTest REQUIRED)
 
-# The solver: one translation unit, against the installed headers ("core/driver.hpp" …).
+# The solver: one translation unit, against the installed headers ("core/numerics/driver.hpp" …).
 add_library(h0_euler STATIC h0_euler.cpp)
 target_include_directories(h0_euler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(h0_euler PUBLIC stringimpact::registry stringimpact::conformance)

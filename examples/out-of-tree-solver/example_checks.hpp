@@ -10,10 +10,10 @@
 
 #include "app/registry.hpp"
 #include "core/contact.hpp"
-#include "core/levels.hpp"
+#include "core/numerics/levels.hpp"
 #include "core/scene.hpp"
 #include "h0_euler.hpp"
-#include "validation/conformance.hpp"
+#include "validation/conformance/conformance.hpp"
 
 namespace h0euler {
 
@@ -44,7 +44,7 @@ inline stringimpact::Scene h0_default_scene() {
 
 struct Agreement {
   stringimpact::Outcome mine, exact;
-  double difference = 0;  // relative, in the summary scales (core/levels.hpp)
+  double difference = 0;  // relative, in the summary scales (core/numerics/levels.hpp)
   double bound = 0;       // the sum of the two estimates, plus the reference's 1e-12
 };
 

@@ -1,5 +1,5 @@
 // h0_euler.hpp — an out-of-tree solver for stringimpact: the modified Euler method (explicit
-// midpoint, order 2) on the exact h = 0 reduction of the contact (validation/analytic.hpp, 1.):
+// midpoint, order 2) on the exact h = 0 reduction of the contact (validation/exact/analytic.hpp, 1.):
 //
 //   u0'' = −u0'/μ,   l'' = −μ u0''² l'/(a² − l'²),   μ = m/(2ρa),
 //   u0(0) = l(0) = 0,  u0'(0) = −v1,  l'(0) = v2.
@@ -16,8 +16,8 @@
 
 #include <string_view>
 
-#include "core/budget.hpp"
-#include "core/driver.hpp"
+#include "core/numerics/budget.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 

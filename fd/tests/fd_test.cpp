@@ -1,6 +1,6 @@
 // fd/tests/fd_test.cpp — the leapfrog baseline's own tests: its declared order measured by
 // halving against the exact central impact, the honesty of its --tol estimate, the balance
-// laws converging, and its refusals (skew impact, with the measured reason). The conformance suite (validation/tests/conformance_test.cpp) holds it to the
+// laws converging, and its refusals (skew impact, with the measured reason). The conformance suite (validation/conformance/tests/conformance_test.cpp) holds it to the
 // rules every solver meets; these tests are what is particular to fd.
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 
 #include "core/scene.hpp"
 #include "fd/fd.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 namespace va = stringimpact::validation;

@@ -15,14 +15,14 @@
 
 #include "spectral/fourier.hpp"
 #include "spectral/spectral.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using namespace si::spectral;
 
 namespace {
 
-// Seed 001's canonical scene (as validation/tests/analytic_test.cpp): ρ = 1, T = 1, ends at
+// Seed 001's canonical scene (as validation/exact/tests/analytic_test.cpp): ρ = 1, T = 1, ends at
 // ±1, point at 0, V = 1 along the normal, m = 2β; then t = τ and u0'/V = K.
 si::Scene bounded_canonical(double beta, double t_max = 1e4) {
   si::Scene s = si::canonical_scene(0, 0, t_max);
@@ -241,7 +241,7 @@ TEST(SpectralBounded, SemiInfinite) {
 // levels are refined until its sign is settled (at β1 + 1e-7, M ≤ 512 all agreed on τ = 4
 // before this rule; measured 29 s there, 0.1 and 0.5 s at ∓1e-5).
 TEST(SpectralBounded, CriticalRatioBranches) {
-  const double beta1 = 1.7283321887616;  // validation/tests/analytic_test.cpp
+  const double beta1 = 1.7283321887616;  // validation/exact/tests/analytic_test.cpp
   for (double beta : {beta1 - 1e-5, beta1 + 1e-5}) {
     const auto ref = si::validation::bounded_central_end(beta);
     si::SolverOptions o;

@@ -16,7 +16,7 @@
 #include "characteristics/moc.hpp"
 #include "spectral/fourier.hpp"
 #include "spectral/spectral.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using namespace si::spectral;

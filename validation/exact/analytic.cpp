@@ -1,8 +1,8 @@
-// validation/analytic.cpp — exact references (physics.md, "Exact results" 1, 2 and 3)
+// validation/exact/analytic.cpp — exact references (physics.md, "Exact results" 1, 2 and 3)
 // and the `analytic` solver built on them.
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
-#include "core/budget.hpp"
+#include "core/numerics/budget.hpp"
 
 #include <algorithm>
 #include <array>
@@ -1178,7 +1178,7 @@ SolverTraits AnalyticSolver::traits() {
       "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
       "central impact on a fixed-fixed string without support (every contact)";
   t.description =
-      "exact reductions (`validation/analytic.hpp`): h = 0 at any angle (closed form + "
+      "exact reductions (`validation/exact/analytic.hpp`): h = 0 at any angle (closed form + "
       "Boost.Odeint for l), central impact on the Klein–Gordon string (Laplace inversion on a "
       "contour folded onto the branch cuts, plus the trapped-mode residues), central impact in "
       "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
@@ -1187,6 +1187,10 @@ SolverTraits AnalyticSolver::traits() {
   t.exact = true;  // --solver auto takes it wherever supports() says yes
   t.auto_rank = 0;
   t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
+  // The reductions give the point's motion, not the field: no u(x, t) snapshot is returned.
+  t.known_failures = {{"field-output", ": 0 snapshot(s) for ",
+                       "returns the trace but no snapshots: the exact reductions do not "
+                       "compute u(x, t) yet"}};
   return t;
 }
 

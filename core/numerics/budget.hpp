@@ -1,4 +1,4 @@
-// core/budget.hpp — refuse before working: a solve's work predicted from the scene and the
+// core/numerics/budget.hpp — refuse before working: a solve's work predicted from the scene and the
 // resolution, and a refusal that says what the user can change.
 //
 // A solver describes its cost by `work(n, t_run)`: the work (its own unit) of the runs it

@@ -1,4 +1,4 @@
-// core/fftw_mutex.hpp — the one lock of FFTW's planner.
+// core/numerics/fftw_mutex.hpp — the one lock of FFTW's planner.
 //
 // fftw_plan_* and fftw_destroy_plan share global state and are not thread-safe; executing a
 // plan is. Every solver that plans (spectral/, convolution/) takes this one mutex, so that a

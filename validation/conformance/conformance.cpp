@@ -1,5 +1,5 @@
-// validation/conformance.cpp — the conformance cases (see the header for the cases and the rule).
-#include "validation/conformance.hpp"
+// validation/conformance/conformance.cpp — the conformance cases (see the header for the cases and the rule).
+#include "validation/conformance/conformance.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "core/contact.hpp"
-#include "core/levels.hpp"
+#include "core/numerics/levels.hpp"
 #include "core/scene.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace stringimpact::conformance {
 
@@ -33,7 +33,7 @@ constexpr const char* kOrder = "order";
 constexpr const char* kSupports = "supports-honest";
 constexpr const char* kCross = "cross-check";
 
-// The components of the summary vector (core/levels.hpp) and their scales' names.
+// The components of the summary vector (core/numerics/levels.hpp) and their scales' names.
 constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
 
 std::string fmt(const char* f, double x) {

@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "app/registry.hpp"
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 

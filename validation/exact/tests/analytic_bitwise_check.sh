@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# validation/tests/analytic_bitwise_check.sh — compare two stringimpact binaries byte for byte
+# validation/exact/tests/analytic_bitwise_check.sh — compare two stringimpact binaries byte for byte
 # on the analytic solver's bounded-string (seed 001) path.
 #
 # Usage: analytic_bitwise_check.sh REF_BINARY NEW_BINARY [SOURCE_DIR]
@@ -10,7 +10,7 @@
 # any difference. ONLY=REGEX runs the cases whose name matches.
 set -u
 ref=$1; new=$2
-src=${3:-$(cd "$(dirname "$0")/../.." && pwd)}
+src=${3:-$(cd "$(dirname "$0")/../../.." && pwd)}
 S=$src/scenes/bounded_canonical.toml
 # name | output? (o/-) | command | arguments
 cases=("default|o|run $S --solver analytic|")

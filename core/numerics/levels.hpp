@@ -1,9 +1,9 @@
-// core/levels.hpp — the tolerance-driven driver shared by the grid solvers.
+// core/numerics/levels.hpp — the tolerance-driven driver shared by the grid solvers.
 //
 // A solver supplies `run_at(n)`: one run at resolution n (its own unit: steps per μ,
 // modes, …) returning the end state. The driver refines n level by level (doubling, or the
 // Bulirsch sequence: LevelSettings::fine_sequence), extrapolates the
-// contact summary to zero step (core/richardson.hpp) and stops when the estimate of the
+// contact summary to zero step (core/numerics/richardson.hpp) and stops when the estimate of the
 // relative error meets the tolerance — or when more levels no longer help: two levels
 // without improvement, or an estimate that jumps while already near the rounding floor.
 // It keeps the best level's result, and never reports an estimate below that floor.
@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/contact.hpp"
-#include "core/richardson.hpp"
+#include "core/numerics/richardson.hpp"
 #include "core/solver.hpp"
 
 namespace stringimpact {
@@ -67,6 +67,7 @@ struct LevelRun {
   // point before it). Levels that disagree cannot be extrapolated together.
   int event_class = 0;
   double floor = 0;  // the run's own rounding floor of the summary, relative (if it knows it)
+  double resolution = 0;  // the resolution the run used, where not the one asked for (0: n)
 };
 
 struct LevelSettings {
@@ -222,6 +223,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       break;
     }
     out.work += r.work;
+    if (r.resolution > 0) n = static_cast<int>(r.resolution);
     if (have_prev && (r.ended != prev_ended || r.event_class != prev_class)) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.
       table.clear();
@@ -331,6 +333,64 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     for (int q = 0; q < 5; ++q) d[q] = last[q] - b[q];
     out.error =
         std::max(out.error, 2 * relative_error(d, out.best, set.mu, set.V0) - last_floor);
+  }
+  return out;
+}
+
+// --tol without extrapolation, for a discretisation whose levels converge unevenly
+// (DriverSettings::extrapolate = false): n doubles from set.n_start until the estimate of the
+// finest level, 2 max(|d_k|, |d_{k−1}|)/(2^p − 1) with d_k the relative difference of the
+// summaries at n_k and n_{k−1} (more where the differences shrink slower than 2^−p), is at
+// most `tol`, or the next level would pass set.max_work (growth(n): the next level's work over
+// this one's; then the finest so far stands, its estimate said). Never the level with the
+// smallest estimate: among uneven estimates the smallest understates.
+struct PlainLevels {
+  double error = std::numeric_limits<double>::infinity();
+  int n = 0, levels = 0;
+  long long work = 0;
+};
+template <class Growth, class RunAt>
+PlainLevels plain_levels(const LevelSettings& set, double tol, double p, Growth&& growth,
+                         RunAt&& run_at) {
+  const double factor = 2 / (std::pow(2.0, p) - 1);
+  PlainLevels out;
+  int n = set.n_start;
+  LevelRun prev, fin;
+  double d_prev = std::numeric_limits<double>::infinity();
+  for (int level = 0; level < 24; ++level) {
+    fin = run_at(n);
+    out.work += fin.work;
+    out.n = n;
+    out.levels = level + 1;
+    if (level > 0) {
+      double dk = 1;  // runs that disagree on the ending (or the event structure) say nothing
+      if (fin.ended == prev.ended && fin.event_class == prev.event_class) {
+        const auto a = summary_vector(prev.end), b = summary_vector(fin.end);
+        std::array<double, 5> diff{};
+        for (int q = 0; q < 5; ++q) diff[q] = b[q] - a[q];
+        dk = relative_error(diff, fin.end, set.mu, set.V0);
+      }
+      // Slower than the declared order (the differences shrink by r > 2^−p), the tail
+      // beyond the finest level is d r/(1 − r): r measured from the last two, clipped to
+      // [2^−p, 0.9].
+      const double r = level > 1 && d_prev > 0
+                           ? std::clamp(dk / d_prev, std::pow(2.0, -p), 0.9)
+                           : std::pow(2.0, -p);
+      const double tail = r / (1 - r) * (std::pow(2.0, p) - 1);
+      out.error = factor * std::max(1.0, tail) * std::max(dk, level > 1 ? d_prev : dk);
+      d_prev = dk;
+    }
+    if (set.progress)
+      std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e\n", set.solver,
+                   level, n, out.error);
+    if (level >= 2 && out.error <= tol) break;
+    // The next level's work: this one's, measured, times the model's growth (the model alone
+    // knows only a lower bound of the run's length).
+    if (n > std::numeric_limits<int>::max() / 2 ||
+        static_cast<double>(fin.work) * growth(n) > set.max_work)
+      break;
+    prev = fin;
+    n *= 2;
   }
   return out;
 }

@@ -1,4 +1,4 @@
-// core/roots.hpp — root finding shared by the solvers.
+// core/numerics/roots.hpp — root finding shared by the solvers.
 #pragma once
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// core/fftw_mutex.cpp — see fftw_mutex.hpp.
-#include "core/fftw_mutex.hpp"
+// core/numerics/fftw_mutex.cpp — see fftw_mutex.hpp.
+#include "core/numerics/fftw_mutex.hpp"
 
 namespace stringimpact {
 

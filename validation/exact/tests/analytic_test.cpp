@@ -1,4 +1,4 @@
-// validation/tests/analytic_test.cpp — the exact references checked against
+// validation/exact/tests/analytic_test.cpp — the exact references checked against
 // themselves, against independent inversions, and against the physics they encode.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 
-#include "validation/analytic.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using namespace stringimpact::validation;

@@ -1,4 +1,4 @@
-// core/tests/driver_test.cpp — the driver (core/driver.hpp) on a toy discretisation whose
+// core/numerics/tests/driver_test.cpp — the driver (core/numerics/driver.hpp) on a toy discretisation whose
 // error expansion is known exactly: the end state is the exact one plus c₂/n² + c₃/n³. The
 // driver must extrapolate it to the tolerance with an estimate that bounds the true error,
 // estimate the raw --resolution error by halving, record through the observer only on the
@@ -10,8 +10,8 @@
 #include <limits>
 #include <string>
 
-#include "core/driver.hpp"
-#include "core/roots.hpp"
+#include "core/numerics/driver.hpp"
+#include "core/numerics/roots.hpp"
 #include "core/scene.hpp"
 
 namespace si = stringimpact;
@@ -108,7 +108,7 @@ TEST(Driver, ResolutionIsEstimatedByHalving) {
   const si::Outcome out = si::drive(toy, sc, o);
   // The estimate is relative, the largest over the summary (u0' in units of V0 = 1 here):
   // c2/n² exactly, recovered from n and n/2, times the safety factor of the step-halving
-  // estimate (core/levels.hpp).
+  // estimate (core/numerics/levels.hpp).
   const double err = std::abs(out.contact.normal_velocity - exact_end().v);
   EXPECT_NEAR(out.accuracy.error_estimate, si::step_halving_safety * err, 1e-3 * err);
   EXPECT_EQ(out.cost.resolution, 64);
@@ -168,7 +168,7 @@ TEST(Driver, AnUnreachableToleranceIsReportedNotHidden) {
   EXPECT_LE(err, o.accuracy.error_estimate);
 }
 
-// extrapolate_levels (core/levels.hpp) directly, on end states exact + 0.7/n² − 0.4/n³ +
+// extrapolate_levels (core/numerics/levels.hpp) directly, on end states exact + 0.7/n² − 0.4/n³ +
 // 30/n⁸ (the last beyond the fits' exponents 2 … 6), plus a perturbation of one level.
 namespace levels {
 
@@ -316,7 +316,7 @@ TEST(Levels, OnlyAFloorThatIsRoundingStopsTheLevelsPastIt) {
   EXPECT_NE(flat.stopped_by.find("rounding floor"), std::string::npos) << flat.stopped_by;
 }
 
-// core/roots.hpp's root_towards on the shape of the grazing point steps: g(w) = c − w −
+// core/numerics/roots.hpp's root_towards on the shape of the grazing point steps: g(w) = c − w −
 // k w/(1 − w²) on (−1, 1), a pole of each sign at ±1 and one root inside. The root against
 // Newton's on the same function; a start at either side; no sign change before the edge;
 // no value (NaN) on the way.

@@ -1,5 +1,5 @@
 // validation/tests/conformance_test.cpp — every registered solver × every conformance case
-// (validation/conformance.hpp), read from the registry at start-up: a solver added to the
+// (validation/conformance/conformance.hpp), read from the registry at start-up: a solver added to the
 // registry joins with no edit here. A case that does not apply to a solver (its supports()
 // says no to every scene, or its traits().skips lists it) is skipped with the reason, so
 // ctest's output says which cases each solver skipped. Each instance prints its table.
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "app/registry.hpp"
-#include "validation/conformance.hpp"
+#include "validation/conformance/conformance.hpp"
 
 namespace si = stringimpact;
 namespace conf = stringimpact::conformance;

@@ -1,4 +1,4 @@
-// validation/analytic.hpp — exact references, and the `analytic` solver.
+// validation/exact/analytic.hpp — exact references, and the `analytic` solver.
 //
 // Reductions with exact solutions (physics.md, "Exact results"):
 //  1. h = 0, infinite string (any angle): u0' = −v1 e^{−t/μ}, u0 = μ v1 (e^{−t/μ} − 1),

@@ -1,4 +1,4 @@
-// core/richardson.hpp — extrapolation to zero step from a sequence of resolutions.
+// core/numerics/richardson.hpp — extrapolation to zero step from a sequence of resolutions.
 //
 // Given values q(Δt_k) of K quantities on steps Δt_0 > Δt_1 > … whose error expands
 // as c₁ Δt^{e₁} + c₂ Δt^{e₂} + … (exponents supplied by the solver), the extrapolated

@@ -1,4 +1,4 @@
-// validation/conformance.hpp — the conformance cases every registered solver is held to
+// validation/conformance/conformance.hpp — the conformance cases every registered solver is held to
 // (issue 10, "One conformance suite"), as a library: the gtest suite
 // (validation/tests/conformance_test.cpp) and the `validate` verb call the same cases.
 //
@@ -26,11 +26,11 @@
 //                     against every other registered solver that supports the scene.
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
-// in the solver's own relative scales (core/levels.hpp, relative_error: t* relative to t*,
+// in the solver's own relative scales (core/numerics/levels.hpp, relative_error: t* relative to t*,
 // velocities to V0, l to V0 t*, u0 to V0 μ); `estimate` is the solver's
 // accuracy.error_estimate (for K = (u0'² + l'²)/V0², not a component of that vector, the bound it
 // implies: (2(|u0'| + |l'|)/V0 + 2e) e; for a cross-check the sum of the two solvers'
-// estimates). The exact references are good to reference_accuracy (validation/analytic.hpp:
+// estimates). The exact references are good to reference_accuracy (validation/exact/analytic.hpp:
 // ≈ 1e-12), which is added to the estimate: an error below that cannot be measured.
 //
 // VERDICTS: "pass", "fail", "known-failure" (a failing row the solver declares in
@@ -55,7 +55,7 @@ struct CaseResult {
 };
 
 // The rule's constants (see the header).
-inline constexpr double reference_accuracy = 1e-12;  // of validation/analytic.hpp's references
+inline constexpr double reference_accuracy = 1e-12;  // of validation/exact/analytic.hpp's references
 inline constexpr double balance_factor = 100;        // drift ≤ max(factor × estimate, floor)
 inline constexpr double balance_floor = 1e-6;
 inline constexpr double order_margin = 0.3;          // observed ≥ declared − margin

@@ -1,4 +1,4 @@
-// core/interpolation.hpp — polynomial interpolation of node histories, shared by the
+// core/numerics/interpolation.hpp — polynomial interpolation of node histories, shared by the
 // solvers' end-of-contact location and state interpolation.
 #pragma once
 
