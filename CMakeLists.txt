@@ -100,6 +100,13 @@ if(STRINGIMPACT_BENCH)
 endif()
 add_subdirectory(fuzz)
 
+# The layers (scripts/check-layers.py): no include runs upward (core below the solver folders,
+# the exact solutions below the conformance suite, the front ends above them all); each
+# violation is printed as file:line.
+add_test(NAME layers COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-layers.py
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES LABELS "layers")
+
 # `cmake --install BUILD --prefix P`: headers, libraries, the CLI and the CMake package
 # (find_package(stringimpact CONFIG)); the ctest test `package` builds
 # examples/out-of-tree-solver against it. Last, so that it sees every library target.

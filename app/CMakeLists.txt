@@ -6,9 +6,22 @@ target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
   stringimpact::convolution stringimpact::fd)
 
-add_executable(stringimpact main.cpp)
+# The output directory (atomic files, --force, the guards) and gnuplot: every verb that
+# writes files (run, sweep, validate) and the libraries behind them.
+add_library(stringimpact_output output.cpp plots.cpp)
+add_library(stringimpact::output ALIAS stringimpact_output)
+target_include_directories(stringimpact_output PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
+target_link_libraries(stringimpact_output PUBLIC stringimpact::core)
+add_executable(output_tests tests/output_test.cpp)
+target_link_libraries(output_tests PRIVATE stringimpact::output GTest::gtest_main)
+gtest_discover_tests(output_tests PROPERTIES LABELS "report")
+
+# The command-line program: main.cpp, the shared part (cli, vary, sweep_dir), one file a verb.
+add_executable(stringimpact main.cpp cli.cpp vary.cpp sweep_dir.cpp run.cpp solvers_verb.cpp
+  critical_verb.cpp sweep_verb.cpp merge.cpp validate_verb.cpp)
 target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::validate
-  CLI11::CLI11)
+  stringimpact::output CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # A static executable starts about 2 ms faster than one loading libstdc++ and friends;
 # for short runs that is most of the wall time (bench/bench_moc measures it).
@@ -41,7 +54,8 @@ add_library(stringimpact::critical ALIAS stringimpact_critical)
 target_include_directories(stringimpact_critical PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
 find_package(Threads REQUIRED)
-target_link_libraries(stringimpact_critical PUBLIC stringimpact::core Threads::Threads)
+target_link_libraries(stringimpact_critical PUBLIC stringimpact::core stringimpact::output
+  Threads::Threads)
 target_link_libraries(stringimpact PRIVATE stringimpact::critical)
 
 add_executable(critical_tests tests/critical_test.cpp)
@@ -75,7 +89,8 @@ add_library(stringimpact_validate validate.cpp)
 add_library(stringimpact::validate ALIAS stringimpact_validate)
 target_include_directories(stringimpact_validate PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
-target_link_libraries(stringimpact_validate PUBLIC stringimpact::conformance)
+target_link_libraries(stringimpact_validate PUBLIC stringimpact::conformance stringimpact::registry
+  stringimpact::output)
 add_executable(validate_tests tests/validate_test.cpp)
 target_link_libraries(validate_tests PRIVATE stringimpact::validate GTest::gtest_main)
 gtest_discover_tests(validate_tests PROPERTIES LABELS "validate")
@@ -107,7 +122,7 @@ set_tests_properties(sweep_gnu_parallel PROPERTIES LABELS "cli;sweep" TIMEOUT 30
   SKIP_RETURN_CODE 77)
 add_test(NAME sweep_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/sweep_slurm_test.sh
   $<TARGET_FILE:stringimpact>)
-set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm" TIMEOUT 300
+set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm;slow" TIMEOUT 300
   SKIP_RETURN_CODE 77)
 add_executable(points_tests tests/points_test.cpp)
 target_link_libraries(points_tests PRIVATE stringimpact::critical GTest::gtest_main)

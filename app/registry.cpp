@@ -148,6 +148,34 @@ void register_solver(SolverEntry entry) {
   entries().push_back(std::move(entry));
 }
 
+namespace {
+
+// The driver's policy for `e` on `scene` at the default --tol (null: not driven, or the
+// settings refused the scene).
+nlohmann::json policy_json(const SolverEntry& e, const Scene& scene) {
+  if (!e.settings) return nullptr;
+  DriverSettings d;
+  try {
+    d = e.settings(scene, SolverOptions{});
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+  if (d.exact) return {{"schedule", "exact"}, {"declared_error", d.exact->error}};
+  const LevelSettings& l = d.levels;
+  return {{"schedule", !d.extrapolate ? "plain levels" : l.fine_sequence ? "bulirsch" : "doubling"},
+          {"error_exponents", l.exponents},
+          {"first_level", l.n_start},
+          {"max_levels", l.max_levels},
+          {"min_levels", l.min_levels > 0 ? l.min_levels : 3},
+          {"patience", l.patience},
+          {"safety", d.safety},
+          {"short_table_factor", l.short_table_factor},
+          {"irregular_factor", l.irregular_factor},
+          {"rounding_per_step", l.rounding_per_step}};
+}
+
+}  // namespace
+
 nlohmann::json solvers_json(const Scene& scene) {
   nlohmann::json list = nlohmann::json::array();
   const SolverEntry* chosen = choose_solver(scene).entry;
@@ -170,6 +198,7 @@ nlohmann::json solvers_json(const Scene& scene) {
                                                         : nlohmann::json(nullptr)},
                         {"supports", s.ok},
                         {"reason", s.ok ? nlohmann::json(nullptr) : nlohmann::json(s.reason)}};
+    j["policy"] = s.ok ? policy_json(e, scene) : nlohmann::json(nullptr);
     list.push_back(std::move(j));
   }
   return list;
@@ -202,6 +231,27 @@ Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const Sol
                       " (raise it, e.g. --set run.t_max=" + num(4 * scene.run.t_max) + ")");
   if (!std::isfinite(o.contact.duration)) throw SolverError("non-finite contact duration");
   return o;
+}
+
+ResolvedSolver resolve_solver(std::string_view name, const std::vector<Scene>& scenes,
+                              std::optional<double> tol, std::string_view option) {
+  ResolvedSolver r;
+  if (name == auto_solver_name && !scenes.empty()) {
+    const AutoChoice c = choose_solver(scenes, tol);
+    r.entry = c.entry;
+    r.choice = "auto";
+    if (c.entry)
+      r.note = c.note;
+    else
+      r.error = std::string(option) + " auto: " + c.note;
+    return r;
+  }
+  r.choice = "user";
+  if ((r.entry = find_solver(name))) return r;
+  std::string names;
+  for (const auto& e : solver_registry()) names += (names.empty() ? "" : ", ") + e.name;
+  r.error = "unknown solver '" + std::string(name) + "'; available: " + names + ", or auto";
+  return r;
 }
 
 }  // namespace stringimpact

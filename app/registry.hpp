@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/numerics/driver.hpp"
 #include "core/solver.hpp"
 #include "core/units.hpp"
 
@@ -27,6 +28,9 @@ struct SolverEntry {
   SolverTraits traits;
   std::function<Support(const Scene&)> supports;
   std::function<Outcome(const Scene&, const SolverOptions&)> solve;
+  // The driver's policy on a scene, for a solver that core's driver runs (Driven<D>; empty
+  // for a hand-written Solver): `solvers --json` shows its schedule and exponents.
+  std::function<DriverSettings(const Scene&, const SolverOptions&)> settings{};
 };
 
 // The entry asks and solves in canonical units (core/units.hpp) and converts back, so that
@@ -49,7 +53,18 @@ SolverEntry make_entry(S solver = S{}) {
             }
             from_canonical(out, u);
             return out;
-          }};
+          },
+          [solver]() -> std::function<DriverSettings(const Scene&, const SolverOptions&)> {
+            if constexpr (requires(const Scene& sc, const SolverOptions& o) {
+                            { solver.settings(sc, o) } -> std::same_as<DriverSettings>;
+                          })
+              return [solver](const Scene& sc, const SolverOptions& o) {
+                UnitScales u;
+                return solver.settings(to_canonical(sc, u), o);
+              };
+            else
+              return {};
+          }()};
 }
 
 // Every registered solver, the built-in ones first.
@@ -87,6 +102,24 @@ AutoChoice choose_solver(const Scene& scene, std::optional<double> tol = std::nu
 AutoChoice choose_solver(const std::vector<Scene>& scenes,
                          std::optional<double> tol = std::nullopt);
 
+// ---- the solver a verb runs: `--solver auto` or a name -----------------------------------------
+// The CLI's run, critical and sweep and the Python module choose so, and check the support of
+// the scene(s) themselves (each says where a scene is refused in its own words).
+struct ResolvedSolver {
+  const SolverEntry* entry = nullptr;  // nullptr: `error` says why
+  std::string choice;                  // "auto" (auto chose) or "user" (named)
+  std::string note;                    // auto: why this one, in words; "user": ""
+  // "unknown solver 'NAME'; available: moc, …, or auto"; or, when auto found none,
+  // "OPTION auto: " and every solver's reason (choose_solver's note).
+  std::string error;
+};
+// `name` "auto": choose_solver(scenes, tol), one solver for every scene (with no scenes there
+// is nothing to choose for, and "auto" is an unknown name, as where a plan has chosen already);
+// otherwise the solver registered under `name`. `option` names the choice in auto's error
+// ("--solver" on the command line, "solver" in Python).
+ResolvedSolver resolve_solver(std::string_view name, const std::vector<Scene>& scenes,
+                              std::optional<double> tol, std::string_view option = "--solver");
+
 // One point of a scan (sweep, critical; the CLI and the Python module): `entry`'s solve, its
 // tolerance settled (settle_tolerance), the solver's name filled in. A contact that has not
 // ended by run.t_max is a SolverError (its "duration" would be t_max, a false plateau), as is a
@@ -104,7 +137,11 @@ void register_solver(S solver = S{}) {
 // The solvers as data, for a scene: a list of {"name", "summary", "order" (null: exact),
 // "error_exponents", "resolution_unit" (null: none), "order_note", "default" (true for the one
 // `--solver auto`, the default, takes for this scene), "exact", "auto_rank" (null: none),
-// "supports", "reason" (null when supported)}: `stringimpact solvers --json`.
+// "supports", "reason" (null when supported), "policy" (null for a solver the driver does not
+// run: otherwise the driver's settings on this scene at the default --tol: "schedule"
+// ("exact", "doubling", "bulirsch" or "plain levels"), "error_exponents", "first_level",
+// "max_levels", "min_levels", "patience", "safety", "short_table_factor", "irregular_factor",
+// "rounding_per_step")}: `stringimpact solvers --json`.
 nlohmann::json solvers_json(const Scene& scene);
 // The README's solver table (markdown): `stringimpact solvers --markdown`; a test keeps the
 // README equal to it. "(default)" marks the solver auto takes for the default scene.

@@ -274,6 +274,24 @@ std::vector<GridJump> grid_jumps(const Grid& grid, const std::vector<PointRecord
   return out;
 }
 
+// Appended piecewise (gcc 12 warns, falsely, on " " + std::string).
+std::string grid_heading(const Grid& grid, const std::string& solver, const std::string& choice,
+                         const std::string& note) {
+  std::string out = "grid";
+  for (const auto& ax : grid.axes) {
+    out += ' ';
+    out += ax.spec();
+  }
+  out += "; solver ";
+  out += solver;
+  if (choice == "auto") {
+    out += " (--solver auto: ";
+    out += note;
+    out += ')';
+  }
+  return out;
+}
+
 std::string grid_csv(const GridSweep& g, const std::string& heading) {
   std::string out = "# stringimpact sweep: ";
   out += heading;

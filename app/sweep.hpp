@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/critical.hpp"
+#include "app/output.hpp"
 #include "app/points.hpp"
 #include "core/report.hpp"
 #include "core/scene.hpp"
@@ -68,7 +69,7 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
 
 // Writes sweep.csv, sweep.png (gnuplot on PATH) and, last, jumps.json into `dir` (checked
 // with check_output_dir first, and opt.x_label with check_printable; all content built before
-// anything is created), each file atomically (core/report.hpp, OutputDir); our files of a
+// anything is created), each file atomically (app/output.hpp, OutputDir); our files of a
 // previous run are removed first (jumps.json and summary.json before the others). Returns
 // the files written. A note or warning about the plot is appended to `messages` as a whole
 // line, or printed on stderr if it is null.
@@ -113,6 +114,12 @@ struct GridSweep {
 std::vector<GridJump> grid_jumps(const Grid& grid, const std::vector<PointRecord>& records,
                                  const std::function<PointRecord(const std::vector<double>&)>& solve,
                                  const CriticalOptions& opt, int jobs, ScanStats* stats);
+
+// The grid's heading, the text of sweep.csv's first line after "# stringimpact sweep: ":
+// "grid KEY1=A:B:N …; solver NAME", and with `choice` "auto" " (--solver auto: NOTE)" (the CLI
+// and the Python module write the same line).
+std::string grid_heading(const Grid& grid, const std::string& solver, const std::string& choice,
+                         const std::string& note);
 
 // `heading`: the text of the first line after "# stringimpact sweep: ". Throws SolverError
 // on a non-finite number.

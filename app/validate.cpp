@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/report.hpp"
+#include "app/output.hpp"
 #include "core/scene.hpp"
 
 namespace stringimpact {
@@ -146,11 +146,16 @@ std::vector<CaseResult> run_validation(const std::vector<const SolverEntry*>& so
                                        const ValidateProgress& progress) {
   std::vector<CaseResult> out;
   const std::vector<std::string> cases = conformance::case_names();
+  // The suite takes the solvers as an argument: each one run, and every registered solver
+  // for the cross-check.
+  const std::vector<conformance::ConformanceSolver> all =
+      conformance::solvers_from(solver_registry());
   std::size_t step = 0;
-  for (const SolverEntry* e : solvers)
+  for (const SolverEntry* e : solvers) {
+    const conformance::ConformanceSolver mine = conformance::as_solver(*e);
     for (const std::string& c : cases) {
       const auto t0 = std::chrono::steady_clock::now();
-      std::vector<CaseResult> rows = conformance::run_case(*e, c, quick);
+      std::vector<CaseResult> rows = conformance::run_case(mine, all, c, quick);
       const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
       ++step;
       if (progress) {
@@ -164,6 +169,7 @@ std::vector<CaseResult> run_validation(const std::vector<const SolverEntry*>& so
       }
       out.insert(out.end(), rows.begin(), rows.end());
     }
+  }
   return out;
 }
 

@@ -1,4 +1,4 @@
-// app/validate.hpp — `stringimpact validate` (issue 12): every registered solver (or those
+// app/validate.hpp — `stringimpact validate`: every registered solver (or those
 // named) on every conformance case it supports (validation/conformance/conformance.hpp: the exact
 // solutions, the balance laws, the declared orders by halving, the agreement between solvers),
 // as one table.
@@ -49,7 +49,8 @@ int validate_verb(const ValidateArgs& args);
 // ---- the pieces, for the tests and other programs ------------------------------------------
 
 using ValidateProgress = std::function<void(const std::string&)>;
-// Every case of conformance::case_names() for each solver in turn. `progress` (may be empty)
+// Every case of conformance::case_names() for each solver in turn, handed to the suite with every
+// registered solver (the cross-check compares it with them). `progress` (may be empty)
 // gets one line a (solver, case): its verdict counts and its wall time.
 std::vector<conformance::CaseResult> run_validation(const std::vector<const SolverEntry*>& solvers,
                                                     bool quick,

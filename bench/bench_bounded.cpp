@@ -1,4 +1,4 @@
-// bench/bench_bounded.cpp — work–precision on strings with fixed ends (issue 5).
+// bench/bench_bounded.cpp — work–precision on strings with fixed ends.
 //
 // What it measures and why:
 //  1. Seed 001's canonical central impact (ρ = T = 1, ends at ±1, V = 1, mass 2β) at

@@ -1,6 +1,6 @@
 // bench/moc_levels.cpp — moc's raw levels on a step map of your choice, for checking a claim
-// where no other solver answers (issue 11: the long grazing contact at β = 1e-3, 85°; the
-// slide towards a fixed end).
+// where no other solver answers (the long grazing contact at β = 1e-3, 85°; the slide towards
+// a fixed end).
 //
 // What it prints: for n = N0, 2 N0, …, one raw run (no extrapolation) of the first contact
 // at Δσ = μ/n on the map asked for, in the solver's units (μ = 1, a = 1, x from the impact):

@@ -341,6 +341,10 @@ class MocGrid : GridState, GridLines {
   };
   double point_map(double Wc, const PointInputs& in, double& Un, double& Vn);
   bool iterate_point();
+  // The stages of the point step: its start, the fixed-point iteration (the bracketed root
+  // where that does not converge).
+  void start_point(PointInputs& in);
+  bool point_fixed_point(const PointInputs& in, std::string& overshoot);
   bool solve_point_bracketed(const PointInputs& in);
   void sizes(double Wc);
   bool ends_unmoved() const;
@@ -468,10 +472,8 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
               kInterp),
       check_every(std::max<long long>(1, planned / 16)) {
   // Room for 256 nodes in the lines and the point's history, growing by doubling past that:
-  // reserving the nodes up to t_max (4800 at 48 steps per μ on the default scene, whose
-  // contact takes 204) spread each line over its own pages, and the first touch of a page
-  // costs ~9 μs on this machine (the default scene's first solve in a process touched 18
-  // new pages of heap, 0.17 ms of its 0.65 ms; 512 nodes: 24.6 KB a level in the lines).
+  // reserving the nodes up to t_max (far more than a short contact takes) spreads each line
+  // over its own pages, and a fresh process pays for the first touch of every page.
   const std::size_t reserve = static_cast<std::size_t>(std::min<long long>(planned, 256));
   for (auto* v : {&alpha, &beta, &row, &col, &width_a, &width_b}) v->reserve(reserve);
   for (auto* v : {&hist.t, &hist.u0, &hist.v, &hist.l, &hist.w, &hist.us, &hist.tf, &hist.f})
@@ -560,7 +562,7 @@ void MocGrid::check_limits(long long steps) const {
     throw SolverError("moc: stopped at t = " + detail::sci(hist.t.back()) + " mu after " +
                       detail::sci(static_cast<double>(cells)) +
                       " grid-cell updates, its budget (the limit is " + detail::sci(kMaxCells) +
-                      " a solve, ~20 s here): the contact lasts longer than predicted; lower "
+                      " a solve): the contact lasts longer than predicted; lower "
                       "run.t_max, or --resolution");
   if (steps >= kMaxSteps)
     throw SolverError("moc: more than " + std::to_string(kMaxSteps) +
@@ -804,8 +806,8 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   sizes(Wc);
   if (!(A > 0) || !(B > 0))
     throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
-  // Reciprocals once: 9 divisions an evaluation instead of 27 (the map was a third of the
-  // default scene's solve; 0.349 → 0.310 ms in process at --tol 1e-9).
+  // Reciprocals once: 9 divisions an evaluation instead of 27 (the map is the point step's
+  // inner loop).
   const double iA = 1 / A, iB = 1 / B, inv_a = 1 / a;
   uE = in.rowN + in.drowN * (A - A0);
   uW = in.colN + in.dcolN * (B - B0);
@@ -819,10 +821,8 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
     // that the cells' Δt² error density does not cover, so an exact triangle leaves a Δt³
     // term in the global error. With the cells' density on the triangles the correction is
     // −(A² B²/6) u_αβ = (κ A² B²/6) u, from the first step on, and on an infinite string the
-    // error expands in Δt², Δt⁴, … (measured, 2026-12-22: the Δt³ coefficient of τ* on the
-    // default scene 0.0187 → 1e-5, of u0'(2) in central impact −0.0065 → 1e-6; the
-    // exact-triangle correction used before, with u_αα and u_ββ from the last two steps and
-    // none on the first step, left −0.0065 of the −0.0103 without one).
+    // error expands in Δt², Δt⁴, … (MocOrder.NoThirdOrderTermOnAnInfiniteString checks that
+    // the Δt³ coefficient vanishes; docs/notes/moc.md has the fits).
     const double u_mid = 0.5 * (u0n + U);
     corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
     const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
@@ -844,8 +844,24 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   return wn - (Vn - vn) * mean_slope;
 }
 
+// The point step: its start, the fixed-point iteration, and where that does not converge
+// the bracketed root. True once solved.
 bool MocGrid::iterate_point() {
   PointInputs in;
+  start_point(in);
+  std::string overshoot;  // an iterate past the wave speed: the fixed point overshot
+  bool converged = !contact || point_fixed_point(in, overshoot);
+  if (contact && !converged) {
+    converged = solve_point_bracketed(in);
+    if (!converged && !overshoot.empty()) throw SolverError(overshoot);
+  }
+  return converged;
+}
+
+// The point step's start: the lines' values at the point (fixed during the step), and W, U,
+// V from the last node (in contact: from the quadratic through the last three where it
+// applies); out of contact the lines' values at the point are the step's.
+void MocGrid::start_point(PointInputs& in) {
   in.rowN = row[N];
   in.colN = col[N];
   in.drowN = drow[N];
@@ -864,21 +880,25 @@ bool MocGrid::iterate_point() {
   }
   U = u0n + dt_s * vn; V = vn;
   if (std::isfinite(Vq)) { V = Vq; U = u0n + 0.5 * dt_s * (vn + Vq); }
-  bool converged = !contact;
-  double last_change = inf;
   if (!contact) {
     sizes(wn);
     uE = in.rowN + in.drowN * (A - A0);
     uW = in.colN + in.dcolN * (B - B0);
     U = u0n + dt_s * vn;
   }
-  std::string overshoot;  // an iterate past the wave speed: the fixed point overshot
+}
+
+// The fixed-point iteration of the point step in contact (point_map), with Aitken jumps;
+// true once converged. An iterate past the wave speed stops it with the reason in overshoot.
+bool MocGrid::point_fixed_point(const PointInputs& in, std::string& overshoot) {
+  bool converged = false;
+  double last_change = inf;
   try {
     // plain: iterations since the start or the last jump; dW: the last one's change in W;
     // rho_abs: the contraction |ρ| measured by the last two plain iterations in a row.
     int plain = 0;
     double dW = 0, rho_abs = inf;
-    for (int it = 0; it < (contact ? 100 : 0); ++it) {
+    for (int it = 0; it < 100; ++it) {
       double Un, Vn;
       const double Wn = point_map(W, in, Un, Vn);
       const double change = std::abs(Wn - W) + std::abs(Vn - V);
@@ -919,10 +939,6 @@ bool MocGrid::iterate_point() {
     }
   } catch (const SolverError& e) {
     overshoot = e.what();
-  }
-  if (contact && !converged) {
-    converged = solve_point_bracketed(in);
-    if (!converged && !overshoot.empty()) throw SolverError(overshoot);
   }
   return converged;
 }

@@ -11,7 +11,7 @@
 namespace stringimpact::characteristics {
 
 inline constexpr long long kMaxSteps = 2000000;  // time steps of one run
-inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve (~17 s here)
+inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve
 
 // What one run does besides the first contact: the trace, snapshots, the later contacts.
 struct RunPlan {

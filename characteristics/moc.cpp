@@ -22,7 +22,7 @@ namespace stringimpact::characteristics {
 namespace {
 
 // The stiffest support resolved: the step must resolve 1/h = μ/β, the contact lasts
-// ~π/√β μ, so a run costs ~(π√β)² cells per level (β = 1e6: 9 s at --tol 1e-6, estimate 3e-4).
+// ~π/√β μ, so a run costs ~(π√β)² cells per level.
 constexpr double kMaxBeta = 1e6;
 constexpr double kMaxBoundedSlide = 0.9;  // |v2|/a on a string with an end (supports)
 // The nearest end resolved, in aμ (8 steps on the way there: 8e6 steps per μ at most).
@@ -69,27 +69,18 @@ SolverTraits MocDiscretisation::traits() {
       "method of characteristics on a grid fitted to the point (`characteristics/moc.hpp`); "
       "infinite, semi-infinite and fixed–fixed strings, repeated contacts";
   t.order = 2;
-  // With an end; on an infinite string 2, 4, 6, … (moc.hpp, ORDER; ToleranceSolve).
+  // With an end; on an infinite string 2, 4, 6, … (moc.hpp, ORDER; settings()).
   t.error_exponents = {2, 3, 4, 5, 6, 7, 8};
   t.resolution_unit = "time steps per μ = m/(2ρa)";
   t.order_note = "2, Richardson-extrapolated";
-  // --solver auto: the fastest general solver. Measured (cost.wall_seconds, this build, one
-  // core): default scene at --tol 1e-4 / 1e-6 / 1e-8: moc 0.0008 / 0.0014 / 0.0068 s,
-  // integral 0.009 / 0.014 / 0.03 s, spectral 0.45 / 5.7 / 23 s (process wall); beta 1e-4:
-  // moc 0.14 s, integral 0.32 s; beta 100: moc 0.038 s, integral 0.56 s. The order does not
-  // change with the tolerance.
+  // --solver auto: the fastest general solver (bench/bench_solvers compares them); the order
+  // does not change with the tolerance.
   t.auto_rank = 10;
-  // Reached reliably: --tol 1e-11 (a sweep of the default scene over φ0 = 0-60°, 800 points:
-  // all met, 0.48 s). --tol 1e-12 is the rounding floor (ToleranceSolve::rounding_per_step):
-  // met on the default scene itself (estimate 8.1e-13 at 64 steps per μ, 0.47 ms), by 6 of 11
-  // variants of it with the mass moved by 1-9 ulps and by 39 of the 800 angles (2026-12-22).
+  // Reached reliably: --tol 1e-11; 1e-12 is at the rounding floor (settings():
+  // rounding_per_step), met on some scenes only (docs/notes/moc.md).
   t.finest_tol = 1e-11;
-  // No known failures. The one declared until issue 11 (cross-check, beta=1 phi0=30 ends
-  // -1/1.5 x0=0.2: levels stalled at 1.48e-7, 5e-7 off spectral) passes since the landing
-  // step predicts its other cell for its own length (choose_step): at --tol 1e-8 moc and
-  // spectral agree on l' to 2e-10. Still weak there: at --tol 1e-6 moc's own estimate covers
-  // its error narrowly, 4.48e-7 against 4.23e-7 (it was 1.5e-7 before the irregular-window
-  // factor, core/numerics/levels.hpp; measured 2026-12-22).
+  // No known failures (docs/notes/moc.md: the sliding bounded scene whose estimate covers its
+  // error narrowly).
   return t;
 }
 
@@ -194,7 +185,6 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs,
   m.solver = "moc";
   m.unit = "grid-cell updates";
   m.limit = kMaxCells;
-  m.limit_note = "~20 s here";
   const auto map = [&scene, mu, n_base, refine](double n) {
     return step_for(scene, mu, n, n_base > 0 ? n_base : n, refine);
   };
@@ -214,10 +204,8 @@ int first_level(const Scene& scene, double mu) {
   const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                                      beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
   // A stiff support (beta >= 100): 4 steps per 1/h at the coarsest level are enough to start
-  // the table (measured: central beta = 1e2, 1e4 within the estimate at every --tol); from
-  // beta = 1000, 2 (central beta = 1e3, 1e4 against analytic within the estimate at --tol 1e-4
-  // … 1e-10; beta = 1e4 at 45 … 89.99 deg the same answers to 1e-10 as with 4, and 89.99 deg
-  // in 1.9 s instead of 7.4 s, 89.9 deg 0.7 s instead of 2.6 s, on a loaded machine).
+  // the table, from beta = 1000 2 (central impact against analytic within the estimate at
+  // every --tol; docs/notes/moc.md).
   const double per_scale = beta_ >= 1000 ? 2.0 : beta_ >= 100 ? 4.0 : 8.0;
   // Rounded up, but not for the last ulps: a mass 1 ulp off the default scene's (β = 1 +
   // 1e-16) took the levels from 8, 12, … to 10, 15, … and --tol 1e-12 from met at 64 steps
@@ -261,7 +249,7 @@ void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) 
                      : "ran past its budget of " + detail::sci(budget)) +
         " grid-cell updates, so the coarsest level (" + std::to_string(n_start) +
         " steps per mu) needs ~" + detail::sci(16 * probe) + ", over the limit of " +
-        detail::sci(kMaxCells) + " (~20 s here), whatever --tol; lower run.t_max");
+        detail::sci(kMaxCells) + ", whatever --tol; lower run.t_max");
 }
 
 }  // namespace
@@ -400,7 +388,7 @@ RunResult MocState::halving_run(const RunRequest& req) {
     throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
                       detail::sci(predicted) + " grid-cell updates (measured at " +
                       std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
-                      " (~20 s here); the largest --resolution that fits is about " +
+                      "; the largest --resolution that fits is about " +
                       std::to_string(static_cast<long long>(fit)));
   }
   const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();

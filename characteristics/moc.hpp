@@ -39,17 +39,14 @@
 //   found; the state there is interpolated likewise (error O(Δt⁸), far below the scheme's).
 //
 // ORDER
-//   Second order in Δt (measured: 2.004 for τ*, 2.001 for K and the slide; moc_test). The
-//   error expands smoothly in Δt — the fitted grid keeps the kink on grid lines — and on an
-//   infinite string in even powers: every piece of the step is symmetric in time, and the
-//   point's triangles carry the cells' error density (SCHEME). Measured (2026-12-22, fits of
-//   c2/n² + c3/n³ + c4/n⁴ over n, 2n, 4n, 8n): the Δt³ coefficient of τ* on the default
-//   scene 0.0187 before, 1e-5 now (c2 = 0.0112); of u0'(2) in central impact −0.0065 before,
-//   0 now. Richardson extrapolation uses the exponents 2, 4, 6, … on an infinite string
-//   (two orders per level: the default scene's τ* to 2.6e-13 from levels 8 … 32, where
-//   2, 3, 4, … over 8 … 48 gave 2.4e-11) and 2, 3, 4, … with an end (the reflections and
-//   the end cells are not measured clean). For h = 0 the field part is exact (u_E = u_W =
-//   u0_n) and only the trapezoidal error of the point remains.
+//   Second order in Δt (moc_test measures it: MocOrder). The error expands smoothly in Δt —
+//   the fitted grid keeps the kink on grid lines — and on an infinite string in even powers:
+//   every piece of the step is symmetric in time, and the point's triangles carry the cells'
+//   error density (SCHEME; MocOrder.NoThirdOrderTermOnAnInfiniteString fits the Δt³ term).
+//   Richardson extrapolation uses the exponents 2, 4, 6, … on an infinite string (two orders
+//   per level) and 2, 3, 4, … with an end (the reflections and the end cells are not clean
+//   in Δt). For h = 0 the field part is exact (u_E = u_W = u0_n) and only the trapezoidal
+//   error of the point remains.
 //
 // STABILITY
 //   Characteristic marching has no CFL limit (cells follow the characteristics). The
@@ -69,8 +66,7 @@
 //   W = 1/β times that, i.e. n steps per 1/h. The map is fixed for a solve and only Δσ halves
 //   between levels, so the error still expands smoothly in Δσ (measured order 2.00 on
 //   central impact at β = 1e-3; moc_graded_test) and Richardson applies as before. A contact
-//   of τ* costs ~n(L ln(τ*/L) + βτ*) steps instead of nτ*/μ: central impact at β = 1e-3
-//   (τ* = 1843.5 μ) went from 12 s to 3 ms at --tol 1e-6. L = 4μ keeps the step below ~1.4μ
+//   of τ* costs ~n(L ln(τ*/L) + βτ*) steps instead of nτ*/μ. L = 4μ keeps the step below ~1.4μ
 //   until the fast transient has decayed below rounding (t ≈ 40μ); past that the trapezoidal
 //   point step's factor (1 − Δt/2μ)/(1 + Δt/2μ) is near −1 and the transient's rounding-level
 //   residue alternates from step to step. That residue, and the rounding the field carries,
@@ -94,13 +90,9 @@
 //   halves between levels, as on graded steps: measured order 2.00 on a refined map
 //   (moc_graded_test, MocRefinedOrder). The coarsest levels do not resolve the stretches'
 //   edges, so the driver allows three levels in a row without improvement instead of two.
-//   Measured (2026-12-22, that scene, --tol 1e-6, whole process): φ0 = 60° 0.13 s (0.94 s
-//   uniform), 70° 0.84 s (13.6 s), 75° 5.4 s (not met before), 80°, 85° and 89° met in 5.2,
-//   5.0 and 16 s (exit 3 before); at --tol 1e-4 each in ≤ 1.5 s. The answers agree with
-//   uniform runs extrapolated by Aitken's Δ² within their estimates (80°: 1.09934702 against
-//   1.09934701; the README's table). The point never reaches the end there: the segment
-//   ahead stores at least T u0²/(2 gap) of the energy E, so a point can reach an end only
-//   with u0 → 0 (measured: T u0²/(2 E gap) ≤ 0.60 along the 80° contact). A point that still
+//   The point never reaches the end there: the segment ahead stores at least T u0²/(2 gap) of
+//   the energy E, so a point can reach an end only with u0 → 0 (docs/notes/moc.md: the
+//   V0 = a/2 slide at 60°–89°, its times and its agreement with uniform runs). A point that still
 //   comes within two cells at 4096× ends the solve with the end-gap error.
 //
 // SUPPORTED SCENES

@@ -10,7 +10,8 @@
 #                                            the exported targets
 # and `find_package(stringimpact CONFIG REQUIRED)` (CMAKE_PREFIX_PATH=P) gives the targets
 # stringimpact::core, ::characteristics, ::spectral, ::convolution, ::validation, ::registry,
-# ::critical, ::fftw3 and, when they are part of the build, ::conformance, ::validate and ::fd.
+# ::output, ::critical, ::fftw3 and, when they are part of the build, ::conformance, ::validate
+# and ::fd.
 # Included last from the top-level CMakeLists.txt, so that every library target exists.
 
 include(GNUInstallDirs)
@@ -27,6 +28,7 @@ set(_si_libraries
   convolution:stringimpact_convolution:convolution
   validation:stringimpact_validation:validation
   registry:stringimpact_registry:app
+  output:stringimpact_output:app
   critical:stringimpact_critical:app
   conformance:stringimpact_conformance:validation
   validate:stringimpact_validate:app
@@ -106,4 +108,4 @@ if(CMAKE_BUILD_TYPE)
 endif()
 add_test(NAME package COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/package_test.sh
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/examples/out-of-tree-solver ${_si_example_args})
-set_tests_properties(package PROPERTIES LABELS "package" TIMEOUT 600)
+set_tests_properties(package PROPERTIES LABELS "package;slow" TIMEOUT 600)

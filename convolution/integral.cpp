@@ -25,7 +25,7 @@
 
 
 #include "core/numerics/richardson.hpp"
-#include "validation/exact/analytic.hpp"
+#include "validation/exact/h0.hpp"
 
 namespace stringimpact::convolution {
 namespace {
@@ -196,6 +196,92 @@ double inner_root(const Params& p, double base, double den, double Q1, double Q2
   return *root;
 }
 
+// The two history sums at the trial l_n (trapezoid; the j = n term vanishes).
+void history_sums(const Params& p, IntegralRun& r, int n, double ln, double dt, double& Q1,
+                  double& Q2) {
+  Q1 = 0;
+  Q2 = 0;
+  if (p.h > 0) {
+    for (int j = 0; j < n; ++j) {
+      const double ds = (n - j) * dt, dl = ln - r.l[j];
+      const double y2 = (ds - dl / p.a) * (ds + dl / p.a);  // no cancellation near l' = ±a
+      if (!(y2 > 0)) throw SolverError("integral: the point reached the wave speed (|l'| ≥ a)");
+      const double c = (j == 0 ? 0.5 : 1.0) * r.f[j] * kernel_G(p.h, std::sqrt(y2));
+      Q1 += c * ds;
+      Q2 += c * dl;
+    }
+    Q1 *= dt;
+    Q2 *= dt;
+    r.kernel_evals += n;
+  }
+}
+
+// (f_n, l'_n) for this l_n: scalar fixed point (contraction ~ Δt), or where it does
+// not contract (grazing: l'' has the factor 1/(a² − l'²)) the bracketed root (inner_root).
+// Returns l'_n from the start wn.
+double slide_rate(const Params& p, double base, double den, double Q1, double Q2, double wp,
+                  double ldd_prev, double dt, double wn) {
+  double last = std::numeric_limits<double>::infinity();
+  bool inner_ok = false;
+  const double w_start = wn;
+  for (int it = 0; it < 200; ++it) {
+    const double c2 = p.a2 - wn * wn;
+    if (!(c2 > 0)) break;
+    const double fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
+    const double lddn = -p.mu * fn * (fn * wn / c2 - p.h / p.a2 * Q2);
+    const double wnew = wp + 0.5 * dt * (ldd_prev + lddn);
+    const double change = std::abs(wnew - wn);
+    wn = wnew;
+    if (!std::isfinite(change)) break;
+    if (change <= 1e-16 * p.V0 || (it > 0 && change >= last && change < 1e-12 * p.V0)) {
+      inner_ok = true;
+      break;
+    }
+    last = change;
+  }
+  if (!inner_ok || !(std::abs(wn) < p.a))
+    wn = inner_root(p, base, den, Q1, Q2, wp, ldd_prev, dt, w_start);
+  return wn;
+}
+
+// One step of the direct quadrature, node n − 1 → n: the implicit step in l, iterated from
+// the predictor (the history sums at the trial l_n, then (f_n, l'_n) for them, then l_n by
+// the trapezoid) until l_n is settled. Appends node n.
+void direct_step(const Params& p, IntegralRun& r, std::vector<double>& ldd, int n, double dt,
+                 double den, long long max_work) {
+  const double fp = r.f[n - 1], vp = r.v[n - 1], lp = r.l[n - 1], wp = r.w[n - 1];
+  const double base = -(vp + 0.5 * dt * fp) / p.mu;
+  // The predictor, kept inside the light cone (a grazing point's l'' is large).
+  double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
+                              (1 - 1e-13) * p.a * dt);
+  double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1];
+  double last_dl = std::numeric_limits<double>::infinity();
+  bool converged = false;
+  for (int outer = 0; outer < 50; ++outer) {
+    double Q1, Q2;
+    history_sums(p, r, n, ln, dt, Q1, Q2);
+    wn = slide_rate(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, wn);
+    fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
+    lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
+    const double lnew = lp + 0.5 * dt * (wp + wn);
+    const double dl = std::abs(lnew - ln);
+    ln = lnew;
+    const double lscale = std::max(std::abs(ln), p.a * dt);
+    // The sums were formed at the previous l_n; it differs from the new one by rounding.
+    if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) {
+      converged = true;
+      break;
+    }
+    last_dl = dl;
+  }
+  if (!converged) throw SolverError("integral: the implicit step in l did not converge");
+  check_work(r.kernel_evals, max_work);
+  const double vn = vp + 0.5 * dt * (fp + fn);
+  push_node(r, fn, vn, r.u0[n - 1] + 0.5 * dt * (vp + vn), ln, wn);
+  ldd.push_back(lddn);
+}
+
+// The direct quadrature's march: the 0+ state, then steps until the stop rule (EndWatch).
 IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
   const Params p = params(scene);
   IntegralRun r;
@@ -211,70 +297,7 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
   for (int n = 1;; ++n) {
     if (n >= max_nodes) throw SolverError("integral: too many time steps");
     const double tn = n * dt;  // direct computation avoids the drift of t += dt
-    const double fp = r.f[n - 1], vp = r.v[n - 1], lp = r.l[n - 1], wp = r.w[n - 1];
-    const double base = -(vp + 0.5 * dt * fp) / p.mu;
-    // The predictor, kept inside the light cone (a grazing point's l'' is large).
-    double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
-                                (1 - 1e-13) * p.a * dt);
-    double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1];
-    double last_dl = std::numeric_limits<double>::infinity();
-    bool converged = false;
-    for (int outer = 0; outer < 50; ++outer) {
-      // The two history sums at the trial l_n (trapezoid; the j = n term vanishes).
-      double Q1 = 0, Q2 = 0;
-      if (p.h > 0) {
-        for (int j = 0; j < n; ++j) {
-          const double ds = (n - j) * dt, dl = ln - r.l[j];
-          const double y2 = (ds - dl / p.a) * (ds + dl / p.a);  // no cancellation near l' = ±a
-          if (!(y2 > 0)) throw SolverError("integral: the point reached the wave speed (|l'| ≥ a)");
-          const double c = (j == 0 ? 0.5 : 1.0) * r.f[j] * kernel_G(p.h, std::sqrt(y2));
-          Q1 += c * ds;
-          Q2 += c * dl;
-        }
-        Q1 *= dt;
-        Q2 *= dt;
-        r.kernel_evals += n;
-      }
-      // (f_n, l'_n) for this l_n: scalar fixed point (contraction ~ Δt), or where it does
-      // not contract (grazing: l'' has the factor 1/(a² − l'²)) the bracketed root below.
-      double last = std::numeric_limits<double>::infinity();
-      bool inner_ok = false;
-      const double w_start = wn;
-      for (int it = 0; it < 200; ++it) {
-        const double c2 = p.a2 - wn * wn;
-        if (!(c2 > 0)) break;
-        fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
-        lddn = -p.mu * fn * (fn * wn / c2 - p.h / p.a2 * Q2);
-        const double wnew = wp + 0.5 * dt * (ldd[n - 1] + lddn);
-        const double change = std::abs(wnew - wn);
-        wn = wnew;
-        if (!std::isfinite(change)) break;
-        if (change <= 1e-16 * p.V0 || (it > 0 && change >= last && change < 1e-12 * p.V0)) {
-          inner_ok = true;
-          break;
-        }
-        last = change;
-      }
-      if (!inner_ok || !(std::abs(wn) < p.a))
-        wn = inner_root(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, w_start);
-      fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
-      lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
-      const double lnew = lp + 0.5 * dt * (wp + wn);
-      const double dl = std::abs(lnew - ln);
-      ln = lnew;
-      const double lscale = std::max(std::abs(ln), p.a * dt);
-      // The sums were formed at the previous l_n; it differs from the new one by rounding.
-      if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) {
-        converged = true;
-        break;
-      }
-      last_dl = dl;
-    }
-    if (!converged) throw SolverError("integral: the implicit step in l did not converge");
-    check_work(r.kernel_evals, max_work);
-    const double vn = vp + 0.5 * dt * (fp + fn);
-    push_node(r, fn, vn, r.u0[n - 1] + 0.5 * dt * (vp + vn), ln, wn);
-    ldd.push_back(lddn);
+    direct_step(p, r, ldd, n, dt, den, max_work);
     if (ew.done(r, n, p.t_max)) break;
     (void)tn;
   }
@@ -703,6 +726,68 @@ double forcing_end(const Params& p, const IntegralRun& r) {
   return r.ended ? r.end.t : std::min(p.t_max, t_last);
 }
 
+// The string's balance over the two sides of the point at time t (string_balance): the
+// string left of and right of the point, parametrised by the retarded time s of its
+// points: x±(s) = l(s) ± a(t − s), |dx±/ds| = a ∓ l'(s). The field's kinks (the front, the
+// point, the characteristics from the end of contact) are the ends of these pieces, and
+// the force's structure in time is the integrand's structure in s. The inner rules'
+// evaluations are added to inner_evals, their convergence and-ed into inner_ok.
+Quad<8> balance_sides(const Params& p, const IntegralRun& r, double t, double rel,
+                      const std::vector<double>& cuts, long long& inner_evals, bool& inner_ok) {
+  const int size = static_cast<int>(r.f.size());
+  // Central impact (l ≡ 0): the two sides are mirror images; the left is the right's.
+  const bool mirror = std::all_of(r.l.begin(), r.l.end(), [](double x) { return x == 0; }) &&
+                      std::all_of(r.w.begin(), r.w.end(), [](double x) { return x == 0; });
+  // Components: energy and momentum densities × |dx/ds| right, left, then the first-order
+  // effect of the inner rules' errors on them (integrated along, not controlled).
+  auto sides = [&](double s) -> Vec<8> {
+    const Interp I(s, r.dt, size);
+    const double ls = I(r.l), ws = I(r.w);
+    Vec<8> out{};
+    for (int k = 0; k < (mirror ? 1 : 2); ++k) {
+      const double sx = k == 0 ? 1.0 : -1.0;
+      const double xr = ls + sx * p.a * (t - s), jac = p.a - sx * ws;
+      const FieldQuad F = field_at(p, r, xr, t, s, true, cuts, rel);
+      const FieldValue& v = F.f;
+      inner_evals += F.evals;
+      inner_ok = inner_ok && F.converged;
+      out[2 * k] = 0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u) * jac;
+      out[2 * k + 1] = -p.rho * v.u_t * v.u_x * jac;
+      const double mag = std::abs(v.u_t) + p.a * std::abs(v.u_x) + p.h * std::abs(v.u);
+      out[4 + 2 * k] = p.rho * mag * F.error * jac;
+      out[5 + 2 * k] = p.rho * mag / p.a * F.error * jac;
+    }
+    if (mirror) {
+      out[2] = out[0];
+      out[3] = -out[1];
+      out[6] = out[4];
+      out[7] = out[5];
+    }
+    return out;
+  };
+  return adaptive_gk<8>(sides, cuts, rel, kMaxOuter, 4);
+}
+
+// The string's balance after the contact's end tc (t > tc), in x: between the characteristics
+// from the end point the string rings freely: the whole history is inside the cone of every x
+// there. Energy and momentum densities; inner rules counted as in balance_sides.
+Quad<2> balance_free_middle(const Params& p, const IntegralRun& r, double t, double tc,
+                            double rel, long long& inner_evals, bool& inner_ok) {
+  const double lc = r.end.l - p.x0, half = p.a * (t - tc);
+  const std::vector<double> full = graded_cuts(p, tc);
+  auto middle = [&](double xr) -> Vec<2> {
+    const FieldQuad F = field_at(p, r, xr, t, tc, false, full, rel);
+    const FieldValue& v = F.f;
+    inner_evals += F.evals;
+    inner_ok = inner_ok && F.converged;
+    return {0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u),
+            -p.rho * v.u_t * v.u_x};
+  };
+  std::vector<double> xc;
+  for (int k = 0; k <= 16; ++k) xc.push_back(lc - half + 2 * half * k / 16);
+  return adaptive_gk<2>(middle, xc, rel, kMaxOuter);
+}
+
 }  // namespace
 
 FieldValue reconstruct_field(const Scene& scene, const IntegralRun& r, double x, double t) {
@@ -749,7 +834,6 @@ FieldValue reconstruct_field(const Scene& scene, const IntegralRun& r, double x,
 StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t, double rel) {
   const Params p = params(scene);
   if (r.f.size() < 2) throw SolverError("integral: empty history");
-  const int size = static_cast<int>(r.f.size());
   const double tc = forcing_end(p, r);
   if (!r.ended && t > tc * (1 + 1e-14))
     throw SolverError("integral: balance asked at t beyond the computed contact history");
@@ -758,41 +842,7 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t,
   StringBalance b;
   long long inner_evals = 0;
   bool inner_ok = true;
-  // The string left of and right of the point, parametrised by the retarded time s of its
-  // points: x±(s) = l(s) ± a(t − s), |dx±/ds| = a ∓ l'(s). The field's kinks (the front, the
-  // point, the characteristics from the end of contact) are the ends of these pieces, and
-  // the force's structure in time is the integrand's structure in s.
-  // Central impact (l ≡ 0): the two sides are mirror images; the left is the right's.
-  const bool mirror = std::all_of(r.l.begin(), r.l.end(), [](double x) { return x == 0; }) &&
-                      std::all_of(r.w.begin(), r.w.end(), [](double x) { return x == 0; });
-  // Components: energy and momentum densities × |dx/ds| right, left, then the first-order
-  // effect of the inner rules' errors on them (integrated along, not controlled).
-  auto sides = [&](double s) -> Vec<8> {
-    const Interp I(s, r.dt, size);
-    const double ls = I(r.l), ws = I(r.w);
-    Vec<8> out{};
-    for (int k = 0; k < (mirror ? 1 : 2); ++k) {
-      const double sx = k == 0 ? 1.0 : -1.0;
-      const double xr = ls + sx * p.a * (t - s), jac = p.a - sx * ws;
-      const FieldQuad F = field_at(p, r, xr, t, s, true, cuts, rel);
-      const FieldValue& v = F.f;
-      inner_evals += F.evals;
-      inner_ok = inner_ok && F.converged;
-      out[2 * k] = 0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u) * jac;
-      out[2 * k + 1] = -p.rho * v.u_t * v.u_x * jac;
-      const double mag = std::abs(v.u_t) + p.a * std::abs(v.u_x) + p.h * std::abs(v.u);
-      out[4 + 2 * k] = p.rho * mag * F.error * jac;
-      out[5 + 2 * k] = p.rho * mag / p.a * F.error * jac;
-    }
-    if (mirror) {
-      out[2] = out[0];
-      out[3] = -out[1];
-      out[6] = out[4];
-      out[7] = out[5];
-    }
-    return out;
-  };
-  const Quad<8> q = adaptive_gk<8>(sides, cuts, rel, kMaxOuter, 4);
+  const Quad<8> q = balance_sides(p, r, t, rel, cuts, inner_evals, inner_ok);
   b.energy = q.value[0] + q.value[2];
   b.momentum = q.value[1] + q.value[3];
   b.energy_error = q.error[0] + q.error[2] + q.value[4] + q.value[6];
@@ -800,22 +850,8 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t,
   bool ok = q.converged;
   long long evals = q.evals + inner_evals;
   if (t > tc) {
-    // Between the characteristics from the end point the string rings freely: the whole
-    // history is inside the cone of every x there.
-    const double lc = r.end.l - p.x0, half = p.a * (t - tc);
-    const std::vector<double> full = graded_cuts(p, tc);
-    auto middle = [&](double xr) -> Vec<2> {
-      const FieldQuad F = field_at(p, r, xr, t, tc, false, full, rel);
-      const FieldValue& v = F.f;
-      inner_evals += F.evals;
-      inner_ok = inner_ok && F.converged;
-      return {0.5 * p.rho * (v.u_t * v.u_t + p.a2 * v.u_x * v.u_x + p.h * p.h * v.u * v.u),
-              -p.rho * v.u_t * v.u_x};
-    };
-    std::vector<double> xc;
-    for (int k = 0; k <= 16; ++k) xc.push_back(lc - half + 2 * half * k / 16);
     inner_evals = 0;
-    const Quad<2> m = adaptive_gk<2>(middle, xc, rel, kMaxOuter);
+    const Quad<2> m = balance_free_middle(p, r, t, tc, rel, inner_evals, inner_ok);
     b.energy += m.value[0];
     b.momentum += m.value[1];
     b.energy_error += m.error[0];
@@ -873,7 +909,7 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
   m.solver = "integral";
   m.unit = "kernel evaluations";
   m.limit = limit;
-  m.limit_note = "a level; ~40 ns each here";
+  m.limit_note = "a level";
   const double mu = scene.mass_ratio_time();
   m.work = [path, mu, runs](double n, double t_run) {
     const double N = std::max(2.0, t_run / mu * n);
@@ -938,7 +974,7 @@ BalanceResidual extrapolated_balance(const Scene& scene,
 
 // The skew (direct, O(N²)) path: a skew contact can last several times the lower bound
 // (β = 1e-3: ≥ 1843 μ central, longer skew), so the lower bound alone lets through solves
-// whose second or third level is over the limit, found only after ~10 s of the levels
+// whose second or third level is over the limit, found only after seconds of the levels
 // below it. A probe at a quarter of the first level's resolution, on 1/64 of the limit,
 // measures the contact and its work; the work scales as N², so the levels every --tol solve
 // must run are predicted from it before any of them starts:
@@ -974,7 +1010,7 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
                       " levels) is predicted at ~" + detail::sci(predicted) +
                       " kernel evaluations; the limit is " +
                       detail::sci(static_cast<double>(max_work)) +
-                      " a level (~40 ns each here); lower run.t_max" +
+                      " a level; lower run.t_max" +
                       (n_req == 4 * n_start ? " or loosen --tol above 1e-5" : ""));
   };
   IntegralRun probe;

@@ -22,8 +22,8 @@ add_executable(core_tests tests/scene_test.cpp)
 target_link_libraries(core_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(core_tests)
 
-# The report's guards (issue 9): printable user strings, the tolerance fields, atomic output
-# files that never follow a link, --force, gnuplot with user strings as arguments.
+# The report's guards: printable user strings, the tolerance fields. (The output directory
+# and gnuplot are the application's: app/tests/output_test.cpp, output_tests.)
 add_executable(report_tests tests/report_test.cpp)
 target_link_libraries(report_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(report_tests PROPERTIES LABELS "report")

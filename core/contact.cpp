@@ -26,7 +26,14 @@ ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) 
   c.slide = end.l - scene.impactor.position;
   c.deflection = end.u0;
   const double v1 = scene.impactor.normal_speed, v2 = scene.impactor.tangential_speed;
-  c.restitution = (end.w * end.w + end.v * end.v) / (v1 * v1 + v2 * v2);
+  const double den = v1 * v1 + v2 * v2;
+  if (den > 1e-290 && den < 1e290) {
+    c.restitution = (end.w * end.w + end.v * end.v) / den;
+  } else {  // squares out of range (a very slow or fast point, a linear scene): scaled by V0
+    const double V = std::max(std::abs(v1), std::abs(v2));
+    const double w = end.w / V, v = end.v / V, a = v1 / V, b = v2 / V;
+    c.restitution = (w * w + v * v) / (a * a + b * b);
+  }
   // φ* = atan(l'/u0'): the angle from the normal of the outgoing velocity.
   // atan2 keeps it meaningful while u0' is still negative (contact not ended).
   c.reflection_angle_deg = std::atan2(end.w, end.v) * 180.0 / std::numbers::pi;

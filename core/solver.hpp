@@ -5,8 +5,9 @@
 //   static SolverTraits traits();                 // order, resolution unit, … as data
 //   Support supports(const Scene&) const;        // yes, or "no, because …"
 //   Outcome solve(const Scene&, const SolverOptions&) const;
-// One driver (app/registry) runs any of them; the conformance tests in
-// validation/ run all of them.
+// The built-in solvers are discretisations that core's driver runs (core/numerics/driver.hpp,
+// Driven<D>); the registry (app/registry) chooses among them at run time, and the conformance
+// suite (validation/conformance) checks every one it is given.
 #pragma once
 
 #include <concepts>
@@ -52,8 +53,8 @@ struct ContactSummary {
   double restitution = 0;          // K = (l'² + u0'²)/(v1² + v2²)
   double reflection_angle_deg = 0; // φ* = atan(l'(t*)/u0'(t*))
   // Why the contact ended: "force_zero" (the contact force fell to zero) or "t_max" (it had
-  // not ended: the state at t_max). Issue 11 adds "left_span" (the point slides off at a
-  // fixed end); no solver reports it yet: moc stops with an error there. Empty: from `ended`.
+  // not ended: the state at t_max). "left_span" (the point slides off at a fixed end) is
+  // reserved; no solver reports it (moc stops with an error there). Empty: from `ended`.
   std::string end_reason;
 };
 
@@ -149,9 +150,9 @@ struct SolverTraits {
   // The declared order of one run in 1/n (n the resolution); none for an exact solver.
   std::optional<double> order;
   std::vector<double> error_exponents;  // the error expansion Richardson uses (empty: none)
-  // false: the levels converge unevenly (measured), so --tol does not extrapolate; the answer
-  // is the finest level and its estimate twice the larger of its last two differences
-  // (core/numerics/driver.hpp, plain_levels).
+  // false: the levels converge unevenly, so --tol does not extrapolate; the answer is the
+  // finest level and its estimate twice the larger of its last two differences
+  // (core/numerics/levels.hpp, plain_levels).
   bool extrapolate = true;
   std::string resolution_unit;          // the unit of --resolution ("" when it has none)
   std::string order_note;               // order and accuracy in words (the README's table)
@@ -175,9 +176,8 @@ struct SolverTraits {
   std::optional<int> auto_rank;
   // The finest --tol it reaches on the default scene (0: not declared, any): auto passes
   // over a solver whose finest_tol is above the requested --tol when a later one that
-  // supports the scene declares it reaches it (issue 11: moc's rounding floor is ~4e-12 on
-  // the default scene; --tol 1e-12 went to moc and came back not met, where integral meets
-  // it).
+  // supports the scene declares it reaches it (a --tol at a solver's rounding floor goes to
+  // one that meets it).
   double finest_tol = 0;
 };
 

@@ -515,8 +515,8 @@ SolverTraits FdDiscretisation::traits() {
   // where no ranked solver supports the scene.
   t.resolution_unit = "grid cells per a·min(μ, 1/h)";
   t.order_note =
-      "1 (the grid rings from the impact), Richardson in 1/n; 2e9 cell updates a run, "
-      "predicted before working";
+      "1 (the grid rings from the impact), level differences, not extrapolated; 2e9 cell "
+      "updates a run, predicted before working";
   return t;
 }
 
@@ -550,7 +550,7 @@ WorkModel FdDiscretisation::work_model(const Scene& scene) const {
   m.solver = "fd";
   m.unit = "cell updates";
   m.limit = kWorkLimit;
-  m.limit_note = "a few seconds here";
+  m.limit_note = "";
   const Scene sc = scene;
   const double cfl = this->cfl, mc = margin_cells, mg = margin_growth;
   m.work = [sc, cfl, mc, mg](double n, double t_run) {

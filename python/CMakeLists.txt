@@ -58,6 +58,6 @@ execute_process(COMMAND ${python_for_tests} -c "import pytest" RESULT_VARIABLE n
 if(pybind11_FOUND OR no_pytest EQUAL 0)
   add_test(NAME python COMMAND ${python_for_tests} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python PROPERTIES LABELS "python" TIMEOUT 300
+  set_tests_properties(python PROPERTIES LABELS "python;slow" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};STRINGIMPACT_CLI=$<TARGET_FILE:stringimpact>;STRINGIMPACT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,4 +1,4 @@
-// python/module.cpp — the C++ half of the Python module `stringimpact` (issue 13).
+// python/module.cpp — the C++ half of the Python module `stringimpact`.
 //
 // A thin pybind11 layer over the libraries the CLI uses: the scene (parsed from TOML text, with
 // `--set` overrides: the same parser and validation as the CLI), a run (what `stringimpact run`
@@ -71,14 +71,11 @@ py::array_t<double> as_array(std::vector<double>&& v) {
                              owned->data(), free_when_done);
 }
 
+// A solver by name (the plans have resolved "auto" already: with no scenes it is no name).
 const si::SolverEntry& entry_named(const std::string& name) {
-  const si::SolverEntry* e = si::find_solver(name);
-  if (!e) {
-    std::string names;
-    for (const auto& r : si::solver_registry()) names += (names.empty() ? "" : ", ") + r.name;
-    throw py::value_error("unknown solver '" + name + "'; available: " + names + ", or auto");
-  }
-  return *e;
+  const si::ResolvedSolver r = si::resolve_solver(name, {}, std::nullopt);
+  if (!r.entry) throw py::value_error(r.error);
+  return *r.entry;
 }
 
 si::SolverOptions make_options(std::optional<double> tol, std::optional<int> resolution) {
@@ -96,23 +93,12 @@ si::SolverOptions make_options(std::optional<double> tol, std::optional<int> res
   return opt;
 }
 
-struct Choice {
-  const si::SolverEntry* entry = nullptr;
-  std::string choice, note;
-};
-
-// The solver for `scenes` as the CLI chooses it ("auto": one for all), and its support at
-// every scene; ValueError otherwise (the CLI's exit 2).
-Choice choose(const std::string& solver, const std::vector<si::Scene>& scenes,
-              const std::string& where, std::optional<double> tol = std::nullopt) {
-  Choice c;
-  if (solver == si::auto_solver_name) {
-    const si::AutoChoice a = si::choose_solver(scenes, tol);  // at tol, as the CLI's
-    if (!a.entry) throw py::value_error("solver auto: " + a.note);
-    c = {a.entry, "auto", a.note};
-  } else {
-    c = {&entry_named(solver), "user", ""};
-  }
+// The solver for `scenes` as the CLI chooses it ("auto": one for all, at tol), and its
+// support at every scene; ValueError otherwise (the CLI's exit 2).
+si::ResolvedSolver choose(const std::string& solver, const std::vector<si::Scene>& scenes,
+                          const std::string& where, std::optional<double> tol = std::nullopt) {
+  const si::ResolvedSolver c = si::resolve_solver(solver, scenes, tol, "solver");
+  if (!c.entry) throw py::value_error(c.error);
   for (std::size_t i = 0; i < scenes.size(); ++i)
     if (const si::Support s = si::support_of(*c.entry, scenes[i]); !s)
       throw py::value_error("solver '" + c.entry->name + "' does not support this scene" +
@@ -131,7 +117,7 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
              std::optional<int> resolution, bool trace) {
   si::SolverOptions opt = make_options(tol, resolution);
   opt.record_trace = trace;
-  const Choice c = choose(solver, {ps.scene}, "", resolution ? std::nullopt : tol);
+  const si::ResolvedSolver c = choose(solver, {ps.scene}, "", resolution ? std::nullopt : tol);
   PyResult r{ps.scene, {}};
   {
     py::gil_scoped_release release;
@@ -147,7 +133,7 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
   return r;
 }
 
-// One point of a scan, as the CLI's sweep and critical solve it (main.cpp, solve_point): a
+// One point of a scan, as the CLI's sweep and critical solve it (app/vary.cpp, solve_point): a
 // contact that had not ended by t_max is a failure.
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
                         const si::SolverOptions& opt, const std::string& where) {
@@ -223,7 +209,7 @@ py::dict vary_plan(const PyScene& ps, const std::string& key, double from, doubl
   const std::vector<double> xs = si::scan_values(ps.scene, key, from, to, points);
   std::vector<si::Scene> scenes;
   for (double x : xs) scenes.push_back(si::with_value(ps.scene, key, x));
-  const Choice c = choose(solver, scenes, key);
+  const si::ResolvedSolver c = choose(solver, scenes, key);
   py::dict d;
   d["values"] = xs;
   d["solver"] = c.entry->name;
@@ -275,21 +261,9 @@ py::dict grid_plan(const PyScene& ps, const std::vector<std::string>& specs,
     pts.push_back(grid.point(i));
     scenes.push_back(grid_scene(ps.scene, keys, pts.back()));
   }
-  const Choice c = choose(solver, scenes, "grid point");
-  // As the CLI's (main.cpp, SweepSetup::heading); appended piecewise (gcc 12 warns,
-  // falsely, on " " + std::string).
-  std::string heading = "grid";
-  for (const auto& ax : grid.axes) {
-    heading += ' ';
-    heading += ax.spec();
-  }
-  heading += "; solver ";
-  heading += c.entry->name;
-  if (c.choice == "auto") {
-    heading += " (--solver auto: ";
-    heading += c.note;
-    heading += ')';
-  }
+  const si::ResolvedSolver c = choose(solver, scenes, "grid point");
+  // sweep.csv's first line, as the CLI writes it.
+  const std::string heading = si::grid_heading(grid, c.entry->name, c.choice, c.note);
   py::dict d;
   d["keys"] = keys;
   d["points"] = pts;
@@ -339,7 +313,7 @@ py::object critical(const PyScene& ps, const std::string& key, double from, doub
   const std::vector<double> xs = si::scan_values(ps.scene, key, from, to, samples);
   std::vector<si::Scene> scenes;
   for (double x : xs) scenes.push_back(si::with_value(ps.scene, key, x));
-  const Choice c = choose(solver, scenes, key, tol);
+  const si::ResolvedSolver c = choose(solver, scenes, key, tol);
   std::vector<si::Jump> jumps;
   {
     py::gil_scoped_release release;

@@ -2,6 +2,7 @@ add_library(stringimpact_spectral
   spectral.cpp
   bounded.cpp
   fourier.cpp
+  solve.cpp
 )
 add_library(stringimpact::spectral ALIAS stringimpact_spectral)
 target_include_directories(stringimpact_spectral PUBLIC

@@ -67,6 +67,24 @@ struct Front {
   double J2(double t) const { return A + B * t; }
 };
 
+// A block's working state over its iterations (SineRunner::block): the steps' bases and
+// length, the sums at the point per step (nvec per node: the known part and each unknown
+// force's), the kink sums at the point's image and at the fronts (1 + nf per step), the
+// point's affine u0, u0' at the nodes, and the fronts' slope terms at each node.
+struct SineBlock {
+  int n0, nb, nvec, nf, nd;
+  double hb = 0, tail = 0, Gscale = 0;
+  std::vector<double> su, sux, sut, dist, tk, tkp, front_x;
+  std::vector<Affine> u0a, va;
+  std::vector<Basis> bases;
+  SineBlock(int n0_, int nb_, int nf_, bool corr)
+      : n0(n0_), nb(nb_), nvec(nb_ + 1), nf(nf_), nd(corr ? 1 + nf_ : 0),
+        su(nvec * nb), sux(nvec * nb), sut(nvec * nb), dist(1 + nf), tk((1 + nf) * nb),
+        tkp((1 + nf) * nb), front_x(nb), u0a(nb + 1), va(nb + 1), bases(nb) {}
+  // The node's force index in the block (0: known).
+  int unknown(int node) const { return node > n0 && node <= n0 + nb ? node - n0 : 0; }
+};
+
 // One run in the sine basis (fixed ends; a semi-infinite string gets a virtual far end):
 // what it swaps against PeriodicRunner (spectral.cpp) is the basis, and with it the
 // reflected fronts it must land on and subtract.
@@ -116,12 +134,33 @@ class SineRunner {
   double predict_arrival(const Front& f, int n) const;
   double end_position(int n0, int nb, double H, double& w_end) const;
   void block(int n0, int nb, double H, int ev);
+  // The stages of a block.
+  void guess_nodes(int n0, int nb, double H);
+  void march_block(double H, SineBlock& b);
+  Affine continuity_row_at(int i, SineBlock& b) const;
+  double update_slide(const SineBlock& b);
+  double land_on_front(int n0, int nb, double H, int ev) const;
   void pass(int nvec, const Coef& coef, const std::array<double, kQ>& lg, double yend,
             const StepTable& tab, int nd, const double* dist, double* tk, double* tkp,
             double* su, double* sux, double* sut);
   bool process_event(int e, const std::vector<int>& arrivals);
   double string_energy(int node) const;
   void snapshot(double ts, int n0);
+  // The stages of a snapshot: the point's path over the partial block (Gauss nodes: time,
+  // weight, F, y_l; and the point at ts), the advanced modes, the kinks, the synthesis.
+  struct SnapPath {
+    struct Q { double s, w, F, y; };
+    std::vector<Q> q;
+    double yt = 0, wt = 0, Ft = 0, Fdt = 0, Gt = 0;
+  };
+  struct SnapKinks {
+    std::vector<double> X, J, J2;  // positions on the circle, [u_x], [u_xx]
+  };
+  SnapPath snapshot_path(double ts, int n0) const;
+  std::vector<double> snapshot_modes(double ts, int n0, const SnapPath& path) const;
+  SnapKinks snapshot_kinks(double ts, const SnapPath& path, std::vector<double>& r) const;
+  void synthesize_snapshot(const std::vector<double>& r, const SnapKinks& kinks, double ts,
+                           Snapshot& s) const;
   double self_tail() const { return -L_ * trigamma(N_ + 1) / (2 * pi * pi); }
 
   const Scene& scene_;
@@ -350,139 +389,27 @@ void SineRunner::pass(int nvec, const Coef& coef, const std::array<double, kQ>& 
   work_ += static_cast<long long>(N) * nvec;
 }
 
+// One block of nb steps (total length H) from node n0; solves F, l'' at nodes n0+1 … n0+nb,
+// and with ev ≥ 0 the block's length too, so that front ev meets the point at its end.
+// Iterated until l'' (and H) are settled; then the commit.
 void SineRunner::block(int n0, int nb, double H, int ev) {
   const std::size_t N = N_;
-  const int nvec = nb + 1;
   b0_.assign(b_.begin(), b_.begin() + N);
   bd0_.assign(bd_.begin(), bd_.begin() + N);
-  // New nodes with guesses: F is solved for exactly; l'' extrapolated in the segment.
-  const int last = n0 + nb;
-  for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(last + 1);
-  for (int j = n0 + 1; j <= last; ++j) {
-    F_[j] = F_[n0];
-    G_[j] = G_[n0];
-    ux_[j] = ux_[n0];
-    const int k = n0 - seg_;
-    if (k >= kDeg) {
-      const double tj = t_[n0] + (j - n0) * H / nb;
-      G_[j] = lagrange(&t_[n0 - kDeg], &G_[n0 - kDeg], kDeg + 1, tj);
-    }
-  }
-  auto unknown = [&](int node) { return node > n0 && node <= last ? node - n0 : 0; };
-  const double Gscale = V0_ / mu_ * std::max(1.0, V0_ / a_);
-  const int nf = static_cast<int>(fronts_.size()), nd = corr_ ? 1 + nf : 0;
-  std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
-  std::vector<double> dist(1 + nf), tk((1 + nf) * nb), tkp((1 + nf) * nb);
-  std::vector<Affine> u0a(nb + 1), va(nb + 1);
-  auto load = [&](double x) { return x * fscale_; };
-  std::vector<Basis> bases(nb);
-  std::vector<double> front_x(nb);
-  const double tail = self_tail();
+  guess_nodes(n0, nb, H);
+  SineBlock b(n0, nb, static_cast<int>(fronts_.size()), corr_);
+  b.Gscale = V0_ / mu_ * std::max(1.0, V0_ / a_);
+  b.tail = self_tail();
+  std::vector<Affine> rows(nb);
   double last_change = std::numeric_limits<double>::infinity();
   bool converged = false;
   for (int it = 0; it < 60; ++it) {
-    const double hb = H / nb;
-    for (int i = 1; i <= nb; ++i) t_[n0 + i] = i == nb ? t_[n0] + H : t_[n0] + i * hb;
-    const StepTable& tab = table_for(hb);
-    restart_block(b_, bd_, b0_, bd0_, u0a[0], va[0], u0_[n0], v_[n0]);
-    for (int i = 0; i < nb; ++i) {
-      const int n = n0 + i, s0 = window_first(n);
-      bases[i] = step_basis(n, hb);
-      const Basis& B = bases[i];
-      // The point on the step: y_l from l''; u0, u0' affine in the unknown forces.
-      std::array<double, kQ> lg;
-      double lend, wend;
-      Coef coef;
-      point_step(B, s0, hb, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
-                 coef, u0a[i], va[i], u0a[i + 1], va[i + 1]);
-      const double yend = y0_ + lend;  // lend, lg: the slide
-      if (!(yend > 0 && yend < D_))
-        throw SolverError("spectral: the point reached a fixed end of the string");
-      l_[n + 1] = lend;
-      w_[n + 1] = wend;
-      for (double& y : lg) y += y0_;
-      const double te = t_[n + 1];
-      dist[0] = 2 * yend;  // the point's image at −y_l
-      for (int f = 0; f < nf; ++f) dist[1 + f] = yend - fronts_[f].pos(te);
-      pass(nvec, coef, lg, yend, tab, nd, dist.data(), &tk[i * (1 + nf)], &tkp[i * (1 + nf)],
-           &su[i * nvec], &sux[i * nvec], &sut[i * nvec]);
-    }
-    // Continuity at every node, differentiated along the path (u0' = ⟨u_t⟩ + l'⟨u_x⟩ at
-    // y = y_l), with the tails of the kinks: the point's own (through F'), its image at −y_l
-    // (slope jump −[u_x], the same u_xx jump, moving at −l'), and every front at its
-    // distance, on the side of the point it is on.
-    std::vector<Affine> rows(nb);
-    for (int i = 0; i < nb; ++i) {
-      const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
-      const Basis& B = bases[i];
-      const double w = w_[node], y = yl(node), t = t_[node], G = G_[node];
-      Affine row = continuity_row(sut, sux, va[i + 1], i, nvec, w);
-      if (corr_) {
-        const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
-        const double* tq = &tk[i * (1 + nf)];
-        const double* tqp = &tkp[i * (1 + nf)];
-        std::array<double, kDeg + 2> eFd{};  // F' at the node as a combination of the unknowns
-        for (int j = 0; j <= kDeg; ++j) {
-          const int nd_ = s0 + j, v = unknown(nd_);
-          eFd[v] += B.d1[j] / hb * (v ? 1.0 : F_[nd_]);
-        }
-        // [u_x] = αF, [u_x]' = αF' + βF, [u_xx] = −(l''[u_x] + 2l'[u_x]')/c².
-        const double T2 = kink_function(2, 2 * y, L_) - tq[0];
-        const double T2p = (0.5 - 2 * y / L_) - tqp[0];
-        const double cFd = tail * al - T2 * al - 4 * w * w * T2 * al / c2;
-        const double cF = tail * be - T2 * be - 2 * w * T2p * al -
-                          2 * w * T2 * (G * al + 2 * w * be) / c2;
-        for (int v = 0; v < nvec; ++v) row[v] += cFd * eFd[v];
-        row[i + 1] += cF;
-        double sx = 0, st = 0;
-        for (int f = 0; f < nf; ++f) {
-          const Front& fr = fronts_[f];
-          const double rel = fr.pos(t) - y;
-          const double S = side_slope(fr, rel) - tqp[1 + f];
-          const double R = kink_function(2, rel, L_) - tq[1 + f];
-          const double c = fr.J * S + fr.J2(t) * R;
-          sx += c;
-          st += (w - fr.v) * c;
-        }
-        front_x[i] = sx;
-        row[0] += st;
-      }
-      rows[i] = row;
-    }
+    march_block(H, b);
+    for (int i = 0; i < nb; ++i) rows[i] = continuity_row_at(i, b);
     solve_forces(rows, n0, F_);
-    double change = 0;
-    // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
-    for (int i = 0; i < nb; ++i) {
-      const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
-      double ux = mean_slope(sux, i, nvec, F_, n0);
-      const double F = F_[node], w = w_[node], y = yl(node), G = G_[node];
-      if (corr_) {
-        const Basis& B = bases[i];
-        const double Fd = force_rate(B, F_, s0, hb);
-        const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
-        const double J1 = al * F, J1d = al * Fd + be * F, J2 = -(G * J1 + 2 * w * J1d) / c2;
-        const double T2 = kink_function(2, 2 * y, L_) - tk[i * (1 + nf)];
-        const double T2p = (0.5 - 2 * y / L_) - tkp[i * (1 + nf)];
-        ux += J2 * tail - J1 * T2p + J2 * T2 + front_x[i];
-      }
-      if (symmetric_) ux = 0;
-      ux_[node] = ux;
-      const double Gn = -F / m_ * ux;
-      change = std::max(change, std::abs(Gn - G_[node]) / Gscale);
-      G_[node] = Gn;
-    }
+    double change = update_slide(b);
     if (ev >= 0) {  // the block ends where front ev meets the point
-      const Front& fr = fronts_[ev];
-      double Hn = H;
-      for (int k = 0; k < 8; ++k) {
-        double we = 0;
-        const double y = end_position(n0, nb, Hn, we);
-        const double phi = fr.pos(t_[n0] + Hn) - y - fr.target;
-        Hn -= phi / (fr.v - we);
-        if (std::abs(phi) < 1e-15 * D_) break;
-      }
-      if (!(Hn > 0) || !std::isfinite(Hn))
-        throw SolverError("spectral: could not place a reflected front's arrival on a step");
+      const double Hn = land_on_front(n0, nb, H, ev);
       change = std::max(change, std::abs(Hn - H) / dt_);
       H = Hn;
     }
@@ -501,7 +428,148 @@ void SineRunner::block(int n0, int nb, double H, int ev) {
   }
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
   // Commit: combine the response vectors into the modes; point state at the nodes.
-  commit_block(b_, bd_, N, n0, nb, F_, u0a, va, u0_, v_);
+  commit_block(b_, bd_, N, n0, nb, F_, b.u0a, b.va, u0_, v_);
+}
+
+// The block's new nodes with guesses: F is solved for exactly; l'' extrapolated in the segment.
+void SineRunner::guess_nodes(int n0, int nb, double H) {
+  const int last = n0 + nb;
+  for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(last + 1);
+  for (int j = n0 + 1; j <= last; ++j) {
+    F_[j] = F_[n0];
+    G_[j] = G_[n0];
+    ux_[j] = ux_[n0];
+    const int k = n0 - seg_;
+    if (k >= kDeg) {
+      const double tj = t_[n0] + (j - n0) * H / nb;
+      G_[j] = lagrange(&t_[n0 - kDeg], &G_[n0 - kDeg], kDeg + 1, tj);
+    }
+  }
+}
+
+// The march over the block from its saved initial modes: the nodes' times, and on each step
+// the point step (the slide y_l from l''; u0, u0' affine in the unknown forces) and the mode
+// pass with its sums at the point, its image and the fronts.
+void SineRunner::march_block(double H, SineBlock& b) {
+  const int n0 = b.n0, nb = b.nb, nvec = b.nvec, nf = b.nf;
+  b.hb = H / nb;
+  const double hb = b.hb;
+  for (int i = 1; i <= nb; ++i) t_[n0 + i] = i == nb ? t_[n0] + H : t_[n0] + i * hb;
+  const StepTable& tab = table_for(hb);
+  auto unknown = [&](int node) { return b.unknown(node); };
+  auto load = [&](double x) { return x * fscale_; };
+  restart_block(b_, bd_, b0_, bd0_, b.u0a[0], b.va[0], u0_[n0], v_[n0]);
+  for (int i = 0; i < nb; ++i) {
+    const int n = n0 + i, s0 = window_first(n);
+    b.bases[i] = step_basis(n, hb);
+    const Basis& B = b.bases[i];
+    // The point on the step: y_l from l''; u0, u0' affine in the unknown forces.
+    std::array<double, kQ> lg;
+    double lend, wend;
+    Coef coef;
+    point_step(B, s0, hb, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
+               coef, b.u0a[i], b.va[i], b.u0a[i + 1], b.va[i + 1]);
+    const double yend = y0_ + lend;  // lend, lg: the slide
+    if (!(yend > 0 && yend < D_))
+      throw SolverError("spectral: the point reached a fixed end of the string");
+    l_[n + 1] = lend;
+    w_[n + 1] = wend;
+    for (double& y : lg) y += y0_;
+    const double te = t_[n + 1];
+    b.dist[0] = 2 * yend;  // the point's image at −y_l
+    for (int f = 0; f < nf; ++f) b.dist[1 + f] = yend - fronts_[f].pos(te);
+    pass(nvec, coef, lg, yend, tab, b.nd, b.dist.data(), &b.tk[i * (1 + nf)],
+         &b.tkp[i * (1 + nf)], &b.su[i * nvec], &b.sux[i * nvec], &b.sut[i * nvec]);
+  }
+}
+
+// Continuity at node n0 + i + 1, differentiated along the path (u0' = ⟨u_t⟩ + l'⟨u_x⟩ at
+// y = y_l), with the tails of the kinks: the point's own (through F'), its image at −y_l
+// (slope jump −[u_x], the same u_xx jump, moving at −l'), and every front at its
+// distance, on the side of the point it is on. Keeps the fronts' slope terms for the slide
+// update (b.front_x).
+Affine SineRunner::continuity_row_at(int i, SineBlock& b) const {
+  const int nf = b.nf, nvec = b.nvec;
+  const int node = b.n0 + i + 1, n = node - 1, s0 = window_first(n);
+  const double hb = b.hb, tail = b.tail;
+  const Basis& B = b.bases[i];
+  const double w = w_[node], y = yl(node), t = t_[node], G = G_[node];
+  Affine row = continuity_row(b.sut, b.sux, b.va[i + 1], i, nvec, w);
+  if (!corr_) return row;
+  const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
+  const double* tq = &b.tk[i * (1 + nf)];
+  const double* tqp = &b.tkp[i * (1 + nf)];
+  std::array<double, kDeg + 2> eFd{};  // F' at the node as a combination of the unknowns
+  for (int j = 0; j <= kDeg; ++j) {
+    const int nd_ = s0 + j, v = b.unknown(nd_);
+    eFd[v] += B.d1[j] / hb * (v ? 1.0 : F_[nd_]);
+  }
+  // [u_x] = αF, [u_x]' = αF' + βF, [u_xx] = −(l''[u_x] + 2l'[u_x]')/c².
+  const double T2 = kink_function(2, 2 * y, L_) - tq[0];
+  const double T2p = (0.5 - 2 * y / L_) - tqp[0];
+  const double cFd = tail * al - T2 * al - 4 * w * w * T2 * al / c2;
+  const double cF = tail * be - T2 * be - 2 * w * T2p * al -
+                    2 * w * T2 * (G * al + 2 * w * be) / c2;
+  for (int v = 0; v < nvec; ++v) row[v] += cFd * eFd[v];
+  row[i + 1] += cF;
+  double sx = 0, st = 0;
+  for (int f = 0; f < nf; ++f) {
+    const Front& fr = fronts_[f];
+    const double rel = fr.pos(t) - y;
+    const double S = side_slope(fr, rel) - tqp[1 + f];
+    const double R = kink_function(2, rel, L_) - tq[1 + f];
+    const double c = fr.J * S + fr.J2(t) * R;
+    sx += c;
+    st += (w - fr.v) * c;
+  }
+  b.front_x[i] = sx;
+  row[0] += st;
+  return row;
+}
+
+// The slide update: l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks. Returns the
+// largest change of l'' (relative to its scale).
+double SineRunner::update_slide(const SineBlock& b) {
+  const int n0 = b.n0, nb = b.nb, nvec = b.nvec, nf = b.nf;
+  const double hb = b.hb, tail = b.tail;
+  double change = 0;
+  for (int i = 0; i < nb; ++i) {
+    const int node = n0 + i + 1, n = node - 1, s0 = window_first(n);
+    double ux = mean_slope(b.sux, i, nvec, F_, n0);
+    const double F = F_[node], w = w_[node], y = yl(node), G = G_[node];
+    if (corr_) {
+      const Basis& B = b.bases[i];
+      const double Fd = force_rate(B, F_, s0, hb);
+      const double c2 = a_ * a_ - w * w, al = 1 / (rho_ * c2), be = 2 * w * G / (rho_ * c2 * c2);
+      const double J1 = al * F, J1d = al * Fd + be * F, J2 = -(G * J1 + 2 * w * J1d) / c2;
+      const double T2 = kink_function(2, 2 * y, L_) - b.tk[i * (1 + nf)];
+      const double T2p = (0.5 - 2 * y / L_) - b.tkp[i * (1 + nf)];
+      ux += J2 * tail - J1 * T2p + J2 * T2 + b.front_x[i];
+    }
+    if (symmetric_) ux = 0;
+    ux_[node] = ux;
+    const double Gn = -F / m_ * ux;
+    change = std::max(change, std::abs(Gn - G_[node]) / b.Gscale);
+    G_[node] = Gn;
+  }
+  return change;
+}
+
+// The landing: the block's length H for which front ev meets the point at the block's end
+// (Newton on the gap, with the current l''). Returns the new length.
+double SineRunner::land_on_front(int n0, int nb, double H, int ev) const {
+  const Front& fr = fronts_[ev];
+  double Hn = H;
+  for (int k = 0; k < 8; ++k) {
+    double we = 0;
+    const double y = end_position(n0, nb, Hn, we);
+    const double phi = fr.pos(t_[n0] + Hn) - y - fr.target;
+    Hn -= phi / (fr.v - we);
+    if (std::abs(phi) < 1e-15 * D_) break;
+  }
+  if (!(Hn > 0) || !std::isfinite(Hn))
+    throw SolverError("spectral: could not place a reflected front's arrival on a step");
+  return Hn;
 }
 
 // Fronts meeting the point at node e. Near the point, on each side, u is an outgoing and an
@@ -657,10 +725,19 @@ void SineRunner::snapshot(double ts, int n0) {
     out_.snapshots.push_back(std::move(s));
     return;
   }
-  // Gauss nodes over [t_{n0}, ts], step by step; F and y_l there.
-  struct Q { double s, w, F, y; };
-  std::vector<Q> q;
-  double yt = 0, wt = 0, Ft = 0, Fdt = 0, Gt = 0;
+  const SnapPath path = snapshot_path(ts, n0);
+  std::vector<double> r = snapshot_modes(ts, n0, path);
+  const SnapKinks kinks = snapshot_kinks(ts, path, r);
+  synthesize_snapshot(r, kinks, ts, s);
+  out_.snapshots.push_back(std::move(s));
+}
+
+// The point's path over [t_{n0}, ts], step by step: Gauss nodes with F and y_l there (the
+// Duhamel integral's forcing), and y_l, l', F, F', l'' at ts.
+SineRunner::SnapPath SineRunner::snapshot_path(double ts, int n0) const {
+  SnapPath path;
+  auto& q = path.q;
+  double &yt = path.yt, &wt = path.wt, &Ft = path.Ft, &Fdt = path.Fdt, &Gt = path.Gt;
   for (int n = n0; n + 1 < static_cast<int>(t_.size()) && t_[n] < ts; ++n) {
     const double h = t_[n + 1] - t_[n], tb = std::min(t_[n + 1], ts), th_b = (tb - t_[n]) / h;
     const Basis B = step_basis(n, h);
@@ -674,7 +751,7 @@ void SineRunner::snapshot(double ts, int n0) {
       }
     };
     for (int g = 0; g < kQ; ++g) {
-      Q e;
+      SnapPath::Q e;
       e.s = t_[n] + (tb - t_[n]) * gauss_x[g];
       e.w = (tb - t_[n]) * gauss_w[g];
       at(th_b * gauss_x[g], e.F, e.y);
@@ -689,17 +766,30 @@ void SineRunner::snapshot(double ts, int n0) {
       Gt += B.value(j, th_b) * G_[s0 + j];
     }
   }
+  return path;
+}
+
+// The sine coefficients at ts: the modes at node n0 (b0_) advanced by Duhamel over the path.
+std::vector<double> SineRunner::snapshot_modes(double ts, int n0, const SnapPath& path) const {
   const double tau = ts - t_[n0];
   std::vector<double> r(N_);
   for (int i = 0; i < N_; ++i) {
     const double om = om_[i], k = dk_ * (i + 1);
     double u = std::cos(om * tau) * b0_[i] + std::sin(om * tau) / om * bd0_[i];
-    for (const Q& e : q)
+    for (const SnapPath::Q& e : path.q)
       u -= e.w * std::sin(om * (ts - e.s)) / om * fscale_ * e.F * std::sin(k * e.y);
     r[i] = u;
   }
-  // The kinks at ts: the point and its image, and the fronts (all on the circle).
-  std::vector<double> X, J, J2;
+  return r;
+}
+
+// The kinks at ts: the point and its image, and the fronts (all on the circle); their sine
+// coefficients subtracted from r.
+SineRunner::SnapKinks SineRunner::snapshot_kinks(double ts, const SnapPath& path,
+                                                 std::vector<double>& r) const {
+  const double yt = path.yt, wt = path.wt, Ft = path.Ft, Fdt = path.Fdt, Gt = path.Gt;
+  SnapKinks kinks;
+  std::vector<double>&X = kinks.X, &J = kinks.J, &J2 = kinks.J2;
   const double J1 = corr_ ? Ft / (rho_ * (a_ * a_ - wt * wt)) : 0;
   const double c2 = a_ * a_ - wt * wt;
   const double J1d = corr_ ? Fdt / (rho_ * c2) + 2 * Ft * wt * Gt / (rho_ * c2 * c2) : 0;
@@ -722,6 +812,15 @@ void SineRunner::snapshot(double ts, int n0) {
            2 * J2[p] * std::cos(k * X[p]) / (L_ * k * k * k);
     r[i] -= c;
   }
+  return kinks;
+}
+
+// The field on the snapshot's points: the remainder r synthesised by the DST-I on a 4× padded
+// grid and interpolated (degree 7, odd about both ends), the kinks added back in closed form.
+void SineRunner::synthesize_snapshot(const std::vector<double>& r, const SnapKinks& kinks,
+                                     double ts, Snapshot& s) const {
+  const std::vector<double>&X = kinks.X, &J = kinks.J, &J2 = kinks.J2;
+  const int P = static_cast<int>(s.x.size());
   const int Ng = 4 * (N_ + 1) - 1;
   const std::vector<double> g = SineGrid::get(Ng).synthesize(r);
   const double hy = D_ / (Ng + 1);
@@ -746,7 +845,6 @@ void SineRunner::snapshot(double ts, int n0) {
   }
   // Each end of the grid is a fixed end or a front that has not reached one: u = 0 there.
   s.u.front() = s.u.back() = 0;
-  out_.snapshots.push_back(std::move(s));
 }
 
 // The run: the start, blocks of steps until the contact's end (or t_max, or the box's
@@ -1090,109 +1188,35 @@ std::string bounded_refusal(const Scene& scene) {
   return coarsest_refusal(scene, plan_sine, predict_sine);
 }
 
-Outcome bounded_solve(const Scene& scene, const SolverOptions& opt) {
-  const auto start = std::chrono::steady_clock::now();
-  const double mu = scene.mass_ratio_time(), V0 = scene.impactor.speed();
-  const double t_max = scene.run.t_max;
+namespace detail {
+
+// A string with a fixed end: the sine box; on a semi-infinite string the virtual end moved out
+// (the modes per length kept) when a run could hear it, and the box sized to the contact.
+// Levels that saw a different number of arrivals (or ended at one) are different pieces of the
+// solution (RunResult::event_class).
+Geometry sine_geometry(const Scene& scene) {
   const auto& str = scene.string;
   const bool semi = !str.left_end || !str.right_end;
-  const Plan plan = plan_sine(scene);
-  const double H = plan.H0;
-  auto length = [&](double horizon) { return sine_length(scene, horizon); };
-  auto resized = [&](double m, double old, double need) {
+  Geometry g;
+  g.plan = plan_sine(scene);
+  g.path = semi ? "sine-kink-subtracted-virtual-end" : "sine-kink-subtracted";
+  g.resize = semi;
+  g.events = true;
+  g.predict = predict_sine;
+  auto length = [scene](double horizon) { return sine_length(scene, horizon); };
+  g.resized = [length](double m, double old, double need) {
     return std::max(64.0, std::ceil(m * length(need) / length(old)));
   };
-  Outcome o;
-  o.solver = "spectral";
-  o.cost.path = semi ? "sine-kink-subtracted-virtual-end" : "sine-kink-subtracted";
-  SpectralSettings st;
-  st.horizon = H;
-  st.progress = opt.progress;
-  auto run = [&](const SpectralSettings& s) { return bounded_run(scene, s); };
-  // Semi-infinite: if something reflected from the virtual end would reach the point before
-  // the run is over, move the end out (same modes per length) and say so.
-  auto sized = [&](int modes, bool trace, bool snaps) {
-    return run_sized(
-        st, modes, trace, snaps, t_max, run,
-        [&](int m, double old) {
-          const double D0 = length(old);
-          return static_cast<int>(std::ceil(m * length(st.horizon) / D0));
-        },
-        "spectral: the virtual end could not be placed beyond the contact");
+  g.grown = [length](int m, double old, double now) {
+    return static_cast<int>(std::ceil(m * length(now) / length(old)));
   };
-  // Levels that saw a different number of arrivals (or ended at one) are different pieces
-  // of the solution: they are not extrapolated together.
-  auto event_class = [](const SpectralRun& r) { return 2 * r.events + (r.ended_at_event ? 1 : 0); };
-  const bool snaps = !scene.output.snapshot_times.empty();
-  std::vector<SpectralRun> runs;
-  // Near a critical mass ratio the force just before an arrival is near zero, and its error
-  // (O(M⁻²) there: the approaching fronts' u_xxx jumps are not subtracted) decides whether
-  // the contact ends before the arrival or goes on: all levels can agree on the wrong branch
-  // (measured: β1 + 1e-7 ended at τ = 4.0000001 on M ≤ 512 instead of 4.58). Until that
-  // force is clearly larger than its change between the last two levels, refine on.
-  std::vector<double> arrival_force;  // min_arrival_force of every level (kept over restarts)
-  auto branch_uncertain = [&]() {
-    const std::size_t k = arrival_force.size();
-    if (k < 2) return false;
-    const double a = arrival_force[k - 1], b = arrival_force[k - 2];
-    if (!(a < 1e299) || !(b < 1e299)) return false;
-    // Forces at rounding level have no sign to settle (the exact one is positive there).
-    if (std::max(std::abs(a), std::abs(b)) < 1e-10) return false;
-    return std::abs(a) < 2 * std::abs(a - b);
-  };
-  auto uncertain_reason = [&]() {
-    return std::string("spectral: the force just before a reflected front's arrival is ") +
-           std::to_string(arrival_force.back()) + " × 2ρa·v1, within the resolution of 0 (a "
-           "critical mass ratio: whether the contact ends before the arrival or goes on could "
-           "not be decided within the work limit)";
-  };
-  if (opt.resolution) {
-    const long long Mreq = std::max(8LL, static_cast<long long>(*opt.resolution));
-    auto coarse_modes = [](double m) { return std::max(8.0, std::floor(m / 2)); };
-    check_resolution(scene, *opt.resolution, Mreq, plan.H0, plan.T, opt.record_trace, predict_sine, coarse_modes);
-    st.max_work = kMaxWork;
-    auto [fine, grew] = sized(static_cast<int>(Mreq), opt.record_trace, snaps);
-    (void)grew;
-    SpectralSettings cs = st;
-    cs.modes = static_cast<int>(coarse_modes(st.modes));
-    cs.record_trace = cs.want_snapshots = false;
-    cs.max_work = kMaxWork - static_cast<double>(fine.work);
-    const SpectralRun coarse = bounded_run(scene, cs);
-    double err = std::max(halving_error(coarse, fine, mu, V0), fine.end_floor);
-    if (coarse.ended != fine.ended || event_class(coarse) != event_class(fine)) err = 1;
-    {
-      const double a = fine.min_arrival_force, b = coarse.min_arrival_force;
-      if (a < 1e299 && b < 1e299 && std::abs(a) < 2 * std::abs(a - b)) err = 1;  // branch?
-    }
-    const long long work = coarse.work + fine.work;
-    runs.push_back(std::move(fine));
-    report_halving(o, scene, err, st.modes, work, runs.back());
-  } else {
-    const bool rerun = opt.record_trace || snaps;
-    check_first_levels(scene, opt, plan, semi, rerun, predict_sine, resized);
-    Levels lv = richardson_levels(
-        static_cast<int>(plan.M0), opt, st, t_max, mu, V0,
-        [&](int m) { return sized(m, false, false); }, semi,
-        [&](int m, double old, double need) { return static_cast<int>(resized(m, old, need)); },
-        [&](const SpectralRun& r) { arrival_force.push_back(r.min_arrival_force); },
-        [&](const SpectralRun& r, const SpectralRun& prev) {
-          return event_class(r) == event_class(prev);
-        },
-        // Three levels at least: the first difference alone has been seen to fall short of
-        // the error where an arrival and the end of contact are close.
-        3, [&] { return !branch_uncertain(); },
-        [&](int m, const SpectralRun& r) {
-          return next_level_cost(scene, predict_sine, m, st.horizon, r, opt.record_trace);
-        },
-        rerun);
-    if (branch_uncertain()) throw SolverError(uncertain_reason());
-    report_levels(o, scene, opt, snaps, st, run, lv);
-    runs = std::move(lv.runs);
-  }
-  // Wave momentum is not conserved on a string with a fixed end (the ends take it up), and
-  // is not evaluated here (reported 0; spectral.hpp).
-  finish_outcome(o, runs.back(), 0, start);
-  return o;
+  g.answer_modes = [](double m) { return std::max(8.0, m); };
+  g.coarse_modes = [](double m) { return std::max(8.0, std::floor(m / 2)); };
+  g.run = [](const Scene& sc, const SpectralSettings& st) { return bounded_run(sc, st); };
+  g.grow_failure = "spectral: the virtual end could not be placed beyond the contact";
+  return g;
 }
+
+}  // namespace detail
 
 }  // namespace stringimpact::spectral

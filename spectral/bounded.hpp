@@ -1,4 +1,4 @@
-// spectral/bounded.hpp — the sine-basis runner and driver behind SpectralSolver for strings
+// spectral/bounded.hpp — the sine-basis runner behind SpectralSolver for strings
 // with a fixed end (spectral.hpp describes the scheme). Internal to spectral/.
 #pragma once
 
@@ -17,8 +17,5 @@ SpectralRun bounded_run(const Scene& scene, const SpectralSettings& settings);
 // Empty if the coarsest level of bounded_solve fits the work and memory limits; otherwise
 // why not (SpectralSolver::supports).
 std::string bounded_refusal(const Scene& scene);
-
-// The tolerance / resolution driver for such strings (levels in M, Richardson).
-Outcome bounded_solve(const Scene& scene, const SolverOptions& opt);
 
 }  // namespace stringimpact::spectral

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <functional>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -384,13 +385,13 @@ inline double contact_time_guess(double beta, double mu, double t_max) {
 }
 
 // Run at `modes`; while the run ran out of its box (box_exceeded) before the contact ended,
-// grow the horizon (grow_modes(modes, old horizon) gives the modes for the grown box, after
-// st.horizon has been doubled, capped at t_max) and run again. Returns the run and whether
+// grow the horizon (doubled, capped at t_max; grow_modes(modes, old horizon, new horizon)
+// gives the modes for the grown box) and run again. Returns the run and whether
 // it had to grow.
 template <class Run, class GrowModes>
 std::pair<SpectralRun, bool> run_sized(SpectralSettings& st, int modes, bool trace, bool snaps,
                                        double t_max, const Run& run, const GrowModes& grow_modes,
-                                       const char* failure) {
+                                       const std::string& failure) {
   for (int grow = 0; grow < 12; ++grow) {
     st.modes = modes;
     st.record_trace = trace;
@@ -399,29 +400,9 @@ std::pair<SpectralRun, bool> run_sized(SpectralSettings& st, int modes, bool tra
     if (!r.box_exceeded) return std::pair{r, grow > 0};
     const double old = st.horizon;
     st.horizon = std::min(t_max, 2 * st.horizon);
-    modes = grow_modes(modes, old);
+    modes = grow_modes(modes, old, st.horizon);
   }
   throw SolverError(failure);
-}
-
-// The error estimate of a fixed resolution: the difference to the run at half the modes,
-// as for order 2 (not extrapolated).
-inline double halving_error(const SpectralRun& coarse, const SpectralRun& fine, double mu,
-                            double V0) {
-  const auto sc = error_scales(fine, mu, V0);
-  const auto va = summary_vector(coarse), vb = summary_vector(fine);
-  double err = 0;
-  for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(vb[q] - va[q]) / 3 / sc[q]);
-  return err;
-}
-
-inline void report_halving(Outcome& o, const Scene& scene, double err, int modes,
-                           long long work, const SpectralRun& fine) {
-  o.accuracy.error_estimate = err;
-  o.accuracy.method = "mode-halving (order 2, not extrapolated)";
-  o.cost.resolution = modes;
-  o.cost.work = work;
-  o.contact = summarize(scene, fine.end, fine.ended);
 }
 
 // ---- Predicting the work before it is done. Each runner supplies
@@ -494,7 +475,7 @@ std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predic
 }
 
 // --tol: the first two levels (the least that estimates an error), the box resized to the
-// contact after the first (resized(M, old H, new H)) as richardson_levels does, and the
+// contact after the first (resized(M, old H, new H)) as the solve does, and the
 // trace rerun at the second if asked for. Throws the refusal.
 template <class Predict, class Resized>
 void check_first_levels(const Scene& scene, const SolverOptions& opt, const Plan& p, bool resize,
@@ -566,171 +547,27 @@ RunCost next_level_cost(const Scene& scene, const Predict& predict, int M, doubl
   return next;
 }
 
-struct Levels {
-  std::vector<SpectralRun> runs;  // the levels of the table (the finest last)
-  Summary best{};
-  double err = std::numeric_limits<double>::infinity();
-  int M = 0;                      // the finest modes
-  long long work = 0;
-  std::size_t levels = 0;
-  std::string stopped;            // why the levels stopped short of --tol, or empty
+// What the two bases do differently, for the solve (spectral/solve.cpp): the coarsest level,
+// the cost of a run, the box's resizing and growth, the modes of --resolution N and of its
+// check at N/2, and the runner.
+struct Geometry {
+  Plan plan;
+  std::string path;          // Cost::path
+  bool resize = false;       // the box sized to the contact found on the first level
+  bool momentum = false;     // the wave momentum is evaluated (infinite string)
+  bool events = false;       // reflected fronts: event classes and the branch decision
+  // predict(scene, M, H, T, trace): a run_sized at M modes from horizon H over a run of T.
+  std::function<RunCost(const Scene&, double, double, double, bool)> predict;
+  std::function<double(double, double, double)> resized;  // (M, old H, new H): modes
+  std::function<int(int, double, double)> grown;          // the same for run_sized's growth
+  std::function<double(double)> answer_modes;             // --resolution N: the modes run
+  std::function<double(double)> coarse_modes;             // its check's modes
+  std::function<SpectralRun(const Scene&, const SpectralSettings&)> run;
+  std::string grow_failure;  // run_sized could not size the box
 };
 
-// What the two runners do differently between levels.
-//   run(M) → (run, grew)                         (run_sized)
-//   resize: whether the box is sized to the contact found on the first level (and on growth)
-//   resized_modes(M, old horizon, new horizon)   the modes for the resized box
-//   on_run(r)                                    sees every level's run
-//   same_piece(r, prev)                          besides `ended`: may r be extrapolated with prev
-//   min_levels, accept()                         convergence: err < tol, ≥ min_levels, accept()
-//   next_cost(M, r)                              the predicted cost of level 2M after r at M
-//   rerun                                        the trace / snapshots are recomputed at the
-//                                                finest level (report_levels): reserved
-// Work: each run gets what is left of kMaxWork as its budget; before a level the driver
-// predicts its cost and stops (keeping the best table) if it would not fit, or refuses when
-// fewer than two levels could be run. The reason is kept in Levels::stopped.
-template <class Run, class ResizedModes, class OnRun, class SamePiece, class Accept, class NextCost>
-Levels richardson_levels(int M, const SolverOptions& opt, SpectralSettings& st, double t_max,
-                         double mu, double V0, const Run& run, bool resize,
-                         const ResizedModes& resized_modes, const OnRun& on_run,
-                         const SamePiece& same_piece, std::size_t min_levels,
-                         const Accept& accept, const NextCost& next_cost, bool rerun) {
-  const double tol = opt.effective_tol();
-  Extrapolation<5> table({2, 3, 4, 5, 6});
-  double best_err = std::numeric_limits<double>::infinity();
-  int stalled = 0, M_fin = M;
-  Levels out;
-  auto stop = [&](const std::string& why) {
-    out.stopped = "stopped at the work limit, error estimate " + g3(out.err) +
-                  (out.err > tol ? " above" : " within") + " --tol " + g3(tol) + ": " + why;
-    if (opt.progress) std::fprintf(stderr, "spectral: %s\n", out.stopped.c_str());
-  };
-  for (int level = 0; level < 14; ++level) {
-    st.level = level;
-    st.progress = opt.progress;
-    std::pair<SpectralRun, bool> rg;
-    try {
-      st.max_work = kMaxWork - static_cast<double>(out.work);
-      rg = run(M);
-      out.work += rg.first.work;
-      M = st.modes;
-      if (resize && (level == 0 || rg.second)) {
-        // Size the box to the contact actually found (plus margin), then start the table.
-        const SpectralRun& r = rg.first;
-        const double need = r.ended ? std::min(t_max, 1.15 * r.end.t + 8 * r.dt) : st.horizon;
-        if (need < 0.8 * st.horizon) {
-          const double old = st.horizon;
-          st.horizon = need;
-          M = resized_modes(M, old, need);
-          st.max_work = kMaxWork - static_cast<double>(out.work);
-          auto r2 = run(M);
-          out.work += r2.first.work;
-          rg.first = std::move(r2.first);
-          M = st.modes;
-        }
-        table.clear();
-        out.runs.clear();
-      }
-    } catch (const WorkLimitError& e) {
-      if (table.size() < 2) throw;
-      stop(e.what());
-      break;
-    }
-    SpectralRun r = std::move(rg.first);
-    on_run(r);
-    if (!out.runs.empty() && (r.ended != out.runs.back().ended || !same_piece(r, out.runs.back()))) {
-      table.clear();
-      out.runs.clear();
-    }
-    table.add(1.0 / M, summary_vector(r));
-    const double t_run = r.ended ? r.end.t : std::min(t_max, r.end.t);
-    const long long w_run = r.work;
-    out.runs.push_back(std::move(r));
-    M_fin = M;
-    if (table.size() >= 2) {
-      out.best = table.best();
-      const auto sc = error_scales(out.runs.back(), mu, V0);
-      const auto e = table.error();
-      out.err = out.runs.back().end_floor;  // 0 unless the end's zero is noisy (bounded)
-      for (int q = 0; q < 5; ++q) out.err = std::max(out.err, e[q] / sc[q]);
-    }
-    if (opt.progress)  // every level, the last included
-      std::fprintf(stderr,
-                   "spectral: level %d, %d modes, t = %.4g of %.4g, error estimate %.2e, work "
-                   "%.3g (total %.3g of the limit %.3g)\n",
-                   level, M, t_run, t_max, out.err, double(w_run), double(out.work), kMaxWork);
-    if (table.size() >= 2) {
-      if (out.err < tol && table.size() >= min_levels && accept()) break;
-      // Three levels in a row that do not halve the best estimate while it is far above the
-      // tolerance: more modes buy nothing here (seen for very light points on bounded
-      // strings); say so rather than spin on at ever higher cost.
-      if (out.err < 0.5 * best_err) {
-        best_err = out.err;
-        stalled = 0;
-      } else if (++stalled >= 3 && best_err > 100 * tol) {
-        throw SolverError("spectral: the error estimate stopped falling (best " +
-                          std::to_string(best_err) + ", now " + std::to_string(out.err) + " at " +
-                          std::to_string(M) + " modes): this scene is beyond the solver's reach "
-                          "at --tol " + std::to_string(tol) + "; moc handles it");
-      }
-    }
-    // The next level must stay inside the work limit (with its trace rerun); otherwise report
-    // what we have, or refuse if that is not yet an estimate.
-    const RunCost nx = next_cost(M, out.runs.back());
-    const double need = nx.work * (rerun ? 2 : 1);
-    if (double(out.work) + need > kMaxWork || nx.bytes > kMaxBytes || 2.0 * M > INT_MAX) {
-      const std::string why = "the next level (" + g3(nx.modes) + " modes, ~" + g3(nx.steps) +
-                              " steps) would need " + fit_text(nx, double(out.work) + need) +
-                              " in all, " + g3(double(out.work)) + " spent";
-      if (table.size() < 2)
-        throw SolverError("spectral: --tol " + g3(tol) + " needs at least two levels to estimate "
-                          "the error: " + why + "; lower run.t_max or use another solver");
-      stop(why);
-      break;
-    }
-    M *= 2;
-  }
-  if (table.size() < 2) throw SolverError("spectral: no convergence table could be built");
-  out.M = M_fin;
-  out.levels = table.size();
-  return out;
-}
-
-// The trace and snapshots (if asked for) from a run at the finest level's modes, and the
-// extrapolated contact.
-template <class Run>
-void report_levels(Outcome& o, const Scene& scene, const SolverOptions& opt, bool snaps,
-                   SpectralSettings& st, const Run& run, Levels& lv) {
-  if (opt.record_trace || snaps) {
-    st.modes = lv.M;
-    st.record_trace = opt.record_trace;
-    st.want_snapshots = snaps;
-    st.max_work = kMaxWork - static_cast<double>(lv.work);
-    SpectralRun tr = run(st);
-    lv.work += tr.work;
-    lv.runs.back().trace = std::move(tr.trace);
-    lv.runs.back().snapshots = std::move(tr.snapshots);
-  }
-  PointState e;
-  e.t = lv.best[0]; e.v = lv.best[1]; e.w = lv.best[2]; e.l = lv.best[3]; e.u0 = lv.best[4];
-  o.contact = summarize(scene, e, lv.runs.back().ended);
-  o.accuracy.error_estimate = lv.err;
-  o.accuracy.method = "richardson in 1/M (exponents 2, 3, 4, …)";
-  if (!lv.stopped.empty()) o.accuracy.method += "; " + lv.stopped;
-  o.cost.resolution = lv.M;
-  o.cost.work = lv.work;
-  o.cost.levels = static_cast<int>(lv.levels);
-}
-
-// The final run's diagnostics, trace and snapshots; the wall time since start.
-inline void finish_outcome(Outcome& o, SpectralRun& fin, double wave_momentum_drift,
-                           std::chrono::steady_clock::time_point start) {
-  o.diagnostics.energy_drift = fin.energy_drift;
-  o.diagnostics.wave_momentum_drift = wave_momentum_drift;
-  o.trace = std::move(fin.trace);
-  o.snapshots = std::move(fin.snapshots);
-  o.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+// The geometry of an infinite string (spectral.cpp) and of one with a fixed end (bounded.cpp).
+Geometry periodic_geometry(const Scene& scene);
+Geometry sine_geometry(const Scene& scene);
 
 }  // namespace stringimpact::spectral::detail

@@ -28,16 +28,13 @@ namespace {
 using cplx = std::complex<double>;
 using namespace detail;
 constexpr double pi = std::numbers::pi;
-// Scenes refused by supports() (measured with --tol 1e-6 against moc, V0 = a, see spectral.hpp):
-constexpr double kMaxGrazing = 0.9;       // |v2|/a: 0.94 fails at β = 0.1, 1 and is off by 5× its
-                                          // estimate at β = 10; 0.87 works at β = 10
-constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a: 70.7 fails at β = 100; 50 works
-constexpr double kMaxBeta = 1e4;  // β: measured against analytic (spectral.hpp)
+// Scenes refused by supports() (spectral.hpp, SUPPORTED SCENES; the evidence for each limit:
+// docs/spectral-notes.md, "Supported scenes").
+constexpr double kMaxGrazing = 0.9;       // |v2|/a
+constexpr double kMaxBetaGrazing = 60.0;  // β |v2|/a
+constexpr double kMaxBeta = 1e4;          // β
 // A skew point on an infinite string over a soft support: runs longer than this (in μ; the
-// shorter of t_max and the contact's lower bound, 0.9·1.84/β μ) are refused. Measured at
-// --tol 1e-6, V0 = a, t_max = 1e6 (whole process, this machine, loaded): β = 0.01 at 45° ran
-// 41-89 s into its work budget and failed; at 10° and 30°, 15-23 s for estimates 8e-4, 2e-3;
-// β = 0.02 (83 μ) 14-17 s for 2e-4 … 3e-3; β = 0.05 (33 μ) 25-28 s for 4e-6 … 4e-4.
+// shorter of t_max and the contact's lower bound, 0.9·1.84/β μ) are refused.
 constexpr double kMaxSkewRun = 50.0;
 
 // The box and the step of a run at M modes with horizon H (PeriodicRunner; predict_periodic): the box
@@ -58,6 +55,14 @@ struct KinkSums {
   double value = 0, slope = 0;
 };
 
+// A block's sums at the point per step (nvec per node: the known part and each unknown
+// force's), the kink sums at the fronts, and the point's affine u0, u0' at the nodes.
+struct BlockSums {
+  std::vector<double> su, sux, sut;
+  std::vector<KinkSums> kr, kl;
+  std::vector<Affine> u0a, va;
+};
+
 // One run in the periodic Fourier basis on a box that the light cone never leaves (the
 // infinite string): what it swaps against SineRunner (bounded.cpp) is the basis.
 class PeriodicRunner {
@@ -66,8 +71,26 @@ class PeriodicRunner {
   SpectralRun run();
 
  private:
-  // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb.
+  // The loop's own state: the first node with F ≤ 0, and how often the balance is checked.
+  struct Stepping {
+    int end_node = -1;
+    long long check_every = 1;
+  };
+  // The stages of a run.
+  void start();
+  void check(int n);
+  bool advance(int& n, Stepping& sp, ProgressClock& clock);
+  void block_with_snapshots(int n, int nb);
+  void end_state(int n, int end_node);
+  // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb. Its stages:
+  // the new nodes' guesses, the march (point steps and mode passes), the continuity rows,
+  // the forces, the slide update (l''), iterated; then the commit.
   void block(int n0, int nb);
+  void extend_history(int n0, int nb);
+  void march_block(int n0, int nb, BlockSums& b);
+  double front_tails(int node, const BlockSums& b, int i, double wR, double wL) const;
+  Affine continuity_row_at(int n0, int nb, int i, const BlockSums& b) const;
+  double update_slide(int n0, int nb, const BlockSums& b);
   // Modes advanced over step n (node n → n+1) for nvec right-hand sides; sums at x = l_end.
   void pass(int nvec, const Coef& coef,
             const std::array<double, kQ>& lg, double l_end, double t_end, double* su,
@@ -100,6 +123,8 @@ class PeriodicRunner {
   std::vector<double> snap_times_;
   std::size_t next_snap_ = 0;
   SpectralRun out_;
+  double F0_ = 0;                     // the force at 0+
+  double E0_ = 0, P0_ = 0, Ps_ = 0;   // the energy and momentum at 0+, the momentum's scale
   long long work_ = 0;
 };
 
@@ -216,105 +241,135 @@ void PeriodicRunner::pass(int nvec, const Coef& coef,
   work_ += static_cast<long long>(n1) * nvec;
 }
 
-void PeriodicRunner::block(int n0, int nb) {
-  const std::size_t n1 = Mh_ + 1;
-  const int nvec = nb + 1;
-  // Save the modes at the block start (base) and zero the response vectors.
-  U0_.assign(U_.begin(), U_.begin() + n1);
-  Ud0_.assign(Ud_.begin(), Ud_.begin() + n1);
+// The block's unknowns: node's force index in the block (0: known).
+static int block_unknown(int node, int n0, int nb) {
+  return node > n0 && node <= n0 + nb ? node - n0 : 0;
+}
+
+// Guesses at the block's new nodes: the force is solved for exactly; l'' is extrapolated
+// (cubic).
+void PeriodicRunner::extend_history(int n0, int nb) {
   for (int j = n0 + 1; j <= n0 + nb; ++j)
     if (static_cast<int>(F_.size()) <= j) {
-      // Guesses: the force is solved for exactly; l'' is extrapolated (cubic).
       const std::size_t k = G_.size();
       F_.push_back(F_.back());
       G_.push_back(k >= 4 ? 4 * G_[k - 1] - 6 * G_[k - 2] + 4 * G_[k - 3] - G_[k - 4] : G_.back());
       u0_.push_back(0); v_.push_back(0); l_.push_back(0); w_.push_back(0);
     }
-  auto unknown = [&](int node) { return node > n0 && node <= n0 + nb ? node - n0 : 0; };
+}
+
+// Point step and mode pass over each step of the block, from its saved initial modes: l on
+// the steps from l''; u0, u0' and the sums at the point affine in the unknown forces.
+void PeriodicRunner::march_block(int n0, int nb, BlockSums& b) {
+  const int nvec = nb + 1;
+  auto unknown = [&](int node) { return block_unknown(node, n0, nb); };
+  auto load = [&](double x) { return x / (rho_ * L_); };
+  restart_block(U_, Ud_, U0_, Ud0_, b.u0a[0], b.va[0], u0_[n0], v_[n0]);
+  for (int i = 0; i < nb; ++i) {
+    const int n = n0 + i, s0 = node_start(n);
+    const Basis& B = basis(n - s0);
+    std::array<double, kQ> lg;
+    double lend, wend;
+    Coef coef;
+    point_step(B, s0, dt_, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
+               coef, b.u0a[i], b.va[i], b.u0a[i + 1], b.va[i + 1]);
+    l_[n + 1] = lend;
+    w_[n + 1] = wend;
+    pass(nvec, coef, lg, lend, (n + 1) * dt_, &b.su[i * nvec], &b.sux[i * nvec],
+         &b.sut[i * nvec], b.kr[i], b.kl[i], corr_);
+  }
+}
+
+// The fronts' kink tails at node `node` (step i of the block): their slope and u_xx terms at
+// the point, the right front's weighted by wR, the left's by wL.
+double PeriodicRunner::front_tails(int node, const BlockSums& b, int i, double wR,
+                                   double wL) const {
+  const double t = node * dt_;
+  auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
+  const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
+  return wR * (jR_ * (dslope(dR) - b.kr[i].slope) +
+               front2R(t) * (kink_function(2, dR, L_) - b.kr[i].value)) +
+         wL * (jL_ * (dslope(dL) - b.kl[i].slope) +
+               front2L(t) * (kink_function(2, dL, L_) - b.kl[i].value));
+}
+
+// Continuity at node n0 + i + 1, differentiated along the path so that the equation is of the
+// second kind in F (the displacement form is a first-kind Volterra equation, for which the
+// multistep force polynomial is unstable):
+//   u0' = d/dt u(l(t), t) = ⟨u_t⟩ + l'⟨u_x⟩   at x = l,
+// with the tails of the kinks: [u_x]' Σ_{|n|>M/2} 1/(L(ik)²) at the point (through F'),
+// and (l' ∓ a) × the slope tails at the fronts.
+Affine PeriodicRunner::continuity_row_at(int n0, int nb, int i, const BlockSums& b) const {
+  const int nvec = nb + 1, node = n0 + i + 1, n = node - 1, s0 = node_start(n);
+  const double w = w_[node];
+  Affine row = continuity_row(b.sut, b.sux, b.va[i + 1], i, nvec, w);
+  if (!corr_) return row;
+  const double c2 = a_ * a_ - w * w, tail = kink_tail();
+  row[0] += front_tails(node, b, i, w - a_, w + a_);
+  const Basis& B = basis(n - s0);
+  for (int j = 0; j <= kDeg; ++j) {  // F' at the node, from the step's polynomial
+    const int nd = s0 + j, v = block_unknown(nd, n0, nb);
+    row[v] += tail * B.d1[j] / dt_ / (rho_ * c2) * (v ? 1.0 : F_[nd]);
+  }
+  row[i + 1] += tail * 2 * w * G_[node] / (rho_ * c2 * c2);
+  return row;
+}
+
+// The slide update: l'' = −(F/m)⟨u_x⟩ at the block's nodes, with the tails of the kinks.
+// Returns the largest change of l''.
+double PeriodicRunner::update_slide(int n0, int nb, const BlockSums& b) {
+  const int nvec = nb + 1;
+  double change = 0;
+  for (int i = 0; i < nb; ++i) {
+    const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
+    double ux = mean_slope(b.sux, i, nvec, F_, n0);
+    const double F = F_[node], w = w_[node];
+    if (corr_) {
+      const double Fd = force_rate(basis(n - s0), F_, s0, dt_);
+      const double c2 = a_ * a_ - w * w, J1 = slope_jump(F, w);
+      const double J1d = Fd / (rho_ * c2) + 2 * F * w * G_[node] / (rho_ * c2 * c2);
+      const double J2 = -(G_[node] * J1 + 2 * w * J1d) / c2;
+      const double t = node * dt_;
+      auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
+      const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
+      ux += J2 * kink_tail() + jR_ * (dslope(dR) - b.kr[i].slope) +
+            jL_ * (dslope(dL) - b.kl[i].slope) +
+            front2R(t) * (kink_function(2, dR, L_) - b.kr[i].value) +
+            front2L(t) * (kink_function(2, dL, L_) - b.kl[i].value);
+    }
+    if (symmetric_) ux = 0;
+    const double Gn = -F / m_ * ux;
+    change = std::max(change, std::abs(Gn - G_[node]));
+    G_[node] = Gn;
+  }
+  return change;
+}
+
+// One block: iterate march, continuity rows, forces and slide update until l'' is settled.
+void PeriodicRunner::block(int n0, int nb) {
+  const std::size_t n1 = Mh_ + 1;
+  const int nvec = nb + 1;
+  U0_.assign(U_.begin(), U_.begin() + n1);  // the modes at the block start (base)
+  Ud0_.assign(Ud_.begin(), Ud_.begin() + n1);
+  extend_history(n0, nb);
   const double V0 = scene_.impactor.speed();
   const double Gscale = V0 / mu_ * std::max(1.0, V0 / a_);
   double last_change = std::numeric_limits<double>::infinity();
-  std::vector<double> su(nvec * nb), sux(nvec * nb), sut(nvec * nb);
-  std::vector<KinkSums> kr(nb), kl(nb);
-  std::vector<Affine> u0a(nb + 1), va(nb + 1);
-  auto load = [&](double x) { return x / (rho_ * L_); };
+  BlockSums b;
+  b.su.resize(nvec * nb); b.sux.resize(nvec * nb); b.sut.resize(nvec * nb);
+  b.kr.resize(nb); b.kl.resize(nb);
+  b.u0a.resize(nb + 1); b.va.resize(nb + 1);
+  std::vector<Affine> rows(nb);
   bool converged = false;
   for (int it = 0; it < 60; ++it) {
-    // Restart the block from its saved initial modes.
-    restart_block(U_, Ud_, U0_, Ud0_, u0a[0], va[0], u0_[n0], v_[n0]);
-    for (int i = 0; i < nb; ++i) {
-      const int n = n0 + i, s0 = node_start(n);
-      const Basis& B = basis(n - s0);
-      // The point: l on the step from l''; u0, u0' affine in the unknown forces.
-      std::array<double, kQ> lg;
-      double lend, wend;
-      Coef coef;
-      point_step(B, s0, dt_, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
-                 coef, u0a[i], va[i], u0a[i + 1], va[i + 1]);
-      l_[n + 1] = lend;
-      w_[n + 1] = wend;
-      pass(nvec, coef, lg, lend, (n + 1) * dt_, &su[i * nvec], &sux[i * nvec], &sut[i * nvec], kr[i], kl[i],
-           corr_);
-    }
-    // Continuity at every node of the block, differentiated along the path so that the
-    // equation is of the second kind in F (the displacement form is a first-kind Volterra
-    // equation, for which the multistep force polynomial is unstable):
-    //   u0' = d/dt u(l(t), t) = ⟨u_t⟩ + l'⟨u_x⟩   at x = l,
-    // with the tails of the kinks: [u_x]' Σ_{|n|>M/2} 1/(L(ik)²) at the point (through F'),
-    // and (l' ∓ a) × the slope tails at the fronts.
-    std::vector<Affine> rows(nb);
-    for (int i = 0; i < nb; ++i) {
-      const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
-      const double w = w_[node];
-      Affine row = continuity_row(sut, sux, va[i + 1], i, nvec, w);
-      if (corr_) {
-        const double t = node * dt_, c2 = a_ * a_ - w * w, tail = kink_tail();
-        auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
-        const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
-        row[0] += (w - a_) * (jR_ * (dslope(dR) - kr[i].slope) +
-                              front2R(t) * (kink_function(2, dR, L_) - kr[i].value)) +
-                  (w + a_) * (jL_ * (dslope(dL) - kl[i].slope) +
-                              front2L(t) * (kink_function(2, dL, L_) - kl[i].value));
-        const Basis& B = basis(n - s0);
-        for (int j = 0; j <= kDeg; ++j) {  // F' at the node, from the step's polynomial
-          const int nd = s0 + j, v = unknown(nd);
-          row[v] += tail * B.d1[j] / dt_ / (rho_ * c2) * (v ? 1.0 : F_[nd]);
-        }
-        row[i + 1] += tail * 2 * w * G_[node] / (rho_ * c2 * c2);
-      }
-      rows[i] = row;
-    }
+    march_block(n0, nb, b);
+    for (int i = 0; i < nb; ++i) rows[i] = continuity_row_at(n0, nb, i, b);
     solve_forces(rows, n0, F_);
-    // l'' = −(F/m)⟨u_x⟩ at the nodes, with the tails of the kinks.
-    double change = 0;
-    for (int i = 0; i < nb; ++i) {
-      const int node = n0 + i + 1, n = node - 1, s0 = node_start(n);
-      double ux = mean_slope(sux, i, nvec, F_, n0);
-      const double F = F_[node], w = w_[node];
-      if (corr_) {
-        const double t = node * dt_;
-        const Basis& B = basis(n - s0);
-        const double Fd = force_rate(B, F_, s0, dt_);
-        const double c2 = a_ * a_ - w * w, J1 = slope_jump(F, w);
-        const double J1d = Fd / (rho_ * c2) + 2 * F * w * G_[node] / (rho_ * c2 * c2);
-        const double J2 = -(G_[node] * J1 + 2 * w * J1d) / c2;
-        auto dslope = [&](double d) { return 0.5 - (d / L_ - std::floor(d / L_)); };
-        const double dR = l_[node] - a_ * t, dL = l_[node] + a_ * t;
-        ux += J2 * kink_tail() + jR_ * (dslope(dR) - kr[i].slope) +
-              jL_ * (dslope(dL) - kl[i].slope) +
-              front2R(t) * (kink_function(2, dR, L_) - kr[i].value) +
-              front2L(t) * (kink_function(2, dL, L_) - kl[i].value);
-      }
-      if (symmetric_) ux = 0;
-      const double Gn = -F / m_ * ux;
-      change = std::max(change, std::abs(Gn - G_[node]));
-      G_[node] = Gn;
-    }
+    const double change = update_slide(n0, nb, b);
     if (!std::isfinite(change)) break;
     // Done at rounding, or when the change has stopped decreasing at the rounding floor (a
-    // 2-cycle in the last bits of the mode sums, which grows with M and the force: 2.5e-11
-    // Gscale at β = 100, 30°, M = 8192, where 1e-11 here made the step fail; the bounded
-    // runner's floor, 1e-9, is used).
+    // 2-cycle in the last bits of the mode sums, which grows with M and the force; the
+    // bounded runner's floor, 1e-9, is used).
     if (change <= 1e-15 * Gscale || (it > 0 && change >= last_change && change < 1e-9 * Gscale)) {
       converged = true;
       break;
@@ -322,8 +377,7 @@ void PeriodicRunner::block(int n0, int nb) {
     last_change = change;
   }
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
-  // Commit: combine the response vectors into the modes; point state at the nodes.
-  commit_block(U_, Ud_, n1, n0, nb, F_, u0a, va, u0_, v_);
+  commit_block(U_, Ud_, n1, n0, nb, F_, b.u0a, b.va, u0_, v_);  // modes and point at the nodes
 }
 
 // E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
@@ -442,79 +496,116 @@ void PeriodicRunner::snapshot(double ts, int n) {
   out_.snapshots.push_back(std::move(s));
 }
 
+// The run: the start, blocks of steps until the contact's end (or t_max, or the box's
+// horizon), then the end state.
 SpectralRun PeriodicRunner::run() {
-  const std::size_t n1 = Mh_ + 1;
-  const int nv = kDeg + 1;
-  U_.assign(n1 * nv, {}); Ud_.assign(n1 * nv, {});
-  U2_.assign(n1 * nv, {}); Ud2_.assign(n1 * nv, {});
-  const double F0 = 2 * rho_ * a_ * v1_;  // string at rest: no incoming wave
-  u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0};
-  G_ = {-(F0 / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_)};  // ⟨u_x⟩(0+) from d'Alembert
-  const double E0 = initial_energy(scene_), P0 = m_ * w0_, Ps = momentum_scale(scene_);
-  const double x0 = scene_.impactor.position;
-  out_.box_length = L_;
-  out_.dt = dt_;
-  auto check = [&](int n) {
-    double p = 0;
-    const double es = string_energy(p, F_[n], w_[n], l_[n], n * dt_);
-    const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
-    out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0) / E0);
-    out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0) / Ps);
-    if (st_.record_trace)
-      out_.trace.push(n * dt_, u0_[n], v_[n], l_[n] + x0, w_[n], F_[n], es, ep);
-  };
-  if (st_.record_trace) check(0);
+  start();
+  Stepping sp;
   const long long planned = static_cast<long long>(std::min(t_max_, t_limit_) / dt_) + kInterp;
-  const long long check_every = std::max<long long>(1, planned / 16);
-  int end_node = -1;  // first node with F ≤ 0
+  sp.check_every = std::max<long long>(1, planned / 16);
   int n = 0;
   ProgressClock clock(st_.progress);
-  while (true) {
-    const int nb = n == 0 ? kDeg : 1;
-    if ((n + nb) * dt_ > t_limit_) {
-      out_.box_exceeded = true;
-      break;
-    }
-    check_budget(work_, st_.max_work, st_.modes, n * dt_, t_max_);
-    if (run_bytes(n1, n + nb, st_.record_trace) > kMaxBytes)
-      throw SolverError("spectral: the nodal history of " + std::to_string(n) +
-                        " steps reached the memory limit");
-    if (clock.due())
-      std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level,
-                   st_.modes, n * dt_, t_max_);
-    // Keep the modes at node n (for snapshots inside the step).
-    const bool snap_here = st_.want_snapshots && next_snap_ < snap_times_.size() &&
-                           snap_times_[next_snap_] <= (n + nb) * dt_;
-    std::vector<cplx> Us, Uds;
-    if (snap_here) { Us.assign(U_.begin(), U_.begin() + n1); Uds.assign(Ud_.begin(), Ud_.begin() + n1); }
-    block(n, nb);
-    while (snap_here && next_snap_ < snap_times_.size() && snap_times_[next_snap_] <= (n + nb) * dt_) {
-      // Inside the start block (t ≤ 4Δt) the intermediate modes are not kept: no snapshot
-      // there (reported by the missing entry, never a wrong field).
-      if (nb == 1 && snap_times_[next_snap_] > n * dt_) {
-        std::copy(Us.begin(), Us.end(), U2_.begin());
-        std::copy(Uds.begin(), Uds.end(), Ud2_.begin());
-        snapshot(snap_times_[next_snap_], n);
-      }
-      ++next_snap_;
-    }
-    for (int j = n + 1; j <= n + nb; ++j) {
-      if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]))
-        throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
-      // Energies need the modes, which exist only at the block's last node.
-      if (j == n + nb && (j % check_every == 0 || st_.record_trace || nb > 1)) check(j);
-      // A sign change at rounding level (a force decaying like e^{−t/μ}) is not an end.
-      if (end_node < 0 && !never_ends_ && F_[j] <= 0 && F_[j - 1] > 0 &&
-          std::max(F_[j - 1], -F_[j]) > 1e-12 * F0)
-        end_node = j;
-    }
-    n += nb;
-    if (end_node >= 0 && n >= end_node + kInterp / 2) break;
-    if (end_node < 0 && n * dt_ >= t_max_ + (kInterp / 2) * dt_) break;
+  while (advance(n, sp, clock)) {
   }
   check(n);
   out_.steps = n;
   out_.work = work_;
+  end_state(n, sp.end_node);
+  // Snapshots after the end of the run are not computed (the run stops at the contact end).
+  out_.end.l += scene_.impactor.position;
+  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
+  require_finite(out_.end, "spectral");
+  return std::move(out_);
+}
+
+// t = 0: no modes excited; the point's history starts with its 0+ state (d'Alembert).
+void PeriodicRunner::start() {
+  const std::size_t n1 = Mh_ + 1;
+  const int nv = kDeg + 1;
+  U_.assign(n1 * nv, {}); Ud_.assign(n1 * nv, {});
+  U2_.assign(n1 * nv, {}); Ud2_.assign(n1 * nv, {});
+  F0_ = 2 * rho_ * a_ * v1_;  // string at rest: no incoming wave
+  u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0_};
+  G_ = {-(F0_ / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_)};  // ⟨u_x⟩(0+) from d'Alembert
+  E0_ = initial_energy(scene_);
+  P0_ = m_ * w0_;
+  Ps_ = momentum_scale(scene_);
+  out_.box_length = L_;
+  out_.dt = dt_;
+  if (st_.record_trace) check(0);
+}
+
+// The balance (and the trace) at node n: the energy and the wave momentum.
+void PeriodicRunner::check(int n) {
+  const double x0 = scene_.impactor.position;
+  double p = 0;
+  const double es = string_energy(p, F_[n], w_[n], l_[n], n * dt_);
+  const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
+  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0_) / E0_);
+  out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0_) / Ps_);
+  if (st_.record_trace)
+    out_.trace.push(n * dt_, u0_[n], v_[n], l_[n] + x0, w_[n], F_[n], es, ep);
+}
+
+// One pass of the loop from node n: the stop rules (the box's horizon, the limits), one block
+// of steps with the snapshots inside it, the force's sign and the balance at its nodes. False
+// when the run is over.
+bool PeriodicRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
+  const std::size_t n1 = Mh_ + 1;
+  const int nb = n == 0 ? kDeg : 1;
+  if ((n + nb) * dt_ > t_limit_) {
+    out_.box_exceeded = true;
+    return false;
+  }
+  check_budget(work_, st_.max_work, st_.modes, n * dt_, t_max_);
+  if (run_bytes(n1, n + nb, st_.record_trace) > kMaxBytes)
+    throw SolverError("spectral: the nodal history of " + std::to_string(n) +
+                      " steps reached the memory limit");
+  if (clock.due())
+    std::fprintf(stderr, "spectral: level %d, %d modes, t = %.4g of %.4g\n", st_.level,
+                 st_.modes, n * dt_, t_max_);
+  block_with_snapshots(n, nb);
+  for (int j = n + 1; j <= n + nb; ++j) {
+    if (!std::isfinite(F_[j]) || !std::isfinite(G_[j]))
+      throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
+    // Energies need the modes, which exist only at the block's last node.
+    if (j == n + nb && (j % sp.check_every == 0 || st_.record_trace || nb > 1)) check(j);
+    // A sign change at rounding level (a force decaying like e^{−t/μ}) is not an end.
+    if (sp.end_node < 0 && !never_ends_ && F_[j] <= 0 && F_[j - 1] > 0 &&
+        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
+      sp.end_node = j;
+  }
+  n += nb;
+  if (sp.end_node >= 0 && n >= sp.end_node + kInterp / 2) return false;
+  if (sp.end_node < 0 && n * dt_ >= t_max_ + (kInterp / 2) * dt_) return false;
+  return true;
+}
+
+// The block of nb steps from node n, and the snapshots in (t_n, t_{n+nb}], taken from the
+// modes kept at node n.
+void PeriodicRunner::block_with_snapshots(int n, int nb) {
+  const std::size_t n1 = Mh_ + 1;
+  // Keep the modes at node n (for snapshots inside the step).
+  const bool snap_here = st_.want_snapshots && next_snap_ < snap_times_.size() &&
+                         snap_times_[next_snap_] <= (n + nb) * dt_;
+  std::vector<cplx> Us, Uds;
+  if (snap_here) { Us.assign(U_.begin(), U_.begin() + n1); Uds.assign(Ud_.begin(), Ud_.begin() + n1); }
+  block(n, nb);
+  while (snap_here && next_snap_ < snap_times_.size() && snap_times_[next_snap_] <= (n + nb) * dt_) {
+    // Inside the start block (t ≤ 4Δt) the intermediate modes are not kept: no snapshot
+    // there (reported by the missing entry, never a wrong field).
+    if (nb == 1 && snap_times_[next_snap_] > n * dt_) {
+      std::copy(Us.begin(), Us.end(), U2_.begin());
+      std::copy(Uds.begin(), Uds.end(), Ud2_.begin());
+      snapshot(snap_times_[next_snap_], n);
+    }
+    ++next_snap_;
+  }
+}
+
+// The end state of a run that stopped at node n: at the force's zero after end_node − 1, or
+// at t_max, or (the box's horizon reached first) at the last node.
+void PeriodicRunner::end_state(int n, int end_node) {
   const int N = n + 1;
   std::vector<double> t(N);
   for (int j = 0; j < N; ++j) t[j] = j * dt_;
@@ -537,11 +628,6 @@ SpectralRun PeriodicRunner::run() {
   }
   if (!out_.ended && !out_.box_exceeded) out_.end = state_at(std::min(t_max_, t.back()));
   if (out_.box_exceeded && end_node < 0) out_.end = state_at(t.back());
-  // Snapshots after the end of the run are not computed (the run stops at the contact end).
-  out_.end.l += x0;
-  if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
-  require_finite(out_.end, "spectral");
-  return std::move(out_);
 }
 
 }  // namespace
@@ -610,34 +696,9 @@ double resized_periodic(double m, double old, double need) {
   return std::max(64.0, 2 * std::ceil(m * (need / old) / 2));
 }
 
-// Below this speed (relative to a) the problem is linear to rounding: the nonlinear terms
-// (l'' ∝ V0², the factor a² − l'²) are V0/a smaller than the linear ones. Slower impacts are
-// solved at this speed and scaled back (lengths and velocities ∝ V0, times unchanged, K and
-// φ* unchanged), so that no square of a speed underflows (V0 = 1e-200 a: E0 = 0 and K = 0/0).
-constexpr double kLinearSpeed = 1e-30;
-
-void scale_outcome(Outcome& o, const Scene& scene, double s) {
-  const double x0 = scene.impactor.position;
-  auto& c = o.contact;
-  c.normal_velocity *= s;
-  c.tangential_velocity *= s;
-  c.slide *= s;
-  c.deflection *= s;
-  auto& tr = o.trace;
-  for (double& x : tr.u0) x *= s;
-  for (double& x : tr.u0_dot) x *= s;
-  for (double& x : tr.l) x = x0 + (x - x0) * s;
-  for (double& x : tr.l_dot) x *= s;
-  for (double& x : tr.contact_force) x *= s;
-  for (double& x : tr.string_energy) x *= s * s;
-  for (double& x : tr.point_energy) x *= s * s;
-  for (auto& snap : o.snapshots)
-    for (double& u : snap.u) u *= s;
-}
-
 }  // namespace
 
-SolverTraits SpectralSolver::traits() {
+SolverTraits SpectralDiscretisation::traits() {
   SolverTraits t;
   t.name = std::string(name);
   t.summary =
@@ -652,17 +713,16 @@ SolverTraits SpectralSolver::traits() {
   t.error_exponents = {2, 3, 4, 5, 6};
   t.resolution_unit = "modes M";
   t.order_note =
-      "≈ 3 in M with the kink subtraction (unstable without it), Richardson in 1/M; seconds "
-      "per scene at 1e-6; β ≤ 1e4; 1e9 mode updates a solve and 2 GiB a run, predicted before "
-      "working (stops at the best level within them, or refuses)";
-  t.auto_rank = 30;  // --solver auto: after moc and integral (seconds where they take ms; moc.cpp)
-  // bench_spectral: --tol 1e-7 met on the default scene in 15.9 s (estimate 4.1e-8); 1e-8
-  // not run (minutes).
+      "≈ 3 in M with the kink subtraction (unstable without it), Richardson in 1/M; β ≤ 1e4; "
+      "1e9 mode updates a solve and 2 GiB a run, predicted before working (stops at the best "
+      "level within them, or refuses)";
+  t.auto_rank = 30;  // --solver auto: after moc and integral
+  // The tightest --tol the work limit admits on the default scene (docs/spectral-notes.md).
   t.finest_tol = 1e-7;
   return t;
 }
 
-Support SpectralSolver::supports(const Scene& scene) const {
+Support SpectralDiscretisation::supports(const Scene& scene) const {
   const double a = scene.string.wave_speed();
   if (!(std::abs(scene.impactor.tangential_speed) < a))
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
@@ -678,7 +738,7 @@ Support SpectralSolver::supports(const Scene& scene) const {
   if (!(scene.beta() <= kMaxBeta))
     return Support::no("spectral: beta = h m/(2 rho a) = " + g3(scene.beta()) + " is above " +
                        g3(kMaxBeta) + " (a stiff support: the modes must resolve a/h over the "
-                       "box, so the work grows like beta; measured against analytic up to " +
+                       "box, so the work grows like beta; checked against analytic up to " +
                        g3(kMaxBeta) + "); use moc or analytic");
   if (scene.beta() * g > kMaxBetaGrazing)
     return Support::no("spectral: beta * |tangential_speed|/wave_speed = " +
@@ -692,8 +752,8 @@ Support SpectralSolver::supports(const Scene& scene) const {
       return Support::no("spectral: a skew point on a soft support (beta = " + g3(scene.beta()) +
                          "): the contact lasts at least " + g3(run) +
                          " mu = m/(2 rho a), and runs over " + g3(kMaxSkewRun) +
-                         " mu miss --tol 1e-6 by 100x or more after 15-90 s (the box grows "
-                         "with the contact; measured at beta = 0.01, 0.02); use moc or integral, "
+                         " mu miss --tol 1e-6 by 100x or more within the work limit (the box "
+                         "grows with the contact); use moc or integral, "
                          "or lower run.t_max");
   }
   const std::string why = scene.string.infinite()
@@ -703,85 +763,26 @@ Support SpectralSolver::supports(const Scene& scene) const {
   return Support::yes();
 }
 
-Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  if (auto sup = supports(scene); !sup) throw SolverError(sup.reason);
-  const double a = scene.string.wave_speed(), V0 = scene.impactor.speed();
-  if (V0 < kLinearSpeed * a) {
-    Scene fast = scene;
-    const double s = kLinearSpeed * a / V0;
-    fast.impactor.normal_speed *= s;
-    fast.impactor.tangential_speed *= s;
-    Outcome o = solve(fast, opt);
-    scale_outcome(o, scene, 1 / s);
-    return o;
-  }
-  const auto start = std::chrono::steady_clock::now();
-  if (!scene.string.infinite()) return bounded_solve(scene, opt);
-  const double mu = scene.mass_ratio_time();
-  const double t_max = scene.run.t_max;
-  const Plan plan = plan_periodic(scene);
-  Outcome o;
-  o.solver = std::string(name);
-  o.cost.path = "fourier-kink-subtracted";
-  SpectralSettings st;
-  st.horizon = plan.H0;
-  st.progress = opt.progress;
-  auto run = [&](const SpectralSettings& s) { return spectral_run(scene, s); };
-  // Run; if the box was too small before the contact ended, grow it (keeping the resolution
-  // per length) and say so.
-  auto sized = [&](int modes, bool trace, bool snaps) {
-    return run_sized(st, modes, trace, snaps, t_max, run, [](int m, double) { return 2 * m; },
-                     "spectral: the box could not be sized for the contact");
-  };
-  const bool snaps = !scene.output.snapshot_times.empty();
-  std::vector<SpectralRun> runs;
-  if (opt.resolution) {
-    const long long R = *opt.resolution;
-    const long long Mreq = std::max(8LL, R + (R % 2));
-    auto coarse_modes = [](double m) { return std::max(8.0, 2 * std::floor(m / 4)); };
-    // (the runner takes an even M: an odd --resolution is rounded up, in the advice too)
-    auto predict_even = [](const Scene& sc, double m, double H, double T, bool tr) {
-      return predict_periodic(sc, m + std::fmod(m, 2.0), H, T, tr);
-    };
-    check_resolution(scene, R, Mreq, plan.H0, plan.T, opt.record_trace, predict_even,
-                     coarse_modes);
-    int M = static_cast<int>(Mreq);
-    st.max_work = kMaxWork;
-    auto [fine, grew] = sized(M, opt.record_trace, snaps);
-    (void)grew;
-    SpectralSettings cs = st;
-    cs.modes = static_cast<int>(coarse_modes(st.modes));
-    cs.record_trace = cs.want_snapshots = false;
-    cs.max_work = kMaxWork - static_cast<double>(fine.work);
-    const SpectralRun coarse = spectral_run(scene, cs);
-    double err = halving_error(coarse, fine, mu, V0);
-    if (coarse.ended != fine.ended) err = 1;
-    const long long work = coarse.work + fine.work;
-    runs.push_back(std::move(fine));
-    report_halving(o, scene, err, st.modes, work, runs.back());
-  } else {
-    const bool rerun = opt.record_trace || snaps;
-    check_first_levels(scene, opt, plan, true, rerun, predict_periodic, resized_periodic);
-    Levels lv = richardson_levels(
-        static_cast<int>(plan.M0), opt, st, t_max, mu, V0,
-        [&](int m) { return sized(m, false, false); }, true,
-        [](int m, double old, double need) {
-          return static_cast<int>(resized_periodic(m, old, need));
-        },
-        [](const SpectralRun&) {}, [](const SpectralRun&, const SpectralRun&) { return true; },
-        // Convergence in M is irregular below M ≈ 4096 on skew scenes: with fewer than four
-        // levels the estimate fell short of the true error (bench_spectral, tol 1e-3:
-        // estimate 8.3e-5, error 3.4e-4), so four are required.
-        4, [] { return true; },
-        [&](int m, const SpectralRun& r) {
-          return next_level_cost(scene, predict_periodic, m, st.horizon, r, opt.record_trace);
-        },
-        rerun);
-    report_levels(o, scene, opt, snaps, st, run, lv);
-    runs = std::move(lv.runs);
-  }
-  finish_outcome(o, runs.back(), runs.back().wave_momentum_drift, start);
-  return o;
+namespace detail {
+
+// The infinite string: the periodic box, grown by doubling (horizon and modes) and sized to
+// the contact; --resolution N runs N modes rounded up to even, its check half as many.
+Geometry periodic_geometry(const Scene& scene) {
+  Geometry g;
+  g.plan = plan_periodic(scene);
+  g.path = "fourier-kink-subtracted";
+  g.resize = true;
+  g.momentum = true;
+  g.predict = predict_periodic;
+  g.resized = resized_periodic;
+  g.grown = [](int m, double, double) { return 2 * m; };
+  g.answer_modes = [](double m) { return std::max(8.0, m + std::fmod(m, 2.0)); };
+  g.coarse_modes = [](double m) { return std::max(8.0, 2 * std::floor(m / 4)); };
+  g.run = [](const Scene& sc, const SpectralSettings& st) { return PeriodicRunner(sc, st).run(); };
+  g.grow_failure = "spectral: the box could not be sized for the contact";
+  return g;
 }
+
+}  // namespace detail
 
 }  // namespace stringimpact::spectral

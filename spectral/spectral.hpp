@@ -28,7 +28,7 @@
 // ORDER
 //   3 in M with the kink subtraction (SpectralOrder, SpectralBounded.ThirdOrderInModes);
 //   below 1 without it (and unstable). --tol extrapolates over M, 2M, 4M, … with exponents
-//   2, 3, 4, … (conservative: F is only O(M⁻²) next to an arrival).
+//   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival).
 //
 // STABILITY
 //   Exact propagators, no CFL. The point's coupling is weakly damped at the cut-off for the
@@ -40,23 +40,28 @@
 //
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and fixed–fixed strings, central, off-centre and skew, any h ≥ 0,
-//   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, measured failures), and whose
+//   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, the point step fails or the error
+//   exceeds the estimate: docs/spectral-notes.md), and whose
 //   coarsest level fits the limits below. SolverError (never NaN) if the point reaches an end
 //   or the wave speed, or more than 256 fronts would have to be tracked.
 //
 // RESOLUTION
-//   --resolution M: M modes (sine modes with fixed ends); the estimate compares with M/2.
-//   --tol: from M0 (8 modes per μa, per a/h and per distance to the nearer end) doubling
-//   until the extrapolated estimate meets --tol, or the next level would not fit the limit.
+//   Core's driver runs it (Driven<SpectralDiscretisation>, solve.cpp: the context).
+//   --resolution M: M modes (sine modes with fixed ends); the estimate is core's step halving
+//   against M/2 (order 2).
+//   --tol: core's levels from M0 (8 modes per μa, per a/h and per distance to the nearer end)
+//   doubling, extrapolated in 1/M (at least four levels on the infinite string, three with an
+//   end), until the estimate meets --tol, or the next level would not fit the limit. The box
+//   is sized to the contact found on the first level; a run on a new box starts a new table.
 //   FFTW wisdom is loaded from and saved to $STRINGIMPACT_FFTW_WISDOM if set.
 //
 // WORK AND MEMORY LIMITS (detail.hpp)
-//   1e9 mode updates a solve (all levels, box growths, the trace rerun; ~25 s here) and
+//   1e9 mode updates a solve (all levels, box growths, the trace rerun) and
 //   2 GiB a run, predicted before any work from the scene, the resolution and a lower bound
 //   of the contact (core/contact.hpp): supports() refuses a scene whose coarsest level is
 //   over, --tol its first two levels, --resolution N the run at N and N/2 (naming the largest
-//   N that fits); between levels the driver stops before a level that would not fit and says
-//   so in accuracy.method. --progress: a line per level and at most one a second in a run.
+//   N that fits); between levels the driver stops before a level that would not fit (each
+//   run's budget is what is left) and says so in accuracy.method. --progress: a line per level and at most one a second in a run.
 //
 // REFERENCES
 //   Seed 000 (eqs. 1–3), seed 001 (balance laws); physics.md ("Numerical notes"); Boyd,
@@ -64,10 +69,12 @@
 //   Comp. 64 (1995) 671 (correcting Fourier series with known jumps).
 #pragma once
 
+#include <memory>
 #include <string_view>
 #include <vector>
 
 #include "core/contact.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
@@ -116,11 +123,37 @@ SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings);
 // Exposed for the tests (checked against an r2c FFT of its samples).
 double kink_function(int p, double x, double L);
 
-struct SpectralSolver {
+// A --tol or --resolution solve's state between the driver's runs (solve.cpp: SpectralState):
+// the box (sized to the contact found on the first level, regrown when a run outgrows it),
+// the work budget left to each run, the refusals before any work, and the branch decision
+// near a critical mass ratio (fixed ends).
+class SpectralState;
+class SpectralContext {
+ public:
+  SpectralContext(const Scene& scene, const SolverOptions& opt, DriverSettings& s);
+  ~SpectralContext();
+  SpectralContext(SpectralContext&&) noexcept;
+  RunResult run(const RunRequest& req);
+  WorkModel work_model() const;
+  void preflight();
+  bool revise(const LevelSummary& sum);
+  void finish(const LevelSummary* sum, Outcome& o);
+
+ private:
+  std::unique_ptr<SpectralState> s_;
+};
+
+// The discretisation the driver runs (core/numerics/driver.hpp).
+struct SpectralDiscretisation {
   static constexpr std::string_view name = "spectral";
   static SolverTraits traits();
   Support supports(const Scene& scene) const;
-  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+  int start_resolution(const Scene& scene) const;
+  WorkModel work_model(const Scene& scene) const;
+  DriverSettings settings(const Scene& scene, const SolverOptions& opt) const;
+  SpectralContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
+
+using SpectralSolver = Driven<SpectralDiscretisation>;
 
 }  // namespace stringimpact::spectral

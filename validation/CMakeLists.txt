@@ -1,5 +1,6 @@
 add_library(stringimpact_validation
   exact/analytic.cpp
+  exact/h0.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
 target_include_directories(stringimpact_validation PUBLIC
@@ -33,16 +34,20 @@ add_executable(hostile_tests conformance/tests/hostile_test.cpp)
 target_link_libraries(hostile_tests PRIVATE stringimpact::registry GTest::gtest_main)
 gtest_discover_tests(hostile_tests PROPERTIES LABELS "hostile")
 
-# The conformance cases (issue 10), as a library so that the `validate` verb (issue 12) runs the
-# same cases; conformance_tests runs every registered solver × every case (label "conformance").
+# The conformance cases, as a library so that the `validate` verb runs the same cases. It takes
+# the solvers it checks as an argument: core and the exact solutions only, not the registry.
+# conformance_tests passes the registry's solvers: every registered solver × every case (label
+# "conformance"; the cross-check is one test for all solvers, each (solver, scene) solved once).
 add_library(stringimpact_conformance conformance/conformance.cpp)
 add_library(stringimpact::conformance ALIAS stringimpact_conformance)
 target_include_directories(stringimpact_conformance PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
-target_link_libraries(stringimpact_conformance PUBLIC stringimpact::registry)
+target_link_libraries(stringimpact_conformance PUBLIC stringimpact::core
+  PRIVATE stringimpact::validation)
 
 add_executable(conformance_tests conformance/tests/conformance_test.cpp)
-target_link_libraries(conformance_tests PRIVATE stringimpact::conformance GTest::gtest_main)
+target_link_libraries(conformance_tests PRIVATE stringimpact::conformance stringimpact::registry
+  GTest::gtest_main)
 gtest_discover_tests(conformance_tests PROPERTIES LABELS "conformance" TIMEOUT 900)
 stringimpact_test_labels(conformance_tests LABELS "conformance")
 

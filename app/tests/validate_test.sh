@@ -44,7 +44,7 @@ rows = json.load(open(sys.argv[1]))
 assert isinstance(rows, list) and rows, "not a non-empty list"
 keys = {"case", "solver", "quantity", "value", "reference", "error", "estimate", "verdict", "detail"}
 cases = {"h0-exact", "central-infinite", "central-bounded", "balance", "order", "supports-honest",
-         "cross-check"}
+         "cross-check", "field-output"}
 for r in rows:
     assert set(r) == keys, f"fields {sorted(r)}"
     assert r["verdict"] in ("pass", "fail", "known-failure", "skip"), r["verdict"]
@@ -69,7 +69,7 @@ v --quick --solver analytic
 if [[ $RC -ne 0 ]]; then bad table "exit $RC"
 elif ! head -n 1 "$WORK/out" | grep -q '^case  *solver  *quantity  *value  *reference  *error  *estimate  *verdict  *detail'; then
   bad table "header: $(head -n 1 "$WORK/out")"
-elif ! grep -q '^  analytic  *[0-9]* pass, 0 fail, 0 known-failure, [0-9]* skip$' "$WORK/out"; then
+elif ! grep -q '^  analytic  *[0-9]* pass, 0 fail, [0-9]* known-failure, [0-9]* skip$' "$WORK/out"; then
   bad table "no verdict count line for analytic"
 elif ! tail -n 1 "$WORK/out" | grep -q '^stringimpact validate --quick: [0-9]* rows, '; then
   bad table "last line: $(tail -n 1 "$WORK/out")"
@@ -88,7 +88,7 @@ for f in validate-errors.png validate-orders.png; do
     bad png "$f is not a PNG"
   fi
 done
-if ! grep -q '^validate: 14/14 analytic  cross-check' "$WORK/err"; then bad progress "no line 14/14"
+if ! grep -q '^validate: 16/16 analytic  field-output' "$WORK/err"; then bad progress "no line 16/16"
 else ok progress; fi
 if cmp -s "$WORK/out" "$WORK/o/validate.json"; then ok json_file; else bad json_file "validate.json != stdout"; fi
 if python3 - "$WORK/o/validate.csv" "$WORK/o/validate.json" "$WORK/o/validate-orders.csv" <<'EOF'

@@ -47,6 +47,8 @@ cases=(
   "refused_resolution|-|run --solver moc|--resolution 2000000"
   "unsupported_slide|-|run --solver moc|$S/bounded_canonical.toml --set impactor.angle_deg=80"
   "critical_near|o|run --solver moc|$S/bounded_canonical.toml --set impactor.mass=3.4566643775 --tol 1e-7"
+  # a slide towards a fixed end: the steps refined near the turn (retry), three levels' patience
+  "near_end_slide|-|run --solver moc|--tol 1e-4 --set impactor.speed=0.5 --set impactor.angle_deg=80 --set impactor.position=0.5 --set string.left_end=-1 --set string.right_end=1 --set run.t_max=100"
 )
 
 source "$src/scripts/bitwise-lib.sh"

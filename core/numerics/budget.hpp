@@ -26,7 +26,7 @@ struct WorkModel {
   std::string solver;                               // "moc"
   std::string unit;                                 // "grid-cell updates"
   double limit = 1e10;                              // in that unit
-  std::string limit_note;                           // e.g. "~20 s on 2 cores"
+  std::string limit_note;                           // e.g. "a level": what the limit is per
   std::function<double(double n, double t_run)> work;
   // Optionally, the time steps of the longest run and their limit (moc: 2e6 a run).
   std::function<double(double n, double t_run)> steps;

@@ -69,6 +69,7 @@ struct RunResult {
   // The resolution the run used, where it is not the one asked for (a box resized to the
   // contact: more modes); 0: the one asked for. The Richardson table steps in its 1/n.
   double resolution = 0;
+  bool settled = true;         // false: not settled at this resolution (LevelRun::settled)
   Diagnostics diagnostics;     // balance-law drifts of this run
   std::vector<ContactRecord> contacts;  // every contact, if the run follows them (else empty)
   bool contacts_complete = false;
@@ -295,7 +296,8 @@ concept Discretisation =
 namespace detail {
 
 inline LevelRun as_level(const RunResult& r) {
-  return LevelRun{r.ended, r.end, r.work, r.steps, r.event_class, r.floor, r.resolution};
+  return LevelRun{r.ended, r.end, r.work, r.steps, r.event_class, r.floor, r.resolution,
+                  r.settled};
 }
 
 // "richardson (error exponents 2, 4, 6, ...)": the one wording of the extrapolated method.
@@ -420,14 +422,18 @@ LevelSummary tolerance_levels(C& ctx, DriverSettings& S, const Scene& scene,
 }
 
 template <Discretisation D>
+DriverSettings settings_of(const D& d, const Scene& scene, const SolverOptions& opt) {
+  if constexpr (HasSettings<D>) return d.settings(scene, opt);
+  else return default_settings(d, scene, opt);
+}
+
+template <Discretisation D>
 Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   if (const Support s = d.supports(scene); !s) throw SolverError(s.reason);
   const SolverTraits traits = D::traits();
   const double mu = scene.mass_ratio_time(), V0 = scene.impactor.speed();
-  DriverSettings S;
-  if constexpr (HasSettings<D>) S = d.settings(scene, opt);
-  else S = default_settings(d, scene, opt);
+  DriverSettings S = settings_of(d, scene, opt);
   LevelSettings& set = S.levels;
   set.solver = D::name.data();
   set.mu = mu;
@@ -553,6 +559,10 @@ struct Driven {
   static SolverTraits traits() { return D::traits(); }
   D discretisation{};
   Support supports(const Scene& scene) const { return discretisation.supports(scene); }
+  // The policy drive() runs it with on `scene` (what `solvers --json` shows).
+  DriverSettings settings(const Scene& scene, const SolverOptions& opt) const {
+    return settings_of(discretisation, scene, opt);
+  }
   Outcome solve(const Scene& scene, const SolverOptions& opt) const {
     return drive(discretisation, scene, opt);
   }

@@ -68,6 +68,9 @@ struct LevelRun {
   int event_class = 0;
   double floor = 0;  // the run's own rounding floor of the summary, relative (if it knows it)
   double resolution = 0;  // the resolution the run used, where not the one asked for (0: n)
+  // false: the run's answer is not settled yet (a branch its discretisation cannot decide at
+  // this resolution): the levels do not stop at it for meeting the tolerance.
+  bool settled = true;
 };
 
 struct LevelSettings {
@@ -82,9 +85,7 @@ struct LevelSettings {
   double work_growth = 4;             // the next level costs this × the last (n doubled)
   // The resolutions: n_start · 2^k (false), or n_start · 1, 3/2, 2, 3, 4, 6, … (true; the
   // Bulirsch sequence, n_start even): the same extrapolated accuracy from a finest level
-  // 1.5× to 2× coarser, where the error expands smoothly in 1/n (moc on the default scene:
-  // 8 … 48 extrapolate τ* to 1.0e-10, 8 … 64 doubling to 3.5e-10; at --tol 1e-9 84580 cells
-  // instead of 402116).
+  // 1.5× to 2× coarser, where the error expands smoothly in 1/n.
   bool fine_sequence = false;
   // The estimate × this where the window's levels converge irregularly
   // (window_is_irregular: an error component Richardson does not remove). 1: off.
@@ -97,14 +98,16 @@ struct LevelSettings {
   // Levels without improvement before the driver stops (2; moc on a refined map, whose
   // coarsest levels do not resolve the refinement's edges: 3).
   int patience = 2;
+  // The fewest levels in the table before the levels may stop for meeting the tolerance (both
+  // err < tol and err < tol/10); 0: three for err < tol, two for err < tol/10.
+  int min_levels = 0;
   bool progress = false;
 };
 
 // When more levels buy nothing: after `patience` levels in a row that improve neither on the
 // best estimate nor on the level before. A level still improving on the one before does not
-// stall: two coarse levels can agree by chance (moc, x0 = 0.735, m = 4.89, phi0 = 34.5 deg on
-// ends -1, 1: 4.5e-3 at 148 steps per mu, then 2.3e-2, 9.8e-3, 1.6e-2, 3.5e-3, 3.6e-4, ...,
-// 3.2e-6 at 37888; counting every level worse than the best, the levels stopped at 592).
+// stall: two coarse levels can agree by chance, and counting every level worse than the best
+// would stop the levels long before they converge.
 class Stall {
  public:
   // `first`: an estimate the levels start from (none: every level improves on the one before).
@@ -138,13 +141,8 @@ struct LevelSummary {
 // the differences shrink by a ratio whose relative departure δ from the leading term's,
 // (h₀ᵖ − h₁ᵖ)/(h₁ᵖ − h₂ᵖ), falls steadily as the levels enter the asymptotic range; irregular:
 // in some quantity whose differences stand well above the rounding floor (relative
-// `floor`), |δ| grows by more than 0.02 from one triple to the next. Measured on moc's
-// sliding point between unequal ends (β = 1, φ0 = 30°, ends −1/1.5, x0 = 0.2): l'(t*) has
-// δ = −0.032, −0.076, −0.016, −0.004, −0.073, … over 8 … 1024 steps per μ, and the window
-// ending at 256 extrapolated to −0.1142741435, 4.2e-7 from the value the finer levels and
-// spectral agree on, where its fits agreed with each other to 4e-9 and the previous best to
-// 1.5e-7. The default scene's δ fall steadily (doubling: 0.20, 0.12, 0.06, 0.03, 0.015;
-// Bulirsch: 0.072, 0.047, 0.038, 0.025, 0.019, 0.013).
+// `floor`), |δ| grows by more than 0.02 from one triple to the next (docs/notes/moc.md: the
+// sliding point between unequal ends whose window agreed with itself and was 4e-7 off).
 template <std::size_t K>
 bool window_is_irregular(const Extrapolation<K>& table, const LevelSettings& set,
                          const PointState& e, double floor) {
@@ -194,6 +192,13 @@ std::optional<std::array<double, 2>> extrapolate_residuals(const std::vector<int
     table.add(1.0 / ns[k], *r);
   }
   return table.best();
+}
+
+// --progress: one line a level, as soon as its estimate is known (the last level's included).
+inline void progress_line(const LevelSettings& set, int level, int n, double err, long long work,
+                          long long total) {
+  std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e, work %.3g (%.3g in all)\n",
+               set.solver, level, n, err, static_cast<double>(work), static_cast<double>(total));
 }
 
 template <class RunAt>
@@ -246,11 +251,12 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       if (set.irregular_factor != 1 && window_is_irregular(table, set, r.end, floor))
         err *= set.irregular_factor;
       err = std::max(err, floor);
+      if (set.progress) progress_line(set, level, n, err, r.work, out.work);
       // Past the rounding floor: the estimate jumped well above the best, which lies near a
       // floor that is rounding's. A measured floor that fell 4x or more since the last level
       // is the samples' smooth part, not rounding (rounding does not fall as the steps
-      // shrink): moc on a bounded skew scene, x0 = -0.733, m = 9.82, phi0 = 57.9 deg, k = 1,
-      // measured 5.6e-4 at 296 steps per mu and 7.3e-5 at 592, and stopped there at 1.4e-2.
+      // shrink; docs/notes/moc.md has the bounded skew scene where a coarse level's floor
+      // read 5.6e-4).
       const bool floor_is_rounding = !(floor < 0.25 * prev_floor);
       if (err > 10 * out.error && out.error < 100 * floor && floor_is_rounding) {
         if (out.error > set.tol) {
@@ -280,17 +286,19 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.n = n;
         out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
       }
-      if (err < set.tol && table.size() >= 3) break;
-      if (err < 0.1 * set.tol) break;
-    } else if (level == 0) {
-      out.best = r.end;  // a single level: the plain result, error unknown
-      out.ended = r.ended;
-      out.n = n;
-      out.levels = 1;
+      const std::size_t least = set.min_levels > 0 ? set.min_levels : 3;
+      const std::size_t least_tenth = set.min_levels > 0 ? set.min_levels : 2;
+      if (r.settled && err < set.tol && table.size() >= least) break;
+      if (r.settled && err < 0.1 * set.tol && table.size() >= least_tenth) break;
+    } else {
+      if (set.progress) progress_line(set, level, n, err, r.work, out.work);
+      if (level == 0) {
+        out.best = r.end;  // a single level: the plain result, error unknown
+        out.ended = r.ended;
+        out.n = n;
+        out.levels = 1;
+      }
     }
-    if (set.progress)
-      std::fprintf(stderr, "%s: level %d, resolution %d, error estimate %.2e\n", set.solver, level,
-                   n, err);
     const bool up_half = set.fine_sequence && level % 2 == 0;  // × 3/2 (else × 4/3 or × 2)
     const double ratio = !set.fine_sequence ? 2.0 : up_half ? 1.5 : 4.0 / 3.0;
     const double n_next = ratio * n;
@@ -322,11 +330,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   }
   // Stopped at a best level before the last one run: the levels after it disagreed with the
   // best estimate's expansion, so the best answer is only as good as its distance to the
-  // last level's, less that level's own rounding floor (measured, moc on central impact at
-  // β = 1e-3 before the floor was measured: estimate 1.0e-10 at the best level, true error
-  // 5.9e-10, the level after it 1.1e-9 away). The last level's value has an error of its
-  // own: twice the distance (moc, off-centre central impact x0 = 0.6, m = 3.98 on ends ∓1:
-  // the distance was 4.08e-5, the error against spectral at --tol 1e-8 4.27e-5).
+  // last level's, less that level's own rounding floor. The last level's value has an error
+  // of its own: twice the distance (docs/notes/moc.md has the two cases behind this rule).
   if (last_n > 0 && last_n != out.n && std::isfinite(out.error) && out.levels > 1) {
     std::array<double, 5> d{};
     const auto b = summary_vector(out.best);
@@ -397,10 +402,9 @@ PlainLevels plain_levels(const LevelSettings& set, double tol, double p, Growth&
 
 // The raw knob: the error of a run at n estimated from one at n/2, for order p. The
 // asymptotic estimate |f − c|/(2^p − 1) is exact only in the limit: before it, the next
-// term of the expansion makes it understate by a little (measured by the conformance
-// suite's order case: moc on central impact, error 1.003 × the asymptotic estimate at
-// --resolution 32, 64, 128), so the estimate is twice it: still below the unextrapolated
-// difference |f − c| for p ≥ 2.
+// term of the expansion makes it understate by a little (the conformance suite's order case
+// sees it), so the estimate is twice it: still below the unextrapolated difference |f − c|
+// for p ≥ 2.
 inline constexpr double step_halving_safety = 2;
 inline double step_halving_error(const LevelRun& coarse, const LevelRun& fine, double mu,
                                  double V0, double p = 2) {

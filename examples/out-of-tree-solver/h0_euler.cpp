@@ -14,7 +14,7 @@ using namespace stringimpact;
 
 namespace {
 
-constexpr double kMaxSteps = 1e8;  // a run; ~1 s here
+constexpr double kMaxSteps = 1e8;  // a run
 
 // u0, u0', slide l − x0, l', and the string's energy and pseudo-momentum.
 using State = std::array<double, 6>;
@@ -75,7 +75,7 @@ WorkModel H0EulerDiscretisation::work_model(const Scene& scene) const {
   m.solver = std::string(name);
   m.unit = "time steps";
   m.limit = kMaxSteps;
-  m.limit_note = "~1 s";
+  m.limit_note = "";
   // Every run covers [0, run.t_max] (the contact never ends): n steps per mu.
   m.work = [scene](double n, double t_run) { return steps_for(scene, n, t_run); };
   return m;

@@ -22,7 +22,9 @@ TEST(H0Euler, IsRegisteredWithItsTraits) {
 }
 
 TEST(H0Euler, PassesTheConformanceSuite) {
-  const auto rows = conformance::run_all(h0euler::registered(), /*quick=*/true);
+  const auto rows = conformance::run_all(conformance::as_solver(h0euler::registered()),
+                                         conformance::solvers_from(solver_registry()),
+                                         /*quick=*/true);
   const auto verdicts = h0euler::case_verdicts(rows);
   EXPECT_EQ(verdicts.size(), conformance::case_names().size());
   for (const auto& [name, verdict] : verdicts) EXPECT_NE(verdict, "fail") << name;

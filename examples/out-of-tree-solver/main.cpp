@@ -11,7 +11,10 @@ int main() {
   const SolverEntry& entry = h0euler::registered();
   std::printf("registered %s: %s\n\n", entry.name.c_str(), entry.summary.c_str());
 
-  const auto rows = conformance::run_all(entry, /*quick=*/true);
+  // The suite takes the solvers as an argument: h0-euler, checked against every registered one.
+  const auto rows = conformance::run_all(conformance::as_solver(entry),
+                                         conformance::solvers_from(solver_registry()),
+                                         /*quick=*/true);
   std::fputs(conformance::format_table(rows).c_str(), stdout);
   int failures = 0;
   std::printf("\n");

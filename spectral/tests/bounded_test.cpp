@@ -421,7 +421,7 @@ TEST(SpectralBoundedLimits, ProgressLines) {
   EXPECT_TRUE(out.contact.ended);
   EXPECT_TRUE(has(err, "spectral: level 0, ")) << err;
   EXPECT_TRUE(has(err, "error estimate")) << err;
-  EXPECT_TRUE(has(err, "of the limit 1e+09")) << err;
+  EXPECT_TRUE(has(err, " in all)")) << err;  // the work so far
   // The last level too: its error estimate is the one reported.
   char last[64];
   std::snprintf(last, sizeof last, "error estimate %.2e", out.accuracy.error_estimate);

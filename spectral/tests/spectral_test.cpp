@@ -242,7 +242,7 @@ TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
   EXPECT_DOUBLE_EQ(out.contact.duration, 100);
   EXPECT_LE(out.cost.work, 1e9);
   EXPECT_GE(out.cost.levels, 3);
-  EXPECT_TRUE(has(out.accuracy.method, "stopped at the work limit")) << out.accuracy.method;
+  EXPECT_TRUE(has(out.accuracy.method, "stopped at the best level: the next level")) << out.accuracy.method;
   EXPECT_GT(out.accuracy.error_estimate, *o.tol);  // the estimate stands above --tol
   EXPECT_LT(out.accuracy.error_estimate, 1e-4);
   const auto ex = si::validation::h0_state(s, 100);
@@ -252,9 +252,9 @@ TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
   EXPECT_LE(std::abs(out.contact.slide - ex.l), est * 100);
   EXPECT_LE(std::abs(out.contact.deflection - ex.u0), est);
   // A line per level, and the stop.
-  EXPECT_TRUE(has(err, "spectral: level 0, 2048 modes, t = 100 of 100, error estimate")) << err;
-  EXPECT_TRUE(has(err, "spectral: level 3, 16384 modes, t = 100 of 100")) << err;  // the last
-  EXPECT_TRUE(has(err, "spectral: stopped at the work limit")) << err;
+  // (core's driver's wording: a line per level; the stop is in accuracy.method.)
+  EXPECT_TRUE(has(err, "spectral: level 0, resolution 2048, error estimate")) << err;
+  EXPECT_TRUE(has(err, "spectral: level 3, resolution 16384, error estimate")) << err;  // the last
 }
 
 // --resolution 2147483647 and 1000000 took 30 s before failing: refused at once, with the

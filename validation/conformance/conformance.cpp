@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -32,6 +33,7 @@ constexpr const char* kBalance = "balance";
 constexpr const char* kOrder = "order";
 constexpr const char* kSupports = "supports-honest";
 constexpr const char* kCross = "cross-check";
+constexpr const char* kFields = "field-output";
 
 // The components of the summary vector (core/numerics/levels.hpp) and their scales' names.
 constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
@@ -106,7 +108,7 @@ CacheKey cache_key(const std::string& solver, const Scene& s, const SolverOption
   return {solver, v, o.effective_tol(), o.resolution.value_or(0), o.first_contact_only};
 }
 
-Solve solve(const SolverEntry& e, const Scene& s, const SolverOptions& o) {
+Solve solve(const ConformanceSolver& e, const Scene& s, const SolverOptions& o) {
   static std::mutex mutex;
   static std::map<CacheKey, Solve> cache;
   const bool cacheable = !o.record_trace && s.output.snapshot_times.empty();
@@ -132,7 +134,7 @@ Solve solve(const SolverEntry& e, const Scene& s, const SolverOptions& o) {
   return r;
 }
 
-Support supports(const SolverEntry& e, const Scene& s) {
+Support supports(const ConformanceSolver& e, const Scene& s) {
   try {
     return e.supports(s);
   } catch (const std::exception& x) {
@@ -152,6 +154,7 @@ double case_tol(bool quick) { return quick ? 1e-4 : SolverOptions::default_tol; 
 struct Rows {
   std::string case_name, solver;
   std::vector<CaseResult> rows;
+  std::span<const ConformanceSolver> solvers;  // every solver of the run (the cross-check's others)
 
   CaseResult& add(std::string quantity, std::string verdict, std::string detail) {
     CaseResult r;
@@ -189,7 +192,7 @@ struct Rows {
 
 // A case's solve of scene s: the outcome, or none with the row said (not supported: a skip;
 // refused for its work: a skip; otherwise a failure).
-std::optional<Outcome> attempt(Rows& rows, const SolverEntry& e, const Scene& s,
+std::optional<Outcome> attempt(Rows& rows, const ConformanceSolver& e, const Scene& s,
                                const std::string& quantity, const std::string& where,
                                const SolverOptions& o) {
   if (const Support sup = supports(e, s); !sup) {
@@ -263,7 +266,7 @@ PointState central_reference(const Scene& s) {
   return ref;
 }
 
-void case_h0(Rows& rows, const SolverEntry& e, bool quick) {
+void case_h0(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   const std::vector<double> angles = quick ? std::vector<double>{30} : std::vector<double>{0, 30, 60};
   for (double angle : angles) {
@@ -281,7 +284,7 @@ void case_h0(Rows& rows, const SolverEntry& e, bool quick) {
   }
 }
 
-void case_central(Rows& rows, const SolverEntry& e, bool quick) {
+void case_central(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   const std::vector<double> betas = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
   for (double beta : betas) {
@@ -305,7 +308,7 @@ void case_central(Rows& rows, const SolverEntry& e, bool quick) {
   }
 }
 
-void case_bounded(Rows& rows, const SolverEntry& e, bool quick) {
+void case_bounded(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   const std::vector<double> betas = quick ? std::vector<double>{1} : std::vector<double>{0.5, 1, 5};
   for (double beta : betas) {
@@ -329,7 +332,7 @@ void case_bounded(Rows& rows, const SolverEntry& e, bool quick) {
   }
 }
 
-void case_balance(Rows& rows, const SolverEntry& e, bool quick) {
+void case_balance(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   const Scene s = default_scene();
   const std::string where = "default scene (" + describe(s) + ")";
@@ -346,7 +349,7 @@ void case_balance(Rows& rows, const SolverEntry& e, bool quick) {
              r.out.diagnostics.wave_momentum_drift, bound, rule, 0);
 }
 
-void case_order(Rows& rows, const SolverEntry& e, bool quick) {
+void case_order(Rows& rows, const ConformanceSolver& e, bool quick) {
   if (!e.traits.order) {
     rows.skip("order", "exact solver: no declared order (traits().order is none)");
     return;
@@ -443,7 +446,7 @@ std::vector<Scene> supports_grid(bool quick) {
   return out;
 }
 
-void case_supports(Rows& rows, const SolverEntry& e, bool quick) {
+void case_supports(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = 1e-3;
   for (const Scene& s : supports_grid(quick)) {
     const std::string where = describe(s) + " t_max=" + g(s.run.t_max);
@@ -487,7 +490,7 @@ std::vector<Scene> cross_grid(bool quick) {
 void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTraits& traits,
                 const std::string& case_name);
 
-void case_cross(Rows& rows, const SolverEntry& e, bool quick) {
+void case_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   for (const Scene& s : cross_grid(quick)) {
     const std::string where = describe(s);
@@ -498,7 +501,7 @@ void case_cross(Rows& rows, const SolverEntry& e, bool quick) {
     const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
     const PointState me = end_state(mine.out.contact);
     int others = 0;
-    for (const SolverEntry& other : solver_registry()) {
+    for (const ConformanceSolver& other : rows.solvers) {
       if (other.name == e.name || !supports(other, s)) continue;
       ++others;
       const std::string q = "vs " + other.name;
@@ -535,6 +538,64 @@ void case_cross(Rows& rows, const SolverEntry& e, bool quick) {
   }
 }
 
+// The field-output scenes: the default scene (infinite, skew), central impact with support
+// (β = 1, φ0 = 0°: `run --set impactor.angle_deg=0` on the default scene) and seed 001's
+// bounded central impact (β = 1), each asking for snapshots at 0.5 and 2.
+std::vector<Scene> field_scenes() {
+  std::vector<Scene> out = {default_scene(), canonical_scene(1, 0, 100),
+                            canonical_bounded_scene(1, 10)};
+  for (Scene& s : out) {
+    s.output.snapshot_times = {0.5, 2.0};
+    s.output.snapshot_points = 41;
+  }
+  return out;
+}
+
+bool all_finite(const std::vector<double>& xs) {
+  return std::all_of(xs.begin(), xs.end(), [](double x) { return std::isfinite(x); });
+}
+
+void case_fields(Rows& rows, const ConformanceSolver& e, bool) {
+  const double tol = 1e-2;  // the outputs are checked here, not their accuracy
+  SolverOptions o = options(tol);
+  o.record_trace = true;
+  for (const Scene& s : field_scenes()) {
+    std::string times;
+    for (double t : s.output.snapshot_times) times += (times.empty() ? "" : ", ") + g(t);
+    const std::string where = describe(s) + " t_max=" + g(s.run.t_max) + " snapshot_times=[" +
+                              times + "]";
+    const std::optional<Outcome> out = attempt(rows, e, s, "fields", where, o);
+    if (!out) continue;
+    const Trace& tr = out->trace;
+    const bool trace_ok =
+        !tr.empty() && all_finite(tr.t) && all_finite(tr.u0) && all_finite(tr.u0_dot) &&
+        all_finite(tr.l) && all_finite(tr.l_dot);
+    CaseResult& t = rows.add("trace", trace_ok ? "pass" : "fail",
+                             where + (tr.empty() ? ": no trace (record_trace was set)"
+                                      : trace_ok ? ": trace of " + std::to_string(tr.t.size()) +
+                                                       " points"
+                                                 : ": the trace has non-finite values"));
+    t.value = static_cast<double>(tr.t.size());
+    const std::size_t want = s.output.snapshot_times.size(), got = out->snapshots.size();
+    std::string bad;
+    for (std::size_t i = 0; i < got && bad.empty(); ++i) {
+      const Snapshot& sn = out->snapshots[i];
+      if (sn.x.empty() || sn.x.size() != sn.u.size())
+        bad = "snapshot " + std::to_string(i) + " has " + std::to_string(sn.x.size()) +
+              " x and " + std::to_string(sn.u.size()) + " u values";
+      else if (!std::isfinite(sn.t) || !all_finite(sn.x) || !all_finite(sn.u))
+        bad = "snapshot " + std::to_string(i) + " (t = " + g(sn.t) + ") has non-finite values";
+    }
+    const bool snaps_ok = got == want && bad.empty();
+    CaseResult& r = rows.add(
+        "snapshots", snaps_ok ? "pass" : "fail",
+        where + ": " + std::to_string(got) + " snapshot(s) for " + std::to_string(want) +
+            " snapshot_times" + (bad.empty() ? "" : "; " + bad));
+    r.value = static_cast<double>(got);
+    r.reference = static_cast<double>(want);
+  }
+}
+
 // A failing row that `traits` declares a known failure of `case_name` becomes
 // "known-failure", its reason appended.
 void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTraits& traits,
@@ -551,12 +612,12 @@ void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTra
   }
 }
 
-using CaseFn = void (*)(Rows&, const SolverEntry&, bool);
+using CaseFn = void (*)(Rows&, const ConformanceSolver&, bool);
 const std::vector<std::pair<std::string, CaseFn>>& cases() {
   static const std::vector<std::pair<std::string, CaseFn>> list = {
       {kH0, case_h0},           {kCentral, case_central}, {kBounded, case_bounded},
       {kBalance, case_balance}, {kOrder, case_order},     {kSupports, case_supports},
-      {kCross, case_cross},
+      {kCross, case_cross},     {kFields, case_fields},
   };
   return list;
 }
@@ -569,7 +630,9 @@ std::vector<std::string> case_names() {
   return out;
 }
 
-std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& name, bool quick) {
+std::vector<CaseResult> run_case(const ConformanceSolver& solver,
+                                 std::span<const ConformanceSolver> solvers,
+                                 const std::string& name, bool quick) {
   const auto& list = cases();
   const auto it = std::find_if(list.begin(), list.end(), [&](const auto& c) { return c.first == name; });
   if (it == list.end()) {
@@ -577,7 +640,7 @@ std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& n
     for (const auto& c : list) known += (known.empty() ? "" : ", ") + c.first;
     throw std::invalid_argument("conformance: unknown case '" + name + "' (cases: " + known + ")");
   }
-  Rows rows{name, solver.name, {}};
+  Rows rows{name, solver.name, {}, solvers};
   for (const auto& [c, why] : solver.traits.skips)
     if (c == name) {
       rows.skip("case", "declared in " + solver.name + "'s traits().skips: " + why);
@@ -593,10 +656,11 @@ std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& n
   return rows.rows;
 }
 
-std::vector<CaseResult> run_all(const SolverEntry& solver, bool quick) {
+std::vector<CaseResult> run_all(const ConformanceSolver& solver,
+                                std::span<const ConformanceSolver> solvers, bool quick) {
   std::vector<CaseResult> out;
   for (const std::string& name : case_names()) {
-    auto rows = run_case(solver, name, quick);
+    auto rows = run_case(solver, solvers, name, quick);
     out.insert(out.end(), rows.begin(), rows.end());
   }
   return out;

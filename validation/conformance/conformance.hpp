@@ -1,6 +1,6 @@
-// validation/conformance/conformance.hpp — the conformance cases every registered solver is held to
-// (issue 10, "One conformance suite"), as a library: the gtest suite
-// (validation/tests/conformance_test.cpp) and the `validate` verb call the same cases.
+// validation/conformance/conformance.hpp — the conformance cases every solver is held to, as a
+// library: the gtest suite (validation/conformance/tests/conformance_test.cpp) and the `validate`
+// verb call the same cases on the solvers they pass in.
 //
 // CASES (case_names(); each row of a case is a CaseResult):
 //   h0-exact          h = 0, φ0 = 0°, 30°, 60° (V0 = 0.8a, t_max = 3μ): u0, u0', l, l' at t_max
@@ -23,7 +23,13 @@
 //                     with finite numbers, or refused for its work ("refused" in the message).
 //   cross-check       β ∈ {0.1, 1, 10} × φ0 ∈ {0°, 45°} (infinite) and two bounded scenes (off-
 //                     centre skew on a support with unequal ends; semi-infinite): the solver
-//                     against every other registered solver that supports the scene.
+//                     against every other solver of the run that supports the scene.
+//   field-output      the default scene, central impact with support (β = 1, φ0 = 0°) and seed
+//                     001's bounded central impact (β = 1), snapshot_times = [0.5, 2], the
+//                     trace recorded, --tol 1e-2: a non-empty trace of finite numbers and
+//                     exactly one snapshot per snapshot_times entry (x and u of one length,
+//                     finite), or the scene refused before the work (supports() says no, or
+//                     "refused" for its work), with the reason.
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
 // in the solver's own relative scales (core/numerics/levels.hpp, relative_error: t* relative to t*,
@@ -38,14 +44,43 @@
 // the scene, it refuses the solve for its work, the case is in its traits().skips, or it has no
 // declared order (the order case). A case whose every row is "skip" is skipped.
 // Tolerance: --tol 1e-6 (quick: 1e-4) unless the case says otherwise.
+//
+// THE SOLVERS are an argument (ConformanceSolver below), not an include of the application's
+// registry: the caller (conformance_tests, the `validate` verb) passes the registered solvers,
+// and the suite holds each to the cases and compares it with the others it was given.
 #pragma once
 
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
-#include "app/registry.hpp"
+#include "core/solver.hpp"
 
 namespace stringimpact::conformance {
+
+// A solver as the suite sees it: its name and traits (order, skips, known failures), its
+// supports() and its solve(). Any registry entry with these four members converts
+// (solvers_from).
+struct ConformanceSolver {
+  std::string name;
+  SolverTraits traits;
+  std::function<Support(const Scene&)> supports;
+  std::function<Outcome(const Scene&, const SolverOptions&)> solve;
+};
+
+// Any entry with members name, traits, supports and solve (the application's SolverEntry);
+// and every entry of a range of them, in order.
+template <class Entry>
+ConformanceSolver as_solver(const Entry& e) {
+  return {e.name, e.traits, e.supports, e.solve};
+}
+template <class Range>
+std::vector<ConformanceSolver> solvers_from(const Range& entries) {
+  std::vector<ConformanceSolver> out;
+  for (const auto& e : entries) out.push_back(as_solver(e));
+  return out;
+}
 
 struct CaseResult {
   std::string case_name, solver, quantity;
@@ -61,11 +96,17 @@ inline constexpr double balance_floor = 1e-6;
 inline constexpr double order_margin = 0.3;          // observed ≥ declared − margin
 
 std::vector<std::string> case_names();
+// `solver` on case `name`; `solvers` are every solver of the run, the ones the cross-check
+// compares `solver` with (`solver` itself among them or not: it is skipped by name).
 // Throws std::invalid_argument for an unknown case name. Never throws for a solver's failure:
-// that is a "fail" row.
-std::vector<CaseResult> run_case(const SolverEntry& solver, const std::string& name,
-                                 bool quick = false);
-std::vector<CaseResult> run_all(const SolverEntry& solver, bool quick = false);
+// that is a "fail" row. Solvers are deterministic: within one process each (solver name,
+// scene, options) is solved once and the outcome reused (thread-safe); a solve that records
+// a trace or snapshots is not kept.
+std::vector<CaseResult> run_case(const ConformanceSolver& solver,
+                                 std::span<const ConformanceSolver> solvers,
+                                 const std::string& name, bool quick = false);
+std::vector<CaseResult> run_all(const ConformanceSolver& solver,
+                                std::span<const ConformanceSolver> solvers, bool quick = false);
 
 // "fail" if any row fails, else "pass" if any passes, else "skip".
 std::string case_verdict(const std::vector<CaseResult>& rows);

@@ -1,5 +1,5 @@
-// validation/exact/analytic.cpp — exact references (physics.md, "Exact results" 1, 2 and 3)
-// and the `analytic` solver built on them.
+// validation/exact/analytic.cpp — exact references (physics.md, "Exact results" 2 and 3; 1 is
+// h0.cpp) and the `analytic` discretisation built on them.
 #include "validation/exact/analytic.hpp"
 
 #include "core/numerics/budget.hpp"
@@ -20,7 +20,6 @@
 #include <boost/math/quadrature/exp_sinh.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/tools/roots.hpp>
-#include <boost/numeric/odeint.hpp>
 
 namespace stringimpact::validation {
 
@@ -56,86 +55,6 @@ double point_energy_of(const Groups& g, const PointState& s) {
   return 0.5 * g.m * (s.v * s.v + s.w * s.w);
 }
 double initial_energy_of(const Groups& g) { return 0.5 * g.m * (g.v1 * g.v1 + g.v2 * g.v2); }
-
-// ---- 1. h = 0 --------------------------------------------------------------------
-
-// Solves  a² q − (v2²/2)(e^{2q} − 1) + C = 0  for q = ln(l'/v2) ≤ 0, where
-// C = (v1²/2)(1 − e^{−2t/μ}) ∈ [0, v1²/2]. The left side is increasing
-// (a² − v2² e^{2q} > 0 for q ≤ 0 since |v2| < a) and concave in q, so Newton from
-// q = 0 lands left of the root after one step and then climbs to it monotonically:
-// it cannot jump to the second, unphysical root (q > 0, |l'| > |v2|).
-double solve_log_ratio(double a, double v2, double C) {
-  if (C <= 0) return 0.0;
-  const double a2 = a * a, b2 = v2 * v2;
-  double q = 0.0;
-  for (int it = 0; it < 200; ++it) {
-    const double e = std::exp(2 * q);
-    const double g = a2 * q - 0.5 * b2 * (e - 1) + C;
-    const double dg = a2 - b2 * e;
-    const double dq = -g / dg;
-    q += dq;
-    if (q > 0) q = 0;  // cannot happen in exact arithmetic (concavity); guard rounding
-    if (std::abs(dq) <= 1e-16 * std::max(1.0, std::abs(q))) break;
-  }
-  return q;
-}
-
-// The reduced h = 0 law for (l, l'): l'' = −μ u0''² l'/(a² − l'²), u0'' = (v1/μ) e^{−t/μ}.
-struct H0Rhs {
-  double a2, mu, v1;
-  void operator()(const std::array<double, 2>& x, std::array<double, 2>& dxdt, double t) const {
-    const double f = (v1 / mu) * std::exp(-t / mu);
-    dxdt[0] = x[1];
-    dxdt[1] = -mu * f * f * x[1] / (a2 - x[1] * x[1]);
-  }
-};
-
-}  // namespace
-
-// Integrates (l, l') over the sorted times `ts` (ts[0] may be 0); fills l and l'.
-// Declared in analytic.hpp: the integral solver's h = 0 path shares it.
-void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector<double>& l,
-                  std::vector<double>& w) {
-  namespace odeint = boost::numeric::odeint;
-  const Groups g = groups(scene);
-  l.assign(ts.size(), scene.impactor.position);
-  w.assign(ts.size(), g.v2);
-  if (g.v2 == 0 || ts.empty()) {  // l' ≡ 0 exactly
-    return;
-  }
-  std::array<double, 2> x{scene.impactor.position, g.v2};
-  using stepper_t = odeint::runge_kutta_dopri5<std::array<double, 2>>;
-  auto stepper = odeint::make_dense_output(1e-14, 1e-14, stepper_t());
-  std::vector<double> times;
-  times.reserve(ts.size() + 1);
-  if (ts.front() > 0) times.push_back(0.0);
-  times.insert(times.end(), ts.begin(), ts.end());
-  const std::size_t offset = times.size() - ts.size();
-  std::size_t k = 0;
-  auto observer = [&](const std::array<double, 2>& s, double) {
-    if (k >= offset) {
-      l[k - offset] = s[0];
-      w[k - offset] = s[1];
-    }
-    ++k;
-  };
-  const double dt0 = 1e-3 * g.mu;
-  odeint::integrate_times(stepper, H0Rhs{g.a * g.a, g.mu, g.v1}, x, times.begin(), times.end(),
-                          dt0, observer);
-}
-
-namespace {
-
-PointState h0_point(const Groups& g, double t, double l, double w) {
-  PointState s;
-  s.t = t;
-  const double e = std::exp(-t / g.mu);
-  s.u0 = g.mu * g.v1 * std::expm1(-t / g.mu);  // μ v1 (e^{−t/μ} − 1)
-  s.v = -g.v1 * e;
-  s.l = l;
-  s.w = w;
-  return s;
-}
 
 // ---- 2. central impact -----------------------------------------------------------
 
@@ -286,28 +205,6 @@ CentralValue taylor(double beta, double tau) {
 double taylor_limit(double beta) { return 0.25 / std::max(1.0, beta); }
 
 }  // namespace
-
-// ---- 1. h = 0 ---------------------------------------------------------------------
-
-double h0_tangential_velocity(const Scene& scene, double t) {
-  const Groups g = groups(scene);
-  if (g.v2 == 0) return 0.0;
-  const double C = -0.5 * g.v1 * g.v1 * std::expm1(-2 * t / g.mu);
-  return g.v2 * std::exp(solve_log_ratio(g.a, g.v2, C));
-}
-
-double h0_terminal_tangential_velocity(const Scene& scene) {
-  const Groups g = groups(scene);
-  if (g.v2 == 0) return 0.0;
-  return g.v2 * std::exp(solve_log_ratio(g.a, g.v2, 0.5 * g.v1 * g.v1));
-}
-
-PointState h0_state(const Scene& scene, double t) {
-  const Groups g = groups(scene);
-  std::vector<double> l, w;
-  h0_integrate(scene, {t}, l, w);
-  return h0_point(g, t, l[0], w[0]);
-}
 
 // ---- 2. central impact -------------------------------------------------------------
 
@@ -1171,84 +1068,238 @@ std::string bounded_refusal(const Scene& scene) {
 
 }  // namespace
 
-SolverTraits AnalyticSolver::traits() {
-  SolverTraits t;
-  t.name = std::string(name);
-  t.summary =
-      "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
-      "central impact on a fixed-fixed string without support (every contact)";
-  t.description =
-      "exact reductions (`validation/exact/analytic.hpp`): h = 0 at any angle (closed form + "
-      "Boost.Odeint for l), central impact on the Klein–Gordon string (Laplace inversion on a "
-      "contour folded onto the branch cuts, plus the trapped-mode residues), central impact in "
-      "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
-      "method of steps, every contact)";
-  t.order_note = "exact (≈1e-12)";
-  t.exact = true;  // --solver auto takes it wherever supports() says yes
-  t.auto_rank = 0;
-  t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
-  // The reductions give the point's motion, not the field: no u(x, t) snapshot is returned.
-  t.known_failures = {{"field-output", ": 0 snapshot(s) for ",
-                       "returns the trace but no snapshots: the exact reductions do not "
-                       "compute u(x, t) yet"}};
-  return t;
-}
-
-Support AnalyticSolver::supports(const Scene& scene) const {
-  if (!scene.string.infinite()) {
-    std::string why = bounded_refusal(scene);
-    return why.empty() ? Support::yes() : Support::no(std::move(why));
-  }
-  if (scene.string.support_stiffness == 0) return Support::yes();
-  if (scene.impactor.tangential_speed == 0) {
-    // The contour inversion is checked over this range (τ*β → 1.8411837813 as β → 0, and
-    // against `integral` up to 1e6); below 1e-15 it returns a wrong τ*, above 1e7 it fails.
-    const double beta = scene.beta();
-    if (!(beta >= kMinCentralBeta && beta <= kMaxCentralBeta))
-      return Support::no("analytic: the central-impact inversion is exact for beta = h m/(2 rho "
-                         "a) in [" + detail::sci(kMinCentralBeta) + ", " +
-                         detail::sci(kMaxCentralBeta) + "], got " + detail::sci(beta));
-    return Support::yes();
-  }
-  return Support::no(
-      "analytic: no exact reduction for skew impact on a supported string (h > 0 and v2 ≠ 0); "
-      "use moc");
-}
-
 namespace {
 
-// What the three reductions share: the solver's name, exact drifts, the trace's length.
-struct Reduction {
-  const Scene& scene;
-  const SolverOptions& opt;
-  Groups g;
-  double t_max, E0;
-  static constexpr int trace_points = 200;
-  Outcome out;
-  Reduction(const Scene& sc, const SolverOptions& o)
-      : scene(sc), opt(o), g(groups(sc)), t_max(sc.run.t_max), E0(initial_energy_of(g)) {
-    out.solver = std::string(AnalyticSolver::name);
-    out.cost.resolution = 0;
-    out.cost.levels = 1;
-    // Every reduction is exact; energy and wave momentum are conserved by construction, so
-    // the drifts are reported as 0 (nothing is discretised).
-    out.diagnostics.energy_drift = 0;
-    out.diagnostics.wave_momentum_drift = 0;
+using Reduction = AnalyticContext::Reduction;
+
+// Which of the three reductions a supported scene is.
+Reduction reduction_of(const Scene& scene) {
+  if (!scene.string.infinite()) return Reduction::bounded;
+  return scene.string.support_stiffness == 0 ? Reduction::h0 : Reduction::central;
+}
+
+constexpr int kTracePoints = 200;  // trace nodes over the first contact (or up to t_max)
+// Every reduction: quadrature and root tolerances, see each branch in AnalyticContext::run.
+constexpr double kExactError = 1e-12;
+
+// The snapshot abscissae (as moc): `points` across the light cone |x − x0| ≤ a t, cut at the
+// fixed ends; the last one is the front (or the end) itself.
+std::vector<double> snapshot_x(const Scene& scene, double a, double ts, int points) {
+  const double x0 = scene.impactor.position;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double xa = std::max(-a * ts, scene.string.left_end ? *scene.string.left_end - x0 : -inf);
+  const double xb = std::min(a * ts, scene.string.right_end ? *scene.string.right_end - x0 : inf);
+  std::vector<double> x(static_cast<std::size_t>(points));
+  for (int q = 0; q < points; ++q)
+    x[q] = x0 + std::min(xb, xa + (xb - xa) * q / (points - 1));
+  return x;
+}
+
+// ---- the field u(x, t) of each reduction ----------------------------------------------------
+
+// 1. h = 0. With the force −m u0'' on the string at x = l(s) and the free string's Green's
+// function H(a(t − s) − |x − ξ|)/(2ρa),
+//   u(x, t) = −μ ∫_0^{s*} u0''(s) ds = u0(s*),   a (t − s*) = |x − l(s*)|,
+// s* the retarded time (unique: a(t − s) − |x − l(s)| falls in s, as |l'| < a); u = 0 outside
+// the light cone |x − x0| ≥ a t. s* by safeguarded Newton, every point at once, with l and l'
+// from h0_integrate at each round's iterates.
+std::vector<Snapshot> h0_field(const Scene& scene, const Groups& g,
+                               const std::vector<double>& times, int points) {
+  std::vector<Snapshot> snaps(times.size());
+  struct Root {
+    std::size_t k, q;
+    double x, t, s, lo, hi;
+    bool done = false;
+  };
+  std::vector<Root> roots;
+  const double x0 = scene.impactor.position;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    Snapshot& sn = snaps[k];
+    sn.t = times[k];
+    sn.x = snapshot_x(scene, g.a, times[k], points);
+    sn.u.assign(sn.x.size(), 0.0);
+    for (std::size_t q = 0; q < sn.x.size(); ++q) {
+      const double d = std::abs(sn.x[q] - x0);
+      if (!(d < g.a * sn.t)) continue;  // on or outside the front: at rest
+      const double s0 = sn.t - d / g.a;  // exact for v2 = 0 (l ≡ x0)
+      roots.push_back({k, q, sn.x[q], sn.t, s0, 0.0, sn.t});
+    }
   }
+  auto phi = [&](const Root& r, double l, double w, double& dphi) {
+    const double dx = r.x - l;
+    dphi = -g.a + (dx > 0 ? w : dx < 0 ? -w : 0.0);
+    return g.a * (r.t - r.s) - std::abs(dx);
+  };
+  for (int round = 0; round < 100 && g.v2 != 0; ++round) {
+    std::vector<double> ts;
+    for (const Root& r : roots)
+      if (!r.done) ts.push_back(r.s);
+    if (ts.empty()) break;
+    std::sort(ts.begin(), ts.end());
+    ts.erase(std::unique(ts.begin(), ts.end()), ts.end());
+    std::vector<double> l, w;
+    h0_integrate(scene, ts, l, w);
+    for (Root& r : roots) {
+      if (r.done) continue;
+      const std::size_t i = std::lower_bound(ts.begin(), ts.end(), r.s) - ts.begin();
+      double dphi = 0;
+      const double f = phi(r, l[i], w[i], dphi);
+      if (f > 0) r.lo = r.s;
+      else r.hi = r.s;
+      double next = r.s - f / dphi;
+      if (!(next > r.lo && next < r.hi)) next = 0.5 * (r.lo + r.hi);
+      if (f == 0 || std::abs(next - r.s) <= 4 * std::numeric_limits<double>::epsilon() * r.t ||
+          r.hi - r.lo <= 4 * std::numeric_limits<double>::epsilon() * r.t)
+        r.done = true;
+      else
+        r.s = next;
+    }
+  }
+  for (const Root& r : roots) snaps[r.k].u[r.q] = g.mu * g.v1 * std::expm1(-r.s / g.mu);
+  return snaps;
+}
+
+// 2. Central impact on the Klein–Gordon string (eq. (4) of the first paper): with the
+// Green's function J0(h √((t − s)² − (x − x0)²/a²)) H(a(t − s) − |x − x0|)/(2ρa) and the force
+// −m u0'' on the string, dimensionless (τ = t/μ, ξ = |x − x0|/(aμ), w'' = central_force)
+//   u(x, t) = −μ v1 ∫_0^{min(τ − ξ, τ*)} w''(σ) J0(β √((τ − σ)² − ξ²)) dσ,
+// the force 0 after the contact's end τ* (the string rings freely; no later contact is
+// followed). w'' is sampled once on panels no wider than the trapped mode's and the support's
+// period 2π/max(ω*, β) and than max(σ/2, 1/(2 max(1, β))) (the scales of central_impact_end),
+// at 32 Chebyshev points each, and interpolated (barycentric); each point's integral is
+// Gauss–Legendre on every panel (or its part) inside [0, τ − ξ].
+class CentralField {
+ public:
+  static constexpr int nodes = 32;
+  CentralField(double beta, double tau_end) : beta_(beta) {
+    const double om = trapped_omega(beta);
+    const double period = 2 * pi / std::max({om, beta, 1e-300});
+    const double early = 0.5 / std::max(1.0, beta);
+    for (int i = 0; i < nodes; ++i) cheb_[i] = -std::cos(pi * i / (nodes - 1));
+    legendre_nodes();
+    double a = 0;
+    while (a < tau_end) {
+      const double width = std::min(period, std::max(0.5 * a, early));
+      const double b = std::min(tau_end, a + width);
+      Panel p{a, b, {}};
+      for (int i = 0; i < nodes; ++i)
+        p.f[i] = central_force(beta, 0.5 * (a + b) + 0.5 * (b - a) * cheb_[i]);
+      panels_.push_back(p);
+      a = b;
+      if (panels_.size() > 1000000) throw SolverError("analytic: the field's force table is too long");
+    }
+  }
+  std::size_t evaluations() const { return panels_.size() * nodes; }
+  // −∫_0^{min(τ − ξ, τ_end)} w''(σ) J0(β √((τ − σ)² − ξ²)) dσ (w per μ v1).
+  double w(double tau, double xi) const {
+    const double top = tau - xi;
+    double sum = 0;
+    for (const Panel& p : panels_) {
+      if (p.a >= top) break;
+      const double b = std::min(p.b, top);
+      const double c = 0.5 * (p.a + b), h = 0.5 * (b - p.a);
+      for (int i = 0; i < nodes; ++i) {
+        const double s = c + h * gl_x_[i];
+        const double r = tau - s;
+        const double arg = beta_ * std::sqrt(std::max(0.0, (r - xi) * (r + xi)));
+        sum += h * gl_w_[i] * interpolate(p, s) * ::j0(arg);
+      }
+    }
+    return 0.0 - sum;  // +0 on and outside the front
+  }
+
+ private:
+  struct Panel {
+    double a, b;
+    std::array<double, nodes> f;
+  };
+  // Barycentric interpolation at the Chebyshev points of the second kind (weights ±1, ½ at
+  // the ends).
+  double interpolate(const Panel& p, double s) const {
+    const double x = (2 * s - p.a - p.b) / (p.b - p.a);
+    double num = 0, den = 0;
+    for (int i = 0; i < nodes; ++i) {
+      const double d = x - cheb_[i];
+      if (d == 0) return p.f[i];
+      const double wt = ((i % 2) ? -1.0 : 1.0) * ((i == 0 || i == nodes - 1) ? 0.5 : 1.0) / d;
+      num += wt * p.f[i];
+      den += wt;
+    }
+    return num / den;
+  }
+  // Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n from the Chebyshev guesses).
+  void legendre_nodes() {
+    for (int i = 0; i < nodes; ++i) {
+      double x = std::cos(pi * (i + 0.75) / (nodes + 0.5)), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = x;
+        for (int k = 2; k <= nodes; ++k) {
+          const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = nodes * (x * p1 - p0) / (x * x - 1);
+        const double dx = p1 / dp;
+        x -= dx;
+        if (std::abs(dx) < 1e-16) break;
+      }
+      gl_x_[i] = x;
+      gl_w_[i] = 2 / ((1 - x * x) * dp * dp);
+    }
+  }
+  double beta_;
+  std::array<double, nodes> cheb_{}, gl_x_{}, gl_w_{};
+  std::vector<Panel> panels_;
 };
 
-// 3. Central impact at the middle of a fixed–fixed string, no support: the method of
-// steps on the delay equation (physics.md, "Exact results" 3), every contact.
-Outcome solve_bounded_central(const Scene& scene, const SolverOptions& opt) {
-  Reduction r(scene, opt);
-  const Groups& g = r.g;
-  const double t_max = r.t_max, E0 = r.E0;
-  constexpr int trace_points = Reduction::trace_points;
-  Outcome& out = r.out;
-  // Central impact at the middle of a fixed–fixed string, no support: the method of
-  // steps on the delay equation (physics.md, "Exact results" 3).
-  out.cost.path = "bounded-method-of-steps";
-  out.accuracy.method = "exact";
+// 3. The bounded string (3b.): on 0 ≤ |x − x0| ≤ L, u = f(t − |x − x0|/c) − f(t + |x − x0|/c −
+// 2L/c) with g = df/dτ, and u(x0, τ) = f(τ) − f(τ − 2), so f(τ) = Σ_{k ≥ 0} u(x0, τ − 2k)
+// (BoundedHistory::at(·).string_w, every contact included). Past tau_stop (no further
+// contact) g(τ) = −g(τ − 2): f(τ) = f(τ_s) + f(τ_s − 2) − f(τ − 2).
+double bounded_f(const BoundedHistory& h, double tau) {
+  auto inside = [&h](double t) {
+    double f = 0;
+    for (; t >= 0; t -= 2) f += h.at(t).string_w;
+    return f;
+  };
+  const double ts = h.tau_stop, tail = inside(ts) + inside(ts - 2);
+  double acc = 0, sign = 1;
+  for (; tau > ts; tau -= 2, sign = -sign) acc += sign * tail;
+  return acc + sign * inside(tau);
+}
+
+// The snapshots of the bounded string, u = (V L/c)(f(τ − ξ) − f(τ + ξ − 2)), from `hist` (the
+// run's history up to t_max) or, where a snapshot lies past it, a history up to the last.
+std::vector<Snapshot> bounded_field(const Scene& scene, const Groups& g, const BoundedHistory& hist,
+                                    const std::vector<double>& times, int points) {
+  const double L = 0.5 * (*scene.string.right_end - *scene.string.left_end);
+  const double tscale = L / g.a, V = g.v1;
+  double tau_last = 0;
+  for (double t : times) tau_last = std::max(tau_last, t / tscale);
+  const BoundedHistory fh =
+      tau_last > hist.tau_max ? bounded_central_history(hist.beta, tau_last) : hist;
+  std::vector<Snapshot> snaps;
+  for (double t : times) {
+    Snapshot sn;
+    sn.t = t;
+    sn.x = snapshot_x(scene, g.a, t, points);
+    const double tau = t / tscale;
+    for (double x : sn.x) {
+      const double xi = std::min(1.0, std::abs(x - scene.impactor.position) / L);
+      sn.u.push_back(tscale * V * (bounded_f(fh, tau - xi) - bounded_f(fh, tau + xi - 2)));
+    }
+    snaps.push_back(std::move(sn));
+  }
+  return snaps;
+}
+
+// ---- one exact run -------------------------------------------------------------------------
+
+// 3. Central impact at the middle of a fixed–fixed string, no support: the method of steps
+// on the delay equation (physics.md, "Exact results" 3), every contact.
+RunResult run_bounded(const Scene& scene, RunObserver& obs, std::vector<ContactRecord>& contacts) {
+  const Groups g = groups(scene);
+  const double t_max = scene.run.t_max, E0 = initial_energy_of(g);
   const double L = 0.5 * (*scene.string.right_end - *scene.string.left_end);
   const double tscale = L / g.a;              // t = τ L/c
   const double beta = g.m / (2 * g.rho * L);  // 1/α
@@ -1271,13 +1322,13 @@ Outcome solve_bounded_central(const Scene& scene, const SolverOptions& opt) {
     cv.w_dot = e.K;
     cv.force = 0;
   }
-  // Polynomial values by Horner on [0, 2] (well conditioned for the low degrees reached
-  // before τ3) and a root bisected to adjacent doubles: ~1e-13 on K.
-  out.accuracy.error_estimate = 1e-12;
-  out.contact = summarize(scene, state(t_end, cv), ended);
-  out.cost.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
+  RunResult out;
+  out.ended = ended;
+  out.end = state(t_end, cv);
+  out.work = static_cast<long long>(std::floor(e.tau3 / 2)) + 1;
   // Every contact in [0, t_max] (3b.): contacts[0] is the contact above, bit for bit.
   const BoundedHistory hist = bounded_central_history(beta, t_max / tscale);
+  contacts.clear();
   for (const BoundedContactEvent& c : hist.contacts) {
     ContactRecord r;
     r.start = tscale * c.start;
@@ -1288,70 +1339,75 @@ Outcome solve_bounded_central(const Scene& scene, const SolverOptions& opt) {
     r.restitution = c.v_end * c.v_end;
     // As for the first contact: exact pieces, roots to full precision (long double agrees
     // to ~1e-14 in τ over β in (0, 28]).
-    r.error_estimate = out.accuracy.error_estimate;
-    out.contacts.push_back(r);
+    r.error_estimate = kExactError;
+    contacts.push_back(r);
   }
-  out.contacts.front().end = t_end;  // the same number as contact.duration
-  out.contacts_complete = true;      // t_max reached, or no further contact possible
-  out.cost.work += static_cast<long long>(hist.pieces());
-  if (opt.record_trace) {
+  contacts.front().end = t_end;  // the same number as contact.duration
+  out.work += static_cast<long long>(hist.pieces());
+  if (obs.wants_trace()) {
+    Trace trace;
     const double fscale = 2 * g.rho * g.a * V;  // m u0'' = 2ρcV · force
-    for (int i = 0; i <= trace_points; ++i) {
-      const double t = t_end * i / trace_points;
-      const BoundedCentralValue c = i == trace_points ? cv : bounded_central(beta, t / tscale);
+    for (int i = 0; i <= kTracePoints; ++i) {
+      const double t = t_end * i / kTracePoints;
+      const BoundedCentralValue c = i == kTracePoints ? cv : bounded_central(beta, t / tscale);
       const PointState s = state(t, c);
       const double ep = point_energy_of(g, s);
-      out.trace.push(s.t, s.u0, s.v, s.l, s.w, fscale * c.force, E0 - ep, ep);
+      trace.push(s.t, s.u0, s.v, s.l, s.w, fscale * c.force, E0 - ep, ep);
     }
-    out.cost.work += trace_points;
+    out.work += kTracePoints;
+    obs.points(std::move(trace));
+  }
+  if (!obs.field_times().empty()) {
+    std::vector<Snapshot> snaps = bounded_field(scene, g, hist, obs.field_times(), obs.field_points());
+    for (const Snapshot& sn : snaps) out.work += static_cast<long long>(sn.x.size());
+    obs.fields(std::move(snaps));
   }
   return out;
 }
 
-// 1. h = 0, any angle: the contact never ends; the exact state at t_max.
-Outcome solve_h0(const Scene& scene, const SolverOptions& opt) {
-  Reduction r(scene, opt);
-  const Groups& g = r.g;
-  const double t_max = r.t_max, E0 = r.E0;
-  constexpr int trace_points = Reduction::trace_points;
-  Outcome& out = r.out;
-  // h = 0: the contact never ends; report the exact state at t_max.
-  out.cost.path = "h0-closed-form";
-  out.accuracy.method = "exact";
-  // u0, u0' closed form; l' by Newton to rounding; l by Odeint at tolerance 1e-14,
-  // which the tests check against the closed-form l' to 1e-12.
-  out.accuracy.error_estimate = 1e-12;
+// 1. h = 0, any angle: the contact never ends; the exact state at t_max. u0, u0' closed
+// form; l' by Newton to rounding; l by Odeint at tolerance 1e-14, which the tests check
+// against the closed-form l' to 1e-12.
+RunResult run_h0(const Scene& scene, RunObserver& obs) {
+  const Groups g = groups(scene);
+  const double t_max = scene.run.t_max, E0 = initial_energy_of(g);
+  const bool trace = obs.wants_trace();
   std::vector<double> ts;
-  if (opt.record_trace) {
-    for (int i = 0; i <= trace_points; ++i) ts.push_back(t_max * i / trace_points);
+  if (trace) {
+    for (int i = 0; i <= kTracePoints; ++i) ts.push_back(t_max * i / kTracePoints);
   } else {
     ts.push_back(t_max);
   }
   std::vector<double> l, w;
   h0_integrate(scene, ts, l, w);
-  if (opt.record_trace) {
+  RunResult out;
+  if (trace) {
+    Trace tr;
     for (std::size_t i = 0; i < ts.size(); ++i) {
-      const PointState s = h0_point(g, ts[i], l[i], w[i]);
+      const PointState s = h0_point(scene, ts[i], l[i], w[i]);
       const double f = g.m * (g.v1 / g.mu) * std::exp(-ts[i] / g.mu);
       const double ep = point_energy_of(g, s);
-      out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+      tr.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
     }
+    obs.points(std::move(tr));
   }
-  out.contact = summarize(scene, h0_point(g, t_max, l.back(), w.back()), false);
-  out.cost.work = static_cast<long long>(ts.size());
+  out.ended = false;
+  out.end = h0_point(scene, t_max, l.back(), w.back());
+  out.work = static_cast<long long>(ts.size());
+  if (!obs.field_times().empty()) {
+    std::vector<Snapshot> snaps = h0_field(scene, g, obs.field_times(), obs.field_points());
+    for (const Snapshot& sn : snaps) out.work += static_cast<long long>(sn.x.size());
+    obs.fields(std::move(snaps));
+  }
   return out;
 }
 
-// 2. Central impact on the infinite Klein–Gordon string: the contour inversion.
-Outcome solve_central(const Scene& scene, const SolverOptions& opt) {
-  Reduction r(scene, opt);
-  const Groups& g = r.g;
-  const double t_max = r.t_max, E0 = r.E0;
-  constexpr int trace_points = Reduction::trace_points;
-  Outcome& out = r.out;
-  // Central impact on the Klein–Gordon string.
-  out.cost.path = "central-laplace-contour";
-  out.accuracy.method = "laplace-contour";
+// 2. Central impact on the infinite Klein–Gordon string: the contour inversion. Quadrature
+// tolerance 1e-13 relative to the L1 norm of the cut integrand plus the root tolerance 1e-14
+// on τ*: ~1e-12 on K is an honest bound.
+RunResult run_central(const Scene& scene, RunObserver& obs) {
+  const Groups g = groups(scene);
+  const double t_max = scene.run.t_max, E0 = initial_energy_of(g);
   const CentralEnd e = central_impact_end(g.beta);
   const double t_star = g.mu * e.tau_star;
   const bool ended = t_star <= t_max;
@@ -1368,36 +1424,153 @@ Outcome solve_central(const Scene& scene, const SolverOptions& opt) {
     s.w = 0;
     return s;
   };
-  // Quadrature tolerance 1e-13 relative to the L1 norm of the cut integrand plus the
-  // root tolerance 1e-14 on τ*: ~1e-12 on K is an honest bound.
-  out.accuracy.error_estimate = 1e-12;
-  out.contact = summarize(scene, state(t_end, cv), ended);
-  out.cost.work = 1;
-  if (opt.record_trace) {
-    for (int i = 0; i <= trace_points; ++i) {
-      const double t = t_end * i / trace_points;
-      const CentralValue c = i == trace_points ? cv : central_impact(g.beta, t / g.mu);
+  RunResult out;
+  out.ended = ended;
+  out.end = state(t_end, cv);
+  out.work = 1;
+  if (obs.wants_trace()) {
+    Trace trace;
+    for (int i = 0; i <= kTracePoints; ++i) {
+      const double t = t_end * i / kTracePoints;
+      const CentralValue c = i == kTracePoints ? cv : central_impact(g.beta, t / g.mu);
       const PointState s = state(t, c);
       const double f = g.m * (g.v1 / g.mu) * c.force;
       const double ep = point_energy_of(g, s);
-      out.trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
+      trace.push(s.t, s.u0, s.v, s.l, s.w, f, E0 - ep, ep);
     }
-    out.cost.work += trace_points;
+    out.work += kTracePoints;
+    obs.points(std::move(trace));
+  }
+  const std::vector<double>& times = obs.field_times();
+  if (!times.empty()) {
+    // The force acts until τ* (the exact end, also past t_max) and on no wider a span than
+    // the latest snapshot needs.
+    double tau_last = 0;
+    for (double t : times) tau_last = std::max(tau_last, t / g.mu);
+    const CentralField field(g.beta, std::min(tau_last, e.tau_star));
+    out.work += static_cast<long long>(field.evaluations());
+    std::vector<Snapshot> snaps;
+    for (double t : times) {
+      Snapshot sn;
+      sn.t = t;
+      sn.x = snapshot_x(scene, g.a, t, obs.field_points());
+      for (double x : sn.x)
+        sn.u.push_back(g.mu * g.v1 *
+                       field.w(t / g.mu, std::abs(x - scene.impactor.position) / (g.a * g.mu)));
+      out.work += static_cast<long long>(sn.x.size());
+      snaps.push_back(std::move(sn));
+    }
+    obs.fields(std::move(snaps));
   }
   return out;
 }
 
 }  // namespace
 
-Outcome AnalyticSolver::solve(const Scene& scene, const SolverOptions& opt) const {
-  const auto start = std::chrono::steady_clock::now();
-  if (Support s = supports(scene); !s) throw SolverError(s.reason);
-  Outcome out = !scene.string.infinite()           ? solve_bounded_central(scene, opt)
-                : scene.string.support_stiffness == 0 ? solve_h0(scene, opt)
-                                                      : solve_central(scene, opt);
-  out.cost.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+AnalyticContext::AnalyticContext(const Scene& scene)
+    : scene_(scene), red_(reduction_of(scene)) {}
+
+WorkModel AnalyticContext::work_model() const {
+  WorkModel m;
+  m.solver = "analytic";
+  m.unit = "function evaluations";
+  m.limit = std::numeric_limits<double>::infinity();
+  m.work = [](double, double) { return 1.0; };
+  return m;
+}
+
+RunResult AnalyticContext::run(const RunRequest& req) {
+  RunResult r;
+  switch (red_) {
+    case Reduction::bounded: r = run_bounded(scene_, req.observer, contacts_); break;
+    case Reduction::h0: r = run_h0(scene_, req.observer); break;
+    case Reduction::central: r = run_central(scene_, req.observer); break;
+  }
+  // Exact: energy and wave momentum are conserved by construction (nothing is discretised),
+  // so the drifts are 0.
+  r.diagnostics.energy_drift = 0;
+  r.diagnostics.wave_momentum_drift = 0;
+  return r;
+}
+
+void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
+  if (red_ != Reduction::bounded) return;
+  o.contacts = contacts_;      // contacts[0] is the first contact itself, bit for bit
+  o.contacts_complete = true;  // t_max reached, or no further contact possible
+}
+
+SolverTraits AnalyticDiscretisation::traits() {
+  SolverTraits t;
+  t.name = std::string(name);
+  t.summary =
+      "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
+      "central impact on a fixed-fixed string without support (every contact)";
+  t.description =
+      "exact reductions (`validation/exact/analytic.hpp`): h = 0 at any angle (closed form + "
+      "Boost.Odeint for l), central impact on the Klein–Gordon string (Laplace inversion on a "
+      "contour folded onto the branch cuts, plus the trapped-mode residues), central impact in "
+      "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
+      "method of steps, every contact); the field u(x, t) from each (d'Alembert at the "
+      "retarded time, the Green's function convolution of the force, the waves of the method "
+      "of steps)";
+  t.order_note = "exact (≈1e-12)";
+  t.exact = true;  // --solver auto takes it wherever supports() says yes
+  t.auto_rank = 0;
+  t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
+  return t;
+}
+
+Support AnalyticDiscretisation::supports(const Scene& scene) const {
+  if (!scene.string.infinite()) {
+    std::string why = bounded_refusal(scene);
+    return why.empty() ? Support::yes() : Support::no(std::move(why));
+  }
+  if (scene.string.support_stiffness == 0) return Support::yes();
+  if (scene.impactor.tangential_speed == 0) {
+    // The contour inversion is checked over this range (τ*β → 1.8411837813 as β → 0, and
+    // against `integral` up to 1e6); below 1e-15 it returns a wrong τ*, above 1e7 it fails.
+    const double beta = scene.beta();
+    if (!(beta >= kMinCentralBeta && beta <= kMaxCentralBeta))
+      return Support::no("analytic: the central-impact inversion is exact for beta = h m/(2 rho "
+                         "a) in [" + detail::sci(kMinCentralBeta) + ", " +
+                         detail::sci(kMaxCentralBeta) + "], got " + detail::sci(beta));
+    return Support::yes();
+  }
+  return Support::no(
+      "analytic: no exact reduction for skew impact on a supported string (h > 0 and v2 ≠ 0); "
+      "use moc");
+}
+
+DriverSettings AnalyticDiscretisation::settings(const Scene& scene, const SolverOptions&) const {
+  DriverSettings s;
+  DriverSettings::Exact e;
+  e.error = kExactError;
+  e.resolution = 0;  // nothing is discretised
+  switch (reduction_of(scene)) {
+    case Reduction::bounded:
+      s.path = "bounded-method-of-steps";
+      e.method = "exact";
+      break;
+    case Reduction::h0:
+      s.path = "h0-closed-form";
+      e.method = "exact";
+      break;
+    case Reduction::central:
+      s.path = "central-laplace-contour";
+      e.method = "laplace-contour";
+      break;
+  }
+  s.exact = std::move(e);
+  return s;
+}
+
+WorkModel AnalyticDiscretisation::work_model(const Scene& scene) const {
+  return AnalyticContext(scene).work_model();
+}
+
+AnalyticContext AnalyticDiscretisation::prepare(const Scene& scene, const SolverOptions&,
+                                                DriverSettings&) const {
+  return AnalyticContext(scene);
 }
 
 }  // namespace stringimpact::validation

@@ -1,4 +1,4 @@
-// validation/exact/analytic.hpp — exact references, and the `analytic` solver.
+// validation/exact/analytic.hpp — exact references, and the `analytic` discretisation.
 //
 // Reductions with exact solutions (physics.md, "Exact results"):
 //  1. h = 0, infinite string (any angle): u0' = −v1 e^{−t/μ}, u0 = μ v1 (e^{−t/μ} − 1),
@@ -27,23 +27,13 @@
 
 #include "core/contact.hpp"
 #include "core/scene.hpp"
+#include "core/numerics/driver.hpp"
 #include "core/solver.hpp"
+#include "validation/exact/h0.hpp"
 
 namespace stringimpact::validation {
 
-// ---- 1. h = 0 -------------------------------------------------------------------
-// The exact state at time t for an h = 0 infinite-string scene (any v2).
-PointState h0_state(const Scene& scene, double t);
-// l'(t) from the implicit closed form (Newton), for the test of the Odeint path.
-double h0_tangential_velocity(const Scene& scene, double t);
-// The limit v* of l'(t) as t → ∞: ln(v*/v2) = (v*² − v1² − v2²)/(2a²).
-double h0_terminal_tangential_velocity(const Scene& scene);
-// l(t) and l'(t) at the sorted times `ts` (ts[0] may be 0) for an h = 0 scene, by
-// Boost.Odeint (dense-output Dormand–Prince, tolerance 1e-14) on the reduced law
-// l'' = −μ u0''² l'/(a² − l'²), u0'' = (v1/μ) e^{−t/μ}. l includes impactor.position.
-// Shared by the `analytic` solver and the h = 0 path of the `integral` solver.
-void h0_integrate(const Scene& scene, const std::vector<double>& ts, std::vector<double>& l,
-                  std::vector<double>& w);
+// ---- 1. h = 0: validation/exact/h0.hpp (h0_state, h0_point, h0_integrate, …) -------------
 
 // ---- 2. central impact, Klein–Gordon, infinite ------------------------------------
 // Dimensionless: τ = t/μ, β = hμ, w = u0/(μ v1).
@@ -92,7 +82,7 @@ struct BoundedCentralEnd {
 };
 BoundedCentralEnd bounded_central_end(double beta);
 
-// ---- 3b. every contact on the bounded string (issue 5) -------------------------------------
+// ---- 3b. every contact on the bounded string ------------------------------------------------
 // The same string, followed past the first separation: the point flies freely, the string
 // rings, and the string may catch the point again. Dimensionless as above (τ = c t/L,
 // velocities per V, displacements per V L/c, energies per ρ L V²; the point's mass is 2β).
@@ -140,7 +130,7 @@ BoundedCentralEnd bounded_central_end(double beta);
 // possible any more (escaped = true). Limits (SolverError, never a hang): 4096 reflection
 // intervals, 100000 contacts, 200000 sub-intervals per interval, polynomial degree 1000, and a
 // rounding bound (eps × Horner amplification of g) above 1e-6.
-// Measured (validation/tests, BoundedContacts.*): for β in (0, 28] and τ ≤ 100 there are one
+// What holds (checked by validation/exact/tests, BoundedContacts.*): for β in (0, 28] and τ ≤ 100 there are one
 // or two contacts, and the run always stops by the bound (τ_stop < 17.4). Two in the windows
 // β ∈ (0.98941, β_1), (3.05450, β_2), (5.90116, β_3), (9.55205, β_4), (14.01146, 16.25293),
 // (19.28062, 21.91418), (25.36000, 28] with β_1 = 1.72833, β_2 = 4.15116, β_3 = 7.37137,
@@ -203,15 +193,46 @@ std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, dou
 // ---- the solver ---------------------------------------------------------------------
 // Covers: infinite string with h = 0 (any angle), central impact on the infinite
 // Klein–Gordon string, and central impact at the middle of a bounded fixed–fixed string
-// without support (3.). Refuses the rest with the reason. On the bounded string it also lists
-// every contact in [0, t_max] (Outcome::contacts, from bounded_central_history, with
+// without support (3.). Refuses the rest with the reason. A discretisation on core's driver
+// (core/numerics/driver.hpp), through its exact branch: one run, error 1e-12, accuracy.method
+// "exact" (1., 3.) or "laplace-contour" (2.). On the bounded string it also lists every
+// contact in [0, t_max] (Outcome::contacts, from bounded_central_history, with
 // contacts_complete = true; the trace still covers the first contact only); elsewhere only
 // the first contact is simulated (contacts empty). Outcome::contact is always the first.
-struct AnalyticSolver {
+// The trace (200 intervals over the first contact, or up to t_max) and one snapshot per
+// output.snapshot_times entry leave through the observer. A snapshot holds u(x, t) at
+// output.snapshot_points points across the light cone |x − x0| ≤ a t (cut at the fixed
+// ends), from
+//   1.  u(x, t) = u0(s*), a (t − s*) = |x − l(s*)| (d'Alembert: the retarded time s*);
+//   2.  u(x, t) = −μ v1 ∫_0^{min(τ − ξ, τ*)} w''(σ) J0(β √((τ − σ)² − ξ²)) dσ, ξ = |x − x0|/(aμ)
+//       (the Green's function convolution of the force, eq. (4) of the first paper; the
+//       force 0 after τ*: no later contact is followed);
+//   3.  u = f(τ − ξ) − f(τ + ξ − 2), ξ = |x − x0|/L, f(τ) = Σ_k u(x0, τ − 2k) from the
+//       method of steps (every contact; past the last one, g(τ) = −g(τ − 2)).
+class AnalyticContext {
+ public:
+  enum class Reduction { bounded, h0, central };
+  explicit AnalyticContext(const Scene& scene);
+  RunResult run(const RunRequest& req);
+  WorkModel work_model() const;
+  void finish(const LevelSummary*, Outcome& o) const;
+
+ private:
+  const Scene& scene_;
+  Reduction red_;
+  std::vector<ContactRecord> contacts_;  // the bounded string's, from the last run
+};
+
+struct AnalyticDiscretisation {
   static constexpr std::string_view name = "analytic";
   static SolverTraits traits();
   Support supports(const Scene& scene) const;
-  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+  int start_resolution(const Scene&) const { return 0; }
+  WorkModel work_model(const Scene& scene) const;
+  DriverSettings settings(const Scene& scene, const SolverOptions& opt) const;
+  AnalyticContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
+
+using AnalyticSolver = Driven<AnalyticDiscretisation>;
 
 }  // namespace stringimpact::validation

@@ -1,4 +1,4 @@
-// validation/tests/bounded_cross_check_test.cpp — strings with fixed ends (issue 5): every
+// validation/conformance/tests/bounded_cross_check_test.cpp — strings with fixed ends (issue 5): every
 // contact of the characteristic solver against the exact method of steps (seed 001's
 // canonical central impact, repeated contacts included), and every solver that supports
 // a general bounded scene against the others.

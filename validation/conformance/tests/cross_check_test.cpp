@@ -1,4 +1,4 @@
-// validation/tests/cross_check_test.cpp — every registered solver that supports the
+// validation/conformance/tests/cross_check_test.cpp — every registered solver that supports the
 // scene, on a grid of β × impact angle in the canonical scene (ρ = T = 1, m = 2, V0 = a,
 // k = β²): τ*, K, φ*, z* must agree pairwise within the solvers' combined error
 // estimates. Every registered solver joins (a new one automatically): a solver that claims

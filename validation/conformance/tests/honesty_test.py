@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""validation/tests/honesty_test.py BIN [SOLVER:TOLS ...] — the honesty rule (issue 11) on every
+"""validation/conformance/tests/honesty_test.py BIN [SOLVER:TOLS ...] — the honesty rule (issue 11) on every
 exact reference case at every tolerance: for central impact on the infinite string (beta = 0.01,
 1, 100), h = 0 skew impact (scenes/h0_skew30.toml) and seed 001's bounded canonical case
 (beta = 1), each solver's `run --tol TOL --json` must have measured error <= its claimed

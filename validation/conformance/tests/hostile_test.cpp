@@ -1,4 +1,4 @@
-// validation/tests/hostile_test.cpp — issue 9's reproducers, through the registry (the path
+// validation/conformance/tests/hostile_test.cpp — issue 9's reproducers, through the registry (the path
 // the CLI takes): every solver either does not support the scene (with a reason), refuses it
 // before working (SolverError "refused before …"), or answers right. A right answer is checked
 // against the same physics in other units: the solvers run in canonical units

@@ -1129,3 +1129,101 @@ TEST(BoundedContacts, SolverListsEveryContact) {
     EXPECT_FALSE(o.contacts_complete);
   }
 }
+
+// ---- the field ------------------------------------------------------------------------------
+
+namespace {
+// One snapshot per output.snapshot_times entry, output.snapshot_points points across the light
+// cone (cut at the ends), at rest on the front; the values checked by `check(t, x, u)`.
+template <class Check>
+void expect_snapshots(si::Scene s, const std::vector<double>& times, Check&& check) {
+  s.output.snapshot_times = times;
+  s.output.snapshot_points = 41;
+  si::SolverOptions opt;
+  EXPECT_TRUE(AnalyticSolver{}.solve(s, opt).snapshots.empty());  // no trace: no field
+  opt.record_trace = true;
+  const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+  ASSERT_EQ(o.snapshots.size(), times.size());
+  const double a = wave_speed(s), x0 = s.impactor.position;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const si::Snapshot& sn = o.snapshots[k];
+    EXPECT_EQ(sn.t, times[k]);
+    ASSERT_EQ(sn.x.size(), 41u);
+    ASSERT_EQ(sn.u.size(), 41u);
+    const double lo = std::max(x0 - a * sn.t, s.string.left_end.value_or(-1e300));
+    const double hi = std::min(x0 + a * sn.t, s.string.right_end.value_or(1e300));
+    EXPECT_NEAR(sn.x.front(), lo, 1e-14 * (1 + std::abs(lo)));
+    EXPECT_NEAR(sn.x.back(), hi, 1e-14 * (1 + std::abs(hi)));
+    // On the front (rounded to within an ulp of it), at rest.
+    const double u_scale = s.impactor.normal_speed * mu_of(s);
+    EXPECT_NEAR(sn.u.front(), 0.0, 1e-13 * u_scale);
+    EXPECT_NEAR(sn.u.back(), 0.0, 1e-13 * u_scale);
+    for (std::size_t q = 0; q < sn.x.size(); ++q) check(sn.t, sn.x[q], sn.u[q]);
+  }
+}
+// u at the impact point from the point's own motion (a solve ending at t: its deflection).
+double deflection_at(si::Scene s, double t) {
+  s.run.t_max = t;
+  return AnalyticSolver{}.solve(s, {}).contact.deflection;
+}
+}  // namespace
+
+TEST(AnalyticField, H0CentralIsTheRetardedDeflection) {
+  const si::Scene s = make_scene(1.5, 0, 0, 2.0, 8.0, 3.0);  // a = 2, μ = 3/8
+  const double mu = mu_of(s), a = wave_speed(s);
+  expect_snapshots(s, {0.0, 0.3, 1.7}, [&](double t, double x, double u) {
+    const double sr = std::max(0.0, t - std::abs(x) / a);
+    EXPECT_NEAR(u, mu * 1.5 * std::expm1(-sr / mu), 1e-15) << "t = " << t << ", x = " << x;
+  });
+}
+
+TEST(AnalyticField, H0SkewSolvesTheRetardedTime) {
+  si::Scene s = angled_scene(60, 2.0, 8.0, 3.0);
+  s.run.t_max = 4.0;
+  const double a = wave_speed(s);
+  int checked = 0;
+  expect_snapshots(s, {0.7, 2.5}, [&](double t, double x, double u) {
+    if (std::abs(x) >= a * t) return;
+    // s* by bisection on a (t − s) − |x − l(s)|, l from h0_state.
+    double lo = 0, hi = t;
+    for (int i = 0; i < 60; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (a * (t - m) - std::abs(x - h0_state(s, m).l) > 0 ? lo : hi) = m;
+    }
+    EXPECT_NEAR(u, h0_state(s, 0.5 * (lo + hi)).u0, 1e-12) << "t = " << t << ", x = " << x;
+    ++checked;
+  });
+  EXPECT_GT(checked, 50);
+}
+
+TEST(AnalyticField, CentralConvolutionGivesThePointAtItsPlace) {
+  // ρ = 2, T = 8, m = 3, v1 = 1.5 (μ = 3/8); τ* ≈ 3.885 at β = 1, so the last is after it.
+  for (double beta : {0.01, 1.0, 30.0}) {
+    const si::Scene s = central_scene(beta, 1.5, 2.0, 8.0, 3.0);
+    const double mu = mu_of(s), t_star = mu * central_impact_end(beta).tau_star;
+    const std::vector<double> times = {0.2 * t_star, 0.7 * t_star, 1.6 * t_star};
+    int at_point = 0;
+    expect_snapshots(s, times, [&](double t, double x, double u) {
+      EXPECT_TRUE(std::isfinite(u));
+      if (std::abs(x) > 1e-12 || t >= t_star) return;
+      EXPECT_NEAR(u, deflection_at(s, t), 1e-11 * mu * 1.5) << "beta " << beta << ", t " << t;
+      ++at_point;
+    });
+    EXPECT_EQ(at_point, 2) << "beta " << beta;
+  }
+}
+
+TEST(AnalyticField, BoundedWavesFromTheMethodOfSteps) {
+  // ρ = 2, T = 8 (c = 2), L = 1, x0 = 0.3, β = 1: τ3 ≈ 2.47, t3 = τ3/2; times before and after
+  // it, one after the reflections from both ends, one past t_max.
+  si::Scene s = bounded_scene(1.0, 1, 2.0, 8.0, 1.0, 0.3, 5.0);
+  const double t3 = 0.5 * bounded_central_end(1.0).tau3;
+  int at_point = 0;
+  expect_snapshots(s, {0.2, 0.9 * t3, 1.5 * t3, 4.0, 9.0}, [&](double t, double x, double u) {
+    EXPECT_TRUE(std::isfinite(u));
+    if (std::abs(x - 0.3) > 1e-12 || t >= t3) return;
+    EXPECT_NEAR(u, deflection_at(s, t), 1e-14) << "t = " << t;
+    ++at_point;
+  });
+  EXPECT_EQ(at_point, 2);
+}

@@ -1,0 +1,219 @@
+// app/plots.cpp — gnuplot: find_gnuplot, OutputDir::plot (posix_spawn, no shell, a time
+// limit, its stderr on one line) and the time-series plot of a run (see plots.hpp).
+#include "app/plots.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <system_error>
+#include <vector>
+
+extern char** environ;
+
+namespace stringimpact {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+SceneError output_error(const std::string& why) { return SceneError("--output", why); }
+
+std::string g(double x, int digits = 10) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+// The gnuplot script of the time series: fixed text. Its data is 'timeseries.csv' in the
+// working directory (DIR), its output ARG1 and its page title ARG2 (a string variable: never
+// read as commands; noenhanced: no markup). column(k), not $k: no call-argument expansion.
+const char* const timeseries_script =
+    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+    "  set terminal pngcairo size 1400,1000 noenhanced\n"
+    "} else {\n"
+    "  set terminal png size 1400,1000 noenhanced\n"
+    "}\n"
+    "set output ARG1\n"
+    "set datafile separator ','\n"
+    "set grid\n"
+    "set xlabel 't' noenhanced\n"
+    "set multiplot layout 2,2 title ARG2 noenhanced\n"
+    "set title 'deflection of the point' noenhanced\n"
+    "plot 'timeseries.csv' skip 1 using 1:2 with lines title 'u0'\n"
+    "set title 'velocities' noenhanced\n"
+    "plot 'timeseries.csv' skip 1 using 1:3 with lines title \"u0'\", "
+    "'timeseries.csv' skip 1 using 1:5 with lines title \"l'\"\n"
+    "set title 'contact force' noenhanced\n"
+    "plot 'timeseries.csv' skip 1 using 1:6 with lines title \"m u0''\"\n"
+    "set title 'energy' noenhanced\n"
+    "plot 'timeseries.csv' skip 1 using 1:7 with lines title 'string', "
+    "'timeseries.csv' skip 1 using 1:8 with lines title 'point', "
+    "'timeseries.csv' skip 1 using 1:(column(7)+column(8)) with lines title 'total'\n"
+    "unset multiplot\n"
+    "set output\n";
+
+// gnuplot's stderr for a one-line message: control characters folded, cut at `limit`.
+std::string one_line(const std::string& s, std::size_t limit = 400) {
+  std::string out;
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      if (!out.empty() && out.back() != ' ') out += " | ";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += ' ';
+    } else {
+      out += ch;
+    }
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == '|')) out.pop_back();
+  if (out.size() > limit) out = out.substr(0, limit) + " ... (truncated)";
+  return out;
+}
+
+// Is DIR/name a regular file (not a link) that starts like a PNG?
+bool is_png(int dirfd, const std::string& name) {
+  const int f = ::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (f < 0) return false;
+  struct stat st {};
+  unsigned char sig[8] = {};
+  const bool ok = ::fstat(f, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 8 &&
+                  ::read(f, sig, 8) == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0 &&
+                  ::fsync(f) == 0;
+  ::close(f);
+  return ok;
+}
+
+constexpr int gnuplot_timeout_seconds = 120;
+
+}  // namespace
+
+std::optional<fs::path> find_gnuplot() {
+  const char* path = std::getenv("PATH");
+  if (!path) return std::nullopt;
+  std::stringstream ss(path);
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    if (dir.empty()) continue;
+    std::error_code ec;
+    const fs::path p = fs::absolute(fs::path(dir) / "gnuplot", ec);
+    if (ec) continue;
+    struct stat st {};
+    if (::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(p.c_str(), X_OK) == 0)
+      return p;
+  }
+  return std::nullopt;
+}
+
+PlotStatus OutputDir::plot(const std::string& png, const std::string& script,
+                           const std::vector<std::string>& args, std::string& message) {
+  const std::optional<fs::path> gp = find_gnuplot();
+  if (!gp) {
+    message = "note: gnuplot is not installed (not on PATH); " + png + " not written";
+    return PlotStatus::no_gnuplot;
+  }
+  // The script, as a temporary file of fixed text; the PNG's temporary, created by us (so
+  // that gnuplot writes into a fresh regular file, never through a link).
+  const std::string script_tmp = temporary_name("plot.gp");
+  write_temporary(script_tmp, script);
+  const std::string out_tmp = temporary_name(png);
+  ::close(create_temporary(out_tmp));
+
+  const auto fail = [&](const std::string& why) {
+    drop_temporary(script_tmp);
+    drop_temporary(out_tmp);
+    message = "warning: gnuplot failed on " + png + ": " + why + "; " + png + " not written";
+    return PlotStatus::failed;
+  };
+
+  int pfd[2];
+  if (::pipe2(pfd, O_CLOEXEC) != 0) return fail(std::string("pipe: ") + errno_text(errno));
+  // No shell: argv as is, working directory DIR, stdin and stdout /dev/null, stderr to us.
+  std::vector<std::string> argv_s = {gp->string(), "-c", script_tmp, out_tmp};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addfchdir_np(&fa, fd_);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&fa, pfd[1], 2);
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, gp->c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(pfd[1]);
+  if (rc != 0) {
+    ::close(pfd[0]);
+    return fail("cannot start " + gp->string() + ": " + errno_text(rc));
+  }
+  // Its stderr (the first 4 KiB kept), until it closes or the time is up.
+  std::string err;
+  bool timed_out = false;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(gnuplot_timeout_seconds);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    pollfd p{pfd[0], POLLIN, 0};
+    const int pr = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+    if (pr < 0 && errno != EINTR) break;
+    if (pr <= 0) continue;
+    char buf[4096];
+    const ssize_t k = ::read(pfd[0], buf, sizeof buf);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) break;
+    if (err.size() < 4096) err.append(buf, static_cast<std::size_t>(k));
+  }
+  ::close(pfd[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  drop_temporary(script_tmp);
+  if (timed_out)
+    return fail("no answer in " + std::to_string(gnuplot_timeout_seconds) + " s (killed)");
+  if (WIFSIGNALED(status))
+    return fail("killed by signal " + std::to_string(WTERMSIG(status)) +
+                (err.empty() ? "" : ": " + one_line(err)));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return fail("exit status " + std::to_string(WEXITSTATUS(status)) +
+                (err.empty() ? "" : ": " + one_line(err)));
+  if (!is_png(fd_, out_tmp))
+    return fail("exit status 0 but no PNG" + (err.empty() ? "" : ": " + one_line(err)));
+  if (::renameat(fd_, out_tmp.c_str(), fd_, png.c_str()) != 0) {
+    const int e = errno;
+    drop_temporary(out_tmp);
+    throw output_error("cannot write '" + (path_ / png).string() + "': " + errno_text(e));
+  }
+  temporaries_.erase(out_tmp);
+  return PlotStatus::written;
+}
+
+PlotStatus plot_timeseries(OutputDir& out, const Scene& sc, const Outcome& o,
+                           std::string& message) {
+  const std::string title = "stringimpact " + o.solver + ": beta = " + g(sc.beta(), 6) +
+                            ", phi0 = " + g(sc.impactor.angle_deg(), 6) + " deg";
+  return out.plot("timeseries.png", timeseries_script, {title}, message);
+}
+
+}  // namespace stringimpact
