@@ -427,129 +427,169 @@ DriverSettings settings_of(const D& d, const Scene& scene, const SolverOptions& 
   else return default_settings(d, scene, opt);
 }
 
+namespace detail {
+
+// What a solve's branches fill in, and the drive() they share.
+struct Solve {
+  const Scene& scene;
+  const SolverOptions& opt;
+  DriverSettings& S;
+  Recorder& rec;
+  double t_lb;                   // the shortest time any run covers
+  Outcome o;
+  RunResult fin;                 // the run whose diagnostics (and trace, snapshots) are reported
+  long long work = 0;
+  int n_used = 0;
+  std::optional<LevelSummary> levels;  // --tol, extrapolated
+};
+
+// An exact reduction: one run, its error declared. Its resolution is --resolution where the
+// reduction has one (settings: exact.resolution > 0), else the declared one.
+template <class C>
+void exact_answer(C& ctx, Solve& s) {
+  const DriverSettings::Exact& x = *s.S.exact;
+  const int N = x.resolution > 0 && s.opt.resolution ? *s.opt.resolution : x.resolution;
+  s.fin = ctx.run({N, RunRole::answer, s.rec});
+  s.work = s.fin.work;
+  s.o.contact = summarize(s.scene, s.fin.end, s.fin.ended);
+  s.o.accuracy.error_estimate = x.error;
+  s.o.accuracy.method = x.method;
+  s.n_used = N;
+  s.o.cost.levels = 1;
+}
+
+// --resolution N: the check at N/2 first, then the answer at N; the error by step halving.
+template <class C>
+void halving_answer(C& ctx, Solve& s) {
+  const int N = *s.opt.resolution;
+  const int Nc = std::max(1, N / 2);
+  const WorkModel model = ctx.work_model();
+  WorkModel both = model;  // the run at N and its check at N/2
+  both.work = [&model, N, Nc](double n, double t) {
+    return model.work(n, t) * (1 + (static_cast<double>(Nc) / N) * (static_cast<double>(Nc) / N));
+  };
+  refuse_over_work(s.scene, s.opt, both, N, s.t_lb);
+  RunObserver quiet;
+  const RunResult coarse = ctx.run({Nc, RunRole::check, quiet, N});
+  s.fin = ctx.run({N, RunRole::answer, s.rec});
+  s.work = coarse.work + s.fin.work;
+  const double rc = coarse.resolution > 0 ? coarse.resolution : Nc;
+  const double rf = s.fin.resolution > 0 ? s.fin.resolution : N;
+  const double r = rf / rc, ph = s.S.halving_order;
+  const LevelSettings& set = s.S.levels;
+  double err = rf == rc ? std::numeric_limits<double>::infinity()
+                        : step_halving_error(as_level(coarse), as_level(s.fin), set.mu, set.V0,
+                                             ph) *
+                              (std::pow(2.0, ph) - 1) / (std::pow(r, ph) - 1);
+  err = std::max(err, s.S.halving_floor_per_step * s.fin.steps);
+  s.o.contact = summarize(s.scene, s.fin.end, s.fin.ended);
+  s.o.accuracy.error_estimate = err;
+  s.o.accuracy.method = "step-halving (order " + sci(ph) + ", not extrapolated)";
+  s.n_used = static_cast<int>(rf);
+  s.o.cost.levels = 1;
+}
+
+// --tol without extrapolation: plain levels, then the output rerun if it records.
+template <class C>
+void plain_answer(C& ctx, Solve& s, double p) {
+  const LevelSettings& set = s.S.levels;
+  refuse_over_work(s.scene, s.opt, ctx.work_model(), set.n_start, s.t_lb);
+  preflight(ctx);
+  const WorkModel model = ctx.work_model();
+  const auto growth = [&](int n) {  // the next level's work over this one's, from the model
+    return model.work(2.0 * n, s.t_lb) / std::max(1.0, model.work(n, s.t_lb));
+  };
+  RunObserver quiet;
+  const PlainLevels pl = plain_levels(set, s.opt.effective_tol(), p, growth, [&](int n) {
+    s.fin = ctx.run({n, RunRole::level, quiet});
+    return as_level(s.fin);
+  });
+  s.work = pl.work;
+  s.o.contact = summarize(s.scene, s.fin.end, s.fin.ended);
+  s.o.accuracy.error_estimate = std::max(pl.error, set.rounding_per_step * s.fin.steps);
+  s.o.accuracy.method = "level differences (order " + sci(p) + ", not extrapolated)";
+  s.n_used = pl.n;
+  s.o.cost.levels = pl.levels;
+  if (s.rec.active()) {
+    s.fin = ctx.run({pl.n, RunRole::output, s.rec});
+    s.work += s.fin.work;
+  }
+}
+
+// --tol, extrapolated: the levels (tolerance_levels), the estimate with its safety factors,
+// then one more run at the chosen resolution for the trace and snapshots (and for the
+// diagnostics, if the best level was not the last).
+template <class C>
+void richardson_answer(C& ctx, Solve& s) {
+  const LevelSettings& set = s.S.levels;
+  refuse_over_work(s.scene, s.opt, ctx.work_model(), set.n_start, s.t_lb);
+  preflight(ctx);
+  int n_last = 0;
+  s.levels = tolerance_levels(ctx, s.S, s.scene, s.opt, s.fin, n_last, s.work);
+  const LevelSummary& sum = *s.levels;
+  s.o.contact = summarize(s.scene, sum.best, sum.ended);
+  s.o.accuracy.error_estimate =
+      s.S.safety * (sum.error <= set.tol ? sum.error : s.S.stalled_safety * sum.error);
+  s.o.accuracy.method = richardson_method(set.exponents);
+  s.n_used = sum.n;
+  s.o.cost.levels = sum.levels;
+  if (s.rec.active() || sum.n != n_last) {
+    s.fin = ctx.run({sum.n, RunRole::output, s.rec});
+    s.work += s.fin.work;
+  }
+}
+
+// The outcome's contacts, diagnostics (then the context's), notes, trace and snapshots.
+template <class C>
+void finish_outcome(C& ctx, Solve& s) {
+  Outcome& o = s.o;
+  if (!s.fin.contacts.empty()) set_contacts(o, s.fin.contacts, s.fin.contacts_complete);
+  o.diagnostics = s.fin.diagnostics;
+  finish(ctx, s.levels ? &*s.levels : nullptr, o);
+  if (const std::string note = method_note(ctx); !note.empty()) o.accuracy.method += note;
+  if (s.levels && !s.levels->stopped_by.empty())
+    o.accuracy.method += "; stopped at the best level: " + s.levels->stopped_by;
+  if (s.opt.record_trace) {
+    const bool whole = s.rec.whole();
+    o.trace = s.rec.take_trace();
+    // A run that follows one contact records a few nodes past its end (for the end's
+    // interpolation): cut there and close with the end state.
+    if (!whole && s.fin.contacts.empty() && !o.trace.empty())
+      finish_trace(o.trace, s.scene, s.fin.end, s.fin.ended);
+    o.snapshots = s.rec.take_snapshots();
+  }
+  o.cost.resolution = s.n_used;
+  o.cost.work = s.work;
+}
+
+}  // namespace detail
+
 template <Discretisation D>
 Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   const auto start = std::chrono::steady_clock::now();
   if (const Support s = d.supports(scene); !s) throw SolverError(s.reason);
   const SolverTraits traits = D::traits();
-  const double mu = scene.mass_ratio_time(), V0 = scene.impactor.speed();
   DriverSettings S = settings_of(d, scene, opt);
   LevelSettings& set = S.levels;
   set.solver = D::name.data();
-  set.mu = mu;
-  set.V0 = V0;
+  set.mu = scene.mass_ratio_time();
+  set.V0 = scene.impactor.speed();
   set.progress = opt.progress;
   set.tol = opt.effective_tol() / S.safety;
   auto ctx = make_context(d, scene, opt, S);
-  const bool want_field = opt.record_trace && !scene.output.snapshot_times.empty();
-  const double t_lb = run_length_lower_bound(scene, want_field);
-
-  Outcome o;
-  o.solver = traits.name;
-  o.cost.path = S.path;
-  RunObserver quiet;
-  RunResult fin;  // the run whose diagnostics (and trace, snapshots) are reported
-  long long work = 0;
-  int n_used = 0;
   Recorder rec(scene, opt.record_trace, opt.record_trace);
-  const LevelSummary* levels = nullptr;
-  LevelSummary sum;
-
-  if (S.exact) {
-    const int N = opt.resolution ? *opt.resolution : S.exact->resolution;
-    fin = ctx.run({N, RunRole::answer, rec});
-    work = fin.work;
-    o.contact = summarize(scene, fin.end, fin.ended);
-    o.accuracy.error_estimate = S.exact->error;
-    o.accuracy.method = S.exact->method;
-    n_used = N;
-    o.cost.levels = 1;
-  } else if (opt.resolution) {
-    const int N = *opt.resolution;
-    const int Nc = std::max(1, N / 2);
-    const WorkModel model = ctx.work_model();
-    WorkModel both = model;  // the run at N and its check at N/2
-    both.work = [&model, N, Nc](double n, double t) {
-      return model.work(n, t) * (1 + (static_cast<double>(Nc) / N) * (static_cast<double>(Nc) / N));
-    };
-    refuse_over_work(scene, opt, both, N, t_lb);
-    const RunResult coarse = ctx.run({Nc, RunRole::check, quiet, N});
-    fin = ctx.run({N, RunRole::answer, rec});
-    work = coarse.work + fin.work;
-    const double rc = coarse.resolution > 0 ? coarse.resolution : Nc;
-    const double rf = fin.resolution > 0 ? fin.resolution : N;
-    const double r = rf / rc, ph = S.halving_order;
-    double err = rf == rc ? std::numeric_limits<double>::infinity()
-                          : step_halving_error(detail::as_level(coarse), detail::as_level(fin),
-                                               mu, V0, ph) *
-                                (std::pow(2.0, ph) - 1) / (std::pow(r, ph) - 1);
-    err = std::max(err, S.halving_floor_per_step * fin.steps);
-    o.contact = summarize(scene, fin.end, fin.ended);
-    o.accuracy.error_estimate = err;
-    o.accuracy.method = "step-halving (order " + detail::sci(ph) + ", not extrapolated)";
-    n_used = static_cast<int>(rf);
-    o.cost.levels = 1;
-  } else if (!S.extrapolate) {
-    refuse_over_work(scene, opt, ctx.work_model(), set.n_start, t_lb);
-    detail::preflight(ctx);
-    const double p = traits.order.value_or(2);
-    const WorkModel model = ctx.work_model();
-    const auto growth = [&](int n) {  // the next level's work over this one's, from the model
-      return model.work(2.0 * n, t_lb) / std::max(1.0, model.work(n, t_lb));
-    };
-    const PlainLevels pl = plain_levels(set, opt.effective_tol(), p, growth, [&](int n) {
-      fin = ctx.run({n, RunRole::level, quiet});
-      return detail::as_level(fin);
-    });
-    work = pl.work;
-    o.contact = summarize(scene, fin.end, fin.ended);
-    o.accuracy.error_estimate = std::max(pl.error, set.rounding_per_step * fin.steps);
-    o.accuracy.method = "level differences (order " + detail::sci(p) + ", not extrapolated)";
-    n_used = pl.n;
-    o.cost.levels = pl.levels;
-    if (rec.active()) {
-      fin = ctx.run({pl.n, RunRole::output, rec});
-      work += fin.work;
-    }
-  } else {
-    refuse_over_work(scene, opt, ctx.work_model(), set.n_start, t_lb);
-    detail::preflight(ctx);
-    int n_last = 0;
-    sum = tolerance_levels(ctx, S, scene, opt, fin, n_last, work);
-    levels = &sum;
-    o.contact = summarize(scene, sum.best, sum.ended);
-    o.accuracy.error_estimate =
-        S.safety * (sum.error <= set.tol ? sum.error : S.stalled_safety * sum.error);
-    o.accuracy.method = detail::richardson_method(set.exponents);
-    n_used = sum.n;
-    o.cost.levels = sum.levels;
-    // The trace and snapshots (and the diagnostics, if the best level was not the last)
-    // come from one more run at the chosen resolution.
-    if (rec.active() || sum.n != n_last) {
-      fin = ctx.run({sum.n, RunRole::output, rec});
-      work += fin.work;
-    }
-  }
-  if (!fin.contacts.empty()) set_contacts(o, fin.contacts, fin.contacts_complete);
-  o.diagnostics = fin.diagnostics;
-  detail::finish(ctx, levels, o);
-  if (const std::string note = detail::method_note(ctx); !note.empty()) o.accuracy.method += note;
-  if (levels && !levels->stopped_by.empty())
-    o.accuracy.method += "; stopped at the best level: " + levels->stopped_by;
-  if (opt.record_trace) {
-    const bool whole = rec.whole();
-    o.trace = rec.take_trace();
-    // A run that follows one contact records a few nodes past its end (for the end's
-    // interpolation): cut there and close with the end state.
-    if (!whole && fin.contacts.empty() && !o.trace.empty())
-      finish_trace(o.trace, scene, fin.end, fin.ended);
-    o.snapshots = rec.take_snapshots();
-  }
-  o.cost.resolution = n_used;
-  o.cost.work = work;
-  o.cost.wall_seconds =
+  const bool want_field = opt.record_trace && !scene.output.snapshot_times.empty();
+  detail::Solve s{scene, opt, S, rec, run_length_lower_bound(scene, want_field), {}, {}, 0, 0, {}};
+  s.o.solver = traits.name;
+  s.o.cost.path = S.path;
+  if (S.exact) detail::exact_answer(ctx, s);
+  else if (opt.resolution) detail::halving_answer(ctx, s);
+  else if (!S.extrapolate) detail::plain_answer(ctx, s, traits.order.value_or(2));
+  else detail::richardson_answer(ctx, s);
+  detail::finish_outcome(ctx, s);
+  s.o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return o;
+  return std::move(s.o);
 }
 
 // A discretisation as a Solver (core/solver.hpp), for the registry: make_entry<Driven<D>>().

@@ -12,7 +12,7 @@ Run from anywhere; the scenes are found next to this file.
 """
 import json, os, subprocess, sys
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 S = os.path.join(ROOT, "scenes")
 CASES = [("central beta=%g" % b, [os.path.join(S, "default.toml"), "--set", "impactor.angle_deg=0",
                                    "--set", "string.support_stiffness=%r" % (b * b), "--set", "run.t_max=1e6"])
