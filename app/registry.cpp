@@ -168,6 +168,7 @@ nlohmann::json policy_json(const SolverEntry& e, const Scene& scene) {
           {"max_levels", l.max_levels},
           {"min_levels", l.min_levels > 0 ? l.min_levels : 3},
           {"patience", l.patience},
+          {"keep_finest", l.keep_finest},
           {"safety", d.safety},
           {"short_table_factor", l.short_table_factor},
           {"irregular_factor", l.irregular_factor},

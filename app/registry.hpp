@@ -140,7 +140,7 @@ void register_solver(S solver = S{}) {
 // "supports", "reason" (null when supported), "policy" (null for a solver the driver does not
 // run: otherwise the driver's settings on this scene at the default --tol: "schedule"
 // ("exact", "doubling", "bulirsch" or "plain levels"), "error_exponents", "first_level",
-// "max_levels", "min_levels", "patience", "safety", "short_table_factor", "irregular_factor",
+// "max_levels", "min_levels", "patience", "keep_finest", "safety", "short_table_factor", "irregular_factor",
 // "rounding_per_step")}: `stringimpact solvers --json`.
 nlohmann::json solvers_json(const Scene& scene);
 // The README's solver table (markdown): `stringimpact solvers --markdown`; a test keeps the

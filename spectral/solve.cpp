@@ -288,7 +288,8 @@ WorkModel SpectralDiscretisation::work_model(const Scene& scene) const {
 // with the traits' exponents; the estimate is the table's (safety 1; stalled levels × 2), the
 // run's floor the end's noise (bounded); no stop before four levels on the infinite string
 // (its convergence in M is irregular on skew scenes below M ≈ 4096: with three, estimates fell
-// short of the error) and three with an end; a level that fails after an estimate (the work
+// short of the error) and three with an end; the answer the finest table's (a coarser table's
+// smaller estimate is not the better answer there); a level that fails after an estimate (the work
 // budget reached mid-run) stops the levels at the best. --resolution: step halving, order 2
 // (F is only O(M⁻²) next to an arrival).
 DriverSettings SpectralDiscretisation::settings(const Scene& scene, const SolverOptions&) const {
@@ -310,6 +311,7 @@ DriverSettings SpectralDiscretisation::settings(const Scene& scene, const Solver
   set.max_work = kMaxWork;
   set.stop_on_level_failure = true;
   set.min_levels = scene.string.infinite() ? 4 : 3;
+  set.keep_finest = true;
   return S;
 }
 

@@ -101,6 +101,10 @@ struct LevelSettings {
   // The fewest levels in the table before the levels may stop for meeting the tolerance (both
   // err < tol and err < tol/10); 0: three for err < tol, two for err < tol/10.
   int min_levels = 0;
+  // true: the answer is the finest level's table, its estimate as it stands, not the level with
+  // the smallest estimate (a discretisation whose coarse tables' estimates are not to be
+  // preferred to a finer table's: spectral, whose convergence in M is irregular).
+  bool keep_finest = false;
   bool progress = false;
 };
 
@@ -279,7 +283,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         }
         break;
       }
-      if (err <= out.error) {
+      if (err <= out.error || set.keep_finest) {
         out.error = err;
         out.best = from_summary_vector(table.best());
         out.ended = r.ended;
