@@ -12,6 +12,15 @@ add_library(stringimpact_output output.cpp plots.cpp)
 add_library(stringimpact::output ALIAS stringimpact_output)
 target_include_directories(stringimpact_output PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
+# The pictures' one style, scripts/gp/style.gp, embedded in plots.cpp (the figure scripts load
+# the same file): plot_style.inc in the build tree, remade when the file changes.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/gp/style.gp)
+file(READ ${PROJECT_SOURCE_DIR}/scripts/gp/style.gp STRINGIMPACT_PLOT_STYLE)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plot_style.inc.new
+  "R\"STYLE(${STRINGIMPACT_PLOT_STYLE})STYLE\"\n")
+file(COPY_FILE ${CMAKE_CURRENT_BINARY_DIR}/plot_style.inc.new ${CMAKE_CURRENT_BINARY_DIR}/plot_style.inc
+  ONLY_IF_DIFFERENT)
+target_include_directories(stringimpact_output PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(stringimpact_output PUBLIC stringimpact::core)
 add_executable(output_tests tests/output_test.cpp)
 target_link_libraries(output_tests PRIVATE stringimpact::output GTest::gtest_main)
@@ -43,6 +52,11 @@ set_tests_properties(cli PROPERTIES LABELS "cli")
 add_test(NAME cli_hostile_output COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/hostile_output_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_hostile_output PROPERTIES LABELS "cli" TIMEOUT 300)
+# Issue 24: --plot-format png|pdf|svg on run, sweep and validate; unknown formats refused;
+# our labels enhanced, the user's literal. A few seconds.
+add_test(NAME cli_plot_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_format_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_plot_format PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_kill COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kill_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_kill PROPERTIES LABELS "cli;slow" TIMEOUT 900)

@@ -12,6 +12,12 @@ std::string num(double x) {
   return os.str();
 }
 
+void add_plot_format_option(CLI::App* cmd, std::string& format) {
+  cmd->add_option("--plot-format", format,
+                  "format of the pictures: png, pdf or svg (the file names' extension)")
+      ->capture_default_str();
+}
+
 int fail(int code, const std::string& msg) {
   std::cerr << "stringimpact: error: " << msg << "\n";
   return code;

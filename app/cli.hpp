@@ -55,6 +55,10 @@ int report_guarded(const SolverEntry& entry, F&& report) {
   return exit_ok;
 }
 
+// --plot-format png|pdf|svg (default png) on `cmd`, into `format`: checked by the verb
+// (parse_plot_format, app/output.hpp) before anything runs; an unknown one is exit 2.
+void add_plot_format_option(CLI::App* cmd, std::string& format);
+
 // A verb: its subcommand, and what runs when it was the one given (after parsing).
 struct Verb {
   CLI::App* command = nullptr;

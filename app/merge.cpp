@@ -48,6 +48,7 @@ VaryArgs args_from_inputs(const nlohmann::json& in) {
   a.points = in.at("points").get<int>();
   a.x_scale = in.at("x_scale").get<double>();
   a.x_label = in.at("x_label").get<std::string>();
+  a.plot_format = in.value("plot_format", std::string("png"));  // absent before --plot-format
   a.from_set = a.to_set = !a.key.empty();
   a.shard_from_env = false;
   return a;

@@ -53,18 +53,45 @@ bool write_all(int f, std::string_view text) {
 
 }  // namespace
 
+std::optional<PlotFormat> parse_plot_format(std::string_view name) {
+  if (name == "png") return PlotFormat::png;
+  if (name == "pdf") return PlotFormat::pdf;
+  if (name == "svg") return PlotFormat::svg;
+  return std::nullopt;
+}
+
+const char* plot_extension(PlotFormat f) {
+  switch (f) {
+    case PlotFormat::pdf: return "pdf";
+    case PlotFormat::svg: return "svg";
+    case PlotFormat::png: break;
+  }
+  return "png";
+}
+
+std::string plot_file(const std::string& name, PlotFormat f) {
+  return name + "." + plot_extension(f);
+}
+
+std::string plot_format_error(const std::string& given) {
+  return "option '--plot-format': unknown format '" + given + "'; the formats are " +
+         plot_format_names;
+}
+
 bool is_output_name(const std::string& name) {
   static const char* const fixed[] = {"summary.json",        "timeseries.csv",
-                                      "timeseries.png",      "sweep.csv",
-                                      "sweep.png",           "jumps.json",
+                                      "sweep.csv",           "jumps.json",
                                       "timings.csv",         "sweep-manifest.json",
                                       "sweep-points.jsonl",
                                       // stringimpact validate --output (app/validate.hpp)
                                       "validate.csv",        "validate-orders.csv",
-                                      "validate-errors.png", "validate-orders.png",
                                       "validate.json"};
   for (const char* f : fixed)
     if (name == f) return true;
+  // The pictures, in every format.
+  for (const char* p : {"timeseries", "sweep", "validate-errors", "validate-orders"})
+    for (PlotFormat f : {PlotFormat::png, PlotFormat::pdf, PlotFormat::svg})
+      if (name == plot_file(p, f)) return true;
   const std::string_view n(name);
   constexpr std::string_view pre = "snapshot_", post = ".csv";
   return n.size() > pre.size() + post.size() && n.substr(0, pre.size()) == pre &&
@@ -208,7 +235,8 @@ void OutputDir::write_temporary(const std::string& tmp, const std::string& text)
 }
 
 std::vector<fs::path> write_outputs(const fs::path& dir, bool force, const Scene& sc,
-                                    const Outcome& o, std::vector<std::string>* messages) {
+                                    const Outcome& o, std::vector<std::string>* messages,
+                                    PlotFormat format) {
   check_output_dir(dir, force);
   // Everything that can fail on the outcome's side fails here, before anything is written.
   const std::string summary = outcome_to_json(sc, o).dump(2) + "\n";
@@ -226,8 +254,8 @@ std::vector<fs::path> write_outputs(const fs::path& dir, bool force, const Scene
   }
   if (o.trace.t.size() >= 2) {
     std::string msg;
-    if (plot_timeseries(out, sc, o, msg) == PlotStatus::written)
-      written.push_back(dir / "timeseries.png");
+    if (plot_timeseries(out, sc, o, msg, format) == PlotStatus::written)
+      written.push_back(dir / plot_file("timeseries", format));
     else
       emit(messages, "stringimpact: " + msg);
   }

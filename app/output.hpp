@@ -4,8 +4,10 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/report.hpp"
@@ -14,11 +16,25 @@
 
 namespace stringimpact {
 
+// The format of the pictures (--plot-format png|pdf|svg; png the default): the terminal
+// (pngcairo, pdfcairo, svg) and the file names' extension.
+enum class PlotFormat { png, pdf, svg };
+inline constexpr const char* plot_format_names = "png, pdf, svg";  // for messages
+// "png", "pdf", "svg" (exactly); nullopt for anything else.
+std::optional<PlotFormat> parse_plot_format(std::string_view name);
+const char* plot_extension(PlotFormat f);  // "png", "pdf", "svg"
+// "NAME.EXT": the file name of the picture NAME ("timeseries", "sweep", ...) in format `f`.
+std::string plot_file(const std::string& name, PlotFormat f);
+// The usage error of an unknown --plot-format (exit 2): "option '--plot-format': unknown
+// format 'GIVEN'; the formats are png, pdf, svg".
+std::string plot_format_error(const std::string& given);
+
 // The names our writers produce (the final names; temporaries are ".NAME.tmp-PID"):
-// summary.json, timeseries.csv, timeseries.png, snapshot_<k>.csv, sweep.csv, sweep.png,
-// jumps.json, a sweep's timings.csv, sweep-manifest.json, sweep-points.jsonl (its journal);
-// validate's validate.csv, validate-orders.csv, validate-errors.png, validate-orders.png,
-// validate.json. Files with other names in DIR are never touched.
+// summary.json, timeseries.csv, timeseries.{png,pdf,svg}, snapshot_<k>.csv, sweep.csv,
+// sweep.{png,pdf,svg}, jumps.json, a sweep's timings.csv, sweep-manifest.json,
+// sweep-points.jsonl (its journal); validate's validate.csv, validate-orders.csv,
+// validate-errors.{png,pdf,svg}, validate-orders.{png,pdf,svg}, validate.json. Files with
+// other names in DIR are never touched.
 bool is_output_name(const std::string& name);
 // One of ours or a temporary one of ours left behind (".NAME.tmp-DIGITS", ".plot.gp.tmp-…").
 bool is_output_or_temporary_name(const std::string& name);
@@ -61,7 +77,8 @@ class OutputDir {
   // Runs gnuplot (found on PATH; no shell) in this directory: `gnuplot -c SCRIPT OUT ARGS…`
   // with SCRIPT a temporary file holding `script` (fixed text: it must reference its data by
   // fixed relative names, its output as ARG1, and show ARG2… as strings), OUT a temporary
-  // name renamed onto `png` when gnuplot succeeded and wrote a PNG. `message` gets one line
+  // name renamed onto `png` when gnuplot succeeded and wrote a picture of the format that
+  // name's extension says (.png: a PNG; .pdf: a PDF; .svg: an SVG). `message` gets one line
   // (without the "stringimpact: " prefix) when gnuplot is missing or failed.
   // Defined in app/plots.cpp.
   PlotStatus plot(const std::string& png, const std::string& script,
@@ -82,7 +99,8 @@ class OutputDir {
   void write_temporary(const std::string& tmp, const std::string& text);
 };
 
-// Writes timeseries.csv, snapshot_<k>.csv, timeseries.png (gnuplot on PATH) and, last,
+// Writes timeseries.csv, snapshot_<k>.csv, timeseries.EXT (gnuplot on PATH; EXT the
+// format's extension) and, last,
 // summary.json into `dir`, creating it; with `force`, our files of a previous run are removed
 // first. Runs check_output_dir first, and builds every file's content before creating
 // anything. Returns the files written. Warnings and notes (gnuplot missing or failed) are
@@ -90,6 +108,7 @@ class OutputDir {
 // it is null.
 std::vector<std::filesystem::path> write_outputs(const std::filesystem::path& dir, bool force,
                                                  const Scene& scene, const Outcome& outcome,
-                                                 std::vector<std::string>* messages = nullptr);
+                                                 std::vector<std::string>* messages = nullptr,
+                                                 PlotFormat format = PlotFormat::png);
 
 }  // namespace stringimpact

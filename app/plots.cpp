@@ -18,7 +18,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -39,33 +41,45 @@ std::string g(double x, int digits = 10) {
   return buf;
 }
 
-// The gnuplot script of the time series: fixed text. Its data is 'timeseries.csv' in the
-// working directory (DIR), its output ARG1 and its page title ARG2 (a string variable: never
-// read as commands; noenhanced: no markup). column(k), not $k: no call-argument expansion.
-const char* const timeseries_script =
-    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-    "  set terminal pngcairo size 1400,1000 noenhanced\n"
-    "} else {\n"
-    "  set terminal png size 1400,1000 noenhanced\n"
-    "}\n"
-    "set output ARG1\n"
-    "set datafile separator ','\n"
-    "set grid\n"
-    "set xlabel 't' noenhanced\n"
-    "set multiplot layout 2,2 title ARG2 noenhanced\n"
-    "set title 'deflection of the point' noenhanced\n"
-    "plot 'timeseries.csv' skip 1 using 1:2 with lines title 'u0'\n"
-    "set title 'velocities' noenhanced\n"
-    "plot 'timeseries.csv' skip 1 using 1:3 with lines title \"u0'\", "
-    "'timeseries.csv' skip 1 using 1:5 with lines title \"l'\"\n"
-    "set title 'contact force' noenhanced\n"
-    "plot 'timeseries.csv' skip 1 using 1:6 with lines title \"m u0''\"\n"
-    "set title 'energy' noenhanced\n"
-    "plot 'timeseries.csv' skip 1 using 1:7 with lines title 'string', "
-    "'timeseries.csv' skip 1 using 1:8 with lines title 'point', "
-    "'timeseries.csv' skip 1 using 1:(column(7)+column(8)) with lines title 'total'\n"
-    "unset multiplot\n"
-    "set output\n";
+// scripts/gp/style.gp, as a string (app/CMakeLists.txt writes plot_style.inc).
+const char* const style_text =
+#include "plot_style.inc"
+    ;
+
+// The gnuplot script of the time series, after plot_head: fixed text. Its data is
+// 'timeseries.csv' in the working directory (DIR), its output ARG1, its page title ARG2 (a
+// string: never read as commands; noenhanced: shown as given) and the scales μ, V₀, m (ARG3,
+// ARG4, ARG5: numbers). column(k), not $k: no call-argument expansion. The keys sit above
+// each panel, never on the curves.
+const char* const timeseries_body = R"GP(
+set output ARG1
+set datafile separator ','
+set grid
+mu = ARG3 + 0
+V0 = ARG4 + 0
+m = ARG5 + 0
+E0 = 0.5 * m * V0 * V0
+set xlabel 't / μ'
+set key above horizontal
+set multiplot layout 2,2 title ARG2."\n" noenhanced font ',13'
+set title 'deflection of the point'
+set ylabel 'u_0 / (V_0 μ)'
+plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(2)/(V0*mu)) with lines lt 1 title 'u_0'
+set title 'velocities of the point'
+set ylabel 'velocity / V_0'
+plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(3)/V0) with lines lt 1 title "normal, u_0'", \
+     'timeseries.csv' skip 1 using (column(1)/mu):(column(5)/V0) with lines lt 2 title "tangential, l'"
+set title 'contact force'
+set ylabel 'F μ / (m V_0)'
+plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(6)*mu/(m*V0)) with lines lt 1 title "F = m u_0''"
+set title 'energy'
+set ylabel 'E / E_0,  E_0 = m V_0^2/2'
+plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(7)/E0) with lines lt 1 title 'string', \
+     'timeseries.csv' skip 1 using (column(1)/mu):(column(8)/E0) with lines lt 2 title 'point', \
+     'timeseries.csv' skip 1 using (column(1)/mu):((column(7)+column(8))/E0) with lines lt 7 dt 2 title 'total'
+unset multiplot
+set output
+)GP";
 
 // gnuplot's stderr for a one-line message: control characters folded, cut at `limit`.
 std::string one_line(const std::string& s, std::size_t limit = 400) {
@@ -85,15 +99,35 @@ std::string one_line(const std::string& s, std::size_t limit = 400) {
   return out;
 }
 
-// Is DIR/name a regular file (not a link) that starts like a PNG?
-bool is_png(int dirfd, const std::string& name) {
+// The format a picture's final name says (its extension; anything else: PNG).
+PlotFormat format_of(const std::string& name) {
+  const std::size_t dot = name.rfind('.');
+  const std::optional<PlotFormat> f =
+      dot == std::string::npos ? std::nullopt : parse_plot_format(name.substr(dot + 1));
+  return f ? *f : PlotFormat::png;
+}
+
+const char* format_word(PlotFormat f) {
+  return f == PlotFormat::pdf ? "PDF" : f == PlotFormat::svg ? "SVG" : "PNG";
+}
+
+// Is DIR/name a regular file (not a link) that starts like a picture in format `fmt`?
+bool is_picture(int dirfd, const std::string& name, PlotFormat fmt) {
   const int f = ::openat(dirfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (f < 0) return false;
   struct stat st {};
-  unsigned char sig[8] = {};
-  const bool ok = ::fstat(f, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 8 &&
-                  ::read(f, sig, 8) == 8 && std::memcmp(sig, "\x89PNG\r\n\x1a\n", 8) == 0 &&
-                  ::fsync(f) == 0;
+  char sig[8] = {};
+  bool ok = ::fstat(f, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 8 &&
+            ::read(f, sig, 8) == 8;
+  if (ok) {
+    const std::string_view head(sig, 8);
+    switch (fmt) {
+      case PlotFormat::png: ok = head == std::string_view("\x89PNG\r\n\x1a\n", 8); break;
+      case PlotFormat::pdf: ok = head.substr(0, 5) == "%PDF-"; break;
+      case PlotFormat::svg: ok = head.substr(0, 5) == "<?xml" || head.substr(0, 4) == "<svg"; break;
+    }
+  }
+  ok = ok && ::fsync(f) == 0;
   ::close(f);
   return ok;
 }
@@ -198,8 +232,9 @@ PlotStatus OutputDir::plot(const std::string& png, const std::string& script,
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return fail("exit status " + std::to_string(WEXITSTATUS(status)) +
                 (err.empty() ? "" : ": " + one_line(err)));
-  if (!is_png(fd_, out_tmp))
-    return fail("exit status 0 but no PNG" + (err.empty() ? "" : ": " + one_line(err)));
+  if (!is_picture(fd_, out_tmp, format_of(png)))
+    return fail(std::string("exit status 0 but no ") + format_word(format_of(png)) +
+                (err.empty() ? "" : ": " + one_line(err)));
   if (::renameat(fd_, out_tmp.c_str(), fd_, png.c_str()) != 0) {
     const int e = errno;
     drop_temporary(out_tmp);
@@ -209,11 +244,45 @@ PlotStatus OutputDir::plot(const std::string& png, const std::string& script,
   return PlotStatus::written;
 }
 
+std::string plot_head(PlotFormat format, int width, int height) {
+  return std::string("plot_format = '") + plot_extension(format) + "'\nplot_w = " +
+         std::to_string(width) + "\nplot_h = " + std::to_string(height) + "\n" + style_text;
+}
+
+std::string key_unit(const std::string& key) {
+  static const std::pair<const char*, const char*> units[] = {
+      {"string.density", "M L⁻¹"},
+      {"string.tension", "M L T⁻²"},
+      {"string.support_stiffness", "M L⁻¹ T⁻²"},
+      {"string.left_end", "L"},
+      {"string.right_end", "L"},
+      {"impactor.mass", "M"},
+      {"impactor.speed", "L T⁻¹"},
+      {"impactor.normal_speed", "L T⁻¹"},
+      {"impactor.tangential_speed", "L T⁻¹"},
+      {"impactor.position", "L"},
+      {"impactor.angle_deg", "°"},
+      {"run.t_max", "T"}};
+  for (const auto& [k, u] : units)
+    if (key == k) return u;
+  return "";
+}
+
+std::string key_axis_label(const std::string& key) {
+  const std::string u = key_unit(key);
+  return u.empty() ? key : key + " [" + u + "]";
+}
+
 PlotStatus plot_timeseries(OutputDir& out, const Scene& sc, const Outcome& o,
-                           std::string& message) {
-  const std::string title = "stringimpact " + o.solver + ": beta = " + g(sc.beta(), 6) +
-                            ", phi0 = " + g(sc.impactor.angle_deg(), 6) + " deg";
-  return out.plot("timeseries.png", timeseries_script, {title}, message);
+                           std::string& message, PlotFormat format) {
+  const double mu = sc.mass_ratio_time(), V0 = sc.impactor.speed();
+  const std::string title = "stringimpact " + o.solver + ": β = " + g(sc.beta(), 6) +
+                            ", φ₀ = " + g(sc.impactor.angle_deg(), 6) + "°, V₀ = " +
+                            g(V0, 6) + ", μ = m/(2ρa) = " + g(mu, 6) +
+                            " (the scene's units)";
+  return out.plot(plot_file("timeseries", format),
+                  plot_head(format, 1400, 1000) + timeseries_body,
+                  {title, g(mu, 17), g(V0, 17), g(sc.impactor.mass, 17)}, message);
 }
 
 }  // namespace stringimpact

@@ -30,6 +30,7 @@ struct RunArgs {
   int resolution = 0;
   bool json = false;
   std::string output;
+  std::string plot_format = "png";
   bool force = false;
   bool progress = false;
   bool strict = false;
@@ -76,6 +77,9 @@ int run(const RunArgs& a) {
   }
   opt.record_trace = !a.output.empty();
   opt.progress = a.progress;
+
+  const std::optional<si::PlotFormat> plot_format = si::parse_plot_format(a.plot_format);
+  if (!plot_format) return fail(exit_input, si::plot_format_error(a.plot_format));
 
   si::Scene scene;
   try {
@@ -133,7 +137,7 @@ int run(const RunArgs& a) {
     else
       text = si::outcome_summary(scene, outcome);
     if (!a.output.empty())
-      written = si::write_outputs(a.output, a.force, scene, outcome, &messages);
+      written = si::write_outputs(a.output, a.force, scene, outcome, &messages, *plot_format);
     std::cout << text << std::flush;
     for (const auto& m : messages) std::cerr << m << "\n";
     for (const auto& p : written) std::cerr << "wrote " << p.string() << "\n";
@@ -162,6 +166,7 @@ Verb add_run(CLI::App& app) {
       run_cmd->add_option("--output", ra->output, "write time series, snapshots, plots to DIR");
   run_cmd->add_flag("--force", ra->force, "allow --output into a non-empty directory")
       ->needs(out_opt);
+  add_plot_format_option(run_cmd, ra->plot_format);
   run_cmd->add_flag("--progress", ra->progress, "report progress on stderr");
   run_cmd->add_flag("--strict", ra->strict, "exit 3 if the tolerance was not met");
   return {run_cmd, [ra] { return run(*ra); }};

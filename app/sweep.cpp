@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "app/plots.hpp"
 #include "core/report.hpp"
 
 namespace stringimpact {
@@ -27,33 +28,38 @@ std::string x_label(const SweepResult& r, const SweepOptions& opt) {
   return opt.x_scale == 1 ? r.key : gfmt(opt.x_scale) + " * " + r.key;
 }
 
-// The gnuplot script of the sweep: fixed text. Its data is 'sweep.csv' in the working
-// directory (DIR), its output ARG1, the page title ARG2 and the x label ARG3 (string
-// variables: never read as commands; noenhanced: no markup). `skip 3`: the two comment lines
-// and the header (skip counts raw lines); the blank lines break the curves at the jumps.
-const char* const sweep_script =
-    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-    "  set terminal pngcairo size 1200,1000 noenhanced\n"
-    "} else {\n"
-    "  set terminal png size 1200,1000 noenhanced\n"
-    "}\n"
-    "set output ARG1\n"
-    "set datafile separator ','\n"
-    "set grid\n"
-    "set key left top\n"
-    "set autoscale xfix\n"
-    "set xlabel ARG3 noenhanced\n"
-    "set multiplot layout 2,1 title ARG2 noenhanced\n"
-    "set title 'duration of the first contact' noenhanced\n"
-    "set ylabel 't*' noenhanced\n"
-    "plot 'sweep.csv' skip 3 using 2:4 with lines lw 2 title 't*'\n"
-    "set title 'at the end of the first contact' noenhanced\n"
-    "set ylabel 'ratio' noenhanced\n"
-    "set key right bottom\n"
-    "plot 'sweep.csv' skip 3 using 2:6 with lines lw 2 title \"u0'(t*)/V0 (seed 001's K)\", "
-    "'sweep.csv' skip 3 using 2:7 with lines lw 2 title 'energy ratio (restitution)'\n"
-    "unset multiplot\n"
-    "set output\n";
+// The x label of the plot: the user's --x-label as given, else the key with its unit in the
+// scene's units (times the scale).
+std::string plot_x_label(const SweepResult& r, const SweepOptions& opt) {
+  if (!opt.x_label.empty()) return opt.x_label;
+  return opt.x_scale == 1 ? key_axis_label(r.key) : gfmt(opt.x_scale) + " × " + key_axis_label(r.key);
+}
+
+// The gnuplot script of the sweep, after plot_head: fixed text. Its data is 'sweep.csv' in the
+// working directory (DIR), its output ARG1, the page title ARG2 and the x label ARG3 (string
+// variables: never read as commands; noenhanced: shown as given), ARG4 the note on the units.
+// `skip 3`: the two comment lines and the header (skip counts raw lines); the blank lines break
+// the curves at the jumps. The keys sit above the panels, never on the curves.
+const char* const sweep_body = R"GP(
+set output ARG1
+set datafile separator ','
+set grid
+set autoscale xfix
+set xlabel ARG3 noenhanced
+set multiplot layout 2,1 title ARG2 noenhanced font ',13'
+set title 'duration of the first contact'
+set ylabel 't^* [T]'
+set key off
+plot 'sweep.csv' skip 3 using 2:4 with lines lt 1 title 't^*'
+set title 'at the end of the first contact'
+set ylabel 'ratio (dimensionless)'
+set key above horizontal
+set label 1 ARG4 noenhanced at screen 0.99, screen 0.015 right font ',9' tc rgb '#555555'
+plot 'sweep.csv' skip 3 using 2:6 with lines lt 1 title "velocity ratio u_0'(t^*)/V_0 (seed 001's K)", \
+     'sweep.csv' skip 3 using 2:7 with lines lt 2 title 'energy restitution (seed 000''s K)'
+unset multiplot
+set output
+)GP";
 
 }  // namespace
 
@@ -181,9 +187,10 @@ std::vector<fs::path> write_sweep_files(OutputDir& out, const SweepResult& r,
     const std::string title = "stringimpact sweep (" + solver + "): " + r.key + " from " +
                               gfmt(r.stats.first, 6) + " to " + gfmt(r.stats.last, 6);
     std::string msg;
-    if (out.plot("sweep.png", sweep_script, {title, x_label(r, opt)}, msg) ==
-        PlotStatus::written) {
-      written.push_back(dir / "sweep.png");
+    const std::string name = plot_file("sweep", opt.plot_format);
+    if (out.plot(name, plot_head(opt.plot_format, 1200, 1000) + sweep_body,
+                 {title, plot_x_label(r, opt), scene_units_note}, msg) == PlotStatus::written) {
+      written.push_back(dir / name);
     } else if (messages) {
       messages->push_back("stringimpact: " + msg);
     } else {
@@ -211,27 +218,49 @@ std::vector<fs::path> write_sweep(const fs::path& dir, bool force, const SweepRe
 
 namespace {
 
-// The gnuplot script of a grid: the duration against the last key, as points. ARG1 the
-// output, ARG2 the title, ARG3 the x label, ARG4 the x column, ARG5 the duration's column,
-// ARG6 "log" for a log x axis (all strings: never read as commands).
-const char* const grid_script =
-    "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-    "  set terminal pngcairo size 1200,800 noenhanced\n"
-    "} else {\n"
-    "  set terminal png size 1200,800 noenhanced\n"
-    "}\n"
-    "set output ARG1\n"
-    "set datafile separator ','\n"
-    "set grid\n"
-    "set key off\n"
-    "xc = ARG4 + 0\n"
-    "dc = ARG5 + 0\n"
-    "if (ARG6 eq 'log') set logscale x\n"
-    "set xlabel ARG3 noenhanced\n"
-    "set ylabel 't*' noenhanced\n"
-    "set title ARG2 noenhanced\n"
-    "plot 'sweep.csv' skip 2 using (column(xc)):(column(dc)) with points pt 7 ps 0.5\n"
-    "set output\n";
+// The gnuplot script of a grid, after plot_head: the duration and the energy restitution
+// against the last key, one curve a line of the grid (the other keys fixed), coloured by the
+// first key's value on a colour bar (a one-key grid: one curve). ARG1 the output, ARG2 the
+// title, ARG3 the x label (noenhanced: as given), ARG4 four numbers: the x column, the
+// duration's column, the points a line, the lines; ARG5 two words, "log" or "linear": the x
+// axis, the colour axis; ARG6 the colour bar's label, ARG7 the note on the units (all strings:
+// never read as commands; gnuplot 5.4 has ARG1 to ARG9). `skip 2`: the comment line and the
+// header; the rows are one block, a line of the grid `every ::first::last` of it.
+const char* const grid_body = R"GP(
+set output ARG1
+set datafile separator ','
+set grid
+set key off
+xc = word(ARG4, 1) + 0
+dc = word(ARG4, 2) + 0
+n = word(ARG4, 3) + 0
+nl = word(ARG4, 4) + 0
+if (word(ARG5, 1) eq 'log') { set logscale x }
+if (word(ARG5, 2) eq 'log') { set logscale cb }
+set autoscale xfix
+set xlabel ARG3 noenhanced
+set cblabel ARG6 noenhanced
+set label 1 ARG7 noenhanced at screen 0.99, screen 0.015 right font ',9' tc rgb '#555555'
+set multiplot layout 2,1 title ARG2 noenhanced font ',13'
+set title 'duration of the first contact'.(nl > 1 ? ', one curve a value of the colour bar' : '')
+set ylabel 't^* [T]'
+if (nl > 1) {
+  plot for [l=0:nl-1] 'sweep.csv' skip 2 every ::(l*n)::(l*n+n-1) \
+    using (column(xc)):(column(dc)):(column(1)) with linespoints lw 2 pt 7 ps 0.5 lc palette
+} else {
+  plot 'sweep.csv' skip 2 using (column(xc)):(column(dc)) with linespoints lt 1 pt 7 ps 0.5
+}
+set title "energy restitution K = (l'^2 + u_0'^2)/V_0^2 at t^*"
+set ylabel 'energy restitution (dimensionless)'
+if (nl > 1) {
+  plot for [l=0:nl-1] 'sweep.csv' skip 2 every ::(l*n)::(l*n+n-1) \
+    using (column(xc)):(column(dc+4)):(column(1)) with linespoints lw 2 pt 7 ps 0.5 lc palette
+} else {
+  plot 'sweep.csv' skip 2 using (column(xc)):(column(dc+4)) with linespoints lt 1 pt 7 ps 0.5
+}
+unset multiplot
+set output
+)GP";
 
 std::vector<double> line_values(const Grid& g, std::size_t line, double last) {
   std::vector<double> p = g.point(line * g.values.back().size());
@@ -350,7 +379,7 @@ std::vector<fs::path> write_grid_files(OutputDir& out, const GridSweep& g,
                                        const std::string& heading, const std::string& solver,
                                        const std::string& solver_choice,
                                        const std::string& x_label,
-                                       std::vector<std::string>* messages) {
+                                       std::vector<std::string>* messages, PlotFormat format) {
   const std::string csv = grid_csv(g, heading);
   const std::string times = grid_timings_csv(g);
   const std::string json = grid_jumps_json(g, solver, solver_choice).dump(2) + "\n";
@@ -364,13 +393,18 @@ std::vector<fs::path> write_grid_files(OutputDir& out, const GridSweep& g,
     const std::size_t nk = g.grid.axes.size();
     const std::string title =
         "stringimpact sweep (" + solver + "): " + heading.substr(0, heading.find(';'));
+    const std::size_t n = g.grid.values.back().size();
+    const std::string name = plot_file("sweep", format);
     std::string msg;
-    if (out.plot("sweep.png", grid_script,
-                 {title, x_label.empty() ? g.grid.axes.back().key : x_label,
-                  std::to_string(nk), std::to_string(nk + 3),
-                  g.grid.axes.back().log ? "log" : "linear"},
+    if (out.plot(name, plot_head(format, 1200, 1100) + grid_body,
+                 {title, x_label.empty() ? key_axis_label(g.grid.axes.back().key) : x_label,
+                  std::to_string(nk) + " " + std::to_string(nk + 3) + " " + std::to_string(n) +
+                      " " + std::to_string(g.records.size() / n),
+                  std::string(g.grid.axes.back().log ? "log" : "linear") +
+                      (g.grid.axes.front().log ? " log" : " linear"),
+                  key_axis_label(g.grid.axes.front().key), scene_units_note},
                  msg) == PlotStatus::written)
-      written.push_back(dir / "sweep.png");
+      written.push_back(dir / name);
     else if (messages)
       messages->push_back("stringimpact: " + msg);
   }

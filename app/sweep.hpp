@@ -31,6 +31,7 @@ struct SweepOptions {
   // sweep.csv's first line and as "solver_choice" in jumps.json.
   std::string solver_choice;
   std::string solver_choice_note;
+  PlotFormat plot_format = PlotFormat::png;  // sweep.png, sweep.pdf or sweep.svg
 };
 
 struct SweepRow {
@@ -127,13 +128,16 @@ std::string grid_csv(const GridSweep& g, const std::string& heading);
 std::string grid_timings_csv(const GridSweep& g);
 nlohmann::ordered_json grid_jumps_json(const GridSweep& g, const std::string& solver,
                                        const std::string& solver_choice);
-// sweep.csv, timings.csv, sweep.png (the duration against the last key: points; log x for a
-// log: axis; `x_label` default the last key), jumps.json last, into a prepared OutputDir.
+// sweep.csv, timings.csv, sweep.EXT (the duration and the energy restitution against the
+// last key, one curve a line of the grid coloured by the first key's value; log x for a log:
+// axis; `x_label` default the last key with its unit), jumps.json last, into a prepared
+// OutputDir.
 std::vector<std::filesystem::path> write_grid_files(OutputDir& out, const GridSweep& g,
                                                     const std::string& heading,
                                                     const std::string& solver,
                                                     const std::string& solver_choice,
                                                     const std::string& x_label,
-                                                    std::vector<std::string>* messages);
+                                                    std::vector<std::string>* messages,
+                                                    PlotFormat format = PlotFormat::png);
 
 }  // namespace stringimpact

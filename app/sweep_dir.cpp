@@ -144,7 +144,8 @@ nlohmann::json sweep_manifest(const VaryArgs& a, const SweepSetup& s) {
                  {"to", a.to},
                  {"points", a.points},
                  {"x_scale", a.x_scale},
-                 {"x_label", a.x_label}};
+                 {"x_label", a.x_label},
+                 {"plot_format", a.plot_format}};
   return {{"format", "stringimpact sweep manifest 1"},
           {"args", args},
           {"shard", s.shard ? json{{"index", s.shard->index}, {"count", s.shard->count}}
@@ -182,6 +183,10 @@ int prepare_sweep(const VaryArgs& a, SweepSetup& s) {
   s.wopt.points = a.points;
   s.wopt.x_scale = a.x_scale;
   s.wopt.x_label = a.x_label;
+  if (const auto f = si::parse_plot_format(a.plot_format))
+    s.wopt.plot_format = *f;
+  else
+    return fail(exit_input, plot_format_error(a.plot_format));
   if (grid) {
     if (int rc = prepare_grid(a, s); rc != exit_ok) return rc;
   } else {
@@ -240,6 +245,10 @@ void open_sweep_dir(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
     return;
   }
   fs::remove(dir / "jumps.json", ec);  // the marker: the set is incomplete until rewritten
+  // The picture is drawn again at the end, in this run's --plot-format (not part of the
+  // sweep's identity): one of another format would be stale.
+  for (si::PlotFormat f : {si::PlotFormat::png, si::PlotFormat::pdf, si::PlotFormat::svg})
+    fs::remove(dir / si::plot_file("sweep", f), ec);
   const auto keep = [&](std::size_t i) { return i < s.points && (!s.shard || s.shard->owns(i)); };
   si::JournalContents j = si::read_journal(dir / journal_name, keep);
   d.out->write(journal_name, j.text);  // atomically, without a torn line
@@ -337,7 +346,8 @@ void finish_grid(const std::string& output, const SweepSetup& s, SweepDir& d,
   const double seconds = seconds_since(t0);
   std::vector<std::string> messages;
   const auto written = si::write_grid_files(*d.out, g, s.heading(), s.entry->name,
-                                            s.wopt.solver_choice, s.wopt.x_label, &messages);
+                                            s.wopt.solver_choice, s.wopt.x_label, &messages,
+                                            s.wopt.plot_format);
   std::cout << "sweep of " << s.heading() << ": " << s.points << " points, " << g.jumps.size()
             << " jump(s) of the contact duration along " << s.grid.axes.back().key << ", "
             << s.points + g.stats.evaluations << " solves in " << std::setprecision(3) << seconds

@@ -149,6 +149,7 @@ Verb add_sweep(CLI::App& app) {
   g.x_scale = cmd->add_option("--x-scale", wa->x_scale, "plot and write x = S * KEY")
                   ->capture_default_str();
   cmd->add_option("--x-label", wa->x_label, "name of x on the plot");
+  add_plot_format_option(cmd, wa->plot_format);
   cmd->add_option("--grid", wa->grid, "sweep the product: KEY=A:B:N or KEY=log:A:B:N (repeatable)")
       ->allow_extra_args(false);
   g.jobs = cmd->add_option("--jobs", wa->jobs, "threads solving points; default: all cores");

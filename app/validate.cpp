@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/output.hpp"
+#include "app/plots.hpp"
 #include "core/scene.hpp"
 
 namespace stringimpact {
@@ -76,59 +78,52 @@ int error_points(const std::vector<CaseResult>& rows) {
   return n;
 }
 
-// Fixed text. Data: validate.csv in the working directory (columns: case, solver, quantity,
-// value, reference, error, estimate, verdict, detail); ARG1 the PNG, ARG2 the solvers (space
-// separated), ARG3 the title: strings, never code.
-const char* const errors_script = R"GP(
-if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
-  set terminal pngcairo size 1000,800 noenhanced
-} else {
-  set terminal png size 1000,800 noenhanced
-}
+// After plot_head: fixed text. Data: validate.csv in the working directory (columns: case,
+// solver, quantity, value, reference, error, estimate, verdict, detail); ARG1 the output, ARG2
+// the solvers (space separated), ARG3 the title: strings, never code. One filled marker shape
+// and colour a solver; a failure ringed in red, a known failure boxed in orange; the key
+// outside the axes.
+const char* const errors_body = R"GP(
 set output ARG1
 set datafile separator ','
 set logscale xy
-set format x '%.0e'
-set format y '%.0e'
+set format x '10^{%L}'
+set format y '10^{%L}'
 set grid
-set key left top
+set key outside right top vertical
 set title ARG3 noenhanced
-set xlabel 'claimed estimate (the solver''s accuracy.error_estimate; a cross-check: the sum of both)' noenhanced
-set ylabel 'measured error (relative scales; values below 1e-17 shown at 1e-17)' noenhanced
+set xlabel 'claimed error estimate, accuracy.error_estimate (relative, dimensionless)' noenhanced
+set ylabel 'measured error (relative, dimensionless; below 10^{-17} drawn at 10^{-17})'
 lo = 1e-17
 fl(x) = x > lo ? x : lo
 shown(i) = strcol(2) eq word(ARG2, i) && strcol(8) ne 'skip' && strcol(1) ne 'supports-honest' && strcol(3) ne 'order' && $7 > 0
+filled(i) = word('7 5 9 11 13 15 3 2', (i - 1) % 8 + 1) + 0
 plot for [i=1:words(ARG2)] 'validate.csv' skip 1 using (shown(i) ? fl($7) : NaN):(fl($6)) \
-       with points pt 7 ps 1.2 title word(ARG2, i), \
+       with points lt i pt filled(i) ps 1.3 title word(ARG2, i), \
      'validate.csv' skip 1 using (strcol(8) eq 'fail' && $7 > 0 ? fl($7) : NaN):(fl($6)) \
-       with points pt 6 ps 3 lw 2 lc rgb 'red' title 'fail', \
+       with points pt 6 ps 3 lw 2 lc rgb '#d62728' title 'fail (ringed)', \
      'validate.csv' skip 1 using (strcol(8) eq 'known-failure' && $7 > 0 ? fl($7) : NaN):(fl($6)) \
-       with points pt 4 ps 3 lw 2 lc rgb 'orange' title 'known failure', \
+       with points pt 4 ps 3 lw 2 lc rgb '#E69F00' title 'known failure (boxed)', \
      x with lines dt 2 lw 2 lc rgb 'black' title 'error = estimate (above: fail)'
 set output
 )GP";
 
-// Data: validate-orders.csv (index, solver, observed, declared, margin, verdict); ARG1 the
-// PNG, ARG2 the title.
-const char* const orders_script = R"GP(
-if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
-  set terminal pngcairo size 900,600 noenhanced
-} else {
-  set terminal png size 900,600 noenhanced
-}
+// After plot_head. Data: validate-orders.csv (index, solver, observed, declared, margin,
+// verdict); ARG1 the output, ARG2 the title.
+const char* const orders_body = R"GP(
 set output ARG1
 set datafile separator ','
 set grid ytics
 set key below horizontal
 set title ARG2 noenhanced
-set ylabel 'order of convergence in 1/n (n the resolution)' noenhanced
+set ylabel 'order p of convergence (error ∝ n^{-p}, n the resolution)'
 stats 'validate-orders.csv' skip 1 using 1 nooutput
 set xrange [0.5:STATS_max + 0.5]
 set yrange [0:*]
 set offsets 0, 0, graph 0.12, 0
 plot 'validate-orders.csv' skip 1 using 1:4:xtic(2) with points pt 5 ps 2.5 lc rgb 'black' title 'declared', \
-     '' skip 1 using 1:($4 - $5) with points pt 1 ps 2.5 lc rgb 'gray50' title 'declared - margin (pass line)', \
-     '' skip 1 using 1:3 with points pt 7 ps 2 lc rgb 'blue' title 'observed (min of the two halvings)'
+     '' skip 1 using 1:($4 - $5) with points pt 1 ps 2.5 lw 2 lc rgb '#777777' title 'declared − margin (the pass line)', \
+     '' skip 1 using 1:3 with points pt 7 ps 2 lt 1 title 'observed (the smaller of two halvings)'
 set output
 )GP";
 
@@ -220,7 +215,7 @@ std::vector<CaseResult> failing_rows(const std::vector<CaseResult>& rows) {
 
 std::vector<fs::path> write_validation(const fs::path& dir, bool force,
                                        const std::vector<CaseResult>& rows,
-                                       std::vector<std::string>& messages) {
+                                       std::vector<std::string>& messages, PlotFormat format) {
   check_output_dir(dir, force);
   const std::string csv = validation_csv(rows);
   int orders = 0;
@@ -236,7 +231,9 @@ std::vector<fs::path> write_validation(const fs::path& dir, bool force,
   written.push_back(dir / "validate.csv");
   out.write("validate-orders.csv", ocsv);
   written.push_back(dir / "validate-orders.csv");
-  const auto plot = [&](const std::string& png, const char* script,
+  const std::string errors_png = plot_file("validate-errors", format);
+  const std::string orders_png = plot_file("validate-orders", format);
+  const auto plot = [&](const std::string& png, const std::string& script,
                         const std::vector<std::string>& args) {
     std::string msg;
     if (out.plot(png, script, args, msg) == PlotStatus::written)
@@ -245,17 +242,17 @@ std::vector<fs::path> write_validation(const fs::path& dir, bool force,
       messages.push_back("stringimpact: " + msg);
   };
   if (error_points(rows) > 0)
-    plot("validate-errors.png", errors_script,
+    plot(errors_png, plot_head(format, 1200, 800) + errors_body,
          {names, "stringimpact validate: measured error against claimed estimate (" +
                      std::to_string(error_points(rows)) + " rows)"});
   else
-    messages.push_back("stringimpact: note: no row with a measured error and an estimate; "
-                       "validate-errors.png not written");
+    messages.push_back("stringimpact: note: no row with a measured error and an estimate; " +
+                       errors_png + " not written");
   if (orders > 0)
-    plot("validate-orders.png", orders_script,
+    plot(orders_png, plot_head(format, 900, 600) + orders_body,
          {"stringimpact validate: observed order (halving) against the declared one"});
   else
-    messages.push_back("stringimpact: note: no measured order; validate-orders.png not written");
+    messages.push_back("stringimpact: note: no measured order; " + orders_png + " not written");
   out.write("validate.json", json);  // last: its presence means the set is complete
   written.push_back(dir / "validate.json");
   out.sync();
@@ -287,6 +284,8 @@ int validate_verb(const ValidateArgs& a) {
       if (!dup) solvers.push_back(e);
     }
   }
+  const std::optional<PlotFormat> plot_format = parse_plot_format(a.plot_format);
+  if (!plot_format) return fail(exit_input, plot_format_error(a.plot_format));
   if (!a.output.empty()) {
     try {
       check_output_dir(a.output, a.force);
@@ -319,7 +318,7 @@ int validate_verb(const ValidateArgs& a) {
   if (!a.output.empty()) {
     try {
       std::vector<std::string> messages;
-      const auto written = write_validation(a.output, a.force, rows, messages);
+      const auto written = write_validation(a.output, a.force, rows, messages, *plot_format);
       for (const std::string& m : messages) std::cerr << m << "\n";
       for (const fs::path& p : written) std::cerr << "wrote " << p.string() << "\n";
     } catch (const SceneError& e) {

@@ -4,7 +4,7 @@
 // as one table.
 //
 //   stringimpact validate [--solver NAME]... [--json] [--quick] [--output DIR [--force]]
-//                         [--progress]
+//                         [--plot-format png|pdf|svg] [--progress]
 //
 // A row: case, solver, quantity, value, reference, error (measured, in the solver's relative
 // scales), estimate (claimed), verdict (pass, fail, known-failure, skip), detail. The cases and
@@ -14,7 +14,8 @@
 // Outputs: stdout the table (or, --json, one JSON list of rows); --output DIR writes
 // validate.csv (the rows), validate-errors.png (measured error against claimed estimate, per
 // solver, log-log, with the line error = estimate), validate-orders.png (observed against
-// declared order, per solver) and, last, validate.json (the --json list): its presence means the
+// declared order, per solver; both .pdf or .svg with --plot-format) and, last, validate.json
+// (the --json list): its presence means the
 // set is complete. DIR as for `run --output` (core/report.hpp): empty or absent unless --force,
 // files written atomically.
 //
@@ -32,6 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/output.hpp"
 #include "app/registry.hpp"
 #include "validation/conformance/conformance.hpp"
 
@@ -41,6 +43,7 @@ struct ValidateArgs {
   std::vector<std::string> solvers;  // empty: every registered solver
   bool json = false, quick = false, force = false, progress = false;
   std::string output;
+  std::string plot_format = "png";  // --plot-format png|pdf|svg
 };
 
 // The verb: checks, runs, prints, writes; returns the exit code.
@@ -71,6 +74,7 @@ std::vector<conformance::CaseResult> failing_rows(const std::vector<conformance:
 // or fails, or when a plot has no points) and validate.json last. Returns the files written.
 std::vector<std::filesystem::path> write_validation(const std::filesystem::path& dir, bool force,
                                                     const std::vector<conformance::CaseResult>& rows,
-                                                    std::vector<std::string>& messages);
+                                                    std::vector<std::string>& messages,
+                                                    PlotFormat format = PlotFormat::png);
 
 }  // namespace stringimpact

@@ -21,6 +21,7 @@ Verb add_validate(CLI::App& app) {
       "--output", va->output, "also write validate.csv, validate.json and plots to DIR");
   val_cmd->add_flag("--force", va->force, "allow --output into a non-empty directory")
       ->needs(val_out);
+  add_plot_format_option(val_cmd, va->plot_format);
   val_cmd->add_flag("--progress", va->progress, "one line a (solver, case) on stderr");
   return {val_cmd, [va] { return si::validate_verb(*va); }};
 }

@@ -34,6 +34,7 @@ struct VaryArgs {
   int points = si::SweepOptions{}.points;
   double x_scale = 1;
   std::string x_label;
+  std::string plot_format = "png";  // sweep: --plot-format png|pdf|svg (checked by prepare_sweep)
   bool json = false, progress = false, force = false, strict = false;
   std::string output;
   CLI::Option *tol_opt = nullptr, *xtol_opt = nullptr, *min_jump_opt = nullptr;

@@ -27,6 +27,8 @@ if(pybind11_FOUND)
   # pybind11's headers are SYSTEM includes (pybind11::headers is imported): -Wall -Wextra
   # apply to our code only.
   target_link_libraries(stringimpact_python PRIVATE stringimpact::registry stringimpact::critical)
+  # stringimpact.__version__: the same string as the CLI's --version (one source: project()).
+  target_compile_definitions(stringimpact_python PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
   set_target_properties(stringimpact_python PROPERTIES OUTPUT_NAME _core
     LIBRARY_OUTPUT_DIRECTORY ${STRINGIMPACT_PYTHON_DIR}/stringimpact)
   foreach(f IN LISTS package_files)
@@ -60,4 +62,24 @@ if(pybind11_FOUND OR no_pytest EQUAL 0)
     ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python PROPERTIES LABELS "python;slow" TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};STRINGIMPACT_CLI=$<TARGET_FILE:stringimpact>;STRINGIMPACT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# Every examples/python/*.py, run as a user would: in a temporary directory, with
+# MPLBACKEND=Agg; a missing matplotlib (scripts/setup.sh installs python3-matplotlib) fails it.
+if(pybind11_FOUND)
+  add_test(NAME python_examples COMMAND ${python_for_tests}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_run.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_examples PROPERTIES LABELS "python;slow" TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};MPLBACKEND=Agg")
+endif()
+
+# `pip install --no-build-isolation --target T .` from the repository (pyproject.toml and
+# setup.py at the top), then `import stringimpact` from T alone. Its CMake build
+# takes the module from this build (STRINGIMPACT_CMAKE_BUILD_DIR, setup.py): the pip step itself
+# is tested, not a second compile of the project.
+if(pybind11_FOUND)
+  add_test(NAME python_pip COMMAND ${python_for_tests}
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/pip_install_run.py ${PROJECT_SOURCE_DIR}
+    ${CMAKE_CURRENT_BINARY_DIR}/pip ${PROJECT_BINARY_DIR})
+  set_tests_properties(python_pip PROPERTIES LABELS "python;slow" TIMEOUT 1800)
 endif()

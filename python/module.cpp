@@ -34,6 +34,12 @@
 #include "core/scene.hpp"
 #include "core/solver.hpp"
 
+// The project's version (the top-level CMakeLists.txt's project(... VERSION ...), as the CLI's
+// --version): python/CMakeLists.txt defines it.
+#ifndef STRINGIMPACT_VERSION
+#define STRINGIMPACT_VERSION "unknown"
+#endif
+
 namespace py = pybind11;
 namespace si = stringimpact;
 
@@ -332,6 +338,7 @@ py::object critical(const PyScene& ps, const std::string& key, double from, doub
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "The C++ core of stringimpact (use the package `stringimpact`).";
+  m.attr("__version__") = STRINGIMPACT_VERSION;
 
   py::register_exception<si::SolverError>(m, "SolverError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -7,7 +7,8 @@
 #   sweep.csv   impactor.mass, x = beta, segment, duration (= tau3, since c = L = 1), ended,
 #               velocity_ratio (= K = u0'(tau3)/V, seed 001), energy_ratio (= K^2 here), ...;
 #               a blank line separates the branches between the jumps of tau3
-#   sweep.png   tau3(beta) above, K(beta) and the energy ratio below (if gnuplot is installed)
+#   sweep.png   tau3(beta) above, K(beta) and the energy ratio below (if gnuplot is installed;
+#               PLOT_FORMAT=pdf or svg: sweep.pdf or sweep.svg)
 #   jumps.json  the jumps (critical mass ratios), located to 1e-12 relative; written last, so
 #               its presence means the set is complete
 # --strict: if a solve misses --tol 1e-12 the sweep says so on stderr and exits 3 (the files
@@ -33,5 +34,5 @@ fi
 # scene, so the first point is half a step inside (beta = 0.01).
 exec "$BIN" sweep scenes/bounded_canonical.toml --solver analytic \
   --vary impactor.mass --from 0 --to 56 --points 1401 --tol 1e-12 \
-  --x-scale 0.5 --x-label 'beta = m/(2 rho L)' --strict \
+  --x-scale 0.5 --x-label 'β = m/(2ρL)' --strict --plot-format "${PLOT_FORMAT:-png}" \
   --output "$OUT" "${force[@]}"

@@ -12,7 +12,8 @@
 #                      "timeout": it ran past $SKEW_TIMEOUT; "not_run": the figure's time budget
 #                      was spent) or missed the tolerance ("tolerance_not_met": the numbers are in
 #                      skew.csv, with their error estimate)
-#   skew.png           the four panels (if gnuplot is installed), the line phi* = phi0 dashed
+#   skew.png           the four panels (if gnuplot is installed), the line phi* = phi0 dashed;
+#                      PLOT_FORMAT=pdf or svg: skew.pdf or skew.svg (style: scripts/gp/style.gp)
 #   skew.csv           beta,phi0_deg,tau_star,K,phi_star_deg,z_star,error_estimate: one row per
 #                      cell, beta = 100, 1, 0.01 in turn, phi0 in the grid's order (ascending;
 #                      SKEW_ANGLES's order if given); a cell without a result has NaN in the
@@ -59,6 +60,10 @@ uint() {  # NAME VALUE: a positive integer, or exit 2
   [[ $2 =~ ^[1-9][0-9]{0,5}$ ]] || { echo "$me: $1 must be a positive integer, got '$2'" >&2; exit 2; }
 }
 TIMEOUT=${SKEW_TIMEOUT:-10}; uint SKEW_TIMEOUT "$TIMEOUT"
+case ${PLOT_FORMAT:=png} in
+  png | pdf | svg) ext=$PLOT_FORMAT ;;
+  *) echo "$me: PLOT_FORMAT must be png, pdf or svg, got '$PLOT_FORMAT'" >&2; exit 2 ;;
+esac
 BUDGET=${SKEW_BUDGET:-105}; uint SKEW_BUDGET "$BUDGET"
 JOBS=${SKEW_JOBS:-2}; uint SKEW_JOBS "$JOBS"
 if [[ -n ${SKEW_ANGLES:-} ]]; then
@@ -80,12 +85,12 @@ betas=(100 1 0.01)
 declare -A stiffness=([100]=10000 [1]=1 [0.01]=0.0001)
 
 # ---- OUTDIR: checked before any run, written only at the end ---------------------------------
-names=(skew.csv skew.png skew-failures.csv)
+names=(skew.csv skew.png skew.pdf skew.svg skew-failures.csv)
 source scripts/outdir-lib.sh  # (the working directory is the repository root)
 check_outdir "$me" "$OUT" "$force" "${names[@]}"
 
 WORK=$(mktemp -d)
-tmp_csv=.skew.csv.tmp-$$ tmp_png=.skew.png.tmp-$$ tmp_fail=.skew-failures.csv.tmp-$$
+tmp_csv=.skew.csv.tmp-$$ tmp_png=.skew.$ext.tmp-$$ tmp_fail=.skew-failures.csv.tmp-$$
 cleanup() {
   rm -rf -- "$WORK"
   if [[ -d $OUT ]]; then rm -f -- "$OUT/$tmp_csv" "$OUT/$tmp_png" "$OUT/$tmp_fail"; fi
@@ -227,7 +232,7 @@ EOF
 mkdir -p -- "$OUT"
 if ((force)); then
   rm -f -- "$OUT/skew.csv"  # the marker first
-  rm -f -- "$OUT/skew.png" "$OUT/skew-failures.csv"
+  rm -f -- "$OUT/skew.png" "$OUT/skew.pdf" "$OUT/skew.svg" "$OUT/skew-failures.csv"
   find "$OUT" -maxdepth 1 -name '.skew*.tmp-*' -exec rm -f -- {} +
 fi
 place() {  # SRC TMPNAME NAME: SRC copied to OUTDIR/TMPNAME (created, never through a link), synced, renamed
@@ -238,66 +243,68 @@ place() {  # SRC TMPNAME NAME: SRC copied to OUTDIR/TMPNAME (created, never thro
 (set -o noclobber && cat -- "$WORK/skew.csv" >"$OUT/$tmp_csv")  # the plot's data, under its temporary name
 place "$WORK/skew-failures.csv" "$tmp_fail" skew-failures.csv
 cat >"$WORK/skew.gp" <<'EOF'
-# ARG1: the PNG to write, ARG2: the CSV to read (both names in the current directory).
-if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
-  set terminal pngcairo size 1400,1050 noenhanced
-} else {
-  set terminal png size 1400,1050 noenhanced
-}
+# ARG1: the picture to write, ARG2: the CSV to read (both names in the current directory),
+# ARG3: the format (png, pdf, svg), ARG4: scripts/gp/style.gp.
+plot_format = ARG3
+plot_w = 1400
+plot_h = 1050
+load ARG4
 set output ARG1
 set datafile separator ','
 set datafile missing 'NaN'
 set grid
 set xrange [0:90]
 set xtics 10
-set xlabel 'phi0 (deg)' noenhanced
-set multiplot layout 2,2 title 'seed 000, Figs. 1-2: moc --tol 1e-6, V0 = a; beta = 100, 1, 0.01' noenhanced
+set xlabel 'impact angle φ_0 from the normal [°]'
+set multiplot layout 2,2 title 'seed 000, Figs. 1–2: moc --tol 1e-6, V_0 = a; β = 100, 1, 0.01 (dimensionless: τ = 2ρa t/m, z = 2ρ l/m)'."\n" font ',13'
 sel(b, v) = (abs($1 - b) <= 1e-9 * b ? v : NaN)
-set key left center
-set title 'lg tau* (contact time, tau = 2 rho a t/m)' noenhanced
-set ylabel 'lg tau*' noenhanced
-plot ARG2 skip 1 using 2:(sel(100, log10($3))) with linespoints pt 7 ps 0.5 title 'beta = 100', \
-     ARG2 skip 1 using 2:(sel(1, log10($3))) with linespoints pt 7 ps 0.5 title 'beta = 1', \
-     ARG2 skip 1 using 2:(sel(0.01, log10($3))) with linespoints pt 7 ps 0.5 title 'beta = 0.01'
-set title 'K (energy restitution)' noenhanced
-set ylabel 'K' noenhanced
+set key above horizontal
+set title 'contact time'
+set ylabel 'lg τ^*'
+plot ARG2 skip 1 using 2:(sel(100, log10($3))) with linespoints lt 1 pt 7 ps 0.5 title 'β = 100', \
+     ARG2 skip 1 using 2:(sel(1, log10($3))) with linespoints lt 2 pt 7 ps 0.5 title 'β = 1', \
+     ARG2 skip 1 using 2:(sel(0.01, log10($3))) with linespoints lt 3 pt 7 ps 0.5 title 'β = 0.01'
+set title 'energy restitution'
+set ylabel 'K (dimensionless)'
 set yrange [0:1.05]
-plot ARG2 skip 1 using 2:(sel(100, $4)) with linespoints pt 7 ps 0.5 title 'beta = 100', \
-     ARG2 skip 1 using 2:(sel(1, $4)) with linespoints pt 7 ps 0.5 title 'beta = 1', \
-     ARG2 skip 1 using 2:(sel(0.01, $4)) with linespoints pt 7 ps 0.5 title 'beta = 0.01'
-set key right bottom
-set title 'phi* (reflection angle from the normal)' noenhanced
-set ylabel 'phi* (deg)' noenhanced
+plot ARG2 skip 1 using 2:(sel(100, $4)) with linespoints lt 1 pt 7 ps 0.5 title 'β = 100', \
+     ARG2 skip 1 using 2:(sel(1, $4)) with linespoints lt 2 pt 7 ps 0.5 title 'β = 1', \
+     ARG2 skip 1 using 2:(sel(0.01, $4)) with linespoints lt 3 pt 7 ps 0.5 title 'β = 0.01'
+set title 'reflection angle from the normal'
+set ylabel 'φ^* [°]'
 set yrange [0:92]
-plot ARG2 skip 1 using 2:(sel(100, $5)) with linespoints pt 7 ps 0.5 title 'beta = 100', \
-     ARG2 skip 1 using 2:(sel(1, $5)) with linespoints pt 7 ps 0.5 title 'beta = 1', \
-     ARG2 skip 1 using 2:(sel(0.01, $5)) with linespoints pt 7 ps 0.5 title 'beta = 0.01', \
-     x with lines dt 2 lc rgb 'gray40' title 'phi* = phi0'
-set title 'z* (slide, 2 rho l(t*)/m; log scale: z* = 0 at phi0 = 0 not shown)' noenhanced
-set ylabel 'z*' noenhanced
+plot ARG2 skip 1 using 2:(sel(100, $5)) with linespoints lt 1 pt 7 ps 0.5 title 'β = 100', \
+     ARG2 skip 1 using 2:(sel(1, $5)) with linespoints lt 2 pt 7 ps 0.5 title 'β = 1', \
+     ARG2 skip 1 using 2:(sel(0.01, $5)) with linespoints lt 3 pt 7 ps 0.5 title 'β = 0.01', \
+     x with lines dt 2 lw 1.5 lc rgb '#666666' title 'φ^* = φ_0'
+set title 'slide (log scale: z^* = 0 at φ_0 = 0 not shown)'
+set ylabel 'z^* (dimensionless)'
 set autoscale y
 set logscale y
-set format y '%g'
-plot ARG2 skip 1 using 2:(sel(100, $6)) with linespoints pt 7 ps 0.5 title 'beta = 100', \
-     ARG2 skip 1 using 2:(sel(1, $6)) with linespoints pt 7 ps 0.5 title 'beta = 1', \
-     ARG2 skip 1 using 2:(sel(0.01, $6)) with linespoints pt 7 ps 0.5 title 'beta = 0.01'
+set format y '10^{%L}'
+plot ARG2 skip 1 using 2:(sel(100, $6)) with linespoints lt 1 pt 7 ps 0.5 title 'β = 100', \
+     ARG2 skip 1 using 2:(sel(1, $6)) with linespoints lt 2 pt 7 ps 0.5 title 'β = 1', \
+     ARG2 skip 1 using 2:(sel(0.01, $6)) with linespoints lt 3 pt 7 ps 0.5 title 'β = 0.01'
 unset multiplot
 set output
 EOF
 plotted=0
 if command -v gnuplot >/dev/null 2>&1; then
   (set -o noclobber && : >"$OUT/$tmp_png")
-  if (cd -- "$OUT" && gnuplot -c "$WORK/skew.gp" "$tmp_png" "$tmp_csv") >"$WORK/gnuplot.log" 2>&1 &&
-     [[ $(head -c 4 -- "$OUT/$tmp_png" | od -An -tx1 | tr -d ' \n') == 89504e47 ]]; then
+  case $ext in png) magic=89504e47 ;; pdf) magic=25504446 ;; svg) magic=3c3f786d ;; esac  # ‰PNG, %PDF, <?xm
+  style=$PWD/scripts/gp/style.gp  # (the working directory is the repository root)
+  if (cd -- "$OUT" && gnuplot -c "$WORK/skew.gp" "$tmp_png" "$tmp_csv" "$ext" "$style") \
+       >"$WORK/gnuplot.log" 2>&1 &&
+     [[ $(head -c 4 -- "$OUT/$tmp_png" | od -An -tx1 | tr -d ' \n') == "$magic" ]]; then
     sync -- "$OUT/$tmp_png"
-    mv -fT -- "$OUT/$tmp_png" "$OUT/skew.png"
+    mv -fT -- "$OUT/$tmp_png" "$OUT/skew.$ext"
     plotted=1
   else
-    echo "$me: gnuplot failed; skew.png not written:" >&2
+    echo "$me: gnuplot failed; skew.$ext not written:" >&2
     sed 's/^/  gnuplot: /' "$WORK/gnuplot.log" | head -5 >&2
   fi
 else
-  echo "$me: gnuplot not found; skew.png not written" >&2
+  echo "$me: gnuplot not found; skew.$ext not written" >&2
 fi
 sync -- "$OUT/$tmp_csv"
 mv -fT -- "$OUT/$tmp_csv" "$OUT/skew.csv"  # last: the set is complete
@@ -306,8 +313,8 @@ sync -- "$OUT"
 summary=$(head -n 1 "$WORK/summary")
 echo "$me: $njobs runs in $wall s: $summary" >&2
 tail -n +2 "$WORK/summary" >&2
-for n in skew-failures.csv skew.png skew.csv; do
-  [[ $n == skew.png ]] && ((!plotted)) && continue
+for n in skew-failures.csv "skew.$ext" skew.csv; do
+  [[ $n == "skew.$ext" ]] && ((!plotted)) && continue
   echo "wrote $OUT/$n" >&2
 done
 [[ $summary == "$njobs ok" ]] || exit 3

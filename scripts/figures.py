@@ -24,6 +24,9 @@ QUICK = "--quick" in sys.argv[3:]
 PLOT_ONLY = "--plot-only" in sys.argv[3:]  # redraw from WORK's CSVs and figures.json
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIMEOUT = float(os.environ.get("FIGURES_TIMEOUT", "20"))
+EXT = os.environ.get("PLOT_FORMAT", "png")  # the pictures' format (figures.sh checks it)
+if EXT not in ("png", "pdf", "svg"):
+    raise SystemExit(f"figures.py: PLOT_FORMAT must be png, pdf or svg, got '{EXT}'")
 TOLS = [1e-3, 1e-4, 1e-5, 1e-6] if QUICK else [10.0 ** -k for k in range(3, 13)]
 T0 = time.time()
 
@@ -84,7 +87,7 @@ def num(x):
 
 
 def write_csv(name, comments, header, rows):
-    with open(os.path.join(WORK, name), "w", newline="") as f:
+    with open(os.path.join(WORK, name), "w", newline="", encoding="utf-8") as f:
         for c in comments:
             f.write("# " + c + "\n")
         w = csv.writer(f, lineterminator="\n")
@@ -379,12 +382,12 @@ def impact(tag, scene_args, t_end, few_times, solver="moc", ntimes=90, npts=201)
 def main():
     info = {}
     for tag, title, scene, exact in [
-            ("default", "the default scene (beta = 1, phi0 = 45 deg, V0 = a)", DEFAULT, False),
-            ("central", "central impact, beta = 0.01", CENTRAL, True),
-            ("bounded", "bounded canonical case, beta = 1 (ends -1, 1)", BOUNDED, True)]:
+            ("default", "the default scene (β = 1, φ₀ = 45°, V₀ = a)", DEFAULT, False),
+            ("central", "central impact, β = 0.01", CENTRAL, True),
+            ("bounded", "bounded canonical case, β = 1 (ends −1, 1)", BOUNDED, True)]:
         info[f"wp-{tag}"] = {"title": title, "solvers": work_precision(tag, title, scene, exact)}
-    for tag, title, scene in [("central", "central impact, beta = 1", CENTRAL1),
-                              ("bounded", "bounded canonical case, beta = 1", BOUNDED)]:
+    for tag, title, scene in [("central", "central impact, β = 1", CENTRAL1),
+                              ("bounded", "bounded canonical case, β = 1", BOUNDED)]:
         names, orders = convergence(tag, title, scene, scene)
         info[f"conv-{tag}"] = {"title": title, "solvers": names, "orders": orders}
     # The default scene to its contact's end (4.235) and a little after; the bounded one over
@@ -402,7 +405,8 @@ def main():
 
 
 def gnuplot(png, script, *args):
-    """gnuplot -c scripts/gp/SCRIPT PNG ARGS... in WORK, without a shell; False if it failed."""
+    """gnuplot -c scripts/gp/SCRIPT PICTURE ARGS... in WORK, without a shell (the picture's
+    extension is its format); False if it failed."""
     p = subprocess.run(["gnuplot", "-c", os.path.join(ROOT, "scripts", "gp", script), png,
                         *args], cwd=WORK, capture_output=True, text=True)
     ok = p.returncode == 0 and os.path.exists(os.path.join(WORK, png))
@@ -422,27 +426,27 @@ def plots(info):
     failed = 0
     for tag in ("default", "central", "bounded"):
         k = f"wp-{tag}"
-        with open(os.path.join(WORK, k + ".csv")) as f:
+        with open(os.path.join(WORK, k + ".csv"), encoding="utf-8") as f:
             note = f.read().splitlines()[1][2:]
-        failed += not gnuplot(k + ".png", "wp.gp", k + ".csv", " ".join(info[k]["solvers"]),
-                              "work-precision: " + info[k]["title"] + " (--tol 1e-3 ... " +
+        failed += not gnuplot(k + "." + EXT, "wp.gp", k + ".csv", " ".join(info[k]["solvers"]),
+                              "work-precision: " + info[k]["title"] + " (--tol 1e-3 … " +
                               f"{TOLS[-1]:.0e})", "\n".join(textwrap.wrap(note, 150)),
                               colours(info[k]["solvers"]))
     for tag in ("central", "bounded"):
         k = f"conv-{tag}"
         names = info[k]["solvers"]
-        failed += not gnuplot(k + ".png", "conv.gp", k + ".csv", " ".join(names),
+        failed += not gnuplot(k + "." + EXT, "conv.gp", k + ".csv", " ".join(names),
                               " ".join(f"{o:g}" for o in info[k]["orders"]),
                               "convergence: " + info[k]["title"],
                               "N: " + "; ".join(f"{n}: {INFO[n]['resolution_unit']}" for n in names),
                               colours(names))
-    for tag, what in (("default", "the default scene (beta = 1, phi0 = 45 deg, V0 = a), moc"),
-                      ("bounded", "bounded canonical, beta = 1 (ends -1, 1), moc")):
+    for tag, what in (("default", "the default scene (β = 1, φ₀ = 45°, V₀ = a), moc"),
+                      ("bounded", "bounded canonical, β = 1 (ends −1, 1), moc")):
         k = f"impact-{tag}"
-        failed += not gnuplot(k + "-snapshots.png", "snapshots.gp", k, " ".join(info[k]["times"]),
+        failed += not gnuplot(k + "-snapshots." + EXT, "snapshots.gp", k, " ".join(info[k]["times"]),
                               f"u(x, t) at {len(info[k]['times'])} times: {what}; contacts "
                               + info[k]["contacts"])
-        failed += not gnuplot(k + "-spacetime.png", "spacetime.gp", k,
+        failed += not gnuplot(k + "-spacetime." + EXT, "spacetime.gp", k,
                               f"u(x, t) over the light cone: {what}; contacts " + info[k]["contacts"])
     if failed:
         raise SystemExit(f"figures.py: {failed} plot(s) failed")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# scripts/figures.sh [--force] OUTDIR — the pictures of issue 12, each PNG beside the CSV behind
-# it (gnuplot from Debian's packages; the runs and CSVs by scripts/figures.py, Python's standard
-# library only; the gnuplot scripts are the fixed files scripts/gp/*.gp, given file names and
+# scripts/figures.sh [--force] OUTDIR — the pictures of issue 12, each picture beside the CSV
+# behind it: PNG, or PDF or SVG with PLOT_FORMAT=pdf|svg (the extensions below follow; passed on
+# to figure-bounded.sh and figure-skew.sh). gnuplot from Debian's packages (the style:
+# scripts/gp/style.gp); the runs and CSVs by scripts/figures.py, Python's standard library only; the gnuplot scripts are the fixed files scripts/gp/*.gp, given file names and
 # titles as ARG strings, never as code).
 #
 # Writes OUTDIR:
@@ -58,6 +59,10 @@ if [[ ! -x $BIN ]]; then
 fi
 command -v gnuplot >/dev/null 2>&1 || { echo "$me: gnuplot is not installed" >&2; exit 2; }
 command -v python3 >/dev/null 2>&1 || { echo "$me: python3 is not installed" >&2; exit 2; }
+case ${PLOT_FORMAT:=png} in
+  png | pdf | svg) export PLOT_FORMAT ;;
+  *) echo "$me: PLOT_FORMAT must be png, pdf or svg, got '$PLOT_FORMAT'" >&2; exit 2 ;;
+esac
 if [[ -n ${FIGURES_TIMEOUT:-} && ! $FIGURES_TIMEOUT =~ ^[1-9][0-9]{0,4}$ ]]; then
   echo "$me: FIGURES_TIMEOUT must be a positive integer (seconds), got '$FIGURES_TIMEOUT'" >&2
   exit 2
@@ -84,8 +89,8 @@ python3 "$here/figures.py" "$BIN" "$WORK" "${quick[@]}"
 
 # ---- into OUTDIR: temporary names, renamed; figures.json last ---------------------------------
 mkdir -p -- "$OUT"
-ours() { find "$1" -maxdepth 1 -type f \( -name 'wp-*.csv' -o -name 'wp-*.png' -o -name 'conv-*.csv' \
-  -o -name 'conv-*.png' -o -name 'impact-*.csv' -o -name 'impact-*.png' \) -printf '%f\n' | sort; }
+ours() { find "$1" -maxdepth 1 -type f \( -name 'wp-*.csv' -o -name 'conv-*.csv' -o -name 'impact-*.csv' \
+  -o -regex '.*/\(wp\|conv\|impact\)-[^/]*\.\(png\|pdf\|svg\)' \) -printf '%f\n' | sort; }
 if ((force)); then
   rm -f -- "$OUT/figures.json"  # the marker first
   ours "$OUT" | while read -r n; do rm -f -- "$OUT/$n"; done

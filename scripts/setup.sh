@@ -12,7 +12,9 @@ packages=(cmake ninja-build g++ pkg-config libeigen3-dev libboost-dev libfftw3-d
           libtomlplusplus-dev nlohmann-json3-dev libcli11-dev gnuplot-nox python3
           parallel slurmctld slurmd slurm-client munge  # the sweep tests (issue 12)
           pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
-          python3-distributed python3-pandas)  # the Python module and its tests (issue 13; python/)
+          python3-distributed python3-pandas  # the Python module and its tests (issue 13; python/)
+          python3-matplotlib  # examples/python/ (issue 24)
+          python3-setuptools python3-wheel python3-pip)  # pip install . (pyproject.toml, issue 24)
 
 missing=()
 for p in "${packages[@]}"; do

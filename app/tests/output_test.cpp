@@ -110,10 +110,13 @@ TEST_F(Scratch, OutputDirWithAControlCharacterIsRefusedBeforeAnythingExists) {
 
 TEST(ReportNames, OursAndNotOurs) {
   for (const char* n : {"summary.json", "timeseries.csv", "timeseries.png", "snapshot_0.csv",
-                        "snapshot_17.csv", "sweep.csv", "sweep.png", "jumps.json"})
+                        "snapshot_17.csv", "sweep.csv", "sweep.png", "jumps.json",
+                        "timeseries.pdf", "timeseries.svg", "sweep.svg", "sweep.pdf",
+                        "validate-errors.svg", "validate-orders.pdf"})
     EXPECT_TRUE(si::is_output_name(n)) << n;
   for (const char* n : {"snapshot_.csv", "snapshot_x.csv", "snapshot_1.csv.bak", "notes.txt",
-                        "summary.json~", ".summary.json.tmp-12", "plot.gp"})
+                        "summary.json~", ".summary.json.tmp-12", "plot.gp", "sweep.gif",
+                        "timeseries.PNG", "sweep.eps", "summary.svg"})
     EXPECT_FALSE(si::is_output_name(n)) << n;
   for (const char* n : {".summary.json.tmp-12", ".snapshot_3.csv.tmp-99", ".plot.gp.tmp-1",
                         ".timeseries.png.tmp-4242", "jumps.json"})
@@ -288,6 +291,57 @@ TEST_F(Gnuplot, MissingIsANote) {
   EXPECT_EQ(out.plot("plot.png", "set output ARG1\n", {}, msg), si::PlotStatus::no_gnuplot);
   EXPECT_EQ(msg, "note: gnuplot is not installed (not on PATH); plot.png not written");
   EXPECT_TRUE(fs::is_empty(root));
+}
+
+// ---- --plot-format --------------------------------------------------------------------------
+
+TEST(PlotFormat, NamesAndFiles) {
+  EXPECT_EQ(si::parse_plot_format("png"), si::PlotFormat::png);
+  EXPECT_EQ(si::parse_plot_format("pdf"), si::PlotFormat::pdf);
+  EXPECT_EQ(si::parse_plot_format("svg"), si::PlotFormat::svg);
+  for (const char* n : {"", "PNG", "gif", "png ", "svgz", "pdf;x"})
+    EXPECT_FALSE(si::parse_plot_format(n)) << n;
+  EXPECT_EQ(si::plot_file("sweep", si::PlotFormat::svg), "sweep.svg");
+  EXPECT_EQ(si::plot_format_error("gif"),
+            "option '--plot-format': unknown format 'gif'; the formats are png, pdf, svg");
+}
+
+TEST(PlotFormat, TheStyleIsFixedTextWithTheFormatsTerminal) {
+  const std::string png = si::plot_head(si::PlotFormat::png, 1400, 1000);
+  EXPECT_EQ(png.rfind("plot_format = 'png'\nplot_w = 1400\nplot_h = 1000\n", 0), 0u) << png;
+  for (const char* want : {"pngcairo enhanced", "pdfcairo enhanced", "svg enhanced",
+                           "set encoding utf8", "set linetype 1"})
+    EXPECT_NE(png.find(want), std::string::npos) << want;
+  EXPECT_EQ(si::plot_head(si::PlotFormat::svg, 10, 20).rfind("plot_format = 'svg'\n", 0), 0u);
+  EXPECT_EQ(si::key_axis_label("impactor.mass"), "impactor.mass [M]");
+  EXPECT_EQ(si::key_axis_label("string.tension"), "string.tension [M L T⁻²]");
+  EXPECT_EQ(si::key_axis_label("no.such"), "no.such");
+}
+
+TEST_F(Gnuplot, EachFormatIsCheckedByItsFirstBytes) {
+  const fs::path dir = root / "out";
+  const si::Scene sc = si::default_scene();
+  for (si::PlotFormat f : {si::PlotFormat::png, si::PlotFormat::pdf, si::PlotFormat::svg}) {
+    fs::remove_all(dir);
+    std::vector<std::string> messages;
+    si::write_outputs(dir, false, sc, fake_outcome(), &messages, f);
+    EXPECT_TRUE(messages.empty()) << (messages.empty() ? "" : messages[0]);
+    const std::string name = si::plot_file("timeseries", f);
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+    const std::string head = read(dir / name).substr(0, 5);
+    EXPECT_EQ(head, f == si::PlotFormat::png ? std::string("\x89PNG\r")
+                    : f == si::PlotFormat::pdf ? std::string("%PDF-")
+                                               : std::string("<?xml"))
+        << name;
+  }
+  // A PNG where an SVG was asked for is a failure, named.
+  si::OutputDir out(root / "mismatch");
+  std::string msg;
+  EXPECT_EQ(out.plot("x.svg", si::plot_head(si::PlotFormat::png, 100, 100) +
+                                  "set output ARG1\nplot x\nset output\n",
+                     {}, msg),
+            si::PlotStatus::failed);
+  EXPECT_NE(msg.find("exit status 0 but no SVG"), std::string::npos) << msg;
 }
 
 // ---- the files of a run ---------------------------------------------------------------------

@@ -5,31 +5,90 @@ The same C++ libraries as the ``stringimpact`` command-line program (built by py
 
 >>> import stringimpact as si
 >>> r = si.run(si.Scene())              # the default scene, --solver auto
->>> r.duration                          # tau*, the contact duration
+>>> r.tau_star, r.restitution           # the record's values as attributes
 >>> r.to_dict()                         # == `stringimpact run --json`, key for key
 
 Scenes: :meth:`Scene.from_toml`, :meth:`Scene.from_dict`, :meth:`Scene.with_`.
 Verbs: :func:`run`, :func:`solvers`, :func:`critical`, :func:`sweep` (locally, or over a
-Dask cluster with ``client=``). Bad input raises ``ValueError`` naming the key; a solver
-failure raises :class:`SolverError`. Every solve releases the GIL.
-"""
+Dask cluster with ``client=``). Bad input raises ``ValueError`` naming the key, a missing
+scene file ``FileNotFoundError``; a solver failure raises :class:`SolverError`. A tolerance
+not met or a contact that had not ended by run.t_max issues a :class:`StringImpactWarning`.
+Every solve releases the GIL. ``__version__`` is the project's version (the CLI's
+``--version``)."""
 
 from __future__ import annotations
 
-import io
-import json
-import math
-import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
-
-import numpy as np
+# The namespace holds the API only (__all__): the modules used here are imported under
+# private names, and the typing names only for type checkers (the annotations are strings).
+import errno as _errno
+import html as _html
+import json as _json
+import math as _math
+import os as _os
+import sys as _sys
+import time as _time
+import warnings as _warnings
+from collections.abc import Mapping as _Mapping
+from typing import TYPE_CHECKING as _TYPE_CHECKING
 
 from . import _core
 
+# NumPy is imported where it is used, not here: `python3 -W error::stringimpact.String...`
+# imports this package before site.py has put dist-packages (NumPy's home) on sys.path.
+
+if _TYPE_CHECKING:
+    import os
+    from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+    import numpy as np
+
+__version__: str = _core.__version__
+"""The project's version: the top-level CMakeLists.txt's ``project(stringimpact VERSION ...)``,
+the same string as ``stringimpact --version``."""
+
 SolverError = _core.SolverError
 
-__all__ = ["Scene", "Result", "SolverInfo", "SolverError", "run", "solvers", "critical",
-           "sweep", "variable_keys", "TRACE_COLUMNS"]
+
+class StringImpactWarning(UserWarning):
+    """A result that is there but not what was asked for: the tolerance was not met (the
+    error estimate is above ``tol``), or the contact had not ended by the scene's
+    ``run.t_max`` (the record then holds the state at t_max). Issued by :func:`run` and
+    :func:`sweep` with :func:`warnings.warn`, so the :mod:`warnings` filters apply:
+    ``python3 -W error::stringimpact.StringImpactWarning`` makes it an exception,
+    ``warnings.simplefilter("ignore", stringimpact.StringImpactWarning)`` silences it."""
+
+
+def _apply_warnoptions() -> None:
+    """-W / PYTHONWARNINGS options naming StringImpactWarning, applied again here: Python
+    resolves them before site.py runs, so for a package in dist-packages it prints
+    "Invalid -W option ignored" and drops them."""
+    names = ("stringimpact.StringImpactWarning", "StringImpactWarning")
+    for opt in _sys.warnoptions:
+        parts = [p.strip() for p in opt.split(":")]
+        if len(parts) < 3 or parts[2] not in names or len(parts) > 5:
+            continue
+        parts += [""] * (5 - len(parts))
+        action, message, _, module, lineno = parts
+        actions = {"error", "ignore", "always", "default", "module", "once"}
+        action = next((a for a in actions if action and a.startswith(action)), None)
+        if action is None or (lineno and not lineno.isdigit()):
+            continue
+        _warnings.filterwarnings(action, message=_re_escape(message),
+                                 category=StringImpactWarning,
+                                 module=(_re_escape(module) + r"\Z") if module else "",
+                                 lineno=int(lineno or 0))
+
+
+def _re_escape(text: str) -> str:
+    import re
+    return re.escape(text)
+
+
+_apply_warnoptions()
+
+__all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError",
+           "StringImpactWarning", "run", "solvers", "critical", "sweep", "variable_keys",
+           "TRACE_COLUMNS"]
 
 # The columns of timeseries.csv (`stringimpact run --output DIR`), in order.
 TRACE_COLUMNS = ("t", "u0", "u0_dot", "l", "l_dot", "contact_force", "string_energy",
@@ -45,16 +104,16 @@ def _toml_value(key: str, v: Any) -> str:
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        if math.isnan(v):
+        if _math.isnan(v):
             return "nan"
-        if math.isinf(v):
+        if _math.isinf(v):
             return "inf" if v > 0 else "-inf"
         return repr(v)
     if isinstance(v, str):
-        return json.dumps(v)  # a TOML basic string
+        return _json.dumps(v)  # a TOML basic string
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(key, x) for x in v) + "]"
-    if isinstance(v, np.generic):
+    if type(v).__module__ == "numpy" and hasattr(v, "item"):  # a NumPy scalar
         return _toml_value(key, v.item())
     raise ValueError(f"scene key '{key}': cannot be given as {type(v).__name__}")
 
@@ -66,21 +125,21 @@ def _dict_to_toml(d: Mapping[str, Any]) -> str:
     for k, v in d.items():
         if not isinstance(k, str):
             raise ValueError(f"scene key {k!r}: keys must be strings")
-        if isinstance(v, Mapping):
+        if isinstance(v, _Mapping):
             body = sections.setdefault(k, [])
             for kk, vv in v.items():
                 if not isinstance(kk, str):
                     raise ValueError(f"scene key '{k}.{kk!r}': keys must be strings")
-                if isinstance(vv, Mapping):
+                if isinstance(vv, _Mapping):
                     raise ValueError(f"scene key '{k}.{kk}': expected a value, got a table")
-                body.append(f"{json.dumps(kk)} = {_toml_value(k + '.' + kk, vv)}")
+                body.append(f"{_json.dumps(kk)} = {_toml_value(k + '.' + kk, vv)}")
         elif "." in k:
             sec, _, kk = k.partition(".")
-            sections.setdefault(sec, []).append(f"{json.dumps(kk)} = {_toml_value(k, v)}")
+            sections.setdefault(sec, []).append(f"{_json.dumps(kk)} = {_toml_value(k, v)}")
         else:
-            lines.append(f"{json.dumps(k)} = {_toml_value(k, v)}")
+            lines.append(f"{_json.dumps(k)} = {_toml_value(k, v)}")
     for sec, body in sections.items():
-        lines.append(f"[{json.dumps(sec)}]")
+        lines.append(f"[{_json.dumps(sec)}]")
         lines.extend(body)
     return "\n".join(lines) + "\n"
 
@@ -102,9 +161,15 @@ class Scene:
     def from_toml(cls, path: "os.PathLike[str] | str") -> "Scene":
         """Read a scene file (TOML), validated as `stringimpact run SCENE.toml` does.
 
-        Raises ValueError naming the key for bad input (or naming the path when unreadable).
+        Raises FileNotFoundError (an OSError: PermissionError, IsADirectoryError, ...) when
+        the file cannot be opened, ValueError naming the key for bad input.
         """
-        return cls(_core.Scene.from_file(os.fspath(path)))
+        p = _os.fspath(path)
+        if not _os.path.exists(p):
+            raise FileNotFoundError(_errno.ENOENT, "no such scene file", p)
+        with open(p, "rb"):  # the OS's error, as open() raises it (permissions, directory)
+            pass
+        return cls(_core.Scene.from_file(p))
 
     @classmethod
     def from_toml_string(cls, text: str, source: str = "<scene>") -> "Scene":
@@ -162,7 +227,17 @@ class Scene:
         return isinstance(other, Scene) and self.to_dict() == other.to_dict()
 
     def __repr__(self) -> str:
-        return f"stringimpact.Scene({json.dumps(self.to_dict())})"
+        return f"stringimpact.Scene({_json.dumps(self.to_dict())})"
+
+    def _repr_html_(self) -> str:
+        """The scene as an HTML table (Jupyter): one row per key, by section, and beta."""
+        rows = [("beta", "h m / (2 rho a)", self.beta)]
+        for sec, body in self.to_dict().items():
+            if isinstance(body, _Mapping):
+                rows.extend((f"{sec}.{k}", "", v) for k, v in body.items())
+            else:
+                rows.append((sec, "", body))
+        return _html_table("stringimpact.Scene", ("key", "", "value"), rows)
 
 
 def _scene_from_state(text: str, overrides: List[str], source: str) -> Scene:
@@ -174,19 +249,89 @@ def _scene_arg(scene: Optional[Any]) -> Scene:
         return Scene()
     if isinstance(scene, Scene):
         return scene
-    if isinstance(scene, Mapping):
+    if isinstance(scene, _Mapping):
         return Scene.from_dict(scene)
-    if isinstance(scene, (str, os.PathLike)):
+    if isinstance(scene, (str, _os.PathLike)):
         return Scene.from_toml(scene)
     raise TypeError(f"expected a Scene, a dict or a path, got {type(scene).__name__}")
 
 
 # ---- run -----------------------------------------------------------------------------------
 
+def _html_cell(v: Any) -> str:
+    if isinstance(v, float):
+        return _html.escape(f"{v:.10g}")
+    if isinstance(v, (list, tuple)):
+        return _html.escape(", ".join(f"{x:.10g}" if isinstance(x, float) else str(x)
+                                      for x in v))
+    return _html.escape("null" if v is None else str(v))
+
+
+def _html_table(caption: str, heads: Sequence[str], rows: Sequence[Tuple[Any, ...]]) -> str:
+    """A small HTML table: a caption, a header row, one row per tuple."""
+    out = [f"<table><caption>{_html.escape(caption)}</caption>", "<tr>"]
+    out += [f"<th>{_html.escape(h)}</th>" for h in heads]
+    out.append("</tr>")
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{_html_cell(v)}</td>" for v in r) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+# The Result attributes that mirror the JSON record: name -> (section, key, docstring).
+_RECORD_FIELDS: Dict[str, Tuple[str, str, str]] = {
+    "ended": ("contact", "ended", "Whether the first contact ended before the scene's "
+              "run.t_max (False: the record holds the state at t_max)."),
+    "end_reason": ("contact", "end_reason", "Why the contact ended (\"force_zero\", "
+                   "\"t_max\", ...)."),
+    "duration": ("contact", "duration", "t*, the duration of the first contact (the "
+                 "scene's time unit)."),
+    "normal_velocity": ("contact", "normal_velocity", "u0'(t*), the normal velocity at the "
+                        "end of the contact."),
+    "tangential_velocity": ("contact", "tangential_velocity", "l'(t*), the tangential "
+                            "velocity at the end of the contact."),
+    "slide": ("contact", "slide", "The distance the impactor slid along the string."),
+    "restitution": ("contact", "restitution", "K, the energy restitution (the impactor's "
+                    "kinetic energy after / before)."),
+    "reflection_angle_deg": ("contact", "reflection_angle_deg", "phi*, the reflection angle "
+                             "(degrees)."),
+    "deflection": ("contact", "deflection", "u0(t*), the string's deflection under the "
+                   "impactor at the end of the contact."),
+    "beta": ("dimensionless", "beta", "beta = h m / (2 rho a)."),
+    "tau_star": ("dimensionless", "tau_star", "tau* = 2 rho a t* / m, the dimensionless "
+                 "contact duration."),
+    "z_star": ("dimensionless", "z_star", "z* = 2 rho l(t*) / m, the dimensionless slide."),
+    "impact_angle_deg": ("dimensionless", "impact_angle_deg", "phi0, the impact angle "
+                         "(degrees)."),
+    "error_estimate": ("accuracy", "error_estimate", "The solver's estimate of the relative "
+                       "error."),
+    "error_method": ("accuracy", "method", "How the error was estimated."),
+    "requested_tol": ("accuracy", "requested_tol", "The tolerance asked for (None with "
+                      "resolution=)."),
+    "tolerance_met": ("accuracy", "tolerance_met", "Whether the error estimate is within "
+                      "requested_tol (None when none was asked)."),
+    "energy_drift": ("diagnostics", "energy_drift", "The relative drift of the total "
+                     "energy."),
+    "wave_momentum_drift": ("diagnostics", "wave_momentum_drift", "The drift of the wave "
+                            "momentum."),
+    "wall_seconds": ("cost", "wall_seconds", "The wall time of the solve (seconds)."),
+    "resolution": ("cost", "resolution", "The finest resolution the solver used."),
+}
+
+# The record's sections, as dicts (copies).
+_RECORD_SECTIONS = ("contact", "dimensionless", "accuracy", "diagnostics", "cost")
+
+
 class Result:
     """The outcome of :func:`run`.
 
-    ``to_dict()`` is the CLI's JSON record (`stringimpact run --json`), key for key.
+    The record's values are attributes: ``r.tau_star``, ``r.restitution``,
+    ``r.reflection_angle_deg``, ``r.slide``, ``r.error_estimate``, ``r.tolerance_met``,
+    ``r.ended``, ... (each named as its key in the record; ``error_method`` is
+    accuracy.method), and its sections dicts: ``r.contact["restitution"]``,
+    ``r.dimensionless``, ``r.accuracy``, ``r.diagnostics``, ``r.cost``, ``r.contacts``
+    (every contact). ``to_dict()`` is the CLI's JSON record (`stringimpact run --json`),
+    key for key.
     ``trace``: a dict of 1-D NumPy arrays named as timeseries.csv's columns (TRACE_COLUMNS),
     or None without ``trace=True``; ``snapshots``: a list of {"t", "x", "u"} (NumPy arrays).
     The arrays own the solver's buffers (no copy).
@@ -202,26 +347,34 @@ class Result:
 
     def to_dict(self) -> Dict[str, Any]:
         """The JSON record, as `stringimpact run --json` prints it."""
-        return json.loads(json.dumps(self._record))
+        return _json.loads(_json.dumps(self._record))
 
     @property
     def solver(self) -> str:
+        """The solver that ran."""
         return self._record["solver"]
 
     @property
-    def contact(self) -> Dict[str, Any]:
-        return dict(self._record["contact"])
+    def solver_choice(self) -> str:
+        """How the solver was chosen (the record's solver_choice)."""
+        return self._record["solver_choice"]
 
     @property
-    def duration(self) -> float:
-        """tau* (t*), the duration of the first contact."""
-        return self._record["contact"]["duration"]
+    def contacts(self) -> List[Dict[str, Any]]:
+        """Every contact: [{"start", "end", "ended", "end_reason", "normal_velocity", ...}]."""
+        return [dict(c) for c in self._record["contacts"]]
+
+    @property
+    def contacts_complete(self) -> bool:
+        """Whether `contacts` lists every contact (False: more may follow)."""
+        return self._record["contacts_complete"]
 
     def trace_array(self) -> np.ndarray:
         """The trace as one structured array (a copy) with timeseries.csv's columns."""
         if self.trace is None:
             raise ValueError("run(..., trace=True) keeps the trace")
-        out = np.empty(len(self.trace["t"]), dtype=[(c, "f8") for c in TRACE_COLUMNS])
+        import numpy as _np
+        out = _np.empty(len(self.trace["t"]), dtype=[(c, "f8") for c in TRACE_COLUMNS])
         for c in TRACE_COLUMNS:
             out[c] = self.trace[c]
         return out
@@ -230,10 +383,57 @@ class Result:
         """The CLI's human summary (`stringimpact run`)."""
         return self._r.summary()
 
+    def _warnings(self) -> List[str]:
+        """What run() warns about: the tolerance not met, the contact not ended."""
+        out = []
+        tw = self._r.tolerance_warning()
+        if tw:
+            out.append(tw)
+        if not self._record["contact"]["ended"]:
+            t_max = self._record["scene"]["run"]["t_max"]
+            out.append(f"the contact had not ended at t_max = {t_max:.6g} (run.t_max): the "
+                       "record holds the state at t_max")
+        return out
+
     def __repr__(self) -> str:
         c = self._record["contact"]
         return (f"<stringimpact.Result solver={self.solver} duration={c['duration']!r} "
                 f"restitution={c['restitution']!r}>")
+
+    def _repr_html_(self) -> str:
+        """The main quantities as an HTML table (Jupyter)."""
+        rows = [("solver", "", self.solver), ("contact ended", "", self.ended)]
+        for name, label in (("beta", "h m/(2 rho a)"), ("impact_angle_deg", "phi0 (deg)"),
+                            ("tau_star", "2 rho a t*/m"), ("duration", "t*"),
+                            ("restitution", "K (energy)"),
+                            ("reflection_angle_deg", "phi* (deg)"), ("z_star", "2 rho l(t*)/m"),
+                            ("slide", "l(t*)"), ("normal_velocity", "u0'(t*)"),
+                            ("tangential_velocity", "l'(t*)"), ("error_estimate", ""),
+                            ("tolerance_met", ""), ("wall_seconds", "s")):
+            rows.append((name, label, getattr(self, name)))
+        return _html_table("stringimpact.Result", ("quantity", "", "value"), rows)
+
+
+def _record_property(section: str, key: str, doc: str) -> property:
+    def get(self: Result) -> Any:
+        return self._record[section][key]
+    get.__doc__ = doc
+    return property(get, doc=doc)
+
+
+def _section_property(section: str) -> property:
+    def get(self: Result) -> Dict[str, Any]:
+        return dict(self._record[section])
+    doc = f"The record's \"{section}\" (a dict, a copy)."
+    get.__doc__ = doc
+    return property(get, doc=doc)
+
+
+for _name, (_sec, _key, _doc) in _RECORD_FIELDS.items():
+    setattr(Result, _name, _record_property(_sec, _key, _doc))
+for _sec in _RECORD_SECTIONS:
+    setattr(Result, _sec, _section_property(_sec))
+del _name, _sec, _key, _doc
 
 
 def run(scene: Any = None, solver: str = "auto", tol: Optional[float] = 1e-6,
@@ -249,7 +449,9 @@ def run(scene: Any = None, solver: str = "auto", tol: Optional[float] = 1e-6,
     trace: keep the time series (Result.trace).
     snapshots: times at which to keep u(x, t) (default: the scene's output.snapshot_times).
     Returns a Result whose to_dict() is the CLI's JSON record. Raises ValueError for bad
-    input, SolverError when the solver fails. Releases the GIL while solving.
+    input, FileNotFoundError for a missing scene file, SolverError when the solver fails.
+    Issues a StringImpactWarning (warnings.warn) when the tolerance was not met or the
+    contact had not ended by run.t_max. Releases the GIL while solving.
     """
     sc = _scene_arg(scene)
     if snapshots is not None:
@@ -259,7 +461,10 @@ def run(scene: Any = None, solver: str = "auto", tol: Optional[float] = 1e-6,
     elif tol is not None and tol == 1e-6:
         tol = None  # the default: requested_tol still 1e-6, as the CLI without --tol
     r = _core.run(sc._s, solver, tol, resolution, bool(trace) or snapshots is not None)
-    return Result(r, bool(trace) or snapshots is not None)
+    result = Result(r, bool(trace) or snapshots is not None)
+    for w in result._warnings():
+        _warnings.warn(w, StringImpactWarning, stacklevel=2)
+    return result
 
 
 # ---- solvers -------------------------------------------------------------------------------
@@ -348,7 +553,8 @@ def _parse_csv(text: str) -> np.ndarray:
             dtype.append((name, "U16"))
         else:
             dtype.append((name, "f8"))
-    out = np.empty(len(rows), dtype=dtype)
+    import numpy as _np
+    out = _np.empty(len(rows), dtype=dtype)
     for j, (name, kind) in enumerate(dtype):
         col = [r[j] for r in rows]
         if kind == "U16":
@@ -376,7 +582,8 @@ def critical(scene: Any = None, vary: str = "impactor.mass", start: float = 0.0,
     sc = _scene_arg(scene)
     jumps = _core.critical(sc._s, vary, float(start), float(stop), solver, tol, xtol,
                            int(samples), min_jump)
-    out = np.empty(len(jumps), dtype=[(c, "f8") for c in _CRITICAL_COLUMNS])
+    import numpy as _np
+    out = _np.empty(len(jumps), dtype=[(c, "f8") for c in _CRITICAL_COLUMNS])
     for i, j in enumerate(jumps):
         out[i] = tuple(j[c] for c in _CRITICAL_COLUMNS)
     return _frame(out, as_frame)
@@ -398,28 +605,100 @@ def _solve_batch(state: tuple, keys: List[str], batch: List[Tuple[int, List[floa
 _MAX_DASK_TASKS = 64
 
 
+class _Progress:
+    """sweep(progress=True): a tqdm bar when tqdm is importable, else a line on stderr
+    ("sweep: 120/201 points"), rewritten at most 5 times a second. Thread-safe enough for
+    update() from the pool's threads (each update is one call under the GIL)."""
+
+    def __init__(self, total: int, desc: str):
+        self.total, self.done, self._last = total, 0, 0.0
+        self.desc = desc
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            self._bar = None
+            self._line(force=True)
+        else:
+            self._bar = tqdm(total=total, desc=desc, unit="point")
+
+    def _line(self, force: bool = False) -> None:
+        now = _time.monotonic()
+        if force or now - self._last >= 0.2 or self.done == self.total:
+            self._last = now
+            _sys.stderr.write(f"\r{self.desc}: {self.done}/{self.total} points")
+            _sys.stderr.flush()
+
+    def update(self, n: int = 1) -> None:
+        self.done += n
+        if self._bar is not None:
+            self._bar.update(n)
+        else:
+            self._line()
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+        else:
+            _sys.stderr.write("\n")
+            _sys.stderr.flush()
+
+
 def _solve_points(scene: Scene, keys: List[str], points: List[List[float]], solver: str,
-                  tol: Optional[float], client: Any, jobs: int) -> List[str]:
+                  tol: Optional[float], client: Any, jobs: int,
+                  progress: Optional[_Progress] = None) -> List[str]:
     state = scene.__reduce__()[1]
+    tick = progress.update if progress is not None else (lambda n=1: None)
     if client is not None:
         size = max(1, -(-len(points) // _MAX_DASK_TASKS))
         numbered = list(enumerate(points))
         batches = [numbered[i:i + size] for i in range(0, len(numbered), size)]
         futures = client.map(_solve_batch, [state] * len(batches), [keys] * len(batches),
                              batches, [solver] * len(batches), [tol] * len(batches), pure=False)
+        if progress is not None:
+            from distributed import as_completed
+            sizes = {f.key: len(b) for f, b in zip(futures, batches)}
+            for f in as_completed(futures):
+                tick(sizes[f.key])
         return [line for lines in client.gather(futures) for line in lines]  # in order
+
+    def one(i: int) -> str:
+        line = _core.solve_point(scene._s, keys, points[i], i, solver, tol)
+        tick(1)
+        return line
+
     if jobs > 1:
         from concurrent.futures import ThreadPoolExecutor  # the GIL is released while solving
         with ThreadPoolExecutor(jobs) as pool:
-            return list(pool.map(lambda i: _core.solve_point(scene._s, keys, points[i], i,
-                                                             solver, tol), range(len(points))))
-    return [_core.solve_point(scene._s, keys, p, i, solver, tol) for i, p in enumerate(points)]
+            return list(pool.map(one, range(len(points))))
+    return [one(i) for i in range(len(points))]
+
+
+def _sweep_warning(rows: np.ndarray, tol: Optional[float]) -> Optional[str]:
+    """One warning for a sweep: how many rows did not meet the tolerance (the grid's
+    tolerance_met column; a one-key sweep's error_estimate above tol) or had not ended."""
+    names = rows.dtype.names or ()
+    parts = []
+    asked = tol if tol is not None else 1e-6  # the solvers' default tolerance
+    if "tolerance_met" in names:
+        missed = rows["tolerance_met"] == 0
+    elif "error_estimate" in names:
+        missed = rows["error_estimate"] > asked
+    else:
+        missed = None
+    if missed is not None and missed.any():
+        worst = (f"largest error estimate {rows['error_estimate'][missed].max():.2g} > "
+                 if "error_estimate" in names else "")
+        parts.append(f"the tolerance was not met at {int(missed.sum())} of {len(rows)} points "
+                     f"({worst}--tol {asked:.3g})")
+    if "ended" in names and (n := int((rows["ended"] == 0).sum())):
+        parts.append(f"the contact had not ended by run.t_max at {n} of {len(rows)} points")
+    return "; ".join(parts) or None
 
 
 def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] = None,
           stop: Optional[float] = None, points: int = 201, solver: str = "auto",
           tol: Optional[float] = None, client: Any = None, grid: Optional[Sequence[str]] = None,
-          jobs: int = 1, as_frame: bool = False, csv: bool = False):
+          jobs: int = 1, as_frame: bool = False, csv: bool = False, progress: bool = False):
     """The contact summary over a range of one key, or over a grid of several:
     `stringimpact sweep --vary KEY --from A --to B --points N` or `--grid KEY=[log:]A:B:N...`.
 
@@ -433,6 +712,12 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
     client: a dask.distributed.Client: the points are solved on its workers (the same rows
         whatever the number of workers); the jump bisections run here. Without one, `jobs`
         threads solve the points here (the GIL is released while solving).
+    progress: show the points solved so far: a tqdm bar when tqdm is installed
+        (python3-tqdm), else a line on stderr. (The jump bisections that follow are not
+        counted.)
+
+    Issues one StringImpactWarning (warnings.warn) naming how many points did not meet the
+    tolerance or had not ended by run.t_max.
     """
     sc = _scene_arg(scene)
     if grid is not None:
@@ -441,19 +726,36 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
                              "is grid=['KEY=A:B:N'])")
         specs = [grid] if isinstance(grid, str) else list(grid)
         plan = _core.grid_plan(sc._s, specs, solver)
-        lines = _solve_points(sc, plan["keys"], plan["points"], plan["solver"], tol, client,
-                              jobs)
+        bar = _Progress(len(plan["points"]), "sweep") if progress else None
+        try:
+            lines = _solve_points(sc, plan["keys"], plan["points"], plan["solver"], tol,
+                                  client, jobs, bar)
+        finally:
+            if bar is not None:
+                bar.close()
         text = _core.grid_finish(sc._s, specs, plan["solver"], plan["heading"], tol, lines,
                                  max(1, jobs))
     else:
         if vary is None or start is None or stop is None:
             raise ValueError("sweep needs vary=KEY, start=A, stop=B, or grid=['KEY=A:B:N']")
         plan = _core.vary_plan(sc._s, vary, float(start), float(stop), int(points), solver)
-        lines = _solve_points(sc, [vary], [[x] for x in plan["values"]], plan["solver"], tol,
-                              client, jobs)
+        bar = _Progress(len(plan["values"]), "sweep") if progress else None
+        try:
+            lines = _solve_points(sc, [vary], [[x] for x in plan["values"]], plan["solver"],
+                                  tol, client, jobs, bar)
+        finally:
+            if bar is not None:
+                bar.close()
         text = _core.vary_finish(sc._s, vary, float(start), float(stop), int(points),
                                  plan["solver"], plan["solver_choice"],
                                  plan["solver_choice_note"], tol, lines)
+    rows = _parse_csv(text)
+    warning = _sweep_warning(rows, tol)
+    if warning:
+        _warnings.warn(warning, StringImpactWarning, stacklevel=2)
     if csv:
         return text
-    return _frame(_parse_csv(text), as_frame)
+    return _frame(rows, as_frame)
+
+
+del annotations  # the __future__ import's name: not part of the API

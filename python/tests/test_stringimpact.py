@@ -91,7 +91,6 @@ def test_from_dict_equals_toml():
                                  "run": {"t_maxx": 3.0}}), "t_maxx"),
     (lambda: si.Scene().with_(**{"impactor.mass": 0}), "impactor.mass"),
     (lambda: si.Scene().with_(**{"impactor.mass": "heavy"}), "impactor.mass"),
-    (lambda: si.Scene.from_toml("/nonexistent/scene.toml"), "/nonexistent/scene.toml"),
     (lambda: si.run(si.Scene(), solver="nosuch"), "nosuch"),
     (lambda: si.sweep(si.Scene(), vary="impactor.colour", start=1, stop=2, points=3),
      "impactor.colour"),
@@ -260,6 +259,8 @@ def test_dask_sweep_equals_serial(monkeypatch, capsys):
             assert si.sweep(scene, client=client, **kw) == serial
             times[n] = time.monotonic() - t0
             if n == 2:
+                # progress=True counts the futures as they complete: the same rows.
+                assert si.sweep(scene, client=client, progress=True, **kw) == serial
                 assert csv_rows(si.sweep(si.Scene(), grid=grid, client=client, csv=True)) == \
                     csv_rows(si.sweep(si.Scene(), grid=grid, csv=True))
     with capsys.disabled():

@@ -1,29 +1,45 @@
 # scripts/gp/conv.gp — a convergence plot (scripts/figures.sh). Fixed text; run in the
-# directory of its data. ARG1: the PNG; ARG2: the CSV (solver, resolution, status,
+# directory of its data. ARG1: the picture (.png, .pdf or .svg: the format); ARG2: the CSV (solver, resolution, status,
 # wall_seconds, error, estimate, order_line, reason); ARG3: the solvers; ARG4: their declared
 # orders (same order); ARG5: the title; ARG6: the resolution units, in words; ARG7: the
 # solvers' colour indexes (the same in every plot).
-if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
-  set terminal pngcairo size 1100,800 noenhanced
-} else {
-  set terminal png size 1100,800 noenhanced
-}
+plot_w = 1100
+plot_h = 800
+# style.gp beside this file (ARG0's directory): the terminal from ARG1's extension
+gp_dir = ''
+gp_rest = ARG0
+while (strstrt(gp_rest, '/') > 0) { gp_dir = gp_dir.gp_rest[1:strstrt(gp_rest, '/')]; gp_rest = gp_rest[strstrt(gp_rest, '/') + 1:] }
+load gp_dir.'style.gp'
 set output ARG1
 set datafile separator ','
 set datafile missing 'NaN'
 set logscale xy
-set format y '%.0e'
+set format y '10^{%L}'
 set grid
 set title ARG5."\n".ARG6 noenhanced font ',10'
-set xlabel 'resolution N (--resolution, each solver''s own unit, in the title)' noenhanced
-set ylabel 'error against the exact solution, relative' noenhanced
-set bmargin 8
+set xlabel 'resolution N (--resolution, in each solver''s own unit: the title)'
+set ylabel 'relative error against the exact solution (dimensionless)'
 ns = words(ARG3)
-set key below horizontal maxcols ns font ',10'
+# Per solver one colour and one marker shape: the measured error solid with the shape filled,
+# the claimed estimate the same shape open, the declared order thin and dotted.
+# (by the solver's colour index, ARG7: the same shape for a solver in every plot)
+filled(i) = word('7 5 9 11 13 15', (int(word(ARG7, i)) - 1) % 6 + 1) + 0
+open(i) = filled(i) - 1
+set rmargin 6
+# The key: a column of errors, one of estimates, one of the declared orders.
+set bmargin ns + 5
+set key below vertical maxrows ns font ',10' width 2
+# The data untitled, the key from keyentry: a solver without a point keeps its place in it.
 plot for [i=1:ns] ARG2 using (strcol(1) eq word(ARG3, i) && $5 > 0 ? $2 : NaN):5 \
-       with linespoints lw 2 pt 7 ps 1.2 lc int(word(ARG7, i)) title word(ARG3, i).': error', \
-     for [i=1:ns] ARG2 using (strcol(1) eq word(ARG3, i) && $7 > 0 ? $2 : NaN):7 \
-       with lines lw 1 dt 2 lc int(word(ARG7, i)) title word(ARG3, i).': order '.word(ARG4, i).' declared (N^-p, /4)', \
+       with linespoints lw 2 dt 1 pt filled(i) ps 1.3 lc int(word(ARG7, i)) notitle, \
      for [i=1:ns] ARG2 using (strcol(1) eq word(ARG3, i) && $6 > 0 ? $2 : NaN):6 \
-       with points pt 6 ps 1 lc int(word(ARG7, i)) title word(ARG3, i).': estimate'
+       with points pt open(i) ps 1.3 lw 1.5 lc int(word(ARG7, i)) notitle, \
+     for [i=1:ns] ARG2 using (strcol(1) eq word(ARG3, i) && $7 > 0 ? $2 : NaN):7 \
+       with lines lw 1 dt 3 lc int(word(ARG7, i)) notitle, \
+     for [i=1:ns] keyentry with linespoints lw 2 dt 1 pt filled(i) ps 1.3 lc int(word(ARG7, i)) \
+       title word(ARG3, i).': error (measured)', \
+     for [i=1:ns] keyentry with points pt open(i) ps 1.3 lw 1.5 lc int(word(ARG7, i)) \
+       title word(ARG3, i).': estimate (claimed)', \
+     for [i=1:ns] keyentry with lines lw 1 dt 3 lc int(word(ARG7, i)) \
+       title word(ARG3, i).': order '.word(ARG4, i).' declared, N^{-p}/4'
 set output
