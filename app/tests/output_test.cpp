@@ -18,6 +18,7 @@
 #include "app/output.hpp"
 #include "app/plots.hpp"
 #include "core/report.hpp"
+#include "core/tests/hostile_strings.hpp"
 
 namespace si = stringimpact;
 namespace fs = std::filesystem;
@@ -76,19 +77,8 @@ si::Outcome fake_outcome() {
   return o;
 }
 
-// The strings a user could try on a plot: printable, but full of gnuplot and shell syntax.
-const char* const nasty[] = {
-    "x'",
-    "x\"",
-    "a'b\"c",
-    "; system 'touch PWNED_unit'",
-    "`touch PWNED_unit`",
-    "$(touch PWNED_unit)",
-    "system 'touch PWNED_unit'",
-    "\\\"; print 1; \"",
-    "@macro {x} # comment",
-    "beta = m/(2 rho L) é β",
-};
+// The strings a user could try on a plot (core/tests/hostile_strings.hpp).
+const auto& nasty = si::test::hostile_strings;
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "core/report.hpp"
+#include "core/tests/hostile_strings.hpp"
 
 namespace si = stringimpact;
 
@@ -32,19 +33,8 @@ si::SolverOptions with_tol(double tol) {
   return opt;
 }
 
-// The strings a user could try on a plot: printable, but full of gnuplot and shell syntax.
-const char* const nasty[] = {
-    "x'",
-    "x\"",
-    "a'b\"c",
-    "; system 'touch PWNED_unit'",
-    "`touch PWNED_unit`",
-    "$(touch PWNED_unit)",
-    "system 'touch PWNED_unit'",
-    "\\\"; print 1; \"",
-    "@macro {x} # comment",
-    "beta = m/(2 rho L) é β",
-};
+// The strings a user could try on a plot (core/tests/hostile_strings.hpp).
+const auto& nasty = si::test::hostile_strings;
 
 }  // namespace
 
