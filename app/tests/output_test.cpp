@@ -18,7 +18,7 @@
 #include "app/output.hpp"
 #include "app/plots.hpp"
 #include "core/report.hpp"
-#include "core/tests/hostile_strings.hpp"
+#include "core/tests/fixtures.hpp"
 
 namespace si = stringimpact;
 namespace fs = std::filesystem;
@@ -51,33 +51,11 @@ class Scratch : public ::testing::Test {
   void TearDown() override { fs::remove_all(root); }
 };
 
-si::Outcome outcome_with(double estimate) {
-  si::Outcome o;
-  o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
-  o.accuracy.error_estimate = estimate;
-  o.accuracy.method = "richardson";
-  o.cost.resolution = 128;
-  o.cost.levels = 4;
-  o.cost.wall_seconds = 0.0031;
-  o.trace.push(0, 0, -1, 0, 0.5, 0, 0, 1);
-  o.trace.push(1, -0.5, 0, 0.4, 0.45, 1, 0.6, 0.4);
-  return o;
-}
+using si::test::outcome_with;
 
-si::Outcome fake_outcome() {
-  si::Outcome o;
-  o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
-  o.accuracy = {1e-7, "exact"};
-  o.cost.resolution = 10;
-  o.trace.push(0, 0, -1, 0, 0.5, 0, 0, 1);
-  o.trace.push(1, -0.5, 0, 0.4, 0.45, 1, 0.6, 0.4);
-  o.snapshots.push_back({1.0, {-1, 0, 1}, {0, -0.5, 0}});
-  return o;
-}
+using si::test::fake_outcome;
 
-// The strings a user could try on a plot (core/tests/hostile_strings.hpp).
+// The strings a user could try on a plot (core/tests/fixtures.hpp).
 const auto& nasty = si::test::hostile_strings;
 
 }  // namespace

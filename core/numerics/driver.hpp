@@ -140,12 +140,14 @@ class Recorder : public RunObserver {
 };
 
 // ---- The policy, as data ------------------------------------------------------------------
+inline constexpr double richardson_safety = 2;  // the default settings' safety (below)
+
 struct DriverSettings {
   LevelSettings levels;        // --tol: schedule, exponents, floors, stall rule, limits
   bool extrapolate = true;     // false: plain levels (their estimate from level differences)
   // The --tol estimate reported is safety × the table's (the levels aim at tol/safety), and
   // stalled_safety × that again where the levels stopped above it.
-  double safety = 2;
+  double safety = richardson_safety;
   double stalled_safety = 2;
   // --resolution: the order the halving estimate assumes, and the rounding floor a step.
   double halving_order = 2;
@@ -175,7 +177,6 @@ struct DriverSettings {
   std::string path;            // Cost::path ("fitted-grid", "closed-form", …)
 };
 
-inline constexpr double richardson_safety = 2;  // the default settings' safety
 
 
 // Optional: the order a discretisation's --resolution estimate (one halving) assumes on a
@@ -380,8 +381,7 @@ void side_levels(C& ctx, const DriverSettings& S, int n_last, long long last_wor
 // --tol, extrapolated: the levels (retried, revised), the refusals, the side levels. Returns
 // the summary; `fin` is the last level's run, `n_last` its resolution.
 template <class C>
-LevelSummary tolerance_levels(C& ctx, DriverSettings& S, const Scene& scene,
-                              const SolverOptions& opt, RunResult& fin, int& n_last,
+LevelSummary tolerance_levels(C& ctx, DriverSettings& S, RunResult& fin, int& n_last,
                               long long& work) {
   LevelSettings& set = S.levels;
   RunObserver quiet;
@@ -415,8 +415,6 @@ LevelSummary tolerance_levels(C& ctx, DriverSettings& S, const Scene& scene,
                       ", and the levels run are too far apart to trust (estimate " +
                       detail::sci(sum.error) + ", above " + detail::sci(S.max_stopped_estimate) +
                       ")" + (S.stopped_advice.empty() ? "" : ": " + S.stopped_advice));
-  (void)scene;
-  (void)opt;
   detail::side_levels(ctx, S, n_last, fin.work, work);
   return sum;
 }
@@ -525,7 +523,7 @@ void richardson_answer(C& ctx, Solve& s) {
   refuse_over_work(s.scene, s.opt, ctx.work_model(), set.n_start, s.t_lb);
   preflight(ctx);
   int n_last = 0;
-  s.levels = tolerance_levels(ctx, s.S, s.scene, s.opt, s.fin, n_last, s.work);
+  s.levels = tolerance_levels(ctx, s.S, s.fin, n_last, s.work);
   const LevelSummary& sum = *s.levels;
   s.o.contact = summarize(s.scene, sum.best, sum.ended);
   s.o.accuracy.error_estimate =

@@ -7,25 +7,13 @@
 #include <gtest/gtest.h>
 
 #include "core/report.hpp"
-#include "core/tests/hostile_strings.hpp"
+#include "core/tests/fixtures.hpp"
 
 namespace si = stringimpact;
 
 namespace {
 
-si::Outcome outcome_with(double estimate) {
-  si::Outcome o;
-  o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
-  o.accuracy.error_estimate = estimate;
-  o.accuracy.method = "richardson";
-  o.cost.resolution = 128;
-  o.cost.levels = 4;
-  o.cost.wall_seconds = 0.0031;
-  o.trace.push(0, 0, -1, 0, 0.5, 0, 0, 1);
-  o.trace.push(1, -0.5, 0, 0.4, 0.45, 1, 0.6, 0.4);
-  return o;
-}
+using si::test::outcome_with;
 
 si::SolverOptions with_tol(double tol) {
   si::SolverOptions opt;
@@ -33,7 +21,7 @@ si::SolverOptions with_tol(double tol) {
   return opt;
 }
 
-// The strings a user could try on a plot (core/tests/hostile_strings.hpp).
+// The strings a user could try on a plot (core/tests/fixtures.hpp).
 const auto& nasty = si::test::hostile_strings;
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/report.hpp"
+#include "core/tests/fixtures.hpp"
 #include "core/scene.hpp"
 
 namespace si = stringimpact;
@@ -346,17 +347,7 @@ INSTANTIATE_TEST_SUITE_P(
 // (Here rather than in a file of their own: core_tests is built from this file.)
 
 namespace {
-si::Outcome fake_outcome() {
-  si::Outcome o;
-  o.solver = "fake";
-  o.contact = {true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, ""};
-  o.accuracy = {1e-7, "exact"};
-  o.cost.resolution = 10;
-  o.trace.push(0, 0, -1, 0, 0.5, 0, 0, 1);
-  o.trace.push(1, -0.5, 0, 0.4, 0.45, 1, 0.6, 0.4);
-  o.snapshots.push_back({1.0, {-1, 0, 1}, {0, -0.5, 0}});
-  return o;
-}
+using si::test::fake_outcome;
 }  // namespace
 
 TEST(SceneReport, JsonHasTheContractFields) {
