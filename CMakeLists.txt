@@ -95,10 +95,12 @@ add_subdirectory(spectral)
 add_subdirectory(fd)
 add_subdirectory(app)
 add_subdirectory(python)
+add_subdirectory(docs)  # the site and the man page: target docs, test docs_site (after python/)
 if(STRINGIMPACT_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(fuzz)
+add_subdirectory(examples)  # the notebooks' and the pages' tests (examples/CMakeLists.txt)
 
 # The layers (scripts/check-layers.py): no include runs upward (core below the solver folders,
 # the exact solutions below the conformance suite, the front ends above them all); each

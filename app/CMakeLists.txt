@@ -28,7 +28,7 @@ gtest_discover_tests(output_tests PROPERTIES LABELS "report")
 
 # The command-line program: main.cpp, the shared part (cli, vary, sweep_dir), one file a verb.
 add_executable(stringimpact main.cpp cli.cpp vary.cpp sweep_dir.cpp run.cpp solvers_verb.cpp
-  critical_verb.cpp sweep_verb.cpp merge.cpp validate_verb.cpp)
+  keys_verb.cpp critical_verb.cpp sweep_verb.cpp merge.cpp validate_verb.cpp)
 target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::validate
   stringimpact::output CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -92,10 +92,16 @@ set_tests_properties(cli_auto PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME figure_skew COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/figure_skew_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(figure_skew PROPERTIES LABELS "cli" TIMEOUT 300)
-# The README's solver table comes from the solvers' traits (`solvers --markdown`).
-add_test(NAME readme_solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/readme_table_test.sh
-  $<TARGET_FILE:stringimpact> ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(readme_solver_table PROPERTIES LABELS "cli")
+# `keys` (the scene file's keys, from core/scene.hpp's scene_schema, the docs' scene-key table):
+# its formats agree, and the parser takes every key it lists.
+add_test(NAME cli_keys COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/keys_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_keys PROPERTIES LABELS "cli")
+# The solver table (`solvers --markdown`, included by docs/accuracy.md) and `solvers --json`
+# agree with the traits.
+add_test(NAME solver_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/solver_table_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(solver_table PROPERTIES LABELS "cli")
 
 # validate (issue 12): every solver on the conformance cases (validation/conformance/conformance.hpp), as a
 # library so that validate_tests can hand it a solver that lies.

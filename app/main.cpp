@@ -4,6 +4,7 @@
 //                    [--tol TOL | --resolution N] [--json] [--output DIR [--force]] [--progress]
 //                    [--strict]
 //   stringimpact solvers [SCENE.toml] [--set ...] [--json | --markdown]
+//   stringimpact keys [--format text|markdown|json]
 //   stringimpact critical [SCENE.toml] --vary KEY --from A --to B [--solver NAME] [--set ...]
 //                    [--tol TOL] [--xtol XTOL] [--samples N] [--min-jump J] [--json] [--progress]
 //                    [--strict]
@@ -18,9 +19,10 @@
 //                    [--progress]
 //   stringimpact --version
 //
-// One file per verb: app/run.cpp, solvers_verb.cpp, critical_verb.cpp, sweep_verb.cpp (with
-// sweep_dir.cpp, the sweep's directory, shared with merge), merge.cpp, validate_verb.cpp; what
-// they share is in app/cli.hpp (and, for critical and sweep, app/vary.hpp).
+// One file per verb: app/run.cpp, solvers_verb.cpp, keys_verb.cpp, critical_verb.cpp,
+// sweep_verb.cpp (with sweep_dir.cpp, the sweep's directory, shared with merge), merge.cpp,
+// validate_verb.cpp; what they share is in app/cli.hpp (and, for critical and sweep,
+// app/vary.hpp).
 //
 // --solver auto, the default of run, critical and sweep: an exact reduction when the scene has
 // one, otherwise the fastest solver that supports it, by the solvers' traits (app/registry.hpp,
@@ -31,7 +33,7 @@
 // --shard I/N (or a Slurm job array) computes shard I into a part directory, and merge joins
 // the parts into what the unsharded sweep writes; DIR keeps a manifest of the arguments and a
 // journal of the finished points, so a killed sweep resumes when rerun with the same arguments
-// (other arguments: refused unless --force). README, "Sweeps that scale".
+// (other arguments: refused unless --force). docs/sweeps.md.
 //
 // Exit codes: 0 success; 2 bad input (usage, scene, solver choice, output directory);
 // 3 the solver failed, or (--strict) the tolerance was not met; 1 an internal error. On any
@@ -49,15 +51,28 @@
 
 namespace cli = stringimpact::cli;
 
+namespace stringimpact::cli {
+Verb add_keys(CLI::App& app);  // app/keys_verb.cpp: the scene file's keys (core/scene.hpp)
+}  // namespace stringimpact::cli
+
 int main(int argc, char** argv) {
   CLI::App app{"stringimpact: a point mass striking a taut string", "stringimpact"};
   app.set_version_flag("--version", "stringimpact " STRINGIMPACT_VERSION);
   app.require_subcommand(1);
+  // The exit codes (app/cli.hpp), in the help so that the generated docs and man page say them.
+  app.footer("Exit status: " + std::to_string(cli::exit_ok) + " success; " +
+             std::to_string(cli::exit_input) +
+             " bad input (usage, scene, solver choice, output directory); " +
+             std::to_string(cli::exit_solver) +
+             " the solver failed, or (--strict) the tolerance was not met, or (validate) a "
+             "conformance row failed; " +
+             std::to_string(cli::exit_internal) + " an internal error.");
 
   // In the order of --help.
   const std::vector<cli::Verb> verbs = {cli::add_run(app),      cli::add_solvers(app),
-                                        cli::add_critical(app), cli::add_sweep(app),
-                                        cli::add_merge(app),    cli::add_validate(app)};
+                                        cli::add_keys(app),     cli::add_critical(app),
+                                        cli::add_sweep(app),    cli::add_merge(app),
+                                        cli::add_validate(app)};
 
   try {
     app.parse(argc, argv);

@@ -143,8 +143,8 @@ void register_solver(S solver = S{}) {
 // "max_levels", "min_levels", "patience", "keep_finest", "safety", "short_table_factor", "irregular_factor",
 // "rounding_per_step")}: `stringimpact solvers --json`.
 nlohmann::json solvers_json(const Scene& scene);
-// The README's solver table (markdown): `stringimpact solvers --markdown`; a test keeps the
-// README equal to it. "(default)" marks the solver auto takes for the default scene.
+// The solver table (markdown): `stringimpact solvers --markdown`, which the docs include
+// (docs/_generated/solvers.md). "(default)" marks the solver auto takes for the default scene.
 std::string solvers_markdown();
 
 }  // namespace stringimpact

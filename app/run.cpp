@@ -125,6 +125,10 @@ int run(const RunArgs& a) {
   if (a.progress) std::cerr << si::done_line(outcome) << "\n";
   const std::string unmet = si::tolerance_warning(outcome);
   if (!unmet.empty()) std::cerr << "stringimpact: warning: " << unmet << "\n" << std::flush;
+  // A contact that had not ended by run.t_max: said, exit 0 (a state, not an error; --strict
+  // is about the tolerance only).
+  if (const std::string open = si::contact_warning(scene, outcome); !open.empty())
+    std::cerr << "stringimpact: warning: " << open << "\n" << std::flush;
 
   // 3. Report. A non-finite number in the outcome is a SolverError from the writers. An
   // unmet tolerance with --strict: the record is printed and written all the same, exit 3.

@@ -1,6 +1,6 @@
 // app/solvers_verb.cpp — `stringimpact solvers`: each solver, its summary and whether it
-// supports a scene, and the one --solver auto takes; --json (the traits) and --markdown (the
-// README's table) come from app/registry.
+// supports a scene, and the one --solver auto takes; --json (the traits) and --markdown (the docs' solver table)
+// come from app/registry.
 #include <iostream>
 #include <memory>
 #include <string>
@@ -61,7 +61,7 @@ Verb add_solvers(CLI::App& app) {
   CLI::App* ls_cmd = app.add_subcommand("solvers", "list the solvers and whether they support a scene");
   ls_cmd->add_option("scene", a->scene, "scene file (TOML); default: the built-in scene");
   ls_cmd->add_flag("--json", a->json, "print the solvers as one JSON list (traits, and support for the scene)");
-  ls_cmd->add_flag("--markdown", a->markdown, "print the README's solver table")
+  ls_cmd->add_flag("--markdown", a->markdown, "print the docs' solver table")
       ->excludes(ls_cmd->get_option("--json"));
   ls_cmd->add_option("--set", a->sets, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);

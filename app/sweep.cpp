@@ -55,8 +55,8 @@ set title 'at the end of the first contact'
 set ylabel 'ratio (dimensionless)'
 set key above horizontal
 set label 1 ARG4 noenhanced at screen 0.99, screen 0.015 right font ',9' tc rgb '#555555'
-plot 'sweep.csv' skip 3 using 2:6 with lines lt 1 title "velocity ratio u_0'(t^*)/V_0 (seed 001's K)", \
-     'sweep.csv' skip 3 using 2:7 with lines lt 2 title 'energy restitution (seed 000''s K)'
+plot 'sweep.csv' skip 3 using 2:6 with lines lt 1 title "velocity ratio u_0'(t^*)/V_0", \
+     'sweep.csv' skip 3 using 2:7 with lines lt 2 title "energy restitution K = (l'^2 + u_0'^2)/V_0^2"
 unset multiplot
 set output
 )GP";
@@ -131,7 +131,7 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
   out += "# " + std::to_string(r.jumps.size()) +
          " jump(s) of the duration; a blank line separates the branches\n";
   out += r.key +
-         ",x,segment,duration,ended,velocity_ratio,energy_ratio,normal_velocity,"
+         ",x,segment,duration,ended,velocity_ratio,restitution,normal_velocity,"
          "tangential_velocity,slide,reflection_angle_deg,deflection,error_estimate\n";
   int segment = 0;
   for (const SweepRow& row : r.rows) {
@@ -156,7 +156,7 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
     out += ',';
     out += std::to_string(row.segment);
     out += ',';
-    out += g17(cols[2]);
+    if (c.ended) out += g17(cols[2]);  // no t* when the contact had not ended: an empty cell
     out += c.ended ? ",1" : ",0";
     for (std::size_t k = 3; k < cols.size(); ++k) {
       out += ',';
@@ -335,12 +335,14 @@ std::string grid_csv(const GridSweep& g, const std::string& heading) {
     for (double v : g.grid.point(i)) row += g17(v) + ",";
     row += c.ended ? "1," : "0,";
     row += c.end_reason;
+    bool first = true;
     for (double v : {c.duration, c.normal_velocity, c.tangential_velocity, c.slide,
                      c.restitution, c.reflection_angle_deg, c.deflection, r.error_estimate}) {
       if (!std::isfinite(v))
         throw SolverError("non-finite value in the sweep at point " + std::to_string(i));
       row += ',';
-      row += g17(v);
+      if (!first || c.ended) row += g17(v);  // no t* when the contact had not ended: empty
+      first = false;
     }
     row += !r.tolerance_met ? "," : *r.tolerance_met ? ",1" : ",0";
     out += row + "\n";

@@ -62,10 +62,15 @@ SweepResult finish_sweep(const Scene& base, const std::string& key, const std::v
                          const SweepOptions& opt);
 
 // sweep.csv: two `#` comment lines, then the header
-//   KEY,x,segment,duration,ended,velocity_ratio,energy_ratio,normal_velocity,
+//   KEY,x,segment,duration,ended,velocity_ratio,restitution,normal_velocity,
 //   tangential_velocity,slide,reflection_angle_deg,deflection,error_estimate
-// velocity_ratio = u0'(t*)/V0 (seed 001's K), energy_ratio = contact.restitution (seed 000's
-// K). A blank line between segments. Throws SolverError on a non-finite number.
+// velocity_ratio = u0'(t*)/V0 (the velocity ratio u0'/V; seed 001 calls it K),
+// restitution = the run record's contact.restitution, the energy restitution K =
+// (l'² + u0'²)/V0² (seed 000's K; the column was "energy_ratio" before). The other contact
+// columns are named as in the run record's "contact". `duration` is an empty cell where the
+// contact had not ended by run.t_max (no t*; a scan stops with a failure there, so only a
+// hand-made result has one). A blank line between segments. Throws SolverError on a
+// non-finite number.
 std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::string& solver);
 
 // Writes sweep.csv, sweep.png (gnuplot on PATH) and, last, jumps.json into `dir` (checked
@@ -91,7 +96,8 @@ std::vector<std::filesystem::path> write_sweep(const std::filesystem::path& dir,
 // sweep.csv: one `#` line, then the header
 //   KEY1,...,KEYk,ended,end_reason,duration,normal_velocity,tangential_velocity,slide,
 //   restitution,reflection_angle_deg,deflection,error_estimate,tolerance_met
-// (the contact fields as in the run record's "contact"), one row per point in row-major order
+// (the contact fields as in the run record's "contact"; `duration` an empty cell where the
+// contact had not ended, as in sweep_csv), one row per point in row-major order
 // (the first key slowest). Deterministic: the solve times are in timings.csv
 // (KEY1,...,KEYk,wall_seconds, the same rows in the same order). jumps.json: the jumps of the
 // duration along the last key, on each line of the grid (the other keys fixed), located as

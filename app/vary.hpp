@@ -104,8 +104,9 @@ std::string g17(double x);  // "%.17g"
 // "impactor.mass = 3.4566643619537363": a value of a scan, as messages name it.
 std::string at_value(const std::string& key, double x);
 
-// One solve; a contact that has not ended by t_max is a failure too (its "duration" would
-// be t_max, a false plateau). The tolerance is settled. `where` names the point.
+// One solve; a contact that has not ended by t_max is a failure too (it has no duration:
+// null in the run record; t_max in its place would be a false plateau). The tolerance is
+// settled. `where` names the point.
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
                         const si::SolverOptions& opt, const std::string& where);
 

@@ -18,3 +18,10 @@ target_link_libraries(bench_solvers PRIVATE stringimpact::registry)
 # other solver answers.
 add_executable(moc_levels moc_levels.cpp)
 target_link_libraries(moc_levels PRIVATE stringimpact::characteristics)
+
+# scripts/results.sh --quick into the build tree, then its pages checked (header, tables whose
+# numbers parse, pictures): the command that regenerates the docs' measured pages (issue 24).
+add_test(NAME results_quick
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/results/test_quick.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/results_quick)
+set_tests_properties(results_quick PROPERTIES LABELS "slow" TIMEOUT 900)

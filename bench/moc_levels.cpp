@@ -13,7 +13,7 @@
 //                   [--refine t1,t2,s,R ...]         refined stretches (moc.hpp)
 //                   [--uniform]                      plain Δσ (the default without the above)
 // The scene is the built-in default with the --set overrides (as `stringimpact run --set`).
-// Example (README, the matrix's β = 1e-3, 85° cell; the solver's own map has L = 4, W = 1/β):
+// Example (the extremes matrix's β = 1e-3, 85° cell; the solver's own map has L = 4, W = 1/β):
 //   moc_levels --set string.support_stiffness=1e-6 --set impactor.angle_deg=85
 //              --set run.t_max=1e9 --growth 4 --ratio 1000 --n0 32 --levels 6
 // (one command line).

@@ -138,7 +138,7 @@
 //   while their estimate is above the tolerance, until two in a row improve neither on the
 //   best nor on the one before (one level alone is order
 //   2: measured 1.1e-6 on the second contact's start at Δt = 1/512 for β = 1; at --tol 1e-10
-//   every contact within 2.2e-10 of the method of steps, README). On an infinite string only
+//   every contact within 2.2e-10 of the method of steps; docs/validation.md). On an infinite string only
 //   the first contact is simulated. A later contact that a run cannot follow (the point
 //   sliding onto a fixed end, or reaching the wave speed there) no longer fails the solve:
 //   the first contact stands, the list of contacts stops with the reason (contacts_note) and

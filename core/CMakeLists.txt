@@ -22,6 +22,12 @@ add_executable(core_tests tests/scene_test.cpp)
 target_link_libraries(core_tests PRIVATE stringimpact::core GTest::gtest_main)
 gtest_discover_tests(core_tests)
 
+# The scene schema (scene_schema(), the source of `stringimpact keys` and the docs' scene-key
+# table) against the parser: every key accepted and read, defaults, required keys, unknown ones.
+add_executable(scene_schema_tests tests/scene_schema_test.cpp)
+target_link_libraries(scene_schema_tests PRIVATE stringimpact::core GTest::gtest_main)
+gtest_discover_tests(scene_schema_tests TEST_PREFIX "scene_schema." PROPERTIES LABELS "scene")
+
 # The report's guards: printable user strings, the tolerance fields. (The output directory
 # and gnuplot are the application's: app/tests/output_test.cpp, output_tests.)
 add_executable(report_tests tests/report_test.cpp)

@@ -151,6 +151,43 @@ std::string end_reason(bool ended, const std::string& reason) {
 }
 }  // namespace
 
+namespace {
+// A number, or null where the contact had not ended (t* and τ* do not exist then).
+nlohmann::json if_ended(bool ended, double x) {
+  return ended ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+// contact.state_at_t_max: null when the contact ended, else the point's state at t_max.
+nlohmann::json state_at_t_max(const ContactSummary& c) {
+  if (c.ended) return nullptr;
+  return {{"time", c.duration},
+          {"normal_velocity", c.normal_velocity},
+          {"tangential_velocity", c.tangential_velocity},
+          {"slide", c.slide},
+          {"restitution", c.restitution},
+          {"reflection_angle_deg", c.reflection_angle_deg},
+          {"deflection", c.deflection}};
+}
+
+nlohmann::json trace_level_json(const Outcome& o) {
+  if (!o.trace_level) return nullptr;
+  const TraceLevel& t = *o.trace_level;
+  return {{"resolution", t.resolution},
+          {"extrapolated", t.extrapolated},
+          {"description", t.description},
+          {"difference_from_summary", t.difference_from_summary}};
+}
+}  // namespace
+
+std::string contact_warning(const Scene& sc, const Outcome& o) {
+  if (o.contact.ended) return "";
+  const Dimensionless d = dimensionless(sc, o.contact);
+  return "the contact had not ended at t_max = " + g(sc.run.t_max, 6) +
+         " (run.t_max; tau = 2 rho a t/m = " + g(d.tau_star, 6) +
+         "): no t* or tau* (null in the record), the state at t_max is "
+         "contact.state_at_t_max; raise run.t_max, e.g. to " + g(4 * sc.run.t_max, 6);
+}
+
 nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   using nlohmann::json;
   const ContactSummary& c = o.contact;
@@ -162,16 +199,18 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
       {"contact",
        {{"ended", c.ended},
         {"end_reason", end_reason(c.ended, c.end_reason)},
-        {"duration", c.duration},
+        {"duration", if_ended(c.ended, c.duration)},
         {"normal_velocity", c.normal_velocity},
         {"tangential_velocity", c.tangential_velocity},
         {"slide", c.slide},
         {"restitution", c.restitution},
         {"reflection_angle_deg", c.reflection_angle_deg},
-        {"deflection", c.deflection}}},
+        {"deflection", c.deflection},
+        {"state_at_t_max", state_at_t_max(c)}}},
       {"dimensionless",
        {{"beta", d.beta},
-        {"tau_star", d.tau_star},
+        {"tau_star", if_ended(c.ended, d.tau_star)},
+        {"tau_at_t_max", c.ended ? json(nullptr) : json(d.tau_star)},
         {"z_star", d.z_star},
         {"impact_angle_deg", d.impact_angle_deg}}},
       {"accuracy",
@@ -212,6 +251,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   j["contacts"] = std::move(list);
   j["contacts_complete"] = o.contacts_complete;
   if (!o.contacts_note.empty()) j["contacts_note"] = o.contacts_note;
+  j["trace_level"] = trace_level_json(o);
   check_finite(j, "");
   return j;
 }
@@ -219,6 +259,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
 std::string outcome_summary(const Scene& sc, const Outcome& o) {
   const ContactSummary& c = o.contact;
   const Dimensionless d = dimensionless(sc, c);
+  const std::string at_t_max = c.ended ? "" : " (at t_max)";
   std::vector<std::pair<std::string, std::string>> rows = {
       {"solver", o.solver},
       {"solver choice", o.solver_choice + (o.solver_choice_note.empty()
@@ -226,13 +267,16 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                                : " (" + o.solver_choice_note + ")")},
       {"beta = h m/(2 rho a)", g(d.beta)},
       {"phi0 (impact angle)", g(d.impact_angle_deg) + " deg"},
-      {"contact ended", c.ended ? "yes" : "no (state at t_max)"},
-      {"tau* = 2 rho a t*/m", g(d.tau_star)},
-      {"K (energy restitution)", g(c.restitution)},
-      {"phi* (reflection angle)", g(c.reflection_angle_deg) + " deg"},
-      {"z* = 2 rho l(t*)/m", g(d.z_star)},
-      {"u0'(t*)", g(c.normal_velocity)},
-      {"l'(t*)", g(c.tangential_velocity)},
+      {"contact ended", c.ended ? "yes"
+                                : "no (had not ended at t_max = " + g(sc.run.t_max, 6) + ")"},
+      {"tau* = 2 rho a t*/m",
+       c.ended ? g(d.tau_star)
+               : "- (contact had not ended at t_max; tau at t_max = " + g(d.tau_star) + ")"},
+      {"K (energy restitution)", g(c.restitution) + at_t_max},
+      {"phi* (reflection angle)", g(c.reflection_angle_deg) + " deg" + at_t_max},
+      {"z* = 2 rho l(t*)/m", g(d.z_star) + at_t_max},
+      {"u0'(t*)", g(c.normal_velocity) + at_t_max},
+      {"l'(t*)", g(c.tangential_velocity) + at_t_max},
       {"contacts", o.contacts.empty() ? std::string("1 (only the first simulated)")
                                       : std::to_string(o.contacts.size()) +
                                             (o.contacts_complete ? "" : " (more may follow)")},
@@ -253,6 +297,11 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                  [](const auto& r) { return r.first == "contacts"; });
     rows.insert(at + 1, {"contacts stop", o.contacts_note});
   }
+  if (o.trace_level)
+    rows.push_back({"trace", "resolution " + std::to_string(o.trace_level->resolution) +
+                                            ", " + o.trace_level->description + "; " +
+                                            g(o.trace_level->difference_from_summary, 2) +
+                                            " from the summary"});
   std::size_t w = 0;
   for (const auto& r : rows) w = std::max(w, r.first.size());
   std::string out;

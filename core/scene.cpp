@@ -1,7 +1,8 @@
 // core/scene.cpp — the scene file: TOML in, validated Scene out.
 //
 // The key names here are a public contract (scene files, --set, the JSON echo in
-// core/report.cpp): rename nothing without updating README.md.
+// core/report.cpp): rename nothing without updating the docs (docs/scenes.md, docs/outputs.md). scene_schema() lists them;
+// `stringimpact keys` and the documentation's scene-key table are generated from it.
 #include "core/scene.hpp"
 
 #include <algorithm>
@@ -58,22 +59,8 @@ namespace {
 
 constexpr double deg = std::numbers::pi / 180.0;
 
-// The schema: every section and the keys it may hold.
-struct SectionSchema {
-  std::string_view name;
-  std::vector<std::string_view> keys;
-};
-const std::vector<SectionSchema>& schema() {
-  static const std::vector<SectionSchema> s = {
-      {"string", {"density", "tension", "support_stiffness", "left_end", "right_end"}},
-      {"impactor", {"mass", "speed", "angle_deg", "normal_speed", "tangential_speed", "position"}},
-      {"run", {"t_max"}},
-      {"output", {"snapshot_times", "snapshot_points"}},
-  };
-  return s;
-}
-
-std::string join_keys(const std::vector<std::string_view>& keys) {
+template <class Names>
+std::string join_keys(const Names& keys) {
   std::string out;
   for (auto k : keys) {
     if (!out.empty()) out += ", ";
@@ -159,11 +146,12 @@ class SectionReader {
 void check_schema(const toml::table& doc) {
   for (auto&& [k, v] : doc) {
     const std::string section(k.str());
-    auto it = std::find_if(schema().begin(), schema().end(),
+    const auto& schema = scene_schema();
+    auto it = std::find_if(schema.begin(), schema.end(),
                            [&](const SectionSchema& s) { return s.name == section; });
-    if (it == schema().end()) {
+    if (it == schema.end()) {
       std::vector<std::string_view> names;
-      for (const auto& s : schema()) names.push_back(s.name);
+      for (const auto& s : schema) names.push_back(s.name);
       throw SceneError(section, "unknown section" + where(v) + "; expected one of: " +
                                     join_keys(names));
     }
@@ -171,10 +159,14 @@ void check_schema(const toml::table& doc) {
     if (!tbl) throw SceneError(section, "expected a table ([" + section + "]), got " +
                                             type_name(v) + where(v));
     for (auto&& [key, value] : *tbl) {
-      if (std::find(it->keys.begin(), it->keys.end(), key.str()) == it->keys.end())
+      const auto known = [&](const KeySchema& ks) { return ks.name == key.str(); };
+      if (std::none_of(it->keys.begin(), it->keys.end(), known)) {
+        std::vector<std::string_view> names;
+        for (const auto& ks : it->keys) names.push_back(ks.name);
         throw SceneError(section + "." + std::string(key.str()),
                          "unknown key" + where(value) + "; [" + section +
-                             "] takes: " + join_keys(it->keys));
+                             "] takes: " + join_keys(names));
+      }
     }
   }
 }
@@ -317,6 +309,66 @@ Scene scene_from_table(const toml::table& doc) {
 }
 
 }  // namespace
+
+// The schema (core/scene.hpp): the names check_schema accepts, in the order its messages list
+// them, and what each key is. A key added here must be read by scene_from_table (and echoed by
+// scene_to_json): core/tests/scene_schema_test.cpp checks both, and the defaults.
+const std::vector<SectionSchema>& scene_schema() {
+  using std::to_string;
+  static const std::string speed_range = "the normal speed and the speed lie within [" +
+                                         fmt(min_speed_ratio) + ", " + fmt(max_speed_ratio) +
+                                         "] × a";
+  static const std::vector<SectionSchema> s = {
+      {"string",
+       "the string under tension, on an optional Winkler support; infinite unless an end is "
+       "given (one end: semi-infinite); left_end < impactor.position < right_end",
+       {
+           {"density", "number", "required", "mass/length", "ρ, mass per length; > 0"},
+           {"tension", "number", "required", "force",
+            "T, > 0; the wave speed is a = √(T/ρ)"},
+           {"support_stiffness", "number", "0", "force/length²",
+            "k ≥ 0, the Winkler support per length; h = √(k/ρ), β = h m/(2ρa)"},
+           {"left_end", "number", "none", "length",
+            "a fixed end (u = 0) at x = left_end; none: the string is infinite to the left"},
+           {"right_end", "number", "none", "length",
+            "a fixed end (u = 0) at x = right_end; none: the string is infinite to the right"},
+       }},
+      {"impactor",
+       "the point mass and its velocity at the first contact: exactly one velocity form, "
+       "speed + angle_deg or normal_speed + tangential_speed (both, neither or half of one is "
+       "an error); " + speed_range,
+       {
+           {"mass", "number", "required", "mass", "m, > 0"},
+           {"speed", "number", "required (one form)", "length/time",
+            "V0 > 0, the impact speed (with angle_deg)"},
+           {"angle_deg", "number", "required (one form)", "degree",
+            "φ0 in (−90, 90), the velocity's angle from the normal: v1 = V0 cos φ0, "
+            "v2 = V0 sin φ0"},
+           {"normal_speed", "number", "required (one form)", "length/time",
+            "v1 > 0, the velocity into the string (with tangential_speed)"},
+           {"tangential_speed", "number", "required (one form)", "length/time",
+            "v2, the velocity along the string; |v2| < a"},
+           {"position", "number", "0", "length", "x where the contact starts"},
+       }},
+      {"run", "how long a run may last",
+       {
+           {"t_max", "number", "required", "time",
+            "the run stops here if the contact has not ended; > 0"},
+       }},
+      {"output",
+       "what --output DIR writes besides the time series; snapshot_points × the number of "
+       "snapshot_times ≤ " + to_string(OutputParams::max_snapshot_values),
+       {
+           {"snapshot_times", "array of numbers", "[]", "time",
+            "times (≥ 0) at which u(x, t) is written with --output; at most " +
+                to_string(OutputParams::max_snapshot_times)},
+           {"snapshot_points", "integer", to_string(OutputParams{}.snapshot_points), "1",
+            "points per snapshot across the light cone, in [2, " +
+                to_string(OutputParams::max_snapshot_points) + "]"},
+       }},
+  };
+  return s;
+}
 
 const std::string& default_scene_toml() {
   static const std::string text = R"(# stringimpact scene: a point mass striking a taut string.

@@ -52,7 +52,7 @@ struct RunParams {
 struct OutputParams {
   std::vector<double> snapshot_times;  // u(x, t) written at these times
   int snapshot_points = 201;           // points per snapshot across the light cone
-  // Documented limits (README, "Scene files"): a snapshot is a CSV of ~40 bytes a point, so
+  // Documented limits (docs/scenes.md): a snapshot is a CSV of ~40 bytes a point, so
   // the largest set is ~40 MB, and solvers size their buffers from these before running.
   static constexpr int max_snapshot_points = 100000;
   static constexpr int max_snapshot_times = 100;
@@ -69,6 +69,26 @@ struct Scene {
   double mass_ratio_time() const;  // μ = m/(2ρa): the natural time unit
   double beta() const;             // β = h m/(2ρa)
 };
+
+// The scene file's schema: every section and every key it may hold, with what the key is.
+// The parser refuses any other section or key (the messages list these names, in this order);
+// `stringimpact keys` prints it, and the documentation's scene-key table is generated from
+// that, so the table is the parser's own list (core/tests/scene_schema_test.cpp checks that
+// every key is read and that the defaults are the parser's).
+struct KeySchema {
+  std::string name;           // "density"
+  std::string type;           // "number" (a TOML float or integer), "integer", "array of numbers"
+  std::string default_value;  // "required"; "required (one form)" for the velocity keys (see
+                              // [impactor]); "none" (absent); else the value the parser uses
+  std::string unit;           // the dimension in the scene's units ("mass/length"); "1": none
+  std::string meaning;        // one line: the symbol, what it is, its allowed range
+};
+struct SectionSchema {
+  std::string name;           // "string": the TOML table [string]
+  std::string meaning;        // one line: the section, and its rules across keys
+  std::vector<KeySchema> keys;
+};
+const std::vector<SectionSchema>& scene_schema();
 
 // Bad input. `key` is the dotted scene key ("impactor.mass") or the CLI flag.
 class SceneError : public std::runtime_error {
@@ -104,7 +124,7 @@ Scene parse_scene(std::string_view toml_text, const std::vector<std::string>& ov
 inline constexpr std::size_t max_scene_bytes = 1 << 20;
 Scene parse_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// The documented range of normal_speed/a and speed/a (README, "Scene files").
+// The documented range of normal_speed/a and speed/a (docs/scenes.md).
 inline constexpr double min_speed_ratio = 1e-100, max_speed_ratio = 1e100;
 
 // Validate physical sanity; throws SceneError. parse_scene calls it.

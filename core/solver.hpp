@@ -111,6 +111,20 @@ struct Snapshot {
   std::vector<double> x, u;
 };
 
+// Which run recorded the trace and the snapshots (filled by the driver when it recorded
+// them): one run at one resolution, never extrapolated, so it differs from the contact
+// summary (which --tol extrapolates over the levels) by about that level's error. The JSON
+// record's "trace_level".
+struct TraceLevel {
+  long long resolution = 0;  // the recording run's resolution (solver's unit)
+  bool extrapolated = false; // a trace is one run: never extrapolated
+  std::string description;   // which run, in words ("the best level, not extrapolated; …")
+  // max relative difference of that run's end of the first contact from the summary's
+  // (t*, u0', l', slide, u0; scaled as the levels compare them: t*, V0, V0, V0 t*, V0 μ);
+  // 0 where the summary is that run (--resolution, an exact solver, plain levels).
+  double difference_from_summary = 0;
+};
+
 struct Outcome {
   std::string solver;
   // How the solver was chosen: "user" (named with --solver, or called directly) or "auto"
@@ -132,6 +146,7 @@ struct Outcome {
   Cost cost;
   Trace trace;
   std::vector<Snapshot> snapshots;
+  std::optional<TraceLevel> trace_level;  // set when the trace was recorded (record_trace)
 };
 
 // The exception a solver throws when it cannot proceed (work limit, a scene it
@@ -142,11 +157,11 @@ class SolverError : public std::runtime_error {
 };
 
 // What a solver declares about itself, as data: the registry, `stringimpact solvers
-// [--json|--markdown]`, the README's solver table and the conformance suite read it.
+// [--json|--markdown]`, the docs' solver table and the conformance suite read it.
 struct SolverTraits {
   std::string name;
   std::string summary;                  // one line, for listings and messages
-  std::string description;              // what it discretises and where (the README's table)
+  std::string description;              // what it discretises and where (the docs' solver table)
   // The declared order of one run in 1/n (n the resolution); none for an exact solver.
   std::optional<double> order;
   std::vector<double> error_exponents;  // the error expansion Richardson uses (empty: none)
@@ -155,7 +170,7 @@ struct SolverTraits {
   // (core/numerics/levels.hpp, plain_levels).
   bool extrapolate = true;
   std::string resolution_unit;          // the unit of --resolution ("" when it has none)
-  std::string order_note;               // order and accuracy in words (the README's table)
+  std::string order_note;               // order and accuracy in words (the docs' solver table)
   // Conformance cases (validation/conformance/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;

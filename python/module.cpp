@@ -415,6 +415,8 @@ PYBIND11_MODULE(_core, m) {
              return out;
            })
       .def("tolerance_warning", [](const PyResult& r) { return si::tolerance_warning(r.outcome); })
+      .def("contact_warning",
+           [](const PyResult& r) { return si::contact_warning(r.scene, r.outcome); })
       .def("summary", [](const PyResult& r) { return si::outcome_summary(r.scene, r.outcome); });
 
   m.def("run", &run, py::arg("scene"), py::arg("solver"), py::arg("tol"), py::arg("resolution"),

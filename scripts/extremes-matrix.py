@@ -2,7 +2,7 @@
 # scripts/extremes-matrix.py BIN [SOLVER] — seed 000's matrix of issue 11, run from the
 # repository root: beta in {1e-3, 1e-2, 1, 1e2, 1e4} x phi0 in {0, 45, 80, 85, 89, 89.9, 89.99}
 # deg at V0 = a, each `run scenes/default.toml --solver SOLVER (default moc) --tol 1e-6 --json`
-# with k = beta^2, run.t_max = 1e6, under a 60 s limit. Prints one README table row a cell:
+# with k = beta^2, run.t_max = 1e6, under a 60 s limit. Prints one table row a cell (docs/results):
 # | beta | phi0 | t*, estimate, whole-process wall time | error of t* (relative) against the
 # reference |, the reference being `analytic` (central impact) or `integral` at --tol 1e-8
 # where it meets that (13 cells; computed first, ~1 min). An error over the estimate says

@@ -5,9 +5,10 @@
 #
 # Writes OUTDIR (default out/figure-bounded):
 #   sweep.csv   impactor.mass, x = beta, segment, duration (= tau3, since c = L = 1), ended,
-#               velocity_ratio (= K = u0'(tau3)/V, seed 001), energy_ratio (= K^2 here), ...;
+#               velocity_ratio (u0'(tau3)/V; seed 001 writes K), restitution (the energy
+#               restitution, = velocity_ratio^2 here), ...;
 #               a blank line separates the branches between the jumps of tau3
-#   sweep.png   tau3(beta) above, K(beta) and the energy ratio below (if gnuplot is installed;
+#   sweep.png   tau3(beta) above, velocity_ratio and restitution below (if gnuplot is installed;
 #               PLOT_FORMAT=pdf or svg: sweep.pdf or sweep.svg)
 #   jumps.json  the jumps (critical mass ratios), located to 1e-12 relative; written last, so
 #               its presence means the set is complete

@@ -14,6 +14,8 @@ packages=(cmake ninja-build g++ pkg-config libeigen3-dev libboost-dev libfftw3-d
           pybind11-dev python3-dev python3-pybind11 python3-numpy python3-pytest
           python3-distributed python3-pandas  # the Python module and its tests (issue 13; python/)
           python3-matplotlib  # examples/python/ (issue 24)
+          python3-sphinx python3-myst-parser  # the documentation site and man page (docs/, issue 24)
+          jupyter-nbconvert python3-ipykernel python3-nbformat python3-tqdm  # examples/notebooks (issue 24)
           python3-setuptools python3-wheel python3-pip)  # pip install . (pyproject.toml, issue 24)
 
 missing=()

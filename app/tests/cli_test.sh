@@ -2,7 +2,8 @@
 # app/tests/cli_test.sh BIN — the command-line contract of `stringimpact`:
 # exit codes (0 ok, 2 bad input, 3 solver failure or, with --strict, an unmet tolerance),
 # nothing on stdout and nothing written to --output on error, --json printing exactly one
-# JSON object, and accuracy.requested_tol / tolerance_met with the warning when unmet.
+# JSON object, accuracy.requested_tol / tolerance_met with the warning when unmet, a contact
+# that had not ended (a warning, null t*, the state at t_max) and the trace's level.
 # (Hostile strings and output directories: hostile_output_test.sh and kill_test.sh.)
 # Run by ctest (label "cli") with the path of the built binary.
 set -uo pipefail
@@ -170,6 +171,87 @@ else
   if [[ $RC -eq 0 ]]; then ok output_force; else bad output_force "exit $RC"; fi
 fi
 
+# --- silent states said (issue 24) --------------------------------------------------------
+# A contact that had not ended by run.t_max: exit 0 (a state, not an error), one warning line
+# on stderr, no t* (duration and tau_star null), the state at t_max under its own names.
+run run --set run.t_max=0.5 --json
+if [[ $RC -ne 0 ]]; then bad not_ended_json "exit $RC, expected 0"
+elif [[ $(grep -c . "$WORK/err") -ne 1 ]] || ! grep -Eq '^stringimpact: warning: the contact had not ended at t_max = 0\.5 \(run\.t_max; tau = 2 rho a t/m = 0\.5\): ' "$WORK/err"; then
+  bad not_ended_json "not one warning line on stderr"
+elif ! check_json "$WORK/out" 2>>"$WORK/err"; then bad not_ended_json "bad JSON on stdout"
+elif ! python3 - "$WORK/out" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+c, n = d["contact"], d["dimensionless"]
+assert c["ended"] is False and c["end_reason"] == "t_max", c
+assert c["duration"] is None and n["tau_star"] is None, (c, n)
+s = c["state_at_t_max"]
+assert abs(s["time"] - 0.5) < 1e-12 and abs(n["tau_at_t_max"] - 0.5) < 1e-12, (s, n)
+for k in ["normal_velocity", "tangential_velocity", "slide", "restitution",
+          "reflection_angle_deg", "deflection"]:
+    assert s[k] == c[k], k
+assert d["trace_level"] is None  # no --output: no trace
+EOF
+then bad not_ended_json "the record: $(head -c 600 "$WORK/out")"
+else ok not_ended_json; fi
+# The table says so; --strict is about the tolerance only (exit 0 here).
+run run --set run.t_max=0.5 --strict
+if [[ $RC -ne 0 ]]; then bad not_ended_table "exit $RC, expected 0"
+elif ! grep -Eq '^  contact ended +no \(had not ended at t_max = 0\.5\)$' "$WORK/out"; then bad not_ended_table "contact ended row: $(grep 'contact ended' "$WORK/out")"
+elif ! grep -Eq '^  tau\* = 2 rho a t\*/m +- \(contact had not ended at t_max; tau at t_max = 0\.5\)$' "$WORK/out"; then bad not_ended_table "tau* row: $(grep 'tau\*' "$WORK/out")"
+elif ! grep -Eq '^  K \(energy restitution\) +[0-9.]+ \(at t_max\)$' "$WORK/out"; then bad not_ended_table "K row: $(grep '^  K' "$WORK/out")"
+elif ! grep -q "warning: the contact had not ended at t_max = 0.5" "$WORK/err"; then bad not_ended_table "no warning"
+else ok not_ended_table; fi
+# A contact that ended: no such warning, state_at_t_max and tau_at_t_max null.
+run run --json
+if [[ $RC -eq 0 ]] && ! grep -q "had not ended" "$WORK/err" && python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["contact"]["ended"] and d["contact"]["state_at_t_max"] is None
+assert d["dimensionless"]["tau_at_t_max"] is None and d["dimensionless"]["tau_star"] > 0' "$WORK/out"; then
+  ok ended_no_t_max_state
+else bad ended_no_t_max_state "exit $RC"; fi
+
+# The trace's level is in the record: one run, at the record's resolution, not extrapolated,
+# and how far its end is from the (extrapolated) summary; its last row is that run's end.
+# trace_level_check DIR RES_EXPR: summary.json's trace_level against cost.resolution.
+trace_level_check() {
+  python3 - "$1" "$2" <<'EOF'
+import csv, json, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+t, cost = d["trace_level"], d["cost"]
+assert t is not None, "no trace_level"
+assert t["resolution"] == cost["resolution"], (t, cost)
+assert t["extrapolated"] is False and t["description"], t
+diff = t["difference_from_summary"]
+assert eval(sys.argv[2]), (sys.argv[2], t)
+rows = list(csv.DictReader(open(sys.argv[1] + "/timeseries.csv")))
+end = float(rows[-1]["t"])
+dur = d["contact"]["duration"]
+assert abs(end - dur) <= max(10 * diff * dur, 1e-12), (end, dur, diff)
+EOF
+}
+run run --solver moc --output "$WORK/trace_tol"
+if [[ $RC -eq 0 ]] && trace_level_check "$WORK/trace_tol" '1e-7 < diff < 1e-3 and "best level, not extrapolated" in t["description"]' 2>"$WORK/err"; then
+  ok trace_level_tol
+else bad trace_level_tol "exit $RC"; fi
+run run --solver moc --resolution 16 --output "$WORK/trace_res"
+if [[ $RC -eq 0 ]] && trace_level_check "$WORK/trace_res" 'diff == 0 and t["resolution"] == 16' 2>"$WORK/err"; then
+  ok trace_level_resolution
+else bad trace_level_resolution "exit $RC"; fi
+run run --solver integral --output "$WORK/trace_integral"
+if [[ $RC -eq 0 ]] && trace_level_check "$WORK/trace_integral" '1e-7 < diff < 1e-3' 2>"$WORK/err"; then
+  ok trace_level_integral
+else bad trace_level_integral "exit $RC"; fi
+run run "$ROOT/scenes/central_beta1.toml" --solver analytic --output "$WORK/trace_exact"
+if [[ $RC -eq 0 ]] && trace_level_check "$WORK/trace_exact" 'diff == 0 and "exact" in t["description"]' 2>"$WORK/err"; then
+  ok trace_level_exact
+else bad trace_level_exact "exit $RC"; fi
+run run --solver moc --output "$WORK/trace_table"
+if [[ $RC -eq 0 ]] && grep -Eq '^  trace +resolution [0-9]+, the best level, not extrapolated .*; [0-9.e+-]+ from the summary$' "$WORK/out"; then
+  ok trace_level_table
+else bad trace_level_table "exit $RC; $(grep '^  trace' "$WORK/out")"; fi
+
 # --- the tolerance: said when it is not met (issue 9) -------------------------------------
 # (moc named: its estimates and messages are the ones checked.)
 # tol_json FILE EXPR: the JSON record in FILE satisfies the python expression EXPR on `a`
@@ -289,7 +371,7 @@ then ok critical_json; else bad critical_json "bad JSON list on stdout"; fi
 
 run "${SWP[@]}" --vary impactor.mass --from 0 --to 10 --points 41 --x-scale 0.5 --output "$WORK/sweep"
 if [[ $RC -ne 0 ]]; then bad sweep_files "exit $RC"
-elif ! grep -q '^impactor.mass,x,segment,duration,ended,velocity_ratio,energy_ratio,' "$WORK/sweep/sweep.csv"; then
+elif ! grep -q '^impactor.mass,x,segment,duration,ended,velocity_ratio,restitution,' "$WORK/sweep/sweep.csv"; then
   bad sweep_files "sweep.csv header"
 elif [[ $(grep -c '^$' "$WORK/sweep/sweep.csv") -ne 2 ]]; then
   bad sweep_files "expected 2 blank lines (2 jumps in mass (0, 10]) in sweep.csv"

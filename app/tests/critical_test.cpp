@@ -262,8 +262,49 @@ TEST(Sweep, BranchesSplitAtTheJump) {
   }
   const std::string csv = si::sweep_csv(r, opt, "analytic");
   EXPECT_NE(csv.find("\n\n"), std::string::npos);  // the blank line between the branches
-  EXPECT_NE(csv.find("impactor.mass,x,segment,duration,ended,velocity_ratio,energy_ratio"),
+  EXPECT_NE(csv.find("impactor.mass,x,segment,duration,ended,velocity_ratio,restitution"),
             std::string::npos);
+}
+
+// Issue 24: one name per quantity (the energy restitution is `restitution` in both CSVs, as
+// in the run record; the velocity ratio u0'/V0 is `velocity_ratio`), and a contact that had
+// not ended has no t*: its duration cell is empty in both forms (a scan fails there, so the
+// rows are made by hand).
+TEST(Sweep, OneNamePerQuantityAndNoDurationWithoutAnEnd) {
+  si::ContactSummary ended{true, 4.0, 0.3, 0.5, 2.0, -0.5, 0.34, 59.0, "force_zero"};
+  si::ContactSummary open{false, 1.5, -0.2, 0.6, 0.9, -0.4, 0.4, 108.0, "t_max"};
+  si::SweepResult r;
+  r.key = "impactor.mass";
+  r.stats.first = 1;
+  r.stats.last = 2;
+  r.rows.push_back({1.0, 0, 2.0, {}});
+  r.rows.back().outcome.contact = ended;
+  r.rows.push_back({2.0, 0, 2.0, {}});
+  r.rows.back().outcome.contact = open;
+  const std::string csv = si::sweep_csv(r, {}, "fake");
+  EXPECT_NE(csv.find("\nimpactor.mass,x,segment,duration,ended,velocity_ratio,restitution,"
+                     "normal_velocity,"),
+            std::string::npos)
+      << csv;
+  EXPECT_EQ(csv.find("energy_ratio"), std::string::npos);
+  EXPECT_NE(csv.find("\n1,1,0,4,1,0.14999999999999999,0.34000000000000002,0.29999999999999999,"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\n2,2,0,,0,-0.10000000000000001,0.40000000000000002,"), std::string::npos)
+      << csv;
+
+  si::GridSweep g;
+  g.grid = si::make_grid({si::parse_grid_axis("impactor.mass=1:2:2")});
+  g.records.resize(2);
+  g.records[0].contact = ended;
+  g.records[1].contact = open;
+  const std::string grid = si::grid_csv(g, "grid impactor.mass=1:2:2; solver fake");
+  EXPECT_NE(grid.find("\nimpactor.mass,ended,end_reason,duration,normal_velocity,"
+                      "tangential_velocity,slide,restitution,"),
+            std::string::npos)
+      << grid;
+  EXPECT_NE(grid.find("\n1,1,force_zero,4,0.29999999999999999,"), std::string::npos) << grid;
+  EXPECT_NE(grid.find("\n2,0,t_max,,-0.20000000000000001,"), std::string::npos) << grid;
 }
 
 // Issue 5: the first critical ratio β1 found by `critical` with the characteristic solver

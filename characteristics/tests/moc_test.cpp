@@ -210,7 +210,7 @@ TEST(MocSeedConclusions, MonotoneInImpactAngle) {
 
 // Where the model of physics.md departs from the seed's conclusions: on a stiff support
 // K falls with φ0 before it rises, and φ* dips just below φ0 at small angles. The
-// independent Volterra solution of system (8) gives the same numbers (README, Results).
+// independent Volterra solution of system (8) gives the same numbers (docs/papers.md).
 TEST(MocSeedConclusions, StiffSupportDepartsFromConclusionsAandB) {
   const auto K = [](double angle) { return solve(canonical(10, angle), 1e-7).contact.restitution; };
   EXPECT_LT(K(45), K(0) - 0.03);

@@ -439,6 +439,10 @@ struct Solve {
   long long work = 0;
   int n_used = 0;
   std::optional<LevelSummary> levels;  // --tol, extrapolated
+  // The run that recorded (the trace and snapshots): its resolution and, in words, which it
+  // is (Outcome::trace_level). 0: none recorded.
+  int trace_n = 0;
+  std::string trace_description;
 };
 
 // An exact reduction: one run, its error declared. Its resolution is --resolution where the
@@ -448,6 +452,8 @@ void exact_answer(C& ctx, Solve& s) {
   const DriverSettings::Exact& x = *s.S.exact;
   const int N = x.resolution > 0 && s.opt.resolution ? *s.opt.resolution : x.resolution;
   s.fin = ctx.run({N, RunRole::answer, s.rec});
+  s.trace_n = N;
+  s.trace_description = "the answer's run (an exact solver: the summary is this run)";
   s.work = s.fin.work;
   s.o.contact = summarize(s.scene, s.fin.end, s.fin.ended);
   s.o.accuracy.error_estimate = x.error;
@@ -470,6 +476,9 @@ void halving_answer(C& ctx, Solve& s) {
   RunObserver quiet;
   const RunResult coarse = ctx.run({Nc, RunRole::check, quiet, N});
   s.fin = ctx.run({N, RunRole::answer, s.rec});
+  s.trace_n = N;
+  s.trace_description = "the answer's run at --resolution " + std::to_string(N) +
+                        ", not extrapolated (the summary is this run)";
   s.work = coarse.work + s.fin.work;
   const double rc = coarse.resolution > 0 ? coarse.resolution : Nc;
   const double rf = s.fin.resolution > 0 ? s.fin.resolution : N;
@@ -511,6 +520,10 @@ void plain_answer(C& ctx, Solve& s, double p) {
   if (s.rec.active()) {
     s.fin = ctx.run({pl.n, RunRole::output, s.rec});
     s.work += s.fin.work;
+    s.trace_n = pl.n;
+    s.trace_description =
+        "the finest level, not extrapolated (the summary is this level; --tol without "
+        "extrapolation)";
   }
 }
 
@@ -534,7 +547,29 @@ void richardson_answer(C& ctx, Solve& s) {
   if (s.rec.active() || sum.n != n_last) {
     s.fin = ctx.run({sum.n, RunRole::output, s.rec});
     s.work += s.fin.work;
+    s.trace_n = sum.n;
+    s.trace_description =
+        "the best level, not extrapolated (the summary is extrapolated over " +
+        std::to_string(sum.levels) + " levels)";
   }
+}
+
+// Which run recorded (Outcome::trace_level), after the summary is final: its resolution (the
+// one it used, where not the one asked for), and how far its end of the first contact is
+// from the summary's, relative as the levels compare them.
+inline TraceLevel trace_level_of(const Solve& s) {
+  TraceLevel t;
+  t.resolution = s.fin.resolution > 0 ? std::llround(s.fin.resolution) : s.trace_n;
+  t.description = s.trace_description;
+  const PointState rec = end_state(summarize(s.scene, s.fin.end, s.fin.ended));
+  const PointState ans = end_state(s.o.contact);
+  const auto a = summary_vector(rec), b = summary_vector(ans);
+  std::array<double, 5> d{};
+  for (int q = 0; q < 5; ++q) d[q] = a[q] - b[q];
+  t.difference_from_summary =
+      s.fin.ended != s.o.contact.ended ? 1.0
+                                       : relative_error(d, ans, s.S.levels.mu, s.S.levels.V0);
+  return t;
 }
 
 // The outcome's contacts, diagnostics (then the context's), notes, trace and snapshots.
@@ -555,6 +590,7 @@ void finish_outcome(C& ctx, Solve& s) {
     if (!whole && s.fin.contacts.empty() && !o.trace.empty())
       finish_trace(o.trace, s.scene, s.fin.end, s.fin.ended);
     o.snapshots = s.rec.take_snapshots();
+    o.trace_level = trace_level_of(s);
   }
   o.cost.resolution = s.n_used;
   o.cost.work = s.work;
@@ -577,7 +613,7 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   auto ctx = make_context(d, scene, opt, S);
   Recorder rec(scene, opt.record_trace, opt.record_trace);
   const bool want_field = opt.record_trace && !scene.output.snapshot_times.empty();
-  detail::Solve s{scene, opt, S, rec, run_length_lower_bound(scene, want_field), {}, {}, 0, 0, {}};
+  detail::Solve s{scene, opt, S, rec, run_length_lower_bound(scene, want_field), {}, {}, 0, 0, {}, 0, {}};
   s.o.solver = traits.name;
   s.o.cost.path = S.path;
   if (S.exact) detail::exact_answer(ctx, s);

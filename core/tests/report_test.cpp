@@ -1,5 +1,6 @@
-// core/tests/report_test.cpp — the report's guards (core/report.hpp): printable user strings
-// and the tolerance fields. (The output directory and gnuplot: app/tests/output_test.cpp.)
+// core/tests/report_test.cpp — the report's guards (core/report.hpp): printable user strings,
+// the tolerance fields, a contact that had not ended (null t*, the state at t_max) and the
+// trace's level. (The output directory and gnuplot: app/tests/output_test.cpp.)
 #include <cmath>
 #include <limits>
 #include <string>
@@ -119,4 +120,77 @@ TEST(ReportTolerance, ResolutionGivesNull) {
   EXPECT_TRUE(j["accuracy"]["requested_tol"].is_null());
   EXPECT_TRUE(j["accuracy"]["tolerance_met"].is_null());
   EXPECT_NE(si::done_line(o).find("no tolerance: --resolution"), std::string::npos);
+}
+
+// ---- silent states said (issue 24) ------------------------------------------------------------
+
+namespace {
+// The first contact had not ended: the state at t_max (the default scene: μ = 1, so τ = t).
+si::Outcome open_at_t_max(double t) {
+  si::Outcome o = outcome_with(1e-8);
+  o.contact = {false, t, -0.42, 0.54, 0.3, -0.28, 0.48, 128.0, "t_max"};
+  return o;
+}
+}  // namespace
+
+TEST(ReportNotEnded, NoTStarTheStateAtTMaxUnderItsOwnName) {
+  si::Scene sc = si::default_scene();
+  sc.run.t_max = 0.5;
+  const si::Outcome o = open_at_t_max(0.5);
+  const nlohmann::json j = si::outcome_to_json(sc, o);
+  const nlohmann::json& c = j["contact"];
+  EXPECT_FALSE(c["ended"].get<bool>());
+  EXPECT_EQ(c["end_reason"], "t_max");
+  ASSERT_TRUE(c.contains("duration"));
+  EXPECT_TRUE(c["duration"].is_null());
+  ASSERT_TRUE(j["dimensionless"].contains("tau_star"));
+  EXPECT_TRUE(j["dimensionless"]["tau_star"].is_null());
+  EXPECT_DOUBLE_EQ(j["dimensionless"]["tau_at_t_max"].get<double>(), 0.5);
+  const nlohmann::json& s = c["state_at_t_max"];
+  EXPECT_DOUBLE_EQ(s["time"].get<double>(), 0.5);
+  for (const char* k : {"normal_velocity", "tangential_velocity", "slide", "restitution",
+                        "reflection_angle_deg", "deflection"})
+    EXPECT_EQ(s[k], c[k]) << k;
+  EXPECT_EQ(si::contact_warning(sc, o).rfind("the contact had not ended at t_max = 0.5 "
+                                             "(run.t_max; tau = 2 rho a t/m = 0.5): ",
+                                             0),
+            0u)
+      << si::contact_warning(sc, o);
+  const std::string table = si::outcome_summary(sc, o);
+  EXPECT_NE(table.find("contact ended            no (had not ended at t_max = 0.5)\n"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("- (contact had not ended at t_max; tau at t_max = 0.5)\n"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("K (energy restitution)   0.48 (at t_max)\n"), std::string::npos) << table;
+}
+
+TEST(ReportNotEnded, AnEndedContactHasNoTMaxState) {
+  const si::Outcome o = outcome_with(1e-8);
+  const nlohmann::json j = si::outcome_to_json(si::default_scene(), o);
+  EXPECT_DOUBLE_EQ(j["contact"]["duration"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["dimensionless"]["tau_star"].get<double>(), 4.0);
+  EXPECT_TRUE(j["contact"]["state_at_t_max"].is_null());
+  EXPECT_TRUE(j["dimensionless"]["tau_at_t_max"].is_null());
+  EXPECT_EQ(si::contact_warning(si::default_scene(), o), "");
+  EXPECT_EQ(si::outcome_summary(si::default_scene(), o).find("at t_max"), std::string::npos);
+}
+
+TEST(ReportTraceLevel, NamedInTheRecordAndTheTable) {
+  si::Outcome o = outcome_with(1e-8);
+  nlohmann::json j = si::outcome_to_json(si::default_scene(), o);
+  ASSERT_TRUE(j.contains("trace_level"));
+  EXPECT_TRUE(j["trace_level"].is_null());  // no trace recorded
+  o.trace_level = si::TraceLevel{128, false, "the best level, not extrapolated", 2.5e-5};
+  j = si::outcome_to_json(si::default_scene(), o);
+  EXPECT_EQ(j["trace_level"]["resolution"], o.cost.resolution);
+  EXPECT_EQ(j["trace_level"]["extrapolated"], false);
+  EXPECT_EQ(j["trace_level"]["description"], "the best level, not extrapolated");
+  EXPECT_DOUBLE_EQ(j["trace_level"]["difference_from_summary"].get<double>(), 2.5e-5);
+  const std::string table = si::outcome_summary(si::default_scene(), o);
+  EXPECT_NE(table.find("  trace                    resolution 128, the best level, not "
+                       "extrapolated; 2.5e-05 from the summary\n"),
+            std::string::npos)
+      << table;
 }

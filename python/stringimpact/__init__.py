@@ -52,7 +52,9 @@ SolverError = _core.SolverError
 class StringImpactWarning(UserWarning):
     """A result that is there but not what was asked for: the tolerance was not met (the
     error estimate is above ``tol``), or the contact had not ended by the scene's
-    ``run.t_max`` (the record then holds the state at t_max). Issued by :func:`run` and
+    ``run.t_max`` (then there is no t*: ``Result.tau_star`` and ``Result.duration`` are None,
+    and ``Result.state_at_t_max`` holds the state at t_max). The text is the CLI's stderr
+    line ("the contact had not ended at t_max = ..."). Issued by :func:`run` and
     :func:`sweep` with :func:`warnings.warn`, so the :mod:`warnings` filters apply:
     ``python3 -W error::stringimpact.StringImpactWarning`` makes it an exception,
     ``warnings.simplefilter("ignore", stringimpact.StringImpactWarning)`` silences it."""
@@ -90,9 +92,10 @@ __all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError",
            "StringImpactWarning", "run", "solvers", "critical", "sweep", "variable_keys",
            "TRACE_COLUMNS"]
 
-# The columns of timeseries.csv (`stringimpact run --output DIR`), in order.
 TRACE_COLUMNS = ("t", "u0", "u0_dot", "l", "l_dot", "contact_force", "string_energy",
                  "point_energy")
+"""The columns of timeseries.csv (`stringimpact run --output DIR`) and the keys of
+Result.trace, in order."""
 
 
 # ---- scenes --------------------------------------------------------------------------------
@@ -285,21 +288,31 @@ _RECORD_FIELDS: Dict[str, Tuple[str, str, str]] = {
     "end_reason": ("contact", "end_reason", "Why the contact ended (\"force_zero\", "
                    "\"t_max\", ...)."),
     "duration": ("contact", "duration", "t*, the duration of the first contact (the "
-                 "scene's time unit)."),
+                 "scene's time unit); None when the contact had not ended by run.t_max "
+                 "(see state_at_t_max)."),
     "normal_velocity": ("contact", "normal_velocity", "u0'(t*), the normal velocity at the "
                         "end of the contact."),
     "tangential_velocity": ("contact", "tangential_velocity", "l'(t*), the tangential "
                             "velocity at the end of the contact."),
     "slide": ("contact", "slide", "The distance the impactor slid along the string."),
     "restitution": ("contact", "restitution", "K, the energy restitution (the impactor's "
-                    "kinetic energy after / before)."),
+                    "kinetic energy after / before), (l'^2 + u0'^2)/V0^2; the sweep CSVs' "
+                    "`restitution` column. (The velocity ratio u0'/V0 is a sweep's "
+                    "`velocity_ratio` column.)"),
     "reflection_angle_deg": ("contact", "reflection_angle_deg", "phi*, the reflection angle "
                              "(degrees)."),
     "deflection": ("contact", "deflection", "u0(t*), the string's deflection under the "
                    "impactor at the end of the contact."),
+    "state_at_t_max": ("contact", "state_at_t_max", "None when the contact ended; else the "
+                       "impactor's state at run.t_max, a dict {time, normal_velocity, "
+                       "tangential_velocity, slide, restitution, reflection_angle_deg, "
+                       "deflection} (the contact had not ended: there is no t*)."),
     "beta": ("dimensionless", "beta", "beta = h m / (2 rho a)."),
     "tau_star": ("dimensionless", "tau_star", "tau* = 2 rho a t* / m, the dimensionless "
-                 "contact duration."),
+                 "contact duration; None when the contact had not ended by run.t_max (see "
+                 "tau_at_t_max)."),
+    "tau_at_t_max": ("dimensionless", "tau_at_t_max", "None when the contact ended; else "
+                     "2 rho a t / m at the time the run stopped (run.t_max)."),
     "z_star": ("dimensionless", "z_star", "z* = 2 rho l(t*) / m, the dimensionless slide."),
     "impact_angle_deg": ("dimensionless", "impact_angle_deg", "phi0, the impact angle "
                          "(degrees)."),
@@ -331,10 +344,13 @@ class Result:
     accuracy.method), and its sections dicts: ``r.contact["restitution"]``,
     ``r.dimensionless``, ``r.accuracy``, ``r.diagnostics``, ``r.cost``, ``r.contacts``
     (every contact). ``to_dict()`` is the CLI's JSON record (`stringimpact run --json`),
-    key for key.
+    key for key. A contact that had not ended by run.t_max (``r.ended`` False) has no t*:
+    ``r.duration`` and ``r.tau_star`` are None, and ``r.state_at_t_max`` /
+    ``r.tau_at_t_max`` hold the state where the run stopped (run() warns).
     ``trace``: a dict of 1-D NumPy arrays named as timeseries.csv's columns (TRACE_COLUMNS),
     or None without ``trace=True``; ``snapshots``: a list of {"t", "x", "u"} (NumPy arrays).
-    The arrays own the solver's buffers (no copy).
+    The arrays own the solver's buffers (no copy). ``trace_level`` (the record's
+    "trace_level") says which run they are: one level, not extrapolated.
     """
 
     __slots__ = ("_r", "_record", "trace", "snapshots")
@@ -369,6 +385,15 @@ class Result:
         """Whether `contacts` lists every contact (False: more may follow)."""
         return self._record["contacts_complete"]
 
+    @property
+    def trace_level(self) -> Optional[Dict[str, Any]]:
+        """The record's "trace_level": which run the trace and snapshots are, a dict
+        {resolution, extrapolated, description, difference_from_summary}, or None without
+        trace=True. The trace is one run (with tol: the best level, not extrapolated), so it
+        differs from the summary by about difference_from_summary (relative)."""
+        t = self._record["trace_level"]
+        return None if t is None else dict(t)
+
     def trace_array(self) -> np.ndarray:
         """The trace as one structured array (a copy) with timeseries.csv's columns."""
         if self.trace is None:
@@ -384,16 +409,9 @@ class Result:
         return self._r.summary()
 
     def _warnings(self) -> List[str]:
-        """What run() warns about: the tolerance not met, the contact not ended."""
-        out = []
-        tw = self._r.tolerance_warning()
-        if tw:
-            out.append(tw)
-        if not self._record["contact"]["ended"]:
-            t_max = self._record["scene"]["run"]["t_max"]
-            out.append(f"the contact had not ended at t_max = {t_max:.6g} (run.t_max): the "
-                       "record holds the state at t_max")
-        return out
+        """What run() warns about: the tolerance not met, the contact not ended (the CLI's
+        stderr lines, without "stringimpact: warning: ")."""
+        return [w for w in (self._r.tolerance_warning(), self._r.contact_warning()) if w]
 
     def __repr__(self) -> str:
         c = self._record["contact"]
@@ -411,12 +429,15 @@ class Result:
                             ("tangential_velocity", "l'(t*)"), ("error_estimate", ""),
                             ("tolerance_met", ""), ("wall_seconds", "s")):
             rows.append((name, label, getattr(self, name)))
+        if not self.ended:  # no t*: the time the run stopped at, and the rows are the state there
+            rows.insert(5, ("tau_at_t_max", "2 rho a t/m at run.t_max", self.tau_at_t_max))
         return _html_table("stringimpact.Result", ("quantity", "", "value"), rows)
 
 
 def _record_property(section: str, key: str, doc: str) -> property:
     def get(self: Result) -> Any:
-        return self._record[section][key]
+        v = self._record[section][key]
+        return dict(v) if isinstance(v, dict) else v  # state_at_t_max: a copy
     get.__doc__ = doc
     return property(get, doc=doc)
 
@@ -441,15 +462,23 @@ def run(scene: Any = None, solver: str = "auto", tol: Optional[float] = 1e-6,
         snapshots: Optional[Sequence[float]] = None) -> Result:
     """Solve one scene: `stringimpact run [--solver S] [--tol T | --resolution N]`.
 
-    scene: a Scene (default: the default scene), a dict or a TOML path.
-    solver: a registered solver's name or "auto" (the CLI's default: an exact reduction when
-        the scene has one, otherwise the fastest solver that supports it).
-    tol: the target relative accuracy (ignored when resolution is given).
-    resolution: the solver's raw knob (its unit: solvers()[i].resolution_unit).
-    trace: keep the time series (Result.trace).
-    snapshots: times at which to keep u(x, t) (default: the scene's output.snapshot_times).
-    Returns a Result whose to_dict() is the CLI's JSON record. Raises ValueError for bad
-    input, FileNotFoundError for a missing scene file, SolverError when the solver fails.
+    Args:
+        scene: a Scene (default: the default scene), a dict or a TOML path.
+        solver: a registered solver's name, or "auto" (the CLI's default: an exact reduction
+            when the scene has one, otherwise the fastest solver that supports it).
+        tol: the target relative accuracy (ignored when resolution is given).
+        resolution: the solver's raw knob (its unit: solvers()[i].resolution_unit).
+        trace: keep the time series (Result.trace).
+        snapshots: times at which to keep u(x, t) (default: the scene's output.snapshot_times).
+
+    Returns:
+        A Result whose to_dict() is the CLI's JSON record.
+
+    Raises:
+        ValueError: bad input (the message names the key or argument).
+        FileNotFoundError: a missing scene file.
+        SolverError: the solver failed.
+
     Issues a StringImpactWarning (warnings.warn) when the tolerance was not met or the
     contact had not ended by run.t_max. Releases the GIL while solving.
     """
@@ -539,7 +568,8 @@ def _frame(arr: np.ndarray, as_frame: bool):
 def _parse_csv(text: str) -> np.ndarray:
     """sweep.csv (either form) as a structured array: header names as columns; `ended`,
     `tolerance_met` as int8 (1, 0; tolerance_met -1 when none asked), `end_reason` text,
-    `segment` int; every other column float64 (round-trip exact)."""
+    `segment` int; every other column float64 (round-trip exact; an empty cell, the duration
+    of a contact that had not ended, NaN)."""
     lines = [l for l in text.splitlines() if l and not l.startswith("#")]
     header = lines[0].split(",")
     rows = [l.split(",") for l in lines[1:]]
@@ -562,7 +592,7 @@ def _parse_csv(text: str) -> np.ndarray:
         elif kind in ("i1", "i4"):
             out[name] = [int(v) if v != "" else -1 for v in col]
         else:
-            out[name] = [float(v) for v in col]
+            out[name] = [float(v) if v != "" else _math.nan for v in col]
     return out
 
 
@@ -703,9 +733,10 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
     `stringimpact sweep --vary KEY --from A --to B --points N` or `--grid KEY=[log:]A:B:N...`.
 
     Returns the rows of the CLI's sweep.csv, in its order, as a structured array whose
-    columns carry the CSV's names (KEY, x, segment, duration, ended, velocity_ratio,
-    energy_ratio, normal_velocity, ...; with grid: KEY1..KEYk, ended, end_reason, duration,
-    ..., tolerance_met), or a pandas DataFrame with as_frame=True, or sweep.csv's text with
+    columns carry the CSV's names (KEY, x, segment, duration, ended, velocity_ratio (u0'/V0),
+    restitution (the energy restitution K, as Result.restitution), normal_velocity, ...; with
+    grid: KEY1..KEYk, ended, end_reason, duration, ..., restitution, ..., tolerance_met), or
+    a pandas DataFrame with as_frame=True, or sweep.csv's text with
     csv=True. The jumps of the duration are located as the CLI does (their bracket ends are
     rows too, segment counting the branches).
 

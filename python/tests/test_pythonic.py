@@ -35,8 +35,9 @@ def test_attributes_mirror_the_record():
     d = r.to_dict()
     sections = {"contact": ["ended", "end_reason", "duration", "normal_velocity",
                             "tangential_velocity", "slide", "restitution",
-                            "reflection_angle_deg", "deflection"],
-                "dimensionless": ["beta", "tau_star", "z_star", "impact_angle_deg"],
+                            "reflection_angle_deg", "deflection", "state_at_t_max"],
+                "dimensionless": ["beta", "tau_star", "tau_at_t_max", "z_star",
+                                  "impact_angle_deg"],
                 "accuracy": ["error_estimate", "requested_tol", "tolerance_met"],
                 "diagnostics": ["energy_drift", "wave_momentum_drift"],
                 "cost": ["wall_seconds", "resolution"]}
@@ -48,6 +49,8 @@ def test_attributes_mirror_the_record():
     assert (r.solver, r.solver_choice) == (d["solver"], d["solver_choice"])
     assert r.contacts == d["contacts"] and r.contacts_complete == d["contacts_complete"]
     assert r.tolerance_met is True and r.ended is True
+    assert r.state_at_t_max is None and r.tau_at_t_max is None  # it ended: t* is there
+    assert r.trace_level is None and d["trace_level"] is None  # no trace kept
     # The dict-style access stays.
     assert r.contact["restitution"] == r.restitution == d["contact"]["restitution"]
     assert r.duration == d["contact"]["duration"]
@@ -77,9 +80,57 @@ def test_warning_when_the_tolerance_is_not_met():
 
 
 def test_warning_when_the_contact_did_not_end():
-    with pytest.warns(si.StringImpactWarning, match=r"had not ended at t_max = 1\b"):
+    with pytest.warns(si.StringImpactWarning, match=r"had not ended at t_max = 1\b") as w:
         r = si.run(si.Scene().with_(**{"run.t_max": 1.0}), solver="moc")
+    assert len(w) == 1 and w[0].filename == __file__  # points at the caller
+    assert str(w[0].message).startswith("the contact had not ended at t_max = 1 (run.t_max")
     assert r.ended is False and r.end_reason == "t_max"
+    # No t*: None, as the record's null; the state where the run stopped under its own name.
+    assert r.tau_star is None and r.duration is None
+    d = r.to_dict()
+    assert d["dimensionless"]["tau_star"] is None and d["contact"]["duration"] is None
+    s = r.state_at_t_max
+    assert abs(s["time"] - 1.0) < 1e-12 and abs(r.tau_at_t_max - 1.0) < 1e-12  # mu = 1 here
+    assert s["restitution"] == r.restitution and s["normal_velocity"] == r.normal_velocity
+    assert s == d["contact"]["state_at_t_max"]
+    assert "tau_at_t_max" in r._repr_html_()
+
+
+def test_contact_warning_equals_the_clis(tmp_path):
+    """The same text as `stringimpact run`'s stderr line, and -W error makes it an exception."""
+    p = subprocess.run([CLI, "run", "--set", "run.t_max=0.5", "--json"], capture_output=True,
+                       text=True)
+    assert p.returncode == 0, p.stderr
+    prefix = "stringimpact: warning: "
+    line = p.stderr.strip()
+    assert line.startswith(prefix + "the contact had not ended at t_max = 0.5 "), p.stderr
+    with pytest.warns(si.StringImpactWarning) as w:
+        si.run(si.Scene().with_(**{"run.t_max": 0.5}))
+    assert [str(x.message) for x in w] == [line[len(prefix):]]
+    code = ("import stringimpact as si\n"
+            "si.run(si.Scene().with_(**{'run.t_max': 0.5}))\n"
+            "print('no exception')\n")
+    p = subprocess.run([sys.executable, "-W", "error::stringimpact.StringImpactWarning", "-c",
+                        code], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "stringimpact.StringImpactWarning: the contact had not ended at t_max = 0.5" \
+        in p.stderr
+    assert "no exception" not in p.stdout
+
+
+def test_trace_level_names_the_traces_run():
+    """The trace is one run, not extrapolated: the record says which (its resolution is the
+    run's), and how far its end is from the (extrapolated) summary."""
+    r = si.run(si.Scene(), solver="moc", trace=True)
+    t = r.trace_level
+    assert t == r.to_dict()["trace_level"]
+    assert t["resolution"] == r.resolution == r.cost["resolution"]
+    assert t["extrapolated"] is False and "not extrapolated" in t["description"]
+    assert 0 < t["difference_from_summary"] < 1e-3  # one level: ~4e-5 at the default tol
+    assert abs(r.trace["t"][-1] - r.duration) / r.duration < 10 * t["difference_from_summary"]
+    fixed = si.run(si.Scene(), solver="moc", resolution=16, trace=True)
+    assert fixed.trace_level["resolution"] == 16 == fixed.resolution
+    assert fixed.trace_level["difference_from_summary"] == 0  # the summary is that run
 
 
 @pytest.mark.parametrize("kw", [

@@ -8,6 +8,10 @@ plot_h = 800
 gp_dir = ''
 gp_rest = ARG0
 while (strstrt(gp_rest, '/') > 0) { gp_dir = gp_dir.gp_rest[1:strstrt(gp_rest, '/')]; gp_rest = gp_rest[strstrt(gp_rest, '/') + 1:] }
+# the format from ARG1's extension, here: `load` clears ARG1..ARG9 inside style.gp
+plot_format = 'png'
+if (strlen(ARG1) > 4 && ARG1[strlen(ARG1) - 3:strlen(ARG1)] eq '.pdf') { plot_format = 'pdf' }
+if (strlen(ARG1) > 4 && ARG1[strlen(ARG1) - 3:strlen(ARG1)] eq '.svg') { plot_format = 'svg' }
 load gp_dir.'style.gp'
 set output ARG1
 set datafile separator ','

@@ -275,7 +275,7 @@ TEST(SpectralLimits, HugeResolutionRefusedAtOnce) {
     const std::string key = "the largest --resolution that fits is ";
     ASSERT_TRUE(has(why, key)) << why;
     const long long K = std::stoll(why.substr(why.find(key) + key.size()));
-    EXPECT_GT(K, 8192);  // the default scene's --tol 1e-6 runs 8192 (README)
+    EXPECT_GT(K, 8192);  // the default scene's --tol 1e-6 runs 8192 (docs/spectral-notes.md)
     EXPECT_LT(K, 1000000);
     if (R == 2147483647) {
       EXPECT_TRUE(has(why, "GiB (memory limit 2 GiB)")) << why;
@@ -409,7 +409,7 @@ TEST(SpectralLimits, HostileScenesAnswerOrRefuseQuickly) {
       const auto out = SpectralSolver{}.solve(c.scene, o);
       EXPECT_TRUE(std::isfinite(out.contact.duration) && std::isfinite(out.contact.restitution));
       EXPECT_TRUE(out.contact.ended) << c.what;
-      EXPECT_NEAR(out.contact.duration, 4.235274793, 1e-4 * 4.24) << c.what;  // README, moc
+      EXPECT_NEAR(out.contact.duration, 4.235274793, 1e-4 * 4.24) << c.what;  // moc's answer
       EXPECT_NEAR(out.contact.restitution, 0.3771598106, 1e-4) << c.what;
       result = "solved";
     } else {

@@ -301,7 +301,7 @@ void case_central(Rows& rows, const ConformanceSolver& e, bool quick) {
     check_state(rows, s, r.out, ref, {0, 1}, where, tol);
     const double V0 = s.impactor.speed(), K = ref.v * ref.v / (V0 * V0);
     const double est = r.out.accuracy.error_estimate;
-    rows.check("K", r.out.contact.restitution, K, std::abs(r.out.contact.restitution - K),
+    rows.check("restitution", r.out.contact.restitution, K, std::abs(r.out.contact.restitution - K),
                restitution_bound(r.out.contact, V0, est),
                where + ": absolute; the bound (2(|u0'|+|l'|)/V0 + 2e)e of the estimate e = " +
                    e2(est));
@@ -327,8 +327,8 @@ void case_bounded(Rows& rows, const ConformanceSolver& e, bool quick) {
     const ContactSummary& c = r.out.contact;
     rows.check("t*", c.duration, ref.tau3, std::abs(c.duration - ref.tau3) / ref.tau3, est,
                where + ": tau3, relative to t*, " + estimate_note(r.out, tol));
-    rows.check("K", c.normal_velocity, ref.K, std::abs(c.normal_velocity - ref.K), est,
-               where + ": K = u0'/V, relative to V0, " + estimate_note(r.out, tol));
+    rows.check("velocity_ratio", c.normal_velocity, ref.K, std::abs(c.normal_velocity - ref.K), est,
+               where + ": the velocity ratio u0'/V (seed 001's K), relative to V0, " + estimate_note(r.out, tol));
   }
 }
 

@@ -34,6 +34,12 @@ def run(binary, solver, args, tol):
     return (json.loads(p.stdout) if p.returncode == 0 else None), p.returncode, last
 
 
+def t_end(c):
+    """The end of the contact, or t_max where it had not ended (h = 0: it never does); the
+    record's duration is then null and the time is in contact.state_at_t_max."""
+    return c["duration"] if c["ended"] else c["state_at_t_max"]["time"]
+
+
 def main():
     binary = sys.argv[1]
     specs = sys.argv[2:] or ["moc:1e-4..1e-10", "integral:1e-4..1e-10"]
@@ -55,7 +61,7 @@ def main():
                     print("note  %-26s %-8s --tol %-6s exit %d: %s" % (name, solver, tol, rc, why[:100]))
                     continue
                 c, V0 = o["contact"], 1.0
-                err = max(abs(c["duration"] - r["duration"]) / r["duration"],
+                err = max(abs(t_end(c) - t_end(r)) / t_end(r),
                           abs(c["normal_velocity"] - r["normal_velocity"]) / V0,
                           abs(c["tangential_velocity"] - r["tangential_velocity"]) / V0)
                 est = o["accuracy"]["error_estimate"]
