@@ -58,3 +58,9 @@ install(CODE "
     message(STATUS \"stringimpact: no man page to install: build it first (cmake --build \"
                    \"${PROJECT_BINARY_DIR} --target docs)\")
   endif()")
+
+# CITATION.cff's version is the project's (project(... VERSION), the one source for CMake, the
+# CLI's --version and Python's __version__).
+add_test(NAME citation_version COMMAND ${CMAKE_COMMAND} -E env
+  bash -c "grep -qx 'version: ${PROJECT_VERSION}' '${PROJECT_SOURCE_DIR}/CITATION.cff' || { echo \"CITATION.cff: no line 'version: ${PROJECT_VERSION}'\"; exit 1; }")
+set_tests_properties(citation_version PROPERTIES LABELS "docs")

@@ -49,6 +49,21 @@ for f in "$WORK"/fig/*.png "$WORK"/fig/*/*.png; do
   [[ $(head -c 4 -- "$f" | od -An -tx1 | tr -d ' \n') == 89504e47 ]] || notpng+=" $f"
 done
 if [[ -n $notpng ]]; then bad png "not PNG:$notpng"; else ok png; fi
+# The format is the picture's extension (PLOT_FORMAT): each fixed script, asked for .pdf and
+# .svg, writes that format, not PNG data under the name (style.gp is loaded, and `load` clears
+# ARG1, so each script reads the extension before it).
+notfmt=""
+SRCDIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+for ext in pdf svg; do
+  (cd "$WORK/fig" && gnuplot -c "$SRCDIR/scripts/gp/wp.gp" "wp-default.$ext" wp-default.csv \
+     "moc integral spectral" "title" "reference" "1 3 2" 2>/dev/null)
+  magic=$(head -c 5 -- "$WORK/fig/wp-default.$ext" 2>/dev/null)
+  case $ext in
+    pdf) [[ $magic == %PDF- ]] || notfmt+=" wp-default.pdf" ;;
+    svg) [[ $magic == "<?xml" ]] || notfmt+=" wp-default.svg" ;;
+  esac
+done
+if [[ -n $notfmt ]]; then bad format "not in their extension's format:$notfmt"; else ok format; fi
 if [[ -n $(find "$WORK/fig" -name '.*.tmp-*') ]]; then bad temporaries "left in OUTDIR"; else ok temporaries; fi
 
 if python3 - "$WORK/fig" <<'EOF'
