@@ -87,6 +87,10 @@ endforeach()
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
 endfunction()
 
+# stringimpact_add_plugin() (issue 25): the same function the installed package exports; the
+# test plugins (app/tests/plugins) use it.
+include(cmake/stringimpact_plugin.cmake)
+
 add_subdirectory(core)
 add_subdirectory(validation)
 add_subdirectory(convolution)

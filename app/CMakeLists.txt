@@ -6,6 +6,22 @@ target_link_libraries(stringimpact_registry PUBLIC stringimpact::core
   stringimpact::characteristics stringimpact::spectral stringimpact::validation
   stringimpact::convolution stringimpact::fd)
 
+# Plugins (issue 25; the ABI and the design: app/plugin.hpp). stringimpact::plugin is what a
+# plugin links (stringimpact_add_plugin, cmake/stringimpact_plugin.cmake): the headers, core,
+# and the version the loader checks. stringimpact::plugins is the host's loader
+# (app/plugins.hpp), for the CLI and the Python module.
+add_library(stringimpact_plugin INTERFACE)
+add_library(stringimpact::plugin ALIAS stringimpact_plugin)
+target_link_libraries(stringimpact_plugin INTERFACE stringimpact::core)
+target_compile_definitions(stringimpact_plugin INTERFACE
+  STRINGIMPACT_PLUGIN_VERSION="${PROJECT_VERSION}")
+add_library(stringimpact_plugins plugins.cpp)
+add_library(stringimpact::plugins ALIAS stringimpact_plugins)
+target_include_directories(stringimpact_plugins PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
+target_link_libraries(stringimpact_plugins PUBLIC stringimpact::registry
+  PRIVATE stringimpact::plugin ${CMAKE_DL_LIBS})
+
 # The output directory (atomic files, --force, the guards) and gnuplot: every verb that
 # writes files (run, sweep, validate) and the libraries behind them.
 add_library(stringimpact_output output.cpp plots.cpp)
@@ -29,16 +45,24 @@ gtest_discover_tests(output_tests PROPERTIES LABELS "report")
 # The command-line program: main.cpp, the shared part (cli, vary, sweep_dir), one file a verb.
 add_executable(stringimpact main.cpp cli.cpp vary.cpp sweep_dir.cpp run.cpp solvers_verb.cpp
   keys_verb.cpp critical_verb.cpp sweep_verb.cpp merge.cpp validate_verb.cpp)
-target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::validate
-  stringimpact::output CLI11::CLI11)
+target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::plugins
+  stringimpact::validate stringimpact::output CLI11::CLI11)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# A static executable starts about 2 ms faster than one loading libstdc++ and friends;
-# for short runs that is most of the wall time (bench/bench_moc measures it).
-option(STRINGIMPACT_STATIC_CLI "Link the stringimpact executable statically" ON)
+# A static executable starts about 2 ms faster than one loading libstdc++ and friends (for
+# short runs most of the wall time; bench/bench_moc measures it), but it cannot load plugins
+# (--plugin, STRINGIMPACT_PLUGINS): a plugin shares the host's C and C++ runtime, and a static
+# program has none to share (glibc would load a second libc beside its own). So OFF by default;
+# ON gives the fast program that refuses every plugin with that reason (exit 2).
+option(STRINGIMPACT_STATIC_CLI "Link the stringimpact executable statically (no plugins)" OFF)
 if(STRINGIMPACT_STATIC_CLI AND NOT STRINGIMPACT_SANITIZE)
   # --eh-frame-hdr: gcc omits it for -static, and the first exception thrown (CLI11 throws
   # for --help, --version) then sorts every FDE in the binary: a millisecond.
   target_link_options(stringimpact PRIVATE -static -Wl,--eh-frame-hdr)
+  target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_STATIC_CLI=1)
+  # A build directory configured before plugins keeps the old default (ON) in its cache.
+  message(WARNING "STRINGIMPACT_STATIC_CLI=ON: the stringimpact program cannot load plugins "
+    "(--plugin, STRINGIMPACT_PLUGINS); the tests plugins and package check its refusal. "
+    "-DSTRINGIMPACT_STATIC_CLI=OFF (the default) for plugins.")
 endif()
 
 target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
@@ -147,3 +171,16 @@ set_tests_properties(sweep_slurm PROPERTIES LABELS "cli;sweep;slurm;slow" TIMEOU
 add_executable(points_tests tests/points_test.cpp)
 target_link_libraries(points_tests PRIVATE stringimpact::critical GTest::gtest_main)
 gtest_discover_tests(points_tests PROPERTIES LABELS "sweep")
+
+# Plugins (issue 25): every bad plugin refused with exit 2 and its reason, nothing registered;
+# h0-euler (examples/out-of-tree-solver) loaded, run, validated and compared with analytic; a
+# plugin's solver never taken by --solver auto. About 10 s. The test plugins: tests/plugins.
+add_subdirectory(tests/plugins)
+if(STRINGIMPACT_STATIC_CLI AND NOT STRINGIMPACT_SANITIZE)
+  set(_si_cli_kind static)
+else()
+  set(_si_cli_kind dynamic)
+endif()
+add_test(NAME plugins COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/plugins_test.sh
+  $<TARGET_FILE:stringimpact> ${CMAKE_CURRENT_BINARY_DIR}/tests/plugins ${_si_cli_kind})
+set_tests_properties(plugins PROPERTIES LABELS "cli;plugins" TIMEOUT 300)

@@ -18,6 +18,14 @@
 //   stringimpact validate [--solver NAME]... [--json] [--quick] [--output DIR [--force]]
 //                    [--progress]
 //   stringimpact --version
+//   stringimpact [--plugin LIB]... VERB ...
+//
+// --plugin LIB (repeatable, before the verb) and STRINGIMPACT_PLUGINS (LIB:LIB:..., loaded
+// first) load solvers from plugins (app/plugin.hpp, app/plugins.hpp) before the verb runs;
+// they are then named like a built-in (`--solver NAME`), listed by `solvers` with their origin,
+// and never chosen by `--solver auto`. A plugin that cannot be loaded is exit 2
+// ("plugin 'LIB': REASON") and nothing runs. A statically linked stringimpact
+// (STRINGIMPACT_STATIC_CLI=ON) refuses every plugin.
 //
 // One file per verb: app/run.cpp, solvers_verb.cpp, keys_verb.cpp, critical_verb.cpp,
 // sweep_verb.cpp (with sweep_dir.cpp, the sweep's directory, shared with merge), merge.cpp,
@@ -41,6 +49,7 @@
 // stderr. With --strict an unmet tolerance prints its warning, prints and writes the results
 // as without --strict, and exits 3. validate (app/validate.hpp) exits 3 when a conformance row
 // fails (named on stderr, after the table and the files), 2 on an unknown --solver.
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -48,17 +57,53 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli.hpp"
+#include "app/plugins.hpp"
 
 namespace cli = stringimpact::cli;
 
 namespace stringimpact::cli {
 Verb add_keys(CLI::App& app);  // app/keys_verb.cpp: the scene file's keys (core/scene.hpp)
+
+namespace {
+
+// STRINGIMPACT_PLUGINS, then every --plugin, in order; exit_ok, or exit_input at the first
+// that fails (its solvers not registered, and nothing after it loaded).
+int load_plugins(const std::vector<std::string>& flags) {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("STRINGIMPACT_PLUGINS"))
+    paths = stringimpact::plugin_path_list(env);
+  paths.insert(paths.end(), flags.begin(), flags.end());
+  for (const std::string& p : paths) {
+#ifdef STRINGIMPACT_STATIC_CLI
+    return fail(exit_input, "plugin '" + p +
+                                "': this stringimpact is linked statically "
+                                "(STRINGIMPACT_STATIC_CLI=ON) and cannot load plugins; use one "
+                                "built with -DSTRINGIMPACT_STATIC_CLI=OFF (the default)");
+#else
+    try {
+      stringimpact::load_plugin(p);
+    } catch (const stringimpact::PluginError& e) {
+      return fail(exit_input, e.what());
+    }
+#endif
+  }
+  return exit_ok;
+}
+
+}  // namespace
 }  // namespace stringimpact::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"stringimpact: a point mass striking a taut string", "stringimpact"};
   app.set_version_flag("--version", "stringimpact " STRINGIMPACT_VERSION);
   app.require_subcommand(1);
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "load solvers from the plugin LIB (a shared library built with "
+                 "stringimpact_add_plugin; repeatable, before the verb; also "
+                 "STRINGIMPACT_PLUGINS=LIB:LIB...)")
+      ->type_name("LIB")
+      ->allow_extra_args(false);
   // The exit codes (app/cli.hpp), in the help so that the generated docs and man page say them.
   app.footer("Exit status: " + std::to_string(cli::exit_ok) + " success; " +
              std::to_string(cli::exit_input) +
@@ -82,6 +127,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (const int code = cli::load_plugins(plugins); code != cli::exit_ok) return code;
     for (const cli::Verb& v : verbs)
       if (*v.command) return v.run();
   } catch (const std::exception& e) {

@@ -20,14 +20,21 @@
 namespace stringimpact {
 
 namespace {
+template <Solver S>
+SolverEntry built_in() {
+  SolverEntry e = make_entry<S>();
+  e.origin = "built-in";
+  return e;
+}
+
 std::deque<SolverEntry>& entries() {
   // The order of listings; `--solver auto` (the default) ranks them by their traits.
   static std::deque<SolverEntry> list = {
-      make_entry<characteristics::MocSolver>(),
-      make_entry<spectral::SpectralSolver>(),
-      make_entry<convolution::IntegralSolver>(),
-      make_entry<validation::AnalyticSolver>(),
-      make_entry<fd::FdSolver>(),
+      built_in<characteristics::MocSolver>(),
+      built_in<spectral::SpectralSolver>(),
+      built_in<convolution::IntegralSolver>(),
+      built_in<validation::AnalyticSolver>(),
+      built_in<fd::FdSolver>(),
   };
   return list;
 }
@@ -51,7 +58,8 @@ Support support_of(const SolverEntry& e, const Scene& scene) {
 
 std::vector<const SolverEntry*> auto_order() {
   std::vector<const SolverEntry*> out;
-  for (const auto& e : solver_registry()) out.push_back(&e);
+  for (const auto& e : solver_registry())
+    if (!e.plugin) out.push_back(&e);  // a plugin's solver: only when named
   // stable: registration order among equals (and among the unranked).
   std::stable_sort(out.begin(), out.end(), [](const SolverEntry* x, const SolverEntry* y) {
     const auto key = [](const SolverEntry* e) {
@@ -135,17 +143,45 @@ AutoChoice choose_solver(const Scene& scene, std::optional<double> tol) {
   return choose_solver(std::vector<Scene>{scene}, tol);
 }
 
-void register_solver(SolverEntry entry) {
-  if (entry.name.empty()) throw std::invalid_argument("register_solver: a solver needs a name");
+namespace {
+
+// Why `entry` cannot join the registry and the entries of `batch` before it ("" if it can).
+std::string registration_problem(const SolverEntry& entry, const std::vector<SolverEntry>& batch,
+                                 std::size_t index) {
+  if (entry.name.empty()) return "a solver needs a name";
   if (entry.name == auto_solver_name)
-    throw std::invalid_argument("register_solver: '" + entry.name +
-                                "' is reserved (--solver auto chooses among the solvers)");
+    return "'" + entry.name + "' is reserved (--solver auto chooses among the solvers)";
   if (find_solver(entry.name))
-    throw std::invalid_argument("register_solver: a solver named '" + entry.name +
-                                "' is registered already");
-  if (!entry.supports || !entry.solve)
-    throw std::invalid_argument("register_solver: '" + entry.name + "' needs supports and solve");
-  entries().push_back(std::move(entry));
+    return "a solver named '" + entry.name + "' is registered already";
+  for (std::size_t i = 0; i < index; ++i)
+    if (batch[i].name == entry.name) return "a solver named '" + entry.name + "' comes twice";
+  if (!entry.supports || !entry.solve) return "'" + entry.name + "' needs supports and solve";
+  return "";
+}
+
+}  // namespace
+
+void register_solvers(std::vector<SolverEntry> batch) {
+  for (std::size_t i = 0; i < batch.size(); ++i)
+    if (const std::string why = registration_problem(batch[i], batch, i); !why.empty())
+      throw std::invalid_argument("register_solver: " + why);
+  auto& list = entries();
+  const std::size_t before = list.size();
+  try {
+    for (SolverEntry& e : batch) {
+      if (e.origin.empty()) e.origin = "program";
+      list.push_back(std::move(e));
+    }
+  } catch (...) {  // all or none
+    while (list.size() > before) list.pop_back();
+    throw;
+  }
+}
+
+void register_solver(SolverEntry entry) {
+  std::vector<SolverEntry> one;
+  one.push_back(std::move(entry));
+  register_solvers(std::move(one));
 }
 
 namespace {
@@ -185,6 +221,7 @@ nlohmann::json solvers_json(const Scene& scene) {
     const SolverTraits& t = e.traits;
     nlohmann::json j = {{"name", e.name},
                         {"summary", e.summary},
+                        {"origin", e.origin},
                         {"order", t.order ? nlohmann::json(*t.order) : nlohmann::json(nullptr)},
                         {"error_exponents", t.error_exponents},
                         {"resolution_unit", t.resolution_unit.empty()
@@ -212,7 +249,8 @@ std::string solvers_markdown() {
   for (const auto& e : solver_registry()) {
     const SolverTraits& t = e.traits;
     out += "| `" + e.name + "`" + (&e == chosen ? " (default)" : "") + " | " +
-           (t.description.empty() ? t.summary : t.description) + " | " +
+           (t.description.empty() ? t.summary : t.description) +
+           (e.plugin ? " (plugin " + e.origin + "; only when named)" : "") + " | " +
            (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " |\n";
   }
   return out;

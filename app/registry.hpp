@@ -31,6 +31,12 @@ struct SolverEntry {
   // The driver's policy on a scene, for a solver that core's driver runs (Driven<D>; empty
   // for a hand-written Solver): `solvers --json` shows its schedule and exponents.
   std::function<DriverSettings(const Scene&, const SolverOptions&)> settings{};
+  // Where it came from: "built-in", "program" (register_solver, by the program that links the
+  // registry) or, for a plugin's solver, the plugin's absolute path (app/plugins.hpp).
+  std::string origin{};
+  // A plugin's solver: `--solver auto` never chooses it (auto_order leaves it out, whatever
+  // its traits declare), so that loading a plugin never changes a default answer.
+  bool plugin = false;
 };
 
 // The entry asks and solves in canonical units (core/units.hpp) and converts back, so that
@@ -88,7 +94,8 @@ Support support_of(const SolverEntry& entry, const Scene& scene);
 // order itself does not change with the tolerance. A solver that then fails is not replaced by
 // the next (the failure is reported, exit 3), so that auto never hides one.
 inline constexpr std::string_view auto_solver_name = "auto";
-// Every registered solver in the order auto tries them.
+// Every registered solver in the order auto tries them; a plugin's solvers (SolverEntry::plugin)
+// are not among them: they run only when --solver names them.
 std::vector<const SolverEntry*> auto_order();
 struct AutoChoice {
   const SolverEntry* entry = nullptr;  // nullptr: no registered solver supports the scene(s)
@@ -127,14 +134,19 @@ ResolvedSolver resolve_solver(std::string_view name, const std::vector<Scene>& s
 Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt);
 
 // Adds a solver (throws std::invalid_argument if the name is taken or empty). Call before
-// the registry is used from several threads; entries are never removed.
+// the registry is used from several threads; entries are never removed. An empty
+// entry.origin becomes "program".
 void register_solver(SolverEntry entry);
+// Adds them all or none (the plugin loader's commit): each checked as by register_solver, and
+// against the others of `batch`, before the first is added.
+void register_solvers(std::vector<SolverEntry> batch);
 template <Solver S>
 void register_solver(S solver = S{}) {
   register_solver(make_entry<S>(std::move(solver)));
 }
 
-// The solvers as data, for a scene: a list of {"name", "summary", "order" (null: exact),
+// The solvers as data, for a scene: a list of {"name", "summary", "origin" ("built-in",
+// "program", or the plugin's absolute path), "order" (null: exact),
 // "error_exponents", "resolution_unit" (null: none), "order_note", "default" (true for the one
 // `--solver auto`, the default, takes for this scene), "exact", "auto_rank" (null: none),
 // "supports", "reason" (null when supported), "policy" (null for a solver the driver does not

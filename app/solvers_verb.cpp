@@ -46,6 +46,9 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
     std::cout << e.name << (&e == c.entry ? " (default: --solver auto takes it here)" : "")
               << "\n"
               << "    " << e.summary << "\n"
+              << (e.plugin ? "    from plugin " + e.origin + " (only when named: --solver " +
+                                 e.name + ")\n"
+                           : std::string())
               << "    " << which << ": " << (s ? "supported" : "not supported: " + s.reason)
               << "\n";
   }

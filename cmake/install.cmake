@@ -10,8 +10,9 @@
 #                                            the exported targets
 # and `find_package(stringimpact CONFIG REQUIRED)` (CMAKE_PREFIX_PATH=P) gives the targets
 # stringimpact::core, ::characteristics, ::spectral, ::convolution, ::validation, ::registry,
-# ::output, ::critical, ::fftw3 and, when they are part of the build, ::conformance, ::validate
-# and ::fd.
+# ::output, ::critical, ::fftw3, ::plugin (what a plugin links), ::plugins (the loader) and, when
+# they are part of the build, ::conformance, ::validate and ::fd; and the function
+# stringimpact_add_plugin() (cmake/stringimpact_plugin.cmake).
 # Included last from the top-level CMakeLists.txt, so that every library target exists.
 
 include(GNUInstallDirs)
@@ -32,7 +33,9 @@ set(_si_libraries
   critical:stringimpact_critical:app
   conformance:stringimpact_conformance:validation
   validate:stringimpact_validate:app
-  fd:stringimpact_fd:fd)
+  fd:stringimpact_fd:fd
+  plugin:stringimpact_plugin:app
+  plugins:stringimpact_plugins:app)
 
 set(_si_targets stringimpact_fftw3)
 set_target_properties(stringimpact_fftw3 PROPERTIES EXPORT_NAME fftw3)
@@ -85,6 +88,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/stringimpactConfigVersion
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/stringimpactConfig.cmake
   ${PROJECT_BINARY_DIR}/stringimpactConfigVersion.cmake
+  ${CMAKE_CURRENT_LIST_DIR}/stringimpact_plugin.cmake
   DESTINATION ${STRINGIMPACT_INSTALL_CMAKEDIR})
 
 # The package cannot rot: install this build into a temporary prefix, build

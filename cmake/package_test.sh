@@ -3,7 +3,12 @@
 #
 # The ctest test `package` (label "package"): installs BUILD_DIR into a temporary prefix,
 # configures and builds the example project EXAMPLE_DIR against it with find_package
-# (CMAKE_PREFIX_PATH = the prefix, nothing else of this tree), and runs the example's ctest.
+# (CMAKE_PREFIX_PATH = the prefix, nothing else of this tree), and runs the example's ctest;
+# then the installed program with the example's plugin (issue 25; libh0_euler_plugin.so,
+# stringimpact_add_plugin): `--plugin LIB run --solver h0-euler` at k = 0 against `--solver
+# analytic` within the two estimates (app/tests/agree_with_analytic.py), and `validate --solver
+# h0-euler --quick`. A statically linked program (STRINGIMPACT_STATIC_CLI=ON) must refuse the
+# plugin instead, with exit 2.
 # Any step failing fails the test. The prefix is removed afterwards (kept when
 # STRINGIMPACT_KEEP_PACKAGE_TEST=1, for a look at the install tree).
 set -euo pipefail
@@ -45,3 +50,27 @@ step "cmake --build $tmp/example-build"
 cmake --build "$tmp/example-build" -j2
 step "ctest --test-dir $tmp/example-build"
 ctest --test-dir "$tmp/example-build" --output-on-failure -V
+
+cli=$prefix/bin/stringimpact
+plugin=$tmp/example-build/libh0_euler_plugin.so
+[[ -f $plugin ]] || { echo "package_test: the example built no $plugin" >&2; exit 1; }
+if "$cli" --plugin "$plugin" solvers 2>"$tmp/plugin.err" >/dev/null; then :; else
+  rc=$?
+  if [[ $rc -eq 2 ]] && grep -q "linked statically" "$tmp/plugin.err"; then
+    step "the installed stringimpact is static: it refuses the plugin (exit 2), as it must"
+    cat "$tmp/plugin.err"
+    exit 0
+  fi
+  echo "package_test: $cli --plugin $plugin solvers: exit $rc" >&2
+  cat "$tmp/plugin.err" >&2
+  exit 1
+fi
+step "$cli --plugin $plugin run --solver h0-euler --set string.support_stiffness=0 --json"
+"$cli" --plugin "$plugin" run --solver h0-euler --set string.support_stiffness=0 --json \
+  >"$tmp/h0.json"
+step "$cli run --solver analytic --set string.support_stiffness=0 --json"
+"$cli" run --solver analytic --set string.support_stiffness=0 --json >"$tmp/analytic.json"
+python3 "$src/app/tests/agree_with_analytic.py" "$tmp/h0.json" "$tmp/analytic.json"
+step "$cli --plugin $plugin validate --solver h0-euler --quick"
+"$cli" --plugin "$plugin" validate --solver h0-euler --quick
+step "ok: the plugin loads into the installed program, agrees with analytic and validates"

@@ -31,6 +31,12 @@ target_link_libraries(h0_euler_demo PRIVATE h0_euler)
 add_executable(h0_euler_tests h0_euler_test.cpp)
 target_link_libraries(h0_euler_tests PRIVATE h0_euler stringimpact::critical GTest::gtest_main)
 
+# The same solver as a plugin (issue 25): libh0_euler_plugin.so, for
+# `stringimpact --plugin build/libh0_euler_plugin.so run --solver h0-euler …`. Its own build of
+# h0_euler.cpp: the static library above links stringimpact::registry, which a plugin must not.
+stringimpact_add_plugin(h0_euler_plugin SOURCES h0_euler_plugin.cpp h0_euler.cpp)
+target_include_directories(h0_euler_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
 enable_testing()
 include(GoogleTest)
 gtest_discover_tests(h0_euler_tests)

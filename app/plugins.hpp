@@ -1,0 +1,70 @@
+// app/plugins.hpp — the host's plugin loader (issue 25): solvers from shared libraries built
+// with stringimpact_add_plugin against the installed package (the ABI: app/plugin.hpp).
+//
+// load_plugin(path): dlopen(RTLD_NOW | RTLD_LOCAL), dlsym("stringimpact_plugin_entry"), the
+// descriptor's ABI, version, C++ ABI and layout checked against this program's, the plugin's
+// register_solvers called with a registrar that stages the entries, every entry validated
+// (validate_plugin_entry), and only then all of them committed to the registry at once
+// (register_solvers, app/registry.hpp). Any failure throws PluginError — "plugin 'PATH':
+// REASON" — with nothing registered and the library closed again. A loaded plugin stays loaded
+// (its solvers' code is in it). Its solvers have SolverEntry::plugin set: `--solver auto` never
+// chooses them (auto_order), only a --solver that names them.
+//
+// Call before the registry is used from several threads (as register_solver). Used by the CLI
+// (app/main.cpp: --plugin, STRINGIMPACT_PLUGINS) and meant for the Python module too.
+#pragma once
+
+#include <deque>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "app/registry.hpp"
+
+namespace stringimpact {
+
+class PluginError : public std::runtime_error {
+ public:
+  PluginError(std::string path, std::string reason)
+      : std::runtime_error("plugin '" + path + "': " + reason),
+        path_(std::move(path)),
+        reason_(std::move(reason)) {}
+  const std::string& path() const { return path_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string path_, reason_;
+};
+
+struct LoadedPlugin {
+  std::string path;                  // as given
+  std::string file;                  // its absolute path (the solvers' SolverEntry::origin)
+  std::string name;                  // the descriptor's name
+  std::string version;               // the stringimpact version it was built for (= ours)
+  std::vector<std::string> solvers;  // the names it registered, in its order
+};
+
+// Loads the plugin at `path` (a file path: one without a '/' is taken relative to the working
+// directory, never searched for on the library path) and registers its solvers; throws
+// PluginError.
+const LoadedPlugin& load_plugin(const std::string& path);
+
+// Every plugin loaded so far, in load order (a deque: references stay valid).
+const std::deque<LoadedPlugin>& loaded_plugins();
+
+// The paths of a STRINGIMPACT_PLUGINS value: ':'-separated, empty parts skipped.
+std::vector<std::string> plugin_path_list(std::string_view value);
+
+// The reason a plugin's entry cannot be registered ("" if it can): a name (not empty, not
+// "auto", no whitespace or control characters, not taken by a registered solver, by another
+// plugin or by an earlier entry of `staged`), supports and solve set, name = traits.name, a
+// summary, an order (if any) positive and finite, the error exponents positive and finite,
+// finest_tol finite and not negative, auto_rank (if any) not negative.
+std::string validate_plugin_entry(const SolverEntry& entry, const std::vector<SolverEntry>& staged);
+
+// What this program accepts (for messages and `--version`-like listings): "ABI 1, stringimpact
+// 0.1.0, libstdc++ cxx11-abi=1".
+std::string host_plugin_abi();
+
+}  // namespace stringimpact
