@@ -78,17 +78,6 @@ struct CloseOnFailure {
 
 const std::deque<LoadedPlugin>& loaded_plugins() { return plugins_list(); }
 
-std::vector<std::string> plugin_path_list(std::string_view value) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= value.size()) {
-    const std::size_t end = std::min(value.find(':', start), value.size());
-    if (end > start) out.emplace_back(value.substr(start, end - start));
-    start = end + 1;
-  }
-  return out;
-}
-
 std::string host_plugin_abi() {
   const stringimpact_plugin_v1 host = plugin_descriptor("", nullptr);
   return "plugin ABI " + std::to_string(host.abi) + ", stringimpact " + host.version + ", " +

@@ -14,6 +14,8 @@
 // (app/main.cpp: --plugin, STRINGIMPACT_PLUGINS) and meant for the Python module too.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <deque>
 #include <stdexcept>
 #include <string>
@@ -53,8 +55,18 @@ const LoadedPlugin& load_plugin(const std::string& path);
 // Every plugin loaded so far, in load order (a deque: references stay valid).
 const std::deque<LoadedPlugin>& loaded_plugins();
 
-// The paths of a STRINGIMPACT_PLUGINS value: ':'-separated, empty parts skipped.
-std::vector<std::string> plugin_path_list(std::string_view value);
+// The paths of a STRINGIMPACT_PLUGINS value: ':'-separated, empty parts skipped. (Inline: a
+// statically linked program, which refuses plugins, uses it without linking the loader.)
+inline std::vector<std::string> plugin_path_list(std::string_view value) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= value.size()) {
+    const std::size_t end = std::min(value.find(':', start), value.size());
+    if (end > start) out.emplace_back(value.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
 
 // The reason a plugin's entry cannot be registered ("" if it can): a name (not empty, not
 // "auto", no whitespace or control characters, not taken by a registered solver, by another
