@@ -184,3 +184,10 @@ endif()
 add_test(NAME plugins COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/plugins_test.sh
   $<TARGET_FILE:stringimpact> ${CMAKE_CURRENT_BINARY_DIR}/tests/plugins ${_si_cli_kind})
 set_tests_properties(plugins PROPERTIES LABELS "cli;plugins" TIMEOUT 300)
+# The loader in-process: every traits rule, all-or-none, a failed load changes nothing.
+add_executable(plugin_loader_tests tests/plugin_loader_test.cpp)
+target_link_libraries(plugin_loader_tests PRIVATE stringimpact::plugins GTest::gtest_main)
+target_compile_definitions(plugin_loader_tests PRIVATE
+  TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/tests/plugins")
+add_dependencies(plugin_loader_tests test_plugins)
+gtest_discover_tests(plugin_loader_tests PROPERTIES LABELS "plugins")
