@@ -4,7 +4,9 @@
 // analytic, fd; the default of every verb is `--solver auto`, choose_solver below), and a program that links `stringimpact::registry` may add
 // its own with register_solver() before it uses the registry; every verb and the
 // conformance suite then take it like a built-in one. Adding a built-in solver: one line in
-// registry.cpp.
+// registry.cpp. A plugin's solvers (app/plugin.hpp; loaded by app/plugins.hpp) join the same
+// registry, all of a plugin's at once (register_solvers), marked SolverEntry::plugin: they
+// run when named and are never chosen by `--solver auto`.
 #pragma once
 
 #include <deque>
