@@ -182,10 +182,17 @@ nlohmann::json trace_level_json(const Outcome& o) {
 std::string contact_warning(const Scene& sc, const Outcome& o) {
   if (o.contact.ended) return "";
   const Dimensionless d = dimensionless(sc, o.contact);
+  // Without a support on an infinite string (the h = 0 reduction) the force decays like
+  // e^(-t/mu) and never reaches zero: a longer run would not end the contact.
+  const bool never = sc.string.support_stiffness == 0 && !sc.string.left_end &&
+                     !sc.string.right_end;
   return "the contact had not ended at t_max = " + g(sc.run.t_max, 6) +
          " (run.t_max; tau = 2 rho a t/m = " + g(d.tau_star, 6) +
          "): no t* or tau* (null in the record), the state at t_max is "
-         "contact.state_at_t_max; raise run.t_max, e.g. to " + g(4 * sc.run.t_max, 6);
+         "contact.state_at_t_max; " +
+         (never ? std::string("on an infinite string without a support it never ends (h = 0: "
+                              "the force decays like e^(-t/mu))")
+                : "raise run.t_max, e.g. to " + g(4 * sc.run.t_max, 6));
 }
 
 nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {

@@ -166,6 +166,21 @@ TEST(ReportNotEnded, NoTStarTheStateAtTMaxUnderItsOwnName) {
   EXPECT_NE(table.find("K (energy restitution)   0.48 (at t_max)\n"), std::string::npos) << table;
 }
 
+// The advice depends on the scene: a longer run may end a supported or bounded contact, but
+// without a support on an infinite string (h = 0) the contact never ends.
+TEST(ReportNotEnded, TheAdviceSaysWhenALongerRunWouldNotEndIt) {
+  si::Scene sc = si::default_scene();
+  sc.run.t_max = 0.5;
+  const si::Outcome o = open_at_t_max(0.5);
+  EXPECT_NE(si::contact_warning(sc, o).find("raise run.t_max, e.g. to 2"), std::string::npos);
+  sc.string.support_stiffness = 0;
+  const std::string h0 = si::contact_warning(sc, o);
+  EXPECT_EQ(h0.find("raise run.t_max"), std::string::npos) << h0;
+  EXPECT_NE(h0.find("without a support it never ends"), std::string::npos) << h0;
+  sc.string.right_end = 10.0;  // a reflection can end it
+  EXPECT_NE(si::contact_warning(sc, o).find("raise run.t_max"), std::string::npos);
+}
+
 TEST(ReportNotEnded, AnEndedContactHasNoTMaxState) {
   const si::Outcome o = outcome_with(1e-8);
   const nlohmann::json j = si::outcome_to_json(si::default_scene(), o);
