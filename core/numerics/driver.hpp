@@ -562,13 +562,10 @@ inline TraceLevel trace_level_of(const Solve& s) {
   t.resolution = s.fin.resolution > 0 ? std::llround(s.fin.resolution) : s.trace_n;
   t.description = s.trace_description;
   const PointState rec = end_state(summarize(s.scene, s.fin.end, s.fin.ended));
-  const PointState ans = end_state(s.o.contact);
-  const auto a = summary_vector(rec), b = summary_vector(ans);
-  std::array<double, 5> d{};
-  for (int q = 0; q < 5; ++q) d[q] = a[q] - b[q];
   t.difference_from_summary =
-      s.fin.ended != s.o.contact.ended ? 1.0
-                                       : relative_error(d, ans, s.S.levels.mu, s.S.levels.V0);
+      s.fin.ended != s.o.contact.ended
+          ? 1.0
+          : state_distance(rec, end_state(s.o.contact), s.S.levels.mu, s.S.levels.V0);
   return t;
 }
 

@@ -56,6 +56,14 @@ inline double relative_error(const std::array<double, 5>& diff, const PointState
   for (int q = 0; q < 5; ++q) err = std::max(err, std::abs(diff[q]) / sc[q]);
   return err;
 }
+// How far the end state a is from b, relative in b's scales: what the levels compare runs
+// (and the trace with the summary) by.
+inline double state_distance(const PointState& a, const PointState& b, double mu, double V0) {
+  const auto x = summary_vector(a), y = summary_vector(b);
+  std::array<double, 5> d{};
+  for (int q = 0; q < 5; ++q) d[q] = x[q] - y[q];
+  return relative_error(d, b, mu, V0);
+}
 
 // One run's result as the driver sees it.
 struct LevelRun {
@@ -337,11 +345,9 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   // last level's, less that level's own rounding floor. The last level's value has an error
   // of its own: twice the distance (docs/notes/moc.md has the two cases behind this rule).
   if (last_n > 0 && last_n != out.n && std::isfinite(out.error) && out.levels > 1) {
-    std::array<double, 5> d{};
-    const auto b = summary_vector(out.best);
-    for (int q = 0; q < 5; ++q) d[q] = last[q] - b[q];
-    out.error =
-        std::max(out.error, 2 * relative_error(d, out.best, set.mu, set.V0) - last_floor);
+    out.error = std::max(out.error, 2 * state_distance(from_summary_vector(last), out.best,
+                                                       set.mu, set.V0) -
+                                        last_floor);
   }
   return out;
 }
@@ -374,10 +380,7 @@ PlainLevels plain_levels(const LevelSettings& set, double tol, double p, Growth&
     if (level > 0) {
       double dk = 1;  // runs that disagree on the ending (or the event structure) say nothing
       if (fin.ended == prev.ended && fin.event_class == prev.event_class) {
-        const auto a = summary_vector(prev.end), b = summary_vector(fin.end);
-        std::array<double, 5> diff{};
-        for (int q = 0; q < 5; ++q) diff[q] = b[q] - a[q];
-        dk = relative_error(diff, fin.end, set.mu, set.V0);
+        dk = state_distance(prev.end, fin.end, set.mu, set.V0);
       }
       // Slower than the declared order (the differences shrink by r > 2^−p), the tail
       // beyond the finest level is d r/(1 − r): r measured from the last two, clipped to
