@@ -157,16 +157,32 @@ nlohmann::json if_ended(bool ended, double x) {
   return ended ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
-// contact.state_at_t_max: null when the contact ended, else the point's state at t_max.
-nlohmann::json state_at_t_max(const ContactSummary& c) {
-  if (c.ended) return nullptr;
-  return {{"time", c.duration},
-          {"normal_velocity", c.normal_velocity},
+// The point's state when the contact ended (or the run stopped): contact's fields besides
+// its end, and state_at_t_max's besides the time.
+nlohmann::json end_fields(const ContactSummary& c) {
+  return {{"normal_velocity", c.normal_velocity},
           {"tangential_velocity", c.tangential_velocity},
           {"slide", c.slide},
           {"restitution", c.restitution},
           {"reflection_angle_deg", c.reflection_angle_deg},
           {"deflection", c.deflection}};
+}
+
+// contact.state_at_t_max: null when the contact ended, else the point's state at t_max.
+nlohmann::json state_at_t_max(const ContactSummary& c) {
+  if (c.ended) return nullptr;
+  nlohmann::json s = end_fields(c);
+  s["time"] = c.duration;
+  return s;
+}
+
+nlohmann::json contact_json(const ContactSummary& c) {
+  nlohmann::json j = end_fields(c);
+  j["ended"] = c.ended;
+  j["end_reason"] = end_reason(c.ended, c.end_reason);
+  j["duration"] = if_ended(c.ended, c.duration);
+  j["state_at_t_max"] = state_at_t_max(c);
+  return j;
 }
 
 nlohmann::json trace_level_json(const Outcome& o) {
@@ -203,17 +219,7 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
       {"solver", o.solver},
       {"solver_choice", o.solver_choice},
       {"scene", scene_to_json(sc)},
-      {"contact",
-       {{"ended", c.ended},
-        {"end_reason", end_reason(c.ended, c.end_reason)},
-        {"duration", if_ended(c.ended, c.duration)},
-        {"normal_velocity", c.normal_velocity},
-        {"tangential_velocity", c.tangential_velocity},
-        {"slide", c.slide},
-        {"restitution", c.restitution},
-        {"reflection_angle_deg", c.reflection_angle_deg},
-        {"deflection", c.deflection},
-        {"state_at_t_max", state_at_t_max(c)}}},
+      {"contact", contact_json(c)},
       {"dimensionless",
        {{"beta", d.beta},
         {"tau_star", if_ended(c.ended, d.tau_star)},
