@@ -335,15 +335,18 @@ std::string grid_csv(const GridSweep& g, const std::string& heading) {
     for (double v : g.grid.point(i)) row += g17(v) + ",";
     row += c.ended ? "1," : "0,";
     row += c.end_reason;
-    bool first = true;
-    for (double v : {c.duration, c.normal_velocity, c.tangential_velocity, c.slide,
-                     c.restitution, c.reflection_angle_deg, c.deflection, r.error_estimate}) {
+    const auto cell = [&](double v) {
       if (!std::isfinite(v))
         throw SolverError("non-finite value in the sweep at point " + std::to_string(i));
-      row += ',';
-      if (!first || c.ended) row += g17(v);  // no t* when the contact had not ended: empty
-      first = false;
-    }
+      std::string text(1, ',');
+      text += g17(v);
+      return text;
+    };
+    const std::string duration = cell(c.duration);
+    row += c.ended ? duration : ",";  // no t* when the contact had not ended: an empty cell
+    for (double v : {c.normal_velocity, c.tangential_velocity, c.slide, c.restitution,
+                     c.reflection_angle_deg, c.deflection, r.error_estimate})
+      row += cell(v);
     row += !r.tolerance_met ? "," : *r.tolerance_met ? ",1" : ",0";
     out += row + "\n";
   }
