@@ -13,6 +13,7 @@
 
 #include "app/cli.hpp"
 #include "app/points.hpp"
+#include "app/plugins.hpp"
 #include "app/sweep_dir.hpp"
 #include "app/vary.hpp"
 
@@ -111,10 +112,33 @@ void collect_parts(const MergeArgs& m, const SweepSetup& s,
   if (!missing.empty()) throw si::SceneError("merge", "shard(s) " + missing + " missing");
 }
 
+// The plugins the parts were computed with (the manifest's "inputs"."plugins") that no loaded
+// plugin of the same name, version and digest provides: "" when none is missing.
+std::string missing_plugins(const nlohmann::json& inputs) {
+  std::string out;
+  for (const nlohmann::json& p : inputs.value("plugins", nlohmann::json::array())) {
+    bool loaded = false;
+    for (const si::LoadedPlugin& l : si::loaded_plugins())
+      loaded = loaded || (l.name == p.value("name", "") &&
+                          l.plugin_version == p.value("version", "") &&
+                          l.digest == p.value("digest", ""));
+    if (loaded) continue;
+    out += "\n  plugin '" + p.value("name", "") + "' version " + p.value("version", "") + " (" +
+           p.value("digest", "") + "), built as " + p.value("file", "") +
+           ": load it with `stringimpact --plugin FILE merge ...` (or STRINGIMPACT_PLUGINS)";
+  }
+  return out;
+}
+
 int merge(const MergeArgs& m) {
   VaryArgs a;
   try {
-    a = args_from_inputs(read_manifest(m.parts.at(0)).at("inputs"));
+    const nlohmann::json inputs = read_manifest(m.parts.at(0)).at("inputs");
+    if (const std::string miss = missing_plugins(inputs); !miss.empty())
+      return fail(exit_input, "merge: '" + m.parts[0] + "' was computed by solver '" +
+                                  inputs.value("solver", "") + "' of a plugin that is not loaded:" +
+                                  miss);
+    a = args_from_inputs(inputs);
   } catch (const si::SceneError& e) {
     return fail(exit_input, describe(e));
   } catch (const nlohmann::json::exception& e) {

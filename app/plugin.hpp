@@ -63,6 +63,13 @@
 #error "app/plugin.hpp: STRINGIMPACT_PLUGIN_VERSION is not defined: build the plugin with stringimpact_add_plugin() (or link the target stringimpact::plugin)"
 #endif
 
+// The plugin's own version (its solvers' version, recorded in sweep manifests and run records
+// beside the file's digest): set by stringimpact_add_plugin(NAME VERSION V …), by default the
+// plugin project's project(VERSION); "unversioned" when neither is given.
+#ifndef STRINGIMPACT_PLUGIN_OWN_VERSION
+#define STRINGIMPACT_PLUGIN_OWN_VERSION "unversioned"
+#endif
+
 #define STRINGIMPACT_PLUGIN_STR2(x) #x
 #define STRINGIMPACT_PLUGIN_STR(x) STRINGIMPACT_PLUGIN_STR2(x)
 
@@ -118,6 +125,7 @@ struct stringimpact_plugin_v1 {
   const char* cxx_abi;           // STRINGIMPACT_PLUGIN_CXX_ABI
   stringimpact_plugin_layout layout;
   const char* name;              // the plugin's name, for listings and messages
+  const char* plugin_version;    // STRINGIMPACT_PLUGIN_OWN_VERSION: the plugin's own version
   // Stages the plugin's solvers; may throw (the load then fails, nothing registered).
   void (*register_solvers)(stringimpact::PluginRegistrar&);
 };
@@ -136,8 +144,13 @@ inline constexpr stringimpact_plugin_layout plugin_layout() {
 // The descriptor of a plugin compiled with this header (and of the host, with no function).
 inline constexpr stringimpact_plugin_v1 plugin_descriptor(
     const char* name, void (*register_solvers)(PluginRegistrar&)) {
-  return {STRINGIMPACT_PLUGIN_ABI, STRINGIMPACT_PLUGIN_VERSION, STRINGIMPACT_PLUGIN_CXX_ABI,
-          plugin_layout(),         name,                        register_solvers};
+  return {STRINGIMPACT_PLUGIN_ABI,
+          STRINGIMPACT_PLUGIN_VERSION,
+          STRINGIMPACT_PLUGIN_CXX_ABI,
+          plugin_layout(),
+          name,
+          STRINGIMPACT_PLUGIN_OWN_VERSION,
+          register_solvers};
 }
 
 }  // namespace stringimpact

@@ -9,7 +9,9 @@
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <system_error>
 
@@ -78,6 +80,65 @@ struct CloseOnFailure {
 
 const std::deque<LoadedPlugin>& loaded_plugins() { return plugins_list(); }
 
+namespace {
+std::string absolute_file(const std::string& path) {
+  std::error_code ec;
+  std::string file = std::filesystem::absolute(path, ec).lexically_normal().string();
+  return ec ? path : file;
+}
+}  // namespace
+
+const LoadedPlugin* find_loaded_plugin(const std::string& path) {
+  const std::string file = absolute_file(path);
+  for (const LoadedPlugin& p : plugins_list())
+    if (p.file == file) return &p;
+  return nullptr;
+}
+
+const LoadedPlugin* plugin_of(const SolverEntry& entry) {
+  if (!entry.plugin) return nullptr;
+  for (const LoadedPlugin& p : plugins_list())
+    if (p.file == entry.origin) return &p;
+  return nullptr;
+}
+
+nlohmann::json plugin_json(const LoadedPlugin& p) {
+  return {{"name", p.name},
+          {"version", p.plugin_version},
+          {"digest", p.digest},
+          {"file", p.file},
+          {"stringimpact", p.version}};
+}
+
+nlohmann::json solver_plugin_json(const SolverEntry& entry) {
+  const LoadedPlugin* p = plugin_of(entry);
+  return p ? plugin_json(*p) : nlohmann::json(nullptr);
+}
+
+std::optional<Outcome::Plugin> outcome_plugin(const SolverEntry& entry) {
+  const LoadedPlugin* p = plugin_of(entry);
+  if (!p) return std::nullopt;
+  return Outcome::Plugin{p->name, p->plugin_version, p->digest, p->file};
+}
+
+std::string file_digest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw PluginError(path, "cannot be read for its digest");
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a, 64 bits
+  char buf[1 << 16];
+  while (in) {
+    in.read(buf, sizeof buf);
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 0x100000001b3ULL;
+    }
+  }
+  if (in.bad()) throw PluginError(path, "cannot be read for its digest");
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + hex;
+}
+
 std::string host_plugin_abi() {
   const stringimpact_plugin_v1 host = plugin_descriptor("", nullptr);
   return "plugin ABI " + std::to_string(host.abi) + ", stringimpact " + host.version + ", " +
@@ -124,9 +185,8 @@ const LoadedPlugin& load_plugin(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0)
     throw fail(std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw fail("is a directory, not a shared library");
-  std::error_code ec;
-  std::string file = std::filesystem::absolute(path, ec).lexically_normal().string();
-  if (ec) file = path;
+  const std::string file = absolute_file(path);
+  const std::string digest = file_digest(path);  // before dlopen: the bytes that are loaded
   const std::string dl_path = path.find('/') == std::string::npos ? "./" + path : path;
 
   dlerror();
@@ -201,7 +261,8 @@ const LoadedPlugin& load_plugin(const std::string& path) {
     checked.push_back(std::move(e));
   }
 
-  LoadedPlugin loaded{path, file, name, text(d->version), {}};
+  LoadedPlugin loaded{path, file, name, text(d->version), text(d->plugin_version, "unversioned"),
+                      digest, {}};
   for (const SolverEntry& e : checked) loaded.solvers.push_back(e.name);
   try {
     register_solvers(std::move(checked));  // all or none

@@ -17,10 +17,13 @@
 #include <algorithm>
 #include <cstddef>
 #include <deque>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "app/registry.hpp"
 
@@ -44,6 +47,8 @@ struct LoadedPlugin {
   std::string file;                  // its absolute path (the solvers' SolverEntry::origin)
   std::string name;                  // the descriptor's name
   std::string version;               // the stringimpact version it was built for (= ours)
+  std::string plugin_version;        // its own (stringimpact_add_plugin VERSION)
+  std::string digest;                // of the file's bytes when loaded: file_digest()
   std::vector<std::string> solvers;  // the names it registered, in its order
 };
 
@@ -54,6 +59,27 @@ const LoadedPlugin& load_plugin(const std::string& path);
 
 // Every plugin loaded so far, in load order (a deque: references stay valid).
 const std::deque<LoadedPlugin>& loaded_plugins();
+
+// The loaded plugin whose file is `path` (made absolute, as LoadedPlugin::file), or nullptr:
+// for hosts that load idempotently (the Python module's load_plugin, a Dask worker).
+const LoadedPlugin* find_loaded_plugin(const std::string& path);
+
+// The plugin that registered `entry` (nullptr for a built-in's or a program's solver).
+const LoadedPlugin* plugin_of(const SolverEntry& entry);
+
+// What identifies a plugin in a record, a sweep manifest or a message:
+//   {"name", "version" (its own), "digest", "file", "stringimpact" (the version built for)}.
+// Two loads are the same plugin when name, version and digest agree (the file may move).
+nlohmann::json plugin_json(const LoadedPlugin& p);
+// plugin_json of the plugin of `entry`, or null for a solver that no plugin registered.
+nlohmann::json solver_plugin_json(const SolverEntry& entry);
+
+// The Outcome::plugin of a run of `entry` (none for a solver that no plugin registered).
+std::optional<Outcome::Plugin> outcome_plugin(const SolverEntry& entry);
+
+// "fnv1a64:" and 16 hex digits, of the bytes of the file at `path` (an identity of the build,
+// not a cryptographic hash); throws PluginError when it cannot be read.
+std::string file_digest(const std::string& path);
 
 // The paths of a STRINGIMPACT_PLUGINS value: ':'-separated, empty parts skipped. (Inline: a
 // statically linked program, which refuses plugins, uses it without linking the loader.)

@@ -256,7 +256,8 @@ std::string solvers_markdown() {
   return out;
 }
 
-Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt) {
+Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt,
+                         NotEnded not_ended) {
   const auto num = [](double x) {
     std::ostringstream os;
     os << x;
@@ -265,9 +266,16 @@ Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const Sol
   Outcome o = entry.solve(scene, opt);
   if (o.solver.empty()) o.solver = entry.name;
   settle_tolerance(o, opt);
-  if (!o.contact.ended)
+  const bool never = scene.string.contact_never_ends();
+  if (!o.contact.ended) {
+    if (never && not_ended == NotEnded::keep_if_never_ends) return o;
+    if (never)
+      throw SolverError("the contact never ends on this scene (no support on an infinite "
+                        "string: the force decays like e^(-t/mu)), so it has no duration to "
+                        "scan; sweep --grid records the state at run.t_max instead");
     throw SolverError("the contact had not ended by run.t_max = " + num(scene.run.t_max) +
                       " (raise it, e.g. --set run.t_max=" + num(4 * scene.run.t_max) + ")");
+  }
   if (!std::isfinite(o.contact.duration)) throw SolverError("non-finite contact duration");
   return o;
 }

@@ -132,8 +132,13 @@ ResolvedSolver resolve_solver(std::string_view name, const std::vector<Scene>& s
 // One point of a scan (sweep, critical; the CLI and the Python module): `entry`'s solve, its
 // tolerance settled (settle_tolerance), the solver's name filled in. A contact that has not
 // ended by run.t_max is a SolverError (its "duration" would be t_max, a false plateau), as is a
-// non-finite duration; the caller names the point in its own message.
-Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt);
+// non-finite duration; the caller names the point in its own message. Except, with
+// NotEnded::keep_if_never_ends (a grid sweep), on a scene whose contact never ends
+// (StringParams::contact_never_ends: h = 0 on an infinite string): that point is its state at
+// run.t_max (contact.ended false: an empty duration cell, and its line has no jumps).
+enum class NotEnded { fail, keep_if_never_ends };
+Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const SolverOptions& opt,
+                         NotEnded not_ended = NotEnded::fail);
 
 // Adds a solver (throws std::invalid_argument if the name is taken or empty). Call before
 // the registry is used from several threads; entries are never removed. An empty

@@ -11,6 +11,7 @@
 
 #include "app/cli.hpp"
 #include "app/output.hpp"
+#include "app/plugins.hpp"
 #include "app/registry.hpp"
 #include "core/report.hpp"
 #include "core/scene.hpp"
@@ -121,6 +122,7 @@ int run(const RunArgs& a) {
   if (outcome.solver.empty()) outcome.solver = entry->name;
   outcome.solver_choice = choice;
   outcome.solver_choice_note = choice_note;
+  outcome.plugin = si::outcome_plugin(*entry);
   si::settle_tolerance(outcome, opt);
   if (a.progress) std::cerr << si::done_line(outcome) << "\n";
   const std::string unmet = si::tolerance_warning(outcome);
@@ -130,16 +132,15 @@ int run(const RunArgs& a) {
   if (const std::string open = si::contact_warning(scene, outcome); !open.empty())
     std::cerr << "stringimpact: warning: " << open << "\n" << std::flush;
 
-  // 3. Report. A non-finite number in the outcome is a SolverError from the writers. An
+  // 3. Report. A non-finite number in the outcome is a SolverError from the record's writer
+  // (outcome_to_json), made for the summary too so that it is exit 3 there as well. An
   // unmet tolerance with --strict: the record is printed and written all the same, exit 3.
   const int rc = report_guarded(*entry, [&] {
     std::vector<std::filesystem::path> written;
     std::vector<std::string> messages;
-    std::string text;
-    if (a.json)
-      text = si::outcome_to_json(scene, outcome).dump(2) + "\n";
-    else
-      text = si::outcome_summary(scene, outcome);
+    const nlohmann::json record = si::outcome_to_json(scene, outcome);
+    const std::string text =
+        a.json ? record.dump(2) + "\n" : si::outcome_summary(scene, outcome);
     if (!a.output.empty())
       written = si::write_outputs(a.output, a.force, scene, outcome, &messages, *plot_format);
     std::cout << text << std::flush;

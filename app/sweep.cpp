@@ -281,8 +281,11 @@ std::vector<GridJump> grid_jumps(const Grid& grid, const std::vector<PointRecord
   quiet.progress = nullptr;  // lines run on several threads
   parallel_for(lines, jobs, [&](std::size_t l) {
     std::vector<double> ds(xs.size());
-    for (std::size_t k = 0; k < xs.size(); ++k)
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      // A point whose contact never ends (kept by the grid): no duration, no jumps on its line.
+      if (!records[l * xs.size() + k].contact.ended) return;
       ds[k] = records[l * xs.size() + k].contact.duration;
+    }
     const auto f = [&](double x) { return solve(line_values(grid, l, x)).contact.duration; };
     for (const Jump& j : locate_jumps(xs, ds, f, quiet, &st[l])) {
       std::vector<double> at = line_values(grid, l, 0);
@@ -394,7 +397,13 @@ std::vector<fs::path> write_grid_files(OutputDir& out, const GridSweep& g,
   written.push_back(dir / "sweep.csv");
   out.write("timings.csv", times);
   written.push_back(dir / "timings.csv");
-  if (g.records.size() >= 2) {
+  const bool any_ended = std::any_of(g.records.begin(), g.records.end(),
+                                     [](const PointRecord& r) { return r.contact.ended; });
+  if (g.records.size() >= 2 && !any_ended && messages)
+    messages->push_back("stringimpact: note: no contact ended (the contact never ends on these "
+                        "scenes): no durations to plot; " + plot_file("sweep", format) +
+                        " not written (sweep.csv has the state at run.t_max)");
+  if (g.records.size() >= 2 && any_ended) {
     const std::size_t nk = g.grid.axes.size();
     const std::string title =
         "stringimpact sweep (" + solver + "): " + heading.substr(0, heading.find(';'));

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/critical.hpp"
+#include "app/plugins.hpp"
 #include "core/report.hpp"
 #include "core/scene.hpp"
 
@@ -123,6 +124,17 @@ nlohmann::json sweep_manifest(const VaryArgs& a, const SweepSetup& s) {
                {"xtol", s.wopt.critical.xtol},
                {"min_jump", s.wopt.critical.min_jump},
                {"x_label", a.x_label}};
+  // A plugin's solver: the plugin that computes every number (name, its own version, the
+  // digest of its file), so that a resume or a merge with another build of it is refused. Not
+  // its file: the same plugin may sit elsewhere on another node.
+  json needs = json::array();
+  if (s.entry->plugin) {
+    json p = si::solver_plugin_json(*s.entry);
+    if (p.is_object()) {
+      args["plugin"] = {{"name", p["name"]}, {"version", p["version"]}, {"digest", p["digest"]}};
+      needs.push_back(p);
+    }
+  }
   if (s.grid_mode) {
     json specs = json::array();
     for (const auto& ax : s.grid.axes) specs.push_back(ax.spec());
@@ -145,7 +157,10 @@ nlohmann::json sweep_manifest(const VaryArgs& a, const SweepSetup& s) {
                  {"points", a.points},
                  {"x_scale", a.x_scale},
                  {"x_label", a.x_label},
-                 {"plot_format", a.plot_format}};
+                 {"plot_format", a.plot_format},
+                 // The plugins the sweep needs ({name, version, digest, file, stringimpact}),
+                 // for merge's message when one is not loaded.
+                 {"plugins", needs}};
   return {{"format", "stringimpact sweep manifest 1"},
           {"args", args},
           {"shard", s.shard ? json{{"index", s.shard->index}, {"count", s.shard->count}}

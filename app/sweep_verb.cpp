@@ -80,7 +80,9 @@ std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
   si::parallel_for(todo.size(), s.jobs, [&](std::size_t k) {
     const std::size_t i = todo[k];
     const auto t0 = std::chrono::steady_clock::now();
-    const si::Outcome o = solve_point(*s.entry, s.scene(i), s.sopt, s.where(i));
+    const si::Outcome o =
+        solve_point(*s.entry, s.scene(i), s.sopt, s.where(i),
+                    s.grid_mode ? si::NotEnded::keep_if_never_ends : si::NotEnded::fail);
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
     si::PointRecord r = si::record_of(i, o, dt.count());
     journal.append(r);

@@ -106,9 +106,10 @@ std::string g17(double x) {
 std::string at_value(const std::string& key, double x) { return key + " = " + g17(x); }
 
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
-                        const si::SolverOptions& opt, const std::string& where) {
+                        const si::SolverOptions& opt, const std::string& where,
+                        si::NotEnded not_ended) {
   try {
-    return si::solve_scan_point(entry, sc, opt);
+    return si::solve_scan_point(entry, sc, opt, not_ended);
   } catch (const si::SolverError& e) {
     throw ValueFailure{"solver '" + entry.name + "' failed at " + where + ": " + e.what()};
   }

@@ -106,9 +106,11 @@ std::string at_value(const std::string& key, double x);
 
 // One solve; a contact that has not ended by t_max is a failure too (it has no duration:
 // null in the run record; t_max in its place would be a false plateau). The tolerance is
-// settled. `where` names the point.
+// settled. `where` names the point. `not_ended`: as solve_scan_point (a grid keeps the state at
+// t_max of a scene whose contact never ends).
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
-                        const si::SolverOptions& opt, const std::string& where);
+                        const si::SolverOptions& opt, const std::string& where,
+                        si::NotEnded not_ended = si::NotEnded::fail);
 
 // solve_point at one value of `key`, counted in `tally`.
 si::Outcome solve_ended(const si::SolverEntry& entry, const si::Scene& sc,

@@ -200,8 +200,7 @@ std::string contact_warning(const Scene& sc, const Outcome& o) {
   const Dimensionless d = dimensionless(sc, o.contact);
   // Without a support on an infinite string (the h = 0 reduction) the force decays like
   // e^(-t/mu) and never reaches zero: a longer run would not end the contact.
-  const bool never = sc.string.support_stiffness == 0 && !sc.string.left_end &&
-                     !sc.string.right_end;
+  const bool never = sc.string.contact_never_ends();
   return "the contact had not ended at t_max = " + g(sc.run.t_max, 6) +
          " (run.t_max; tau = 2 rho a t/m = " + g(d.tau_star, 6) +
          "): no t* or tau* (null in the record), the state at t_max is "
@@ -218,6 +217,11 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
   json j = {
       {"solver", o.solver},
       {"solver_choice", o.solver_choice},
+      {"plugin", o.plugin ? json{{"name", o.plugin->name},
+                                 {"version", o.plugin->version},
+                                 {"digest", o.plugin->digest},
+                                 {"file", o.plugin->file}}
+                          : json(nullptr)},
       {"scene", scene_to_json(sc)},
       {"contact", contact_json(c)},
       {"dimensionless",
@@ -278,6 +282,10 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
       {"solver choice", o.solver_choice + (o.solver_choice_note.empty()
                                                ? std::string()
                                                : " (" + o.solver_choice_note + ")")},
+  };
+  if (o.plugin)
+    rows.push_back({"plugin", o.plugin->name + " " + o.plugin->version + " (" + o.plugin->file + ")"});
+  rows.insert(rows.end(), {
       {"beta = h m/(2 rho a)", g(d.beta)},
       {"phi0 (impact angle)", g(d.impact_angle_deg) + " deg"},
       {"contact ended", c.ended ? "yes"
@@ -304,7 +312,7 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                 std::to_string(o.cost.levels) + " level" +
                                 (o.cost.levels == 1 ? "" : "s") + ", work " +
                                 std::to_string(o.cost.work) + ")"},
-  };
+  });
   if (!o.contacts_note.empty()) {
     const auto at = std::find_if(rows.begin(), rows.end(),
                                  [](const auto& r) { return r.first == "contacts"; });

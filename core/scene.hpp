@@ -28,6 +28,9 @@ struct StringParams {
   double wave_speed() const;       // a = sqrt(T/ρ)
   double support_frequency() const;  // h = sqrt(k/ρ)
   bool infinite() const { return !left_end && !right_end; }
+  // No support on an infinite string (h = 0): the contact force decays like e^(−t/μ) and
+  // never reaches zero, so the first contact never ends, however long the run.
+  bool contact_never_ends() const { return support_stiffness == 0 && infinite(); }
 };
 
 // How the impact velocity was given in the scene file (echoed back as given).

@@ -132,6 +132,12 @@ struct Outcome {
   // the solver; the JSON record's "solver_choice" and the summary's "solver choice".
   std::string solver_choice = "user";
   std::string solver_choice_note;
+  // The plugin whose solver this is (set by the host that loaded it, app/plugins.hpp; none for
+  // a built-in's or a program's solver): the JSON record's "plugin".
+  struct Plugin {
+    std::string name, version, digest, file;
+  };
+  std::optional<Plugin> plugin;
   ContactSummary contact;             // the first contact (the earlier contract)
   // Every contact in [0, t_max], in order. Empty means "only the first was simulated";
   // the report then lists `contact` alone. A solver that follows the point after the

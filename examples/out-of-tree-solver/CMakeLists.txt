@@ -2,7 +2,7 @@
 # package: nothing of the source tree, only find_package (CMAKE_PREFIX_PATH = the prefix of
 # `cmake --install BUILD --prefix P`).
 cmake_minimum_required(VERSION 3.20)
-project(stringimpact_out_of_tree_solver LANGUAGES CXX)
+project(stringimpact_out_of_tree_solver VERSION 1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,6 +2,7 @@
 # MODULE libraries in this build directory, built with stringimpact_add_plugin like a user's:
 #   libtest_plugin_CASE.so   test_plugin_solvers.cpp (compiled once, an object library) and
 #                            case_entry.cpp naming CASE (the cases: test_plugin_solvers.cpp)
+#   libtest_plugin_good2.so  the good case again, VERSION 2.0 (another build of the same plugin)
 #   libtest_plugin_abi.so, libtest_plugin_version.so
 #                            test_plugin_solvers.cpp compiled for plugin ABI 999 and for
 #                            stringimpact 0.0.0-other (the loader refuses both)
@@ -14,11 +15,21 @@ set_target_properties(test_plugin_solvers PROPERTIES POSITION_INDEPENDENT_CODE O
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 set(STRINGIMPACT_TEST_PLUGINS "")
+# (The descriptor is in the object library, compiled once: their own version is the
+# object library's: "unversioned".)
 foreach(c good throws moc noname order none nonfinite)
-  stringimpact_add_plugin(test_plugin_${c} SOURCES case_entry.cpp $<TARGET_OBJECTS:test_plugin_solvers>)
+  stringimpact_add_plugin(test_plugin_${c} SOURCES case_entry.cpp
+    $<TARGET_OBJECTS:test_plugin_solvers>)
   target_compile_definitions(test_plugin_${c} PRIVATE TEST_PLUGIN_CASE="${c}")
   list(APPEND STRINGIMPACT_TEST_PLUGINS test_plugin_${c})
 endforeach()
+
+# The good plugin's solver again, as another build of it (version 2.0): a sweep made with
+# the one must refuse to resume or merge with the other.
+stringimpact_add_plugin(test_plugin_good2 VERSION 2.0 SOURCES case_entry.cpp
+  test_plugin_solvers.cpp)
+target_compile_definitions(test_plugin_good2 PRIVATE TEST_PLUGIN_CASE="good")
+list(APPEND STRINGIMPACT_TEST_PLUGINS test_plugin_good2)
 
 stringimpact_add_plugin(test_plugin_abi SOURCES case_entry.cpp test_plugin_solvers.cpp)
 target_compile_definitions(test_plugin_abi PRIVATE TEST_PLUGIN_CASE="good" STRINGIMPACT_PLUGIN_ABI=999)
@@ -32,7 +43,7 @@ set_target_properties(test_plugin_version PROPERTIES CXX_VISIBILITY_PRESET hidde
 add_library(test_plugin_no_entry MODULE no_entry.cpp)
 
 set(_example ${PROJECT_SOURCE_DIR}/examples/out-of-tree-solver)
-stringimpact_add_plugin(test_plugin_h0_euler SOURCES ${_example}/h0_euler_plugin.cpp
+stringimpact_add_plugin(test_plugin_h0_euler VERSION 1.0 SOURCES ${_example}/h0_euler_plugin.cpp
   ${_example}/h0_euler.cpp)
 target_include_directories(test_plugin_h0_euler PRIVATE ${_example})
 
