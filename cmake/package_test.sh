@@ -73,4 +73,14 @@ step "$cli run --solver analytic --set string.support_stiffness=0 --json"
 python3 "$src/app/tests/agree_with_analytic.py" "$tmp/h0.json" "$tmp/analytic.json"
 step "$cli --plugin $plugin validate --solver h0-euler --quick"
 "$cli" --plugin "$plugin" validate --solver h0-euler --quick
-step "ok: the plugin loads into the installed program, agrees with analytic and validates"
+grid=(sweep --grid impactor.angle_deg=10:80:5 --set string.support_stiffness=0 --set run.t_max=5)
+for i in 1 2; do
+  step "$cli --plugin $plugin ${grid[*]} --solver h0-euler --shard $i/2 --output $tmp/part$i"
+  "$cli" --plugin "$plugin" "${grid[@]}" --solver h0-euler --shard $i/2 --output "$tmp/part$i"
+done
+step "$cli --plugin $plugin merge $tmp/merged $tmp/part1 $tmp/part2"
+"$cli" --plugin "$plugin" merge "$tmp/merged" "$tmp/part1" "$tmp/part2"
+step "$cli ${grid[*]} --solver analytic --output $tmp/analytic"
+"$cli" "${grid[@]}" --solver analytic --output "$tmp/analytic"
+python3 "$src/app/tests/grid_agree_with_analytic.py" "$tmp/merged" "$tmp/analytic"
+step "ok: the plugin loads into the installed program, agrees with analytic, validates, and a 2-shard sweep with it merges"

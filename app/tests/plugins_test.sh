@@ -171,6 +171,76 @@ run --plugin "$H0" validate --solver h0-euler --quick
 [[ $RC -eq 0 ]] && ok "validate --solver h0-euler --quick: exit 0" ||
   { bad "validate --solver h0-euler --quick" "exit $RC"; tail -5 "$WORK/out"; }
 
+# The run record and the summary name the plugin: name, its own version, digest, file.
+run --plugin "$H0" run --solver h0-euler --set string.support_stiffness=0 --json
+python3 - "$WORK/out" "$(cd "$DIR" && pwd)/libtest_plugin_h0_euler.so" <<'PY' &&
+import json, re, sys
+p = json.load(open(sys.argv[1]))["plugin"]
+assert p["name"] == "h0_euler_plugin" and p["version"] == "1.0", p
+assert p["file"] == sys.argv[2] and re.fullmatch(r"fnv1a64:[0-9a-f]{16}", p["digest"]), p
+PY
+  ok "run --json: \"plugin\" names h0_euler_plugin 1.0, its digest and file" ||
+  bad "run --json: plugin" "$(grep -A5 '"plugin"' "$WORK/out")"
+run run --json
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["plugin"] is None' "$WORK/out" &&
+  ok "run --json: \"plugin\" null for a built-in" || bad "built-in plugin field" "not null"
+run --plugin "$H0" run --solver h0-euler --set string.support_stiffness=0
+grep -q "^  plugin  *h0_euler_plugin 1.0 (.*libtest_plugin_h0_euler.so)$" "$WORK/out" &&
+  ok "run: the summary's plugin row" || bad "run: the summary's plugin row" "$(head -4 "$WORK/out")"
+run --plugin "$(lib nonfinite)" run --solver plugin-nan
+[[ $RC -eq 3 && ! -s $WORK/out ]] && grep -q "solver 'plugin-nan' produced a bad outcome: non-finite" "$WORK/err" &&
+  ok "a plugin's non-finite answer in the text summary: exit 3, nothing printed" ||
+  bad "non-finite answer (text)" "exit $RC, stdout $(head -c 100 "$WORK/out")"
+
+# ---- sweeps: the manifest records the plugin; resume and merge check it -------------------
+GOOD2=$(lib good2)
+sw=(sweep --solver plugin-fixed --vary impactor.mass --from 1 --to 2 --points 4)
+run --plugin "$GOOD" "${sw[@]}" --output "$WORK/r"
+python3 - "$WORK/r/sweep-manifest.json" <<'PY' && ok "sweep-manifest.json: args.plugin and inputs.plugins" || bad "manifest plugin" "see above"
+import json, sys
+m = json.load(open(sys.argv[1]))
+p, q = m["args"]["plugin"], m["inputs"]["plugins"]
+assert set(p) == {"name", "version", "digest"} and p["name"] == "test_plugin", p
+assert len(q) == 1 and q[0]["digest"] == p["digest"] and q[0]["file"].endswith("libtest_plugin_good.so"), q
+PY
+cp "$WORK/r/sweep.csv" "$WORK/r.csv"
+run --plugin "$GOOD2" "${sw[@]}" --output "$WORK/r"
+[[ $RC -eq 2 ]] && grep -q "holds a sweep with other arguments: plugin differs" "$WORK/err" &&
+  cmp -s "$WORK/r.csv" "$WORK/r/sweep.csv" &&
+  ok "resume with another build of the plugin: exit 2, $(cut -c1-140 "$WORK/err")..." ||
+  bad "resume with another plugin build" "exit $RC: $(cat "$WORK/err")"
+run "${sw[@]}" --output "$WORK/r"
+[[ $RC -eq 2 ]] && grep -q "unknown solver 'plugin-fixed'" "$WORK/err" &&
+  ok "resume without the plugin: exit 2 (unknown solver)" || bad "resume without the plugin" "exit $RC"
+run --plugin "$GOOD" "${sw[@]}" --output "$WORK/r"
+[[ $RC -eq 0 ]] && ok "resume with the same plugin: exit 0" || bad "resume, same plugin" "exit $RC: $(cat "$WORK/err")"
+
+# A grid with h0-euler (k = 0: the contact never ends; each point is its state at t_max) in
+# two shards, merged: the unsharded sweep's bytes, and the analytic solver's rows within the
+# estimates; a merge without the plugin names it.
+grid=(sweep --grid impactor.angle_deg=10:80:5 --set string.support_stiffness=0 --set run.t_max=5)
+run --plugin "$H0" "${grid[@]}" --solver h0-euler --output "$WORK/g-whole"
+for i in 1 2; do run --plugin "$H0" "${grid[@]}" --solver h0-euler --shard $i/2 --output "$WORK/g$i"; done
+run merge "$WORK/g-merged" "$WORK/g1" "$WORK/g2"
+[[ $RC -eq 2 && ! -e $WORK/g-merged ]] && grep -q "merge: '.*g1' was computed by solver 'h0-euler' of a plugin that is not loaded" "$WORK/err" &&
+  grep -q "plugin 'h0_euler_plugin' version 1.0 (fnv1a64:.*), built as .*libtest_plugin_h0_euler.so" "$WORK/err" &&
+  ok "merge without the plugin: exit 2, it names the plugin" || bad "merge without the plugin" "exit $RC: $(cat "$WORK/err")"
+run --plugin "$H0" merge "$WORK/g-merged" "$WORK/g1" "$WORK/g2"
+if [[ $RC -eq 0 ]] && cmp -s "$WORK/g-whole/sweep.csv" "$WORK/g-merged/sweep.csv" &&
+  grep -q '"name": "h0_euler_plugin"' "$WORK/g-merged/sweep-manifest.json"; then
+  ok "2-shard grid sweep --solver h0-euler merged: the unsharded sweep.csv, the manifest names the plugin"
+else
+  bad "h0-euler shards merged" "exit $RC: $(cat "$WORK/err")"
+fi
+run "${grid[@]}" --solver analytic --output "$WORK/g-analytic"
+python3 "$(dirname "${BASH_SOURCE[0]}")/grid_agree_with_analytic.py" "$WORK/g-merged" "$WORK/g-analytic" &&
+  ok "the merged h0-euler grid agrees with analytic within the estimates" ||
+  bad "h0-euler grid vs analytic" "see above"
+run --plugin "$H0" sweep --vary impactor.mass --from 1 --to 2 --points 4 --solver h0-euler \
+  --set string.support_stiffness=0 --output "$WORK/never"
+[[ $RC -eq 3 && ! -e $WORK/never ]] && grep -q "the contact never ends on this scene" "$WORK/err" &&
+  ok "sweep --vary where the contact never ends: exit 3 with the reason" || bad "vary, never ends" "exit $RC"
+
 # A plugin exports its entry point and nothing else of its own (STB_GNU_UNIQUE objects of the
 # standard library's headers, nm's "u", aside).
 if command -v nm >/dev/null; then
