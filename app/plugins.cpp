@@ -7,9 +7,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <deque>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -258,6 +258,22 @@ const LoadedPlugin& load_plugin(const std::string& path) {
     }
     e.origin = file;
     e.plugin = true;
+    // Whatever its solve throws is that solver's failure (exit 3), as a built-in's SolverError:
+    // a std::logic_error of a plugin is not an internal error of the host.
+    e.solve = [inner = std::move(e.solve), who = e.name](const Scene& sc,
+                                                        const SolverOptions& o) -> Outcome {
+      try {
+        return inner(sc, o);
+      } catch (const SolverError&) {
+        throw;
+      } catch (const SceneError&) {
+        throw;
+      } catch (const std::exception& ex) {
+        throw SolverError(std::string("its solve threw: ") + ex.what());
+      } catch (...) {
+        throw SolverError("its solve threw an exception that is not a std::exception");
+      }
+    };
     checked.push_back(std::move(e));
   }
 

@@ -149,6 +149,10 @@ run --plugin "$(lib nonfinite)" run --solver plugin-nan --json
 [[ $RC -eq 3 ]] && grep -q "solver 'plugin-nan' produced a bad outcome: non-finite" "$WORK/err" &&
   ok "a plugin's non-finite answer: exit 3, $(cat "$WORK/err")" || bad "non-finite answer" "exit $RC"
 
+run --plugin "$(lib solvethrows)" run --solver plugin-throws
+[[ $RC -eq 3 && ! -s $WORK/out ]] && grep -q "its solve threw: the test plugin's solve fails" "$WORK/err" &&
+  ok "a plugin's solve that throws: exit 3, $(cat "$WORK/err")" || bad "solve throws" "exit $RC: $(cat "$WORK/err")"
+
 # STRINGIMPACT_PLUGINS: ':'-separated, empty parts skipped, with --plugin after it.
 H0=$(lib h0_euler)
 STRINGIMPACT_PLUGINS="$GOOD::" run --plugin "$H0" solvers --json

@@ -17,7 +17,7 @@ set_target_properties(test_plugin_solvers PROPERTIES POSITION_INDEPENDENT_CODE O
 set(STRINGIMPACT_TEST_PLUGINS "")
 # (The descriptor is in the object library, compiled once: their own version is the
 # object library's: "unversioned".)
-foreach(c good throws moc noname order none nonfinite)
+foreach(c good throws moc noname order none nonfinite solvethrows)
   stringimpact_add_plugin(test_plugin_${c} SOURCES case_entry.cpp
     $<TARGET_OBJECTS:test_plugin_solvers>)
   target_compile_definitions(test_plugin_${c} PRIVATE TEST_PLUGIN_CASE="${c}")

@@ -11,6 +11,7 @@
 //   order      registers a solver with order -1
 //   none       registers nothing
 //   nonfinite  "plugin-nan": its solve returns a NaN duration (a solver error, exit 3)
+//   solvethrows "plugin-throws": its solve throws std::logic_error (a solver error, exit 3)
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,7 @@ struct FixedSolver {
     o.contact.ended = true;
     o.contact.duration = scene.run.t_max / 2;
     if (is("nonfinite")) o.contact.duration = std::numeric_limits<double>::quiet_NaN();
+    if (is("solvethrows")) throw std::logic_error("the test plugin's solve fails");
     o.contact.normal_velocity = 1;
     o.contact.end_reason = "force_zero";
     o.accuracy.error_estimate = 0;
@@ -62,6 +64,7 @@ void register_solvers(PluginRegistrar& r) {
     e.traits.order = -1;
   }
   if (is("nonfinite")) e.name = e.traits.name = "plugin-nan";
+  if (is("solvethrows")) e.name = e.traits.name = "plugin-throws";
   r.add(std::move(e));
 }
 
