@@ -508,6 +508,31 @@ void validate(const Scene& sc) {
     finite("output.snapshot_times", t);
     if (t < 0) throw SceneError("output.snapshot_times", "times must be >= 0, got " + fmt(t));
   }
+  // Every solver runs the scene in its canonical units (core/units.hpp: times in mu, lengths
+  // in a mu). A subnormal mu has lost its digits (and hung moc): refused here.
+  if (mu < std::numeric_limits<double>::min())
+    throw SceneError("impactor.mass",
+                     "the time unit mu = m/(2 rho a) = " + fmt(mu) +
+                         " is subnormal (below " + fmt(std::numeric_limits<double>::min()) +
+                         "): the solvers' scaled scene (times in mu) would lose its digits; "
+                         "m = " + fmt(p.mass) + ", rho = " + fmt(s.density) + ", a = " + fmt(a));
+  // No time may overflow once divided by mu (the canonical run would never end), and a
+  // support may not vanish from the canonical scene (beta^2 = k mu^2/rho underflowing).
+  const auto in_mu = [&](const std::string& key, double t) {
+    if (!std::isfinite(t / mu))
+      throw SceneError(key, fmt(t) + " is " + fmt(t / mu) +
+                                " time units mu = m/(2 rho a) = " + fmt(mu) +
+                                ": out of double range in the solvers' units (at most " +
+                                fmt(std::numeric_limits<double>::max() * mu) + " here)");
+  };
+  in_mu("run.t_max", sc.run.t_max);
+  for (double t : sc.output.snapshot_times) in_mu("output.snapshot_times", t);
+  if (s.support_stiffness > 0 && !(h * mu * h * mu >= std::numeric_limits<double>::min()))
+    throw SceneError("string.support_stiffness",
+                     "beta^2 = (h m/(2 rho a))^2 = " + fmt(h * mu * h * mu) +
+                         " underflows double precision (k = " + fmt(s.support_stiffness) +
+                         "): the support would vanish from the solvers' scaled scene; "
+                         "set it to 0 (the h = 0 case) or use a larger k or m");
   const OutputParams& o = sc.output;
   if (o.snapshot_points < 2 || o.snapshot_points > OutputParams::max_snapshot_points)
     throw SceneError("output.snapshot_points",

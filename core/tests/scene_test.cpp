@@ -340,7 +340,17 @@ INSTANTIATE_TEST_SUITE_P(
                 "string.left_end"},
         BadCase{"right_end_at_position", doc(S + "right_end = 0\n"), {}, "string.right_end"},
         BadCase{"position_outside_ends", doc(S + "left_end = -1\nright_end = 1\n"),
-                {"impactor.position=5"}, "string.right_end"}),
+                {"impactor.position=5"}, "string.right_end"},
+        // the solvers' canonical units (times in mu = m/(2 rho a)) must exist: a subnormal mu,
+        // a t_max or snapshot time of inf mu, a support whose beta^2 underflows (moc hung
+        // on the first two, and answered the third as if k = 0)
+        BadCase{"subnormal_mu", doc(), {"impactor.mass=1e-308"}, "impactor.mass"},
+        BadCase{"t_max_overflows_in_mu", doc(), {"impactor.mass=1e-307"}, "run.t_max"},
+        BadCase{"snapshot_overflows_in_mu", doc(S, I, "t_max = 1e-300\n",
+                                                "[output]\nsnapshot_times = [1e10]\n"),
+                {"impactor.mass=1e-300"}, "output.snapshot_times"},
+        BadCase{"beta_squared_underflows", doc(), {"impactor.mass=1e-200", "run.t_max=1e-150"},
+                "string.support_stiffness"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
 // ---- the report of a run (core/report.hpp): the contract fields, no NaN ----------------
