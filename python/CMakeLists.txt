@@ -26,7 +26,11 @@ if(pybind11_FOUND)
   pybind11_add_module(stringimpact_python NO_EXTRAS module.cpp)  # no LTO: its warnings are not ours
   # pybind11's headers are SYSTEM includes (pybind11::headers is imported): -Wall -Wextra
   # apply to our code only.
-  target_link_libraries(stringimpact_python PRIVATE stringimpact::registry stringimpact::critical)
+  # stringimpact::plugins: the plugin loader (app/plugins.hpp): si.load_plugin,
+  # STRINGIMPACT_PLUGINS on import. The module is a shared object in a dynamically linked
+  # python3, so it can host plugins (app/plugin.hpp: one C and C++ runtime).
+  target_link_libraries(stringimpact_python PRIVATE stringimpact::registry stringimpact::critical
+    stringimpact::plugins)
   # stringimpact.__version__: the same string as the CLI's --version (one source: project()).
   target_compile_definitions(stringimpact_python PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
   set_target_properties(stringimpact_python PROPERTIES OUTPUT_NAME _core
@@ -51,6 +55,9 @@ else()
 endif()
 
 # The tests: whenever pybind11 or pytest is installed (a missing module is a failure).
+# tests/test_plugins.py loads the test plugins of app/tests/plugins (built with the rest:
+# STRINGIMPACT_TEST_PLUGIN_DIR), in a pytest process of its own so that the other tests see
+# the built-in solvers only.
 set(python_for_tests ${Python_EXECUTABLE})
 if(NOT python_for_tests)
   set(python_for_tests python3)
@@ -61,7 +68,7 @@ if(pybind11_FOUND OR no_pytest EQUAL 0)
   add_test(NAME python COMMAND ${python_for_tests} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python PROPERTIES LABELS "python;slow" TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};STRINGIMPACT_CLI=$<TARGET_FILE:stringimpact>;STRINGIMPACT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "PYTHONPATH=${STRINGIMPACT_PYTHON_DIR};STRINGIMPACT_CLI=$<TARGET_FILE:stringimpact>;STRINGIMPACT_SOURCE_DIR=${PROJECT_SOURCE_DIR};STRINGIMPACT_TEST_PLUGIN_DIR=${PROJECT_BINARY_DIR}/app/tests/plugins")
 endif()
 
 # Every examples/python/*.py, run as a user would: in a temporary directory, with

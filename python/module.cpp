@@ -9,8 +9,12 @@
 // returned as its journal line (app/points.hpp: round-trip exact text), so that a point can
 // travel between processes and the finished sweep is the CLI's sweep.csv, byte for byte.
 //
-// Every solve releases the GIL (py::gil_scoped_release): threads solve in parallel.
+// Every solve releases the GIL (py::gil_scoped_release): threads solve in parallel. Every use
+// of the registry (find a solver, list them, load a plugin into it) holds the GIL, so that a
+// plugin loaded while other threads solve never races with a look-up (app/plugins.hpp: load
+// before the registry is used from several threads); a solve only uses its own entry.
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <cmath>
@@ -27,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/critical.hpp"
+#include "app/plugins.hpp"
 #include "app/points.hpp"
 #include "app/registry.hpp"
 #include "app/sweep.hpp"
@@ -113,10 +118,29 @@ si::ResolvedSolver choose(const std::string& solver, const std::vector<si::Scene
   return c;
 }
 
-// The result of run(): the outcome and the JSON record.
+// f() (a solve of `entry`). A plugin's solver that throws something else than a SolverError
+// (its own std::exception) fails as a solver does: a SolverError that says so. (A built-in
+// throws SolverError, or SceneError for bad input; both pass.)
+template <class F>
+auto plugin_guarded(const si::SolverEntry& entry, F&& f) -> decltype(f()) {
+  if (!entry.plugin) return f();
+  try {
+    return f();
+  } catch (const si::SolverError&) {
+    throw;
+  } catch (const si::SceneError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw si::SolverError(std::string("the plugin's solver threw (not a SolverError): ") +
+                          e.what());
+  }
+}
+
+// The result of run(): the outcome and the JSON record (made once, in run()).
 struct PyResult {
   si::Scene scene;
   si::Outcome outcome;
+  nlohmann::json record;
 };
 
 PyResult run(const PyScene& ps, const std::string& solver, std::optional<double> tol,
@@ -124,27 +148,38 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
   si::SolverOptions opt = make_options(tol, resolution);
   opt.record_trace = trace;
   const si::ResolvedSolver c = choose(solver, {ps.scene}, "", resolution ? std::nullopt : tol);
-  PyResult r{ps.scene, {}};
+  PyResult r{ps.scene, {}, {}};
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    r.outcome = c.entry->solve(ps.scene, opt);  // SolverError: translated below
+    r.outcome = plugin_guarded(*c.entry, [&] { return c.entry->solve(ps.scene, opt); });
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
     if (r.outcome.cost.wall_seconds == 0) r.outcome.cost.wall_seconds = dt.count();
   }
   if (r.outcome.solver.empty()) r.outcome.solver = c.entry->name;
   r.outcome.solver_choice = c.choice;
   r.outcome.solver_choice_note = c.note;
+  r.outcome.plugin = si::outcome_plugin(*c.entry);  // the record's "plugin" (app/run.cpp)
   si::settle_tolerance(r.outcome, opt);
+  // A non-finite number in the outcome is the solver's fault: a SolverError from the record's
+  // writer, worded as the CLI's exit 3 (app/cli.hpp, report_guarded).
+  try {
+    r.record = si::outcome_to_json(r.scene, r.outcome);
+  } catch (const si::SolverError& e) {
+    throw si::SolverError("solver '" + c.entry->name + "' produced a bad outcome: " + e.what());
+  }
   return r;
 }
 
 // One point of a scan, as the CLI's sweep and critical solve it (app/vary.cpp, solve_point): a
-// contact that had not ended by t_max is a failure.
+// contact that had not ended by t_max is a failure, except at a grid's point on a scene where
+// it never ends (h = 0 on an infinite string; NotEnded::keep_if_never_ends, as
+// app/sweep_verb.cpp passes for --grid): that point is its state at t_max.
 si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
-                        const si::SolverOptions& opt, const std::string& where) {
+                        const si::SolverOptions& opt, const std::string& where,
+                        si::NotEnded not_ended = si::NotEnded::fail) {
   try {
-    return si::solve_scan_point(entry, sc, opt);
+    return plugin_guarded(entry, [&] { return si::solve_scan_point(entry, sc, opt, not_ended); });
   } catch (const si::SolverError& e) {
     throw si::SolverError("solver '" + entry.name + "' failed at " + where + ": " + e.what());
   }
@@ -164,16 +199,19 @@ std::string grid_where(const std::vector<std::string>& keys, const std::vector<d
   return out;
 }
 
-// A point of a sweep (one value per key), solved: its journal line (round-trip exact).
+// A point of a sweep (one value per key), solved: its journal line (round-trip exact). `grid`:
+// a point of a grid sweep (NotEnded::keep_if_never_ends), else of a one-key sweep.
 std::string solve_point_line(const PyScene& ps, const std::vector<std::string>& keys,
                              const std::vector<double>& values, std::size_t index,
-                             const std::string& solver, std::optional<double> tol) {
+                             const std::string& solver, std::optional<double> tol, bool grid) {
   const si::SolverOptions opt = make_options(tol, std::nullopt);
   const si::SolverEntry& e = entry_named(solver);
   const si::Scene sc = grid_scene(ps.scene, keys, values);
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();
-  const si::Outcome o = solve_point(e, sc, opt, grid_where(keys, values));
+  const si::Outcome o =
+      solve_point(e, sc, opt, grid_where(keys, values),
+                  grid ? si::NotEnded::keep_if_never_ends : si::NotEnded::fail);
   const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
   std::string line = si::journal_line(si::record_of(index, o, dt.count()));
   line.pop_back();  // the newline
@@ -334,6 +372,60 @@ py::object critical(const PyScene& ps, const std::string& key, double from, doub
   return json_to_py(si::jumps_to_json(jumps, key, c.entry->name, c.choice));
 }
 
+// ---- plugins (app/plugins.hpp) ----------------------------------------------------------
+
+// plugin_json (name, version, digest, file, stringimpact) and the names of its solvers.
+py::object plugin_info(const si::LoadedPlugin& p) {
+  nlohmann::json j = si::plugin_json(p);
+  j["solvers"] = p.solvers;
+  return json_to_py(j);
+}
+
+// load_plugin, idempotent: a file already loaded (the same absolute path) is the plugin loaded
+// from it, if its bytes are still the ones loaded (the same digest); a process cannot load
+// another build over a loaded plugin (its solvers' names are taken, its code stays), so
+// changed bytes are a PluginError. With `digest` (a Dask worker: the digest of the plugin the
+// sweep's caller loaded), the plugin at `path` must be that build: one already loaded here
+// must have it, a file not yet loaded must have it before it is loaded.
+py::object load_plugin(const std::string& path, std::optional<std::string> digest) {
+  if (const si::LoadedPlugin* p = si::find_loaded_plugin(path)) {
+    if (digest) {
+      if (p->digest != *digest)
+        throw si::PluginError(path, "the plugin loaded here from this file has digest " +
+                                        p->digest + ", not " + *digest +
+                                        " (the one loaded where the sweep started): put the "
+                                        "same build at this path on every worker");
+      return plugin_info(*p);
+    }
+    const std::string now = si::file_digest(path);
+    if (now != p->digest)
+      throw si::PluginError(path, "its bytes changed since it was loaded from this file (digest " +
+                                      p->digest + " then, " + now + " now): a process cannot "
+                                      "load another build of a loaded plugin; start a new "
+                                      "Python process to use it");
+    return plugin_info(*p);
+  }
+  std::error_code ec;
+  if (digest && std::filesystem::is_regular_file(path, ec)) {  // else load_plugin says why not
+    const std::string here = si::file_digest(path);
+    if (here != *digest)
+      throw si::PluginError(path, "the file here has digest " + here + ", not " + *digest +
+                                      " (the one loaded where the sweep started): put the same "
+                                      "build at this path on every worker");
+  }
+  const si::LoadedPlugin& p = si::load_plugin(path);
+  if (digest && p.digest != *digest)  // the file changed between the check and the load
+    throw si::PluginError(path, "the file changed while it was loaded (digest " + p.digest +
+                                    ", not " + *digest + ")");
+  return plugin_info(p);
+}
+
+py::list plugins() {
+  py::list out;
+  for (const si::LoadedPlugin& p : si::loaded_plugins()) out.append(plugin_info(p));
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -341,6 +433,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = STRINGIMPACT_VERSION;
 
   py::register_exception<si::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  // "plugin 'PATH': REASON" (app/plugins.hpp), a ValueError: bad input, as the CLI's exit 2.
+  py::register_exception<si::PluginError>(m, "PluginError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -384,8 +478,7 @@ PYBIND11_MODULE(_core, m) {
                              [](const PyScene& s) { return s.scene.mass_ratio_time(); });
 
   py::class_<PyResult>(m, "Result")
-      .def("to_dict",
-           [](const PyResult& r) { return json_to_py(si::outcome_to_json(r.scene, r.outcome)); })
+      .def("to_dict", [](const PyResult& r) { return json_to_py(r.record); })
       .def("take_trace",
            [](PyResult& r) {
              si::Trace& t = r.outcome.trace;
@@ -434,5 +527,13 @@ PYBIND11_MODULE(_core, m) {
   m.def("grid_plan", &grid_plan);
   m.def("grid_finish", &grid_finish);
   m.def("solve_point", &solve_point_line, py::arg("scene"), py::arg("keys"), py::arg("values"),
-        py::arg("index"), py::arg("solver"), py::arg("tol"));
+        py::arg("index"), py::arg("solver"), py::arg("tol"), py::arg("grid") = false);
+  m.def("load_plugin", &load_plugin, py::arg("path"), py::arg("digest") = std::nullopt);
+  m.def("plugins", &plugins);
+  // The plugin that registered the solver `name` (plugin_info), or None for a built-in's.
+  m.def("solver_plugin", [](const std::string& name) -> py::object {
+    const si::LoadedPlugin* p = si::plugin_of(entry_named(name));
+    return p ? plugin_info(*p) : py::none();
+  });
+  m.def("plugin_path_list", [](const std::string& value) { return si::plugin_path_list(value); });
 }

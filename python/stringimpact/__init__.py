@@ -10,9 +10,13 @@ The same C++ libraries as the ``stringimpact`` command-line program (built by py
 
 Scenes: :meth:`Scene.from_toml`, :meth:`Scene.from_dict`, :meth:`Scene.with_`.
 Verbs: :func:`run`, :func:`solvers`, :func:`critical`, :func:`sweep` (locally, or over a
-Dask cluster with ``client=``). Bad input raises ``ValueError`` naming the key, a missing
-scene file ``FileNotFoundError``; a solver failure raises :class:`SolverError`. A tolerance
-not met or a contact that had not ended by run.t_max issues a :class:`StringImpactWarning`.
+Dask cluster with ``client=``). Solvers from plugins (shared libraries built with
+stringimpact_add_plugin, as for `stringimpact --plugin LIB`): :func:`load_plugin`,
+:func:`plugins`, and the ``STRINGIMPACT_PLUGINS`` paths, loaded on import. Bad input raises
+``ValueError`` naming the key, a missing scene file ``FileNotFoundError``, a plugin that
+cannot be loaded :class:`PluginError`; a solver failure raises :class:`SolverError`. A
+tolerance not met or a contact that had not ended by run.t_max issues a
+:class:`StringImpactWarning`.
 Every solve releases the GIL. ``__version__`` is the project's version (the CLI's
 ``--version``)."""
 
@@ -47,6 +51,14 @@ __version__: str = _core.__version__
 the same string as ``stringimpact --version``."""
 
 SolverError = _core.SolverError
+
+PluginError = _core.PluginError
+PluginError.__doc__ = """A plugin that cannot be loaded (:func:`load_plugin`,
+``STRINGIMPACT_PLUGINS``), or a plugin that a Dask worker has in another build: a ValueError
+whose message is the CLI's "plugin 'PATH': REASON" (a missing file, not a shared library, no
+entry point, built for another plugin ABI or stringimpact version, its registration threw, a
+solver name taken, the file changed since it was loaded, ...). Nothing of a plugin that
+fails is registered."""
 
 
 class StringImpactWarning(UserWarning):
@@ -88,9 +100,9 @@ def _re_escape(text: str) -> str:
 
 _apply_warnoptions()
 
-__all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError",
+__all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError", "PluginError",
            "StringImpactWarning", "run", "solvers", "critical", "sweep", "variable_keys",
-           "TRACE_COLUMNS"]
+           "load_plugin", "plugins", "TRACE_COLUMNS"]
 
 TRACE_COLUMNS = ("t", "u0", "u0_dot", "l", "l_dot", "contact_force", "string_energy",
                  "point_energy")
@@ -376,6 +388,14 @@ class Result:
         return self._record["solver_choice"]
 
     @property
+    def plugin(self) -> Optional[Dict[str, str]]:
+        """The record's "plugin": None for a built-in solver; for a plugin's, a dict {name,
+        version (the plugin's own), digest (of the library's bytes), file (its absolute
+        path)}: which build computed the result."""
+        p = self._record["plugin"]
+        return None if p is None else dict(p)
+
+    @property
     def contacts(self) -> List[Dict[str, Any]]:
         """Every contact: [{"start", "end", "ended", "end_reason", "normal_velocity", ...}]."""
         return [dict(c) for c in self._record["contacts"]]
@@ -501,13 +521,16 @@ def run(scene: Any = None, solver: str = "auto", tol: Optional[float] = 1e-6,
 class SolverInfo:
     """One registered solver's traits (`stringimpact solvers --json`)."""
 
-    __slots__ = ("name", "summary", "order", "error_exponents", "resolution_unit",
+    __slots__ = ("name", "summary", "origin", "order", "error_exponents", "resolution_unit",
                  "order_note", "exact", "auto_rank", "finest_tol", "_data")
 
     def __init__(self, d: Dict[str, Any]):
         self._data = d
         self.name: str = d["name"]
         self.summary: str = d["summary"]
+        # "built-in", or for a plugin's solver the plugin's absolute path (load_plugin);
+        # "program" for one a program linking the C++ registry added itself.
+        self.origin: str = d["origin"]
         self.order: Optional[float] = d["order"]
         self.error_exponents: List[float] = d["error_exponents"]
         self.resolution_unit: Optional[str] = d["resolution_unit"]
@@ -535,10 +558,13 @@ class SolverInfo:
 
 
 def solvers(scene: Any = None) -> List[SolverInfo]:
-    """The registered solvers' traits, in registration order: name, summary, order (None:
-    exact), error_exponents, resolution_unit (None: none), exact, auto_rank, finest_tol
-    (None: not declared), and supports(scene). ``to_dict()`` of each adds, for `scene` (default: the default scene),
-    "default", "supports" and "reason" as `stringimpact solvers --json`.
+    """The registered solvers' traits, in registration order (the built-in ones first, then
+    the plugins' in the order they were loaded): name, summary, origin ("built-in", or a
+    plugin's absolute path), order (None: exact), error_exponents, resolution_unit (None:
+    none), exact, auto_rank, finest_tol (None: not declared), and supports(scene).
+    ``to_dict()`` of each adds, for `scene` (default: the default scene), "default",
+    "supports" and "reason" as `stringimpact solvers --json`. A plugin's solver runs only
+    when named (solver="NAME"): solver="auto" never takes it.
     """
     return [SolverInfo(d) for d in _core.solvers_json(_scene_arg(scene)._s)]
 
@@ -546,6 +572,55 @@ def solvers(scene: Any = None) -> List[SolverInfo]:
 def variable_keys() -> List[str]:
     """The numeric scene keys that critical and sweep can vary."""
     return list(_core.variable_keys())
+
+
+# ---- plugins -------------------------------------------------------------------------------
+
+def load_plugin(path: "os.PathLike[str] | str") -> Dict[str, Any]:
+    """Load the solvers of a plugin: a shared library built with stringimpact_add_plugin
+    (app/plugin.hpp), as `stringimpact --plugin LIB` does. `path` is a file (one without a
+    "/" is relative to the working directory; the library path is never searched).
+
+    Returns the plugin's info: a dict {name, version (the plugin's own), digest (of the
+    file's bytes), file (its absolute path), stringimpact (the version it was built for),
+    solvers (the names it registered)}. Its solvers then appear in :func:`solvers` (their
+    ``origin`` is ``file``) and run when named (``run(scene, solver=NAME)``; solver="auto"
+    never takes one); their results' records name the plugin (Result.plugin).
+
+    Idempotent: loading the file again (the same absolute path, the same bytes) returns the
+    loaded plugin's info. Raises PluginError ("plugin 'PATH': REASON") when it cannot be
+    loaded, with nothing of it registered; also when the file at a path loaded before has
+    changed (another build cannot be loaded over a loaded one: start a new process). A
+    loaded plugin stays loaded for the life of the process. (It may be called while other
+    threads solve: the module uses the registry of solvers only with the GIL held.)
+    """
+    return _core.load_plugin(_os.fspath(path))
+
+
+def plugins() -> List[Dict[str, Any]]:
+    """The plugins loaded in this process (load_plugin, STRINGIMPACT_PLUGINS), in load
+    order, each as load_plugin returns it."""
+    return _core.plugins()
+
+
+def _plugins_of(solver: str) -> Tuple[Tuple[str, str], ...]:
+    """What a Dask worker must load before it solves with `solver`: ((file, digest),) of the
+    plugin that registered it, () for a built-in."""
+    p = _core.solver_plugin(solver)
+    return () if p is None else ((p["file"], p["digest"]),)
+
+
+def _load_plugins_from_env() -> None:
+    """import stringimpact: the plugins of STRINGIMPACT_PLUGINS (':'-separated paths, empty
+    parts skipped), in order, as the CLI loads them; a bad one raises PluginError."""
+    for path in _core.plugin_path_list(_os.environ.get("STRINGIMPACT_PLUGINS", "")):
+        try:
+            _core.load_plugin(path)
+        except PluginError as e:
+            if hasattr(e, "add_note"):  # Python 3.11
+                e.add_note("(a path of the environment variable STRINGIMPACT_PLUGINS, loaded "
+                           "by `import stringimpact`)")
+            raise
 
 
 # ---- tables --------------------------------------------------------------------------------
@@ -622,10 +697,16 @@ def critical(scene: Any = None, vary: str = "impactor.mass", start: float = 0.0,
 # ---- sweep ---------------------------------------------------------------------------------
 
 def _solve_batch(state: tuple, keys: List[str], batch: List[Tuple[int, List[float]]],
-                 solver: str, tol: Optional[float]) -> List[str]:
-    """Consecutive points of a sweep as one task (on a Dask worker): their journal lines."""
+                 solver: str, tol: Optional[float], grid: bool = False,
+                 plugins: Sequence[Tuple[str, str]] = ()) -> List[str]:
+    """Consecutive points of a sweep as one task (on a Dask worker): their journal lines.
+    `plugins`: the (file, digest) of the plugin whose solver this is (none for a built-in),
+    loaded here first as load_plugin does (idempotent), and only if the file here is that
+    build (PluginError naming the path otherwise)."""
+    for file, digest in plugins:
+        _core.load_plugin(file, digest)
     scene = _scene_from_state(*state)
-    return [_core.solve_point(scene._s, keys, values, index, solver, tol)
+    return [_core.solve_point(scene._s, keys, values, index, solver, tol, grid)
             for index, values in batch]
 
 
@@ -675,15 +756,20 @@ class _Progress:
 
 def _solve_points(scene: Scene, keys: List[str], points: List[List[float]], solver: str,
                   tol: Optional[float], client: Any, jobs: int,
-                  progress: Optional[_Progress] = None) -> List[str]:
+                  progress: Optional[_Progress] = None, grid: bool = False) -> List[str]:
+    """The points' journal lines, in order. `grid`: the points of a grid sweep (a point whose
+    contact never ends, h = 0 on an infinite string, is its state at run.t_max, as
+    `sweep --grid`), else of a one-key sweep (such a point is a SolverError)."""
     state = scene.__reduce__()[1]
     tick = progress.update if progress is not None else (lambda n=1: None)
     if client is not None:
         size = max(1, -(-len(points) // _MAX_DASK_TASKS))
         numbered = list(enumerate(points))
         batches = [numbered[i:i + size] for i in range(0, len(numbered), size)]
-        futures = client.map(_solve_batch, [state] * len(batches), [keys] * len(batches),
-                             batches, [solver] * len(batches), [tol] * len(batches), pure=False)
+        n = len(batches)
+        # A plugin's solver: its file and digest go with every task (the worker loads it).
+        futures = client.map(_solve_batch, [state] * n, [keys] * n, batches, [solver] * n,
+                             [tol] * n, [grid] * n, [_plugins_of(solver)] * n, pure=False)
         if progress is not None:
             from distributed import as_completed
             sizes = {f.key: len(b) for f, b in zip(futures, batches)}
@@ -692,7 +778,7 @@ def _solve_points(scene: Scene, keys: List[str], points: List[List[float]], solv
         return [line for lines in client.gather(futures) for line in lines]  # in order
 
     def one(i: int) -> str:
-        line = _core.solve_point(scene._s, keys, points[i], i, solver, tol)
+        line = _core.solve_point(scene._s, keys, points[i], i, solver, tol, grid)
         tick(1)
         return line
 
@@ -742,7 +828,14 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
 
     client: a dask.distributed.Client: the points are solved on its workers (the same rows
         whatever the number of workers); the jump bisections run here. Without one, `jobs`
-        threads solve the points here (the GIL is released while solving).
+        threads solve the points here (the GIL is released while solving). A plugin's
+        solver: each task carries the plugin's file and digest, and a worker loads it
+        (load_plugin) before solving; it must find the same build at that path
+        (PluginError naming the path otherwise).
+
+    A grid point whose contact never ends (h = 0 on an infinite string) is its state at
+    run.t_max (ended 0, an empty duration), as `sweep --grid`; with vary= such a point
+    raises SolverError.
     progress: show the points solved so far: a tqdm bar when tqdm is installed
         (python3-tqdm), else a line on stderr. (The jump bisections that follow are not
         counted.)
@@ -760,7 +853,7 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
         bar = _Progress(len(plan["points"]), "sweep") if progress else None
         try:
             lines = _solve_points(sc, plan["keys"], plan["points"], plan["solver"], tol,
-                                  client, jobs, bar)
+                                  client, jobs, bar, grid=True)
         finally:
             if bar is not None:
                 bar.close()
@@ -788,5 +881,7 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
         return text
     return _frame(rows, as_frame)
 
+
+_load_plugins_from_env()
 
 del annotations  # the __future__ import's name: not part of the API
