@@ -83,4 +83,13 @@ step "$cli --plugin $plugin merge $tmp/merged $tmp/part1 $tmp/part2"
 step "$cli ${grid[*]} --solver analytic --output $tmp/analytic"
 "$cli" "${grid[@]}" --solver analytic --output "$tmp/analytic"
 python3 "$src/app/tests/grid_agree_with_analytic.py" "$tmp/merged" "$tmp/analytic"
-step "ok: the plugin loads into the installed program, agrees with analytic, validates, and a 2-shard sweep with it merges"
+# Python: the installed module (the prefix's dist-packages alone on PYTHONPATH), when this
+# build has one (pybind11 found; not in the sanitizer build).
+pydir=$prefix/lib/python3/dist-packages
+if compgen -G "$pydir/stringimpact/_core*.so" >/dev/null; then
+  step "PYTHONPATH=$pydir python3 cmake/package_python_test.py $plugin"
+  PYTHONPATH=$pydir /usr/bin/python3 "$src/cmake/package_python_test.py" "$plugin"
+else
+  step "no Python module in this build: the Python plugin checks are left out"
+fi
+step "ok: the plugin loads into the installed program and module, agrees with analytic, validates, and a 2-shard sweep with it merges"

@@ -517,7 +517,7 @@ void validate(const Scene& sc) {
                          "): the solvers' scaled scene (times in mu) would lose its digits; "
                          "m = " + fmt(p.mass) + ", rho = " + fmt(s.density) + ", a = " + fmt(a));
   // No time may overflow once divided by mu (the canonical run would never end), and a
-  // support may not vanish from the canonical scene (beta^2 = k mu^2/rho underflowing).
+  // support may not vanish from the canonical scene (beta^2 = k mu^2/rho underflowing)
   const auto in_mu = [&](const std::string& key, double t) {
     if (!std::isfinite(t / mu))
       throw SceneError(key, fmt(t) + " is " + fmt(t / mu) +
@@ -527,12 +527,19 @@ void validate(const Scene& sc) {
   };
   in_mu("run.t_max", sc.run.t_max);
   for (double t : sc.output.snapshot_times) in_mu("output.snapshot_times", t);
-  if (s.support_stiffness > 0 && !(h * mu * h * mu >= std::numeric_limits<double>::min()))
+  // (the canonical support stiffness), nor overflow it.
+  const double beta2 = h * mu * h * mu;
+  if (s.support_stiffness > 0 && !(beta2 >= std::numeric_limits<double>::min()))
     throw SceneError("string.support_stiffness",
-                     "beta^2 = (h m/(2 rho a))^2 = " + fmt(h * mu * h * mu) +
+                     "beta^2 = (h m/(2 rho a))^2 = " + fmt(beta2) +
                          " underflows double precision (k = " + fmt(s.support_stiffness) +
                          "): the support would vanish from the solvers' scaled scene; "
                          "set it to 0 (the h = 0 case) or use a larger k or m");
+  if (!std::isfinite(beta2))
+    throw SceneError("string.support_stiffness",
+                     "beta^2 = (h m/(2 rho a))^2 overflows double precision (beta = " +
+                         fmt(h * mu) + ", k = " + fmt(s.support_stiffness) +
+                         "): the solvers' scaled support stiffness is beta^2");
   const OutputParams& o = sc.output;
   if (o.snapshot_points < 2 || o.snapshot_points > OutputParams::max_snapshot_points)
     throw SceneError("output.snapshot_points",

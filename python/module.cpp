@@ -118,24 +118,6 @@ si::ResolvedSolver choose(const std::string& solver, const std::vector<si::Scene
   return c;
 }
 
-// f() (a solve of `entry`). A plugin's solver that throws something else than a SolverError
-// (its own std::exception) fails as a solver does: a SolverError that says so. (A built-in
-// throws SolverError, or SceneError for bad input; both pass.)
-template <class F>
-auto plugin_guarded(const si::SolverEntry& entry, F&& f) -> decltype(f()) {
-  if (!entry.plugin) return f();
-  try {
-    return f();
-  } catch (const si::SolverError&) {
-    throw;
-  } catch (const si::SceneError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw si::SolverError(std::string("the plugin's solver threw (not a SolverError): ") +
-                          e.what());
-  }
-}
-
 // The result of run(): the outcome and the JSON record (made once, in run()).
 struct PyResult {
   si::Scene scene;
@@ -152,7 +134,7 @@ PyResult run(const PyScene& ps, const std::string& solver, std::optional<double>
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    r.outcome = plugin_guarded(*c.entry, [&] { return c.entry->solve(ps.scene, opt); });
+    r.outcome = c.entry->solve(ps.scene, opt);  // a plugin's: any throw is a SolverError (app/plugins.cpp)
     const std::chrono::duration<double> dt = std::chrono::steady_clock::now() - t0;
     if (r.outcome.cost.wall_seconds == 0) r.outcome.cost.wall_seconds = dt.count();
   }
@@ -179,7 +161,7 @@ si::Outcome solve_point(const si::SolverEntry& entry, const si::Scene& sc,
                         const si::SolverOptions& opt, const std::string& where,
                         si::NotEnded not_ended = si::NotEnded::fail) {
   try {
-    return plugin_guarded(entry, [&] { return si::solve_scan_point(entry, sc, opt, not_ended); });
+    return si::solve_scan_point(entry, sc, opt, not_ended);
   } catch (const si::SolverError& e) {
     throw si::SolverError("solver '" + entry.name + "' failed at " + where + ": " + e.what());
   }

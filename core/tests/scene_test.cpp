@@ -350,6 +350,9 @@ INSTANTIATE_TEST_SUITE_P(
                                                 "[output]\nsnapshot_times = [1e10]\n"),
                 {"impactor.mass=1e-300"}, "output.snapshot_times"},
         BadCase{"beta_squared_underflows", doc(), {"impactor.mass=1e-200", "run.t_max=1e-150"},
+                "string.support_stiffness"},
+        // and one whose beta^2 overflows (the refusals printed "beta = inf")
+        BadCase{"beta_squared_overflows", doc(), {"impactor.mass=1e200"},
                 "string.support_stiffness"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 

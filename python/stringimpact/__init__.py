@@ -832,13 +832,13 @@ def sweep(scene: Any = None, vary: Optional[str] = None, start: Optional[float] 
         solver: each task carries the plugin's file and digest, and a worker loads it
         (load_plugin) before solving; it must find the same build at that path
         (PluginError naming the path otherwise).
+    progress: show the points solved so far: a tqdm bar when tqdm is installed
+        (python3-tqdm), else a line on stderr. (The jump bisections that follow are not
+        counted.)
 
     A grid point whose contact never ends (h = 0 on an infinite string) is its state at
     run.t_max (ended 0, an empty duration), as `sweep --grid`; with vary= such a point
     raises SolverError.
-    progress: show the points solved so far: a tqdm bar when tqdm is installed
-        (python3-tqdm), else a line on stderr. (The jump bisections that follow are not
-        counted.)
 
     Issues one StringImpactWarning (warnings.warn) naming how many points did not meet the
     tolerance or had not ended by run.t_max.
