@@ -153,6 +153,10 @@ run --plugin "$(lib solvethrows)" run --solver plugin-throws
 [[ $RC -eq 3 && ! -s $WORK/out ]] && grep -q "its solve threw: the test plugin's solve fails" "$WORK/err" &&
   ok "a plugin's solve that throws: exit 3, $(cat "$WORK/err")" || bad "solve throws" "exit $RC: $(cat "$WORK/err")"
 
+run --plugin "$GOOD" critical --solver plugin-fixed --vary impactor.mass --from 1 --to 3 --json
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1])) == []' "$WORK/out" 2>/dev/null && [[ $RC -eq 0 ]] &&
+  ok "critical --solver plugin-fixed: exit 0, no jumps (its duration is constant)" || bad "critical with a plugin" "exit $RC: $(cat "$WORK/err")"
+
 # STRINGIMPACT_PLUGINS: ':'-separated, empty parts skipped, with --plugin after it.
 H0=$(lib h0_euler)
 STRINGIMPACT_PLUGINS="$GOOD::" run --plugin "$H0" solvers --json
