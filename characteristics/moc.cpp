@@ -24,6 +24,12 @@ namespace {
 // The stiffest support resolved: the step must resolve 1/h = μ/β, the contact lasts
 // ~π/√β μ, so a run costs ~(π√β)² cells per level.
 constexpr double kMaxBeta = 1e6;
+// The softest support resolved (β > 0): the contact lasts ~1.84/β μ and the force falls by
+// ~β² m V0/μ per μ, which below this sinks into the rounding the field carries. Measured
+// against analytic (central) and moc's own levels (skew, φ0 = 45°): honest down to 1e-9 (the
+// estimate 2–4× the error, but ≥ 1e-4); at 1e-10 the estimate is 3e9 and at 1e-11 a skew
+// t* = 81 against ~1.84 with an estimate of 0.018; a skew run at 1e-15 never ended.
+constexpr double kMinBeta = 1e-9;
 constexpr double kMaxBoundedSlide = 0.9;  // |v2|/a on a string with an end (supports)
 // The nearest end resolved, in aμ (8 steps on the way there: 8e6 steps per μ at most).
 constexpr double kMinEndDistance = 1e-6;
@@ -110,6 +116,12 @@ Support MocDiscretisation::supports(const Scene& scene) const {
                          " a mu: a point this heavy for the span (m/(2 rho d) > " +
                          detail::sci(1 / kMinEndDistance) + ") needs more than 8e6 steps per mu");
   }
+  if (scene.beta() > 0 && scene.beta() < kMinBeta)
+    return Support::no("moc: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
+                       " is below the softest support moc resolves, " + detail::sci(kMinBeta) +
+                       " (the contact lasts ~1.84/beta mu and the support's force sinks into "
+                       "the rounding: errors above the estimate were measured below it); for a "
+                       "central impact use analytic");
   if (!(scene.beta() <= kMaxBeta))
     return Support::no("moc: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
                        " is above the largest moc resolves, " + detail::sci(kMaxBeta) +

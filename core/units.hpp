@@ -4,9 +4,10 @@
 // (ρ, T, k, m, v1, v2, x0, ends, t_max) is equivalent to the canonical one with ρ = T = 1,
 // m = 2 (so a = 1 and μ = m/(2ρa) = 1), k = β², velocities in units of a, x measured from
 // the impact position in units of aμ, and times in units of μ. Solving that scene keeps
-// every number the solvers handle of order one whatever units the user chose (tension 1e36,
-// mass 1e-17, an impact position at 1e17 no longer cost digits or overflow), and the outcome
-// is converted back exactly once.
+// every number the solvers handle of order one whatever units the user chose (a scene whose
+// tension is 1e36 or whose impact position is at 1e17 costs no digits and does not overflow;
+// what remains is β, the one group the physics depends on), and the outcome is converted
+// back exactly once.
 //
 // What is converted back: the contact summary and every contact record (times ×μ, velocities
 // ×a, lengths ×aμ), the trace (t, u0, u0', l + x0, l', force, energies) and the snapshots

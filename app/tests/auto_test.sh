@@ -60,7 +60,8 @@ same_as bounded_skew_moc "$S/bounded_canonical.toml" --set impactor.angle_deg=30
 same_as bounded_supported_moc "$S/bounded_canonical.toml" --set string.support_stiffness=0.02 -- moc
 same_as central_off_middle_moc "$S/bounded_canonical.toml" --set impactor.position=0.25 -- moc
 # analytic's central inversion is checked for beta >= 1e-14 only: below, auto takes the first
-# ranked solver that supports the scene (moc; `solvers` only: that contact lasts ~1e15 mu).
+# ranked solver that supports the scene (`solvers` only: that contact lasts ~1e15 mu; moc
+# refuses beta < 1e-9, so integral, which then refuses the run before starting).
 run "$WORK/o.json" solvers "$S/central_beta1.toml" --set string.support_stiffness=1e-30 --json
 if [[ $RC -eq 0 ]] && python3 - "$WORK/o.json" <<'EOF'
 import json, sys
@@ -69,7 +70,8 @@ ok = [e for e in lst if e["supports"]]
 chosen = [e["name"] for e in lst if e["default"]]
 assert "analytic" not in [e["name"] for e in ok], ok
 ranked = sorted((e for e in ok if e["auto_rank"] is not None), key=lambda e: e["auto_rank"])
-assert ranked and chosen == [ranked[0]["name"]] == ["moc"], (chosen, ranked)
+assert "moc" not in [e["name"] for e in ok], ok
+assert ranked and chosen == [ranked[0]["name"]], (chosen, ranked)
 EOF
 then ok beyond_analytic_range_next_ranked; else bad beyond_analytic_range_next_ranked "exit $RC"; fi
 

@@ -41,9 +41,10 @@ expect() {
 # Sizes that cannot be allocated or run are predicted and refused (was exit 1, vector::reserve).
 expect 0 '"ended": true' run --solver moc --set run.t_max=1e18 --json
 # Contacts ~1e17 mu long (mass 1e-17, tension 1e36: beta ~ 1e-18) were refused before the
-# work; moc's graded steps (issue 11) now reach t_max in ~1 s: answered, the state at t_max.
-expect 0 '"ended": false' run --solver moc --set impactor.mass=1e-17 --json
-expect 0 '"ended": false' run --solver moc --set string.tension=1e36 --json
+# work; moc's graded steps (issue 11) then answered "not ended at t_max", wrongly (the contact
+# ends at t ~ 1.84/h): moc now refuses beta < 1e-9 with the reason, exit 2.
+expect 2 'below the softest support moc resolves' run --solver moc --set impactor.mass=1e-17 --json
+expect 2 'below the softest support moc resolves' run --solver moc --set string.tension=1e36 --json
 expect 3 'refused before' run --set impactor.mass=1e-17 --solver integral
 # Squares of the speed would underflow: refused as bad input (was K -nan with exit 0).
 expect 2 "scene key 'impactor.speed'.*1e-100" run --solver moc --set impactor.speed=1e-200

@@ -190,3 +190,31 @@ TEST(MocGradedSkew, AgreesWithTheIntegralSolverAtBeta001) {
   EXPECT_LE(m.accuracy.error_estimate, 1e-8);
   EXPECT_LT(m.cost.work, 1e8);
 }
+
+// The softest support moc resolves (moc.cpp kMinBeta = 1e-9): at β = 1e-9 (central) it still
+// answers within its estimate against the oracle, and below it refuses with the reason, where
+// it had answered wrongly with small estimates (β = 1e-11, 45°: τ*β = 81 against ~1.84,
+// estimate 0.018; β = 1e-15, 45°: "not ended" with an estimate of 3e-8). β = 0 stays supported.
+TEST(MocSoftestSupport, HonestAtTheLimitAndRefusedBelowIt) {
+  const double beta = 1e-9;
+  const si::Scene s = si::canonical_scene(beta, 0, 1e10);
+  const auto ref = si::validation::central_impact_end(beta);
+  si::SolverOptions o;
+  o.tol = 1e-6;
+  const auto out = MocSolver{}.solve(s, o);
+  ASSERT_TRUE(out.contact.ended);
+  const double err = std::abs(out.contact.duration - ref.tau_star) / ref.tau_star;
+  std::printf("beta 1e-9: tau* %.10g (oracle %.10g), error %.2e, estimate %.2e\n",
+              out.contact.duration, ref.tau_star, err, out.accuracy.error_estimate);
+  EXPECT_LE(err, out.accuracy.error_estimate);
+  for (double b : {9e-10, 1e-11, 1e-15}) {
+    for (double angle : {0.0, 45.0}) {
+      const auto sup = MocSolver{}.supports(si::canonical_scene(b, angle, 100));
+      EXPECT_FALSE(sup) << b << " " << angle;
+      EXPECT_NE(sup.reason.find("below the softest support moc resolves, 1e-09"),
+                std::string::npos)
+          << sup.reason;
+    }
+  }
+  EXPECT_TRUE(MocSolver{}.supports(si::canonical_scene(0, 45, 100)));
+}

@@ -69,13 +69,16 @@ bool finite(const si::ContactSummary& c) {
 
 // Sizes that cannot be run are refused from the prediction (the reserve overflowed at
 // t_max = 1e18; mass 1e-17 and tension 1e36 make the contact ~1e17 μ long). moc's graded
-// steps (issue 11) answer them instead: then the answer is finite and claims its tolerance.
+// steps (issue 11) answer the long contacts it resolves (mass 1e-6: β = 5e-7): then the answer
+// is finite and claims its tolerance. Below β = 1e-9 (mass 1e-17, tension 1e36: β ~ 1e-18)
+// moc refuses too: it had answered "not ended by t_max = 100" with an estimate under 1e-6,
+// where the contact ends at t ≈ 1.84/h = 1.84 (analytic, central: 1.8411838).
 TEST(Hostile, HugeRunsAreRefusedBeforeWorking) {
   for (const char* set : {"impactor.mass=1e-17", "string.tension=1e36", "impactor.mass=1e-6"}) {
     const si::Scene sc = with({set});
     for (const auto& e : si::solver_registry()) {
       const Verdict v = judge(e, sc, tol(1e-6));
-      if (e.name == "moc") {
+      if (e.name == "moc" && sc.beta() >= 1e-9) {
         ASSERT_EQ(v.kind, "solved") << set << ": " << v.message;
         EXPECT_TRUE(finite(v.outcome.contact)) << set;
         EXPECT_LE(v.outcome.accuracy.error_estimate, 1e-6) << set;
