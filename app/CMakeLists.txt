@@ -107,6 +107,11 @@ target_compile_definitions(critical_tests PRIVATE STRINGIMPACT_SOURCE_DIR="${PRO
 add_test(NAME cli_reproducers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reproducers_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
+# Issue 26: every solver at the extremes of each scene number answers or refuses, no hang, no
+# inf or nan printed (192 runs; most refuse in milliseconds).
+add_test(NAME cli_edges COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/edges_test.sh
+  $<TARGET_FILE:stringimpact>)
+set_tests_properties(cli_edges PROPERTIES LABELS "cli" TIMEOUT 600)
 # --solver auto, the default (issue 11): which solver it takes, and that its record is that solver's.
 add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
   $<TARGET_FILE:stringimpact>)

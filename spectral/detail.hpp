@@ -195,7 +195,10 @@ class WorkLimitError : public SolverError {
   using SolverError::SolverError;
 };
 
+// (A prediction past double range reads "over 1.8e+308", never "inf" or "nan".)
 inline std::string g3(double x) {
+  if (std::isinf(x)) return x > 0 ? "over 1.8e+308" : "under -1.8e+308";
+  if (std::isnan(x)) return "(not defined)";
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", x);
   return b;

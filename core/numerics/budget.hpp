@@ -46,7 +46,10 @@ inline double run_length_lower_bound(const Scene& scene, bool snapshots) {
 }
 
 namespace detail {
+// (A prediction past double range reads "over 1.8e+308", never "inf" or "nan".)
 inline std::string sci(double x) {
+  if (std::isinf(x)) return x > 0 ? "over 1.8e+308" : "under -1.8e+308";
+  if (std::isnan(x)) return "(not defined)";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2g", x);
   return buf;
