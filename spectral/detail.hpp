@@ -37,6 +37,14 @@ constexpr double kPhase = 4.0;  // max (ω + a|k|) Δt: 3 rings at the cut-off (
 // mode updates (one mode advanced over one step for one right-hand side: the time loop costs
 // O(M) per step and iteration, no FFT in it), reported as Outcome::cost.work.
 constexpr double kMaxWork = 1e9;     // per solve: every level, box growth, the trace rerun
+// A contact that never ends (h = 0 on an infinite string) runs its whole t_max on a box that
+// grows with it (work ∝ t_max²): a quarter of that, so that such a run stops (or is refused)
+// within ~5 s on the 2-core machine (k = 0, t_max = 100 at --tol 1e-4 ran 11 s to a fourth
+// level under the full limit).
+constexpr double kMaxWorkNeverEnding = 2.5e8;
+inline double max_work(const Scene& scene) {
+  return scene.string.contact_never_ends() ? kMaxWorkNeverEnding : kMaxWork;
+}
 constexpr double kMaxBytes = 2.0 * 1024 * 1024 * 1024;  // the memory of one run
 constexpr double kItersPerStep = 3;  // point-step iterations per step, for predictions
                                      // (measured 3.0–3.7 once Δt resolves μ; more when coarse;
@@ -424,10 +432,10 @@ struct Plan {
   double T = 0;   // the run's length, at least: contact_duration_lower_bound(scene)
 };
 
-inline std::string fit_text(const RunCost& c, double work) {
+inline std::string fit_text(const RunCost& c, double work, double limit) {
   std::string s(1, '~');  // (appended piecewise: GCC 12 warns falsely on "~" + string)
   s.append(g3(work)).append(" mode updates");
-  if (work > kMaxWork) s.append(" (work limit ").append(g3(kMaxWork)).append(")");
+  if (work > limit) s.append(" (work limit ").append(g3(limit)).append(")");
   if (c.bytes > kMaxBytes)
     s.append(" and ~").append(g3(c.bytes / (1 << 30))).append(" GiB (memory limit ")
         .append(g3(kMaxBytes / (1 << 30))).append(" GiB)");
@@ -440,14 +448,14 @@ template <class PlanF, class Predict>
 std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predict& predict) {
   const Plan p = plan(scene);
   const RunCost c = predict(scene, p.M0, p.H0, p.T, false);
-  if (c.work <= kMaxWork && c.bytes <= kMaxBytes) return {};
+  if (c.work <= max_work(scene) && c.bytes <= kMaxBytes) return {};
   const double mu = scene.mass_ratio_time();
   auto fits = [&](double t_max) {
     Scene s = scene;
     s.run.t_max = t_max;
     const Plan q = plan(s);
     const RunCost d = predict(s, q.M0, q.H0, q.T, false);
-    return d.work <= kMaxWork && d.bytes <= kMaxBytes;
+    return d.work <= max_work(s) && d.bytes <= kMaxBytes;
   };
   std::string advice;
   double lo = scene.run.t_max * 1e-9, hi = scene.run.t_max;
@@ -474,7 +482,7 @@ std::string coarsest_refusal(const Scene& scene, const PlanF& plan, const Predic
          g3(p.T / mu) + " mu = m/(2 rho a): " +
          (by_t_max ? std::string("run.t_max, the contact does not end sooner")
                    : "the shortest contact at beta = " + g3(scene.beta()) + end_note) +
-         ") needs " + fit_text(c, c.work) + "; " + advice;
+         ") needs " + fit_text(c, c.work, max_work(scene)) + "; " + advice;
 }
 
 // --tol: the first two levels (the least that estimates an error), the box resized to the
@@ -495,13 +503,13 @@ void check_first_levels(const Scene& scene, const SolverOptions& opt, const Plan
   }
   const RunCost c1 = predict(scene, 2 * M1, H1, p.T, rerun && opt.record_trace);
   work += c1.work * (rerun ? 2 : 1);
-  if (work <= kMaxWork && c1.bytes <= kMaxBytes) return;
+  if (work <= max_work(scene) && c1.bytes <= kMaxBytes) return;
   throw SolverError("spectral: --tol " + g3(opt.effective_tol()) + " needs at least two levels " +
                     "(the first at " + g3(c0.modes) + " modes, the second at " + g3(c1.modes) +
                     (resize ? " once the box is sized to the contact" : "") + ", ~" +
                     g3(c1.steps) + " steps over a "
                     "run of at least " + g3(p.T / scene.mass_ratio_time()) + " mu = m/(2 rho a)" +
-                    (rerun ? ", and the trace rerun" : "") + "): " + fit_text(c1, work) +
+                    (rerun ? ", and the trace rerun" : "") + "): " + fit_text(c1, work, max_work(scene)) +
                     "; lower run.t_max or use another solver");
 }
 
@@ -518,7 +526,9 @@ template <class Predict, class Coarse>
 void check_resolution(const Scene& scene, long long given, long long N, double H0, double T,
                       bool trace, const Predict& predict, const Coarse& coarse_modes) {
   const RunCost f = resolution_cost(scene, double(N), H0, T, trace, predict, coarse_modes);
-  auto fits = [](const RunCost& c) { return c.work <= kMaxWork && c.bytes <= kMaxBytes; };
+  auto fits = [&](const RunCost& c) {
+    return c.work <= max_work(scene) && c.bytes <= kMaxBytes;
+  };
   if (fits(f)) return;
   std::string advice;
   if (!fits(resolution_cost(scene, 8, H0, T, trace, predict, coarse_modes))) {
@@ -532,7 +542,7 @@ void check_resolution(const Scene& scene, long long given, long long N, double H
     }
     advice = "the largest --resolution that fits is " + std::to_string(lo);
   }
-  throw SolverError("spectral: --resolution " + std::to_string(given) + " needs " + fit_text(f, f.work) +
+  throw SolverError("spectral: --resolution " + std::to_string(given) + " needs " + fit_text(f, f.work, max_work(scene)) +
                     " (" + g3(f.modes) + " modes over ~" + g3(f.steps) + " steps of a run of at least " +
                     g3(T / scene.mass_ratio_time()) + " mu = m/(2 rho a), and the run at half the "
                     "modes for the error estimate); " + advice);

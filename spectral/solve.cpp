@@ -5,7 +5,8 @@
 //   - the box: sized to the contact found on the first level (and again whenever a run
 //     outgrew its box and was redone on a grown one, run_sized); a run on a new box starts a
 //     new table (RunResult::event_class) and reports the modes it used (RunResult::resolution);
-//   - the budget: each run may spend what is left of kMaxWork; before a level the driver
+//   - the budget: each run may spend what is left of max_work(scene) (kMaxWork, a quarter of
+//     it for a contact that never ends); before a level the driver
 //     stops if the next one (with its trace rerun) would not fit (LevelSettings::max_work and
 //     work_growth, set here after every level from the calibrated prediction);
 //   - the refusals before any work: the first two --tol levels (check_first_levels), the run
@@ -103,7 +104,7 @@ class SpectralState {
   // --resolution that fits); --tol: the first level's prediction.
   WorkModel work_model() const {
     return work_model_of(scene_, g_, opt_.resolution ? std::numeric_limits<double>::infinity()
-                                                     : kMaxWork);
+                                                     : max_work(scene_));
   }
   void preflight() {
     check_first_levels(scene_, opt_, g_.plan, g_.resize, opt_.record_trace, g_.predict,
@@ -157,7 +158,7 @@ int SpectralState::modes_for(const RunRequest& req) {
 }
 
 SpectralRun SpectralState::sized(int modes, bool trace, bool snaps, bool& grew) {
-  st_.max_work = kMaxWork - spent_;
+  st_.max_work = max_work(scene_) - spent_;
   st_.level = levels_run_;
   auto [r, g] = run_sized(
       st_, modes, trace, snaps, scene_.run.t_max,
@@ -187,7 +188,7 @@ void SpectralState::size_to_contact(SpectralRun& r, bool trace, bool snaps, long
 void SpectralState::after_level(const SpectralRun& r, long long work) {
   const RunCost nx = next_level_cost(scene_, g_.predict, st_.modes, st_.horizon, r,
                                      opt_.record_trace);
-  set_.max_work = (kMaxWork - spent_) / (opt_.record_trace ? 2 : 1);
+  set_.max_work = (max_work(scene_) - spent_) / (opt_.record_trace ? 2 : 1);
   set_.work_growth = nx.bytes > kMaxBytes
                          ? std::numeric_limits<double>::infinity()
                          : nx.work / std::max(1.0, static_cast<double>(work));
@@ -281,7 +282,7 @@ int SpectralDiscretisation::start_resolution(const Scene& scene) const {
 WorkModel SpectralDiscretisation::work_model(const Scene& scene) const {
   double s = 1;
   const Scene solved = solved_scene(scene, s);
-  return work_model_of(solved, geometry(solved), kMaxWork);
+  return work_model_of(solved, geometry(solved), max_work(solved));
 }
 
 // The policy (core/numerics/driver.hpp). Levels M0 · 2^k (at most 14), extrapolated in 1/M
@@ -308,7 +309,7 @@ DriverSettings SpectralDiscretisation::settings(const Scene& scene, const Solver
   set.max_levels = 14;
   set.rounding_per_step = 0;
   set.short_table_factor = 1;
-  set.max_work = kMaxWork;
+  set.max_work = max_work(scene);
   set.stop_on_level_failure = true;
   set.min_levels = scene.string.infinite() ? 4 : 3;
   set.keep_finest = true;

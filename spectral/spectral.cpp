@@ -714,7 +714,8 @@ SolverTraits SpectralDiscretisation::traits() {
   t.resolution_unit = "modes M";
   t.order_note =
       "≈ 3 in M with the kink subtraction (unstable without it), Richardson in 1/M; β ≤ 1e4; "
-      "1e9 mode updates a solve and 2 GiB a run, predicted before working (stops at the best "
+      "1e9 mode updates a solve (2.5e8 where the contact never ends) and 2 GiB a run, "
+      "predicted before working (stops at the best "
       "level within them, or refuses)";
   t.auto_rank = 30;  // --solver auto: after moc and integral
   // The tightest --tol the work limit admits on the default scene (docs/spectral-notes.md).

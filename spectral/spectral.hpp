@@ -56,7 +56,8 @@
 //   FFTW wisdom is loaded from and saved to $STRINGIMPACT_FFTW_WISDOM if set.
 //
 // WORK AND MEMORY LIMITS (detail.hpp)
-//   1e9 mode updates a solve (all levels, box growths, the trace rerun) and
+//   1e9 mode updates a solve (all levels, box growths, the trace rerun; 2.5e8 for a contact
+//   that never ends, h = 0 on an infinite string, whose box grows with all of t_max) and
 //   2 GiB a run, predicted before any work from the scene, the resolution and a lower bound
 //   of the contact (core/contact.hpp): supports() refuses a scene whose coarsest level is
 //   over, --tol its first two levels, --resolution N the run at N and N/2 (naming the largest

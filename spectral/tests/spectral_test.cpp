@@ -225,8 +225,9 @@ bool has(const std::string& text, const std::string& part) {
 // `--set string.support_stiffness=0 --set run.t_max=100`, which printed nothing for minutes):
 // no spurious end where the force e^{−t} has decayed to the truncation error, the levels stop
 // before one that would exceed the work limit and say so, progress on stderr, and the state
-// at t_max within the estimate of the closed form. (--tol 1e-4 meets its tolerance with the
-// same four levels; --tol 1e-6 shows the stop. ~15 s on the loaded 2-core machine.)
+// at t_max within the estimate of the closed form. (Its work limit is a quarter of the usual,
+// 2.5e8 (detail.hpp kMaxWorkNeverEnding): the levels stop after the third, 8192 modes, at
+// --tol 1e-6 as at 1e-4, in ~3 s, where under 1e9 a fourth level ran 11 s.)
 TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
   const si::Scene s = canonical(0, 45, 100);
   si::SolverOptions o;
@@ -240,11 +241,11 @@ TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
               double(out.cost.work), out.cost.wall_seconds, out.accuracy.method.c_str());
   EXPECT_FALSE(out.contact.ended);
   EXPECT_DOUBLE_EQ(out.contact.duration, 100);
-  EXPECT_LE(out.cost.work, 1e9);
+  EXPECT_LE(out.cost.work, 2.5e8);
   EXPECT_GE(out.cost.levels, 3);
   EXPECT_TRUE(has(out.accuracy.method, "stopped at the best level: the next level")) << out.accuracy.method;
   EXPECT_GT(out.accuracy.error_estimate, *o.tol);  // the estimate stands above --tol
-  EXPECT_LT(out.accuracy.error_estimate, 1e-4);
+  EXPECT_LT(out.accuracy.error_estimate, 1e-3);
   const auto ex = si::validation::h0_state(s, 100);
   const double est = out.accuracy.error_estimate;  // relative to V0 = 1 and V0 t* = 100
   EXPECT_LE(std::abs(out.contact.normal_velocity - ex.v), est);
@@ -254,7 +255,8 @@ TEST(SpectralLimits, NeverEndingContactStopsAtTheWorkLimit) {
   // A line per level, and the stop.
   // (core's driver's wording: a line per level; the stop is in accuracy.method.)
   EXPECT_TRUE(has(err, "spectral: level 0, resolution 2048, error estimate")) << err;
-  EXPECT_TRUE(has(err, "spectral: level 3, resolution 16384, error estimate")) << err;  // the last
+  EXPECT_TRUE(has(err, "spectral: level 2, resolution 8192, error estimate")) << err;  // the last
+  EXPECT_FALSE(has(err, "spectral: level 3")) << err;
 }
 
 // --resolution 2147483647 and 1000000 took 30 s before failing: refused at once, with the
