@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 
 import stringimpact as si
+from records import compare
 
 CHILD = os.environ.get("STRINGIMPACT_PLUGIN_TESTS_CHILD") == "1"
 SRC = Path(os.environ.get("STRINGIMPACT_SOURCE_DIR") or Path(__file__).resolve().parents[2])
@@ -181,21 +182,6 @@ def test_a_named_plugin_solver_runs_and_its_record_names_the_plugin():
     assert r.duration == si.Scene().value("run.t_max") / 2
     want = {k: info[k] for k in ("name", "version", "digest", "file")}
     assert r.plugin == want and r.to_dict()["plugin"] == want
-
-
-def compare(a, b, path=""):
-    """Every key equal, recursively, and every value but cost.wall_seconds exactly."""
-    assert type(a) == type(b), f"{path}: {type(a).__name__} != {type(b).__name__}"
-    if isinstance(a, dict):
-        assert sorted(a) == sorted(b), f"{path}: keys {sorted(a)} != {sorted(b)}"
-        for k in a:
-            compare(a[k], b[k], f"{path}.{k}")
-    elif isinstance(a, list):
-        assert len(a) == len(b), path
-        for i, (x, y) in enumerate(zip(a, b)):
-            compare(x, y, f"{path}[{i}]")
-    elif path != ".cost.wall_seconds":
-        assert a == b, f"{path}: {a!r} != {b!r}"
 
 
 def end_state(rec):

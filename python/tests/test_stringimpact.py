@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from records import compare
 
 import stringimpact as si
 
@@ -24,21 +25,6 @@ def cli(*args, cwd=None):
     p = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd)
     assert p.returncode == 0, p.stderr
     return p.stdout
-
-
-def compare(a, b, path=""):
-    """Every key equal, recursively, and every value but cost.wall_seconds exactly."""
-    assert type(a) == type(b), f"{path}: {type(a).__name__} != {type(b).__name__}"
-    if isinstance(a, dict):
-        assert sorted(a) == sorted(b), f"{path}: keys {sorted(a)} != {sorted(b)}"
-        for k in a:
-            compare(a[k], b[k], f"{path}.{k}")
-    elif isinstance(a, list):
-        assert len(a) == len(b), path
-        for i, (x, y) in enumerate(zip(a, b)):
-            compare(x, y, f"{path}[{i}]")
-    elif path != ".cost.wall_seconds":
-        assert a == b, f"{path}: {a!r} != {b!r}"
 
 
 CASES = [
