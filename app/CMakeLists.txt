@@ -108,10 +108,11 @@ add_test(NAME cli_reproducers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/rep
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
 # Issue 26: every solver at the extremes of each scene number answers or refuses, no hang, no
-# inf or nan printed (192 runs; most refuse in milliseconds).
+# inf or nan printed (192 runs; most refuse in milliseconds, a few answer in seconds: ~25 s in
+# Release). "slow": the sanitizer build's -O1 makes those few exceed the test's 30 s a run.
 add_test(NAME cli_edges COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/edges_test.sh
   $<TARGET_FILE:stringimpact>)
-set_tests_properties(cli_edges PROPERTIES LABELS "cli" TIMEOUT 600)
+set_tests_properties(cli_edges PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 # --solver auto, the default (issue 11): which solver it takes, and that its record is that solver's.
 add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
   $<TARGET_FILE:stringimpact>)
