@@ -22,6 +22,7 @@
 #include <Eigen/Dense>
 
 #include "core/contact.hpp"
+#include "core/numerics/budget.hpp"
 #include "core/numerics/interpolation.hpp"
 #include "core/numerics/richardson.hpp"
 #include "core/solver.hpp"
@@ -203,14 +204,8 @@ class WorkLimitError : public SolverError {
   using SolverError::SolverError;
 };
 
-// (A prediction past double range reads "over 1.8e+308", never "inf" or "nan".)
-inline std::string g3(double x) {
-  if (std::isinf(x)) return x > 0 ? "over 1.8e+308" : "under -1.8e+308";
-  if (std::isnan(x)) return "(not defined)";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", x);
-  return b;
-}
+// Three significant digits; past double range "over 1.8e+308" (core's prediction_text).
+inline std::string g3(double x) { return stringimpact::detail::prediction_text(x, 3); }
 
 // The predicted cost of a run (or of a run with its box growth, run_sized): work in mode
 // updates, the memory of the largest run, and the final run's modes, horizon and steps.

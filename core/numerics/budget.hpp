@@ -46,14 +46,16 @@ inline double run_length_lower_bound(const Scene& scene, bool snapshots) {
 }
 
 namespace detail {
-// (A prediction past double range reads "over 1.8e+308", never "inf" or "nan".)
-inline std::string sci(double x) {
+// A predicted figure for a message, to `digits` significant digits (%g); one past double range
+// reads "over 1.8e+308", never "inf" or "nan". (The solvers' refusals: sci below, spectral's g3.)
+inline std::string prediction_text(double x, int digits) {
   if (std::isinf(x)) return x > 0 ? "over 1.8e+308" : "under -1.8e+308";
   if (std::isnan(x)) return "(not defined)";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g", x);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
 }
+inline std::string sci(double x) { return prediction_text(x, 2); }
 }  // namespace detail
 
 // Throws SolverError unless model.work(n, t_run) <= model.limit. `n` is the resolution of the
