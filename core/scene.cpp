@@ -516,8 +516,7 @@ void validate(const Scene& sc) {
                          " is subnormal (below " + fmt(std::numeric_limits<double>::min()) +
                          "): the solvers' scaled scene (times in mu) would lose its digits; "
                          "m = " + fmt(p.mass) + ", rho = " + fmt(s.density) + ", a = " + fmt(a));
-  // No time may overflow once divided by mu (the canonical run would never end), and a
-  // support may not vanish from the canonical scene (beta^2 = k mu^2/rho underflowing)
+  // No time may overflow once divided by mu (the canonical run would never end).
   const auto in_mu = [&](const std::string& key, double t) {
     if (!std::isfinite(t / mu))
       throw SceneError(key, fmt(t) + " is " + fmt(t / mu) +
@@ -527,7 +526,8 @@ void validate(const Scene& sc) {
   };
   in_mu("run.t_max", sc.run.t_max);
   for (double t : sc.output.snapshot_times) in_mu("output.snapshot_times", t);
-  // (the canonical support stiffness), nor overflow it.
+  // beta^2 = k mu^2/rho is the canonical support stiffness: a support may neither vanish from
+  // the canonical scene (beta^2 underflowing) nor overflow it.
   const double beta2 = h * mu * h * mu;
   if (s.support_stiffness > 0 && !(beta2 >= std::numeric_limits<double>::min()))
     throw SceneError("string.support_stiffness",
