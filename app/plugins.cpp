@@ -4,6 +4,7 @@
 #include <dlfcn.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -26,13 +27,10 @@ std::deque<LoadedPlugin>& plugins_list() {
   return list;
 }
 
-// The handle of each loaded plugin, for "the same library, loaded twice".
-struct Handle {
-  void* handle;
-  std::string path;
-};
-std::vector<Handle>& handles() {
-  static std::vector<Handle> h;
+// The dlopen handle of each loaded plugin, for "the same library, loaded twice" (dlopen returns
+// the handle it has for a file already loaded, under whatever path or link).
+std::vector<void*>& handles() {
+  static std::vector<void*> h;
   return h;
 }
 
@@ -248,12 +246,9 @@ const LoadedPlugin& load_plugin(const std::string& path) {
   for (SolverEntry& e : staged) {
     std::string why = validate_plugin_entry(e, checked);
     if (!why.empty()) {
-      if (const SolverEntry* taken = find_solver(e.name); taken && taken->plugin)
-        for (const Handle& h : handles())
-          if (h.handle == handle) {
-            why += " (the same library, loaded twice)";
-            break;
-          }
+      if (const SolverEntry* taken = find_solver(e.name);
+          taken && taken->plugin && std::ranges::find(handles(), handle) != handles().end())
+        why += " (the same library, loaded twice)";
       throw fail(why);
     }
     e.origin = file;
@@ -286,7 +281,7 @@ const LoadedPlugin& load_plugin(const std::string& path) {
     throw fail(e.what());
   }
   closer.keep = true;  // its solvers' code is in it: loaded for good
-  handles().push_back({handle, path});
+  handles().push_back(handle);
   plugins_list().push_back(std::move(loaded));
   return plugins_list().back();
 }
