@@ -15,7 +15,7 @@ set -uo pipefail
 BIN=${1:?usage: plot_format_test.sh path/to/stringimpact}
 BIN=$(cd "$(dirname "$BIN")" && pwd)/$(basename "$BIN")
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad, run
 BND="$ROOT/scenes/bounded_canonical.toml"
 SWEEP=(sweep "$BND" --solver analytic --vary impactor.mass --from 1 --to 5 --points 11)
 GRID=(sweep --solver moc --tol 1e-3 --grid impactor.mass=1:3:3 --grid impactor.angle_deg=0:60:5)
@@ -23,11 +23,6 @@ VALIDATE=(validate --quick --solver moc)
 HAVE_GP=0
 command -v gnuplot >/dev/null 2>&1 && HAVE_GP=1
 ((HAVE_GP)) || echo "note: gnuplot is not installed: the pictures are not checked"
-
-run() {  # ARGS...: stdout in $WORK/out, stderr in $WORK/err, status in $RC
-  "$BIN" "$@" >"$WORK/out" 2>"$WORK/err"
-  RC=$?
-}
 
 # magic FILE: png, pdf, svg or ? by its first bytes.
 magic() {

@@ -17,15 +17,9 @@ set -uo pipefail
 BIN=${1:?usage: plugins_test.sh BIN PLUGIN_DIR dynamic|static}
 DIR=${2:?usage: plugins_test.sh BIN PLUGIN_DIR dynamic|static}
 KIND=${3:-dynamic}
-source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad
+source "$(dirname "${BASH_SOURCE[0]}")/testlib.sh"  # WORK, failures, ok, bad, run
 
 lib() { echo "$DIR/libtest_plugin_$1.so"; }
-
-# run ARGS...: stdout in $WORK/out, stderr in $WORK/err, status in $RC.
-run() {
-  "$BIN" "$@" >"$WORK/out" 2>"$WORK/err"
-  RC=$?
-}
 
 # refused NAME PATH REASON ARGS...: exit 2, stderr exactly one line
 # "stringimpact: error: plugin 'PATH': " followed by text containing REASON, stdout empty.
