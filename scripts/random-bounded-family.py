@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-# scripts/random-bounded-family.py BIN [SOLVER [OTHER]] — issue 11's random bounded family, run
+# scripts/random-bounded-family.py [--seed S] [--skew-only] [--each] BIN [SOLVER [OTHER]] — issue 11's
+# random bounded family, run
 # from the repository root: 60 skew scenes on a fixed-fixed string (ends -1, 1; position
 # U(-0.8, 0.8), mass U(0.1, 10), phi0 U(0, 60) deg, V0 = a, support k = 1 on every other one;
-# seed 11 in random.Random) and off-centre central impact (x0 = 0.3, 0.6; 21 masses 0.1 ... 10
+# seed 11 in random.Random, or S) and off-centre central impact (x0 = 0.3, 0.6; 21 masses 0.1 ... 10
 # each), each `run --tol 1e-6 --json` with SOLVER (default moc) under a 60 s limit. Prints the
 # counts of exit codes per family, a line of the answered scenes' (tolerance met, whole-process
 # wall time: median, max and the slowest scene), then one line per failure (scene, exit code,
@@ -10,16 +11,27 @@
 # largest difference in t* (relative), u0'(t*), l'(t*) (relative to V0) against the sum of the
 # two estimates, one line a disagreement and a count.
 import json, random, subprocess, sys, collections, time, statistics
-BIN = sys.argv[1]
-solver = sys.argv[2] if len(sys.argv) > 2 else "moc"
-other = sys.argv[3] if len(sys.argv) > 3 else None
-rng = random.Random(11)
+args = sys.argv[1:]
+seed, skew_only, each = 11, False, False
+while args and args[0].startswith("--"):
+    if args[0] == "--seed":
+        seed = int(args[1]); args = args[2:]
+    elif args[0] == "--each":
+        each = True; args = args[1:]
+    elif args[0] == "--skew-only":
+        skew_only = True; args = args[1:]
+    else:
+        sys.exit("unknown option " + args[0])
+BIN = args[0]
+solver = args[1] if len(args) > 1 else "moc"
+other = args[2] if len(args) > 2 else None
+rng = random.Random(seed)
 scenes = []
 for i in range(60):
     x0 = rng.uniform(-0.8, 0.8); m = rng.uniform(0.1, 10); phi = rng.uniform(0, 60)
     k = 1.0 if i % 2 else 0.0
     scenes.append(("skew", x0, m, phi, k))
-for x0 in (0.3, 0.6):
+for x0 in () if skew_only else (0.3, 0.6):
     for j in range(21):
         m = 0.1 * (100 ** (j / 20))
         scenes.append(("central", x0, m, 0.0, 0.0))
@@ -50,6 +62,10 @@ for kind, x0, m, phi, k in scenes:
         fails.append((kind, x0, m, phi, k, rc, err[:200]))
         continue
     answered.append((wall, rec["accuracy"]["tolerance_met"], kind, x0, m, phi, k))
+    if each:
+        print("%-7s x0=%+.3f m=%6.3f phi=%5.2f k=%g: %s est %.2e, %.2f s" % (
+            kind, x0, m, phi, k, "met" if rec["accuracy"]["tolerance_met"] else "NOT met",
+            rec["accuracy"]["error_estimate"], wall), flush=True)
     if other:
         _, rec2, _, _ = run(other, x0, m, phi, k)
         if rec2 is None:
