@@ -113,6 +113,11 @@ set_tests_properties(cli_reproducers PROPERTIES LABELS "cli" TIMEOUT 300)
 add_test(NAME cli_edges COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/edges_test.sh
   $<TARGET_FILE:stringimpact>)
 set_tests_properties(cli_edges PROPERTIES LABELS "cli;slow" TIMEOUT 900)
+# Issue 26: six scenes of the random bounded family that uniform steps could not meet at
+# --tol 1e-6: met, and within the estimates of a --tol 1e-8 solve (~75 s in Release).
+add_test(NAME moc_bounded_family COMMAND /usr/bin/env python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/tests/bounded_family_test.py $<TARGET_FILE:stringimpact>)
+set_tests_properties(moc_bounded_family PROPERTIES LABELS "cli;moc;slow" TIMEOUT 900)
 # --solver auto, the default (issue 11): which solver it takes, and that its record is that solver's.
 add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
   $<TARGET_FILE:stringimpact>)

@@ -25,4 +25,5 @@ target_link_libraries(characteristics_bounded_tests PRIVATE stringimpact::charac
 gtest_discover_tests(characteristics_bounded_tests PROPERTIES LABELS "moc")
 stringimpact_test_labels(characteristics_bounded_tests LABELS "moc" SLOW
   MocBoundedLimits.ANearEndThrowsThePointBackAndRestingIsNotAnEnd
-  MocBoundedLimits.ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps)
+  MocBoundedLimits.ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps
+  MocBoundedKicks.AKickedSlidingPointConvergesAtSecondOrderOnRefinedSteps)

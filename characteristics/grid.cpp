@@ -1094,6 +1094,8 @@ void MocGrid::front_reaches_point() {
     if (ends) {
       end_mid = kb;
       end_at_front = kb;
+    } else {
+      out.arrivals.push_back(hist.t[node]);
     }
   }
 }

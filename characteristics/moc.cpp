@@ -297,6 +297,7 @@ class MocState {
     per_level.clear();
     fronts.clear();
     balances.clear();
+    if (bounded && !fronts_placed) refine_after_fronts();
   }
   bool retry(const SolverError& e, LevelSettings& s);
   long long retry_work() {
@@ -325,6 +326,7 @@ class MocState {
   StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, refine); }
   RunResult halving_run(const RunRequest& req);
   bool refine_near_end(const EndGapError& e);
+  void refine_after_fronts();
   bool redecide();
   double later(int n_best);
   void extrapolate_balance(const LevelSummary& sum);
@@ -355,7 +357,12 @@ class MocState {
   std::vector<int> decide;
   // Where the point comes within two cells of an end (EndGapError), the steps are refined
   // there (StepMap::refine), the same at every level.
-  std::vector<Refinement> refine;
+  std::vector<Refinement> refine;  // near_end, then kicks: the map's stretches
+  std::vector<Refinement> near_end, kicks;
+  // The stretches after the first contact's kicks (refine_after_fronts), placed once; the
+  // probes' cells, counted in the first level's work.
+  bool fronts_placed = false;
+  long long probe_cells = 0;
 };
 
 namespace {
@@ -422,6 +429,8 @@ RunResult MocState::run(const RunRequest& req) {
   const StepMap steps = steps_at(req.n);
   if (req.role == RunRole::level) {
     fin = moc_run(scene, steps, false, false, !all, decide);
+    fin.cells += probe_cells;
+    probe_cells = 0;
     if (all) per_level.emplace_back(req.n, fin.contacts);
     fronts.emplace_back(req.n, fin.fronts);
     balances.push_back({req.n, fin.ended, fin.event_class, fin.end_energy_residual,
@@ -454,9 +463,9 @@ bool MocState::retry(const SolverError& e, LevelSettings& s) {
   if (const auto* gap = dynamic_cast<const EndGapError*>(&e)) {
     failed_cells = gap->cells;
     if (refine_near_end(*gap)) return true;
-    if (refine.empty()) return false;
+    if (near_end.empty()) return false;
     throw SolverError(std::string(e.what()) + ", even with the steps refined " +
-                      detail::sci(refine.back().R) +
+                      detail::sci(near_end.back().R) +
                       " times there (the most moc refines): the point comes closer to "
                       "the end than it resolves, or reaches it");
   }
@@ -481,10 +490,14 @@ bool MocState::retry(const SolverError& e, LevelSettings& s) {
 // False when the stretch would pass kMaxRefinement (a turn closer to the end than that
 // resolves, or a point that reaches it); throws (a refusal) past the levels' work limit.
 bool MocState::refine_near_end(const EndGapError& e) {
-  const double k = static_cast<double>(refine.size());
+  const double k = static_cast<double>(near_end.size());
   const double D = 0.2 * mu * std::pow(0.25, k), R = std::pow(4.0, k + 1);
   if (R > kMaxRefinement) return false;
-  refine.push_back(Refinement{e.t - D, e.t + D, 0.5 * D, R});
+  near_end.push_back(Refinement{e.t - D, e.t + D, 0.5 * D, R});
+  refine = near_end;
+  // The kicks are measured again on the new map (their probes may have met the same gap).
+  kicks.clear();
+  fronts_placed = false;
   // The coarsest levels do not resolve the stretches' edges: three levels in a row without
   // improvement before the levels stop.
   set.patience = 3;
@@ -494,8 +507,133 @@ bool MocState::refine_near_end(const EndGapError& e) {
     std::fprintf(stderr,
                  "moc: the point came within two cells of an end at t = %.6g mu; steps refined "
                  "%g times more over [%.6g, %.6g] mu\n",
-                 e.t, refine.back().R, refine.back().t1, refine.back().t2);
+                 e.t, near_end.back().R, near_end.back().t1, near_end.back().t2);
   return true;
+}
+
+namespace {
+
+// A kick: a front reaching the point in contact (or the point landing on the string again)
+// that makes the force jump and then relax fast. Measured on a probe's trace: the force just
+// before the arrival, just after it, and `span` later (or at the contact's end); τ is the time
+// the force takes to come within 1/e of the later value.
+struct Kick {
+  double tau;
+};
+std::optional<Kick> kick_at(const Trace& tr, double ta, double span, double slide_scale) {
+  const auto& t = tr.t;
+  const auto& f = tr.contact_force;
+  const std::size_t i0 = std::upper_bound(t.begin(), t.end(), ta * (1 + 1e-12)) - t.begin();
+  if (i0 == 0 || i0 + 1 >= t.size()) return std::nullopt;
+  std::size_t ib = i0;
+  while (ib + 1 < t.size() && t[ib] < ta + span && f[ib + 1] > 0) ++ib;
+  const double before = f[i0 - 1], after = f[i0], later = f[ib];
+  // A jump of at least half the forces around it that moves the point along the string: the
+  // fast part is the slide (l'' = −u0''⟨u_x⟩), and a coarse probe smears the force's peak but
+  // not the change in l'. On a point that does not slide (a central impact, whose fronts
+  // arrive on nodes) a jump is no transient to resolve.
+  const double jump = std::abs(after - before);
+  const double slides = std::abs(tr.l_dot[ib] - tr.l_dot[i0 - 1]);
+  if (!(jump > 0.5 * std::max(std::abs(before), std::abs(later))) || !(slides > slide_scale))
+    return std::nullopt;
+  std::size_t k = i0;
+  while (k < ib && std::abs(f[k] - later) > std::abs(after - later) / std::numbers::e) ++k;
+  return Kick{std::max(t[k] - ta, 0.0)};
+}
+
+}  // namespace
+
+// A front reaching a sliding point can kick it: where the front comes back Doppler-compressed
+// off a near end, the force jumps (27-fold, to 30 m V0/μ, on a family scene) and relaxes on
+// ~0.002 μ, and a uniform grid resolves that only at resolutions where its error no longer
+// expands smoothly (docs/notes/moc.md). The first contact's kicks get stretches of finer steps,
+// R times, with R chosen so that the first level puts kKickSteps steps into the relaxation
+// time τ, over [t − 2τ, t + 12τ] (edges τ wide): fixed for the solve, like the stretches near
+// an end, so that the levels' error expands smoothly in Δσ again. τ is measured on probes at
+// the first level's resolution: a kick the probe does not resolve (τ under kKickSteps local
+// steps) gets 8× finer steps and the next probe measures again, at most kKickPasses probes.
+void MocState::refine_after_fronts() {
+  fronts_placed = true;
+  constexpr int kKickPasses = 6;
+  constexpr double kKickSteps = 4;
+  const std::vector<Refinement>& base = near_end;
+  const double dsig = mu / set.n_start;
+  std::vector<double> R, tau;  // per front, in the probes' order
+  std::vector<bool> final_;
+  for (int pass = 0; pass < kKickPasses; ++pass) {
+    MocRun p;
+    const StepMap steps = steps_at(set.n_start);
+    try {
+      p = moc_run(scene, steps, true, false, !all, decide, kMaxCells / 64);
+    } catch (const SolverError&) {
+      break;  // the levels meet the same failure and handle it
+    }
+    probe_cells += p.cells;
+    // The candidates: the fronts reaching the point in contact, and the later contacts'
+    // starts (the point lands on the string again: the force jumps from zero).
+    std::vector<double> at = p.arrivals;
+    for (std::size_t k = 1; k < p.contacts.size(); ++k) at.push_back(p.contacts[k].start);
+    std::sort(at.begin(), at.end());
+    if (R.size() != at.size()) {
+      R.assign(at.size(), 1);
+      tau.assign(at.size(), 0);
+      final_.assign(at.size(), false);
+    }
+    bool changed = false;
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      if (final_[i]) continue;
+      const double ta = at[i];
+      const auto kick = kick_at(p.trace, ta, 0.05 * mu, 0.01 * scene.string.wave_speed());
+      if (!kick) {  // no kick (a coarser probe may have seen one): no stretch
+        changed = changed || R[i] != 1;
+        R[i] = 1;
+        final_[i] = true;
+        continue;
+      }
+      const double h = steps.step_at(ta);
+      double Rn;
+      if (kick->tau < kKickSteps * h) {
+        Rn = std::min(R[i] * 8, kMaxRefinement);  // not resolved: finer, and measure again
+        tau[i] = std::max(kick->tau, h);
+        if (Rn == R[i]) final_[i] = true;
+      } else {
+        Rn = std::clamp(std::exp2(std::ceil(std::log2(kKickSteps * dsig / kick->tau))), 1.0,
+                        kMaxRefinement);
+        tau[i] = kick->tau;
+        final_[i] = true;
+      }
+      changed = changed || Rn != R[i];
+      R[i] = Rn;
+    }
+    // The stretches: one a kick, merged where they overlap (the larger R).
+    std::vector<Refinement> add;
+    for (std::size_t i = 0; i < R.size(); ++i) {
+      if (R[i] <= 1) continue;
+      const double ta = at[i];
+      Refinement r{ta - 2 * tau[i], ta + 12 * tau[i], tau[i], R[i]};
+      if (!add.empty() && r.t1 <= add.back().t2) {
+        add.back().t2 = std::max(add.back().t2, r.t2);
+        add.back().R = std::max(add.back().R, r.R);
+        add.back().s = std::min(add.back().s, r.s);
+      } else {
+        add.push_back(r);
+      }
+    }
+    kicks = std::move(add);
+    refine = base;
+    refine.insert(refine.end(), kicks.begin(), kicks.end());
+    if (!changed) break;
+  }
+  if (!kicks.empty()) set.patience = 3;
+  // Within the levels' work limit, or not at all.
+  const WorkModel wm = moc_work_model(scene, mu, set.n_start, 1, refine);
+  try {
+    refuse_over_work(scene, opt, wm, set.n_start,
+                     run_length_lower_bound(scene, opt.record_trace));
+  } catch (const SolverError&) {
+    kicks.clear();
+    refine = base;
+  }
 }
 
 // The fronts reaching the point in the first contact: decide from the force before each,
@@ -611,13 +749,27 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
 }
 
 std::string MocState::method_note() const {
-  if (refine.empty()) return {};
-  const double top = steps_at(n_best).peak_refinement();
-  char note[160];
-  std::snprintf(note, sizeof note,
-                "; steps refined up to %.0f times near t = %.6g mu (the point came within two "
-                "grid cells of an end)",
-                top, refine.back().t1 + 0.5 * (refine.back().t2 - refine.back().t1));
+  std::string note;
+  char part[200];
+  if (!kicks.empty()) {
+    double top = 1;
+    for (const Refinement& r : kicks) top = std::max(top, r.R);
+    std::snprintf(part, sizeof part,
+                  "; steps refined up to %.0f times after %zu front%s kicking the point (the "
+                  "first from t = %.6g mu)",
+                  top, kicks.size(), kicks.size() == 1 ? "" : "s", kicks.front().t1 / mu);
+    note += part;
+  }
+  if (!near_end.empty()) {
+    StepMap ends = steps_at(n_best);
+    ends.refine = near_end;
+    std::snprintf(part, sizeof part,
+                  "; steps refined up to %.0f times near t = %.6g mu (the point came within two "
+                  "grid cells of an end)",
+                  ends.peak_refinement(),
+                  (near_end.back().t1 + 0.5 * (near_end.back().t2 - near_end.back().t1)) / mu);
+    note += part;
+  }
   return note;
 }
 

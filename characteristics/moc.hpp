@@ -96,6 +96,24 @@
 //   V0 = a/2 slide at 60°–89°, its times and its agreement with uniform runs). A point that still
 //   comes within two cells at 4096× ends the solve with the end-gap error.
 //
+// KICKED STEPS (strings with an end, a sliding point)
+//   A front that comes back off a near end reaches a point sliding towards it compressed by
+//   the Doppler factors of its two passages, and kicks it: the force jumps (27-fold, to 30 m
+//   V0/μ, on a scene of the random family) and the slide relaxes on a time τ far below μ
+//   (0.002 μ there), shorter at each round trip. Uniform steps resolve that transient only at
+//   resolutions where the levels' error is no longer smooth in Δt (the landing fraction at the
+//   kick enters it; measured: the raw differences of t* fell by 3.44, 3.20, 2.88 a doubling at
+//   n = 4096…16384, docs/notes/moc.md). Before the levels, probes at the first level's
+//   resolution find the fronts arriving in contact, and the later contacts' starts, where the
+//   force jumps by more than half the forces around it and l' moves by more than 0.01a within
+//   0.05 μ; each such kick gets a stretch [t − 2τ, t + 12τ] (edges τ wide) with steps R times
+//   finer, R the power of 2 that puts 4 first-level steps into the force's e-folding time τ.
+//   A probe that does not resolve τ (under 4 local steps) refines 8× there and measures again
+//   (at most 6 probes). The map is then fixed for the solve (the stretches add to those near
+//   an end), so the error expands smoothly in Δσ again: measured ratios 4.007, 4.017 at n =
+//   1024…8192 on that scene (moc_bounded_test, MocBoundedKicks). A central impact (l' ≡ 0,
+//   fronts on nodes) gets no stretch.
+//
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
 //   with |v2| < a, any impact position between the ends.
@@ -112,9 +130,7 @@
 //   they stay on grid lines. Δt divides 2d/a: for a point at rest (central impact) every
 //   reflection arrives on a regular node and the error keeps its smooth expansion (measured
 //   against the exact method of steps: 1e-12 at --tol 1e-9). When the point slides
-//   (off-centre or skew impacts), the landing steps make the error depend on Δt less
-//   smoothly: order 2 holds, Richardson gains less (measured: the estimate falls ≈ 6× per
-//   level instead of ≥ 16×).
+//   (off-centre or skew impacts), a front can kick it (KICKED STEPS).
 //   A force that falls to zero in the half step before a front arrives is caught by
 //   extrapolating the force up to the front; a front that drives the force below zero ends
 //   the contact at its arrival. Near a critical mass ratio (seed 001) the force just
@@ -173,7 +189,8 @@
 //   snapshots, then the events (separation, end of contact by rewinding to its zero,
 //   re-contact).
 //   moc.cpp: MocSolver. --resolution runs N/2 then N (solve_at_resolution); --tol
-//   (ToleranceSolve) sizes and probes the first level, runs the Richardson levels, redecides
+//   (ToleranceSolve) sizes and probes the first level, refines the steps after the kicks
+//   (refine_after_fronts), runs the Richardson levels, redecides
 //   the fronts near a critical mass ratio from the extrapolated force and reruns, extends
 //   the later contacts' levels, reruns the best level for the trace and snapshots, and
 //   extrapolates the end's balance residuals (infinite string).
@@ -259,6 +276,8 @@ struct MocRun {
   int event_class = 0;     // breaks (wave fronts reaching the point) before the first end
   double end_rounding = 0; // the rounding floor of the first end's time (relative)
   std::vector<FrontArrival> fronts;     // during the first contact
+  std::vector<double> arrivals;         // times of the fronts reaching the point in any contact
+                                        // that did not end it
   std::vector<ContactRecord> contacts;  // every contact simulated
   bool contacts_complete = false;       // bounded string: no further contact, or t_max
   std::string later_failure;  // why a contact after the first could not be followed (if so)

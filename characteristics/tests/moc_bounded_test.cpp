@@ -5,8 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "characteristics/moc.hpp"
+#include "core/units.hpp"
 #include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
@@ -290,4 +293,48 @@ TEST(MocBoundedLimits, ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps) {
   EXPECT_GT(*s.string.right_end - l_max, 0.004);
   EXPECT_LT(*s.string.right_end - l_max, 0.006);
   EXPECT_LT(worst, 1.0);
+}
+
+// A front that comes back Doppler-compressed off a near end kicks a sliding point: on this
+// scene of the random family (issue 26; ends ∓1, x0 = −0.459, m = 2.771, φ0 = 58.26°, V0 = a,
+// h = 0) the force jumps 27-fold at t = 1.610 μ and relaxes on ~0.002 μ. Uniform steps put the
+// raw levels' differences of t* off the Δt² law (ratios 3.44, 3.20, 2.88 at n = 4096, 8192,
+// 16384 steps per μ; docs/notes/moc.md); on steps refined after the kicks (8× after the first,
+// 64× after the second, as the solver's probes choose) they fall by 4 a doubling, and the
+// --tol solve meets 1e-6 with an estimate that covers its distance from a --tol 1e-9 solve.
+TEST(MocBoundedKicks, AKickedSlidingPointConvergesAtSecondOrderOnRefinedSteps) {
+  const std::vector<std::string> sets = {
+      "string.left_end=-1", "string.right_end=1", "impactor.position=-0.459",
+      "impactor.mass=2.771", "impactor.angle_deg=58.26", "string.support_stiffness=0",
+      "run.t_max=100"};
+  const si::Scene s = si::parse_scene(si::default_scene_toml(), sets, "<kick scene>");
+  si::UnitScales scales;
+  const si::Scene c = si::to_canonical(s, scales);
+  si::characteristics::StepMap map;
+  map.refine = {{1.236, 1.36, 0.004, 8}, {1.606, 1.635, 0.002, 64}};
+  double t[4];
+  for (int k = 0; k < 4; ++k) {
+    map.dt = 1.0 / (1024 << k);  // μ = 1 in the canonical units
+    t[k] = moc_run(c, map, false, false, true).end.t;
+  }
+  const double r1 = (t[1] - t[0]) / (t[2] - t[1]), r2 = (t[2] - t[1]) / (t[3] - t[2]);
+  std::printf("kicked slide, refined steps: t* %.12f %.12f %.12f %.12f; ratios %.3f %.3f\n", t[0],
+              t[1], t[2], t[3], r1, r2);
+  EXPECT_NEAR(r1, 4, 0.2);
+  EXPECT_NEAR(r2, 4, 0.2);
+
+  si::SolverOptions opt;
+  opt.tol = 1e-6;
+  opt.first_contact_only = true;
+  const auto o = MocSolver{}.solve(s, opt);
+  opt.tol = 1e-9;
+  const auto ref = MocSolver{}.solve(s, opt);
+  const double d = std::abs(o.contact.duration - ref.contact.duration) / ref.contact.duration;
+  std::printf("--tol 1e-6: t* %.12f (estimate %.2e, %s); --tol 1e-9: %.12f (%.2e); |diff| %.2e\n",
+              o.contact.duration, o.accuracy.error_estimate, o.accuracy.method.c_str(),
+              ref.contact.duration, ref.accuracy.error_estimate, d);
+  EXPECT_LE(o.accuracy.error_estimate, 1e-6);
+  EXPECT_LE(ref.accuracy.error_estimate, 1e-9);
+  EXPECT_LE(d, o.accuracy.error_estimate + ref.accuracy.error_estimate);
+  EXPECT_NE(o.accuracy.method.find("kicking the point"), std::string::npos);
 }

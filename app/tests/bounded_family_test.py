@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+# app/tests/bounded_family_test.py BIN — issue 26's random bounded family, reduced: the skew
+# scenes of seed 11 (scripts/random-bounded-family.py) that uniform steps could not meet at
+# --tol 1e-6 and the kicked steps do (characteristics/moc.hpp, KICKED STEPS). For each: the
+# --tol 1e-6 solve meets its tolerance, and it agrees with a --tol 1e-8 solve within the sum of
+# the two estimates (t* relative, u0' and l' relative to V0 = a), the first contact. Exit 1 on
+# any failure, with one line a scene.
+import json, random, subprocess, sys
+
+BIN = sys.argv[1]
+PICK = [9, 20, 26, 29, 30, 41]  # indices in the family's draw order
+rng = random.Random(11)
+scenes = []
+for i in range(60):
+    x0 = rng.uniform(-0.8, 0.8); m = rng.uniform(0.1, 10); phi = rng.uniform(0, 60)
+    scenes.append((x0, m, phi, 1.0 if i % 2 else 0.0))
+
+
+def run(tol, x0, m, phi, k):
+    cmd = [BIN, "run", "--solver", "moc", "--tol", tol, "--json",
+           "--set", "string.left_end=-1", "--set", "string.right_end=1",
+           "--set", f"impactor.position={x0!r}", "--set", f"impactor.mass={m!r}",
+           "--set", f"impactor.angle_deg={phi!r}", "--set", f"string.support_stiffness={k!r}",
+           "--set", "run.t_max=100"]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    if p.returncode != 0:
+        raise RuntimeError("exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
+    return json.loads(p.stdout)
+
+
+bad = 0
+for i in PICK:
+    x0, m, phi, k = scenes[i]
+    name = "scene %d (x0 = %+.3f, m = %.3f, phi0 = %.2f, k = %g)" % (i, x0, m, phi, k)
+    try:
+        a, b = run("1e-6", x0, m, phi, k), run("1e-8", x0, m, phi, k)
+    except (RuntimeError, subprocess.TimeoutExpired) as e:
+        print("FAIL", name, e); bad += 1; continue
+    ca, cb = a["contact"], b["contact"]
+    d = max(abs(ca["duration"] - cb["duration"]) / cb["duration"],
+            abs(ca["normal_velocity"] - cb["normal_velocity"]),
+            abs(ca["tangential_velocity"] - cb["tangential_velocity"]))
+    ea, eb = a["accuracy"]["error_estimate"], b["accuracy"]["error_estimate"]
+    ok = a["accuracy"]["tolerance_met"] and ea <= 1e-6 and d <= ea + eb
+    print("%s %s: --tol 1e-6 estimate %.2e (met %s), --tol 1e-8 estimate %.2e, difference %.2e" % (
+        "ok  " if ok else "FAIL", name, ea, a["accuracy"]["tolerance_met"], eb, d), flush=True)
+    bad += not ok
+print("%d of %d scenes failed" % (bad, len(PICK)))
+sys.exit(1 if bad else 0)
