@@ -288,7 +288,7 @@ class MocState {
   WorkModel work_model() const {
     // --resolution N: the map at N itself (step_for(N, N)); --tol: the map of the first level.
     return opt.resolution ? moc_work_model(scene, mu, 0, 1)
-                          : moc_work_model(scene, mu, set.n_start, 1, refine);
+                          : moc_work_model(scene, mu, set.n_start, 1, stretches());
   }
   void preflight() {
     probe_first_level(scene, mu, set.n_start, run_length_lower_bound(scene, opt.record_trace));
@@ -323,7 +323,13 @@ class MocState {
   std::string method_note() const;
 
  private:
-  StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, refine); }
+  StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, stretches()); }
+  // The map's stretches: those near an end, then those after the kicks.
+  std::vector<Refinement> stretches() const {
+    std::vector<Refinement> all_ = near_end;
+    all_.insert(all_.end(), kicks.begin(), kicks.end());
+    return all_;
+  }
   RunResult halving_run(const RunRequest& req);
   bool refine_near_end(const EndGapError& e);
   void refine_after_fronts();
@@ -356,11 +362,10 @@ class MocState {
   // are run again with it imposed, so that they all follow the same branch.
   std::vector<int> decide;
   // Where the point comes within two cells of an end (EndGapError), the steps are refined
-  // there (StepMap::refine), the same at every level.
-  std::vector<Refinement> refine;  // near_end, then kicks: the map's stretches
+  // there (StepMap::refine), the same at every level; and after the fronts that kick the point
+  // (refine_after_fronts, placed once, again after a new stretch near an end). The probes'
+  // cells are counted in the first level's work.
   std::vector<Refinement> near_end, kicks;
-  // The stretches after the first contact's kicks (refine_after_fronts), placed once; the
-  // probes' cells, counted in the first level's work.
   bool fronts_placed = false;
   long long probe_cells = 0;
 };
@@ -475,8 +480,8 @@ bool MocState::retry(const SolverError& e, LevelSettings& s) {
     return false;
   ++retries;
   s.n_start *= 2;
-  refuse_over_work(scene, opt, moc_work_model(scene, mu, s.n_start, 1, refine), s.n_start,
-                   run_length_lower_bound(scene, opt.record_trace));
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, s.n_start, 1, stretches()),
+                   s.n_start, run_length_lower_bound(scene, opt.record_trace));
   if (s.progress)
     std::fprintf(stderr, "moc: the first level failed (%s); starting at resolution %d\n",
                  what.c_str(), s.n_start);
@@ -494,15 +499,14 @@ bool MocState::refine_near_end(const EndGapError& e) {
   const double D = 0.2 * mu * std::pow(0.25, k), R = std::pow(4.0, k + 1);
   if (R > kMaxRefinement) return false;
   near_end.push_back(Refinement{e.t - D, e.t + D, 0.5 * D, R});
-  refine = near_end;
   // The kicks are measured again on the new map (their probes may have met the same gap).
   kicks.clear();
   fronts_placed = false;
   // The coarsest levels do not resolve the stretches' edges: three levels in a row without
   // improvement before the levels stop.
   set.patience = 3;
-  refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, refine), set.n_start,
-                   run_length_lower_bound(scene, opt.record_trace));
+  refuse_over_work(scene, opt, moc_work_model(scene, mu, set.n_start, 1, stretches()),
+                   set.n_start, run_length_lower_bound(scene, opt.record_trace));
   if (set.progress)
     std::fprintf(stderr,
                  "moc: the point came within two cells of an end at t = %.6g mu; steps refined "
@@ -516,11 +520,8 @@ namespace {
 // A kick: a front reaching the point in contact (or the point landing on the string again)
 // that makes the force jump and then relax fast. Measured on a probe's trace: the force just
 // before the arrival, just after it, and `span` later (or at the contact's end); τ is the time
-// the force takes to come within 1/e of the later value.
-struct Kick {
-  double tau;
-};
-std::optional<Kick> kick_at(const Trace& tr, double ta, double span, double slide_scale) {
+// the force takes to come within 1/e of the later value, returned.
+std::optional<double> kick_tau(const Trace& tr, double ta, double span, double slide_scale) {
   const auto& t = tr.t;
   const auto& f = tr.contact_force;
   const std::size_t i0 = std::upper_bound(t.begin(), t.end(), ta * (1 + 1e-12)) - t.begin();
@@ -538,7 +539,7 @@ std::optional<Kick> kick_at(const Trace& tr, double ta, double span, double slid
     return std::nullopt;
   std::size_t k = i0;
   while (k < ib && std::abs(f[k] - later) > std::abs(after - later) / std::numbers::e) ++k;
-  return Kick{std::max(t[k] - ta, 0.0)};
+  return std::max(t[k] - ta, 0.0);
 }
 
 }  // namespace
@@ -546,8 +547,8 @@ std::optional<Kick> kick_at(const Trace& tr, double ta, double span, double slid
 // A front reaching a sliding point can kick it: where the front comes back Doppler-compressed
 // off a near end, the force jumps (27-fold, to 30 m V0/μ, on a family scene) and relaxes on
 // ~0.002 μ, and a uniform grid resolves that only at resolutions where its error no longer
-// expands smoothly (docs/notes/moc.md). The first contact's kicks get stretches of finer steps,
-// R times, with R chosen so that the first level puts kKickSteps steps into the relaxation
+// expands smoothly (docs/notes/moc.md). The kicks (in every contact followed, and the later
+// contacts' starts) get stretches of finer steps, R times, with R chosen so that the first level puts kKickSteps steps into the relaxation
 // time τ, over [t − 2τ, t + 12τ] (edges τ wide): fixed for the solve, like the stretches near
 // an end, so that the levels' error expands smoothly in Δσ again. τ is measured on probes at
 // the first level's resolution: a kick the probe does not resolve (τ under kKickSteps local
@@ -556,7 +557,6 @@ void MocState::refine_after_fronts() {
   fronts_placed = true;
   constexpr int kKickPasses = 6;
   constexpr double kKickSteps = 4;
-  const std::vector<Refinement>& base = near_end;
   const double dsig = mu / set.n_start;
   std::vector<double> R, tau;  // per front, in the probes' order
   std::vector<bool> final_;
@@ -583,8 +583,8 @@ void MocState::refine_after_fronts() {
     for (std::size_t i = 0; i < at.size(); ++i) {
       if (final_[i]) continue;
       const double ta = at[i];
-      const auto kick = kick_at(p.trace, ta, 0.05 * mu, 0.01 * scene.string.wave_speed());
-      if (!kick) {  // no kick (a coarser probe may have seen one): no stretch
+      const auto tau_k = kick_tau(p.trace, ta, 0.05 * mu, 0.01 * scene.string.wave_speed());
+      if (!tau_k) {  // no kick (a coarser probe may have seen one): no stretch
         changed = changed || R[i] != 1;
         R[i] = 1;
         final_[i] = true;
@@ -592,14 +592,14 @@ void MocState::refine_after_fronts() {
       }
       const double h = steps.step_at(ta);
       double Rn;
-      if (kick->tau < kKickSteps * h) {
+      if (*tau_k < kKickSteps * h) {
         Rn = std::min(R[i] * 8, kMaxRefinement);  // not resolved: finer, and measure again
-        tau[i] = std::max(kick->tau, h);
+        tau[i] = std::max(*tau_k, h);
         if (Rn == R[i]) final_[i] = true;
       } else {
-        Rn = std::clamp(std::exp2(std::ceil(std::log2(kKickSteps * dsig / kick->tau))), 1.0,
+        Rn = std::clamp(std::exp2(std::ceil(std::log2(kKickSteps * dsig / *tau_k))), 1.0,
                         kMaxRefinement);
-        tau[i] = kick->tau;
+        tau[i] = *tau_k;
         final_[i] = true;
       }
       changed = changed || Rn != R[i];
@@ -620,19 +620,16 @@ void MocState::refine_after_fronts() {
       }
     }
     kicks = std::move(add);
-    refine = base;
-    refine.insert(refine.end(), kicks.begin(), kicks.end());
     if (!changed) break;
   }
   if (!kicks.empty()) set.patience = 3;
   // Within the levels' work limit, or not at all.
-  const WorkModel wm = moc_work_model(scene, mu, set.n_start, 1, refine);
+  const WorkModel wm = moc_work_model(scene, mu, set.n_start, 1, stretches());
   try {
     refuse_over_work(scene, opt, wm, set.n_start,
                      run_length_lower_bound(scene, opt.record_trace));
   } catch (const SolverError&) {
     kicks.clear();
-    refine = base;
   }
 }
 
@@ -761,7 +758,7 @@ std::string MocState::method_note() const {
     note += part;
   }
   if (!near_end.empty()) {
-    StepMap ends = steps_at(n_best);
+    StepMap ends;
     ends.refine = near_end;
     std::snprintf(part, sizeof part,
                   "; steps refined up to %.0f times near t = %.6g mu (the point came within two "

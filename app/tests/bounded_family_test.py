@@ -5,23 +5,22 @@
 # --tol 1e-6 solve meets its tolerance, and it agrees with a --tol 1e-8 solve within the sum of
 # the two estimates (t* relative, u0' and l' relative to V0 = a), the first contact. Exit 1 on
 # any failure, with one line a scene.
-import json, random, subprocess, sys
+import importlib.util, json, os, subprocess, sys
+
+# The family's draw, its --set arguments and its difference: scripts/random-bounded-family.py.
+_path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
+                     "random-bounded-family.py")
+_spec = importlib.util.spec_from_file_location("random_bounded_family", _path)
+family = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(family)
 
 BIN = sys.argv[1]
 PICK = [9, 20, 26, 29, 30, 41]  # indices in the family's draw order
-rng = random.Random(11)
-scenes = []
-for i in range(60):
-    x0 = rng.uniform(-0.8, 0.8); m = rng.uniform(0.1, 10); phi = rng.uniform(0, 60)
-    scenes.append((x0, m, phi, 1.0 if i % 2 else 0.0))
+scenes = family.skew_scenes(11)
 
 
 def run(tol, x0, m, phi, k):
-    cmd = [BIN, "run", "--solver", "moc", "--tol", tol, "--json",
-           "--set", "string.left_end=-1", "--set", "string.right_end=1",
-           "--set", f"impactor.position={x0!r}", "--set", f"impactor.mass={m!r}",
-           "--set", f"impactor.angle_deg={phi!r}", "--set", f"string.support_stiffness={k!r}",
-           "--set", "run.t_max=100"]
+    cmd = [BIN, "run", "--solver", "moc", "--tol", tol, "--json"] + family.overrides(x0, m, phi, k)
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     if p.returncode != 0:
         raise RuntimeError("exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
@@ -36,10 +35,7 @@ for i in PICK:
         a, b = run("1e-6", x0, m, phi, k), run("1e-8", x0, m, phi, k)
     except (RuntimeError, subprocess.TimeoutExpired) as e:
         print("FAIL", name, e); bad += 1; continue
-    ca, cb = a["contact"], b["contact"]
-    d = max(abs(ca["duration"] - cb["duration"]) / cb["duration"],
-            abs(ca["normal_velocity"] - cb["normal_velocity"]),
-            abs(ca["tangential_velocity"] - cb["tangential_velocity"]))
+    d = family.difference(a, b)
     ea, eb = a["accuracy"]["error_estimate"], b["accuracy"]["error_estimate"]
     ok = a["accuracy"]["tolerance_met"] and ea <= 1e-6 and d <= ea + eb
     print("%s %s: --tol 1e-6 estimate %.2e (met %s), --tol 1e-8 estimate %.2e, difference %.2e" % (
