@@ -202,12 +202,14 @@ nlohmann::json policy_json(const SolverEntry& e, const Scene& scene) {
           {"error_exponents", l.exponents},
           {"first_level", l.n_start},
           {"max_levels", l.max_levels},
-          {"min_levels", l.min_levels > 0 ? l.min_levels : 3},
+          {"min_levels", l.min_levels > 0 ? l.min_levels : l.rate_safety > 0 ? 4 : 3},
           {"patience", l.patience},
           {"keep_finest", l.keep_finest},
           {"safety", d.safety},
           {"short_table_factor", l.short_table_factor},
           {"irregular_factor", l.irregular_factor},
+          {"irregular_answer_factor", l.irregular_answer_factor},
+          {"rate_safety", l.rate_safety},
           {"rounding_per_step", l.rounding_per_step}};
 }
 

@@ -160,6 +160,7 @@ void register_solver(S solver = S{}) {
 // run: otherwise the driver's settings on this scene at the default --tol: "schedule"
 // ("exact", "doubling", "bulirsch" or "plain levels"), "error_exponents", "first_level",
 // "max_levels", "min_levels", "patience", "keep_finest", "safety", "short_table_factor", "irregular_factor",
+// "irregular_answer_factor", "rate_safety" (0: the table's estimate; levels.hpp rate_estimate),
 // "rounding_per_step")}: `stringimpact solvers --json`.
 nlohmann::json solvers_json(const Scene& scene);
 // The solver table (markdown): `stringimpact solvers --markdown`, which the docs include

@@ -831,6 +831,8 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   // Levels that converge irregularly (core/numerics/levels.hpp, window_is_irregular;
   // reflections arriving between nodes on a bounded string): the estimate × 3.
   set.irregular_factor = 3;
+  // The estimate from the bests' rate of convergence (core/numerics/levels.hpp, rate_estimate).
+  set.rate_safety = 2;
   set.max_work = kMaxCells;
   set.stop_on_level_failure = true;
   return s;

@@ -1127,9 +1127,14 @@ class IntegralState {
   // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
   // quadrature's own error is added: the drift is a bound, never flattered by it.
   void finish(const LevelSummary* sum, Outcome& o) {
-    const BalanceResidual drift =
-        sum ? extrapolated_balance(scene, runs, *sum, set.exponents, balance_rel(opt))
-            : balance_residual(scene, fin, balance_rel(opt));
+    // With the levels' estimate known, the quadrature is held below it as well (a tight
+    // estimate can sit far below --tol).
+    const double rel =
+        sum && std::isfinite(sum->error)
+            ? std::min(balance_rel(opt), std::clamp(1e-2 * sum->error, 1e-13, 1e-8))
+            : balance_rel(opt);
+    const BalanceResidual drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
+                                      : balance_residual(scene, fin, rel);
     o.diagnostics.energy_drift = std::abs(drift.energy) + drift.energy_quad;
     o.diagnostics.wave_momentum_drift = std::abs(drift.momentum) + drift.momentum_quad;
   }
@@ -1231,6 +1236,7 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   set.exponents = traits().error_exponents;  // trapezoid on a smooth kernel: even powers
   set.n_start = start_resolution(scene);
   set.max_levels = 14;
+  set.rate_safety = 2;  // the estimate from the bests' rate (core/numerics/levels.hpp)
   // The next level's cost, known from this one: refuse rather than hang.
   set.work_growth = c == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
   set.max_work = 0.4 * static_cast<double>(max_work);

@@ -309,6 +309,10 @@ DriverSettings SpectralDiscretisation::settings(const Scene& scene, const Solver
   set.max_levels = 14;
   set.rounding_per_step = 0;
   set.short_table_factor = 1;
+  // Levels that converge irregularly: the answer's estimate × 3, after the levels (they stop
+  // where they did; the cross-check's β = 10, φ0 = 20° at --tol 1e-6: error 6.7e-9 against a
+  // table estimate of 2.5e-9).
+  set.irregular_answer_factor = 3;
   set.max_work = max_work(scene);
   set.stop_on_level_failure = true;
   set.min_levels = scene.string.infinite() ? 4 : 3;

@@ -55,7 +55,8 @@ stringimpact_test_labels(conformance_tests LABELS "conformance")
 # 100; h = 0 skew; the bounded canonical case) at every --tol 1e-4 ... 1e-10 for moc and
 # integral, the two fastest; spectral and fd at 1e-4, 1e-5 (their tight tolerances take
 # 15-50 s a solve: measured by hand with the same script, all within their estimates). Every
-# answer's measured error <= its estimate, or the test fails. About 1 min; "slow": not in the
+# answer's measured error <= its estimate, or the test fails; and the median estimate / error of
+# moc and integral is at most 10 (tightness, issue 26). About 1 min; "slow": not in the
 # sanitizer pass.
 add_test(NAME honesty COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/conformance/tests/honesty_test.py
   $<TARGET_FILE:stringimpact> moc:1e-4..1e-10 integral:1e-4..1e-10 spectral:1e-4..1e-5

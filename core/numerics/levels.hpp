@@ -30,7 +30,8 @@ inline std::array<double, 5> summary_vector(const PointState& e) {
 }
 inline PointState from_summary_vector(const std::array<double, 5>& q) {
   PointState e;
-  e.t = q[0]; e.v = q[1]; e.w = q[2]; e.l = q[3]; e.u0 = q[4];
+  // (+ 0.0: an extrapolated zero, the central impact's l' and slide, can come out as −0)
+  e.t = q[0]; e.v = q[1]; e.w = q[2] + 0.0; e.l = q[3] + 0.0; e.u0 = q[4];
   return e;
 }
 // The end state a contact summary reports (t*, u0', l', the slide, u0): what two solves are
@@ -98,6 +99,9 @@ struct LevelSettings {
   // The estimate × this where the window's levels converge irregularly
   // (window_is_irregular: an error component Richardson does not remove). 1: off.
   double irregular_factor = 1;
+  // The same, applied to the answer's estimate only, after the levels stopped (they stop
+  // where the table's own estimate met the tolerance). 1: off.
+  double irregular_answer_factor = 1;
   double max_work = 4e10;             // stop (keep the best) before exceeding this …
   bool throw_over_work = false;       // … or refuse with a SolverError
   // A level that throws a SolverError after an earlier level gave an estimate: stop there and
@@ -109,6 +113,10 @@ struct LevelSettings {
   // The fewest levels in the table before the levels may stop for meeting the tolerance (both
   // err < tol and err < tol/10); 0: three for err < tol, two for err < tol/10.
   int min_levels = 0;
+  // The rate estimate (rate_estimate below): > 0 turns it on, the factor G on the observed
+  // convergence ratio; with it the levels stop for meeting the tolerance only at four levels or
+  // more (a table of three has one ratio, and that one compares a raw level: no rate).
+  double rate_safety = 0;
   // true: the answer is the finest level's table, its estimate as it stands, not the level with
   // the smallest estimate (a discretisation whose coarse tables' estimates are not to be
   // preferred to a finer table's: spectral, whose convergence in M is irregular).
@@ -182,6 +190,35 @@ bool window_is_irregular(const Extrapolation<K>& table, const LevelSettings& set
   return false;
 }
 
+// The error of the best value from the rate at which the best values converge. The table's
+// estimate e (Extrapolation::error) is the distance to the previous best: the error of that
+// one, not of the best. With d_k the relative distance of the best at level k to the best
+// before it, the bests converge by ρ_k = d_k / d_{k−1} a level, and the best's own error is
+// about d_k ρ_{k+1}. The next ratio is not known, and ρ grows from level to level while the
+// window fills (on moc's central impacts 1e-4, 1e-2, 0.05, 0.13: docs/notes/estimates.md). It is
+// taken as ρ̂ = S·max(ρ_k, ρ_{k−1})·max(1, ρ_k/ρ_{k−1}): the larger of the last two ratios,
+// grown by as much again as the last growth, × S = set.rate_safety. Returned: e × min(1, ρ̂),
+// but never below min(e, max(kRateNoiseFloor, 8 × the level's rounding floor)): near the
+// floor the distances are the levels' rounding, not the expansion (moc's skew β = 0.01: an
+// error of 1.1e-10 at a floor of 4.6e-11; the integral's central β = 0.01: 4.4e-14 at 12,000
+// steps). Needs the bests of four levels of one table.
+inline constexpr double kRateNoiseFloor = 1e-13;
+inline double rate_estimate(double e, const std::vector<std::array<double, 5>>& bests,
+                            const PointState& end, const LevelSettings& set, double floor) {
+  const std::size_t n = bests.size();
+  if (set.rate_safety <= 0 || n < 4) return e;
+  std::array<double, 3> d{};  // d_{k−2}, d_{k−1}, d_k
+  for (std::size_t j = 0; j < 3; ++j) {
+    std::array<double, 5> diff{};
+    for (int q = 0; q < 5; ++q) diff[q] = bests[n - 3 + j][q] - bests[n - 4 + j][q];
+    d[j] = relative_error(diff, end, set.mu, set.V0);
+  }
+  if (!(d[0] > 0 && d[1] > 0)) return e;
+  const double r1 = d[1] / d[0], r2 = d[2] / d[1];
+  const double rho = set.rate_safety * std::max(r1, r2) * std::max(1.0, r2 / r1);
+  return std::max(e * std::min(1.0, rho), std::min(e, std::max(kRateNoiseFloor, 8 * floor)));
+}
+
 // Balance residuals (energy, momentum) at the contact's end, extrapolated over an answer's
 // levels like the answer (moc on an infinite string, integral): `ns` holds the resolutions
 // of the levels run, in order; the window ends at the last level of resolution n_best and
@@ -216,7 +253,9 @@ inline void progress_line(const LevelSettings& set, int level, int n, double err
 template <class RunAt>
 LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   Extrapolation<5> table(set.exponents);
+  std::vector<std::array<double, 5>> bests;  // the table's best after each of its levels
   LevelSummary out;
+  bool out_irregular = false;  // the best level's window converged irregularly
   bool have_prev = false, prev_ended = false;
   int prev_class = 0;
   int n = set.n_start;
@@ -244,6 +283,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     if (have_prev && (r.ended != prev_ended || r.event_class != prev_class)) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.
       table.clear();
+      bests.clear();
       out.error = std::numeric_limits<double>::infinity();
       stall.restart();
     }
@@ -252,6 +292,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     prev_class = r.event_class;
     table.add(1.0 / n, summary_vector(r.end));
     last = table.best();
+    bests.push_back(last);
     last_n = n;
     const double floor = std::max(set.rounding_per_step * r.steps, r.floor);
     prev_floor = last_floor;
@@ -260,8 +301,12 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
     if (table.size() >= 2) {
       err = relative_error(table.error(), r.end, set.mu, set.V0);
       if (table.size() <= 3) err *= set.short_table_factor;
-      if (set.irregular_factor != 1 && window_is_irregular(table, set, r.end, floor))
+      const bool irregular = (set.irregular_factor != 1 || set.irregular_answer_factor != 1) &&
+                             window_is_irregular(table, set, r.end, floor);
+      if (irregular)
         err *= set.irregular_factor;
+      else
+        err = rate_estimate(err, bests, r.end, set, floor);
       err = std::max(err, floor);
       if (set.progress) progress_line(set, level, n, err, r.work, out.work);
       // Past the rounding floor: the estimate jumped well above the best, which lies near a
@@ -297,9 +342,10 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.ended = r.ended;
         out.n = n;
         out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
+        out_irregular = irregular;
       }
-      const std::size_t least = set.min_levels > 0 ? set.min_levels : 3;
-      const std::size_t least_tenth = set.min_levels > 0 ? set.min_levels : 2;
+      const std::size_t least = set.min_levels > 0 ? set.min_levels : set.rate_safety > 0 ? 4 : 3;
+      const std::size_t least_tenth = set.min_levels > 0 ? set.min_levels : set.rate_safety > 0 ? 4 : 2;
       if (r.settled && err < set.tol && table.size() >= least) break;
       if (r.settled && err < 0.1 * set.tol && table.size() >= least_tenth) break;
     } else {
@@ -318,12 +364,16 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         static_cast<double>(r.work) * std::pow(set.work_growth, std::log2(ratio));
     if (predicted > set.max_work) {
       if (!set.throw_over_work) {
-        char note[200];
-        std::snprintf(note, sizeof note,
-                      "the next level, resolution %.0f, was predicted at ~%.2g units of work, "
-                      "over the limit of %.2g a level",
-                      n_next, predicted, set.max_work);
-        out.stopped_by = note;
+        // (a table that met the tolerance before the fourth level the rate estimate waits
+        // for stops here without a note: its estimate is the table's)
+        if (!(out.error <= set.tol)) {
+          char note[200];
+          std::snprintf(note, sizeof note,
+                        "the next level, resolution %.0f, was predicted at ~%.2g units of work, "
+                        "over the limit of %.2g a level",
+                        n_next, predicted, set.max_work);
+          out.stopped_by = note;
+        }
         break;
       }
       char buf[320];
@@ -344,6 +394,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   // best estimate's expansion, so the best answer is only as good as its distance to the
   // last level's, less that level's own rounding floor. The last level's value has an error
   // of its own: twice the distance (docs/notes/moc.md has the two cases behind this rule).
+  if (out_irregular) out.error *= set.irregular_answer_factor;
   if (last_n > 0 && last_n != out.n && std::isfinite(out.error) && out.levels > 1) {
     out.error = std::max(out.error, 2 * state_distance(from_summary_vector(last), out.best,
                                                        set.mu, set.V0) -

@@ -8,9 +8,16 @@ estimate (+1e-12, the references' accuracy), the reference being `--solver analy
 solvers' relative scales). A scene a solver does not support (exit 2) is skipped; a refusal or
 failure (exit 3) is reported and allowed (the rule is about answers); an answer over its estimate
 fails the test (exit 1). SOLVER:TOLS is e.g. moc:1e-4..1e-10 (every decade) or spectral:1e-4..1e-6.
+
+Tightness (issue 26): for moc and integral the median of estimate / error over their answers must
+be at most 10 (exit 1 otherwise). Both are counted from the references' accuracy, 1e-12: an
+error below it cannot be measured against them, and an estimate below it cannot be checked.
 Run from anywhere; the scenes are found next to this file.
 """
-import json, os, subprocess, sys
+import json, os, statistics, subprocess, sys
+
+REF_ACCURACY = 1e-12  # the analytic reference's stated accuracy
+TIGHT = {"moc": 10.0, "integral": 10.0}  # the largest median estimate / error allowed
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
 S = os.path.join(ROOT, "scenes")
@@ -44,6 +51,7 @@ def main():
     binary = sys.argv[1]
     specs = sys.argv[2:] or ["moc:1e-4..1e-10", "integral:1e-4..1e-10"]
     under = answered = 0
+    ratios = {}
     for name, args in CASES:
         ref, rc, why = run(binary, "analytic", args, "1e-12")
         if ref is None:
@@ -66,12 +74,22 @@ def main():
                           abs(c["tangential_velocity"] - r["tangential_velocity"]) / V0)
                 est = o["accuracy"]["error_estimate"]
                 answered += 1
+                ratios.setdefault(solver, []).append(max(est, REF_ACCURACY) / max(err, REF_ACCURACY))
                 ok = err <= est + 1e-12
                 under += not ok
                 print("%s  %-26s %-8s --tol %-6s error %.2e estimate %.2e tolerance_met %s" % (
                     "ok  " if ok else "FAIL", name, solver, tol, err, est, o["accuracy"]["tolerance_met"]))
     print("%d answers, %d over their estimate" % (answered, under))
-    return 1 if under or not answered else 0
+    loose = 0
+    for solver, r in ratios.items():
+        med = statistics.median(r)
+        bound = TIGHT.get(solver)
+        bad = bound is not None and med > bound
+        loose += bad
+        print("%s  %-8s estimate / error over %d answers: median %.2f, smallest %.2f, largest %.3g%s" % (
+            "FAIL" if bad else "ok  ", solver, len(r), med, min(r), max(r),
+            " (bound %g)" % bound if bound is not None else ""))
+    return 1 if under or loose or not answered else 0
 
 
 if __name__ == "__main__":
