@@ -202,7 +202,7 @@ nlohmann::json policy_json(const SolverEntry& e, const Scene& scene) {
           {"error_exponents", l.exponents},
           {"first_level", l.n_start},
           {"max_levels", l.max_levels},
-          {"min_levels", l.min_levels > 0 ? l.min_levels : l.rate_safety > 0 ? 4 : 3},
+          {"min_levels", l.least_levels(false)},
           {"patience", l.patience},
           {"keep_finest", l.keep_finest},
           {"safety", d.safety},

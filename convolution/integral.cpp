@@ -938,9 +938,13 @@ BalanceResidual balance_residual(const Scene& scene, const IntegralRun& r, doubl
 }
 
 // The quadrature of the balance: well below the run's accuracy (its estimate is a bound of
-// the G7 error; the K15 value used is far better), and not below rounding.
-double balance_rel(const SolverOptions& opt) {
-  return opt.resolution ? 1e-10 : std::clamp(1e-3 * opt.effective_tol(), 1e-13, 1e-8);
+// the G7 error; the K15 value used is far better), and not below rounding. With the levels'
+// estimate known it is held below that as well (a rate estimate can sit far below --tol).
+double balance_rel(const SolverOptions& opt, const LevelSummary* sum) {
+  if (opt.resolution) return 1e-10;
+  const double tol = 1e-3 * opt.effective_tol();
+  const double est = sum && std::isfinite(sum->error) ? 1e-2 * sum->error : tol;
+  return std::clamp(std::min(tol, est), 1e-13, 1e-8);
 }
 
 // Each level's residual is O(Δt²) (the level's own history and end state) with the same
@@ -1127,12 +1131,7 @@ class IntegralState {
   // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
   // quadrature's own error is added: the drift is a bound, never flattered by it.
   void finish(const LevelSummary* sum, Outcome& o) {
-    // With the levels' estimate known, the quadrature is held below it as well (a tight
-    // estimate can sit far below --tol).
-    const double rel =
-        sum && std::isfinite(sum->error)
-            ? std::min(balance_rel(opt), std::clamp(1e-2 * sum->error, 1e-13, 1e-8))
-            : balance_rel(opt);
+    const double rel = balance_rel(opt, sum);
     const BalanceResidual drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
                                       : balance_residual(scene, fin, rel);
     o.diagnostics.energy_drift = std::abs(drift.energy) + drift.energy_quad;

@@ -117,6 +117,12 @@ struct LevelSettings {
   // convergence ratio; with it the levels stop for meeting the tolerance only at four levels or
   // more (a table of three has one ratio, and that one compares a raw level: no rate).
   double rate_safety = 0;
+  // The fewest levels before the levels stop for err < tol (tenth: for err < tol/10): min_levels,
+  // else four with the rate estimate, else three (two for err < tol/10).
+  std::size_t least_levels(bool tenth) const {
+    if (min_levels > 0) return static_cast<std::size_t>(min_levels);
+    return rate_safety > 0 ? 4 : tenth ? 2 : 3;
+  }
   // true: the answer is the finest level's table, its estimate as it stands, not the level with
   // the smallest estimate (a discretisation whose coarse tables' estimates are not to be
   // preferred to a finer table's: spectral, whose convergence in M is irregular).
@@ -344,10 +350,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.levels = static_cast<int>(std::min<std::size_t>(table.size(), 6));
         out_irregular = irregular;
       }
-      const std::size_t least = set.min_levels > 0 ? set.min_levels : set.rate_safety > 0 ? 4 : 3;
-      const std::size_t least_tenth = set.min_levels > 0 ? set.min_levels : set.rate_safety > 0 ? 4 : 2;
-      if (r.settled && err < set.tol && table.size() >= least) break;
-      if (r.settled && err < 0.1 * set.tol && table.size() >= least_tenth) break;
+      if (r.settled && err < set.tol && table.size() >= set.least_levels(false)) break;
+      if (r.settled && err < 0.1 * set.tol && table.size() >= set.least_levels(true)) break;
     } else {
       if (set.progress) progress_line(set, level, n, err, r.work, out.work);
       if (level == 0) {
@@ -364,8 +368,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         static_cast<double>(r.work) * std::pow(set.work_growth, std::log2(ratio));
     if (predicted > set.max_work) {
       if (!set.throw_over_work) {
-        // (a table that met the tolerance before the fourth level the rate estimate waits
-        // for stops here without a note: its estimate is the table's)
+        // (a table that met the tolerance but has fewer levels than least_levels asks for
+        // stops here without a note: its estimate stands as the table's)
         if (!(out.error <= set.tol)) {
           char note[200];
           std::snprintf(note, sizeof note,
