@@ -20,10 +20,28 @@
 namespace stringimpact {
 
 namespace {
+// A solver that does not declare the compliant contact (SolverTraits::compliant_contact) is
+// refused a scene with one, in its supports() and its solve(), whatever its own code says: a
+// plugin built before [contact] existed would otherwise answer the rigid contact for it.
+void guard_compliant(SolverEntry& e) {
+  if (e.traits.compliant_contact || !e.supports || !e.solve) return;
+  const std::string why = e.name + ": the compliant contact ([contact] law = \"hertz\") is "
+                                   "not modelled by this solver (its traits do not declare "
+                                   "compliant_contact)";
+  e.supports = [inner = std::move(e.supports), why](const Scene& sc) {
+    return sc.contact.compliant() ? Support::no(why) : inner(sc);
+  };
+  e.solve = [inner = std::move(e.solve), why](const Scene& sc, const SolverOptions& o) {
+    if (sc.contact.compliant()) throw SolverError(why);
+    return inner(sc, o);
+  };
+}
+
 template <Solver S>
 SolverEntry built_in() {
   SolverEntry e = make_entry<S>();
   e.origin = "built-in";
+  guard_compliant(e);
   return e;
 }
 
@@ -170,6 +188,7 @@ void register_solvers(std::vector<SolverEntry> batch) {
   try {
     for (SolverEntry& e : batch) {
       if (e.origin.empty()) e.origin = "program";
+      guard_compliant(e);
       list.push_back(std::move(e));
     }
   } catch (...) {  // all or none
@@ -232,6 +251,7 @@ nlohmann::json solvers_json(const Scene& scene) {
                         {"order_note", t.order_note},
                         {"default", &e == chosen},
                         {"exact", t.exact},
+                        {"compliant", t.compliant_contact},
                         {"auto_rank", t.auto_rank ? nlohmann::json(*t.auto_rank)
                                                   : nlohmann::json(nullptr)},
                         {"finest_tol", t.finest_tol > 0 ? nlohmann::json(t.finest_tol)
@@ -245,7 +265,8 @@ nlohmann::json solvers_json(const Scene& scene) {
 }
 
 std::string solvers_markdown() {
-  std::string out = "| name | what | `--resolution` unit | order |\n|---|---|---|---|\n";
+  std::string out =
+      "| name | what | `--resolution` unit | order | compliant head |\n|---|---|---|---|---|\n";
   const SolverEntry* chosen =
       choose_solver(parse_scene(default_scene_toml(), {}, "<default scene>")).entry;
   for (const auto& e : solver_registry()) {
@@ -253,7 +274,8 @@ std::string solvers_markdown() {
     out += "| `" + e.name + "`" + (&e == chosen ? " (default)" : "") + " | " +
            (t.description.empty() ? t.summary : t.description) +
            (e.plugin ? " (plugin " + e.origin + "; only when named)" : "") + " | " +
-           (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " |\n";
+           (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " | " +
+           (t.compliant_contact ? "yes" : "no") + " |\n";
   }
   return out;
 }
@@ -268,13 +290,18 @@ Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const Sol
   Outcome o = entry.solve(scene, opt);
   if (o.solver.empty()) o.solver = entry.name;
   settle_tolerance(o, opt);
-  const bool never = scene.string.contact_never_ends();
+  const bool never = scene.contact_never_ends();
   if (!o.contact.ended) {
     if (never && not_ended == NotEnded::keep_if_never_ends) return o;
     if (never)
-      throw SolverError("the contact never ends on this scene (no support on an infinite "
-                        "string: the force decays like e^(-t/mu)), so it has no duration to "
-                        "scan; sweep --grid records the state at run.t_max instead");
+      throw SolverError(std::string("the contact never ends on this scene (") +
+                        (scene.contact.compliant()
+                             ? "a linear spring with damping ratio sqrt(K m)/(4 rho a) >= 1 on "
+                               "an infinite string without a support: overdamped"
+                             : "no support on an infinite string: the force decays like "
+                               "e^(-t/mu)") +
+                        "), so it has no duration to scan; sweep --grid records the state at "
+                        "run.t_max instead");
     throw SolverError("the contact had not ended by run.t_max = " + num(scene.run.t_max) +
                       " (raise it, e.g. --set run.t_max=" + num(4 * scene.run.t_max) + ")");
   }

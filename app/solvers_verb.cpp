@@ -50,7 +50,9 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
                                  e.name + ")\n"
                            : std::string())
               << "    " << which << ": " << (s ? "supported" : "not supported: " + s.reason)
-              << "\n";
+              << "\n"
+              << "    compliant head ([contact] law = \"hertz\"): "
+              << (e.traits.compliant_contact ? "modelled" : "not modelled") << "\n";
   }
   std::cout << "auto (the default)\n    " << which << ": "
             << (c.entry ? c.entry->name + " (" + c.note + ")" : c.note) << "\n";

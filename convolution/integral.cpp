@@ -305,6 +305,225 @@ IntegralRun run_direct(const Scene& scene, double dt, long long max_work) {
   return r;
 }
 
+// ---- the compliant head: F from the force law, the string under the point its own unknown --
+
+struct HeadLaw {
+  double K, p, alpha;
+  // F for the compression and its rate (≥ 0).
+  double force(double d, double dd) const {
+    if (!(d > 0)) return 0;
+    const double damp = 1 + alpha * dd;
+    return damp > 0 ? K * std::pow(d, p) * damp : 0.0;
+  }
+};
+
+// m f = F(A − B f, C − D f): the step's force. g(f) = m f − F(…) rises from g(0) ≤ 0 to
+// g(f_hi) = m f_hi > 0 at the first f where F vanishes; bracketed Newton (bisection when a
+// Newton step leaves the bracket).
+double step_force(const HeadLaw& law, double m, double A, double B, double C, double D) {
+  const double F0 = law.force(A, C);
+  if (F0 <= 0) return 0;
+  double hi = A / B;
+  if (law.alpha > 0) hi = std::min(hi, (1 + law.alpha * C) / (law.alpha * D));
+  double lo = 0;
+  const auto g = [&](double f) { return m * f - law.force(A - B * f, C - D * f); };
+  double f = std::min(F0 / m, 0.5 * (lo + hi));
+  for (int it = 0; it < 200; ++it) {
+    const double gf = g(f);
+    if (gf == 0) return f;
+    (gf < 0 ? lo : hi) = f;
+    // g'(f) = m + K p δ^(p−1) B (1 + αδ′) + K δ^p α D (where F > 0)
+    const double d = A - B * f, dd = C - D * f;
+    double dg = m;
+    if (d > 0 && 1 + law.alpha * dd > 0)
+      dg += law.K * (law.p * std::pow(d, law.p - 1) * B * (1 + law.alpha * dd) +
+                     std::pow(d, law.p) * law.alpha * D);
+    double next = f - gf / dg;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - f) <= 1e-16 * std::max(std::abs(f), 1e-300) || hi - lo <= 4e-16 * hi) {
+      f = next;
+      break;
+    }
+    f = next;
+  }
+  return f;
+}
+
+// The compliant march (COMPLIANT HEAD in integral.hpp): the 0+ state, then steps until the
+// first zero of F (or t_max); the end on the extrapolant of the nodes before it.
+IntegralRun run_compliant(const Scene& scene, double dt, long long max_work) {
+  const Params p = params(scene);
+  const HeadLaw law{scene.contact.stiffness, scene.contact.exponent, scene.contact.damping};
+  IntegralRun r;
+  r.path = IntegralPath::Compliant;
+  r.dt = dt;
+  std::vector<double> ldd, W, Wd;  // l'', W = u(l, t), W'
+  push_node(r, 0.0, -p.v1, 0.0, 0.0, p.v2);
+  ldd.push_back(0.0);
+  W.push_back(0.0);
+  Wd.push_back(0.0);
+  r.delta.push_back(0.0);
+  r.delta_dot.push_back(p.v1);
+  r.lost.push_back(0.0);
+  const double B = 0.5 * dt * p.mu + 0.25 * dt * dt, D = p.mu + 0.5 * dt;
+  const long long max_nodes = 50'000'000;
+  int end_idx = -1;  // the first node with F = 0
+  for (int n = 1;; ++n) {
+    if (n >= max_nodes) throw SolverError("integral: too many time steps");
+    const double fp = r.f[n - 1], vp = r.v[n - 1], u0p = r.u0[n - 1], lp = r.l[n - 1],
+                 wp = r.w[n - 1];
+    double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
+                                (1 - 1e-13) * p.a * dt);
+    double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1], Sn = 0;
+    double last_dl = std::numeric_limits<double>::infinity();
+    bool converged = false;
+    for (int outer = 0; outer < 50; ++outer) {
+      double Q1, Q2;
+      history_sums(p, r, n, ln, dt, Q1, Q2);
+      // (f_n, l'_n) for this l_n: the fixed point in l'_n around the force law.
+      double last = std::numeric_limits<double>::infinity();
+      bool inner_ok = false;
+      for (int it = 0; it < 200; ++it) {
+        Sn = p.mu * p.h * (Q1 - wn * Q2 / p.a2);
+        const double A = W[n - 1] + 0.5 * dt * (Wd[n - 1] + Sn) - u0p - dt * vp - 0.25 * dt * dt * fp;
+        const double C = Sn - vp - 0.5 * dt * fp;
+        fn = step_force(law, p.m, A, B, C, D);
+        const double c2 = p.a2 - wn * wn;
+        if (!(c2 > 0)) break;
+        lddn = -p.mu * fn * (fn * wn / c2 - p.h / p.a2 * Q2);
+        const double wnew = wp + 0.5 * dt * (ldd[n - 1] + lddn);
+        const double change = std::abs(wnew - wn);
+        wn = wnew;
+        if (!std::isfinite(change)) break;
+        if (change <= 1e-16 * p.V0 || (it > 0 && change >= last && change < 1e-12 * p.V0)) {
+          inner_ok = true;
+          break;
+        }
+        last = change;
+      }
+      if (!inner_ok || !(std::abs(wn) < p.a))
+        throw SolverError("integral: the compliant step in l' did not converge (a grazing "
+                          "head: |l'| near the wave speed)");
+      const double lnew = lp + 0.5 * dt * (wp + wn);
+      const double dl = std::abs(lnew - ln);
+      ln = lnew;
+      const double lscale = std::max(std::abs(ln), p.a * dt);
+      if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) {
+        converged = true;
+        break;
+      }
+      last_dl = dl;
+    }
+    if (!converged) throw SolverError("integral: the implicit step in l did not converge");
+    if (p.h == 0) ++r.kernel_evals;  // no kernel: the work is the steps
+    check_work(r.kernel_evals, max_work);
+    const double vn = vp + 0.5 * dt * (fp + fn);
+    const double u0n = u0p + 0.5 * dt * (vp + vn);
+    const double Wdn = -p.mu * fn + Sn;
+    const double Wn = W[n - 1] + 0.5 * dt * (Wd[n - 1] + Wdn);
+    push_node(r, fn, vn, u0n, ln, wn);
+    ldd.push_back(lddn);
+    W.push_back(Wn);
+    Wd.push_back(Wdn);
+    const double d = Wn - u0n, dd = Wdn - vn;
+    r.delta.push_back(d);
+    r.delta_dot.push_back(dd);
+    const auto loss_rate = [&](std::size_t j) {
+      const double dj = r.delta[j], ddj = r.delta_dot[j];
+      return dj > 0 ? law.K * std::pow(dj, law.p) * law.alpha * ddj * ddj : 0.0;
+    };
+    r.lost.push_back(r.lost.back() + 0.5 * dt * (loss_rate(n - 1) + loss_rate(n)));
+    if (fn <= 0) {
+      end_idx = n;
+      break;
+    }
+    if (n * dt >= p.t_max + (kInterp / 2) * dt) break;
+  }
+  // The end: the first zero of δ (or of 1 + αδ') after the last node with F > 0, on the
+  // degree-7 extrapolant of the nodes up to it (state likewise).
+  const auto one_sided = [&](const std::vector<double>& y, int last, double t) {
+    const int n = std::min(kInterp, last + 1), s = last + 1 - n;
+    double out = 0;
+    for (int k = 0; k < n; ++k) {
+      double wk = 1;
+      for (int j = 0; j < n; ++j)
+        if (j != k) wk *= (t / dt - (s + j)) / static_cast<double>(k - j);
+      out += wk * y[s + k];
+    }
+    return out;
+  };
+  if (end_idx > 0) {
+    const int last = end_idx - 1;
+    const bool by_delta = !(r.delta[end_idx] > 0) || law.alpha == 0;
+    std::vector<double> ind(r.delta.begin(), r.delta.begin() + end_idx);
+    if (!by_delta)
+      for (int j = 0; j < end_idx; ++j) ind[j] = 1 + law.alpha * r.delta_dot[j];
+    const double lo = last * dt, hi = end_idx * dt;
+    const auto Y = [&](double t) { return one_sided(ind, last, t); };
+    double ts;
+    const double ylo = ind[last], yhi = Y(hi);
+    if (ylo > 0 && yhi <= 0)
+      ts = falling_root(Y, lo, hi, ylo, yhi);
+    else {  // the extrapolant does not cross inside the step: linear in the end node's value
+      const double yend = by_delta ? r.delta[end_idx] : 1 + law.alpha * r.delta_dot[end_idx];
+      ts = lo + dt * ylo / std::max(ylo - yend, 1e-300);
+      ts = std::clamp(ts, lo, hi);
+    }
+    if (ts <= p.t_max) {
+      r.ended = true;
+      PointState e;
+      e.t = ts;
+      e.u0 = one_sided(r.u0, last, ts);
+      e.v = one_sided(r.v, last, ts);
+      e.l = one_sided(r.l, last, ts);
+      e.w = one_sided(r.w, last, ts);
+      r.end = e;
+      r.energy_lost = r.lost[last] + 0.5 * (ts - lo) *
+                                         (r.delta[last] > 0 ? law.K * std::pow(r.delta[last], law.p) *
+                                                                  law.alpha * r.delta_dot[last] *
+                                                                  r.delta_dot[last]
+                                                            : 0.0);
+    }
+  }
+  if (!r.ended) {
+    // The contact lasts past t_max: the state there, centred as on the other paths.
+    if (static_cast<double>(r.f.size() - 1) * dt < p.t_max)
+      throw SolverError("integral: the compliant march stopped before t_max");
+    r.end = state_at(r, p.t_max);
+    r.energy_lost = Interp(p.t_max, dt, static_cast<int>(r.lost.size()))(r.lost);
+  }
+  // The largest force and compression: the nodes' largest, refined on the degree-7 interpolant
+  // around it (golden section over the neighbouring steps) where it is inside the contact.
+  const int size = static_cast<int>(r.f.size());
+  const double t_end = r.end.t;
+  const auto peak = [&](const std::vector<double>& y) {
+    int i = 0;
+    for (int j = 1; j < size && j * dt <= t_end; ++j)
+      if (y[j] > y[i]) i = j;
+    double best = y[i];
+    if (i > 0 && i + 1 < size && (i + 1) * dt <= t_end) {
+      const auto Y = [&](double t) { return Interp(t, dt, size)(y); };
+      double a = (i - 1) * dt, b = (i + 1) * dt;
+      const double g = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 80 && b - a > 1e-15 * b; ++it) {
+        const double c = b - g * (b - a), d = a + g * (b - a);
+        (Y(c) > Y(d) ? b : a) = (Y(c) > Y(d) ? d : c);
+      }
+      best = std::max(best, Y(0.5 * (a + b)));
+    }
+    return best;
+  };
+  r.max_force = p.m * peak(r.f);
+  r.max_compression = peak(r.delta);
+  r.end.l += p.x0;
+  const PointState& e = r.end;
+  if (!std::isfinite(e.t) || !std::isfinite(e.u0) || !std::isfinite(e.v) ||
+      !std::isfinite(e.l) || !std::isfinite(e.w) || !std::isfinite(r.max_force) ||
+      !std::isfinite(r.energy_lost))
+    throw SolverError("integral: non-finite state; the scene is outside the scheme's reach");
+  return r;
+}
+
 // ---- fast convolution: central impact, kernel J1(h(t−s)) -----------------------------
 
 // fftw_planner_mutex (core/numerics/fftw_mutex.hpp): the FFTW planner is not thread-safe.
@@ -492,11 +711,13 @@ std::string_view path_name(IntegralPath p) {
     case IntegralPath::FastConvolution: return "fast-convolution";
     case IntegralPath::DirectQuadrature: return "direct-quadrature";
     case IntegralPath::H0Ode: return "h0-ode";
+    case IntegralPath::Compliant: return "compliant-quadrature";
     default: return "auto";
   }
 }
 
 IntegralPath choose_path(const Scene& scene) {
+  if (scene.contact.compliant()) return IntegralPath::Compliant;
   if (scene.string.support_stiffness == 0) return IntegralPath::H0Ode;
   if (scene.impactor.tangential_speed == 0) return IntegralPath::FastConvolution;
   return IntegralPath::DirectQuadrature;
@@ -514,7 +735,13 @@ IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long 
       if (scene.string.support_stiffness != 0)
         throw SolverError("integral: the h0-ode path needs support_stiffness = 0");
       return run_h0(scene, dt);
+    case IntegralPath::Compliant:
+      if (!scene.contact.compliant())
+        throw SolverError("integral: the compliant path needs [contact] law = \"hertz\"");
+      return run_compliant(scene, dt, max_work);
     default:
+      if (scene.contact.compliant())
+        throw SolverError("integral: a compliant head runs on the compliant path only");
       return run_direct(scene, dt, max_work);
   }
 }
@@ -864,6 +1091,20 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t,
   return b;
 }
 
+std::vector<double> compliant_exponents(double p) {
+  std::vector<double> e;
+  for (int k = 1; k <= 7; ++k) e.push_back(2.0 * k);
+  if (std::abs(p - std::round(p)) > 1e-12)
+    for (int k = 1; k <= 6; ++k)
+      for (int j = 0; j <= 12; ++j) e.push_back(k * p + 1 + j);
+  std::sort(e.begin(), e.end());
+  std::vector<double> out;
+  for (double x : e)
+    if (x >= 2 && (out.empty() || x - out.back() > 1e-9)) out.push_back(x);
+  if (out.size() > 12) out.resize(12);
+  return out;
+}
+
 SolverTraits IntegralDiscretisation::traits() {
   SolverTraits t;
   t.name = std::string(name);
@@ -877,6 +1118,7 @@ SolverTraits IntegralDiscretisation::traits() {
   t.resolution_unit = "time steps per μ";
   t.order_note = "2 (trapezoid), Richardson in even powers";
   t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
+  t.compliant_contact = true;  // the compliant-quadrature path (integral.hpp, COMPLIANT HEAD)
   // The default scene: --tol 1e-14 is met (estimate 8.8e-15, 0.19 s; 1e-12: 6.5e-14, 0.04 s).
   t.finest_tol = 1e-14;
   // The balance case runs: the drift is the levels' residuals extrapolated like the answer
@@ -911,10 +1153,12 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
   m.limit = limit;
   m.limit_note = "a level";
   const double mu = scene.mass_ratio_time();
-  m.work = [path, mu, runs](double n, double t_run) {
+  const bool h0 = scene.string.support_stiffness == 0;
+  m.work = [path, mu, runs, h0](double n, double t_run) {
     const double N = std::max(2.0, t_run / mu * n);
     switch (path) {
       case IntegralPath::H0Ode: return 0.0;
+      case IntegralPath::Compliant: return h0 ? runs * N : runs * 0.5 * N * N;
       case IntegralPath::FastConvolution: return runs * 0.5 * N * std::log2(N) * std::log2(N);
       default: return runs * 0.5 * N * N;
     }
@@ -932,7 +1176,15 @@ BalanceResidual balance_residual(const Scene& scene, const IntegralRun& r, doubl
   const Params p = params(scene);
   const StringBalance b = string_balance(scene, r, r.end.t, rel);
   const double E0 = initial_energy(scene), P = momentum_scale(scene);
-  return {(b.energy + point_energy(scene, r.end) - E0) / E0,
+  // A compliant head: its potential K δ^(p+1)/(p+1) at the end, and what the damping took.
+  double head = 0;
+  if (r.path == IntegralPath::Compliant) {
+    const double d = r.ended ? 0.0 : Interp(r.end.t, r.dt, static_cast<int>(r.delta.size()))(r.delta);
+    const ContactParams& c = scene.contact;
+    head = (d > 0 ? c.stiffness * std::pow(d, c.exponent + 1) / (c.exponent + 1) : 0.0) +
+           r.energy_lost;
+  }
+  return {(b.energy + point_energy(scene, r.end) + head - E0) / E0,
           (p.m * r.end.w + b.momentum - p.m * p.v2) / P, b.energy_error / E0,
           b.momentum_error / P};
 }
@@ -1088,17 +1340,31 @@ class IntegralState {
   RunResult run(const RunRequest& req) {
     const double mu = scene.mass_ratio_time();
     switch (req.role) {
-      case RunRole::level:
-        runs.emplace_back(req.n, integral_run(scene, mu / req.n, path, max_work));
-        return as_result(runs.back().second);
+      case RunRole::level: {
+        IntegralRun r = integral_run(scene, step(req.n), path, max_work);
+        // Fitted steps: the level is known by the resolution it used (the summary's n).
+        // (truncated as the levels truncate a run's resolution: core/numerics/levels.hpp)
+        const int key = t_fit > 0 ? static_cast<int>(mu / r.dt) : req.n;
+        runs.emplace_back(key, std::move(r));
+        RunResult out = as_result(runs.back().second);
+        if (t_fit > 0) out.resolution = mu / runs.back().second.dt;
+        return out;
+      }
       case RunRole::check: {  // twice the answer's step
         RunResult out = as_result(integral_run(scene, 2 * (mu / req.fine_n), path, max_work));
         out.resolution = req.fine_n / 2.0;
         return out;
       }
       case RunRole::output: {  // the level's history is kept: no new run
+        bool found = false;
         for (auto& [n, r] : runs)
-          if (n == req.n) fin = r;
+          if (n == req.n) {
+            fin = r;
+            found = true;
+          }
+        if (!found)
+          throw SolverError("integral: internal: no level of resolution " +
+                            std::to_string(req.n) + " kept for the output");
         emit(req.observer);
         RunResult out = as_result(fin);
         out.work = 0;
@@ -1116,16 +1382,54 @@ class IntegralState {
       out.work = static_cast<long long>(fin.f.size());
       return out;
     }
-    fin = integral_run(scene, mu / req.n, path, max_work);
+    fin = integral_run(scene, step(req.n), path, max_work);
     emit(req.observer);
-    return as_result(fin);
+    RunResult out = as_result(fin);
+    if (t_fit > 0) out.resolution = mu / fin.dt;
+    return out;
   }
+  // A compliant head with a non-integer p: F ~ (t* − t)^p at the end, so on a uniform grid the
+  // error depends irregularly on where t* falls between nodes (Richardson then understates:
+  // φ0 = 85°, K = 100, p = 1.5 at --tol 1e-6: 3e-9 estimated, 2.7e-8 measured). The levels'
+  // steps are fitted so that a node falls on t*: Δt = t_fit/N, N = N0·n/n_start, with t_fit
+  // the end of a probe at n_start, then (revise) the answer's, until the answer lands within
+  // 1e-3 of the finest step of t_fit (as moc, characteristics/moc.hpp COMPLIANT HEAD).
+  bool fitted() const {
+    const double p = scene.contact.exponent;
+    return path == IntegralPath::Compliant && std::abs(p - std::round(p)) > 1e-12;
+  }
+  // The level's step: uniform μ/n, or fitted, t_fit/(N0 2^k) for the k-th level, k from n
+  // (the levels double the resolution the last run used, truncated: n ≈ r0 2^k within 1).
+  double step(int n) const {
+    const double mu = scene.mass_ratio_time();
+    if (!(t_fit > 0)) return mu / n;
+    const double N0 = std::max(1.0, std::round(t_fit * set.n_start / mu));
+    const double r0 = mu * N0 / t_fit;
+    const double k = std::max(0.0, std::round(std::log2(n / r0)));
+    return t_fit / (N0 * std::exp2(k));
+  }
+  bool revise(const LevelSummary& sum) {
+    if (!fitted() || !sum.ended || refits >= kMaxRefits || runs.empty()) return false;
+    const double dt = runs.back().second.dt;
+    if (t_fit > 0 && std::abs(sum.best.t - t_fit) <= 1e-3 * dt) return false;
+    t_fit = sum.best.t;
+    ++refits;
+    runs.clear();
+    return true;
+  }
+  static constexpr int kMaxRefits = 3;
   WorkModel work_model() const {
     return integral_work_model(scene, path, static_cast<double>(max_work), 1);
   }
   void preflight() {
-    if (path == IntegralPath::DirectQuadrature)
+    if (path == IntegralPath::DirectQuadrature ||
+        (path == IntegralPath::Compliant && scene.string.support_stiffness > 0))
       probe_required_levels(scene, path, set.n_start, opt.effective_tol(), max_work);
+    if (fitted()) {  // the first t_fit: the end of the contact at the first level's resolution
+      const IntegralRun probe =
+          integral_run(scene, scene.mass_ratio_time() / set.n_start, path, max_work);
+      if (probe.ended) t_fit = probe.end.t;
+    }
   }
   // Balance laws at the end time (see FIELD AND DIAGNOSTICS): --tol extrapolates each
   // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
@@ -1136,6 +1440,36 @@ class IntegralState {
                                       : balance_residual(scene, fin, rel);
     o.diagnostics.energy_drift = std::abs(drift.energy) + drift.energy_quad;
     o.diagnostics.wave_momentum_drift = std::abs(drift.momentum) + drift.momentum_quad;
+    if (path == IntegralPath::Compliant) {
+      // The extremes and the loss: the answer's level, extrapolated over (at most four of) the
+      // levels of the answer like the answer itself where --tol ran levels.
+      const IntegralRun* best = &fin;
+      if (sum)
+        for (const auto& [n, r] : runs)
+          if (n == sum->n) best = &r;
+      double fmax = best->max_force, dmax = best->max_compression, lost = best->energy_lost;
+      if (sum && sum->levels >= 2) {
+        std::vector<int> ns;
+        for (const auto& r : runs) ns.push_back(r.first);
+        const int used = std::min(sum->levels, 4);
+        const auto peaks = extrapolate_residuals(
+            ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{runs[k].second.max_force, runs[k].second.max_compression};
+            });
+        const auto loss = extrapolate_residuals(
+            ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{runs[k].second.energy_lost, 0.0};
+            });
+        if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
+          fmax = (*peaks)[0];
+          dmax = (*peaks)[1];
+        }
+        if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0) lost = std::max(0.0, (*loss)[0]);
+      }
+      o.contact.max_force = fmax;
+      o.contact.max_compression = dmax;
+      o.contact.energy_lost = lost;
+    }
   }
 
  private:
@@ -1162,15 +1496,30 @@ class IntegralState {
     Trace tr;
     const double E0 = initial_energy(scene);
     const std::size_t size = fin.f.size();
+    const bool compliant = fin.path == IntegralPath::Compliant;
+    const ContactParams& c = scene.contact;
+    const auto head = [&](double d, double lost) {  // K δ^(p+1)/(p+1) + the damping's loss
+      return compliant ? (d > 0 ? c.stiffness * std::pow(d, c.exponent + 1) / (c.exponent + 1)
+                                : 0.0) + lost
+                       : 0.0;
+    };
     for (std::size_t n = 0; n < size && n * fin.dt < fin.end.t; ++n) {
       const PointState s{n * fin.dt, fin.u0[n], fin.v[n], fin.l[n] + p.x0, fin.w[n]};
       const double ep = point_energy(scene, s);
-      tr.push(s.t, s.u0, s.v, s.l, s.w, p.m * fin.f[n], E0 - ep, ep);
+      const double d = compliant ? fin.delta[n] : 0.0;
+      tr.push(s.t, s.u0, s.v, s.l, s.w, p.m * fin.f[n],
+              E0 - ep - head(d, compliant ? fin.lost[n] : 0.0), ep);
+      if (compliant) tr.compression.push_back(d);
     }
     const double ep = point_energy(scene, fin.end);
     const double f_end =
         fin.ended ? 0.0 : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
-    tr.push(fin.end.t, fin.end.u0, fin.end.v, fin.end.l, fin.end.w, f_end, E0 - ep, ep);
+    const double d_end =
+        !compliant || fin.ended ? 0.0
+                                : Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.delta);
+    tr.push(fin.end.t, fin.end.u0, fin.end.v, fin.end.l, fin.end.w, f_end,
+            E0 - ep - head(d_end, fin.energy_lost), ep);
+    if (compliant) tr.compression.push_back(d_end);
     obs.points(std::move(tr));
   }
 
@@ -1181,6 +1530,8 @@ class IntegralState {
   const long long max_work;
   std::vector<std::pair<int, IntegralRun>> runs;
   IntegralRun fin;
+  double t_fit = 0;  // the time the levels' steps are fitted to (fitted()); 0: uniform in μ
+  int refits = 0;
 };
 
 IntegralContext::IntegralContext(const Scene& scene, const SolverOptions& opt,
@@ -1192,6 +1543,7 @@ RunResult IntegralContext::run(const RunRequest& req) { return s_->run(req); }
 WorkModel IntegralContext::work_model() const { return s_->work_model(); }
 void IntegralContext::preflight() { s_->preflight(); }
 void IntegralContext::finish(const LevelSummary* sum, Outcome& o) { s_->finish(sum, o); }
+bool IntegralContext::revise(const LevelSummary& sum) { return s_->revise(sum); }
 
 IntegralPath IntegralDiscretisation::chosen(const Scene& scene) const {
   return path == IntegralPath::Auto ? choose_path(scene) : path;
@@ -1202,7 +1554,18 @@ int IntegralDiscretisation::start_resolution(const Scene& scene) const {
   const double beta_ = scene.beta();
   const double scale_tau = std::min({1.0, beta_ > 0 ? 1.0 / beta_ : 1.0,
                                      beta_ > 0 ? std::numbers::pi / std::sqrt(beta_) : 1.0});
-  return std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+  int n = std::max(4, static_cast<int>(std::ceil(8.0 / scale_tau)));
+  // A compliant head: eight steps over its own time scale δ_m/v1, δ_m = ((p+1) m v1²/(2K))^(1/(p+1))
+  // the compression that stops it against a wall (a stiff head's contact starts in that time).
+  if (scene.contact.compliant()) {
+    const ContactParams& c = scene.contact;
+    const double v1 = scene.impactor.normal_speed, mu = scene.mass_ratio_time();
+    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
+                                2 * std::log(v1)) / (c.exponent + 1));
+    const double need = std::ceil(8.0 * mu * v1 / dm);
+    if (need > n) n = need < 1e8 ? static_cast<int>(need) : 100'000'000;
+  }
+  return n;
 }
 
 WorkModel IntegralDiscretisation::work_model(const Scene& scene) const {
@@ -1233,11 +1596,18 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   s.stopped_advice = "use moc";
   LevelSettings& set = s.levels;
   set.exponents = traits().error_exponents;  // trapezoid on a smooth kernel: even powers
+  if (c == IntegralPath::Compliant) {
+    set.exponents = compliant_exponents(scene.contact.exponent);
+    s.passes = 1 + 3;  // the fitted end's refits (IntegralState::revise)
+  }
   set.n_start = start_resolution(scene);
   set.max_levels = 14;
   set.rate_safety = 2;  // the estimate from the bests' rate (core/numerics/levels.hpp)
   // The next level's cost, known from this one: refuse rather than hang.
-  set.work_growth = c == IntegralPath::DirectQuadrature ? 4.2 : 2.5;
+  set.work_growth = c == IntegralPath::DirectQuadrature ||
+                            (c == IntegralPath::Compliant && scene.string.support_stiffness > 0)
+                        ? 4.2
+                        : 2.5;
   set.max_work = 0.4 * static_cast<double>(max_work);
   set.throw_over_work = false;
   return s;

@@ -29,6 +29,7 @@
 //                         the history sum is done online by divide and conquer with FFTW
 //                         products (Hairer–Lubich–Schlichte), O(N log² N).
 //     "direct-quadrature" v2 ≠ 0, h > 0: O(N²) kernel evaluations.
+//     "compliant-quadrature"  [contact] law = "hertz" (any h ≥ 0, any angle): below.
 //     "h0-ode"            h = 0: the kernel vanishes, u0' = −v1 e^{−t/μ} exactly and
 //                         l'' = −μ u0''² l'/(a² − l'²) is integrated by Boost.Odeint
 //                         (validation::h0_integrate, shared with `analytic`). No end.
@@ -36,6 +37,27 @@
 //   found by regula falsi (not rounded to the grid); the state there is interpolated
 //   likewise (error O(Δt⁸)). Bessel functions: glibc j0/j1 (bench_integral compares
 //   them with Boost.Math in accuracy and speed).
+//
+// COMPLIANT HEAD ([contact] law = "hertz"; physics.md, "Compliant contact")
+//   The head no longer rides the string: δ = W − u0 with W(t) = u(l(t), t) the string under
+//   it, F = K δ₊^p (1 + α δ′)₊, m u0'' = F, and the string carries the point force F, so eq. (4)
+//   holds with f = F/m in place of u0'' and (differentiating it along the path)
+//     W′(t) = −μ f(t) + μ h ∫₀ᵗ f(s) G(y) [(t−s) − (l(t)−l(s)) l′(t)/a²] ds,
+//     l''(t) = −f ū_x = −μ f [ f l′/(a² − l′²) − (h/a²) ∫₀ᵗ f(s) G(y) (l(t)−l(s)) ds ]
+//   (the mean slope ū_x of the field of any force history; the rigid l'' is this with f = u0'').
+//   Unknowns f_n, u0′_n, u0_n, W_n, W′_n, l_n, l′_n; W, u0′, u0 by the trapezoid in t, the history
+//   sums as on the direct path. Each step solves the force law for f_n (δ_n and δ′_n are affine
+//   in f_n: a monotone scalar equation, bracketed Newton) inside the fixed points in l′_n and
+//   l_n. The contact starts with δ = 0, δ′ = v1 and ends at the first zero of F (δ = 0, or
+//   1 + αδ′ = 0): found on the degree-7 extrapolant of the nodes before it (F is smooth up to
+//   the end from the left, not across it), the state there likewise. Energy: the string's
+//   (from the field), ½m|v|², K δ^(p+1)/(p+1) and the damping's loss ∫ K δ^p α δ′² dt. Order 2;
+//   F ~ (v1 t)^p at the start is not smooth for a non-integer p, so the error expansion has
+//   the exponents k p + 1 + j (k ≥ 1, j ≥ 0) beside the even ones (Navot's expansion of the
+//   trapezoid on t^p), and Richardson uses them all (compliant_exponents). At the end
+//   F ~ (t* − t)^p as well, and on a uniform grid that error depends irregularly on where t*
+//   falls between nodes: for a non-integer p the --tol levels fit their steps to t* (a node on
+//   the end of a probe, then on the answer's, refitted until it lands within 1e-3 of a step).
 //
 // ORDER
 //   Second order, with an error expansion in even powers of Δt (trapezoid on smooth
@@ -63,7 +85,7 @@
 //   after 1.8-6.1 s). β ≤ 1e6 (supports()).
 //
 // SUPPORTED SCENES
-//   Infinite string, any h ≥ 0, any angle with |v2| < a. Bounded strings are refused
+//   Infinite string, any h ≥ 0, any angle with |v2| < a; the rigid or the compliant contact. Bounded strings are refused
 //   (image sources not implemented). Re-contact after the end is not modelled.
 //
 // RESOLUTION
@@ -107,10 +129,15 @@
 
 namespace stringimpact::convolution {
 
-enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode };
+enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode, Compliant };
 std::string_view path_name(IntegralPath p);  // "fast-convolution", …
 // The path Auto resolves to for this scene.
 IntegralPath choose_path(const Scene& scene);
+
+// The error exponents of the compliant path for the contact exponent p: the even powers, and
+// for a non-integer p the exponents k p + 1 + j of the start's singularity (see COMPLIANT
+// HEAD), ascending, at most 12.
+std::vector<double> compliant_exponents(double p);
 
 // One run on one grid (Δt fixed): the building block the solver extrapolates.
 struct IntegralRun {
@@ -122,6 +149,10 @@ struct IntegralRun {
   std::vector<double> f, v, u0, l, w;
   long long kernel_evals = 0; // Bessel evaluations (direct) or kernel samples (fast)
   long long fft_work = 0;     // Σ FFT sizes × log2 (fast path)
+  // The compliant path only: compression δ, its rate δ′ and the energy the damping took,
+  // at every node; the first contact's largest force and compression and its loss.
+  std::vector<double> delta, delta_dot, lost;
+  double max_force = 0, max_compression = 0, energy_lost = 0;
 };
 
 // Runs one grid. `max_work` bounds kernel evaluations + FFT work (SolverError beyond).
@@ -158,6 +189,7 @@ class IntegralContext {
   WorkModel work_model() const;
   void preflight();
   void finish(const LevelSummary* sum, Outcome& o);
+  bool revise(const LevelSummary& sum);  // the compliant end's fitted steps (integral.cpp)
 
  private:
   std::unique_ptr<IntegralState> s_;

@@ -1,5 +1,7 @@
 #include "core/contact.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -81,11 +83,14 @@ void finish_trace(Trace& tr, const Scene& scene, const PointState& end, bool end
   for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
                   &tr.string_energy, &tr.point_energy})
     v->resize(keep);
+  const bool compliant = !tr.compression.empty();
+  if (compliant) tr.compression.resize(keep);
   const double ep = point_energy(scene, end);
   const double f_end = ended ? 0.0 : (keep ? tr.contact_force.back() : 0.0);
   const double es =
       keep ? tr.string_energy.back() + tr.point_energy.back() - ep : initial_energy(scene) - ep;
   tr.push(end.t, end.u0, end.v, end.l, end.w, f_end, es, ep);
+  if (compliant) tr.compression.push_back(ended || !keep ? 0.0 : tr.compression.back());
 }
 
 double contact_duration_lower_bound(const Scene& scene) {
@@ -95,6 +100,16 @@ double contact_duration_lower_bound(const Scene& scene) {
   const double x0 = scene.impactor.position;
   if (scene.string.right_end) t = std::min(t, (*scene.string.right_end - x0) / a);
   if (scene.string.left_end) t = std::min(t, (x0 - *scene.string.left_end) / a);
+  // A compliant head may leave sooner than a rigid one (the spring throws it back): a quarter
+  // of the time 2 δ_m/v1 it takes to compress the head fully against a wall at its impact
+  // speed, δ_m = ((p + 1) m v1²/(2K))^(1/(p+1)) (the wall's contact lasts longer than 2 δ_m/v1).
+  if (scene.contact.compliant()) {
+    const ContactParams& c = scene.contact;
+    const double v1 = scene.impactor.normal_speed;
+    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
+                                2 * std::log(v1)) / (c.exponent + 1));
+    t = std::min(t, 0.5 * dm / v1);
+  }
   return t;
 }
 

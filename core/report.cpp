@@ -121,6 +121,19 @@ std::string done_line(const Outcome& o) {
 
 // ---- the record ---------------------------------------------------------------------------
 
+namespace {
+// [contact]: the law, and a compliant head's parameters (a rigid contact has none).
+nlohmann::json contact_echo(const ContactParams& c) {
+  nlohmann::json j = {{"law", std::string(law_name(c.law))}};
+  if (c.compliant()) {
+    j["stiffness"] = c.stiffness;
+    j["exponent"] = c.exponent;
+    j["damping"] = c.damping;
+  }
+  return j;
+}
+}  // namespace
+
 nlohmann::json scene_to_json(const Scene& sc) {
   using nlohmann::json;
   json str = {{"density", sc.string.density},
@@ -139,6 +152,7 @@ nlohmann::json scene_to_json(const Scene& sc) {
                p.form == VelocityForm::SpeedAngle ? "speed_angle" : "components"}};
   return {{"string", str},
           {"impactor", imp},
+          {"contact", contact_echo(sc.contact)},
           {"run", {{"t_max", sc.run.t_max}}},
           {"output",
            {{"snapshot_times", sc.output.snapshot_times},
@@ -182,6 +196,10 @@ nlohmann::json contact_json(const ContactSummary& c) {
   j["end_reason"] = end_reason(c.ended, c.end_reason);
   j["duration"] = if_ended(c.ended, c.duration);
   j["state_at_t_max"] = state_at_t_max(c);
+  // A compliant contact's extremes and loss (absent for the rigid contact).
+  if (c.max_force) j["max_force"] = *c.max_force;
+  if (c.max_compression) j["max_compression"] = *c.max_compression;
+  if (c.energy_lost) j["energy_lost"] = *c.energy_lost;
   return j;
 }
 
@@ -200,14 +218,18 @@ std::string contact_warning(const Scene& sc, const Outcome& o) {
   const Dimensionless d = dimensionless(sc, o.contact);
   // Without a support on an infinite string (the h = 0 reduction) the force decays like
   // e^(-t/mu) and never reaches zero: a longer run would not end the contact.
-  const bool never = sc.string.contact_never_ends();
+  const bool never = sc.contact_never_ends();
+  const std::string why = sc.contact.compliant()
+                              ? "on an infinite string without a support a linear spring with "
+                                "damping ratio sqrt(K m)/(4 rho a) = " + g(sc.damping_ratio(), 6) +
+                                    " >= 1 never lets go (overdamped)"
+                              : "on an infinite string without a support it never ends (h = 0: "
+                                "the force decays like e^(-t/mu))";
   return "the contact had not ended at t_max = " + g(sc.run.t_max, 6) +
          " (run.t_max; tau = 2 rho a t/m = " + g(d.tau_star, 6) +
          "): no t* or tau* (null in the record), the state at t_max is "
          "contact.state_at_t_max; " +
-         (never ? std::string("on an infinite string without a support it never ends (h = 0: "
-                              "the force decays like e^(-t/mu))")
-                : "raise run.t_max, e.g. to " + g(4 * sc.run.t_max, 6));
+         (never ? why : "raise run.t_max, e.g. to " + g(4 * sc.run.t_max, 6));
 }
 
 nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
@@ -313,6 +335,18 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                 (o.cost.levels == 1 ? "" : "s") + ", work " +
                                 std::to_string(o.cost.work) + ")"},
   });
+  if (sc.contact.compliant()) {
+    const ContactParams& k = sc.contact;
+    const auto at = std::find_if(rows.begin(), rows.end(),
+                                 [](const auto& r) { return r.first == "contacts"; });
+    std::vector<std::pair<std::string, std::string>> extra = {
+        {"contact law", "hertz, F = K delta^p (1 + alpha delta'): K = " + g(k.stiffness) +
+                            ", p = " + g(k.exponent) + ", alpha = " + g(k.damping)}};
+    if (c.max_force) extra.push_back({"max force", g(*c.max_force)});
+    if (c.max_compression) extra.push_back({"max compression", g(*c.max_compression)});
+    if (c.energy_lost) extra.push_back({"energy lost (damping)", g(*c.energy_lost)});
+    rows.insert(at, extra.begin(), extra.end());
+  }
   if (!o.contacts_note.empty()) {
     const auto at = std::find_if(rows.begin(), rows.end(),
                                  [](const auto& r) { return r.first == "contacts"; });
@@ -334,12 +368,15 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
 
 std::string timeseries_csv(const Trace& tr) {
   const std::size_t n = tr.t.size();
-  const std::vector<const std::vector<double>*> cols = {
+  std::vector<const std::vector<double>*> cols = {
       &tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force, &tr.string_energy,
       &tr.point_energy};
+  // A compliant contact's compression δ: the last column, only where the trace has it.
+  if (!tr.compression.empty()) cols.push_back(&tr.compression);
   for (const auto* c : cols)
     if (c->size() != n) throw SolverError("trace columns have inconsistent lengths");
-  std::string out = "t,u0,u0_dot,l,l_dot,contact_force,string_energy,point_energy\n";
+  std::string out = std::string("t,u0,u0_dot,l,l_dot,contact_force,string_energy,point_energy") +
+                    (tr.compression.empty() ? "\n" : ",compression\n");
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
       const double x = (*cols[c])[i];

@@ -50,10 +50,23 @@ double ImpactorParams::angle_deg() const {
   return std::atan2(tangential_speed, normal_speed) * 180.0 / std::numbers::pi;
 }
 
+std::string_view law_name(ContactLaw law) {
+  return law == ContactLaw::Hertz ? "hertz" : "rigid";
+}
+
 double Scene::mass_ratio_time() const {
   return impactor.mass / (2.0 * string.density * string.wave_speed());
 }
 double Scene::beta() const { return string.support_frequency() * mass_ratio_time(); }
+double Scene::damping_ratio() const {
+  if (!contact.compliant()) return 0;
+  return std::sqrt(contact.stiffness * impactor.mass) / (4 * string.density * string.wave_speed());
+}
+bool Scene::contact_never_ends() const {
+  if (!string.contact_never_ends()) return false;
+  if (!contact.compliant()) return true;
+  return contact.exponent == 1 && contact.damping == 0 && damping_ratio() >= 1;
+}
 
 namespace {
 
@@ -273,6 +286,35 @@ Scene scene_from_table(const toml::table& doc) {
     sc.impactor.tangential_speed = imp.required("tangential_speed");
   }
 
+  // [contact]: law = "rigid" (the default) takes no other key; "hertz" needs stiffness.
+  const SectionReader con = section("contact");
+  if (const toml::node* n = con.node("law")) {
+    const auto* str = n->as_string();
+    if (!str)
+      throw SceneError("contact.law", "expected a string (\"rigid\" or \"hertz\"), got " +
+                                          type_name(*n) + where(*n));
+    const std::string law = str->get();
+    if (law == "hertz")
+      sc.contact.law = ContactLaw::Hertz;
+    else if (law != "rigid")
+      throw SceneError("contact.law", "unknown contact law \"" + law + "\"" + where(*n) +
+                                          "; expected \"rigid\" (the point attached while it "
+                                          "touches) or \"hertz\" (F = K delta^p (1 + alpha "
+                                          "delta'))");
+  }
+  if (!sc.contact.compliant()) {
+    for (std::string_view k : {"stiffness", "exponent", "damping"})
+      if (const toml::node* n = con.node(k))
+        throw SceneError(con.dotted(k), "given" + where(*n) +
+                                            " with contact.law = \"rigid\" (the default), which "
+                                            "takes no parameters; set contact.law = \"hertz\" "
+                                            "for a compliant head");
+  } else {
+    sc.contact.stiffness = con.required("stiffness");
+    sc.contact.exponent = con.number_or("exponent", sc.contact.exponent);
+    sc.contact.damping = con.number_or("damping", 0.0);
+  }
+
   // [run]
   sc.run.t_max = section("run").required("t_max");
 
@@ -349,6 +391,21 @@ const std::vector<SectionSchema>& scene_schema() {
            {"tangential_speed", "number", "required (one form)", "length/time",
             "v2, the velocity along the string; |v2| < a"},
            {"position", "number", "0", "length", "x where the contact starts"},
+       }},
+      {"contact",
+       "how the point meets the string: law = \"rigid\" (the default: attached while it "
+       "touches) takes no other key; law = \"hertz\", a compliant head with the compression "
+       "delta = u(l, t) - u0 and the force F = K delta^p (1 + alpha delta') >= 0",
+       {
+           {"law", "string", "\"rigid\"", "1",
+            "\"rigid\" or \"hertz\" (a spring, a Hertzian sphere, a piano hammer's felt)"},
+           {"stiffness", "number", "required (hertz)", "force/length^exponent",
+            "K > 0, F = K delta^p"},
+           {"exponent", "number", "1.5 (hertz)", "1",
+            "p in [1, " + fmt(ContactParams::max_exponent) +
+                "]: 1 a linear spring, 1.5 Hertz, 2-3.5 piano felt"},
+           {"damping", "number", "0 (hertz)", "time/length",
+            "alpha >= 0, Hunt-Crossley: F = K delta^p (1 + alpha delta'); 0: elastic"},
        }},
       {"run", "how long a run may last",
        {
@@ -492,6 +549,20 @@ void validate(const Scene& sc) {
                          fmt(p.normal_speed) + ", speed " + fmt(p.speed()));
   positive("run.t_max", sc.run.t_max);
 
+  if (sc.contact.compliant()) {
+    const ContactParams& c = sc.contact;
+    positive("contact.stiffness", c.stiffness);
+    finite("contact.exponent", c.exponent);
+    if (!(c.exponent >= 1 && c.exponent <= ContactParams::max_exponent))
+      throw SceneError("contact.exponent", "must lie in [1, " + fmt(ContactParams::max_exponent) +
+                                               "] (1: a linear spring, 1.5: Hertz), got " +
+                                               fmt(c.exponent));
+    finite("contact.damping", c.damping);
+    if (c.damping < 0)
+      throw SceneError("contact.damping", "must be >= 0 (Hunt-Crossley alpha), got " +
+                                              fmt(c.damping));
+  }
+
   if (s.left_end) finite("string.left_end", *s.left_end);
   if (s.right_end) finite("string.right_end", *s.right_end);
   if (s.left_end && s.right_end && !(*s.left_end < *s.right_end))
@@ -540,6 +611,24 @@ void validate(const Scene& sc) {
                      "beta^2 = (h m/(2 rho a))^2 overflows double precision (beta = " +
                          fmt(h * mu) + ", k = " + fmt(s.support_stiffness) +
                          "): the solvers' scaled support stiffness is beta^2");
+  // The compliant head in the solvers' units (core/units.hpp): K' = K (a mu)^p / T (the force
+  // unit is T, the length unit a mu) and alpha' = alpha a; neither may leave double range.
+  if (sc.contact.compliant()) {
+    const ContactParams& c = sc.contact;
+    const double log_k = std::log(c.stiffness) + c.exponent * std::log(a * mu) - std::log(s.tension);
+    if (!(log_k < std::log(std::numeric_limits<double>::max()) &&
+          log_k > std::log(std::numeric_limits<double>::min())))
+      throw SceneError("contact.stiffness",
+                       "K (a mu)^p / T = exp(" + fmt(log_k) + ") is out of double range (K = " +
+                           fmt(c.stiffness) + ", p = " + fmt(c.exponent) + ", a mu = " +
+                           fmt(a * mu) + ", T = " + fmt(s.tension) +
+                           "): the solvers' scaled stiffness (force unit T, length unit a mu) "
+                           "would lose its digits");
+    if (!std::isfinite(c.damping * a))
+      throw SceneError("contact.damping", "alpha a = " + fmt(c.damping * a) +
+                                              " is out of double range (alpha = " +
+                                              fmt(c.damping) + ", a = " + fmt(a) + ")");
+  }
   const OutputParams& o = sc.output;
   if (o.snapshot_points < 2 || o.snapshot_points > OutputParams::max_snapshot_points)
     throw SceneError("output.snapshot_points",

@@ -47,6 +47,23 @@ struct ImpactorParams {
   double angle_deg() const;       // φ0 = atan(v2/v1), from the normal
 };
 
+// How the point meets the string ([contact]). "rigid" (the default): the point is attached
+// while it touches (u0 = u(l(t), t)) and the contact ends when its force reaches zero.
+// "hertz": a compliant head (a spring, a Hertzian sphere, a piano hammer's felt) between the
+// point and the string, with the compression δ = u(l(t), t) − u0 and the force
+// F = K δ₊^p (1 + α δ′) ≥ 0 (physics.md, "Compliant contact"): m u0″ = F, the string carries
+// the point force F at l(t), and the contact ends where F returns to zero.
+enum class ContactLaw { Rigid, Hertz };
+struct ContactParams {
+  ContactLaw law = ContactLaw::Rigid;
+  double stiffness = 0;   // K > 0, force/length^p (hertz)
+  double exponent = 1.5;  // p ≥ 1 (1: a linear spring; 3/2: Hertz; 2–3.5: piano felt)
+  double damping = 0;     // α ≥ 0, Hunt–Crossley, time/length
+  bool compliant() const { return law == ContactLaw::Hertz; }
+  static constexpr double max_exponent = 10;  // the documented range of p: [1, 10]
+};
+std::string_view law_name(ContactLaw law);  // "rigid", "hertz"
+
 struct RunParams {
   double t_max = 100.0;           // the run stops here if contact has not ended
 };
@@ -65,12 +82,19 @@ struct OutputParams {
 struct Scene {
   StringParams string;
   ImpactorParams impactor;
+  ContactParams contact;
   RunParams run;
   OutputParams output;
 
   // Derived groups of seed 000 / physics.md.
   double mass_ratio_time() const;  // μ = m/(2ρa): the natural time unit
   double beta() const;             // β = h m/(2ρa)
+  // The first contact provably never ends, however long the run: on an infinite string without
+  // a support (h = 0) a rigid contact's force decays like e^(−t/μ); a linear spring (p = 1,
+  // α = 0) there is a damped oscillator whose damping ratio ζ = √(Km)/(4ρa) ≥ 1 never lets go.
+  bool contact_never_ends() const;
+  // ζ = √(Km)/(4ρa) of a compliant head on the infinite h = 0 string (0 for the rigid one).
+  double damping_ratio() const;
 };
 
 // The scene file's schema: every section and every key it may hold, with what the key is.
@@ -80,9 +104,12 @@ struct Scene {
 // every key is read and that the defaults are the parser's).
 struct KeySchema {
   std::string name;           // "density"
-  std::string type;           // "number" (a TOML float or integer), "integer", "array of numbers"
+  std::string type;           // "number" (a TOML float or integer), "integer", "array of numbers",
+                              // "string"
   std::string default_value;  // "required"; "required (one form)" for the velocity keys (see
-                              // [impactor]); "none" (absent); else the value the parser uses
+                              // [impactor]); "required (hertz)" and `X (hertz)` for the keys of
+                              // a compliant contact (absent with law = "rigid"); "none"
+                              // (absent); else the value the parser uses (JSON)
   std::string unit;           // the dimension in the scene's units ("mass/length"); "1": none
   std::string meaning;        // one line: the symbol, what it is, its allowed range
 };

@@ -56,6 +56,11 @@ struct ContactSummary {
   // not ended: the state at t_max). "left_span" (the point slides off at a fixed end) is
   // reserved; no solver reports it (moc stops with an error there). Empty: from `ended`.
   std::string end_reason;
+  // A compliant contact ([contact] law = "hertz"; none with the rigid one): the largest force
+  // F and compression δ over the first contact, and the energy the damping took from it
+  // (∫ K δ^p α δ′² dt; 0 when α = 0). Not covered by Accuracy::error_estimate (the solver's
+  // header says how it computes them).
+  std::optional<double> max_force{}, max_compression{}, energy_lost{};
 };
 
 // One contact of a run that may have several (a bounded string can catch the point
@@ -96,6 +101,10 @@ struct Cost {
 // Time series of the point and the energy split; filled when record_trace is set.
 struct Trace {
   std::vector<double> t, u0, u0_dot, l, l_dot, contact_force, string_energy, point_energy;
+  // δ = u(l, t) − u0 at every node of a compliant contact (empty for the rigid one): the
+  // CSV's `compression` column, written only when it is filled. string_energy then excludes
+  // the head's potential K δ^(p+1)/(p+1).
+  std::vector<double> compression;
   void push(double t_, double u0_, double v, double l_, double w, double f, double es,
             double ep) {
     t.push_back(t_); u0.push_back(u0_); u0_dot.push_back(v); l.push_back(l_);
@@ -177,6 +186,10 @@ struct SolverTraits {
   bool extrapolate = true;
   std::string resolution_unit;          // the unit of --resolution ("" when it has none)
   std::string order_note;               // order and accuracy in words (the docs' solver table)
+  // It models a compliant head ([contact] law = "hertz"). The registry refuses such a scene,
+  // naming the solver, for one that does not declare it (a plugin built before the key), so
+  // that no solver silently answers the rigid contact for it.
+  bool compliant_contact = false;
   // Conformance cases (validation/conformance/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;

@@ -1,5 +1,6 @@
 #include "core/units.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace stringimpact {
@@ -25,6 +26,15 @@ Scene to_canonical(const Scene& sc, UnitScales& u) {
   c.impactor.normal_speed = sc.impactor.normal_speed / a;
   c.impactor.tangential_speed = sc.impactor.tangential_speed / a;
   c.run.t_max = sc.run.t_max / mu;
+  // The compliant head (scene.cpp's validate checks the range): F' = F/T (the force unit
+  // (m/2) a mu/mu² is ρa² = T), δ' = δ/(aμ), so K' = K (aμ)^p/T; α δ′ is unit-free: α' = α a.
+  if (sc.contact.compliant()) {
+    c.contact.stiffness = std::exp(std::log(sc.contact.stiffness) +
+                                   sc.contact.exponent * std::log(u.length) -
+                                   std::log(sc.string.tension));
+    if (u.length == 1 && sc.string.tension == 1) c.contact.stiffness = sc.contact.stiffness;
+    c.contact.damping = sc.contact.damping * a;
+  }
   for (double& t : c.output.snapshot_times) t /= mu;
   return c;
 }
@@ -36,6 +46,9 @@ void from_canonical(Outcome& o, const UnitScales& u) {
   c.tangential_velocity *= u.speed;
   c.slide *= u.length;
   c.deflection *= u.length;
+  if (c.max_force) *c.max_force *= u.force();
+  if (c.max_compression) *c.max_compression *= u.length;
+  if (c.energy_lost) *c.energy_lost *= u.energy();
   for (ContactRecord& r : o.contacts) {
     r.start *= u.time;
     r.end *= u.time;
@@ -49,6 +62,7 @@ void from_canonical(Outcome& o, const UnitScales& u) {
   for (double& x : tr.l) x = u.origin + x * u.length;
   for (double& x : tr.l_dot) x *= u.speed;
   for (double& x : tr.contact_force) x *= u.force();
+  for (double& x : tr.compression) x *= u.length;
   for (double& x : tr.string_energy) x *= u.energy();
   for (double& x : tr.point_energy) x *= u.energy();
   for (Snapshot& s : o.snapshots) {

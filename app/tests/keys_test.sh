@@ -21,7 +21,7 @@ rc=$?
 if ! keys=$(python3 - "$WORK/json" <<'PY'
 import json, sys
 secs = json.load(open(sys.argv[1]))
-assert [s["section"] for s in secs] == ["string", "impactor", "run", "output"], secs
+assert [s["section"] for s in secs] == ["string", "impactor", "contact", "run", "output"], secs
 for s in secs:
     assert s["meaning"] and s["keys"], s["section"]
     for k in s["keys"]:

@@ -384,3 +384,106 @@ TEST(Integral, RefusesANearlyGrazingSolveItCannotResolveUpFront) {
   EXPECT_TRUE(o.contact.ended);
   EXPECT_LE(o.accuracy.error_estimate, 1e-6);
 }
+
+// ---- the compliant head ([contact] law = "hertz", integral.hpp COMPLIANT HEAD) -----------
+
+namespace {
+si::Scene with_head(si::Scene s, double K, double p, double alpha = 0) {
+  s.contact.law = si::ContactLaw::Hertz;
+  s.contact.stiffness = K;
+  s.contact.exponent = p;
+  s.contact.damping = alpha;
+  return s;
+}
+}  // namespace
+
+// A linear spring on the h = 0 string is a damped oscillator (canonical: m = 2, 2ρa = 2):
+// ζ = √(2K)/4, t* = π/ω_d, u0'(t*) = v1 e^(−ζπ/√(1−ζ²)), u0(t*) = −μ v1 (1 + that).
+TEST(IntegralCompliant, LinearSpringOnTheH0StringIsTheDampedOscillator) {
+  const si::Scene s = with_head(canonical(0, 0, 1, 40), 0.5, 1);
+  EXPECT_EQ(choose_path(s), IntegralPath::Compliant);
+  const double zeta = std::sqrt(2 * 0.5) / 4, w0 = std::sqrt(0.5 / 2);
+  const double wd = w0 * std::sqrt(1 - zeta * zeta), E = std::exp(-zeta * pi / std::sqrt(1 - zeta * zeta));
+  const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-10));
+  ASSERT_TRUE(o.contact.ended);
+  const double err = std::max({std::abs(o.contact.duration - pi / wd) / (pi / wd),
+                               std::abs(o.contact.normal_velocity - E),
+                               std::abs(o.contact.deflection + (1 + E))});
+  EXPECT_LT(err, 1e-10);
+  EXPECT_LE(err, o.accuracy.error_estimate + 1e-13) << "the estimate understates";
+  EXPECT_EQ(o.cost.path, "compliant-quadrature");
+  // The largest compression of the oscillator: δ = (v1/ω_d) e^(−ζω0 t) sin(ω_d t).
+  const double tm = std::atan2(wd, zeta * w0) / wd;
+  const double dmax = std::exp(-zeta * w0 * tm) * std::sin(wd * tm) / wd;
+  ASSERT_TRUE(o.contact.max_compression);
+  EXPECT_NEAR(*o.contact.max_compression, dmax, 1e-6 * dmax);
+  EXPECT_EQ(*o.contact.energy_lost, 0.0);
+}
+
+// ζ ≥ 1: the critically damped spring never lets go.
+TEST(IntegralCompliant, CriticallyDampedSpringNeverEnds) {
+  const si::Scene s = with_head(canonical(0, 0, 1, 20), 8, 1);
+  ASSERT_TRUE(s.contact_never_ends());
+  const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+  EXPECT_FALSE(o.contact.ended);
+  EXPECT_NEAR(o.contact.duration, 20.0, 1e-12);
+}
+
+// Integer exponents keep the trapezoid's even-power expansion: step halving divides the error by
+// 4 (p = 2, skew on a support, where the history sums and the slide are all at work).
+TEST(IntegralCompliant, MeasuredOrderIsTwoForAnIntegerExponent) {
+  const si::Scene s = with_head(canonical(1, 45, 1, 100), 100, 2);
+  const IntegralRun ref = integral_run(s, 1.0 / 2048);
+  std::vector<double> err;
+  for (int n : {64, 128, 256}) err.push_back(std::abs(integral_run(s, 1.0 / n).end.t - ref.end.t));
+  for (std::size_t i = 1; i < err.size(); ++i) {
+    const double order = std::log2(err[i - 1] / err[i]);
+    EXPECT_NEAR(order, 2.0, 0.1) << "n = " << (64 << i);
+  }
+}
+
+// The energy balance with the head's potential and the damping's loss, on the default scene's
+// skew impact with a support; the loss is reported, and absent without damping.
+TEST(IntegralCompliant, EnergyBalanceCountsTheHeadAndItsDamping) {
+  for (double alpha : {0.0, 0.5}) {
+    const si::Scene s = with_head(si::default_scene(), 100, 1.5, alpha);
+    const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-7));
+    ASSERT_TRUE(o.contact.ended);
+    EXPECT_LT(o.diagnostics.energy_drift, std::max(100 * o.accuracy.error_estimate, 1e-8))
+        << "alpha = " << alpha;
+    EXPECT_LT(o.diagnostics.wave_momentum_drift, std::max(100 * o.accuracy.error_estimate, 1e-8));
+    ASSERT_TRUE(o.contact.energy_lost);
+    if (alpha == 0)
+      EXPECT_EQ(*o.contact.energy_lost, 0.0);
+    else
+      EXPECT_GT(*o.contact.energy_lost, 1e-3 * si::initial_energy(s));
+    EXPECT_GT(*o.contact.max_force, 0.0);
+  }
+}
+
+// K → ∞ is the rigid contact: a linear spring's t* approaches the exact rigid one like 1/K.
+TEST(IntegralCompliant, RigidLimitIsApproachedLikeOneOverK) {
+  const si::Scene rigid = canonical(1, 0, 1, 100);
+  const double t_rigid = central_impact_end(1).tau_star;
+  std::vector<double> d;
+  for (double K : {1e2, 1e3}) {
+    const si::Outcome o = IntegralSolver{}.solve(with_head(rigid, K, 1), tol_opt(1e-9));
+    d.push_back(std::abs(o.contact.duration - t_rigid));
+    EXPECT_LT(o.accuracy.error_estimate, 1e-3 * d.back());
+  }
+  EXPECT_NEAR(std::log10(d[0] / d[1]), 1.0, 0.05);
+}
+
+// The trace of a compliant run has the compression column, zero at both ends of the contact.
+TEST(IntegralCompliant, TraceHasTheCompression) {
+  si::SolverOptions opt = tol_opt(1e-5);
+  opt.record_trace = true;
+  const si::Outcome o = IntegralSolver{}.solve(with_head(si::default_scene(), 100, 1.5), opt);
+  const si::Trace& tr = o.trace;
+  ASSERT_EQ(tr.compression.size(), tr.t.size());
+  EXPECT_EQ(tr.compression.front(), 0.0);
+  EXPECT_EQ(tr.compression.back(), 0.0);
+  double dmax = 0;
+  for (double d : tr.compression) dmax = std::max(dmax, d);
+  EXPECT_NEAR(dmax, *o.contact.max_compression, 1e-3 * dmax);
+}

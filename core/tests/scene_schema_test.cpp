@@ -24,6 +24,10 @@ const std::string components =
     "[string]\ndensity = 1\ntension = 1\n[impactor]\nmass = 2\nnormal_speed = 0.5\n"
     "tangential_speed = 0.25\n[run]\nt_max = 10\n";
 
+// A compliant head ([contact] law = "hertz"): the base of the [contact] keys, whose defaults
+// ("1.5 (hertz)") hold with that law (with the rigid one they are absent).
+const std::string hertz = polar + "[contact]\nlaw = \"hertz\"\nstiffness = 100\n";
+
 // A value each key accepts (with the base scene it is valid in) and the value the scene's JSON
 // echo (core/report.hpp, scene_to_json) then shows. One entry a schema key: a key added to the
 // schema without one here fails SamplesCoverTheSchema.
@@ -48,6 +52,10 @@ const std::map<std::string, Sample>& samples() {
       {"run.t_max", {"42", &polar, 42.0}},
       {"output.snapshot_times", {"[0.5, 2]", &polar, nlohmann::json::array({0.5, 2.0})}},
       {"output.snapshot_points", {"17", &polar, 17}},
+      {"contact.law", {"\"hertz\"", &hertz, "hertz"}},
+      {"contact.stiffness", {"50", &hertz, 50.0}},
+      {"contact.exponent", {"2.5", &hertz, 2.5}},
+      {"contact.damping", {"0.125", &hertz, 0.125}},
   };
   return m;
 }
@@ -82,7 +90,7 @@ std::string without(const std::string& text, const si::SectionSchema& sec,
 }  // namespace
 
 TEST(SceneSchema, SectionsAndKeysAreDescribed) {
-  const std::set<std::string> types = {"number", "integer", "array of numbers"};
+  const std::set<std::string> types = {"number", "integer", "array of numbers", "string"};
   ASSERT_FALSE(si::scene_schema().empty());
   for (const auto& sec : si::scene_schema()) {
     EXPECT_FALSE(sec.meaning.empty()) << sec.name;
@@ -153,14 +161,35 @@ TEST(SceneSchema, RequiredKeysAreRequired) {
     }
   }
   EXPECT_EQ(required, 4);  // density, tension, mass, t_max
+  // contact.stiffness is required with law = "hertz" and refused with the rigid law.
+  for (const auto& [sec, k] : all_keys()) {
+    if (k->default_value != "required (hertz)") continue;
+    const std::string key = dotted(*sec, *k);
+    try {
+      si::parse_scene(without(hertz, *sec, *k));
+      ADD_FAILURE() << key << ": accepted without it";
+    } catch (const si::SceneError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  }
 }
 
 // The defaults the schema states are the ones the parser uses when the key is left out.
 TEST(SceneSchema, DefaultsAreTheParsers) {
   const nlohmann::json echo = si::scene_to_json(si::parse_scene(polar));
+  const nlohmann::json echo_hertz = si::scene_to_json(si::parse_scene(hertz));
+  const std::string with_hertz = " (hertz)";
   for (const auto& [sec, k] : all_keys()) {
     const std::string key = dotted(*sec, *k);
     if (k->default_value.starts_with("required")) continue;
+    if (k->default_value.ends_with(with_hertz)) {  // a compliant head's default: absent if rigid
+      EXPECT_FALSE(echo[sec->name].contains(k->name)) << key << " is echoed for a rigid contact";
+      ASSERT_EQ(without(hertz, *sec, *k), hertz) << key << ": the base scene sets it";
+      const std::string d =
+          k->default_value.substr(0, k->default_value.size() - with_hertz.size());
+      EXPECT_EQ(echo_hertz[sec->name][k->name], nlohmann::json::parse(d)) << key;
+      continue;
+    }
     ASSERT_EQ(without(polar, *sec, *k), polar) << key << ": the base scene sets it";
     const nlohmann::json& section = echo[sec->name];
     if (k->default_value == "none") {

@@ -22,6 +22,7 @@ const std::string S = "density = 1\ntension = 1\nsupport_stiffness = 1\n";
 const std::string I = "mass = 2\nspeed = 1\nangle_deg = 45\n";
 const std::string C = "mass = 2\nnormal_speed = 0.5\ntangential_speed = 0.25\n";
 const std::string R = "t_max = 100\n";
+const std::string nos = "density = 1\ntension = 1\n";  // [string] without support
 
 std::string doc(const std::string& s = S, const std::string& i = I, const std::string& r = R,
                 const std::string& extra = "") {
@@ -195,6 +196,32 @@ TEST(SceneParse, MissingFile) {
   }
 }
 
+// A compliant head is read with its defaults (p = 1.5, alpha = 0) and echoed; the rigid law
+// echoes only its name.
+TEST(SceneParse, CompliantContactIsReadAndEchoed) {
+  const si::Scene rigid = si::parse_scene(doc());
+  EXPECT_FALSE(rigid.contact.compliant());
+  EXPECT_EQ(si::scene_to_json(rigid)["contact"], nlohmann::json({{"law", "rigid"}}));
+  const si::Scene h = si::parse_scene(doc(), {"contact.law=\"hertz\"", "contact.stiffness=250"});
+  ASSERT_TRUE(h.contact.compliant());
+  EXPECT_EQ(h.contact.stiffness, 250.0);
+  EXPECT_EQ(h.contact.exponent, 1.5);
+  EXPECT_EQ(h.contact.damping, 0.0);
+  const si::Scene f = si::parse_scene(
+      doc(S, I, R, "[contact]\nlaw = \"hertz\"\nstiffness = 4.5e9\nexponent = 2.5\ndamping = 1e-4\n"));
+  EXPECT_EQ(f.contact.exponent, 2.5);
+  EXPECT_EQ(si::scene_to_json(f)["contact"]["damping"], 1e-4);
+  // The damping ratio of a linear spring on the h = 0 string: sqrt(K m)/(4 rho a).
+  const si::Scene lin = si::parse_scene(
+      doc(nos, I, R), {"contact.law=\"hertz\"", "contact.stiffness=8", "contact.exponent=1"});
+  EXPECT_DOUBLE_EQ(lin.damping_ratio(), 1.0);
+  EXPECT_TRUE(lin.contact_never_ends());
+  const si::Scene under = si::parse_scene(
+      doc(nos, I, R), {"contact.law=\"hertz\"", "contact.stiffness=2", "contact.exponent=1"});
+  EXPECT_DOUBLE_EQ(under.damping_ratio(), 0.5);
+  EXPECT_FALSE(under.contact_never_ends());
+}
+
 // ---- every way input is refused ------------------------------------------------------
 
 struct BadCase {
@@ -215,8 +242,6 @@ TEST_P(SceneRejects, NamesTheKey) {
     EXPECT_EQ(e.key(), c.key) << e.what();
   }
 }
-
-const std::string nos = "density = 1\ntension = 1\n";  // [string] without support
 
 INSTANTIATE_TEST_SUITE_P(
     Bad, SceneRejects,
@@ -353,7 +378,34 @@ INSTANTIATE_TEST_SUITE_P(
                 "string.support_stiffness"},
         // and one whose beta^2 overflows (the refusals printed "beta = inf")
         BadCase{"beta_squared_overflows", doc(), {"impactor.mass=1e200"},
-                "string.support_stiffness"}),
+                "string.support_stiffness"},
+        // [contact]: the law's name, its parameters' ranges, parameters of the rigid law
+        BadCase{"unknown_contact_law", doc(), {"contact.law=\"spring\""}, "contact.law"},
+        BadCase{"contact_law_not_string", doc(), {"contact.law=1"}, "contact.law"},
+        BadCase{"hertz_without_stiffness", doc(), {"contact.law=\"hertz\""},
+                "contact.stiffness"},
+        BadCase{"hertz_stiffness_zero", doc(), {"contact.law=\"hertz\"", "contact.stiffness=0"},
+                "contact.stiffness"},
+        BadCase{"hertz_stiffness_negative", doc(),
+                {"contact.law=\"hertz\"", "contact.stiffness=-5"}, "contact.stiffness"},
+        BadCase{"hertz_exponent_below_one", doc(),
+                {"contact.law=\"hertz\"", "contact.stiffness=1", "contact.exponent=0.5"},
+                "contact.exponent"},
+        BadCase{"hertz_exponent_above_range", doc(),
+                {"contact.law=\"hertz\"", "contact.stiffness=1", "contact.exponent=11"},
+                "contact.exponent"},
+        BadCase{"hertz_damping_negative", doc(),
+                {"contact.law=\"hertz\"", "contact.stiffness=1", "contact.damping=-0.1"},
+                "contact.damping"},
+        BadCase{"rigid_with_stiffness", doc(), {"contact.stiffness=100"}, "contact.stiffness"},
+        BadCase{"rigid_with_exponent", doc(), {"contact.law=\"rigid\"", "contact.exponent=2"},
+                "contact.exponent"},
+        BadCase{"rigid_with_damping", doc(), {"contact.damping=0"}, "contact.damping"},
+        // the scaled stiffness K (a mu)^p / T must stay in double range
+        BadCase{"hertz_stiffness_overflows_scaled", doc(),
+                {"contact.law=\"hertz\"", "contact.stiffness=1e300", "contact.exponent=10",
+                 "impactor.mass=1e100"},
+                "contact.stiffness"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
 // ---- the report of a run (core/report.hpp): the contract fields, no NaN ----------------
