@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -20,6 +22,15 @@
 #include <boost/math/quadrature/exp_sinh.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/tools/roots.hpp>
+// Odeint's steppers keep uninitialised work arrays that its controller copies on construction
+// (GCC: "may be used uninitialized" inside the headers): harmless, silenced for them only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
+#include <boost/numeric/odeint/stepper/generation.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
+#pragma GCC diagnostic pop
 
 namespace stringimpact::validation {
 
@@ -1035,6 +1046,1286 @@ std::vector<double> BoundedHistory::breakpoints() const {
   return out;
 }
 
+// ---- 4. a compliant head (central impact, h = 0) --------------------------------------------
+
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+
+// The scaled state: δ/δr, u0′/v1, u0/δr, E_string/E0, E_lost/E0 (δr the compression scale).
+using CY = std::array<double, 5>;
+using CStepper = odeint::runge_kutta_fehlberg78<CY>;
+using CControlled = odeint::controlled_runge_kutta<CStepper>;
+
+constexpr long long kMaxOdeSteps = 4000000;  // a stiff head (K ≫ (2ρa)²/m) costs steps
+
+std::string cnum(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+// The head's law and the scales of a compliant scene.
+struct CModel {
+  double rho = 0, a = 0, m = 0, Z = 0, K = 0, p = 1, alpha = 0, v1 = 0;
+  // Scales: the force Fr = min(K δw^p, 2ρa v1) (δw: the compression against a wall, the largest
+  // possible; 2ρa v1: the largest force the string takes), δr = (Fr/K)^(1/p), T = δr/v1, E0.
+  double Fr = 0, dr = 0, T = 0, E0 = 0;
+  double kpow(double d) const {  // K |d|^p
+    const double ad = std::abs(d);
+    if (p == 1) return K * ad;
+    if (p == 2) return K * ad * ad;
+    return K * std::pow(ad, p);
+  }
+  // F, and num = 1 − α(u0′ + G/2ρa), of the sign of 1 + αδ′. `continued`: the analytic
+  // continuation through δ = 0 and num = 0 (for the root searches), else the law (≥ 0).
+  double force(double d, double v, double G, bool continued, double& num) const {
+    num = alpha == 0 ? 1.0 : 1 - alpha * (v + G / Z);
+    if (!continued && (d <= 0 || num <= 0)) return 0;
+    const double kd = kpow(d);
+    const double s = d >= 0 ? kd : -kd;
+    return alpha == 0 ? s : s * num / (1 + alpha * kd / Z);
+  }
+  // The state in the scene's units from the scaled one (F, δ′ need G).
+  CompliantState state(double t, const CY& y, double G, bool contact) const {
+    CompliantState s;
+    s.t = t;
+    s.delta = dr * y[0];
+    s.v = v1 * y[1];
+    s.u0 = dr * y[2];
+    s.string_energy = E0 * y[3];
+    s.energy_lost = E0 * y[4];
+    double num = 0;
+    s.force = contact ? force(s.delta, s.v, G, false, num) : 0.0;
+    s.delta_dot = -(s.force + G) / Z - s.v;
+    s.contact = contact;
+    return s;
+  }
+  // min(δ/δr, num): > 0 exactly where the law gives F > 0.
+  double indicator(const CY& y, double G) const {
+    const double num = alpha == 0 ? 1.0 : 1 - alpha * (v1 * y[1] + G / Z);
+    return std::min(y[0], num);
+  }
+};
+
+CModel cmodel(const Scene& sc) {
+  CModel c;
+  c.rho = sc.string.density;
+  c.a = std::sqrt(sc.string.tension / c.rho);
+  c.m = sc.impactor.mass;
+  c.Z = 2 * c.rho * c.a;
+  c.K = sc.contact.stiffness;
+  c.p = sc.contact.exponent;
+  c.alpha = sc.contact.damping;
+  c.v1 = sc.impactor.normal_speed;
+  c.E0 = 0.5 * c.m * c.v1 * c.v1;
+  // K δw^(p+1)/(p+1) = E0, in logarithms (no overflow for extreme K).
+  const double log_dw = (std::log(c.p + 1) + std::log(c.E0) - std::log(c.K)) / (c.p + 1);
+  const double log_fw = std::log(c.K) + c.p * log_dw;
+  const double log_fr = std::min(log_fw, std::log(c.Z * c.v1));
+  c.Fr = std::exp(log_fr);
+  c.dr = std::exp((log_fr - std::log(c.K)) / c.p);
+  c.T = c.dr / c.v1;
+  if (!(c.Fr > 0 && std::isfinite(c.Fr) && c.dr > 0 && std::isfinite(c.dr) && c.T > 0 &&
+        std::isfinite(c.T)))
+    throw SolverError("analytic: the compliant head's scales leave double range (K = " +
+                      cnum(c.K) + ", p = " + cnum(c.p) + ")");
+  return c;
+}
+
+std::string compliant_refusal_impl(const Scene& sc) {
+  if (!sc.contact.compliant()) return "analytic: not a compliant contact";
+  if (sc.string.support_stiffness != 0)
+    return "analytic: no exact reduction for a compliant head on an elastic support "
+           "(support_stiffness > 0): the string under the point is no longer a pure "
+           "impedance 2 rho a";
+  if (sc.impactor.tangential_speed != 0)
+    return "analytic: no exact reduction for a skew impact with a compliant head "
+           "(tangential_speed != 0: the point slides along the string)";
+  if (!(sc.impactor.normal_speed > 0))
+    return "analytic: a compliant impact needs normal_speed > 0";
+  const auto& s = sc.string;
+  const double x0 = sc.impactor.position;
+  if ((s.left_end && !(*s.left_end < x0)) || (s.right_end && !(x0 < *s.right_end)))
+    return "analytic: the impact point must lie strictly between the fixed ends";
+  return {};
+}
+
+void require_compliant(const Scene& sc) {
+  const std::string why = compliant_refusal_impl(sc);
+  if (!why.empty()) throw SolverError(why);
+}
+
+// The contact ends (or starts) where the indicator crosses zero inside the accepted step from
+// (t0, y0) to t1: TOMS 748 on states re-integrated from (t0, y0) to full precision.
+template <class Eval>
+double crossing(Eval indicator_at, double t0, double t1, double f0, double f1) {
+  if (f1 == 0) return t1;
+  std::uintmax_t max_iter = 200;
+  const auto r = boost::math::tools::toms748_solve(indicator_at, t0, t1, f0, f1,
+                                                   boost::math::tools::eps_tolerance<double>(),
+                                                   max_iter);
+  // The end of the bracket on the side where the contact still holds (before the crossing).
+  return r.first;
+}
+
+// After a contact starts at ts the force grows like (t − ts)^p, not smooth at ts for a
+// non-integer p, and the embedded error estimate of the Runge–Kutta pair then understates the
+// error (measured for p = 1.5 on the infinite string: 5e-11 in δ at tolerance 1e-13). On
+// [ts, tw) the state is integrated in σ = √(t − ts) instead, where F ~ σ^(2p) (measured: 1e-14
+// for p = 1.2 … 4.1, for tw − ts from 0.01 to 0.3 of the time scale δr/v1).
+struct Warp {
+  double ts = 0, tw = -std::numeric_limits<double>::infinity();
+  bool on(double t) const { return t < tw; }
+  double sigma(double t) const { return std::sqrt(std::max(0.0, t - ts)); }
+};
+// The window after a start at ts with the compression rate s0 > 0: 1/20 of the time δr/s0
+// (none for an integer p: (t − ts)^p is smooth).
+Warp warp_after(const CModel& c, double ts, double s0) {
+  if (c.p == std::floor(c.p)) return {};
+  const double w = 0.05 * c.dr / std::max(s0, 0.1 * c.v1);
+  return {ts, ts + w};
+}
+
+template <class Sys>
+struct Warped {
+  const Sys* sys;
+  double ts;
+  void operator()(const CY& y, CY& dy, double s) const {
+    (*sys)(y, dy, ts + s * s);
+    for (double& x : dy) x *= 2 * s;
+  }
+};
+
+// The controller and its step sizes in t and in σ.
+struct Stepping {
+  CControlled ctl;
+  double dt, ds;
+  Stepping(double tol, double dt0, double ds0)
+      : ctl(odeint::make_controlled(tol, tol, CStepper())), dt(dt0), ds(ds0) {}
+  // One attempt from (t, y) towards `target`: true when accepted (t and y then updated; t lands
+  // exactly on the target, or on the window's end, when the step reaches it).
+  template <class Sys>
+  bool step(const Sys& sys, const Warp& w, CY& y, double& t, double target) {
+    CY out;
+    if (w.on(t)) {
+      const double tgt = std::min(target, w.tw);
+      const double s = w.sigma(t), s1 = w.sigma(tgt);
+      if (!(s1 > s)) {
+        t = tgt;
+        return true;
+      }
+      double h = std::min(ds, s1 - s);
+      const bool last = h >= s1 - s;
+      double sn = s;
+      if (ctl.try_step(Warped<Sys>{&sys, w.ts}, y, sn, out, h) != odeint::success) {
+        ds = h;
+        if (!(ds > 0)) throw SolverError("analytic: the compliant contact's step size underflowed");
+        return false;
+      }
+      ds = last ? std::max(ds, h) : h;
+      y = out;
+      t = last ? tgt : std::min(tgt, w.ts + sn * sn);
+      return true;
+    }
+    double h = std::min(dt, target - t);
+    const bool last = h >= target - t;
+    double tn = t;
+    if (ctl.try_step(sys, y, tn, out, h) != odeint::success) {
+      dt = h;
+      if (!(dt > 1e-300 * std::max(1.0, std::abs(t))))
+        throw SolverError("analytic: the compliant contact's step size underflowed");
+      return false;
+    }
+    dt = last ? std::max(dt, h) : h;  // a step cut short to land says little
+    y = out;
+    t = last ? target : tn;
+    return true;
+  }
+};
+
+// y advanced from t0 to t1 (exactly) by the controlled stepper (in σ inside the window).
+template <class Sys>
+CY advance(const Sys& sys, const Warp& w, CY y, double t0, double t1, double tol, double dt,
+           double ds) {
+  Stepping st(tol, dt, ds);
+  double t = t0;
+  for (long it = 0; t < t1; ++it) {
+    if (it > 1000000)
+      throw SolverError("analytic: the compliant contact's re-integration did not converge");
+    st.step(sys, w, y, t, t1);
+  }
+  return y;
+}
+
+// The ODE of 4b/4c. G(t) from the history (none: the infinite string); in flight F = 0.
+template <class GFun>
+struct CRhs {
+  const CModel* c;
+  const GFun* g;
+  bool flight;
+  void operator()(const CY& y, CY& dy, double t) const {
+    const double d = c->dr * y[0], v = c->v1 * y[1];
+    const double G = (*g)(t);
+    double num = 0;
+    const double F = flight ? 0.0 : c->force(d, v, G, true, num);
+    const double dd = -(F + G) / c->Z - v;
+    dy[0] = dd / c->dr;
+    dy[1] = F / (c->m * c->v1);
+    dy[2] = v / c->dr;
+    dy[3] = F * (F + G) / (c->Z * c->E0);
+    double lost = 0;
+    if (d > 0 && (flight || c->alpha > 0)) {
+      const double kd = c->kpow(d);
+      lost = flight ? -dd * kd : c->alpha * kd * dd * dd;
+    }
+    dy[4] = lost / c->E0;
+  }
+};
+
+struct NoHistory {
+  double operator()(double) const { return 0.0; }
+};
+
+}  // namespace
+
+double compliant_potential(const ContactParams& c, double delta) {
+  if (!(delta > 0)) return 0;
+  return c.stiffness * std::pow(delta, c.exponent + 1) / (c.exponent + 1);
+}
+
+std::string compliant_refusal(const Scene& scene) { return compliant_refusal_impl(scene); }
+
+// ---- 4a. the linear spring on the infinite string: a damped oscillator ------------------------
+
+namespace {
+
+struct SpringForm {
+  double m, K, Z, v1, w0, sigma, zeta;
+  explicit SpringForm(const Scene& sc) {
+    const CModel c = cmodel(sc);
+    if (c.p != 1 || c.alpha != 0)
+      throw SolverError("analytic: linear_spring_*: needs exponent 1 and damping 0");
+    if (!sc.string.infinite())
+      throw SolverError("analytic: linear_spring_*: needs the infinite string");
+    m = c.m;
+    K = c.K;
+    Z = c.Z;
+    v1 = c.v1;
+    w0 = std::sqrt(K / m);
+    sigma = K / (2 * Z);  // ζ ω0
+    zeta = sigma / w0;
+  }
+  // δ/v1, δ′/v1, u0′/v1 at t: under-, critically and over-damped.
+  void at(double t, double& d, double& dd, double& v) const {
+    if (zeta < 1) {
+      const double wd = w0 * std::sqrt((1 - zeta) * (1 + zeta));
+      const double e = std::exp(-sigma * t), sn = std::sin(wd * t), cs = std::cos(wd * t);
+      d = e * sn / wd;
+      dd = e * (cs - sigma * sn / wd);
+      v = -e * (cs + sigma * sn / wd);
+    } else if (zeta == 1) {
+      const double e = std::exp(-w0 * t);
+      d = t * e;
+      dd = e * (1 - w0 * t);
+      v = -e * (1 + w0 * t);
+    } else {
+      const double wo = w0 * std::sqrt((zeta - 1) * (zeta + 1));
+      const double ep = std::exp((wo - sigma) * t), em = std::exp(-(wo + sigma) * t);
+      const double ch = 0.5 * (ep + em), sh = 0.5 * (ep - em);
+      d = sh / wo;
+      dd = ch - sigma * sh / wo;
+      v = -(ch + sigma * sh / wo);
+    }
+  }
+  // The contact's end π/ω_d (infinite for ζ ≥ 1), and the time of the largest compression.
+  double t_end() const {
+    if (zeta >= 1) return std::numeric_limits<double>::infinity();
+    return pi / (w0 * std::sqrt((1 - zeta) * (1 + zeta)));
+  }
+  double t_peak() const {
+    if (zeta < 1) {
+      const double wd = w0 * std::sqrt((1 - zeta) * (1 + zeta));
+      return std::atan2(wd, sigma) / wd;
+    }
+    if (zeta == 1) return 1 / w0;
+    const double wo = w0 * std::sqrt((zeta - 1) * (zeta + 1));
+    return std::atanh(wo / sigma) / wo;
+  }
+  CompliantState state(double t) const {
+    double d = 0, dd = 0, v = 0;
+    at(t, d, dd, v);
+    CompliantState s;
+    s.t = t;
+    s.delta = v1 * d;
+    s.delta_dot = v1 * dd;
+    s.v = v1 * v;
+    s.force = K * s.delta;
+    // w = −I/Z with I = m (u0′ + v1) (the head's momentum), u0 = w − δ.
+    s.u0 = -m * (s.v + v1) / Z - s.delta;
+    s.string_energy = 0.5 * m * v1 * v1 - 0.5 * m * s.v * s.v - 0.5 * K * s.delta * s.delta;
+    s.energy_lost = 0;
+    s.contact = true;
+    return s;
+  }
+};
+
+}  // namespace
+
+CompliantState linear_spring_state(const Scene& scene, double t) {
+  const SpringForm f(scene);
+  const double te = f.t_end();
+  if (!(t < te)) {  // at (or past) the end: δ = 0, F = 0, u0′ = v1 e^{−σ t*}
+    CompliantState s;
+    s.t = te;
+    s.v = f.v1 * std::exp(-f.sigma * te);
+    s.delta = 0;
+    s.force = 0;
+    s.delta_dot = -s.v;
+    s.u0 = -f.m * (s.v + f.v1) / f.Z;
+    s.string_energy = 0.5 * f.m * (f.v1 * f.v1 - s.v * s.v);
+    s.contact = false;
+    return s;
+  }
+  return f.state(std::max(t, 0.0));
+}
+
+CompliantContact linear_spring_contact(const Scene& scene) {
+  const SpringForm f(scene);
+  const double te = f.t_end(), t_max = scene.run.t_max;
+  CompliantContact c;
+  c.start = 0;
+  c.at_start = f.state(0);
+  c.ended = te <= t_max;
+  c.end = c.ended ? te : t_max;
+  c.end_cause = c.ended ? "compression" : "";
+  c.at_end = c.ended ? linear_spring_state(scene, te) : f.state(t_max);
+  const double tp = std::min(f.t_peak(), c.end);
+  const CompliantState pk = f.state(tp);
+  c.max_compression = pk.delta;
+  c.t_max_compression = tp;
+  c.max_force = pk.force;  // F = K δ
+  c.t_max_force = tp;
+  c.energy_lost = 0;
+  return c;
+}
+
+// ---- 4b. any p, α on the infinite string: Boost.Odeint -----------------------------------------
+
+namespace {
+
+// A compression end at δ = 0 must have δ′ < 0 there. With δ′ ≥ −floor the crossing is the
+// integration's noise: the compression decayed to it while the head still pressed in (an
+// overdamped head), and the true end (if any) cannot be resolved. On the infinite string the
+// floor is 1e-8 v1 (the head's u0′ = −δ′ there is then at the level of the integration's
+// absolute error: measured, the overdamped spring "ends" at t ≈ 30 with u0′ ~ ±1e-14 v1); on
+// a string with ends 0 (a graze there is a real, if ill-conditioned, end).
+void check_compression_end(const CModel& c, double delta_dot, double t, double floor) {
+  if (delta_dot >= -floor)
+    throw SolverError(
+        "analytic: the compression fell to the integration's resolution at t = " + cnum(t) +
+        " with the head still pressing in, or all but at rest (delta' = " + cnum(delta_dot) +
+        ": an overdamped head, K = " + cnum(c.K) + ", p = " + cnum(c.p) +
+        "); its end of contact is not resolved; use a shorter run.t_max");
+}
+
+// The end of a compression after (t0, y0), δ falling to 0 with δ′ < 0. F ~ K δ^p is not smooth
+// at the end either (for a non-integer p), and a root search on states integrated in t inherits
+// the stepper's understated error there (measured for p = 1.5, 2.5: 1e-10 in t*). Integrated
+// instead in ξ = √(δ/δr) from ξ0 down to 0, with t a component of the state: F ~ ξ^(2p), and
+// the end is ξ = 0 exactly. False where δ′ ≥ 0 on the way (no monotone approach: a graze), or
+// where 1 + αδ′ reaches 0 first (a damping end): the caller then goes on in t. It is started
+// from an accepted state once the end is predicted within the next step (δ/|δ′| < 2 dt), so
+// that no step in t ever straddles the end (a step across it, with its stages on both sides,
+// passes the error test with its error understated: measured 1e-9 in t* at tolerance 1e-15).
+using CYT = std::array<double, 6>;  // CY and (t − t0)/T
+template <class Sys, class Num>
+bool compression_end(const Sys& sys, Num num, const CModel& c, const CY& y0, double t0,
+                     double t_limit, double tol, double& te, CY& ye) {
+  if (!(y0[0] > 0)) return false;
+  bool ok = true;
+  auto rhs = [&](const CYT& z, CYT& dz, double xi) {
+    CY y{xi * xi, z[1], z[2], z[3], z[4]}, dy{};
+    const double t = t0 + c.T * z[5];
+    sys(y, dy, t);
+    if (!(dy[0] < 0) || !(num(y, t) > 0)) {  // not monotone, or the damping ends it first
+      ok = false;
+      dz.fill(0.0);
+      return;
+    }
+    const double dt_dxi = 2 * xi / dy[0];  // dt/dξ (dδ/dξ = 2ξ δr)
+    dz[0] = 2 * xi;
+    for (int i = 1; i < 5; ++i) dz[i] = dy[i] * dt_dxi;
+    dz[5] = dt_dxi / c.T;
+  };
+  auto ctl = odeint::make_controlled(tol, tol, odeint::runge_kutta_fehlberg78<CYT>());
+  CYT z{y0[0], y0[1], y0[2], y0[3], y0[4], 0.0};
+  const double xi0 = std::sqrt(y0[0]);
+  double xi = xi0, h = -0.05 * xi0;
+  for (int it = 0; xi > 0; ++it) {
+    // Not there by t_limit (a decay towards δ = 0 that never gets there, an overdamped head):
+    // no end in reach.
+    if (it > 20000 || !ok || t0 + c.T * z[5] > t_limit) return false;
+    double hs = std::max(h, -xi);  // h < 0: towards ξ = 0
+    const bool last = hs <= -xi;
+    CYT out;
+    double xn = xi;
+    if (ctl.try_step(rhs, z, xn, out, hs) != odeint::success) {
+      h = hs;
+      continue;
+    }
+    if (!ok) return false;
+    z = out;
+    xi = last ? 0.0 : xn;
+    h = last ? h : hs;
+  }
+  te = t0 + c.T * z[5];
+  ye = {0.0, z[1], z[2], z[3], z[4]};
+  return ok && te >= t0;
+}
+
+// The march of 4b: accepted steps stored, the end found between two of them.
+class InfiniteMarch {
+ public:
+  InfiniteMarch(const Scene& sc, double tol) : c_(cmodel(sc)), tol_(tol), t_max_(sc.run.t_max) {
+    require_compliant(sc);
+    if (!sc.string.infinite())
+      throw SolverError("analytic: compliant_infinite_run needs the infinite string");
+    warp_ = warp_after(c_, 0.0, c_.v1);
+  }
+  CompliantRun run(std::shared_ptr<const InfiniteMarch> self);
+
+ private:
+  using Rhs = CRhs<NoHistory>;
+  Rhs rhs() const { return Rhs{&c_, &none_, false}; }
+  // The state at t: re-integrated from the stored step at or before it; after the end the
+  // head's free flight.
+  CompliantState state_at(double t) const {
+    if (ended_ && t >= t_end_) {  // the head flies away; the string under it stays (G = 0)
+      CompliantState e = end_;
+      e.t = t;
+      e.u0 += e.v * (t - t_end_);
+      e.delta -= e.v * (t - t_end_);
+      e.delta_dot = -e.v;
+      e.contact = false;
+      return e;
+    }
+    if (t <= 0) return state(0, ys_.front());
+    return state(t, at(std::min(t, t_end_)));
+  }
+  // The state at t from the stored step at or before it.
+  CY at(double t) const {
+    const std::size_t k =
+        std::max<std::ptrdiff_t>(0, std::upper_bound(ts_.begin(), ts_.end(), t) - ts_.begin() - 1);
+    return advance(rhs(), warp_, ys_[k], ts_[k], t, tol_, dts_[k], dss_[k]);
+  }
+  CompliantState state(double t, const CY& y) const { return c_.state(t, y, 0.0, true); }
+
+  CModel c_;
+  double tol_, t_max_;
+  Warp warp_;
+  bool ended_ = false;
+  double t_end_ = 0;
+  CompliantState end_;
+  NoHistory none_;
+  double dummy_ = 0;
+  std::vector<double> ts_, dts_, dss_;
+  std::vector<CY> ys_;
+};
+
+CompliantRun InfiniteMarch::run(std::shared_ptr<const InfiniteMarch> self) {
+  CompliantRun out;
+  const Rhs sys = rhs();
+  Stepping st(tol_, 1e-3 * c_.T, std::sqrt(1e-4 * c_.T));
+  double t = 0;
+  CY y{0.0, -1.0, 0.0, 0.0, 0.0};
+  ts_.push_back(t);
+  ys_.push_back(y);
+  dts_.push_back(st.dt);
+  dss_.push_back(st.ds);
+  std::size_t kF = 0, kD = 0;  // the stored steps with the largest F and δ
+  double bestF = 0, bestD = 0;
+  bool ended = false;
+  double t_end = t_max_;
+  // A crossing with δ′ ≥ −1e-8 v1 is the integration's noise (check_compression_end). A linear
+  // spring (p = 1) with ζ = √(Km)/(4ρa) ≥ 1 gets there by its overdamped decay, never to end (its
+  // linearisation at δ = u0′ = 0 is the oscillator of 4a for any α): the march then goes on to
+  // t_max in contact (the law continued through δ = 0 is smooth for p = 1). Otherwise such a
+  // crossing is refused (SolverError).
+  const double floor = 1e-8 * c_.v1;
+  const bool overdamped_spring = c_.p == 1 && std::sqrt(c_.K * c_.m) / (2 * c_.Z) >= 1;
+  bool decayed = false;
+  auto noise_crossing = [&](double delta_dot) { return overdamped_spring && delta_dot >= -floor; };
+  CY y_end{};
+  std::string cause;
+  while (true) {
+    if (out.steps > kMaxOdeSteps)
+      throw SolverError("analytic: the compliant contact took more than " +
+                        std::to_string(kMaxOdeSteps) + " Odeint steps (a very stiff head: K = " +
+                        cnum(c_.K) + ", p = " + cnum(c_.p) + "); use a shorter run.t_max");
+    const CY y0 = y;
+    const double t0 = t, dt0 = st.dt, ds0 = st.ds;
+    if (!st.step(sys, warp_, y, t, t_max_)) continue;
+    ++out.steps;
+    const double ind = c_.indicator(y, 0.0);
+    if (ind <= 0 && !decayed) {
+      if (ts_.size() == 1)
+        throw SolverError("analytic: the compliant contact ended within its first step");
+      // The end lies in (t0, t]: the first zero of the indicator there (a compression end in
+      // ξ, compression_end; a damping end, F ∝ 1 + αδ′ smooth there, by TOMS 748 in t).
+      auto f = [&](double s) {
+        return c_.indicator(advance(sys, warp_, y0, t0, s, tol_, dt0, ds0), 0.0);
+      };
+      t_end = crossing(f, t0, t, c_.indicator(y0, 0.0), ind);
+      y_end = advance(sys, warp_, y0, t0, t_end, tol_, dt0, ds0);
+      const double num = c_.alpha == 0 ? 1.0 : 1 - c_.alpha * c_.v1 * y_end[1];
+      cause = y_end[0] <= num ? "compression" : "damping";
+      if (cause == "compression") {
+        if (noise_crossing(-c_.v1 * y_end[1])) {  // decayed, never to end: go on to t_max
+          decayed = true;
+          cause.clear();
+        } else {
+          check_compression_end(c_, -c_.v1 * y_end[1], t_end, floor);  // δ′ = −u0′ at F = 0
+          y_end[0] = 0;
+        }
+      }
+      if (!decayed) {
+        ended = true;
+        break;
+      }
+    }
+    // A compression end predicted within the next step: integrated to it in ξ from here.
+    if (!decayed) {
+      const double dd = -c_.v1 * y[1] - c_.force(c_.dr * y[0], c_.v1 * y[1], 0.0, true, dummy_) / c_.Z;
+      if (dd < 0 && c_.dr * y[0] < -2 * st.dt * dd && !warp_.on(t)) {
+        double tc = 0;
+        CY yc{};
+        auto numf = [this](const CY& yy, double) {
+          return c_.alpha == 0 ? 1.0 : 1 - c_.alpha * c_.v1 * yy[1];
+        };
+        const double t_lim = std::min(t_max_, t + 4 * c_.dr * y[0] / -dd);
+        if (compression_end(sys, numf, c_, y, t, t_lim, tol_, tc, yc) && tc <= t_max_ &&
+            !noise_crossing(-c_.v1 * yc[1])) {
+          t_end = tc;
+          y_end = yc;
+          cause = "compression";
+          check_compression_end(c_, -c_.v1 * y_end[1], t_end, floor);
+          ended = true;
+          ts_.push_back(t);
+          ys_.push_back(y);
+          dts_.push_back(st.dt);
+          dss_.push_back(st.ds);
+          break;
+        }
+      }
+    }
+    ts_.push_back(t);
+    ys_.push_back(y);
+    dts_.push_back(st.dt);
+    dss_.push_back(st.ds);
+    const CompliantState s = state(t, y);
+    if (s.force > bestF) bestF = s.force, kF = ts_.size() - 1;
+    if (s.delta > bestD) bestD = s.delta, kD = ts_.size() - 1;
+    if (t >= t_max_) {
+      y_end = y;
+      t_end = t_max_;
+      break;
+    }
+  }
+  CompliantContact& c = out.contact;
+  c.start = 0;
+  c.at_start = state(0, ys_.front());
+  c.ended = ended;
+  c.end = t_end;
+  c.end_cause = cause;
+  c.at_end = c_.state(t_end, y_end, 0.0, !ended);
+  if (ended) c.at_end.force = 0;
+  c.energy_lost = c.at_end.energy_lost;
+  ended_ = ended;
+  t_end_ = t_end;
+  end_ = c.at_end;
+  // The maxima: where δ′ and F′ change sign next to the largest sampled value (TOMS 748 on
+  // re-integrated states; F′ = F_δ δ′ + F_u0′ u0″ from the law), else the sample itself.
+  auto dF = [this](const CompliantState& st) {
+    const double d = st.delta;
+    if (!(d > 0)) return 0.0;
+    const double kd = c_.kpow(d), kd1 = c_.p * kd / d * st.delta_dot;  // (K δ^p)′
+    const double num = 1 - c_.alpha * st.v, D = 1 + c_.alpha * kd / c_.Z;
+    const double vdot = st.force / c_.m;
+    return (kd1 * num - kd * c_.alpha * vdot) / D - kd * num * (c_.alpha * kd1 / c_.Z) / (D * D);
+  };
+  auto around = [&](std::size_t k, auto deriv, auto value, double& best, double& tb) {
+    const double lo = ts_[k > 0 ? k - 1 : 0];
+    const double hi = std::min(k + 1 < ts_.size() ? ts_[k + 1] : t_end, t_end);
+    auto g = [&](double s) { return deriv(state(s, at(s))); };
+    const double glo = g(lo), ghi = g(hi);
+    if (!(glo > 0 && ghi < 0)) return;
+    const double tm = crossing(g, lo, hi, glo, ghi);
+    const double v = value(state(tm, at(tm)));
+    if (v > best) best = v, tb = tm;
+  };
+  c.max_force = bestF;
+  c.t_max_force = ts_[kF];
+  c.max_compression = bestD;
+  c.t_max_compression = ts_[kD];
+  around(kF, dF, [](const CompliantState& st) { return st.force; }, c.max_force, c.t_max_force);
+  around(kD, [](const CompliantState& st) { return st.delta_dot; },
+         [](const CompliantState& st) { return st.delta; }, c.max_compression, c.t_max_compression);
+  out.state = [self](double t) { return self->state_at(t); };
+  return out;
+}
+
+}  // namespace
+
+CompliantRun compliant_infinite_run(const Scene& scene, double tol) {
+  auto m = std::make_shared<InfiniteMarch>(scene, tol);
+  return m->run(m);
+}
+
+// ---- 4c. the method of steps with the image sources of the fixed ends ---------------------------
+
+namespace {
+
+constexpr int kNodes = 24;                     // Chebyshev points per panel
+constexpr int kMaxGeneration = 16;             // breakpoints: events shifted by ≤ 16 delays
+constexpr std::size_t kMaxBreakpoints = 200000;
+constexpr std::size_t kMaxPanels = 400000;
+constexpr std::size_t kMaxDelays = 20000;
+constexpr std::size_t kMaxContacts = 10000;
+
+// The Chebyshev points of the second kind on [−1, 1] (ascending) and the map from values there
+// to the coefficients of the interpolant (DCT-I).
+struct Cheb {
+  std::array<double, kNodes> x{};
+  std::array<std::array<double, kNodes>, kNodes> M{};
+  Cheb() {
+    const int n = kNodes - 1;
+    for (int j = 0; j <= n; ++j) x[j] = -std::cos(pi * j / n);
+    x[0] = -1;
+    x[n] = 1;
+    for (int k = 0; k <= n; ++k)
+      for (int j = 0; j <= n; ++j) {
+        const double wj = (j == 0 || j == n) ? 0.5 : 1.0;
+        double v = (2.0 / n) * wj * std::cos(pi * double(k) * double(j) / n) * ((k % 2) ? -1.0 : 1.0);
+        if (k == 0 || k == n) v *= 0.5;
+        M[k][j] = v;
+      }
+  }
+  std::vector<double> coefficients(const std::array<double, kNodes>& f) const {
+    std::vector<double> c(kNodes, 0.0);
+    for (int k = 0; k < kNodes; ++k) {
+      double s = 0;
+      for (int j = 0; j < kNodes; ++j) s += M[k][j] * f[j];
+      c[k] = s;
+    }
+    return c;
+  }
+};
+const Cheb& cheb() {
+  static const Cheb c;
+  return c;
+}
+
+double clenshaw(const std::vector<double>& c, double x) {
+  double b1 = 0, b2 = 0;
+  for (std::size_t k = c.size() - 1; k >= 1; --k) {
+    const double b0 = c[k] + 2 * x * b1 - b2;
+    b2 = b1;
+    b1 = b0;
+  }
+  return c[0] + x * b1 - b2;
+}
+
+double cheb_tail(const std::vector<double>& c) {
+  return std::abs(c[kNodes - 1]) + std::abs(c[kNodes - 2]);
+}
+
+using CPanel = CompliantHistory::Panel;
+using CModelData = CompliantHistory::Model;
+
+double panel_x(const CPanel& p, double t) {
+  if (!(p.b > p.a)) return 0;
+  return std::clamp((2 * t - p.a - p.b) / (p.b - p.a), -1.0, 1.0);
+}
+
+CModelData model_data(const Scene& sc) {
+  CModelData d;
+  d.rho = sc.string.density;
+  d.a = std::sqrt(sc.string.tension / d.rho);
+  d.m = sc.impactor.mass;
+  d.K = sc.contact.stiffness;
+  d.p = sc.contact.exponent;
+  d.alpha = sc.contact.damping;
+  d.v1 = sc.impactor.normal_speed;
+  d.x0 = sc.impactor.position;
+  d.left = sc.string.left_end.has_value();
+  d.right = sc.string.right_end.has_value();
+  if (d.left) d.x_left = *sc.string.left_end;
+  if (d.right) d.x_right = *sc.string.right_end;
+  return d;
+}
+
+// The distances |x − X| from x to x0 and to each image X of it within `reach`, with σ (the
+// direct source first). Measured from the left end (or the right one) so that they keep their
+// digits wherever the string lies.
+template <class F>
+void for_each_source(const CModelData& md, double x, double reach, F&& f) {
+  if (!md.left && !md.right) {
+    const double d = std::abs(x - md.x0);
+    if (d <= reach) f(d, 1.0);
+    return;
+  }
+  if (md.left != md.right) {  // one end: the source and its single (negative) image
+    const double xi = md.left ? x - md.x_left : md.x_right - x;
+    const double xi0 = md.left ? md.x0 - md.x_left : md.x_right - md.x0;
+    const double d0 = std::abs(xi - xi0), d1 = std::abs(xi + xi0);
+    if (d0 <= reach) f(d0, 1.0);
+    if (d1 <= reach) f(d1, -1.0);
+    return;
+  }
+  // Two ends, L = x_R − x_L: X = x0 + 2nL (σ = +1), X = 2x_L − x0 + 2nL (σ = −1).
+  const double L = md.x_right - md.x_left;
+  const double xi = x - md.x_left, xi0 = md.x0 - md.x_left;
+  auto family = [&](double off, double sign) {  // |off − 2nL| ≤ reach
+    const double lo = std::ceil((off - reach) / (2 * L)), hi = std::floor((off + reach) / (2 * L));
+    if (!(hi - lo < 1e7))
+      throw SolverError("analytic: compliant contact: too many image sources (reach " +
+                        cnum(reach) + " over a string of length " + cnum(L) + ")");
+    for (double n = lo; n <= hi; n += 1) {
+      const double d = std::abs(off - 2 * n * L);
+      if (d <= reach) f(d, sign);
+    }
+  };
+  family(xi - xi0, 1.0);
+  family(xi + xi0, -1.0);
+}
+
+std::vector<StringImage> images_of(const CModelData& md, double t_last) {
+  std::vector<std::pair<double, double>> raw;
+  for_each_source(md, md.x0, md.a * t_last, [&](double d, double s) {
+    if (d > 0) raw.emplace_back(d / md.a, s);
+  });
+  std::sort(raw.begin(), raw.end());
+  std::vector<StringImage> out;
+  for (const auto& [d, s] : raw) {
+    if (!out.empty() && d - out.back().delay <= 1e-13 * d)
+      out.back().sign += s;
+    else
+      out.push_back({d, s});
+  }
+  std::erase_if(out, [](const StringImage& im) { return im.sign == 0; });
+  if (out.size() > kMaxDelays)
+    throw SolverError("analytic: compliant contact: more than " + std::to_string(kMaxDelays) +
+                      " reflections reach the point before the end of the run (the impact is "
+                      "very close to an end, or run.t_max is long); use a shorter run.t_max");
+  return out;
+}
+
+// The march of 4c.
+class CompliantMarch {
+ public:
+  CompliantMarch(const Scene& sc, double t_end, double tol, bool first_only,
+                 std::vector<double> extra)
+      : c_(cmodel(sc)), t_end_(t_end), tol_(tol), first_only_(first_only),
+        tension_(sc.string.tension), st_(tol, 1e-3 * c_.T, std::sqrt(1e-4 * c_.T)) {
+    require_compliant(sc);
+    if (!(t_end > 0) || !std::isfinite(t_end))
+      throw SolverError("analytic: compliant_history needs 0 < t_end < inf");
+    h_.model = model_data(sc);
+    h_.images = images_of(h_.model, t_end);
+    d_min_ = h_.images.empty() ? std::numeric_limits<double>::infinity() : h_.images.front().delay;
+    add_breakpoint(t_end, kMaxGeneration);
+    for (double x : extra)
+      if (x > 0 && x < t_end) add_breakpoint(x, kMaxGeneration);
+    const auto& md = h_.model;
+    if (md.left || md.right) {
+      inv_d_ = (md.left ? 1 / (md.x0 - md.x_left) : 0.0) + (md.right ? 1 / (md.x_right - md.x0) : 0.0);
+    }
+  }
+  CompliantHistory run();
+
+ private:
+  struct GView {
+    const CompliantMarch* m;
+    double operator()(double t) const { return m->G(t); }
+  };
+  using Rhs = CRhs<GView>;
+  struct Attempt {
+    bool event = false;
+    double t_event = 0;
+    CY y_event{};
+    std::array<std::array<double, kNodes>, 6> f{};
+    CY y_end{};
+    double tail = 0;
+  };
+
+  double F_hist(double s) const {
+    const auto& P = h_.panel_list;
+    const std::size_t k =
+        std::max<std::ptrdiff_t>(0, std::upper_bound(starts_.begin(), starts_.end(), s) - starts_.begin() - 1);
+    const CPanel& p = P[k];
+    if (!p.contact) return 0;
+    return clenshaw(p.F, panel_x(p, s));
+  }
+  double G(double t) const {
+    double g = 0;
+    for (const StringImage& im : h_.images) {
+      const double s = t - im.delay;
+      if (s <= 0) break;
+      g += im.sign * F_hist(s);
+    }
+    return g;
+  }
+  void add_breakpoint(double x, int gen) {
+    if (!(x > t_) || !(x <= t_end_)) return;
+    const double tol = 16 * std::numeric_limits<double>::epsilon() * std::max(x, c_.T);
+    auto it = bp_.lower_bound(x - tol);
+    if (it != bp_.end() && it->first <= x + tol) {
+      it->second = std::min(it->second, gen);
+      return;
+    }
+    if (bp_.size() >= kMaxBreakpoints)
+      throw SolverError("analytic: compliant contact: more than " +
+                        std::to_string(kMaxBreakpoints) +
+                        " breakpoints (contact events shifted by reflections) before the end of "
+                        "the run; use a shorter run.t_max");
+    bp_.emplace(x, gen);
+  }
+  void propagate(double b, int gen) {
+    if (gen >= kMaxGeneration) return;
+    for (const StringImage& im : h_.images) {
+      const double x = b + im.delay;
+      if (x >= t_end_) break;
+      add_breakpoint(x, gen + 1);
+    }
+  }
+  Attempt attempt(double a, double b, const CY& ya, bool detect);
+  void accept(double a, double b, const Attempt& A);
+  void event(double te, CY& y);
+  void finish_contacts();
+
+  CModel c_;
+  double t_end_, tol_;
+  bool first_only_;
+  double tension_;
+  double inv_d_ = 0;  // 1/d_L + 1/d_R (0: no end)
+  double d_min_ = 0;
+  CompliantHistory h_;
+  std::vector<double> starts_;
+  std::map<double, int> bp_;
+  double t_ = 0;
+  CY y_{0.0, -1.0, 0.0, 0.0, 0.0};
+  bool contact_ = true;
+  Stepping st_;
+  Warp warp_;
+};
+
+CompliantMarch::Attempt CompliantMarch::attempt(double a, double b, const CY& ya, bool detect) {
+  const Cheb& ch = cheb();
+  Attempt A;
+  std::array<double, kNodes> tn{};
+  for (int j = 0; j < kNodes; ++j) tn[j] = 0.5 * (a + b) + 0.5 * (b - a) * ch.x[j];
+  tn[0] = a;
+  tn[kNodes - 1] = b;
+  const GView gv{this};
+  const Rhs sys{&c_, &gv, !contact_};
+  CY y = ya;
+  double t = a;
+  auto sample = [&](int j, double tj, const CY& yj) {
+    const double G = gv(tj);
+    double num = 0;
+    const double d = c_.dr * yj[0], v = c_.v1 * yj[1];
+    A.f[0][j] = contact_ ? c_.force(d, v, G, false, num) : 0.0;
+    A.f[1][j] = d;
+    A.f[2][j] = v;
+    A.f[3][j] = c_.dr * yj[2];
+    A.f[4][j] = c_.E0 * yj[3];
+    A.f[5][j] = c_.E0 * yj[4];
+  };
+  sample(0, a, y);
+  for (int j = 1; j < kNodes; ++j) {
+    while (t < tn[j]) {
+      if (h_.steps > kMaxOdeSteps)
+        throw SolverError("analytic: the compliant contact took more than " +
+                          std::to_string(kMaxOdeSteps) + " Odeint steps (a very stiff head: K = " +
+                          cnum(c_.K) + ", p = " + cnum(c_.p) + "); use a shorter run.t_max");
+      const CY y0 = y;
+      const double t0 = t, dt0 = st_.dt, ds0 = st_.ds;
+      if (!st_.step(sys, warp_, y, t, tn[j])) continue;
+      ++h_.steps;
+      if (detect) {
+        const double i0 = c_.indicator(y0, gv(t0)), i1 = c_.indicator(y, gv(t));
+        const bool hit = contact_ ? (i1 <= 0) : (i1 > 0 && i0 <= 0);
+        if (hit) {
+          A.event = true;
+          if (contact_ && i0 <= 0) {  // not pressing at the step's start (a graze): end there
+            A.t_event = t0;
+            A.y_event = y0;
+            return A;
+          }
+          const Warp w = warp_;
+          const double tol = tol_;
+          auto f = [&](double s) {
+            return c_.indicator(advance(sys, w, y0, t0, s, tol, dt0, ds0), gv(s));
+          };
+          A.t_event = crossing(f, t0, t, i0, i1);
+          A.y_event = advance(sys, w, y0, t0, A.t_event, tol, dt0, ds0);
+          return A;
+        }
+        // A compression end predicted within the next step: integrated to it in ξ from here
+        // (compression_end), an event if it falls within the panel.
+        if (contact_ && !warp_.on(t)) {
+          const double G = gv(t), d = c_.dr * y[0], v = c_.v1 * y[1];
+          double num = 0;
+          const double dd = -(c_.force(d, v, G, true, num) + G) / c_.Z - v;
+          if (dd < 0 && d < -2 * st_.dt * dd) {
+            auto numf = [this, &gv](const CY& yy, double tt) {
+              return c_.alpha == 0 ? 1.0 : 1 - c_.alpha * (c_.v1 * yy[1] + gv(tt) / c_.Z);
+            };
+            double tc = 0;
+            CY yc{};
+            if (compression_end(sys, numf, c_, y, t, std::min(b, t + 4 * d / -dd), tol_, tc, yc) &&
+                tc <= b) {
+              A.event = true;
+              A.t_event = tc;
+              A.y_event = yc;
+              return A;
+            }
+          }
+        }
+      }
+    }
+    sample(j, tn[j], y);
+  }
+  A.y_end = y;
+  // The samples are at the rounded times tn[j], off the Chebyshev points by up to ulp(t)/(b − a)
+  // of the panel (3e-8 for a panel of 1e-8 at t = 2, which put ~1e-12 of F′ into the tail:
+  // measured). Each is moved to its point to first order: f_j += f′(x_j)(x_j − x̂_j).
+  {
+    std::array<double, kNodes> dx{};
+    bool any = false;
+    for (int j = 1; j + 1 < kNodes; ++j) {
+      const double xh = ((tn[j] - a) - (b - tn[j])) / (b - a);
+      dx[j] = ch.x[j] - xh;
+      any = any || dx[j] != 0;
+    }
+    if (any) {
+      for (auto& f : A.f) {
+        const std::vector<double> c = ch.coefficients(f);
+        std::vector<double> cd(kNodes, 0.0);  // d/dx of the series
+        for (int k = kNodes - 1; k >= 1; --k)
+          cd[k - 1] = (k + 1 < kNodes ? cd[k + 1] : 0.0) + 2 * k * c[k];
+        cd[0] *= 0.5;
+        for (int j = 1; j + 1 < kNodes; ++j)
+          if (dx[j] != 0) f[j] += dx[j] * clenshaw(cd, ch.x[j]);
+      }
+    }
+  }
+  const double fscale = c_.Fr;
+  double dscale = c_.dr;
+  for (double d : A.f[1]) dscale = std::max(dscale, std::abs(d));
+  A.tail = std::max(cheb_tail(ch.coefficients(A.f[0])) / fscale,
+                    cheb_tail(ch.coefficients(A.f[1])) / dscale);
+  return A;
+}
+
+void CompliantMarch::accept(double a, double b, const Attempt& A) {
+  if (h_.panel_list.size() >= kMaxPanels)
+    throw SolverError("analytic: compliant contact: more than " + std::to_string(kMaxPanels) +
+                      " panels before the end of the run; use a shorter run.t_max");
+  const Cheb& ch = cheb();
+  CPanel p;
+  p.a = a;
+  p.b = b;
+  p.contact = contact_;
+  p.F = ch.coefficients(A.f[0]);
+  p.delta = ch.coefficients(A.f[1]);
+  p.v = ch.coefficients(A.f[2]);
+  p.u0 = ch.coefficients(A.f[3]);
+  p.Es = ch.coefficients(A.f[4]);
+  p.El = ch.coefficients(A.f[5]);
+  h_.max_tail = std::max(h_.max_tail, A.tail);
+  h_.panel_list.push_back(std::move(p));
+  starts_.push_back(a);
+}
+
+// A contact ends (contact_) or starts (flight) at te with the state y there.
+void CompliantMarch::event(double te, CY& y) {
+  const double g = G(te);
+  const double num = c_.alpha == 0 ? 1.0 : 1 - c_.alpha * (c_.v1 * y[1] + g / c_.Z);
+  if (contact_) {
+    CompliantContact& c = h_.contacts.back();
+    const bool by_delta = y[0] <= num;
+    if (by_delta) {
+      check_compression_end(c_, -g / c_.Z - c_.v1 * y[1], te, 0.0);  // δ′ at F = 0
+      y[0] = 0;
+    }
+    contact_ = false;
+    warp_ = {};
+    if (te == c.start && h_.contacts.size() > 1) {  // a touch of zero length: not a contact
+      h_.contacts.pop_back();
+      ++h_.grazes;
+      propagate(te, 0);
+      return;
+    }
+    c.end = te;
+    c.ended = true;
+    c.end_cause = by_delta ? "compression" : "damping";
+    c.at_end = c_.state(te, y, g, false);
+    contact_ = false;
+  } else {
+    if (h_.contacts.size() >= kMaxContacts)
+      throw SolverError("analytic: compliant contact: more than " + std::to_string(kMaxContacts) +
+                        " contacts before the end of the run; use a shorter run.t_max");
+    const bool by_delta = y[0] <= num;
+    if (by_delta) y[0] = 0;  // started by δ rising through 0: F ~ (t − te)^p
+    warp_ = by_delta ? warp_after(c_, te, -g / c_.Z - c_.v1 * y[1]) : Warp{};
+    CompliantContact c;
+    c.start = te;
+    c.at_start = c_.state(te, y, g, true);
+    h_.contacts.push_back(c);
+    contact_ = true;
+  }
+  propagate(te, 0);
+}
+
+CompliantHistory CompliantMarch::run() {
+  CompliantContact first;
+  first.start = 0;
+  first.at_start = c_.state(0, y_, 0.0, true);
+  h_.contacts.push_back(first);
+  propagate(0, 0);
+  warp_ = warp_after(c_, 0.0, c_.v1);
+  // Panels of at most a quarter of the head's time scale to start with; each accepted one
+  // lets the next grow by what its tail allows, a rejected one is halved.
+  double h_pref = std::min(0.25 * c_.T, d_min_);
+  // The tail accepted, per the force and compression scales: the tolerance, but not below the
+  // rounding of the samples (tails of ~3e-16 where the series has converged).
+  const double thr = std::max(tol_, 2e-14), noise = 4e-15;
+  int stalls = 0;
+  while (t_ < t_end_) {
+    while (!bp_.empty() && bp_.begin()->first <= t_) bp_.erase(bp_.begin());
+    const double next = bp_.empty() ? t_end_ : bp_.begin()->first;
+    const int gen = bp_.empty() ? kMaxGeneration : bp_.begin()->second;
+    const double room = next - t_;
+    const double h_max = std::min(d_min_, room);
+    const double h = h_max < 1.5 * h_pref ? h_max : h_pref;
+    const bool to_next = h == room;
+    double b = to_next ? next : t_ + h;
+    // The smallest panel that is still halved: the node spacing stays above rounding.
+    const double h_floor = 1e-9 * std::max(c_.T, t_);
+    Attempt A = attempt(t_, b, y_, true);
+    bool is_event = false;
+    if (A.event) {
+      const double te = A.t_event;
+      if (!(te > t_)) {  // the event at the panel's start (a graze, or a start right after an end)
+        if (++stalls > 4)
+          throw SolverError("analytic: compliant contact: the contact chatters at t = " +
+                            cnum(t_) + " (the damping ends and restarts it at once)");
+        event(t_, y_);
+        continue;
+      }
+      b = te;
+      Attempt B = attempt(t_, b, y_, false);
+      if (B.tail > thr && b - t_ > h_floor) {
+        ++h_.rejected;
+        h_pref = 0.5 * (b - t_);
+        continue;
+      }
+      B.y_end = A.y_event;
+      A = B;
+      is_event = true;
+    } else if (A.tail > thr && b - t_ > h_floor) {
+      ++h_.rejected;
+      h_pref = 0.5 * (b - t_);
+      continue;
+    }
+    stalls = 0;
+    accept(t_, b, A);
+    const double used = b - t_;
+    t_ = b;
+    y_ = A.y_end;
+    if (is_event) {
+      event(t_, y_);
+    } else if (to_next) {
+      ++h_.breakpoints;
+      propagate(t_, gen);
+    }
+    // The next panel: longer where the tail was far below the threshold.
+    const double grow = A.tail < std::max(1e-4 * thr, noise) ? 2.0
+                        : A.tail < 1e-2 * thr                    ? 1.5
+                        : A.tail < 0.3 * thr                     ? 1.1
+                                                                 : 0.8;
+    h_pref = std::min(grow * std::max(used, h_pref), d_min_);
+    if (first_only_ && h_.contacts.front().ended) break;
+    if (!contact_) {
+      const double v = c_.v1 * y_[1], u0 = c_.dr * y_[2], Es = c_.E0 * y_[3];
+      if (inv_d_ == 0) {
+        if (v >= 0) {  // infinite string: w stays, the head moves away
+          h_.escaped = true;
+          break;
+        }
+      } else if (v > 0) {
+        // |w| ≤ √(2 E_string/(T (1/d_L + 1/d_R))): the string cannot reach the head any more.
+        const double bound = std::sqrt(std::max(0.0, 2 * Es / (tension_ * inv_d_)));
+        if (u0 > bound * (1 + 1e-9) + 1e-12 * c_.dr) {
+          h_.escaped = true;
+          break;
+        }
+      }
+    }
+  }
+  h_.t_stop = t_;
+  CompliantContact& last = h_.contacts.back();
+  if (!last.ended) {
+    last.end = t_;
+    last.at_end = c_.state(t_, y_, G(t_), true);
+  }
+  finish_contacts();
+  return std::move(h_);
+}
+
+// The largest value of the Chebyshev series c on [−1, 1] and where: the ends and every zero of
+// its derivative (bracketed on 64 subintervals, TOMS 748 to full precision).
+std::pair<double, double> series_max(const std::vector<double>& c) {
+  std::vector<double> cd(c.size(), 0.0);
+  for (std::size_t k = c.size() - 1; k >= 1; --k)
+    cd[k - 1] = (k + 1 < c.size() ? cd[k + 1] : 0.0) + 2 * double(k) * c[k];
+  cd[0] *= 0.5;
+  double xb = -1, vb = clenshaw(c, -1);
+  if (const double v = clenshaw(c, 1); v > vb) xb = 1, vb = v;
+  constexpr int n = 64;
+  double x0 = -1, d0 = clenshaw(cd, -1);
+  for (int i = 1; i <= n; ++i) {
+    const double x1 = -std::cos(pi * i / n), d1 = clenshaw(cd, x1);
+    if (d0 > 0 && d1 <= 0) {
+      const double x = crossing([&](double x) { return clenshaw(cd, x); }, x0, x1, d0, d1);
+      if (const double v = clenshaw(c, x); v > vb) xb = x, vb = v;
+    }
+    x0 = x1;
+    d0 = d1;
+  }
+  return {xb, vb};
+}
+
+// The largest F and δ of each contact (the maxima of the panels' series), and the energy its
+// damping took.
+void CompliantMarch::finish_contacts() {
+  const auto& P = h_.panel_list;
+  for (CompliantContact& c : h_.contacts) {
+    c.energy_lost = c.at_end.energy_lost - c.at_start.energy_lost;
+    c.max_force = c.max_compression = 0;
+    c.t_max_force = c.t_max_compression = c.start;
+    for (const CPanel& p : P) {
+      if (!p.contact || p.a < c.start || p.b > c.end) continue;
+      auto at = [&p](double x) { return 0.5 * (p.a + p.b) + 0.5 * (p.b - p.a) * x; };
+      const auto [xf, f] = series_max(p.F);
+      if (f > c.max_force) c.max_force = f, c.t_max_force = at(xf);
+      const auto [xd, d] = series_max(p.delta);
+      if (d > c.max_compression) c.max_compression = d, c.t_max_compression = at(xd);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<StringImage> compliant_images(const Scene& scene, double t_last) {
+  return images_of(model_data(scene), t_last);
+}
+
+CompliantHistory compliant_history(const Scene& scene, double t_end, double tol,
+                                   bool first_contact_only, std::vector<double> extra) {
+  CompliantMarch m(scene, t_end, tol, first_contact_only, std::move(extra));
+  return m.run();
+}
+
+namespace {
+
+// The panel of h holding t (0 ≤ t ≤ t_stop).
+const CPanel& panel_at(const CompliantHistory& h, double t) {
+  const auto& P = h.panel_list;
+  if (P.empty()) throw SolverError("analytic: empty compliant history");
+  const auto it = std::upper_bound(P.begin(), P.end(), t,
+                                   [](double x, const CPanel& p) { return x < p.a; });
+  return it == P.begin() ? P.front() : *(it - 1);
+}
+
+double model_Z(const CModelData& md) { return 2 * md.rho * md.a; }
+
+}  // namespace
+
+double CompliantHistory::force(double t) const {
+  if (t <= 0) return 0;
+  if (t > t_stop) {
+    if (escaped) return 0;
+    throw SolverError("analytic: compliant history: t = " + cnum(t) +
+                      " is beyond the march (" + cnum(t_stop) + ")");
+  }
+  const CPanel& p = panel_at(*this, t);
+  return p.contact ? clenshaw(p.F, panel_x(p, t)) : 0.0;
+}
+
+double CompliantHistory::impulse(double t) const {
+  if (t <= 0) return 0;
+  if (t > t_stop) {
+    if (!escaped)
+      throw SolverError("analytic: compliant history: t = " + cnum(t) +
+                        " is beyond the march (" + cnum(t_stop) + ")");
+    t = t_stop;
+  }
+  const CPanel& p = panel_at(*this, t);
+  return model.m * (clenshaw(p.v, panel_x(p, t)) + model.v1);
+}
+
+double CompliantHistory::displacement(double x, double t) const {
+  if (t <= 0) return 0;
+  double u = 0;
+  for_each_source(model, x, model.a * t, [&](double d, double s) { u += s * impulse(t - d / model.a); });
+  return -u / model_Z(model);
+}
+
+CompliantState CompliantHistory::at(double t) const {
+  CompliantState s;
+  const double Z = model_Z(model);
+  if (t <= 0) {
+    s.v = -model.v1;
+    s.delta_dot = model.v1;
+    s.contact = true;
+    return s;
+  }
+  double G = 0;
+  for (const StringImage& im : images) {
+    if (t - im.delay <= 0) break;
+    G += im.sign * force(t - im.delay);
+  }
+  if (t > t_stop) {
+    if (!escaped)
+      throw SolverError("analytic: compliant history: t = " + cnum(t) +
+                        " is beyond the march (" + cnum(t_stop) + ")");
+    const CompliantState e = at(t_stop);
+    s = e;
+    s.t = t;
+    s.u0 = e.u0 + e.v * (t - t_stop);
+    s.delta = displacement(model.x0, t) - s.u0;
+    s.force = 0;
+    s.delta_dot = -G / Z - s.v;
+    s.contact = false;
+    return s;
+  }
+  const CPanel& p = panel_at(*this, t);
+  const double x = panel_x(p, t);
+  s.t = t;
+  s.delta = clenshaw(p.delta, x);
+  s.v = clenshaw(p.v, x);
+  s.u0 = clenshaw(p.u0, x);
+  s.string_energy = clenshaw(p.Es, x);
+  s.energy_lost = clenshaw(p.El, x);
+  s.force = p.contact ? std::max(0.0, clenshaw(p.F, x)) : 0.0;
+  s.delta_dot = -(s.force + G) / Z - s.v;
+  s.contact = p.contact;
+  return s;
+}
+
 // ---- the solver ------------------------------------------------------------------------
 
 namespace {
@@ -1074,6 +2365,11 @@ using Reduction = AnalyticContext::Reduction;
 
 // Which of the three reductions a supported scene is.
 Reduction reduction_of(const Scene& scene) {
+  if (scene.contact.compliant()) {
+    if (!scene.string.infinite()) return Reduction::compliant_bounded;
+    return scene.contact.exponent == 1 && scene.contact.damping == 0 ? Reduction::compliant_spring
+                                                                     : Reduction::compliant_infinite;
+  }
   if (!scene.string.infinite()) return Reduction::bounded;
   return scene.string.support_stiffness == 0 ? Reduction::h0 : Reduction::central;
 }
@@ -1465,10 +2761,212 @@ RunResult run_central(const Scene& scene, RunObserver& obs) {
   return out;
 }
 
+
+// ---- 4. the compliant head ------------------------------------------------------------------
+
+// The integration tolerance of 4b and 4c, and the looser one of the check run whose difference
+// is the error estimate (never below kCompliantFloor: rounding in the roots and the energies).
+constexpr double kCompliantTol = 1e-13, kCompliantCheckTol = 1e-10, kCompliantFloor = 1e-12;
+
+PointState compliant_point(const Scene& scene, const CompliantState& c) {
+  PointState s;
+  s.t = c.t;
+  s.u0 = c.u0;
+  s.v = c.v;
+  s.l = scene.impactor.position;
+  s.w = 0;
+  return s;
+}
+
+// The relative difference of two runs' first contacts, scaled as the driver compares summaries
+// (t* per t*, u0′ per v1, u0 per v1 μ), and the maxima per themselves, the loss per E0.
+double compliant_difference(const Scene& scene, const CompliantContact& a,
+                            const CompliantContact& b) {
+  if (a.ended != b.ended) return 1;
+  const Groups g = groups(scene);
+  const double ts = std::max(a.end, 1e-3 * g.mu);
+  double d = std::abs(a.end - b.end) / ts;
+  d = std::max(d, std::abs(a.at_end.v - b.at_end.v) / g.v1);
+  d = std::max(d, std::abs(a.at_end.u0 - b.at_end.u0) / (g.v1 * g.mu));
+  d = std::max(d, std::abs(a.max_force - b.max_force) / std::max(a.max_force, 1e-300));
+  d = std::max(d, std::abs(a.max_compression - b.max_compression) /
+                      std::max(a.max_compression, 1e-300));
+  d = std::max(d, std::abs(a.energy_lost - b.energy_lost) / initial_energy_of(g));
+  return d;
+}
+
+// The trace over the first contact: t, u0, u0′, l = x0, l′ = 0, F, the string's energy
+// E0 − ½ m u0′² − K δ₊^(p+1)/(p+1) − the energy lost so far, ½ m u0′², and δ.
+template <class StateAt>
+void compliant_trace(const Scene& scene, const CompliantContact& c, StateAt state_at,
+                     RunObserver& obs, long long& work) {
+  if (!obs.wants_trace()) return;
+  const Groups g = groups(scene);
+  const double E0 = initial_energy_of(g);
+  Trace trace;
+  for (int i = 0; i <= kTracePoints; ++i) {
+    const double t = c.end * i / kTracePoints;
+    const CompliantState st = i == kTracePoints ? c.at_end : i == 0 ? c.at_start : state_at(t);
+    const PointState s = compliant_point(scene, st);
+    const double ep = point_energy_of(g, s);
+    trace.push(s.t, s.u0, s.v, s.l, s.w, st.force,
+               E0 - ep - compliant_potential(scene.contact, st.delta) - st.energy_lost, ep);
+    trace.compression.push_back(st.delta);
+  }
+  work += kTracePoints;
+  obs.points(std::move(trace));
+}
+
+// The energy balance at the end of the first contact, relative to E0 (what the integration
+// missed: ½ m u0′² + K δ^(p+1)/(p+1) + E_string + E_lost = E0).
+double compliant_energy_drift(const Scene& scene, const CompliantState& s) {
+  const Groups g = groups(scene);
+  const double E0 = initial_energy_of(g);
+  return std::abs(0.5 * g.m * s.v * s.v + compliant_potential(scene.contact, s.delta) +
+                  s.string_energy + s.energy_lost - E0) / E0;
+}
+
+// The snapshots u(x, t) from w_at(s), the string under the point at the retarded time s = t −
+// |x − x0|/a (an infinite string: d'Alembert).
+template <class WAt>
+void compliant_infinite_field(const Scene& scene, RunObserver& obs, WAt w_at, long long& work) {
+  if (obs.field_times().empty()) return;
+  const Groups g = groups(scene);
+  std::vector<Snapshot> snaps;
+  for (double t : obs.field_times()) {
+    Snapshot sn;
+    sn.t = t;
+    sn.x = snapshot_x(scene, g.a, t, obs.field_points());
+    for (double x : sn.x) {
+      const double s = t - std::abs(x - scene.impactor.position) / g.a;
+      sn.u.push_back(s > 0 ? w_at(s) : 0.0);
+    }
+    work += static_cast<long long>(sn.x.size());
+    snaps.push_back(std::move(sn));
+  }
+  obs.fields(std::move(snaps));
+}
+
+void compliant_summary_of(const CompliantContact& c, double error,
+                          AnalyticContext::CompliantSummary& out) {
+  out.max_force = c.max_force;
+  out.max_compression = c.max_compression;
+  out.energy_lost = c.energy_lost;
+  out.error = error;
+}
+
+// 4a. The linear spring on the infinite string: closed form.
+RunResult run_compliant_spring(const Scene& scene, RunObserver& obs,
+                               AnalyticContext::CompliantSummary& sum) {
+  const CompliantContact c = linear_spring_contact(scene);
+  RunResult out;
+  out.ended = c.ended;
+  out.end = compliant_point(scene, c.at_end);
+  out.work = 1;
+  compliant_summary_of(c, kExactError, sum);
+  sum.contacts.clear();
+  compliant_trace(scene, c, [&](double t) { return linear_spring_state(scene, t); }, obs, out.work);
+  compliant_infinite_field(scene, obs, [&](double s) { return linear_spring_state(scene, s).w(); },
+                           out.work);
+  return out;
+}
+
+// 4b. Any p, α on the infinite string: Odeint, and the check run at the looser tolerance.
+RunResult run_compliant_infinite(const Scene& scene, RunObserver& obs,
+                                 AnalyticContext::CompliantSummary& sum) {
+  const CompliantRun r = compliant_infinite_run(scene, kCompliantTol);
+  const CompliantRun chk = compliant_infinite_run(scene, kCompliantCheckTol);
+  const CompliantContact& c = r.contact;
+  RunResult out;
+  out.ended = c.ended;
+  out.end = compliant_point(scene, c.at_end);
+  out.work = r.steps + chk.steps;
+  compliant_summary_of(c, std::max(kCompliantFloor, compliant_difference(scene, c, chk.contact)),
+                       sum);
+  sum.contacts.clear();
+  out.diagnostics.energy_drift = compliant_energy_drift(scene, c.at_end);
+  compliant_trace(scene, c, r.state, obs, out.work);
+  compliant_infinite_field(scene, obs, [&](double s) { return r.state(s).w(); }, out.work);
+  return out;
+}
+
+// The contacts of a history up to t_max, as records (the first one is the summary's).
+std::vector<ContactRecord> compliant_records(const Scene& scene, const CompliantHistory& h,
+                                             const CompliantHistory& chk) {
+  const double v1 = scene.impactor.normal_speed;
+  std::vector<ContactRecord> out;
+  for (std::size_t k = 0; k < h.contacts.size(); ++k) {
+    const CompliantContact& c = h.contacts[k];
+    ContactRecord r;
+    r.start = c.start;
+    r.end = c.end;
+    r.ended = c.ended;
+    r.end_reason = c.ended ? "force_zero" : "t_max";
+    r.normal_velocity = c.at_end.v;
+    r.tangential_velocity = 0;
+    r.restitution = (c.at_end.v / v1) * (c.at_end.v / v1);
+    // The difference from the check run's same contact (start and end per the first contact's
+    // duration, velocities per v1); 1 where the check run has no such contact.
+    double e = 1;
+    if (k < chk.contacts.size() && chk.contacts[k].ended == c.ended) {
+      const CompliantContact& q = chk.contacts[k];
+      const double ts = std::max(h.contacts.front().end, 1e-3 * scene.mass_ratio_time());
+      e = std::max({std::abs(q.start - c.start) / ts, std::abs(q.end - c.end) / ts,
+                    std::abs(q.at_end.v - c.at_end.v) / v1, kCompliantFloor});
+    }
+    r.error_estimate = e;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// 4c. A string with fixed ends: the method of steps up to t_max (every contact), the check run,
+// and the field from the image sources.
+RunResult run_compliant_bounded(const Scene& scene, RunObserver& obs, bool first_only,
+                                AnalyticContext::CompliantSummary& sum) {
+  const double t_max = scene.run.t_max;
+  const CompliantHistory h = compliant_history(scene, t_max, kCompliantTol, first_only);
+  const CompliantHistory chk = compliant_history(scene, t_max, kCompliantCheckTol, first_only);
+  const CompliantContact& c = h.contacts.front();
+  RunResult out;
+  out.ended = c.ended;
+  out.end = compliant_point(scene, c.at_end);
+  out.work = h.steps + chk.steps;
+  compliant_summary_of(
+      c, std::max({kCompliantFloor, compliant_difference(scene, c, chk.contacts.front()),
+                   h.max_tail}),
+      sum);
+  sum.contacts = first_only ? std::vector<ContactRecord>{} : compliant_records(scene, h, chk);
+  out.diagnostics.energy_drift = compliant_energy_drift(scene, c.at_end);
+  compliant_trace(scene, c, [&](double t) { return h.at(t); }, obs, out.work);
+  const std::vector<double>& times = obs.field_times();
+  if (!times.empty()) {
+    // Past the end of the march (t_max, not escaped), the history is marched on to the last
+    // snapshot (contacts after t_max act on the string there).
+    double t_last = 0;
+    for (double t : times) t_last = std::max(t_last, t);
+    const bool longer = t_last > h.t_stop && !h.escaped;
+    const CompliantHistory fh = longer ? compliant_history(scene, t_last, kCompliantTol) : CompliantHistory{};
+    const CompliantHistory& f = longer ? fh : h;
+    const Groups g = groups(scene);
+    std::vector<Snapshot> snaps;
+    for (double t : times) {
+      Snapshot sn;
+      sn.t = t;
+      sn.x = snapshot_x(scene, g.a, t, obs.field_points());
+      for (double x : sn.x) sn.u.push_back(f.displacement(x, t));
+      out.work += static_cast<long long>(sn.x.size());
+      snaps.push_back(std::move(sn));
+    }
+    obs.fields(std::move(snaps));
+  }
+  return out;
+}
+
 }  // namespace
 
-AnalyticContext::AnalyticContext(const Scene& scene)
-    : scene_(scene), red_(reduction_of(scene)) {}
+AnalyticContext::AnalyticContext(const Scene& scene, bool first_contact_only)
+    : scene_(scene), red_(reduction_of(scene)), first_contact_only_(first_contact_only) {}
 
 WorkModel AnalyticContext::work_model() const {
   WorkModel m;
@@ -1485,6 +2983,21 @@ RunResult AnalyticContext::run(const RunRequest& req) {
     case Reduction::bounded: r = run_bounded(scene_, req.observer, contacts_); break;
     case Reduction::h0: r = run_h0(scene_, req.observer); break;
     case Reduction::central: r = run_central(scene_, req.observer); break;
+    case Reduction::compliant_spring:
+      r = run_compliant_spring(scene_, req.observer, compliant_);
+      break;
+    case Reduction::compliant_infinite:
+      r = run_compliant_infinite(scene_, req.observer, compliant_);
+      break;
+    case Reduction::compliant_bounded:
+      r = run_compliant_bounded(scene_, req.observer, first_contact_only_, compliant_);
+      break;
+  }
+  if (scene_.contact.compliant()) {
+    // The compliant reductions integrate: energy_drift is their energy balance at the end
+    // (run_compliant_*); the wave momentum along the string is 0 throughout (v2 = 0).
+    r.diagnostics.wave_momentum_drift = 0;
+    return r;
   }
   // Exact: energy and wave momentum are conserved by construction (nothing is discretised),
   // so the drifts are 0.
@@ -1494,6 +3007,24 @@ RunResult AnalyticContext::run(const RunRequest& req) {
 }
 
 void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
+  if (scene_.contact.compliant()) {
+    o.contact.max_force = compliant_.max_force;
+    o.contact.max_compression = compliant_.max_compression;
+    o.contact.energy_lost = compliant_.energy_lost;
+    o.accuracy.error_estimate = compliant_.error;
+    if (red_ == Reduction::compliant_bounded && !compliant_.contacts.empty()) {
+      o.contacts = compliant_.contacts;
+      ContactRecord& first = o.contacts.front();  // the summary itself
+      first.end = o.contact.duration;
+      first.ended = o.contact.ended;
+      first.end_reason = o.contact.end_reason;
+      first.normal_velocity = o.contact.normal_velocity;
+      first.restitution = o.contact.restitution;
+      first.error_estimate = o.accuracy.error_estimate;
+      o.contacts_complete = true;  // t_max reached, or no further contact possible
+    }
+    return;
+  }
   if (red_ != Reduction::bounded) return;
   o.contacts = contacts_;      // contacts[0] is the first contact itself, bit for bit
   o.contacts_complete = true;  // t_max reached, or no further contact possible
@@ -1504,7 +3035,8 @@ SolverTraits AnalyticDiscretisation::traits() {
   t.name = std::string(name);
   t.summary =
       "exact solutions: h = 0 at any angle, central impact on the Klein-Gordon string, and "
-      "central impact on a fixed-fixed string without support (every contact)";
+      "central impact on a fixed-fixed string without support (every contact); a compliant "
+      "head in a central impact without support";
   t.description =
       "exact reductions (`validation/exact/analytic.hpp`): h = 0 at any angle (closed form + "
       "Boost.Odeint for l), central impact on the Klein–Gordon string (Laplace inversion on a "
@@ -1512,8 +3044,14 @@ SolverTraits AnalyticDiscretisation::traits() {
       "the middle of a fixed–fixed string without support (seed 001: the delay equation by the "
       "method of steps, every contact); the field u(x, t) from each (d'Alembert at the "
       "retarded time, the Green's function convolution of the force, the waves of the method "
-      "of steps)";
-  t.order_note = "exact (≈1e-12)";
+      "of steps); a compliant head ([contact] law = \"hertz\") in a central impact on a string "
+      "without support, infinite (p = 1, alpha = 0: the damped oscillator in closed form; "
+      "else Boost.Odeint) or with fixed ends anywhere (the image sources' delay equation by "
+      "the method of steps, every contact)";
+  t.order_note =
+      "exact (≈1e-12); a compliant head: the ODE / delay ODE integrated at tolerance 1e-13, "
+      "its error estimate the difference from a 1e-10 run";
+  t.compliant_contact = true;  // 4.: central, h = 0 (supports() refuses the rest)
   t.exact = true;  // --solver auto takes it wherever supports() says yes
   t.auto_rank = 0;
   t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
@@ -1521,6 +3059,10 @@ SolverTraits AnalyticDiscretisation::traits() {
 }
 
 Support AnalyticDiscretisation::supports(const Scene& scene) const {
+  if (scene.contact.compliant()) {
+    std::string why = compliant_refusal(scene);
+    return why.empty() ? Support::yes() : Support::no(std::move(why));
+  }
   if (!scene.string.infinite()) {
     std::string why = bounded_refusal(scene);
     return why.empty() ? Support::yes() : Support::no(std::move(why));
@@ -1559,6 +3101,22 @@ DriverSettings AnalyticDiscretisation::settings(const Scene& scene, const Solver
       s.path = "central-laplace-contour";
       e.method = "laplace-contour";
       break;
+    case Reduction::compliant_spring:
+      s.path = "compliant-spring-closed-form";
+      e.method = "exact";
+      break;
+    case Reduction::compliant_infinite:
+      s.path = "compliant-infinite-odeint";
+      e.method = "odeint-rkf78 (tolerance 1e-13; estimate: the difference from a 1e-10 run)";
+      e.error = kCompliantFloor;  // the run reports its measured estimate (finish)
+      break;
+    case Reduction::compliant_bounded:
+      s.path = "compliant-images-method-of-steps";
+      e.method =
+          "method-of-steps odeint-rkf78 (tolerance 1e-13, Chebyshev force history; estimate: "
+          "the difference from a 1e-10 run)";
+      e.error = kCompliantFloor;
+      break;
   }
   s.exact = std::move(e);
   return s;
@@ -1568,9 +3126,10 @@ WorkModel AnalyticDiscretisation::work_model(const Scene& scene) const {
   return AnalyticContext(scene).work_model();
 }
 
-AnalyticContext AnalyticDiscretisation::prepare(const Scene& scene, const SolverOptions&,
+AnalyticContext AnalyticDiscretisation::prepare(const Scene& scene, const SolverOptions& opt,
                                                 DriverSettings&) const {
-  return AnalyticContext(scene);
+  // first_contact_only: only the compliant march uses it (the rigid bounded history is cheap).
+  return AnalyticContext(scene, opt.first_contact_only && scene.contact.compliant());
 }
 
 }  // namespace stringimpact::validation

@@ -15,13 +15,57 @@
 //     reflection interval); τ3 is the first zero of the force between its jumps. After the
 //     first separation the point and the string are followed through every later contact
 //     (3b., bounded_central_history).
+//  4. A compliant head ([contact] law = "hertz"; physics.md, "Compliant contact") in a central
+//     impact (v2 = 0) on a string without support (h = 0), infinite or with fixed ends at any
+//     position. The model, exactly: the compression δ(t) = w(t) − u0(t), w the string's
+//     displacement under the point, u0 the head's; the force F = K δ₊^p (1 + α δ′)₊ ≥ 0; the
+//     head m u0″ = F; u0(0) = 0, u0′(0) = −v1, w(0) = 0. The string carries the point force −F
+//     at x0, so (d'Alembert, impedance 2ρa, with the image sources of the fixed ends)
+//       w′(t) = −(1/2ρa) [F(t) + G(t)],   G(t) = Σ_images σ_i F(t − d_i),  F = 0 for t < 0,
+//     the images at x0 + 2nL (σ = +1, n ≠ 0; two share each delay 2|n|L/a) and at
+//     2 x_L − x0 + 2nL (σ = −1), L = x_R − x_L, d_i = |x0 − X_i|/a (one end: its single image
+//     2 x_end − x0; none: G = 0).
+//     δ′ = −(F + G)/(2ρa) − u0′ holds F on both sides of the law; solved in closed form,
+//       F = K δ^p (1 − α (u0′ + G/(2ρa))) / (1 + α K δ^p/(2ρa))   (0 where δ ≤ 0 or that is < 0).
+//     4a. infinite string, p = 1, α = 0: the damped oscillator m δ″ + (mK/2ρa) δ′ + K δ = 0,
+//         δ(0) = 0, δ′(0) = v1; ω0² = K/m, ζ = √(Km)/(4ρa); the contact lasts π/ω_d,
+//         ω_d = ω0 √(1 − ζ²), and never ends for ζ ≥ 1 (closed form; linear_spring_*).
+//     4b. infinite string, any p ≥ 1, α ≥ 0: the ODE in (δ, u0′, u0) by Boost.Odeint
+//         (controlled Runge–Kutta–Fehlberg 7(8), tolerance 1e-13 on variables scaled by the
+//         compression, v1 and ½ m v1²). F ~ (t − ts)^p is not smooth at a contact's start nor
+//         at its end for a non-integer p, where the stepper's error estimate understates its
+//         error (measured 5e-11 in δ, 1e-9 in t*): the state is integrated in σ = √(t − ts)
+//         just after a start and in ξ = √δ (t a component) into a compression end, which is
+//         then ξ = 0 exactly; a damping end (1 + αδ′ = 0, F smooth there) by TOMS 748 on states
+//         re-integrated from the last accepted step (compliant_infinite_run).
+//     4c. fixed ends: the delay ODE by the method of steps (compliant_history): panels never
+//         longer than the shortest delay and stopping at every breakpoint (t = 0, each contact
+//         start and end, and those shifted by sums of up to 16 delays), integrated by the same
+//         stepper node to node at 24 Chebyshev points; F (and δ, u0′, u0, the energies) kept
+//         as a Chebyshev series per panel, halved until the series' tail is below
+//         max(tolerance, 2e-14) of the force and compression scales, so that the delayed values
+//         are as accurate as the integration (measured: 1e-14 against 4b before the first
+//         reflection). Every contact up to t_max (the head flies at constant u0′ between them),
+//         or until no further contact is possible (the head moving away beyond the largest |w|
+//         the string's energy allows: w² ≤ 2 E_string/(T (1/d_L + 1/d_R))).
 // ACCURACY AND LIMITS (the `analytic` solver's supports())
 //   Exact to ~1e-12 (quadrature and root tolerances). Reduction 2 is checked for β in
 //   [1e-14, 1e6] (τ*β → 1.8411837813 as β → 0; against `integral` up to 1e6): outside it
 //   the scene is refused. Reduction 3 for seed 001's β = m/(2ρL) ≥ 1e-20.
+//   Reduction 4: 4a to rounding; 4b and 4c to the integration tolerance (measured against 4a
+//   and against runs at 1e-15: ≤ 3e-12 in t*, mostly ~1e-13); each run is repeated at a 1000
+//   times looser tolerance (1e-10) and the difference is its error estimate (10-1000 times the
+//   measured error, never below it in the tests). A stiff head costs steps: ~(K/2ρa) t* of them
+//   (0.3 s for K = 1e5 in canonical units). A compliant head on a supported string (h > 0) or
+//   in a skew impact is refused (no exact reduction). A compression that decays to the
+//   integration's noise without ending (an overdamped head, 4b): with p = 1 and ζ ≥ 1 (any α:
+//   the linearisation at rest is 4a's) the contact never ends and the state at t_max is
+//   reported; otherwise its end is not resolved (SolverError).
 #pragma once
 
 #include <cstddef>
+#include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -190,6 +234,109 @@ std::vector<ContactRecord> bounded_central_contacts(double beta, double tau_max)
 // The same computed in long double arithmetic (a rounding check for the tests).
 std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, double tau_max);
 
+// ---- 4. a compliant head (central impact, h = 0) --------------------------------------------
+// In the scene's own units (ρ, a, m, K, α as given; the solver calls these on the canonical
+// scene). Every function below needs a compliant scene with h = 0 and v2 = 0
+// (compliant_refusal() empty); SolverError otherwise.
+
+// The point, the head and the energies at one time.
+struct CompliantState {
+  double t = 0;
+  double u0 = 0, v = 0;        // the head: u0, u0′
+  double delta = 0;            // the compression δ = w − u0 (w: the string under the point)
+  double delta_dot = 0;        // δ′
+  double force = 0;            // F ≥ 0
+  double string_energy = 0;    // ∫ F (−w′) dt: the work done on the string (it keeps all of it)
+  double energy_lost = 0;      // ∫ δ′ (F − K δ₊^p) dt (= ∫ K δ^p α δ′² dt while F > 0)
+  bool contact = false;        // F > 0 (or the contact just started)
+  double w() const { return u0 + delta; }
+};
+// K δ₊^(p+1)/(p+1): the head's potential energy.
+double compliant_potential(const ContactParams& c, double delta);
+
+// One contact: from its start (δ = 0 rising; t = 0 for the first) to F = 0 again.
+struct CompliantContact {
+  double start = 0, end = 0;  // end = the time the run stopped at if !ended
+  bool ended = false;
+  // Why it ended: "compression" (δ = 0) or "damping" (1 + αδ′ = 0 with δ > 0); "" if not.
+  std::string end_cause;
+  CompliantState at_start, at_end;
+  double max_force = 0, t_max_force = 0;              // over [start, end]
+  double max_compression = 0, t_max_compression = 0;
+  double energy_lost = 0;     // ∫ K δ^p α δ′² dt over the contact
+};
+
+// 4a. Infinite string, p = 1, α = 0: the damped oscillator (closed form). The state at any
+// t ≥ 0 of the first contact (t ≤ the end; beyond it the state at the end), and the contact
+// up to run.t_max (not ended there, or ever for ζ ≥ 1: the state at t_max).
+CompliantState linear_spring_state(const Scene& scene, double t);
+CompliantContact linear_spring_contact(const Scene& scene);
+
+// 4b. Infinite string, any p, α: the first (and only) contact by Boost.Odeint, up to
+// run.t_max; `tol` the stepper's relative and absolute tolerance on the scaled state (δ per
+// the compression scale, u0′ per v1, energies per ½ m v1²).
+struct CompliantRun {
+  CompliantContact contact;
+  long long steps = 0;        // accepted Odeint steps (the root and maximum searches apart)
+  // The state at any t ≥ 0: re-integrated from the accepted step before t (to the tolerance);
+  // after the end, the head's free flight (the string under it stays: G = 0).
+  std::function<CompliantState(double)> state;
+};
+CompliantRun compliant_infinite_run(const Scene& scene, double tol = 1e-13);
+
+// 4c. Any string with h = 0 (infinite, one or two fixed ends): the image delays and the method
+// of steps. The delays d_i (ascending, equal ones merged: sign = the sum of their σ) of the
+// images within a t_last of the point.
+struct StringImage {
+  double delay = 0;
+  double sign = 0;
+};
+std::vector<StringImage> compliant_images(const Scene& scene, double t_last);
+
+class CompliantHistory {
+ public:
+  std::vector<CompliantContact> contacts;  // contacts[0] starts at 0
+  bool escaped = false;   // stopped because no further contact is possible
+  double t_stop = 0;      // where the march stopped: t_end, the escape, or the first end
+  std::vector<StringImage> images;
+  // Cost and accuracy: panels accepted and rejected (halved), accepted Odeint steps, the
+  // largest Chebyshev tail of an accepted panel (|c_{N−2}| + |c_{N−1}| of F per the force
+  // scale, and of δ per the compression scale), the breakpoints the march stopped at.
+  std::size_t rejected = 0, breakpoints = 0;
+  int grazes = 0;         // touches of zero length (not listed)
+  long long steps = 0;
+  double max_tail = 0;
+  std::size_t panels() const { return panel_list.size(); }
+  // The state at 0 ≤ t ≤ t_stop (Chebyshev interpolation on the panel holding t; beyond
+  // t_stop after an escape the head's free flight and the string's last contact).
+  CompliantState at(double t) const;
+  double force(double t) const;    // F(t); 0 for t < 0 and after an escape
+  double impulse(double t) const;  // ∫_0^t F = m (u0′(t) + v1)
+  // The string's displacement u(x, t) = −(1/2ρa) Σ_{x0 and its images X} σ I(t − |x − X|/a).
+  double displacement(double x, double t) const;
+
+  // What the interpolation reads (one Chebyshev series per quantity and panel).
+  struct Panel {
+    double a = 0, b = 0;
+    bool contact = false;
+    std::vector<double> F, delta, v, u0, Es, El;  // Chebyshev coefficients on [a, b]
+  };
+  std::vector<Panel> panel_list;
+  struct Model {
+    double rho = 0, a = 0, m = 0, K = 0, p = 1, alpha = 0, v1 = 0, x0 = 0;
+    bool left = false, right = false;
+    double x_left = 0, x_right = 0;
+  } model;
+};
+// The march from t = 0 to t_end (t_max: also a breakpoint, so the state there is a node), or
+// until no further contact is possible; `first_contact_only` stops at the first end.
+CompliantHistory compliant_history(const Scene& scene, double t_end, double tol = 1e-13,
+                                   bool first_contact_only = false,
+                                   std::vector<double> extra_breakpoints = {});
+
+// Empty when the analytic solver covers this compliant scene, else why not.
+std::string compliant_refusal(const Scene& scene);
+
 // ---- the solver ---------------------------------------------------------------------
 // Covers: infinite string with h = 0 (any angle), central impact on the infinite
 // Klein–Gordon string, and central impact at the middle of a bounded fixed–fixed string
@@ -209,18 +356,43 @@ std::vector<ContactRecord> bounded_central_contacts_long_double(double beta, dou
 //       force 0 after τ*: no later contact is followed);
 //   3.  u = f(τ − ξ) − f(τ + ξ − 2), ξ = |x − x0|/L, f(τ) = Σ_k u(x0, τ − 2k) from the
 //       method of steps (every contact; past the last one, g(τ) = −g(τ − 2)).
+// A compliant head (4., [contact] law = "hertz"): covered in a central impact on a string
+// without support, infinite or with one or two fixed ends anywhere (compliant_refusal says why
+// not otherwise). Paths "compliant-spring-closed-form" (4a, accuracy.method "exact", 1e-12),
+// "compliant-infinite-odeint" (4b) and "compliant-images-method-of-steps" (4c): these run twice,
+// at tolerance 1e-13 (the answer) and 1e-10 (the check), and report the larger of 1e-12, the
+// difference of the two first contacts (t* per t*, u0′ per v1, u0 per v1 μ, the maxima per
+// themselves, the loss per E0) and the history's Chebyshev tail as the error estimate
+// (each later contact's: its difference between the two runs). ContactSummary's max_force,
+// max_compression and energy_lost are the first contact's; diagnostics.energy_drift is the
+// energy balance at its end; the trace has the `compression` column, and string_energy is
+// E0 − ½ m u0′² − K δ^(p+1)/(p+1) − the energy lost. 4c lists every contact up to t_max
+// (contacts_complete; none listed with SolverOptions::first_contact_only, which stops the
+// march at the first end). The snapshots: 4a, 4b u(x, t) = w(t − |x − x0|/a); 4c the image
+// sum CompliantHistory::displacement (marched on past t_max for a later snapshot).
 class AnalyticContext {
  public:
-  enum class Reduction { bounded, h0, central };
-  explicit AnalyticContext(const Scene& scene);
+  // compliant_*: 4a (spring), 4b (infinite), 4c (a string with fixed ends).
+  enum class Reduction { bounded, h0, central, compliant_spring, compliant_infinite, compliant_bounded };
+  explicit AnalyticContext(const Scene& scene, bool first_contact_only = false);
   RunResult run(const RunRequest& req);
   WorkModel work_model() const;
   void finish(const LevelSummary*, Outcome& o) const;
 
+  // What a compliant run leaves for finish(): the first contact's maxima and loss, the error
+  // estimate measured (the difference from the run at the check tolerance), every contact.
+  struct CompliantSummary {
+    double max_force = 0, max_compression = 0, energy_lost = 0;
+    double error = 0;
+    std::vector<ContactRecord> contacts;  // fixed ends (4c) only
+  };
+
  private:
   const Scene& scene_;
   Reduction red_;
+  bool first_contact_only_ = false;
   std::vector<ContactRecord> contacts_;  // the bounded string's, from the last run
+  CompliantSummary compliant_;
 };
 
 struct AnalyticDiscretisation {

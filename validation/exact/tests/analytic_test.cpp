@@ -11,11 +11,13 @@
 #include <iterator>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <vector>
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 
+#include "core/units.hpp"
 #include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
@@ -1226,4 +1228,564 @@ TEST(AnalyticField, BoundedWavesFromTheMethodOfSteps) {
     ++at_point;
   });
   EXPECT_EQ(at_point, 2);
+}
+
+// ---- 5. a compliant head (physics.md, "Compliant contact"; analytic.hpp, 4.) -----------------
+
+namespace {
+
+// A compliant central impact without support: F = K δ₊^p (1 + αδ′)₊. Ends: none (infinite),
+// or the given ones.
+si::Scene compliant_scene(double K, double p, double alpha, double v1 = 1, double rho = 1,
+                          double T = 1, double m = 2, double t_max = 100) {
+  si::Scene s = make_scene(v1, 0, 0, rho, T, m, t_max);
+  s.contact.law = si::ContactLaw::Hertz;
+  s.contact.stiffness = K;
+  s.contact.exponent = p;
+  s.contact.damping = alpha;
+  return s;
+}
+si::Scene with_ends(si::Scene s, std::optional<double> left, std::optional<double> right,
+                    double x0 = 0) {
+  s.string.left_end = left;
+  s.string.right_end = right;
+  s.impactor.position = x0;
+  return s;
+}
+// The piano-like case of the issue: a hammer at 0.12 of the length of a C4-like string.
+si::Scene piano_scene() {
+  si::Scene s;
+  s.string.density = 3.934e-3 / 0.62;  // kg/m
+  s.string.tension = 670;              // N
+  s.string.left_end = 0;
+  s.string.right_end = 0.62;           // m
+  s.impactor.mass = 2.97e-3;           // kg
+  s.impactor.position = 0.12 * 0.62;
+  s.impactor.normal_speed = 3;         // m/s
+  s.impactor.tangential_speed = 0;
+  s.contact.law = si::ContactLaw::Hertz;
+  s.contact.stiffness = 4.5e9;         // N/m^2.5
+  s.contact.exponent = 2.5;
+  s.contact.damping = 0;
+  s.run.t_max = 0.05;                  // s
+  return s;
+}
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+// ∫_0^t f: 61-point Gauss–Kronrod (not adaptive: the integrand may carry the integrator's
+// ~1e-14 noise) on pieces halving towards 0, where F ~ t^p is not smooth, and 24 even ones.
+template <class F>
+double integrate_graded(F f, double t) {
+  auto gk = [&](double a, double b) {
+    return boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, a, b, 0);
+  };
+  double s = 0, b = t / 8;
+  for (int k = 0; k < 30; ++k, b /= 2) s += gk(b / 2, b);
+  for (int i = 0; i < 24; ++i) s += gk(t / 8 + (t - t / 8) * i / 24, t / 8 + (t - t / 8) * (i + 1) / 24);
+  return s;
+}
+
+}  // namespace
+
+TEST(Compliant, LinearSpringClosedFormIsTheDampedOscillator) {
+  // ρ = 2, T = 8 (a = 2, 2ρa = 8), m = 3, v1 = 1.5: ζ = √(3K)/16 for K = 4, 20, 48.
+  for (double K : {4.0, 20.0, 48.0}) {
+    const si::Scene s = compliant_scene(K, 1, 0, 1.5, 2.0, 8.0, 3.0);
+    const double m = 3, Z = 8, v1 = 1.5, w0 = std::sqrt(K / m), zeta = std::sqrt(K * m) / 16;
+    EXPECT_NEAR(s.damping_ratio(), zeta, 1e-15);
+    const double wd = w0 * std::sqrt(1 - zeta * zeta);
+    const CompliantContact c = linear_spring_contact(s);
+    ASSERT_TRUE(c.ended);
+    EXPECT_EQ(c.end_cause, "compression");
+    EXPECT_NEAR(c.end, pi / wd, 1e-14 * c.end);
+    EXPECT_NEAR(c.at_end.v, v1 * std::exp(-pi * zeta / std::sqrt(1 - zeta * zeta)), 1e-14 * v1);
+    // The ODE it solves, by central differences: m δ″ + (mK/2ρa) δ′ + K δ = 0, and δ′ = −F/2ρa − u0′.
+    for (double f : {0.1, 0.37, 0.8}) {
+      const double t = f * c.end, h = 1e-5 * c.end;
+      const auto sm = linear_spring_state(s, t - h), s0 = linear_spring_state(s, t),
+                 sp = linear_spring_state(s, t + h);
+      const double dd = (sp.delta - sm.delta) / (2 * h), d2 = (sp.delta - 2 * s0.delta + sm.delta) / (h * h);
+      EXPECT_NEAR(m * d2 + (m * K / Z) * dd + K * s0.delta, 0.0, 1e-4 * K * c.max_compression);
+      EXPECT_NEAR(s0.delta_dot, -s0.force / Z - s0.v, 1e-14 * v1);
+      EXPECT_NEAR((sp.v - sm.v) / (2 * h), s0.force / m, 1e-7 * s0.force / m + 1e-9);
+      EXPECT_NEAR((sp.u0 - sm.u0) / (2 * h), s0.v, 1e-8 * v1);
+    }
+    // The largest compression: δ′ = 0 there.
+    EXPECT_NEAR(linear_spring_state(s, c.t_max_compression).delta_dot, 0.0, 1e-14 * v1);
+    EXPECT_NEAR(c.max_force, K * c.max_compression, 1e-15 * c.max_force);
+  }
+}
+
+TEST(Compliant, LinearSpringOdeAgreesWithTheClosedForm) {
+  // 4b (Odeint) against 4a for ζ = 0.25, 0.5, 0.79, 0.97, canonical and in other units.
+  std::printf("  p = 1, alpha = 0: ODE (tol 1e-13) vs closed form, and the tol 1e-10 run\n");
+  for (const bool other_units : {false, true})
+    for (double K : {0.5, 2.0, 5.0, 7.5}) {
+      si::Scene s = other_units ? compliant_scene(K * 4.5, 1, 0, 1.5, 2.0, 8.0, 3.0)
+                                : compliant_scene(K, 1, 0);
+      const CompliantContact cf = linear_spring_contact(s);
+      const CompliantRun r = compliant_infinite_run(s, 1e-13), r10 = compliant_infinite_run(s, 1e-10);
+      ASSERT_TRUE(cf.ended);
+      ASSERT_TRUE(r.contact.ended);
+      const double v1 = s.impactor.normal_speed;
+      const double dt = std::abs(r.contact.end - cf.end) / cf.end;
+      const double dv = std::abs(r.contact.at_end.v - cf.at_end.v) / v1;
+      const double dt10 = std::abs(r10.contact.end - cf.end) / cf.end;
+      const double dv10 = std::abs(r10.contact.at_end.v - cf.at_end.v) / v1;
+      std::printf("    zeta %.3f%s: t* %.15g, |dt*|/t* %.1e, |du0'|/v1 %.1e; tol 1e-10: %.1e, %.1e\n",
+                  s.damping_ratio(), other_units ? " (rho 2, T 8, m 3)" : "", cf.end, dt, dv, dt10, dv10);
+      // t* is only as well conditioned as the end is steep: an error ε in δ moves it by
+      // ε/|δ′(t*)| = ε/u0′(t*) (u0′(t*) = 5e-6 v1 at ζ = 0.968).
+      EXPECT_LT(dt * cf.end * cf.at_end.v, 1e-12 * v1 * cf.end);
+      EXPECT_LT(dt, 1e-12 * std::max(1.0, 0.05 * v1 / cf.at_end.v));
+      EXPECT_LT(dv, 1e-12);
+      EXPECT_NEAR(r.contact.max_force, cf.max_force, 1e-12 * cf.max_force);
+      EXPECT_NEAR(r.contact.max_compression, cf.max_compression, 1e-12 * cf.max_compression);
+      EXPECT_NEAR(r.contact.at_end.u0, cf.at_end.u0, 1e-12 * v1 * cf.end);
+      EXPECT_EQ(r.contact.end_cause, "compression");
+      // The estimate the solver would report (the difference of the two tolerances) is above
+      // the real error of the 1e-13 run.
+      EXPECT_GE(std::max(1e-12, std::abs(r10.contact.end - r.contact.end) / cf.end), dt);
+      EXPECT_GE(std::max(1e-12, std::abs(r10.contact.at_end.v - r.contact.at_end.v) / v1), dv);
+      for (int i = 1; i < 10; ++i) {
+        const double t = cf.end * i / 10;
+        const CompliantState a = linear_spring_state(s, t), b = r.state(t);
+        EXPECT_NEAR(b.delta, a.delta, 1e-12 * cf.max_compression);
+        EXPECT_NEAR(b.v, a.v, 1e-12 * v1);
+        EXPECT_NEAR(b.string_energy, a.string_energy, 1e-12 * 0.5 * s.impactor.mass * v1 * v1);
+      }
+    }
+}
+
+TEST(Compliant, OverdampedLinearSpringNeverLetsGo) {
+  // ζ = 1 (K = 8) and ζ = 1.5 (K = 18) in canonical units: the contact never ends.
+  for (double K : {8.0, 18.0}) {
+    si::Scene s = compliant_scene(K, 1, 0, 1, 1, 1, 2, 30);
+    EXPECT_GE(s.damping_ratio(), 1.0);
+    EXPECT_TRUE(s.contact_never_ends());
+    const si::Outcome o = AnalyticSolver{}.solve(s, {});
+    EXPECT_FALSE(o.contact.ended);
+    EXPECT_EQ(o.contact.end_reason, "t_max");
+    EXPECT_EQ(o.contact.duration, 30.0);
+    EXPECT_EQ(o.cost.path, "compliant-spring-closed-form");
+    const CompliantState e = linear_spring_state(s, 30);
+    EXPECT_GT(e.delta, 0.0);  // still pressed
+    EXPECT_LT(e.v, 0.0);      // the head still moving in, ever slower
+    EXPECT_NEAR(o.contact.normal_velocity, e.v, 1e-15);
+    EXPECT_NEAR(o.contact.deflection, e.u0, 1e-14);
+    // The ODE path agrees, and does not end either, up to t_max = 10.
+    s.run.t_max = 10;
+    const CompliantRun r = compliant_infinite_run(s);
+    EXPECT_FALSE(r.contact.ended);
+    EXPECT_EQ(r.contact.end, 10.0);
+    EXPECT_NEAR(r.contact.at_end.v, linear_spring_state(s, 10).v, 1e-12);
+    EXPECT_NEAR(r.contact.at_end.delta, linear_spring_state(s, 10).delta, 1e-12 * r.contact.max_compression);
+    // Run long enough, the ODE path's compression decays to its noise: refused, or not ended;
+    // never an end reported.
+    s.run.t_max = 200;
+    try {
+      EXPECT_FALSE(compliant_infinite_run(s).contact.ended);
+    } catch (const si::SolverError& e) {
+      EXPECT_NE(std::string(e.what()).find("overdamped"), std::string::npos) << e.what();
+    }
+  }
+  // With damping (α > 0) too: the ODE path decays towards rest and never lets go (its
+  // linearisation at rest is the same oscillator); the state at t_max, not ended.
+  {
+    const si::Scene d = compliant_scene(18, 1, 0.5, 1, 1, 1, 2, 60);
+    const si::Outcome o = AnalyticSolver{}.solve(d, {});
+    EXPECT_EQ(o.cost.path, "compliant-infinite-odeint");
+    EXPECT_FALSE(o.contact.ended);
+    EXPECT_EQ(o.contact.end_reason, "t_max");
+    EXPECT_EQ(o.contact.duration, 60.0);
+    EXPECT_LT(std::abs(o.contact.normal_velocity), 1e-12);  // at rest, to the noise
+    EXPECT_LT(o.accuracy.error_estimate, 1e-9);
+  }
+  // Just below ζ = 1 the contact ends, late.
+  const si::Scene s = compliant_scene(7.9, 1, 0, 1, 1, 1, 2, 1000);
+  EXPECT_FALSE(s.contact_never_ends());
+  EXPECT_TRUE(AnalyticSolver{}.solve(s, {}).contact.ended);
+}
+
+TEST(Compliant, ElasticEnergyBalance) {
+  // α = 0: ½ m u0′² + K δ^(p+1)/(p+1) + ∫ F (−w′) dt = ½ m v1², the string's share computed here
+  // by quadrature of F²/(2ρa) (infinite string) and of F (−w′) = −F (δ′ + u0′) (fixed ends).
+  for (double p : {1.5, 2.5}) {
+    {
+      const si::Scene s = compliant_scene(5, p, 0, 1.5, 2.0, 8.0, 3.0);
+      const CompliantRun r = compliant_infinite_run(s);
+      const double E0 = 0.5 * 3 * 1.5 * 1.5, Z = 8;
+      for (double f : {0.3, 0.7, 1.0}) {
+        const double t = f * r.contact.end;
+        const CompliantState st = r.state(t);
+        const double Es = integrate_graded([&](double x) { const double F = r.state(x).force; return F * F / Z; }, t);
+        const double E = 0.5 * 3 * st.v * st.v + compliant_potential(s.contact, st.delta) + Es;
+        EXPECT_NEAR(E, E0, 1e-10 * E0) << "p " << p << " t " << t;
+        EXPECT_NEAR(st.string_energy, Es, 1e-10 * E0);
+        EXPECT_EQ(st.energy_lost, 0.0);
+      }
+    }
+    {
+      si::Scene s = with_ends(compliant_scene(50, p, 0, 1, 1, 1, 2, 30), -0.7, 1.9);
+      const CompliantHistory h = compliant_history(s, 30);
+      ASSERT_FALSE(h.panel_list.empty());
+      const double E0 = 1;
+      double Es = 0;
+      for (const auto& pn : h.panel_list) {  // piecewise: the panels end at every breakpoint
+        if (!pn.contact) continue;
+        Es += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(
+            [&](double x) { const CompliantState st = h.at(x); return -st.force * (st.delta_dot + st.v); },
+            pn.a, pn.b, 0);
+      }
+      const CompliantState e = h.at(h.t_stop);
+      EXPECT_NEAR(0.5 * 2 * e.v * e.v + compliant_potential(s.contact, e.delta) + Es, E0, 1e-10)
+          << "p " << p;
+      EXPECT_NEAR(e.string_energy, Es, 1e-10);
+    }
+  }
+}
+
+TEST(Compliant, DampedEnergyBalance) {
+  // α > 0: the head's loss ∫ K δ^p α δ′² dt closes the balance; computed here by quadrature.
+  for (double alpha : {0.3, 2.0}) {
+    const si::Scene s = compliant_scene(5, 1.5, alpha);
+    const CompliantRun r = compliant_infinite_run(s);
+    ASSERT_TRUE(r.contact.ended);
+    const double te = r.contact.end, K = 5, Z = 2;
+    const double lost = integrate_graded([&](double x) {
+      const CompliantState st = r.state(x);
+      return K * std::pow(std::max(st.delta, 0.0), 1.5) * alpha * st.delta_dot * st.delta_dot;
+    }, te);
+    const double Es = integrate_graded([&](double x) { const double F = r.state(x).force; return F * F / Z; }, te);
+    EXPECT_GT(lost, 1e-3);
+    EXPECT_NEAR(r.contact.energy_lost, lost, 1e-10);
+    const CompliantState e = r.contact.at_end;
+    EXPECT_NEAR(0.5 * 2 * e.v * e.v + Es + lost, 1.0, 1e-10) << "alpha " << alpha;
+    // The law: F = K δ^p (1 + α δ′) at every point of the contact.
+    for (double f : {0.2, 0.5, 0.9}) {
+      const CompliantState st = r.state(f * te);
+      EXPECT_NEAR(st.force, K * std::pow(st.delta, 1.5) * (1 + alpha * st.delta_dot), 1e-13);
+    }
+    // Through the solver: the summary's loss, and the trace's balance.
+    si::SolverOptions opt;
+    opt.record_trace = true;
+    const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+    ASSERT_TRUE(o.contact.energy_lost);
+    EXPECT_NEAR(*o.contact.energy_lost, lost, 1e-10);
+    EXPECT_LT(o.contact.restitution, 1 - lost + 1e-10);
+  }
+}
+
+TEST(Compliant, BoundedEqualsInfiniteUntilTheFirstReflection) {
+  // Ends at −0.7 and 1.9: the reflections reach the point at 1.4 and 3.8; the contact lasts ~3.
+  for (double p : {1.0, 2.5}) {
+    const si::Scene inf = compliant_scene(5, p, 0.2);
+    const si::Scene bnd = with_ends(inf, -0.7, 1.9);
+    const CompliantRun r = compliant_infinite_run(inf);
+    const CompliantHistory h = compliant_history(bnd, 50);
+    ASSERT_EQ(h.images.front().delay, 1.4);
+    EXPECT_NEAR(h.images[1].delay, 3.8, 1e-15);
+    ASSERT_GT(r.contact.end, 1.8);
+    double before = 0, after = 0;
+    for (int i = 1; i <= 40; ++i) {
+      const double t = 1.4 * i / 40;
+      const CompliantState a = r.state(t), b = h.at(t);
+      before = std::max({before, std::abs(a.delta - b.delta) / r.contact.max_compression,
+                         std::abs(a.v - b.v), std::abs(a.force - b.force) / r.contact.max_force});
+    }
+    for (double t : {1.6, 1.8}) {
+      const CompliantState a = r.state(t), b = h.at(t);
+      after = std::max(after, std::abs(a.v - b.v));
+    }
+    std::printf("  p %g: bounded vs infinite, t < 1.4: %.1e; t = 1.6, 1.8: %.1e\n", p, before, after);
+    EXPECT_LT(before, 1e-11);
+    EXPECT_GT(after, 1e-3);
+    EXPECT_GT(std::abs(h.contacts.front().end - r.contact.end), 1e-3);
+    // A single end at −0.7: the same until 1.4, then only that reflection.
+    const si::Scene half = with_ends(inf, -0.7, std::nullopt);
+    const CompliantHistory hh = compliant_history(half, 50);
+    ASSERT_EQ(hh.images.size(), 1u);
+    EXPECT_EQ(hh.images.front().sign, -1.0);
+    EXPECT_NEAR(hh.at(1.2).v, r.state(1.2).v, 1e-11);
+    EXPECT_GT(std::abs(hh.at(1.8).v - r.state(1.8).v), 1e-3);
+    for (double t : {1.8, 2.5, 3.7})  // the far end's reflection comes at 3.8
+      EXPECT_NEAR(hh.at(t).v, h.at(t).v, 1e-11);
+  }
+}
+
+TEST(Compliant, BoundedRigidLimit) {
+  // The middle of a fixed–fixed string on [−1, 1] (β = m/(2ρL) = 1), p = 1, K → ∞: the contact
+  // time and exit velocity approach the rigid method of steps (3.) like 1/K.
+  si::Scene rigid = make_scene(1, 0, 0, 1, 1, 2, 40);
+  rigid.string.left_end = -1;
+  rigid.string.right_end = 1;
+  const si::Outcome ro = AnalyticSolver{}.solve(rigid, {});
+  ASSERT_TRUE(ro.contact.ended);
+  ASSERT_EQ(ro.contacts.size(), 2u);
+  std::printf("  rigid: t* = %.12f, u0'(t*) = %.12f; second contact [%.9f, %.9f]\n",
+              ro.contact.duration, ro.contact.normal_velocity, ro.contacts[1].start, ro.contacts[1].end);
+  std::printf("  %8s %16s %12s %16s %12s %12s\n", "K", "t*", "t*-t3", "u0'(t*)", "du0'", "estimate");
+  double prev_dt = 0, prev_dv = 0;
+  for (double K : {1e2, 1e3, 1e4, 1e5}) {
+    si::Scene s = rigid;
+    s.contact.law = si::ContactLaw::Hertz;
+    s.contact.stiffness = K;
+    s.contact.exponent = 1;
+    const si::Outcome o = AnalyticSolver{}.solve(s, {});
+    ASSERT_TRUE(o.contact.ended);
+    const double dt = o.contact.duration - ro.contact.duration;
+    const double dv = o.contact.normal_velocity - ro.contact.normal_velocity;
+    std::printf("  %8.0e %16.12f %12.4e %16.12f %12.4e %12.1e\n", K, o.contact.duration, dt,
+                o.contact.normal_velocity, dv, o.accuracy.error_estimate);
+    EXPECT_GT(dt, 0.0);  // the spring lengthens the contact
+    EXPECT_GT(dv, 0.0);
+    EXPECT_LT(std::abs(dt), 2.0 / K);
+    EXPECT_LT(std::abs(dv), 2.0 / K);
+    if (prev_dt != 0) {  // 1/K: each decade a tenth
+      EXPECT_NEAR(prev_dt / dt, 10.0, 1.0);
+      EXPECT_NEAR(prev_dv / dv, 10.0, 1.0);
+    }
+    if (K >= 1e3) {  // the second contact too
+      ASSERT_EQ(o.contacts.size(), 2u);
+      EXPECT_LT(std::abs(o.contacts[1].start - ro.contacts[1].start), 30.0 / K);
+      EXPECT_LT(std::abs(o.contacts[1].end - ro.contacts[1].end), 30.0 / K);
+    }
+    prev_dt = dt;
+    prev_dv = dv;
+  }
+}
+
+TEST(Compliant, PianoLikeCase) {
+  // The issue's case (SI units): the first contact's duration and force as the model gives
+  // them (no string stiffness, no felt losses).
+  const si::Scene s = piano_scene();
+  EXPECT_TRUE(AnalyticSolver{}.supports(s));
+  si::SolverOptions opt;
+  opt.record_trace = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+  const double wall = seconds_since(t0);
+  ASSERT_TRUE(o.contact.ended);
+  ASSERT_TRUE(o.contact.max_force && o.contact.max_compression && o.contact.energy_lost);
+  std::printf("  piano-like: contact %.6f ms, max force %.6f N, max compression %.6f mm, "
+              "u0'(t*) %.6f m/s, restitution %.6f, %zu contact(s), estimate %.1e, %.3f s\n",
+              1e3 * o.contact.duration, *o.contact.max_force, 1e3 * *o.contact.max_compression,
+              o.contact.normal_velocity, o.contact.restitution, o.contacts.size(),
+              o.accuracy.error_estimate, wall);
+  EXPECT_GT(o.contact.duration, 0.5e-3);
+  EXPECT_LT(o.contact.duration, 5e-3);
+  EXPECT_NEAR(o.contact.duration, 2.003436e-3, 1e-8);  // this model's number
+  EXPECT_NEAR(*o.contact.max_force, 14.2375, 1e-3);
+  EXPECT_GT(*o.contact.max_compression, 0.0);
+  EXPECT_EQ(*o.contact.energy_lost, 0.0);
+  EXPECT_GT(o.contact.restitution, 0.0);
+  EXPECT_LT(o.contact.restitution, 1.0);
+  EXPECT_LT(o.accuracy.error_estimate, 1e-9);
+  EXPECT_EQ(o.cost.path, "compliant-images-method-of-steps");
+  EXPECT_TRUE(o.contacts_complete);
+  ASSERT_FALSE(o.contacts.empty());
+  EXPECT_EQ(o.contacts.front().end, o.contact.duration);
+  // The reflection from the near end (2 × 0.0744 m at a = 325 m/s: 0.458 ms) arrives well
+  // inside the contact, several times.
+  const double a = std::sqrt(670 / s.string.density);
+  EXPECT_GT(o.contact.duration, 4 * 2 * 0.0744 / a);
+  // The trace: F from 0 to 0 through its maximum, δ alongside, the energy balance.
+  const si::Trace& tr = o.trace;
+  ASSERT_EQ(tr.compression.size(), tr.t.size());
+  EXPECT_EQ(tr.contact_force.front(), 0.0);
+  EXPECT_EQ(tr.contact_force.back(), 0.0);
+  EXPECT_EQ(tr.compression.back(), 0.0);
+  const double E0 = 0.5 * s.impactor.mass * 9;
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    EXPECT_LE(tr.contact_force[i], *o.contact.max_force * (1 + 1e-12));
+    EXPECT_LE(tr.compression[i], *o.contact.max_compression * (1 + 1e-12));
+    EXPECT_GE(tr.contact_force[i], 0.0);
+    EXPECT_NEAR(tr.contact_force[i], s.contact.stiffness * std::pow(std::max(tr.compression[i], 0.0), 2.5),
+                1e-9 * *o.contact.max_force);
+    EXPECT_GE(tr.string_energy[i], -1e-12 * E0);
+  }
+  // In canonical units (as the registry calls it), converted back: the same numbers.
+  si::UnitScales u;
+  si::Outcome oc = AnalyticSolver{}.solve(si::to_canonical(s, u), {});
+  si::from_canonical(oc, u);
+  EXPECT_NEAR(oc.contact.duration, o.contact.duration, 1e-11 * o.contact.duration);
+  EXPECT_NEAR(*oc.contact.max_force, *o.contact.max_force, 1e-10 * *o.contact.max_force);
+  EXPECT_NEAR(oc.contact.normal_velocity, o.contact.normal_velocity, 1e-10 * 3);
+  EXPECT_LT(wall, 0.25);  // ~0.01 s measured
+}
+
+TEST(Compliant, ErrorEstimateCoversTheError) {
+  // Against runs at tolerance 1e-15: the solver's estimate (its 1e-13 run against 1e-10) is
+  // never below the difference.
+  struct Case {
+    const char* name;
+    si::Scene scene;
+  };
+  const std::vector<Case> cases = {
+      {"infinite p 1.5", compliant_scene(5, 1.5, 0)},
+      {"infinite p 2.5 alpha 0.5", compliant_scene(50, 2.5, 0.5)},
+      {"infinite p 1.5 rho 2 T 8 m 3", compliant_scene(20, 1.5, 0, 1.5, 2, 8, 3)},
+      {"ends -0.7, 1.9, p 1", with_ends(compliant_scene(5, 1, 0.2), -0.7, 1.9)},
+      {"ends -1, 1, p 1.5", with_ends(compliant_scene(50, 1.5, 0, 1, 1, 1, 2, 40), -1, 1)},
+      {"piano", piano_scene()},
+  };
+  for (const Case& c : cases) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const si::Outcome o = AnalyticSolver{}.solve(c.scene, {});
+    const double wall = seconds_since(t0);
+    const bool bounded = !c.scene.string.infinite();
+    const CompliantContact ref = bounded ? compliant_history(c.scene, c.scene.run.t_max, 1e-15).contacts.front()
+                                         : compliant_infinite_run(c.scene, 1e-15).contact;
+    const double v1 = c.scene.impactor.normal_speed;
+    const double err = std::max({std::abs(o.contact.duration - ref.end) / ref.end,
+                                 std::abs(o.contact.normal_velocity - ref.at_end.v) / v1,
+                                 std::abs(*o.contact.max_force - ref.max_force) / ref.max_force});
+    std::printf("  %-30s t* %.15g error vs 1e-15 %.1e, estimate %.1e (%s), %.3f s\n", c.name,
+                o.contact.duration, err, o.accuracy.error_estimate, o.accuracy.method.c_str(), wall);
+    EXPECT_TRUE(o.contact.ended) << c.name;
+    EXPECT_LE(err, o.accuracy.error_estimate) << c.name;
+    EXPECT_LT(o.accuracy.error_estimate, 1e-8) << c.name;
+    EXPECT_LT(wall, 0.25) << c.name;  // "well under 0.1 s": measured 0.001-0.03 s
+  }
+}
+
+TEST(Compliant, EveryContactOnABoundedString) {
+  // K = 1e3 on [−1, 1] (as the rigid case): the string catches the head again; the flight between.
+  si::Scene s = with_ends(compliant_scene(1e3, 1, 0, 1, 1, 1, 2, 40), -1, 1);
+  const CompliantHistory h = compliant_history(s, 40);
+  ASSERT_EQ(h.contacts.size(), 2u);
+  EXPECT_TRUE(h.escaped);
+  EXPECT_LT(h.t_stop, 40.0);
+  const CompliantContact &c1 = h.contacts[0], &c2 = h.contacts[1];
+  EXPECT_TRUE(c1.ended && c2.ended);
+  EXPECT_GT(c2.start, c1.end + 0.5);
+  EXPECT_EQ(c2.at_start.delta, 0.0);
+  EXPECT_GT(c2.at_start.delta_dot, 0.0);  // the string comes at the head
+  // The flight: u0′ constant, F = 0, δ < 0.
+  for (double f : {0.2, 0.5, 0.8}) {
+    const CompliantState st = h.at(c1.end + f * (c2.start - c1.end));
+    EXPECT_EQ(st.force, 0.0);
+    EXPECT_FALSE(st.contact);
+    EXPECT_LT(st.delta, 0.0);
+    EXPECT_NEAR(st.v, c1.at_end.v, 1e-13);
+  }
+  // The energy is kept through the flight and the second contact (α = 0).
+  for (double t : {c1.end, 0.5 * (c1.end + c2.start), 0.5 * (c2.start + c2.end), c2.end}) {
+    const CompliantState st = h.at(t);
+    EXPECT_NEAR(0.5 * 2 * st.v * st.v + compliant_potential(s.contact, st.delta) + st.string_energy, 1.0, 1e-12);
+  }
+  // The string's displacement at the point, from the image sum, is the head's w = u0 + δ.
+  for (double t : {0.7, 2.5, 3.9, 4.3}) EXPECT_NEAR(h.displacement(0, t), h.at(t).w(), 1e-12);
+  EXPECT_NEAR(h.displacement(-1, 3.3), 0.0, 1e-15);  // the fixed ends
+  EXPECT_NEAR(h.displacement(1, 3.3), 0.0, 1e-15);
+  // Through the solver: both listed, complete; the first is the summary.
+  si::SolverOptions opt;
+  const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+  ASSERT_EQ(o.contacts.size(), 2u);
+  EXPECT_TRUE(o.contacts_complete);
+  EXPECT_EQ(o.contacts[0].end, o.contact.duration);
+  EXPECT_NEAR(o.contacts[1].start, c2.start, 1e-12);
+  EXPECT_NEAR(o.contacts[1].end, c2.end, 1e-12);
+  EXPECT_GT(o.contacts[1].error_estimate, 0.0);
+  EXPECT_LT(o.contacts[1].error_estimate, 1e-8);
+  opt.first_contact_only = true;
+  const si::Outcome f = AnalyticSolver{}.solve(s, opt);
+  EXPECT_TRUE(f.contacts.empty());
+  EXPECT_EQ(f.contact.duration, o.contact.duration);
+}
+
+TEST(Compliant, SupportsCentralImpactsWithoutSupport) {
+  const AnalyticSolver a;
+  EXPECT_TRUE(AnalyticSolver::traits().compliant_contact);
+  EXPECT_TRUE(a.supports(compliant_scene(5, 1.5, 0)));                             // infinite
+  EXPECT_TRUE(a.supports(compliant_scene(5, 1, 0)));                               // 4a
+  EXPECT_TRUE(a.supports(with_ends(compliant_scene(5, 2, 0.1), -0.2, 3.0, 0.0)));  // anywhere
+  EXPECT_TRUE(a.supports(with_ends(compliant_scene(5, 2, 0.1), std::nullopt, 3.0)));  // one end
+  si::Scene k = compliant_scene(5, 1.5, 0);
+  k.string.support_stiffness = 1;
+  const si::Support no_k = a.supports(k);
+  EXPECT_FALSE(no_k);
+  EXPECT_NE(no_k.reason.find("elastic support"), std::string::npos) << no_k.reason;
+  EXPECT_THROW(a.solve(k, {}), si::SolverError);
+  si::Scene skew = compliant_scene(5, 1.5, 0);
+  skew.impactor.tangential_speed = 0.3;
+  const si::Support no_s = a.supports(skew);
+  EXPECT_FALSE(no_s);
+  EXPECT_NE(no_s.reason.find("skew"), std::string::npos) << no_s.reason;
+  si::Scene outside = with_ends(compliant_scene(5, 1.5, 0), 0.5, 3.0, 0.0);
+  EXPECT_FALSE(a.supports(outside));
+  // The paths and methods.
+  EXPECT_EQ(a.settings(compliant_scene(5, 1, 0), {}).path, "compliant-spring-closed-form");
+  EXPECT_EQ(a.settings(compliant_scene(5, 1.5, 0), {}).path, "compliant-infinite-odeint");
+  EXPECT_EQ(a.settings(with_ends(compliant_scene(5, 1, 0), -1, 1), {}).path,
+            "compliant-images-method-of-steps");
+  // A rigid scene is untouched: the same answer as before (the central-impact contour).
+  EXPECT_EQ(a.settings(central_scene(1.0), {}).path, "central-laplace-contour");
+}
+
+TEST(Compliant, SolverTraceSummaryAndField) {
+  // 4b in other units (ρ = 2, T = 8, m = 3, v1 = 1.5): the summary, the trace, the snapshots.
+  si::Scene s = compliant_scene(20, 1.5, 0.4, 1.5, 2.0, 8.0, 3.0);
+  s.output.snapshot_times = {0.3, 1.0, 4.0};
+  s.output.snapshot_points = 41;
+  si::SolverOptions opt;
+  opt.record_trace = true;
+  const si::Outcome o = AnalyticSolver{}.solve(s, opt);
+  const CompliantRun r = compliant_infinite_run(s);
+  ASSERT_TRUE(o.contact.ended);
+  EXPECT_EQ(o.contact.end_reason, "force_zero");
+  EXPECT_EQ(o.contact.duration, r.contact.end);
+  EXPECT_EQ(*o.contact.max_force, r.contact.max_force);
+  EXPECT_EQ(*o.contact.max_compression, r.contact.max_compression);
+  EXPECT_EQ(*o.contact.energy_lost, r.contact.energy_lost);
+  EXPECT_GT(*o.contact.energy_lost, 0.0);
+  EXPECT_NEAR(o.contact.restitution, std::pow(r.contact.at_end.v / 1.5, 2), 1e-15);
+  EXPECT_EQ(o.cost.path, "compliant-infinite-odeint");
+  EXPECT_NE(o.accuracy.method.find("1e-10"), std::string::npos);
+  EXPECT_LT(o.diagnostics.energy_drift, 1e-11);
+  const si::Trace& tr = o.trace;
+  ASSERT_EQ(tr.t.size(), 201u);
+  ASSERT_EQ(tr.compression.size(), 201u);
+  EXPECT_EQ(tr.t.back(), o.contact.duration);
+  const double E0 = 0.5 * 3 * 1.5 * 1.5;
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    const CompliantState st = r.state(tr.t[i]);
+    EXPECT_NEAR(tr.compression[i], st.delta, 1e-15 + 1e-13 * r.contact.max_compression);
+    EXPECT_NEAR(tr.contact_force[i], st.force, 1e-13 * r.contact.max_force);
+    EXPECT_NEAR(tr.point_energy[i], 0.5 * 3 * tr.u0_dot[i] * tr.u0_dot[i], 1e-15);
+    // string_energy = E0 − ½ m u0′² − K δ^(p+1)/(p+1) − the energy lost so far = ∫ F²/(2ρa).
+    EXPECT_NEAR(tr.string_energy[i], st.string_energy, 1e-10 * E0);
+    EXPECT_EQ(tr.l_dot[i], 0.0);
+  }
+  // u(x, t) = w(t − |x − x0|/a) on the infinite string.
+  ASSERT_EQ(o.snapshots.size(), 3u);
+  for (const si::Snapshot& sn : o.snapshots)
+    for (std::size_t q = 0; q < sn.x.size(); q += 5) {
+      const double sr = sn.t - std::abs(sn.x[q]) / 2;
+      EXPECT_NEAR(sn.u[q], sr > 0 ? r.state(sr).w() : 0.0, 1e-12) << sn.t << " " << sn.x[q];
+    }
+  // Bounded: u(x0, t) = w(t), u = 0 at the ends.
+  si::Scene b = with_ends(compliant_scene(50, 2.5, 0), -0.7, 1.9);
+  b.run.t_max = 20;
+  b.output.snapshot_times = {0.5, 2.0, 25.0};
+  b.output.snapshot_points = 27;  // x0 = 0 is a node: −0.7 + 26 × 0.1
+  const si::Outcome ob = AnalyticSolver{}.solve(b, opt);
+  const CompliantHistory hb = compliant_history(b, 20);
+  ASSERT_EQ(ob.snapshots.size(), 3u);
+  int at_point = 0, at_end = 0;
+  for (const si::Snapshot& sn : ob.snapshots) {
+    for (std::size_t q = 0; q < sn.x.size(); ++q) {
+      if (std::abs(sn.x[q]) < 1e-12 && sn.t <= hb.t_stop) {
+        EXPECT_NEAR(sn.u[q], hb.at(sn.t).w(), 1e-12);
+        ++at_point;
+      }
+      if (std::abs(sn.x[q] + 0.7) < 1e-12 || std::abs(sn.x[q] - 1.9) < 1e-12) {
+        EXPECT_NEAR(sn.u[q], 0.0, 1e-14);
+        ++at_end;
+      }
+    }
+  }
+  EXPECT_GE(at_point, 2);  // x0 at 0.5 and 2.0 (25 is past the escape or t_max)
+  EXPECT_EQ(at_end, 4);    // both ends at 2.0 and 25
 }
