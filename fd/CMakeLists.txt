@@ -12,3 +12,10 @@ add_executable(fd_tests tests/fd_test.cpp)
 target_link_libraries(fd_tests PRIVATE stringimpact::fd stringimpact::validation
   GTest::gtest_main)
 gtest_discover_tests(fd_tests PROPERTIES LABELS "fd")
+
+# The compliant head: its order against closed forms and the head's ODE, the energy balance,
+# a bounded string against its delay ODE, the stability limit (fd.hpp, STABILITY).
+add_executable(fd_compliant_tests tests/fd_compliant_test.cpp)
+target_link_libraries(fd_compliant_tests PRIVATE stringimpact::fd stringimpact::validation
+  GTest::gtest_main)
+gtest_discover_tests(fd_compliant_tests PROPERTIES LABELS "fd")

@@ -24,11 +24,63 @@ constexpr double kMinEndDistance = 1e-3;  // in aμ
 constexpr long long kMaxNodes = 1LL << 40;
 constexpr long long kNoEnd = std::numeric_limits<long long>::max() / 4;
 constexpr int kDiagnosticsEvery = 16;     // steps between balance checks when nobody watches
+// The compliant head's explicit coupling (fd.hpp, STABILITY), in Ω² = Δt² K_lin (1/m +
+// Σw²/(ρΔx)) against the leapfrog's room 4(1 − ν²) − (hΔt)² (3 at ν = 1/2): the linear spring
+// diverges from Ω² ≈ 3.4, a contact that lets go and strikes again gains energy from Ω² ≈ 2,
+// so a run needs Ω² ≤ kStableShare · room; the head's spring is resolved (the contact not
+// cut short by the light string node bouncing off it) from Ω ≈ 0.5, where --tol starts. A
+// run whose compression passes kDivergence · δ_m (more than the energy allows) has diverged.
+constexpr double kStableShare = 0.6;
+constexpr double kStartOmega = 0.5;
+constexpr double kDivergence = 2;
 
 double length_scale(const Scene& s) {
   const double a = s.string.wave_speed(), mu = s.mass_ratio_time(),
                h = s.string.support_frequency();
   return h > 0 ? std::min(a * mu, a / h) : a * mu;
+}
+
+// A compliant head: the largest compression the energy allows, K δ_m^(p+1)/(p+1) = ½ m v1²
+// (the head against a wall), in logarithms (v1 may be 1e100 a).
+double compression_bound(const Scene& s) {
+  const ContactParams& c = s.contact;
+  return std::exp((std::log((c.exponent + 1) * s.impactor.mass / (2 * c.stiffness)) +
+                   2 * std::log(s.impactor.normal_speed)) /
+                  (c.exponent + 1));
+}
+
+// The head's spring as the explicit step sees it, dF/dδ = p K δ^(p−1) (1 + α δ'), bounded with
+// δ ≤ δ_m and δ' ≤ v1 (the compression grows at most as fast as the head arrives).
+double head_stiffness_bound(const Scene& s) {
+  const ContactParams& c = s.contact;
+  const double v1 = s.impactor.normal_speed;
+  return std::exp(std::log(c.exponent * c.stiffness) +
+                  (c.exponent - 1) * std::log(compression_bound(s)) + std::log1p(c.damping * v1));
+}
+
+// The sufficient bound of the leapfrog on the string with the head (STABILITY): the largest
+// Δt² λ of the string alone is 4ν² + (hΔt)², the head's spring adds Δt² K_lin (1/m + Σw²/(ρΔx)),
+// and the sum must stay below 4.
+double coupling_room(double nu, double h_dt) { return 4 * (1 - nu * nu) - h_dt * h_dt; }
+
+// (hΔt)² ≤ (ν/16)² at every resolution fd runs (Δx ≤ a/(h n), n ≥ 16).
+double stable_omega2(double cfl) { return kStableShare * coupling_room(cfl, cfl / 16); }
+
+// The least n whose grid (Δx ≤ L/n, Δt = νΔx/a, Σw² ≤ 1) has Ω² ≤ omega2: the root of
+// (ν² K_lin/a²)(Δx²/m + Δx/ρ) = omega2, as a quotient that does not cancel.
+double resolution_for_omega2(const Scene& s, double cfl, double omega2) {
+  if (!s.contact.compliant()) return 0;
+  const double a = s.string.wave_speed(), rho = s.string.density, m = s.impactor.mass;
+  const double L = length_scale(s);
+  const double c = omega2 * a * a / (cfl * cfl * head_stiffness_bound(s));
+  const double dx = 2 * c / (1 / rho + std::sqrt(1 / (rho * rho) + 4 * c / m));
+  return std::ceil(L / dx);
+}
+double stable_resolution_for(const Scene& s, double cfl) {
+  return resolution_for_omega2(s, cfl, stable_omega2(cfl));
+}
+double start_resolution_for(const Scene& s, double cfl) {
+  return resolution_for_omega2(s, cfl, kStartOmega * kStartOmega);
 }
 
 // Distances from the impact to the ends (none: infinite that side).
@@ -160,16 +212,29 @@ Place place(const Grid& g, double X) {
   return {static_cast<long long>(j), s - j};
 }
 
-// One node of the point's history.
+// One node of the point's history; a compliant head adds its compression δ, δ' (centred), the
+// power its damping takes, the energy it has taken since t = 0 and its spring's energy.
 struct Node {
   double t = 0, u0 = 0, v = 0, X = 0, w = 0, force = 0;
+  double delta = 0, ddelta = 0, power = 0, lost = 0, head_energy = 0;
+  double grip = 1;  // 1 + α δ' of the contact's smooth solution, continued where it is ≤ 0
+  double kink_energy = 0;  // the string's energy in the kink between two nodes, θ(1 − θ)Δx F²/(2T)
 };
+
+// The cubic through four nodes' y: its zero in [lo, hi], where y(lo) > 0 ≥ y(hi) at the nodes.
+double cubic_zero(const double* ts, const double* y, double lo, double hi) {
+  for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (lagrange(ts, y, 4, mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 // The run: one object, one method per concern.
 class Runner {
  public:
   Runner(const FdDiscretisation& d, const Scene& scene, int n, RunObserver& obs)
-      : d_(d), obs_(obs), g_(make_grid(scene, n, d.cfl)) {
+      : d_(d), scene_(scene), obs_(obs), g_(make_grid(scene, n, d.cfl)) {
     rho_ = scene.string.density;
     T_ = scene.string.tension;
     a_ = scene.string.wave_speed();
@@ -194,6 +259,32 @@ class Runner {
       throw SolverError("fd: at resolution " + std::to_string(n) +
                         " a fixed end is within 3 cells of the impact; resolution " +
                         std::to_string(start_resolution_for(scene)) + " or more is needed");
+    compliant_ = scene.contact.compliant();
+    if (compliant_) {
+      K_ = scene.contact.stiffness;
+      p_ = scene.contact.exponent;
+      alpha_ = scene.contact.damping;
+      delta_m_ = compression_bound(scene);
+      // h = 0 on the infinite string ends the contact here (the head is thrown back), except
+      // for the overdamped linear spring.
+      look_for_end_ = !scene.contact_never_ends();
+      const double n_s = stable_resolution_for(scene, d.cfl);
+      if (d.hold_coupling_limit && n < n_s)
+        throw SolverError("fd: resolution " + std::to_string(n) +
+                          " is below the explicit coupling's stability limit for this head, " +
+                          detail::sci(n_s) + " (" + coupling_limit_text(scene, d.cfl) +
+                          "); --tol starts above it, where the head's spring is resolved");
+    }
+  }
+
+  // The limit in words, for the refusals.
+  static std::string coupling_limit_text(const Scene& scene, double cfl) {
+    return "the head's spring on the string node under it, dt^2 K_lin (1/m + 1/(rho dx)) <= " +
+           detail::sci(stable_omega2(cfl)) +
+           ", K_lin = p K delta_m^(p-1) (1 + alpha v1) = " +
+           detail::sci(head_stiffness_bound(scene)) +
+           " at the largest compression the energy allows, delta_m = " +
+           detail::sci(compression_bound(scene)) + "; fd/fd.hpp STABILITY";
   }
 
   RunResult run() {
@@ -211,8 +302,16 @@ class Runner {
     r.steps = static_cast<double>(steps_);
     r.event_class = event_class(end_.t);
     r.diagnostics = diag_;
+    if (compliant_ && obs_.wants_trace()) {
+      PointState end_abs = end_;
+      end_abs.l = x0_ + end_.l;
+      finish_trace(trace_, scene_, end_abs, ended_);
+      obs_.points(std::move(trace_));
+    }
     return r;
   }
+
+  const HeadSummary& head() const { return head_; }
 
   static int start_resolution_for(const Scene& scene) {
     const double d = Ends(scene).nearer();
@@ -232,6 +331,16 @@ class Runner {
   void start() {
     u0_ = 0;
     u0_old_ = v1_ * g_.dt + 0.5 * g_.dt * g_.dt * v1_ / mu_;
+    if (compliant_) {
+      // The force grows from zero, F ≈ K (v1 t)^p (1 + α v1): the head's Taylor step back,
+      // u0(−Δt) = v1 Δt − K v1^p (1 + α v1) Δt^(p+2)/(m (p+1)(p+2)), makes u0^1 right to that
+      // order; the string is at rest at both levels (no force before t = 0).
+      const double dt = g_.dt;
+      const double rel =
+          std::exp(std::log(K_) + (p_ - 1) * std::log(v1_) + std::log1p(alpha_ * v1_) +
+                   (p_ + 1) * std::log(dt) - std::log(m_ * (p_ + 1) * (p_ + 2)));
+      u0_old_ = v1_ * dt * (1 - rel);
+    }
     X_ = 0;
     const double l_acc = -(v1_ / mu_) * v1_ * v2_ / (a_ * a_ - v2_ * v2_);
     X_old_ = -v2_ * g_.dt + 0.5 * g_.dt * g_.dt * l_acc;
@@ -251,18 +360,42 @@ class Runner {
                         " mu: the contact lasts longer than the work model predicted; lower "
                         "--resolution or --tol");
     double A = 0, X_new = 2 * X_ - X_old_, u0_new = 2 * u0_ - u0_old_;
-    if (in_contact_) couple_point(A, X_new, u0_new);
-    const Node node{t, u0_, (u0_new - u0_old_) / (2 * g_.dt), X_, (X_new - X_old_) / (2 * g_.dt),
-                    m_ * A};
+    Node node;
+    if (compliant_) {
+      // The law acts whenever δ > 0, also after the first contact (the snapshots stay right
+      // when the string strikes the head again; the summary is the first contact's).
+      couple_head(node, u0_new, t);
+      node.t = t;
+      node.u0 = u0_;
+      node.v = (u0_new - u0_old_) / (2 * g_.dt);
+      node.X = X_;
+      node.w = (X_new - X_old_) / (2 * g_.dt);
+      lost_ += 0.5 * g_.dt * (power_prev_ + node.power);
+      power_prev_ = node.power;
+      node.lost = lost_;
+    } else {
+      if (in_contact_) couple_point(A, X_new, u0_new);
+      node = Node{t, u0_, (u0_new - u0_old_) / (2 * g_.dt), X_, (X_new - X_old_) / (2 * g_.dt),
+                  m_ * A};
+    }
     if (!(std::abs(node.w) < a_))
       throw SolverError("fd: the point's tangential speed reached the wave speed at t = " +
                         detail::sci(t / mu_) + " mu; the explicit step cannot follow it");
     const bool watched = obs_.active() && !closed_;
     double string_energy = 0;
     if (watched || n % kDiagnosticsEvery == 0) string_energy = balance(node);
-    if (watched) {
+    if (watched && !compliant_) {
       PointState s{node.t, node.u0, node.v, x0_ + node.X, node.w};
       obs_.point(node.t, s, node.force, string_energy);
+    }
+    if (compliant_ && !closed_) {
+      if (watched && obs_.wants_trace()) {
+        trace_.push(node.t, node.u0, node.v, x0_ + node.X, node.w, node.force,
+                    string_energy + node.kink_energy,
+                    0.5 * m_ * (node.v * node.v + node.w * node.w));
+        trace_.compression.push_back(node.delta);
+      }
+      if (node.t <= t_max_) track_peaks(n, node);
     }
     take_snapshots(t);
     if (!closed_) close_contact(n, node);
@@ -339,6 +472,141 @@ class Runner {
     A_prev_ = A;
   }
 
+  // A compliant head (central: the point stays at l = 0, on its node or between two): the
+  // compression δ^n = w·u^n − u0^n from the hat weights, the force
+  //   F^n = K (δ^n)₊^p (1 + α δ'^n)₊,  δ'^n = (δ^{n+1} − δ^{n−1})/(2Δt),
+  // explicit in the spring and centred in the damping: δ^{n+1} = δ_free − Δt² F^n (1/m +
+  // Σw²/(ρΔx)) is linear in F^n, so F^n is one quotient; then the string takes −Δt² F^n
+  // w/(ρΔx) and the head +Δt² F^n/m. Between two nodes (θ ≠ 0: ends in no simple ratio) the
+  // hat interpolant lies θ(1 − θ)Δx F/T above the string's kink under the force (as in
+  // couple_point), so δ^n = w·u^n − θ(1 − θ)Δx F^n/T − u0^n: F^n is then the root of one
+  // increasing function (root_of_law). The node gets δ, δ', the grip 1 + α δ', the damping's
+  // power and the spring's energy.
+  void couple_head(Node& node, double& u0_new, double t) {
+    const Place p = place(g_, X_);
+    if (p.j - 2 < g_.left || p.j + 3 > g_.right)
+      throw SolverError("fd: the point came within 3 cells of a fixed end");
+    const double w0 = 1 - p.theta, w1 = p.theta;
+    const auto under = [&](double u_j, double u_j1) {
+      return w1 != 0 ? w0 * u_j + w1 * u_j1 : u_j;
+    };
+    const double kink = w1 != 0 ? w0 * w1 * g_.dx / (rho_ * a_ * a_) : 0.0;
+    const double chord = under(field_.cur(p.j), field_.cur(p.j + 1)) - u0_;
+    double delta_old = under(field_.old(p.j), field_.old(p.j + 1)) - u0_old_;
+    if (kink != 0) delta_old -= kink * force_prev_;
+    const double u0_free = 2 * u0_ - u0_old_;
+    const double delta_free = under(field_.next(p.j), field_.next(p.j + 1)) - u0_free;
+    const double dt = g_.dt, dt2 = dt * dt;
+    const double M = 1 / m_ + (w0 * w0 + w1 * w1) / (rho_ * g_.dx);
+    if (!(chord <= kDivergence * delta_m_)) {
+      throw SolverError(
+          "fd: the explicit head-string coupling diverged at t = " + detail::sci(t / mu_) +
+          " mu: the compression " + detail::sci(chord) + " passed " + detail::sci(kDivergence) +
+          " times the largest the energy allows (" + detail::sci(delta_m_) +
+          "); here dt^2 K_lin (1/m + w^2/(rho dx)) = " +
+          detail::sci(dt2 * head_stiffness_bound(scene_) * M) + " where fd needs <= " +
+          detail::sci(stable_omega2(a_ * dt / g_.dx)) +
+          " (fd/fd.hpp STABILITY): raise the resolution");
+    }
+    double F = 0;
+    if (kink != 0) F = root_of_law(chord, kink, delta_free, delta_old, M);
+    const double delta = kink != 0 ? chord - kink * F : chord;
+    double spring = 0, grip = 1;
+    if (delta > 0) {
+      spring = K_ * std::pow(delta, p_);
+      if (alpha_ == 0) {
+        if (kink == 0) F = spring;
+      } else {
+        // F = spring · grip, grip = 1 + α δ' = (1 + α δ'_free)/(1 + ½ spring α Δt M): the
+        // quotient continues smoothly below zero, where the clamped force is zero (δ' is then
+        // δ'_free), so the cubic through it finds the release to the scheme's order.
+        if (kink == 0) {
+          grip = (1 + alpha_ * (delta_free - delta_old) / (2 * dt)) /
+                 (1 + 0.5 * spring * alpha_ * dt * M);
+          F = grip > 0 ? spring * grip : 0.0;
+        } else if (F > 0) {
+          grip = F / spring;
+        } else {  // the same continuation with the kink's terms (root_of_law), δ held
+          grip = (1 + alpha_ * (delta_free + kink * force_prev_ - delta_old) / (2 * dt)) /
+                 (1 + spring * alpha_ * (dt * dt * M + 2 * kink) / (2 * dt));
+        }
+      }
+    }
+    const double push = dt2 * F / (rho_ * g_.dx);
+    *field_.next_at(p.j) -= push * w0;
+    if (w1 != 0) *field_.next_at(p.j + 1) -= push * w1;
+    u0_new = u0_free + dt2 * F / m_;
+    double delta_new = under(field_.next(p.j), field_.next(p.j + 1)) - u0_new;
+    if (kink != 0) delta_new -= kink * (2 * F - force_prev_);  // F^{n+1} ≈ 2F^n − F^{n−1}
+    force_prev_ = F;
+    node.force = F;
+    node.delta = delta;
+    node.ddelta = (delta_new - delta_old) / (2 * dt);
+    // The power the head takes from the motion, (F − K δ^p) δ': α K δ^p δ'² while it presses,
+    // and −K δ^p δ' where the damping has let go with δ > 0 (the layer relaxes doing no work).
+    node.power = delta > 0 ? (F - spring) * node.ddelta : 0.0;
+    node.head_energy = delta > 0 ? spring * delta / (p_ + 1) : 0.0;
+    node.grip = delta > 0 ? grip : 1 + alpha_ * node.ddelta;
+    // The grid's chord misses the kink's energy: ∫F d(chord) = ∫F dδ + κF²/2.
+    node.kink_energy = 0.5 * kink * F * F;
+  }
+
+  // The force between two nodes: F = K δ₊^p (1 + α δ')₊ with δ = chord − κF and δ^{n+1} =
+  // δ_free − Δt² M F − κ(2F − F^{n−1}) (the kink at n + 1 extrapolated: δ' keeps its order),
+  // whose right side falls as F grows; the root of F − law(F) in [0, law(0)] by regula falsi
+  // (Illinois), to rounding.
+  double root_of_law(double chord, double kink, double delta_free, double delta_old,
+                     double M) const {
+    const double dt = g_.dt;
+    const auto law = [&](double F) {
+      const double d = chord - kink * F;
+      if (d <= 0) return 0.0;
+      const double spring = K_ * std::pow(d, p_);
+      if (alpha_ == 0) return spring;
+      const double delta_next = delta_free - (dt * dt * M + 2 * kink) * F + kink * force_prev_;
+      const double grip = 1 + alpha_ * (delta_next - delta_old) / (2 * dt);
+      return grip > 0 ? spring * grip : 0.0;
+    };
+    const double hi0 = law(0);
+    if (!(hi0 > 0)) return 0.0;
+    double lo = 0, hi = hi0, g_lo = -hi0, g_hi = hi - law(hi);
+    if (g_hi <= 0) return hi;
+    int side = 0;
+    for (int it = 0; it < 200 && hi - lo > 4e-16 * hi; ++it) {
+      const double F = (lo * g_hi - hi * g_lo) / (g_hi - g_lo);
+      const double g = F - law(F);
+      if (g == 0) return F;
+      if (g < 0) {
+        lo = F;
+        g_lo = g;
+        if (side == -1) g_hi *= 0.5;
+        side = -1;
+      } else {
+        hi = F;
+        g_hi = g;
+        if (side == 1) g_lo *= 0.5;
+        side = 1;
+      }
+    }
+    return 0.5 * (lo + hi);
+  }
+
+  // The largest force and compression of the first contact: the nodes', and the vertex of the
+  // parabola through a node that is a local maximum and its two neighbours (second order).
+  void track_peaks(long long n, const Node& node) {
+    const auto peak = [&](double Node::*f, double& best) {
+      best = std::max(best, node.*f);
+      if (n < 2) return;
+      const double y0 = hist_[static_cast<std::size_t>((n - 2) % kHist)].*f,
+                   y1 = hist_[static_cast<std::size_t>((n - 1) % kHist)].*f, y2 = node.*f;
+      const double curv = 2 * y1 - y0 - y2;
+      if (y1 >= y0 && y1 >= y2 && curv > 0)
+        best = std::max(best, y1 + (y2 - y0) * (y2 - y0) / (8 * curv));
+    };
+    peak(&Node::force, head_.max_force);
+    peak(&Node::delta, head_.max_compression);
+  }
+
   // Σ_i w_i(q) w_i(p) for the hat weights at two places less than a cell apart.
   static double overlap(const Place& p, const Place& q) {
     const auto w = [](const Place& s, long long i) {
@@ -368,7 +636,12 @@ class Runner {
     const double es = 0.5 * dx * (rho_ * kin + pot);
     const double point = 0.5 * m_ * (node.v * node.v + node.w * node.w);
     const double e0 = 0.5 * m_ * (v1_ * v1_ + v2_ * v2_);
-    diag_.energy_drift = std::max(diag_.energy_drift, std::abs(es + point - e0) / e0);
+    if (compliant_)  // the head's spring holds energy, and its damping has taken some
+      diag_.energy_drift = std::max(
+          diag_.energy_drift,
+          std::abs(es + node.kink_energy + point + node.head_energy + node.lost - e0) / e0);
+    else
+      diag_.energy_drift = std::max(diag_.energy_drift, std::abs(es + point - e0) / e0);
     // P* = m l' − ρ∫u_t u_x: conserved until a front reaches an end.
     if (a_ * node.t < std::min(d_left_, d_right_)) {
       const double P = m_ * node.w - rho_ * dx * mom;
@@ -412,35 +685,50 @@ class Runner {
            last_field_time_ < 0;
   }
 
+  // A compliant head lets go where F = K δ₊^p (1 + α δ')₊ returns to zero: where δ or
+  // 1 + α δ' crosses zero (both smooth there; the force, clamped, is not).
+  bool head_released(const Node& node) const {
+    return node.delta <= 0 || (alpha_ > 0 && node.grip <= 0);
+  }
+
   // The end of the contact: the first zero of the force (the cubic through the four nodes
   // around its sign change), or t_max; the state there by cubics through the same nodes.
   void close_contact(long long n, const Node& node) {
     hist_[static_cast<std::size_t>(n % kHist)] = node;
     const double dt = g_.dt;
-    if (end_node_ < 0 && look_for_end_ && n >= 1 && node.force <= 0 && (n - 1) * dt <= t_max_)
+    const bool released = compliant_ ? head_released(node) : node.force <= 0;
+    if (end_node_ < 0 && look_for_end_ && n >= 1 && released && (n - 1) * dt <= t_max_)
       end_node_ = n;
     long long first;
     if (end_node_ >= 0) {
-      first = std::max<long long>(0, end_node_ - 2);
+      // A compliant head's nodes up to the end node are still the contact's smooth solution
+      // (the clamped force first acts on the step after it): the window ends there.
+      first = std::max<long long>(0, end_node_ - (compliant_ ? 3 : 2));
     } else {
       if (node.t < t_max_) return;
       first = std::max<long long>(0, static_cast<long long>(std::floor(t_max_ / dt)) - 1);
     }
     if (n < first + 3) return;  // the window's last node is not there yet
-    std::array<double, 4> ts{}, F{}, u0{}, v{}, X{}, w{};
+    std::array<double, 4> ts{}, F{}, u0{}, v{}, X{}, w{}, dl{}, q1{}, lost{};
     for (int q = 0; q < 4; ++q) {
       const Node& h = hist_[static_cast<std::size_t>((first + q) % kHist)];
       ts[q] = h.t; F[q] = h.force; u0[q] = h.u0; v[q] = h.v; X[q] = h.X; w[q] = h.w;
+      dl[q] = h.delta; q1[q] = h.grip; lost[q] = h.lost;
     }
     double t_end = t_max_;
     ended_ = false;
     if (end_node_ >= 0) {
-      double lo = (end_node_ - 1) * dt, hi = end_node_ * dt;
-      for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (lagrange(ts.data(), F.data(), 4, mid) > 0 ? lo : hi) = mid;
+      const double lo = (end_node_ - 1) * dt, hi = end_node_ * dt;
+      double root;
+      if (!compliant_) {
+        root = cubic_zero(ts.data(), F.data(), lo, hi);
+      } else {  // the first of the zeros of δ and 1 + α δ' that the end node has crossed
+        const Node& e = hist_[static_cast<std::size_t>(end_node_ % kHist)];
+        root = hi;
+        if (e.delta <= 0) root = cubic_zero(ts.data(), dl.data(), lo, hi);
+        if (alpha_ > 0 && e.grip <= 0)
+          root = std::min(root, cubic_zero(ts.data(), q1.data(), lo, hi));
       }
-      const double root = 0.5 * (lo + hi);
       if (root <= t_max_) {  // else the zero lies past t_max: the state there, not ended
         t_end = root;
         ended_ = true;
@@ -450,7 +738,23 @@ class Runner {
                       lagrange(ts.data(), v.data(), 4, t_end), lagrange(ts.data(), X.data(), 4, t_end),
                       lagrange(ts.data(), w.data(), 4, t_end)};
     closed_ = true;
-    in_contact_ = !ended_;
+    if (!compliant_) {
+      in_contact_ = !ended_;
+      return;
+    }
+    // The damping's energy up to the end: the trapezoids to the node before it, and the part
+    // of the last interval, with the power at the end from δ and δ' there (the clamped force
+    // is zero past the end, so the cumulative sum has a kink there). At t_max: the cubic.
+    if (ended_ && alpha_ > 0) {
+      const Node& b = hist_[static_cast<std::size_t>((end_node_ - 1) % kHist)];
+      const double d_end = std::max(0.0, lagrange(ts.data(), dl.data(), 4, t_end));
+      const double q_end = lagrange(ts.data(), q1.data(), 4, t_end);
+      const double dd_end = (q_end - 1) / alpha_;
+      const double p_end = alpha_ * K_ * std::pow(d_end, p_) * dd_end * dd_end;
+      head_.energy_lost = b.lost + 0.5 * (t_end - b.t) * (b.power + p_end);
+    } else if (alpha_ > 0) {
+      head_.energy_lost = lagrange(ts.data(), lost.data(), 4, t_end);
+    }
   }
 
   // After the contact, only for the snapshots: does the string catch the point again?
@@ -474,6 +778,7 @@ class Runner {
 
   static constexpr long long kHist = 8;
   const FdDiscretisation& d_;
+  const Scene& scene_;
   RunObserver& obs_;
   Grid g_;
   Field field_;
@@ -488,6 +793,12 @@ class Runner {
   bool look_for_end_ = true, in_contact_ = true, closed_ = false, ended_ = false,
        finished_ = false, armed_ = false;
   std::array<Node, kHist> hist_{};
+  // A compliant head: K, p, α, δ_m; the damping's energy so far and its last power; the
+  // first contact's figures; the trace, handed over whole (with δ).
+  bool compliant_ = false;
+  double K_ = 0, p_ = 1, alpha_ = 0, delta_m_ = 0, lost_ = 0, power_prev_ = 0, force_prev_ = 0;
+  HeadSummary head_;
+  Trace trace_;
   PointState end_;
   Diagnostics diag_;
 };
@@ -499,12 +810,14 @@ SolverTraits FdDiscretisation::traits() {
   t.name = std::string(name);
   t.summary =
       "explicit leapfrog finite differences on a uniform grid, the point spread over its two "
-      "nodes (the first-order baseline; normal impact, first contact only)";
+      "nodes (the first-order baseline; normal impact, first contact only; rigid or a "
+      "compliant head)";
   t.description =
       "explicit leapfrog finite differences on a uniform grid, CFL 0.5, the point as a moving "
       "mass spread over its two nodes by hat weights (`fd/fd.hpp`); infinite, semi-infinite "
       "and fixed–fixed strings, normal impact (skew is refused: measured not to converge), "
-      "first contact only";
+      "first contact only; a compliant head by the explicit piano-hammer coupling (second "
+      "order on the infinite string, its stability limit kept by the resolution)";
   t.order = 1;
   t.error_exponents = {1};
   // The ringing from the impact makes t* converge unevenly (fd.hpp, ORDER): Richardson on
@@ -517,6 +830,18 @@ SolverTraits FdDiscretisation::traits() {
   t.order_note =
       "1 (the grid rings from the impact), level differences, not extrapolated; 2e9 cell "
       "updates a run, predicted before working";
+  t.compliant_contact = true;
+  // The rigid limit of a compliant head is out of fd's reach: the explicit coupling resolves a
+  // spring K only from Ω ≤ 0.5, n ≈ K/4 on β = 1 (fd.hpp, STABILITY), so the levels are few and
+  // far from their asymptote where |t*_K − t*_rigid| ~ 1/K is small (measured).
+  t.known_failures = {
+      {"compliant-rigid-limit", "hertz K=1000 p=1",
+       "the levels n = 1001 ... 8008 fit the work limit and estimate 1.2e-2, above the 4.4e-4 "
+       "to the rigid t* (the explicit coupling resolves K = 1000 from n ~ 1000: fd/fd.hpp "
+       "STABILITY)"},
+      {"compliant-rigid-limit", "hertz K=10000 p=1",
+       "the first --tol level, n = 10001 where the head's spring is resolved, takes 2.9e9 cell "
+       "updates and no second fits: no estimate (fd/fd.hpp STABILITY)"}};
   return t;
 }
 
@@ -538,11 +863,33 @@ Support FdDiscretisation::supports(const Scene& scene) const {
     return Support::no("fd: the nearer fixed end is " + detail::sci(d / (a * mu)) +
                        " a mu from the impact (mu = m/(2 rho a)), closer than the limit fd "
                        "resolves, " + detail::sci(kMinEndDistance) + " a mu");
+  if (scene.contact.compliant()) {
+    // The explicit coupling is stable, and the head's spring resolved, only above
+    // resolutions that grow like the head's stiffness (STABILITY); refused here where the first
+    // contact at the second --tol level (the first with an estimate) is over the limit.
+    const double n_s = stable_resolution_for(scene, cfl), n_0 = start_resolution_for(scene, cfl);
+    const double work = work_model(scene).work(2 * n_0, contact_duration_lower_bound(scene));
+    if (!(work <= kWorkLimit))
+      return Support::no(
+          "fd: the compliant head is too stiff for fd's explicit coupling: it is stable only "
+          "from resolution " + detail::sci(n_s) + " (" + Runner::coupling_limit_text(scene, cfl) +
+          ") and resolves the head's spring from " + detail::sci(n_0) +
+          " (dt sqrt(K_lin (1/m + 1/(rho dx))) <= " + detail::sci(kStartOmega) +
+          "), and at twice that (the second --tol level) the first contact needs ~" +
+          detail::sci(work) + " cell updates, over fd's limit " + detail::sci(kWorkLimit) +
+          "; a solver with an implicit coupling has no such limit");
+  }
   return Support::yes();
 }
 
 int FdDiscretisation::start_resolution(const Scene& scene) const {
-  return Runner::start_resolution_for(scene);
+  const double n_0 = start_resolution_for(scene, cfl);  // 0 for the rigid contact
+  return static_cast<int>(std::max<double>(Runner::start_resolution_for(scene),
+                                           std::min(n_0, 1.0 * (1 << 30))));
+}
+
+int FdDiscretisation::stable_resolution(const Scene& scene) const {
+  return static_cast<int>(std::min(stable_resolution_for(scene, cfl), 1.0 * (1 << 30)));
 }
 
 WorkModel FdDiscretisation::work_model(const Scene& scene) const {
@@ -571,9 +918,61 @@ WorkModel FdDiscretisation::work_model(const Scene& scene) const {
 }
 
 RunResult FdDiscretisation::run(const Scene& scene, int n, RunObserver& obs) const {
+  return run(scene, n, obs, nullptr);
+}
+
+RunResult FdDiscretisation::run(const Scene& scene, int n, RunObserver& obs,
+                                HeadSummary* head) const {
   if (const Support s = supports(scene); !s) throw SolverError(s.reason);
   Runner runner(*this, scene, n, obs);
-  return runner.run();
+  RunResult r = runner.run();
+  if (head) *head = runner.head();
+  return r;
+}
+
+FdContext FdDiscretisation::prepare(const Scene& scene, const SolverOptions& opt,
+                                    DriverSettings&) const {
+  return FdContext(*this, scene, !opt.resolution);
+}
+
+RunResult FdContext::run(const RunRequest& req) {
+  if (scene_.contact.compliant() && req.role == RunRole::check && d_.hold_coupling_limit) {
+    const int n_s = d_.stable_resolution(scene_);
+    if (req.n < n_s)
+      throw SolverError("fd: --resolution " + std::to_string(req.fine_n) + " checks itself at " +
+                        std::to_string(req.n) +
+                        ", below the explicit coupling's stability limit for this head, " +
+                        std::to_string(n_s) + " (" + Runner::coupling_limit_text(scene_, d_.cfl) +
+                        "): use --resolution " + std::to_string(2 * n_s) + " or more, or --tol");
+  }
+  if (!scene_.contact.compliant()) return d_.run(scene_, req.n, req.observer);
+  HeadSummary head;
+  RunResult r = d_.run(scene_, req.n, req.observer, &head);
+  head_ = head;  // the driver's last run is the answer's
+  last_work_ = r.work;
+  return r;
+}
+
+WorkModel FdContext::work_model() const { return d_.work_model(scene_); }
+
+void FdContext::finish(const LevelSummary*, Outcome& o) const {
+  if (!head_) return;
+  // The contact of a stiff head outlasts what the work model can know before the run (its
+  // duration's lower bound is the head's against a wall): where the first --tol level left no
+  // room for a second, say why rather than hand on an estimate that is not there.
+  if (levels_ && o.cost.levels < 2 && !std::isfinite(o.accuracy.error_estimate))
+    throw SolverError(
+        "fd: no error estimate: the compliant head's first --tol level (resolution " +
+        std::to_string(d_.start_resolution(scene_)) + ", where its spring is resolved; fd/fd.hpp "
+        "STABILITY) took " + detail::sci(static_cast<double>(last_work_)) +
+        " cell updates and a second would pass fd's limit " + detail::sci(kWorkLimit) +
+        "; use a solver with an implicit coupling (or --resolution, at least " +
+        std::to_string(2 * d_.stable_resolution(scene_)) +
+        ", twice the stability limit, and read its estimate: below the level above, the stiff "
+        "head's contact is cut short)");
+  o.contact.max_force = head_->max_force;
+  o.contact.max_compression = head_->max_compression;
+  o.contact.energy_lost = head_->energy_lost;
 }
 
 }  // namespace stringimpact::fd
