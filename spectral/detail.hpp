@@ -44,7 +44,7 @@ constexpr double kMaxWork = 1e9;     // per solve: every level, box growth, the 
 // level under the full limit).
 constexpr double kMaxWorkNeverEnding = 2.5e8;
 inline double max_work(const Scene& scene) {
-  return scene.string.contact_never_ends() ? kMaxWorkNeverEnding : kMaxWork;
+  return scene.contact_never_ends() ? kMaxWorkNeverEnding : kMaxWork;
 }
 constexpr double kMaxBytes = 2.0 * 1024 * 1024 * 1024;  // the memory of one run
 constexpr double kItersPerStep = 3;  // point-step iterations per step, for predictions
@@ -368,6 +368,110 @@ void commit_block(std::vector<T>& U, std::vector<T>& Ud, std::size_t n1, int n0,
     u0[n0 + i] = x;
     v[n0 + i] = y;
   }
+}
+
+// ---- The compliant head (spectral.hpp, COMPLIANT HEAD): F = K δ₊^p (1 + α δ')₊.
+struct HeadLaw {
+  double K = 0, p = 1, alpha = 0;
+  double force(double d, double dd) const {
+    if (!(d > 0)) return 0;
+    const double damp = 1 + alpha * dd;
+    return damp > 0 ? K * std::pow(d, p) * damp : 0.0;
+  }
+  // ∂F/∂δ and ∂F/∂δ' (0 where F = 0).
+  void slopes(double d, double dd, double& fd, double& fdd) const {
+    fd = fdd = 0;
+    if (!(d > 0) || !(1 + alpha * dd > 0)) return;
+    const double dp = std::pow(d, p);
+    fd = K * p * (dp / d) * (1 + alpha * dd);
+    fdd = K * dp * alpha;
+  }
+  double potential(double d) const { return d > 0 ? K * std::pow(d, p + 1) / (p + 1) : 0.0; }
+  double loss_rate(double d, double dd) const {
+    return d > 0 && 1 + alpha * dd > 0 ? K * std::pow(d, p) * alpha * dd * dd : 0.0;
+  }
+};
+inline HeadLaw head_law(const Scene& s) {
+  return {s.contact.stiffness, s.contact.exponent, s.contact.damping};
+}
+
+// The head's forces of a block: F_i = F(δ_i, δ'_i) at its nodes n0 + 1 … n0 + nb, with δ_i
+// and δ'_i affine in them (d, dd: entry 0 the known part, entry v the v-th force's
+// coefficient). One force (a step): g(f) = f − F(A + Bf, C + Df) rises from g(0) ≤ 0 (B, D < 0:
+// more force, less compression), bracketed Newton. Several (the start block): Newton from the
+// guesses in F, the step halved while the residual does not fall. `scale`: the force scale.
+inline void solve_head_forces(const HeadLaw& law, const std::vector<Affine>& d,
+                              const std::vector<Affine>& dd, int n0, std::vector<double>& F,
+                              double scale) {
+  const int nb = static_cast<int>(d.size());
+  if (nb == 1) {
+    const double A = d[0][0], B = d[0][1], C = dd[0][0], D = dd[0][1];
+    const auto g = [&](double f) { return f - law.force(A + B * f, C + D * f); };
+    const double F0 = law.force(A, C);
+    if (!(F0 > 0)) { F[n0 + 1] = 0; return; }
+    double lo = 0, hi = std::numeric_limits<double>::infinity();
+    if (B < 0) hi = -A / B;
+    if (law.alpha > 0 && D < 0) hi = std::min(hi, -(1 + law.alpha * C) / (law.alpha * D));
+    if (!(hi < std::numeric_limits<double>::infinity())) {
+      hi = std::max(F0, scale);
+      for (int k = 0; k < 200 && !(g(hi) > 0); ++k) hi *= 2;
+    }
+    double f = std::min(F0, 0.5 * (lo + hi));
+    for (int it = 0; it < 200; ++it) {
+      const double gf = g(f);
+      if (gf == 0) break;
+      (gf < 0 ? lo : hi) = f;
+      double fd, fdd;
+      law.slopes(A + B * f, C + D * f, fd, fdd);
+      const double dg = 1 - fd * B - fdd * D;
+      double next = f - gf / dg;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      const bool done = std::abs(next - f) <= 1e-16 * std::max(std::abs(f), 1e-300) ||
+                        hi - lo <= 4e-16 * hi;
+      f = next;
+      if (done) break;
+    }
+    F[n0 + 1] = f;
+    return;
+  }
+  Eigen::VectorXd f(nb), r(nb);
+  for (int i = 0; i < nb; ++i) f(i) = std::max(0.0, F[n0 + i + 1]);
+  auto residual = [&](const Eigen::VectorXd& x, Eigen::VectorXd& res) {
+    for (int i = 0; i < nb; ++i) {
+      double di = d[i][0], ddi = dd[i][0];
+      for (int v = 1; v <= nb; ++v) { di += d[i][v] * x(v - 1); ddi += dd[i][v] * x(v - 1); }
+      res(i) = x(i) - law.force(di, ddi);
+    }
+    return res.cwiseAbs().maxCoeff();
+  };
+  double norm = residual(f, r);
+  bool ok = norm <= 1e-15 * scale;
+  for (int it = 0; it < 100 && !ok; ++it) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(nb, nb);
+    for (int i = 0; i < nb; ++i) {
+      double di = d[i][0], ddi = dd[i][0];
+      for (int v = 1; v <= nb; ++v) { di += d[i][v] * f(v - 1); ddi += dd[i][v] * f(v - 1); }
+      double fd, fdd;
+      law.slopes(di, ddi, fd, fdd);
+      for (int v = 1; v <= nb; ++v) J(i, v - 1) -= fd * d[i][v] + fdd * dd[i][v];
+    }
+    const Eigen::VectorXd step = J.fullPivLu().solve(r);
+    double lam = 1;
+    Eigen::VectorXd trial(nb), rt(nb);
+    double nt = norm;
+    for (int k = 0; k < 40; ++k, lam *= 0.5) {
+      trial = (f - lam * step).cwiseMax(0.0);
+      nt = residual(trial, rt);
+      if (nt < norm || !(nt > 1e-15 * scale)) break;
+    }
+    const double change = (trial - f).cwiseAbs().maxCoeff();
+    f = trial;
+    r = rt;
+    norm = nt;
+    ok = norm <= 1e-14 * scale || change <= 1e-16 * std::max(f.cwiseAbs().maxCoeff(), 1e-300);
+  }
+  if (!ok) throw SolverError("spectral: the compliant head's start did not converge");
+  for (int i = 0; i < nb; ++i) F[n0 + i + 1] = f(i);
 }
 
 // ---- The level drivers of spectral.cpp (SpectralSolver::solve) and bounded.cpp

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -140,6 +141,13 @@ class SpectralState {
   double box_scale_ = 1;   // --resolution: the check's growth, carried to the answer
   std::vector<double> arrival_force_;  // min_arrival_force of every level
   SpectralRun check_, answer_;         // --resolution: their event data (no fields)
+  // A compliant head: the largest force and compression and the loss of each level (by its
+  // resolution) and of the last run that was not a check.
+  struct Head {
+    double force = 0, compression = 0, lost = 0;
+  };
+  std::map<int, Head> head_levels_;
+  std::optional<Head> head_last_;
 };
 
 int SpectralState::modes_for(const RunRequest& req) {
@@ -206,6 +214,11 @@ RunResult SpectralState::run(const RunRequest& req) {
   if (req.role == RunRole::level && g_.resize && (levels_run_ == 0 || grew))
     size_to_contact(r, trace, snaps, work, changed);
   if (req.role == RunRole::check) box_scale_ = double(st_.modes) / modes;
+  if (r.compliant && req.role != RunRole::check) {
+    const Head h{r.max_force, r.max_compression, r.energy_lost};
+    head_last_ = h;
+    if (req.role == RunRole::level) head_levels_[req.n] = h;
+  }
   if (req.role == RunRole::level) {
     if (changed && levels_run_ > 0) ++box_;
     after_level(r, work);
@@ -255,6 +268,13 @@ std::string SpectralState::uncertain_reason() const {
 // --resolution with fixed ends: the end's noise floor, and no estimate (1) where the check
 // and the answer are different pieces of the solution or its branch is not settled.
 void SpectralState::finish(const LevelSummary* sum, Outcome& o) {
+  if (head_last_) {  // the answer's level (not extrapolated: outside the estimate)
+    Head h = *head_last_;
+    if (sum && head_levels_.count(sum->n)) h = head_levels_.at(sum->n);
+    o.contact.max_force = h.force;
+    o.contact.max_compression = h.compression;
+    o.contact.energy_lost = h.lost;
+  }
   if (sum || !opt_.resolution || !g_.events) return;
   double& err = o.accuracy.error_estimate;
   err = std::max(err, answer_.end_floor);

@@ -82,6 +82,9 @@ class PeriodicRunner {
   bool advance(int& n, Stepping& sp, ProgressClock& clock);
   void block_with_snapshots(int n, int nb);
   void end_state(int n, int end_node);
+  void compliant_end(int n, int end_node);
+  void head_forces(int n0, int nb, const std::vector<Affine>& rows);
+  void head_commit(int n0, int nb, const std::vector<Affine>& rows);
   // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb. Its stages:
   // the new nodes' guesses, the march (point steps and mode passes), the continuity rows,
   // the forces, the slide update (l''), iterated; then the commit.
@@ -109,6 +112,12 @@ class PeriodicRunner {
   bool corr_;
   bool never_ends_ = false;
   bool symmetric_ = false;
+  // A compliant head (COMPLIANT HEAD): the law, δ and δ' at the nodes, the damping's loss
+  // ∫ K δ^p α δ'² dt up to each node.
+  bool compliant_ = false;
+  HeadLaw law_;
+  std::vector<double> D_, Dd_, lost_;
+  std::vector<Affine> dl_;  // the block's δ, affine in its forces
   double jR_, jL_;  // slope jumps at the fronts (constant)
   // Jumps of u_xx at the fronts: J2R(t) = q0R_ + q1R_ t, J2L(t) = q0L_ + q1L_ t (spectral.hpp:
   // the d'Alembert wave emitted at t = 0, plus the Klein–Gordon transport along the front).
@@ -167,6 +176,23 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
     q1R_ = f.BR;
     q0L_ = f.AL;
     q1L_ = f.BL;
+  }
+  compliant_ = scene.contact.compliant();
+  if (compliant_) {
+    // F(0+) = 0: the fronts carry no kink of the rigid kind (u ~ (t − |x|/a)^{p+1} there), and
+    // the contact ends only where F does, unless the scene's contact never ends.
+    law_ = head_law(scene);
+    jR_ = jL_ = q0R_ = q1R_ = q0L_ = q1L_ = 0;
+    // p = 1: F'(0+) = K v1 (1 + α v1), and the string under the point W' = −F/(2ρa) (any l'),
+    // so the fronts carry a constant u_xx jump from W''(0+) = −F'(0+)/(2ρa) (initial_fronts
+    // with u0'' → W'', no slope jump); p > 1: F'(0+) = 0, the fronts are smoother.
+    if (law_.p == 1) {
+      const double Wdd = -law_.K * v1_ * (1 + law_.alpha * v1_) / (2 * rho_ * a_);
+      const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
+      q0R_ = -Wdd / (cR * cR * a_ * a_);
+      q0L_ = Wdd / (cL * cL * a_ * a_);
+    }
+    never_ends_ = scene.contact_never_ends();
   }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
 
@@ -255,6 +281,7 @@ void PeriodicRunner::extend_history(int n0, int nb) {
       F_.push_back(F_.back());
       G_.push_back(k >= 4 ? 4 * G_[k - 1] - 6 * G_[k - 2] + 4 * G_[k - 3] - G_[k - 4] : G_.back());
       u0_.push_back(0); v_.push_back(0); l_.push_back(0); w_.push_back(0);
+      if (compliant_) { D_.push_back(0); Dd_.push_back(0); lost_.push_back(0); }
     }
 }
 
@@ -364,7 +391,10 @@ void PeriodicRunner::block(int n0, int nb) {
   for (int it = 0; it < 60; ++it) {
     march_block(n0, nb, b);
     for (int i = 0; i < nb; ++i) rows[i] = continuity_row_at(n0, nb, i, b);
-    solve_forces(rows, n0, F_);
+    if (compliant_)
+      head_forces(n0, nb, rows);
+    else
+      solve_forces(rows, n0, F_);
     const double change = update_slide(n0, nb, b);
     if (!std::isfinite(change)) break;
     // Done at rounding, or when the change has stopped decreasing at the rounding floor (a
@@ -378,6 +408,50 @@ void PeriodicRunner::block(int n0, int nb) {
   }
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
   commit_block(U_, Ud_, n1, n0, nb, F_, b.u0a, b.va, u0_, v_);  // modes and point at the nodes
+  if (compliant_) head_commit(n0, nb, rows);
+}
+
+// The compliant head's forces of a block. rows[i] is δ' at node n0 + i + 1 (the continuity
+// row: ⟨u_t⟩ + l'⟨u_x⟩ − u0' at the point), affine in the block's forces; δ follows from it
+// on the steps' cubic, δ_{n+1} = δ_n + Δt Σ_j ∫ℓ_j δ'_j, so that F = K δ₊^p (1 + αδ')₊ is one
+// monotone equation per step (nb equations in the start block).
+void PeriodicRunner::head_forces(int n0, int nb, const std::vector<Affine>& rows) {
+  dl_.assign(nb, Affine{});
+  Affine prev{};
+  prev[0] = D_[n0];
+  for (int i = 0; i < nb; ++i) {
+    const int n = n0 + i, s0 = node_start(n);
+    const Basis& B = basis(n - s0);
+    Affine cur = prev;
+    for (int j = 0; j <= kDeg; ++j) {
+      const int nd = s0 + j, v = block_unknown(nd, n0, nb);
+      const double c = dt_ * B.il1[j];
+      if (v)
+        for (int q = 0; q <= nb; ++q) cur[q] += c * rows[v - 1][q];
+      else
+        cur[0] += c * Dd_[nd];
+    }
+    dl_[i] = cur;
+    prev = cur;
+  }
+  solve_head_forces(law_, dl_, rows, n0, F_, 2 * rho_ * a_ * v1_);
+}
+
+// δ, δ' and the loss at the block's nodes, with its solved forces.
+void PeriodicRunner::head_commit(int n0, int nb, const std::vector<Affine>& rows) {
+  for (int i = 0; i < nb; ++i) {
+    double d = dl_[i][0], dd = rows[i][0];
+    for (int v = 1; v <= nb; ++v) { d += dl_[i][v] * F_[n0 + v]; dd += rows[i][v] * F_[n0 + v]; }
+    D_[n0 + i + 1] = d;
+    Dd_[n0 + i + 1] = dd;
+  }
+  for (int i = 0; i < nb; ++i) {
+    const int n = n0 + i, s0 = node_start(n);
+    const Basis& B = basis(n - s0);
+    double inc = 0;
+    for (int j = 0; j <= kDeg; ++j) inc += B.il1[j] * law_.loss_rate(D_[s0 + j], Dd_[s0 + j]);
+    lost_[n + 1] = lost_[n] + dt_ * inc;
+  }
 }
 
 // E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
@@ -527,6 +601,13 @@ void PeriodicRunner::start() {
   F0_ = 2 * rho_ * a_ * v1_;  // string at rest: no incoming wave
   u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0_};
   G_ = {-(F0_ / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_)};  // ⟨u_x⟩(0+) from d'Alembert
+  if (compliant_) {  // the head touches with δ = 0, δ' = v1: no force yet
+    F_ = {0};
+    G_ = {0};
+    D_ = {0};
+    Dd_ = {v1_};
+    lost_ = {0};
+  }
   E0_ = initial_energy(scene_);
   P0_ = m_ * w0_;
   Ps_ = momentum_scale(scene_);
@@ -541,10 +622,13 @@ void PeriodicRunner::check(int n) {
   double p = 0;
   const double es = string_energy(p, F_[n], w_[n], l_[n], n * dt_);
   const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
-  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0_) / E0_);
+  const double eh = compliant_ ? law_.potential(D_[n]) + lost_[n] : 0.0;
+  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep + eh - E0_) / E0_);
   out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0_) / Ps_);
-  if (st_.record_trace)
+  if (st_.record_trace) {
     out_.trace.push(n * dt_, u0_[n], v_[n], l_[n] + x0, w_[n], F_[n], es, ep);
+    if (compliant_) out_.trace.compression.push_back(D_[n]);
+  }
 }
 
 // One pass of the loop from node n: the stop rules (the box's horizon, the limits), one block
@@ -572,7 +656,7 @@ bool PeriodicRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
     if (j == n + nb && (j % sp.check_every == 0 || st_.record_trace || nb > 1)) check(j);
     // A sign change at rounding level (a force decaying like e^{−t/μ}) is not an end.
     if (sp.end_node < 0 && !never_ends_ && F_[j] <= 0 && F_[j - 1] > 0 &&
-        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)
+        (compliant_ || std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_))
       sp.end_node = j;
   }
   n += nb;
@@ -606,6 +690,7 @@ void PeriodicRunner::block_with_snapshots(int n, int nb) {
 // The end state of a run that stopped at node n: at the force's zero after end_node − 1, or
 // at t_max, or (the box's horizon reached first) at the last node.
 void PeriodicRunner::end_state(int n, int end_node) {
+  if (compliant_) return compliant_end(n, end_node);
   const int N = n + 1;
   std::vector<double> t(N);
   for (int j = 0; j < N; ++j) t[j] = j * dt_;
@@ -630,6 +715,82 @@ void PeriodicRunner::end_state(int n, int end_node) {
   if (out_.box_exceeded && end_node < 0) out_.end = state_at(t.back());
 }
 
+// The compliant head's end (COMPLIANT HEAD): the first zero of δ (or of 1 + αδ') after node
+// end_node − 1, on the degree-7 extrapolant of the nodes up to it (F is smooth up to the end
+// from the left, not across it; the nodes after it are not used), the state there likewise;
+// without an end, the state at t_max (or at the last node when the box ran out). The largest
+// force and compression over the contact: the nodes', refined on their interpolant; the loss
+// to the end.
+void PeriodicRunner::compliant_end(int n, int end_node) {
+  const int N = n + 1;
+  std::vector<double> t(N);
+  for (int j = 0; j < N; ++j) t[j] = j * dt_;
+  const bool ends = end_node > 0 && !out_.box_exceeded;
+  const int last = ends ? end_node - 1 : N - 1;  // the last node inside the contact
+  const int wl = std::min(kInterp, last + 1), sl = last + 1 - wl;  // one-sided window
+  auto centred = [&](double time) {
+    const int c = static_cast<int>(std::lower_bound(t.begin(), t.end(), time) - t.begin());
+    const int w = std::min(kInterp, last + 1);
+    return std::pair{std::min(window_start(c, w, N), last + 1 - w), w};
+  };
+  out_.compliant = true;
+  double t_end = t[last];
+  if (ends) {
+    const bool by_delta = !(D_[end_node] > 0) || law_.alpha == 0;
+    std::vector<double> ind(D_.begin(), D_.begin() + end_node);
+    if (!by_delta)
+      for (int j = 0; j < end_node; ++j) ind[j] = 1 + law_.alpha * Dd_[j];
+    auto Y = [&](double x) { return lagrange(&t[sl], &ind[sl], wl, x); };
+    const double lo = t[last], hi = t[end_node], ylo = ind[last], yhi = Y(hi);
+    double ts;
+    if (ylo > 0 && yhi <= 0) {
+      ts = falling_root(Y, lo, hi, ylo, yhi);
+    } else {  // the extrapolant does not cross inside the step: linear in the end node's value
+      const double yend = by_delta ? D_[end_node] : 1 + law_.alpha * Dd_[end_node];
+      ts = std::clamp(lo + dt_ * ylo / std::max(ylo - yend, 1e-300), lo, hi);
+    }
+    if (ts <= t_max_) {
+      out_.ended = true;
+      out_.end = interpolate_state(t, u0_, v_, l_, w_, sl, wl, ts);
+      // The loss over (t_last, t*]: the extrapolated rate by Gauss.
+      std::vector<double> rate(wl);
+      for (int q = 0; q < wl; ++q) rate[q] = law_.loss_rate(D_[sl + q], Dd_[sl + q]);
+      double inc = 0;
+      for (int g = 0; g < kQ; ++g)
+        inc += gauss_w[g] * std::max(0.0, lagrange(&t[sl], rate.data(), wl, lo + (ts - lo) * gauss_x[g]));
+      out_.energy_lost = lost_[last] + (ts - lo) * inc;
+      t_end = ts;
+    }
+  }
+  if (!out_.ended) {
+    const double te = out_.box_exceeded ? t.back() : std::min(t_max_, t.back());
+    const auto [s, w] = centred(te);
+    out_.end = interpolate_state(t, u0_, v_, l_, w_, s, w, te);
+    out_.energy_lost = lagrange(&t[s], &lost_[s], w, te);
+    t_end = te;
+  }
+  auto peak = [&](const std::vector<double>& y) {
+    int i = 0;
+    for (int j = 1; j <= last && t[j] <= t_end; ++j)
+      if (y[j] > y[i]) i = j;
+    double best = y[i];
+    if (i > 0 && i + 1 <= last) {
+      const auto [s, w] = centred(t[i]);
+      auto Yp = [&](double x) { return lagrange(&t[s], &y[s], w, x); };
+      double lo = t[i - 1], hi = t[i + 1];
+      const double gr = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 80 && hi - lo > 1e-15 * hi; ++it) {
+        const double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+        if (Yp(c) > Yp(d)) hi = d; else lo = c;
+      }
+      best = std::max(best, Yp(0.5 * (lo + hi)));
+    }
+    return best;
+  };
+  out_.max_force = peak(F_);
+  out_.max_compression = peak(D_);
+}
+
 }  // namespace
 
 double kink_function(int p, double x, double L) {
@@ -646,6 +807,22 @@ SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
 
 namespace {
 
+// The compliant head's own time δ_m/v1, δ_m = ((p+1) m v1²/(2K))^(1/(p+1)) the compression
+// that stops it against a wall (core/contact.cpp, contact_duration_lower_bound).
+double head_time(const Scene& scene) {
+  const ContactParams& c = scene.contact;
+  const double v1 = scene.impactor.normal_speed;
+  const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
+                              2 * std::log(v1)) / (c.exponent + 1));
+  // A stiff head relaxes against the string's impedance 2ρa in τ_r = δ_s/(p v1), δ_s =
+  // (2ρa v1/K)^(1/p) the compression that carries the string's reaction: the step's force law
+  // is a stiff equation there (the contact "ended" spuriously at K = 1e8 with Δt ≈ 10 τ_r).
+  // Stable at Δt ≈ τ_r/2 (K = 1e3, p = 2.5): 6 τ_r at 8 points (Δt ≈ 0.08 of it).
+  const double rho = scene.string.density, a = scene.string.wave_speed();
+  const double ds = std::exp(std::log(2 * rho * a * v1 / c.stiffness) / c.exponent);
+  return std::min(dm / v1, 6 * ds / (c.exponent * v1));
+}
+
 // The coarsest --tol level: the box for the first horizon (a guess of the contact time, grown
 // on demand), 8 points per min(μa, a/h) — the length scales of the field — and the run's
 // length for predictions: contact_duration_lower_bound (core/contact.hpp).
@@ -657,7 +834,10 @@ Plan plan_periodic(const Scene& scene) {
   // β = 1e4, and its run 100× the work of one sized to the contact; a guess too short only
   // costs a box growth, a quarter of the next run.)
   p.H0 = contact_time_guess(beta, mu, t_max);
-  const double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
+  double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
+  // A compliant head: also 8 points over a δ_m/v1, the time it takes to compress (COMPLIANT
+  // HEAD), on which F rises from 0.
+  if (scene.contact.compliant()) ell = std::min(ell, a * head_time(scene) / 8);
   const double L = 2.2 * a * p.H0;
   p.M0 = 64;
   while (p.M0 * ell < L && p.M0 < 1e300) p.M0 *= 2;
@@ -718,6 +898,15 @@ SolverTraits SpectralDiscretisation::traits() {
       "predicted before working (stops at the best "
       "level within them, or refuses)";
   t.auto_rank = 30;  // --solver auto: after moc and integral
+  t.compliant_contact = true;  // the infinite string only (spectral.hpp, COMPLIANT HEAD)
+  // A linear spring of K = 1e4 on central impact (β = 1) is past the work budget: its stiff
+  // layer needs ~1.3e5 modes and the run stops at t = 0.38 of the contact. The budget is
+  // predicted from core's contact lower bound, which is far too short for a stiff head, so it
+  // is not refused up front (spectral.hpp, COMPLIANT HEAD: left to do).
+  t.known_failures.push_back(
+      {"compliant-rigid-limit", "hertz K=10000",
+       "the stiff head (K = 1e4) runs past the work budget of 1e9 mode updates mid-contact, "
+       "after the levels started; it is not refused before the work"});
   // The tightest --tol the work limit admits on the default scene (docs/spectral-notes.md).
   t.finest_tol = 1e-7;
   return t;
@@ -729,6 +918,16 @@ Support SpectralDiscretisation::supports(const Scene& scene) const {
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
   if (!(scene.impactor.normal_speed > 0))
     return Support::no("spectral: normal_speed must be positive (moving into the string)");
+  if (scene.contact.compliant()) {
+    if (!scene.string.infinite())
+      return Support::no("spectral: a compliant head ([contact] law = \"hertz\") is solved on "
+                         "the infinite string only (the sine basis has no compliant step); use "
+                         "integral");
+    if (!(scene.impactor.speed() >= 1e-30 * a))
+      return Support::no("spectral: a compliant head below V0 = 1e-30 a is not solved (the "
+                         "contact law is not linear in V0, so the slow-impact scaling does not "
+                         "apply); use integral");
+  }
   // Measured limits (spectral.hpp, SUPPORTED SCENES): near-grazing impacts, and stiff supports
   // at larger angles, fail or return errors above the estimate.
   const double g = std::abs(scene.impactor.tangential_speed) / a;

@@ -9,6 +9,7 @@
 //            fixed ends u = 0.   Point:  u(l(t), t) = u0(t),  l'' = −u0'' ⟨u_x⟩ (physics.md).
 //   Contact ends at the first zero of F; only the first contact is simulated
 //   (Outcome::contacts empty, contacts_complete false).
+//   Compliant head ([contact] law = "hertz", infinite string only): below, COMPLIANT HEAD.
 //
 // UNKNOWNS
 //   Infinite: û_n, û_n' (n = 0 … M/2) of u = Σ û_n e^{i k_n x} on a periodic box of length
@@ -25,24 +26,60 @@
 //   outgrows its box is redone with the box (and the modes) doubled. End of contact: the zero
 //   of a degree-7 fit of F; snapshots by an FFTW c2r (periodic) or DST-I (sine) synthesis.
 //
+// COMPLIANT HEAD (physics.md, "Compliant contact"; PeriodicRunner only)
+//   δ = u(l, t) − u0, F = K δ₊^p (1 + αδ')₊, m u0'' = F; the string carries F at l(t) as in the
+//   rigid case (the same point kink [u_x] = F/(ρ(a² − l'²)) and its u_xx jump subtracted), and
+//   l'' = −(F/m)⟨u_x⟩. The rigid continuity row (⟨u_t⟩ + l'⟨u_x⟩ − u0' at the point, kink tails
+//   included, affine in the block's forces) is now δ'; δ at the step end is δ_n + Δt Σ_j ∫ℓ_j δ'_j
+//   on the step's cubic (the same basis as F), so the force law is one monotone scalar equation
+//   in the step's end force (bracketed Newton; Newton on the three forces of the start block),
+//   inside the l'' iteration. Start: F = 0, δ = 0, δ' = v1 (no front kinks; for p = 1 the fronts
+//   carry the constant u_xx jump of W'' = −F'(0+)/(2ρa), subtracted); more modes where the head
+//   is stiff: 8 points per a·min(δ_m/v1, 6τ_r), δ_m = ((p+1) m v1²/(2K))^(1/(p+1)), and
+//   τ_r = δ_s/(p v1), δ_s = (2ρa v1/K)^(1/p), the time a stiff head relaxes in against the
+//   string's impedance (the step's force law is stiff there: K = 1e8 "ended" spuriously at Δt ≈ 10τ_r;
+//   stable at Δt ≈ τ_r/2). K = 1e4 (default scene): 55 s, estimate 1.6e-6, 1.3e-6 from integral;
+//   K = 1e5 fails at the work limit (the run's lower bound, a quarter of 2δ_m/v1, lets the
+//   coarsest level through); K = 1e8 is refused by supports(). End: the first zero of δ
+//   (or of 1 + αδ') on the degree-7 extrapolant of the nodes before it, the state likewise (F
+//   is not smooth across the end; the nodes after it are not used). Energy diagnostic: string
+//   + ½m|v|² + K δ^(p+1)/(p+1) + the loss ∫ K δ^p α δ'² dt (on the steps' cubic). Max F and δ:
+//   the nodes', refined on their interpolant; with the loss, from the answer's level (not
+//   extrapolated, not in the estimate). h = 0: the end is looked for unless
+//   Scene::contact_never_ends() (p = 1, α = 0, ζ ≥ 1).
+//   Measured (against the integral solver's compliant quadrature at --tol 1e-10/1e-11, and the
+//   exact h = 0 oscillator; spectral/tests/compliant_test.cpp), error / estimate / wall (loaded
+//   2-core machine) at --tol 1e-4, 1e-6, 1e-8:
+//     h = 0, central, p = 1, K = 0.5:   2.1e-11 / 6.3e-10 / 0.2 s at all three (4 levels)
+//     β = 1, central, K = 1e3, p = 2.5, α = 0.2:  1.9e-8 / 4.9e-7 / 2.0 s; the same at 1e-6;
+//                                       7.6e-11 / 9.0e-9 / 17 s (6 levels, M 16384)
+//     default (β = 1, 45°), K = 100, p = 1.5:  2.1e-7 / 4.4e-6 / 3.3 s; 1.1e-8 / 2.4e-6 / 14 s;
+//                                       5.9e-10 / 6.0e-8 / 60 s (stopped at the work limit)
+//   The estimate (the rigid exponents 2, 3, 4, …) overstates 20–100×: the start F ~ (v1 t)^p
+//   (not smooth for non-integer p) and the fronts' (t − |x|/a)^(p+1), not subtracted, leave
+//   M^-(p+1) terms that oscillate with M (the default scene converges at ≈ 2.6, the p = 2.5
+//   one irregularly); p = 1 converges at 3.0 (SpectralCompliant.OrderInModes).
+//
 // ORDER
 //   3 in M with the kink subtraction (SpectralOrder, SpectralBounded.ThirdOrderInModes);
 //   below 1 without it (and unstable). --tol extrapolates over M, 2M, 4M, … with exponents
-//   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival).
+//   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival). Compliant head: 3 for
+//   p = 1, ≈ p + 1 and irregular otherwise (COMPLIANT HEAD); the same exponents.
 //
 // STABILITY
 //   Exact propagators, no CFL. The point's coupling is weakly damped at the cut-off for the
 //   phase bound 4 (it grows at 1.5); without the kink correction it is not stable. As
 //   |l'| → a: refused at |v2| ≥ a, SolverError if reached. A central impact keeps l ≡ 0 by
 //   symmetry (the rebound is unstable in l). h = 0 on the infinite string: F > 0 exactly, no
-//   end is looked for. Below V0 = 1e-30 a the problem is solved in the linear limit and
+//   end is looked for (a compliant head: only where Scene::contact_never_ends()). Below V0 = 1e-30 a the problem is solved in the linear limit and
 //   scaled back.
 //
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and fixed–fixed strings, central, off-centre and skew, any h ≥ 0,
 //   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, the point step fails or the error
 //   exceeds the estimate: docs/spectral-notes.md), and whose
-//   coarsest level fits the limits below. SolverError (never NaN) if the point reaches an end
+//   coarsest level fits the limits below. A compliant head on the infinite string only (a
+//   string with a fixed end is refused: the sine basis has no compliant step), V0 ≥ 1e-30 a. SolverError (never NaN) if the point reaches an end
 //   or the wave speed, or more than 256 fronts would have to be tracked.
 //
 // RESOLUTION
@@ -111,6 +148,10 @@ struct SpectralRun {
   double box_length = 0, dt = 0;  // fixed ends: box_length = 2D, the odd extension
   long long steps = 0;
   long long work = 0;  // mode updates (modes × steps × iterations)
+  // A compliant head: the largest F and δ over the contact, the damping's loss ∫ K δ^p α δ'² dt
+  // (to the end, or t_max).
+  bool compliant = false;
+  double max_force = 0, max_compression = 0, energy_lost = 0;
   Trace trace;
   std::vector<Snapshot> snapshots;
 };
