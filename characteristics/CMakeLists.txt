@@ -27,3 +27,8 @@ stringimpact_test_labels(characteristics_bounded_tests LABELS "moc" SLOW
   MocBoundedLimits.ANearEndThrowsThePointBackAndRestingIsNotAnEnd
   MocBoundedLimits.ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps
   MocBoundedKicks.AKickedSlidingPointConvergesAtSecondOrderOnRefinedSteps)
+
+add_executable(characteristics_compliant_tests tests/moc_compliant_test.cpp)
+target_link_libraries(characteristics_compliant_tests PRIVATE stringimpact::characteristics
+  GTest::gtest_main)
+gtest_discover_tests(characteristics_compliant_tests PROPERTIES LABELS "moc")

@@ -159,6 +159,9 @@ struct History {
   std::vector<double> t, u0, v, l, w, us;  // nodal values (us: the string at the point)
   std::vector<double> tf, f;               // contact force at mid-steps (0 in flight)
   std::vector<std::size_t> breaks;         // nodes where the point's motion is not smooth
+  // A compliant head only (empty otherwise): the compression δ and the energy the damping
+  // took at the nodes, the force F at the mid-steps (f holds the end indicator then).
+  std::vector<double> d, lost, fc;
   void push(double t_, double u0_, double v_, double l_, double w_, double us_) {
     t.push_back(t_); u0.push_back(u0_); v.push_back(v_); l.push_back(l_); w.push_back(w_);
     us.push_back(us_);
@@ -167,6 +170,7 @@ struct History {
     for (auto* x : {&t, &u0, &v, &l, &w, &us}) x->resize(nodes);
     tf.resize(nodes - 1);
     f.resize(nodes - 1);
+    if (!d.empty()) { d.resize(nodes); lost.resize(nodes); fc.resize(nodes - 1); }
     while (!breaks.empty() && breaks.back() >= nodes) breaks.pop_back();
   }
   // The smooth piece of nodes [lo, hi) containing node c (breaks split pieces).
@@ -293,6 +297,8 @@ struct GridState {
   // for the residuals at its end (MocRun).
   std::vector<Balance> end_balance;
   int cross_node = -1;  // in flight: the first node where the string is above the point
+  // A compliant head: the compression at the last node and the energy the damping has taken.
+  double head_delta = 0, head_lost = 0;
   std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
   std::vector<Sample> right_pending, left_pending;
   std::vector<Snapshot> snaps;  // empty unless snapshots are being taken
@@ -340,6 +346,11 @@ class MocGrid : GridState, GridLines {
     double rowN = 0, colN = 0, drowN = 0, dcolN = 0;
   };
   double point_map(double Wc, const PointInputs& in, double& Un, double& Vn);
+  double point_map_compliant(double Wc, const PointInputs& in, double& Un, double& Vn);
+  double head_force(double d, double dd) const;
+  double head_impulse(double dA, double dB, double dC, double dD) const;
+  double compliant_zero(int k) const;
+  void head_extremes(int last_mid, int last_node, double t_end);
   bool iterate_point();
   // The stages of the point step: its start, the fixed-point iteration (the bracketed root
   // where that does not converge).
@@ -398,6 +409,9 @@ class MocGrid : GridState, GridLines {
   const double dt;  // the first (smallest) step
   const double rho, a, T, m, h;
   const double kappa;  // u_αβ = −κ u
+  // A compliant head (moc.hpp, COMPLIANT HEAD): F = K δ₊^p (1 + α δ′)₊.
+  const bool compliant;
+  const double Kc, pc, alc;
   const double g;      // 1/μ
   const double t_max, x0, V0;
   const bool has_R, has_L, bounded;
@@ -441,6 +455,8 @@ class MocGrid : GridState, GridLines {
   std::size_t jr_new = 0, jl_new = 0;
   double u0n = 0, vn = 0, wn = 0, U = 0, V = 0, W = 0, A = 0, B = 0, uE = 0, uW = 0;
   double u_str = 0, t_next = 0, force = 0;
+  // A compliant step: the string at the new node (Zs), the mid-step compression and its rate.
+  double Zs = 0, d_mid = 0, dd_mid = 0;
 };
 
 MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
@@ -454,6 +470,10 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
       m(scene.impactor.mass),
       h(scene.string.support_frequency()),
       kappa(0.25 * h * h),
+      compliant(scene.contact.compliant()),
+      Kc(scene.contact.stiffness),
+      pc(scene.contact.exponent),
+      alc(scene.contact.damping),
       g(2 * rho * a / m),
       t_max(scene.run.t_max),
       x0(scene.impactor.position),
@@ -487,11 +507,20 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
   P0 = m * s.w;
   Pscale = momentum_scale(scene);
   f_noise = 1e-12 * m * V0 * g;  // the initial force is m V0/μ
+  // A compliant head: the end indicator δ(1 + αδ′) is a length (scale V0 μ).
+  if (compliant) {
+    f_noise = 1e-12 * V0 / g;
+    hist.d.push_back(0);
+    hist.lost.push_back(0);
+  }
 
   add_out_a(0, 1);  // the fronts x = x0 ∓ a t
   add_out_b(0, 1);
-  if (plan.record_trace)
-    out.trace.push(0, s.u0, s.v, x0, s.w, -g * m * s.v, 0, 0.5 * m * (s.v * s.v + s.w * s.w));
+  if (plan.record_trace) {
+    out.trace.push(0, s.u0, s.v, x0, s.w, compliant ? 0.0 : -g * m * s.v, 0,
+                   0.5 * m * (s.v * s.v + s.w * s.w));
+    if (compliant) out.trace.compression.push_back(0);
+  }
 
   // Snapshots: each slice is sampled as rows (right of the point) and columns (left of it)
   // sweep past its samples; bilinear in (α, β) in regular cells, linear next to the point
@@ -540,15 +569,29 @@ bool MocGrid::step(long long steps) {
   arrive_kinks();
   if ((static_cast<long long>(node) % check_every) == 0 || plan.record_trace) {
     auto [es, ep] = check_balance(s);
-    if (plan.record_trace) out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
+    if (plan.record_trace) {
+      out.trace.push(t_next, U, V, s.l + x0, W, force, es, ep);
+      if (compliant) out.trace.compression.push_back(head_delta);
+    }
   }
   if (snapshots) take_snapshots();
   if (hits_forced) land_forced();
 
   bool finished = false;
+  // A compliant head's end comes at once (contact_events): the balance at the (at most three)
+  // nodes before it, where the indicator falls towards its zero within ~4 steps, and the node's
+  // δ is still positive (a node past δ = 0 after a step with force has its potential cut to 0).
+  if (compliant && contact && !first_done && hist.f.size() >= 2 && head_delta > 0) {
+    const double g1 = hist.f[hist.f.size() - 2], g2 = hist.f.back();
+    if (g2 > 0 && g2 < g1 && g2 <= 4 * (g1 - g2)) {
+      if (end_balance.size() == 3) end_balance.erase(end_balance.begin());
+      end_balance.push_back(balance(s));
+    }
+  }
   if (contact && pending == Pending::none && !closed) finished = contact_events();
   else if (!contact && pending == Pending::none && !complete) flight_events();
-  if (end_mid >= 0 && !first_done && end_balance.size() < 3) end_balance.push_back(balance(s));
+  if (!compliant && end_mid >= 0 && !first_done && end_balance.size() < 3)
+    end_balance.push_back(balance(s));
   // Done once nothing more is looked for (no further contact, or t_max) and every snapshot
   // slice has been swept.
   if (((complete && !contact) || closed) && (!snapshots || snapshots_done())) finished = true;
@@ -803,6 +846,7 @@ void MocGrid::step_point() {
 // (Un, Vn), and l' from l'' = −u0''⟨u_x⟩ with the one-sided slopes from the incoming
 // values. Its fixed point is the step.
 double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& Vn) {
+  if (compliant) return point_map_compliant(Wc, in, Un, Vn);
   sizes(Wc);
   if (!(A > 0) || !(B > 0))
     throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
@@ -844,6 +888,136 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   return wn - (Vn - vn) * mean_slope;
 }
 
+// ---- the compliant head (moc.hpp, COMPLIANT HEAD) --------------------------------------
+
+// F = K δ₊^p (1 + α δ′)₊.
+double MocGrid::head_force(double d, double dd) const {
+  if (!(d > 0)) return 0;
+  const double damp = 1 + alc * dd;
+  return damp > 0 ? Kc * std::pow(d, pc) * damp : 0.0;
+}
+
+// The step's impulse I = Δt F(δ, δ′) at the mid-step, δ = dA − dB I, δ′ = dC − dD I
+// (dB, dD > 0): G(I) = I − Δt F(…) rises from G(0) ≤ 0 to G(I_hi) = I_hi > 0 at the first I
+// where F vanishes; bracketed Newton (bisection where a Newton step leaves the bracket).
+double MocGrid::head_impulse(double dA, double dB, double dC, double dD) const {
+  const double F0 = head_force(dA, dC);
+  if (!(F0 > 0)) return 0;
+  double lo = 0, hi = dA / dB;
+  if (alc > 0) hi = std::min(hi, (1 + alc * dC) / (alc * dD));
+  double I = std::min(dt_s * F0, 0.5 * hi);
+  for (int it = 0; it < 200; ++it) {
+    const double d = dA - dB * I, dd = dC - dD * I;
+    const double G = I - dt_s * head_force(d, dd);
+    if (G == 0) return I;
+    (G < 0 ? lo : hi) = I;
+    double dG = 1;
+    if (d > 0 && 1 + alc * dd > 0)
+      dG += dt_s * Kc *
+            (pc * std::pow(d, pc - 1) * dB * (1 + alc * dd) + std::pow(d, pc) * alc * dD);
+    double next = I - G / dG;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - I) <= 1e-16 * std::abs(I) || hi - lo <= 4e-16 * hi) return next;
+    I = next;
+  }
+  return I;
+}
+
+// The point step's map for a compliant head. The string's value at the new node, Zs, and
+// the head's u0 are separate unknowns: the diamond defect of D_n is the impulse on the
+// string, 2ρa [u_E + u_W − W_n − Zs − (h²/4)∫∫u] = I, and the head takes it,
+// m (u0'_{n+1} − u0'_n) = I, with I = Δt F at the mid-step (δ = (W_n + Zs)/2 − (u0_n +
+// u0_{n+1})/2, δ′ = (Zs − W_n)/Δt − (u0'_n + u0'_{n+1})/2: implicit midpoint, symmetric in
+// time). All linear in I but the force law: a scalar root (head_impulse). l'' = −F ū_x/m as
+// in the rigid step, the point's velocity along its path being the string's (Zs − W_n)/Δt.
+double MocGrid::point_map_compliant(double Wc, const PointInputs& in, double& Un, double& Vn) {
+  sizes(Wc);
+  if (!(A > 0) || !(B > 0))
+    throw SolverError("moc: the point reached the wave speed (|l'| ≥ a)");
+  const double iA = 1 / A, iB = 1 / B, inv_a = 1 / a;
+  uE = in.rowN + in.drowN * (A - A0);
+  uW = in.colN + in.dcolN * (B - B0);
+  const double Wn0 = diag_old;  // the string at P_n
+  const double kAB = kappa * A * B;
+  double corr_p = 0, corr_m = 0;
+  if (kappa > 0) {  // as in point_map, on the string's values at the point
+    const double u_mid = 0.5 * (Wn0 + Zs);
+    corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
+    const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
+    corr_p -= sliver * u_mid;
+    corr_m += sliver * u_mid;
+  }
+  const double k6 = kAB * (1.0 / 6);
+  const double X = uE + uW - Wn0 - k6 * (2 * Wn0 + uE + uW) - kappa * (corr_p + corr_m);
+  const double cc = 1 + 2 * k6;
+  // Zs = (X − I/(2ρa))/cc.
+  const double z0 = X / cc, zI = 1 / (2 * rho * a * cc);
+  const double dA = 0.5 * (Wn0 + z0) - u0n - 0.5 * dt_s * vn, dB = 0.5 * zI + 0.25 * dt_s / m;
+  const double dC = (z0 - Wn0) / dt_s - vn, dD = zI / dt_s + 0.5 / m;
+  const double I = head_impulse(dA, dB, dC, dD);
+  Zs = z0 - zI * I;
+  d_mid = dA - dB * I;
+  dd_mid = dC - dD * I;
+  Vn = vn + I / m;
+  Un = u0n + 0.5 * dt_s * (vn + Vn);
+  const double p_in = (uE - Wn0 - k6 * (Wn0 + uE + Zs) - kappa * corr_p) * iA;
+  const double q_in = (uW - Wn0 - k6 * (Wn0 + uW + Zs) - kappa * corr_m) * iB;
+  const double vh = (Zs - Wn0) / dt_s, wh = 0.5 * (wn + Wc);
+  const double cp = 1 + wh * inv_a, cm = 1 - wh * inv_a;
+  const double mean_slope =
+      0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
+  return wn - (I / m) * mean_slope;
+}
+
+// The end of a compliant contact: the zero of the indicator δ(1 + αδ′) between mid-steps
+// k − 1 (> 0) and k (≤ 0), on the degree ≤ 7 extrapolant of the samples up to k − 1 (sample
+// k comes from a step past the zero, taken without force: not the smooth solution's).
+double MocGrid::compliant_zero(int k) const {
+  const double lo_t = hist.tf[k - 1], hi_t = hist.tf[k];
+  const int first = std::max(contact_first_step, hist.piece(k - 1).first);
+  const int w0 = std::min(kInterp, k - first);
+  const double f_lo = hist.f[k - 1], f_hi = hist.f[k];
+  const auto linear = [&] { return lo_t + (hi_t - lo_t) * f_lo / (f_lo - f_hi); };
+  if (w0 < 2) return linear();
+  const int s0 = k - w0;
+  auto F = [&](double x) { return lagrange(&hist.tf[s0], &hist.f[s0], w0, x); };
+  const double Fhi = F(hi_t);
+  if (!(Fhi <= 0)) return linear();
+  return falling_root(F, lo_t, hi_t, f_lo, Fhi);
+}
+
+// The largest force and compression over the first contact (samples up to mid-step
+// last_mid, node last_node), refined on the degree ≤ 7 interpolant around the largest sample
+// (golden section over its neighbours), and the damping's loss at t_end (one-sided).
+void MocGrid::head_extremes(int last_mid, int last_node, double t_end) {
+  const auto peak = [&](const std::vector<double>& x, const std::vector<double>& y, int last) {
+    if (last < 0) return 0.0;
+    int i = 0;
+    for (int j = 1; j <= last; ++j)
+      if (y[j] > y[i]) i = j;
+    double best = y[i];
+    if (i > 0 && i < last) {
+      const int w0 = std::min(kInterp, last + 1);
+      const int s0 = window_start(i, w0, last + 1);
+      const auto Y = [&](double t) { return lagrange(&x[s0], &y[s0], w0, t); };
+      double lo = x[i - 1], hi = x[i + 1];
+      const double gr = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 100 && hi - lo > 1e-15 * std::abs(hi); ++it) {
+        const double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+        if (Y(c) > Y(d)) hi = d; else lo = c;
+      }
+      best = std::max(best, Y(0.5 * (lo + hi)));
+    }
+    return best;
+  };
+  out.max_force = peak(hist.tf, hist.fc, std::min(last_mid, static_cast<int>(hist.fc.size()) - 1));
+  out.max_compression = peak(hist.t, hist.d, last_node);
+  const int w0 = std::min(kInterp, last_node + 1);
+  out.energy_lost = alc > 0 ? lagrange(&hist.t[last_node + 1 - w0], &hist.lost[last_node + 1 - w0],
+                                       w0, t_end)
+                            : 0.0;
+}
+
 // The point step: its start, the fixed-point iteration, and where that does not converge
 // the bracketed root. True once solved.
 bool MocGrid::iterate_point() {
@@ -880,6 +1054,7 @@ void MocGrid::start_point(PointInputs& in) {
   }
   U = u0n + dt_s * vn; V = vn;
   if (std::isfinite(Vq)) { V = Vq; U = u0n + 0.5 * dt_s * (vn + Vq); }
+  Zs = diag_old;
   if (!contact) {
     sizes(wn);
     uE = in.rowN + in.drowN * (A - A0);
@@ -954,6 +1129,7 @@ bool MocGrid::solve_point_bracketed(const PointInputs& in) {
   const auto f = [&](double Wc) {
     double Un, Vn;
     U = u0n;
+    if (compliant) Zs = diag_old;
     point_map(Wc, in, Un, Vn);
     U = Un;
     const double Wn = point_map(Wc, in, Un, Vn);
@@ -1023,7 +1199,7 @@ void MocGrid::commit() {
     }
   }
   jr = jr_new; jl = jl_new;
-  u_str = contact ? U : uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW);
+  u_str = contact ? (compliant ? Zs : U) : uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW);
   row.push_back(u_str);
   col.push_back(u_str);
   alpha.push_back(land == Land::alpha ? in_a.front().value : alpha.back() + A);
@@ -1038,7 +1214,18 @@ void MocGrid::commit() {
   s = PointState{t_next, U, V, s.l + dl, W};
   hist.push(t_next, U, V, s.l, W, u_str);
   hist.tf.push_back(t_n + 0.5 * dt_s);
-  hist.f.push_back(force);
+  if (compliant) {
+    // The end indicator δ(1 + αδ′) at the mid-step: smooth, its first zero the force's.
+    const bool in_c = contact && force > 0;
+    hist.f.push_back(contact ? d_mid * (1 + alc * dd_mid) : 0.0);
+    hist.fc.push_back(force);
+    head_delta = contact ? Zs - U : 0.0;
+    if (in_c) head_lost += dt_s * Kc * std::pow(d_mid, pc) * alc * dd_mid * dd_mid;
+    hist.d.push_back(head_delta);
+    hist.lost.push_back(head_lost);
+  } else {
+    hist.f.push_back(force);
+  }
   cells += static_cast<long long>(2 * N + 1 - jr - jl);
   node = N + 1;
 }
@@ -1220,7 +1407,8 @@ bool MocGrid::contact_events() {
   if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
       above_noise())
     end_mid = k;
-  if (end_mid >= 0 && k >= end_mid + kInterp / 2) finished = end_contact();
+  // A compliant head's end comes from the samples before it (compliant_zero): at once.
+  if (end_mid >= 0 && k >= end_mid + (compliant ? 0 : kInterp / 2)) finished = end_contact();
   if (!finished && pending == Pending::none && contact &&
       t_next >= t_max + (kInterp / 2) * map.step_at(t_max))
     cut_at_t_max();
@@ -1230,8 +1418,9 @@ bool MocGrid::contact_events() {
 // The contact ends at the zero of the force near mid-step end_mid: record it, then rewind
 // to the node before it and land on it (if the run goes on). True if the run is finished.
 bool MocGrid::end_contact() {
-  const double t_star =
-      end_at_front == end_mid ? front_zero(hist, end_mid) : force_zero(hist, end_mid);
+  const double t_star = compliant                  ? compliant_zero(end_mid)
+                        : end_at_front == end_mid ? front_zero(hist, end_mid)
+                                                  : force_zero(hist, end_mid);
   if (!(t_star <= t_max)) {
     end_mid = -1;  // the zero lies past t_max
     end_balance.clear();
@@ -1242,9 +1431,17 @@ bool MocGrid::end_contact() {
   int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
   if (end_at_front == end_mid) c = std::min(c, end_mid - 1);  // the piece before the front
   const auto [lo, hi] = hist.piece(c);
-  const PointState e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
+  PointState e;
+  if (compliant) {
+    // One-sided: the nodes up to end_mid (the steps after it had no force).
+    const int last = end_mid, w0 = std::min(kInterp, last + 1 - lo);
+    e = interpolate_state(hist.t, hist.u0, hist.v, hist.l, hist.w, last + 1 - w0, w0, t_star);
+  } else {
+    e = hist.at(t_star, lo, std::min<int>(hi, static_cast<int>(hist.t.size())));
+  }
   close_contact(e, t_star, true);
   if (!first_done) {
+    if (compliant) head_extremes(end_mid - 1, end_mid, t_star);
     record_first_end(e, t_star);
     out.end_rounding = end_rounding(t_star);
     residual_at_end(t_star);
@@ -1275,6 +1472,9 @@ bool MocGrid::end_contact() {
 // force kink); an end decided at a front's arrival is that arrival, no zero to move.
 double MocGrid::end_rounding(double t_star) const {
   if (end_at_front == end_mid) return 0;
+  // A compliant head: the indicator's samples end at the zero, where δ″ is singular (u0″ ~
+  // (t* − t)^p): their sixth differences measure that, not rounding.
+  if (compliant) return 0;
   const int k = end_mid, nf = static_cast<int>(hist.f.size());
   const auto [plo, phi] = hist.piece(k);  // nodes [plo, phi): mid-steps plo … phi − 2
   const int lo = std::max({contact_first_step, k - 8, plo}),
@@ -1322,6 +1522,9 @@ void MocGrid::record_first_end(const PointState& e, double t_star) {
 void MocGrid::cut_at_t_max() {
   const PointState e = hist.at(t_max);
   close_contact(e, t_max, false);
+  if (!first_done && compliant)
+    head_extremes(static_cast<int>(hist.f.size()) - 1, static_cast<int>(hist.t.size()) - 1,
+                  t_max);
   if (!first_done) { first_done = true; out.ended = false; out.end = e; }
   complete = true;
   closed = true;  // go on (in contact) only for the snapshots
@@ -1435,6 +1638,12 @@ Balance MocGrid::balance(const PointState& p) const {
   staircase(col, alpha, jl, bound_l(beta.back()), eL, pL);
   const double es = a * rho * (eR + eL), gs = rho * (pR - pL);
   const double ep = 0.5 * m * (p.v * p.v + p.w * p.w);
+  if (compliant) {
+    // The head's potential K δ^(p+1)/(p+1) and what the damping took.
+    const double d = std::max(head_delta, 0.0);
+    const double head = Kc * std::pow(d, pc + 1) / (pc + 1) + head_lost;
+    return {hist.t.back(), es, ep, (es + ep + head - E0) / E0, (m * p.w + gs - P0) / Pscale};
+  }
   return {hist.t.back(), es, ep, (es + ep - E0) / E0, (m * p.w + gs - P0) / Pscale};
 }
 
@@ -1465,12 +1674,26 @@ std::pair<double, double> MocGrid::check_balance(const PointState& p) {
 }
 
 MocRun MocGrid::finish() {
-  if (out.later_failure.empty()) check_balance(s);  // else the lines are mid-step
+  // A compliant head that left: the last node lies past δ = 0, where the potential was cut to
+  // 0 after a step with force (an O(Δt²) step in the balance, not a drift): the balance at the
+  // nodes before the end stands for it.
+  if (compliant && out.ended) {
+    for (const Balance& b : end_balance)
+      out.energy_drift = std::max(out.energy_drift, std::abs(b.energy));
+  } else if (out.later_failure.empty()) {
+    check_balance(s);  // else the lines are mid-step
+  }
   out.cells = cells;
   out.snapshots = std::move(snaps);
   out.event_class = first_class;
   out.contacts_complete = bounded && complete && !plan.first_contact_only;
-  if (!first_done) { out.ended = false; out.end = hist.at(t_max); }
+  if (!first_done) {
+    out.ended = false;
+    out.end = hist.at(t_max);
+    if (compliant)
+      head_extremes(static_cast<int>(hist.f.size()) - 1, static_cast<int>(hist.t.size()) - 1,
+                    t_max);
+  }
   out.end.l += x0;
   if (plan.record_trace) {
     if (bounded && go_on) {

@@ -4,6 +4,7 @@
 #include "characteristics/moc.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -40,6 +41,24 @@ constexpr double kGrowth = 4.0;
 constexpr int kFirstLevelRetries = 3;
 // The largest refinement of the steps near an end (ToleranceSolve::refine_near_end).
 constexpr double kMaxRefinement = 4096;
+
+// A compliant head (infinite string): the step is symmetric in time, so the smooth part of the
+// error expands in Δt², Δt⁴, …; for a non-integer p the force starts like (v1 t)^p, which adds
+// the powers k p + 1 + j (k ≥ 1, j ≥ 0; as integral's compliant path). Measured: moc_test,
+// MocCompliant.
+std::vector<double> compliant_exponents(double p) {
+  std::vector<double> e;
+  for (int k = 1; k <= 7; ++k) e.push_back(2.0 * k);
+  if (std::abs(p - std::round(p)) > 1e-12)
+    for (int k = 1; k <= 6; ++k)
+      for (int j = 0; j <= 12; ++j) e.push_back(k * p + 1 + j);
+  std::sort(e.begin(), e.end());
+  std::vector<double> out;
+  for (double x : e)
+    if (x >= 2 && (out.empty() || x - out.back() > 1e-9)) out.push_back(x);
+  if (out.size() > 12) out.resize(12);
+  return out;
+}
 
 }  // namespace
 
@@ -85,12 +104,20 @@ SolverTraits MocDiscretisation::traits() {
   // Reached reliably: --tol 1e-11; 1e-12 is at the rounding floor (settings():
   // rounding_per_step), met on some scenes only (docs/notes/moc.md).
   t.finest_tol = 1e-11;
+  // A compliant head ([contact] law = "hertz") on an infinite string (moc.hpp, COMPLIANT
+  // HEAD); supports() refuses it with an end.
+  t.compliant_contact = true;
   // No known failures (docs/notes/moc.md: the sliding bounded scene whose estimate covers its
   // error narrowly).
   return t;
 }
 
 Support MocDiscretisation::supports(const Scene& scene) const {
+  if (scene.contact.compliant() && !scene.string.infinite())
+    return Support::no(
+        "moc: a compliant head ([contact] law = \"hertz\") is solved on the infinite string "
+        "only; with a fixed end the reflections reaching the head (the kinks they carry, the "
+        "repeated contacts of a head that leaves with F = 0) are not implemented yet");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   if (!scene.string.infinite() &&
@@ -224,6 +251,17 @@ int first_level(const Scene& scene, double mu) {
   // per μ (estimate 8.1e-13) to not met at 80 (1.02e-12).
   const auto up = [](double x) { return static_cast<int>(std::ceil(x * (1 - 1e-12))); };
   int n_start = std::max(4, up(per_scale / scale_tau));
+  // A compliant head: eight steps over its own time scale δ_m/v1, δ_m = ((p + 1) m v1²/(2K))^
+  // (1/(p+1)) the compression that stops it against a wall (as integral).
+  if (scene.contact.compliant()) {
+    const ContactParams& c = scene.contact;
+    const double v1 = scene.impactor.normal_speed;
+    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass /
+                                         (2 * c.stiffness)) + 2 * std::log(v1)) /
+                               (c.exponent + 1));
+    const double need = std::ceil(8.0 * mu * v1 / dm);
+    if (std::isfinite(need) && need > n_start) n_start = need < 1e7 ? static_cast<int>(need) : 10'000'000;
+  }
   {
     const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
     double d = std::numeric_limits<double>::infinity();
@@ -282,7 +320,9 @@ class MocState {
         mu(scene.mass_ratio_time()),
         V0(scene.impactor.speed()),
         bounded(!scene.string.infinite()),
-        all(bounded && !opt.first_contact_only) {}
+        all(bounded && !opt.first_contact_only),
+        fit_end(scene.contact.compliant() && !bounded &&
+                std::abs(scene.contact.exponent - std::round(scene.contact.exponent)) > 1e-12) {}
 
   RunResult run(const RunRequest& req);
   WorkModel work_model() const {
@@ -294,6 +334,7 @@ class MocState {
     probe_first_level(scene, mu, set.n_start, run_length_lower_bound(scene, opt.record_trace));
   }
   void begin_levels() {
+    if (fit_end && !(t_ref > 0)) probe_end();
     per_level.clear();
     fronts.clear();
     balances.clear();
@@ -307,6 +348,7 @@ class MocState {
   }
   bool revise(const LevelSummary& sum) {
     n_best = sum.n;
+    if (fit_end) return refit_end(sum);
     return bounded && redecide();
   }
   std::optional<double> side_estimate(int n) {
@@ -323,7 +365,19 @@ class MocState {
   std::string method_note() const;
 
  private:
-  StepMap steps_at(int n) const { return step_for(scene, mu, n, set.n_start, stretches()); }
+  StepMap steps_at(int n) const {
+    StepMap m = step_for(scene, mu, n, set.n_start, stretches());
+    if (t_ref > 0) {
+      // A compliant head with a non-integer p: the end t* on a node (COMPLIANT HEAD, moc.hpp):
+      // σ(t_ref) = k n Δσ, k the whole number of μ nearest σ(t_ref).
+      const double sig = m.index(t_ref) * m.dt;
+      const double k = std::max(1.0, std::round(sig / mu));
+      m.dt = sig / (k * n);
+    }
+    return m;
+  }
+  void probe_end();
+  bool refit_end(const LevelSummary& sum);
   // The map's stretches: those near an end, then those after the kicks.
   std::vector<Refinement> stretches() const {
     std::vector<Refinement> all_ = near_end;
@@ -336,6 +390,7 @@ class MocState {
   bool redecide();
   double later(int n_best);
   void extrapolate_balance(const LevelSummary& sum);
+  void head_summary(const LevelSummary* sum, Outcome& o) const;
 
   const Scene& scene;
   const SolverOptions& opt;
@@ -354,7 +409,13 @@ class MocState {
   std::vector<std::pair<int, std::vector<ContactRecord>>> per_level;
   std::vector<std::pair<int, std::vector<FrontArrival>>> fronts;
   // Per level (this pass): resolution, ended, event class, the end's balance residuals.
-  struct EndBalance { int n; bool ended; int event_class; double energy, momentum; };
+  struct EndBalance {
+    int n;
+    bool ended;
+    int event_class;
+    double energy, momentum;
+    double max_force = 0, max_compression = 0, energy_lost = 0;  // a compliant head
+  };
   std::vector<EndBalance> balances;
   // Near a critical mass ratio the force just before a reflection arrives is close to
   // zero, and each level decides from its own force whether the contact ends there. The
@@ -368,7 +429,40 @@ class MocState {
   std::vector<Refinement> near_end, kicks;
   bool fronts_placed = false;
   long long probe_cells = 0;
+  // A compliant head with a non-integer p (infinite string): the levels' steps put the node
+  // k n at t_ref, the end's estimate (probe_end, refit_end); 0: not fitted.
+  const bool fit_end;
+  double t_ref = 0;
+  int refits = 0;
 };
+
+// The end of a compliant contact with a non-integer p is singular (F ~ (t* − t)^p): off the
+// grid its offset from the last node enters the error at O(Δt^(p+1)), irregularly in Δt. The
+// levels therefore land a node on t_ref, first from two probes at the first level's
+// resolution and twice it (Richardson, order 2).
+void MocState::probe_end() {
+  try {
+    const MocRun r1 = moc_run(scene, step_for(scene, mu, set.n_start, set.n_start), false,
+                              false, true, {}, kMaxCells / 64);
+    const MocRun r2 = moc_run(scene, step_for(scene, mu, 2 * set.n_start, set.n_start), false,
+                              false, true, {}, kMaxCells / 16);
+    probe_cells += r1.cells + r2.cells;
+    if (r1.ended && r2.ended) t_ref = r2.end.t + (r2.end.t - r1.end.t) / 3;
+  } catch (const SolverError&) {
+    // The levels meet the same failure and handle it.
+  }
+}
+
+// After the levels: if the answer's t* lies off the node aimed at by more than 1e-3 of the
+// best level's step, aim at it and run the levels again (the driver's passes bound this).
+bool MocState::refit_end(const LevelSummary& sum) {
+  if (!(t_ref > 0) || !sum.ended || !std::isfinite(sum.best.t) || !(sum.best.t > 0)) return false;
+  const double step = steps_at(sum.n).step_at(t_ref);
+  if (std::abs(sum.best.t - t_ref) <= 1e-3 * step || refits >= 3) return false;
+  t_ref = sum.best.t;
+  ++refits;
+  return true;
+}
 
 namespace {
 
@@ -439,7 +533,8 @@ RunResult MocState::run(const RunRequest& req) {
     if (all) per_level.emplace_back(req.n, fin.contacts);
     fronts.emplace_back(req.n, fin.fronts);
     balances.push_back({req.n, fin.ended, fin.event_class, fin.end_energy_residual,
-                        fin.end_momentum_residual});
+                        fin.end_momentum_residual, fin.max_force, fin.max_compression,
+                        fin.energy_lost});
     return as_result(fin, steps);
   }
   if (req.role == RunRole::side) {
@@ -743,6 +838,49 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
                               fin.later_failure;
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
+  if (scene.contact.compliant()) head_summary(sum, o);
+}
+
+// A compliant head's largest force and compression and the damping's loss: the answer's
+// level (--resolution: its run), extrapolated over (at most four of) the levels of the answer
+// like the answer itself where --tol ran levels (as integral).
+void MocState::head_summary(const LevelSummary* sum, Outcome& o) const {
+  double fmax = fin.max_force, dmax = fin.max_compression, lost = fin.energy_lost;
+  if (sum) {
+    std::vector<int> ns;
+    int at = -1;
+    for (std::size_t k = 0; k < balances.size(); ++k) {
+      ns.push_back(balances[k].n);
+      if (balances[k].n == sum->n) at = static_cast<int>(k);
+    }
+    if (at >= 0) {
+      fmax = balances[at].max_force;
+      dmax = balances[at].max_compression;
+      lost = balances[at].energy_lost;
+    }
+    if (at >= 0 && sum->levels >= 2) {
+      const int used = std::min(sum->levels, 4);
+      const auto peaks = extrapolate_residuals(
+          ns, sum->n, used, set.exponents,
+          [&](int k, int) -> std::optional<std::array<double, 2>> {
+            return std::array<double, 2>{balances[k].max_force, balances[k].max_compression};
+          });
+      const auto loss = extrapolate_residuals(
+          ns, sum->n, used, set.exponents,
+          [&](int k, int) -> std::optional<std::array<double, 2>> {
+            return std::array<double, 2>{balances[k].energy_lost, 0.0};
+          });
+      if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
+        fmax = (*peaks)[0];
+        dmax = (*peaks)[1];
+      }
+      if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0)
+        lost = std::max(0.0, (*loss)[0]);
+    }
+  }
+  o.contact.max_force = fmax;
+  o.contact.max_compression = dmax;
+  o.contact.energy_lost = lost;
 }
 
 std::string MocState::method_note() const {
@@ -818,6 +956,15 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   // point, the end cells' one-sided interpolation).
   set.exponents = bounded ? std::vector<double>{2, 3, 4, 5, 6, 7, 8}
                           : std::vector<double>{2, 4, 6, 8, 10, 12, 14};
+  if (scene.contact.compliant()) {
+    set.exponents = compliant_exponents(scene.contact.exponent);
+    // The dense exponents of a non-integer p (2, 2.5, 3.5, 4, …) make a short table's
+    // estimate less sure: a grazing head (φ0 = 85°, K = 100, p = 1.5) at --tol 1e-8 had its
+    // table's 4.3e-9 against an error of 4.9e-9 (integral at 1e-9 and moc at 1e-10 agree to
+    // 3e-10). The project's default safety, 2, for every compliant head.
+    s.safety = 2;
+    s.stalled_safety = 2;
+  }
   // On an infinite string the levels refine by 3/2 and 4/3; with an end they double, so that
   // the reflections keep arriving on grid nodes (step_for).
   set.fine_sequence = !bounded;

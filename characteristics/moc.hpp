@@ -6,6 +6,7 @@
 //                                 m u0'' = ρ (a² − l'²) [u_x]
 //                                 m l''  = −m u0'' ⟨u_x⟩    (⟨u_x⟩: mean of the one-sided slopes)
 //   Contact ends at the first zero of the contact force m u0''.
+//   (A compliant head, [contact] law = "hertz": COMPLIANT HEAD below.)
 //
 // UNKNOWNS AND GRID
 //   Characteristic coordinates α = t + x/a, β = t − x/a turn the equation into
@@ -114,9 +115,65 @@
 //   1024…8192 on that scene (moc_bounded_test, MocBoundedKicks). A central impact (l' ≡ 0,
 //   fronts on nodes) gets no stretch.
 //
+// COMPLIANT HEAD ([contact] law = "hertz"; infinite strings only)
+//   Model (physics.md, "Compliant contact"): δ = W − u0, W(t) = u(l(t), t) the string under
+//   the point; F = K δ₊^p (1 + α δ′)₊; m u0'' = F; the string carries the point force F at
+//   l(t), ρ(a² − l'²)[u_x] = F, and stays continuous there (its value W at the point node is
+//   no longer u0); m l'' = −F ū_x. The contact starts with F = 0 and ends at the first zero
+//   of F (δ = 0, or 1 + αδ′ = 0).
+//   Step (grid.cpp, point_map_compliant): the node's string value Zs and the head's u0 are
+//   separate unknowns. The diamond defect of D_n is the impulse on the string,
+//   2ρa [u_E + u_W − W_n − Zs − (h²/4)∫∫u] = I (the rigid identity with the string's node
+//   values), the head takes it, m Δu0' = I, and I = Δt F(δ_{n+½}, δ′_{n+½}) with
+//   δ_{n+½} = (W_n + Zs)/2 − (u0_n + u0_{n+1})/2, δ′_{n+½} = (Zs − W_n)/Δt − (u0'_n +
+//   u0'_{n+1})/2 (implicit midpoint: the step stays symmetric in time). Everything but the
+//   force law is linear in I: one scalar root a step (bracketed Newton, head_impulse), inside
+//   the same fixed-point iteration in l'(t_{n+1}); ū_x as in the rigid step with the string's
+//   velocity along the path, (Zs − W_n)/Δt. For h = 0 the field part is exact and the step is
+//   the implicit midpoint rule on the head's ODE.
+//   End: the zero of the indicator δ(1 + αδ′) at the mid-steps (smooth, a simple zero where F
+//   vanishes, unlike F ~ (t* − t)^p), on the one-sided degree-7 extrapolant of the samples
+//   before it; the state there one-sided from the nodes before it (the step past the zero is
+//   taken without force). max_force, max_compression: the largest samples refined on the
+//   interpolant around them; energy_lost: Σ Δt K δ^p α δ′² at the mid-steps, extrapolated to
+//   t*; a --tol solve extrapolates the three over (at most four of) the answer's levels, as
+//   integral does (not covered by the error estimate). The energy balance adds K δ^(p+1)/(p+1)
+//   at the node and the loss so far (exact to rounding for h = 0, p = 1, α = 0: the implicit
+//   midpoint conserves it); its residuals at the end come from the (at most three) nodes
+//   before the zero with δ > 0 (the node past it has its potential cut to 0 after a step with
+//   force), extrapolated over the levels as for the rigid point; trace.compression is δ at the
+//   nodes and trace.string_energy the string's own (the staircase).
+//   Order: 2. The smooth part of the error expands in Δt², Δt⁴, …; a non-integer p makes
+//   F ~ (v1 t)^p at the start, which adds the powers k p + 1 + j (the Richardson exponents,
+//   as integral's compliant path). Measured: MocCompliant.ConvergesAtSecondOrder (p = 2,
+//   default scene, K = 100: the differences of t*, u0', l' at n = 32, 64, 128 give orders
+//   2.001, 2.001, 2.004).
+//   Fitted end (non-integer p): F ~ (t* − t)^p at the end too, so the nodes' error there is
+//   Δt^(p+1) Φ(θ), θ the end's offset from the last node: irregular in Δt (default scene,
+//   p = 1.5, uniform steps: ratios of the t* errors a doubling 3.53, 3.69, 4.00, 3.76, 3.91;
+//   Richardson stalled at an estimate of 6e-5). A --tol solve therefore puts a node on the end:
+//   the map's step is σ(t_ref)/(k n), k the whole number of μ nearest σ(t_ref), t_ref from two
+//   probes (n0, 2 n0; order 2) and, after the levels, from their answer where it lies more than
+//   1e-3 of a step from t_ref (the levels are then run again, at most three times; moc.cpp,
+//   probe_end, refit_end). With the end on a node the ratios are 3.51, 3.69, 3.80, 3.86, 3.91
+//   (the Δt^2.5 term, regular) and --tol 1e-8 gives 8.9e-11 (estimate 3.5e-10). --resolution
+//   steps uniformly (its step-halving estimate covers the irregular term only roughly).
+//   Stability: the point step is implicit in I (any K): none measured beyond the rigid
+//   step's; the first level resolves the head's time scale δ_m/v1 with 8 steps (δ_m =
+//   ((p+1) m v1²/(2K))^(1/(p+1))), as integral. Measured against integral (default scene
+//   unless said, --tol 1e-6/1e-7, agreement within both estimates): K = 0.05 … 1e6 (K = 1e6:
+//   5200 steps per μ, 13 s; the cost grows like K^(2/(p+1)) through that first level), p = 1
+//   … 10, α up to 5, φ0 = 85° (l' → 0.94a; the fixed point still contracts), β = 0.01 on
+//   graded steps (p = 3.5), h = 0. A --tol solve with a compliant head reports twice the
+//   table's estimate (settings(): the dense exponents of a non-integer p; φ0 = 85° at --tol
+//   1e-8 had the table's 4.3e-9 against an error of 4.9e-9).
+//   Strings with an end: refused (supports()): the reflections' kinks reaching a compliant
+//   head and the repeated contacts of a head that leaves with F = 0 are not implemented.
+//
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
-//   with |v2| < a, any impact position between the ends.
+//   with |v2| < a, any impact position between the ends; a compliant head on the infinite
+//   string only.
 //
 // FIXED ENDS
 //   The grid covers only the light cone, cut at the ends: a bounded string costs what an
@@ -281,6 +338,9 @@ struct MocRun {
   std::vector<ContactRecord> contacts;  // every contact simulated
   bool contacts_complete = false;       // bounded string: no further contact, or t_max
   std::string later_failure;  // why a contact after the first could not be followed (if so)
+  // A compliant head: the largest force and compression over the first contact (refined on
+  // the interpolant around the largest samples) and the damping's loss at its end (0 rigid).
+  double max_force = 0, max_compression = 0, energy_lost = 0;
   Trace trace;             // filled if asked
   std::vector<Snapshot> snapshots;
 };
