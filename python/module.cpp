@@ -473,6 +473,8 @@ PYBIND11_MODULE(_core, m) {
              d["contact_force"] = as_array(std::move(t.contact_force));
              d["string_energy"] = as_array(std::move(t.string_energy));
              d["point_energy"] = as_array(std::move(t.point_energy));
+             // A compliant head's compression δ (timeseries.csv's last column then).
+             if (!t.compression.empty()) d["compression"] = as_array(std::move(t.compression));
              t = si::Trace{};
              return d;
            })

@@ -44,7 +44,8 @@ rows = json.load(open(sys.argv[1]))
 assert isinstance(rows, list) and rows, "not a non-empty list"
 keys = {"case", "solver", "quantity", "value", "reference", "error", "estimate", "verdict", "detail"}
 cases = {"h0-exact", "central-infinite", "central-bounded", "balance", "order", "supports-honest",
-         "cross-check", "field-output"}
+         "cross-check", "field-output", "compliant-h0-exact", "compliant-bounded-exact",
+         "compliant-rigid-limit", "compliant-balance", "compliant-cross-check"}
 for r in rows:
     assert set(r) == keys, f"fields {sorted(r)}"
     assert r["verdict"] in ("pass", "fail", "known-failure", "skip"), r["verdict"]
@@ -52,7 +53,8 @@ for r in rows:
     assert r["solver"] in ("moc", "analytic"), r["solver"]
     for k in ("value", "reference", "error", "estimate"):
         assert r[k] is None or isinstance(r[k], (int, float)), (k, r[k])
-    if r["verdict"] == "pass" and r["case"] in ("h0-exact", "central-infinite", "central-bounded"):
+    if r["verdict"] == "pass" and r["case"] in ("h0-exact", "central-infinite", "central-bounded",
+                                                "compliant-h0-exact", "compliant-bounded-exact"):
         assert r["error"] <= r["estimate"] + 1e-12, r
 assert {r["case"] for r in rows} == cases, "a case is missing"
 assert {r["solver"] for r in rows} == {"moc", "analytic"}
@@ -88,7 +90,7 @@ for f in validate-errors.png validate-orders.png; do
     bad png "$f is not a PNG"
   fi
 done
-if ! grep -q '^validate: 16/16 analytic  field-output' "$WORK/err"; then bad progress "no line 16/16"
+if ! grep -q '^validate: 26/26 analytic  compliant-cross-check' "$WORK/err"; then bad progress "no line 26/26"
 else ok progress; fi
 if cmp -s "$WORK/out" "$WORK/o/validate.json"; then ok json_file; else bad json_file "validate.json != stdout"; fi
 if python3 - "$WORK/o/validate.csv" "$WORK/o/validate.json" "$WORK/o/validate-orders.csv" <<'EOF'

@@ -107,7 +107,10 @@ __all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError", "Plugi
 TRACE_COLUMNS = ("t", "u0", "u0_dot", "l", "l_dot", "contact_force", "string_energy",
                  "point_energy")
 """The columns of timeseries.csv (`stringimpact run --output DIR`) and the keys of
-Result.trace, in order."""
+Result.trace, in order. A compliant head ([contact] law = "hertz") adds a last column,
+"compression" (COMPLIANT_TRACE_COLUMN)."""
+
+COMPLIANT_TRACE_COLUMN = "compression"
 
 
 # ---- scenes --------------------------------------------------------------------------------
@@ -419,8 +422,10 @@ class Result:
         if self.trace is None:
             raise ValueError("run(..., trace=True) keeps the trace")
         import numpy as _np
-        out = _np.empty(len(self.trace["t"]), dtype=[(c, "f8") for c in TRACE_COLUMNS])
-        for c in TRACE_COLUMNS:
+        cols = TRACE_COLUMNS + ((COMPLIANT_TRACE_COLUMN,)
+                                if COMPLIANT_TRACE_COLUMN in self.trace else ())
+        out = _np.empty(len(self.trace["t"]), dtype=[(c, "f8") for c in cols])
+        for c in cols:
             out[c] = self.trace[c]
         return out
 

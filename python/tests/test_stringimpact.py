@@ -286,3 +286,24 @@ def test_gil_released_during_a_solve():
     assert r.to_dict()["solver"] == "moc"
     assert wall > 0.05
     assert gap < 0.5 * wall, (gap, wall)
+
+
+def test_compliant_head_matches_the_cli_and_carries_the_compression():
+    """[contact] law = "hertz" from Python (with_ and a dict) answers as the CLI does, and the
+    trace gains the compression column (issue 27)."""
+    sets = {"contact.law": "hertz", "contact.stiffness": 100, "contact.exponent": 1.5}
+    r = si.run(si.Scene.from_toml(SCENES / "default.toml").with_(**sets), tol=1e-6, trace=True)
+    rec = r.to_dict()
+    want = json.loads(cli("run", SCENES / "default.toml", "--json", "--tol", "1e-6",
+                          *sum((["--set", f"{k}={json.dumps(v)}"] for k, v in sets.items()), [])))
+    assert rec["contact"]["duration"] == want["contact"]["duration"]
+    assert rec["contact"]["max_force"] == want["contact"]["max_force"] > 0
+    assert rec["scene"]["contact"] == {"law": "hertz", "stiffness": 100.0, "exponent": 1.5,
+                                       "damping": 0.0}
+    assert rec["accuracy"]["error_estimate"] <= 1e-6
+    assert list(r.trace_array().dtype.names)[-1] == "compression"
+    comp = r.trace["compression"]
+    assert comp[0] == 0 and comp[-1] == 0
+    assert abs(comp.max() - rec["contact"]["max_compression"]) < 1e-3 * comp.max()
+    with pytest.raises(ValueError, match="contact.stiffness"):
+        si.Scene.from_toml(SCENES / "default.toml").with_(**{"contact.stiffness": 5})

@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -34,6 +35,11 @@ constexpr const char* kOrder = "order";
 constexpr const char* kSupports = "supports-honest";
 constexpr const char* kCross = "cross-check";
 constexpr const char* kFields = "field-output";
+constexpr const char* kCompliantH0 = "compliant-h0-exact";
+constexpr const char* kCompliantBounded = "compliant-bounded-exact";
+constexpr const char* kCompliantRigid = "compliant-rigid-limit";
+constexpr const char* kCompliantBalance = "compliant-balance";
+constexpr const char* kCompliantCross = "compliant-cross-check";
 
 // The components of the summary vector (core/numerics/levels.hpp) and their scales' names.
 constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
@@ -50,6 +56,9 @@ bool contains(const std::string& s, const char* part) { return s.find(part) != s
 
 std::string describe(const Scene& s) {
   std::string d = "beta=" + g(s.beta()) + " phi0=" + g(s.impactor.angle_deg());
+  if (s.contact.compliant())
+    d += " hertz K=" + g(s.contact.stiffness) + " p=" + g(s.contact.exponent) +
+         (s.contact.damping > 0 ? " alpha=" + g(s.contact.damping) : "");
   if (s.string.infinite()) return d + " infinite";
   d += " ends";
   d += s.string.left_end ? " " + g(*s.string.left_end) : " -inf";
@@ -101,7 +110,9 @@ CacheKey cache_key(const std::string& solver, const Scene& s, const SolverOption
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> v = {st.density, st.tension, st.support_stiffness,
                            st.left_end.value_or(nan), st.right_end.value_or(nan), im.mass,
-                           im.normal_speed, im.tangential_speed, im.position, s.run.t_max};
+                           im.normal_speed, im.tangential_speed, im.position, s.run.t_max,
+                           s.contact.compliant() ? 1.0 : 0.0, s.contact.stiffness,
+                           s.contact.exponent, s.contact.damping};
   // NaN never equals itself in a std::map's ordering; mark a missing end by a flag instead.
   for (double& x : v)
     if (std::isnan(x)) x = -std::numeric_limits<double>::infinity();
@@ -490,9 +501,226 @@ std::vector<Scene> cross_grid(bool quick) {
 void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTraits& traits,
                 const std::string& case_name);
 
-void case_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
+// ---- the compliant head ([contact] law = "hertz") ------------------------------------------
+
+Scene hertz(Scene s, double K, double p, double alpha = 0) {
+  s.contact.law = ContactLaw::Hertz;
+  s.contact.stiffness = K;
+  s.contact.exponent = p;
+  s.contact.damping = alpha;
+  return s;
+}
+
+// The linear spring (p = 1, α = 0) on the infinite h = 0 string, central, in closed form: the
+// damped oscillator m δ'' + (mK/2ρa) δ' + K δ = 0, δ(0) = 0, δ'(0) = v1, ζ = √(Km)/(4ρa) < 1:
+// t* = π/ω_d, u0'(t*) = v1 E and u0(t*) = w(t*) = −(1/2ρa)∫F = −μ v1 (1 + E), E = e^(−ζπ/√(1−ζ²)).
+PointState linear_spring_reference(const Scene& s) {
+  const double m = s.impactor.mass, K = s.contact.stiffness, v1 = s.impactor.normal_speed;
+  const double zeta = s.damping_ratio(), w0 = std::sqrt(K / m), wd = w0 * std::sqrt(1 - zeta * zeta);
+  const double E = std::exp(-zeta * std::numbers::pi / std::sqrt(1 - zeta * zeta));
+  PointState ref;
+  ref.t = std::numbers::pi / wd;
+  ref.v = v1 * E;
+  ref.u0 = -s.mass_ratio_time() * v1 * (1 + E);
+  return ref;
+}
+
+// The exact reference of a compliant scene on an h = 0 string (validation/exact: the ODE, the
+// delay ODE with the ends' images), or none where there is none.
+std::optional<PointState> compliant_reference(const Scene& s, double& accuracy) {
+  if (!validation::compliant_refusal(s).empty()) return std::nullopt;
+  validation::CompliantContact c;
+  if (s.string.infinite())
+    c = validation::compliant_infinite_run(s).contact;  // Odeint, 1e-13
+  else
+    c = validation::compliant_history(s, s.run.t_max, 1e-13, true).contacts.at(0);
+  if (!c.ended) return std::nullopt;
+  accuracy = reference_accuracy;
+  PointState ref;
+  ref.t = c.at_end.t;
+  ref.v = c.at_end.v;
+  ref.u0 = c.at_end.u0;
+  return ref;
+}
+
+void case_compliant_h0(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
-  for (const Scene& s : cross_grid(quick)) {
+  // canonical (ρ = T = 1, m = 2, μ = 1): K = 0.5 gives ζ = 0.25, K = 8 gives ζ = 1
+  const Scene base = canonical_scene(0, 0, 40.0, 1.0);
+  const Scene lin = hertz(base, 0.5, 1);
+  const std::string where = describe(lin);
+  if (const std::optional<Outcome> out = attempt(rows, e, lin, "end", where, options(tol))) {
+    if (!out->contact.ended)
+      rows.fail("ended", where + ": no end of contact by t_max; the closed form ends at pi/omega_d");
+    else
+      check_state(rows, lin, *out, linear_spring_reference(lin), {0, 1, 4},
+                  where + " (the damped oscillator in closed form)", tol);
+  }
+  if (!quick) {
+    const Scene over = hertz(canonical_scene(0, 0, 20.0, 1.0), 8, 1);  // ζ = 1: never ends
+    const std::string w2 = describe(over) + " (zeta = 1)";
+    if (const std::optional<Outcome> out = attempt(rows, e, over, "never-ends", w2, options(tol))) {
+      const bool ok = !out->contact.ended;
+      CaseResult& r = rows.add("never-ends", ok ? "pass" : "fail",
+                               w2 + (ok ? ": not ended at t_max, as the critically damped "
+                                          "oscillator (end_reason " +
+                                              (out->contact.end_reason.empty()
+                                                   ? std::string("t_max")
+                                                   : out->contact.end_reason) +
+                                              ")"
+                                        : ": the contact ended at t = " +
+                                              g(out->contact.duration) + "; with zeta >= 1 it never ends"));
+      r.value = out->contact.ended ? out->contact.duration : -1.0;
+    }
+  }
+  // Nonlinear laws against the ODE (validation/exact, Odeint at 1e-13).
+  std::vector<Scene> nonlinear = {hertz(base, 10, 1.5)};
+  if (!quick) nonlinear.push_back(hertz(base, 50, 2.5, 0.3));
+  for (const Scene& s : nonlinear) {
+    const std::string w = describe(s) + " (the ODE)";
+    double acc = reference_accuracy;
+    const std::optional<PointState> ref = compliant_reference(s, acc);
+    if (!ref) {
+      rows.fail("reference", w + ": no exact reference for this scene");
+      continue;
+    }
+    const std::optional<Outcome> out = attempt(rows, e, s, "end", w, options(tol));
+    if (!out) continue;
+    if (!out->contact.ended) {
+      rows.fail("ended", w + ": no end of contact by t_max = " + g(s.run.t_max));
+      continue;
+    }
+    check_state(rows, s, *out, *ref, {0, 1, 4}, w, tol);
+  }
+}
+
+// Seed 001's bounded string (ends ±1, c = 1, h = 0) with a compliant head, off-centre, first
+// contact, against the delay ODE; and the piano-like case (C4: head at 0.12 L).
+std::vector<Scene> compliant_bounded_scenes(bool quick) {
+  std::vector<Scene> out;
+  Scene s = canonical_bounded_scene(1, 20);
+  s.impactor.position = 0.3;
+  out.push_back(hertz(s, 50, 1.5));
+  if (!quick) {
+    Scene piano;
+    piano.string.density = 3.934e-3 / 0.62;
+    piano.string.tension = 670;
+    piano.string.left_end = 0.0;
+    piano.string.right_end = 0.62;
+    piano.impactor.mass = 2.97e-3;
+    piano.impactor.position = 0.12 * 0.62;
+    piano.impactor.normal_speed = 3;
+    piano.impactor.tangential_speed = 0;
+    piano.impactor.form = VelocityForm::Components;
+    piano.run.t_max = 0.02;
+    out.push_back(hertz(piano, 4.5e9, 2.5));
+  }
+  return out;
+}
+
+void case_compliant_bounded(Rows& rows, const ConformanceSolver& e, bool quick) {
+  const double tol = case_tol(quick);
+  for (const Scene& s : compliant_bounded_scenes(quick)) {
+    const std::string where = describe(s) + " (first contact, the delay ODE)";
+    double acc = reference_accuracy;
+    const std::optional<PointState> ref = compliant_reference(s, acc);
+    if (!ref) {
+      rows.fail("reference", where + ": no exact reference for this scene");
+      continue;
+    }
+    const std::optional<Outcome> out = attempt(rows, e, s, "end", where, first_contact(tol));
+    if (!out) continue;
+    if (!out->contact.ended) {
+      rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
+      continue;
+    }
+    check_state(rows, s, *out, *ref, {0, 1, 4}, where, tol);
+  }
+}
+
+// The rigid contact is the limit K → ∞: on central impact with a support (β = 1), a linear
+// spring's t* approaches the rigid t* like 1/K (physics.md). Each row: the observed exponent of
+// |t*_K − t*_rigid| over a decade of K, which must lie within 1 ± 0.25, from answers whose
+// estimates are below a tenth of the differences measured.
+void case_compliant_rigid(Rows& rows, const ConformanceSolver& e, bool quick) {
+  const double tol = case_tol(quick);
+  const Scene rigid = central_scene(1);
+  const double t_rigid = central_reference(rigid).t;
+  const std::vector<double> Ks = quick ? std::vector<double>{1e2, 1e3}
+                                       : std::vector<double>{1e2, 1e3, 1e4};
+  std::vector<double> diffs;
+  for (double K : Ks) {
+    const Scene s = hertz(rigid, K, 1);
+    const std::string where = describe(s);
+    const std::optional<Outcome> out = attempt(rows, e, s, "t*", where, options(tol));
+    if (!out) return;
+    if (!out->contact.ended) {
+      rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
+      return;
+    }
+    const double d = std::abs(out->contact.duration - t_rigid) / t_rigid;
+    const double est = out->accuracy.error_estimate;
+    rows.check("t* - rigid", d, 0, est, 0.1 * d,
+               where + ": |t*_K - t*_rigid|/t*_rigid = " + e2(d) + "; the estimate " + e2(est) +
+                   " must be below a tenth of it",
+               0);
+    diffs.push_back(d);
+  }
+  for (std::size_t i = 1; i < diffs.size(); ++i) {
+    const double rate = std::log(diffs[i - 1] / diffs[i]) / std::log(Ks[i] / Ks[i - 1]);
+    rows.check("rate", rate, 1, std::abs(rate - 1), 0.25,
+               "K " + g(Ks[i - 1]) + " -> " + g(Ks[i]) +
+                   ": the exponent of the approach to the rigid t* (1/K predicted), within 0.25",
+               0);
+  }
+}
+
+// The energy balance with a compliant head: the default scene (β = 1, φ0 = 45°) with a Hertzian
+// head, elastic and damped (the damping's loss counted): drift ≤ max(factor × estimate, floor),
+// and the loss reported is zero exactly when there is no damping.
+void case_compliant_balance(Rows& rows, const ConformanceSolver& e, bool quick) {
+  const double tol = case_tol(quick);
+  std::vector<Scene> scenes = {hertz(default_scene(), 100, 1.5)};
+  if (!quick) scenes.push_back(hertz(default_scene(), 100, 1.5, 0.5));
+  for (const Scene& s : scenes) {
+    const std::string where = describe(s);
+    const std::optional<Outcome> out = attempt(rows, e, s, "drift", where, options(tol));
+    if (!out) continue;
+    const double est = out->accuracy.error_estimate;
+    const double bound = std::max(balance_factor * est, balance_floor);
+    const std::string rule = where + ": drift <= max(" + g(balance_factor) + " x estimate " +
+                             e2(est) + ", " + g(balance_floor) + ")";
+    rows.check("energy drift", out->diagnostics.energy_drift, 0, out->diagnostics.energy_drift,
+               bound, rule, 0);
+    rows.check("wave-momentum drift", out->diagnostics.wave_momentum_drift, 0,
+               out->diagnostics.wave_momentum_drift, bound, rule, 0);
+    const double lost = out->contact.energy_lost.value_or(-1.0);
+    const bool damped = s.contact.damping > 0;
+    const bool ok = damped ? lost > 0 : lost == 0;
+    CaseResult& r = rows.add("energy lost", ok ? "pass" : "fail",
+                             where + ": contact.energy_lost = " + g(lost) +
+                                 (damped ? ", must be > 0 with damping" : ", must be 0 without"));
+    r.value = lost;
+  }
+}
+
+// Compliant scenes with a support and skew (no exact reduction), and on h = 0 strings: the
+// solver against every other solver of the run that supports the scene.
+std::vector<Scene> compliant_cross_grid(bool quick) {
+  std::vector<Scene> out = {hertz(default_scene(), 100, 1.5)};
+  if (quick) return out;
+  out.push_back(hertz(canonical_scene(1, 0, 100), 1e3, 2.5, 0.2));
+  out.push_back(hertz(canonical_scene(10, 30, 100), 1e3, 1.5));
+  out.push_back(hertz(canonical_scene(0, 0, 40), 10, 1.5));
+  Scene b = canonical_bounded_scene(1, 20);
+  b.impactor.position = 0.3;
+  out.push_back(hertz(b, 50, 1.5));
+  return out;
+}
+
+
+void cross_on(Rows& rows, const ConformanceSolver& e, const std::vector<Scene>& grid, double tol) {
+  for (const Scene& s : grid) {
     const std::string where = describe(s);
     const SolverOptions o = first_contact(tol);
     const std::optional<Outcome> out = attempt(rows, e, s, "agreement", where, o);
@@ -532,10 +760,21 @@ void case_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
                      " (relative, summary scales); estimates " +
                      e2(mine.out.accuracy.error_estimate) + " + " +
                      e2(theirs.out.accuracy.error_estimate) + " (" + other.name + ")");
-      mark_known(rows.rows, at, other.traits, kCross);  // the other side may know it
+      mark_known(rows.rows, at, other.traits, rows.case_name);  // the other side may know it
     }
     if (others == 0) rows.skip("agreement", where + ": no other registered solver supports it");
   }
+}
+
+void case_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
+  cross_on(rows, e, cross_grid(quick), case_tol(quick));
+}
+void case_compliant_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
+  if (!e.traits.compliant_contact) {
+    rows.skip("agreement", e.name + " does not model the compliant contact (traits)");
+    return;
+  }
+  cross_on(rows, e, compliant_cross_grid(quick), case_tol(quick));
 }
 
 // The field-output scenes: the default scene (infinite, skew), central impact with support
@@ -618,6 +857,11 @@ const std::vector<std::pair<std::string, CaseFn>>& cases() {
       {kH0, case_h0},           {kCentral, case_central}, {kBounded, case_bounded},
       {kBalance, case_balance}, {kOrder, case_order},     {kSupports, case_supports},
       {kCross, case_cross},     {kFields, case_fields},
+      {kCompliantH0, case_compliant_h0},
+      {kCompliantBounded, case_compliant_bounded},
+      {kCompliantRigid, case_compliant_rigid},
+      {kCompliantBalance, case_compliant_balance},
+      {kCompliantCross, case_compliant_cross},
   };
   return list;
 }

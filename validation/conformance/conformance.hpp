@@ -30,6 +30,25 @@
 //                     exactly one snapshot per snapshot_times entry (x and u of one length,
 //                     finite), or the scene refused before the work (supports() says no, or
 //                     "refused" for its work), with the reason.
+//   compliant-h0-exact     a compliant head ([contact] law = "hertz") in a central impact on the
+//                     infinite h = 0 string: the linear spring (p = 1, K = 0.5: ζ = 0.25) against
+//                     the damped oscillator in closed form (t*, u0'(t*), u0(t*)); ζ = 1 (K = 8)
+//                     must not end; p = 1.5 (K = 10) and p = 2.5 with damping (K = 50, α = 0.3)
+//                     against the ODE (validation::compliant_infinite_run, Odeint at 1e-13).
+//   compliant-bounded-exact  the same on strings with ends, first contact, against the delay ODE
+//                     with the ends' images (validation::compliant_history): seed 001's string
+//                     (ends ±1) with the head off-centre at 0.3 (K = 50, p = 1.5), and the
+//                     issue's piano-like case (C4-like string, K = 4.5e9, p = 2.5, SI units).
+//   compliant-rigid-limit  central impact with a support (β = 1), linear springs K = 1e2, 1e3,
+//                     1e4: |t*_K − t*_rigid| (the exact rigid t*) must fall like 1/K (observed
+//                     exponent within 1 ± 0.25), each from an answer whose estimate is below a
+//                     tenth of it.
+//   compliant-balance  the default scene with a Hertzian head (K = 100, p = 1.5), elastic and
+//                     damped (α = 0.5): the drifts as in balance (the head's potential and the
+//                     damping's loss counted), and energy_lost > 0 exactly when damped.
+//   compliant-cross-check  compliant scenes with and without a support, skew and central,
+//                     infinite and bounded: the solver against every other solver of the run that
+//                     supports the scene (as cross-check).
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
 // in the solver's own relative scales (core/numerics/levels.hpp, relative_error: t* relative to t*,
