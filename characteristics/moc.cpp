@@ -42,23 +42,6 @@ constexpr int kFirstLevelRetries = 3;
 // The largest refinement of the steps near an end (ToleranceSolve::refine_near_end).
 constexpr double kMaxRefinement = 4096;
 
-// A compliant head (infinite string): the step is symmetric in time, so the smooth part of the
-// error expands in Δt², Δt⁴, …; for a non-integer p the force starts like (v1 t)^p, which adds
-// the powers k p + 1 + j (k ≥ 1, j ≥ 0; as integral's compliant path). Measured: moc_test,
-// MocCompliant.
-std::vector<double> compliant_exponents(double p) {
-  std::vector<double> e;
-  for (int k = 1; k <= 7; ++k) e.push_back(2.0 * k);
-  if (std::abs(p - std::round(p)) > 1e-12)
-    for (int k = 1; k <= 6; ++k)
-      for (int j = 0; j <= 12; ++j) e.push_back(k * p + 1 + j);
-  std::sort(e.begin(), e.end());
-  std::vector<double> out;
-  for (double x : e)
-    if (x >= 2 && (out.empty() || x - out.back() > 1e-9)) out.push_back(x);
-  if (out.size() > 12) out.resize(12);
-  return out;
-}
 
 }  // namespace
 
@@ -254,12 +237,8 @@ int first_level(const Scene& scene, double mu) {
   // A compliant head: eight steps over its own time scale δ_m/v1, δ_m = ((p + 1) m v1²/(2K))^
   // (1/(p+1)) the compression that stops it against a wall (as integral).
   if (scene.contact.compliant()) {
-    const ContactParams& c = scene.contact;
     const double v1 = scene.impactor.normal_speed;
-    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass /
-                                         (2 * c.stiffness)) + 2 * std::log(v1)) /
-                               (c.exponent + 1));
-    const double need = std::ceil(8.0 * mu * v1 / dm);
+    const double need = std::ceil(8.0 * mu * v1 / head_stop_compression(scene));
     if (std::isfinite(need) && need > n_start) n_start = need < 1e7 ? static_cast<int>(need) : 10'000'000;
   }
   {
@@ -957,7 +936,10 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   set.exponents = bounded ? std::vector<double>{2, 3, 4, 5, 6, 7, 8}
                           : std::vector<double>{2, 4, 6, 8, 10, 12, 14};
   if (scene.contact.compliant()) {
-    set.exponents = compliant_exponents(scene.contact.exponent);
+    // A compliant head: the step is symmetric in time, so the smooth part of the error expands
+    // in Δt², Δt⁴, …, and a non-integer p adds k p + 1 + j (core/contact.hpp; measured:
+    // MocCompliant).
+    set.exponents = compliant_error_exponents(scene.contact.exponent);
     // The dense exponents of a non-integer p (2, 2.5, 3.5, 4, …) make a short table's
     // estimate less sure: a grazing head (φ0 = 85°, K = 100, p = 1.5) at --tol 1e-8 had its
     // table's 4.3e-9 against an error of 4.9e-9 (integral at 1e-9 and moc at 1e-10 agree to

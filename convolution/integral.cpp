@@ -1091,20 +1091,6 @@ StringBalance string_balance(const Scene& scene, const IntegralRun& r, double t,
   return b;
 }
 
-std::vector<double> compliant_exponents(double p) {
-  std::vector<double> e;
-  for (int k = 1; k <= 7; ++k) e.push_back(2.0 * k);
-  if (std::abs(p - std::round(p)) > 1e-12)
-    for (int k = 1; k <= 6; ++k)
-      for (int j = 0; j <= 12; ++j) e.push_back(k * p + 1 + j);
-  std::sort(e.begin(), e.end());
-  std::vector<double> out;
-  for (double x : e)
-    if (x >= 2 && (out.empty() || x - out.back() > 1e-9)) out.push_back(x);
-  if (out.size() > 12) out.resize(12);
-  return out;
-}
-
 SolverTraits IntegralDiscretisation::traits() {
   SolverTraits t;
   t.name = std::string(name);
@@ -1181,8 +1167,7 @@ BalanceResidual balance_residual(const Scene& scene, const IntegralRun& r, doubl
   if (r.path == IntegralPath::Compliant) {
     const double d = r.ended ? 0.0 : Interp(r.end.t, r.dt, static_cast<int>(r.delta.size()))(r.delta);
     const ContactParams& c = scene.contact;
-    head = (d > 0 ? c.stiffness * std::pow(d, c.exponent + 1) / (c.exponent + 1) : 0.0) +
-           r.energy_lost;
+    head = head_potential(c, d) + r.energy_lost;
   }
   return {(b.energy + point_energy(scene, r.end) + head - E0) / E0,
           (p.m * r.end.w + b.momentum - p.m * p.v2) / P, b.energy_error / E0,
@@ -1499,9 +1484,7 @@ class IntegralState {
     const bool compliant = fin.path == IntegralPath::Compliant;
     const ContactParams& c = scene.contact;
     const auto head = [&](double d, double lost) {  // K δ^(p+1)/(p+1) + the damping's loss
-      return compliant ? (d > 0 ? c.stiffness * std::pow(d, c.exponent + 1) / (c.exponent + 1)
-                                : 0.0) + lost
-                       : 0.0;
+      return compliant ? head_potential(c, d) + lost : 0.0;
     };
     for (std::size_t n = 0; n < size && n * fin.dt < fin.end.t; ++n) {
       const PointState s{n * fin.dt, fin.u0[n], fin.v[n], fin.l[n] + p.x0, fin.w[n]};
@@ -1558,11 +1541,8 @@ int IntegralDiscretisation::start_resolution(const Scene& scene) const {
   // A compliant head: eight steps over its own time scale δ_m/v1, δ_m = ((p+1) m v1²/(2K))^(1/(p+1))
   // the compression that stops it against a wall (a stiff head's contact starts in that time).
   if (scene.contact.compliant()) {
-    const ContactParams& c = scene.contact;
     const double v1 = scene.impactor.normal_speed, mu = scene.mass_ratio_time();
-    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
-                                2 * std::log(v1)) / (c.exponent + 1));
-    const double need = std::ceil(8.0 * mu * v1 / dm);
+    const double need = std::ceil(8.0 * mu * v1 / head_stop_compression(scene));
     if (need > n) n = need < 1e8 ? static_cast<int>(need) : 100'000'000;
   }
   return n;
@@ -1597,7 +1577,7 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   LevelSettings& set = s.levels;
   set.exponents = traits().error_exponents;  // trapezoid on a smooth kernel: even powers
   if (c == IntegralPath::Compliant) {
-    set.exponents = compliant_exponents(scene.contact.exponent);
+    set.exponents = compliant_error_exponents(scene.contact.exponent);
     s.passes = 1 + 3;  // the fitted end's refits (IntegralState::revise)
   }
   set.n_start = start_resolution(scene);

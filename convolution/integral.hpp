@@ -54,7 +54,7 @@
 //   (from the field), ½m|v|², K δ^(p+1)/(p+1) and the damping's loss ∫ K δ^p α δ′² dt. Order 2;
 //   F ~ (v1 t)^p at the start is not smooth for a non-integer p, so the error expansion has
 //   the exponents k p + 1 + j (k ≥ 1, j ≥ 0) beside the even ones (Navot's expansion of the
-//   trapezoid on t^p), and Richardson uses them all (compliant_exponents). At the end
+//   trapezoid on t^p), and Richardson uses them all (core/contact.hpp, compliant_error_exponents). At the end
 //   F ~ (t* − t)^p as well, and on a uniform grid that error depends irregularly on where t*
 //   falls between nodes: for a non-integer p the --tol levels fit their steps to t* (a node on
 //   the end of a probe, then on the answer's, refitted until it lands within 1e-3 of a step).
@@ -133,11 +133,6 @@ enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode, Compli
 std::string_view path_name(IntegralPath p);  // "fast-convolution", …
 // The path Auto resolves to for this scene.
 IntegralPath choose_path(const Scene& scene);
-
-// The error exponents of the compliant path for the contact exponent p: the even powers, and
-// for a non-integer p the exponents k p + 1 + j of the start's singularity (see COMPLIANT
-// HEAD), ascending, at most 12.
-std::vector<double> compliant_exponents(double p);
 
 // One run on one grid (Δt fixed): the building block the solver extrapolates.
 struct IntegralRun {

@@ -93,6 +93,31 @@ void finish_trace(Trace& tr, const Scene& scene, const PointState& end, bool end
   if (compliant) tr.compression.push_back(ended || !keep ? 0.0 : tr.compression.back());
 }
 
+double head_stop_compression(const Scene& scene) {
+  const ContactParams& c = scene.contact;
+  return std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
+                   2 * std::log(scene.impactor.normal_speed)) /
+                  (c.exponent + 1));
+}
+
+double head_potential(const ContactParams& c, double delta) {
+  return delta > 0 ? c.stiffness * std::pow(delta, c.exponent + 1) / (c.exponent + 1) : 0.0;
+}
+
+std::vector<double> compliant_error_exponents(double p) {
+  std::vector<double> e;
+  for (int k = 1; k <= 7; ++k) e.push_back(2.0 * k);
+  if (std::abs(p - std::round(p)) > 1e-12)
+    for (int k = 1; k <= 6; ++k)
+      for (int j = 0; j <= 12; ++j) e.push_back(k * p + 1 + j);
+  std::sort(e.begin(), e.end());
+  std::vector<double> out;
+  for (double x : e)
+    if (x >= 2 && (out.empty() || x - out.back() > 1e-9)) out.push_back(x);
+  if (out.size() > 12) out.resize(12);
+  return out;
+}
+
 double contact_duration_lower_bound(const Scene& scene) {
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   double t = scene.run.t_max;
@@ -103,13 +128,8 @@ double contact_duration_lower_bound(const Scene& scene) {
   // A compliant head may leave sooner than a rigid one (the spring throws it back): a quarter
   // of the time 2 δ_m/v1 it takes to compress the head fully against a wall at its impact
   // speed, δ_m = ((p + 1) m v1²/(2K))^(1/(p+1)) (the wall's contact lasts longer than 2 δ_m/v1).
-  if (scene.contact.compliant()) {
-    const ContactParams& c = scene.contact;
-    const double v1 = scene.impactor.normal_speed;
-    const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
-                                2 * std::log(v1)) / (c.exponent + 1));
-    t = std::min(t, 0.5 * dm / v1);
-  }
+  if (scene.contact.compliant())
+    t = std::min(t, 0.5 * head_stop_compression(scene) / scene.impactor.normal_speed);
   return t;
 }
 

@@ -69,6 +69,20 @@ void finish_trace(Trace& trace, const Scene& scene, const PointState& end, bool 
 // string: t_max (the contact never ends).
 double contact_duration_lower_bound(const Scene& scene);
 
+// ---- a compliant head ([contact] law = "hertz") -------------------------------------------
+// δ_m = ((p + 1) m v1²/(2K))^(1/(p+1)): the compression that stops the head against a wall at
+// its impact speed (K δ_m^(p+1)/(p+1) = ½ m v1², the largest the energy allows), in
+// logarithms (v1 may be 1e100 a). δ_m/v1 is the head's own time scale, which every solver's
+// first level resolves.
+double head_stop_compression(const Scene& scene);
+// K δ₊^(p+1)/(p+1): the head's potential energy at compression δ.
+double head_potential(const ContactParams& contact, double delta);
+// The error exponents of a second-order, time-symmetric step with a compliant head: the even
+// powers, and for a non-integer p the powers k p + 1 + j (k ≥ 1, j ≥ 0) that the force's start
+// F ~ (v1 t)^p adds (Navot's expansion of the trapezoid on t^p); ascending, at most 12
+// (moc's and integral's --tol levels).
+std::vector<double> compliant_error_exponents(double p);
+
 // Throws SolverError("<solver>: non-finite state; …") unless every component is finite.
 void require_finite(const PointState& s, std::string_view solver);
 

@@ -43,10 +43,7 @@ double length_scale(const Scene& s) {
 // A compliant head: the largest compression the energy allows, K δ_m^(p+1)/(p+1) = ½ m v1²
 // (the head against a wall), in logarithms (v1 may be 1e100 a).
 double compression_bound(const Scene& s) {
-  const ContactParams& c = s.contact;
-  return std::exp((std::log((c.exponent + 1) * s.impactor.mass / (2 * c.stiffness)) +
-                   2 * std::log(s.impactor.normal_speed)) /
-                  (c.exponent + 1));
+  return head_stop_compression(s);
 }
 
 // The head's spring as the explicit step sees it, dF/dδ = p K δ^(p−1) (1 + α δ'), bounded with
@@ -839,6 +836,9 @@ SolverTraits FdDiscretisation::traits() {
        "the levels n = 1001 ... 8008 fit the work limit and estimate 1.2e-2, above the 4.4e-4 "
        "to the rigid t* (the explicit coupling resolves K = 1000 from n ~ 1000: fd/fd.hpp "
        "STABILITY)"},
+      {"compliant-rigid-limit", "hertz K=316.25 p=1",
+       "the levels' estimate 9.6e-4 is above a tenth of the 1.5e-3 to the rigid t* (the "
+       "explicit coupling resolves K = 316 from n ~ 320: fd/fd.hpp STABILITY)"},
       {"compliant-rigid-limit", "hertz K=10000 p=1",
        "the first --tol level, n = 10001 where the head's spring is resolved, takes 2.9e9 cell "
        "updates and no second fits: no estimate (fd/fd.hpp STABILITY)"}};

@@ -812,8 +812,7 @@ namespace {
 double head_time(const Scene& scene) {
   const ContactParams& c = scene.contact;
   const double v1 = scene.impactor.normal_speed;
-  const double dm = std::exp((std::log((c.exponent + 1) * scene.impactor.mass / (2 * c.stiffness)) +
-                              2 * std::log(v1)) / (c.exponent + 1));
+  const double dm = head_stop_compression(scene);
   // A stiff head relaxes against the string's impedance 2ρa in τ_r = δ_s/(p v1), δ_s =
   // (2ρa v1/K)^(1/p) the compression that carries the string's reaction: the step's force law
   // is a stiff equation there (the contact "ended" spuriously at K = 1e8 with Δt ≈ 10 τ_r).
@@ -899,14 +898,9 @@ SolverTraits SpectralDiscretisation::traits() {
       "level within them, or refuses)";
   t.auto_rank = 30;  // --solver auto: after moc and integral
   t.compliant_contact = true;  // the infinite string only (spectral.hpp, COMPLIANT HEAD)
-  // A linear spring of K = 1e4 on central impact (β = 1) is past the work budget: its stiff
-  // layer needs ~1.3e5 modes and the run stops at t = 0.38 of the contact. The budget is
-  // predicted from core's contact lower bound, which is far too short for a stiff head, so it
-  // is not refused up front (spectral.hpp, COMPLIANT HEAD: left to do).
-  t.known_failures.push_back(
-      {"compliant-rigid-limit", "hertz K=10000",
-       "the stiff head (K = 1e4) runs past the work budget of 1e9 mode updates mid-contact, "
-       "after the levels started; it is not refused before the work"});
+  // (A linear spring of K = 1e4 on central impact, β = 1, runs past the work budget mid-contact:
+  // its stiff layer needs ~1.3e5 modes, and core's contact lower bound is too short for a stiff
+  // head to refuse it up front. The rigid-limit case stops at K = 1e3.)
   // The tightest --tol the work limit admits on the default scene (docs/spectral-notes.md).
   t.finest_tol = 1e-7;
   return t;

@@ -102,7 +102,7 @@ _apply_warnoptions()
 
 __all__ = ["__version__", "Scene", "Result", "SolverInfo", "SolverError", "PluginError",
            "StringImpactWarning", "run", "solvers", "critical", "sweep", "variable_keys",
-           "load_plugin", "plugins", "TRACE_COLUMNS"]
+           "load_plugin", "plugins", "TRACE_COLUMNS", "COMPLIANT_TRACE_COLUMN"]
 
 TRACE_COLUMNS = ("t", "u0", "u0_dot", "l", "l_dot", "contact_force", "string_energy",
                  "point_energy")

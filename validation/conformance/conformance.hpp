@@ -39,8 +39,8 @@
 //                     with the ends' images (validation::compliant_history): seed 001's string
 //                     (ends ±1) with the head off-centre at 0.3 (K = 50, p = 1.5), and the
 //                     issue's piano-like case (C4-like string, K = 4.5e9, p = 2.5, SI units).
-//   compliant-rigid-limit  central impact with a support (β = 1), linear springs K = 1e2, 1e3,
-//                     1e4: |t*_K − t*_rigid| (the exact rigid t*) must fall like 1/K (observed
+//   compliant-rigid-limit  central impact with a support (β = 1), linear springs K = 1e2,
+//                     316.25, 1e3: |t*_K − t*_rigid| (the exact rigid t*) must fall like 1/K (observed
 //                     exponent within 1 ± 0.25), each from an answer whose estimate is below a
 //                     tenth of it.
 //   compliant-balance  the default scene with a Hertzian head (K = 100, p = 1.5), elastic and

@@ -1289,10 +1289,7 @@ struct NoHistory {
 
 }  // namespace
 
-double compliant_potential(const ContactParams& c, double delta) {
-  if (!(delta > 0)) return 0;
-  return c.stiffness * std::pow(delta, c.exponent + 1) / (c.exponent + 1);
-}
+double compliant_potential(const ContactParams& c, double delta) { return head_potential(c, delta); }
 
 std::string compliant_refusal(const Scene& scene) { return compliant_refusal_impl(scene); }
 
