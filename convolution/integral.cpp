@@ -1556,6 +1556,14 @@ WorkModel IntegralDiscretisation::work_model(const Scene& scene) const {
 // levels double in even powers, the estimate the table's (no safety factor), a level started
 // only while predicted under 0.4 of the limit (past that the levels stop at the best one and
 // the answer says so), and levels that stopped too far apart refused.
+namespace {
+// A compliant head with a non-integer p (its levels' steps fitted to the end: IntegralState).
+bool fitted_end(const Scene& scene) {
+  const double p = scene.contact.exponent;
+  return scene.contact.compliant() && std::abs(p - std::round(p)) > 1e-12;
+}
+}  // namespace
+
 DriverSettings IntegralDiscretisation::settings(const Scene& scene,
                                                 const SolverOptions& opt) const {
   if (opt.resolution && *opt.resolution < 1)
@@ -1579,6 +1587,15 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   if (c == IntegralPath::Compliant) {
     set.exponents = compliant_error_exponents(scene.contact.exponent);
     s.passes = 1 + 3;  // the fitted end's refits (IntegralState::revise)
+    // For a non-integer p the bests converge unevenly while the window fills (the start's
+    // fractional powers): on the default scene with K = 100, p = 1.5 the table's estimates ran
+    // 6.1e-5, 6.0e-6, 2.9e-9, 1.3e-9, 8.3e-9, 2.6e-9 over the levels, and the answer at the
+    // third (2.9e-9) was 7.0e-9 from moc at --tol 1e-11. Neither the rate estimate nor the
+    // table alone is to be trusted there: the table's estimate (no rate), × 4.
+    if (fitted_end(scene)) {
+      set.rate_safety = 0;
+      s.safety = 4;
+    }
   }
   set.n_start = start_resolution(scene);
   set.max_levels = 14;
