@@ -839,6 +839,26 @@ void MocGrid::step_point() {
   if (land == Land::beta) B = B_fix;
 }
 
+// The point cell's two triangles, with a support (κ > 0): their corrections (corr_p, corr_m)
+// at the string's value u_mid on the path's midpoint, and the sliver between the fitted and
+// the true path (`sliver`, per unit u). Zero without a support.
+// The two triangles of D_n carry the regular cells' error density, not the exact
+// integral: the diamond rule's (E + W)/2 errs by A B (−A² u_αα/12 + A B u_αβ/4
+// − B² u_ββ/12) a cell, the triangles' vertex rule by −(A B/24)(A² u_αα + A B u_αβ
+// + B² u_ββ); the triangles summed along the point's path are a strip of width O(Δt)
+// that the cells' Δt² error density does not cover, so an exact triangle leaves a Δt³
+// term in the global error. With the cells' density on the triangles the correction is
+// −(A² B²/6) u_αβ = (κ A² B²/6) u, from the first step on, and on an infinite string the
+// error expands in Δt², Δt⁴, … (MocOrder.NoThirdOrderTermOnAnInfiniteString checks that
+// the Δt³ coefficient vanishes; docs/notes/moc.md has the fits).
+inline void triangle_corrections(double kappa, double A, double B, double sliver, double u_mid,
+                                 double& corr_p, double& corr_m) {
+  if (!(kappa > 0)) return;
+  corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
+  corr_p -= sliver * u_mid;
+  corr_m += sliver * u_mid;
+}
+
 // The fixed-point iteration of the point step in (U, V, W) and the cell sizes (A, B);
 // false if it did not converge. In flight the point moves freely.
 // The point step's map W ↦ W' at the trial l'(t_{n+1}) = Wc: the cell sizes for Wc, the
@@ -857,22 +877,8 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   uW = in.colN + in.dcolN * (B - B0);
   const double kAB = kappa * A * B;
   double corr_p = 0, corr_m = 0;
-  if (kappa > 0) {
-    // The two triangles of D_n carry the regular cells' error density, not the exact
-    // integral: the diamond rule's (E + W)/2 errs by A B (−A² u_αα/12 + A B u_αβ/4
-    // − B² u_ββ/12) a cell, the triangles' vertex rule by −(A B/24)(A² u_αα + A B u_αβ
-    // + B² u_ββ); the triangles summed along the point's path are a strip of width O(Δt)
-    // that the cells' Δt² error density does not cover, so an exact triangle leaves a Δt³
-    // term in the global error. With the cells' density on the triangles the correction is
-    // −(A² B²/6) u_αβ = (κ A² B²/6) u, from the first step on, and on an infinite string the
-    // error expands in Δt², Δt⁴, … (MocOrder.NoThirdOrderTermOnAnInfiniteString checks that
-    // the Δt³ coefficient vanishes; docs/notes/moc.md has the fits).
-    const double u_mid = 0.5 * (u0n + U);
-    corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
-    const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
-    corr_p -= sliver * u_mid;
-    corr_m += sliver * u_mid;
-  }
+  triangle_corrections(kappa, A, B, -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a,
+                       0.5 * (u0n + U), corr_p, corr_m);
   const double k6 = kAB * (1.0 / 6);
   const double X = uE + uW - u0n - k6 * (2 * u0n + uE + uW) - kappa * (corr_p + corr_m);
   const double cc = 1 + 2 * k6;
@@ -939,14 +945,9 @@ double MocGrid::point_map_compliant(double Wc, const PointInputs& in, double& Un
   uW = in.colN + in.dcolN * (B - B0);
   const double Wn0 = diag_old;  // the string at P_n
   const double kAB = kappa * A * B;
-  double corr_p = 0, corr_m = 0;
-  if (kappa > 0) {  // as in point_map, on the string's values at the point
-    const double u_mid = 0.5 * (Wn0 + Zs);
-    corr_p = corr_m = kappa * A * A * B * B * (1.0 / 6) * u_mid;
-    const double sliver = -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a;
-    corr_p -= sliver * u_mid;
-    corr_m += sliver * u_mid;
-  }
+  double corr_p = 0, corr_m = 0;  // as in point_map, on the string's values at the point
+  triangle_corrections(kappa, A, B, -(Wc - wn) * dt_s * dt_s * (1.0 / 6) * inv_a,
+                       0.5 * (Wn0 + Zs), corr_p, corr_m);
   const double k6 = kAB * (1.0 / 6);
   const double X = uE + uW - Wn0 - k6 * (2 * Wn0 + uE + uW) - kappa * (corr_p + corr_m);
   const double cc = 1 + 2 * k6;

@@ -244,37 +244,45 @@ double slide_rate(const Params& p, double base, double den, double Q1, double Q2
   return wn;
 }
 
-// One step of the direct quadrature, node n − 1 → n: the implicit step in l, iterated from
-// the predictor (the history sums at the trial l_n, then (f_n, l'_n) for them, then l_n by
-// the trapezoid) until l_n is settled. Appends node n.
-void direct_step(const Params& p, IntegralRun& r, std::vector<double>& ldd, int n, double dt,
-                 double den, long long max_work) {
-  const double fp = r.f[n - 1], vp = r.v[n - 1], lp = r.l[n - 1], wp = r.w[n - 1];
-  const double base = -(vp + 0.5 * dt * fp) / p.mu;
-  // The predictor, kept inside the light cone (a grazing point's l'' is large).
-  double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
+// The implicit step in l_n of the direct and the compliant paths: from the predictor (kept
+// inside the light cone: a grazing point's l'' is large), the history sums at the trial l_n,
+// then `rates(Q1, Q2)` (the path's l'_n for them, and whatever it solves with it), then l_n by
+// the trapezoid, until l_n is settled. Returns l_n.
+template <class Rates>
+double settle_slide(const Params& p, IntegralRun& r, int n, double dt, double ldd_prev,
+                    Rates&& rates) {
+  const double lp = r.l[n - 1], wp = r.w[n - 1];
+  double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd_prev, -(1 - 1e-13) * p.a * dt,
                               (1 - 1e-13) * p.a * dt);
-  double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1];
   double last_dl = std::numeric_limits<double>::infinity();
-  bool converged = false;
   for (int outer = 0; outer < 50; ++outer) {
     double Q1, Q2;
     history_sums(p, r, n, ln, dt, Q1, Q2);
-    wn = slide_rate(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, wn);
-    fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
-    lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
+    const double wn = rates(Q1, Q2);
     const double lnew = lp + 0.5 * dt * (wp + wn);
     const double dl = std::abs(lnew - ln);
     ln = lnew;
     const double lscale = std::max(std::abs(ln), p.a * dt);
     // The sums were formed at the previous l_n; it differs from the new one by rounding.
-    if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) {
-      converged = true;
-      break;
-    }
+    if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) return ln;
     last_dl = dl;
   }
-  if (!converged) throw SolverError("integral: the implicit step in l did not converge");
+  throw SolverError("integral: the implicit step in l did not converge");
+}
+
+// One step of the direct quadrature, node n − 1 → n: the implicit step in l (settle_slide)
+// with (f_n, l'_n) from slide_rate. Appends node n.
+void direct_step(const Params& p, IntegralRun& r, std::vector<double>& ldd, int n, double dt,
+                 double den, long long max_work) {
+  const double fp = r.f[n - 1], vp = r.v[n - 1], wp = r.w[n - 1];
+  const double base = -(vp + 0.5 * dt * fp) / p.mu;
+  double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1];
+  const double ln = settle_slide(p, r, n, dt, ldd[n - 1], [&](double Q1, double Q2) {
+    wn = slide_rate(p, base, den, Q1, Q2, wp, ldd[n - 1], dt, wn);
+    fn = (base + p.h * (Q1 - wn * Q2 / p.a2)) / den;
+    lddn = -p.mu * fn * (fn * wn / (p.a2 - wn * wn) - p.h / p.a2 * Q2);
+    return wn;
+  });
   check_work(r.kernel_evals, max_work);
   const double vn = vp + 0.5 * dt * (fp + fn);
   push_node(r, fn, vn, r.u0[n - 1] + 0.5 * dt * (vp + vn), ln, wn);
@@ -370,17 +378,10 @@ IntegralRun run_compliant(const Scene& scene, double dt, long long max_work) {
   int end_idx = -1;  // the first node with F = 0
   for (int n = 1;; ++n) {
     if (n >= max_nodes) throw SolverError("integral: too many time steps");
-    const double fp = r.f[n - 1], vp = r.v[n - 1], u0p = r.u0[n - 1], lp = r.l[n - 1],
-                 wp = r.w[n - 1];
-    double ln = lp + std::clamp(dt * wp + 0.5 * dt * dt * ldd[n - 1], -(1 - 1e-13) * p.a * dt,
-                                (1 - 1e-13) * p.a * dt);
+    const double fp = r.f[n - 1], vp = r.v[n - 1], u0p = r.u0[n - 1], wp = r.w[n - 1];
     double wn = wp + dt * ldd[n - 1], fn = fp, lddn = ldd[n - 1], Sn = 0;
-    double last_dl = std::numeric_limits<double>::infinity();
-    bool converged = false;
-    for (int outer = 0; outer < 50; ++outer) {
-      double Q1, Q2;
-      history_sums(p, r, n, ln, dt, Q1, Q2);
-      // (f_n, l'_n) for this l_n: the fixed point in l'_n around the force law.
+    // (f_n, l'_n) for this l_n: the fixed point in l'_n around the force law.
+    const double ln = settle_slide(p, r, n, dt, ldd[n - 1], [&](double Q1, double Q2) {
       double last = std::numeric_limits<double>::infinity();
       bool inner_ok = false;
       for (int it = 0; it < 200; ++it) {
@@ -404,17 +405,8 @@ IntegralRun run_compliant(const Scene& scene, double dt, long long max_work) {
       if (!inner_ok || !(std::abs(wn) < p.a))
         throw SolverError("integral: the compliant step in l' did not converge (a grazing "
                           "head: |l'| near the wave speed)");
-      const double lnew = lp + 0.5 * dt * (wp + wn);
-      const double dl = std::abs(lnew - ln);
-      ln = lnew;
-      const double lscale = std::max(std::abs(ln), p.a * dt);
-      if (dl <= 2e-16 * lscale || (dl >= last_dl && dl < 1e-13 * lscale)) {
-        converged = true;
-        break;
-      }
-      last_dl = dl;
-    }
-    if (!converged) throw SolverError("integral: the implicit step in l did not converge");
+      return wn;
+    });
     if (p.h == 0) ++r.kernel_evals;  // no kernel: the work is the steps
     check_work(r.kernel_evals, max_work);
     const double vn = vp + 0.5 * dt * (fp + fn);
@@ -1302,6 +1294,13 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
 
 namespace {
 
+// A compliant head with a non-integer p: its levels' steps are fitted to the end
+// (IntegralState::fitted) and its estimate is the table's × 4 (settings).
+bool fitted_end(const Scene& scene) {
+  const double p = scene.contact.exponent;
+  return scene.contact.compliant() && std::abs(p - std::round(p)) > 1e-12;
+}
+
 RunResult as_result(const IntegralRun& r) {
   RunResult out;
   out.ended = r.ended;
@@ -1379,10 +1378,7 @@ class IntegralState {
   // steps are fitted so that a node falls on t*: Δt = t_fit/N, N = N0·n/n_start, with t_fit
   // the end of a probe at n_start, then (revise) the answer's, until the answer lands within
   // 1e-3 of the finest step of t_fit (as moc, characteristics/moc.hpp COMPLIANT HEAD).
-  bool fitted() const {
-    const double p = scene.contact.exponent;
-    return path == IntegralPath::Compliant && std::abs(p - std::round(p)) > 1e-12;
-  }
+  bool fitted() const { return path == IntegralPath::Compliant && fitted_end(scene); }
   // The level's step: uniform μ/n, or fitted, t_fit/(N0 2^k) for the k-th level, k from n
   // (the levels double the resolution the last run used, truncated: n ≈ r0 2^k within 1).
   double step(int n) const {
@@ -1556,14 +1552,6 @@ WorkModel IntegralDiscretisation::work_model(const Scene& scene) const {
 // levels double in even powers, the estimate the table's (no safety factor), a level started
 // only while predicted under 0.4 of the limit (past that the levels stop at the best one and
 // the answer says so), and levels that stopped too far apart refused.
-namespace {
-// A compliant head with a non-integer p (its levels' steps fitted to the end: IntegralState).
-bool fitted_end(const Scene& scene) {
-  const double p = scene.contact.exponent;
-  return scene.contact.compliant() && std::abs(p - std::round(p)) > 1e-12;
-}
-}  // namespace
-
 DriverSettings IntegralDiscretisation::settings(const Scene& scene,
                                                 const SolverOptions& opt) const {
   if (opt.resolution && *opt.resolution < 1)
