@@ -37,11 +37,32 @@ void guard_compliant(SolverEntry& e) {
   };
 }
 
+// Likewise a prescribed path (impactor.path = "prescribed") for a solver whose traits do not
+// declare prescribed_path, except where symmetry fixes the path anyway.
+void guard_prescribed_path(SolverEntry& e) {
+  if (e.traits.prescribed_path || !e.supports || !e.solve) return;
+  const std::string why = e.name + ": a prescribed path (impactor.path = \"prescribed\") is not "
+                                   "modelled by this solver (its traits do not declare "
+                                   "prescribed_path), and here the path would differ from a free "
+                                   "one (a skew impact, or ends at unequal distances)";
+  const auto refused = [](const Scene& sc) {
+    return sc.impactor.prescribed() && !sc.path_fixed_by_symmetry();
+  };
+  e.supports = [inner = std::move(e.supports), why, refused](const Scene& sc) {
+    return refused(sc) ? Support::no(why) : inner(sc);
+  };
+  e.solve = [inner = std::move(e.solve), why, refused](const Scene& sc, const SolverOptions& o) {
+    if (refused(sc)) throw SolverError(why);
+    return inner(sc, o);
+  };
+}
+
 template <Solver S>
 SolverEntry built_in() {
   SolverEntry e = make_entry<S>();
   e.origin = "built-in";
   guard_compliant(e);
+  guard_prescribed_path(e);
   return e;
 }
 
@@ -189,6 +210,7 @@ void register_solvers(std::vector<SolverEntry> batch) {
     for (SolverEntry& e : batch) {
       if (e.origin.empty()) e.origin = "program";
       guard_compliant(e);
+      guard_prescribed_path(e);
       list.push_back(std::move(e));
     }
   } catch (...) {  // all or none
@@ -252,6 +274,7 @@ nlohmann::json solvers_json(const Scene& scene) {
                         {"default", &e == chosen},
                         {"exact", t.exact},
                         {"compliant", t.compliant_contact},
+                        {"prescribed_path", t.prescribed_path},
                         {"auto_rank", t.auto_rank ? nlohmann::json(*t.auto_rank)
                                                   : nlohmann::json(nullptr)},
                         {"finest_tol", t.finest_tol > 0 ? nlohmann::json(t.finest_tol)

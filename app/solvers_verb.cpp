@@ -52,7 +52,11 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
               << "    " << which << ": " << (s ? "supported" : "not supported: " + s.reason)
               << "\n"
               << "    compliant head ([contact] law = \"hertz\"): "
-              << (e.traits.compliant_contact ? "modelled" : "not modelled") << "\n";
+              << (e.traits.compliant_contact ? "modelled" : "not modelled") << "\n"
+              << "    prescribed path (impactor.path = \"prescribed\"): "
+              << (e.traits.prescribed_path ? "modelled"
+                                           : "not modelled (only where symmetry fixes the path)")
+              << "\n";
   }
   std::cout << "auto (the default)\n    " << which << ": "
             << (c.entry ? c.entry->name + " (" + c.note + ")" : c.note) << "\n";

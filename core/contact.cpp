@@ -100,6 +100,21 @@ double head_stop_compression(const Scene& scene) {
                   (c.exponent + 1));
 }
 
+double head_contact_lower_bound(const Scene& scene) {
+  const ContactParams& c = scene.contact;
+  const double v1 = scene.impactor.normal_speed, dm = head_stop_compression(scene);
+  // Hunt–Crossley damping may end the restitution early (1 + αδ' = 0): the wall's compression
+  // phase alone, δ_m/v1 (the force is larger than undamped there), halved.
+  if (c.damping > 0) return 0.5 * dm / v1;
+  // The elastic head against a wall at v1: 2 I_p δ_m/v1, I_p = ∫₀¹ dx/√(1 − x^(p+1)) =
+  // Γ(1/n) Γ(1/2) / (n Γ(1/n + 1/2)), n = p + 1 (π/2 for the linear spring).
+  const double n = c.exponent + 1;
+  const double I = std::exp(std::lgamma(1 / n) + std::lgamma(0.5) - std::lgamma(1 / n + 0.5)) / n;
+  // ... and against the string's dashpot, 2ρa (h = 0: the exact problem): at least π μ (the
+  // linear spring's π/(ω0 √(1 − ζ²)) at its least, ζ = 1/√2; larger for p > 1).
+  return std::max(2 * I * dm / v1, std::numbers::pi * scene.mass_ratio_time());
+}
+
 double head_potential(const ContactParams& c, double delta) {
   return delta > 0 ? c.stiffness * std::pow(delta, c.exponent + 1) / (c.exponent + 1) : 0.0;
 }
@@ -125,11 +140,9 @@ double contact_duration_lower_bound(const Scene& scene) {
   const double x0 = scene.impactor.position;
   if (scene.string.right_end) t = std::min(t, (*scene.string.right_end - x0) / a);
   if (scene.string.left_end) t = std::min(t, (x0 - *scene.string.left_end) / a);
-  // A compliant head may leave sooner than a rigid one (the spring throws it back): a quarter
-  // of the time 2 δ_m/v1 it takes to compress the head fully against a wall at its impact
-  // speed, δ_m = ((p + 1) m v1²/(2K))^(1/(p+1)) (the wall's contact lasts longer than 2 δ_m/v1).
-  if (scene.contact.compliant())
-    t = std::min(t, 0.5 * head_stop_compression(scene) / scene.impactor.normal_speed);
+  // A compliant head may leave sooner than a rigid one (the spring throws it back), but not
+  // sooner than 0.9 of min(τ_rigid, τ_dashpot) (core/contact.hpp; the rigid term is above).
+  if (scene.contact.compliant()) t = std::min(t, 0.9 * head_contact_lower_bound(scene));
   return t;
 }
 

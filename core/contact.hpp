@@ -66,7 +66,8 @@ void finish_trace(Trace& trace, const Scene& scene, const PointState& end, bool 
 // 1.00–1.39) and a skew impact lasts longer (moc: β = 1e-3 … 1e4 with φ0 ≤ 85° at V0 = a,
 // and β = 0.01, 1, 100 with V0 = 0.01a … 3a); 0.9 of that bound, in μ, is returned. A fixed end can end the contact when its reflection arrives, not before
 // d/a (d the distance to the nearer end). Never more than run.t_max; h = 0 on the infinite
-// string: t_max (the contact never ends).
+// string: t_max (the contact never ends). A compliant head: also at most 0.9 of
+// head_contact_lower_bound (below).
 double contact_duration_lower_bound(const Scene& scene);
 
 // ---- a compliant head ([contact] law = "hertz") -------------------------------------------
@@ -75,6 +76,14 @@ double contact_duration_lower_bound(const Scene& scene);
 // logarithms (v1 may be 1e100 a). δ_m/v1 is the head's own time scale, which every solver's
 // first level resolves.
 double head_stop_compression(const Scene& scene);
+// A lower bound on a compliant head's first contact, in the scene's time unit, for
+// contact_duration_lower_bound: the contact lasts at least min(τ_rigid, τ_dashpot), τ_dashpot
+// the same head against the h = 0 string (an exact ODE), and τ_dashpot ≥ max(the head
+// against a wall, 2 I_p δ_m/v1; π μ). Measured (moc, --tol 1e-5, t_max 1000): τ_c /
+// min(τ_rigid, that bound) ≥ 1.001 over K = 0.01 … 1e4, p = 1 and 2.5, k = 1e-3 … 1e4
+// (central) and k = 0.01, 1, 100 (φ0 = 45°); central p = 1.5 as well for k = 0.1, 1, 10.
+// With damping (α > 0) only half the wall's compression time δ_m/v1 is claimed.
+double head_contact_lower_bound(const Scene& scene);
 // K δ₊^(p+1)/(p+1): the head's potential energy at compression δ.
 double head_potential(const ContactParams& contact, double delta);
 // The error exponents of a second-order, time-symmetric step with a compliant head: the even

@@ -150,6 +150,7 @@ nlohmann::json scene_to_json(const Scene& sc) {
               {"angle_deg", p.angle_deg()},
               {"velocity_form",
                p.form == VelocityForm::SpeedAngle ? "speed_angle" : "components"}};
+  imp["path"] = p.prescribed() ? "prescribed" : "free";
   return {{"string", str},
           {"impactor", imp},
           {"contact", contact_echo(sc.contact)},

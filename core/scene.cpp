@@ -62,6 +62,14 @@ double Scene::damping_ratio() const {
   if (!contact.compliant()) return 0;
   return std::sqrt(contact.stiffness * impactor.mass) / (4 * string.density * string.wave_speed());
 }
+bool Scene::path_fixed_by_symmetry() const {
+  if (impactor.tangential_speed != 0) return false;
+  if (!string.left_end && !string.right_end) return true;
+  if (!string.left_end || !string.right_end) return false;
+  const double dl = impactor.position - *string.left_end, dr = *string.right_end - impactor.position;
+  return std::abs(dl - dr) <= 1e-12 * (dl + dr);
+}
+
 bool Scene::contact_never_ends() const {
   if (!string.contact_never_ends()) return false;
   if (!contact.compliant()) return true;
@@ -286,6 +294,21 @@ Scene scene_from_table(const toml::table& doc) {
     sc.impactor.tangential_speed = imp.required("tangential_speed");
   }
 
+  if (const toml::node* n = imp.node("path")) {
+    const auto* str = n->as_string();
+    if (!str)
+      throw SceneError("impactor.path", "expected a string (\"free\" or \"prescribed\"), got " +
+                                            type_name(*n) + where(*n));
+    const std::string path = str->get();
+    if (path == "prescribed")
+      sc.impactor.path = PathKind::Prescribed;
+    else if (path != "free")
+      throw SceneError("impactor.path", "unknown path \"" + path + "\"" + where(*n) +
+                                            "; expected \"free\" (l'' from the jump condition: the "
+                                            "point slides without friction) or \"prescribed\" (l(t) = "
+                                            "position + tangential_speed t, held by a guide)");
+  }
+
   // [contact]: law = "rigid" (the default) takes no other key; "hertz" needs stiffness.
   const SectionReader con = section("contact");
   if (const toml::node* n = con.node("law")) {
@@ -391,6 +414,9 @@ const std::vector<SectionSchema>& scene_schema() {
            {"tangential_speed", "number", "required (one form)", "length/time",
             "v2, the velocity along the string; |v2| < a"},
            {"position", "number", "0", "length", "x where the contact starts"},
+           {"path", "string", "\"free\"", "1",
+            "\"free\" (l'' from the jump condition: the point slides without friction) or "
+            "\"prescribed\" (a guide holds it on l(t) = position + tangential_speed t)"},
        }},
       {"contact",
        "how the point meets the string: law = \"rigid\" (the default: attached while it "

@@ -36,12 +36,21 @@ struct StringParams {
 // How the impact velocity was given in the scene file (echoed back as given).
 enum class VelocityForm { SpeedAngle, Components };
 
+// How the point moves along the string while it touches (impactor.path). "free" (the
+// default): l″ follows from the jump condition (the point slides without friction).
+// "prescribed": a guide holds it on l(t) = position + tangential_speed · t and takes the
+// tangential force (a hammer on its shank, a carriage); with tangential_speed = 0 the point
+// stays at x0.
+enum class PathKind { Free, Prescribed };
+
 struct ImpactorParams {
   double mass = 2.0;              // m
   double normal_speed = 0.0;      // v1 > 0: moving into the string
   double tangential_speed = 0.0;  // v2, |v2| < a
   double position = 0.0;          // x where contact starts
   VelocityForm form = VelocityForm::SpeedAngle;
+  PathKind path = PathKind::Free;
+  bool prescribed() const { return path == PathKind::Prescribed; }
 
   double speed() const;           // V0 = sqrt(v1² + v2²)
   double angle_deg() const;       // φ0 = atan(v2/v1), from the normal
@@ -93,6 +102,10 @@ struct Scene {
   // a support (h = 0) a rigid contact's force decays like e^(−t/μ); a linear spring (p = 1,
   // α = 0) there is a damped oscillator whose damping ratio ζ = √(Km)/(4ρa) ≥ 1 never lets go.
   bool contact_never_ends() const;
+  // l′ ≡ 0 whatever impactor.path says: a normal impact (v2 = 0) on a string symmetric about
+  // the impact (infinite, or ends at equal distances), where the two sides' slopes stay equal
+  // and opposite, so a free and a prescribed path give the same answer.
+  bool path_fixed_by_symmetry() const;
   // ζ = √(Km)/(4ρa) of a compliant head on the infinite h = 0 string (0 for the rigid one).
   double damping_ratio() const;
 };

@@ -190,6 +190,11 @@ struct SolverTraits {
   // naming the solver, for one that does not declare it (a plugin built before the key), so
   // that no solver silently answers the rigid contact for it.
   bool compliant_contact = false;
+  // It honours impactor.path = "prescribed" (l(t) = position + tangential_speed t, held by a
+  // guide) where its supports() accepts the scene. The registry refuses a prescribed path to a
+  // solver that does not declare it, unless the path is fixed by symmetry anyway
+  // (Scene::path_fixed_by_symmetry: a free and a prescribed path are then the same problem).
+  bool prescribed_path = false;
   // Conformance cases (validation/conformance/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;

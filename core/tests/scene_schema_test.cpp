@@ -49,6 +49,7 @@ const std::map<std::string, Sample>& samples() {
       {"impactor.normal_speed", {"0.75", &components, 0.75}},
       {"impactor.tangential_speed", {"-0.5", &components, -0.5}},
       {"impactor.position", {"1.5", &polar, 1.5}},
+      {"impactor.path", {"\"prescribed\"", &polar, "prescribed"}},
       {"run.t_max", {"42", &polar, 42.0}},
       {"output.snapshot_times", {"[0.5, 2]", &polar, nlohmann::json::array({0.5, 2.0})}},
       {"output.snapshot_points", {"17", &polar, 17}},

@@ -380,6 +380,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"beta_squared_overflows", doc(), {"impactor.mass=1e200"},
                 "string.support_stiffness"},
         // [contact]: the law's name, its parameters' ranges, parameters of the rigid law
+        BadCase{"unknown_path", doc(), {"impactor.path=\"guided\""}, "impactor.path"},
+        BadCase{"path_not_string", doc(), {"impactor.path=true"}, "impactor.path"},
         BadCase{"unknown_contact_law", doc(), {"contact.law=\"spring\""}, "contact.law"},
         BadCase{"contact_law_not_string", doc(), {"contact.law=1"}, "contact.law"},
         BadCase{"hertz_without_stiffness", doc(), {"contact.law=\"hertz\""},
