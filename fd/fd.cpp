@@ -828,6 +828,7 @@ SolverTraits FdDiscretisation::traits() {
       "1 (the grid rings from the impact), level differences, not extrapolated; 2e9 cell "
       "updates a run, predicted before working";
   t.compliant_contact = true;
+  t.prescribed_path = true;  // a compliant head held at x0 (v2 = 0); supports() says the rest
   // The rigid limit of a compliant head is out of fd's reach: the explicit coupling resolves a
   // spring K only from Ω ≤ 0.5, n ≈ K/4 on β = 1 (fd.hpp, STABILITY), so the levels are few and
   // far from their asymptote where |t*_K − t*_rigid| ~ 1/K is small (measured).
@@ -863,21 +864,35 @@ Support FdDiscretisation::supports(const Scene& scene) const {
     return Support::no("fd: the nearer fixed end is " + detail::sci(d / (a * mu)) +
                        " a mu from the impact (mu = m/(2 rho a)), closer than the limit fd "
                        "resolves, " + detail::sci(kMinEndDistance) + " a mu");
+  // The compliant coupling holds the head on its node (x0); a rigid point slides (l'' = −u0''
+  // ⟨u_x⟩). Where symmetry does not fix the path, each is right for one path only.
+  if (!scene.path_fixed_by_symmetry()) {
+    if (scene.contact.compliant() && !scene.impactor.prescribed())
+      return Support::no(
+          "fd: its compliant coupling holds the head at x0, but a free head (impactor.path = "
+          "\"free\", the default) slides once a reflection reaches it from the nearer end (m l'' "
+          "= -F ux_mean); with the ends at unequal distances use moc or spectral, or "
+          "impactor.path = \"prescribed\" for a head guided at x0");
+    if (!scene.contact.compliant() && scene.impactor.prescribed())
+      return Support::no("fd: a prescribed path (impactor.path = \"prescribed\") is held only "
+                         "with a compliant head; its rigid point slides freely");
+  }
   if (scene.contact.compliant()) {
-    // The explicit coupling is stable, and the head's spring resolved, only above
-    // resolutions that grow like the head's stiffness (STABILITY); refused here where the first
-    // contact at the second --tol level (the first with an estimate) is over the limit.
+    // The explicit coupling is stable only above resolutions that grow like the head's
+    // stiffness (STABILITY); refused here where the least answer with an estimate, --resolution
+    // 2 n_s (checked at n_s), is over the limit for the first contact. --tol starts higher,
+    // where the spring is resolved (n_0); the driver refuses its levels (refuse_over_work).
     const double n_s = stable_resolution_for(scene, cfl), n_0 = start_resolution_for(scene, cfl);
-    const double work = work_model(scene).work(2 * n_0, contact_duration_lower_bound(scene));
+    const double work = work_model(scene).work(2 * n_s, contact_duration_lower_bound(scene));
     if (!(work <= kWorkLimit))
       return Support::no(
           "fd: the compliant head is too stiff for fd's explicit coupling: it is stable only "
           "from resolution " + detail::sci(n_s) + " (" + Runner::coupling_limit_text(scene, cfl) +
-          ") and resolves the head's spring from " + detail::sci(n_0) +
-          " (dt sqrt(K_lin (1/m + 1/(rho dx))) <= " + detail::sci(kStartOmega) +
-          "), and at twice that (the second --tol level) the first contact needs ~" +
+          "), and at twice that (the least --resolution with a check) the first contact needs ~" +
           detail::sci(work) + " cell updates, over fd's limit " + detail::sci(kWorkLimit) +
-          "; a solver with an implicit coupling has no such limit");
+          " (--tol starts where the spring is resolved, " + detail::sci(n_0) +
+          ": dt sqrt(K_lin (1/m + 1/(rho dx))) <= " + detail::sci(kStartOmega) +
+          "); a solver with an implicit coupling has no such limit");
   }
   return Support::yes();
 }

@@ -40,6 +40,7 @@ PIANO = ["--set", "string.density=0.0063451612903225806", "--set", "string.tensi
          "--set", "string.right_end=0.62", "--set", "impactor.mass=0.00297",
          "--set", "impactor.position=0.0744", "--set", "impactor.speed=3",
          "--set", "impactor.angle_deg=0", "--set", "run.t_max=0.01",
+         "--set", 'impactor.path="prescribed"',
          "--set", 'contact.law="hertz"', "--set", "contact.stiffness=4.5e9",
          "--set", "contact.exponent=2.5"]
 

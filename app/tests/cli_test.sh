@@ -40,6 +40,17 @@ refused() {
 # --- bad input: exit 2, nothing written ------------------------------------------------
 refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic.*or auto" run --solver nosuch
 refused unknown_scene_key 2 "scene key 'impactor.colour'" run --set impactor.colour=red
+# A prescribed path: a solver whose traits do not declare it is refused it where symmetry does
+# not fix the path (integral on a skew impact); a moving load (v2 != 0 prescribed) is refused
+# by every solver; a free head off the middle of a string with ends has no exact reduction.
+refused prescribed_path_integral 2 "integral: a prescribed path .*not modelled by this solver" \
+  run --solver integral --set impactor.path='"prescribed"'
+refused prescribed_moving_load 2 "moving load .*not solved yet" \
+  run --solver moc --set impactor.path='"prescribed"'
+refused free_head_off_middle 2 "analytic: with a free path .*prescribed" \
+  run --solver analytic --set string.support_stiffness=0 --set impactor.angle_deg=0 \
+  --set string.left_end=-1 --set string.right_end=1 --set impactor.position=0.3 \
+  --set contact.law='"hertz"' --set contact.stiffness=50
 refused unknown_scene_section 2 "scene key 'colour'" run --set colour.red=1
 refused bad_scene_value 2 "scene key 'impactor.mass'" run --set impactor.mass=-1
 refused bad_scene_type 2 "scene key 'impactor.mass'" run --set impactor.mass=heavy

@@ -355,6 +355,7 @@ TEST(FdCompliant, BoundedStringsMatchTheDelayOde) {
     ASSERT_GT(ex.t_star, 2.2);  // the reflections are in it
     si::Scene s = si::canonical_bounded_scene(1.0, 20);
     s.string.right_end = right;
+    s.impactor.path = si::PathKind::Prescribed;  // fd's coupling holds the head at x0
     s.contact.law = si::ContactLaw::Hertz;
     s.contact.stiffness = K;
     s.contact.exponent = p;

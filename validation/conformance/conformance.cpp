@@ -20,6 +20,7 @@
 
 #include "core/contact.hpp"
 #include "core/numerics/levels.hpp"
+#include "core/report.hpp"
 #include "core/scene.hpp"
 #include "validation/exact/analytic.hpp"
 
@@ -59,6 +60,7 @@ std::string describe(const Scene& s) {
   if (s.contact.compliant())
     d += " hertz K=" + g(s.contact.stiffness) + " p=" + g(s.contact.exponent) +
          (s.contact.damping > 0 ? " alpha=" + g(s.contact.damping) : "");
+  if (s.impactor.prescribed()) d += " path=prescribed";
   if (s.string.infinite()) return d + " infinite";
   d += " ends";
   d += s.string.left_end ? " " + g(*s.string.left_end) : " -inf";
@@ -102,21 +104,13 @@ bool finite_outcome(const Outcome& o, std::string& what) {
 }
 
 // Solvers are deterministic: a process that runs several cases or solvers (the `validate`
-// verb; cross-checks compare every pair) solves each (solver, scene, options) once.
-using CacheKey = std::tuple<std::string, std::vector<double>, double, int, bool>;
+// verb; cross-checks compare every pair) solves each (solver, scene, options) once. The scene
+// is keyed by its record echo (scene_to_json: every key, doubles to the last digit), so a key
+// added to the scene is in the key without a change here.
+using CacheKey = std::tuple<std::string, std::string, double, int, bool>;
 CacheKey cache_key(const std::string& solver, const Scene& s, const SolverOptions& o) {
-  const StringParams& st = s.string;
-  const ImpactorParams& im = s.impactor;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> v = {st.density, st.tension, st.support_stiffness,
-                           st.left_end.value_or(nan), st.right_end.value_or(nan), im.mass,
-                           im.normal_speed, im.tangential_speed, im.position, s.run.t_max,
-                           s.contact.compliant() ? 1.0 : 0.0, s.contact.stiffness,
-                           s.contact.exponent, s.contact.damping};
-  // NaN never equals itself in a std::map's ordering; mark a missing end by a flag instead.
-  for (double& x : v)
-    if (std::isnan(x)) x = -std::numeric_limits<double>::infinity();
-  return {solver, v, o.effective_tol(), o.resolution.value_or(0), o.first_contact_only};
+  return {solver, scene_to_json(s).dump(), o.effective_tol(), o.resolution.value_or(0),
+          o.first_contact_only};
 }
 
 Solve solve(const ConformanceSolver& e, const Scene& s, const SolverOptions& o) {
@@ -594,12 +588,17 @@ void case_compliant_h0(Rows& rows, const ConformanceSolver& e, bool quick) {
   }
 }
 
-// Seed 001's bounded string (ends ±1, c = 1, h = 0) with a compliant head, off-centre, first
-// contact, against the delay ODE; and the piano-like case (C4: head at 0.12 L).
+// Seed 001's bounded string (ends ±1, c = 1, h = 0) with a compliant head, first contact,
+// against the delay ODE: at the middle with a free path (symmetry holds the head at x0), and
+// off-centre with the head guided at x0 (impactor.path = "prescribed": a free head would
+// slide once the nearer end's reflection reaches it); and the piano-like case (C4:
+// head at 0.12 L, a hammer on its shank: guided).
 std::vector<Scene> compliant_bounded_scenes(bool quick) {
   std::vector<Scene> out;
   Scene s = canonical_bounded_scene(1, 20);
+  out.push_back(hertz(s, 50, 1.5));
   s.impactor.position = 0.3;
+  s.impactor.path = PathKind::Prescribed;
   out.push_back(hertz(s, 50, 1.5));
   if (!quick) {
     Scene piano;
@@ -612,6 +611,7 @@ std::vector<Scene> compliant_bounded_scenes(bool quick) {
     piano.impactor.normal_speed = 3;
     piano.impactor.tangential_speed = 0;
     piano.impactor.form = VelocityForm::Components;
+    piano.impactor.path = PathKind::Prescribed;
     piano.run.t_max = 0.02;
     out.push_back(hertz(piano, 4.5e9, 2.5));
   }
@@ -716,7 +716,13 @@ std::vector<Scene> compliant_cross_grid(bool quick) {
   out.push_back(hertz(canonical_scene(0, 0, 40), 10, 1.5));
   Scene b = canonical_bounded_scene(1, 20);
   b.impactor.position = 0.3;
-  out.push_back(hertz(b, 50, 1.5));
+  out.push_back(hertz(b, 50, 1.5));  // a free head: it slides after the first reflection
+  b.impactor.path = PathKind::Prescribed;
+  out.push_back(hertz(b, 50, 1.5));  // the same head guided at x0
+  Scene bs = canonical_bounded_scene(1, 20);  // skew, with a support, on a string with ends
+  bs.string.support_stiffness = 1;
+  bs.impactor.tangential_speed = 0.5 * bs.impactor.normal_speed;
+  out.push_back(hertz(bs, 50, 1.5));
   return out;
 }
 

@@ -37,8 +37,10 @@
 //                     against the ODE (validation::compliant_infinite_run, Odeint at 1e-13).
 //   compliant-bounded-exact  the same on strings with ends, first contact, against the delay ODE
 //                     with the ends' images (validation::compliant_history): seed 001's string
-//                     (ends ±1) with the head off-centre at 0.3 (K = 50, p = 1.5), and the
-//                     issue's piano-like case (C4-like string, K = 4.5e9, p = 2.5, SI units).
+//                     (ends ±1, K = 50, p = 1.5) with the head at the middle (a free path:
+//                     symmetry holds it at x0) and off-centre at 0.3, guided at x0
+//                     (impactor.path = "prescribed"), and the piano-like case (C4-like
+//                     string, K = 4.5e9, p = 2.5, SI units, guided).
 //   compliant-rigid-limit  central impact with a support (β = 1), linear springs K = 1e2,
 //                     316.25, 1e3: |t*_K − t*_rigid| (the exact rigid t*) must fall like 1/K (observed
 //                     exponent within 1 ± 0.25), each from an answer whose estimate is below a
@@ -47,7 +49,9 @@
 //                     damped (α = 0.5): the drifts as in balance (the head's potential and the
 //                     damping's loss counted), and energy_lost > 0 exactly when damped.
 //   compliant-cross-check  compliant scenes with and without a support, skew and central,
-//                     infinite and bounded: the solver against every other solver of the run that
+//                     infinite and bounded (seed 001's string with the head at 0.3, free — it
+//                     slides after the first reflection — and guided; and skew, 26.6°, with a
+//                     support, β = 1): the solver against every other solver of the run that
 //                     supports the scene (as cross-check).
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured

@@ -1148,6 +1148,14 @@ std::string compliant_refusal_impl(const Scene& sc) {
   const double x0 = sc.impactor.position;
   if ((s.left_end && !(*s.left_end < x0)) || (s.right_end && !(x0 < *s.right_end)))
     return "analytic: the impact point must lie strictly between the fixed ends";
+  // The delay ODE holds the head at x0. A free head slides (m l'' = -F ū_x) as soon as a
+  // reflection reaches it from one side only: exact only where the ends are symmetric about
+  // x0 (or absent), or where a guide holds it there (impactor.path = "prescribed").
+  if (!sc.impactor.prescribed() && !sc.path_fixed_by_symmetry())
+    return "analytic: with a free path (impactor.path = \"free\", the default) the head slides "
+           "once a reflection reaches it from the nearer end (m l'' = -F ux_mean), which the "
+           "delay ODE does not follow; exact only for an impact at the middle of a fixed-fixed "
+           "string, or with impactor.path = \"prescribed\" (a guided head held at x0)";
   return {};
 }
 
@@ -3043,12 +3051,14 @@ SolverTraits AnalyticDiscretisation::traits() {
       "retarded time, the Green's function convolution of the force, the waves of the method "
       "of steps); a compliant head ([contact] law = \"hertz\") in a central impact on a string "
       "without support, infinite (p = 1, alpha = 0: the damped oscillator in closed form; "
-      "else Boost.Odeint) or with fixed ends anywhere (the image sources' delay equation by "
-      "the method of steps, every contact)";
+      "else Boost.Odeint) or with fixed ends (the image sources' delay equation by the method "
+      "of steps, every contact), at the middle of a fixed-fixed string or anywhere with "
+      "impactor.path = \"prescribed\" (the head held at x0)";
   t.order_note =
       "exact (≈1e-12); a compliant head: the ODE / delay ODE integrated at tolerance 1e-13, "
       "its error estimate the difference from a 1e-10 run";
   t.compliant_contact = true;  // 4.: central, h = 0 (supports() refuses the rest)
+  t.prescribed_path = true;    // 4. with the head held at x0 (v2 = 0); supports() says the rest
   t.exact = true;  // --solver auto takes it wherever supports() says yes
   t.auto_rank = 0;
   t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
@@ -3060,6 +3070,11 @@ Support AnalyticDiscretisation::supports(const Scene& scene) const {
     std::string why = compliant_refusal(scene);
     return why.empty() ? Support::yes() : Support::no(std::move(why));
   }
+  if (scene.impactor.prescribed() && !scene.path_fixed_by_symmetry())
+    return Support::no("analytic: a prescribed path (impactor.path = \"prescribed\") has an "
+                       "exact reduction here only with a compliant head ([contact] law = "
+                       "\"hertz\") in a normal impact; a rigid point's is the free one's only "
+                       "where symmetry fixes it");
   if (!scene.string.infinite()) {
     std::string why = bounded_refusal(scene);
     return why.empty() ? Support::yes() : Support::no(std::move(why));

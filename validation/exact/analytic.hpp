@@ -17,7 +17,9 @@
 //     (3b., bounded_central_history).
 //  4. A compliant head ([contact] law = "hertz"; physics.md, "Compliant contact") in a central
 //     impact (v2 = 0) on a string without support (h = 0), infinite or with fixed ends at any
-//     position. The model, exactly: the compression δ(t) = w(t) − u0(t), w the string's
+//     position with the head held at x0 (impactor.path = "prescribed", or ends symmetric about
+//     it: a free head slides, m l″ = −F ū_x, once a reflection reaches it from one side only,
+//     which this reduction does not follow). The model, exactly: the compression δ(t) = w(t) − u0(t), w the string's
 //     displacement under the point, u0 the head's; the force F = K δ₊^p (1 + α δ′)₊ ≥ 0; the
 //     head m u0″ = F; u0(0) = 0, u0′(0) = −v1, w(0) = 0. The string carries the point force −F
 //     at x0, so (d'Alembert, impedance 2ρa, with the image sources of the fixed ends)
@@ -357,8 +359,9 @@ std::string compliant_refusal(const Scene& scene);
 //   3.  u = f(τ − ξ) − f(τ + ξ − 2), ξ = |x − x0|/L, f(τ) = Σ_k u(x0, τ − 2k) from the
 //       method of steps (every contact; past the last one, g(τ) = −g(τ − 2)).
 // A compliant head (4., [contact] law = "hertz"): covered in a central impact on a string
-// without support, infinite or with one or two fixed ends anywhere (compliant_refusal says why
-// not otherwise). Paths "compliant-spring-closed-form" (4a, accuracy.method "exact", 1e-12),
+// without support, infinite, at the middle of a fixed–fixed string, or with one or two fixed
+// ends anywhere when a guide holds the head at x0 (impactor.path = "prescribed"; a free head
+// slides once a reflection reaches it from one side; compliant_refusal says why not otherwise). Paths "compliant-spring-closed-form" (4a, accuracy.method "exact", 1e-12),
 // "compliant-infinite-odeint" (4b) and "compliant-images-method-of-steps" (4c): these run twice,
 // at tolerance 1e-13 (the answer) and 1e-10 (the check), and report the larger of 1e-12, the
 // difference of the two first contacts (t* per t*, u0′ per v1, u0 per v1 μ, the maxima per

@@ -1250,6 +1250,7 @@ si::Scene with_ends(si::Scene s, std::optional<double> left, std::optional<doubl
   s.string.left_end = left;
   s.string.right_end = right;
   s.impactor.position = x0;
+  s.impactor.path = si::PathKind::Prescribed;  // the delay ODE's head stays at x0
   return s;
 }
 // The piano-like case of the issue: a hammer at 0.12 of the length of a C4-like string.
@@ -1263,6 +1264,7 @@ si::Scene piano_scene() {
   s.impactor.position = 0.12 * 0.62;
   s.impactor.normal_speed = 3;         // m/s
   s.impactor.tangential_speed = 0;
+  s.impactor.path = si::PathKind::Prescribed;  // a hammer on its shank: held at x0
   s.contact.law = si::ContactLaw::Hertz;
   s.contact.stiffness = 4.5e9;         // N/m^2.5
   s.contact.exponent = 2.5;
