@@ -412,6 +412,8 @@ class MocGrid : GridState, GridLines {
   // A compliant head (moc.hpp, COMPLIANT HEAD): F = K δ₊^p (1 + α δ′)₊.
   const bool compliant;
   const double Kc, pc, alc;
+  // impactor.path = "prescribed" (v2 = 0: supports()): a guide holds l′ at its start value.
+  const bool guided;
   const double g;      // 1/μ
   const double t_max, x0, V0;
   const bool has_R, has_L, bounded;
@@ -474,6 +476,7 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
       Kc(scene.contact.stiffness),
       pc(scene.contact.exponent),
       alc(scene.contact.damping),
+      guided(scene.impactor.prescribed()),
       g(2 * rho * a / m),
       t_max(scene.run.t_max),
       x0(scene.impactor.position),
@@ -891,7 +894,7 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   // ((2p − v)/cm + (v − 2q)/cp)/2a over one division
   const double mean_slope =
       0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
-  return wn - (Vn - vn) * mean_slope;
+  return guided ? wn : wn - (Vn - vn) * mean_slope;
 }
 
 // ---- the compliant head (moc.hpp, COMPLIANT HEAD) --------------------------------------
@@ -967,21 +970,39 @@ double MocGrid::point_map_compliant(double Wc, const PointInputs& in, double& Un
   const double cp = 1 + wh * inv_a, cm = 1 - wh * inv_a;
   const double mean_slope =
       0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
-  return wn - (I / m) * mean_slope;
+  return guided ? wn : wn - (I / m) * mean_slope;
 }
 
 // The end of a compliant contact: the zero of the indicator δ(1 + αδ′) between mid-steps
 // k − 1 (> 0) and k (≤ 0), on the degree ≤ 7 extrapolant of the samples up to k − 1 (sample
 // k comes from a step past the zero, taken without force: not the smooth solution's).
+// A front reaching the head at node k, between the two samples (a string with an end): the
+// extrapolant of the piece before it holds up to t_k; a zero past t_k is the linear one
+// between the indicator at t_k (δ_k for α = 0; with damping the piece before's value) and
+// sample k.
 double MocGrid::compliant_zero(int k) const {
   const double lo_t = hist.tf[k - 1], hi_t = hist.tf[k];
   const int first = std::max(contact_first_step, hist.piece(k - 1).first);
   const int w0 = std::min(kInterp, k - first);
   const double f_lo = hist.f[k - 1], f_hi = hist.f[k];
   const auto linear = [&] { return lo_t + (hi_t - lo_t) * f_lo / (f_lo - f_hi); };
-  if (w0 < 2) return linear();
+  const bool front = hist.piece(k - 1) != hist.piece(k);
+  const double tb = hist.t[k];
+  const auto past_front = [&](double g_b) {
+    if (!(g_b > 0)) return tb;
+    return tb + (hi_t - tb) * g_b / (g_b - f_hi);
+  };
+  if (w0 < 2) {
+    if (front && f_lo > 0) return past_front(alc > 0 ? f_lo : hist.d[k]);
+    return linear();
+  }
   const int s0 = k - w0;
   auto F = [&](double x) { return lagrange(&hist.tf[s0], &hist.f[s0], w0, x); };
+  if (front) {
+    const double Fb = F(tb);
+    if (Fb <= 0) return falling_root(F, lo_t, tb, f_lo, Fb);
+    return past_front(alc > 0 ? Fb : hist.d[k]);
+  }
   const double Fhi = F(hi_t);
   if (!(Fhi <= 0)) return linear();
   return falling_root(F, lo_t, hi_t, f_lo, Fhi);
@@ -1231,8 +1252,12 @@ void MocGrid::commit() {
   node = N + 1;
 }
 
-// Kinks that reached the point: in contact the point reflects them (same order) and
-// passes them on one order smoother; in flight they pass unchanged.
+// Kinks that reached the point: in contact the rigid point reflects them (same order) and
+// passes them on one order smoother; in flight they pass unchanged. A compliant head in
+// contact: the string is continuous through the point and the force F(δ, δ′) continuous in
+// time (α = 0), so a jump in ∂ⁿu passes through unchanged (same family, same order) and the
+// force, whose (n−1)-th derivative jumps with δ⁽ⁿ⁾, emits one order smoother into both
+// families; with damping (α > 0) F jumps with δ′, so the emitted lines keep the order.
 void MocGrid::arrive_kinks() {
   bool broke = false;
   // `in`: the incoming family (α-lines from the right, β-lines from the left), `here` its
@@ -1241,7 +1266,10 @@ void MocGrid::arrive_kinks() {
     while (!in.empty() && in.front().value <= here + eps) {
       const Kink k = in.front();
       in.erase(in.begin());
-      if (contact) {
+      if (contact && compliant) {
+        same(k.order);                        // through the head's point
+        other(k.order + (alc > 0 ? 0 : 1));   // emitted by the force's kink
+      } else if (contact) {
         other(k.order);      // reflected by the point
         same(k.order + 1);   // passed on, one order smoother
       } else {
@@ -1264,6 +1292,9 @@ void MocGrid::arrive_kinks() {
 // before it arrived, where no mid-step sample sees it: extrapolate the piece that ends
 // here; the plan may impose the decision instead (ToleranceSolve::redecide, moc.cpp).
 void MocGrid::front_reaches_point() {
+  // A compliant head: no jump in the force to decide from (the indicator δ(1 + αδ′) only
+  // kinks, or jumps with damping; compliant_zero finds a zero next to the front).
+  if (compliant) return;
   const int kb = static_cast<int>(node);
   if (contact && end_mid < 0 && kb - 1 > contact_first_step && hist.f[kb - 1] > 0) {
     const auto [lo, hi] = hist.piece(kb - 1);
@@ -1369,8 +1400,12 @@ void MocGrid::separate(std::size_t nd) {
 // The string catches the point at the new node: a new contact starts, emitting fronts.
 void MocGrid::recontact() {
   contact = true;
-  s.u0 = u_str;  // the point meets the string
-  hist.u0.back() = u_str;
+  // The point meets the string; a compliant head keeps its own u0 (δ = 0 there, to the
+  // crossing's interpolation).
+  if (!compliant) {
+    s.u0 = u_str;
+    hist.u0.back() = u_str;
+  }
   end_mid = -1;
   end_at_front = -1;
   contact_first_step = static_cast<int>(node);
@@ -1431,6 +1466,9 @@ bool MocGrid::end_contact() {
   const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t_star - eps);
   int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
   if (end_at_front == end_mid) c = std::min(c, end_mid - 1);  // the piece before the front
+  // A compliant head: the nodes up to end_mid, of the piece before a front arriving at node
+  // end_mid (u0″ = F/m is continuous there for α = 0: the extrapolant past it errs by O(Δt³)).
+  if (compliant) c = std::min(c, end_mid - 1);
   const auto [lo, hi] = hist.piece(c);
   PointState e;
   if (compliant) {
@@ -1705,6 +1743,7 @@ MocRun MocGrid::finish() {
       for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
                       &tr.string_energy, &tr.point_energy})
         v->resize(keep);
+      if (!tr.compression.empty()) tr.compression.resize(keep);
     } else {
       finish_trace(out.trace, scene, out.end, out.ended);
     }
@@ -1729,6 +1768,7 @@ void MocGrid::restore(const Checkpoint& c) {
     for (auto* v : {&tr.t, &tr.u0, &tr.u0_dot, &tr.l, &tr.l_dot, &tr.contact_force,
                     &tr.string_energy, &tr.point_energy})
       v->resize(c.trace_n);
+    if (!tr.compression.empty()) tr.compression.resize(c.trace_n);
   }
   // The checkpoint's jr, jl are at most the current ones: below them the current lines are
   // zero, as they were then.

@@ -87,20 +87,22 @@ SolverTraits MocDiscretisation::traits() {
   // Reached reliably: --tol 1e-11; 1e-12 is at the rounding floor (settings():
   // rounding_per_step), met on some scenes only (docs/notes/moc.md).
   t.finest_tol = 1e-11;
-  // A compliant head ([contact] law = "hertz") on an infinite string (moc.hpp, COMPLIANT
-  // HEAD); supports() refuses it with an end.
+  // A compliant head ([contact] law = "hertz"), on any string, with its repeated contacts on a
+  // string with an end (moc.hpp, COMPLIANT HEAD).
   t.compliant_contact = true;
+  // impactor.path = "prescribed" with v2 = 0: the point held at x0 (l′ ≡ 0), rigid or compliant.
+  t.prescribed_path = true;
   // No known failures (docs/notes/moc.md: the sliding bounded scene whose estimate covers its
   // error narrowly).
   return t;
 }
 
 Support MocDiscretisation::supports(const Scene& scene) const {
-  if (scene.contact.compliant() && !scene.string.infinite())
+  if (scene.impactor.prescribed() && scene.impactor.tangential_speed != 0)
     return Support::no(
-        "moc: a compliant head ([contact] law = \"hertz\") is solved on the infinite string "
-        "only; with a fixed end the reflections reaching the head (the kinks they carry, the "
-        "repeated contacts of a head that leaves with F = 0) are not implemented yet");
+        "moc: a prescribed path is held only at x0 (impactor.path = \"prescribed\" with "
+        "tangential_speed = 0); a moving load (tangential_speed != 0, the guide doing work on "
+        "the point) is not solved yet");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   if (!scene.string.infinite() &&
@@ -317,7 +319,8 @@ class MocState {
     per_level.clear();
     fronts.clear();
     balances.clear();
-    if (bounded && !fronts_placed) refine_after_fronts();
+    // A compliant head: no kicks (the force does not jump where a front arrives).
+    if (bounded && !fronts_placed && !scene.contact.compliant()) refine_after_fronts();
   }
   bool retry(const SolverError& e, LevelSettings& s);
   long long retry_work() {
@@ -940,12 +943,33 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
     // in Δt², Δt⁴, …, and a non-integer p adds k p + 1 + j (core/contact.hpp; measured:
     // MocCompliant).
     set.exponents = compliant_error_exponents(scene.contact.exponent);
+    if (bounded) {
+      // With an end every whole power too (the end cells' one-sided interpolation; the
+      // reflections' kinks at the head).
+      std::vector<double> e = set.exponents;
+      for (int k = 2; k <= 8; ++k) e.push_back(k);
+      std::sort(e.begin(), e.end());
+      std::vector<double> u;
+      for (double x : e)
+        if (u.empty() || x - u.back() > 1e-9) u.push_back(x);
+      if (u.size() > 12) u.resize(12);
+      set.exponents = std::move(u);
+    }
     // The dense exponents of a non-integer p (2, 2.5, 3.5, 4, …) make a short table's
     // estimate less sure: a grazing head (φ0 = 85°, K = 100, p = 1.5) at --tol 1e-8 had its
     // table's 4.3e-9 against an error of 4.9e-9 (integral at 1e-9 and moc at 1e-10 agree to
     // 3e-10). The project's default safety, 2, for every compliant head.
     s.safety = 2;
     s.stalled_safety = 2;
+    // With an end and a non-integer p, the end t* is not fitted to a node (the steps divide
+    // the round trips to the ends instead), so its Δt^(p+1) Φ(θ) term is irregular in Δt (the
+    // raw orders of t* 1.86, 1.88, 2.05, 1.91, 1.97 on seed 001's scene, m = 1, K = 100,
+    // p = 1.5, α = 0.3) and a four-level table's estimate with safety 2 fell short: 6.1e-9
+    // against 6.4e-9 measured (analytic). Twice that safety there.
+    if (bounded && std::abs(scene.contact.exponent - std::round(scene.contact.exponent)) > 1e-12) {
+      s.safety = 4;
+      s.stalled_safety = 4;
+    }
   }
   // On an infinite string the levels refine by 3/2 and 4/3; with an end they double, so that
   // the reflections keep arriving on grid nodes (step_for).

@@ -6,7 +6,7 @@
 //                                 m u0'' = ρ (a² − l'²) [u_x]
 //                                 m l''  = −m u0'' ⟨u_x⟩    (⟨u_x⟩: mean of the one-sided slopes)
 //   Contact ends at the first zero of the contact force m u0''.
-//   (A compliant head, [contact] law = "hertz": COMPLIANT HEAD below.)
+//   (A compliant head, [contact] law = "hertz": COMPLIANT HEAD below; any string.)
 //
 // UNKNOWNS AND GRID
 //   Characteristic coordinates α = t + x/a, β = t − x/a turn the equation into
@@ -115,7 +115,7 @@
 //   1024…8192 on that scene (moc_bounded_test, MocBoundedKicks). A central impact (l' ≡ 0,
 //   fronts on nodes) gets no stretch.
 //
-// COMPLIANT HEAD ([contact] law = "hertz"; infinite strings only)
+// COMPLIANT HEAD ([contact] law = "hertz"; any string)
 //   Model (physics.md, "Compliant contact"): δ = W − u0, W(t) = u(l(t), t) the string under
 //   the point; F = K δ₊^p (1 + α δ′)₊; m u0'' = F; the string carries the point force F at
 //   l(t), ρ(a² − l'²)[u_x] = F, and stays continuous there (its value W at the point node is
@@ -167,13 +167,81 @@
 //   graded steps (p = 3.5), h = 0. A --tol solve with a compliant head reports twice the
 //   table's estimate (settings(): the dense exponents of a non-integer p; φ0 = 85° at --tol
 //   1e-8 had the table's 4.3e-9 against an error of 4.9e-9).
-//   Strings with an end: refused (supports()): the reflections' kinks reaching a compliant
-//   head and the repeated contacts of a head that leaves with F = 0 are not implemented.
+//   Strings with an end (bounded, semi-infinite). The grid, its ends and its kinks are the
+//   rigid point's (FIXED ENDS); what differs is what a kink does at the head. The rigid point
+//   is a constraint u = u0: it reflects a kink (same order, other family) and passes it one
+//   order smoother. Through a compliant head the string is continuous and only carries the
+//   point force F(δ, δ′), continuous in time while α = 0: a jump in ∂ⁿu arriving passes
+//   through unchanged (same family, same order; in the h = 0 picture the head does not see it
+//   at the instant), and the force, whose derivative jumps with δ′ (W′ jumps, W the string
+//   under the head), emits a line one order smoother into both families; with damping
+//   (α > 0) F jumps with δ′ and the emitted lines keep the order (grid.cpp, arrive_kinks).
+//   The steps land on the incoming kinks as for the rigid point (the cell D_n is then smooth
+//   and point_map_compliant needs nothing new); the node is a break of the point's history
+//   (the indicator δ(1 + αδ′) kinks there, or jumps with α > 0), so the end's extrapolant
+//   uses the piece after it, and a zero of the indicator in the half step past a front is
+//   the linear one from the node's δ (compliant_zero). No decision at a front (the rigid
+//   point's "the force jumps below zero as the front arrives"): the force does not jump
+//   for α = 0, and no kick stretches (KICKED STEPS): the force does not jump there.
+//   Repeated contacts (REPEATED CONTACTS): the head that leaves with F = 0 flies freely; a
+//   new contact starts where the string rises to it (δ = 0: the gap's crossing, as for the
+//   rigid point, but the head keeps its own u0 and the force starts from 0), and ends at the
+//   indicator's zero as the first does (rewinding to the node before it). Measured against
+//   analytic's delay ODE (seed 001's scene, K = 100, t_max = 30; the worst of start, end
+//   (relative to the end) and u0' of each contact; estimate): p = 1, m = 0.1 (second
+//   contact 2.034–2.106): 3.7e-9 (est 1.3e-8) at --tol 1e-6, 2.7e-10 (2.2e-9) at 1e-8;
+//   p = 1, m = 3 (4.069–4.555): 1.1e-8 (2.3e-7), 2.4e-10 (9.7e-10); p = 1.5, m = 3
+//   (4.181–4.752): 2.4e-7 (2.3e-6) at 1e-4, 1.1e-8 (8.3e-8) at 1e-6, 4.4e-11 (5.8e-11) at
+//   1e-8 (17 s: every level follows both contacts); every first contact within its estimate
+//   (MocCompliantBounded.FollowsTheRepeatedContacts). Skew, off-centre (ends −1, 1.5, x0 =
+//   0.2, φ0 = 30°, β = 1, p = 1.5; contacts 0–3.017 and 3.153–3.580): --tol 1e-5 / 1e-6
+//   against 1e-8: first t* 3.2e-7 / 8.1e-10 (est 6.6e-6 / 2.1e-8), second end 1.2e-7 /
+//   1.4e-9 (est 6.7e-7 / 7.3e-9).
+//   Steps: as the rigid point's on a bounded string (Δt divides 2d/a, doubling levels); the
+//   end t* is not fitted to a node (that would put the reflections between nodes): with a
+//   non-integer p its Δt^(p+1) Φ(θ) term stays irregular in Δt, and the estimate carries
+//   safety 4 instead of 2 there (settings()). Richardson exponents: the compliant ones plus
+//   every whole power (as the rigid bounded point: the end cells, the reflections).
+//   Order 2, measured: central on a support (ends ∓1, h = 1, m = 1, K = 100, p = 2, t* = 2.55:
+//   the reflections arrive at t = 2) orders of t* 2.014, u0' 2.001 at n = 32…128
+//   (MocCompliantBounded.ConvergesAtSecondOrderThroughTheReflections); skew φ0 = 30° (β = 1,
+//   p = 2; the head slides, the reflections land between regular nodes) 1.845, 1.983, 1.993,
+//   1.987, 2.000, 2.000 a doubling from n = 32 (u0': 2.142, 2.021, 2.006, …; from n = 64 in
+//   the test); p = 1.5 (h = 1) the raw t* orders 1.31, 1.76, 2.08, 1.94 (the end's term),
+//   u0' 1.96, 1.99, 2.02, 2.00.
+//   Measured against analytic's delay ODE (h = 0, central, ends ∓1, K = 100; relative error of
+//   t*, error of u0'(t*)/V0; estimate): p = 1.5, m = 1 (t* = 2.678, after the reflections):
+//   --tol 1e-4: 2.0e-7, 7.3e-8, est 2.6e-5; 1e-6: 8.2e-9, 4.7e-9, est 4.5e-8; 1e-8: 1.4e-10,
+//   2.5e-11, est 4.3e-9. p = 1.5, m = 0.3 (t* = 0.584, before them): 3.4e-7 / 1.4e-8 / 4.7e-10,
+//   est 7.5e-6 / 1.2e-7 / 7.3e-9. p = 1 (m = 1, 0.3): ≤ 1.2e-12 at every --tol, est ≥ 3.7e-11.
+//   With damping α = 0.3 (p = 1.5, m = 1): 6.4e-9 at --tol 1e-4 and 1e-6 (est 1.2e-8); at
+//   1e-8 the levels do not converge regularly (raw t* ratios 3.67, 3.77, 4.04, 3.80, 3.94)
+//   and the tolerance is not met (est 2.3e-6, error still 6.4e-9). p = 2.5, α = 0.3: ≤ 3.6e-9,
+//   est ≥ 6.4e-8 (1e-4), 8.6e-12 est 1.5e-9 (1e-8). MocCompliantBounded.MatchesTheDelayOdeAtH0.
+//   Off-centre (x0 = 0.3): the head slides (l'' = −F ū_x/m, ū_x ≠ 0 once the near end's
+//   reflection is back), which analytic's (and fd's) image ODE leaves out (they pin the head
+//   at x0): moc differs from them by 7e-3 in t* (p = 1.5, m = 1; l'(t*) = −0.26). With the
+//   slide switched off (a local diagnostic build) moc matched analytic there to 1.1e-10
+//   (p = 1.5, --tol 1e-8) and 2.3e-13 (p = 1). With the slide: self-convergence, --tol 1e-6
+//   against 1e-10: 6.9e-9 in t* (est 8.9e-7), 1e-8: 2.1e-10 (est 1.7e-9); 1e-10 itself is not
+//   met (est 5.9e-9 at 12288 steps per μ).
+//   h = 1 (central, ends ∓1, m = 1, K = 100, p = 1.5) against fd at --tol 1e-6 (estimate
+//   3.7e-7): 5.9e-9 in t*, 1.6e-8 in u0'; moc's --tol 1e-4 / 1e-6 against its 1e-8: 1.9e-7 /
+//   5.4e-9 in t*, 5.9e-8 / 3.5e-9 in u0' (est 6.5e-6 / 4.2e-7); --tol 1e-8 costs 5e9 cells
+//   (13 s), and 1e-10 is not met (the work limit; est 5.7e-9).
+//   Skew (φ0 = 30°, β = 1, ends ∓1, K = 100, p = 1.5; t* = 3.009, slide 0.355): --tol 1e-4 /
+//   1e-6 against 1e-8: t* 1.3e-6 / 6.9e-9, l' 1.4e-6 / 3.4e-9 (est 3.9e-5 / 8.5e-7; 1e-8:
+//   est 1.9e-9); energy drift (the best level's run, not extrapolated) 4.1e-5, 6.4e-7, 4.0e-8
+//   (second order); no second contact (contacts_complete).
+//   Not measured: an end closer than the head's compression time, grazing heads near an end.
 //
 // SUPPORTED SCENES
 //   Infinite, semi-infinite and bounded strings (fixed ends), any h ≥ 0, any impact angle
-//   with |v2| < a, any impact position between the ends; a compliant head on the infinite
-//   string only.
+//   with |v2| < a (|v2| ≤ 0.9a with an end), any impact position between the ends; a
+//   compliant head on all of them, with its repeated contacts on a string with an end
+//   (COMPLIANT HEAD). A guided point (impactor.path = "prescribed") with v2 = 0, rigid or
+//   compliant: the point map keeps l′ = 0 (the guide takes the tangential force, and does no
+//   work); a moving load (v2 ≠ 0 prescribed) is refused.
 //
 // FIXED ENDS
 //   The grid covers only the light cone, cut at the ends: a bounded string costs what an
@@ -198,7 +266,7 @@
 //   even if it lies slightly past it on a coarse level). Measured: β1 = 1.72833218868
 //   from `critical` with moc at --tol 1e-9, 9e-11 from the method of steps.
 //
-// REPEATED CONTACTS (bounded and semi-infinite strings)
+// REPEATED CONTACTS (bounded and semi-infinite strings; a rigid point or a compliant head)
 //   After the first separation the point flies freely (the grid goes on along its path); a
 //   new contact starts where the string catches up with it (the gap is interpolated from
 //   the last nodes and the step redone to land on the crossing); the end of each contact is

@@ -1,7 +1,8 @@
 // Tests of moc's compliant head ([contact] law = "hertz", moc.hpp COMPLIANT HEAD): the exact
 // damped oscillator (h = 0, central, p = 1), the integral solver's compliant-quadrature
 // references, the measured order, the energy balance with the head's potential and the
-// damping's loss, and the refusal with an end.
+// damping's loss; with fixed ends: the delay ODE of the images (h = 0, central), the order
+// through the reflections.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -135,14 +136,86 @@ TEST(MocCompliant, ConvergesAtSecondOrder) {
   }
 }
 
-// With an end: refused, with the reason.
-TEST(MocCompliant, RefusedOnAStringWithAnEnd) {
+// With an end: supported (the first contact; moc.hpp, COMPLIANT HEAD).
+TEST(MocCompliant, SupportedOnAStringWithAnEnd) {
   si::Scene s = hertz(1, 45, 100, 1.5);
   s.string.right_end = 3.0;
-  const si::Support sup = MocDiscretisation{}.supports(s);
-  EXPECT_FALSE(sup.ok);
-  EXPECT_NE(sup.reason.find("compliant"), std::string::npos);
+  EXPECT_TRUE(MocDiscretisation{}.supports(s).ok);
+  s.string.left_end = -1.0;
+  EXPECT_TRUE(MocDiscretisation{}.supports(s).ok);
   EXPECT_TRUE(MocDiscretisation::traits().compliant_contact);
+}
+
+namespace {
+
+// Seed 001's canonical bounded scene (ends ∓1, ρ = T = 1, V0 = 1, h = 0) with a head of mass m,
+// or with a support k (β = k^(1/2) m/2).
+si::Scene bounded_hertz(double m, double K, double p, double k = 0, double angle_deg = 0) {
+  si::Scene s = hertz(0, angle_deg, K, p);
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  s.string.support_stiffness = k;
+  s.impactor.mass = m;
+  s.run.t_max = 100;
+  return s;
+}
+
+// The differences of t*, u0', l' over single runs at n, 2n, 4n steps per μ (Δt dividing the
+// round trip 2 to the ends): their orders.
+void expect_second_order(const si::Scene& s, const char* what, double tol_order, int n0 = 32) {
+  const double mu = s.mass_ratio_time();
+  double prev[3] = {0, 0, 0}, diff[3] = {0, 0, 0};
+  int k = 0;
+  for (int n : {n0, 2 * n0, 4 * n0}) {
+    const auto r = moc_run(s, mu / n);
+    ASSERT_TRUE(r.ended);
+    ASSERT_GT(r.end.t, 2.0) << "the contact must see the reflections";
+    const double cur[3] = {r.end.t, r.end.v, r.end.w};
+    for (int i = 0; i < 3; ++i) {
+      const double d = cur[i] - prev[i];
+      if (k == 2 && diff[i] != 0) {
+        const double order = std::log2(diff[i] / d);
+        std::printf("%s n = %d: order of %s %.3f\n", what, n,
+                    i == 0 ? "t*" : i == 1 ? "u0'" : "l'", order);
+        EXPECT_NEAR(order, 2.0, tol_order) << what << " component " << i;
+      }
+      diff[i] = d;
+      prev[i] = cur[i];
+    }
+    ++k;
+  }
+}
+
+}  // namespace
+
+// h = 0, central, ends ∓1: the delay ODE of the images (analytic's method of steps at --tol
+// 1e-10, estimate ≤ 2e-11). The reflections reach the head at t = 2 < t*.
+TEST(MocCompliantBounded, MatchesTheDelayOdeAtH0) {
+  struct Case {
+    double p, m;
+    Reference r;
+  };
+  for (const Case& c : {Case{1.5, 1.0, {2.6776294956580924, 0.8259448266613573, 0}},
+                        Case{1.0, 0.3, {2.1825254445578106, 0.8374347655137244, 0}},
+                        Case{2.0, 1.0, {2.8791703669947597, 0.8642762767542068, 0}}}) {
+    for (double tol : {1e-6, 1e-8}) {
+      const si::Outcome o = solve(bounded_hertz(c.m, 100, c.p), tol);
+      ASSERT_TRUE(o.contact.ended);
+      const double err = error_of(o, c.r);
+      std::printf("bounded h0 p=%g m=%g tol %.0e: t* %.15g err %.2e est %.2e (%.2f s)\n", c.p,
+                  c.m, tol, o.contact.duration, err, o.accuracy.error_estimate,
+                  o.cost.wall_seconds);
+      EXPECT_LE(err, o.accuracy.error_estimate) << "p " << c.p << " tol " << tol;
+      EXPECT_LE(err, tol);
+      EXPECT_EQ(o.contact.tangential_velocity, 0.0);
+    }
+  }
+}
+
+// The measured order on a bounded string whose contact sees the reflections (t* ≈ 2.5 > 2):
+// central on a support (h = 1, m = 1, p = 2).
+TEST(MocCompliantBounded, ConvergesAtSecondOrderThroughTheReflections) {
+  expect_second_order(bounded_hertz(1, 100, 2, 1), "bounded h=1 central", 0.05);
 }
 
 // A grazing head (φ0 = 85°, l' → 0.94 a), K = 100, p = 1.5: against integral at --tol 1e-10
@@ -170,4 +243,44 @@ TEST(MocCompliant, TraceCarriesTheCompression) {
   for (double d : r.trace.compression) dmax = std::max(dmax, d);
   EXPECT_NEAR(dmax, r.max_compression, 1e-3 * r.max_compression);
   EXPECT_GT(r.max_force, 0.0);
+}
+
+// Skew (φ0 = 30°) on ends ∓1, β = 1 (m = 2, k = 1), p = 2: the head slides, the reflections
+// arrive off the regular nodes (the steps land on them). Measured orders of t* a doubling from
+// n = 32: 1.845, 1.983, 1.993, 1.987, 2.000, 2.000 (u0': 2.142, 2.021, 2.006, …): from 64 on.
+TEST(MocCompliantBounded, SkewConvergesAtSecondOrderThroughTheReflections) {
+  expect_second_order(bounded_hertz(2, 100, 2, 1, 30), "bounded skew 30", 0.05, 64);
+}
+
+// With an end: the later contacts are followed (seed 001's scene, m = 0.1, p = 1: a second
+// contact from t = 2.034 to 2.106, analytic's delay ODE at --tol 1e-10), and a run with a trace
+// and snapshots keeps its columns consistent across the rewinds.
+TEST(MocCompliantBounded, FollowsTheRepeatedContacts) {
+  si::Scene s = bounded_hertz(0.1, 100, 1);
+  s.run.t_max = 30;
+  const si::Outcome o = solve(s, 1e-6);
+  ASSERT_TRUE(o.contact.ended);
+  ASSERT_EQ(o.contacts.size(), 2u);
+  EXPECT_TRUE(o.contacts_complete);
+  const double ref[2][3] = {{0.0, 0.16223114703893948, 0.017321986715765188},
+                            {2.0339937128957777, 2.105557995557302, 0.6973752283255243}};
+  for (int k = 0; k < 2; ++k) {
+    const auto& c = o.contacts[k];
+    const double err = std::max({std::abs(c.start - ref[k][0]) / c.end,
+                                 std::abs(c.end - ref[k][1]) / c.end,
+                                 std::abs(c.normal_velocity - ref[k][2])});
+    std::printf("bounded m=0.1 contact %d: [%.12g, %.12g] err %.2e est %.2e\n", k + 1, c.start,
+                c.end, err, c.error_estimate);
+    EXPECT_LE(err, c.error_estimate + 1e-10);
+    EXPECT_LE(err, 1e-7);
+  }
+  s.output.snapshot_times = {1.0, 2.05, 5.0};
+  const auto r = moc_run(s, 0.05 / 64, true, true);
+  ASSERT_TRUE(r.ended);
+  EXPECT_EQ(r.contacts.size(), 2u);
+  ASSERT_EQ(r.trace.compression.size(), r.trace.t.size());
+  ASSERT_EQ(r.trace.contact_force.size(), r.trace.t.size());
+  ASSERT_EQ(r.snapshots.size(), 3u);
+  for (const auto& sn : r.snapshots)
+    for (double u : sn.u) EXPECT_TRUE(std::isfinite(u));
 }
