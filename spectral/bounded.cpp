@@ -134,6 +134,10 @@ class SineRunner {
   double predict_arrival(const Front& f, int n) const;
   double end_position(int n0, int nb, double H, double& w_end) const;
   void block(int n0, int nb, double H, int ev);
+  // Step i of block b, for the head's step: its basis, first node and length.
+  auto head_step(const SineBlock& b) const {
+    return [this, &b](int i) { return HeadStep{&b.bases[i], window_first(b.n0 + i), b.hb}; };
+  }
   // The stages of a block.
   void guess_nodes(int n0, int nb, double H);
   void march_block(double H, SineBlock& b);
@@ -144,6 +148,14 @@ class SineRunner {
             const StepTable& tab, int nd, const double* dist, double* tk, double* tkp,
             double* su, double* sux, double* sut);
   bool process_event(int e, const std::vector<int>& arrivals);
+  void compliant_event(int e, const std::vector<int>& arrivals);
+  void compliant_end(int end_node);
+  // The nodal histories (resized together; with a compliant head δ, δ' and the loss too).
+  std::vector<std::vector<double>*> histories() {
+    std::vector<std::vector<double>*> h = {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_};
+    if (compliant_) h.insert(h.end(), {&dc_, &dcd_, &lost_});
+    return h;
+  }
   double string_energy(int node) const;
   void snapshot(double ts, int n0);
   // The stages of a snapshot: the point's path over the partial block (Gauss nodes: time,
@@ -173,6 +185,12 @@ class SineRunner {
   bool corr_;
   bool symmetric_ = false;
   double F0_;
+  // A compliant head (spectral.hpp, COMPLIANT HEAD): the law, δ and δ' at the nodes, the
+  // damping's loss ∫ K δ^p α δ'² dt up to each node, the block's δ affine in its forces.
+  bool compliant_ = false;
+  HeadLaw law_;
+  std::vector<double> dc_, dcd_, lost_;
+  std::vector<Affine> dl_;
   std::vector<double> om_, ik_, ik2_;
   StepTable std_table_, ev_table_;
   std::vector<Front> fronts_;
@@ -242,8 +260,12 @@ SineRunner::SineRunner(const Scene& scene, const SpectralSettings& st)
   make_table(std_table_, dt_);
   // The fronts emitted at t = 0 (as on the infinite string, spectral.cpp): near the right
   // front u = f(t − x/a) with u0 = f(t − l/a); f'' = (u0'' + f' l''/a)/(1 − l'/a)².
-  F0_ = 2 * rho_ * a_ * v1_;
-  const auto [jR, jL, AR, BR, AL, BL] = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
+  F0_ = 2 * rho_ * a_ * v1_;  // the force scale (a compliant head starts from F = 0)
+  compliant_ = scene.contact.compliant();
+  if (compliant_) law_ = head_law(scene);
+  const auto [jR, jL, AR, BR, AL, BL] = compliant_
+                                            ? compliant_fronts(rho_, a_, v1_, w0_, law_)
+                                            : initial_fronts(rho_, a_, m_, h_, v1_, w0_);
   const double rel_img = -2 * y0_;  // images at −y0: first arrivals after one reflection
   fronts_.push_back({y0_, 0, a_, jR, AR, BR, L_});
   fronts_.push_back({y0_, 0, -a_, jL, AL, BL, -L_});
@@ -406,7 +428,10 @@ void SineRunner::block(int n0, int nb, double H, int ev) {
   for (int it = 0; it < 60; ++it) {
     march_block(H, b);
     for (int i = 0; i < nb; ++i) rows[i] = continuity_row_at(i, b);
-    solve_forces(rows, n0, F_);
+    if (compliant_)
+      head_block_forces(law_, rows, n0, nb, dc_, dcd_, F_, F0_, head_step(b), dl_);
+    else
+      solve_forces(rows, n0, F_);
     double change = update_slide(b);
     if (ev >= 0) {  // the block ends where front ev meets the point
       const double Hn = land_on_front(n0, nb, H, ev);
@@ -429,12 +454,13 @@ void SineRunner::block(int n0, int nb, double H, int ev) {
   if (!converged) throw SolverError("spectral: the implicit point step did not converge");
   // Commit: combine the response vectors into the modes; point state at the nodes.
   commit_block(b_, bd_, N, n0, nb, F_, b.u0a, b.va, u0_, v_);
+  if (compliant_) head_block_commit(law_, dl_, rows, n0, nb, F_, dc_, dcd_, lost_, head_step(b));
 }
 
 // The block's new nodes with guesses: F is solved for exactly; l'' extrapolated in the segment.
 void SineRunner::guess_nodes(int n0, int nb, double H) {
   const int last = n0 + nb;
-  for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(last + 1);
+  for (auto* h : histories()) h->resize(last + 1);
   for (int j = n0 + 1; j <= last; ++j) {
     F_[j] = F_[n0];
     G_[j] = G_[n0];
@@ -862,7 +888,8 @@ SpectralRun SineRunner::run() {
   out_.steps = static_cast<long long>(t_.size()) - 1;
   out_.work = work_;
   out_.events = events_;
-  if (sp.event_end >= 0) close_at_event(sp.event_end);
+  if (compliant_) compliant_end(sp.end_node);
+  else if (sp.event_end >= 0) close_at_event(sp.event_end);
   else if (sp.end_node >= 0 && !out_.box_exceeded) close_at_zero(sp.end_node);
   if (!out_.ended) state_at_t_max();
   out_.end.l += x0_;
@@ -880,6 +907,14 @@ void SineRunner::start() {
   const double G0 = -(F0_ / m_) * v1_ * w0_ / (a_ * a_ - w0_ * w0_);  // ⟨u_x⟩(0+), d'Alembert
   t_ = {0}; u0_ = {0}; v_ = {-v1_}; l_ = {0}; w_ = {w0_}; F_ = {F0_}; G_ = {G0};
   ux_ = {v1_ * w0_ / (a_ * a_ - w0_ * w0_)};
+  if (compliant_) {  // the head touches with δ = 0, δ' = v1: no force yet
+    F_ = {0};
+    G_ = {0};
+    ux_ = {0};
+    dc_ = {0};
+    dcd_ = {v1_};
+    lost_ = {0};
+  }
   seg_starts_ = {0};
   seg_ = 0;
   E0_ = initial_energy(scene_);
@@ -892,8 +927,12 @@ void SineRunner::start() {
 void SineRunner::check(int n) {
   const double es = string_energy(n);
   const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
-  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep - E0_) / E0_);
-  if (st_.record_trace) out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + x0_, w_[n], F_[n], es, ep);
+  const double eh = compliant_ ? law_.potential(dc_[n]) + lost_[n] : 0.0;
+  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep + eh - E0_) / E0_);
+  if (st_.record_trace) {
+    out_.trace.push(t_[n], u0_[n], v_[n], l_[n] + x0_, w_[n], F_[n], es, ep);
+    if (compliant_) out_.trace.compression.push_back(dc_[n]);
+  }
 }
 
 // One pass of the loop from node n: the arrivals there, the stop rules, one block of steps
@@ -909,13 +948,19 @@ bool SineRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
       throw SolverError("spectral: internal: a reflected front passed the point unnoticed");
   }
   if (!arrivals.empty()) {
-    if (!unresolved_force(n)) out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
+    // (A compliant head's force is continuous at an arrival: no branch to decide there.)
+    if (!compliant_ && !unresolved_force(n))
+      out_.min_arrival_force = std::min(out_.min_arrival_force, F_[n] / F0_);
     if (sp.end_node >= 0 && !sp.end_confirmed) sp.end_node = -1;  // the front decides
     if (sp.end_node >= 0 || t_[n] > t_max_) return false;
-    if (!process_event(n, arrivals)) { sp.event_end = n; return false; }
+    if (compliant_) compliant_event(n, arrivals);
+    else if (!process_event(n, arrivals)) { sp.event_end = n; return false; }
     ++n;
   }
-  if (sp.end_node >= 0 && sp.end_confirmed && n >= sp.end_node + kFitWindow / 2) return false;
+  // The end's fit takes kFitWindow/2 nodes past the zero; a compliant head's end uses the
+  // nodes before it only.
+  const int past_end = compliant_ ? 1 : kFitWindow / 2;
+  if (sp.end_node >= 0 && sp.end_confirmed && n >= sp.end_node + past_end) return false;
   if ((sp.end_node < 0 || !sp.end_confirmed) && t_[n] >= t_max_ + (kInterp / 2) * dt_)
     return false;
   // Semi-infinite: stop before anything reflected from the virtual end can reach the point
@@ -939,10 +984,11 @@ bool SineRunner::advance(int& n, Stepping& sp, ProgressClock& clock) {
       throw SolverError("spectral: non-finite state; the scene is outside the scheme's reach");
     // A sign change at rounding level (a light point at rest on an unsupported string,
     // its force decaying like e^{−t/μ}) is not an end.
+    // A compliant head: F = 0 exactly once δ (or 1 + αδ') is ≤ 0, the end is its zero.
     if (sp.end_node < 0 && F_[j] <= 0 && F_[j - 1] > 0 &&
-        std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_) {
+        (compliant_ || std::max(F_[j - 1], -F_[j]) > 1e-12 * F0_)) {
       sp.end_node = j;
-      sp.end_confirmed = !unresolved_force(j);
+      sp.end_confirmed = compliant_ || !unresolved_force(j);
     }
     if (sp.end_node >= 0 && F_[j] < -kUnresolvedForce * F0_) sp.end_confirmed = true;
   }
@@ -986,7 +1032,7 @@ void SineRunner::place_block(int n, int nb) {
     }
     if (miss < 0) return;
     // An arrival inside the block the prediction missed: redo the block ending there.
-    for (auto* h : {&t_, &u0_, &v_, &l_, &w_, &F_, &G_, &ux_}) h->resize(n + 1);
+    for (auto* h : histories()) h->resize(n + 1);
     std::copy(b0_.begin(), b0_.end(), b_.begin());
     std::copy(bd0_.begin(), bd0_.end(), bd_.begin());
     ev = miss;
@@ -1088,6 +1134,127 @@ void SineRunner::close_at_zero(int end_node) {
   }
 }
 
+// Fronts meeting a compliant head at node e. The force is continuous there (the fronts carry
+// no slope jump: compliant_fronts), so they pass the point: the transmitted jumps equal the
+// arriving ones and nothing is reflected to this order (a p = 1 front's u_xx jump makes δ''
+// jump, F'' for α = 0; with α > 0 F' jumps, and the u_xx jumps the point then emits are not
+// tracked: spectral.hpp, COMPLIANT HEAD). The step lands on the arrival all the same and a
+// segment starts there (the force's higher derivatives jump): node e is duplicated.
+void SineRunner::compliant_event(int e, const std::vector<int>& arrivals) {
+  for (int c : arrivals) {
+    Front& f = fronts_[c];
+    f.target += f.v > 0 ? L_ : -L_;
+  }
+  ++events_;
+  for (auto* h : histories()) h->push_back((*h)[e]);
+  seg_ = e + 1;
+  seg_starts_.push_back(seg_);
+}
+
+// The compliant head's end (as PeriodicRunner::compliant_end): the first zero of δ (or of
+// 1 + αδ') after node end_node − 1, on the degree-7 extrapolant of the nodes of its segment up
+// to it (F is not smooth across the end; the nodes after it are not used), the state there
+// likewise; without an end, the state at t_max (state_at_t_max). The largest force and
+// compression: the nodes', refined on their interpolant in the segment; the loss to the end.
+void SineRunner::compliant_end(int end_node) {
+  out_.compliant = true;
+  const int N = static_cast<int>(t_.size());
+  const bool ends = end_node > 0 && !out_.box_exceeded;
+  const int last = ends ? end_node - 1 : N - 1;  // the last node inside the contact
+  int lo, hi;
+  segment(last, lo, hi);
+  const int wl = std::min(kInterp, last - lo + 1), sl = last + 1 - wl;  // one-sided window
+  double t_end = t_[last];
+  if (ends) {
+    const bool by_delta = !(dc_[end_node] > 0) || law_.alpha == 0;
+    std::vector<double> ind(dc_.begin(), dc_.begin() + end_node);
+    if (!by_delta)
+      for (int j = 0; j < end_node; ++j) ind[j] = 1 + law_.alpha * dcd_[j];
+    // A least-squares polynomial (degree kDegFit) through up to kFitWindow nodes of the
+    // segment before the end, as close_at_zero does for the rigid force: it filters the
+    // ringing at the cut-off that an arrival leaves in δ (with the degree-7 extrapolant of the
+    // last 8 nodes t* converged irregularly after an arrival while u0' did at order 3).
+    std::function<double(double)> Y = [&](double x) {
+      return lagrange(&t_[sl], &ind[sl], wl, x);
+    };
+    const int wf = std::min(kFitWindow, last - lo + 1), sf = last + 1 - wf;
+    if (wf >= 2 * kDegFit) {
+      const double tc = t_[last], sc = t_[last] - t_[sf];
+      Eigen::MatrixXd V(wf, kDegFit + 1);
+      Eigen::VectorXd rhs(wf);
+      for (int r = 0; r < wf; ++r) {
+        const double x = (t_[sf + r] - tc) / sc;
+        double q = 1;
+        for (int c = 0; c <= kDegFit; ++c) { V(r, c) = q; q *= x; }
+        rhs(r) = ind[sf + r];
+      }
+      const Eigen::VectorXd coef = V.colPivHouseholderQr().solve(rhs);
+      Y = [coef, tc, sc](double x) {
+        const double y = (x - tc) / sc;
+        double v = 0;
+        for (int c = kDegFit; c >= 0; --c) v = v * y + coef(c);
+        return v;
+      };
+    }
+    const double tlo = t_[last], thi = t_[end_node], ylo = Y(tlo), yhi = Y(thi);
+    double ts;
+    if (ylo > 0 && yhi <= 0 && wl > 1) {
+      ts = falling_root(Y, tlo, thi, ylo, yhi);
+    } else {  // the extrapolant does not cross inside the step: linear in the end node's value
+      const double yend = by_delta ? dc_[end_node] : 1 + law_.alpha * dcd_[end_node];
+      ts = std::clamp(tlo + (thi - tlo) * ylo / std::max(ylo - yend, 1e-300), tlo, thi);
+    }
+    if (ts <= t_max_) {
+      out_.ended = true;
+      out_.end = interpolate_state(t_, u0_, v_, l_, w_, sl, wl, ts);
+      // The loss over (t_last, t*]: the extrapolated rate by Gauss.
+      std::vector<double> rate(wl);
+      for (int q = 0; q < wl; ++q) rate[q] = law_.loss_rate(dc_[sl + q], dcd_[sl + q]);
+      double inc = 0;
+      for (int g = 0; g < kQ; ++g)
+        inc += gauss_w[g] *
+               std::max(0.0, lagrange(&t_[sl], rate.data(), wl, tlo + (ts - tlo) * gauss_x[g]));
+      out_.energy_lost = lost_[last] + (ts - tlo) * inc;
+      t_end = ts;
+    }
+  }
+  if (!out_.ended) {
+    const double te = std::min(t_max_, t_.back());
+    int j = static_cast<int>(std::lower_bound(t_.begin(), t_.end(), te) - t_.begin());
+    j = std::min(j, N - 1);
+    int a, z;
+    segment(j, a, z);
+    const int w = std::min(kInterp, z - a + 1), s = a + window_start(j - a, w, z - a + 1);
+    out_.energy_lost = lagrange(&t_[s], &lost_[s], w, te);
+    t_end = te;
+  }
+  // The peak of y over the contact: the largest node, refined (golden section) on the
+  // interpolant of its segment's nodes around it.
+  auto peak = [&](const std::vector<double>& y) {
+    int i = 0;
+    for (int j = 1; j <= last && t_[j] <= t_end; ++j)
+      if (y[j] > y[i]) i = j;
+    double best = y[i];
+    int a, z;
+    segment(i, a, z);
+    z = std::min(z, last);
+    if (i > a && i < z) {
+      const int w = std::min(kInterp, z - a + 1), s = a + window_start(i - a, w, z - a + 1);
+      auto Yp = [&](double x) { return lagrange(&t_[s], &y[s], w, x); };
+      double tl = t_[i - 1], th = t_[i + 1];
+      const double gr = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 80 && th - tl > 1e-15 * th; ++it) {
+        const double c = th - gr * (th - tl), d = tl + gr * (th - tl);
+        if (Yp(c) > Yp(d)) th = d; else tl = c;
+      }
+      best = std::max(best, Yp(0.5 * (tl + th)));
+    }
+    return best;
+  };
+  out_.max_force = peak(F_);
+  out_.max_compression = peak(dc_);
+}
+
 // No end: the state at t_max (or where the run stopped, before it).
 void SineRunner::state_at_t_max() {
   const int last = static_cast<int>(t_.size()) - 1;
@@ -1135,7 +1302,7 @@ double nearer_end(const Scene& scene) {
 
 // The coarsest --tol level: 8 modes per min(μa, a/h, distance to the nearer end); the
 // horizon (semi-infinite: where the virtual end goes) a guess of the contact time, grown on
-// demand; the run's length for predictions: contact_duration_lower_bound.
+// demand; the run's length for predictions: predicted_run_length (detail.hpp).
 Plan plan_sine(const Scene& scene) {
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
@@ -1143,11 +1310,13 @@ Plan plan_sine(const Scene& scene) {
   Plan p;
   p.H0 = std::max(contact_time_guess(beta, mu, t_max),
                   std::min(t_max, std::max(0.5 * mu, 2.5 * dmin / a)));
-  const double ell = std::min({mu * a, h > 0 ? a / h : mu * a, dmin}) / 8;
+  double ell = std::min({mu * a, h > 0 ? a / h : mu * a, dmin}) / 8;
+  // A compliant head: also 8 points over a times its own time (COMPLIANT HEAD, head_time).
+  if (scene.contact.compliant()) ell = std::min(ell, a * head_time(scene) / 8);
   const double D = sine_length(scene, p.H0);
   p.M0 = 64;
   while (p.M0 * ell < D && p.M0 < 1e300) p.M0 *= 2;
-  p.T = contact_duration_lower_bound(scene);
+  p.T = predicted_run_length(scene);
   return p;
 }
 

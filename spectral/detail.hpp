@@ -185,8 +185,10 @@ inline InitialFronts initial_fronts(double rho, double a, double m, double h, do
 // A central impact (v2 = 0) on the infinite string, or in the middle of one with two fixed
 // ends, is symmetric under the mirror through the point: l ≡ 0 and ⟨u_x⟩ = 0 there exactly
 // (spectral.hpp, STABILITY). The runners then set l'' = 0, and the point step needs one pass.
+// (Or a head guided at x0: impactor.path = "prescribed" with v2 = 0, l ≡ x0 as well.)
 inline bool symmetric_impact(const Scene& s) {
   if (s.impactor.tangential_speed != 0) return false;
+  if (s.impactor.prescribed()) return true;
   const auto& str = s.string;
   if (str.infinite()) return true;
   return str.left_end && str.right_end &&
@@ -474,6 +476,124 @@ inline void solve_head_forces(const HeadLaw& law, const std::vector<Affine>& d,
   for (int i = 0; i < nb; ++i) F[n0 + i + 1] = f(i);
 }
 
+// The fronts a compliant head emits at t = 0 (both runners): F(0+) = 0, so no slope jump; for
+// p = 1, F'(0+) = K v1 (1 + α v1) and the string under the point W' = −F/(2ρa) (any l'), so
+// the fronts carry a constant u_xx jump from W''(0+) = −F'(0+)/(2ρa) (initial_fronts with
+// u0'' → W''); p > 1: F'(0+) = 0, the fronts are smoother (u ~ (t − |x|/a)^(p+1)).
+inline InitialFronts compliant_fronts(double rho, double a, double v1, double w0,
+                                      const HeadLaw& law) {
+  InitialFronts f{0, 0, 0, 0, 0, 0};
+  if (law.p == 1) {
+    const double Wdd = -law.K * v1 * (1 + law.alpha * v1) / (2 * rho * a);
+    const double cR = 1 - w0 / a, cL = 1 + w0 / a;
+    f.AR = -Wdd / (cR * cR * a * a);
+    f.AL = Wdd / (cL * cL * a * a);
+  }
+  return f;
+}
+
+// The head's step of a block (both runners). rows[i] is δ' at node n0 + i + 1 (the continuity
+// row: ⟨u_t⟩ + l'⟨u_x⟩ − u0' at the point), affine in the block's forces; δ follows from it on
+// the steps' cubic, δ_{n+1} = δ_n + h Σ_j ∫ℓ_j δ'_j, so that F = K δ₊^p (1 + αδ')₊ is one
+// monotone equation per step (nb equations in a start block). step(i) gives step i's basis,
+// its first node and its length; D, Dd: δ and δ' at the nodes; dl: the block's δ, affine.
+struct HeadStep {
+  const Basis* B;
+  int s0;
+  double h;
+};
+template <class StepOf>
+void head_block_forces(const HeadLaw& law, const std::vector<Affine>& rows, int n0, int nb,
+                       const std::vector<double>& D, const std::vector<double>& Dd,
+                       std::vector<double>& F, double scale, const StepOf& step,
+                       std::vector<Affine>& dl) {
+  dl.assign(nb, Affine{});
+  Affine prev{};
+  prev[0] = D[n0];
+  for (int i = 0; i < nb; ++i) {
+    const HeadStep st = step(i);
+    Affine cur = prev;
+    for (int j = 0; j <= kDeg; ++j) {
+      const int nd = st.s0 + j, v = nd > n0 && nd <= n0 + nb ? nd - n0 : 0;
+      const double c = st.h * st.B->il1[j];
+      if (v)
+        for (int q = 0; q <= nb; ++q) cur[q] += c * rows[v - 1][q];
+      else
+        cur[0] += c * Dd[nd];
+    }
+    dl[i] = cur;
+    prev = cur;
+  }
+  solve_head_forces(law, dl, rows, n0, F, scale);
+}
+
+// δ, δ' and the damping's loss ∫ K δ^p α δ'² dt at the block's nodes, with its solved forces.
+template <class StepOf>
+void head_block_commit(const HeadLaw& law, const std::vector<Affine>& dl,
+                       const std::vector<Affine>& rows, int n0, int nb,
+                       const std::vector<double>& F, std::vector<double>& D,
+                       std::vector<double>& Dd, std::vector<double>& lost, const StepOf& step) {
+  for (int i = 0; i < nb; ++i) {
+    double d = dl[i][0], dd = rows[i][0];
+    for (int v = 1; v <= nb; ++v) { d += dl[i][v] * F[n0 + v]; dd += rows[i][v] * F[n0 + v]; }
+    D[n0 + i + 1] = d;
+    Dd[n0 + i + 1] = dd;
+  }
+  for (int i = 0; i < nb; ++i) {
+    const HeadStep st = step(i);
+    double inc = 0;
+    for (int j = 0; j <= kDeg; ++j)
+      inc += st.B->il1[j] * law.loss_rate(D[st.s0 + j], Dd[st.s0 + j]);
+    lost[n0 + i + 1] = lost[n0 + i] + st.h * inc;
+  }
+}
+
+// The compliant head's own time for the modes of the first level (COMPLIANT HEAD): δ_m/v1,
+// δ_m = ((p+1) m v1²/(2K))^(1/(p+1)) the compression that stops it against a wall, or, if
+// shorter, 6 τ_r: a stiff head relaxes against the string's impedance 2ρa in τ_r = δ_s/(p v1),
+// δ_s = (2ρa v1/K)^(1/p) the compression that carries the string's reaction, and the step's
+// force law is a stiff equation there (the contact "ended" spuriously at K = 1e8 with Δt ≈
+// 10 τ_r; stable at Δt ≈ τ_r/2, K = 1e3, p = 2.5: 6 τ_r at 8 points is Δt ≈ 0.08 of it).
+inline double head_relax_time(const Scene& scene) {
+  const ContactParams& c = scene.contact;
+  const double v1 = scene.impactor.normal_speed;
+  const double rho = scene.string.density, a = scene.string.wave_speed();
+  const double ds = std::exp(std::log(2 * rho * a * v1 / c.stiffness) / c.exponent);
+  return ds / (c.exponent * v1);
+}
+inline double head_time(const Scene& scene) {
+  const double dm = head_stop_compression(scene);
+  return std::min(dm / scene.impactor.normal_speed, 6 * head_relax_time(scene));
+}
+
+// The run's length for the work predictions (Plan::T). Rigid: core's
+// contact_duration_lower_bound. A compliant head (α = 0): its own time scale, t_w ζ'² (at least
+// t_w), 0.9 of it, where t_w = 2 (δ_m/v1) ∫_0^1 dx/√(1 − x^(p+1)) is its contact against a wall
+// and ζ' = t_w/(2π τ_r) its damping ratio against the string's impedance (ζ' = √(Km)/(4ρa) at
+// p = 1): a stiff head sinks in within τ_r and the string carries the load, so the contact
+// lasts longer the stiffer the head, up to the rigid one — capped by core's rigid bound, never
+// below core's compliant one (a quarter of 2δ_m/v1). An empirical bound, like core's: on the
+// infinite string, β = 0.1, 1, 10, φ0 = 0°, 45°, p = 1, 1.5, 2.5, K = 0.1 … 100 (moc), t*
+// over it 1.13–15.8 (t_w/√(1 − ζ²), exact at h = 0, p = 1, failed for p = 2.5 at
+// ζ' = 0.9, β = 0.1; the rigid bound itself for ζ' ≥ 1 failed at β = 0.1, the head thrown back
+// after 0.25–0.4 of it). With fixed ends a contact that lasts less than the reflections' d/a
+// is the infinite string's. α > 0 (the damping may shorten the restitution): core's bound.
+inline double predicted_run_length(const Scene& scene) {
+  const double lower = contact_duration_lower_bound(scene);
+  const ContactParams& c = scene.contact;
+  if (!c.compliant() || c.damping > 0) return lower;
+  Scene rigid = scene;
+  rigid.contact = ContactParams{};
+  const double rigid_bound = contact_duration_lower_bound(rigid);
+  const double q = c.exponent + 1;
+  const double Iq =
+      std::tgamma(1 / q) * std::sqrt(std::numbers::pi) / (q * std::tgamma(1 / q + 0.5));
+  const double tw = 2 * head_stop_compression(scene) / scene.impactor.normal_speed * Iq;
+  const double zeta = tw / (2 * std::numbers::pi * head_relax_time(scene));
+  const double head = 0.9 * tw * std::max(1.0, zeta * zeta);
+  return std::max(lower, std::min(rigid_bound, head));
+}
+
 // ---- The level drivers of spectral.cpp (SpectralSolver::solve) and bounded.cpp
 // (bounded_solve): Richardson extrapolation in 1/M over runs at M, 2M, 4M, …
 
@@ -528,7 +648,7 @@ std::pair<SpectralRun, bool> run_sized(SpectralSettings& st, int modes, bool tra
 struct Plan {
   double M0 = 0;  // modes of the coarsest --tol level (may exceed int: then refused)
   double H0 = 0;  // its horizon
-  double T = 0;   // the run's length, at least: contact_duration_lower_bound(scene)
+  double T = 0;   // the run's length, at least: predicted_run_length(scene)
 };
 
 inline std::string fit_text(const RunCost& c, double work, double limit) {

@@ -85,6 +85,13 @@ class PeriodicRunner {
   void compliant_end(int n, int end_node);
   void head_forces(int n0, int nb, const std::vector<Affine>& rows);
   void head_commit(int n0, int nb, const std::vector<Affine>& rows);
+  // Step i of the block from n0, for the head's step: its basis, first node and length.
+  auto head_step(int n0) const {
+    return [this, n0](int i) {
+      const int n = n0 + i, s0 = node_start(n);
+      return HeadStep{&basis(n - s0), s0, dt_};
+    };
+  }
   // One block of nb steps from node n0; solves F, l'' at nodes n0+1 … n0+nb. Its stages:
   // the new nodes' guesses, the march (point steps and mode passes), the continuity rows,
   // the forces, the slide update (l''), iterated; then the commit.
@@ -181,17 +188,15 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
   if (compliant_) {
     // F(0+) = 0: the fronts carry no kink of the rigid kind (u ~ (t − |x|/a)^{p+1} there), and
     // the contact ends only where F does, unless the scene's contact never ends.
+    // (compliant_fronts: no slope jump; for p = 1 a constant u_xx jump.)
     law_ = head_law(scene);
-    jR_ = jL_ = q0R_ = q1R_ = q0L_ = q1L_ = 0;
-    // p = 1: F'(0+) = K v1 (1 + α v1), and the string under the point W' = −F/(2ρa) (any l'),
-    // so the fronts carry a constant u_xx jump from W''(0+) = −F'(0+)/(2ρa) (initial_fronts
-    // with u0'' → W'', no slope jump); p > 1: F'(0+) = 0, the fronts are smoother.
-    if (law_.p == 1) {
-      const double Wdd = -law_.K * v1_ * (1 + law_.alpha * v1_) / (2 * rho_ * a_);
-      const double cR = 1 - w0_ / a_, cL = 1 + w0_ / a_;
-      q0R_ = -Wdd / (cR * cR * a_ * a_);
-      q0L_ = Wdd / (cL * cL * a_ * a_);
-    }
+    const InitialFronts f = compliant_fronts(rho_, a_, v1_, w0_, law_);
+    jR_ = f.jR;
+    jL_ = f.jL;
+    q0R_ = f.AR;
+    q1R_ = f.BR;
+    q0L_ = f.AL;
+    q1L_ = f.BL;
     never_ends_ = scene.contact_never_ends();
   }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
@@ -411,47 +416,14 @@ void PeriodicRunner::block(int n0, int nb) {
   if (compliant_) head_commit(n0, nb, rows);
 }
 
-// The compliant head's forces of a block. rows[i] is δ' at node n0 + i + 1 (the continuity
-// row: ⟨u_t⟩ + l'⟨u_x⟩ − u0' at the point), affine in the block's forces; δ follows from it
-// on the steps' cubic, δ_{n+1} = δ_n + Δt Σ_j ∫ℓ_j δ'_j, so that F = K δ₊^p (1 + αδ')₊ is one
-// monotone equation per step (nb equations in the start block).
+// The compliant head's forces of a block (detail.hpp, head_block_forces).
 void PeriodicRunner::head_forces(int n0, int nb, const std::vector<Affine>& rows) {
-  dl_.assign(nb, Affine{});
-  Affine prev{};
-  prev[0] = D_[n0];
-  for (int i = 0; i < nb; ++i) {
-    const int n = n0 + i, s0 = node_start(n);
-    const Basis& B = basis(n - s0);
-    Affine cur = prev;
-    for (int j = 0; j <= kDeg; ++j) {
-      const int nd = s0 + j, v = block_unknown(nd, n0, nb);
-      const double c = dt_ * B.il1[j];
-      if (v)
-        for (int q = 0; q <= nb; ++q) cur[q] += c * rows[v - 1][q];
-      else
-        cur[0] += c * Dd_[nd];
-    }
-    dl_[i] = cur;
-    prev = cur;
-  }
-  solve_head_forces(law_, dl_, rows, n0, F_, 2 * rho_ * a_ * v1_);
+  head_block_forces(law_, rows, n0, nb, D_, Dd_, F_, 2 * rho_ * a_ * v1_, head_step(n0), dl_);
 }
 
 // δ, δ' and the loss at the block's nodes, with its solved forces.
 void PeriodicRunner::head_commit(int n0, int nb, const std::vector<Affine>& rows) {
-  for (int i = 0; i < nb; ++i) {
-    double d = dl_[i][0], dd = rows[i][0];
-    for (int v = 1; v <= nb; ++v) { d += dl_[i][v] * F_[n0 + v]; dd += rows[i][v] * F_[n0 + v]; }
-    D_[n0 + i + 1] = d;
-    Dd_[n0 + i + 1] = dd;
-  }
-  for (int i = 0; i < nb; ++i) {
-    const int n = n0 + i, s0 = node_start(n);
-    const Basis& B = basis(n - s0);
-    double inc = 0;
-    for (int j = 0; j <= kDeg; ++j) inc += B.il1[j] * law_.loss_rate(D_[s0 + j], Dd_[s0 + j]);
-    lost_[n + 1] = lost_[n] + dt_ * inc;
-  }
+  head_block_commit(law_, dl_, rows, n0, nb, F_, D_, Dd_, lost_, head_step(n0));
 }
 
 // E_string = (ρL/2) Σ_{all n} (|û'|² + ω²|û|²), P_string = −ρ∫u_t u_x = −ρL Σ Re(conj(û') i k û),
@@ -807,24 +779,10 @@ SpectralRun spectral_run(const Scene& scene, const SpectralSettings& settings) {
 
 namespace {
 
-// The compliant head's own time δ_m/v1, δ_m = ((p+1) m v1²/(2K))^(1/(p+1)) the compression
-// that stops it against a wall (core/contact.cpp, contact_duration_lower_bound).
-double head_time(const Scene& scene) {
-  const ContactParams& c = scene.contact;
-  const double v1 = scene.impactor.normal_speed;
-  const double dm = head_stop_compression(scene);
-  // A stiff head relaxes against the string's impedance 2ρa in τ_r = δ_s/(p v1), δ_s =
-  // (2ρa v1/K)^(1/p) the compression that carries the string's reaction: the step's force law
-  // is a stiff equation there (the contact "ended" spuriously at K = 1e8 with Δt ≈ 10 τ_r).
-  // Stable at Δt ≈ τ_r/2 (K = 1e3, p = 2.5): 6 τ_r at 8 points (Δt ≈ 0.08 of it).
-  const double rho = scene.string.density, a = scene.string.wave_speed();
-  const double ds = std::exp(std::log(2 * rho * a * v1 / c.stiffness) / c.exponent);
-  return std::min(dm / v1, 6 * ds / (c.exponent * v1));
-}
-
 // The coarsest --tol level: the box for the first horizon (a guess of the contact time, grown
 // on demand), 8 points per min(μa, a/h) — the length scales of the field — and the run's
-// length for predictions: contact_duration_lower_bound (core/contact.hpp).
+// length for predictions: predicted_run_length (detail.hpp; core's
+// contact_duration_lower_bound, or a compliant head's own time scale).
 Plan plan_periodic(const Scene& scene) {
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   const double h = scene.string.support_frequency(), t_max = scene.run.t_max;
@@ -840,7 +798,7 @@ Plan plan_periodic(const Scene& scene) {
   const double L = 2.2 * a * p.H0;
   p.M0 = 64;
   while (p.M0 * ell < L && p.M0 < 1e300) p.M0 *= 2;
-  p.T = contact_duration_lower_bound(scene);
+  p.T = predicted_run_length(scene);
   return p;
 }
 
@@ -897,10 +855,11 @@ SolverTraits SpectralDiscretisation::traits() {
       "predicted before working (stops at the best "
       "level within them, or refuses)";
   t.auto_rank = 30;  // --solver auto: after moc and integral
-  t.compliant_contact = true;  // the infinite string only (spectral.hpp, COMPLIANT HEAD)
-  // (A linear spring of K = 1e4 on central impact, β = 1, runs past the work budget mid-contact:
-  // its stiff layer needs ~1.3e5 modes, and core's contact lower bound is too short for a stiff
-  // head to refuse it up front. The rigid-limit case stops at K = 1e3.)
+  t.compliant_contact = true;  // infinite and fixed ends (spectral.hpp, COMPLIANT HEAD)
+  t.prescribed_path = true;    // held at x0 (v2 = 0): l ≡ x0 as in a symmetric impact
+  // (A linear spring of K = 1e4 on central impact, β = 1, needs ~1.3e5 modes for its stiff
+  // layer over a contact as long as the rigid one: refused by supports() before any work
+  // (predicted_run_length). The rigid-limit case stops at K = 1e3.)
   // The tightest --tol the work limit admits on the default scene (docs/spectral-notes.md).
   t.finest_tol = 1e-7;
   return t;
@@ -908,15 +867,16 @@ SolverTraits SpectralDiscretisation::traits() {
 
 Support SpectralDiscretisation::supports(const Scene& scene) const {
   const double a = scene.string.wave_speed();
+  if (scene.impactor.prescribed() && scene.impactor.tangential_speed != 0)
+    return Support::no(
+        "spectral: a prescribed path is held only at x0 (impactor.path = \"prescribed\" with "
+        "tangential_speed = 0); a moving load (tangential_speed != 0, the guide doing work on "
+        "the point) is not solved yet");
   if (!(std::abs(scene.impactor.tangential_speed) < a))
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
   if (!(scene.impactor.normal_speed > 0))
     return Support::no("spectral: normal_speed must be positive (moving into the string)");
   if (scene.contact.compliant()) {
-    if (!scene.string.infinite())
-      return Support::no("spectral: a compliant head ([contact] law = \"hertz\") is solved on "
-                         "the infinite string only (the sine basis has no compliant step); use "
-                         "integral");
     if (!(scene.impactor.speed() >= 1e-30 * a))
       return Support::no("spectral: a compliant head below V0 = 1e-30 a is not solved (the "
                          "contact law is not linear in V0, so the slow-impact scaling does not "

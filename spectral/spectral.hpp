@@ -9,7 +9,7 @@
 //            fixed ends u = 0.   Point:  u(l(t), t) = u0(t),  l'' = −u0'' ⟨u_x⟩ (physics.md).
 //   Contact ends at the first zero of F; only the first contact is simulated
 //   (Outcome::contacts empty, contacts_complete false).
-//   Compliant head ([contact] law = "hertz", infinite string only): below, COMPLIANT HEAD.
+//   Compliant head ([contact] law = "hertz", any string): below, COMPLIANT HEAD.
 //
 // UNKNOWNS
 //   Infinite: û_n, û_n' (n = 0 … M/2) of u = Σ û_n e^{i k_n x} on a periodic box of length
@@ -26,45 +26,84 @@
 //   outgrows its box is redone with the box (and the modes) doubled. End of contact: the zero
 //   of a degree-7 fit of F; snapshots by an FFTW c2r (periodic) or DST-I (sine) synthesis.
 //
-// COMPLIANT HEAD (physics.md, "Compliant contact"; PeriodicRunner only)
+// COMPLIANT HEAD (physics.md, "Compliant contact"; both runners, the step shared in detail.hpp)
 //   δ = u(l, t) − u0, F = K δ₊^p (1 + αδ')₊, m u0'' = F; the string carries F at l(t) as in the
-//   rigid case (the same point kink [u_x] = F/(ρ(a² − l'²)) and its u_xx jump subtracted), and
-//   l'' = −(F/m)⟨u_x⟩. The rigid continuity row (⟨u_t⟩ + l'⟨u_x⟩ − u0' at the point, kink tails
-//   included, affine in the block's forces) is now δ'; δ at the step end is δ_n + Δt Σ_j ∫ℓ_j δ'_j
-//   on the step's cubic (the same basis as F), so the force law is one monotone scalar equation
-//   in the step's end force (bracketed Newton; Newton on the three forces of the start block),
-//   inside the l'' iteration. Start: F = 0, δ = 0, δ' = v1 (no front kinks; for p = 1 the fronts
-//   carry the constant u_xx jump of W'' = −F'(0+)/(2ρa), subtracted); more modes where the head
-//   is stiff: 8 points per a·min(δ_m/v1, 6τ_r), δ_m = ((p+1) m v1²/(2K))^(1/(p+1)), and
-//   τ_r = δ_s/(p v1), δ_s = (2ρa v1/K)^(1/p), the time a stiff head relaxes in against the
-//   string's impedance (the step's force law is stiff there: K = 1e8 "ended" spuriously at Δt ≈ 10τ_r;
-//   stable at Δt ≈ τ_r/2). K = 1e4 (default scene): 55 s, estimate 1.6e-6, 1.3e-6 from integral;
-//   K = 1e5 fails at the work limit (the run's lower bound, a quarter of 2δ_m/v1, lets the
-//   coarsest level through); K = 1e8 is refused by supports(). End: the first zero of δ
-//   (or of 1 + αδ') on the degree-7 extrapolant of the nodes before it, the state likewise (F
-//   is not smooth across the end; the nodes after it are not used). Energy diagnostic: string
-//   + ½m|v|² + K δ^(p+1)/(p+1) + the loss ∫ K δ^p α δ'² dt (on the steps' cubic). Max F and δ:
-//   the nodes', refined on their interpolant; with the loss, from the answer's level (not
+//   rigid case (the same point kink [u_x] = F/(ρ(a² − l'²)) and its u_xx jump subtracted, with
+//   fixed ends its image too), and l'' = −(F/m)⟨u_x⟩. The rigid continuity row (⟨u_t⟩ +
+//   l'⟨u_x⟩ − u0' at the point, kink tails included, affine in the block's forces) is now δ';
+//   δ at the step end is δ_n + Δt Σ_j ∫ℓ_j δ'_j on the step's cubic (the same basis as F), so
+//   the force law is one monotone scalar equation in the step's end force (bracketed Newton;
+//   Newton on the three forces of a start block), inside the l'' iteration
+//   (detail::head_block_forces, head_block_commit). Start: F = 0, δ = 0, δ' = v1 (no front
+//   kinks; for p = 1 the fronts carry the constant u_xx jump of W'' = −F'(0+)/(2ρa), subtracted:
+//   compliant_fronts); more modes where the head is stiff: 8 points per a·min(δ_m/v1, 6τ_r),
+//   δ_m = ((p+1) m v1²/(2K))^(1/(p+1)), and τ_r = δ_s/(p v1), δ_s = (2ρa v1/K)^(1/p), the time a
+//   stiff head relaxes in against the string's impedance (the step's force law is stiff there:
+//   K = 1e8 "ended" spuriously at Δt ≈ 10τ_r; stable at Δt ≈ τ_r/2). End: the first zero of δ
+//   (or of 1 + αδ') on the degree-7 extrapolant of the nodes before it (infinite string) or
+//   on a degree-7 least-squares fit of up to 32 nodes of its segment before it (fixed ends:
+//   it filters the ringing an arrival leaves; with the extrapolant t* converged irregularly
+//   there, order −0.6 … 4.7, while u0' did at 3), the state on the extrapolant (F is not
+//   smooth across the end; the nodes after it are not used). Energy diagnostic: string +
+//   ½m|v|² + K δ^(p+1)/(p+1) + the loss ∫ K δ^p α δ'² dt (on the steps' cubic). Max F and δ: the
+//   nodes', refined on their interpolant; with the loss, from the answer's level (not
 //   extrapolated, not in the estimate). h = 0: the end is looked for unless
-//   Scene::contact_never_ends() (p = 1, α = 0, ζ ≥ 1).
-//   Measured (against the integral solver's compliant quadrature at --tol 1e-10/1e-11, and the
-//   exact h = 0 oscillator; spectral/tests/compliant_test.cpp), error / estimate / wall (loaded
-//   2-core machine) at --tol 1e-4, 1e-6, 1e-8:
+//   Scene::contact_never_ends() (p = 1, α = 0, ζ ≥ 1, infinite string).
+//   Fixed ends (SineRunner): the reflected fronts carry no slope jump (F is continuous), so at
+//   an arrival the force stays continuous and the fronts pass the point (nothing is reflected
+//   to the order subtracted: the transmitted jumps are the arriving ones); the step still lands
+//   on each arrival and a segment starts there (F's higher derivatives jump). Not subtracted:
+//   with α > 0 and p = 1 the arrival of a front's u_xx jump makes F' jump, and the u_xx jumps
+//   the point then emits (order 2 there, as F next to a rigid arrival). The force never ends
+//   at an arrival, and the rigid branch decision (min_arrival_force) does not apply. First
+//   contact only, as the rigid path: the run stops at the first zero of δ (end_reason
+//   force_zero) or at t_max; a head that would strike again after a reflection is not
+//   followed (contacts_complete false). Off-centre with v2 = 0 the head slides once an
+//   asymmetric reflection reaches it (m l'' = −F ū_x; moc agrees): the analytic solver's and
+//   fd's bounded compliant reduction hold l fixed, and differ from it there (piano case of the
+//   conformance, K = 4.5e9, p = 2.5, x0 = 0.12 L: t* 1.6e-5 relative, l'(t*) = 0.009 v1).
+//   Measured, error / estimate / wall (loaded 2-core machine) at --tol 1e-4, 1e-6, 1e-8:
+//   infinite string (against the integral solver's compliant quadrature at --tol 1e-10/1e-11,
+//   and the exact h = 0 oscillator; spectral/tests/compliant_test.cpp):
 //     h = 0, central, p = 1, K = 0.5:   2.1e-11 / 6.3e-10 / 0.2 s at all three (4 levels)
 //     β = 1, central, K = 1e3, p = 2.5, α = 0.2:  1.9e-8 / 4.9e-7 / 2.0 s; the same at 1e-6;
 //                                       7.6e-11 / 9.0e-9 / 17 s (6 levels, M 16384)
 //     default (β = 1, 45°), K = 100, p = 1.5:  2.1e-7 / 4.4e-6 / 3.3 s; 1.1e-8 / 2.4e-6 / 14 s;
 //                                       5.9e-10 / 6.0e-8 / 60 s (stopped at the work limit)
-//   The estimate (the rigid exponents 2, 3, 4, …) overstates 20–100×: the start F ~ (v1 t)^p
+//   ends ∓1, h = 0, central, K = 100, against the analytic delay ODE (4c, 1e-13; exact there):
+//     p = 1.5, m = 1:  9.8e-8 / 1.4e-5 / 0.1 s; 1.5e-7 / 4.9e-7 / 0.4 s; 7.2e-10 / 3.4e-7 / 26 s
+//     p = 1.5, m = 2:  8.1e-7 / 3.7e-6 / 0.1 s; 4.4e-8 / 3.5e-6 / 1.7 s; 9.1e-10 / 1.1e-7 / 27 s
+//     p = 1.5, m = 4:  2.8e-6 / 3.7e-5 / 0.1 s; 7.2e-9 / 2.2e-6 / 2.2 s; 3.1e-10 / 6.6e-8 / 34 s
+//     p = 1,   m = 1:  1.1e-7 / 2.8e-6 / 0.2 s; 8.7e-9 / 2.5e-7 / 0.6 s; 1.2e-10 / 9.3e-9 / 14 s
+//     p = 1,   m = 2:  1.7e-7 / 2.5e-6 / 0.5 s; 6.7e-8 / 3.0e-6 / 2.2 s; 1.7e-10 / 8.3e-8 / 24 s
+//     p = 1,   m = 4:  3.2e-6 / 3.8e-5 / 0.5 s; 4.3e-8 / 5.1e-6 / 20 s; the same at 1e-8
+//   (where the estimate is above --tol the levels stopped at the work limit, M 8192.)
+//   ends ∓1, β = 1, central, K = 100, p = 1.5 (against spectral --tol 1e-9, and fd): 1.1e-6 /
+//     1.8e-5 / 0.1 s; 6.0e-8 / 5.3e-6 / 1.5 s; fd --tol 1e-6 within 8.5e-9 (its estimate 6.4e-7).
+//   ends −2, 2.5, β = 1, 30°, K = 100, p = 1.5 (skew, one arrival from the left): against
+//     spectral --tol 1e-9 (M 8192, estimate 2.7e-7): 8.6e-7 / 1.0e-5 / 1.5 s; 4.5e-8 / 5.4e-6 /
+//     4.6 s; moc --tol 1e-6 within 6.0e-9; energy drift 1.1e-7, 2.1e-8, 3.9e-9.
+//   ends ∓1, h = 0, x0 = 0.3, K = 50, p = 1.5 (the head slides: l'(t*) = −0.142): against moc
+//     --tol 1e-7, t* within 4.1e-9 and u0' within 1.2e-9 at --tol 1e-8 (estimate 1.5e-7, 6.9 s).
+//   semi-infinite (left end −1), default scene, K = 100: --tol 1e-6 within 2.2e-9 of moc --tol
+//     1e-7 (estimate 7.1e-7, 11 s). ends ∓1, h = 0, central, p = 1, α = 0.2, K = 100 (the u_xx
+//     jumps not tracked): against analytic 5.8e-8 / 8.0e-6 at 1e-4, 8.9e-8 / 9.9e-7 at 1e-6.
+//   Rigid limit, ends ∓1, h = 0, central, m = 2 (analytic; spectral --tol 1e-6 within its
+//   estimate): t* − t*_rigid = 1.460e-2, 1.336e-3, 1.325e-4 at K = 1e2, 1e3, 1e4, p = 1 (like
+//   1/K); 0.163, 0.0470, 0.0147 at p = 1.5 (like K^-1/2).
+//   The estimate (the rigid exponents 2, 3, 4, …) overstates 3–1000×: the start F ~ (v1 t)^p
 //   (not smooth for non-integer p) and the fronts' (t − |x|/a)^(p+1), not subtracted, leave
 //   M^-(p+1) terms that oscillate with M (the default scene converges at ≈ 2.6, the p = 2.5
-//   one irregularly); p = 1 converges at 3.0 (SpectralCompliant.OrderInModes).
-//
+//   one irregularly); p = 1 converges at 3.0 (SpectralCompliant.OrderInModes), and so does the
+//   bounded spring (ends ∓1, K = 100, m = 2: 3.1–3.2 in u0'(t*) and t*,
+//   SpectralCompliant.BoundedOrderInModes).
+
 // ORDER
 //   3 in M with the kink subtraction (SpectralOrder, SpectralBounded.ThirdOrderInModes);
 //   below 1 without it (and unstable). --tol extrapolates over M, 2M, 4M, … with exponents
 //   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival). Compliant head: 3 for
-//   p = 1, ≈ p + 1 and irregular otherwise (COMPLIANT HEAD); the same exponents.
+//   p = 1 (infinite and fixed ends), ≈ p + 1 and irregular otherwise (COMPLIANT HEAD); the same
+//   exponents.
 //
 // STABILITY
 //   Exact propagators, no CFL. The point's coupling is weakly damped at the cut-off for the
@@ -75,12 +114,20 @@
 //   scaled back.
 //
 // SUPPORTED SCENES
+//   A guided point (impactor.path = "prescribed") with v2 = 0 is solved as a symmetric impact
+//   (l ≡ x0, l″ not computed), rigid or compliant; v2 ≠ 0 prescribed (a moving load) refused.
 //   Infinite, semi-infinite and fixed–fixed strings, central, off-centre and skew, any h ≥ 0,
 //   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, the point step fails or the error
 //   exceeds the estimate: docs/spectral-notes.md), and whose
-//   coarsest level fits the limits below. A compliant head on the infinite string only (a
-//   string with a fixed end is refused: the sine basis has no compliant step), V0 ≥ 1e-30 a. SolverError (never NaN) if the point reaches an end
-//   or the wave speed, or more than 256 fronts would have to be tracked.
+//   coarsest level fits the limits below. A compliant head on any of them (α ≥ 0, p ∈ [1, 10],
+//   first contact only), V0 ≥ 1e-30 a, whose coarsest level (the modes over a·min(δ_m/v1,
+//   6τ_r)) fits the limits over the head's predicted run (WORK AND MEMORY LIMITS); the default
+//   scene with p = 1.5: K = 1e3 and 1e4 are solved (1e4 at --tol 1e-6: the levels stop at the
+//   work limit, t* 4.256033729, estimate 3.3e-6, 29 s), K = 1e5 and 1e8 refused by supports() (on
+//   ends ∓10 too, where --tol 1e-6 refuses K = 1e4 before the work: its first two levels do
+//   not fit). A linear spring (p = 1) at β = 1, central: K = 1e4 refused. SolverError (never
+//   NaN) if the point reaches an end or the wave speed, or more than 256 fronts would have to
+//   be tracked.
 //
 // RESOLUTION
 //   Core's driver runs it (Driven<SpectralDiscretisation>, solve.cpp: the context).
@@ -96,7 +143,11 @@
 //   1e9 mode updates a solve (all levels, box growths, the trace rerun; 2.5e8 for a contact
 //   that never ends, h = 0 on an infinite string, whose box grows with all of t_max) and
 //   2 GiB a run, predicted before any work from the scene, the resolution and a lower bound
-//   of the contact (core/contact.hpp): supports() refuses a scene whose coarsest level is
+//   of the contact (core/contact.hpp; a compliant head with α = 0: its own time scale,
+//   detail::predicted_run_length — 0.9 t_w max(1, ζ'²), t_w its contact against a wall, ζ' its
+//   damping ratio against the string, capped by the rigid bound — so that a stiff head, whose
+//   contact lasts as the rigid one, is refused at once rather than at the limit mid-run; core's
+//   bound, a quarter of 2δ_m/v1, let K = 1e5 through): supports() refuses a scene whose coarsest level is
 //   over, --tol its first two levels, --resolution N the run at N and N/2 (naming the largest
 //   N that fits); between levels the driver stops before a level that would not fit (each
 //   run's budget is what is left) and says so in accuracy.method. --progress: a line per level and at most one a second in a run.

@@ -2,15 +2,19 @@
 // string: the exact damped oscillator (h = 0, central, p = 1), the damped central Hertz head
 // (β = 1, K = 1e3, p = 2.5, α = 0.2) and the default skew scene (K = 100, p = 1.5) against the
 // integral solver's compliant quadrature (--tol 1e-10/1e-11, estimates ~1e-12–1e-9), the order in
-// M, and the bounded string's refusal. Each ≤ ~3 s on the loaded 2-core machine.
+// M; on a string with fixed ends (h = 0, central) against the analytic delay ODE and the order
+// in modes; the refusal of a stiff head before the work. Each ≤ ~3 s on the loaded 2-core
+// machine.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
 
 #include "spectral/spectral.hpp"
+#include "validation/exact/analytic.hpp"
 
 namespace si = stringimpact;
 using namespace si::spectral;
@@ -117,25 +121,95 @@ TEST(SpectralCompliant, OrderInModes) {
   EXPECT_GT(worst, 2.5);
 }
 
-TEST(SpectralCompliant, BoundedStringRefusedWithTheReason) {
+TEST(SpectralCompliant, BoundedStringSupported) {
   EXPECT_TRUE(SpectralDiscretisation::traits().compliant_contact);
   si::Scene s = hertz(1, 0, 100, 1.5, 0);
   EXPECT_TRUE(SpectralDiscretisation{}.supports(s).ok);
   s.string.left_end = -1.0;
   s.string.right_end = 1.0;
-  const si::Support sup = SpectralDiscretisation{}.supports(s);
-  EXPECT_FALSE(sup.ok);
-  EXPECT_NE(sup.reason.find("infinite string only"), std::string::npos) << sup.reason;
-  // The rigid contact on the same string is still supported.
-  s.contact.law = si::ContactLaw::Rigid;
   EXPECT_TRUE(SpectralDiscretisation{}.supports(s).ok) << SpectralDiscretisation{}.supports(s).reason;
+  s.string.left_end.reset();  // semi-infinite
+  EXPECT_TRUE(SpectralDiscretisation{}.supports(s).ok) << SpectralDiscretisation{}.supports(s).reason;
+}
+
+namespace {
+
+// h = 0, central, ends ∓1, K = 100, p = 1.5 (canonical units: ρ = a = 1), mass m.
+si::Scene bounded_hertz(double m, double K, double p) {
+  si::Scene s = hertz(0, 0, K, p, 0);
+  s.impactor.mass = m;
+  s.string.left_end = -1.0;
+  s.string.right_end = 1.0;
+  return s;
+}
+
+Reference analytic_reference(const si::Scene& s) {
+  si::SolverOptions o;
+  o.tol = 1e-12;
+  const si::Outcome a = si::validation::AnalyticSolver{}.solve(s, o);
+  EXPECT_TRUE(a.contact.ended);
+  return {a.contact.duration, a.contact.normal_velocity, a.contact.tangential_velocity};
+}
+
+}  // namespace
+
+TEST(SpectralCompliant, BoundedMatchesAnalytic) {
+  // The delay ODE of the images (validation/exact/analytic.hpp, 4c) at its tolerance 1e-13.
+  for (double m : {1.0, 4.0}) {
+    const si::Scene s = bounded_hertz(m, 100, 1.5);
+    const Reference ref = analytic_reference(s);
+    const std::string what = "bounded h = 0, K 100, p 1.5, m " + std::to_string(m);
+    check_against(s, 1e-6, ref, what.c_str(), 1e-6);
+  }
+}
+
+TEST(SpectralCompliant, BoundedOrderInModes) {
+  // The bounded central spring (h = 0, ends ∓1, K = 100, p = 1, m = 2; one arrival, from both
+  // ends at once, before the end) at N = 256 … 2048: u0'(t*) and t* against the analytic delay ODE, third order
+  // (measured 3.1–3.2 in both; before the end's least-squares fit t* was irregular).
+  const si::Scene s = bounded_hertz(2, 100, 1);
+  const Reference ref = analytic_reference(s);
+  double prev = 0, worst = 99, best = 0;
+  for (int N : {256, 512, 1024, 2048}) {
+    SpectralSettings st;
+    st.modes = N;
+    const SpectralRun r = spectral_run(s, st);
+    ASSERT_TRUE(r.ended);
+    ASSERT_TRUE(r.compliant);
+    const double e = std::max(std::abs(r.end.v - ref.v), std::abs(r.end.t - ref.t) / ref.t);
+    if (prev > 0) {
+      const double order = std::log2(prev / e);
+      std::printf("N %4d: error %.2e (order %.2f), u0' %+.2e, t* %+.2e, arrivals %d\n", N, e,
+                  order, r.end.v - ref.v, (r.end.t - ref.t) / ref.t, r.events);
+      worst = std::min(worst, order);
+      best = std::max(best, order);
+    }
+    prev = e;
+  }
+  EXPECT_GT(worst, 2.7);
+  EXPECT_LT(best, 3.7);
 }
 
 TEST(SpectralCompliant, StiffHeadRefusedBeforeTheWork) {
   // K = 1e8: the head relaxes against 2ρa in τ_r ≈ 5e-6 (COMPLIANT HEAD); the modes that keep
-  // the step stable there do not fit the work limit, said at once by supports().
-  const si::Scene s = hertz(1, 45, 1e8, 1.5, 0);
-  const si::Support sup = SpectralDiscretisation{}.supports(s);
-  EXPECT_FALSE(sup.ok);
-  EXPECT_NE(sup.reason.find("coarsest level"), std::string::npos) << sup.reason;
+  // the step stable there do not fit the work limit, said at once by supports(). K = 1e5: the
+  // modes fit, the contact (as long as the rigid one: the head's ζ ≫ 1) does not
+  // (predicted_run_length). Infinite and bounded.
+  for (double K : {1e5, 1e8})
+    for (bool ends : {false, true}) {
+      si::Scene s = hertz(1, 45, K, 1.5, 0);
+      if (ends) {
+        s.string.left_end = -10.0;
+        s.string.right_end = 10.0;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const si::Support sup = SpectralDiscretisation{}.supports(s);
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      EXPECT_FALSE(sup.ok) << K << " " << ends;
+      EXPECT_NE(sup.reason.find("coarsest level"), std::string::npos) << sup.reason;
+      EXPECT_LT(secs, 0.1);
+    }
+  // K = 1e3 is solved.
+  EXPECT_TRUE(SpectralDiscretisation{}.supports(hertz(1, 45, 1e3, 1.5, 0)).ok);
 }
