@@ -1240,14 +1240,8 @@ void SineRunner::compliant_end(int end_node) {
     z = std::min(z, last);
     if (i > a && i < z) {
       const int w = std::min(kInterp, z - a + 1), s = a + window_start(i - a, w, z - a + 1);
-      auto Yp = [&](double x) { return lagrange(&t_[s], &y[s], w, x); };
-      double tl = t_[i - 1], th = t_[i + 1];
-      const double gr = 0.5 * (std::sqrt(5.0) - 1);
-      for (int it = 0; it < 80 && th - tl > 1e-15 * th; ++it) {
-        const double c = th - gr * (th - tl), d = tl + gr * (th - tl);
-        if (Yp(c) > Yp(d)) th = d; else tl = c;
-      }
-      best = std::max(best, Yp(0.5 * (tl + th)));
+      best = std::max(best, golden_max([&](double x) { return lagrange(&t_[s], &y[s], w, x); },
+                                        t_[i - 1], t_[i + 1]));
     }
     return best;
   };

@@ -185,6 +185,18 @@ inline InitialFronts initial_fronts(double rho, double a, double m, double h, do
 // A central impact (v2 = 0) on the infinite string, or in the middle of one with two fixed
 // ends, is symmetric under the mirror through the point: l ≡ 0 and ⟨u_x⟩ = 0 there exactly
 // (spectral.hpp, STABILITY). The runners then set l'' = 0, and the point step needs one pass.
+// The largest value of a unimodal f on [lo, hi] by golden-section search (to 1e-15 of hi): the
+// peak of an interpolant around its largest sample (a compliant head's max force, compression).
+template <class F>
+double golden_max(F&& f, double lo, double hi) {
+  const double gr = 0.5 * (std::sqrt(5.0) - 1);
+  for (int it = 0; it < 80 && hi - lo > 1e-15 * hi; ++it) {
+    const double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+    if (f(c) > f(d)) hi = d; else lo = c;
+  }
+  return f(0.5 * (lo + hi));
+}
+
 // (Or a head guided at x0: impactor.path = "prescribed" with v2 = 0, l ≡ x0 as well.)
 inline bool symmetric_impact(const Scene& s) {
   if (s.impactor.tangential_speed != 0) return false;

@@ -175,28 +175,22 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
   // (v1/a)²/μ (measured: at v1 = 30a the noise drove the point to the wave speed) —, so it is
   // set to 0.
   symmetric_ = symmetric_impact(scene);
-  {
-    const InitialFronts f = initial_fronts(rho_, a_, m_, h_, v1_, w0_);
+  const auto take_fronts = [this](const InitialFronts& f) {
     jR_ = f.jR;
     jL_ = f.jL;
     q0R_ = f.AR;
     q1R_ = f.BR;
     q0L_ = f.AL;
     q1L_ = f.BL;
-  }
+  };
+  take_fronts(initial_fronts(rho_, a_, m_, h_, v1_, w0_));
   compliant_ = scene.contact.compliant();
   if (compliant_) {
     // F(0+) = 0: the fronts carry no kink of the rigid kind (u ~ (t − |x|/a)^{p+1} there), and
     // the contact ends only where F does, unless the scene's contact never ends.
     // (compliant_fronts: no slope jump; for p = 1 a constant u_xx jump.)
     law_ = head_law(scene);
-    const InitialFronts f = compliant_fronts(rho_, a_, v1_, w0_, law_);
-    jR_ = f.jR;
-    jL_ = f.jL;
-    q0R_ = f.AR;
-    q1R_ = f.BR;
-    q0L_ = f.AL;
-    q1L_ = f.BL;
+    take_fronts(compliant_fronts(rho_, a_, v1_, w0_, law_));
     never_ends_ = scene.contact_never_ends();
   }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
@@ -748,14 +742,8 @@ void PeriodicRunner::compliant_end(int n, int end_node) {
     double best = y[i];
     if (i > 0 && i + 1 <= last) {
       const auto [s, w] = centred(t[i]);
-      auto Yp = [&](double x) { return lagrange(&t[s], &y[s], w, x); };
-      double lo = t[i - 1], hi = t[i + 1];
-      const double gr = 0.5 * (std::sqrt(5.0) - 1);
-      for (int it = 0; it < 80 && hi - lo > 1e-15 * hi; ++it) {
-        const double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
-        if (Yp(c) > Yp(d)) hi = d; else lo = c;
-      }
-      best = std::max(best, Yp(0.5 * (lo + hi)));
+      best = std::max(best, golden_max([&](double x) { return lagrange(&t[s], &y[s], w, x); },
+                                        t[i - 1], t[i + 1]));
     }
     return best;
   };
