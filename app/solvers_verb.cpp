@@ -39,7 +39,8 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
     std::cout << si::solvers_json(scene).dump(2) << "\n" << std::flush;
     return exit_ok;
   }
-  const std::string which = scene_path.empty() ? "the default scene" : scene_path;
+  const std::string which = (scene_path.empty() ? "the default scene" : scene_path) +
+                            (sets.empty() ? "" : " with the --set keys");
   const si::AutoChoice c = si::choose_solver(scene);
   for (const auto& e : si::solver_registry()) {
     const si::Support s = ask_support(e, scene);

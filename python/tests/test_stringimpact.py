@@ -307,3 +307,25 @@ def test_compliant_head_matches_the_cli_and_carries_the_compression():
     assert abs(comp.max() - rec["contact"]["max_compression"]) < 1e-3 * comp.max()
     with pytest.raises(ValueError, match="contact.stiffness"):
         si.Scene.from_toml(SCENES / "default.toml").with_(**{"contact.stiffness": 5})
+
+
+def test_a_guided_head_stays_at_x0_and_a_free_one_slides():
+    """impactor.path = "prescribed" from Python: off the middle of a string with ends a guided
+    compliant head keeps l' = 0 and agrees with the exact delay ODE (analytic); the free head
+    slides once the nearer end's reflection reaches it, and analytic refuses it."""
+    sets = {"string.support_stiffness": 0, "string.left_end": -1, "string.right_end": 1,
+            "impactor.position": 0.3, "impactor.angle_deg": 0, "run.t_max": 20,
+            "contact.law": "hertz", "contact.stiffness": 50, "contact.exponent": 1.5}
+    free = si.Scene.from_toml(SCENES / "default.toml").with_(**sets)
+    guided = free.with_(**{"impactor.path": "prescribed"})
+    exact = si.run(guided, solver="analytic").to_dict()
+    moc = si.run(guided, solver="moc", tol=1e-6).to_dict()
+    assert moc["scene"]["impactor"]["path"] == "prescribed"
+    assert moc["contact"]["tangential_velocity"] == 0
+    err = abs(moc["contact"]["duration"] - exact["contact"]["duration"]) / exact["contact"]["duration"]
+    assert err <= moc["accuracy"]["error_estimate"] + exact["accuracy"]["error_estimate"]
+    slid = si.run(free, solver="moc", tol=1e-6).to_dict()
+    assert slid["scene"]["impactor"]["path"] == "free"
+    assert slid["contact"]["tangential_velocity"] < -0.1
+    with pytest.raises(Exception, match="free path"):
+        si.run(free, solver="analytic")
