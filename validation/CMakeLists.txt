@@ -1,6 +1,7 @@
 add_library(stringimpact_validation
   exact/analytic.cpp
   exact/h0.cpp
+  exact/moving_load.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
 target_include_directories(stringimpact_validation PUBLIC
@@ -10,6 +11,11 @@ target_link_libraries(stringimpact_validation PUBLIC stringimpact::core Boost::b
 add_executable(validation_tests exact/tests/analytic_test.cpp)
 target_link_libraries(validation_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(validation_tests)
+
+# The moving point force's exact field (issue 28).
+add_executable(moving_load_tests exact/tests/moving_load_test.cpp)
+target_link_libraries(moving_load_tests PRIVATE stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(moving_load_tests)
 
 # Every registered solver against every other on a β × angle grid (app/registry, so new
 # solvers join automatically).
