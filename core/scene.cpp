@@ -157,6 +157,29 @@ class SectionReader {
   double number_or(std::string_view key, double fallback) const {
     return number(key).value_or(fallback);
   }
+  // A key of two named values, `first` (the default, also when absent) or `second`: true for
+  // `second`. Anything else is an error naming the key, the value and what each one means.
+  bool choice(std::string_view key, std::string_view first, std::string_view first_means,
+              std::string_view second, std::string_view second_means,
+              std::string_view what) const {
+    const toml::node* n = node(key);
+    if (!n) return false;
+    const std::string q = "\"";
+    const auto* str = n->as_string();
+    if (!str)
+      throw SceneError(dotted(key), "expected a string (" + q + std::string(first) + q + " or " +
+                                        q + std::string(second) + q + "), got " + type_name(*n) +
+                                        where(*n));
+    const std::string v = str->get();
+    if (v == second) return true;
+    if (v != first)
+      throw SceneError(dotted(key), "unknown " + std::string(what) + " " + q + v + q + where(*n) +
+                                        "; expected " + q + std::string(first) + q + " (" +
+                                        std::string(first_means) + ") or " + q +
+                                        std::string(second) + q + " (" +
+                                        std::string(second_means) + ")");
+    return false;
+  }
 
  private:
   const toml::table* tbl_;
@@ -294,37 +317,15 @@ Scene scene_from_table(const toml::table& doc) {
     sc.impactor.tangential_speed = imp.required("tangential_speed");
   }
 
-  if (const toml::node* n = imp.node("path")) {
-    const auto* str = n->as_string();
-    if (!str)
-      throw SceneError("impactor.path", "expected a string (\"free\" or \"prescribed\"), got " +
-                                            type_name(*n) + where(*n));
-    const std::string path = str->get();
-    if (path == "prescribed")
-      sc.impactor.path = PathKind::Prescribed;
-    else if (path != "free")
-      throw SceneError("impactor.path", "unknown path \"" + path + "\"" + where(*n) +
-                                            "; expected \"free\" (l'' from the jump condition: the "
-                                            "point slides without friction) or \"prescribed\" (l(t) = "
-                                            "position + tangential_speed t, held by a guide)");
-  }
+  if (imp.choice("path", "free", "l'' from the jump condition: the point slides without friction",
+                 "prescribed", "l(t) = position + tangential_speed t, held by a guide", "path"))
+    sc.impactor.path = PathKind::Prescribed;
 
   // [contact]: law = "rigid" (the default) takes no other key; "hertz" needs stiffness.
   const SectionReader con = section("contact");
-  if (const toml::node* n = con.node("law")) {
-    const auto* str = n->as_string();
-    if (!str)
-      throw SceneError("contact.law", "expected a string (\"rigid\" or \"hertz\"), got " +
-                                          type_name(*n) + where(*n));
-    const std::string law = str->get();
-    if (law == "hertz")
-      sc.contact.law = ContactLaw::Hertz;
-    else if (law != "rigid")
-      throw SceneError("contact.law", "unknown contact law \"" + law + "\"" + where(*n) +
-                                          "; expected \"rigid\" (the point attached while it "
-                                          "touches) or \"hertz\" (F = K delta^p (1 + alpha "
-                                          "delta'))");
-  }
+  if (con.choice("law", "rigid", "the point attached while it touches", "hertz",
+                 "F = K delta^p (1 + alpha delta')", "contact law"))
+    sc.contact.law = ContactLaw::Hertz;
   if (!sc.contact.compliant()) {
     for (std::string_view k : {"stiffness", "exponent", "damping"})
       if (const toml::node* n = con.node(k))
