@@ -57,12 +57,30 @@ void guard_prescribed_path(SolverEntry& e) {
   };
 }
 
+// Likewise a moving load (Scene::moving_load: impactor.force, contact.hold, a massless point,
+// a prescribed path with v2 != 0) for a solver whose traits do not declare moving_load.
+void guard_moving_load(SolverEntry& e) {
+  if (e.traits.moving_load || !e.supports || !e.solve) return;
+  const std::string why = e.name + ": a moving load (impactor.force > 0, contact.hold, "
+                                   "impactor.mass = 0 or a prescribed path with tangential_speed "
+                                   "!= 0) is not modelled by this solver (its traits do not "
+                                   "declare moving_load)";
+  e.supports = [inner = std::move(e.supports), why](const Scene& sc) {
+    return sc.moving_load() ? Support::no(why) : inner(sc);
+  };
+  e.solve = [inner = std::move(e.solve), why](const Scene& sc, const SolverOptions& o) {
+    if (sc.moving_load()) throw SolverError(why);
+    return inner(sc, o);
+  };
+}
+
 template <Solver S>
 SolverEntry built_in() {
   SolverEntry e = make_entry<S>();
   e.origin = "built-in";
   guard_compliant(e);
   guard_prescribed_path(e);
+  guard_moving_load(e);
   return e;
 }
 
@@ -211,6 +229,7 @@ void register_solvers(std::vector<SolverEntry> batch) {
       if (e.origin.empty()) e.origin = "program";
       guard_compliant(e);
       guard_prescribed_path(e);
+      guard_moving_load(e);
       list.push_back(std::move(e));
     }
   } catch (...) {  // all or none
@@ -275,6 +294,7 @@ nlohmann::json solvers_json(const Scene& scene) {
                         {"exact", t.exact},
                         {"compliant", t.compliant_contact},
                         {"prescribed_path", t.prescribed_path},
+                        {"moving_load", t.moving_load},
                         {"auto_rank", t.auto_rank ? nlohmann::json(*t.auto_rank)
                                                   : nlohmann::json(nullptr)},
                         {"finest_tol", t.finest_tol > 0 ? nlohmann::json(t.finest_tol)

@@ -57,7 +57,9 @@ int list_solvers(const std::string& scene_path, const std::vector<std::string>& 
               << "    prescribed path (impactor.path = \"prescribed\"): "
               << (e.traits.prescribed_path ? "modelled"
                                            : "not modelled (only where symmetry fixes the path)")
-              << "\n";
+              << "\n"
+              << "    moving load (impactor.force, contact.hold, a massless or guided load): "
+              << (e.traits.moving_load ? "modelled" : "not modelled") << "\n";
   }
   std::cout << "auto (the default)\n    " << which << ": "
             << (c.entry ? c.entry->name + " (" + c.note + ")" : c.note) << "\n";

@@ -62,8 +62,22 @@ Dimensionless dimensionless(const Scene& scene, const ContactSummary& c) {
   d.beta = scene.beta();
   d.tau_star = 2 * rho * a * c.duration / m;
   d.z_star = 2 * rho * c.slide / m;
+  if (!(m > 0)) {  // a massless moving force: in its time unit (Scene::time_unit)
+    d.tau_star = c.duration / scene.time_unit();
+    d.z_star = c.slide / (a * scene.time_unit());
+  }
   d.impact_angle_deg = scene.impactor.angle_deg();
   return d;
+}
+
+std::optional<double> moving_load_steady_deflection(const Scene& scene) {
+  const StringParams& s = scene.string;
+  const ImpactorParams& p = scene.impactor;
+  const double a = s.wave_speed(), g2 = 1 - (p.tangential_speed / a) * (p.tangential_speed / a);
+  if (!s.infinite() || !(s.support_stiffness > 0) || !p.prescribed() || !(p.force > 0) ||
+      !(g2 > 0))
+    return std::nullopt;
+  return -p.force / (2 * std::sqrt(s.support_stiffness * s.tension) * std::sqrt(g2));
 }
 
 double point_energy(const Scene& scene, const PointState& s) {

@@ -5,6 +5,7 @@
 
 #include <string_view>
 
+#include <optional>
 #include <vector>
 
 #include "core/numerics/interpolation.hpp"
@@ -91,6 +92,12 @@ double head_potential(const ContactParams& contact, double delta);
 // F ~ (v1 t)^p adds (Navot's expansion of the trapezoid on t^p); ascending, at most 12
 // (moc's and integral's --tol levels).
 std::vector<double> compliant_error_exponents(double p);
+
+// A moving load's steady state under the load (physics.md, "Moving loads"): on an infinite
+// string with a support (h > 0), a prescribed path below the wave speed (|v2| < a) and a force
+// P > 0, the deflection under the load tends to −P/(2 √(kT(1 − v2²/a²))) (a mass riding there
+// carries F = P at rest relative to the load); none otherwise. In the scene's units.
+std::optional<double> moving_load_steady_deflection(const Scene& scene);
 
 // Throws SolverError("<solver>: non-finite state; …") unless every component is finite.
 void require_finite(const PointState& s, std::string_view solver);

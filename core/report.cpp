@@ -130,6 +130,7 @@ nlohmann::json contact_echo(const ContactParams& c) {
     j["exponent"] = c.exponent;
     j["damping"] = c.damping;
   }
+  j["hold"] = c.hold;
   return j;
 }
 }  // namespace
@@ -151,6 +152,7 @@ nlohmann::json scene_to_json(const Scene& sc) {
               {"velocity_form",
                p.form == VelocityForm::SpeedAngle ? "speed_angle" : "components"}};
   imp["path"] = p.prescribed() ? "prescribed" : "free";
+  imp["force"] = p.force;
   return {{"string", str},
           {"impactor", imp},
           {"contact", contact_echo(sc.contact)},
@@ -201,6 +203,10 @@ nlohmann::json contact_json(const ContactSummary& c) {
   if (c.max_force) j["max_force"] = *c.max_force;
   if (c.max_compression) j["max_compression"] = *c.max_compression;
   if (c.energy_lost) j["energy_lost"] = *c.energy_lost;
+  // A moving load's extremes and its steady state (absent otherwise).
+  if (c.min_force) j["min_force"] = *c.min_force;
+  if (c.max_deflection) j["max_deflection"] = *c.max_deflection;
+  if (c.steady_state_deflection) j["steady_state_deflection"] = *c.steady_state_deflection;
   return j;
 }
 
@@ -346,6 +352,24 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
     if (c.max_force) extra.push_back({"max force", g(*c.max_force)});
     if (c.max_compression) extra.push_back({"max compression", g(*c.max_compression)});
     if (c.energy_lost) extra.push_back({"energy lost (damping)", g(*c.energy_lost)});
+    rows.insert(at, extra.begin(), extra.end());
+  }
+  if (sc.moving_load()) {
+    const auto at = std::find_if(rows.begin(), rows.end(),
+                                 [](const auto& r) { return r.first == "contacts"; });
+    const ImpactorParams& p = sc.impactor;
+    std::vector<std::pair<std::string, std::string>> extra = {
+        {"moving load", std::string(p.massless() ? "a massless force" : "a mass") + " P = " +
+                            g(p.force) + (p.prescribed() ? ", path prescribed at v/a = " +
+                                                               g(p.tangential_speed /
+                                                                 sc.string.wave_speed())
+                                                         : ", path free") +
+                            (sc.contact.hold ? ", contact held" : ", lift-off at F = 0")}};
+    if (!sc.contact.compliant() && c.max_force) extra.push_back({"max force", g(*c.max_force)});
+    if (c.min_force) extra.push_back({"min force", g(*c.min_force)});
+    if (c.max_deflection) extra.push_back({"max deflection under the load", g(*c.max_deflection)});
+    if (c.steady_state_deflection)
+      extra.push_back({"steady-state deflection", g(*c.steady_state_deflection)});
     rows.insert(at, extra.begin(), extra.end());
   }
   if (!o.contacts_note.empty()) {

@@ -57,6 +57,15 @@ std::string_view law_name(ContactLaw law) {
 double Scene::mass_ratio_time() const {
   return impactor.mass / (2.0 * string.density * string.wave_speed());
 }
+double Scene::time_unit() const {
+  if (impactor.mass > 0) return mass_ratio_time();
+  const double h = string.support_frequency();
+  return h > 0 ? 1 / h : 1.0;
+}
+bool Scene::moving_load() const {
+  return impactor.force != 0 || contact.hold || impactor.mass == 0 ||
+         (impactor.prescribed() && impactor.tangential_speed != 0);
+}
 double Scene::beta() const { return string.support_frequency() * mass_ratio_time(); }
 double Scene::damping_ratio() const {
   if (!contact.compliant()) return 0;
@@ -156,6 +165,16 @@ class SectionReader {
   }
   double number_or(std::string_view key, double fallback) const {
     return number(key).value_or(fallback);
+  }
+  // A TOML boolean (true/false), `fallback` when absent.
+  bool boolean_or(std::string_view key, bool fallback) const {
+    const toml::node* n = node(key);
+    if (!n) return fallback;
+    const auto* b = n->as_boolean();
+    if (!b)
+      throw SceneError(dotted(key), "expected a boolean (true or false), got " + type_name(*n) +
+                                        where(*n));
+    return b->get();
   }
   // A key of two named values, `first` (the default, also when absent) or `second`: true for
   // `second`. Anything else is an error naming the key, the value and what each one means.
@@ -320,8 +339,9 @@ Scene scene_from_table(const toml::table& doc) {
   if (imp.choice("path", "free", "l'' from the jump condition: the point slides without friction",
                  "prescribed", "l(t) = position + tangential_speed t, held by a guide", "path"))
     sc.impactor.path = PathKind::Prescribed;
+  sc.impactor.force = imp.number_or("force", 0.0);
 
-  // [contact]: law = "rigid" (the default) takes no other key; "hertz" needs stiffness.
+  // [contact]: law = "rigid" (the default) takes no other key but hold; "hertz" needs stiffness.
   const SectionReader con = section("contact");
   if (con.choice("law", "rigid", "the point attached while it touches", "hertz",
                  "F = K delta^p (1 + alpha delta')", "contact law"))
@@ -338,6 +358,7 @@ Scene scene_from_table(const toml::table& doc) {
     sc.contact.exponent = con.number_or("exponent", sc.contact.exponent);
     sc.contact.damping = con.number_or("damping", 0.0);
   }
+  sc.contact.hold = con.boolean_or("hold", false);
 
   // [run]
   sc.run.t_max = section("run").required("t_max");
@@ -404,24 +425,31 @@ const std::vector<SectionSchema>& scene_schema() {
        "speed + angle_deg or normal_speed + tangential_speed (both, neither or half of one is "
        "an error); " + speed_range,
        {
-           {"mass", "number", "required", "mass", "m, > 0"},
+           {"mass", "number", "required", "mass",
+            "m > 0; 0 only for a massless moving force (path = \"prescribed\", force > 0, "
+            "normal_speed = 0, law = \"rigid\"), whose time unit is 1/h (or the scene's own "
+            "when k = 0)"},
            {"speed", "number", "required (one form)", "length/time",
             "V0 > 0, the impact speed (with angle_deg)"},
            {"angle_deg", "number", "required (one form)", "degree",
             "φ0 in (−90, 90), the velocity's angle from the normal: v1 = V0 cos φ0, "
             "v2 = V0 sin φ0"},
            {"normal_speed", "number", "required (one form)", "length/time",
-            "v1 > 0, the velocity into the string (with tangential_speed)"},
+            "v1 > 0, the velocity into the string (with tangential_speed); 0 allowed with "
+            "force > 0"},
            {"tangential_speed", "number", "required (one form)", "length/time",
-            "v2, the velocity along the string; |v2| < a"},
+            "v2, the velocity along the string; |v2| < a (a prescribed path: |v2| != a)"},
            {"position", "number", "0", "length", "x where the contact starts"},
            {"path", "string", "\"free\"", "1",
             "\"free\" (l'' from the jump condition: the point slides without friction) or "
             "\"prescribed\" (a guide holds it on l(t) = position + tangential_speed t)"},
+           {"force", "number", "0", "force",
+            "P >= 0, a constant force on the point towards the string (a weight m g): "
+            "m u0'' = F - P"},
        }},
       {"contact",
        "how the point meets the string: law = \"rigid\" (the default: attached while it "
-       "touches) takes no other key; law = \"hertz\", a compliant head with the compression "
+       "touches) takes no other key but hold; law = \"hertz\", a compliant head with the compression "
        "delta = u(l, t) - u0 and the force F = K delta^p (1 + alpha delta') >= 0",
        {
            {"law", "string", "\"rigid\"", "1",
@@ -433,6 +461,9 @@ const std::vector<SectionSchema>& scene_schema() {
                 "]: 1 a linear spring, 1.5 Hertz, 2-3.5 piano felt"},
            {"damping", "number", "0 (hertz)", "time/length",
             "alpha >= 0, Hunt-Crossley: F = K delta^p (1 + alpha delta'); 0: elastic"},
+           {"hold", "boolean", "false", "1",
+            "false: the contact ends where its force reaches zero (lift-off); true: bilateral, "
+            "it lasts to t_max (with hertz: p = 1, alpha = 0 only)"},
        }},
       {"run", "how long a run may last",
        {
@@ -537,13 +568,42 @@ void validate(const Scene& sc) {
   finite("string.support_stiffness", s.support_stiffness);
   if (s.support_stiffness < 0)
     throw SceneError("string.support_stiffness", "must be >= 0, got " + fmt(s.support_stiffness));
-  positive("impactor.mass", p.mass);
+  finite("impactor.mass", p.mass);
+  finite("impactor.force", p.force);
+  if (p.force < 0)
+    throw SceneError("impactor.force",
+                     "must be >= 0 (a force on the point towards the string), got " + fmt(p.force));
+  const std::string v1_key = polar ? "impactor.speed" : "impactor.normal_speed";
+  if (!(p.mass > 0)) {
+    if (p.mass < 0)
+      throw SceneError("impactor.mass", "must be > 0 (or 0 for a massless moving force), got " +
+                                            fmt(p.mass));
+    // m = 0: a massless moving force, the only meaning a point without mass has here.
+    if (!p.prescribed())
+      throw SceneError("impactor.mass",
+                       "0 (a massless moving force) needs impactor.path = \"prescribed\": "
+                       "nothing else holds a massless point on its path");
+    if (!(p.force > 0))
+      throw SceneError("impactor.force",
+                       "must be > 0 with impactor.mass = 0 (a massless moving force), got " +
+                           fmt(p.force));
+    if (sc.contact.compliant())
+      throw SceneError("contact.law",
+                       "\"hertz\" with impactor.mass = 0: a massless head passes the force "
+                       "straight through its spring; use contact.law = \"rigid\" for a moving "
+                       "force");
+    if (p.normal_speed != 0)
+      throw SceneError(v1_key, "a massless moving force (impactor.mass = 0) has no velocity "
+                               "into the string: set impactor.normal_speed = 0, got " +
+                                   fmt(p.normal_speed));
+  }
   finite("impactor.position", p.position);
-  finite(polar ? "impactor.speed" : "impactor.normal_speed", p.normal_speed);
+  finite(v1_key, p.normal_speed);
   finite(polar ? "impactor.speed" : "impactor.tangential_speed", p.tangential_speed);
-  if (!(p.normal_speed > 0))
-    throw SceneError(polar ? "impactor.speed" : "impactor.normal_speed",
-                     "the normal speed v1 must be > 0 (moving into the string), got " +
+  if (!(p.normal_speed > 0) && !(p.normal_speed == 0 && p.force > 0))
+    throw SceneError(v1_key,
+                     "the normal speed v1 must be > 0 (moving into the string), or 0 with "
+                     "impactor.force > 0 (a load set down on the string), got " +
                          fmt(p.normal_speed));
   const double a = s.wave_speed();
   // The derived groups every solver uses must be finite too: finite keys can still overflow
@@ -557,23 +617,47 @@ void validate(const Scene& sc) {
     throw SceneError("string.support_stiffness",
                      "h = sqrt(k/rho) = " + fmt(h) + " and beta = h m/(2 rho a) = " +
                          fmt(h * mu) + " must be finite, got k = " + fmt(s.support_stiffness));
-  if (!std::isfinite(mu) || !(mu > 0))
+  if (p.mass > 0 && (!std::isfinite(mu) || !(mu > 0)))
     throw SceneError("impactor.mass", "the time unit mu = m/(2 rho a) = " + fmt(mu) +
                                           " is out of double range, m = " + fmt(p.mass));
-  if (!(std::abs(p.tangential_speed) < a))
+  if (!p.prescribed()) {
+    if (!(std::abs(p.tangential_speed) < a))
+      throw SceneError(polar ? "impactor.speed" : "impactor.tangential_speed",
+                       "|tangential speed| must be below the wave speed a = sqrt(T/rho) = " +
+                           fmt(a) + ", got " + fmt(p.tangential_speed) +
+                           " (a guided load may run above it: impactor.path = \"prescribed\")");
+  } else if (!(std::abs(std::abs(p.tangential_speed) / a - 1) >= min_resonance_gap)) {
     throw SceneError(polar ? "impactor.speed" : "impactor.tangential_speed",
-                     "|tangential speed| must be below the wave speed a = sqrt(T/rho) = " +
-                         fmt(a) + ", got " + fmt(p.tangential_speed));
+                     "|tangential speed| = " + fmt(std::abs(p.tangential_speed)) +
+                         " is the wave speed a = sqrt(T/rho) = " + fmt(a) +
+                         " to within a relative " + fmt(min_resonance_gap) +
+                         ": a load moving at the wave speed is resonant (its deflection grows "
+                         "without bound); |v2|/a must differ from 1 by at least that");
+  }
   // Squares of the speeds (energies, K) must neither underflow nor overflow in double
   // precision once the solvers have scaled them by a: a documented limit, not a NaN later.
   const double ratio = p.speed() / a;
-  if (!(p.normal_speed / a >= min_speed_ratio) || !(ratio <= max_speed_ratio))
-    throw SceneError(polar ? "impactor.speed" : "impactor.normal_speed",
+  if (!(p.normal_speed / a >= min_speed_ratio || p.normal_speed == 0) ||
+      !(ratio <= max_speed_ratio))
+    throw SceneError(v1_key,
                      "the normal speed and the speed must lie within [" + fmt(min_speed_ratio) +
                          ", " + fmt(max_speed_ratio) +
                          "] times the wave speed a = " + fmt(a) +
                          " (squared speeds would leave double precision), got normal speed " +
                          fmt(p.normal_speed) + ", speed " + fmt(p.speed()));
+  // The force in the solvers' units is P/T (core/units.hpp).
+  if (p.force > 0 && !(p.force / s.tension >= std::numeric_limits<double>::min() &&
+                       p.force / s.tension <= std::numeric_limits<double>::max()))
+    throw SceneError("impactor.force", "P/T = " + fmt(p.force / s.tension) +
+                                           " is out of double range (the solvers' scaled force; "
+                                           "P = " + fmt(p.force) + ", T = " + fmt(s.tension) + ")");
+  if (sc.contact.hold && sc.contact.compliant() &&
+      !(sc.contact.exponent == 1 && sc.contact.damping == 0))
+    throw SceneError("contact.hold",
+                     "true with contact.law = \"hertz\" needs a linear spring (exponent = 1, "
+                     "damping = 0, the moving oscillator): a head with p = " +
+                         fmt(sc.contact.exponent) + ", alpha = " + fmt(sc.contact.damping) +
+                         " cannot pull");
   positive("run.t_max", sc.run.t_max);
 
   if (sc.contact.compliant()) {
@@ -608,25 +692,32 @@ void validate(const Scene& sc) {
   }
   // Every solver runs the scene in its canonical units (core/units.hpp: times in mu, lengths
   // in a mu). A subnormal mu has lost its digits (and hung moc): refused here.
-  if (mu < std::numeric_limits<double>::min())
+  if (p.mass > 0 && mu < std::numeric_limits<double>::min())
     throw SceneError("impactor.mass",
                      "the time unit mu = m/(2 rho a) = " + fmt(mu) +
                          " is subnormal (below " + fmt(std::numeric_limits<double>::min()) +
                          "): the solvers' scaled scene (times in mu) would lose its digits; "
                          "m = " + fmt(p.mass) + ", rho = " + fmt(s.density) + ", a = " + fmt(a));
-  // No time may overflow once divided by mu (the canonical run would never end).
+  // A massless load's time unit is 1/h (Scene::time_unit): it must be a normal number too.
+  const double tu = sc.time_unit();
+  if (!(tu >= std::numeric_limits<double>::min() && tu <= std::numeric_limits<double>::max()))
+    throw SceneError("string.support_stiffness",
+                     "the time unit 1/h of a massless moving force, 1/sqrt(k/rho) = " + fmt(tu) +
+                         ", is out of double range (k = " + fmt(s.support_stiffness) + ")");
+  const std::string unit_name = p.mass > 0 ? "mu = m/(2 rho a)" : h > 0 ? "1/h" : "1";
+  // No time may overflow once divided by the time unit (the canonical run would never end).
   const auto in_mu = [&](const std::string& key, double t) {
-    if (!std::isfinite(t / mu))
-      throw SceneError(key, fmt(t) + " is " + fmt(t / mu) +
-                                " time units mu = m/(2 rho a) = " + fmt(mu) +
+    if (!std::isfinite(t / tu))
+      throw SceneError(key, fmt(t) + " is " + fmt(t / tu) + " time units " + unit_name +
+                                " = " + fmt(tu) +
                                 ": out of double range in the solvers' units (at most " +
-                                fmt(std::numeric_limits<double>::max() * mu) + " here)");
+                                fmt(std::numeric_limits<double>::max() * tu) + " here)");
   };
   in_mu("run.t_max", sc.run.t_max);
   for (double t : sc.output.snapshot_times) in_mu("output.snapshot_times", t);
   // beta^2 = k mu^2/rho is the canonical support stiffness: a support may neither vanish from
   // the canonical scene (beta^2 underflowing) nor overflow it.
-  const double beta2 = h * mu * h * mu;
+  const double beta2 = h * tu * h * tu;
   if (s.support_stiffness > 0 && !(beta2 >= std::numeric_limits<double>::min()))
     throw SceneError("string.support_stiffness",
                      "beta^2 = (h m/(2 rho a))^2 = " + fmt(beta2) +

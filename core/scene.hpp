@@ -44,13 +44,19 @@ enum class VelocityForm { SpeedAngle, Components };
 enum class PathKind { Free, Prescribed };
 
 struct ImpactorParams {
-  double mass = 2.0;              // m
-  double normal_speed = 0.0;      // v1 > 0: moving into the string
-  double tangential_speed = 0.0;  // v2, |v2| < a
+  double mass = 2.0;              // m > 0; 0 only for a massless moving force (see below)
+  double normal_speed = 0.0;      // v1 > 0: moving into the string (0 allowed with a force
+                                  // or a held contact)
+  double tangential_speed = 0.0;  // v2, |v2| < a (a prescribed path may run above a)
   double position = 0.0;          // x where contact starts
   VelocityForm form = VelocityForm::SpeedAngle;
   PathKind path = PathKind::Free;
   bool prescribed() const { return path == PathKind::Prescribed; }
+  // P ≥ 0, a constant force on the point towards the string (towards −u, like a weight m g
+  // or a pantograph's uplift): m u0″ = F − P. With mass = 0 (a prescribed path only) the
+  // point is a moving force: the string carries P at l(t) (physics.md, "Moving loads").
+  double force = 0.0;
+  bool massless() const { return mass == 0; }
 
   double speed() const;           // V0 = sqrt(v1² + v2²)
   double angle_deg() const;       // φ0 = atan(v2/v1), from the normal
@@ -68,6 +74,10 @@ struct ContactParams {
   double stiffness = 0;   // K > 0, force/length^p (hertz)
   double exponent = 1.5;  // p ≥ 1 (1: a linear spring; 3/2: Hertz; 2–3.5: piano felt)
   double damping = 0;     // α ≥ 0, Hunt–Crossley, time/length
+  // false (the default): the contact ends where its force reaches zero (lift-off); true: it is
+  // bilateral and lasts to t_max (the force may pull; with law = "hertz" only the linear spring,
+  // p = 1 and α = 0, can: a moving oscillator).
+  bool hold = false;
   bool compliant() const { return law == ContactLaw::Hertz; }
   static constexpr double max_exponent = 10;  // the documented range of p: [1, 10]
 };
@@ -97,6 +107,13 @@ struct Scene {
 
   // Derived groups of seed 000 / physics.md.
   double mass_ratio_time() const;  // μ = m/(2ρa): the natural time unit
+  // The time unit the solvers scale by (core/units.hpp): μ when m > 0; for a massless moving
+  // force (m = 0, where μ = 0) 1/h on a supported string, else the scene's own unit (1).
+  double time_unit() const;
+  // A moving-load scene (issue 28's keys): a force on the point, a held contact, a massless
+  // point, or a prescribed path along the string (v2 ≠ 0: the guide does work). A solver must
+  // declare SolverTraits::moving_load to be given one (app/registry).
+  bool moving_load() const;
   double beta() const;             // β = h m/(2ρa)
   // The first contact provably never ends, however long the run: on an infinite string without
   // a support (h = 0) a rigid contact's force decays like e^(−t/μ); a linear spring (p = 1,
@@ -169,6 +186,9 @@ Scene parse_scene_file(const std::string& path, const std::vector<std::string>& 
 
 // The documented range of normal_speed/a and speed/a (docs/scenes.md).
 inline constexpr double min_speed_ratio = 1e-100, max_speed_ratio = 1e100;
+// How close a prescribed path may come to the wave speed: | |v2|/a − 1 | ≥ this (|v2| = a is
+// resonant; a solver may ask for more in its supports()).
+inline constexpr double min_resonance_gap = 1e-6;
 
 // Validate physical sanity; throws SceneError. parse_scene calls it.
 void validate(const Scene& scene);

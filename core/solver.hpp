@@ -61,6 +61,12 @@ struct ContactSummary {
   // (∫ K δ^p α δ′² dt; 0 when α = 0). Not covered by Accuracy::error_estimate (the solver's
   // header says how it computes them).
   std::optional<double> max_force{}, max_compression{}, energy_lost{};
+  // A moving load (Scene::moving_load): the smallest force over the first contact (negative
+  // where a held contact pulls), the largest deflection under the load, max |u(l(t), t)|
+  // (signed: the value of u there), and, where one exists (h > 0, |v2| < a, a constant force
+  // held), the steady state's deflection under the load, −P/(2 √(kT(1 − v²/a²))), for a check.
+  // Not covered by the error estimate.
+  std::optional<double> min_force{}, max_deflection{}, steady_state_deflection{};
 };
 
 // One contact of a run that may have several (a bounded string can catch the point
@@ -195,6 +201,10 @@ struct SolverTraits {
   // solver that does not declare it, unless the path is fixed by symmetry anyway
   // (Scene::path_fixed_by_symmetry: a free and a prescribed path are then the same problem).
   bool prescribed_path = false;
+  // It models the moving-load keys (Scene::moving_load: impactor.force, contact.hold, a massless
+  // point, a prescribed path with v2 ≠ 0) where its supports() accepts the scene. The registry
+  // refuses such a scene to a solver that does not declare it.
+  bool moving_load = false;
   // Conformance cases (validation/conformance/conformance.hpp) it cannot do, with the reason; the suite
   // reports them as skipped.
   std::vector<std::pair<std::string, std::string>> skips;

@@ -6,11 +6,13 @@
 namespace stringimpact {
 
 Scene to_canonical(const Scene& sc, UnitScales& u) {
-  const double a = sc.string.wave_speed(), mu = sc.mass_ratio_time();
+  // mu = m/(2 rho a); a massless moving force has none, and scales by 1/h (Scene::time_unit).
+  const double a = sc.string.wave_speed(), mu = sc.time_unit();
   u.time = mu;
   u.length = a * mu;
   u.speed = a;
-  u.mass = sc.impactor.mass / 2;
+  // The string's mass over a length a mu, rho a mu: m/2 when mu = m/(2 rho a).
+  u.mass = sc.impactor.mass > 0 ? sc.impactor.mass / 2 : sc.string.density * a * mu;
   u.origin = sc.impactor.position;
 
   Scene c = sc;
@@ -21,7 +23,10 @@ Scene to_canonical(const Scene& sc, UnitScales& u) {
   // Distances to the ends first, then scaled: x − x0 is exact where x and x0 are close.
   if (sc.string.left_end) c.string.left_end = (*sc.string.left_end - u.origin) / u.length;
   if (sc.string.right_end) c.string.right_end = (*sc.string.right_end - u.origin) / u.length;
-  c.impactor.mass = 2;
+  c.impactor.mass = sc.impactor.mass > 0 ? 2 : 0;
+  // The force unit is (m/2) a mu/mu^2 = rho a^2 = T.
+  c.impactor.force = sc.impactor.force / sc.string.tension;
+  if (sc.string.tension == 1) c.impactor.force = sc.impactor.force;
   c.impactor.position = 0;
   c.impactor.normal_speed = sc.impactor.normal_speed / a;
   c.impactor.tangential_speed = sc.impactor.tangential_speed / a;
@@ -47,6 +52,9 @@ void from_canonical(Outcome& o, const UnitScales& u) {
   c.slide *= u.length;
   c.deflection *= u.length;
   if (c.max_force) *c.max_force *= u.force();
+  if (c.min_force) *c.min_force *= u.force();
+  if (c.max_deflection) *c.max_deflection *= u.length;
+  if (c.steady_state_deflection) *c.steady_state_deflection *= u.length;
   if (c.max_compression) *c.max_compression *= u.length;
   if (c.energy_lost) *c.energy_lost *= u.energy();
   for (ContactRecord& r : o.contacts) {

@@ -50,6 +50,8 @@ const std::map<std::string, Sample>& samples() {
       {"impactor.tangential_speed", {"-0.5", &components, -0.5}},
       {"impactor.position", {"1.5", &polar, 1.5}},
       {"impactor.path", {"\"prescribed\"", &polar, "prescribed"}},
+      {"impactor.force", {"0.375", &polar, 0.375}},
+      {"contact.hold", {"true", &polar, true}},
       {"run.t_max", {"42", &polar, 42.0}},
       {"output.snapshot_times", {"[0.5, 2]", &polar, nlohmann::json::array({0.5, 2.0})}},
       {"output.snapshot_points", {"17", &polar, 17}},
@@ -91,7 +93,8 @@ std::string without(const std::string& text, const si::SectionSchema& sec,
 }  // namespace
 
 TEST(SceneSchema, SectionsAndKeysAreDescribed) {
-  const std::set<std::string> types = {"number", "integer", "array of numbers", "string"};
+  const std::set<std::string> types = {"number", "integer", "array of numbers", "string",
+                                         "boolean"};
   ASSERT_FALSE(si::scene_schema().empty());
   for (const auto& sec : si::scene_schema()) {
     EXPECT_FALSE(sec.meaning.empty()) << sec.name;
