@@ -150,13 +150,17 @@ std::vector<double> compliant_error_exponents(double p) {
 double contact_duration_lower_bound(const Scene& scene) {
   const double mu = scene.mass_ratio_time(), beta = scene.beta(), a = scene.string.wave_speed();
   double t = scene.run.t_max;
-  if (beta > 0) t = std::min(t, 0.9 * mu * std::max(std::numbers::pi / std::sqrt(beta), 1.84 / beta));
+  // A held contact and a massless moving force last the whole run (to t_max, or to an end).
+  const bool whole_run = scene.contact.hold || scene.impactor.massless();
+  if (beta > 0 && !whole_run)
+    t = std::min(t, 0.9 * mu * std::max(std::numbers::pi / std::sqrt(beta), 1.84 / beta));
   const double x0 = scene.impactor.position;
   if (scene.string.right_end) t = std::min(t, (*scene.string.right_end - x0) / a);
   if (scene.string.left_end) t = std::min(t, (x0 - *scene.string.left_end) / a);
   // A compliant head may leave sooner than a rigid one (the spring throws it back), but not
   // sooner than 0.9 of min(τ_rigid, τ_dashpot) (core/contact.hpp; the rigid term is above).
-  if (scene.contact.compliant()) t = std::min(t, 0.9 * head_contact_lower_bound(scene));
+  if (scene.contact.compliant() && !whole_run)
+    t = std::min(t, 0.9 * head_contact_lower_bound(scene));
   return t;
 }
 
