@@ -29,7 +29,9 @@ ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) 
   c.deflection = end.u0;
   const double v1 = scene.impactor.normal_speed, v2 = scene.impactor.tangential_speed;
   const double den = v1 * v1 + v2 * v2;
-  if (den > 1e-290 && den < 1e290) {
+  if (den == 0) {  // a load set down at rest (v1 = v2 = 0): nothing to restitute
+    c.restitution = 0;
+  } else if (den > 1e-290 && den < 1e290) {
     c.restitution = (end.w * end.w + end.v * end.v) / den;
   } else {  // squares out of range (a very slow or fast point, a linear scene): scaled by V0
     const double V = std::max(std::abs(v1), std::abs(v2));

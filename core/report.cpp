@@ -222,6 +222,8 @@ nlohmann::json trace_level_json(const Outcome& o) {
 
 std::string contact_warning(const Scene& sc, const Outcome& o) {
   if (o.contact.ended) return "";
+  // A held contact and a massless moving force last to t_max by design: nothing to warn of.
+  if (sc.contact.hold || sc.impactor.massless()) return "";
   const Dimensionless d = dimensionless(sc, o.contact);
   // Without a support on an infinite string (the h = 0 reduction) the force decays like
   // e^(-t/mu) and never reaches zero: a longer run would not end the contact.
@@ -364,7 +366,9 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
                                                                g(p.tangential_speed /
                                                                  sc.string.wave_speed())
                                                          : ", path free") +
-                            (sc.contact.hold ? ", contact held" : ", lift-off at F = 0")}};
+                            (p.massless()       ? ", acting throughout"
+                             : sc.contact.hold ? ", contact held"
+                                               : ", lift-off at F = 0")}};
     if (!sc.contact.compliant() && c.max_force) extra.push_back({"max force", g(*c.max_force)});
     if (c.min_force) extra.push_back({"min force", g(*c.min_force)});
     if (c.max_deflection) extra.push_back({"max deflection under the load", g(*c.max_deflection)});

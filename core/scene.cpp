@@ -66,6 +66,9 @@ bool Scene::moving_load() const {
   return impactor.force != 0 || contact.hold || impactor.mass == 0 ||
          (impactor.prescribed() && impactor.tangential_speed != 0);
 }
+double Scene::speed_scale() const {
+  return std::max(impactor.speed(), impactor.force / (2 * string.density * string.wave_speed()));
+}
 double Scene::beta() const { return string.support_frequency() * mass_ratio_time(); }
 double Scene::damping_ratio() const {
   if (!contact.compliant()) return 0;

@@ -114,6 +114,9 @@ struct Scene {
   // point, or a prescribed path along the string (v2 ≠ 0: the guide does work). A solver must
   // declare SolverTraits::moving_load to be given one (app/registry).
   bool moving_load() const;
+  // The speed scale of relative errors (the driver's levels): V0, or P/(2ρa) where that is
+  // larger (a load set down on the string: the speed the force gives the string under it).
+  double speed_scale() const;
   double beta() const;             // β = h m/(2ρa)
   // The first contact provably never ends, however long the run: on an infinite string without
   // a support (h = 0) a rigid contact's force decays like e^(−t/μ); a linear spring (p = 1,

@@ -16,6 +16,10 @@ gtest_discover_tests(validation_tests)
 add_executable(moving_load_tests exact/tests/moving_load_test.cpp)
 target_link_libraries(moving_load_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(moving_load_tests)
+# The analytic solver's moving loads (reduction 5) through the driver.
+add_executable(analytic_moving_tests exact/tests/analytic_moving_test.cpp)
+target_link_libraries(analytic_moving_tests PRIVATE stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(analytic_moving_tests)
 
 # Every registered solver against every other on a β × angle grid (app/registry, so new
 # solvers join automatically).

@@ -66,7 +66,7 @@ inline void refuse_over_work(const Scene& scene, const SolverOptions& opt, const
   if (model.fits(n, t_run)) return;
   const double work = model.work(n, t_run);
   using detail::sci;
-  const double mu = scene.mass_ratio_time();
+  const double mu = scene.time_unit();
   const auto res = [](double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.0f", x);

@@ -603,8 +603,8 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   DriverSettings S = settings_of(d, scene, opt);
   LevelSettings& set = S.levels;
   set.solver = D::name.data();
-  set.mu = scene.mass_ratio_time();
-  set.V0 = scene.impactor.speed();
+  set.mu = scene.time_unit();  // μ; a massless moving force's own unit (Scene::time_unit)
+  set.V0 = scene.speed_scale();
   set.progress = opt.progress;
   set.tol = opt.effective_tol() / S.safety;
   auto ctx = make_context(d, scene, opt, S);

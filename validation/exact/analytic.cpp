@@ -3,6 +3,7 @@
 #include "validation/exact/analytic.hpp"
 
 #include "core/numerics/budget.hpp"
+#include "validation/exact/moving_load.hpp"
 
 #include <algorithm>
 #include <array>
@@ -2370,6 +2371,8 @@ using Reduction = AnalyticContext::Reduction;
 
 // Which of the three reductions a supported scene is.
 Reduction reduction_of(const Scene& scene) {
+  if (scene.moving_load() && !scene.contact.compliant())
+    return scene.impactor.massless() ? Reduction::moving_force : Reduction::moving_mass;
   if (scene.contact.compliant()) {
     if (!scene.string.infinite()) return Reduction::compliant_bounded;
     return scene.contact.exponent == 1 && scene.contact.damping == 0 ? Reduction::compliant_spring
@@ -2968,6 +2971,234 @@ RunResult run_compliant_bounded(const Scene& scene, RunObserver& obs, bool first
   return out;
 }
 
+
+// ---- 5. moving loads on the infinite string (issue 28; physics.md, "Moving loads") ----------
+
+// The first zero of J0: the largest of ∫_0^x J0 over x ≥ 0 is at x = j_{0,1} (∫ J0 oscillates
+// about 1 with decreasing swings after it).
+constexpr double kJ0FirstZero = 2.404825557695773;
+
+// 5a. A massless moving force P on l(t) = x0 + v t (|v| ≠ a), any h ≥ 0: the Duhamel integral
+// (validation/exact/moving_load.hpp). Under a subsonic load W(t) = −(P/2ρa) ∫_0^t J0(hγs) ds
+// and W′ = −(P/2ρa) J0(hγt), γ = √(1 − v²/a²); a supersonic one rides on undisturbed string
+// (W ≡ 0). The string's energy is the work of the force, ∫ −P ū_t dt at the load, ū_t the mean of
+// the two one-sided velocities there: −P W/γ² below the wave speed (ū_t = W′/γ²), and
+// P²|v| t/(2ρ(v² − a²)) above it (the wake's slope P/(ρ(v² − a²)) behind, rest ahead).
+struct MovingForceRun {
+  MovingForce mf;
+  double a = 1, h = 0, gamma = 0;
+  bool subsonic = true;
+  explicit MovingForceRun(const Scene& s) {
+    mf.rho = s.string.density;
+    mf.tension = s.string.tension;
+    mf.support = s.string.support_stiffness;
+    mf.force = s.impactor.force;
+    mf.speed = s.impactor.tangential_speed;
+    mf.x0 = s.impactor.position;
+    a = s.string.wave_speed();
+    h = s.string.support_frequency();
+    subsonic = std::abs(mf.speed) < a;
+    gamma = subsonic ? std::sqrt((1 - mf.speed / a) * (1 + mf.speed / a)) : 0;
+  }
+  double w(double t) const { return subsonic ? moving_force_deflection(mf, t) : 0.0; }
+  double w_dot(double t) const {
+    return subsonic ? -mf.force / (2 * mf.rho * a) * std::cyl_bessel_j(0.0, h * gamma * t) : 0.0;
+  }
+  double string_energy(double t, double w_t) const {
+    if (subsonic) return -mf.force * w_t / (gamma * gamma);
+    const double v = std::abs(mf.speed);
+    return mf.force * mf.force * v * t / (2 * mf.rho * (v - a) * (v + a));
+  }
+  PointState state(double t) const {
+    PointState s;
+    s.t = t;
+    s.u0 = w(t);
+    s.v = w_dot(t);
+    s.l = mf.x0 + mf.speed * t;
+    s.w = mf.speed;
+    return s;
+  }
+};
+
+using MovingSummary = AnalyticContext::MovingSummary;
+
+RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& sum) {
+  const MovingForceRun r(scene);
+  const double t_max = scene.run.t_max;
+  RunResult out;
+  out.ended = false;  // F = P > 0 throughout
+  out.end = r.state(t_max);
+  out.work = 1;
+  sum.max_force = sum.min_force = r.mf.force;
+  // |W| grows to its largest at hγt = j_{0,1} (h > 0), or at t_max (h = 0: W = −P t/(2ρa)).
+  const double t_pk = r.h > 0 && r.subsonic ? kJ0FirstZero / (r.h * r.gamma) : t_max;
+  sum.max_deflection = t_pk < t_max ? r.w(t_pk) : out.end.u0;
+  sum.steady = moving_load_steady_deflection(scene);
+  if (obs.wants_trace()) {
+    Trace tr;
+    for (int i = 0; i <= kTracePoints; ++i) {
+      const double t = t_max * i / kTracePoints;
+      const PointState s = i == kTracePoints ? out.end : r.state(t);
+      tr.push(s.t, s.u0, s.v, s.l, s.w, r.mf.force, r.string_energy(t, s.u0), 0.0);
+    }
+    out.work += kTracePoints;
+    obs.points(std::move(tr));
+  }
+  if (!obs.field_times().empty()) {
+    std::vector<Snapshot> snaps;
+    for (double t : obs.field_times()) {
+      Snapshot sn;
+      sn.t = t;
+      sn.x = snapshot_x(scene, r.a, t, obs.field_points());
+      for (double x : sn.x) sn.u.push_back(moving_force_field(r.mf, x, t));
+      out.work += static_cast<long long>(sn.x.size());
+      snaps.push_back(std::move(sn));
+    }
+    obs.fields(std::move(snaps));
+  }
+  return out;
+}
+
+// 5b. A rigid mass m on l(t) = x0 + v t (|v| < a), with the force P and the initial normal
+// speed v1 ≥ 0, any h ≥ 0. Under the load the string's impulse response is J0(hγ s)/(2ρa), so
+// the held mass is the central impact (2.) with β' = βγ driven by v1 and by P: in τ = t/μ,
+// with w(τ) that central impact's u0/(μ v1) (h = 0: w = e^{−τ} − 1),
+//   u0 = μ v1 w + (P μ²/m) ∫_0^τ w,  u0′ = v1 w′ + (P μ/m) w,  F = m u0″ + P = (m v1/μ) w″ + P (1 + w′)
+// (the transform of the weight's response is that of v1's over s). hold = false: the contact
+// ends at the first zero of F (with P = 0 the central impact's τ*(βγ)); ∫ w by 4-point
+// Gauss–Legendre on the scan's intervals (Δτ ≤ 0.1 min(1, 1/β')), the zero by TOMS 748. The
+// trace's string energy is E0 − P u0 − ½ m (u0′² + v²): it leaves out the guide's work for
+// v ≠ 0 (the power F ū_x v, which this reduction does not compute); no snapshots.
+struct MovingMassRun {
+  const Scene& sc;
+  double mu, m, v1, P, beta_eff, v, x0;
+  explicit MovingMassRun(const Scene& s)
+      : sc(s),
+        mu(s.mass_ratio_time()),
+        m(s.impactor.mass),
+        v1(s.impactor.normal_speed),
+        P(s.impactor.force),
+        v(s.impactor.tangential_speed),
+        x0(s.impactor.position) {
+    const double a = s.string.wave_speed();
+    beta_eff = s.beta() * std::sqrt((1 - v / a) * (1 + v / a));
+  }
+  CentralValue w(double tau) const {
+    if (beta_eff == 0) {
+      const double e = std::exp(-tau);
+      return {std::expm1(-tau), -e, e};
+    }
+    return central_impact(beta_eff, tau);
+  }
+  double force(const CentralValue& c) const { return (m * v1 / mu) * c.force + P * (1 + c.w_dot); }
+  // ∫_a^b w by 4-point Gauss–Legendre (order 8; on the scan's Δτ ≤ 0.1 min(1, 1/β') below
+  // rounding for w's scales, 1 and 1/β').
+  double integral(double a, double b) const {
+    static const double x[2] = {0.3399810435848563, 0.8611363115940526};
+    static const double wt[2] = {0.6521451548625461, 0.3478548451374538};
+    const double c = 0.5 * (a + b), r = 0.5 * (b - a);
+    double s = 0;
+    for (int k = 0; k < 2; ++k) s += wt[k] * (w(c - r * x[k]).w + w(c + r * x[k]).w);
+    return r * s;
+  }
+  PointState state(double tau, const CentralValue& c, double int_w) const {
+    PointState s;
+    s.t = mu * tau;
+    s.u0 = mu * v1 * c.w + (P * mu * mu / m) * int_w;
+    s.v = v1 * c.w_dot + (P * mu / m) * c.w;
+    s.l = x0 + v * s.t;
+    s.w = v;
+    return s;
+  }
+};
+
+RunResult run_moving_mass(const Scene& scene, RunObserver& obs, MovingSummary& sum) {
+  const MovingMassRun r(scene);
+  const double tau_max = scene.run.t_max / r.mu;
+  const double dtau = 0.1 * std::min(1.0, r.beta_eff > 0 ? 1 / r.beta_eff : 1.0);
+  const long long n = std::max<long long>(kTracePoints, static_cast<long long>(std::ceil(tau_max / dtau)));
+  if (n > 2000000)
+    throw SolverError("analytic: the moving mass needs " + std::to_string(n) +
+                      " scan intervals over run.t_max (at most 2e6): shorten run.t_max");
+  const bool hold = scene.contact.hold;
+  // The scan: nodes τ_i, the force there, the cumulative ∫ w; stop at the first sign change of F.
+  std::vector<double> tau{0.0}, iw{0.0};
+  std::vector<CentralValue> cv{r.w(0.0)};
+  double tau_end = tau_max;
+  bool ended = false;
+  long long work = 1;
+  for (long long i = 1; i <= n; ++i) {
+    const double t1 = tau_max * static_cast<double>(i) / static_cast<double>(n);
+    const CentralValue c = r.w(t1);
+    const double I = iw.back() + r.integral(tau.back(), t1);
+    work += 5;
+    if (!hold && r.force(c) <= 0) {
+      // The first zero of F in (τ_{i−1}, τ_i].
+      const double t0 = tau.back();
+      if (r.P == 0 && r.beta_eff > 0) {
+        tau_end = central_impact_end(r.beta_eff).tau_star;
+      } else {
+        std::uintmax_t it = 100;
+        const auto fz = [&](double t) { return r.force(r.w(t)); };
+        const auto br = boost::math::tools::toms748_solve(
+            fz, t0, t1, r.force(cv.back()), r.force(c),
+            boost::math::tools::eps_tolerance<double>(50), it);
+        tau_end = 0.5 * (br.first + br.second);
+        work += static_cast<long long>(it);
+      }
+      ended = true;
+      const CentralValue ce = r.w(tau_end);
+      tau.push_back(tau_end);
+      iw.push_back(iw.back() + r.integral(t0, tau_end));
+      cv.push_back(ce);
+      break;
+    }
+    tau.push_back(t1);
+    iw.push_back(I);
+    cv.push_back(c);
+  }
+  RunResult out;
+  out.ended = ended;
+  out.end = r.state(tau.back(), cv.back(), iw.back());
+  // The extremes over the contact: the scan's nodes, refined by a parabola through the
+  // extreme node and its neighbours (not covered by the error estimate).
+  const auto refine = [&](auto value, bool largest) {
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < tau.size(); ++i)
+      if (largest ? value(i) > value(k) : value(i) < value(k)) k = i;
+    double best = value(k);
+    if (k > 0 && k + 1 < tau.size()) {
+      const double y0 = value(k - 1), y1 = value(k), y2 = value(k + 1);
+      const double den = y0 - 2 * y1 + y2;
+      if (den != 0) best = y1 - 0.125 * (y2 - y0) * (y2 - y0) / den;
+    }
+    return best;
+  };
+  const auto f_at = [&](std::size_t i) { return r.force(cv[i]); };
+  const auto u_at = [&](std::size_t i) { return r.state(tau[i], cv[i], iw[i]).u0; };
+  sum.max_force = refine(f_at, true);
+  sum.min_force = refine(f_at, false);
+  const double umax = refine(u_at, true), umin = refine(u_at, false);
+  sum.max_deflection = std::abs(umin) >= std::abs(umax) ? umin : umax;
+  sum.steady = moving_load_steady_deflection(scene);
+  out.work = work;
+  if (obs.wants_trace()) {
+    const Groups g = groups(scene);
+    const double E0 = initial_energy_of(g);
+    Trace tr;
+    const std::size_t stride = std::max<std::size_t>(1, (tau.size() - 1) / kTracePoints);
+    for (std::size_t i = 0; i < tau.size(); i += stride) {
+      const std::size_t k = i + stride >= tau.size() ? tau.size() - 1 : i;
+      const PointState s = r.state(tau[k], cv[k], iw[k]);
+      const double ep = point_energy_of(g, s);
+      tr.push(s.t, s.u0, s.v, s.l, s.w, r.force(cv[k]), E0 - r.P * s.u0 - ep, ep);
+      if (k == tau.size() - 1) break;
+    }
+    obs.points(std::move(tr));
+  }
+  return out;
+}
+
 }  // namespace
 
 AnalyticContext::AnalyticContext(const Scene& scene, bool first_contact_only)
@@ -2997,6 +3228,8 @@ RunResult AnalyticContext::run(const RunRequest& req) {
     case Reduction::compliant_bounded:
       r = run_compliant_bounded(scene_, req.observer, first_contact_only_, compliant_);
       break;
+    case Reduction::moving_force: r = run_moving_force(scene_, req.observer, moving_); break;
+    case Reduction::moving_mass: r = run_moving_mass(scene_, req.observer, moving_); break;
   }
   if (scene_.contact.compliant()) {
     // The compliant reductions integrate: energy_drift is their energy balance at the end
@@ -3012,6 +3245,13 @@ RunResult AnalyticContext::run(const RunRequest& req) {
 }
 
 void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
+  if (red_ == Reduction::moving_force || red_ == Reduction::moving_mass) {
+    o.contact.max_force = moving_.max_force;
+    o.contact.min_force = moving_.min_force;
+    o.contact.max_deflection = moving_.max_deflection;
+    o.contact.steady_state_deflection = moving_.steady;
+    return;
+  }
   if (scene_.contact.compliant()) {
     o.contact.max_force = compliant_.max_force;
     o.contact.max_compression = compliant_.max_compression;
@@ -3034,6 +3274,38 @@ void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
   o.contacts = contacts_;      // contacts[0] is the first contact itself, bit for bit
   o.contacts_complete = true;  // t_max reached, or no further contact possible
 }
+
+namespace {
+// Empty when analytic covers this moving-load scene (5.), else why not.
+std::string moving_load_refusal(const Scene& scene) {
+  const ImpactorParams& p = scene.impactor;
+  if (!scene.string.infinite())
+    return "analytic: a moving load on a string with ends has no exact reduction here (only on "
+           "the infinite string)";
+  if (scene.contact.compliant())
+    return "analytic: a compliant head under a moving load (the moving oscillator) has no exact "
+           "reduction here; use moc or integral";
+  if (p.massless()) return "";  // 5a: any h, below or above the wave speed
+  if (!p.prescribed() && p.tangential_speed != 0)
+    return "analytic: a mass with a force or a held contact on a free path (skew, "
+           "impactor.path = \"free\") has no exact reduction; use impactor.path = "
+           "\"prescribed\" or moc";
+  const double a = scene.string.wave_speed();
+  if (!(std::abs(p.tangential_speed) < a))
+    return "analytic: a mass moving above the wave speed (|v2| > a) is not modelled (the "
+           "supersonic moving mass); a massless moving force is (impactor.mass = 0)";
+  if (!scene.output.snapshot_times.empty())
+    return "analytic: the field u(x, t) of a moving mass (output.snapshot_times) is not computed "
+           "by this reduction; drop the snapshot times, or use moc";
+  const double beta = scene.beta() * std::sqrt((1 - p.tangential_speed / a) *
+                                               (1 + p.tangential_speed / a));
+  if (scene.string.support_stiffness > 0 && !(beta >= kMinCentralBeta && beta <= kMaxCentralBeta))
+    return "analytic: the moving mass is the central impact with beta gamma = " +
+           detail::sci(beta) + ", outside the inversion's checked range [" +
+           detail::sci(kMinCentralBeta) + ", " + detail::sci(kMaxCentralBeta) + "]";
+  return "";
+}
+}  // namespace
 
 SolverTraits AnalyticDiscretisation::traits() {
   SolverTraits t;
@@ -3059,6 +3331,7 @@ SolverTraits AnalyticDiscretisation::traits() {
       "its error estimate the difference from a 1e-10 run";
   t.compliant_contact = true;  // 4.: central, h = 0 (supports() refuses the rest)
   t.prescribed_path = true;    // 4. with the head held at x0 (v2 = 0); supports() says the rest
+  t.moving_load = true;        // 5.: the infinite string (supports() says the rest)
   t.exact = true;  // --solver auto takes it wherever supports() says yes
   t.auto_rank = 0;
   t.finest_tol = 1e-12;  // its stated estimate (the Laplace contour, the closed forms)
@@ -3066,6 +3339,10 @@ SolverTraits AnalyticDiscretisation::traits() {
 }
 
 Support AnalyticDiscretisation::supports(const Scene& scene) const {
+  if (scene.moving_load()) {
+    std::string why = moving_load_refusal(scene);
+    return why.empty() ? Support::yes() : Support::no(std::move(why));
+  }
   if (scene.contact.compliant()) {
     std::string why = compliant_refusal(scene);
     return why.empty() ? Support::yes() : Support::no(std::move(why));
@@ -3121,6 +3398,14 @@ DriverSettings AnalyticDiscretisation::settings(const Scene& scene, const Solver
       s.path = "compliant-infinite-odeint";
       e.method = "odeint-rkf78 (tolerance 1e-13; estimate: the difference from a 1e-10 run)";
       e.error = kCompliantFloor;  // the run reports its measured estimate (finish)
+      break;
+    case Reduction::moving_force:
+      s.path = "moving-force-duhamel";
+      e.method = "exact";
+      break;
+    case Reduction::moving_mass:
+      s.path = "moving-mass-central-contour";
+      e.method = "laplace-contour";
       break;
     case Reduction::compliant_bounded:
       s.path = "compliant-images-method-of-steps";

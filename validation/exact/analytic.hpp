@@ -67,6 +67,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -376,7 +377,10 @@ std::string compliant_refusal(const Scene& scene);
 class AnalyticContext {
  public:
   // compliant_*: 4a (spring), 4b (infinite), 4c (a string with fixed ends).
-  enum class Reduction { bounded, h0, central, compliant_spring, compliant_infinite, compliant_bounded };
+  enum class Reduction {
+    bounded, h0, central, compliant_spring, compliant_infinite, compliant_bounded,
+    moving_force, moving_mass  // 5a, 5b
+  };
   explicit AnalyticContext(const Scene& scene, bool first_contact_only = false);
   RunResult run(const RunRequest& req);
   WorkModel work_model() const;
@@ -389,6 +393,12 @@ class AnalyticContext {
     double error = 0;
     std::vector<ContactRecord> contacts;  // fixed ends (4c) only
   };
+  // What a moving-load run (5.) leaves for finish(): the force's and the deflection's extremes,
+  // the steady state.
+  struct MovingSummary {
+    double max_force = 0, min_force = 0, max_deflection = 0;
+    std::optional<double> steady;
+  };
 
  private:
   const Scene& scene_;
@@ -396,6 +406,7 @@ class AnalyticContext {
   bool first_contact_only_ = false;
   std::vector<ContactRecord> contacts_;  // the bounded string's, from the last run
   CompliantSummary compliant_;
+  MovingSummary moving_;
 };
 
 struct AnalyticDiscretisation {
