@@ -334,6 +334,9 @@ Outcome solve_scan_point(const SolverEntry& entry, const Scene& scene, const Sol
   if (o.solver.empty()) o.solver = entry.name;
   settle_tolerance(o, opt);
   const bool never = scene.contact_never_ends();
+  // A held contact and a massless moving force last to run.t_max by design: the state there
+  // is the answer (a sweep of them records it; there is no duration to scan for jumps).
+  if (!o.contact.ended && (scene.contact.hold || scene.impactor.massless())) return o;
   if (!o.contact.ended) {
     if (never && not_ended == NotEnded::keep_if_never_ends) return o;
     if (never)

@@ -61,6 +61,40 @@ unset multiplot
 set output
 )GP";
 
+// The picture of a moving-load sweep (the record's max_deflection is filled): the largest
+// deflection under the load against x, with the steady state -P/(2 sqrt(kT(1 - v^2/a^2)))
+// where it exists (the critical-speed resonance curve when x is v/a), and the force's range.
+// Columns as sweep_csv writes them: 14 max_deflection, 15 steady_state_deflection,
+// 16 max_force, 17 min_force (empty cells where absent: gnuplot skips them).
+const char* const moving_body = R"GP(
+set output ARG1
+set datafile separator ','
+set grid
+set autoscale xfix
+set xlabel ARG3 noenhanced
+set multiplot layout 2,1 title ARG2 noenhanced font ',13'
+set title 'deflection under the load'
+set ylabel 'u(l(t), t) [L]'
+set key above horizontal
+plot 'sweep.csv' skip 3 using 2:14 with lines lt 1 lw 2 title 'largest deflection over the run', \
+     'sweep.csv' skip 3 using 2:15 with lines lt 2 dt 2 title 'steady state -P/(2 (kT(1 - v^2/a^2))^{1/2})', \
+     'sweep.csv' skip 3 using 2:12 with lines lt 3 title 'at the end of the run'
+set title 'contact force'
+set ylabel 'F [M L/T^2]'
+set label 1 ARG4 noenhanced at screen 0.99, screen 0.015 right font ',9' tc rgb '#555555'
+plot 'sweep.csv' skip 3 using 2:16 with lines lt 1 title 'largest', \
+     'sweep.csv' skip 3 using 2:17 with lines lt 2 title 'smallest'
+unset multiplot
+set output
+)GP";
+
+// A moving-load sweep: the rows' records carry the moving load's extremes.
+bool moving_load_sweep(const SweepResult& r) {
+  return std::any_of(r.rows.begin(), r.rows.end(), [](const SweepRow& row) {
+    return row.outcome.contact.max_deflection.has_value();
+  });
+}
+
 }  // namespace
 
 SweepResult run_sweep(const Scene& base, const std::string& key, double from, double to,
@@ -132,13 +166,16 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
          " jump(s) of the duration; a blank line separates the branches\n";
   out += r.key +
          ",x,segment,duration,ended,velocity_ratio,restitution,normal_velocity,"
-         "tangential_velocity,slide,reflection_angle_deg,deflection,error_estimate\n";
+         "tangential_velocity,slide,reflection_angle_deg,deflection,error_estimate";
+  // A moving load adds its extremes and its steady state (empty cells where absent).
+  const bool moving = moving_load_sweep(r);
+  out += moving ? ",max_deflection,steady_state_deflection,max_force,min_force\n" : "\n";
   int segment = 0;
   for (const SweepRow& row : r.rows) {
     const ContactSummary& c = row.outcome.contact;
     const double V = row.speed;
     const std::vector<double> cols = {row.value,         opt.x_scale * row.value,
-                                      c.duration,        c.normal_velocity / V,
+                                      c.duration,        V > 0 ? c.normal_velocity / V : 0.0,
                                       c.restitution,     c.normal_velocity,
                                       c.tangential_velocity, c.slide,
                                       c.reflection_angle_deg, c.deflection,
@@ -162,6 +199,12 @@ std::string sweep_csv(const SweepResult& r, const SweepOptions& opt, const std::
       out += ',';
       out += g17(cols[k]);
     }
+    if (moving)
+      for (const std::optional<double>& x :
+           {c.max_deflection, c.steady_state_deflection, c.max_force, c.min_force}) {
+        out += ',';
+        if (x && std::isfinite(*x)) out += g17(*x);
+      }
     out += '\n';
   }
   return out;
@@ -188,7 +231,8 @@ std::vector<fs::path> write_sweep_files(OutputDir& out, const SweepResult& r,
                               gfmt(r.stats.first, 6) + " to " + gfmt(r.stats.last, 6);
     std::string msg;
     const std::string name = plot_file("sweep", opt.plot_format);
-    if (out.plot(name, plot_head(opt.plot_format, 1200, 1000) + sweep_body,
+    if (out.plot(name, plot_head(opt.plot_format, 1200, 1000) +
+                           (moving_load_sweep(r) ? moving_body : sweep_body),
                  {title, plot_x_label(r, opt), scene_units_note}, msg) == PlotStatus::written) {
       written.push_back(dir / name);
     } else if (messages) {
