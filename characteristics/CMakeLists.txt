@@ -32,3 +32,8 @@ add_executable(characteristics_compliant_tests tests/moc_compliant_test.cpp)
 target_link_libraries(characteristics_compliant_tests PRIVATE stringimpact::characteristics
   GTest::gtest_main)
 gtest_discover_tests(characteristics_compliant_tests PROPERTIES LABELS "moc")
+
+add_executable(characteristics_moving_tests tests/moc_moving_test.cpp)
+target_link_libraries(characteristics_moving_tests PRIVATE stringimpact::characteristics
+  stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(characteristics_moving_tests PROPERTIES LABELS "moc")

@@ -299,6 +299,9 @@ struct GridState {
   int cross_node = -1;  // in flight: the first node where the string is above the point
   // A compliant head: the compression at the last node and the energy the damping has taken.
   double head_delta = 0, head_lost = 0;
+  // A moving load: the guide's work v2 Σ I_s ū_x and impulse Σ I_s ū_x so far (I_s the
+  // string's impulse on the point over a step, ū_x the step's mean slope).
+  double guide_work = 0, guide_impulse = 0;
   std::vector<Kink> in_a, in_b, out_a, out_b;  // incoming (not yet at the point) / outgoing
   std::vector<Sample> right_pending, left_pending;
   std::vector<Snapshot> snaps;  // empty unless snapshots are being taken
@@ -351,6 +354,9 @@ class MocGrid : GridState, GridLines {
   double head_impulse(double dA, double dB, double dC, double dD) const;
   double compliant_zero(int k) const;
   void head_extremes(int last_mid, int last_node, double t_end);
+  void load_extremes(double t_end, double u_end, bool ended);
+  double string_at(double t) const;
+  PointState state_at(double t) const;
   bool iterate_point();
   // The stages of the point step: its start, the fixed-point iteration (the bracketed root
   // where that does not converge).
@@ -416,6 +422,11 @@ class MocGrid : GridState, GridLines {
   const bool guided;
   const double g;      // 1/μ
   const double t_max, x0, V0;
+  // A moving load (Scene::moving_load; moc.hpp, MOVING LOADS): the force P on the point
+  // (m u0'' = F − P), a massless point (the string carries F = P), a held (bilateral)
+  // contact; vscale the speed scale (V0 unless a load sets it down at rest).
+  const bool moving, massless, hold;
+  const double Pf, vscale;
   const bool has_R, has_L, bounded;
   // c = 2d/a: a right-moving line β = b reaches the right end at α = b + c_R and comes back
   // as the left-moving line α = b + c_R (odd reflection); likewise at the left end.
@@ -459,6 +470,11 @@ class MocGrid : GridState, GridLines {
   double u_str = 0, t_next = 0, force = 0;
   // A compliant step: the string at the new node (Zs), the mid-step compression and its rate.
   double Zs = 0, d_mid = 0, dd_mid = 0;
+  // The last point map's mean slope ū_x (a moving load's guide work).
+  double ms_last = 0, imp_last = 0;
+  // A massless load: u0' at the nodes is the extrapolant of the mid-step differences
+  // (U_{n+1} − U_n)/Δt (symmetric, O(Δt²) in even powers), with u0'(0+) = −P/(2ρa).
+  std::vector<double> mid_t, mid_d;
 };
 
 MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
@@ -481,6 +497,11 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
       t_max(scene.run.t_max),
       x0(scene.impactor.position),
       V0(scene.impactor.speed()),
+      moving(scene.moving_load()),
+      massless(scene.impactor.massless()),
+      hold(scene.contact.hold || scene.impactor.massless()),
+      Pf(scene.impactor.force),
+      vscale(scene.speed_scale()),
       has_R(scene.string.right_end.has_value()),
       has_L(scene.string.left_end.has_value()),
       bounded(has_R || has_L),
@@ -504,12 +525,18 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
 
   s = initial_state(scene);
   s.l = 0;  // internal coordinate
+  if (massless) {
+    s.v = -Pf / (2 * rho * a);  // u(l(t), t)' at 0+: the string's impedance takes P at once
+    mid_t.push_back(0);
+    mid_d.push_back(s.v);
+  }
   hist.push(0, s.u0, s.v, s.l, s.w, s.u0);
 
   E0 = initial_energy(scene);
   P0 = m * s.w;
   Pscale = momentum_scale(scene);
   f_noise = 1e-12 * m * V0 * g;  // the initial force is m V0/μ
+  if (moving) f_noise = 1e-12 * 2 * rho * a * vscale;  // m g = 2ρa (m = 0: no μ)
   // A compliant head: the end indicator δ(1 + αδ′) is a length (scale V0 μ).
   if (compliant) {
     f_noise = 1e-12 * V0 / g;
@@ -520,7 +547,8 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
   add_out_a(0, 1);  // the fronts x = x0 ∓ a t
   add_out_b(0, 1);
   if (plan.record_trace) {
-    out.trace.push(0, s.u0, s.v, x0, s.w, compliant ? 0.0 : -g * m * s.v, 0,
+    out.trace.push(0, s.u0, s.v, x0, s.w,
+                   compliant ? 0.0 : massless ? Pf : moving ? -2 * rho * a * s.v : -g * m * s.v, 0,
                    0.5 * m * (s.v * s.v + s.w * s.w));
     if (compliant) out.trace.compression.push_back(0);
   }
@@ -885,8 +913,20 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   const double k6 = kAB * (1.0 / 6);
   const double X = uE + uW - u0n - k6 * (2 * u0n + uE + uW) - kappa * (corr_p + corr_m);
   const double cc = 1 + 2 * k6;
-  Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
-  Un = u0n + 0.5 * dt_s * (vn + Vn);
+  if (massless) {
+    // The string carries F = P at the point: 2ρa (X − cc U) = P Δt (the rigid identity with
+    // the point's impulse fixed); V only carries the iteration (commit sets u0').
+    Un = (X - Pf * dt_s / (2 * rho * a)) / cc;
+    Vn = 2 * (Un - u0n) / dt_s - vn;
+  } else if (Pf != 0) {
+    // m Δu0' = 2ρa (X − cc U) − P Δt.
+    Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn) - Pf * dt_s / m) /
+         (1 + 0.5 * g * cc * dt_s);
+    Un = u0n + 0.5 * dt_s * (vn + Vn);
+  } else {
+    Vn = (vn + g * X - g * cc * (u0n + 0.5 * dt_s * vn)) / (1 + 0.5 * g * cc * dt_s);
+    Un = u0n + 0.5 * dt_s * (vn + Vn);
+  }
   const double p_in = (uE - u0n - k6 * (u0n + uE + Un) - kappa * corr_p) * iA;
   const double q_in = (uW - u0n - k6 * (u0n + uW + Un) - kappa * corr_m) * iB;
   const double vh = 0.5 * (vn + Vn), wh = 0.5 * (wn + Wc);
@@ -894,13 +934,17 @@ double MocGrid::point_map(double Wc, const PointInputs& in, double& Un, double& 
   // ((2p − v)/cm + (v − 2q)/cp)/2a over one division
   const double mean_slope =
       0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
-  return guided ? wn : wn - (Vn - vn) * mean_slope;
+  ms_last = mean_slope;
+  if (guided) return wn;
+  // m l'' = −F ū_x with F the string's force, m u0'' + P.
+  return Pf != 0 ? wn - (Vn - vn + Pf * dt_s / m) * mean_slope : wn - (Vn - vn) * mean_slope;
 }
 
 // ---- the compliant head (moc.hpp, COMPLIANT HEAD) --------------------------------------
 
 // F = K δ₊^p (1 + α δ′)₊.
 double MocGrid::head_force(double d, double dd) const {
+  if (hold) return Kc * d;  // a held linear spring (p = 1, α = 0: core validates)
   if (!(d > 0)) return 0;
   const double damp = 1 + alc * dd;
   return damp > 0 ? Kc * std::pow(d, pc) * damp : 0.0;
@@ -910,6 +954,8 @@ double MocGrid::head_force(double d, double dd) const {
 // (dB, dD > 0): G(I) = I − Δt F(…) rises from G(0) ≤ 0 to G(I_hi) = I_hi > 0 at the first I
 // where F vanishes; bracketed Newton (bisection where a Newton step leaves the bracket).
 double MocGrid::head_impulse(double dA, double dB, double dC, double dD) const {
+  // A held linear spring: I = Δt K (dA − dB I), linear.
+  if (hold) return dt_s * Kc * dA / (1 + dt_s * Kc * dB);
   const double F0 = head_force(dA, dC);
   if (!(F0 > 0)) return 0;
   double lo = 0, hi = dA / dB;
@@ -956,13 +1002,17 @@ double MocGrid::point_map_compliant(double Wc, const PointInputs& in, double& Un
   const double cc = 1 + 2 * k6;
   // Zs = (X − I/(2ρa))/cc.
   const double z0 = X / cc, zI = 1 / (2 * rho * a * cc);
-  const double dA = 0.5 * (Wn0 + z0) - u0n - 0.5 * dt_s * vn, dB = 0.5 * zI + 0.25 * dt_s / m;
-  const double dC = (z0 - Wn0) / dt_s - vn, dD = zI / dt_s + 0.5 / m;
+  double dA = 0.5 * (Wn0 + z0) - u0n - 0.5 * dt_s * vn, dB = 0.5 * zI + 0.25 * dt_s / m;
+  double dC = (z0 - Wn0) / dt_s - vn, dD = zI / dt_s + 0.5 / m;
+  if (Pf != 0) {  // m Δu0' = I − P Δt: the head's mid-step position and speed shift
+    dA += 0.25 * dt_s * dt_s * Pf / m;
+    dC += 0.5 * dt_s * Pf / m;
+  }
   const double I = head_impulse(dA, dB, dC, dD);
   Zs = z0 - zI * I;
   d_mid = dA - dB * I;
   dd_mid = dC - dD * I;
-  Vn = vn + I / m;
+  Vn = Pf != 0 ? vn + (I - Pf * dt_s) / m : vn + I / m;
   Un = u0n + 0.5 * dt_s * (vn + Vn);
   const double p_in = (uE - Wn0 - k6 * (Wn0 + uE + Zs) - kappa * corr_p) * iA;
   const double q_in = (uW - Wn0 - k6 * (Wn0 + uW + Zs) - kappa * corr_m) * iB;
@@ -970,6 +1020,8 @@ double MocGrid::point_map_compliant(double Wc, const PointInputs& in, double& Un
   const double cp = 1 + wh * inv_a, cm = 1 - wh * inv_a;
   const double mean_slope =
       0.5 * ((2 * p_in - vh) * cp + (vh - 2 * q_in) * cm) / (cm * cp) * inv_a;
+  ms_last = mean_slope;
+  imp_last = I;
   return guided ? wn : wn - (I / m) * mean_slope;
 }
 
@@ -1040,6 +1092,93 @@ void MocGrid::head_extremes(int last_mid, int last_node, double t_end) {
                             : 0.0;
 }
 
+// A moving load's extremes over the first contact, up to t_end (moc.hpp, MOVING LOADS): the
+// force samples at the mid-steps (a lift-off: those before the zero, and the zero itself) and
+// the string under the load at the nodes and at the end (u_end). The largest force of a
+// compliant head is head_extremes' (refined on the interpolant).
+// The point's state at t (in contact to t_max): the nodes' interpolant (History::at). A
+// massless load's u0' there is the derivative of u0's degree ≤ 7 interpolant, centred on t
+// where the nodes allow (the run goes kInterp/2 steps past t_max): its error, O(Δt⁷) with a
+// tiny constant, stays below the levels' (the nodes' u0', extrapolated from the mid-step
+// differences, carries a one-sided O(Δt⁴), Δt⁵, … that the even Richardson exponents
+// do not model: measured 7× above the estimate at h t = 100).
+PointState MocGrid::state_at(double t) const {
+  PointState e = hist.at(t);
+  if (!massless) return e;
+  const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t);
+  const int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+  const auto [lo, hi] = hist.piece(c);
+  const int n_ = hi - lo, w0 = std::min(kInterp, n_);
+  if (w0 < 2) return e;
+  const int s0 = lo + window_start(c - lo, w0, n_);
+  e.v = lagrange_d(&hist.t[s0], &hist.u0[s0], w0, t).second;
+  return e;
+}
+
+// The string under the point at time t: the nodes' values, interpolated within their piece.
+double MocGrid::string_at(double t) const {
+  const auto it = std::upper_bound(hist.t.begin(), hist.t.end(), t);
+  const int c = std::max(0, static_cast<int>(it - hist.t.begin()) - 1);
+  const auto [lo, hi] = hist.piece(c);
+  const int n_ = hi - lo, w0 = std::min(kInterp, n_);
+  return lagrange(&hist.t[lo + window_start(c - lo, w0, n_)],
+                  &hist.us[lo + window_start(c - lo, w0, n_)], w0, t);
+}
+
+void MocGrid::load_extremes(double t_end, double u_end, bool ended) {
+  // The extreme of sg·y over samples [0, n) (sg = ±1, or 0: of |y|), refined on the degree ≤ 7
+  // interpolant around the extreme sample (golden section over its neighbours), as
+  // head_extremes does, so that it is smooth in Δt like the answer (a --tol solve
+  // extrapolates it over the levels, MocState::finish).
+  const auto extreme = [](const std::vector<double>& x, const std::vector<double>& y, int n,
+                          int sg) {
+    const auto key = [sg](double v) { return sg == 0 ? std::abs(v) : sg * v; };
+    int i = 0;
+    for (int j = 1; j < n; ++j)
+      if (key(y[j]) > key(y[i])) i = j;
+    double best = n > 0 ? y[i] : 0.0;
+    if (i > 0 && i + 1 < n) {
+      const int w0 = std::min(kInterp, n), s0 = window_start(i, w0, n);
+      const auto Y = [&](double t) { return lagrange(&x[s0], &y[s0], w0, t); };
+      double l0 = x[i - 1], h0 = x[i + 1];
+      const double gr = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 100 && h0 - l0 > 1e-15 * std::abs(h0); ++it) {
+        const double c = h0 - gr * (h0 - l0), d = l0 + gr * (h0 - l0);
+        if (key(Y(c)) > key(Y(d))) h0 = d; else l0 = c;
+      }
+      const double yy = Y(0.5 * (l0 + h0));
+      if (key(yy) > key(best)) best = yy;
+    }
+    return best;
+  };
+  // The force at 0+: P on a massless load, 2ρa v1 on the rigid point (the string's impedance
+  // against u0'(0) = −v1), 0 on a compliant head.
+  const double f0 = massless ? Pf : compliant ? 0.0 : 2 * rho * a * scene.impactor.normal_speed;
+  const std::vector<double>& f = compliant ? hist.fc : hist.f;
+  int nf = static_cast<int>(f.size());
+  if (ended && end_mid >= 0) nf = std::min(nf, end_mid);  // a lift-off: the samples before
+  while (nf > 0 && hist.tf[nf - 1] > t_end) --nf;
+  double fmin = std::min(f0, extreme(hist.tf, f, nf, -1));
+  double fmax = std::max(f0, extreme(hist.tf, f, nf, 1));
+  if (nf == 0) fmin = fmax = f0;
+  if (ended) {
+    fmin = std::min(fmin, 0.0);
+    fmax = std::max(fmax, 0.0);
+  } else if (nf >= 2) {  // the force at t_end itself, from the samples before it
+    const int w0 = std::min(kInterp, nf);
+    const double fe = lagrange(&hist.tf[nf - w0], &f[nf - w0], w0, t_end);
+    fmin = std::min(fmin, fe);
+    fmax = std::max(fmax, fe);
+  }
+  out.min_force = fmin;
+  if (!compliant) out.max_force = fmax;
+  int nodes = 0;
+  while (nodes < static_cast<int>(hist.t.size()) && hist.t[nodes] <= t_end) ++nodes;
+  double dmax = extreme(hist.t, hist.us, nodes, 0);
+  if (std::abs(u_end) > std::abs(dmax)) dmax = u_end;
+  out.max_deflection = dmax;
+}
+
 // The point step: its start, the fixed-point iteration, and where that does not converge
 // the bracketed root. True once solved.
 bool MocGrid::iterate_point() {
@@ -1107,9 +1246,10 @@ bool MocGrid::point_fixed_point(const PointInputs& in, std::string& overshoot) {
       // changes (from the third plain iterate on: V lags W by one) or, right after a jump,
       // the contraction measured before it.
       const double r = plain > 0 ? change / last_change : rho_abs;
-      if (it > 0 && (change <= 1e-15 * V0 || (change >= last_change && change < 1e-11 * V0) ||
+      if (it > 0 && (change <= 1e-15 * vscale ||
+                     (change >= last_change && change < 1e-11 * vscale) ||
                      ((plain > 1 || rho_abs < 0.1) && r < 0.1 &&
-                      change * r / (1 - r) <= 1e-16 * V0))) {
+                      change * r / (1 - r) <= 1e-16 * vscale))) {
         converged = true;
         break;
       }
@@ -1189,7 +1329,7 @@ bool MocGrid::solve_point_bracketed(const PointInputs& in) {
   double Un, Vn;
   W = point_map(root, in, Un, Vn);
   U = Un; V = Vn;
-  return std::abs(W - root) <= 1e-9 * V0;
+  return std::abs(W - root) <= 1e-9 * vscale;
 }
 
 // Whether the final cell sizes leave the first inside node on each side where the
@@ -1233,6 +1373,29 @@ void MocGrid::commit() {
   const double dl = 0.5 * dt_s * (wn + W);
   if (contact) w_dot_prev = (W - wn) / dt_s;
   force = contact ? m * (V - vn) / dt_s : 0.0;
+  if (moving && contact) {
+    // The string's force F on the point: m u0'' + P (a mass), P itself (massless), the
+    // head's (compliant: I/Δt); the guide takes F ū_x along the path and works at F ū_x v2.
+    double Is;
+    if (massless) {
+      Is = Pf * dt_s;
+      // u0' at the new node (massless: no dynamics to give it): the mid-step differences,
+      // extrapolated (at most cubic) to t_{n+1}.
+      mid_t.push_back(t_n + 0.5 * dt_s);
+      mid_d.push_back((U - u0n) / dt_s);
+      const int nm = static_cast<int>(mid_t.size()), w0 = std::min(4, nm);
+      V = lagrange(&mid_t[nm - w0], &mid_d[nm - w0], w0, t_n + dt_s);
+    } else if (compliant) {
+      Is = imp_last;
+    } else {
+      Is = m * (V - vn) + Pf * dt_s;
+    }
+    force = Is / dt_s;
+    if (guided) {
+      guide_impulse += Is * ms_last;
+      guide_work += Is * ms_last * W;
+    }
+  }
   s = PointState{t_next, U, V, s.l + dl, W};
   hist.push(t_next, U, V, s.l, W, u_str);
   hist.tf.push_back(t_n + 0.5 * dt_s);
@@ -1440,7 +1603,8 @@ bool MocGrid::contact_events() {
       if (std::abs(hist.f[j]) > noise(j)) return true;
     return false;
   };
-  if (end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
+  // A held contact (or a massless load) never ends: it runs to t_max.
+  if (!hold && end_mid < 0 && k > contact_first_step && hist.f[k] <= 0 && hist.f[k - 1] > 0 &&
       above_noise())
     end_mid = k;
   // A compliant head's end comes from the samples before it (compliant_zero): at once.
@@ -1481,6 +1645,7 @@ bool MocGrid::end_contact() {
   close_contact(e, t_star, true);
   if (!first_done) {
     if (compliant) head_extremes(end_mid - 1, end_mid, t_star);
+    if (moving) load_extremes(t_star, compliant ? string_at(t_star) : e.u0, true);
     record_first_end(e, t_star);
     out.end_rounding = end_rounding(t_star);
     residual_at_end(t_star);
@@ -1559,11 +1724,12 @@ void MocGrid::record_first_end(const PointState& e, double t_star) {
 
 // Still in contact at t_max.
 void MocGrid::cut_at_t_max() {
-  const PointState e = hist.at(t_max);
+  const PointState e = state_at(t_max);
   close_contact(e, t_max, false);
   if (!first_done && compliant)
     head_extremes(static_cast<int>(hist.f.size()) - 1, static_cast<int>(hist.t.size()) - 1,
                   t_max);
+  if (!first_done && moving) load_extremes(t_max, string_at(t_max), false);
   if (!first_done) { first_done = true; out.ended = false; out.end = e; }
   complete = true;
   closed = true;  // go on (in contact) only for the snapshots
@@ -1635,7 +1801,7 @@ void MocGrid::close_contact(const PointState& e, double t_end, bool ended) {
   current.ended = ended;
   current.normal_velocity = e.v;
   current.tangential_velocity = e.w;
-  current.restitution = (e.v * e.v + e.w * e.w) / (V0 * V0);
+  current.restitution = moving && !(V0 > 0) ? 0.0 : (e.v * e.v + e.w * e.w) / (V0 * V0);
   out.contacts.push_back(current);
 }
 
@@ -1677,6 +1843,24 @@ Balance MocGrid::balance(const PointState& p) const {
   staircase(col, alpha, jl, bound_l(beta.back()), eL, pL);
   const double es = a * rho * (eR + eL), gs = rho * (pR - pL);
   const double ep = 0.5 * m * (p.v * p.v + p.w * p.w);
+  if (moving) {
+    // A moving load: the energy balance adds the work of P on the point, −P (u0 − u0(0))
+    // (u0 the point's; massless: the string's under the load, which makes it −P ∫ ū_t dt with
+    // the guide's part), and the guide's, v2 Σ I_s ū_x; the wave momentum the guide's
+    // impulse Σ I_s ū_x. Relative to the largest of E0 and the terms of the balance.
+    double head = 0;
+    if (compliant && hold) head = 0.5 * Kc * head_delta * head_delta;
+    else if (compliant)
+      head = Kc * std::pow(std::max(head_delta, 0.0), pc + 1) / (pc + 1) + head_lost;
+    const double work = -Pf * p.u0 + guide_work;
+    const double escale = std::max({E0, std::abs(es) + std::abs(ep) + head + std::abs(work),
+                                    std::numeric_limits<double>::min()});
+    const double pm = m * p.w + gs - P0 - guide_impulse;
+    const double pscale = std::max({Pscale, std::abs(m * p.w) + std::abs(gs) +
+                                                std::abs(guide_impulse),
+                                    std::numeric_limits<double>::min()});
+    return {hist.t.back(), es, ep, (es + ep + head - E0 - work) / escale, pm / pscale};
+  }
   if (compliant) {
     // The head's potential K δ^(p+1)/(p+1) and what the damping took.
     const double d = std::max(head_delta, 0.0);
@@ -1728,10 +1912,11 @@ MocRun MocGrid::finish() {
   out.contacts_complete = bounded && complete && !plan.first_contact_only;
   if (!first_done) {
     out.ended = false;
-    out.end = hist.at(t_max);
+    out.end = state_at(t_max);
     if (compliant)
       head_extremes(static_cast<int>(hist.f.size()) - 1, static_cast<int>(hist.t.size()) - 1,
                     t_max);
+    if (moving) load_extremes(t_max, string_at(t_max), false);
   }
   out.end.l += x0;
   if (plan.record_trace) {

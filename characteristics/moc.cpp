@@ -92,17 +92,32 @@ SolverTraits MocDiscretisation::traits() {
   t.compliant_contact = true;
   // impactor.path = "prescribed" with v2 = 0: the point held at x0 (l′ ≡ 0), rigid or compliant.
   t.prescribed_path = true;
+  // The moving-load keys on an infinite string below the wave speed (moc.hpp, MOVING LOADS):
+  // a guided point moving at v2, a force P on the point, a massless moving force, a held
+  // contact (rigid, or the linear spring).
+  t.moving_load = true;
   // No known failures (docs/notes/moc.md: the sliding bounded scene whose estimate covers its
   // error narrowly).
   return t;
 }
 
 Support MocDiscretisation::supports(const Scene& scene) const {
-  if (scene.impactor.prescribed() && scene.impactor.tangential_speed != 0)
+  const ImpactorParams& ip = scene.impactor;
+  if (!scene.string.infinite() &&
+      ((ip.prescribed() && ip.tangential_speed != 0) || ip.force != 0 || scene.contact.hold ||
+       ip.massless()))
     return Support::no(
-        "moc: a prescribed path is held only at x0 (impactor.path = \"prescribed\" with "
-        "tangential_speed = 0); a moving load (tangential_speed != 0, the guide doing work on "
-        "the point) is not solved yet");
+        "moc: a moving load (a prescribed path with tangential_speed != 0, impactor.force, "
+        "contact.hold or a massless point) is solved on an infinite string only; with a fixed "
+        "end the load's reflections (and a guide doing work while they come back) are not "
+        "handled yet");
+  if (ip.prescribed() && std::abs(ip.tangential_speed) >= scene.string.wave_speed())
+    return Support::no(
+        "moc: a prescribed path at or above the wave speed (|tangential_speed|/wave_speed = " +
+        detail::sci(std::abs(ip.tangential_speed) / scene.string.wave_speed()) +
+        "): the load outruns its own waves and the fitted grid (the point's characteristics "
+        "emitted behind it) does not exist; not solved (the exact field is "
+        "validation/exact/moving_load.hpp)");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   if (!scene.string.infinite() &&
@@ -116,7 +131,7 @@ Support MocDiscretisation::supports(const Scene& scene) const {
                        "handled)");
   {
     // The step resolves the distance to the nearer end (8 steps on the way there).
-    const double mu = scene.mass_ratio_time(), a = scene.string.wave_speed(),
+    const double mu = scene.time_unit(), a = scene.string.wave_speed(),
                  x0 = scene.impactor.position;
     double d = std::numeric_limits<double>::infinity();
     if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
@@ -242,6 +257,14 @@ int first_level(const Scene& scene, double mu) {
     const double v1 = scene.impactor.normal_speed;
     const double need = std::ceil(8.0 * mu * v1 / head_stop_compression(scene));
     if (std::isfinite(need) && need > n_start) n_start = need < 1e7 ? static_cast<int>(need) : 10'000'000;
+    // A moving load (a head set down at rest, v1 = 0, or held): eight steps a radian of the
+    // head's own oscillation, ω0 = √(K/m) (p = 1; δ_m's scale otherwise).
+    if (scene.moving_load() && scene.impactor.mass > 0) {
+      const double w0 = std::sqrt(scene.contact.stiffness / scene.impactor.mass);
+      const double need_w = std::ceil(8.0 * mu * w0 * (1 - 1e-12));
+      if (std::isfinite(need_w) && need_w > n_start)
+        n_start = need_w < 1e7 ? static_cast<int>(need_w) : 10'000'000;
+    }
   }
   {
     const double a = scene.string.wave_speed(), x0 = scene.impactor.position;
@@ -298,7 +321,7 @@ class MocState {
       : scene(scene),
         opt(opt),
         set(set),
-        mu(scene.mass_ratio_time()),
+        mu(scene.time_unit()),
         V0(scene.impactor.speed()),
         bounded(!scene.string.infinite()),
         all(bounded && !opt.first_contact_only),
@@ -397,6 +420,7 @@ class MocState {
     int event_class;
     double energy, momentum;
     double max_force = 0, max_compression = 0, energy_lost = 0;  // a compliant head
+    double min_force = 0, load_max_force = 0, max_deflection = 0;  // a moving load
   };
   std::vector<EndBalance> balances;
   // Near a critical mass ratio the force just before a reflection arrives is close to
@@ -516,7 +540,7 @@ RunResult MocState::run(const RunRequest& req) {
     fronts.emplace_back(req.n, fin.fronts);
     balances.push_back({req.n, fin.ended, fin.event_class, fin.end_energy_residual,
                         fin.end_momentum_residual, fin.max_force, fin.max_compression,
-                        fin.energy_lost});
+                        fin.energy_lost, fin.min_force, fin.max_force, fin.max_deflection});
     return as_result(fin, steps);
   }
   if (req.role == RunRole::side) {
@@ -535,6 +559,9 @@ RunResult MocState::run(const RunRequest& req) {
   }
   fin.energy_drift = tr.energy_drift;
   fin.wave_momentum_drift = tr.wave_momentum_drift;
+  fin.min_force = tr.min_force;
+  fin.max_deflection = tr.max_deflection;
+  if (!scene.contact.compliant()) fin.max_force = tr.max_force;
   return as_result(tr, steps);
 }
 
@@ -821,6 +848,51 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
   o.diagnostics.energy_drift = fin.energy_drift;
   o.diagnostics.wave_momentum_drift = fin.wave_momentum_drift;
   if (scene.contact.compliant()) head_summary(sum, o);
+  if (scene.moving_load()) {
+    // The answer's level's extremes (MOVING LOADS), extrapolated over (at most four of) the
+    // answer's levels where --tol ran levels (not covered by the estimate); the largest force
+    // of a compliant head is head_summary's.
+    double fmin = fin.min_force, fmax = fin.max_force, dmax = fin.max_deflection;
+    if (sum) {
+      std::vector<int> ns;
+      int at = -1;
+      for (std::size_t k = 0; k < balances.size(); ++k) {
+        ns.push_back(balances[k].n);
+        if (balances[k].n == sum->n) at = static_cast<int>(k);
+      }
+      if (at >= 0) {
+        fmin = balances[at].min_force;
+        fmax = balances[at].load_max_force;
+        dmax = balances[at].max_deflection;
+      }
+      if (at >= 0 && sum->levels >= 2) {
+        const int used = std::min(sum->levels, 4);
+        const auto fx = extrapolate_residuals(
+            ns, sum->n, used, set.exponents,
+            [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{balances[k].min_force, balances[k].load_max_force};
+            });
+        const auto dx = extrapolate_residuals(
+            ns, sum->n, used, set.exponents,
+            [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{balances[k].max_deflection, 0.0};
+            });
+        if (fx && std::isfinite((*fx)[0]) && std::isfinite((*fx)[1])) {
+          fmin = (*fx)[0];
+          fmax = (*fx)[1];
+        }
+        if (dx && std::isfinite((*dx)[0])) dmax = (*dx)[0];
+      }
+    }
+    o.contact.min_force = fmin + 0.0;  // never −0 (a lift-off's zero)
+    if (!scene.contact.compliant()) o.contact.max_force = fmax;
+    o.contact.max_deflection = dmax;
+    // The answer's own deflection at the end (extrapolated, where the level's samples are not)
+    // when it is the largest (a load sinking to t_max).
+    if (!scene.contact.compliant() && std::abs(o.contact.deflection) >= std::abs(dmax))
+      o.contact.max_deflection = o.contact.deflection;
+    o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
+  }
 }
 
 // A compliant head's largest force and compression and the damping's loss: the answer's
@@ -907,14 +979,14 @@ void MocContext::finish(const LevelSummary* sum, Outcome& o) { s_->finish(sum, o
 std::string MocContext::method_note() const { return s_->method_note(); }
 
 int MocDiscretisation::start_resolution(const Scene& scene) const {
-  int n = first_level(scene, scene.mass_ratio_time());
+  int n = first_level(scene, scene.time_unit());
   // On an infinite string the levels refine by 3/2 and 4/3 (core/numerics/levels.hpp): even.
   if (scene.string.infinite()) n += n % 2;
   return n;
 }
 
 WorkModel MocDiscretisation::work_model(const Scene& scene) const {
-  return moc_work_model(scene, scene.mass_ratio_time(), 0, 1);
+  return moc_work_model(scene, scene.time_unit(), 0, 1);
 }
 
 // The policy (core/numerics/driver.hpp). The estimate is the table's, no safety factor: the
@@ -970,6 +1042,14 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
       s.safety = 4;
       s.stalled_safety = 4;
     }
+  }
+  // A moving load: the project's default safety, 2; a massless force 3 (its u0' at t_max, the
+  // derivative of u0's interpolant, had twice a four-level table's estimate: 1.2e-10 against
+  // 5.8e-11 at v = 0.5, h t = 100; moc_moving_test).
+  if (scene.moving_load()) {
+    const double sf = scene.impactor.massless() ? 3.0 : 2.0;
+    s.safety = std::max(s.safety, sf);
+    s.stalled_safety = std::max(s.stalled_safety, sf);
   }
   // On an infinite string the levels refine by 3/2 and 4/3; with an end they double, so that
   // the reflections keep arriving on grid nodes (step_for).

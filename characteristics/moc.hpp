@@ -241,7 +241,63 @@
 //   compliant head on all of them, with its repeated contacts on a string with an end
 //   (COMPLIANT HEAD). A guided point (impactor.path = "prescribed") with v2 = 0, rigid or
 //   compliant: the point map keeps l′ = 0 (the guide takes the tangential force, and does no
-//   work); a moving load (v2 ≠ 0 prescribed) is refused.
+//   work). Moving loads on an infinite string below the wave speed (MOVING LOADS).
+//
+// MOVING LOADS (issue 28; physics.md "Moving loads"; infinite string, |v2| < a)
+//   Keys: a guided point moving at v2 ≠ 0 (impactor.path = "prescribed": l = x0 + v2 t, l′ ≡ v2,
+//   the guide takes the tangential force G = F ū_x and works at G v2); a constant force P on
+//   the point (impactor.force: m u0″ = F − P, F the string's force on it); a massless moving
+//   force (impactor.mass = 0: the string carries F = P at l(t), u0 := u(l(t), t)); a held
+//   contact (contact.hold: no lift-off, F may pull, the run goes to t_max; with a compliant head
+//   only the linear spring, p = 1, α = 0, F = K δ for either sign: the moving oscillator).
+//   P and hold also apply to a free path (m l″ = −F ū_x with the string's F).
+//   Step: the grid and the cell are the rigid (or compliant) point's; only the point's equation
+//   changes. Rigid: m Δu0′ = 2ρa [defect] − P Δt. Massless: the defect identity with the
+//   impulse fixed, 2ρa (X − cc U) = P Δt, gives U directly (the field part is exact for h = 0:
+//   u0 = −P t/(2ρa) to rounding); u0′ at the nodes, which no equation gives there, is the
+//   extrapolant (≤ cubic) of the symmetric mid-step differences (U_{n+1} − U_n)/Δt, started
+//   from u0′(0+) = −P/(2ρa) (a recursion through the trapezoidal rule would carry a (−1)^n mode).
+//   Compliant: m Δu0′ = I − P Δt in the implicit-midpoint step (the mid-step δ, δ′ shift by
+//   P Δt²/(4m), P Δt/(2m)); a held spring's impulse is the linear root I = Δt K dA/(1 + Δt K dB).
+//   The error still expands in Δt², Δt⁴, … (measured: the massless force at h = 1, v = 0.5,
+//   orders 2.000, 2.000, 2.000 at n = 32…128; moc_moving_test).
+//   Time unit: μ = m/(2ρa) for a mass, the scene's time_unit() (1/h, or 1) for a massless
+//   force; the driver's speed scale is Scene::speed_scale() = max(V0, P/(2ρa)), which also
+//   replaces V0 in the point iteration's convergence tests (equal to V0 without a force).
+//   Record: min_force, max_force (the rigid point's and the massless force's too) and
+//   max_deflection (the signed u(l(t), t) of largest magnitude) are the samples of each level
+//   (the force at the mid-steps with F(0+) = 2ρa v1, P or 0 and the value at the end; u at the
+//   nodes), the largest refined on their interpolant, extrapolated over (at most four of) the
+//   answer's levels as the compliant head's extremes (not covered by the estimate);
+//   steady_state_deflection is core's moving_load_steady_deflection. A lift-off's min_force
+//   is 0 (the samples before the zero). restitution: core's (0 when V0 = 0).
+//   Energy: for a moving load energy_drift is (E_string + E_point + K δ²/2 (a compliant head)
+//   − E0 − W)/E_s with W = −P (u0(t) − u0(0)) + v2 Σ I_s ū_x the work of P and of the guide
+//   (I_s the string's impulse on the point over a step, ū_x the step's mean slope; massless:
+//   this is −P ∫ ū_t dt, the power delivered to the string) and E_s = max(E0, |E_string| +
+//   |E_point| + K δ²/2 + |W|); wave_momentum_drift likewise subtracts the guide's impulse
+//   Σ I_s ū_x. Both are second order (moc_moving_test) and never NaN. A held contact (and a
+//   massless force) has no end, so a --tol solve reports the largest residual of the answer's
+//   level over the run (not extrapolated): ~1e-5 at --tol 1e-6 on the default string.
+//   u0′ of a massless force at t_max is the derivative of u0's degree-7 interpolant there (the
+//   run goes four steps past t_max), not the nodes' extrapolant: that one carries one-sided
+//   Δt⁴, Δt⁵, … terms the even exponents do not model (7× the estimate at h t = 100). Even so a
+//   four-level table's estimate fell to half the error (1.2e-10 against 5.8e-11 at v = 0.5,
+//   h t = 100): a massless force's estimate carries a safety of 3, the other moving loads' 2
+//   (settings()).
+//   Measured (moc_moving_test, --tol 1e-6 unless said; every error within the estimate, each
+//   solve under 0.06 s): the massless force against validation/exact/moving_load.hpp (u0 and
+//   u0′ = −(P/2ρa) J0(hγt)) at v/a = 0.2, 0.5, 0.9 and h t_max = 1, 10, 100: errors 7e-13 …
+//   1.9e-10 (estimates 1.7e-12 … 1.2e-8; the narrowest 1.20e-10 against 1.73e-10);
+//   the guided mass at v = 0.3, 0.6, 0.9 (β = 1, --tol 1e-8) equals the central impact at β γ
+//   to 1e-12 and analytic's central_impact_end(βγ) to 1.3e-10 in t* (estimate 2e-9); the
+//   weighted mass at h = 0 against the closed form to 3e-15; the moving oscillator at h = 0
+//   against Boost.Odeint to 1e-14; on a support (β = 1, v = 0.5, t_max = 20) the weighted mass
+//   set down and held, the weighted mass free to lift off and the oscillator (K = 10) against
+//   moc at --tol 1e-10: 7.5e-11, 3.6e-10, 2.5e-12 (estimates 2.1e-8, 3.8e-9, 3.5e-10).
+//   Refused (supports()): any of these keys with a fixed end (the reflections coming back to a
+//   moving load are not handled); a prescribed path at or above the wave speed (no fitted grid:
+//   the load outruns its characteristics).
 //
 // FIXED ENDS
 //   The grid covers only the light cone, cut at the ends: a bounded string costs what an
@@ -409,6 +465,10 @@ struct MocRun {
   // A compliant head: the largest force and compression over the first contact (refined on
   // the interpolant around the largest samples) and the damping's loss at its end (0 rigid).
   double max_force = 0, max_compression = 0, energy_lost = 0;
+  // A moving load (Scene::moving_load): the smallest force over the first contact (the
+  // largest is max_force) and the string under the load of largest magnitude, signed (both
+  // from the nodes' and mid-steps' samples; MOVING LOADS).
+  double min_force = 0, max_deflection = 0;
   Trace trace;             // filled if asked
   std::vector<Snapshot> snapshots;
 };
