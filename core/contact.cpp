@@ -29,7 +29,7 @@ ContactSummary summarize(const Scene& scene, const PointState& end, bool ended) 
   c.deflection = end.u0;
   const double v1 = scene.impactor.normal_speed, v2 = scene.impactor.tangential_speed;
   const double den = v1 * v1 + v2 * v2;
-  if (den == 0) {  // a load set down at rest (v1 = v2 = 0): nothing to restitute
+  if (v1 == 0 && v2 == 0) {  // a load set down at rest: nothing to restitute
     c.restitution = 0;
   } else if (den > 1e-290 && den < 1e290) {
     c.restitution = (end.w * end.w + end.v * end.v) / den;

@@ -26,7 +26,9 @@ bool same_scene(const Scene& a, const Scene& b) {
          a.string.left_end == b.string.left_end && a.string.right_end == b.string.right_end &&
          a.impactor.mass == b.impactor.mass && a.impactor.normal_speed == b.impactor.normal_speed &&
          a.impactor.tangential_speed == b.impactor.tangential_speed &&
-         a.impactor.position == b.impactor.position && a.run.t_max == b.run.t_max &&
+         a.impactor.position == b.impactor.position && a.impactor.force == b.impactor.force &&
+         a.impactor.path == b.impactor.path && a.contact.hold == b.contact.hold &&
+         a.run.t_max == b.run.t_max &&
          a.output.snapshot_times == b.output.snapshot_times &&
          a.output.snapshot_points == b.output.snapshot_points;
 }
@@ -64,12 +66,14 @@ std::string invariant_violation(const Scene& sc) {
   finite("impactor.normal_speed", p.normal_speed);
   finite("impactor.tangential_speed", p.tangential_speed);
   finite("impactor.position", p.position);
+  finite("impactor.force", p.force);
   finite("run.t_max", sc.run.t_max);
   for (double t : o.snapshot_times) finite("output.snapshot_times[]", t);
   // The derived groups every solver uses.
   finite("a = sqrt(T/rho)", s.wave_speed());
   finite("h = sqrt(k/rho)", s.support_frequency());
   finite("mu = m/(2 rho a)", sc.mass_ratio_time());
+  finite("the time unit", sc.time_unit());
   finite("beta", sc.beta());
   finite("V0", p.speed());
   finite("phi0", p.angle_deg());
@@ -77,13 +81,25 @@ std::string invariant_violation(const Scene& sc) {
   if (!(s.density > 0)) why << "density " << num(s.density) << " not > 0; ";
   if (!(s.tension > 0)) why << "tension " << num(s.tension) << " not > 0; ";
   if (!(s.support_stiffness >= 0)) why << "support_stiffness < 0; ";
-  if (!(p.mass > 0)) why << "mass not > 0; ";
-  if (!(p.normal_speed > 0)) why << "normal speed not > 0; ";
-  if (!(std::abs(p.tangential_speed) < s.wave_speed())) why << "|v2| not < a; ";
+  // A massless moving force (mass 0) is guided, pushed (force > 0), rigid and without a
+  // normal speed; a load set down (normal speed 0) has a force; a guided path may run above a
+  // but not within min_resonance_gap of it (issue 28).
+  const bool massless_ok = p.mass == 0 && p.prescribed() && p.force > 0 && p.normal_speed == 0 &&
+                           !sc.contact.compliant();
+  if (!(p.mass > 0) && !massless_ok) why << "mass not > 0 (nor a massless moving force); ";
+  if (!(p.force >= 0)) why << "force < 0; ";
+  if (!(p.normal_speed > 0) && !(p.normal_speed == 0 && p.force > 0))
+    why << "normal speed not > 0 (nor 0 with a force); ";
+  const double va = std::abs(p.tangential_speed) / s.wave_speed();
+  if (!p.prescribed() && !(va < 1)) why << "|v2| not < a on a free path; ";
+  if (p.prescribed() && !(std::abs(va - 1) >= min_resonance_gap)) why << "|v2| resonant; ";
+  if (!(sc.time_unit() > 0)) why << "time unit not > 0; ";
   if (!(sc.run.t_max > 0)) why << "t_max not > 0; ";
   if (!(s.wave_speed() > 0)) why << "a = " << num(s.wave_speed()) << " not > 0; ";
-  if (!(sc.mass_ratio_time() > 0)) why << "mu = " << num(sc.mass_ratio_time()) << " not > 0; ";
-  if (!(p.angle_deg() > -90 && p.angle_deg() < 90)) why << "phi0 not in (-90, 90); ";
+  if (!(sc.mass_ratio_time() > 0) && p.mass > 0)
+    why << "mu = " << num(sc.mass_ratio_time()) << " not > 0; ";
+  if (!(p.angle_deg() > -90 && p.angle_deg() < 90) && p.normal_speed > 0)
+    why << "phi0 not in (-90, 90); ";
   if (s.left_end && !(*s.left_end < p.position)) why << "left_end not < position; ";
   if (s.right_end && !(p.position < *s.right_end)) why << "right_end not > position; ";
   for (double t : o.snapshot_times)
@@ -108,6 +124,9 @@ std::string scene_to_toml(const Scene& sc) {
        "\nnormal_speed = " + num(sc.impactor.normal_speed) +
        "\ntangential_speed = " + num(sc.impactor.tangential_speed) +
        "\nposition = " + num(sc.impactor.position) + "\n";
+  if (sc.impactor.prescribed()) t += "path = \"prescribed\"\n";
+  if (sc.impactor.force != 0) t += "force = " + num(sc.impactor.force) + "\n";
+  if (sc.contact.hold) t += "[contact]\nhold = true\n";
   t += "[run]\nt_max = " + num(sc.run.t_max) + "\n";
   t += "[output]\nsnapshot_points = " + std::to_string(sc.output.snapshot_points) +
        "\nsnapshot_times = [";

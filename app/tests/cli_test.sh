@@ -40,13 +40,13 @@ refused() {
 # --- bad input: exit 2, nothing written ------------------------------------------------
 refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic.*or auto" run --solver nosuch
 refused unknown_scene_key 2 "scene key 'impactor.colour'" run --set impactor.colour=red
-# A prescribed path: a solver whose traits do not declare it is refused it where symmetry does
-# not fix the path (integral on a skew impact); a moving load (v2 != 0 prescribed) is refused
-# by every solver; a free head off the middle of a string with ends has no exact reduction.
-refused prescribed_path_integral 2 "integral: a prescribed path .*not modelled by this solver" \
-  run --solver integral --set impactor.path='"prescribed"'
-refused prescribed_moving_load 2 "moving load .*not solved yet" \
-  run --solver moc --set impactor.path='"prescribed"'
+# A moving load (a prescribed path with v2 != 0): a solver whose traits do not declare it is
+# refused it (spectral); moc answers it on the infinite string only; a free head off the middle
+# of a string with ends has no exact reduction.
+refused prescribed_moving_load_spectral 2 "spectral: a moving load .*not modelled by this solver" \
+  run --solver spectral --set impactor.path='"prescribed"'
+refused prescribed_moving_load_ends 2 "moc: a moving load .*infinite string only" \
+  run --solver moc --set impactor.path='"prescribed"' --set string.right_end=5
 refused free_head_off_middle 2 "analytic: with a free path .*prescribed" \
   run --solver analytic --set string.support_stiffness=0 --set impactor.angle_deg=0 \
   --set string.left_end=-1 --set string.right_end=1 --set impactor.position=0.3 \

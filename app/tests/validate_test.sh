@@ -45,7 +45,8 @@ assert isinstance(rows, list) and rows, "not a non-empty list"
 keys = {"case", "solver", "quantity", "value", "reference", "error", "estimate", "verdict", "detail"}
 cases = {"h0-exact", "central-infinite", "central-bounded", "balance", "order", "supports-honest",
          "cross-check", "field-output", "compliant-h0-exact", "compliant-bounded-exact",
-         "compliant-rigid-limit", "compliant-balance", "compliant-cross-check"}
+         "compliant-rigid-limit", "compliant-balance", "compliant-cross-check",
+         "moving-load-exact", "moving-load-cross-check"}
 for r in rows:
     assert set(r) == keys, f"fields {sorted(r)}"
     assert r["verdict"] in ("pass", "fail", "known-failure", "skip"), r["verdict"]
@@ -54,7 +55,8 @@ for r in rows:
     for k in ("value", "reference", "error", "estimate"):
         assert r[k] is None or isinstance(r[k], (int, float)), (k, r[k])
     if r["verdict"] == "pass" and r["case"] in ("h0-exact", "central-infinite", "central-bounded",
-                                                "compliant-h0-exact", "compliant-bounded-exact"):
+                                                "compliant-h0-exact", "compliant-bounded-exact",
+                                                "moving-load-exact"):
         assert r["error"] <= r["estimate"] + 1e-12, r
 assert {r["case"] for r in rows} == cases, "a case is missing"
 assert {r["solver"] for r in rows} == {"moc", "analytic"}
@@ -90,7 +92,7 @@ for f in validate-errors.png validate-orders.png; do
     bad png "$f is not a PNG"
   fi
 done
-if ! grep -q '^validate: 26/26 analytic  compliant-cross-check' "$WORK/err"; then bad progress "no line 26/26"
+if ! grep -q '^validate: 30/30 analytic  moving-load-cross-check' "$WORK/err"; then bad progress "no line 30/30"
 else ok progress; fi
 if cmp -s "$WORK/out" "$WORK/o/validate.json"; then ok json_file; else bad json_file "validate.json != stdout"; fi
 if python3 - "$WORK/o/validate.csv" "$WORK/o/validate.json" "$WORK/o/validate-orders.csv" <<'EOF'

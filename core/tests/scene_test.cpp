@@ -201,7 +201,7 @@ TEST(SceneParse, MissingFile) {
 TEST(SceneParse, CompliantContactIsReadAndEchoed) {
   const si::Scene rigid = si::parse_scene(doc());
   EXPECT_FALSE(rigid.contact.compliant());
-  EXPECT_EQ(si::scene_to_json(rigid)["contact"], nlohmann::json({{"law", "rigid"}}));
+  EXPECT_EQ(si::scene_to_json(rigid)["contact"], nlohmann::json({{"law", "rigid"}, {"hold", false}}));
   const si::Scene h = si::parse_scene(doc(), {"contact.law=\"hertz\"", "contact.stiffness=250"});
   ASSERT_TRUE(h.contact.compliant());
   EXPECT_EQ(h.contact.stiffness, 250.0);

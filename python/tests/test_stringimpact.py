@@ -329,3 +329,20 @@ def test_a_guided_head_stays_at_x0_and_a_free_one_slides():
     assert slid["contact"]["tangential_velocity"] < -0.1
     with pytest.raises(Exception, match="free path"):
         si.run(free, solver="analytic")
+
+
+def test_a_moving_force_from_python_matches_its_steady_state():
+    """A massless moving force (issue 28) from Python: scenes/moving_force.toml at v/a = 0.5 and
+    0.9 with a long run; the deflection under the load approaches -P/(2 sqrt(kT(1 - v^2/a^2)))
+    (the record's steady_state_deflection) within the decaying oscillation of int J0, and the
+    largest deflection is the transient's, 1.4703 times the steady state (int_0^j01 J0)."""
+    base = si.Scene.from_toml(SCENES / "moving_force.toml").with_(**{"run.t_max": 2000})
+    for v in (0.5, 0.9):
+        rec = si.run(base.with_(**{"impactor.tangential_speed": v}), solver="analytic").to_dict()
+        c = rec["contact"]
+        steady = -1 / (2 * (1 - v * v) ** 0.5)
+        assert c["end_reason"] == "t_max" and not c["ended"]
+        assert abs(c["steady_state_deflection"] - steady) < 1e-14
+        assert abs(c["state_at_t_max"]["deflection"] - steady) < 0.05 * abs(steady)
+        assert abs(c["max_deflection"] / steady - 1.4703003) < 1e-6
+        assert rec["scene"]["impactor"]["force"] == 1.0 and rec["scene"]["impactor"]["mass"] == 0

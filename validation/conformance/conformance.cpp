@@ -23,6 +23,7 @@
 #include "core/report.hpp"
 #include "core/scene.hpp"
 #include "validation/exact/analytic.hpp"
+#include "validation/exact/moving_load.hpp"
 
 namespace stringimpact::conformance {
 
@@ -41,6 +42,8 @@ constexpr const char* kCompliantBounded = "compliant-bounded-exact";
 constexpr const char* kCompliantRigid = "compliant-rigid-limit";
 constexpr const char* kCompliantBalance = "compliant-balance";
 constexpr const char* kCompliantCross = "compliant-cross-check";
+constexpr const char* kMovingExact = "moving-load-exact";
+constexpr const char* kMovingCross = "moving-load-cross-check";
 
 // The components of the summary vector (core/numerics/levels.hpp) and their scales' names.
 constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
@@ -61,6 +64,12 @@ std::string describe(const Scene& s) {
     d += " hertz K=" + g(s.contact.stiffness) + " p=" + g(s.contact.exponent) +
          (s.contact.damping > 0 ? " alpha=" + g(s.contact.damping) : "");
   if (s.impactor.prescribed()) d += " path=prescribed";
+  if (s.moving_load()) {
+    d += " v/a=" + g(s.impactor.tangential_speed / s.string.wave_speed());
+    if (s.impactor.force > 0) d += " P=" + g(s.impactor.force);
+    if (s.contact.hold) d += " held";
+    if (s.impactor.massless()) d += " massless h=" + g(s.string.support_frequency());
+  }
   if (s.string.infinite()) return d + " infinite";
   d += " ends";
   d += s.string.left_end ? " " + g(*s.string.left_end) : " -inf";
@@ -231,7 +240,7 @@ std::string estimate_note(const Outcome& o, double tol) {
 // Every quantity of the summary vector against an exact end state, one row each.
 void check_state(Rows& rows, const Scene& s, const Outcome& o, const PointState& ref,
                  const std::vector<int>& which, const std::string& where, double tol) {
-  const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
+  const double mu = s.time_unit(), V0 = s.speed_scale();  // μ and V0 but for moving loads
   const auto sc = summary_scales(ref, mu, V0);
   const auto got = summary_vector(end_state(o.contact)), want = summary_vector(ref);
   static constexpr std::array<const char*, 5> scale_name = {"t*", "V0", "V0", "V0 t*", "V0 mu"};
@@ -734,7 +743,7 @@ void cross_on(Rows& rows, const ConformanceSolver& e, const std::vector<Scene>& 
     const std::optional<Outcome> out = attempt(rows, e, s, "agreement", where, o);
     if (!out) continue;
     const Solve mine{true, false, {}, *out};
-    const double mu = s.mass_ratio_time(), V0 = s.impactor.speed();
+    const double mu = s.time_unit(), V0 = s.speed_scale();
     const PointState me = end_state(mine.out.contact);
     int others = 0;
     for (const ConformanceSolver& other : rows.solvers) {
@@ -859,6 +868,115 @@ void mark_known(std::vector<CaseResult>& rows, std::size_t from, const SolverTra
   }
 }
 
+
+// ---- moving loads (issue 28) ------------------------------------------------------------------
+
+// A load guided along the infinite canonical string (ρ = T = 1) at v from x = 0.
+Scene moving_scene(double mass, double force, double v, double v1, double k, double t_max,
+                   bool hold) {
+  Scene s = canonical_scene(0, 0, t_max);
+  s.string.support_stiffness = k;
+  s.impactor.mass = mass;
+  s.impactor.force = force;
+  s.impactor.normal_speed = v1;
+  s.impactor.tangential_speed = v;
+  s.impactor.form = VelocityForm::Components;
+  s.impactor.path = PathKind::Prescribed;
+  s.contact.hold = hold;
+  validate(s);
+  return s;
+}
+
+// The exact references: the massless force P at v (Duhamel, moving_load.hpp: u0 = W(t_max),
+// u0′ = W′); the unweighted guided mass (the central impact at β γ: t*, u0′, u0); the weighted
+// held mass at h = 0 (u0′ = −Pμ/m + (−v1 + Pμ/m) e^{−t/μ}).
+void case_moving_exact(Rows& rows, const ConformanceSolver& e, bool quick) {
+  if (!e.traits.moving_load) {
+    rows.skip("state", e.name + " does not model moving loads (traits)");
+    return;
+  }
+  const double tol = case_tol(quick);
+  const std::vector<double> vs = quick ? std::vector<double>{0.5} : std::vector<double>{0.2, 0.5, 0.9};
+  const std::vector<double> hs = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
+  for (double v : vs)
+    for (double h : hs) {  // the massless force, 20 support periods 1/h
+      const Scene s = moving_scene(0, 1, v, 0, h * h, 20 / h, false);
+      validation::MovingForce m;
+      m.support = h * h;
+      m.force = 1;
+      m.speed = v;
+      PointState ref;
+      ref.t = s.run.t_max;
+      ref.u0 = validation::moving_force_deflection(m, ref.t);
+      ref.v = -0.5 * std::cyl_bessel_j(0.0, h * std::sqrt(1 - v * v) * ref.t);
+      ref.w = v;
+      ref.l = v * ref.t;
+      const std::string where = describe(s) + " (state at t_max, Duhamel)";
+      const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
+      if (out) check_state(rows, s, *out, ref, {1, 4}, where, tol);
+    }
+  for (double v : vs)
+    for (double beta : hs) {  // the unweighted guided mass: the central impact at β γ
+      const double bg = beta * std::sqrt(1 - v * v);
+      const validation::CentralEnd ce = validation::central_impact_end(bg);
+      const Scene s = moving_scene(2, 0, v, 1, beta * beta, std::ceil(2 * ce.tau_star + 2), false);
+      PointState ref;
+      ref.t = ce.tau_star;
+      ref.v = ce.w_dot;
+      ref.u0 = validation::central_impact(bg, ce.tau_star).w;
+      ref.w = v;
+      ref.l = v * ref.t;
+      const std::string where = describe(s) + " (end, the central impact at beta gamma = " + g(bg) + ")";
+      const std::optional<Outcome> out = attempt(rows, e, s, "end", where, options(tol));
+      if (!out) continue;
+      if (!out->contact.ended) {
+        rows.fail("ended", where + ": no end of contact by t_max = " + g(s.run.t_max));
+        continue;
+      }
+      check_state(rows, s, *out, ref, {0, 1, 4}, where, tol);
+    }
+  for (double v : vs) {  // the weighted held mass at h = 0: closed form
+    const double P = 1, v1 = 0.5, t = 5, c = P / 2;  // μ = 1, m = 2: Pμ/m = P/2
+    const Scene s = moving_scene(2, P, v, v1, 0, t, true);
+    PointState ref;
+    ref.t = t;
+    ref.v = -c + (-v1 + c) * std::exp(-t);
+    ref.u0 = -c * t + (-v1 + c) * (1 - std::exp(-t));
+    ref.w = v;
+    ref.l = v * t;
+    const std::string where = describe(s) + " (state at t_max, closed form)";
+    const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
+    if (out) check_state(rows, s, *out, ref, {1, 4}, where, tol);
+  }
+}
+
+// Moving loads without a closed form here: the weighted mass set down on a support, held and
+// lifting off; the moving oscillator (a bilateral linear spring) with and without a support;
+// the supersonic massless force (v/a = 1.5, 3: its state at t_max is 0 under the load): the
+// solver against every other solver of the run that supports the scene.
+std::vector<Scene> moving_cross_grid(bool quick) {
+  std::vector<Scene> out = {moving_scene(2, 1, 0.5, 0, 1, 20, true)};
+  if (quick) return out;
+  out.push_back(moving_scene(2, 1, 0.5, 1, 1, 20, false));
+  for (double k : {0.0, 1.0}) {
+    Scene osc = moving_scene(2, 1, 0.5, 0.5, k, 20, true);
+    osc.contact.law = ContactLaw::Hertz;
+    osc.contact.stiffness = 10;
+    osc.contact.exponent = 1;
+    out.push_back(osc);
+  }
+  for (double v : {1.5, 3.0}) out.push_back(moving_scene(0, 1, v, 0, 1, 10, false));
+  return out;
+}
+
+void case_moving_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
+  if (!e.traits.moving_load) {
+    rows.skip("agreement", e.name + " does not model moving loads (traits)");
+    return;
+  }
+  cross_on(rows, e, moving_cross_grid(quick), case_tol(quick));
+}
+
 using CaseFn = void (*)(Rows&, const ConformanceSolver&, bool);
 const std::vector<std::pair<std::string, CaseFn>>& cases() {
   static const std::vector<std::pair<std::string, CaseFn>> list = {
@@ -870,6 +988,8 @@ const std::vector<std::pair<std::string, CaseFn>>& cases() {
       {kCompliantRigid, case_compliant_rigid},
       {kCompliantBalance, case_compliant_balance},
       {kCompliantCross, case_compliant_cross},
+      {kMovingExact, case_moving_exact},
+      {kMovingCross, case_moving_cross},
   };
   return list;
 }

@@ -31,6 +31,9 @@
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
+#include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
+#include <boost/numeric/odeint/integrate/integrate_times.hpp>
 #pragma GCC diagnostic pop
 
 namespace stringimpact::validation {
@@ -2371,7 +2374,8 @@ using Reduction = AnalyticContext::Reduction;
 
 // Which of the three reductions a supported scene is.
 Reduction reduction_of(const Scene& scene) {
-  if (scene.moving_load() && !scene.contact.compliant())
+  if (scene.moving_load() && scene.contact.compliant()) return Reduction::moving_oscillator;
+  if (scene.moving_load())
     return scene.impactor.massless() ? Reduction::moving_force : Reduction::moving_mass;
   if (scene.contact.compliant()) {
     if (!scene.string.infinite()) return Reduction::compliant_bounded;
@@ -3199,6 +3203,99 @@ RunResult run_moving_mass(const Scene& scene, RunObserver& obs, MovingSummary& s
   return out;
 }
 
+
+// 5c. The moving oscillator at h = 0: a bilateral linear spring (law "hertz", p = 1, α = 0,
+// hold = true) between the mass and the string, guided at v (|v| < a), with the weight P. Under
+// a subsonic point force on the h = 0 string w′ = −F/(2ρa) whatever v is, so with δ = w − u0:
+//   m u0″ = K δ − P,   w′ = −K δ/(2ρa),   u0(0) = w(0) = 0, u0′(0) = −v1
+// (linear: Boost.Odeint's Runge–Kutta–Fehlberg 7(8), dense output, at 1e-14; the check run at
+// 1e-10, their difference the estimate). The deflection under the load is w; the state u0, u0′
+// is the head's, as for every compliant contact.
+struct OscillatorRun {
+  std::vector<double> t;
+  std::vector<std::array<double, 3>> y;  // u0, u0′, w
+};
+OscillatorRun oscillator_run(const Scene& s, double tol, int nodes) {
+  const double rho = s.string.density, a = s.string.wave_speed(), m = s.impactor.mass,
+               K = s.contact.stiffness, P = s.impactor.force;
+  using Y = std::array<double, 3>;
+  const auto rhs = [&](const Y& y, Y& dy, double) {
+    const double F = K * (y[2] - y[0]);
+    dy[0] = y[1];
+    dy[1] = (F - P) / m;
+    dy[2] = -F / (2 * rho * a);
+  };
+  OscillatorRun r;
+  for (int i = 0; i <= nodes; ++i) r.t.push_back(s.run.t_max * i / nodes);
+  Y y{0.0, -s.impactor.normal_speed, 0.0};
+  auto stepper = odeint::make_dense_output(tol, tol, odeint::runge_kutta_dopri5<Y>());
+  odeint::integrate_times(stepper, rhs, y, r.t.begin(), r.t.end(), s.run.t_max / (100.0 * nodes),
+                          [&](const Y& x, double) { r.y.push_back(x); });
+  if (r.y.size() != r.t.size()) throw SolverError("analytic: the moving oscillator's march failed");
+  return r;
+}
+
+RunResult run_moving_oscillator(const Scene& scene, RunObserver& obs, MovingSummary& sum,
+                                double& error) {
+  constexpr int kNodes = 4000;
+  const OscillatorRun r = oscillator_run(scene, 1e-14, kNodes);
+  const OscillatorRun chk = oscillator_run(scene, 1e-10, kNodes);
+  const double K = scene.contact.stiffness, v = scene.impactor.tangential_speed,
+               x0 = scene.impactor.position, mu = scene.mass_ratio_time(),
+               V = scene.speed_scale();
+  const auto state = [&](const OscillatorRun& o, std::size_t i) {
+    PointState s;
+    s.t = o.t[i];
+    s.u0 = o.y[i][0];
+    s.v = o.y[i][1];
+    s.l = x0 + v * s.t;
+    s.w = v;
+    return s;
+  };
+  RunResult out;
+  out.ended = false;  // held
+  out.end = state(r, kNodes);
+  out.work = 2 * kNodes;
+  const auto& e = r.y.back();
+  const auto& c = chk.y.back();
+  error = std::max({1e-12, std::abs(e[1] - c[1]) / V, std::abs(e[0] - c[0]) / (V * mu)});
+  // The extremes on the nodes, refined by a parabola through the extreme node and its neighbours.
+  const auto extreme = [&](auto f, bool largest) {
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < r.t.size(); ++i)
+      if (largest ? f(i) > f(k) : f(i) < f(k)) k = i;
+    double best = f(k);
+    if (k > 0 && k + 1 < r.t.size()) {
+      const double y0 = f(k - 1), y1 = f(k), y2 = f(k + 1), den = y0 - 2 * y1 + y2;
+      if (den != 0) best = y1 - 0.125 * (y2 - y0) * (y2 - y0) / den;
+    }
+    return best;
+  };
+  const auto force = [&](std::size_t i) { return K * (r.y[i][2] - r.y[i][0]); };
+  const auto w = [&](std::size_t i) { return r.y[i][2]; };
+  sum.max_force = extreme(force, true);
+  sum.min_force = extreme(force, false);
+  const double wmax = extreme(w, true), wmin = extreme(w, false);
+  sum.max_deflection = std::abs(wmin) >= std::abs(wmax) ? wmin : wmax;
+  sum.steady = std::nullopt;  // h = 0: the deflection grows like P t/(2 rho a)
+  if (obs.wants_trace()) {
+    const Groups g = groups(scene);
+    const double E0 = initial_energy_of(g);
+    Trace tr;
+    for (std::size_t i = 0; i < r.t.size(); i += kNodes / kTracePoints) {
+      const PointState s = state(r, i);
+      const double ep = point_energy_of(g, s), d = r.y[i][2] - r.y[i][0];
+      // The string's energy: E0 + the weight's work − the head's kinetic and spring energies
+      // (at v ≠ 0 less the guide's work, not computed here).
+      tr.push(s.t, s.u0, s.v, s.l, s.w, force(i),
+              E0 - scene.impactor.force * s.u0 - ep - 0.5 * K * d * d, ep);
+      tr.compression.push_back(d);
+    }
+    obs.points(std::move(tr));
+  }
+  return out;
+}
+
 }  // namespace
 
 AnalyticContext::AnalyticContext(const Scene& scene, bool first_contact_only)
@@ -3230,6 +3327,9 @@ RunResult AnalyticContext::run(const RunRequest& req) {
       break;
     case Reduction::moving_force: r = run_moving_force(scene_, req.observer, moving_); break;
     case Reduction::moving_mass: r = run_moving_mass(scene_, req.observer, moving_); break;
+    case Reduction::moving_oscillator:
+      r = run_moving_oscillator(scene_, req.observer, moving_, moving_error_);
+      break;
   }
   if (scene_.contact.compliant()) {
     // The compliant reductions integrate: energy_drift is their energy balance at the end
@@ -3245,7 +3345,9 @@ RunResult AnalyticContext::run(const RunRequest& req) {
 }
 
 void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
-  if (red_ == Reduction::moving_force || red_ == Reduction::moving_mass) {
+  if (red_ == Reduction::moving_force || red_ == Reduction::moving_mass ||
+      red_ == Reduction::moving_oscillator) {
+    if (red_ == Reduction::moving_oscillator) o.accuracy.error_estimate = moving_error_;
     o.contact.max_force = moving_.max_force;
     o.contact.min_force = moving_.min_force;
     o.contact.max_deflection = moving_.max_deflection;
@@ -3282,9 +3384,18 @@ std::string moving_load_refusal(const Scene& scene) {
   if (!scene.string.infinite())
     return "analytic: a moving load on a string with ends has no exact reduction here (only on "
            "the infinite string)";
-  if (scene.contact.compliant())
-    return "analytic: a compliant head under a moving load (the moving oscillator) has no exact "
-           "reduction here; use moc or integral";
+  const double a0 = scene.string.wave_speed();
+  if (scene.contact.compliant()) {
+    const ContactParams& c = scene.contact;
+    if (scene.string.support_stiffness == 0 && c.hold && c.exponent == 1 && c.damping == 0 &&
+        std::abs(p.tangential_speed) < a0 && (p.prescribed() || p.tangential_speed == 0) &&
+        scene.output.snapshot_times.empty())
+      return "";  // 5c
+    return "analytic: a compliant head under a moving load has an exact reduction here only as "
+           "the moving oscillator on a string without support (h = 0): a held linear spring "
+           "(contact.hold = true, exponent 1, no damping), guided below the wave speed, without "
+           "snapshots; use moc or integral";
+  }
   if (p.massless()) return "";  // 5a: any h, below or above the wave speed
   if (!p.prescribed() && p.tangential_speed != 0)
     return "analytic: a mass with a force or a held contact on a free path (skew, "
@@ -3406,6 +3517,11 @@ DriverSettings AnalyticDiscretisation::settings(const Scene& scene, const Solver
     case Reduction::moving_mass:
       s.path = "moving-mass-central-contour";
       e.method = "laplace-contour";
+      break;
+    case Reduction::moving_oscillator:
+      s.path = "moving-oscillator-h0-odeint";
+      e.method = "odeint-dopri5 (tolerance 1e-14; estimate: the difference from a 1e-10 run)";
+      e.error = kCompliantFloor;
       break;
     case Reduction::compliant_bounded:
       s.path = "compliant-images-method-of-steps";

@@ -50,6 +50,22 @@
 //         reflection). Every contact up to t_max (the head flies at constant u0′ between them),
 //         or until no further contact is possible (the head moving away beyond the largest |w|
 //         the string's energy allows: w² ≤ 2 E_string/(T (1/d_L + 1/d_R))).
+//  5. Moving loads on the infinite string (impactor.force, contact.hold, a massless load, a
+//     guided path; physics.md, "Moving loads"), each held or run to t_max:
+//     5a. a massless force P on l = x0 + v t, any h ≥ 0, below or above the wave speed:
+//         Duhamel's integral (validation/exact/moving_load.hpp); path "moving-force-duhamel";
+//     5b. a rigid mass guided at |v| < a, any h ≥ 0, with the weight P and v1 ≥ 0, held or
+//         lifting off where F = 0: the central impact (2.) at β γ, γ = √(1 − v²/a²), since under
+//         the load the impulse response is J0(hγs)/(2ρa); the weight's response is the
+//         integral of v1's; path "moving-mass-central-contour";
+//     5c. the moving oscillator at h = 0: a held linear spring (p = 1, α = 0) between the mass
+//         and the string, any |v| < a (w′ = −F/(2ρa) whatever v): a linear ODE by Odeint;
+//         path "moving-oscillator-h0-odeint".
+//     The record adds max_force, min_force, max_deflection (on the scan's nodes refined by a
+//     parabola: not covered by the estimate) and steady_state_deflection. 5b and 5c's trace
+//     gives the string's energy as E0 − P u0 − the head's energies, which leaves out the
+//     guide's work at v ≠ 0 (not computed); 5a's is exact (the force's work). No snapshots of
+//     5b and 5c (refused).
 // ACCURACY AND LIMITS (the `analytic` solver's supports())
 //   Exact to ~1e-12 (quadrature and root tolerances). Reduction 2 is checked for β in
 //   [1e-14, 1e6] (τ*β → 1.8411837813 as β → 0; against `integral` up to 1e6): outside it
@@ -379,7 +395,7 @@ class AnalyticContext {
   // compliant_*: 4a (spring), 4b (infinite), 4c (a string with fixed ends).
   enum class Reduction {
     bounded, h0, central, compliant_spring, compliant_infinite, compliant_bounded,
-    moving_force, moving_mass  // 5a, 5b
+    moving_force, moving_mass, moving_oscillator  // 5a, 5b, 5c
   };
   explicit AnalyticContext(const Scene& scene, bool first_contact_only = false);
   RunResult run(const RunRequest& req);
@@ -407,6 +423,7 @@ class AnalyticContext {
   std::vector<ContactRecord> contacts_;  // the bounded string's, from the last run
   CompliantSummary compliant_;
   MovingSummary moving_;
+  double moving_error_ = 0;  // 5c's measured estimate
 };
 
 struct AnalyticDiscretisation {

@@ -159,6 +159,46 @@ TEST(AnalyticMoving, Held_weighted_mass_oscillates_about_the_steady_state) {
   EXPECT_GT(*out.contact.max_force, 0.8);
 }
 
+TEST(AnalyticMoving, Held_linear_oscillator_at_h0_follows_the_spring_until_it_would_let_go) {
+  // Without a weight the held spring's state equals the unilateral one's (4a, closed form)
+  // up to the moment 4a lets go, whatever the guide's speed (h = 0).
+  si::Scene free = moving(3, 0, 0, 0.7, 0, 50);
+  free.impactor.path = si::PathKind::Free;
+  free.contact.law = si::ContactLaw::Hertz;
+  free.contact.stiffness = 4;
+  free.contact.exponent = 1;
+  const si::validation::CompliantContact c = si::validation::linear_spring_contact(free);
+  ASSERT_TRUE(c.ended);
+  for (double v : {0.0, 1.0, 1.8}) {
+    si::Scene held = moving(3, 0, v, 0.7, 0, c.end);
+    held.contact = free.contact;
+    held.contact.hold = true;
+    const si::Outcome out = AnalyticSolver{}.solve(held, {});
+    EXPECT_EQ(out.cost.path, "moving-oscillator-h0-odeint");
+    EXPECT_NEAR(out.contact.normal_velocity, c.at_end.v, 1e-11);
+    EXPECT_NEAR(out.contact.deflection, c.at_end.u0, 1e-11);
+    EXPECT_LE(std::abs(out.contact.normal_velocity - c.at_end.v) / 0.7,
+              out.accuracy.error_estimate + 1e-12);
+  }
+}
+
+TEST(AnalyticMoving, Weighted_oscillator_at_h0_sinks_at_the_strings_speed) {
+  // With the weight P the spring settles at delta = P/K and head and string sink together at
+  // w' = -P/(2 rho a) (rho a = 4 here).
+  si::Scene s = moving(3, 0.8, 1.0, 0, 0, 120);
+  s.contact.law = si::ContactLaw::Hertz;
+  s.contact.stiffness = 4;
+  s.contact.exponent = 1;
+  s.contact.hold = true;
+  si::SolverOptions o;
+  o.record_trace = true;
+  const si::Outcome out = AnalyticSolver{}.solve(s, o);
+  EXPECT_NEAR(out.contact.normal_velocity, -0.8 / 8, 1e-9);
+  EXPECT_NEAR(out.trace.compression.back(), 0.8 / 4, 1e-9);
+  EXPECT_NEAR(out.trace.contact_force.back(), 0.8, 1e-8);
+  EXPECT_FALSE(out.contact.steady_state_deflection.has_value());
+}
+
 TEST(AnalyticMoving, Refuses_what_it_does_not_reduce) {
   const AnalyticSolver a;
   si::Scene ends = moving(0, 5, 1.0, 0, 3, 7);
@@ -167,9 +207,15 @@ TEST(AnalyticMoving, Refuses_what_it_does_not_reduce) {
   si::Scene super = moving(3, 0.8, 3.0, 0.5, 2, 5);
   EXPECT_FALSE(a.supports(super));
   EXPECT_NE(a.supports(super).reason.find("above the wave speed"), std::string::npos);
-  si::Scene head = moving(3, 0.8, 1.0, 0.5, 0, 5);
+  si::Scene head = moving(3, 0.8, 1.0, 0.5, 1, 5);  // on a support: no reduction
   head.contact.law = si::ContactLaw::Hertz;
   head.contact.stiffness = 10;
+  head.contact.exponent = 1;
+  head.contact.hold = true;
+  EXPECT_FALSE(a.supports(head));
+  head.string.support_stiffness = 0;
+  EXPECT_TRUE(a.supports(head));
+  head.contact.hold = false;  // a unilateral spring under a moving load: not reduced
   EXPECT_FALSE(a.supports(head));
 }
 
