@@ -1046,8 +1046,15 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   // A moving load: the project's default safety, 2; a massless force 3 (its u0' at t_max, the
   // derivative of u0's interpolant, had twice a four-level table's estimate: 1.2e-10 against
   // 5.8e-11 at v = 0.5, h t = 100; moc_moving_test).
+  // Over a long run on a support (many support periods: a held load, a massless force) the
+  // phase error accumulates and a short table's estimate is less sure: at h t_max = 100 the
+  // massless force's u0 had 1.3 times the estimate with 3 (4.3e-10 against 3.4e-10, v/a = 0.2),
+  // and at h t_max = 200 a held weighted mass's u0' 2.3 times it with 2 (5.3e-9 against 2.3e-9
+  // from analytic, beta = 10, v/a = 0.2; conformance moving-load-*). So the safety grows like
+  // sqrt(h t_max / 20) past 20 support radians.
   if (scene.moving_load()) {
-    const double sf = scene.impactor.massless() ? 3.0 : 2.0;
+    const double ht = scene.string.support_frequency() * scene.run.t_max;
+    const double sf = (scene.impactor.massless() ? 3.0 : 2.0) * std::max(1.0, std::sqrt(ht / 20));
     s.safety = std::max(s.safety, sf);
     s.stalled_safety = std::max(s.stalled_safety, sf);
   }

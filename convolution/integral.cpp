@@ -42,6 +42,11 @@ constexpr double kGrazingResolution = 3.0;
 
 struct Params {
   double rho, a, a2, h, m, mu, v1, v2, V0, x0, t_max;
+  // A moving load (Scene::moving_load; MOVING LOADS in integral.hpp): the force P on the point,
+  // a held (bilateral) contact, γ = √(1 − v2²/a²) (the kernel under a load at constant v2 is
+  // J0(hγ(t − s))).
+  double P = 0, gamma = 1;
+  bool moving = false, hold = false;
 };
 Params params(const Scene& sc) {
   Params p{};
@@ -56,6 +61,13 @@ Params params(const Scene& sc) {
   p.V0 = sc.impactor.speed();
   p.x0 = sc.impactor.position;
   p.t_max = sc.run.t_max;
+  if (sc.moving_load()) {
+    p.moving = true;
+    p.P = sc.impactor.force;
+    p.hold = sc.contact.hold;
+    const double r = p.v2 / p.a;
+    p.gamma = std::sqrt((1 - r) * (1 + r));
+  }
   return p;
 }
 
@@ -120,22 +132,28 @@ PointState state_at(const IntegralRun& r, double t) {
   return p;
 }
 
-// Zero of the interpolated nodal force between nodes k−1 (f > 0) and k (f ≤ 0).
-double force_zero(const IntegralRun& r, int k) {
-  const int size = static_cast<int>(r.f.size());
-  auto F = [&](double s) { return Interp(s, r.dt, size)(r.f); };
+// Zero of the interpolated nodal force y (r.f, or a moving load's F) between nodes k−1
+// (y > 0) and k (y ≤ 0).
+double force_zero(const IntegralRun& r, int k, const std::vector<double>& y) {
+  const int size = static_cast<int>(y.size());
+  auto F = [&](double s) { return Interp(s, r.dt, size)(y); };
   double lo = (k - 1) * r.dt, hi = k * r.dt;
   double flo = F(lo), fhi = F(hi);
-  if (!(flo > 0) || fhi > 0) return lo + (hi - lo) * r.f[k - 1] / (r.f[k - 1] - r.f[k]);
+  if (!(flo > 0) || fhi > 0) return lo + (hi - lo) * y[k - 1] / (y[k - 1] - y[k]);
   return falling_root(F, lo, hi, flo, fhi);
 }
 
 // Stop rule shared by the marching paths: a few nodes past the first force zero (for
-// the interpolation), or past t_max. Returns true when the march may stop.
+// the interpolation), or past t_max. Returns true when the march may stop. A moving load
+// watches its contact force F (`force`; r.f is u0'' = (F − P)/m there), and a held contact
+// (`hold`) runs to t_max.
 struct EndWatch {
   int end_idx = -1;
+  const std::vector<double>* force = nullptr;
+  bool hold = false;
   bool done(const IntegralRun& r, int n, double t_max) {
-    if (end_idx < 0 && n > 0 && r.f[n] <= 0 && r.f[n - 1] > 0) end_idx = n;
+    const std::vector<double>& y = force ? *force : r.f;
+    if (!hold && end_idx < 0 && n > 0 && y[n] <= 0 && y[n - 1] > 0) end_idx = n;
     if (end_idx >= 0) return n >= end_idx + kInterp / 2;
     return n * r.dt >= t_max + (kInterp / 2) * r.dt;
   }
@@ -143,7 +161,7 @@ struct EndWatch {
 
 void finish(IntegralRun& r, const EndWatch& ew, const Params& p) {
   if (ew.end_idx >= 0) {
-    const double ts = force_zero(r, ew.end_idx);
+    const double ts = force_zero(r, ew.end_idx, ew.force ? *ew.force : r.f);
     if (ts <= p.t_max) {
       r.ended = true;
       r.end = state_at(r, ts);
@@ -516,6 +534,88 @@ IntegralRun run_compliant(const Scene& scene, double dt, long long max_work) {
   return r;
 }
 
+// ---- moving loads: the extremes of a run, the massless force ------------------------
+
+// The extreme of sign·y over [0, t_end] (sign = +1: the largest y, −1: the smallest): the
+// nodes' and y_end (the value at t_end), refined on the degree-7 interpolant (golden section
+// over the neighbouring steps) where the nodes' extreme is inside. Returns y there.
+double refined_extreme(const std::vector<double>& y, double dt, double t_end, double y_end,
+                       double sign) {
+  const int size = static_cast<int>(y.size());
+  int i = 0;
+  for (int j = 1; j < size && j * dt <= t_end; ++j)
+    if (sign * y[j] > sign * y[i]) i = j;
+  double best = y[i];
+  if (i > 0 && i + 1 < size && (i + 1) * dt <= t_end) {
+    const auto Y = [&](double t) { return sign * Interp(t, dt, size)(y); };
+    double a = (i - 1) * dt, b = (i + 1) * dt;
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    for (int it = 0; it < 80 && b - a > 1e-15 * b; ++it) {
+      const double c = b - g * (b - a), d = a + g * (b - a);
+      (Y(c) > Y(d) ? b : a) = (Y(c) > Y(d) ? d : c);
+    }
+    const double yc = sign * Y(0.5 * (a + b));
+    if (sign * yc > sign * best) best = yc;
+  }
+  return sign * y_end > sign * best ? y_end : best;
+}
+
+// A moving load's run: the largest and smallest contact force F over the contact and the
+// deflection under the load u(l(t), t) = u0 of largest magnitude (signed), up to r.end.t.
+// The string under the load is u0 for a rigid mass, `under` (W) for the moving oscillator.
+void moving_extremes(IntegralRun& r, const std::vector<double>* under = nullptr) {
+  const double t_end = r.end.t;
+  const int size = static_cast<int>(r.force.size());
+  const double F_end = r.ended ? 0.0 : Interp(t_end, r.dt, size)(r.force);
+  r.max_force = refined_extreme(r.force, r.dt, t_end, F_end, +1);
+  r.min_force = refined_extreme(r.force, r.dt, t_end, F_end, -1);
+  const std::vector<double>& W = under ? *under : r.u0;
+  const double W_end = under ? Interp(t_end, r.dt, size)(W) : r.end.u0;
+  const double hi = refined_extreme(W, r.dt, t_end, W_end, +1);
+  const double lo = refined_extreme(W, r.dt, t_end, W_end, -1);
+  r.max_deflection = std::abs(lo) >= std::abs(hi) ? lo : hi;
+  if (!std::isfinite(r.max_force) || !std::isfinite(r.min_force) ||
+      !std::isfinite(r.max_deflection))
+    throw SolverError("integral: non-finite moving-load extremes");
+}
+
+// A massless moving force (impactor.mass = 0): the string carries F = P at l = v2 t, and
+// u0(t) := u(l(t), t) = W(t) = −(P/(2ρa)) ∫₀ᵗ J0(hγ s) ds: W' = −(P/(2ρa)) J0(hγ t) at the
+// nodes (exact), W by the trapezoid (even powers of Δt, the integrand smooth), the state at
+// t_max by the degree-7 interpolant. The contact never ends (ended = false).
+IntegralRun run_moving_force(const Scene& scene, double dt, long long max_work) {
+  const Params p = params(scene);
+  IntegralRun r;
+  r.path = IntegralPath::MovingForce;
+  r.dt = dt;
+  const double hk = p.h * p.gamma, c = p.P / (2 * p.rho * p.a);
+  const double last = std::ceil(p.t_max / dt) + kInterp / 2;
+  if (!(last < 5e7)) throw SolverError("integral: too many time steps");
+  const long long nodes = static_cast<long long>(last) + 1;
+  check_work(nodes, max_work);
+  r.kernel_evals = nodes;
+  double W = 0, Wd = -c;
+  for (long long n = 0; n < nodes; ++n) {
+    const double t = n * dt;
+    const double Wdn = n == 0 ? -c : -c * ::j0(hk * t);
+    if (n > 0) W += 0.5 * dt * (Wd + Wdn);
+    Wd = Wdn;
+    const double fn = hk > 0 ? c * hk * ::j1(hk * t) : 0.0;  // W''
+    push_node(r, fn, Wdn, W, p.v2 * t, p.v2);
+    r.force.push_back(p.P);
+  }
+  r.ended = false;
+  r.end = state_at(r, p.t_max);
+  moving_extremes(r);
+  r.end.w = p.v2;  // the prescribed path exactly, not its interpolant
+  r.end.l = p.x0 + p.v2 * p.t_max;
+  const PointState& e = r.end;
+  if (!std::isfinite(e.t) || !std::isfinite(e.u0) || !std::isfinite(e.v) ||
+      !std::isfinite(e.l) || !std::isfinite(e.w))
+    throw SolverError("integral: non-finite state; the scene is outside the scheme's reach");
+  return r;
+}
+
 // ---- fast convolution: central impact, kernel J1(h(t−s)) -----------------------------
 
 // fftw_planner_mutex (core/numerics/fftw_mutex.hpp): the FFTW planner is not thread-safe.
@@ -553,6 +653,20 @@ class FastConvolution {
     r_.path = IntegralPath::FastConvolution;
     r_.dt = dt;
     den_ = 1 + 0.5 * dt / p_.mu;
+    hk_ = p_.h;
+    if (p_.moving) {  // MOVING LOADS (integral.hpp): kernel J1(hγ(t − s)), the forcing −(P/m) J0(hγ t)
+      r_.path = IntegralPath::MovingLoad;
+      hk_ = p_.h * p_.gamma;
+      ew_.force = &r_.force;
+      ew_.hold = p_.hold;
+      // The moving oscillator: a held linear spring F = K (W − u0) (either sign), or a head
+      // F = K δ₊^p (1 + α δ′)₊ that lifts off.
+      if (scene.contact.compliant()) {
+        osc_ = true;
+        K_ = scene.contact.stiffness;
+        law_ = HeadLaw{scene.contact.stiffness, scene.contact.exponent, scene.contact.damping};
+      }
+    }
   }
 
   IntegralRun run() {
@@ -572,7 +686,40 @@ class FastConvolution {
     r_.f.resize(nodes); r_.v.resize(nodes); r_.u0.resize(nodes);
     r_.l.assign(nodes, 0.0);
     r_.w.assign(nodes, 0.0);
-    finish(r_, ew_, p_);
+    if (p_.moving) {  // the prescribed path l = v2 t (from x0), l' = v2
+      r_.force.resize(nodes);
+      if (osc_) {
+        W_.resize(nodes);
+        r_.delta.resize(nodes);
+        r_.delta_dot.resize(nodes);
+        // The damping's loss ∫ K δ^p α δ′² dt, by the trapezoid (0 for the held spring).
+        r_.lost.assign(nodes, 0.0);
+        for (long long j = 1; j < nodes; ++j)
+          r_.lost[j] = r_.lost[j - 1] + 0.5 * dt_ * (loss_rate(j - 1) + loss_rate(j));
+      }
+      for (long long j = 0; j < nodes; ++j) r_.l[j] = p_.v2 * (j * dt_);
+      r_.w.assign(nodes, p_.v2);
+    }
+    if (osc_ && ew_.end_idx >= 0) oscillator_end(ew_.end_idx);
+    else finish(r_, ew_, p_);
+    if (p_.moving) {  // the prescribed path exactly, not its interpolant
+      r_.end.w = p_.v2;
+      r_.end.l = p_.x0 + p_.v2 * r_.end.t;
+    }
+    if (p_.moving) moving_extremes(r_, osc_ ? &W_ : nullptr);
+    if (osc_) {  // the largest compression and the damping's loss
+      const int size = static_cast<int>(nodes);
+      const double d_end = r_.ended ? 0.0 : Interp(r_.end.t, dt_, size)(r_.delta);
+      r_.max_compression = refined_extreme(r_.delta, dt_, r_.end.t, d_end, +1);
+      if (r_.ended) {
+        const int last = ew_.end_idx - 1;
+        r_.energy_lost = r_.lost[last] + 0.5 * (r_.end.t - last * dt_) * loss_rate(last);
+      } else {
+        r_.energy_lost = Interp(r_.end.t, dt_, size)(r_.lost);
+      }
+      if (!std::isfinite(r_.max_compression) || !std::isfinite(r_.energy_lost))
+        throw SolverError("integral: non-finite state; the scene is outside the scheme's reach");
+    }
     return std::move(r_);
   }
 
@@ -582,10 +729,17 @@ class FastConvolution {
   void grow(long long P) {
     const long long k_old = static_cast<long long>(k_.size());
     k_.resize(2 * P);
-    for (long long d = k_old; d < 2 * P; ++d) k_[d] = d == 0 ? 0.0 : ::j1(p_.h * d * dt_);
+    for (long long d = k_old; d < 2 * P; ++d) k_[d] = d == 0 ? 0.0 : ::j1(hk_ * d * dt_);
     r_.kernel_evals += 2 * P - k_old;
     a_.resize(P, 0.0); c_.resize(P, 0.0);
     r_.f.resize(P); r_.v.resize(P); r_.u0.resize(P);
+    if (p_.moving) r_.force.resize(P);
+    if (osc_) {
+      W_.resize(P);
+      Wd_.resize(P);
+      r_.delta.resize(P);
+      r_.delta_dot.resize(P);
+    }
     check_work(r_.kernel_evals + r_.fft_work, max_work_);
   }
 
@@ -644,7 +798,9 @@ class FastConvolution {
   }
 
   void step(long long m) {
-    if (m == 0) {
+    if (p_.moving) {
+      moving_step(m);
+    } else if (m == 0) {
       r_.f[0] = p_.v1 / p_.mu; r_.v[0] = -p_.v1; r_.u0[0] = 0;
       a_[0] = 0.5 * dt_ * r_.f[0];
     } else {
@@ -656,12 +812,126 @@ class FastConvolution {
       if (!std::isfinite(fn)) throw SolverError("integral: non-finite force");
     }
     last_ = m;
-    // EndWatch reads r_.f[m], r_.f[m−1] only.
+    // EndWatch reads r_.f[m], r_.f[m−1] only (a moving load's r_.force likewise).
     if (ew_.done(r_, static_cast<int>(m), p_.t_max)) stop_ = true;
   }
 
+  // A moving load's node m: u0'' = f = −u0'/μ + hγ ∫ J1(hγ(t − s)) f(s) ds − (P/m) J0(hγ t),
+  // f(0) = v1/μ − P/m (F(0) = 2ρa v1), the contact force F = m f + P.
+  void moving_step(long long m) {
+    const double load = p_.P / p_.m;
+    if (osc_) {
+      oscillator_step(m, load);
+      return;
+    }
+    if (m == 0) {
+      r_.f[0] = p_.v1 / p_.mu - load; r_.v[0] = -p_.v1; r_.u0[0] = 0;
+      r_.force[0] = 2 * p_.rho * p_.a * p_.v1;
+      a_[0] = 0.5 * dt_ * r_.f[0];
+      return;
+    }
+    const double fp = r_.f[m - 1], vp = r_.v[m - 1];
+    const double drive = load > 0 ? load * ::j0(hk_ * (m * dt_)) : 0.0;
+    if (load > 0) ++r_.kernel_evals;
+    const double fn = (-(vp + 0.5 * dt_ * fp) / p_.mu + hk_ * c_[m] - drive) / den_;
+    const double vn = vp + 0.5 * dt_ * (fp + fn);
+    r_.f[m] = fn; r_.v[m] = vn; r_.u0[m] = r_.u0[m - 1] + 0.5 * dt_ * (vp + vn);
+    r_.force[m] = p_.m * fn + p_.P;
+    a_[m] = dt_ * fn;
+    if (!std::isfinite(fn)) throw SolverError("integral: non-finite force");
+  }
+
+  // The moving oscillator's node m (the head on a held linear spring K, integral.hpp): with the
+  // string's force F under the load, W' = −F/(2ρa) + (hγ/(2ρa)) ∫₀ᵗ J1(hγ(t − s)) F(s) ds,
+  // m u0'' = F − P, F = K (W − u0); W, u0', u0 by the trapezoid, so δ = W − u0 is affine in F_m
+  // (δ = A − B F_m) and F_m = K A/(1 + K B). δ(0) = 0, F(0) = 0.
+  void oscillator_step(long long m, double load) {
+    const double z = 1 / (2 * p_.rho * p_.a);
+    if (m == 0) {
+      r_.force[0] = 0; r_.f[0] = -load; r_.v[0] = -p_.v1; r_.u0[0] = 0;
+      W_[0] = 0; Wd_[0] = 0; r_.delta[0] = 0; r_.delta_dot[0] = p_.v1;
+      a_[0] = 0;
+      return;
+    }
+    const double fp = r_.f[m - 1], vp = r_.v[m - 1];
+    const double S = hk_ * z * c_[m];
+    const double A = W_[m - 1] + 0.5 * dt_ * (Wd_[m - 1] + S) - r_.u0[m - 1] - dt_ * vp -
+                     0.25 * dt_ * dt_ * (fp - load);
+    const double B = 0.5 * dt_ * z + 0.25 * dt_ * dt_ / p_.m;
+    // δ′ = C − D F likewise; a head that lifts off: F from its law (step_force: F = law(δ, δ′)).
+    const double C = S - vp - 0.5 * dt_ * (fp - load), D = z + 0.5 * dt_ / p_.m;
+    const double F = p_.hold ? K_ * A / (1 + K_ * B) : step_force(law_, 1.0, A, B, C, D);
+    const double fn = (F - p_.P) / p_.m;
+    const double vn = vp + 0.5 * dt_ * (fp + fn);
+    r_.force[m] = F; r_.f[m] = fn; r_.v[m] = vn; r_.u0[m] = r_.u0[m - 1] + 0.5 * dt_ * (vp + vn);
+    Wd_[m] = S - z * F;
+    W_[m] = W_[m - 1] + 0.5 * dt_ * (Wd_[m - 1] + Wd_[m]);
+    r_.delta[m] = W_[m] - r_.u0[m];
+    r_.delta_dot[m] = Wd_[m] - vn;
+    a_[m] = dt_ * F;
+    if (!std::isfinite(F)) throw SolverError("integral: non-finite force");
+  }
+
+  double loss_rate(long long j) const {
+    const double d = r_.delta[j], dd = r_.delta_dot[j];
+    return d > 0 && law_.alpha > 0 ? law_.K * std::pow(d, law_.p) * law_.alpha * dd * dd : 0.0;
+  }
+
+  // A head that lifted off at node k (F_k = 0 < F_{k−1}): the first zero of δ (or of 1 + αδ′)
+  // after node k − 1 on the degree-7 extrapolant of the nodes up to it (F is smooth up to the
+  // end from the left, not across it), the state there likewise (as run_compliant).
+  void oscillator_end(int k) {
+    const int last = k - 1;
+    const auto one_sided = [&](const std::vector<double>& y, double t) {
+      const int n = std::min(kInterp, last + 1), s = last + 1 - n;
+      double out = 0;
+      for (int i = 0; i < n; ++i) {
+        double wi = 1;
+        for (int j = 0; j < n; ++j)
+          if (j != i) wi *= (t / dt_ - (s + j)) / static_cast<double>(i - j);
+        out += wi * y[s + i];
+      }
+      return out;
+    };
+    const bool by_delta = !(r_.delta[k] > 0) || law_.alpha == 0;
+    std::vector<double> ind(r_.delta.begin(), r_.delta.begin() + k);
+    if (!by_delta)
+      for (int j = 0; j < k; ++j) ind[j] = 1 + law_.alpha * r_.delta_dot[j];
+    const double lo = last * dt_, hi = k * dt_;
+    const auto Y = [&](double t) { return one_sided(ind, t); };
+    const double ylo = ind[last], yhi = Y(hi);
+    double ts;
+    if (ylo > 0 && yhi <= 0) {
+      ts = falling_root(Y, lo, hi, ylo, yhi);
+    } else {  // the extrapolant does not cross inside the step: linear in the end node's value
+      const double yend = by_delta ? r_.delta[k] : 1 + law_.alpha * r_.delta_dot[k];
+      ts = std::clamp(lo + dt_ * ylo / std::max(ylo - yend, 1e-300), lo, hi);
+    }
+    if (ts <= p_.t_max) {
+      r_.ended = true;
+      PointState e;
+      e.t = ts;
+      e.u0 = one_sided(r_.u0, ts);
+      e.v = one_sided(r_.v, ts);
+      e.l = one_sided(r_.l, ts);
+      e.w = one_sided(r_.w, ts);
+      r_.end = e;
+    } else {
+      r_.end = state_at(r_, p_.t_max);
+    }
+    r_.end.l += p_.x0;
+    const PointState& e = r_.end;
+    if (!std::isfinite(e.t) || !std::isfinite(e.u0) || !std::isfinite(e.v) ||
+        !std::isfinite(e.l) || !std::isfinite(e.w))
+      throw SolverError("integral: non-finite state; the scene is outside the scheme's reach");
+  }
+
   Params p_;
-  double dt_, den_ = 1;
+  bool osc_ = false;
+  double K_ = 0;
+  HeadLaw law_{0, 1, 0};
+  std::vector<double> W_, Wd_;  // the moving oscillator's string under the load, W and W'
+  double dt_, den_ = 1, hk_ = 0;
   long long max_work_;
   IntegralRun r_;
   EndWatch ew_;
@@ -694,12 +964,40 @@ IntegralRun run_h0(const Scene& scene, double dt) {
   return r;
 }
 
-// The quantities extrapolated, and their scales for relative errors (as moc).
+// What the moving-load paths model (MOVING LOADS in integral.hpp); yes for any other scene.
+Support moving_load_support(const Scene& scene) {
+  if (!scene.moving_load()) return Support::yes();
+  const ImpactorParams& p = scene.impactor;
+  if (!scene.string.infinite())
+    return Support::no("integral: a moving load on a string with ends is not supported: image "
+                       "sources not implemented");
+  const ContactParams& c = scene.contact;
+  if (c.compliant() && c.hold && !(c.exponent == 1 && c.damping == 0))
+    return Support::no("integral: a held compliant head needs the linear spring (exponent = 1, "
+                       "damping = 0)");
+  if (c.compliant() && !c.hold && std::abs(c.exponent - std::round(c.exponent)) > 1e-12)
+    return Support::no("integral: a compliant head with a non-integer exponent under a moving "
+                       "load that may lift off is not implemented (its end needs the fitted "
+                       "steps of the compliant path); an integer exponent, or contact.hold with "
+                       "the linear spring, is");
+  if (!p.prescribed() && p.tangential_speed != 0)
+    return Support::no("integral: a force or a held contact on a free skew path (impactor.path = "
+                       "\"free\", tangential_speed != 0) is not modelled (the slide under a "
+                       "load); use impactor.path = \"prescribed\"");
+  if (!(std::abs(p.tangential_speed) < scene.string.wave_speed()))
+    return Support::no("integral: a moving load at or above the wave speed (|tangential_speed| "
+                       ">= a) is not modelled: its kernel J0(h gamma (t - s)) needs gamma = "
+                       "sqrt(1 - v^2/a^2) real; a massless one rides on undisturbed string there "
+                       "(analytic answers it)");
+  return Support::yes();
+}
 
 }  // namespace
 
 std::string_view path_name(IntegralPath p) {
   switch (p) {
+    case IntegralPath::MovingLoad: return "moving-load-convolution";
+    case IntegralPath::MovingForce: return "moving-force-quadrature";
     case IntegralPath::FastConvolution: return "fast-convolution";
     case IntegralPath::DirectQuadrature: return "direct-quadrature";
     case IntegralPath::H0Ode: return "h0-ode";
@@ -709,6 +1007,8 @@ std::string_view path_name(IntegralPath p) {
 }
 
 IntegralPath choose_path(const Scene& scene) {
+  if (scene.moving_load())
+    return scene.impactor.massless() ? IntegralPath::MovingForce : IntegralPath::MovingLoad;
   if (scene.contact.compliant()) return IntegralPath::Compliant;
   if (scene.string.support_stiffness == 0) return IntegralPath::H0Ode;
   if (scene.impactor.tangential_speed == 0) return IntegralPath::FastConvolution;
@@ -718,6 +1018,23 @@ IntegralPath choose_path(const Scene& scene) {
 IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long long max_work) {
   if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("integral: time step must be positive");
   if (path == IntegralPath::Auto) path = choose_path(scene);
+  const bool moving_path = path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce;
+  if (scene.moving_load() != moving_path)
+    throw SolverError(std::string("integral: the ") + std::string(path_name(path)) + " path " +
+                      (moving_path ? "needs" : "does not model") +
+                      " a moving load (impactor.force, contact.hold, impactor.mass = 0 or a "
+                      "prescribed path with tangential_speed != 0)");
+  if (moving_path) {
+    if (const Support s = moving_load_support(scene); !s) throw SolverError(s.reason);
+    if (path == IntegralPath::MovingForce) {
+      if (!scene.impactor.massless())
+        throw SolverError("integral: the moving-force-quadrature path needs impactor.mass = 0");
+      return run_moving_force(scene, dt, max_work);
+    }
+    if (scene.impactor.massless())
+      throw SolverError("integral: a massless moving force runs on the moving-force-quadrature path");
+    return FastConvolution(scene, dt, max_work).run();
+  }
   switch (path) {
     case IntegralPath::FastConvolution:
       if (scene.impactor.tangential_speed != 0)
@@ -867,7 +1184,10 @@ Quad<K> adaptive_gk(F&& f, const std::vector<double>& cuts, double rel, int max_
 }
 
 // Time scale on which the force varies: μ, or 1/h for a stiff support.
-double variation_scale(const Params& p) { return p.h > 0 ? std::min(p.mu, 1 / p.h) : p.mu; }
+double variation_scale(const Params& p) {
+  if (!(p.mu > 0)) return p.h > 0 ? 1 / p.h : 1.0;  // a massless moving force: its time unit
+  return p.h > 0 ? std::min(p.mu, 1 / p.h) : p.mu;
+}
 
 // Initial cuts of [0, T] in retarded time: geometric from 0 (the force's transient on
 // min(μ, 1/h), and the Klein–Gordon waves' chirp at the front), then at most T/16 apart.
@@ -908,11 +1228,15 @@ struct FieldQuad {
 FieldQuad field_at(const Params& p, const IntegralRun& r, double xr, double t, double tau,
                    bool edge, const std::vector<double>& cuts, double rel) {
   const int size = static_cast<int>(r.f.size());
+  // The string carries m u0'' (μ = m/(2ρa) times it over 2ρa); a moving load its force F.
+  const bool moving = !r.force.empty();
+  const std::vector<double>& fv = moving ? r.force : r.f;
+  const double mu = moving ? 1 / (2 * p.rho * p.a) : p.mu;
   FieldQuad out;
   if (tau > 0) {
     auto integrand = [&](double s) -> Vec<3> {
       const Interp I(s, r.dt, size);
-      const double fs = I(r.f), ls = I(r.l), dx = xr - ls;
+      const double fs = I(fv), ls = I(r.l), dx = xr - ls;
       const double Y = std::sqrt(std::max(0.0, (t - s - dx / p.a) * (t - s + dx / p.a)));
       if (p.h > 0) {
         const double G = kernel_G(p.h, Y);
@@ -921,20 +1245,20 @@ FieldQuad field_at(const Params& p, const IntegralRun& r, double xr, double t, d
       return {fs, 0.0, 0.0};
     };
     const Quad<3> q = adaptive_gk<3>(integrand, cuts_below(cuts, tau), rel, kMaxInner);
-    out.f.u = -p.mu * q.value[0];
-    out.f.u_x = -p.mu * (p.h / p.a2) * q.value[1];
-    out.f.u_t = p.mu * p.h * q.value[2];
-    out.error = p.mu * (p.h * q.error[0] + (p.h / p.a) * q.error[1] + p.h * q.error[2]);
+    out.f.u = -mu * q.value[0];
+    out.f.u_x = -mu * (p.h / p.a2) * q.value[1];
+    out.f.u_t = mu * p.h * q.value[2];
+    out.error = mu * (p.h * q.error[0] + (p.h / p.a) * q.error[1] + p.h * q.error[2]);
     out.converged = q.converged;
     out.evals = q.evals;
   }
   if (edge) {
     const Interp I(tau, r.dt, size);
-    const double ft = I(r.f), wt = I(r.w), lt = I(r.l);
+    const double ft = I(fv), wt = I(r.w), lt = I(r.l);
     const double sx = xr >= lt ? 1.0 : -1.0;
     const double c = p.a - sx * wt;
-    out.f.u_x += p.mu * sx * ft / c;
-    out.f.u_t -= p.mu * ft * p.a / c;
+    out.f.u_x += mu * sx * ft / c;
+    out.f.u_t -= mu * ft * p.a / c;
   }
   return out;
 }
@@ -1097,6 +1421,11 @@ SolverTraits IntegralDiscretisation::traits() {
   t.order_note = "2 (trapezoid), Richardson in even powers";
   t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
   t.compliant_contact = true;  // the compliant-quadrature path (integral.hpp, COMPLIANT HEAD)
+  // Moving loads below the wave speed on a prescribed path (integral.hpp, MOVING LOADS); every
+  // other prescribed path the solver sees has v2 = 0 (fixed by symmetry: bounded strings are
+  // refused), so it is the free one.
+  t.prescribed_path = true;
+  t.moving_load = true;
   // The default scene: --tol 1e-14 is met (estimate 8.8e-15, 0.19 s; 1e-12: 6.5e-14, 0.04 s).
   t.finest_tol = 1e-14;
   // The balance case runs: the drift is the levels' residuals extrapolated like the answer
@@ -1105,6 +1434,8 @@ SolverTraits IntegralDiscretisation::traits() {
 }
 
 Support IntegralDiscretisation::supports(const Scene& scene) const {
+  // A moving load's refusals first (they name what it lacks; yes for any other scene).
+  if (const Support s = moving_load_support(scene); !s) return s;
   if (!scene.string.infinite())
     return Support::no("integral: bounded strings (left_end/right_end) are not supported: image "
                        "sources not implemented");
@@ -1130,12 +1461,14 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
   m.unit = "kernel evaluations";
   m.limit = limit;
   m.limit_note = "a level";
-  const double mu = scene.mass_ratio_time();
+  const double mu = scene.time_unit();  // μ (m > 0); a massless moving force's own unit
   const bool h0 = scene.string.support_stiffness == 0;
   m.work = [path, mu, runs, h0](double n, double t_run) {
     const double N = std::max(2.0, t_run / mu * n);
     switch (path) {
       case IntegralPath::H0Ode: return 0.0;
+      case IntegralPath::MovingForce: return runs * N;
+      case IntegralPath::MovingLoad: return runs * 0.5 * N * std::log2(N) * std::log2(N);
       case IntegralPath::Compliant: return h0 ? runs * N : runs * 0.5 * N * N;
       case IntegralPath::FastConvolution: return runs * 0.5 * N * std::log2(N) * std::log2(N);
       default: return runs * 0.5 * N * N;
@@ -1322,7 +1655,7 @@ class IntegralState {
       : scene(scene), opt(opt), set(set), path(path), max_work(max_work) {}
 
   RunResult run(const RunRequest& req) {
-    const double mu = scene.mass_ratio_time();
+    const double mu = scene.time_unit();  // μ; a massless moving force's own unit
     switch (req.role) {
       case RunRole::level: {
         IntegralRun r = integral_run(scene, step(req.n), path, max_work);
@@ -1382,7 +1715,7 @@ class IntegralState {
   // The level's step: uniform μ/n, or fitted, t_fit/(N0 2^k) for the k-th level, k from n
   // (the levels double the resolution the last run used, truncated: n ≈ r0 2^k within 1).
   double step(int n) const {
-    const double mu = scene.mass_ratio_time();
+    const double mu = scene.time_unit();
     if (!(t_fit > 0)) return mu / n;
     const double N0 = std::max(1.0, std::round(t_fit * set.n_start / mu));
     const double r0 = mu * N0 / t_fit;
@@ -1408,7 +1741,7 @@ class IntegralState {
       probe_required_levels(scene, path, set.n_start, opt.effective_tol(), max_work);
     if (fitted()) {  // the first t_fit: the end of the contact at the first level's resolution
       const IntegralRun probe =
-          integral_run(scene, scene.mass_ratio_time() / set.n_start, path, max_work);
+          integral_run(scene, scene.time_unit() / set.n_start, path, max_work);
       if (probe.ended) t_fit = probe.end.t;
     }
   }
@@ -1416,6 +1749,10 @@ class IntegralState {
   // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
   // quadrature's own error is added: the drift is a bound, never flattered by it.
   void finish(const LevelSummary* sum, Outcome& o) {
+    if (path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce) {
+      finish_moving(sum, o);
+      return;
+    }
     const double rel = balance_rel(opt, sum);
     const BalanceResidual drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
                                       : balance_residual(scene, fin, rel);
@@ -1453,6 +1790,68 @@ class IntegralState {
     }
   }
 
+  // A moving load (MOVING LOADS in integral.hpp): the extremes of the answer's level,
+  // extrapolated over (at most four of) the levels of the answer like the answer itself; the
+  // steady state. The balance laws are not checked (the force P and the guide do work on the
+  // system): the drifts are left at 0.
+  void finish_moving(const LevelSummary* sum, Outcome& o) {
+    const IntegralRun* best = &fin;
+    if (sum)
+      for (const auto& [n, r] : runs)
+        if (n == sum->n) best = &r;
+    double fmax = best->max_force, fmin = best->min_force, dmax = best->max_deflection;
+    if (sum && sum->levels >= 2) {
+      std::vector<int> ns;
+      for (const auto& r : runs) ns.push_back(r.first);
+      const int used = std::min(sum->levels, 4);
+      const auto forces = extrapolate_residuals(
+          ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
+            return std::array<double, 2>{runs[k].second.max_force, runs[k].second.min_force};
+          });
+      const auto defl = extrapolate_residuals(
+          ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
+            return std::array<double, 2>{runs[k].second.max_deflection, 0.0};
+          });
+      if (forces && std::isfinite((*forces)[0]) && std::isfinite((*forces)[1])) {
+        fmax = (*forces)[0];
+        fmin = (*forces)[1];
+      }
+      if (defl && std::isfinite((*defl)[0])) dmax = (*defl)[0];
+    }
+    o.contact.max_force = fmax;
+    o.contact.min_force = fmin;
+    o.contact.max_deflection = dmax;
+    if (scene.contact.compliant()) {  // the moving oscillator: its largest compression, no loss
+      double cmax = best->max_compression;
+      if (sum && sum->levels >= 2) {
+        std::vector<int> ns;
+        for (const auto& r : runs) ns.push_back(r.first);
+        const auto c = extrapolate_residuals(
+            ns, sum->n, std::min(sum->levels, 4), set.exponents,
+            [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{runs[k].second.max_compression, 0.0};
+            });
+        if (c && std::isfinite((*c)[0])) cmax = (*c)[0];
+      }
+      o.contact.max_compression = cmax;
+      double lost = best->energy_lost;
+      if (sum && sum->levels >= 2 && scene.contact.damping > 0) {
+        std::vector<int> ns;
+        for (const auto& r : runs) ns.push_back(r.first);
+        const auto c = extrapolate_residuals(
+            ns, sum->n, std::min(sum->levels, 4), set.exponents,
+            [&](int k, int) -> std::optional<std::array<double, 2>> {
+              return std::array<double, 2>{runs[k].second.energy_lost, 0.0};
+            });
+        if (c && std::isfinite((*c)[0])) lost = std::max(0.0, (*c)[0]);
+      }
+      o.contact.energy_lost = scene.contact.damping > 0 ? lost : 0.0;
+    }
+    o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
+    o.diagnostics.energy_drift = 0;
+    o.diagnostics.wave_momentum_drift = 0;
+  }
+
  private:
   // The trace (the history up to the end, closed with the end state) and the snapshots
   // (u on the light cone, eq. 4) from `fin`, to the observer.
@@ -1477,7 +1876,9 @@ class IntegralState {
     Trace tr;
     const double E0 = initial_energy(scene);
     const std::size_t size = fin.f.size();
-    const bool compliant = fin.path == IntegralPath::Compliant;
+    const bool moving = !fin.force.empty();  // a moving load: F, not m u0''
+    // A compliant head: the compliant path, or the moving oscillator (its δ kept likewise).
+    const bool compliant = fin.path == IntegralPath::Compliant || (moving && !fin.delta.empty());
     const ContactParams& c = scene.contact;
     const auto head = [&](double d, double lost) {  // K δ^(p+1)/(p+1) + the damping's loss
       return compliant ? head_potential(c, d) + lost : 0.0;
@@ -1486,13 +1887,15 @@ class IntegralState {
       const PointState s{n * fin.dt, fin.u0[n], fin.v[n], fin.l[n] + p.x0, fin.w[n]};
       const double ep = point_energy(scene, s);
       const double d = compliant ? fin.delta[n] : 0.0;
-      tr.push(s.t, s.u0, s.v, s.l, s.w, p.m * fin.f[n],
+      tr.push(s.t, s.u0, s.v, s.l, s.w, moving ? fin.force[n] : p.m * fin.f[n],
               E0 - ep - head(d, compliant ? fin.lost[n] : 0.0), ep);
       if (compliant) tr.compression.push_back(d);
     }
     const double ep = point_energy(scene, fin.end);
     const double f_end =
-        fin.ended ? 0.0 : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
+        fin.ended  ? 0.0
+        : moving ? Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.force)
+                 : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
     const double d_end =
         !compliant || fin.ended ? 0.0
                                 : Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.delta);
@@ -1540,6 +1943,19 @@ int IntegralDiscretisation::start_resolution(const Scene& scene) const {
     const double v1 = scene.impactor.normal_speed, mu = scene.mass_ratio_time();
     const double need = std::ceil(8.0 * mu * v1 / head_stop_compression(scene));
     if (need > n) n = need < 1e8 ? static_cast<int>(need) : 100'000'000;
+    // The moving oscillator (a held spring, perhaps set down with v1 = 0): eight steps over
+    // 1/ω0 = √(m/K) as well.
+    if (scene.moving_load()) {
+      // The spring's stiffness at the static compression (P/K)^(1/p) under the weight: K for p = 1.
+      const ContactParams& c = scene.contact;
+      const double P = scene.impactor.force;
+      const double k_eff = c.exponent == 1 ? c.stiffness
+                           : P > 0 ? c.stiffness * c.exponent *
+                                         std::pow(P / c.stiffness, (c.exponent - 1) / c.exponent)
+                                   : 0.0;
+      const double osc = std::ceil(8.0 * mu * std::sqrt(k_eff / scene.impactor.mass));
+      if (osc > n) n = osc < 1e8 ? static_cast<int>(osc) : 100'000'000;
+    }
   }
   return n;
 }

@@ -30,6 +30,7 @@
 //                         products (Hairer–Lubich–Schlichte), O(N log² N).
 //     "direct-quadrature" v2 ≠ 0, h > 0: O(N²) kernel evaluations.
 //     "compliant-quadrature"  [contact] law = "hertz" (any h ≥ 0, any angle): below.
+//     "moving-load-convolution", "moving-force-quadrature"  moving loads (MOVING LOADS).
 //     "h0-ode"            h = 0: the kernel vanishes, u0' = −v1 e^{−t/μ} exactly and
 //                         l'' = −μ u0''² l'/(a² − l'²) is integrated by Boost.Odeint
 //                         (validation::h0_integrate, shared with `analytic`). No end.
@@ -59,6 +60,50 @@
 //   falls between nodes: for a non-integer p the --tol levels fit their steps to t* (a node on
 //   the end of a probe, then on the answer's, refitted until it lands within 1e-3 of a step).
 //
+// MOVING LOADS (Scene::moving_load: impactor.force P, contact.hold, impactor.mass = 0, a
+// prescribed path; physics.md, "Moving loads")
+//   On the infinite string below the wave speed, on the path l = x0 + v t (prescribed, or free
+//   with v = 0: fixed by symmetry), l(t) − l(s) = v (t − s), so the string under the load is a
+//   convolution of its force F: W(t) = u(l(t), t) = −(1/(2ρa)) ∫₀ᵗ J0(hγ(t − s)) F(s) ds,
+//   γ = √(1 − v²/a²) (eq. 4 at x = l(t)).
+//     "moving-load-convolution"  a rigid mass, m u0'' = F − P, u0 = W: with f = u0'' (F = m f + P)
+//         f(t) = −u0'(t)/μ + hγ ∫₀ᵗ J1(hγ(t − s)) f(s) ds − (P/m) J0(hγ t),  f(0) = v1/μ − P/m,
+//       the central impact's equation with h → hγ and the weight's forcing, on the fast
+//       convolution's machinery (the same trapezoid, the FFT history sums; h = 0 too, where the
+//       kernel vanishes: u0' = −Pμ/m + (−v1 + Pμ/m) e^{−t/μ}). hold = false: the contact ends
+//       at the first zero of F (regula falsi on its degree-7 interpolant, as above), "force_zero";
+//       hold = true: it runs to t_max ("t_max", F may go negative). With P = 0 and no hold it is
+//       exactly the central impact with βγ (tests: the Laplace oracle at βγ).
+//     "moving-force-quadrature"  a massless force (m = 0; time unit 1/h, or the scene's own at
+//       k = 0): the string carries F = P, u0 := W = −(P/(2ρa)) ∫₀ᵗ J0(hγ s) ds by the trapezoid
+//       (W' = −(P/(2ρa)) J0(hγ t) exact at the nodes), the state at t_max interpolated (degree 7).
+//       Never ends.
+//     a compliant head (contact.law = "hertz"; the moving oscillator), also on
+//       "moving-load-convolution": the head m u0'' = F − P, the string under it
+//       W' = −F/(2ρa) + (hγ/(2ρa)) ∫₀ᵗ J1(hγ(t − s)) F(s) ds, δ = W − u0, δ(0) = 0, δ'(0) = v1;
+//       W, u0', u0 by the trapezoid, so the step's δ and δ' are affine in its F. hold = true (the
+//       held linear spring, p = 1, α = 0): F = K δ of either sign, in closed form, to t_max.
+//       hold = false, an integer p, any α: F = K δ₊^p (1 + αδ')₊ by the compliant path's
+//       bracketed Newton (step_force), the end at the first zero of δ (or of 1 + αδ') on the
+//       degree-7 extrapolant of the nodes before it (as COMPLIANT HEAD). With P = 0 it is the
+//       central compliant impact at βγ (tests: against the compliant quadrature, end included).
+//       max_compression and energy_lost as the compliant path's (extrapolated over the levels).
+//       Start resolution: also eight steps per √(m/k_eff), k_eff the spring's stiffness at
+//       the static compression under P (K for p = 1).
+//   Both are the trapezoid on smooth integrands: even powers of Δt, Richardson as below (orders
+//   measured in the tests). Records: max_force and min_force (F over the contact) and
+//   max_deflection (the signed u(l(t), t) of largest magnitude: u0, or the oscillator's W) on the degree-7 interpolant of each
+//   level (golden section at the extreme node), extrapolated over (at most four of) the answer's
+//   levels like the answer, not covered by the error estimate; steady_state_deflection from
+//   core (moving_load_steady_deflection). Trace: F, l = x0 + v t, l' = v. Snapshots: eq. (4)
+//   with F/(2ρa) for μ u0''. The balance laws are not checked (P and the guide do work): the
+//   drifts are reported as 0.
+//   Refused (supports()): a compliant head with a non-integer p that may lift off (its end
+//   would need the compliant path's fitted steps), a held head other than the linear spring, a free
+//   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, bounded strings. A held contact over
+//   many trapped-mode periods (ω* t_max ≳ 1e3, β ≳ 10 and t_max ≳ 1000 μ) needs levels past
+//   the work limit (the trapezoid's phase error grows like ω*³ Δt² t): refused by the levels.
+//
 // ORDER
 //   Second order, with an error expansion in even powers of Δt (trapezoid on smooth
 //   integrands: the kernel is entire in y²). Richardson extrapolation over Δt, Δt/2, …
@@ -85,7 +130,8 @@
 //   after 1.8-6.1 s). β ≤ 1e6 (supports()).
 //
 // SUPPORTED SCENES
-//   Infinite string, any h ≥ 0, any angle with |v2| < a; the rigid or the compliant contact. Bounded strings are refused
+//   Infinite string, any h ≥ 0, any angle with |v2| < a; the rigid or the compliant contact; a
+//   rigid mass or a massless force as a moving load below the wave speed (MOVING LOADS). Bounded strings are refused
 //   (image sources not implemented). Re-contact after the end is not modelled.
 //
 // RESOLUTION
@@ -129,7 +175,11 @@
 
 namespace stringimpact::convolution {
 
-enum class IntegralPath { Auto, FastConvolution, DirectQuadrature, H0Ode, Compliant };
+enum class IntegralPath {
+  Auto, FastConvolution, DirectQuadrature, H0Ode, Compliant,
+  MovingLoad,   // a rigid mass under a moving load (MOVING LOADS)
+  MovingForce   // a massless moving force (MOVING LOADS)
+};
 std::string_view path_name(IntegralPath p);  // "fast-convolution", …
 // The path Auto resolves to for this scene.
 IntegralPath choose_path(const Scene& scene);
@@ -148,6 +198,11 @@ struct IntegralRun {
   // at every node; the first contact's largest force and compression and its loss.
   std::vector<double> delta, delta_dot, lost;
   double max_force = 0, max_compression = 0, energy_lost = 0;
+  // A moving load only: the contact force F at every node (f = u0'' = (F − P)/m there), its
+  // smallest value over the contact and the deflection under the load of largest magnitude
+  // (signed; max_force is F's largest).
+  std::vector<double> force;
+  double min_force = 0, max_deflection = 0;
 };
 
 // Runs one grid. `max_work` bounds kernel evaluations + FFT work (SolverError beyond).

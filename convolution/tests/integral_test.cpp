@@ -3,6 +3,8 @@
 // path against the direct quadrature, the reconstructed field, and its guards.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "validation/exact/analytic.hpp"
+#include "validation/exact/moving_load.hpp"
 #include "convolution/integral.hpp"
 
 namespace si = stringimpact;
@@ -486,4 +489,378 @@ TEST(IntegralCompliant, TraceHasTheCompression) {
   double dmax = 0;
   for (double d : tr.compression) dmax = std::max(dmax, d);
   EXPECT_NEAR(dmax, *o.contact.max_compression, 1e-3 * dmax);
+}
+
+// ---- moving loads (integral.hpp, MOVING LOADS) -----------------------------------------
+
+namespace {
+
+// A rigid mass on the prescribed path l = v t in canonical units (ρ = T = 1, m = 2: μ = 1),
+// the force P towards the string, the normal speed v1.
+si::Scene moving_mass(double beta, double v, double P, double v1, bool hold, double t_max) {
+  si::Scene s = canonical(beta, 0, 1, t_max);
+  s.impactor.normal_speed = v1;
+  s.impactor.tangential_speed = v;
+  s.impactor.form = si::VelocityForm::Components;
+  s.impactor.path = si::PathKind::Prescribed;
+  s.impactor.force = P;
+  s.contact.hold = hold;
+  return s;
+}
+
+// A massless force P on l = v t over a string ρ = T = 1 with the support k.
+si::Scene moving_force(double k, double v, double P, double t_max) {
+  si::Scene s = moving_mass(0, v, P, 0, false, t_max);
+  s.string.support_stiffness = k;
+  s.impactor.mass = 0;
+  return s;
+}
+
+// The driver's relative error of the summary (core/numerics/levels.hpp, summary_scales).
+double summary_error(const si::Scene& s, const si::Outcome& o, double t, double v, double u0) {
+  const double V = s.speed_scale(), tu = s.time_unit(), ts = std::max(t, 1e-3 * tu);
+  return std::max({std::abs(o.contact.duration - t) / ts,
+                   std::abs(o.contact.normal_velocity - v) / V,
+                   std::abs(o.contact.deflection - u0) / (V * tu)});
+}
+
+}  // namespace
+
+TEST(IntegralMoving, ChoosesTheMovingPaths) {
+  EXPECT_EQ(choose_path(moving_mass(1, 0.5, 1, 1, true, 5)), IntegralPath::MovingLoad);
+  EXPECT_EQ(choose_path(moving_mass(0, 0.5, 1, 0, false, 5)), IntegralPath::MovingLoad);
+  EXPECT_EQ(choose_path(moving_force(1, 0.5, 1, 5)), IntegralPath::MovingForce);
+  EXPECT_EQ(IntegralSolver{}.solve(moving_mass(1, 0.5, 1, 1, true, 5), tol_opt(1e-6)).cost.path,
+            "moving-load-convolution");
+  EXPECT_TRUE(IntegralSolver::traits().moving_load);
+  // A moving load on a path that ignores it is an error, and the moving paths need one.
+  EXPECT_THROW(integral_run(moving_mass(1, 0.5, 1, 1, true, 5), 0.01,
+                            IntegralPath::FastConvolution),
+               si::SolverError);
+  EXPECT_THROW(integral_run(canonical(1, 0), 0.01, IntegralPath::MovingLoad), si::SolverError);
+}
+
+TEST(IntegralMoving, RefusesWhatItDoesNotModel) {
+  const auto refused = [](const si::Scene& s, const std::string& why) {
+    const si::Support sup = IntegralSolver{}.supports(s);
+    EXPECT_FALSE(sup.ok);
+    EXPECT_NE(sup.reason.find(why), std::string::npos) << sup.reason;
+    EXPECT_THROW(IntegralSolver{}.solve(s, tol_opt(1e-6)), si::SolverError);
+  };
+  si::Scene hertz = moving_mass(1, 0.5, 1, 1, false, 5);
+  hertz.contact.law = si::ContactLaw::Hertz;
+  hertz.contact.stiffness = 100;
+  refused(hertz, "non-integer exponent");  // p = 1.5, no hold
+  si::Scene free_skew = moving_mass(1, 0.5, 1, 1, false, 5);
+  free_skew.impactor.path = si::PathKind::Free;
+  refused(free_skew, "free skew path");
+  refused(moving_force(1, 1.5, 1, 5), "above the wave speed");
+  refused(moving_mass(1, -1.2, 1, 1, false, 5), "above the wave speed");
+  si::Scene ends = moving_mass(1, 0.5, 1, 1, false, 5);
+  ends.string.right_end = 3;
+  refused(ends, "image sources");
+  // A free central point under a force stays at x0 by symmetry: the prescribed one.
+  si::Scene free_central = moving_mass(1, 0, 1, 1, false, 5);
+  free_central.impactor.path = si::PathKind::Free;
+  EXPECT_TRUE(IntegralSolver{}.supports(free_central).ok);
+}
+
+// P = 0, lift-off: under a guide at speed v the kernel is J0(hγ(t − s)), so the impact is
+// exactly the central impact with β γ (the Laplace oracle), and its error estimate is honest.
+TEST(IntegralMoving, GuidedImpactIsTheCentralImpactWithBetaGamma) {
+  for (double v : {0.2, 0.5, 0.9})
+    for (double beta : {0.1, 1.0, 10.0}) {
+      const double gamma = std::sqrt(1 - v * v);
+      const si::Scene s = moving_mass(beta, v, 0, 1, false, 1e4);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-8));
+      const CentralEnd ref = central_impact_end(beta * gamma);
+      SCOPED_TRACE("v=" + std::to_string(v) + " beta=" + std::to_string(beta));
+      ASSERT_TRUE(o.contact.ended);
+      EXPECT_EQ(o.contact.end_reason, "force_zero");
+      EXPECT_EQ(o.cost.path, "moving-load-convolution");
+      const double err = std::max(std::abs(o.contact.duration - ref.tau_star) / ref.tau_star,
+                                  std::abs(o.contact.normal_velocity - ref.w_dot) / s.speed_scale());
+      EXPECT_LE(err, o.accuracy.error_estimate + 1e-11);
+      EXPECT_LE(o.accuracy.error_estimate, 1e-8);
+      EXPECT_NEAR(o.contact.tangential_velocity, v, 1e-15);
+      EXPECT_NEAR(o.contact.slide, v * o.contact.duration, 1e-12 * o.contact.duration);
+      EXPECT_NEAR(*o.contact.min_force, 0, 1e-9);
+      EXPECT_GE(*o.contact.max_force, 2.0 - 1e-9);  // 2ρa v1 at the impact, or above it
+      EXPECT_FALSE(o.contact.steady_state_deflection.has_value());  // P = 0
+    }
+}
+
+// h = 0: u0' = −Pμ/m + (−v1 + Pμ/m) e^{−t/μ} exactly, whatever v (held or not: F > 0).
+TEST(IntegralMoving, WeightedMassWithoutSupportIsTheClosedForm) {
+  for (double v1 : {0.0, 1.0})
+    for (bool hold : {false, true}) {
+      const double P = 1, t = 5, c = P * 1 / 2.0;  // Pμ/m, μ = 1, m = 2
+      const si::Scene s = moving_mass(0, 0.5, P, v1, hold, t);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-10));
+      SCOPED_TRACE("v1=" + std::to_string(v1) + " hold=" + std::to_string(hold));
+      EXPECT_FALSE(o.contact.ended);
+      EXPECT_EQ(o.contact.end_reason, "t_max");
+      const double e = std::exp(-t);
+      const double v = -c + (-v1 + c) * e, u0 = -c * t + (-v1 + c) * (1 - e);
+      EXPECT_LE(summary_error(s, o, t, v, u0), o.accuracy.error_estimate + 1e-13);
+      EXPECT_NEAR(o.contact.normal_velocity, v, 1e-9);
+      EXPECT_NEAR(o.contact.deflection, u0, 1e-9);
+      EXPECT_NEAR(*o.contact.max_deflection, u0, 1e-9);  // u0 decreases
+      EXPECT_FALSE(std::isnan(o.contact.restitution));
+    }
+}
+
+// P > 0 on the Klein–Gordon string, held: against analytic's reduction 5b (the central
+// impact with β γ driven by v1 and by P, Laplace inversion), the estimate honest.
+TEST(IntegralMoving, WeightedHeldMassMatchesTheLaplaceReduction) {
+  for (double v : {0.2, 0.5, 0.9})
+    for (double beta : {0.1, 1.0, 10.0}) {
+      const si::Scene s = moving_mass(beta, v, 1, 1, true, 10);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-8));
+      const si::Outcome ref = AnalyticSolver{}.solve(s, tol_opt(1e-12));
+      SCOPED_TRACE("v=" + std::to_string(v) + " beta=" + std::to_string(beta));
+      EXPECT_FALSE(o.contact.ended);
+      EXPECT_EQ(o.contact.end_reason, "t_max");
+      EXPECT_LE(summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                              ref.contact.deflection),
+                o.accuracy.error_estimate + ref.accuracy.error_estimate + 1e-12);
+      ASSERT_TRUE(o.contact.max_force && ref.contact.max_force);
+      // analytic's extremes are its scan's nodes refined by a parabola (O(Δτ³), Δτ ≤ 0.1
+      // min(1, 1/βγ)): measured within 1.6e-6 of these in the force, 5e-7 relative in the
+      // deflection (which moves by that much between t_max = 10 and 20; these do not) (on the degree-7 interpolant, then
+      // extrapolated over the levels), which agree with --tol 1e-11's to 1e-11.
+      const double tol_f = 3e-6 * std::max(1.0, *ref.contact.max_force);
+      EXPECT_NEAR(*o.contact.max_force, *ref.contact.max_force, tol_f);
+      EXPECT_NEAR(*o.contact.min_force, *ref.contact.min_force, tol_f);
+      EXPECT_NEAR(*o.contact.max_deflection, *ref.contact.max_deflection,
+                  1e-6 * std::abs(*ref.contact.max_deflection));
+      ASSERT_TRUE(o.contact.steady_state_deflection.has_value());
+      EXPECT_NEAR(*o.contact.steady_state_deflection, -1 / (2 * beta * std::sqrt(1 - v * v)),
+                  1e-14 / beta);
+    }
+}
+
+// The massless force against the Duhamel integral (validation/exact/moving_load.hpp), h = 0.1,
+// 1, 10 (its time unit 1/h), the estimate honest.
+TEST(IntegralMoving, MasslessForceMatchesTheDuhamelIntegral) {
+  for (double v : {0.2, 0.5, 0.9})
+    for (double h : {0.1, 1.0, 10.0}) {
+      const double t = 20 / h;
+      const si::Scene s = moving_force(h * h, v, 1, t);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-8));
+      MovingForce mf;
+      mf.support = h * h;
+      mf.speed = v;
+      const double u0 = moving_force_deflection(mf, t);
+      const double gamma = std::sqrt(1 - v * v);
+      const double ud = -0.5 * std::cyl_bessel_j(0.0, h * gamma * t);
+      SCOPED_TRACE("v=" + std::to_string(v) + " h=" + std::to_string(h));
+      EXPECT_EQ(o.cost.path, "moving-force-quadrature");
+      EXPECT_FALSE(o.contact.ended);
+      EXPECT_LE(summary_error(s, o, t, ud, u0), o.accuracy.error_estimate + 1e-13);
+      EXPECT_NEAR(o.contact.deflection, u0, 1e-8 * std::abs(u0));
+      EXPECT_DOUBLE_EQ(*o.contact.max_force, 1);
+      EXPECT_DOUBLE_EQ(*o.contact.min_force, 1);
+      EXPECT_NEAR(*o.contact.steady_state_deflection, moving_force_steady_deflection(mf),
+                  1e-15 / h);
+      // The largest deflection: −(P/2ρa)∫₀^{j0,1} J0 / (hγ) at the first zero of J0.
+      EXPECT_LT(*o.contact.max_deflection, o.contact.deflection);
+      EXPECT_NEAR(*o.contact.max_deflection,
+                  moving_force_deflection(mf, 2.404825557695773 / (h * gamma)), 1e-8 / h);
+    }
+}
+
+// Measured order 2 (the trapezoid's even powers) of both moving paths at fixed steps.
+TEST(IntegralMoving, MeasuredOrderIsTwo) {
+  const si::Scene mass = moving_mass(1, 0.5, 1, 1, true, 8);
+  const si::Outcome ref = AnalyticSolver{}.solve(mass, tol_opt(1e-12));
+  const si::Scene force = moving_force(1, 0.5, 1, 8);
+  MovingForce mf;
+  mf.support = 1;
+  mf.speed = 0.5;
+  const double ref_force = moving_force_deflection(mf, 8);
+  std::vector<double> em, ef;
+  for (double dt : {1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128}) {
+    const IntegralRun rm = integral_run(mass, dt);
+    em.push_back(std::max(std::abs(rm.end.u0 - ref.contact.deflection),
+                          std::abs(rm.end.v - ref.contact.normal_velocity)));
+    ef.push_back(std::abs(integral_run(force, dt).end.u0 - ref_force));
+  }
+  for (std::size_t k = 1; k < em.size(); ++k) {
+    const double om = std::log2(em[k - 1] / em[k]), of = std::log2(ef[k - 1] / ef[k]);
+    std::printf("moving order dt=1/%d: mass %.3f (err %.2e), force %.3f (err %.2e)\n",
+                16 << k, om, em[k], of, ef[k]);
+    EXPECT_NEAR(om, 2.0, 0.1);
+    EXPECT_NEAR(of, 2.0, 0.1);
+  }
+}
+
+// The field reconstructed from the load's force history is continuous with the point under
+// it (u(l(t), t) = u0), and the trace carries F and l = x0 + v t.
+TEST(IntegralMoving, FieldUnderTheLoadAndTraceAreConsistent) {
+  si::Scene s = moving_mass(1, 0.5, 1, 0, true, 4);
+  s.impactor.position = 0.3;
+  const IntegralRun r = integral_run(s, 1.0 / 64);
+  for (int n : {64, 128, 200}) {
+    const double t = n * r.dt;
+    const FieldValue f = reconstruct_field(s, r, 0.3 + 0.5 * t, t);
+    EXPECT_NEAR(f.u, r.u0[n], 2e-4 * std::abs(r.u0[n])) << "t=" << t;
+  }
+  si::SolverOptions opt;
+  opt.resolution = 32;
+  opt.record_trace = true;
+  const si::Outcome o = IntegralSolver{}.solve(s, opt);
+  ASSERT_GT(o.trace.t.size(), 10u);
+  for (std::size_t i = 0; i < o.trace.t.size(); ++i) {
+    EXPECT_NEAR(o.trace.l[i], 0.3 + 0.5 * o.trace.t[i], 1e-12);
+    EXPECT_DOUBLE_EQ(o.trace.l_dot[i], 0.5);
+    EXPECT_TRUE(std::isfinite(o.trace.contact_force[i]));
+  }
+  EXPECT_NEAR(o.trace.contact_force.front(), 0.0, 1e-15);  // v1 = 0: F(0) = 2ρa v1
+  EXPECT_GT(o.trace.contact_force.back(), 0.5);            // towards P = 1
+}
+
+// ---- the moving oscillator (a held linear spring under a moving load) -----------------
+
+namespace {
+si::Scene moving_oscillator(double beta, double v, double P, double v1, double K, double t_max) {
+  si::Scene s = moving_mass(beta, v, P, v1, true, t_max);
+  s.contact.law = si::ContactLaw::Hertz;
+  s.contact.stiffness = K;
+  s.contact.exponent = 1;
+  s.contact.damping = 0;
+  return s;
+}
+
+// h = 0: W' = −F/(2ρa), m u0'' = F − P, F = K (W − u0): a linear ODE, integrated by RK4 at a
+// step far below the solver's (error ~1e-15). Returns (u0, u0', W) at t.
+std::array<double, 3> oscillator_h0(double P, double v1, double K, double t) {
+  std::array<double, 3> y{0, -v1, 0};
+  const auto rhs = [&](const std::array<double, 3>& q) {
+    const double F = K * (q[2] - q[0]);
+    return std::array<double, 3>{q[1], (F - P) / 2, -F / 2};
+  };
+  const int N = 200000;
+  const double h = t / N;
+  for (int i = 0; i < N; ++i) {
+    const auto k1 = rhs(y);
+    std::array<double, 3> y2, y3, y4;
+    for (int j = 0; j < 3; ++j) y2[j] = y[j] + 0.5 * h * k1[j];
+    const auto k2 = rhs(y2);
+    for (int j = 0; j < 3; ++j) y3[j] = y[j] + 0.5 * h * k2[j];
+    const auto k3 = rhs(y3);
+    for (int j = 0; j < 3; ++j) y4[j] = y[j] + h * k3[j];
+    const auto k4 = rhs(y4);
+    for (int j = 0; j < 3; ++j) y[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+  }
+  return y;
+}
+}  // namespace
+
+TEST(IntegralMovingOscillator, WithoutSupportIsTheLinearOde) {
+  for (double v1 : {0.0, 1.0})
+    for (double K : {1.0, 100.0}) {
+      const double P = 1, t = 6;
+      const si::Scene s = moving_oscillator(0, 0.5, P, v1, K, t);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-9));
+      const auto ex = oscillator_h0(P, v1, K, t);
+      SCOPED_TRACE("v1=" + std::to_string(v1) + " K=" + std::to_string(K));
+      EXPECT_EQ(o.cost.path, "moving-load-convolution");
+      EXPECT_FALSE(o.contact.ended);
+      EXPECT_EQ(o.contact.end_reason, "t_max");
+      EXPECT_LE(summary_error(s, o, t, ex[1], ex[0]), o.accuracy.error_estimate + 1e-12);
+      EXPECT_LE(o.accuracy.error_estimate, 1e-9);
+      ASSERT_TRUE(o.contact.max_compression && o.contact.min_force && o.contact.max_deflection);
+      EXPECT_LE(*o.contact.min_force, *o.contact.max_force);
+      EXPECT_DOUBLE_EQ(*o.contact.energy_lost, 0);
+    }
+}
+
+// h > 0: the held oscillator at speed v on the support k is the one at rest on k γ² (the kernel
+// J0(hγ(t − s))); at rest, before its force first falls to zero, the held head is the free one,
+// so the compliant quadrature (the O(N²) path, an independent discretisation) is a reference.
+TEST(IntegralMovingOscillator, MatchesTheCompliantQuadratureAtBetaGamma) {
+  for (const auto& [v, beta] : std::vector<std::pair<double, double>>{
+           {0.2, 1.0}, {0.5, 0.1}, {0.5, 1.0}, {0.5, 10.0}, {0.9, 1.0}}) {
+      const double gamma = std::sqrt(1 - v * v), K = 50;
+      si::Scene ref_scene = canonical(beta * gamma, 0, 1, 1e3);
+      ref_scene.contact.law = si::ContactLaw::Hertz;
+      ref_scene.contact.stiffness = K;
+      ref_scene.contact.exponent = 1;
+      const si::Outcome lift = IntegralSolver{}.solve(ref_scene, tol_opt(1e-9));
+      ASSERT_TRUE(lift.contact.ended);
+      ref_scene.run.t_max = 0.8 * lift.contact.duration;  // still pressing there
+      const si::Outcome ref = IntegralSolver{}.solve(ref_scene, tol_opt(1e-10));
+      const si::Scene s = moving_oscillator(beta, v, 0, 1, K, ref_scene.run.t_max);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-8));
+      SCOPED_TRACE("v=" + std::to_string(v) + " beta=" + std::to_string(beta));
+      EXPECT_EQ(ref.cost.path, "compliant-quadrature");
+      EXPECT_FALSE(o.contact.ended);
+      EXPECT_LE(summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                              ref.contact.deflection),
+                o.accuracy.error_estimate + ref.accuracy.error_estimate + 1e-12);
+      EXPECT_NEAR(*o.contact.max_force, *ref.contact.max_force, 1e-6 * *ref.contact.max_force);
+      EXPECT_NEAR(*o.contact.max_compression, *ref.contact.max_compression,
+                  1e-6 * *ref.contact.max_compression);
+    }
+}
+
+TEST(IntegralMovingOscillator, MeasuredOrderIsTwoAndUnheldHeadsAreRefused) {
+  const si::Scene s = moving_oscillator(1, 0.5, 1, 1, 20, 6);
+  const si::Outcome ref = IntegralSolver{}.solve(s, tol_opt(1e-12));
+  std::vector<double> e;
+  for (double dt : {1.0 / 32, 1.0 / 64, 1.0 / 128}) {
+    const IntegralRun r = integral_run(s, dt);
+    e.push_back(std::max(std::abs(r.end.u0 - ref.contact.deflection),
+                         std::abs(r.end.v - ref.contact.normal_velocity)));
+  }
+  for (std::size_t k = 1; k < e.size(); ++k) {
+    const double order = std::log2(e[k - 1] / e[k]);
+    std::printf("moving oscillator order dt=1/%d: %.3f (err %.2e)\n", 32 << k, order, e[k]);
+    EXPECT_NEAR(order, 2.0, 0.1);
+  }
+  si::Scene hertz = s;
+  hertz.contact.hold = false;
+  hertz.contact.exponent = 1.5;
+  const si::Support sup = IntegralSolver{}.supports(hertz);
+  EXPECT_FALSE(sup.ok);
+  EXPECT_NE(sup.reason.find("non-integer exponent"), std::string::npos) << sup.reason;
+}
+
+// A head that lifts off (no hold; p = 1, 2, with and without Hunt–Crossley damping), P = 0:
+// under a guide at speed v it is the central compliant impact at β γ over the whole contact,
+// end included (the compliant quadrature, an independent O(N²) discretisation).
+TEST(IntegralMovingOscillator, LiftOffIsTheCompliantImpactAtBetaGamma) {
+  struct Case { double v, beta, p, alpha; };
+  for (const Case& c : std::vector<Case>{{0.5, 1, 1, 0}, {0.5, 1, 2, 0}, {0.5, 1, 1, 0.5},
+                                         {0.9, 10, 2, 0.2}, {0.2, 0.1, 1, 0}}) {
+    const double gamma = std::sqrt(1 - c.v * c.v), K = 50;
+    si::Scene ref_scene = canonical(c.beta * gamma, 0, 1, 1e3);
+    ref_scene.contact.law = si::ContactLaw::Hertz;
+    ref_scene.contact.stiffness = K;
+    ref_scene.contact.exponent = c.p;
+    ref_scene.contact.damping = c.alpha;
+    const si::Outcome ref = IntegralSolver{}.solve(ref_scene, tol_opt(1e-10));
+    si::Scene s = moving_oscillator(c.beta, c.v, 0, 1, K, 1e3);
+    s.contact.hold = false;
+    s.contact.exponent = c.p;
+    s.contact.damping = c.alpha;
+    const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-8));
+    SCOPED_TRACE("v=" + std::to_string(c.v) + " beta=" + std::to_string(c.beta) +
+                 " p=" + std::to_string(c.p) + " alpha=" + std::to_string(c.alpha));
+    EXPECT_EQ(o.cost.path, "moving-load-convolution");
+    ASSERT_TRUE(o.contact.ended && ref.contact.ended);
+    EXPECT_EQ(o.contact.end_reason, "force_zero");
+    const double err = summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                                     ref.contact.deflection);
+    std::printf("lift-off v=%g beta=%g p=%g alpha=%g: t* %.12g (ref %.12g) err %.2e est %.2e\n",
+                c.v, c.beta, c.p, c.alpha, o.contact.duration, ref.contact.duration, err,
+                o.accuracy.error_estimate);
+    EXPECT_LE(err, o.accuracy.error_estimate + ref.accuracy.error_estimate + 1e-12);
+    EXPECT_NEAR(*o.contact.max_force, *ref.contact.max_force, 1e-6 * *ref.contact.max_force);
+    EXPECT_NEAR(*o.contact.max_compression, *ref.contact.max_compression,
+                1e-6 * *ref.contact.max_compression);
+    EXPECT_NEAR(*o.contact.energy_lost, *ref.contact.energy_lost, 1e-6);
+    EXPECT_NEAR(*o.contact.min_force, 0, 1e-9);
+  }
 }

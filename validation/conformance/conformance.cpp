@@ -898,20 +898,22 @@ void case_moving_exact(Rows& rows, const ConformanceSolver& e, bool quick) {
   const double tol = case_tol(quick);
   const std::vector<double> vs = quick ? std::vector<double>{0.5} : std::vector<double>{0.2, 0.5, 0.9};
   const std::vector<double> hs = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
+  // The massless force: in its time unit 1/h the one parameter besides v/a is h t_max.
+  const std::vector<double> hts = quick ? std::vector<double>{20} : std::vector<double>{2, 20, 100};
   for (double v : vs)
-    for (double h : hs) {  // the massless force, 20 support periods 1/h
-      const Scene s = moving_scene(0, 1, v, 0, h * h, 20 / h, false);
+    for (double ht : hts) {
+      const Scene s = moving_scene(0, 1, v, 0, 1, ht, false);
       validation::MovingForce m;
-      m.support = h * h;
+      m.support = 1;
       m.force = 1;
       m.speed = v;
       PointState ref;
       ref.t = s.run.t_max;
       ref.u0 = validation::moving_force_deflection(m, ref.t);
-      ref.v = -0.5 * std::cyl_bessel_j(0.0, h * std::sqrt(1 - v * v) * ref.t);
+      ref.v = -0.5 * std::cyl_bessel_j(0.0, std::sqrt(1 - v * v) * ref.t);
       ref.w = v;
       ref.l = v * ref.t;
-      const std::string where = describe(s) + " (state at t_max, Duhamel)";
+      const std::string where = describe(s) + " h t_max=" + g(ht) + " (state at t_max, Duhamel)";
       const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
       if (out) check_state(rows, s, *out, ref, {1, 4}, where, tol);
     }
@@ -951,20 +953,30 @@ void case_moving_exact(Rows& rows, const ConformanceSolver& e, bool quick) {
 }
 
 // Moving loads without a closed form here: the weighted mass set down on a support, held and
-// lifting off; the moving oscillator (a bilateral linear spring) with and without a support;
+// lifting off; the weighted held mass and the moving oscillator (a bilateral linear spring,
+// K = 10) at v/a = 0.2, 0.5, 0.9 with beta = 0.1, 1, 10, and the oscillator without a support;
 // the supersonic massless force (v/a = 1.5, 3: its state at t_max is 0 under the load): the
 // solver against every other solver of the run that supports the scene.
 std::vector<Scene> moving_cross_grid(bool quick) {
   std::vector<Scene> out = {moving_scene(2, 1, 0.5, 0, 1, 20, true)};
   if (quick) return out;
   out.push_back(moving_scene(2, 1, 0.5, 1, 1, 20, false));
-  for (double k : {0.0, 1.0}) {
-    Scene osc = moving_scene(2, 1, 0.5, 0.5, k, 20, true);
-    osc.contact.law = ContactLaw::Hertz;
-    osc.contact.stiffness = 10;
-    osc.contact.exponent = 1;
-    out.push_back(osc);
-  }
+  Scene h0 = moving_scene(2, 1, 0.5, 0.5, 0, 20, true);  // the oscillator without a support
+  h0.contact.law = ContactLaw::Hertz;
+  h0.contact.stiffness = 10;
+  h0.contact.exponent = 1;
+  out.push_back(h0);
+  // The weighted held mass (v1 = 0.5) and the moving oscillator (K = 10) at v/a = 0.2, 0.5,
+  // 0.9 with beta = 0.1, 1, 10.
+  for (double v : {0.2, 0.5, 0.9})
+    for (double beta : {0.1, 1.0, 10.0}) {
+      Scene mass = moving_scene(2, 1, v, 0.5, beta * beta, 20, true);
+      out.push_back(mass);
+      mass.contact.law = ContactLaw::Hertz;
+      mass.contact.stiffness = 10;
+      mass.contact.exponent = 1;
+      out.push_back(mass);
+    }
   for (double v : {1.5, 3.0}) out.push_back(moving_scene(0, 1, v, 0, 1, 10, false));
   return out;
 }

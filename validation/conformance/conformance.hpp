@@ -55,13 +55,16 @@
 //                     supports the scene (as cross-check).
 //   moving-load-exact  moving loads on the infinite string (issue 28), solvers that declare
 //                     traits().moving_load: the massless force at v/a = 0.2, 0.5, 0.9 with
-//                     h = 0.1, 1, 10 (u0, u0′ at t_max = 20/h against the Duhamel integral,
+//                     h t_max = 2, 20, 100 (its time unit is 1/h: u0, u0′ at t_max against the
+//                     Duhamel integral,
 //                     validation/exact/moving_load.hpp); the unweighted guided mass at the same
 //                     v/a with β = 0.1, 1, 10 (t*, u0′, u0 against the central impact at βγ,
 //                     γ = √(1 − v²/a²)); the weighted held mass at h = 0 (closed form).
-//   moving-load-cross-check  the weighted mass set down on a support (held, and lifting off),
-//                     the moving oscillator (bilateral linear spring, K = 10) with and without a
-//                     support, the supersonic massless force (v/a = 1.5, 3): as cross-check.
+//   moving-load-cross-check  the weighted mass set down on a support (held, and lifting off);
+//                     the weighted held mass and the moving oscillator (bilateral linear spring,
+//                     K = 10) at v/a = 0.2, 0.5, 0.9 with β = 0.1, 1, 10, and the oscillator
+//                     without a support; the supersonic massless force (v/a = 1.5, 3): as
+//                     cross-check.
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
 // in the solver's own relative scales (core/numerics/levels.hpp, relative_error: t* relative to t*,
