@@ -2375,8 +2375,14 @@ using Reduction = AnalyticContext::Reduction;
 // Which of the three reductions a supported scene is.
 Reduction reduction_of(const Scene& scene) {
   if (scene.moving_load() && scene.contact.compliant()) return Reduction::moving_oscillator;
-  if (scene.moving_load())
-    return scene.impactor.massless() ? Reduction::moving_force : Reduction::moving_mass;
+  if (scene.moving_load()) {
+    // Above the wave speed a rigid mass rides on string at rest (u0 = u(l, t) = 0 throughout,
+    // so u0'' = 0 and F = P): the massless force's reduction, with the mass's kinetic energy.
+    const bool supersonic =
+        !(std::abs(scene.impactor.tangential_speed) < scene.string.wave_speed());
+    return scene.impactor.massless() || supersonic ? Reduction::moving_force
+                                                    : Reduction::moving_mass;
+  }
   if (scene.contact.compliant()) {
     if (!scene.string.infinite()) return Reduction::compliant_bounded;
     return scene.contact.exponent == 1 && scene.contact.damping == 0 ? Reduction::compliant_spring
@@ -3028,6 +3034,8 @@ using MovingSummary = AnalyticContext::MovingSummary;
 
 RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& sum) {
   const MovingForceRun r(scene);
+  // A supersonic rigid mass rides along at v with u0 ≡ 0: its kinetic energy ½ m v² is constant.
+  const double ep = 0.5 * scene.impactor.mass * r.mf.speed * r.mf.speed;
   const double t_max = scene.run.t_max;
   RunResult out;
   out.ended = false;  // F = P > 0 throughout
@@ -3043,7 +3051,7 @@ RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& 
     for (int i = 0; i <= kTracePoints; ++i) {
       const double t = t_max * i / kTracePoints;
       const PointState s = i == kTracePoints ? out.end : r.state(t);
-      tr.push(s.t, s.u0, s.v, s.l, s.w, r.mf.force, r.string_energy(t, s.u0), 0.0);
+      tr.push(s.t, s.u0, s.v, s.l, s.w, r.mf.force, r.string_energy(t, s.u0), ep);
     }
     out.work += kTracePoints;
     obs.points(std::move(tr));
@@ -3402,9 +3410,16 @@ std::string moving_load_refusal(const Scene& scene) {
            "impactor.path = \"free\") has no exact reduction; use impactor.path = "
            "\"prescribed\" or moc";
   const double a = scene.string.wave_speed();
-  if (!(std::abs(p.tangential_speed) < a))
-    return "analytic: a mass moving above the wave speed (|v2| > a) is not modelled (the "
-           "supersonic moving mass); a massless moving force is (impactor.mass = 0)";
+  if (!(std::abs(p.tangential_speed) < a)) {
+    // Above the wave speed the string ahead of the load is at rest, and continuity pins the
+    // attached mass to it: u0 = 0, so u0'' = 0 and F = P (the massless force's field). An
+    // initial normal speed would have to vanish at once: an impulse the model has no law for.
+    if (p.normal_speed == 0) return "";
+    return "analytic: a rigid mass guided above the wave speed rides on string at rest (u0 = "
+           "u(l, t) = 0: it is the moving force P, its inertia idle), so an initial normal "
+           "speed v1 = " + detail::sci(p.normal_speed) + " would have to vanish at t = 0 (an "
+           "impulse the attached contact has no law for); set impactor.normal_speed = 0";
+  }
   if (!scene.output.snapshot_times.empty())
     return "analytic: the field u(x, t) of a moving mass (output.snapshot_times) is not computed "
            "by this reduction; drop the snapshot times, or use moc";

@@ -53,7 +53,11 @@
 //  5. Moving loads on the infinite string (impactor.force, contact.hold, a massless load, a
 //     guided path; physics.md, "Moving loads"), each held or run to t_max:
 //     5a. a massless force P on l = x0 + v t, any h ≥ 0, below or above the wave speed:
-//         Duhamel's integral (validation/exact/moving_load.hpp); path "moving-force-duhamel";
+//         Duhamel's integral (validation/exact/moving_load.hpp); path "moving-force-duhamel".
+//         Also a rigid mass guided above the wave speed with v1 = 0: continuity with the string
+//         at rest ahead pins it (u0 = u(l, t) = 0, so u0″ = 0 and F = P), so it is the moving
+//         force with its kinetic energy ½ m v² idle (v1 > 0 is refused: it would have to vanish
+//         at once, an impulse the attached contact has no law for);
 //     5b. a rigid mass guided at |v| < a, any h ≥ 0, with the weight P and v1 ≥ 0, held or
 //         lifting off where F = 0: the central impact (2.) at β γ, γ = √(1 − v²/a²), since under
 //         the load the impulse response is J0(hγs)/(2ρa); the weight's response is the

@@ -99,6 +99,26 @@ TEST(AnalyticMoving, Supersonic_force_leaves_the_string_under_it_at_rest) {
   EXPECT_FALSE(out.contact.steady_state_deflection.has_value());
 }
 
+TEST(AnalyticMoving, Supersonic_mass_set_down_rides_as_the_moving_force) {
+  // Above the wave speed the attached mass is pinned to the string at rest ahead of it: its
+  // field is the massless force's (and an initial normal speed is refused).
+  si::Scene s = moving(3, 5, 3.0, 0, 3, 4);
+  s.output.snapshot_times = {4};
+  s.output.snapshot_points = 21;
+  si::Scene f = s;
+  f.impactor.mass = 0;
+  si::SolverOptions o;
+  o.record_trace = true;
+  const si::Outcome a = AnalyticSolver{}.solve(s, o), b = AnalyticSolver{}.solve(f, o);
+  EXPECT_EQ(a.contact.deflection, 0.0);
+  EXPECT_EQ(a.contact.normal_velocity, 0.0);
+  ASSERT_EQ(a.snapshots.size(), 1u);
+  ASSERT_EQ(b.snapshots.size(), 1u);
+  for (std::size_t i = 0; i < a.snapshots[0].u.size(); ++i)
+    EXPECT_NEAR(a.snapshots[0].u[i], b.snapshots[0].u[i], 1e-15);
+  EXPECT_NEAR(a.trace.point_energy.back(), 0.5 * 3 * 9, 1e-12);
+}
+
 TEST(AnalyticMoving, Unweighted_guided_mass_is_the_central_impact_at_beta_gamma) {
   for (double v : {0.4, 1.0, 1.8}) {
     const si::Scene s = moving(3, 0, v, 0.7, 2, 50);
