@@ -53,8 +53,9 @@ struct ContactSummary {
   double restitution = 0;          // K = (l'² + u0'²)/(v1² + v2²)
   double reflection_angle_deg = 0; // φ* = atan(l'(t*)/u0'(t*))
   // Why the contact ended: "force_zero" (the contact force fell to zero) or "t_max" (it had
-  // not ended: the state at t_max). "left_span" (the point slides off at a fixed end) is
-  // reserved; no solver reports it (moc stops with an error there). Empty: from `ended`.
+  // not ended: the state at t_max). "left_span": a guided load reached a fixed end (analytic's
+  // massless moving force; moc stops with an error where a sliding point reaches one). Empty:
+  // from `ended`.
   std::string end_reason;
   // A compliant contact ([contact] law = "hertz"; none with the rigid one): the largest force
   // F and compression δ over the first contact, and the energy the damping took from it

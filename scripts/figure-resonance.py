@@ -17,7 +17,8 @@ gnuplot script is the fixed file scripts/gp/resonance.gp, given only file names)
   resonance.<ext>; resonance.json: per curve the solver, the points, the wall time of its
   sweep, and the largest |max deflection|/|steady| over its points.
 
-OUTDIR must not exist or be empty. PLOT_FORMAT=png|pdf|svg (png).
+OUTDIR must not exist or be empty. PLOT_FORMAT=png|pdf|svg (png). RESONANCE_QUICK=1: beta = 1
+and the massless force only, 13 points each (scripts/results.sh --quick).
 """
 import csv
 import json
@@ -39,11 +40,13 @@ os.makedirs(OUT, exist_ok=True)
 
 # (label, scene, extra --set keys, v/a range and points). The mass's runs last 40 support
 # periods 1/h or 40 mu, whichever is longer; the points avoid v = a (resonant, refused).
+QUICK = os.environ.get("RESONANCE_QUICK") == "1"  # beta = 1 and 13 points a curve (a test)
 CURVES = [
     (f"mass, beta = {b:g}", "moving_mass.toml",
-     [f"string.support_stiffness={b * b!r}", f"run.t_max={40 / min(b, 1.0)!r}"], 0.0, 0.96, 49)
-    for b in (0.1, 1.0, 10.0)
-] + [("massless force", "moving_force.toml", [], 0.0, 2.5, 125)]
+     [f"string.support_stiffness={b * b!r}", f"run.t_max={40 / min(b, 1.0)!r}"], 0.0, 0.96,
+     13 if QUICK else 49)
+    for b in ((1.0,) if QUICK else (0.1, 1.0, 10.0))
+] + [("massless force", "moving_force.toml", [], 0.0, 2.5, 13 if QUICK else 125)]
 
 info, blocks = {}, []
 with tempfile.TemporaryDirectory() as tmp:

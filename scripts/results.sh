@@ -19,6 +19,9 @@
 #   papers.md       the papers' figures reproduced (seed 000's Figs. 1-2, seed 001's tau3(beta),
 #                   K(beta) and critical ratios), their conclusions checked one by one, the two
 #                   departures with this run's numbers, the impact pictured
+#   moving-loads.md the resonance curve of a held moving load (scripts/figure-resonance.py) and
+#                   each solver's error, estimate and time on the moving-load grid
+#                   (scripts/moving-table.py)
 #   results.json    the numbers the pages print, per page, and the run's header; written last
 # Each page starts with a header: the date (UTC), the git commit (+dirty), the machine (uname -srm,
 # CPU model, cores), the build, the exact command, the mode (full or quick). Every number in a
@@ -268,6 +271,10 @@ fi
 step figures_pdf 0 env PLOT_FORMAT=pdf FIGURES_TIMEOUT=20 "$PY" "$root/scripts/figures.py" "$BIN" "$WORK/figures" --plot-only
 step figure_bounded_pdf 0 env STRINGIMPACT="$BIN" PLOT_FORMAT=pdf bash "$root/scripts/figure-bounded.sh" "$WORK/bounded-pdf"
 measure confirm confirm "$WORK/figures/skew/skew.csv"
+
+# ---- moving loads: the resonance curve and the error/estimate/time table (issue 28) ---------------------------
+step resonance 0 env PLOT_FORMAT=png RESONANCE_QUICK=$quick "$PY" "$root/scripts/figure-resonance.py" "$BIN" "$WORK/resonance"
+step moving_table 0 "$PY" "$root/scripts/moving-table.py" "$BIN"
 
 # ---- the pages ---------------------------------------------------------------------------------------------
 progress "pages: scripts/results/pages.py"

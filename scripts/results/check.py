@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """scripts/results/check.py OUTDIR [--quick] — checks the pages scripts/results.sh wrote (the
-ctest test results_quick): results.json is ours and lists the three pages; each page exists and
+ctest test results_quick): results.json is ours and lists the four pages; each page exists and
 starts with its title and the header (date in UTC, a commit, the machine with its cores, the build,
 the command, the mode: quick with --quick); every pipe table is rectangular and every cell that
 starts like a number parses as one; no nan/inf/None/null and no unformatted placeholder anywhere;
@@ -16,7 +16,7 @@ import sys
 
 OUT = sys.argv[1]
 QUICK = "--quick" in sys.argv[2:]
-PAGES = ("validation.md", "benchmarks.md", "papers.md")
+PAGES = ("validation.md", "benchmarks.md", "papers.md", "moving-loads.md")
 KEYS = {  # numbers each page must record (results.json)
     "validation.md": ["rows", "pass", "fail", "skip", "wall_seconds"],
     "benchmarks.md": ["default.moc.tau_star", "default.integral.tau_star", "fresh.1e-9.solve_ms",
@@ -25,6 +25,7 @@ KEYS = {  # numbers each page must record (results.json)
     "papers.md": ["dep1.100.K0", "dep1.100.Kmin", "dep1.100.Kmin_phi0", "dep2.100.min",
                   "dep2.100.min_phi0", "seed001.beta_1", "seed001.beta_6", "seed001.moc_max_beta_diff",
                   "seed001.tau3.1", "d.K_min"],
+    "moving-loads.md": ["resonance.massless force.points", "resonance.massless force.max_over_steady"],
 }
 failures = []
 

@@ -1239,8 +1239,33 @@ def papers_page():
     return p
 
 
+# =============================================================================================================
+# moving-loads.md
+# =============================================================================================================
+def moving_page():
+    steps = [n for n in ("resonance", "moving_table") if n in STEPS]
+    p = Page("moving-loads.md", "Moving loads: the resonance curve, errors and times", steps)
+    if "resonance" in STEPS:
+        info = load_json("resonance", "resonance.json")
+        p.add(f"Command: {code(command_of('resonance'))}")
+        rows = [[md(k), md(v["solver"]), p.num(f"resonance.{k}.points", v["points"], str(v["points"])),
+                 p.num(f"resonance.{k}.max_over_steady", v["max_over_steady"], fix(v["max_over_steady"], 4)),
+                 p.num(f"resonance.{k}.seconds", v["sweep_seconds"], fix(v["sweep_seconds"], 1))]
+                for k, v in info.items()]
+        p.add(table(["curve", "solver", "points", "largest max/steady below a", "sweep [s]"], rows))
+        p.picture(os.path.join(WORK, "resonance", "resonance.png"), "resonance.png",
+                  "The largest deflection under a held moving load per the static deflection "
+                  "P/(2√(kT)), against v/a, with the steady state 1/√(1 − v²/a²) (dashed): a "
+                  "weighted mass set down at rest at three β, and the massless force.",
+                  "resonance curve of a moving load")
+    if "moving_table" in STEPS:
+        p.add(f"Command: {code(command_of('moving_table'))}")
+        p.add(STEPS["moving_table"]["stdout"])
+    return p
+
+
 def main():
-    pages = [validation_page(), benchmarks_page(), papers_page()]
+    pages = [validation_page(), benchmarks_page(), papers_page(), moving_page()]
     out = {"generator": "scripts/results.sh", "header": META, "run_seconds": RUN_SECONDS, "link_base": BASE,
            "steps": {n: {k: v for k, v in STEPS[n].items() if k != "stdout"} for n in STEP_NAMES},
            "pages": {}}

@@ -3071,6 +3071,77 @@ RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& 
   return out;
 }
 
+
+// 5a on a string with fixed ends (a massless force below the wave speed): the image sources
+// (moving_force_deflection_ends). The run stops at t_max, or where the load reaches an end
+// (end_reason "left_span": u = 0 there, so the deflection under the load tends to 0 as it
+// nears the end). W′ from each image's moving limits and interior. The extremes on 2000 nodes,
+// refined by a parabola. The trace's string energy is the force's work −P ∫ ū_t dt by the
+// trapezoid on its nodes (ū_t = W′ − v ū_x, ū_x by a centred difference of the field across
+// the load): a diagnostic of the trace only.
+RunResult run_moving_force_ends(const Scene& scene, RunObserver& obs, MovingSummary& sum,
+                                bool& left_span) {
+  const MovingForceRun r(scene);
+  const Ends ends{scene.string.left_end, scene.string.right_end};
+  const double t_end = moving_force_end_time(r.mf, ends);
+  left_span = t_end <= scene.run.t_max;
+  const double t_stop = left_span ? t_end : scene.run.t_max;
+  constexpr int kScan = 2000;
+  std::vector<double> ts(kScan + 1), ws(kScan + 1), dws(kScan + 1);
+  for (int i = 0; i <= kScan; ++i) {
+    ts[i] = t_stop * i / kScan;
+    ws[i] = moving_force_deflection_ends(r.mf, ends, ts[i], &dws[i]);
+  }
+  RunResult out;
+  out.ended = left_span;
+  out.end.t = t_stop;
+  out.end.u0 = ws.back();
+  out.end.v = dws.back();
+  out.end.l = r.mf.x0 + r.mf.speed * t_stop;
+  out.end.w = r.mf.speed;
+  out.work = kScan + 1;
+  sum.max_force = sum.min_force = r.mf.force;
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < ws.size(); ++i)
+    if (std::abs(ws[i]) > std::abs(ws[k])) k = i;
+  double best = ws[k];
+  if (k > 0 && k + 1 < ws.size()) {
+    const double den = ws[k - 1] - 2 * ws[k] + ws[k + 1];
+    if (den != 0) best = ws[k] - 0.125 * (ws[k + 1] - ws[k - 1]) * (ws[k + 1] - ws[k - 1]) / den;
+  }
+  sum.max_deflection = best;
+  sum.steady = std::nullopt;  // with ends the steady state is another (not reported)
+  if (obs.wants_trace()) {
+    Trace tr;
+    double work = 0, prev_ut = 0;
+    const double L = (ends.left && ends.right) ? *ends.right - *ends.left : r.a * t_stop + 1;
+    for (int i = 0; i <= kScan; i += kScan / kTracePoints) {
+      const double t = ts[i], x = r.mf.x0 + r.mf.speed * t, eps = 1e-6 * L;
+      const double ux = t > 0 ? (moving_force_field_ends(r.mf, ends, x + eps, t) -
+                                 moving_force_field_ends(r.mf, ends, x - eps, t)) / (2 * eps)
+                              : 0.0;
+      const double ut = dws[i] - r.mf.speed * ux;
+      if (i > 0) work += -r.mf.force * 0.5 * (ut + prev_ut) * (t_stop / kTracePoints);
+      prev_ut = ut;
+      tr.push(t, ws[i], dws[i], x, r.mf.speed, r.mf.force, work, 0.0);
+    }
+    obs.points(std::move(tr));
+  }
+  if (!obs.field_times().empty()) {
+    std::vector<Snapshot> snaps;
+    for (double t : obs.field_times()) {
+      Snapshot sn;
+      sn.t = t;
+      sn.x = snapshot_x(scene, r.a, t, obs.field_points());
+      for (double x : sn.x) sn.u.push_back(moving_force_field_ends(r.mf, ends, x, t));
+      out.work += static_cast<long long>(sn.x.size());
+      snaps.push_back(std::move(sn));
+    }
+    obs.fields(std::move(snaps));
+  }
+  return out;
+}
+
 // 5b. A rigid mass m on l(t) = x0 + v t (|v| < a), with the force P and the initial normal
 // speed v1 ≥ 0, any h ≥ 0. Under the load the string's impulse response is J0(hγ s)/(2ρa), so
 // the held mass is the central impact (2.) with β' = βγ driven by v1 and by P: in τ = t/μ,
@@ -3333,7 +3404,11 @@ RunResult AnalyticContext::run(const RunRequest& req) {
     case Reduction::compliant_bounded:
       r = run_compliant_bounded(scene_, req.observer, first_contact_only_, compliant_);
       break;
-    case Reduction::moving_force: r = run_moving_force(scene_, req.observer, moving_); break;
+    case Reduction::moving_force:
+      r = scene_.string.infinite()
+              ? run_moving_force(scene_, req.observer, moving_)
+              : run_moving_force_ends(scene_, req.observer, moving_, moving_left_span_);
+      break;
     case Reduction::moving_mass: r = run_moving_mass(scene_, req.observer, moving_); break;
     case Reduction::moving_oscillator:
       r = run_moving_oscillator(scene_, req.observer, moving_, moving_error_);
@@ -3356,6 +3431,7 @@ void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
   if (red_ == Reduction::moving_force || red_ == Reduction::moving_mass ||
       red_ == Reduction::moving_oscillator) {
     if (red_ == Reduction::moving_oscillator) o.accuracy.error_estimate = moving_error_;
+    if (moving_left_span_) o.contact.end_reason = "left_span";
     o.contact.max_force = moving_.max_force;
     o.contact.min_force = moving_.min_force;
     o.contact.max_deflection = moving_.max_deflection;
@@ -3389,9 +3465,13 @@ namespace {
 // Empty when analytic covers this moving-load scene (5.), else why not.
 std::string moving_load_refusal(const Scene& scene) {
   const ImpactorParams& p = scene.impactor;
-  if (!scene.string.infinite())
-    return "analytic: a moving load on a string with ends has no exact reduction here (only on "
-           "the infinite string)";
+  if (!scene.string.infinite()) {
+    // 5a with ends: the massless force below the wave speed, by the image sources.
+    if (p.massless() && std::abs(p.tangential_speed) < scene.string.wave_speed()) return "";
+    return "analytic: a moving load on a string with ends has an exact reduction here only as "
+           "the massless force below the wave speed (the image sources); a mass, a head, or a "
+           "load above the wave speed there is not reduced";
+  }
   const double a0 = scene.string.wave_speed();
   if (scene.contact.compliant()) {
     const ContactParams& c = scene.contact;

@@ -54,7 +54,9 @@
 //     guided path; physics.md, "Moving loads"), each held or run to t_max:
 //     5a. a massless force P on l = x0 + v t, any h ≥ 0, below or above the wave speed:
 //         Duhamel's integral (validation/exact/moving_load.hpp); path "moving-force-duhamel".
-//         Also a rigid mass guided above the wave speed with v1 = 0: continuity with the string
+//         With fixed ends (below the wave speed) by the image sources of the ends
+//         (moving_force_field_ends); the run stops where the load reaches an end, end_reason
+//         "left_span". Also a rigid mass guided above the wave speed with v1 = 0: continuity with the string
 //         at rest ahead pins it (u0 = u(l, t) = 0, so u0″ = 0 and F = P), so it is the moving
 //         force with its kinetic energy ½ m v² idle (v1 > 0 is refused: it would have to vanish
 //         at once, an impulse the attached contact has no law for);
@@ -427,7 +429,8 @@ class AnalyticContext {
   std::vector<ContactRecord> contacts_;  // the bounded string's, from the last run
   CompliantSummary compliant_;
   MovingSummary moving_;
-  double moving_error_ = 0;  // 5c's measured estimate
+  double moving_error_ = 0;        // 5c's measured estimate
+  bool moving_left_span_ = false;  // 5a with ends: the load reached an end before t_max
 };
 
 struct AnalyticDiscretisation {

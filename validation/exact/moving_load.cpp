@@ -1,8 +1,10 @@
 #include "validation/exact/moving_load.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/special_functions/bessel.hpp>
@@ -23,7 +25,147 @@ void check(const MovingForce& m) {
         "under it grows without bound); got v/a = " + std::to_string(m.speed / a));
 }
 
+// One image: start X, speed V, sign σ, acting on τ ∈ [0, t_end].
+struct Image {
+  double X, V, sigma;
+};
+
+// The interval of the image's past inside the backward light cone of (x, t), cut to t_end.
+bool image_interval(double a, const Image& im, double x, double t, double t_end, double& lo,
+                    double& hi) {
+  lo = 0;
+  hi = std::min(t, t_end);
+  const double xi = x - im.X;
+  const auto constrain = [&](double c, double d) {
+    if (c > 0) hi = std::min(hi, d / c);
+    else if (c < 0) lo = std::max(lo, d / c);
+    else if (!(d > 0)) hi = lo;
+  };
+  constrain(a - im.V, a * t - xi);
+  constrain(a + im.V, a * t + xi);
+  return hi > lo;
+}
+
+std::vector<Image> images(const MovingForce& m, const Ends& e, double x, double t) {
+  const double a = std::sqrt(m.tension / m.rho), v = m.speed, x0 = m.x0;
+  std::vector<Image> out;
+  if (e.left && e.right) {
+    const double L = *e.right - *e.left, reach = (a + std::abs(v)) * t + 2 * L;
+    const long long N = static_cast<long long>(std::ceil((std::abs(x - x0) + reach) / (2 * L))) + 1;
+    for (long long n = -N; n <= N; ++n) {
+      out.push_back({x0 + 2.0 * static_cast<double>(n) * L, v, 1});
+      out.push_back({2 * *e.left - x0 + 2.0 * static_cast<double>(n) * L, -v, -1});
+    }
+  } else {
+    out.push_back({x0, v, 1});
+    if (e.left) out.push_back({2 * *e.left - x0, -v, -1});
+    if (e.right) out.push_back({2 * *e.right - x0, -v, -1});
+  }
+  return out;
+}
+
 }  // namespace
+
+double moving_force_end_time(const MovingForce& m, const Ends& e) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (m.speed > 0 && e.right) return (*e.right - m.x0) / m.speed;
+  if (m.speed < 0 && e.left) return (*e.left - m.x0) / m.speed;
+  return inf;
+}
+
+double moving_force_field_ends(const MovingForce& m, const Ends& e, double x, double t) {
+  check(m);
+  if (!(t > 0)) return 0.0;
+  if ((e.left && x <= *e.left) || (e.right && x >= *e.right)) return 0.0;
+  const double a = std::sqrt(m.tension / m.rho), h = std::sqrt(m.support / m.rho);
+  const double t_end = moving_force_end_time(m, e), scale = -m.force / (2 * m.rho * a);
+  double u = 0;
+  for (const Image& im : images(m, e, x, t)) {
+    double lo, hi;
+    if (!image_interval(a, im, x, t, t_end, lo, hi)) continue;
+    double I = hi - lo;
+    if (h > 0) {
+      const auto f = [&](double tau) {
+        const double s = t - tau, r = (x - im.X - im.V * tau) / a;
+        return boost::math::cyl_bessel_j(0, h * std::sqrt(std::max(0.0, s * s - r * r)));
+      };
+      double err = 0;
+      I = boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, lo, hi, 12, 1e-13, &err);
+    }
+    u += im.sigma * scale * I;
+  }
+  return u;
+}
+
+double moving_force_deflection_ends(const MovingForce& m, const Ends& e, double t, double* d_dt) {
+  check(m);
+  const double a = std::sqrt(m.tension / m.rho), h = std::sqrt(m.support / m.rho), v = m.speed;
+  const double t_end = moving_force_end_time(m, e), scale = -m.force / (2 * m.rho * a);
+  const double x = m.x0 + v * t;
+  if (!(t > 0)) {
+    if (d_dt) *d_dt = scale;
+    return 0.0;
+  }
+  double u = 0, du = 0;
+  for (const Image& im : images(m, e, x, t)) {
+    double lo, hi;
+    if (!image_interval(a, im, x, t, t_end, lo, hi)) continue;
+    const double xi = x - im.X;
+    // Along x = x0 + v t the constraint lines move: a τ limit set by (a ∓ V) τ = a t ∓ ξ moves at
+    // (a ∓ v)/(a ∓ V) (dξ/dt = v); the integrand is J0(0) = 1 there. A limit at 0 or t_end is fixed.
+    const auto rate = [&](double lim) {
+      const double c1 = a - im.V, c2 = a + im.V;
+      if (c1 != 0 && std::abs(lim - (a * t - xi) / c1) <= 1e-12 * std::max(1.0, std::abs(lim)))
+        return (a - v) / c1;
+      if (c2 != 0 && std::abs(lim - (a * t + xi) / c2) <= 1e-12 * std::max(1.0, std::abs(lim)))
+        return (a + v) / c2;
+      return 0.0;
+    };
+    const bool own = im.sigma > 0 && im.X == m.x0;  // the load itself: its limit is τ = t
+    double I = hi - lo, dI = 0;
+    if (own) {
+      // Under the load q = γ²(t − τ)² and the upper limit is τ = t (J0(0) = 1 there, moving at 1).
+      const double g = std::sqrt(std::max(0.0, (1 - v / a) * (1 + v / a)));
+      dI = (hi == t ? 1.0 : 0.0) - (lo > 0 ? rate(lo) : 0.0);
+      if (h > 0) {
+        const auto f = [&](double tau) { return boost::math::cyl_bessel_j(0, h * g * (t - tau)); };
+        double err = 0;
+        I = boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, lo, hi, 12, 1e-13, &err);
+        // d/dt of J0(hγ(t − τ)) integrated: −hγ ∫ J1(hγ(t − τ)) dτ.
+        const auto df = [&](double tau) {
+          return -h * g * boost::math::cyl_bessel_j(1, h * g * (t - tau));
+        };
+        dI += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(df, lo, hi, 12, 1e-13, &err);
+        // The limit τ = t carries J0(0) = 1 only if it is τ = t (not t_end).
+      }
+    } else {
+      const double f_hi = 1.0, f_lo = 1.0;  // on a constraint line q = 0: J0(0) = 1
+      dI = (rate(hi) != 0 ? f_hi * rate(hi) : 0.0) - (rate(lo) != 0 ? f_lo * rate(lo) : 0.0);
+      if (h > 0) {
+        const auto f = [&](double tau) {
+          const double s = t - tau, r = (xi - im.V * tau) / a;
+          return boost::math::cyl_bessel_j(0, h * std::sqrt(std::max(0.0, s * s - r * r)));
+        };
+        // d/dt along the load of J0(h √q), q = s² − r², s = t − τ, r = (x − X − Vτ)/a:
+        // dq/dt = 2 s − 2 r v/a; dJ0(h√q)/dq = −h J1(h√q)/(2√q) (→ −h²/4 as q → 0).
+        const auto df = [&](double tau) {
+          const double s = t - tau, r = (xi - im.V * tau) / a;
+          const double q = std::max(0.0, s * s - r * r), z = h * std::sqrt(q);
+          const double dj = z > 1e-8 ? -h * boost::math::cyl_bessel_j(1, z) / (2 * std::sqrt(q))
+                                     : -h * h / 4;
+          return dj * (2 * s - 2 * r * v / a);
+        };
+        double err = 0;
+        I = boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, lo, hi, 12, 1e-13, &err);
+        dI += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(df, lo, hi, 12, 1e-13, &err);
+      }
+    }
+    u += im.sigma * scale * I;
+    du += im.sigma * scale * dI;
+  }
+  if (d_dt) *d_dt = du;
+  return u;
+}
 
 double moving_force_field(const MovingForce& m, double x, double t) {
   check(m);

@@ -17,6 +17,8 @@
 //   - |v| = a is resonant (the integrand's interval degenerates at the load): refused.
 #pragma once
 
+#include <optional>
+
 namespace stringimpact::validation {
 
 struct MovingForce {
@@ -36,5 +38,23 @@ double moving_force_deflection(const MovingForce& m, double t);
 // and |v| < a. Throws std::invalid_argument otherwise (no steady state: k = 0 grows like t,
 // |v| > a stays 0 under the load).
 double moving_force_steady_deflection(const MovingForce& m);
+
+// The same load on a string with fixed ends (u = 0 at x_L and/or x_R, x_L < x0 < x_R), acting
+// until it reaches an end (t_end = the time it does, or ∞): by the image sources, exact for any h
+// since the equation is invariant under the reflections x → 2 x_end − x. The images of the
+// path x0 + v τ are x0 + 2nL + v τ (sign +1) and 2 x_L − x0 + 2nL − v τ (sign −1), L = x_R − x_L,
+// for every integer n (one end: the path and its mirror, sign −1), each with the free string's
+// field (moving_force_field) cut to τ ≤ t_end; only the images within (a + |v|) t + L of x are
+// summed. `d_dt` (when given) receives the derivative of u along the load, d/dt u(x0 + v t, t),
+// at x = x0 + v t (computed from the boundary and interior terms of each image's interval).
+struct Ends {
+  std::optional<double> left, right;
+};
+double moving_force_field_ends(const MovingForce& m, const Ends& ends, double x, double t);
+// u(x0 + v t, t) and its derivative along the load, on the string with ends; t ≤ t_end.
+double moving_force_deflection_ends(const MovingForce& m, const Ends& ends, double t,
+                                    double* d_dt = nullptr);
+// The time the load reaches an end (∞ if it never does: v = 0, or no end ahead of it).
+double moving_force_end_time(const MovingForce& m, const Ends& ends);
 
 }  // namespace stringimpact::validation

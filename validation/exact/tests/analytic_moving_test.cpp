@@ -219,11 +219,34 @@ TEST(AnalyticMoving, Weighted_oscillator_at_h0_sinks_at_the_strings_speed) {
   EXPECT_FALSE(out.contact.steady_state_deflection.has_value());
 }
 
+TEST(AnalyticMoving, Massless_force_on_a_string_with_ends_stops_where_it_leaves_the_span) {
+  // Ends at -1 and 4 (a = 2), the load from 1.5 at v = 1: it reaches the right end at t = 2.5,
+  // before t_max = 7: end_reason "left_span", the deflection under it back to 0 there.
+  si::Scene s = moving(0, 5, 1.0, 0, 3, 7);
+  s.string.left_end = -1;
+  s.string.right_end = 4;
+  si::SolverOptions o;
+  o.record_trace = true;
+  const si::Outcome out = AnalyticSolver{}.solve(s, o);
+  EXPECT_TRUE(out.contact.ended);
+  EXPECT_EQ(out.contact.end_reason, "left_span");
+  EXPECT_NEAR(out.contact.duration, 2.5, 1e-14);
+  EXPECT_NEAR(out.contact.deflection, 0.0, 1e-12);
+  const auto m = duhamel(s);
+  const si::validation::Ends e{-1.0, 4.0};
+  for (std::size_t i = 0; i < out.trace.t.size(); i += 23)
+    EXPECT_NEAR(out.trace.u0[i], si::validation::moving_force_deflection_ends(m, e, out.trace.t[i]),
+                1e-12);
+  EXPECT_LT(*out.contact.max_deflection, -0.1);
+}
+
 TEST(AnalyticMoving, Refuses_what_it_does_not_reduce) {
   const AnalyticSolver a;
-  si::Scene ends = moving(0, 5, 1.0, 0, 3, 7);
+  si::Scene ends = moving(3, 0.8, 1.0, 0, 3, 7);  // a mass on a string with an end
   ends.string.right_end = 10;
   EXPECT_FALSE(a.supports(ends));
+  ends.impactor.mass = 0;  // the massless force there: the image sources
+  EXPECT_TRUE(a.supports(ends));
   si::Scene super = moving(3, 0.8, 3.0, 0.5, 2, 5);
   EXPECT_FALSE(a.supports(super));
   EXPECT_NE(a.supports(super).reason.find("above the wave speed"), std::string::npos);

@@ -109,3 +109,76 @@ TEST(MovingForce, TheWaveSpeedIsResonantAndRefused) {
 }
 
 }  // namespace
+
+// ---- a string with fixed ends: the image sources against Fryba's modal solution ----------------
+
+namespace {
+
+using stringimpact::validation::Ends;
+using stringimpact::validation::moving_force_deflection_ends;
+using stringimpact::validation::moving_force_end_time;
+using stringimpact::validation::moving_force_field_ends;
+
+// Fryba's modal solution of a moving force on a fixed-fixed string [xl, xr]: u = sum q_n(t)
+// sin(n pi (x - xl)/L), q_n'' + w_n^2 q_n = -(2P/(rho L)) sin(Om_n t + phi_n), w_n^2 =
+// (n pi a/L)^2 + h^2, Om_n = n pi v/L, phi_n = n pi (x0 - xl)/L, q_n(0) = q_n'(0) = 0, in closed
+// form (Duhamel on each mode). The series at a point away from the load converges like 1/N.
+double fryba(const MovingForce& m, double xl, double xr, double x, double t, int modes) {
+  const double L = xr - xl, a = std::sqrt(m.tension / m.rho), h2 = m.support / m.rho;
+  double u = 0;
+  for (int n = 1; n <= modes; ++n) {
+    const double k = n * std::numbers::pi / L, w = std::sqrt(k * k * a * a + h2), Om = k * m.speed,
+                 phi = k * (m.x0 - xl);
+    const double I = 0.5 * ((std::sin(w * t - phi) - std::sin(w * t - phi - (w + Om) * t)) / (w + Om) -
+                            (std::sin(w * t + phi) - std::sin(w * t + phi - (w - Om) * t)) / (w - Om));
+    u += -(2 * m.force / (m.rho * L * w)) * I * std::sin(k * (x - xl));
+  }
+  return u;
+}
+
+}  // namespace
+
+TEST(MovingForceEnds, ImagesMatchFrybasModalSolution) {
+  for (double k : {0.0, 1.0}) {
+    MovingForce m = load(k, 0.6);  // rho = 2, T = 8 (a = 2), v/a = 0.3, x0 = 0.25
+    const Ends e{-1.0, 2.0};
+    for (double t : {1.3, 2.9}) {  // after the first reflections have met the load
+      ASSERT_LT(t, moving_force_end_time(m, e));
+      for (double x : {-0.6, 0.9, 1.7}) {
+        const double img = moving_force_field_ends(m, e, x, t);
+        const double modal = fryba(m, -1, 2, x, t, 40000);
+        EXPECT_NEAR(img, modal, 1e-4 * std::abs(modal) + 1e-6) << "k=" << k << " t=" << t << " x=" << x;
+      }
+    }
+  }
+}
+
+TEST(MovingForceEnds, FixedEndsHoldAndTheFreeFieldLastsUntilTheFirstReflection) {
+  const MovingForce m = load(1.0, 0.8);
+  const Ends e{-1.0, 2.0};
+  for (double t : {0.5, 1.5, 3.0}) {
+    EXPECT_NEAR(moving_force_field_ends(m, e, 2.0 - 1e-9, t), 0.0, 1e-8);
+    EXPECT_NEAR(moving_force_field_ends(m, e, -1.0 + 1e-9, t), 0.0, 1e-8);
+  }
+  // Before the first reflection (from the left end, 1.25/a) reaches the load the field there is
+  // the infinite string's.
+  const double t = 0.3;
+  EXPECT_NEAR(moving_force_deflection_ends(m, e, t), moving_force_deflection(m, t), 1e-15);
+}
+
+TEST(MovingForceEnds, DerivativeAlongTheLoadMatchesAFiniteDifference) {
+  for (double k : {0.0, 1.0}) {
+    const MovingForce m = load(k, -0.8);
+    const Ends e{-1.0, 2.0};
+    for (double t : {0.4, 1.7, 3.2}) {
+      double d = 0;
+      moving_force_deflection_ends(m, e, t, &d);
+      const double eps = 1e-5;
+      const double fd = (moving_force_deflection_ends(m, e, t + eps) -
+                         moving_force_deflection_ends(m, e, t - eps)) / (2 * eps);
+      EXPECT_NEAR(d, fd, 1e-7) << "k=" << k << " t=" << t;
+    }
+  }
+  // The load reaches the right end at (2 - 0.25)/v.
+  EXPECT_DOUBLE_EQ(moving_force_end_time(load(1, 0.5), Ends{-1.0, 2.0}), 1.75 / 0.5);
+}
