@@ -1256,7 +1256,7 @@ def moving_page():
         p.picture(os.path.join(WORK, "resonance", "resonance.png"), "resonance.png",
                   "The largest deflection under a held moving load per the static deflection "
                   "P/(2√(kT)), against v/a, with the steady state 1/√(1 − v²/a²) (dashed): a "
-                  "weighted mass set down at rest at three β, and the massless force.",
+                  "weighted mass set down at rest (the β of the table) and the massless force.",
                   "resonance curve of a moving load")
     if "moving_table" in STEPS:
         p.add(f"Command: {code(command_of('moving_table'))}")
