@@ -900,8 +900,14 @@ void case_moving_exact(Rows& rows, const ConformanceSolver& e, bool quick) {
   const std::vector<double> hs = quick ? std::vector<double>{1} : std::vector<double>{0.1, 1, 10};
   // The massless force: in its time unit 1/h the one parameter besides v/a is h t_max.
   const std::vector<double> hts = quick ? std::vector<double>{20} : std::vector<double>{2, 20, 100};
+  // Beside the grid, near the wave speed (v/a = 0.9999, h t_max = 40: the deflection is 39
+  // times the static one, and 1 - v^2/a^2 = 2e-4 must keep its digits).
+  std::vector<std::pair<double, double>> force_rows;
   for (double v : vs)
-    for (double ht : hts) {
+    for (double ht : hts) force_rows.push_back({v, ht});
+  if (!quick) force_rows.push_back({0.9999, 40});
+  for (const auto& [v, ht] : force_rows) {
+    {
       const Scene s = moving_scene(0, 1, v, 0, 1, ht, false);
       validation::MovingForce m;
       m.support = 1;
@@ -917,6 +923,7 @@ void case_moving_exact(Rows& rows, const ConformanceSolver& e, bool quick) {
       const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
       if (out) check_state(rows, s, *out, ref, {1, 4}, where, tol);
     }
+  }
   for (double v : vs)
     for (double beta : hs) {  // the unweighted guided mass: the central impact at β γ
       const double bg = beta * std::sqrt(1 - v * v);

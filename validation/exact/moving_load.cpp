@@ -196,7 +196,18 @@ double moving_force_field(const MovingForce& m, double x, double t) {
 }
 
 double moving_force_deflection(const MovingForce& m, double t) {
-  return moving_force_field(m, m.x0 + m.speed * t, t);
+  check(m);
+  const double a = std::sqrt(m.tension / m.rho), h = std::sqrt(m.support / m.rho);
+  if (!(t > 0) || !(std::abs(m.speed) < a)) return 0.0;
+  // Under the load q = γ² (t − τ)² exactly: formed as (t − τ)² − (v (t − τ)/a)² it would lose
+  // the digits of 1 − v²/a² near the wave speed (5e-13 at v/a = 0.9999).
+  const double g = std::sqrt((1 - m.speed / a) * (1 + m.speed / a));
+  const double scale = -m.force / (2 * m.rho * a);
+  if (h == 0) return scale * t;
+  const auto f = [&](double s) { return boost::math::cyl_bessel_j(0, h * g * s); };
+  double err = 0;
+  return scale * boost::math::quadrature::gauss_kronrod<double, 61>::integrate(f, 0.0, t, 12, 1e-14,
+                                                                             &err);
 }
 
 double moving_force_steady_deflection(const MovingForce& m) {
