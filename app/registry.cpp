@@ -309,7 +309,8 @@ nlohmann::json solvers_json(const Scene& scene) {
 
 std::string solvers_markdown() {
   std::string out =
-      "| name | what | `--resolution` unit | order | compliant head |\n|---|---|---|---|---|\n";
+      "| name | what | `--resolution` unit | order | compliant head | moving load |\n"
+      "|---|---|---|---|---|---|\n";
   const SolverEntry* chosen =
       choose_solver(parse_scene(default_scene_toml(), {}, "<default scene>")).entry;
   for (const auto& e : solver_registry()) {
@@ -318,7 +319,7 @@ std::string solvers_markdown() {
            (t.description.empty() ? t.summary : t.description) +
            (e.plugin ? " (plugin " + e.origin + "; only when named)" : "") + " | " +
            (t.resolution_unit.empty() ? "—" : t.resolution_unit) + " | " + t.order_note + " | " +
-           (t.compliant_contact ? "yes" : "no") + " |\n";
+           (t.compliant_contact ? "yes" : "no") + " | " + (t.moving_load ? "yes" : "no") + " |\n";
   }
   return out;
 }
