@@ -166,8 +166,9 @@ struct InitialFronts {
   double jR, jL, AR, BR, AL, BL;
 };
 inline InitialFronts initial_fronts(double rho, double a, double m, double h, double v1,
-                                    double w0) {
-  const double F0 = 2 * rho * a * v1, acc = F0 / m;
+                                    double w0, double P = 0) {
+  // (P: a weight on the point, m u0''(0+) = F0 − P.)
+  const double F0 = 2 * rho * a * v1, acc = (F0 - P) / m;
   const double G0 = -acc * v1 * w0 / (a * a - w0 * w0);
   const double cR = 1 - w0 / a, cL = 1 + w0 / a;
   const double fpp = (acc + (-v1 / cR) * G0 / a) / (cR * cR);
@@ -298,7 +299,7 @@ void point_step(const Basis& B, int s0, double h, double m, double a, double l, 
                 const std::vector<double>& F, const std::vector<double>& G, int nvec,
                 const Unknown& unknown, const Load& load, std::array<double, kQ>& lg,
                 double& lend, double& wend, Coef& coef, const Affine& u0a_prev,
-                const Affine& va_prev, Affine& u0a, Affine& va) {
+                const Affine& va_prev, Affine& u0a, Affine& va, double P = 0) {
   lend = l + h * w;
   wend = w;
   for (int g = 0; g < kQ; ++g) lg[g] = l + h * w * gauss_x[g];
@@ -317,6 +318,10 @@ void point_step(const Basis& B, int s0, double h, double m, double a, double l, 
     wend += h * B.il1[j] * G[node];
     u0a[v] += h * h * B.ll1[j] * Fk / m;
     va[v] += h * B.il1[j] * Fk / m;
+  }
+  if (P != 0) {  // a weight on the point (MOVING LOADS): m u0'' = F − P
+    u0a[0] -= 0.5 * h * h * P / m;
+    va[0] -= h * P / m;
   }
   if (!(std::abs(wend) < a))
     throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
@@ -387,7 +392,10 @@ void commit_block(std::vector<T>& U, std::vector<T>& Ud, std::size_t n1, int n0,
 // ---- The compliant head (spectral.hpp, COMPLIANT HEAD): F = K δ₊^p (1 + α δ')₊.
 struct HeadLaw {
   double K = 0, p = 1, alpha = 0;
+  // A held linear spring (MOVING LOADS: contact.hold, p = 1, α = 0): F = K δ of either sign.
+  bool held = false;
   double force(double d, double dd) const {
+    if (held) return K * d;
     if (!(d > 0)) return 0;
     const double damp = 1 + alpha * dd;
     return damp > 0 ? K * std::pow(d, p) * damp : 0.0;
@@ -395,12 +403,16 @@ struct HeadLaw {
   // ∂F/∂δ and ∂F/∂δ' (0 where F = 0).
   void slopes(double d, double dd, double& fd, double& fdd) const {
     fd = fdd = 0;
+    if (held) { fd = K; return; }
     if (!(d > 0) || !(1 + alpha * dd > 0)) return;
     const double dp = std::pow(d, p);
     fd = K * p * (dp / d) * (1 + alpha * dd);
     fdd = K * dp * alpha;
   }
-  double potential(double d) const { return d > 0 ? K * std::pow(d, p + 1) / (p + 1) : 0.0; }
+  double potential(double d) const {
+    if (held) return 0.5 * K * d * d;
+    return d > 0 ? K * std::pow(d, p + 1) / (p + 1) : 0.0;
+  }
   double loss_rate(double d, double dd) const {
     return d > 0 && 1 + alpha * dd > 0 ? K * std::pow(d, p) * alpha * dd * dd : 0.0;
   }
@@ -418,6 +430,17 @@ inline void solve_head_forces(const HeadLaw& law, const std::vector<Affine>& d,
                               const std::vector<Affine>& dd, int n0, std::vector<double>& F,
                               double scale) {
   const int nb = static_cast<int>(d.size());
+  if (law.held) {  // linear: (I − K d_F) f = K d_0
+    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(nb, nb);
+    Eigen::VectorXd rhs(nb);
+    for (int i = 0; i < nb; ++i) {
+      rhs(i) = law.K * d[i][0];
+      for (int v = 1; v <= nb; ++v) J(i, v - 1) -= law.K * d[i][v];
+    }
+    const Eigen::VectorXd f = J.fullPivLu().solve(rhs);
+    for (int i = 0; i < nb; ++i) F[n0 + i + 1] = f(i);
+    return;
+  }
   if (nb == 1) {
     const double A = d[0][0], B = d[0][1], C = dd[0][0], D = dd[0][1];
     const auto g = [&](double f) { return f - law.force(A + B * f, C + D * f); };

@@ -46,7 +46,8 @@ constexpr double kLinearSpeed = 1e-30;
 Scene solved_scene(const Scene& scene, double& s) {
   const double a = scene.string.wave_speed(), V0 = scene.impactor.speed();
   s = 1;
-  if (!(V0 < kLinearSpeed * a)) return scene;
+  // (A weight P does not scale with V0: a moving load is solved as given, V0 = 0 included.)
+  if (!(V0 < kLinearSpeed * a) || scene.impactor.force > 0) return scene;
   Scene fast = scene;
   s = kLinearSpeed * a / V0;
   fast.impactor.normal_speed *= s;
@@ -148,6 +149,12 @@ class SpectralState {
   };
   std::map<int, Head> head_levels_;
   std::optional<Head> head_last_;
+  // A moving load: the largest and smallest force and the largest deflection, likewise.
+  struct Moving {
+    double fmax = 0, fmin = 0, umax = 0;
+  };
+  std::map<int, Moving> moving_levels_;
+  std::optional<Moving> moving_last_;
 };
 
 int SpectralState::modes_for(const RunRequest& req) {
@@ -219,6 +226,11 @@ RunResult SpectralState::run(const RunRequest& req) {
     head_last_ = h;
     if (req.role == RunRole::level) head_levels_[req.n] = h;
   }
+  if (r.moving && req.role != RunRole::check) {
+    const Moving mv{r.max_force, r.min_force, r.max_deflection};
+    moving_last_ = mv;
+    if (req.role == RunRole::level) moving_levels_[req.n] = mv;
+  }
   if (req.role == RunRole::level) {
     if (changed && levels_run_ > 0) ++box_;
     after_level(r, work);
@@ -274,6 +286,14 @@ void SpectralState::finish(const LevelSummary* sum, Outcome& o) {
     o.contact.max_force = h.force;
     o.contact.max_compression = h.compression;
     o.contact.energy_lost = h.lost;
+  }
+  if (moving_last_) {  // the answer's level (not extrapolated: outside the estimate)
+    Moving mv = *moving_last_;
+    if (sum && moving_levels_.count(sum->n)) mv = moving_levels_.at(sum->n);
+    o.contact.max_force = mv.fmax;
+    o.contact.min_force = mv.fmin;
+    o.contact.max_deflection = mv.umax;
+    o.contact.steady_state_deflection = moving_load_steady_deflection(given_);
   }
   if (sum || !opt_.resolution || !g_.events) return;
   double& err = o.accuracy.error_estimate;

@@ -82,6 +82,7 @@ class PeriodicRunner {
   bool advance(int& n, Stepping& sp, ProgressClock& clock);
   void block_with_snapshots(int n, int nb);
   void end_state(int n, int end_node);
+  void moving_records();
   void compliant_end(int n, int end_node);
   void head_forces(int n0, int nb, const std::vector<Affine>& rows);
   void head_commit(int n0, int nb, const std::vector<Affine>& rows);
@@ -119,6 +120,10 @@ class PeriodicRunner {
   bool corr_;
   bool never_ends_ = false;
   bool symmetric_ = false;
+  // A moving load at v = 0 (MOVING LOADS; the load's rest frame): the weight P on the point
+  // (m u0'' = F − P), a held contact (no end: F may pull), no balance checked (P does work).
+  double P_ = 0;
+  bool hold_ = false, moving_ = false;
   // A compliant head (COMPLIANT HEAD): the law, δ and δ' at the nodes, the damping's loss
   // ∫ K δ^p α δ'² dt up to each node.
   bool compliant_ = false;
@@ -183,15 +188,20 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
     q0L_ = f.AL;
     q1L_ = f.BL;
   };
-  take_fronts(initial_fronts(rho_, a_, m_, h_, v1_, w0_));
+  P_ = scene.impactor.force;
+  hold_ = scene.contact.hold;
+  moving_ = scene.moving_load();
+  take_fronts(initial_fronts(rho_, a_, m_, h_, v1_, w0_, P_));
+  if (hold_) never_ends_ = true;
   compliant_ = scene.contact.compliant();
   if (compliant_) {
     // F(0+) = 0: the fronts carry no kink of the rigid kind (u ~ (t − |x|/a)^{p+1} there), and
     // the contact ends only where F does, unless the scene's contact never ends.
     // (compliant_fronts: no slope jump; for p = 1 a constant u_xx jump.)
     law_ = head_law(scene);
+    law_.held = hold_;  // the held linear spring (MOVING LOADS; supports() checks p = 1, α = 0)
     take_fronts(compliant_fronts(rho_, a_, v1_, w0_, law_));
-    never_ends_ = scene.contact_never_ends();
+    never_ends_ = scene.contact_never_ends() || hold_;
   }
   for (int k = 0; k < kDeg; ++k) bases_[k] = Basis(k);
 
@@ -298,7 +308,7 @@ void PeriodicRunner::march_block(int n0, int nb, BlockSums& b) {
     double lend, wend;
     Coef coef;
     point_step(B, s0, dt_, m_, a_, l_[n], w_[n], F_, G_, nvec, unknown, load, lg, lend, wend,
-               coef, b.u0a[i], b.va[i], b.u0a[i + 1], b.va[i + 1]);
+               coef, b.u0a[i], b.va[i], b.u0a[i + 1], b.va[i + 1], P_);
     l_[n + 1] = lend;
     w_[n + 1] = wend;
     pass(nvec, coef, lg, lend, (n + 1) * dt_, &b.su[i * nvec], &b.sux[i * nvec],
@@ -551,6 +561,7 @@ SpectralRun PeriodicRunner::run() {
   out_.steps = n;
   out_.work = work_;
   end_state(n, sp.end_node);
+  if (moving_) moving_records();
   // Snapshots after the end of the run are not computed (the run stops at the contact end).
   out_.end.l += scene_.impactor.position;
   if (st_.record_trace) finish_trace(out_.trace, scene_, out_.end, out_.ended);
@@ -589,8 +600,11 @@ void PeriodicRunner::check(int n) {
   const double es = string_energy(p, F_[n], w_[n], l_[n], n * dt_);
   const double ep = 0.5 * m_ * (v_[n] * v_[n] + w_[n] * w_[n]);
   const double eh = compliant_ ? law_.potential(D_[n]) + lost_[n] : 0.0;
-  out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep + eh - E0_) / E0_);
-  out_.wave_momentum_drift = std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0_) / Ps_);
+  if (!moving_) {  // a moving load: P does work (and E0 may be 0): not checked
+    out_.energy_drift = std::max(out_.energy_drift, std::abs(es + ep + eh - E0_) / E0_);
+    out_.wave_momentum_drift =
+        std::max(out_.wave_momentum_drift, std::abs(m_ * w_[n] + p - P0_) / Ps_);
+  }
   if (st_.record_trace) {
     out_.trace.push(n * dt_, u0_[n], v_[n], l_[n] + x0, w_[n], F_[n], es, ep);
     if (compliant_) out_.trace.compression.push_back(D_[n]);
@@ -651,6 +665,43 @@ void PeriodicRunner::block_with_snapshots(int n, int nb) {
     }
     ++next_snap_;
   }
+}
+
+// A moving load's records (MOVING LOADS): the largest and smallest F and the largest |u0|
+// (signed) over [0, t*], the nodes' extremes refined on their degree-7 interpolant (golden
+// section over the neighbouring steps), and the end's values.
+void PeriodicRunner::moving_records() {
+  const int N = static_cast<int>(F_.size());
+  const double te = out_.end.t;
+  int last = 0;
+  while (last + 1 < N && (last + 1) * dt_ <= te) ++last;
+  std::vector<double> t(N);
+  for (int j = 0; j < N; ++j) t[j] = j * dt_;
+  auto refined = [&](const std::vector<double>& y, double sign) {
+    int jb = 0;
+    for (int j = 1; j <= last; ++j)
+      if (sign * y[j] > sign * y[jb]) jb = j;
+    double best = y[jb];
+    if (jb > 0 && jb < last) {
+      const int w = std::min(kInterp, N), s0 = window_start(jb, w, N);
+      auto f = [&](double x) { return sign * lagrange(&t[s0], &y[s0], w, x); };
+      best = std::max(sign * best, golden_max(f, t[jb - 1], t[jb + 1])) * sign;
+    }
+    return best;
+  };
+  double fmax = refined(F_, 1), fmin = refined(F_, -1);
+  // The string under the load: u0, or the head's W = u0 + δ.
+  std::vector<double> W = u0_;
+  if (compliant_)
+    for (std::size_t j = 0; j < W.size() && j < D_.size(); ++j) W[j] += D_[j];
+  const double umax = refined(W, 1), umin = refined(W, -1);
+  double umag = std::abs(umin) >= std::abs(umax) ? umin : umax;
+  if (!compliant_ && std::abs(out_.end.u0) > std::abs(umag)) umag = out_.end.u0;
+  if (out_.ended) fmin = std::min(fmin, 0.0);
+  out_.moving = true;
+  out_.max_force = fmax;
+  out_.min_force = fmin;
+  out_.max_deflection = umag;
 }
 
 // The end state of a run that stopped at node n: at the force's zero after end_node − 1, or
@@ -779,6 +830,8 @@ Plan plan_periodic(const Scene& scene) {
   // β = 1e4, and its run 100× the work of one sized to the contact; a guess too short only
   // costs a box growth, a quarter of the next run.)
   p.H0 = contact_time_guess(beta, mu, t_max);
+  // A held contact lasts to t_max (MOVING LOADS): its box at once.
+  if (scene.contact.hold) p.H0 = t_max;
   double ell = std::min(mu * a, h > 0 ? a / h : mu * a) / 8;
   // A compliant head: also 8 points over a δ_m/v1, the time it takes to compress (COMPLIANT
   // HEAD), on which F rises from 0.
@@ -845,6 +898,9 @@ SolverTraits SpectralDiscretisation::traits() {
   t.auto_rank = 30;  // --solver auto: after moc and integral
   t.compliant_contact = true;  // infinite and fixed ends (spectral.hpp, COMPLIANT HEAD)
   t.prescribed_path = true;    // held at x0 (v2 = 0): l ≡ x0 as in a symmetric impact
+  // Moving loads on the infinite string below the wave speed (spectral.hpp, MOVING LOADS): the
+  // massless force, the guided rigid mass with its weight, held or lifting off.
+  t.moving_load = true;
   // (A linear spring of K = 1e4 on central impact, β = 1, needs ~1.3e5 modes for its stiff
   // layer over a contact as long as the rigid one: refused by supports() before any work
   // (predicted_run_length). The rigid-limit case stops at K = 1e3.)
@@ -855,6 +911,12 @@ SolverTraits SpectralDiscretisation::traits() {
 
 Support SpectralDiscretisation::supports(const Scene& scene) const {
   const double a = scene.string.wave_speed();
+  // Moving loads (MOVING LOADS, moving.cpp): at v != 0 or massless, moving_support alone; at
+  // v = 0 (the load's rest frame) its own checks, then the central impact's below.
+  if (scene.moving_load()) {
+    if (const Support s = moving_support(scene, *this); !s) return s;
+    if (scene.impactor.tangential_speed != 0 || !(scene.impactor.mass > 0)) return Support::yes();
+  }
   if (scene.impactor.prescribed() && scene.impactor.tangential_speed != 0)
     return Support::no(
         "spectral: a prescribed path is held only at x0 (impactor.path = \"prescribed\" with "
@@ -862,7 +924,7 @@ Support SpectralDiscretisation::supports(const Scene& scene) const {
         "the point) is not solved yet");
   if (!(std::abs(scene.impactor.tangential_speed) < a))
     return Support::no("spectral: |tangential_speed| must be below the wave speed");
-  if (!(scene.impactor.normal_speed > 0))
+  if (!(scene.impactor.normal_speed > 0) && !(scene.impactor.force > 0))
     return Support::no("spectral: normal_speed must be positive (moving into the string)");
   if (scene.contact.compliant()) {
     if (!(scene.impactor.speed() >= 1e-30 * a))

@@ -98,6 +98,45 @@
 //   bounded spring (ends ∓1, K = 100, m = 2: 3.1–3.2 in u0'(t*) and t*,
 //   SpectralCompliant.BoundedOrderInModes).
 
+// MOVING LOADS (Scene::moving_load: impactor.force P, contact.hold, impactor.mass = 0, a
+// prescribed path l = x0 + v t; physics.md, "Moving loads"; spectral/moving.cpp)
+//   Only on the infinite string, |v| < a, a rigid contact (SpectralSolver::solve dispatches).
+//   "fourier-kink-subtracted (in the load's rest frame …)"  a guided mass, m u0'' = F − P, held
+//     (contact.hold: bilateral, F may pull, to t_max) or lifting off at the first zero of F.
+//     The Klein–Gordon operator is Lorentz invariant: in x' = (x − l(t))/γ, t' = γ(t −
+//     v(x − x0)/a²), γ = √(1 − v²/a²), the load stands still, the light cone of its start is
+//     the same (the string at rest before t = 0 stays at rest outside it), its proper time is
+//     t' = γ t and δ(x − l(t)) = δ(x')/γ: the scene is the central impact of the mass γm with
+//     the weight P/γ at V0/γ over γ t_max (boosted_scene), which the periodic runner solves as
+//     any central impact (the same levels, order 3, estimate), with the weight in the point
+//     step (m u0'' = F − P, and u0''(0+) = (F0 − P)/m in the fronts' u_xx jumps), a held
+//     contact never ending, V0 = 0 allowed when P > 0 (F(0+) = 0). Mapped back: t = t'/γ,
+//     u0' = γ du0/dt', F = γ F', l = x0 + v t. With P = 0 and no hold it is the central
+//     impact at βγ (the brief's identity; tests against the Laplace oracle). Records: max and
+//     min F, the largest |u0| (signed) over [0, t*] on the answer's level (nodes refined on
+//     their degree-7 interpolant; not extrapolated, not in the estimate); the steady state
+//     from core. No snapshots (a lab-time slice is not a boosted-time slice): none are
+//     returned; the trace is the boosted run's mapped back (its energies are the boosted
+//     frame's). Drifts: 0 (P and the guide do work). At v = 0 the same runner, no boost.
+//   "moving-force-mode-sum"  a massless force P: u(l(t), t) = −(P/(ρL)) Σ_n ∫₀ᵗ sin(ω_n s)
+//     cos(k_n v s)/ω_n ds on the box L = 2.2 a t_max (no image reaches the load by t_max), each
+//     mode in closed form in t (no time steps); the h = 0 part (ω → a|k|) summed exactly
+//     (L t/(2a) − t²/2; L/(2a) − t for u0'), and for u0' also its next term in h²/(ak)
+//     (Bernoulli polynomials), so only the modes' remainder is truncated. Levels N = 256, 512,
+//     … modes a side until the change from the level before (and a quarter of the one before
+//     that) is ≤ --tol, at least three; the answer the finest, not extrapolated (the
+//     remainder oscillates in N). --resolution M: M/2 a side, checked against M/4. Largest
+//     deflection: 16 samples a period of J0(hγt), golden section at the largest.
+//   The moving oscillator (contact.law = "hertz", p = 1, α = 0, contact.hold): the same boost,
+//   the spring K/γ (F' = F/γ = (K/γ) δ, δ the same event's), the compliant runner with a held
+//   law (detail::HeadLaw::held: F = K δ of either sign, the step's force linear), no end;
+//   max_deflection is the string's W = u0 + δ under the load, max_compression δ's largest.
+//   Against integral (its convolution, 1e-13) at v/a = 0, 0.5, 0.9, β = 1, K = 10, V0 = 1:
+//   ≤ 1.2e-10 at --tol 1e-6 (estimates 3–6e-8; SpectralMoving.HeldOscillatorMatchesIntegral).
+//   Refused: fixed ends, |v| ≥ a, a free skew path with a moving-load key, a mass with V0 = 0
+//   and P = 0; a compliant head other than the held linear spring (lift-off, p ≠ 1, α > 0),
+//   and the held spring set down at rest (V0 = 0: its time scale is taken from V0).
+//
 // ORDER
 //   3 in M with the kink subtraction (SpectralOrder, SpectralBounded.ThirdOrderInModes);
 //   below 1 without it (and unstable). --tol extrapolates over M, 2M, 4M, … with exponents
@@ -115,7 +154,8 @@
 //
 // SUPPORTED SCENES
 //   A guided point (impactor.path = "prescribed") with v2 = 0 is solved as a symmetric impact
-//   (l ≡ x0, l″ not computed), rigid or compliant; v2 ≠ 0 prescribed (a moving load) refused.
+//   (l ≡ x0, l″ not computed), rigid or compliant; v2 ≠ 0 prescribed: a moving load (MOVING
+//   LOADS; the infinite string, rigid, |v2| < a; the boosted scene's limits below apply).
 //   Infinite, semi-infinite and fixed–fixed strings, central, off-centre and skew, any h ≥ 0,
 //   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, the point step fails or the error
 //   exceeds the estimate: docs/spectral-notes.md), and whose
@@ -203,6 +243,10 @@ struct SpectralRun {
   // (to the end, or t_max).
   bool compliant = false;
   double max_force = 0, max_compression = 0, energy_lost = 0;
+  // A moving load (MOVING LOADS): the smallest F and the largest |u0| (signed) over the
+  // contact; max_force as above.
+  bool moving = false;
+  double min_force = 0, max_deflection = 0;
   Trace trace;
   std::vector<Snapshot> snapshots;
 };
@@ -247,6 +291,15 @@ struct SpectralDiscretisation {
   SpectralContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
 
-using SpectralSolver = Driven<SpectralDiscretisation>;
+// The solver: core's driver over the discretisation, and the moving loads (MOVING LOADS,
+// moving.cpp): a massless force by its mode sum, a guided mass at v != 0 by the load's rest
+// frame (the discretisation's central impact, mapped back).
+struct SpectralSolver : Driven<SpectralDiscretisation> {
+  Outcome solve(const Scene& scene, const SolverOptions& opt) const;
+};
+
+// Moving loads (moving.cpp): what supports() accepts of them, and the load's rest frame.
+Support moving_support(const Scene& scene, const SpectralDiscretisation& d);
+Scene boosted_scene(const Scene& scene);
 
 }  // namespace stringimpact::spectral
