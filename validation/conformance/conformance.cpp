@@ -977,7 +977,8 @@ std::vector<Scene> moving_cross_grid(bool quick) {
   // 0.9 with beta = 0.1, 1, 10.
   for (double v : {0.2, 0.5, 0.9})
     for (double beta : {0.1, 1.0, 10.0}) {
-      Scene mass = moving_scene(2, 1, v, 0.5, beta * beta, 20, true);
+      // 20 mu, or 20 support radians 1/h where they are shorter (beta = 10: 2 mu).
+      Scene mass = moving_scene(2, 1, v, 0.5, beta * beta, 20 / std::max(1.0, beta), true);
       out.push_back(mass);
       mass.contact.law = ContactLaw::Hertz;
       mass.contact.stiffness = 10;
