@@ -1,6 +1,7 @@
 add_library(stringimpact_characteristics
   moc.cpp
   grid.cpp
+  supersonic.cpp
 )
 add_library(stringimpact::characteristics ALIAS stringimpact_characteristics)
 target_include_directories(stringimpact_characteristics PUBLIC
@@ -37,3 +38,8 @@ add_executable(characteristics_moving_tests tests/moc_moving_test.cpp)
 target_link_libraries(characteristics_moving_tests PRIVATE stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(characteristics_moving_tests PROPERTIES LABELS "moc")
+
+add_executable(characteristics_supersonic_tests tests/moc_supersonic_test.cpp)
+target_link_libraries(characteristics_supersonic_tests PRIVATE stringimpact::characteristics
+  stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(characteristics_supersonic_tests PROPERTIES LABELS "moc")

@@ -1983,6 +1983,7 @@ bool MocGrid::rewind_to(double tt) {
 MocRun grid_run(const Scene& scene, const StepMap& steps, const RunPlan& plan) {
   if (!(steps.dt > 0) || !std::isfinite(steps.dt))
     throw SolverError("moc: time step must be positive");
+  if (supersonic_load(scene)) return supersonic_run(scene, steps, plan);
   return MocGrid(scene, steps, plan).run();
 }
 

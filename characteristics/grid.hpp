@@ -30,4 +30,9 @@ struct RunPlan {
 // its arguments). Throws SolverError if it cannot.
 MocRun grid_run(const Scene& scene, const StepMap& steps, const RunPlan& plan);
 
+// The massless moving force above the wave speed on the infinite string (supersonic.cpp;
+// moc.hpp, MOVING LOADS): the scenes grid_run hands to supersonic_run, and that run.
+bool supersonic_load(const Scene& scene);
+MocRun supersonic_run(const Scene& scene, const StepMap& steps, const RunPlan& plan);
+
 }  // namespace stringimpact::characteristics

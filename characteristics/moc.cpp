@@ -111,12 +111,16 @@ Support MocDiscretisation::supports(const Scene& scene) const {
         "contact.hold or a massless point) is solved on an infinite string only; with a fixed "
         "end the load's reflections (and a guide doing work while they come back) are not "
         "handled yet");
+  // The massless force above the wave speed on an infinite string: the Mach wedge behind it
+  // (supersonic.cpp; MOVING LOADS).
+  if (supersonic_load(scene) && !scene.contact.compliant()) return Support::yes();
   if (ip.prescribed() && std::abs(ip.tangential_speed) >= scene.string.wave_speed())
     return Support::no(
         "moc: a prescribed path at or above the wave speed (|tangential_speed|/wave_speed = " +
         detail::sci(std::abs(ip.tangential_speed) / scene.string.wave_speed()) +
         "): the load outruns its own waves and the fitted grid (the point's characteristics "
-        "emitted behind it) does not exist; not solved (the exact field is "
+        "emitted behind it) does not exist; solved only for a massless force (a point with "
+        "mass, or a compliant head, is not; the exact field is "
         "validation/exact/moving_load.hpp)");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
@@ -390,6 +394,7 @@ class MocState {
     return all_;
   }
   RunResult halving_run(const RunRequest& req);
+  RunResult supersonic_output(const RunRequest& req, StepMap steps);
   bool refine_near_end(const EndGapError& e);
   void refine_after_fronts();
   bool redecide();
@@ -408,6 +413,11 @@ class MocState {
   MocRun fin;   // the finest run: its contacts, diagnostics
   MocRun side;  // the last side level
   int n_best = 0;
+  // A supersonic load's output runs (supersonic_output): the steps per time unit of the run
+  // handed over, the wake's estimate there (relative to max |u|; NaN: no snapshots), and
+  // whether both it and the energy drift met the tolerance.
+  double super_n = 0, super_field = std::numeric_limits<double>::quiet_NaN();
+  bool super_met = true;
   long long coarse_cells = 0;  // --resolution: the check's
   long long failed_cells = 0;  // the runs a refinement near an end restarted
   int retries = 0;             // first levels retried twice as fine
@@ -548,6 +558,7 @@ RunResult MocState::run(const RunRequest& req) {
     per_level.emplace_back(req.n, side.contacts);
     return as_result(side, steps);
   }
+  if (supersonic_load(scene)) return supersonic_output(req, steps);
   // The output rerun at the best level (the trace, the snapshots and the diagnostics); the
   // later contacts stay those extrapolated over the levels.
   const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
@@ -563,6 +574,74 @@ RunResult MocState::run(const RunRequest& req) {
   fin.max_deflection = tr.max_deflection;
   if (!scene.contact.compliant()) fin.max_force = tr.max_force;
   return as_result(tr, steps);
+}
+
+// A supersonic massless load (supersonic.cpp): the record at t_max is exact on every level
+// (u = 0 under the load), so the levels stop at once; what carries the error is the wake (the
+// snapshots) and the energy balance. The output runs halve the step from the best level's:
+// with three runs at Δt, Δt/2, Δt/4 the snapshots are Richardson-extrapolated twice over
+// pairs (order 2: R = (4 u_fine − u_coarse)/3), the finer pair's R handed over, its estimate
+// |R(Δt/2, Δt/4) − R(Δt, Δt/2)|/4 relative to max |u| (R's error falls like Δt⁴, so 15× R2's
+// error; measured 6.6× at v/a = 1.05), halving again until that is within the tolerance or the next run would pass a tenth of the
+// solve's cell limit (then said in the note). The energy residual (at 2 t_max/(1 + |v|/a)) is
+// extrapolated over the three runs alike (exponents 2, 4); the trace is the finest run's.
+RunResult MocState::supersonic_output(const RunRequest& req, StepMap steps) {
+  const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
+  const double tol = opt.effective_tol();
+  std::vector<MocRun> r;
+  double used = 0;
+  const auto add = [&] {
+    r.push_back(moc_run(scene, steps, trace, snaps, true));
+    used += static_cast<double>(r.back().cells);
+    steps.dt /= 2;
+  };
+  add();
+  add();
+  add();
+  std::vector<Snapshot> best;
+  double field = std::numeric_limits<double>::quiet_NaN();
+  bool met = !snaps;
+  for (;;) {
+    const std::size_t c = r.size() - 3;
+    if (snaps) {
+      best = r[c + 2].snapshots;
+      double d = 0, sc = std::numeric_limits<double>::min();
+      for (std::size_t k = 0; k < best.size(); ++k)
+        for (std::size_t q = 0; q < best[k].u.size(); ++q) {
+          const double u0 = r[c].snapshots[k].u[q], u1 = r[c + 1].snapshots[k].u[q],
+                       u2 = r[c + 2].snapshots[k].u[q];
+          const double R1 = (4 * u1 - u0) / 3, R2 = (4 * u2 - u1) / 3;
+          best[k].u[q] = R2;
+          d = std::max(d, std::abs(R2 - R1));
+          sc = std::max(sc, std::abs(u2));
+        }
+      // R's error falls like Δt⁴ (the cells' expansion in Δt², Δt⁴, …; the cubic
+      // interpolation's Δt⁴), so |R2 − R1| would be ~15× R2's error; measured as low as 6.6×
+      // (v/a = 1.05): /4.
+      field = d / sc / 4;
+      met = field <= tol;
+    }
+    if (met || used + 4.0 * static_cast<double>(r.back().cells) > 0.1 * kMaxCells) break;
+    add();
+  }
+  const std::size_t c = r.size() - 3;
+  const double e0 = r[c].end_energy_residual, e1 = r[c + 1].end_energy_residual,
+               e2 = r[c + 2].end_energy_residual;
+  const double E1 = (4 * e1 - e0) / 3, E2 = (4 * e2 - e1) / 3, E = (16 * E2 - E1) / 15;
+  MocRun out = std::move(r.back());
+  steps.dt *= 2;  // the finest run's
+  super_n = mu / steps.dt;
+  super_field = field;
+  super_met = met;
+  out.cells = static_cast<long long>(used);
+  if (snaps) out.snapshots = std::move(best);
+  hand_over(out, req.observer);
+  fin.energy_drift = std::isfinite(E) ? std::abs(E) : out.energy_drift;
+  fin.wave_momentum_drift = out.wave_momentum_drift;
+  fin.min_force = out.min_force;
+  fin.max_force = out.max_force;
+  fin.max_deflection = out.max_deflection;
+  return as_result(out, steps);
 }
 
 // A level failed before any estimate. Within two cells of an end: refine the steps there
@@ -892,6 +971,12 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
     if (!scene.contact.compliant() && std::abs(o.contact.deflection) >= std::abs(dmax))
       o.contact.max_deflection = o.contact.deflection;
     o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
+    if (supersonic_load(scene)) {
+      // Exact: the string under a load outrunning its waves stays at rest (MOVING LOADS).
+      o.contact.min_force = o.contact.max_force = scene.impactor.force;
+      o.contact.max_deflection = 0.0;
+      o.contact.steady_state_deflection.reset();
+    }
   }
 }
 
@@ -939,7 +1024,21 @@ void MocState::head_summary(const LevelSummary* sum, Outcome& o) const {
 
 std::string MocState::method_note() const {
   std::string note;
-  char part[200];
+  char part[400];
+  if (supersonic_load(scene) && super_n > 0) {
+    if (std::isfinite(super_field))
+      std::snprintf(part, sizeof part,
+                    "; supersonic load: u = 0 under the load and ahead (exact); the wake "
+                    "(snapshots) Richardson-extrapolated over runs up to %.6g steps per time "
+                    "unit, estimate %.2g of max |u|%s",
+                    super_n, super_field, super_met ? "" : " (above the tolerance: cell limit)");
+    else
+      std::snprintf(part, sizeof part,
+                    "; supersonic load: u = 0 under the load and ahead (exact); the energy "
+                    "balance extrapolated over runs up to %.6g steps per time unit%s",
+                    super_n, super_met ? "" : " (above the tolerance: cell limit)");
+    note += part;
+  }
   if (!kicks.empty()) {
     double top = 1;
     for (const Refinement& r : kicks) top = std::max(top, r.R);

@@ -241,9 +241,11 @@
 //   compliant head on all of them, with its repeated contacts on a string with an end
 //   (COMPLIANT HEAD). A guided point (impactor.path = "prescribed") with v2 = 0, rigid or
 //   compliant: the point map keeps l′ = 0 (the guide takes the tangential force, and does no
-//   work). Moving loads on an infinite string below the wave speed (MOVING LOADS).
+//   work). Moving loads on an infinite string below the wave speed, and the massless force
+//   above it (MOVING LOADS).
 //
-// MOVING LOADS (issue 28; physics.md "Moving loads"; infinite string, |v2| < a)
+// MOVING LOADS (issue 28; physics.md "Moving loads"; infinite string, |v2| < a; a massless
+//   force also |v2| > a)
 //   Keys: a guided point moving at v2 ≠ 0 (impactor.path = "prescribed": l = x0 + v2 t, l′ ≡ v2,
 //   the guide takes the tangential force G = F ū_x and works at G v2); a constant force P on
 //   the point (impactor.force: m u0″ = F − P, F the string's force on it); a massless moving
@@ -297,7 +299,55 @@
 //   moc at --tol 1e-10: 7.5e-11, 3.6e-10, 2.5e-12 (estimates 2.1e-8, 3.8e-9, 3.5e-10).
 //   Refused (supports()): any of these keys with a fixed end (the reflections coming back to a
 //   moving load are not handled); a prescribed path at or above the wave speed (no fitted grid:
-//   the load outruns its characteristics).
+//   the load outruns its characteristics), except the massless force above it (below). v = a
+//   is resonant (refused by the scene's validation).
+//
+//   Above the wave speed (a massless force, |v| > a, infinite string; supersonic.cpp). The path
+//   is spacelike: ahead of the load the string is at rest, so u(l(t), t) = 0 exactly, and the
+//   wake is the Mach wedge between the path and the front x − x0 = −a t sign(v). The jump
+//   ρ(a² − v²)[u_x] = P (the string ρu_tt − Tu_xx + ku = −P δ(x − l(t)), [u_x] = right − left)
+//   gives the Cauchy data just behind the load: u = 0, u_x = sign(v) P/(ρ(v² − a²)),
+//   u_t = −v u_x; with u = 0 on the front it is a Cauchy–Goursat problem inside the wedge.
+//   Grid (v > 0; v < 0 mirrored): α = t + ξ/a, β = t − ξ/a, ξ = x − x0. Region I, between the
+//   path and β = 0 (the characteristic from the origin), has the nodes (i dA, −j dB),
+//   0 ≤ j ≤ i, dA = (1 + v/a)Δt, dB = (v/a − 1)Δt: the path's nodes at j = i, each path cell a
+//   triangle (P_i, P_{i+1}, Q) where u_Q = u_α dA − (h²/4)∫∫u exactly (u_α dA = −PΔt/(2ρa),
+//   ∫∫u by the vertices' mean). The data and the grid are invariant along the path, so u there
+//   is g(i − j) and the diamond cells reduce to g(d) = (2 − κ)g(d − 1) − g(d − 2), κ = h² dA
+//   dB/4 (the same arithmetic, O(N) instead of N²/2 cells). Region II (β ≥ 0 up to the front
+//   α = 0, where u = 0) has the nodes (i dA, j 2Δt) and the diamond cells, marched in β with
+//   four rows kept. The kinks (path, β = 0, front) lie on grid lines; h = 0: u is piecewise
+//   linear and the grid exact. Snapshots over [x0 − a t, x0 + v t] (v > 0): 4-point Lagrange
+//   in s = α/dA + β/dB on g (region I), 4 × 4 tensor Lagrange, one-sided at the edges
+//   (region II); 0 under the load, ahead and beyond the front.
+//   Energy: on the null staircase through the load's node (up α = A_n, back along β = 2t_n,
+//   as the subsonic grid's, exact at h = 0) against the load's work −P ∫ū_t dt, ū_t = −v u_x/2
+//   the mean of the two sides: W = P² |v| t/(2ρ(v² − a²)), checked at the nodes up to
+//   t_e = 2 t_max/(1 + |v|/a) (the staircase spans α ≤ A_n, and region II is computed only
+//   as far as the snapshots need, α ≤ 2 t_max); energy_drift is the signed residual at t_e.
+//   The trace's string_energy is W itself (exact). The wave momentum is not checked
+//   (reported 0).
+//   Driver: the record at t_max is exact at every level (u0 = 0, u0′ = 0, l = x0 + v t_max,
+//   l′ = v; max_force = min_force = P, max_deflection 0, no steady state), so the levels stop
+//   at two; the output runs (supersonic_output) halve the step from the best level's, three
+//   at a time: the snapshots are Richardson-extrapolated over pairs, the finer pair's handed
+//   over with the estimate |R(Δt/2, Δt/4) − R(Δt, Δt/2)|/(4 max|u|) (R's error ~Δt⁴: the
+//   difference ~15× R2's error, measured down to 6.6× at v/a = 1.05; said in the method note,
+//   not in the record's estimate, which is the point's), halving until it is within --tol;
+//   the energy residual at t_e is extrapolated over the three (exponents 2, 4).
+//   Measured (moc_supersonic_test): h = 0, v/a = 1.5, 3, −1.5: the wake against
+//   moving_force_field to 1.6e-15 (scale 2.1) and energy residual below 1e-12; h = 1 (one
+//   run, no extrapolation): max error over three snapshots at Δt = 0.1 … 0.0125, orders 2.012,
+//   2.004, 2.000 (v = 1.5) and 2.029, 2.007, 2.002 (v = 3), the energy residual order 2;
+//   --tol 1e-6 (snapshots at 0.2, 0.5, 1 × t_max; error of the handed-over wake against
+//   moving_force_field over every sample, relative to max|u|, and the estimate): h t_max = 10,
+//   v = 1.5: 2.6e-7 (8.0e-7); v = ±3: 1.9e-8 (7.1e-8); h t_max = 20, v = 1.05: 1.5e-8
+//   (2.5e-8, the narrowest); h t_max = 40, v = 2: 6.1e-8 (2.3e-7); 0.006–0.4 s each; energy
+//   residual ≤ 2.3e-11. CLI, scenes/moving_force.toml (h t_max = 40) at --tol 1e-6: 0.05–0.07
+//   s without snapshots; with snapshots at 10, 20, 40: v = 1.5 0.6 s (192 steps per time unit,
+//   estimate 1.8e-7), v = ±3 1.4 s (384, 1.2e-7), v = 1.05 2.5 s (384, 8.2e-7). Past the
+//   output runs' cell limit (a tenth of the solve's: h t_max ≳ 100 with snapshots) the note
+//   says the wake's tolerance was not met (the record's own estimate stays the point's).
 //
 // FIXED ENDS
 //   The grid covers only the light cone, cut at the ends: a bounded string costs what an

@@ -303,10 +303,13 @@ TEST(MocMovingSupport, RefusesWhatItDoesNotSolve) {
   held.contact.hold = true;
   held.string.left_end = -5;
   EXPECT_FALSE(MocSolver{}.supports(held).ok);
-  si::Scene fast = massless(1, 1.5, 10);
+  // A point with mass above the wave speed stays refused; the massless force there is solved
+  // (moc_supersonic_test).
+  si::Scene fast = guided(1, 1.5, 10);
   sup = MocSolver{}.supports(fast);
   EXPECT_FALSE(sup.ok);
   EXPECT_NE(sup.reason.find("above the wave speed"), std::string::npos) << sup.reason;
+  EXPECT_TRUE(MocSolver{}.supports(massless(1, 1.5, 10)).ok);
 }
 
 // No closed form on a support (h > 0): the weighted mass set down at rest and held, lifting
