@@ -22,6 +22,7 @@
 
 #include <boost/math/quadrature/exp_sinh.hpp>
 #include <boost/math/quadrature/tanh_sinh.hpp>
+#include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/roots.hpp>
 // Odeint's steppers keep uninitialised work arrays that its controller copies on construction
 // (GCC: "may be used uninitialized" inside the headers): harmless, silenced for them only.
@@ -3245,23 +3246,30 @@ RunResult run_moving_mass(const Scene& scene, RunObserver& obs, MovingSummary& s
   out.end = r.state(tau.back(), cv.back(), iw.back());
   // The extremes over the contact: the scan's nodes, refined by a parabola through the
   // extreme node and its neighbours (not covered by the error estimate).
-  const auto refine = [&](auto value, bool largest) {
+  // The extremes: the scan's extreme node, then Brent's method on the exact functions over the
+  // two intervals beside it (the deflection with ∫ w from the node before, Gauss–Legendre).
+  const auto refine = [&](auto value, auto exact, bool largest) {
     std::size_t k = 0;
     for (std::size_t i = 1; i < tau.size(); ++i)
       if (largest ? value(i) > value(k) : value(i) < value(k)) k = i;
     double best = value(k);
     if (k > 0 && k + 1 < tau.size()) {
-      const double y0 = value(k - 1), y1 = value(k), y2 = value(k + 1);
-      const double den = y0 - 2 * y1 + y2;
-      if (den != 0) best = y1 - 0.125 * (y2 - y0) * (y2 - y0) / den;
+      const auto f = [&](double t) { return largest ? -exact(k - 1, t) : exact(k - 1, t); };
+      const auto m = boost::math::tools::brent_find_minima(f, tau[k - 1], tau[k + 1], 40);
+      const double v = largest ? -m.second : m.second;
+      if (largest ? v > best : v < best) best = v;
     }
     return best;
   };
   const auto f_at = [&](std::size_t i) { return r.force(cv[i]); };
   const auto u_at = [&](std::size_t i) { return r.state(tau[i], cv[i], iw[i]).u0; };
-  sum.max_force = refine(f_at, true);
-  sum.min_force = refine(f_at, false);
-  const double umax = refine(u_at, true), umin = refine(u_at, false);
+  const auto f_exact = [&](std::size_t, double t) { return r.force(r.w(t)); };
+  const auto u_exact = [&](std::size_t j, double t) {
+    return r.state(t, r.w(t), iw[j] + r.integral(tau[j], t)).u0;
+  };
+  sum.max_force = refine(f_at, f_exact, true);
+  sum.min_force = refine(f_at, f_exact, false);
+  const double umax = refine(u_at, u_exact, true), umin = refine(u_at, u_exact, false);
   sum.max_deflection = std::abs(umin) >= std::abs(umax) ? umin : umax;
   sum.steady = moving_load_steady_deflection(scene);
   out.work = work;
