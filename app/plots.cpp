@@ -48,8 +48,9 @@ const char* const style_text =
 
 // The gnuplot script of the time series, after plot_head: fixed text. Its data is
 // 'timeseries.csv' in the working directory (DIR), its output ARG1, its page title ARG2 (a
-// string: never read as commands; noenhanced: shown as given) and the scales μ, V₀, m (ARG3,
-// ARG4, ARG5: numbers). column(k), not $k: no call-argument expansion. The keys sit above
+// string: never read as commands; noenhanced: shown as given) and the scales μ, V₀ and the
+// string's impedance Z = 2ρa (ARG3, ARG4, ARG5: numbers; m = Z μ for a point with mass, and for
+// a massless moving force μ is its time unit, Scene::time_unit, and V₀ = P/(2ρa) where larger). column(k), not $k: no call-argument expansion. The keys sit above
 // each panel, never on the curves.
 const char* const timeseries_body = R"GP(
 set output ARG1
@@ -57,8 +58,8 @@ set datafile separator ','
 set grid
 mu = ARG3 + 0
 V0 = ARG4 + 0
-m = ARG5 + 0
-E0 = 0.5 * m * V0 * V0
+Z = ARG5 + 0
+E0 = 0.5 * Z * mu * V0 * V0
 set xlabel 't / μ'
 set key above horizontal
 set multiplot layout 2,2 title ARG2."\n" noenhanced font ',13'
@@ -70,10 +71,10 @@ set ylabel 'velocity / V_0'
 plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(3)/V0) with lines lt 1 title "normal, u_0'", \
      'timeseries.csv' skip 1 using (column(1)/mu):(column(5)/V0) with lines lt 2 title "tangential, l'"
 set title 'contact force'
-set ylabel 'F μ / (m V_0)'
-plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(6)*mu/(m*V0)) with lines lt 1 title "F = m u_0''"
+set ylabel 'F / (2ρa V_0)'
+plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(6)/(Z*V0)) with lines lt 1 title "F"
 set title 'energy'
-set ylabel 'E / E_0,  E_0 = m V_0^2/2'
+set ylabel 'E / E_0,  E_0 = ρ a μ V_0^2'
 plot 'timeseries.csv' skip 1 using (column(1)/mu):(column(7)/E0) with lines lt 1 title 'string', \
      'timeseries.csv' skip 1 using (column(1)/mu):(column(8)/E0) with lines lt 2 title 'point', \
      'timeseries.csv' skip 1 using (column(1)/mu):((column(7)+column(8))/E0) with lines lt 7 dt 2 title 'total'
@@ -275,14 +276,19 @@ std::string key_axis_label(const std::string& key) {
 
 PlotStatus plot_timeseries(OutputDir& out, const Scene& sc, const Outcome& o,
                            std::string& message, PlotFormat format) {
-  const double mu = sc.mass_ratio_time(), V0 = sc.impactor.speed();
+  const double mu = sc.time_unit(), V0 = sc.speed_scale();
+  const double Z = 2 * sc.string.density * sc.string.wave_speed();
+  const std::string unit = sc.impactor.massless()
+                               ? ", time unit " + std::string(sc.string.support_stiffness > 0
+                                                                  ? "1/h"
+                                                                  : "1") + " = " + g(mu, 6)
+                               : ", μ = m/(2ρa) = " + g(mu, 6);
   const std::string title = "stringimpact " + o.solver + ": β = " + g(sc.beta(), 6) +
                             ", φ₀ = " + g(sc.impactor.angle_deg(), 6) + "°, V₀ = " +
-                            g(V0, 6) + ", μ = m/(2ρa) = " + g(mu, 6) +
-                            " (the scene's units)";
+                            g(V0, 6) + unit + " (the scene's units)";
   return out.plot(plot_file("timeseries", format),
                   plot_head(format, 1400, 1000) + timeseries_body,
-                  {title, g(mu, 17), g(V0, 17), g(sc.impactor.mass, 17)}, message);
+                  {title, g(mu, 17), g(V0, 17), g(Z, 17)}, message);
 }
 
 }  // namespace stringimpact

@@ -1850,6 +1850,7 @@ class IntegralState {
     o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
     o.diagnostics.energy_drift = 0;
     o.diagnostics.wave_momentum_drift = 0;
+    o.diagnostics.balance_checked = false;
   }
 
  private:

@@ -97,7 +97,7 @@
 //   levels like the answer, not covered by the error estimate; steady_state_deflection from
 //   core (moving_load_steady_deflection). Trace: F, l = x0 + v t, l' = v. Snapshots: eq. (4)
 //   with F/(2ρa) for μ u0''. The balance laws are not checked (P and the guide do work): the
-//   drifts are reported as 0.
+//   drifts are not checked (Diagnostics::balance_checked = false: null in the record).
 //   Refused (supports()): a compliant head with a non-integer p that may lift off (its end
 //   would need the compliant path's fitted steps), a held head other than the linear spring, a free
 //   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, bounded strings. A held contact over

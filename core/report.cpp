@@ -269,8 +269,12 @@ nlohmann::json outcome_to_json(const Scene& sc, const Outcome& o) {
         {"tolerance_met",
          o.accuracy.tolerance_met ? json(*o.accuracy.tolerance_met) : json(nullptr)}}},
       {"diagnostics",
-       {{"energy_drift", o.diagnostics.energy_drift},
-        {"wave_momentum_drift", o.diagnostics.wave_momentum_drift}}},
+       {{"energy_drift", o.diagnostics.balance_checked ? json(o.diagnostics.energy_drift)
+                                                       : json(nullptr)},
+        {"wave_momentum_drift", o.diagnostics.balance_checked
+                                    ? json(o.diagnostics.wave_momentum_drift)
+                                    : json(nullptr)},
+        {"balance_checked", o.diagnostics.balance_checked}}},
       {"cost",
        {{"wall_seconds", o.cost.wall_seconds},
         {"resolution", o.cost.resolution},
@@ -335,8 +339,13 @@ std::string outcome_summary(const Scene& sc, const Outcome& o) {
       {"error estimate", g(o.accuracy.error_estimate, 3) +
                              (o.accuracy.method.empty() ? "" : " (" + o.accuracy.method + ")")},
       {"tolerance met", tolerance_cell(o)},
-      {"energy drift", g(o.diagnostics.energy_drift, 3)},
-      {"wave-momentum drift", g(o.diagnostics.wave_momentum_drift, 3)},
+      {"energy drift", o.diagnostics.balance_checked
+                           ? g(o.diagnostics.energy_drift, 3)
+                           : std::string("not checked (the force and the guide do work this "
+                                         "solver does not account)")},
+      {"wave-momentum drift", o.diagnostics.balance_checked
+                                  ? g(o.diagnostics.wave_momentum_drift, 3)
+                                  : std::string("not checked")},
       {"wall time", g(o.cost.wall_seconds, 3) + " s"},
       {"resolution / path", std::to_string(o.cost.resolution) + " / " +
                                 (o.cost.path.empty() ? "-" : o.cost.path) + " (" +

@@ -95,6 +95,10 @@ struct Diagnostics {
   // levels like the answer. The solver's header says which.
   double energy_drift = 0;
   double wave_momentum_drift = 0;
+  // false: the solver did not check the balance laws for this scene (a moving load in integral
+  // and spectral: the force P and the guide do work they do not account); the drifts are then
+  // 0 here and null in the record ("diagnostics.balance_checked": false).
+  bool balance_checked = true;
 };
 
 struct Cost {

@@ -164,6 +164,7 @@ Outcome massless_solve(const Scene& scene, const SolverOptions& opt) {
     o.accuracy.requested_tol = tol;
     o.accuracy.tolerance_met = est <= tol;
   }
+  o.diagnostics.balance_checked = false;  // the string's energy is not evaluated
   o.cost.path = "moving-force-mode-sum";
   o.cost.resolution = 2LL * f.N;
   o.cost.work = work * samples / std::max(1, levels);
@@ -284,6 +285,7 @@ Outcome SpectralSolver::solve(const Scene& scene, const SolverOptions& opt) cons
   }
   o.snapshots.clear();
   o.diagnostics = {};
+  o.diagnostics.balance_checked = false;  // P and the guide do work the boosted run does not count
   o.cost.path += " (in the load's rest frame: Lorentz boost at v, gamma = " + detail::g3(g) + ")";
   o.cost.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -339,9 +339,10 @@ _RECORD_FIELDS: Dict[str, Tuple[str, str, str]] = {
     "tolerance_met": ("accuracy", "tolerance_met", "Whether the error estimate is within "
                       "requested_tol (None when none was asked)."),
     "energy_drift": ("diagnostics", "energy_drift", "The relative drift of the total "
-                     "energy."),
+                     "energy (None where the solver did not check it: a moving load in "
+                     "integral or spectral)."),
     "wave_momentum_drift": ("diagnostics", "wave_momentum_drift", "The drift of the wave "
-                            "momentum."),
+                            "momentum (None where not checked)."),
     "wall_seconds": ("cost", "wall_seconds", "The wall time of the solve (seconds)."),
     "resolution": ("cost", "resolution", "The finest resolution the solver used."),
 }
