@@ -299,7 +299,7 @@ def test_compliant_head_matches_the_cli_and_carries_the_compression():
     assert rec["contact"]["duration"] == want["contact"]["duration"]
     assert rec["contact"]["max_force"] == want["contact"]["max_force"] > 0
     assert rec["scene"]["contact"] == {"law": "hertz", "stiffness": 100.0, "exponent": 1.5,
-                                       "damping": 0.0}
+                                       "damping": 0.0, "hold": False}
     assert rec["accuracy"]["error_estimate"] <= 1e-6
     assert list(r.trace_array().dtype.names)[-1] == "compression"
     comp = r.trace["compression"]
