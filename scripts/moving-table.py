@@ -10,7 +10,13 @@ with beta = 0.1, 1, 10 for
               against analytic (the central impact at beta gamma);
   oscillator  the same mass on a held linear spring K = 10, against moc at --tol 1e-10 (no exact
               reduction on a support);
-and the supersonic massless force at v/a = 1.5 and 3 (beta = 1) against analytic. Prints a
+the supersonic massless force at v/a = 1.5 and 3 (beta = 1) against analytic; and on fixed ends
+-1 and 1 from x0 = -0.6, for 0.9 of the time to the right end (t_max = 1.44/v), at v/a = 0.2,
+0.5, 0.9 with beta = 0 and 1:
+  force (ends)  the massless force against analytic (the image sources);
+  mass (ends)   the weighted held mass against analytic at beta = 0 (the image sources and the
+                method of steps), against moc at --tol 1e-10 at beta = 1 (no exact reduction).
+Prints a
 Markdown table (error relative in the driver's scales: u0' per V0, u0 per V0 mu; the bound is
 the estimate plus the reference's own: analytic 1e-12, moc's at 1e-10) and a summary line per
 solver (rows, largest error/bound, slowest). Python's standard library only.
@@ -26,12 +32,16 @@ SOLVERS = ["moc", "integral", "spectral", "fd"]
 
 
 def sets(kind, v, beta):
+    ends = kind.endswith("(ends)")
     s = {"string.density": 1, "string.tension": 1, "string.support_stiffness": beta * beta,
          "impactor.normal_speed": 0.5, "impactor.tangential_speed": v,
          "impactor.path": '"prescribed"', "impactor.force": 1, "impactor.mass": 2,
          "run.t_max": 20, "contact.hold": "true"}
     if kind.startswith("force"):
         s.update({"impactor.mass": 0, "impactor.normal_speed": 0, "contact.hold": "false"})
+    if ends:
+        s.update({"string.left_end": -1, "string.right_end": 1, "impactor.position": -0.6,
+                  "run.t_max": 0.9 * 1.6 / v})
     if kind == "oscillator":
         s.update({"contact.law": '"hertz"', "contact.stiffness": 10, "contact.exponent": 1})
     return s
@@ -83,12 +93,15 @@ def error(rec, ref, s):
 grid = [(k, v, b) for k in ("force", "mass", "oscillator") for v in (0.2, 0.5, 0.9)
         for b in (0.1, 1.0, 10.0)]
 grid += [("force (supersonic)", v, 1.0) for v in (1.5, 3.0)]
+grid += [(k, v, b) for k in ("force (ends)", "mass (ends)") for v in (0.2, 0.5, 0.9)
+         for b in (0.0, 1.0)]
 rows, summary = [], {}
 print("| case | v/a | beta | solver | error | estimate | error/(estimate + reference's) | wall [s] |")
 print("|---|---|---|---|---|---|---|---|")
 for kind, v, beta in grid:
     s = sets(kind, v, beta)
-    ref, _, why = (run("moc", s, 1e-10) if kind == "oscillator" else run("analytic", s, None))
+    tight = kind == "oscillator" or (kind == "mass (ends)" and beta > 0)
+    ref, _, why = (run("moc", s, 1e-10) if tight else run("analytic", s, None))
     ref_est = ref["accuracy"]["error_estimate"] if ref else 0
     if ref is None:
         print(f"| {kind} | {v:g} | {beta:g} | reference | {why} | | | |")

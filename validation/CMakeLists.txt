@@ -2,6 +2,7 @@ add_library(stringimpact_validation
   exact/analytic.cpp
   exact/h0.cpp
   exact/moving_load.cpp
+  exact/moving_mass_ends.cpp
 )
 add_library(stringimpact::validation ALIAS stringimpact_validation)
 target_include_directories(stringimpact_validation PUBLIC
@@ -16,6 +17,10 @@ gtest_discover_tests(validation_tests)
 add_executable(moving_load_tests exact/tests/moving_load_test.cpp)
 target_link_libraries(moving_load_tests PRIVATE stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(moving_load_tests)
+# The guided mass on a string with ends at h = 0 (reduction 5d's history).
+add_executable(moving_mass_ends_tests exact/tests/moving_mass_ends_test.cpp)
+target_link_libraries(moving_mass_ends_tests PRIVATE stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(moving_mass_ends_tests)
 # The analytic solver's moving loads (reduction 5) through the driver.
 add_executable(analytic_moving_tests exact/tests/analytic_moving_test.cpp)
 target_link_libraries(analytic_moving_tests PRIVATE stringimpact::validation GTest::gtest_main)

@@ -46,7 +46,8 @@ keys = {"case", "solver", "quantity", "value", "reference", "error", "estimate",
 cases = {"h0-exact", "central-infinite", "central-bounded", "balance", "order", "supports-honest",
          "cross-check", "field-output", "compliant-h0-exact", "compliant-bounded-exact",
          "compliant-rigid-limit", "compliant-balance", "compliant-cross-check",
-         "moving-load-exact", "moving-load-cross-check"}
+         "moving-load-exact", "moving-load-cross-check", "moving-load-ends",
+         "moving-load-ends-cross-check"}
 for r in rows:
     assert set(r) == keys, f"fields {sorted(r)}"
     assert r["verdict"] in ("pass", "fail", "known-failure", "skip"), r["verdict"]
@@ -56,7 +57,7 @@ for r in rows:
         assert r[k] is None or isinstance(r[k], (int, float)), (k, r[k])
     if r["verdict"] == "pass" and r["case"] in ("h0-exact", "central-infinite", "central-bounded",
                                                 "compliant-h0-exact", "compliant-bounded-exact",
-                                                "moving-load-exact"):
+                                                "moving-load-exact", "moving-load-ends"):
         assert r["error"] <= r["estimate"] + 1e-12, r
 assert {r["case"] for r in rows} == cases, "a case is missing"
 assert {r["solver"] for r in rows} == {"moc", "analytic"}
@@ -92,7 +93,7 @@ for f in validate-errors.png validate-orders.png; do
     bad png "$f is not a PNG"
   fi
 done
-if ! grep -q '^validate: 30/30 analytic  moving-load-cross-check' "$WORK/err"; then bad progress "no line 30/30"
+if ! grep -q '^validate: 34/34 analytic  moving-load-ends-cross-check' "$WORK/err"; then bad progress "no line 34/34"
 else ok progress; fi
 if cmp -s "$WORK/out" "$WORK/o/validate.json"; then ok json_file; else bad json_file "validate.json != stdout"; fi
 if python3 - "$WORK/o/validate.csv" "$WORK/o/validate.json" "$WORK/o/validate-orders.csv" <<'EOF'

@@ -44,6 +44,8 @@ constexpr const char* kCompliantBalance = "compliant-balance";
 constexpr const char* kCompliantCross = "compliant-cross-check";
 constexpr const char* kMovingExact = "moving-load-exact";
 constexpr const char* kMovingCross = "moving-load-cross-check";
+constexpr const char* kMovingEnds = "moving-load-ends";
+constexpr const char* kMovingEndsCross = "moving-load-ends-cross-check";
 
 // The components of the summary vector (core/numerics/levels.hpp) and their scales' names.
 constexpr std::array<const char*, 5> kComponent = {"t*", "u0'", "l'", "l", "u0"};
@@ -997,6 +999,110 @@ void case_moving_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
   cross_on(rows, e, moving_cross_grid(quick), case_tol(quick));
 }
 
+// ---- moving loads on strings with ends --------------------------------------------------------
+
+// A moving scene on ends (left, right; nullopt: none) with the load starting at x0.
+Scene moving_ends_scene(double mass, double force, double v, double v1, double k, double t_max,
+                        bool hold, std::optional<double> left, std::optional<double> right,
+                        double x0) {
+  Scene s = moving_scene(mass, force, v, v1, k, t_max, hold);
+  s.string.left_end = left;
+  s.string.right_end = right;
+  s.impactor.position = x0;
+  validate(s);
+  return s;
+}
+
+// The massless force P = 1 on strings with ends, by the image sources (moving_load.hpp:
+// moving_force_deflection_ends): ends ∓1 from x0 = −0.6 at v/a = 0.2, 0.5, 0.9 with h = 0 and
+// 1, stopped at 0.9 of the time it takes to reach the right end (the left end's reflection has
+// met the load, and the right end's first: u0, u0′ at t_max); the load that reaches the end
+// (v/a = 0.5, t_max past it: end_reason "left_span", t, u0 and u0′ there); one end only, the
+// load moving towards it and away from it.
+void case_moving_ends(Rows& rows, const ConformanceSolver& e, bool quick) {
+  if (!e.traits.moving_load) {
+    rows.skip("state", e.name + " does not model moving loads (traits)");
+    return;
+  }
+  const double tol = case_tol(quick);
+  struct Row {
+    double v, k, t_max;
+    std::optional<double> left, right;
+    double x0;
+  };
+  std::vector<Row> grid;
+  const std::vector<double> vs = quick ? std::vector<double>{0.5} : std::vector<double>{0.2, 0.5, 0.9};
+  for (double v : vs)
+    for (double k : {0.0, 1.0}) grid.push_back({v, k, 0.9 * 1.6 / v, -1.0, 1.0, -0.6});
+  grid.push_back({0.5, 1, 5, -1.0, 1.0, -0.6});  // reaches the right end at t = 3.2
+  if (!quick) {
+    grid.push_back({0.5, 1, 1.8, std::nullopt, 1.0, 0});  // towards the one end (at t = 2)
+    grid.push_back({0.5, 1, 6, -0.5, std::nullopt, 0});    // away from it: the reflections chase it
+  }
+  for (const Row& r : grid) {
+    const Scene s = moving_ends_scene(0, 1, r.v, 0, r.k, r.t_max, false, r.left, r.right, r.x0);
+    validation::MovingForce m;
+    m.support = r.k;
+    m.force = 1;
+    m.speed = r.v;
+    m.x0 = r.x0;
+    const validation::Ends ends{r.left, r.right};
+    const double t_end = validation::moving_force_end_time(m, ends);
+    const bool reaches = t_end <= r.t_max;
+    PointState ref;
+    ref.t = reaches ? t_end : r.t_max;
+    ref.u0 = validation::moving_force_deflection_ends(m, ends, ref.t, &ref.v);
+    ref.w = r.v;
+    ref.l = r.v * ref.t;
+    const std::string where =
+        describe(s) + " x0=" + g(r.x0) +
+        (reaches ? " (the load reaches an end at t = " + g(t_end) + ": image sources)"
+                 : " (state at t_max, image sources)");
+    const std::optional<Outcome> out = attempt(rows, e, s, "state", where, options(tol));
+    if (!out) continue;
+    if (reaches) {
+      const std::string why = out->contact.end_reason;
+      if (!out->contact.ended || why != "left_span") {
+        rows.fail("left_span", where + ": end_reason " + (why.empty() ? "(none)" : why) +
+                                   (out->contact.ended ? "" : ", not ended"));
+        continue;
+      }
+      check_state(rows, s, *out, ref, {0, 1, 4}, where, tol);
+    } else {
+      check_state(rows, s, *out, ref, {1, 4}, where, tol);
+    }
+  }
+}
+
+// Masses on strings with ends: the weighted mass (m = 2, P = 1, v1 = 0.5) guided from x0 = −0.6
+// on ends ∓1 at v/a = 0.5, held (h = 0 and 1) and lifting off (h = 1; and without the weight,
+// v1 = 1, at h = 0), and the moving oscillator (K = 10, held, h = 1), for 0.9 of the time to
+// the right end: the solver against every other solver of the run that supports the scene
+// (at h = 0 analytic's reduction 5d is one of them).
+std::vector<Scene> moving_ends_cross_grid(bool quick) {
+  const double t = 0.9 * 1.6 / 0.5;
+  std::vector<Scene> out = {moving_ends_scene(2, 1, 0.5, 0.5, 1, t, true, -1.0, 1.0, -0.6)};
+  if (quick) return out;
+  out.push_back(moving_ends_scene(2, 1, 0.5, 0.5, 0, t, true, -1.0, 1.0, -0.6));
+  out.push_back(moving_ends_scene(2, 1, 0.5, 1, 1, t, false, -1.0, 1.0, -0.6));
+  out.push_back(moving_ends_scene(2, 0, 0.5, 1, 0, t, false, -1.0, 1.0, -0.6));
+  Scene osc = moving_ends_scene(2, 1, 0.5, 0.5, 1, t, true, -1.0, 1.0, -0.6);
+  osc.contact.law = ContactLaw::Hertz;
+  osc.contact.stiffness = 10;
+  osc.contact.exponent = 1;
+  validate(osc);
+  out.push_back(osc);
+  return out;
+}
+
+void case_moving_ends_cross(Rows& rows, const ConformanceSolver& e, bool quick) {
+  if (!e.traits.moving_load) {
+    rows.skip("agreement", e.name + " does not model moving loads (traits)");
+    return;
+  }
+  cross_on(rows, e, moving_ends_cross_grid(quick), case_tol(quick));
+}
+
 using CaseFn = void (*)(Rows&, const ConformanceSolver&, bool);
 const std::vector<std::pair<std::string, CaseFn>>& cases() {
   static const std::vector<std::pair<std::string, CaseFn>> list = {
@@ -1010,6 +1116,8 @@ const std::vector<std::pair<std::string, CaseFn>>& cases() {
       {kCompliantCross, case_compliant_cross},
       {kMovingExact, case_moving_exact},
       {kMovingCross, case_moving_cross},
+      {kMovingEnds, case_moving_ends},
+      {kMovingEndsCross, case_moving_ends_cross},
   };
   return list;
 }

@@ -65,6 +65,15 @@
 //                     K = 10) at v/a = 0.2, 0.5, 0.9 with β = 0.1, 1, 10, and the oscillator
 //                     without a support; the supersonic massless force (v/a = 1.5, 3): as
 //                     cross-check.
+//   moving-load-ends  the massless force on strings with fixed ends against the image sources
+//                     (validation/exact/moving_load.hpp, moving_force_deflection_ends): ends ∓1
+//                     from x0 = −0.6 at v/a = 0.2, 0.5, 0.9, h = 0 and 1, stopped at 0.9 of the
+//                     time to the right end (u0, u0′ at t_max); the load that reaches the end
+//                     (end_reason "left_span": t, u0′, u0 there); one end, the load moving
+//                     towards it and away from it.
+//   moving-load-ends-cross-check  the weighted mass on ends ∓1 (held at h = 0 and 1, lifting
+//                     off at h = 1, and without the weight at h = 0) and the moving oscillator
+//                     (K = 10, held): as cross-check (analytic's 5d among them at h = 0).
 //
 // THE ONE HONESTY RULE, in every row with a reference: error ≤ estimate. `error` is measured
 // in the solver's own relative scales (core/numerics/levels.hpp, relative_error: t* relative to t*,

@@ -4,6 +4,7 @@
 
 #include "core/numerics/budget.hpp"
 #include "validation/exact/moving_load.hpp"
+#include "validation/exact/moving_mass_ends.hpp"
 
 #include <algorithm>
 #include <array>
@@ -2381,8 +2382,8 @@ Reduction reduction_of(const Scene& scene) {
     // so u0'' = 0 and F = P): the massless force's reduction, with the mass's kinetic energy.
     const bool supersonic =
         !(std::abs(scene.impactor.tangential_speed) < scene.string.wave_speed());
-    return scene.impactor.massless() || supersonic ? Reduction::moving_force
-                                                    : Reduction::moving_mass;
+    if (scene.impactor.massless() || supersonic) return Reduction::moving_force;
+    return scene.string.infinite() ? Reduction::moving_mass : Reduction::moving_mass_ends;
   }
   if (scene.contact.compliant()) {
     if (!scene.string.infinite()) return Reduction::compliant_bounded;
@@ -3291,6 +3292,65 @@ RunResult run_moving_mass(const Scene& scene, RunObserver& obs, MovingSummary& s
 }
 
 
+// 5d. A rigid mass guided below the wave speed on a string with fixed ends and no support, with
+// the weight P and v1 ≥ 0, held or lifting off: the image sources and the method of steps
+// (validation/exact/moving_mass_ends.hpp). Refused where the load reaches an end by t_max (the
+// singular case: moving_load_refusal). The extremes over 96 points a panel; the error estimate
+// the reduction's floor, or 100 times the history's largest Chebyshev tail per the force's
+// scale where that is larger. The trace's string energy as 5b's (the guide's work left out).
+RunResult run_moving_mass_ends(const Scene& scene, RunObserver& obs, MovingSummary& sum,
+                               double& error) {
+  MovingMassEndsParams p;
+  p.rho = scene.string.density;
+  p.tension = scene.string.tension;
+  p.mass = scene.impactor.mass;
+  p.force = scene.impactor.force;
+  p.v1 = scene.impactor.normal_speed;
+  p.speed = scene.impactor.tangential_speed;
+  p.x0 = scene.impactor.position;
+  p.left = scene.string.left_end;
+  p.right = scene.string.right_end;
+  p.hold = scene.contact.hold;
+  std::optional<MovingMassEnds> h;
+  try {
+    h.emplace(p, scene.run.t_max);
+  } catch (const std::exception& e) {
+    throw SolverError(std::string("analytic: ") + e.what());
+  }
+  RunResult out;
+  out.ended = h->lifted_off();
+  const MovingMassEndsState e = h->at(h->t_stop());
+  out.end.t = e.t;
+  out.end.u0 = e.u0;
+  out.end.v = e.v;
+  out.end.l = p.x0 + p.speed * e.t;
+  out.end.w = p.speed;
+  out.work = static_cast<long long>(h->panels() * 24);
+  sum.max_force = h->max_force();
+  sum.min_force = h->min_force();
+  sum.max_deflection = h->max_deflection();
+  sum.steady = std::nullopt;  // no support: no steady state
+  error = std::max(kExactError, 100 * h->tail_error());
+  if (obs.wants_trace()) {
+    const Groups g = groups(scene);
+    const double E0 = initial_energy_of(g);
+    Trace tr;
+    for (int i = 0; i <= kTracePoints; ++i) {
+      const MovingMassEndsState st = h->at(h->t_stop() * i / kTracePoints);
+      PointState ps;
+      ps.t = st.t;
+      ps.u0 = st.u0;
+      ps.v = st.v;
+      ps.l = p.x0 + p.speed * st.t;
+      ps.w = p.speed;
+      const double ep = point_energy_of(g, ps);
+      tr.push(ps.t, ps.u0, ps.v, ps.l, ps.w, st.force, E0 - p.force * ps.u0 - ep, ep);
+    }
+    obs.points(std::move(tr));
+  }
+  return out;
+}
+
 // 5c. The moving oscillator at h = 0: a bilateral linear spring (law "hertz", p = 1, α = 0,
 // hold = true) between the mass and the string, guided at v (|v| < a), with the weight P. Under
 // a subsonic point force on the h = 0 string w′ = −F/(2ρa) whatever v is, so with δ = w − u0:
@@ -3418,6 +3478,9 @@ RunResult AnalyticContext::run(const RunRequest& req) {
               : run_moving_force_ends(scene_, req.observer, moving_, moving_left_span_);
       break;
     case Reduction::moving_mass: r = run_moving_mass(scene_, req.observer, moving_); break;
+    case Reduction::moving_mass_ends:
+      r = run_moving_mass_ends(scene_, req.observer, moving_, moving_error_);
+      break;
     case Reduction::moving_oscillator:
       r = run_moving_oscillator(scene_, req.observer, moving_, moving_error_);
       break;
@@ -3437,8 +3500,9 @@ RunResult AnalyticContext::run(const RunRequest& req) {
 
 void AnalyticContext::finish(const LevelSummary*, Outcome& o) const {
   if (red_ == Reduction::moving_force || red_ == Reduction::moving_mass ||
-      red_ == Reduction::moving_oscillator) {
-    if (red_ == Reduction::moving_oscillator) o.accuracy.error_estimate = moving_error_;
+      red_ == Reduction::moving_oscillator || red_ == Reduction::moving_mass_ends) {
+    if (red_ == Reduction::moving_oscillator || red_ == Reduction::moving_mass_ends)
+      o.accuracy.error_estimate = moving_error_;
     if (moving_left_span_) o.contact.end_reason = "left_span";
     o.contact.max_force = moving_.max_force;
     o.contact.min_force = moving_.min_force;
@@ -3474,11 +3538,34 @@ namespace {
 std::string moving_load_refusal(const Scene& scene) {
   const ImpactorParams& p = scene.impactor;
   if (!scene.string.infinite()) {
+    const double a = scene.string.wave_speed(), v = p.tangential_speed;
     // 5a with ends: the massless force below the wave speed, by the image sources.
-    if (p.massless() && std::abs(p.tangential_speed) < scene.string.wave_speed()) return "";
+    if (p.massless() && std::abs(v) < a) return "";
+    // 5d: a rigid mass guided below the wave speed on a string without support.
+    if (!p.massless() && !scene.contact.compliant() && std::abs(v) < a &&
+        scene.string.support_stiffness == 0 && (p.prescribed() || v == 0) &&
+        scene.output.snapshot_times.empty()) {
+      const std::optional<double> &L = scene.string.left_end, &R = scene.string.right_end;
+      const double x0 = p.position;
+      if ((L && !(*L < x0)) || (R && !(x0 < *R)))
+        return "analytic: the load must start strictly between the fixed ends";
+      double t_e = std::numeric_limits<double>::infinity();
+      if (v > 0 && R) t_e = (*R - x0) / v;
+      if (v < 0 && L) t_e = (*L - x0) / v;
+      if (!(scene.run.t_max < t_e))
+        return "analytic: the guided mass reaches a fixed end at t = " + detail::sci(t_e) +
+               " <= run.t_max = " + detail::sci(scene.run.t_max) +
+               ": the singular case (the reflections between the mass and the end bounce back "
+               "shorter and stronger by (a + |v|)/(a - |v|) each time; the deflection under the "
+               "mass tends to a nonzero limit while u0' grows like log(t_e - t) and the force "
+               "like 1/(t_e - t): the string's slope at the end grows without bound, outside "
+               "the small-slope model); set run.t_max below t_e";
+      return "";
+    }
     return "analytic: a moving load on a string with ends has an exact reduction here only as "
-           "the massless force below the wave speed (the image sources); a mass, a head, or a "
-           "load above the wave speed there is not reduced";
+           "the massless force below the wave speed (any support) or a rigid mass guided below "
+           "the wave speed on a string without support (the image sources); a compliant head, "
+           "a mass on a support, or a load above the wave speed there is not reduced";
   }
   const double a0 = scene.string.wave_speed();
   if (scene.contact.compliant()) {
@@ -3620,6 +3707,11 @@ DriverSettings AnalyticDiscretisation::settings(const Scene& scene, const Solver
     case Reduction::moving_mass:
       s.path = "moving-mass-central-contour";
       e.method = "laplace-contour";
+      break;
+    case Reduction::moving_mass_ends:
+      s.path = "moving-mass-ends-method-of-steps";
+      e.method = "method-of-steps (image sources, Chebyshev panels; estimate: the floor, or 100x "
+                 "the largest panel tail)";
       break;
     case Reduction::moving_oscillator:
       s.path = "moving-oscillator-h0-odeint";

@@ -50,7 +50,7 @@
 //         reflection). Every contact up to t_max (the head flies at constant u0′ between them),
 //         or until no further contact is possible (the head moving away beyond the largest |w|
 //         the string's energy allows: w² ≤ 2 E_string/(T (1/d_L + 1/d_R))).
-//  5. Moving loads on the infinite string (impactor.force, contact.hold, a massless load, a
+//  5. Moving loads (impactor.force, contact.hold, a massless load, a
 //     guided path; physics.md, "Moving loads"), each held or run to t_max:
 //     5a. a massless force P on l = x0 + v t, any h ≥ 0, below or above the wave speed:
 //         Duhamel's integral (validation/exact/moving_load.hpp); path "moving-force-duhamel".
@@ -66,7 +66,16 @@
 //         integral of v1's; path "moving-mass-central-contour";
 //     5c. the moving oscillator at h = 0: a held linear spring (p = 1, α = 0) between the mass
 //         and the string, any |v| < a (w′ = −F/(2ρa) whatever v): a linear ODE by Odeint;
-//         path "moving-oscillator-h0-odeint".
+//         path "moving-oscillator-h0-odeint";
+//     5d. a rigid mass guided at |v| < a on a string with fixed ends and no support (h = 0),
+//         with P and v1 ≥ 0, held or lifting off: the image sources turn u(l(t), t) into the
+//         force's integral at the retarded times of the images, and the mass's equation into a
+//         retarded ODE solved by the method of steps on Chebyshev panels
+//         (validation/exact/moving_mass_ends.hpp; path "moving-mass-ends-method-of-steps").
+//         Refused where the mass reaches an end by t_max: the singular case (the reflections
+//         bounce back shorter and stronger by (a + |v|)/(a − |v|); the deflection tends to a
+//         nonzero limit, u0′ grows like log(t_e − t) and F like 1/(t_e − t); measured in
+//         moving_mass_ends_test).
 //     The record adds max_force, min_force, max_deflection (on the scan's nodes refined by a
 //     parabola: not covered by the estimate) and steady_state_deflection. 5b and 5c's trace
 //     gives the string's energy as E0 − P u0 − the head's energies, which leaves out the
@@ -401,7 +410,7 @@ class AnalyticContext {
   // compliant_*: 4a (spring), 4b (infinite), 4c (a string with fixed ends).
   enum class Reduction {
     bounded, h0, central, compliant_spring, compliant_infinite, compliant_bounded,
-    moving_force, moving_mass, moving_oscillator  // 5a, 5b, 5c
+    moving_force, moving_mass, moving_oscillator, moving_mass_ends  // 5a, 5b, 5c, 5d
   };
   explicit AnalyticContext(const Scene& scene, bool first_contact_only = false);
   RunResult run(const RunRequest& req);

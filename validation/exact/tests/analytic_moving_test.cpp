@@ -14,6 +14,7 @@
 #include "core/solver.hpp"
 #include "validation/exact/analytic.hpp"
 #include "validation/exact/moving_load.hpp"
+#include "validation/exact/moving_mass_ends.hpp"
 
 namespace {
 
@@ -295,3 +296,50 @@ TEST(MovingLoadScene, Validation_names_the_key) {
 }
 
 }  // namespace
+
+// 5d through the driver: a guided weighted mass on a string with ends and no support (rho = 2,
+// T = 8: a = 2; m = 4: mu = 0.5), from 1.5 at v = 1 on ends -1/4 (it would reach the right end
+// at t = 2.5), held and lifting off, against the history in the scene's units; refused from
+// t_max = 2.5 on, naming the singular case. (No weight when it may lift off: with P = 3 it
+// stays on.)
+TEST(AnalyticMoving, Guided_mass_on_a_string_with_ends_is_the_method_of_steps) {
+  for (bool hold : {true, false}) {
+    const double P = hold ? 3 : 0;  // without the weight the reflections push it off
+    si::Scene s = moving(4, P, 1.0, 0.7, 0, 2.3);
+    s.string.left_end = -1;
+    s.string.right_end = 4;
+    s.contact.hold = hold;
+    si::validate(s);
+    ASSERT_TRUE(AnalyticSolver{}.supports(s)) << AnalyticSolver{}.supports(s).reason;
+    const si::Outcome out = AnalyticSolver{}.solve(s, {});
+    si::validation::MovingMassEndsParams q;
+    q.rho = 2;
+    q.tension = 8;
+    q.mass = 4;
+    q.force = P;
+    q.v1 = 0.7;
+    q.speed = 1.0;
+    q.x0 = 1.5;
+    q.left = -1.0;
+    q.right = 4.0;
+    q.hold = hold;
+    const si::validation::MovingMassEnds h(q, 2.3);
+    const si::validation::MovingMassEndsState e = h.at(h.t_stop());
+    EXPECT_EQ(out.contact.ended, !hold);
+    EXPECT_EQ(out.contact.ended, h.lifted_off());
+    EXPECT_EQ(out.contact.end_reason, hold ? "t_max" : "force_zero");
+    EXPECT_NEAR(out.contact.duration, h.t_stop(), 1e-12 * h.t_stop());
+    EXPECT_NEAR(out.contact.deflection, e.u0, 1e-12);
+    EXPECT_NEAR(out.contact.normal_velocity, e.v, 1e-12);
+    EXPECT_NEAR(*out.contact.max_force, h.max_force(), 1e-12 * h.max_force());
+    EXPECT_LE(out.accuracy.error_estimate, 1e-11);
+    EXPECT_GT(h.breakpoints(), 2u);  // reflections from both ends met it
+  }
+  si::Scene s = moving(4, 3, 1.0, 0.7, 0, 2.5);
+  s.string.left_end = -1;
+  s.string.right_end = 4;
+  si::validate(s);
+  const si::Support sup = AnalyticSolver{}.supports(s);
+  EXPECT_FALSE(sup);
+  EXPECT_NE(sup.reason.find("singular"), std::string::npos) << sup.reason;
+}
