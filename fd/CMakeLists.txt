@@ -19,3 +19,10 @@ add_executable(fd_compliant_tests tests/fd_compliant_test.cpp)
 target_link_libraries(fd_compliant_tests PRIVATE stringimpact::fd stringimpact::validation
   GTest::gtest_main)
 gtest_discover_tests(fd_compliant_tests PROPERTIES LABELS "fd")
+
+# Moving loads: the guided massless force and mass against the exact references (fd.hpp,
+# MOVING LOADS).
+add_executable(fd_moving_tests tests/fd_moving_test.cpp)
+target_link_libraries(fd_moving_tests PRIVATE stringimpact::fd stringimpact::validation
+  GTest::gtest_main)
+gtest_discover_tests(fd_moving_tests PROPERTIES LABELS "fd")

@@ -1,6 +1,8 @@
 // fd/fd.cpp — the leapfrog finite-difference discretisation (fd/fd.hpp says what it solves).
 #include "fd/fd.hpp"
 
+#include "core/contact.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -35,7 +37,8 @@ constexpr double kStartOmega = 0.5;
 constexpr double kDivergence = 2;
 
 double length_scale(const Scene& s) {
-  const double a = s.string.wave_speed(), mu = s.mass_ratio_time(),
+  // μ, or a massless moving force's time unit (1/h; 1 without a support).
+  const double a = s.string.wave_speed(), mu = s.time_unit(),
                h = s.string.support_frequency();
   return h > 0 ? std::min(a * mu, a / h) : a * mu;
 }
@@ -93,6 +96,21 @@ struct Ends {
                     right.value_or(std::numeric_limits<double>::infinity()));
   }
 };
+
+// The guided load's speed limits (supports(); measured in fd_moving_test and fd.hpp, MOVING
+// LOADS): held, and lifting off.
+constexpr double kMaxGuidedSpeed = 0.9;
+constexpr double kMaxGuidedLiftSpeed = 0.85;
+
+// A guided load's distance to the end ahead of it at t_max (∞: none, or not a moving load).
+double guided_end_distance(const Scene& s) {
+  const ImpactorParams& ip = s.impactor;
+  if (!s.moving_load() || ip.tangential_speed == 0) return std::numeric_limits<double>::infinity();
+  const double travel = std::abs(ip.tangential_speed) * s.run.t_max;
+  if (ip.tangential_speed > 0 && s.string.right_end) return *s.string.right_end - ip.position - travel;
+  if (ip.tangential_speed < 0 && s.string.left_end) return ip.position - *s.string.left_end - travel;
+  return std::numeric_limits<double>::infinity();
+}
 
 // The uniform grid at resolution n: node i at X = x_off + i dx (X measured from the impact),
 // the ends (u = 0) on nodes `left` < 0 < `right`.
@@ -237,7 +255,7 @@ class Runner {
     a_ = scene.string.wave_speed();
     k_ = scene.string.support_stiffness;
     m_ = scene.impactor.mass;
-    mu_ = scene.mass_ratio_time();
+    mu_ = scene.time_unit();  // μ; a massless force's 1/h (or 1)
     v1_ = scene.impactor.normal_speed;
     v2_ = scene.impactor.tangential_speed;
     x0_ = scene.impactor.position;
@@ -249,6 +267,12 @@ class Runner {
     if (ends.left) d_left_ = *ends.left;
     if (ends.right) d_right_ = *ends.right;
     look_for_end_ = !(k_ == 0 && scene.string.infinite());
+    moving_ = scene.moving_load();
+    prescribed_ = scene.impactor.prescribed();
+    massless_ = scene.impactor.massless();
+    P_ = scene.impactor.force;
+    // A held contact, or a massless force (F = P > 0 throughout), lasts to t_max.
+    if (scene.contact.hold || massless_) look_for_end_ = false;
     for (double ts : obs.field_times())
       if (ts <= t_max_) last_field_time_ = std::max(last_field_time_, ts);
     work_cap_ = 2 * kWorkLimit;
@@ -309,9 +333,10 @@ class Runner {
   }
 
   const HeadSummary& head() const { return head_; }
+  const MovingExtremes& moving() const { return moving_sum_; }
 
   static int start_resolution_for(const Scene& scene) {
-    const double d = Ends(scene).nearer();
+    const double d = std::min(Ends(scene).nearer(), guided_end_distance(scene));
     double n = 16;
     if (std::isfinite(d)) n = std::max(n, std::ceil(8 * length_scale(scene) / d));
     return static_cast<int>(std::min(n, 1.0 * (1 << 30)));
@@ -327,7 +352,8 @@ class Runner {
   // exact early field instead was tried and measured worse.
   void start() {
     u0_ = 0;
-    u0_old_ = v1_ * g_.dt + 0.5 * g_.dt * g_.dt * v1_ / mu_;
+    // m u0''(0+) = 2ρa v1 − P (a massless force: u0 is the string's, 0 at both levels).
+    u0_old_ = massless_ ? 0.0 : v1_ * g_.dt + 0.5 * g_.dt * g_.dt * (v1_ / mu_ - P_ / m_);
     if (compliant_) {
       // The force grows from zero, F ≈ K (v1 t)^p (1 + α v1): the head's Taylor step back,
       // u0(−Δt) = v1 Δt − K v1^p (1 + α v1) Δt^(p+2)/(m (p+1)(p+2)), makes u0^1 right to that
@@ -339,7 +365,8 @@ class Runner {
       u0_old_ = v1_ * dt * (1 - rel);
     }
     X_ = 0;
-    const double l_acc = -(v1_ / mu_) * v1_ * v2_ / (a_ * a_ - v2_ * v2_);
+    const double l_acc =
+        prescribed_ ? 0.0 : -(v1_ / mu_) * v1_ * v2_ / (a_ * a_ - v2_ * v2_);
     X_old_ = -v2_ * g_.dt + 0.5 * g_.dt * g_.dt * l_acc;
     lo_ = hi_ = 0;
     field_.cover(-1, 1);
@@ -371,9 +398,19 @@ class Runner {
       power_prev_ = node.power;
       node.lost = lost_;
     } else {
-      if (in_contact_) couple_point(A, X_new, u0_new);
+      if (in_contact_) {
+        if (prescribed_) guide_point(A, X_new, u0_new, t);
+        else couple_point(A, X_new, u0_new);
+      }
       node = Node{t, u0_, (u0_new - u0_old_) / (2 * g_.dt), X_, (X_new - X_old_) / (2 * g_.dt),
-                  m_ * A};
+                  m_ * A + (in_contact_ ? P_ : 0.0)};
+      if (moving_ && !closed_ && node.t <= t_max_) {
+        MovingExtremes& e = moving_sum_;
+        if (n == 0) e.max_force = e.min_force = node.force;
+        e.max_force = std::max(e.max_force, node.force);
+        e.min_force = std::min(e.min_force, node.force);
+        if (std::abs(node.u0) > std::abs(e.max_deflection)) e.max_deflection = node.u0;
+      }
     }
     if (!(std::abs(node.w) < a_))
       throw SolverError("fd: the point's tangential speed reached the wave speed at t = " +
@@ -414,6 +451,38 @@ class Runner {
     lo_ = std::max(g_.left + 1, -K);
     hi_ = std::min(g_.right - 1, K);
     field_.cover(lo_, hi_);
+  }
+
+  // A guided load (impactor.path = "prescribed"): l^{n+1} = v2 t_{n+1} is given, and the force
+  // on the string is F = m A + P (A = u0''^n; a massless force: F = P). Continuity at n + 1,
+  // w(l^{n+1})·u^{n+1} less the kink the hat interpolant misses, θ(1 − θ)Δx F/(ρ(a² − v2²)),
+  // equal to u0^{n+1} = u0_free + Δt² A, is linear in A: one quotient. A massless force's u0
+  // is that string value itself.
+  void guide_point(double& A, double& X_new, double& u0_new, double t) {
+    const Place p = place(g_, X_);
+    X_new = v2_ * (t + g_.dt);
+    const Place q = place(g_, X_new);
+    if (std::min(p.j, q.j) - 2 < g_.left || std::max(p.j, q.j) + 3 > g_.right)
+      throw SolverError("fd: the guided load came within 3 cells of a fixed end at t = " +
+                        detail::sci(t) + " (it reaches the end at the end of the span: the "
+                        "mass arriving there is singular, and fd stops short of it)");
+    const double dt2 = g_.dt * g_.dt;
+    const double S = (1 - q.theta) * field_.next(q.j) + q.theta * field_.next(q.j + 1);
+    const double C = overlap(p, q);
+    const double kappa = q.theta * (1 - q.theta) * g_.dx / (rho_ * (a_ * a_ - v2_ * v2_));
+    const double dP = dt2 * C * P_ / (rho_ * g_.dx) + kappa * P_;  // the weight's share
+    const double u0_free = 2 * u0_ - u0_old_;
+    if (massless_) {
+      A = 0;
+      u0_new = S - dP;
+    } else {
+      A = (S - dP - u0_free) / (dt2 * (1 + coupling_ * C) + kappa * m_);
+      u0_new = u0_free + dt2 * A;
+    }
+    const double push = dt2 * (coupling_ * A + P_ / (rho_ * g_.dx));
+    *field_.next_at(p.j) -= push * (1 - p.theta);
+    if (p.theta != 0) *field_.next_at(p.j + 1) -= push * p.theta;
+    A_prev_ = A;
   }
 
   // The point's acceleration A = u0''^n: the one value that makes the interpolated string
@@ -631,6 +700,8 @@ class Runner {
       mom += ut * (field_.cur(i + 1) - field_.cur(i - 1)) / (2 * dx);
     }
     const double es = 0.5 * dx * (rho_ * kin + pot);
+    // A moving load: P and the guide do work the balance does not count (not checked).
+    if (moving_) return es;
     const double point = 0.5 * m_ * (node.v * node.v + node.w * node.w);
     const double e0 = 0.5 * m_ * (v1_ * v1_ + v2_ * v2_);
     if (compliant_)  // the head's spring holds energy, and its damping has taken some
@@ -792,6 +863,10 @@ class Runner {
   std::array<Node, kHist> hist_{};
   // A compliant head: K, p, α, δ_m; the damping's energy so far and its last power; the
   // first contact's figures; the trace, handed over whole (with δ).
+  // A moving load (Scene::moving_load): guided, its weight P, massless; its extremes.
+  bool moving_ = false, prescribed_ = false, massless_ = false;
+  double P_ = 0;
+  MovingExtremes moving_sum_;
   bool compliant_ = false;
   double K_ = 0, p_ = 1, alpha_ = 0, delta_m_ = 0, lost_ = 0, power_prev_ = 0, force_prev_ = 0;
   HeadSummary head_;
@@ -808,7 +883,7 @@ SolverTraits FdDiscretisation::traits() {
   t.summary =
       "explicit leapfrog finite differences on a uniform grid, the point spread over its two "
       "nodes (the first-order baseline; normal impact, first contact only; rigid or a "
-      "compliant head)";
+      "compliant head; a guided mass as a moving load)";
   t.description =
       "explicit leapfrog finite differences on a uniform grid, CFL 0.5, the point as a moving "
       "mass spread over its two nodes by hat weights (`fd/fd.hpp`); infinite, semi-infinite "
@@ -828,7 +903,10 @@ SolverTraits FdDiscretisation::traits() {
       "1 (the grid rings from the impact), level differences, not extrapolated; 2e9 cell "
       "updates a run, predicted before working";
   t.compliant_contact = true;
-  t.prescribed_path = true;  // a compliant head held at x0 (v2 = 0); supports() says the rest
+  t.prescribed_path = true;  // a compliant head held at x0, a guided load; supports() says the rest
+  // A rigid or massless load guided below the wave speed, held or lifting off, on every string
+  // (short of the ends): fd.hpp, MOVING LOADS. First order, like the rest of fd.
+  t.moving_load = true;
   // The rigid limit of a compliant head is out of fd's reach: the explicit coupling resolves a
   // spring K only from Ω ≤ 0.5, n ≈ K/4 on β = 1 (fd.hpp, STABILITY), so the levels are few and
   // far from their asymptote where |t*_K − t*_rigid| ~ 1/K is small (measured).
@@ -847,8 +925,55 @@ SolverTraits FdDiscretisation::traits() {
 }
 
 Support FdDiscretisation::supports(const Scene& scene) const {
-  const double a = scene.string.wave_speed(), mu = scene.mass_ratio_time();
-  if (scene.impactor.tangential_speed != 0)
+  const double a = scene.string.wave_speed(), mu = scene.time_unit();
+  const ImpactorParams& ip = scene.impactor;
+  if (scene.moving_load()) {
+    // A guided load (fd.hpp, MOVING LOADS): rigid or massless, below the wave speed, stopping
+    // short of the ends.
+    if (ip.massless())
+      return Support::no(
+          "fd: a massless moving force is not answered: the deflection under a force moving "
+          "across the cells oscillates at the rate it crosses them, so its rate u0' does not "
+          "converge (measured: v/a = 0.5, h t = 10: u0' off by 0.09 where P/(2 rho a) = 0.5, at "
+          "every resolution from 16 to 512, while u0 converges at first order); a guided mass "
+          "(impactor.mass > 0) filters it; use analytic, moc, integral or spectral");
+    if (scene.contact.compliant())
+      return Support::no("fd: a moving load with a compliant head is not modelled (its explicit "
+                         "coupling holds the head on the node at x0); use moc, integral or "
+                         "spectral");
+    if (ip.tangential_speed != 0 && !ip.prescribed())
+      return Support::no("fd: a force or a held contact on a free skew path is not modelled "
+                         "(the sliding point's l'' is biased by the grid: skew impact below); "
+                         "use impactor.path = \"prescribed\"");
+    const double va = std::abs(ip.tangential_speed) / a;
+    if (!(va <= kMaxGuidedSpeed))
+      return Support::no("fd: a guided load at |tangential_speed|/a = " + detail::sci(va) +
+                         " is above the " + detail::sci(kMaxGuidedSpeed) +
+                         " fd follows: the kink the hat weights miss grows like 1/(1 - v^2/a^2) "
+                         "and the force oscillates as the load crosses the cells (measured: a "
+                         "held mass at 0.95 converges unevenly, its estimate barely covering "
+                         "the error); use moc, integral or spectral (analytic above a)");
+    if (!scene.contact.hold && !(va <= kMaxGuidedLiftSpeed))
+      return Support::no("fd: a guided mass that may lift off (contact.hold = false) at "
+                         "|tangential_speed|/a = " + detail::sci(va) + " is above the " +
+                         detail::sci(kMaxGuidedLiftSpeed) +
+                         " fd follows: the crossing's force oscillation dips below zero in the "
+                         "first steps and ends the contact there (measured at 0.88 and 0.9: t* "
+                         "~5 steps at n = 16 ... 128, against 6.2 and 6.6 mu); use moc, "
+                         "integral or spectral, or contact.hold = true");
+    double t_e = std::numeric_limits<double>::infinity();
+    if (ip.tangential_speed > 0 && scene.string.right_end)
+      t_e = (*scene.string.right_end - ip.position) / ip.tangential_speed;
+    if (ip.tangential_speed < 0 && scene.string.left_end)
+      t_e = (*scene.string.left_end - ip.position) / ip.tangential_speed;
+    if (!(scene.run.t_max < 0.98 * t_e))
+      return Support::no("fd: the guided load reaches a fixed end at t = " + detail::sci(t_e) +
+                         ", and run.t_max = " + detail::sci(scene.run.t_max) +
+                         " is not below 0.98 of it: fd keeps the point 3 cells from an end "
+                         "(the mass arriving there is singular: docs/methods.md); use analytic "
+                         "(the massless force to the end) or a shorter run.t_max");
+  }
+  if (scene.impactor.tangential_speed != 0 && !(scene.moving_load() && ip.prescribed()))
     return Support::no(
         "fd: skew impact (tangential_speed = " + detail::sci(scene.impactor.tangential_speed) +
         ", angle_deg != 0) is outside what fd resolves: the point spread over its two nodes "
@@ -859,7 +984,7 @@ Support FdDiscretisation::supports(const Scene& scene) const {
     return Support::no("fd: beta = h m/(2 rho a) = " + detail::sci(scene.beta()) +
                        " is above the largest fd resolves, " + detail::sci(kMaxBeta) +
                        " (the grid must resolve a/h while the contact lasts ~pi/sqrt(beta) mu)");
-  const double d = Ends(scene).nearer();
+  const double d = std::min(Ends(scene).nearer(), guided_end_distance(scene));
   if (!(d >= kMinEndDistance * a * mu))
     return Support::no("fd: the nearer fixed end is " + detail::sci(d / (a * mu)) +
                        " a mu from the impact (mu = m/(2 rho a)), closer than the limit fd "
@@ -873,7 +998,7 @@ Support FdDiscretisation::supports(const Scene& scene) const {
           "\"free\", the default) slides once a reflection reaches it from the nearer end (m l'' "
           "= -F ux_mean); with the ends at unequal distances use moc or spectral, or "
           "impactor.path = \"prescribed\" for a head guided at x0");
-    if (!scene.contact.compliant() && scene.impactor.prescribed())
+    if (!scene.contact.compliant() && scene.impactor.prescribed() && !scene.moving_load())
       return Support::no("fd: a prescribed path (impactor.path = \"prescribed\") is held only "
                          "with a compliant head; its rigid point slides freely");
   }
@@ -937,11 +1062,17 @@ RunResult FdDiscretisation::run(const Scene& scene, int n, RunObserver& obs) con
 }
 
 RunResult FdDiscretisation::run(const Scene& scene, int n, RunObserver& obs,
-                                HeadSummary* head) const {
+                                HeadSummary* head, MovingExtremes* moving) const {
   if (const Support s = supports(scene); !s) throw SolverError(s.reason);
   Runner runner(*this, scene, n, obs);
   RunResult r = runner.run();
   if (head) *head = runner.head();
+  if (moving) *moving = runner.moving();
+  // A moving load: P and the guide do work that the balance does not count.
+  if (scene.moving_load()) {
+    r.diagnostics.energy_drift = r.diagnostics.wave_momentum_drift = 0;
+    r.diagnostics.balance_checked = false;
+  }
   return r;
 }
 
@@ -960,6 +1091,12 @@ RunResult FdContext::run(const RunRequest& req) {
                         std::to_string(n_s) + " (" + Runner::coupling_limit_text(scene_, d_.cfl) +
                         "): use --resolution " + std::to_string(2 * n_s) + " or more, or --tol");
   }
+  if (scene_.moving_load()) {
+    MovingExtremes m;
+    RunResult r = d_.run(scene_, req.n, req.observer, nullptr, &m);
+    moving_ = m;  // the driver's last run is the answer's
+    return r;
+  }
   if (!scene_.contact.compliant()) return d_.run(scene_, req.n, req.observer);
   HeadSummary head;
   RunResult r = d_.run(scene_, req.n, req.observer, &head);
@@ -971,6 +1108,13 @@ RunResult FdContext::run(const RunRequest& req) {
 WorkModel FdContext::work_model() const { return d_.work_model(scene_); }
 
 void FdContext::finish(const LevelSummary*, Outcome& o) const {
+  if (moving_) {
+    o.contact.max_force = moving_->max_force;
+    o.contact.min_force = moving_->min_force;
+    o.contact.max_deflection = moving_->max_deflection;
+    o.contact.steady_state_deflection = moving_load_steady_deflection(scene_);
+    return;
+  }
   if (!head_) return;
   // The contact of a stiff head outlasts what the work model can know before the run (its
   // duration's lower bound is the head's against a wall): where the first --tol level left no

@@ -115,6 +115,25 @@
 //   first contact at the --tol start (Ω ≤ 0.5) is over the work limit (supports() says so,
 //   with the stability limit and that start).
 //
+// MOVING LOADS (issue 28; Scene::moving_load)
+//   A rigid mass guided on l = x0 + v2 t (impactor.path = "prescribed"), with its weight P
+//   (m u0'' = F − P) and held (contact.hold) or lifting off where F = m u0'' + P reaches 0, on
+//   every string above, |v2| ≤ 0.9a (held) and ≤ 0.85a (lifting off), run.t_max below 0.98 of
+//   the time it reaches an end (it stays 3 cells from the end; the mass arriving there is
+//   singular, docs/methods.md). l^{n+1} is given, so the one scalar u0''^n makes w(l^{n+1})·
+//   u^{n+1}, less the kink the hat weights miss (θ(1 − θ)Δx F/(ρ(a² − v2²))), equal u0^{n+1}
+//   (guide_point). First order, like the rest of fd (fd_moving_test): the held mass at h = 0
+//   (v = a/2, closed form) has u0 errors 1.9e-3 … 2.5e-4 at n = 32 … 256, observed orders
+//   1.00 ± 0.15; the lift-off against the central impact at βγ and the held mass on ends ∓1
+//   against analytic's method of steps (5d) stay within the --tol 1e-3 estimate. The balance
+//   laws are not checked (P and the guide do work: diagnostics.balance_checked false).
+//   Refused, with the measured reason: a massless force (the deflection under a force
+//   crossing the cells oscillates at the crossing rate, so u0' does not converge: 0.09 off
+//   where P/(2ρa) = 0.5 at n = 16 … 512); a lift-off above 0.85a (the crossing's force
+//   oscillation dips below zero in the first steps: t* ~5 steps at v/a = 0.88 and 0.9, every
+//   n); a held load above 0.9a (at 0.95 the estimate barely covers the error); a compliant
+//   head (held on its node at x0); a free skew path with a moving-load key.
+//
 // RESOLUTION AND WORK
 //   n = grid cells per a·min(μ, 1/h); --tol starts at n = 16 (and 8 cells to the nearer end;
 //   a compliant head: where Ω ≤ 0.5, STABILITY) and doubles n. Work: cell updates, predicted
@@ -144,6 +163,11 @@ namespace stringimpact::fd {
 struct HeadSummary {
   double max_force = 0, max_compression = 0, energy_lost = 0;
 };
+// A moving load's extremes over the run (ContactSummary::max_force, min_force,
+// max_deflection), on the nodes: not covered by the estimate.
+struct MovingExtremes {
+  double max_force = 0, min_force = 0, max_deflection = 0;
+};
 
 struct FdDiscretisation;
 
@@ -164,6 +188,7 @@ class FdContext {
   const Scene& scene_;
   bool levels_;  // --tol (not --resolution)
   std::optional<HeadSummary> head_;
+  std::optional<MovingExtremes> moving_;
   long long last_work_ = 0;
 };
 
@@ -188,7 +213,8 @@ struct FdDiscretisation {
   WorkModel work_model(const Scene& scene) const;
   RunResult run(const Scene& scene, int n, RunObserver& obs) const;
   // The same, with the compliant head's figures (left alone for the rigid contact).
-  RunResult run(const Scene& scene, int n, RunObserver& obs, HeadSummary* head) const;
+  RunResult run(const Scene& scene, int n, RunObserver& obs, HeadSummary* head,
+                MovingExtremes* moving = nullptr) const;
   FdContext prepare(const Scene& scene, const SolverOptions& opt, DriverSettings& s) const;
 };
 
