@@ -615,7 +615,10 @@ Outcome drive(const D& d, const Scene& scene, const SolverOptions& opt) {
   s.o.cost.path = S.path;
   if (S.exact) detail::exact_answer(ctx, s);
   else if (opt.resolution) detail::halving_answer(ctx, s);
-  else if (!S.extrapolate) detail::plain_answer(ctx, s, traits.order.value_or(2));
+  // Plain levels estimate at the halving order where the discretisation declares a lower one
+  // for this scene (fd on a string with ends: 0.5), as --resolution does.
+  else if (!S.extrapolate)
+    detail::plain_answer(ctx, s, std::min(traits.order.value_or(2), S.halving_order));
   else detail::richardson_answer(ctx, s);
   detail::finish_outcome(ctx, s);
   s.o.cost.wall_seconds =

@@ -3107,9 +3107,20 @@ RunResult run_moving_force_ends(const Scene& scene, RunObserver& obs, MovingSumm
   for (std::size_t i = 1; i < ws.size(); ++i)
     if (std::abs(ws[i]) > std::abs(ws[k])) k = i;
   double best = ws[k];
-  if (k > 0 && k + 1 < ws.size()) {
+  // The parabola only between kinks (where a reflection's first front reaches the load the
+  // deflection has a corner, and its largest magnitude is often there): the kinks themselves
+  // are candidates, evaluated exactly.
+  const std::vector<double> kinks = moving_force_kinks_ends(r.mf, ends, t_stop);
+  const auto kink_between = [&](double lo, double hi) {
+    return std::any_of(kinks.begin(), kinks.end(), [&](double c) { return c > lo && c < hi; });
+  };
+  if (k > 0 && k + 1 < ws.size() && !kink_between(ts[k - 1], ts[k + 1])) {
     const double den = ws[k - 1] - 2 * ws[k] + ws[k + 1];
     if (den != 0) best = ws[k] - 0.125 * (ws[k + 1] - ws[k - 1]) * (ws[k + 1] - ws[k - 1]) / den;
+  }
+  for (double c : kinks) {
+    const double w = moving_force_deflection_ends(r.mf, ends, c);
+    if (std::abs(w) > std::abs(best)) best = w;
   }
   sum.max_deflection = best;
   sum.steady = std::nullopt;  // with ends the steady state is another (not reported)

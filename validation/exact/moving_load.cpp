@@ -1,5 +1,6 @@
 #include "validation/exact/moving_load.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -126,7 +127,9 @@ double moving_force_deflection_ends(const MovingForce& m, const Ends& e, double 
     if (own) {
       // Under the load q = γ²(t − τ)² and the upper limit is τ = t (J0(0) = 1 there, moving at 1).
       const double g = std::sqrt(std::max(0.0, (1 - v / a) * (1 + v / a)));
-      dI = (hi == t ? 1.0 : 0.0) - (lo > 0 ? rate(lo) : 0.0);
+      // hi is t unless t_end cut it (the cone's constraints give t to rounding: compare so).
+      const bool upper_is_t = std::abs(hi - t) <= 1e-12 * std::max(1.0, t);
+      dI = (upper_is_t ? 1.0 : 0.0) - (lo > 0 ? rate(lo) : 0.0);
       if (h > 0) {
         const auto f = [&](double tau) { return boost::math::cyl_bessel_j(0, h * g * (t - tau)); };
         double err = 0;
@@ -165,6 +168,22 @@ double moving_force_deflection_ends(const MovingForce& m, const Ends& e, double 
   }
   if (d_dt) *d_dt = du;
   return u;
+}
+
+std::vector<double> moving_force_kinks_ends(const MovingForce& m, const Ends& e, double t_stop) {
+  check(m);
+  const double a = std::sqrt(m.tension / m.rho), v = m.speed;
+  std::vector<double> out;
+  // Image (X, V): its emission at τ = 0 reaches the load x0 + v t when (a ∓ V)·0 = a t ∓ ξ, ξ =
+  // x0 + v t − X: t = (X − x0)/(a + v) ahead of the load, (x0 − X)/(a − v) behind it.
+  for (const Image& im : images(m, e, m.x0, t_stop)) {
+    if (im.sigma > 0 && im.X == m.x0) continue;
+    const double d = im.X - m.x0;
+    const double t = d > 0 ? d / (a + v) : -d / (a - v);
+    if (t > 0 && t < t_stop) out.push_back(t);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 double moving_force_field(const MovingForce& m, double x, double t) {

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 namespace stringimpact::validation {
 
@@ -54,6 +55,9 @@ double moving_force_field_ends(const MovingForce& m, const Ends& ends, double x,
 // u(x0 + v t, t) and its derivative along the load, on the string with ends; t ≤ t_end.
 double moving_force_deflection_ends(const MovingForce& m, const Ends& ends, double t,
                                     double* d_dt = nullptr);
+// The times in (0, t_stop) where the first front from an image reaches the load (the kinks of
+// u(x0 + v t, t): where its largest magnitude often lies), ascending.
+std::vector<double> moving_force_kinks_ends(const MovingForce& m, const Ends& ends, double t_stop);
 // The time the load reaches an end (∞ if it never does: v = 0, or no end ahead of it).
 double moving_force_end_time(const MovingForce& m, const Ends& ends);
 
