@@ -43,3 +43,8 @@ add_executable(characteristics_supersonic_tests tests/moc_supersonic_test.cpp)
 target_link_libraries(characteristics_supersonic_tests PRIVATE stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(characteristics_supersonic_tests PROPERTIES LABELS "moc")
+
+add_executable(characteristics_moving_bounded_tests tests/moc_moving_bounded_test.cpp)
+target_link_libraries(characteristics_moving_bounded_tests PRIVATE stringimpact::characteristics
+  stringimpact::validation GTest::gtest_main)
+gtest_discover_tests(characteristics_moving_bounded_tests PROPERTIES LABELS "moc")

@@ -383,6 +383,9 @@ class MocGrid : GridState, GridLines {
   void record_first_end(const PointState& e, double t_star);
   double end_rounding(double t_star) const;
   void cut_at_t_max();
+  bool near_reached_end() const;
+  bool reaching_end() const;
+  void cut_at_end();
   void flight_events();
   void find_recontact(int nn);
   bool no_further_contact() const;
@@ -428,6 +431,9 @@ class MocGrid : GridState, GridLines {
   const bool moving, massless, hold;
   const double Pf, vscale;
   const bool has_R, has_L, bounded;
+  // A guided load moving towards a fixed end (moc.hpp, MOVING LOADS, "With fixed ends"): the
+  // time it reaches it (internal; ∞ if it never does). The run stops there (cut_at_end).
+  double t_reach = std::numeric_limits<double>::infinity();
   // c = 2d/a: a right-moving line β = b reaches the right end at α = b + c_R and comes back
   // as the left-moving line α = b + c_R (odd reflection); likewise at the left end.
   const double cR, cL;
@@ -437,6 +443,9 @@ class MocGrid : GridState, GridLines {
   const long long planned;
   const long long check_every;
   double E0 = 0, P0 = 0, Pscale = 0, f_noise = 0;
+  // A moving load: the largest energy scale of the balance so far (its terms can all vanish
+  // together: a massless force at rest on a string with ends, h = 0, at a whole period).
+  mutable double escale_seen = 0;
 
   // The grid: node coordinates and cell widths along the point's path, scratch lines.
   std::vector<double> alpha{0.0}, beta{0.0};
@@ -525,6 +534,11 @@ MocGrid::MocGrid(const Scene& scene_, const StepMap& map_, const RunPlan& plan_)
 
   s = initial_state(scene);
   s.l = 0;  // internal coordinate
+  if (guided && moving) {
+    const double v = scene.impactor.tangential_speed;
+    if (v > 0 && has_R) t_reach = (*scene.string.right_end - x0) / v;
+    if (v < 0 && has_L) t_reach = (x0 - *scene.string.left_end) / -v;
+  }
   if (massless) {
     s.v = -Pf / (2 * rho * a);  // u(l(t), t)' at 0+: the string's impedance takes P at once
     mid_t.push_back(0);
@@ -1170,6 +1184,7 @@ void MocGrid::load_extremes(double t_end, double u_end, bool ended) {
     fmin = std::min(fmin, fe);
     fmax = std::max(fmax, fe);
   }
+  if (massless) fmin = fmax = Pf;  // the string carries P itself
   out.min_force = fmin;
   if (!compliant) out.max_force = fmax;
   int nodes = 0;
@@ -1221,6 +1236,11 @@ void MocGrid::start_point(PointInputs& in) {
     uE = in.rowN + in.drowN * (A - A0);
     uW = in.colN + in.dcolN * (B - B0);
     U = u0n + dt_s * vn;
+    // A weight on the point (a string with an end follows the flight): m u0'' = −P, exact.
+    if (Pf != 0 && m > 0) {
+      V = vn - Pf * dt_s / m;
+      U = u0n + 0.5 * dt_s * (vn + V);
+    }
   }
 }
 
@@ -1429,7 +1449,9 @@ void MocGrid::arrive_kinks() {
     while (!in.empty() && in.front().value <= here + eps) {
       const Kink k = in.front();
       in.erase(in.begin());
-      if (contact && compliant) {
+      if (contact && massless) {
+        same(k.order);  // a massless force is transparent: F = P whatever the wave
+      } else if (contact && compliant) {
         same(k.order);                        // through the head's point
         other(k.order + (alc > 0 ? 0 : 1));   // emitted by the force's kink
       } else if (contact) {
@@ -1447,6 +1469,9 @@ void MocGrid::arrive_kinks() {
          [&](int o) { add_out_a(alpha[node], o); });
   if (broke && (hist.breaks.empty() || hist.breaks.back() != node)) {
     hist.breaks.push_back(node);
+    // A massless load: u0' at the nodes is extrapolated from the mid-step differences of the
+    // piece after the kink only.
+    if (massless) { mid_t.clear(); mid_d.clear(); }
     front_reaches_point();
   }
 }
@@ -1467,7 +1492,7 @@ void MocGrid::front_reaches_point() {
     const double f_left = lagrange(&hist.tf[s0], &hist.f[s0], w0, hist.t[node]);
     // A force at rounding level before the front (a light point at rest on an unsupported
     // string) has no sign to trust; the exact one is positive.
-    bool ends = f_left <= -f_noise;
+    bool ends = !hold && f_left <= -f_noise;
     if (!first_done) {
       const std::size_t ord = out.fronts.size();
       if (ord < plan.decide.size() && plan.decide[ord] >= 0) ends = plan.decide[ord] == 1;
@@ -1609,10 +1634,92 @@ bool MocGrid::contact_events() {
     end_mid = k;
   // A compliant head's end comes from the samples before it (compliant_zero): at once.
   if (end_mid >= 0 && k >= end_mid + (compliant ? 0 : kInterp / 2)) finished = end_contact();
+  if (!finished && pending == Pending::none && contact && near_reached_end()) {
+    cut_at_end();
+    return true;
+  }
+  // A rigid mass in contact near the end it moves to: the singular case (moc.hpp, MOVING
+  // LOADS): its deflection does not follow u = 0 at the end, the string's slope between them
+  // and its force on the mass grow like 1/(d − l). Stop with the reason, not a number.
+  if (!finished && contact && !massless && !compliant && t_next < t_max && reaching_end())
+    throw SolverError(
+        "moc: the guided rigid mass came within " + detail::sci(kReachCells) +
+        " grid cells of the fixed end it moves to at t = " + detail::sci(t_next) +
+        " (it reaches it at " + detail::sci(t_reach) + "), in contact with u0 = " +
+        detail::sci(U) + ": u = 0 at the end, so the string's slope between them and its " +
+        "force on the mass grow like 1/(distance to the end) (the singular case, moc.hpp " +
+        "MOVING LOADS); lower run.t_max further below that time");
+  // The load reaches the end just after t_max: the nodes cannot go past t_max as far as the
+  // interpolation at t_max likes; it takes those there are (extrapolating if need be).
+  if (!finished && pending == Pending::none && contact && !first_done && reaching_end()) {
+    cut_at_t_max();
+    return true;
+  }
   if (!finished && pending == Pending::none && contact &&
       t_next >= t_max + (kInterp / 2) * map.step_at(t_max))
     cut_at_t_max();
   return finished;
+}
+
+// A guided load reaching a fixed end before t_max: whether the next regular node would leave
+// fewer than kReachCells cells between the load and the end on the row (or column) towards it
+// (grid.hpp). The boundary cells there need two nodes inside (advance_line), and the gap,
+// 2(d − l)/a in β, falls by 2v/(a − v) cells a step.
+bool MocGrid::near_reached_end() const {
+  return !first_done && t_reach <= t_max && reaching_end();
+}
+bool MocGrid::reaching_end() const {
+  if (!std::isfinite(t_reach)) return false;
+  const double v = std::abs(scene.impactor.tangential_speed);
+  const double step = map.step_at(t_next), t1 = t_next + step;
+  const double gap = 2 * v * (t_reach - t1) / a, cell = step * (1 - v / a);
+  return gap < kReachCells * cell;
+}
+
+// The load reached the end at t_reach: the state there from the nodes of the last smooth
+// piece (degree ≤ 7). The string under the load is 0 at the end, so a massless load's u0 is
+// interpolated through (t_reach, 0) and u0' is that interpolant's derivative; a compliant
+// head's own u0, u0' (the spring's force stays finite) are extrapolated over the few steps
+// left. l and l' are the guide's. The run ends here (end_reason "left_span").
+void MocGrid::cut_at_end() {
+  const double te = t_reach;
+  const int nn = static_cast<int>(hist.t.size());
+  const int lo = hist.piece(nn - 1).first;
+  // The nodes of the fit: every k-th back from the last, k such that their spacing is about
+  // half the distance left to the end (at least one step): the end lies within the window's
+  // reach, not many spacings beyond it.
+  const double gap_t = te - hist.t.back();
+  const double h_last = hist.t.back() - hist.t[nn - 2];
+  const int stride = std::max(1, static_cast<int>(std::lround(0.5 * gap_t / h_last)));
+  std::array<double, kInterp + 1> xs{}, ys{}, vs{};
+  int w0 = 0;
+  for (int i = nn - 1; i >= lo && w0 < (massless ? kInterp - 1 : kInterp); i -= stride, ++w0) {
+    xs[w0] = hist.t[i];
+    ys[w0] = hist.u0[i];
+    vs[w0] = hist.v[i];
+  }
+  PointState e;
+  if (massless) {
+    xs[w0] = te;
+    ys[w0] = 0;
+    e.u0 = 0;
+    e.v = lagrange_d(xs.data(), ys.data(), w0 + 1, te).second;
+  } else {
+    e.u0 = lagrange(xs.data(), ys.data(), w0, te);
+    e.v = lagrange(xs.data(), vs.data(), w0, te);
+  }
+  e.t = te;
+  e.l = scene.impactor.tangential_speed * te;
+  e.w = scene.impactor.tangential_speed;
+  close_contact(e, te, true);
+  load_extremes(te, 0.0, false);
+  first_done = true;
+  out.ended = true;
+  out.left_span = true;
+  out.end = e;
+  first_class = static_cast<int>(hist.breaks.size());
+  complete = true;
+  closed = true;
 }
 
 // The contact ends at the zero of the force near mid-step end_mid: record it, then rewind
@@ -1737,6 +1844,11 @@ void MocGrid::cut_at_t_max() {
 
 // Free flight: does the string catch the point again, or can it no longer?
 void MocGrid::flight_events() {
+  // A guided load in flight that reaches the end it moves to has left the span.
+  if (bounded && reaching_end()) {
+    complete = true;
+    return;
+  }
   const double gap = u_str - U;  // > 0: the string is above the point
   if (gap < 0) armed = true;
   if (armed && gap > 0 && bounded && cross_node < 0) cross_node = static_cast<int>(node);
@@ -1783,7 +1895,8 @@ bool MocGrid::no_further_contact() const {
   const double Lft = has_L ? *scene.string.left_end : -inf;
   const double Rgt = has_R ? *scene.string.right_end : inf;
   if (xa <= Lft || xa >= Rgt) return true;
-  if (s.v >= 0 && s.u0 > 0) {
+  // A weight pulls the point back down: no bound from the string's energy.
+  if (s.v >= 0 && s.u0 > 0 && Pf == 0) {
     const double Es = std::max(0.0, E0 - 0.5 * m * (s.v * s.v + s.w * s.w));
     double bound2 = inf;
     if (has_L && has_R) bound2 = 2 * Es / T * (xa - Lft) * (Rgt - xa) / (Rgt - Lft);
@@ -1853,8 +1966,8 @@ Balance MocGrid::balance(const PointState& p) const {
     else if (compliant)
       head = Kc * std::pow(std::max(head_delta, 0.0), pc + 1) / (pc + 1) + head_lost;
     const double work = -Pf * p.u0 + guide_work;
-    const double escale = std::max({E0, std::abs(es) + std::abs(ep) + head + std::abs(work),
-                                    std::numeric_limits<double>::min()});
+    escale_seen = std::max(escale_seen, std::abs(es) + std::abs(ep) + head + std::abs(work));
+    const double escale = std::max({E0, escale_seen, std::numeric_limits<double>::min()});
     const double pm = m * p.w + gs - P0 - guide_impulse;
     const double pscale = std::max({Pscale, std::abs(m * p.w) + std::abs(gs) +
                                                 std::abs(guide_impulse),
@@ -1920,7 +2033,7 @@ MocRun MocGrid::finish() {
   }
   out.end.l += x0;
   if (plan.record_trace) {
-    if (bounded && go_on) {
+    if (bounded && go_on && !out.left_span) {
       // Every contact was followed: keep the whole run up to t_max.
       Trace& tr = out.trace;
       std::size_t keep = 0;
@@ -1930,7 +2043,7 @@ MocRun MocGrid::finish() {
         v->resize(keep);
       if (!tr.compression.empty()) tr.compression.resize(keep);
     } else {
-      finish_trace(out.trace, scene, out.end, out.ended);
+      finish_trace(out.trace, scene, out.end, out.ended && !out.left_span);
     }
   }
   require_finite(out.end, "moc");

@@ -12,6 +12,12 @@ namespace stringimpact::characteristics {
 
 inline constexpr long long kMaxSteps = 2000000;  // time steps of one run
 inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve
+// A guided load reaching a fixed end: the run stops at the last node that leaves at least this
+// many cells between the load and the end (MocGrid::near_reached_end), t_e − t ≈ kReachCells
+// (a − |v|)/(2|v|) Δt before it, and extrapolates the state to t_e (cut_at_end); moc.cpp's
+// first level keeps that stretch within kReachSpan time units.
+inline constexpr double kReachCells = 6;
+inline constexpr double kReachSpan = 0.04;
 
 // What one run does besides the first contact: the trace, snapshots, the later contacts.
 struct RunPlan {

@@ -42,6 +42,14 @@ constexpr int kFirstLevelRetries = 3;
 // The largest refinement of the steps near an end (ToleranceSolve::refine_near_end).
 constexpr double kMaxRefinement = 4096;
 
+// The time a guided load reaches the fixed end ahead of it (∞: none, or v2 = 0).
+double load_reach_time(const Scene& scene) {
+  const double v = scene.impactor.tangential_speed, x0 = scene.impactor.position;
+  if (v > 0 && scene.string.right_end) return (*scene.string.right_end - x0) / v;
+  if (v < 0 && scene.string.left_end) return (x0 - *scene.string.left_end) / -v;
+  return std::numeric_limits<double>::infinity();
+}
+
 
 }  // namespace
 
@@ -94,7 +102,9 @@ SolverTraits MocDiscretisation::traits() {
   t.prescribed_path = true;
   // The moving-load keys on an infinite string below the wave speed (moc.hpp, MOVING LOADS):
   // a guided point moving at v2, a force P on the point, a massless moving force, a held
-  // contact (rigid, or the linear spring).
+  // contact (rigid, or the linear spring); with fixed ends the guided ones (|v2| <= 0.9a), the
+  // massless force up to the end it reaches (end_reason "left_span"), the others to a t_max
+  // before it.
   t.moving_load = true;
   // No known failures (docs/notes/moc.md: the sliding bounded scene whose estimate covers its
   // error narrowly).
@@ -103,14 +113,50 @@ SolverTraits MocDiscretisation::traits() {
 
 Support MocDiscretisation::supports(const Scene& scene) const {
   const ImpactorParams& ip = scene.impactor;
-  if (!scene.string.infinite() &&
-      ((ip.prescribed() && ip.tangential_speed != 0) || ip.force != 0 || scene.contact.hold ||
-       ip.massless()))
-    return Support::no(
-        "moc: a moving load (a prescribed path with tangential_speed != 0, impactor.force, "
-        "contact.hold or a massless point) is solved on an infinite string only; with a fixed "
-        "end the load's reflections (and a guide doing work while they come back) are not "
-        "handled yet");
+  if (!scene.string.infinite() && scene.moving_load()) {
+    // With a fixed end (MOVING LOADS, "With fixed ends"): guided loads only, below the wave
+    // speed; the massless force, the rigid mass (with or without weight, held or lifting
+    // off) and the held linear spring.
+    if (!ip.prescribed())
+      return Support::no(
+          "moc: a moving load on a free path (impactor.force or contact.hold without impactor.path "
+          "= \"prescribed\") is solved on an infinite string only; with a fixed end the point "
+          "slides under the weight and its reflections (not measured)");
+    if (std::abs(ip.tangential_speed) >= scene.string.wave_speed())
+      return Support::no(
+          "moc: a moving load at or above the wave speed on a string with a fixed end (|v2|/a = " +
+          detail::sci(std::abs(ip.tangential_speed) / scene.string.wave_speed()) +
+          "): solved on an infinite string only (the Mach wedge; supersonic.cpp)");
+    if (scene.contact.compliant() && !scene.contact.hold)
+      return Support::no(
+          "moc: a compliant head (law = \"hertz\") as a moving load on a string with a fixed end "
+          "is solved only held (contact.hold = true, the linear spring: the moving oscillator); "
+          "one free to lift off is not measured there");
+    const double t_reach = load_reach_time(scene);
+    if (t_reach <= scene.run.t_max) {
+      if (!ip.massless() && !scene.contact.compliant())
+        return Support::no(
+            "moc: the guided rigid mass reaches the fixed end at t = " + detail::sci(t_reach) +
+            " <= run.t_max: u = 0 at the end, but the mass arrives with its deflection (the "
+            "string's slope between them and its force on the mass grow like 1/(distance to the "
+            "end); measured: u0 stays near its value, the levels fail within ~0.01 time units "
+            "of the end; moc.hpp, MOVING LOADS): the singular case; lower run.t_max below that "
+            "time (only the massless force's run stops at the end)");
+      if (!ip.massless())
+        return Support::no(
+            "moc: the held moving oscillator reaches the fixed end at t = " +
+            detail::sci(t_reach) +
+            " <= run.t_max: its levels converge irregularly as the head nears the end (measured; "
+            "not handled yet); lower run.t_max below that time (only the massless force's run "
+            "stops at the end, end_reason left_span)");
+      for (double ts : scene.output.snapshot_times)
+        if (ts > t_reach)
+          return Support::no("moc: a snapshot at t = " + detail::sci(ts) +
+                             " after the load reaches the fixed end (t = " +
+                             detail::sci(t_reach) +
+                             "): the run stops there (end_reason left_span)");
+    }
+  }
   // The massless force above the wave speed on an infinite string: the Mach wedge behind it
   // (supersonic.cpp; MOVING LOADS).
   if (supersonic_load(scene) && !scene.contact.compliant()) return Support::yes();
@@ -130,9 +176,12 @@ Support MocDiscretisation::supports(const Scene& scene) const {
                        detail::sci(std::abs(scene.impactor.tangential_speed) /
                                    scene.string.wave_speed()) +
                        " is above " + detail::sci(kMaxBoundedSlide) +
-                       ": the point slides onto the end or the point step overshoots the wave "
-                       "speed there (measured on the conformance grid at phi0 = 75 deg; not yet "
-                       "handled)");
+                       (ip.prescribed() && scene.moving_load()
+                            ? ": a guided load that fast is not measured with an end (the gap "
+                              "to the end it nears closes by 2v/(a - v) cells a step)"
+                            : ": the point slides onto the end or the point step overshoots "
+                              "the wave speed there (measured on the conformance grid at phi0 "
+                              "= 75 deg; not yet handled)"));
   {
     // The step resolves the distance to the nearer end (8 steps on the way there).
     const double mu = scene.time_unit(), a = scene.string.wave_speed(),
@@ -276,6 +325,19 @@ int first_level(const Scene& scene, double mu) {
     if (scene.string.right_end) d = std::min(d, *scene.string.right_end - x0);
     if (scene.string.left_end) d = std::min(d, x0 - *scene.string.left_end);
     if (std::isfinite(d)) n_start = std::max(n_start, up(8 * mu * a / d));
+    // A guided load reaching an end before t_max: the run stops kReachCells cells before it
+    // and extrapolates the state to the end over kReachCells (a − |v|)/(2|v|) steps; those stay
+    // within kReachSpan time units (grid.hpp; measured: irregular levels above it at v/a = 0.2).
+    // Reaching it just after t_max: those steps stay within half the time left after t_max.
+    const double v = std::abs(scene.impactor.tangential_speed);
+    if (scene.impactor.prescribed() && scene.moving_load() && v > 0 && v < a) {
+      const double tr = load_reach_time(scene), reach = kReachCells * (a - v) / (2 * v);
+      if (tr <= scene.run.t_max)
+        n_start = std::max(n_start, up(reach / kReachSpan));
+      else if (std::isfinite(tr))
+        n_start = std::max(
+            n_start, up(std::min(1e7, 2 * reach * mu / (tr - scene.run.t_max))));
+    }
   }
   return n_start;
 }
@@ -347,7 +409,9 @@ class MocState {
     fronts.clear();
     balances.clear();
     // A compliant head: no kicks (the force does not jump where a front arrives).
-    if (bounded && !fronts_placed && !scene.contact.compliant()) refine_after_fronts();
+    // A guided point (l' fixed): no slide for a front to kick.
+    if (bounded && !fronts_placed && !scene.contact.compliant() && !scene.impactor.prescribed())
+      refine_after_fronts();
   }
   bool retry(const SolverError& e, LevelSettings& s);
   long long retry_work() {
@@ -919,6 +983,8 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
     n_best = sum->n;
     extrapolate_balance(*sum);
   }
+  // A guided load that reached a fixed end: the run stopped there (MOVING LOADS).
+  if (fin.left_span && o.contact.ended) o.contact.end_reason = "left_span";
   if (bounded && !fin.contacts.empty()) set_contacts(o, fin.contacts, fin.contacts_complete);
   o.contacts_note = fin.later_failure.empty()
                         ? ""
@@ -1152,10 +1218,22 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   // from analytic, beta = 10, v/a = 0.2; conformance moving-load-*). So the safety grows like
   // sqrt(h t_max / 20) past 20 support radians.
   if (scene.moving_load()) {
-    const double ht = scene.string.support_frequency() * scene.run.t_max;
+    // (A guided load that reaches a fixed end runs only until then.)
+    const double ht =
+        scene.string.support_frequency() * std::min(scene.run.t_max, load_reach_time(scene));
     const double sf = (scene.impactor.massless() ? 3.0 : 2.0) * std::max(1.0, std::sqrt(ht / 20));
     s.safety = std::max(s.safety, sf);
     s.stalled_safety = std::max(s.stalled_safety, sf);
+    // A mass with an end (rigid or the held oscillator): the reflections reach it between
+    // regular nodes and its levels converge less regularly (the oscillator's energy residual
+    // had raw orders 2.26, 2.56 at n = 64…256, v = 0.5). The table's estimate fell to 0.64 of the
+    // error on the oscillator (1.06e-7 against 1.65e-7 from --tol 1e-8, v = 0.5, t_max 0.16
+    // before the end) and to 0.97 on the weighted held mass at h = 0 against analytic (2.36e-10
+    // against 2.42e-10 at --tol 1e-8; moc_moving_bounded_test). Three times the safety.
+    if (bounded && !scene.impactor.massless()) {
+      s.safety *= 3;
+      s.stalled_safety *= 3;
+    }
   }
   // On an infinite string the levels refine by 3/2 and 4/3; with an end they double, so that
   // the reflections keep arriving on grid nodes (step_for).

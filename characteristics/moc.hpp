@@ -242,10 +242,13 @@
 //   (COMPLIANT HEAD). A guided point (impactor.path = "prescribed") with v2 = 0, rigid or
 //   compliant: the point map keeps l′ = 0 (the guide takes the tangential force, and does no
 //   work). Moving loads on an infinite string below the wave speed, and the massless force
-//   above it (MOVING LOADS).
+//   above it; on a string with one or two fixed ends the guided loads below the wave speed
+//   (|v2| ≤ 0.9a): the massless force, to t_max or to the end it reaches (end_reason
+//   "left_span"), the rigid mass with or without weight (held, or free to lift off) and the held
+//   moving oscillator, these two only to a t_max before they reach an end (MOVING LOADS).
 //
 // MOVING LOADS (issue 28; physics.md "Moving loads"; infinite string, |v2| < a; a massless
-//   force also |v2| > a)
+//   force also |v2| > a; guided loads with fixed ends below, "With fixed ends")
 //   Keys: a guided point moving at v2 ≠ 0 (impactor.path = "prescribed": l = x0 + v2 t, l′ ≡ v2,
 //   the guide takes the tangential force G = F ū_x and works at G v2); a constant force P on
 //   the point (impactor.force: m u0″ = F − P, F the string's force on it); a massless moving
@@ -277,7 +280,8 @@
 //   − E0 − W)/E_s with W = −P (u0(t) − u0(0)) + v2 Σ I_s ū_x the work of P and of the guide
 //   (I_s the string's impulse on the point over a step, ū_x the step's mean slope; massless:
 //   this is −P ∫ ū_t dt, the power delivered to the string) and E_s = max(E0, |E_string| +
-//   |E_point| + K δ²/2 + |W|); wave_momentum_drift likewise subtracts the guide's impulse
+//   |E_point| + K δ²/2 + |W|), the largest so far over the run (with ends those terms can all
+//   vanish at once: a massless force at rest, h = 0, at a whole period 2L/a); wave_momentum_drift likewise subtracts the guide's impulse
 //   Σ I_s ū_x. Both are second order (moc_moving_test) and never NaN. A held contact (and a
 //   massless force) has no end, so a --tol solve reports the largest residual of the answer's
 //   level over the run (not extrapolated): ~1e-5 at --tol 1e-6 on the default string.
@@ -297,10 +301,68 @@
 //   against Boost.Odeint to 1e-14; on a support (β = 1, v = 0.5, t_max = 20) the weighted mass
 //   set down and held, the weighted mass free to lift off and the oscillator (K = 10) against
 //   moc at --tol 1e-10: 7.5e-11, 3.6e-10, 2.5e-12 (estimates 2.1e-8, 3.8e-9, 3.5e-10).
-//   Refused (supports()): any of these keys with a fixed end (the reflections coming back to a
-//   moving load are not handled); a prescribed path at or above the wave speed (no fitted grid:
-//   the load outruns its characteristics), except the massless force above it (below). v = a
-//   is resonant (refused by the scene's validation).
+//   Refused (supports()): a prescribed path at or above the wave speed (no fitted grid: the load
+//   outruns its characteristics), except the massless force above it on an infinite string
+//   (below); with a fixed end what "With fixed ends" lists. v = a is resonant (refused by the
+//   scene's validation).
+//
+//   With fixed ends (guided loads, |v2| ≤ 0.9a; moc_moving_bounded_test). The grid, the ends'
+//   cells and the kinks are the bounded rigid point's (FIXED ENDS); the reflections reach the
+//   load between regular nodes and the steps land on them. A massless force is transparent: a
+//   kink reaching it passes on unchanged (same family and order; F = P emits nothing), and its
+//   u0′ extrapolant restarts after it; a rigid mass reflects it (and passes it one order
+//   smoother), a held head passes it and emits one order smoother (COMPLIANT HEAD). A front
+//   reaching a held contact never ends it. A weight acts in flight too (m u0″ = −P, exact), and
+//   a weighted point in flight is never "unable to come back" (no_further_contact). No kick
+//   stretches on a guided point (l′ fixed).
+//   Reaching an end (t_e = d/|v2|, d its distance). The gap between the load and the end, 2(d −
+//   l)/a in β, shrinks by 2|v|/(a − |v|) cells a step and the ends' cells need two nodes inside,
+//   so the run stops at the last node that leaves kReachCells = 6 cells there (t_e − t ≈ 3(a −
+//   |v|)/|v| Δt, grid.hpp) and the state at t_e comes from that node's smooth piece (degree ≤ 7
+//   on every k-th node, k putting the spacing at about half the distance left): for a massless
+//   force u0(t_e) = 0 exactly (u = 0 at the end) and u0′ is the derivative of the interpolant
+//   through the nodes and (t_e, 0); t_e, l = d, l′ = v2 exact; ended true, end_reason
+//   "left_span" (like analytic's run_moving_force_ends); max/min_force = P. The first level
+//   keeps that last stretch within kReachSpan = 0.04 time units (n ≥ 6(a − |v|)/(0.08|v|) steps
+//   a unit: 300 at v/a = 0.2; above it the levels were irregular: raw u0′ errors −6.1e-6,
+//   2.1e-7, 5.4e-8, 1.3e-8 at n = 64…512, v = 0.2, regular from n = 256, where the stretch is
+//   0.047); a t_max just before t_e keeps it within half the time left. Snapshots after t_e are refused. Measured (h = 0 and 1, v/a = 0.2, 0.5, 0.9, x0
+//   = 0.2 on ends ∓1, on the right end only, towards the left end, and away from a left end
+//   only; --tol 1e-6, against moving_force_deflection_ends and its derivative taken on 7 nodes
+//   of the exact deflection): h = 1 errors 1.2e-12 … 4.3e-8 (estimates 1.1e-10 … 7.4e-7; the
+//   narrowest 4.9e-11 against 1.1e-10, v = −0.5 to the left end, and 1.7e-8 against
+//   3.5e-8); h = 0 exact to rounding (≤ 2.6e-9 at v = −0.2, estimate 7.7e-9; the others ≤ 7e-12); the raw order 1.987,
+//   2.000, 2.000 (u0 at t_max = 1.5) and 1.987, 2.000, 1.991 (u0′ at the end t_e = 1.6) at n =
+//   256…1024 (h = 1, v = 0.5); energy drift ≤ 4.3e-6; CLI (stringimpact run --solver moc --tol
+//   1e-6) 0.01–0.72 s wall each (the slowest v = −0.2 to the left end, t_e = 6, h = 1; up to
+//   2.0 s at a load average of 6 on two cores); the masses and the oscillator ≤ 0.24 s.
+//   The guided rigid mass (m = 2, P = 1, h = 1, x0 = 0.2, ends ∓1; held set down at rest, or
+//   free to lift off from v1 = 1) and the held oscillator (K = 10, v1 = 0.5), v = 0.2 and 0.5,
+//   t_max after the near end's reflection is back (3.6, 1.44): --tol 1e-6 against --tol 1e-8
+//   within the estimate (9.6e-10 … 1.7e-7, estimates 3.6e-8 … 6.0e-7); energy residual (with the
+//   work of P and of the guide) ≤ 1.0e-5 and second order (raw orders 1.86 … 2.56 at n =
+//   128…512; the oscillator's 2.26–2.56 irregular). At h = 0 against analytic's delay ODE
+//   (reduction 5d; x0 = −0.6, v = 0.5, t_max = 2.88, --tol 1e-8): the weighted held mass and the
+//   mass lifting off without a weight within 2.4e-10 and 1.1e-10. A mass with an end carries
+//   three times the safety (settings(): the table's estimate had 0.64 of the error on the
+//   oscillator at v = 0.5, 0.97 on the held mass at h = 0).
+//   The singular case: a rigid mass reaching an end. u = 0 there, but the mass does not follow:
+//   its deflection stays finite while the gap closes, so the string's slope between them and
+//   its force on the mass grow like 1/ε (ε = t_e − t) and u0′ like ln(1/ε). Measured (held
+//   weighted mass, v = 0.5, t_e = 1.6, --tol 1e-6 at t_max = t_e − ε, ε = 0.1, 0.03, 0.01,
+//   0.003, 0.001, 3e-4): u0 = −0.3126, −0.3076, −0.3001, −0.2954, −0.2934, −0.2925; u0′ =
+//   −0.044, 0.263, 0.554, 0.874, 1.166, 1.484; the force at t_max times ε 0.62, 0.56, 0.55,
+//   0.50, 0.50, 0.45; the solves meet the tolerance (estimates ≤ 6.2e-7) but cost ~1/ε² (the
+//   first level resolves ε: 2.8 s at ε = 0.003, 33 s at 0.001; at 3e-4 two levels only); free
+//   to lift off (v1 = 1) alike, F > 0 throughout (u0 = −0.872 … −0.733, F ε 1.7 … 3). No finite
+//   state at t_e: supports() refuses a rigid mass that reaches an end before t_max, and a run that comes within kReachCells cells of the end before
+//   t_max stops with that reason. The held oscillator reaching an end is refused too (its
+//   levels converge irregularly as the head nears the end: raw u0′ at t_e 0.0538, 0.0726,
+//   0.0655, 0.0655 at n = 64…512, v = 0.5; not handled yet).
+//   Refused with an end: a moving load on a free path (a weight or a held contact without the
+//   guide), a compliant head not held, |v2| ≥ a, and the two reaching an end above. A later
+//   contact of a lifted-off mass that reaches the end stops the list of contacts
+//   (contacts_note).
 //
 //   Above the wave speed (a massless force, |v| > a, infinite string; supersonic.cpp). The path
 //   is spacelike: ahead of the load the string is at rest, so u(l(t), t) = 0 exactly, and the
@@ -519,6 +581,9 @@ struct MocRun {
   // largest is max_force) and the string under the load of largest magnitude, signed (both
   // from the nodes' and mid-steps' samples; MOVING LOADS).
   double min_force = 0, max_deflection = 0;
+  // A guided load that reached a fixed end before t_max (MOVING LOADS, "With fixed ends"): the
+  // run stopped there, `end` is the state at that time (ended is true; end_reason "left_span").
+  bool left_span = false;
   Trace trace;             // filled if asked
   std::vector<Snapshot> snapshots;
 };

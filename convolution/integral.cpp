@@ -616,6 +616,250 @@ IntegralRun run_moving_force(const Scene& scene, double dt, long long max_work) 
   return r;
 }
 
+// ---- a massless moving force on a string with fixed ends: the image sources ------------
+
+// One image of the load's path (MOVING LOADS in integral.hpp, "fixed ends"): it starts at X
+// (absolute) and moves at V, with the sign σ; `direct` is the load itself.
+struct PathImage {
+  double X = 0, V = 0, sigma = 1;
+  bool direct = false;
+};
+
+// The time the load on l = x0 + v t reaches a fixed end (∞ if never).
+double load_end_time(const Scene& sc) {
+  const double v = sc.impactor.tangential_speed, x0 = sc.impactor.position;
+  if (v > 0 && sc.string.right_end) return (*sc.string.right_end - x0) / v;
+  if (v < 0 && sc.string.left_end) return (*sc.string.left_end - x0) / v;
+  return std::numeric_limits<double>::infinity();
+}
+
+// The time the front of image `im` (emitted at s = 0) reaches the load: |l(t) − X| = a t.
+double image_arrival(const Params& p, const PathImage& im) {
+  if (im.direct) return 0;
+  return im.X > p.x0 ? (im.X - p.x0) / (p.a + p.v2) : (p.x0 - im.X) / (p.a - p.v2);
+}
+
+// The images whose fronts reach the load by t_stop (the load itself first): u = 0 at the ends
+// by the reflections x → 2 x_end − x. Two ends: x0 + 2nL + v s (σ = +1) and
+// 2 x_L − x0 + 2nL − v s (σ = −1) for every integer n; one end: the load and its mirror.
+std::vector<PathImage> path_images(const Scene& sc, const Params& p, double t_stop,
+                                   bool every = false) {
+  std::vector<PathImage> all, out;
+  all.push_back({p.x0, p.v2, 1, true});
+  const auto& e = sc.string;
+  if (e.left_end && e.right_end) {
+    const double L = *e.right_end - *e.left_end;
+    const double reach = (p.a + std::abs(p.v2)) * t_stop + 2 * L;
+    const long long N = static_cast<long long>(std::ceil(reach / (2 * L))) + 1;
+    for (long long n = -N; n <= N; ++n) {
+      const double s = 2.0 * static_cast<double>(n) * L;
+      if (n != 0) all.push_back({p.x0 + s, p.v2, 1, false});
+      all.push_back({2 * *e.left_end - p.x0 + s, -p.v2, -1, false});
+    }
+  } else {
+    if (e.left_end) all.push_back({2 * *e.left_end - p.x0, -p.v2, -1, false});
+    if (e.right_end) all.push_back({2 * *e.right_end - p.x0, -p.v2, -1, false});
+  }
+  for (const PathImage& im : all)
+    if (every || im.direct || image_arrival(p, im) < t_stop) out.push_back(im);
+  return out;
+}
+
+// The part of image `im`'s past inside the backward light cone of (x, t): s ∈ [0, sc] (a
+// subsonic image's cone is an interval from 0), and dsc/dt along x = l(t) (`rate`).
+// Returns false where it is empty.
+bool image_cut(const Params& p, const PathImage& im, double x, double t, double& sc,
+               double* rate = nullptr) {
+  const double D = x - im.X;  // x − ξ(s) = D − V s
+  const double s1 = (p.a * t - D) / (p.a - im.V), s2 = (p.a * t + D) / (p.a + im.V);
+  sc = std::min({t, s1, s2});
+  // The rate from the left (t ↑): of the binding cone line; where both bind (an image meeting
+  // the load: the mirror at the end it reaches) the steeper is the lower just before. s = t
+  // binds an image only there (x = ξ(t)), never from the left.
+  if (rate) {
+    const double r1 = (p.a - p.v2) / (p.a - im.V), r2 = (p.a + p.v2) / (p.a + im.V);
+    const bool tie = std::abs(s1 - s2) <= 1e-12 * std::max(1.0, std::abs(t));
+    *rate = tie ? std::max(r1, r2) : s1 < s2 ? r1 : r2;
+  }
+  return sc > 0;
+}
+
+// ∫_0^sc J0(h √q) ds (and ∂/∂t of the integrand along the load, `dI`), q = (t − s)² −
+// (x − X − V s)²/a², by the trapezoid with M panels: J0(h √q) is entire in q, so on [0, sc]
+// the error is a series in even powers of sc/M. `evals` counts the integrand's evaluations.
+double image_integral(const Params& p, const PathImage& im, double x, double t, double sc,
+                      long long M, double* dI, long long& evals) {
+  const double D = x - im.X;
+  double I = 0, J = 0;
+  const double ds = sc / static_cast<double>(M);
+  for (long long j = 0; j <= M; ++j) {
+    const double s = j == M ? sc : static_cast<double>(j) * ds;
+    const double w = (j == 0 || j == M) ? 0.5 : 1.0;
+    const double r = std::abs(D - im.V * s) / p.a, tau = t - s;
+    const double y = std::sqrt(std::max(0.0, (tau - r) * (tau + r)));
+    if (p.h > 0) {
+      I += w * (j == M ? 1.0 : ::j0(p.h * y));
+      if (dI) J += w * kernel_G(p.h, y) * (tau - (D - im.V * s) * p.v2 / p.a2);
+    } else {
+      I += w;
+    }
+  }
+  evals += M + 1;
+  if (dI) *dI = -p.h * J * ds;
+  return I * ds;
+}
+
+// The string under the load, W = u(l(t), t), and W' = dW/dt at t ≤ t_stop, summed over the
+// images: W = −(P/(2ρa)) Σ σ ∫_0^{sc} J0(h √q) ds (the load itself: q = γ²(t − s)², W' exact,
+// −(P/(2ρa)) J0(hγ t)); W' = −(P/(2ρa)) Σ σ (sc' + ∫_0^{sc} ∂_t J0) (J0 = 1 on the cone).
+struct EndsDeflection {
+  double W = 0, Wd = 0;
+};
+// `panel` > 0 (the history's nodes): each interval in ⌈sc/panel⌉ panels instead of M, and W'
+// not computed (0).
+EndsDeflection ends_deflection(const Params& p, const std::vector<PathImage>& ims, double t,
+                               long long M, long long& evals, double panel = 0) {
+  const auto panels = [&](double sc) {
+    return panel > 0 ? std::max(1LL, static_cast<long long>(std::ceil(sc / panel * (1 - 1e-12))))
+                     : M;
+  };
+  const double c = p.P / (2 * p.rho * p.a), x = p.x0 + p.v2 * t;
+  EndsDeflection out;
+  if (!(t > 0)) {
+    out.Wd = -c;
+    return out;
+  }
+  for (const PathImage& im : ims) {
+    if (im.direct) {
+      const long long Md = panels(t);
+      const double hk = p.h * p.gamma, ds = t / static_cast<double>(Md);
+      double I = 0;
+      for (long long j = 0; j <= Md; ++j) {
+        const double w = (j == 0 || j == Md) ? 0.5 : 1.0;
+        I += w * (hk > 0 && j < Md ? ::j0(hk * (t - static_cast<double>(j) * ds)) : 1.0);
+      }
+      evals += Md + 1;
+      out.W -= c * I * ds;
+      out.Wd -= c * (hk > 0 ? ::j0(hk * t) : 1.0);
+      continue;
+    }
+    double sc, rate;
+    if (!image_cut(p, im, x, t, sc, &rate)) continue;
+    double dI = 0;
+    const double I = image_integral(p, im, x, t, sc, panels(sc), panel > 0 ? nullptr : &dI, evals);
+    out.W -= im.sigma * c * I;
+    out.Wd -= im.sigma * c * (rate + dI);
+  }
+  return out;
+}
+
+// The trapezoid's panels on every image's interval: M = C·(unit/Δt), C = ⌈t_stop/unit⌉, so
+// M doubles exactly with the levels' resolution and a panel is at most Δt wide.
+long long ends_panels(const Scene& sc, double t_stop, double dt) {
+  const double unit = sc.time_unit();
+  const double C = std::max(1.0, std::ceil(t_stop / unit * (1 - 1e-12)));
+  const double M = std::round(C * unit / dt);
+  if (!(M >= 1 && M < 1e9)) throw SolverError("integral: too many quadrature panels");
+  return static_cast<long long>(M);
+}
+
+// The kernel evaluations of one run on a string with ends (counted before any is made).
+double ends_work(const Params& p, const std::vector<PathImage>& ims,
+                 double t_stop, double dt, long long M, long long stride) {
+  // The history (every stride-th node): image k from its arrival t_k, ⌈sc/Δt⌉ + 1 points at a
+  // node, sc ≤ t (the load itself: sc = t, ½ (t_stop/Δt)² over the nodes; an image at most
+  // (t_stop − t_k) t_stop/Δt², from above); the end state, the kinks and the golden section
+  // (≤ 3 + 81 + #images sums of M + 1 points each).
+  double w = 0;
+  for (const PathImage& im : ims) {
+    const double span = std::max(0.0, t_stop - image_arrival(p, im)) / dt;
+    w += ((im.direct ? 0.5 * span : t_stop / dt) * span + 2 * span) / static_cast<double>(stride);
+  }
+  const double sums = 84.0 + static_cast<double>(ims.size());
+  return w + sums * static_cast<double>(ims.size()) * static_cast<double>(M + 1);
+}
+
+// The history's stride on a string with ends: 16 nodes per time unit once Δt is finer.
+long long ends_stride(const Scene& sc, double dt) {
+  return std::max(1LL, static_cast<long long>(std::floor(sc.time_unit() / (16 * dt))));
+}
+
+// A massless moving force on a string with fixed ends (|v| < a): W at t_stop (the end state:
+// t_max, or the time the load reaches an end, "left_span") by the images' trapezoid sums of M
+// panels (ends_deflection), and at the history's nodes t_j = j k Δt (k = ends_stride) with
+// panels at most Δt wide. The largest deflection: the nodes' and the images' arrival times'
+// (W has a kink at each), refined by golden section on W itself between the kinks.
+IntegralRun run_moving_force_ends(const Scene& scene, double dt, long long max_work) {
+  const Params p = params(scene);
+  IntegralRun r;
+  r.path = IntegralPath::MovingForce;
+  const long long stride = ends_stride(scene, dt);
+  const double hs = static_cast<double>(stride) * dt;
+  r.dt = hs;
+  const double t_end = load_end_time(scene);
+  const bool left = t_end <= p.t_max;
+  const double t_stop = left ? t_end : p.t_max;
+  if (!(t_stop > 0)) throw SolverError("integral: the load starts on a fixed end");
+  const std::vector<PathImage> ims = path_images(scene, p, t_stop);
+  const long long M = ends_panels(scene, t_stop, dt);
+  const double predicted = ends_work(p, ims, t_stop, dt, M, stride);
+  if (!(predicted < 9e18)) throw SolverError("integral: too many time steps");
+  check_work(static_cast<long long>(predicted), max_work);
+  const long long J = static_cast<long long>(std::floor(t_stop / hs * (1 + 1e-14)));
+  long long evals = 0;
+  // The history (trace, the scan for the largest deflection): panels at most Δt wide, W' the
+  // nodes' differences (a trace column only).
+  for (long long j = 0; j <= J; ++j) {
+    const double t = std::min(t_stop, static_cast<double>(j) * hs);
+    const EndsDeflection d = ends_deflection(p, ims, t, M, evals, dt);
+    push_node(r, 0.0, 0.0, d.W, p.v2 * t, p.v2);
+    r.force.push_back(p.P);
+  }
+  for (long long j = 0; j <= J && J > 0; ++j) {
+    const long long a = std::max(0LL, j - 1), b = std::min(J, j + 1);
+    r.v[j] = (r.u0[b] - r.u0[a]) / (static_cast<double>(b - a) * hs);
+  }
+  const EndsDeflection e = ends_deflection(p, ims, t_stop, M, evals);
+  r.ended = left;
+  r.end.t = t_stop;
+  r.end.u0 = e.W;
+  r.end.v = e.Wd;
+  r.end.l = p.x0 + p.v2 * t_stop;
+  r.end.w = p.v2;
+  r.max_force = r.min_force = p.P;
+  // The extreme of |W|: candidates the nodes, the kinks (arrival times) and t_stop.
+  std::vector<double> kinks;
+  for (const PathImage& im : ims)
+    if (!im.direct) kinks.push_back(image_arrival(p, im));
+  std::sort(kinks.begin(), kinks.end());
+  double best_t = t_stop, best = e.W;
+  const auto consider = [&](double t, double W) {
+    if (std::abs(W) > std::abs(best)) { best = W; best_t = t; }
+  };
+  for (long long j = 0; j <= J; ++j) consider(static_cast<double>(j) * hs, r.u0[j]);
+  for (double tk : kinks) consider(tk, ends_deflection(p, ims, tk, M, evals).W);
+  {  // golden section on |W| between the kinks around the best candidate
+    const auto it = std::upper_bound(kinks.begin(), kinks.end(), best_t * (1 + 1e-14));
+    const double k_hi = it == kinks.end() ? t_stop : std::min(t_stop, *it);
+    const double k_lo = it == kinks.begin() ? 0.0 : *(it - 1);
+    double lo = std::max(k_lo, best_t - hs), hi = std::min(k_hi, best_t + hs);
+    const auto A = [&](double t) { return std::abs(ends_deflection(p, ims, t, M, evals).W); };
+    const double g = 0.5 * (std::sqrt(5.0) - 1);
+    for (int it2 = 0; it2 < 40 && hi - lo > 1e-13 * std::max(1.0, hi); ++it2) {
+      const double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
+      if (A(c1) > A(c2)) hi = c2; else lo = c1;
+    }
+    const double tm = 0.5 * (lo + hi);
+    consider(tm, ends_deflection(p, ims, tm, M, evals).W);
+  }
+  r.max_deflection = best;
+  r.kernel_evals = evals;
+  const PointState& s = r.end;
+  if (!std::isfinite(s.u0) || !std::isfinite(s.v) || !std::isfinite(r.max_deflection))
+    throw SolverError("integral: non-finite state; the scene is outside the scheme's reach");
+  return r;
+}
+
 // ---- fast convolution: central impact, kernel J1(h(t−s)) -----------------------------
 
 // fftw_planner_mutex (core/numerics/fftw_mutex.hpp): the FFTW planner is not thread-safe.
@@ -968,9 +1212,11 @@ IntegralRun run_h0(const Scene& scene, double dt) {
 Support moving_load_support(const Scene& scene) {
   if (!scene.moving_load()) return Support::yes();
   const ImpactorParams& p = scene.impactor;
-  if (!scene.string.infinite())
-    return Support::no("integral: a moving load on a string with ends is not supported: image "
-                       "sources not implemented");
+  if (!scene.string.infinite() && !p.massless())
+    return Support::no("integral: a mass or a head under a moving load on a string with ends is "
+                       "not supported: the reflected fronts make its contact force jump where "
+                       "they return to the load, and the images' kernels (not convolutions) are "
+                       "implemented for the massless force only (impactor.mass = 0)");
   const ContactParams& c = scene.contact;
   if (c.compliant() && c.hold && !(c.exponent == 1 && c.damping == 0))
     return Support::no("integral: a held compliant head needs the linear spring (exponent = 1, "
@@ -1029,7 +1275,8 @@ IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long 
     if (path == IntegralPath::MovingForce) {
       if (!scene.impactor.massless())
         throw SolverError("integral: the moving-force-quadrature path needs impactor.mass = 0");
-      return run_moving_force(scene, dt, max_work);
+      return scene.string.infinite() ? run_moving_force(scene, dt, max_work)
+                                     : run_moving_force_ends(scene, dt, max_work);
     }
     if (scene.impactor.massless())
       throw SolverError("integral: a massless moving force runs on the moving-force-quadrature path");
@@ -1333,7 +1580,44 @@ Quad<2> balance_free_middle(const Params& p, const IntegralRun& r, double t, dou
 
 }  // namespace
 
+// A massless force on a string with ends: u(x, t) = −(P/(2ρa)) Σ σ ∫ J0(h √q) ds over each
+// image's past inside the cone of (x, t), cut where the load reached an end (adaptive
+// Gauss–Kronrod); u = 0 outside the span. u only (u_x, u_t: NaN).
+FieldValue ends_field(const Scene& scene, const IntegralRun& r, double x, double t) {
+  if (!scene.impactor.massless())
+    throw SolverError("integral: the field on a string with ends is the massless force's only");
+  const Params p = params(scene);
+  FieldValue out;
+  out.u_x = out.u_t = std::numeric_limits<double>::quiet_NaN();
+  out.u = 0;
+  const auto& e = scene.string;
+  if ((e.left_end && x <= *e.left_end) || (e.right_end && x >= *e.right_end) || !(t > 0))
+    return out;
+  const double t_cut = r.ended ? r.end.t : p.t_max;
+  if (!r.ended && t > t_cut * (1 + 1e-14))
+    throw SolverError("integral: field asked at t beyond the computed history");
+  const double c = p.P / (2 * p.rho * p.a);
+  for (const PathImage& im : path_images(scene, p, t, true)) {
+    double sc;
+    if (!image_cut(p, im, x, t, sc)) continue;
+    sc = std::min(sc, t_cut);
+    if (!(sc > 0)) continue;
+    const double D = x - im.X;
+    double I = sc;
+    if (p.h > 0) {
+      auto f = [&](double s) -> Vec<1> {
+        const double rr = std::abs(D - im.V * s) / p.a, tau = t - s;
+        return {::j0(p.h * std::sqrt(std::max(0.0, (tau - rr) * (tau + rr))))};
+      };
+      I = adaptive_gk<1>(f, cuts_below(graded_cuts(p, sc), sc), kFieldRel, kMaxInner).value[0];
+    }
+    out.u -= im.sigma * c * I;
+  }
+  return out;
+}
+
 FieldValue reconstruct_field(const Scene& scene, const IntegralRun& r, double x, double t) {
+  if (!scene.string.infinite()) return ends_field(scene, r, x, t);
   const Params p = params(scene);
   const int size = static_cast<int>(r.f.size());
   if (size < 2) throw SolverError("integral: empty history");
@@ -1421,9 +1705,9 @@ SolverTraits IntegralDiscretisation::traits() {
   t.order_note = "2 (trapezoid), Richardson in even powers";
   t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
   t.compliant_contact = true;  // the compliant-quadrature path (integral.hpp, COMPLIANT HEAD)
-  // Moving loads below the wave speed on a prescribed path (integral.hpp, MOVING LOADS); every
-  // other prescribed path the solver sees has v2 = 0 (fixed by symmetry: bounded strings are
-  // refused), so it is the free one.
+  // Moving loads below the wave speed on a prescribed path (integral.hpp, MOVING LOADS; on a
+  // string with ends the massless force only); every other prescribed path the solver sees has
+  // v2 = 0 (fixed by symmetry: other scenes on bounded strings are refused), so it is the free one.
   t.prescribed_path = true;
   t.moving_load = true;
   // The default scene: --tol 1e-14 is met (estimate 8.8e-15, 0.19 s; 1e-12: 6.5e-14, 0.04 s).
@@ -1436,7 +1720,7 @@ SolverTraits IntegralDiscretisation::traits() {
 Support IntegralDiscretisation::supports(const Scene& scene) const {
   // A moving load's refusals first (they name what it lacks; yes for any other scene).
   if (const Support s = moving_load_support(scene); !s) return s;
-  if (!scene.string.infinite())
+  if (!scene.string.infinite() && !scene.moving_load())
     return Support::no("integral: bounded strings (left_end/right_end) are not supported: image "
                        "sources not implemented");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
@@ -1463,6 +1747,20 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
   m.limit_note = "a level";
   const double mu = scene.time_unit();  // μ (m > 0); a massless moving force's own unit
   const bool h0 = scene.string.support_stiffness == 0;
+  if (path == IntegralPath::MovingForce && !scene.string.infinite()) {
+    // The images' trapezoid sums (run_moving_force_ends), counted as the run counts them:
+    // ~ nodes × panels × images, ×4 a level.
+    const Params p = params(scene);
+    const double t_stop = std::min(load_end_time(scene), p.t_max);
+    const std::vector<PathImage> ims = path_images(scene, p, t_stop);
+    m.work = [p, ims, t_stop, mu, runs](double n, double) {
+      const double dt = mu / n;
+      const double C = std::max(1.0, std::ceil(t_stop / mu * (1 - 1e-12)));
+      const long long stride = std::max(1LL, static_cast<long long>(std::floor(n / 16)));
+      return runs * ends_work(p, ims, t_stop, dt, static_cast<long long>(std::round(C * n)), stride);
+    };
+    return m;
+  }
   m.work = [path, mu, runs, h0](double n, double t_run) {
     const double N = std::max(2.0, t_run / mu * n);
     switch (path) {
@@ -1736,6 +2034,18 @@ class IntegralState {
     return integral_work_model(scene, path, static_cast<double>(max_work), 1);
   }
   void preflight() {
+    // A force on a string with ends: every --tol solve runs two levels at least, and the
+    // second costs ~4× the first (nodes × panels × images): predicted exactly, refused here.
+    if (path == IntegralPath::MovingForce && !scene.string.infinite() && !opt.resolution) {
+      const double w2 = work_model().work(2.0 * set.n_start, scene.run.t_max);
+      if (w2 > set.max_work)
+        throw SolverError("integral: refused before starting: the second level (" +
+                          std::to_string(2 * set.n_start) + " steps per time unit) of a load "
+                          "on a string with ends is predicted at ~" + detail::sci(w2) +
+                          " kernel evaluations (the images' sums over the history), over the " +
+                          detail::sci(set.max_work) + " a level the levels may use; lower "
+                          "run.t_max");
+    }
     if (path == IntegralPath::DirectQuadrature ||
         (path == IntegralPath::Compliant && scene.string.support_stiffness > 0))
       probe_required_levels(scene, path, set.n_start, opt.effective_tol(), max_work);
@@ -1848,6 +2158,16 @@ class IntegralState {
       o.contact.energy_lost = scene.contact.damping > 0 ? lost : 0.0;
     }
     o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
+    // On a string with ends the run stops where the load reaches one (analytic's "left_span").
+    if (!scene.string.infinite() && o.contact.ended) o.contact.end_reason = "left_span";
+    if (!scene.string.infinite()) {
+      // The rounding of the images' sums (h = 0: the rule is exact, the levels agree to the
+      // last bit and their estimate is 0): 1e-15 an image, from below never.
+      const Params p = params(scene);
+      const double t_stop = std::min(load_end_time(scene), p.t_max);
+      const double floor = 1e-15 * static_cast<double>(path_images(scene, p, t_stop).size());
+      o.accuracy.error_estimate = std::max(o.accuracy.error_estimate, floor);
+    }
     o.diagnostics.energy_drift = 0;
     o.diagnostics.wave_momentum_drift = 0;
     o.diagnostics.balance_checked = false;
@@ -1865,7 +2185,11 @@ class IntegralState {
         snap.t = ts;
         const int P = obs.field_points();
         for (int i = 0; i < P; ++i) {
-          const double x = p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1);
+          // The light cone |x − x0| ≤ a t, within the span on a string with ends.
+          const double lo = std::max(p.x0 - p.a * ts, scene.string.left_end.value_or(-HUGE_VAL));
+          const double hi = std::min(p.x0 + p.a * ts, scene.string.right_end.value_or(HUGE_VAL));
+          const double x = scene.string.infinite() ? p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1)
+                                                   : lo + (hi - lo) * i / (P - 1);
           snap.x.push_back(x);
           snap.u.push_back(reconstruct_field(scene, fin, x, ts).u);
         }
@@ -1893,8 +2217,11 @@ class IntegralState {
       if (compliant) tr.compression.push_back(d);
     }
     const double ep = point_energy(scene, fin.end);
+    // A force that reached an end of the span ("left_span") still presses there.
+    const bool span_end = moving && fin.ended && !scene.string.infinite();
     const double f_end =
-        fin.ended  ? 0.0
+        span_end ? scene.impactor.force
+        : fin.ended  ? 0.0
         : moving ? Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.force)
                  : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
     const double d_end =
@@ -2007,7 +2334,8 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   set.rate_safety = 2;  // the estimate from the bests' rate (core/numerics/levels.hpp)
   // The next level's cost, known from this one: refuse rather than hang.
   set.work_growth = c == IntegralPath::DirectQuadrature ||
-                            (c == IntegralPath::Compliant && scene.string.support_stiffness > 0)
+                            (c == IntegralPath::Compliant && scene.string.support_stiffness > 0) ||
+                            (c == IntegralPath::MovingForce && !scene.string.infinite())
                         ? 4.2
                         : 2.5;
   set.max_work = 0.4 * static_cast<double>(max_work);

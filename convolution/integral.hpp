@@ -77,7 +77,41 @@
 //     "moving-force-quadrature"  a massless force (m = 0; time unit 1/h, or the scene's own at
 //       k = 0): the string carries F = P, u0 := W = −(P/(2ρa)) ∫₀ᵗ J0(hγ s) ds by the trapezoid
 //       (W' = −(P/(2ρa)) J0(hγ t) exact at the nodes), the state at t_max interpolated (degree 7).
-//       Never ends.
+//       Never ends on the infinite string.
+//     the massless force on a string with fixed ends (u = 0 at x_L and/or x_R; issue 28), also
+//       "moving-force-quadrature": the image sources. The images of the path x0 + v s are
+//       x0 + 2nL + v s (σ = +1) and 2x_L − x0 + 2nL − v s (σ = −1), L = x_R − x_L, every integer
+//       n (one end: the load and its mirror across it, σ = −1); those whose front reaches the
+//       load by the end are summed: W(t) = −(P/(2ρa)) Σ σ ∫₀^{sc} J0(h √q) ds, q = (t − s)² −
+//       (l(t) − ξ(s))²/a². A subsonic image's past inside the load's backward cone is [0, sc],
+//       sc(t) = min(t, (at − D)/(a − V), (at + D)/(a + V)) in closed form (D = l(t) − X, the
+//       image X + V s), so the jump of the kernel where the image's front arrives is an end of
+//       the interval, never inside it: the integrand is entire in q on [0, sc], and the
+//       trapezoid with M = ⌈t_stop/unit⌉·(unit/Δt) panels (doubling exactly with the levels, at
+//       most Δt wide) has the even-power expansion; W' = −(P/(2ρa)) Σ σ (sc' + ∫ ∂_t J0) by the
+//       same rule (sc' the binding cone line's rate, from the left). The end state is computed
+//       at t_stop itself, no interpolation: t_max, or where the load reaches an end (ended,
+//       end_reason "left_span", as analytic; W = 0 there to rounding: the mirror's interval
+//       and integrand equal the load's). That end is not singular for a force: measured over
+//       ends ∓1 and one end, h = 0 and 1, v/a = 0.2, 0.5, 0.9 (48 solves at --tol 1e-6, the
+//       test MasslessForceMatchesTheImageSources): |W − analytic| ≤ 4.4e-16 (relative to the
+//       time unit), estimates 0 (h = 0: the rule is exact) to 1e-13, ≤ 0.011 s each; W' to
+//       1e-7 of a difference of analytic's W, and the raw order 2.000 in W and W'. Many
+//       reflections: ends ∓0.2, v = 0.01, h = 1, t_max = 19 (~50 images): 1.1 s at --tol 1e-6,
+//       1.8e-15 from analytic (its 8.8 s); ends ∓1, x0 = −0.999, v = 0.05, t_max = 39: h = 1
+//       2.3 s, h = 0 0.11 s (1.8e-15 from analytic, estimate 4e-14). W has a kink where each image's front arrives: the largest deflection
+//       (not covered by the estimate) takes the nodes' and the arrival times' values and a
+//       golden section between the kinks. The history (trace, the scan) is every k-th node,
+//       16 a time unit once Δt is finer (k = ⌊unit/(16Δt)⌋), with panels ≤ Δt, its W' the
+//       nodes' difference (a trace column). Work ~ nodes × panels × images, ×4 a level:
+//       counted before each run (check_work), and a --tol solve whose second level is over
+//       the levels' limit is refused before it starts (k = 100, ends ∓0.2, v = 0.01, t_max =
+//       19: predicted 5e8 > 4e8, refused in 0.01 s). Snapshots: each image's field by
+//       adaptive Gauss–Kronrod, u = 0 outside the span (u only: reconstruct_field's u_x, u_t
+//       are NaN with ends). A mass or a head on a string with ends is refused: its contact
+//       force jumps where the fronts reflected by the ends return (the mass is a fixed point
+//       for a front), and the images' non-convolution kernels are not implemented on the
+//       mass paths.
 //     a compliant head (contact.law = "hertz"; the moving oscillator), also on
 //       "moving-load-convolution": the head m u0'' = F − P, the string under it
 //       W' = −F/(2ρa) + (hγ/(2ρa)) ∫₀ᵗ J1(hγ(t − s)) F(s) ds, δ = W − u0, δ(0) = 0, δ'(0) = v1;
@@ -100,7 +134,8 @@
 //   drifts are not checked (Diagnostics::balance_checked = false: null in the record).
 //   Refused (supports()): a compliant head with a non-integer p that may lift off (its end
 //   would need the compliant path's fitted steps), a held head other than the linear spring, a free
-//   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, bounded strings. A held contact over
+//   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, a mass or a head on a string with ends
+//   (the massless force there is answered, above). A held contact over
 //   many trapped-mode periods (ω* t_max ≳ 1e3, β ≳ 10 and t_max ≳ 1000 μ) needs levels past
 //   the work limit (the trapezoid's phase error grows like ω*³ Δt² t): refused by the levels.
 //
@@ -131,8 +166,11 @@
 //
 // SUPPORTED SCENES
 //   Infinite string, any h ≥ 0, any angle with |v2| < a; the rigid or the compliant contact; a
-//   rigid mass or a massless force as a moving load below the wave speed (MOVING LOADS). Bounded strings are refused
-//   (image sources not implemented). Re-contact after the end is not modelled.
+//   rigid mass or a massless force as a moving load below the wave speed (MOVING LOADS). On a
+//   string with one or two fixed ends: the massless moving force below the wave speed (image
+//   sources, to the end of the span, "left_span"; MOVING LOADS). Other scenes on bounded strings
+//   are refused (impacts: image sources not implemented; a mass or a head under a moving load:
+//   its force's jumps at the reflections' returns). Re-contact after the end is not modelled.
 //
 // RESOLUTION
 //   --resolution N: N time steps per μ = m/(2ρa); error estimated from N/2 (order 2).
@@ -189,7 +227,8 @@ struct IntegralRun {
   IntegralPath path = IntegralPath::Auto;
   bool ended = false;
   PointState end;             // state at the contact end (interpolated) or at t_max
-  double dt = 0;              // grid step of the history below
+  double dt = 0;              // grid step of the history below (a force on a string with
+                              // ends: the history's stride kΔt, MOVING LOADS)
   // Nodal history (t_n = nΔt), l measured from impactor.position; a few nodes past the end.
   std::vector<double> f, v, u0, l, w;
   long long kernel_evals = 0; // Bessel evaluations (direct) or kernel samples (fast)

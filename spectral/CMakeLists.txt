@@ -11,7 +11,7 @@ target_include_directories(stringimpact_spectral PUBLIC
 target_link_libraries(stringimpact_spectral PUBLIC stringimpact::core stringimpact::fftw3)
 
 add_executable(spectral_tests tests/spectral_test.cpp tests/bounded_test.cpp
-  tests/compliant_test.cpp tests/moving_test.cpp)
+  tests/compliant_test.cpp tests/moving_test.cpp tests/moving_ends_test.cpp)
 target_link_libraries(spectral_tests PRIVATE stringimpact::spectral stringimpact::characteristics
   stringimpact::validation GTest::gtest_main)
 gtest_discover_tests(spectral_tests PROPERTIES LABELS "spectral")
@@ -19,4 +19,4 @@ stringimpact_test_labels(spectral_tests LABELS "spectral" SLOW SpectralCentral.M
   SpectralBounded.SemiInfinite SpectralSnapshots.AgreeWithMoc
   SpectralLimits.NeverEndingContactStopsAtTheWorkLimit SpectralCompliant.DefaultSceneMatchesIntegral
   SpectralMoving.UnweightedMassIsCentralImpactAtBetaGamma SpectralMoving.WeightedMassMatchesAnalytic
-  SpectralMoving.HeldOscillatorMatchesIntegral)
+  SpectralMoving.HeldOscillatorMatchesIntegral SpectralMovingEnds.MasslessForceMatchesImages)

@@ -100,7 +100,9 @@
 
 // MOVING LOADS (Scene::moving_load: impactor.force P, contact.hold, impactor.mass = 0, a
 // prescribed path l = x0 + v t; physics.md, "Moving loads"; spectral/moving.cpp)
-//   Only on the infinite string, |v| < a, a rigid contact (SpectralSolver::solve dispatches).
+//   |v| < a, a rigid contact (SpectralSolver::solve dispatches); on the infinite string all
+//   three paths below, on a string with a fixed end only the massless force ("moving-force-
+//   sine-modes").
 //   "fourier-kink-subtracted (in the load's rest frame …)"  a guided mass, m u0'' = F − P, held
 //     (contact.hold: bilateral, F may pull, to t_max) or lifting off at the first zero of F.
 //     The Klein–Gordon operator is Lorentz invariant: in x' = (x − l(t))/γ, t' = γ(t −
@@ -133,7 +135,40 @@
 //   max_deflection is the string's W = u0 + δ under the load, max_compression δ's largest.
 //   Against integral (its convolution, 1e-13) at v/a = 0, 0.5, 0.9, β = 1, K = 10, V0 = 1:
 //   ≤ 1.2e-10 at --tol 1e-6 (estimates 3–6e-8; SpectralMoving.HeldOscillatorMatchesIntegral).
-//   Refused: fixed ends, |v| ≥ a, a free skew path with a moving-load key, a mass with V0 = 0
+//   "moving-force-sine-modes"  the massless force on a string with fixed ends [x_L, x_R]
+//     (moving.cpp, EndsForceSum; Frýba's finite string): u = Σ q_n sin(k_n(x − x_L)), k_n =
+//     nπ/L, ρ(q_n'' + ω_n² q_n) = −(2P/L) sin(k_n ξ(t)), ξ = x0 + v t − x_L, each mode by its
+//     Duhamel integral in closed form (|k_n v| < ω_n: no resonance below a); u0 = Σ q_n sin k_nξ,
+//     u0' = Σ (q_n' sin k_nξ + q_n k_n v cos k_nξ) (the term-by-term series converges to the
+//     mean of the one-sided values, continuous along the load). Summed in closed form: the
+//     quasi-static part −P G(ξ, ξ) (the Green's function of ρ(a² − v²), ρh² on the span),
+//     the free part at h = 0 (Bernoulli polynomials: Σcos nφ/n², Σsin nφ/n) and its first
+//     terms in h²t/(2ak) (Σsin nφ/n³ for u0, Σcos nφ/n² for u0'); h = 0 is exact with no modes.
+//     The remainder over the modes is O(n⁻⁴) in u0, O(n⁻³) in u0' (oscillating factors).
+//     Levels N0, 2N0, … (N0 ≥ 64 with ak ≥ 4h, h²t/(2ak) ≤ 1/2 at N0), at least three, until
+//     the change from the level before (or a quarter of the one before it) is ≤ --tol; the
+//     answer the finest (not extrapolated); --resolution N: N/4, N/2, N. Measured order in N
+//     (ends ∓1, h = 1, v/a = 0.5, x0 0.1, t 1.7; N 64 … 1024): 3.98 in u0, 3.00 in u0'
+//     (SpectralMovingEnds.OrderInModes). The load reaching an end (t_end ≤ t_max) stops the
+//     run there: ended, end_reason "left_span", u0 = 0, u0' the limit along the load. One end
+//     (semi-infinite): a virtual far end at 0.55 (a + |v|) t_stop from x0, beyond the reach of
+//     its echoes. Largest deflection: ≥ 256 samples (16 a period of J0(hγt), 8 a crossing of
+//     the span), golden section; no steady state reported, no snapshots, drifts not evaluated.
+//     Against analytic's image sources (ends ∓1, x0 = 0 and 0.3, h = 0 and 1, v/a = 0.2, 0.5,
+//     0.9, t_max past the first echo; --tol 1e-6): h = 0 within 4e-15 (estimate ≤ 1.5e-13,
+//     rounding), h = 1 within 9.5e-9 … 2.6e-8 (estimates 4.6e-8 … 8.8e-7, 256 … 2048 modes),
+//     each ≤ 0.1 s from the CLI; the largest deflection within 3e-9; left_span and
+//     semi-infinite cases likewise (SpectralMovingEnds.*); also h = 2 … 10, v/a = 0 … 0.9, ends
+//     ∓1 to ∓10, t ≤ 40 (up to 20 echoes): errors 5e-10 … 1.2e-7, estimates above them, ≤ 0.12
+//     s. Not at an echo's arrival: u0' jumps there and the series gives the mean. Cost grows
+//     like h²t·L (the first level): semi-infinite, h = 1, v/a = 0.5: t_max 40 in 0.15 s, 100 in
+//     0.5 s, 300 in 4.4 s; refused before any work where 4 N0 > 4.2e6 modes or the predicted
+//     terms > 2e8 (t_max = 1000 there). analytic's own u0' (moving_force_deflection_ends'
+//     d_dt) is off by multiples of P/(2ρa) in some of these (and at its left_span end); the
+//     tests difference its u0 there.
+//   Refused: a mass or a compliant head on a string with a fixed end (weighted, held or lifting
+//   off, the moving oscillator: the point is not coupled to the sine modes), a force starting
+//   on or outside an end, |v| ≥ a, a free skew path with a moving-load key, a mass with V0 = 0
 //   and P = 0; a compliant head other than the held linear spring (lift-off, p ≠ 1, α > 0),
 //   and the held spring set down at rest (V0 = 0: its time scale is taken from V0).
 //
@@ -155,7 +190,12 @@
 // SUPPORTED SCENES
 //   A guided point (impactor.path = "prescribed") with v2 = 0 is solved as a symmetric impact
 //   (l ≡ x0, l″ not computed), rigid or compliant; v2 ≠ 0 prescribed: a moving load (MOVING
-//   LOADS; the infinite string, rigid, |v2| < a; the boosted scene's limits below apply).
+//   LOADS; rigid, |v2| < a: on the infinite string the massless force, the guided mass and
+//   the held moving oscillator, the boosted scene's limits below applying; with one or two
+//   fixed ends the massless force only, any h ≥ 0, |v2| < a, to t_max or the end it reaches;
+//   the massless force needs no time steps and its run is cheap (≤ 0.1 s at --tol 1e-6 on
+//   ends ∓1, v/a ≤ 0.9, h ≤ 1; more modes for large h²t or v → a: the first level grows like
+//   h² t L and the remainder like 1/(a − |v|)).
 //   Infinite, semi-infinite and fixed–fixed strings, central, off-centre and skew, any h ≥ 0,
 //   with β ≤ 1e4, |v2|/a ≤ 0.9 and β|v2|/a ≤ 60 (beyond, the point step fails or the error
 //   exceeds the estimate: docs/spectral-notes.md), and whose
@@ -292,8 +332,9 @@ struct SpectralDiscretisation {
 };
 
 // The solver: core's driver over the discretisation, and the moving loads (MOVING LOADS,
-// moving.cpp): a massless force by its mode sum, a guided mass at v != 0 by the load's rest
-// frame (the discretisation's central impact, mapped back).
+// moving.cpp): a massless force by its mode sum (the periodic box's modes on the infinite
+// string, the sine modes with a fixed end), a guided mass at v != 0 by the load's rest frame
+// (the discretisation's central impact, mapped back).
 struct SpectralSolver : Driven<SpectralDiscretisation> {
   Outcome solve(const Scene& scene, const SolverOptions& opt) const;
 };

@@ -40,12 +40,12 @@ refused() {
 # --- bad input: exit 2, nothing written ------------------------------------------------
 refused unknown_solver 2 "unknown solver 'nosuch'.*moc.*analytic.*or auto" run --solver nosuch
 refused unknown_scene_key 2 "scene key 'impactor.colour'" run --set impactor.colour=red
-# A moving load (a prescribed path with v2 != 0): a solver whose traits do not declare it is
-# refused it (fd); moc answers it on the infinite string only; a free head off the middle
-# of a string with ends has no exact reduction.
-refused prescribed_moving_load_fd 2 "fd: a moving load .*not modelled by this solver" \
-  run --solver fd --set impactor.path='"prescribed"'
-refused prescribed_moving_load_ends 2 "moc: a moving load .*infinite string only" \
+# A moving load (a prescribed path with v2 != 0): fd refuses a massless force (its u0' does
+# not converge on the grid), moc a guided mass whose run reaches an end (the singular case);
+# a free head off the middle of a string with ends has no exact reduction.
+refused prescribed_moving_load_fd 2 "fd: a massless moving force is not answered" \
+  run "$ROOT/scenes/moving_force.toml" --solver fd
+refused prescribed_moving_load_ends 2 "moc: the guided rigid mass reaches the fixed end .*singular case" \
   run --solver moc --set impactor.path='"prescribed"' --set string.right_end=5
 refused free_head_off_middle 2 "analytic: with a free path .*prescribed" \
   run --solver analytic --set string.support_stiffness=0 --set impactor.angle_deg=0 \

@@ -294,15 +294,17 @@ TEST(MocMovingSupport, RefusesWhatItDoesNotSolve) {
   si::Scene s = guided(1, 0.5, 10);
   EXPECT_TRUE(MocSolver{}.supports(s).ok);
   EXPECT_TRUE(MocSolver::traits().moving_load);
+  // With a fixed end (moc_moving_bounded_test): the guided mass reaching the end before t_max
+  // is the singular case, refused; held at rest next to one end it is solved.
   si::Scene ended = s;
   ended.string.right_end = 5;
   auto sup = MocSolver{}.supports(ended);
   EXPECT_FALSE(sup.ok);
-  EXPECT_NE(sup.reason.find("infinite string only"), std::string::npos) << sup.reason;
+  EXPECT_NE(sup.reason.find("singular"), std::string::npos) << sup.reason;
   si::Scene held = guided(1, 0, 10);
   held.contact.hold = true;
   held.string.left_end = -5;
-  EXPECT_FALSE(MocSolver{}.supports(held).ok);
+  EXPECT_TRUE(MocSolver{}.supports(held).ok);
   // A point with mass above the wave speed stays refused; the massless force there is solved
   // (moc_supersonic_test).
   si::Scene fast = guided(1, 1.5, 10);

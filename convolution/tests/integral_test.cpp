@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -556,9 +558,16 @@ TEST(IntegralMoving, RefusesWhatItDoesNotModel) {
   refused(free_skew, "free skew path");
   refused(moving_force(1, 1.5, 1, 5), "above the wave speed");
   refused(moving_mass(1, -1.2, 1, 1, false, 5), "above the wave speed");
+  // On a string with ends: the massless force is answered (the image sources, below); a mass
+  // (held or not) and a head are refused with the reason.
   si::Scene ends = moving_mass(1, 0.5, 1, 1, false, 5);
   ends.string.right_end = 3;
-  refused(ends, "image sources");
+  refused(ends, "string with ends");
+  ends.contact.hold = true;
+  refused(ends, "massless force only");
+  si::Scene ends_force = moving_force(1, 0.5, 1, 5);
+  ends_force.string.right_end = 3;
+  EXPECT_TRUE(IntegralSolver{}.supports(ends_force).ok);
   // A free central point under a force stays at x0 by symmetry: the prescribed one.
   si::Scene free_central = moving_mass(1, 0, 1, 1, false, 5);
   free_central.impactor.path = si::PathKind::Free;
@@ -863,4 +872,211 @@ TEST(IntegralMovingOscillator, LiftOffIsTheCompliantImpactAtBetaGamma) {
     EXPECT_NEAR(*o.contact.energy_lost, *ref.contact.energy_lost, 1e-6);
     EXPECT_NEAR(*o.contact.min_force, 0, 1e-9);
   }
+}
+
+// ---- a massless moving force on a string with fixed ends (the image sources) ------------
+
+namespace {
+
+struct EndsCase {
+  const char* name;
+  std::optional<double> left, right;
+  double v;
+};
+
+// ρ = T = 1 (a = 1), the load P = 1 from x0 = 0 on the support k = h².
+si::Scene force_with_ends(double h, const EndsCase& c, double t_max) {
+  si::Scene s = moving_force(h * h, c.v, 1, t_max);
+  s.string.left_end = c.left;
+  s.string.right_end = c.right;
+  return s;
+}
+
+MovingForce reference_load(double h, double v) {
+  MovingForce mf;
+  mf.support = h * h;
+  mf.speed = v;
+  return mf;
+}
+
+// W' from the reference's deflection by a difference (its d_dt can be off by a cone line's
+// rate where two limits are close: measured 0.5 at t = 1.9998 on ends ∓1, v = 0.5): centred
+// inside, one-sided (second order) at the end of the span.
+double reference_rate(const MovingForce& mf, const Ends& e, double t, double t_end) {
+  const double eps = 1e-5;
+  const auto W = [&](double s) { return moving_force_deflection_ends(mf, e, s); };
+  if (t + eps > t_end) return (3 * W(t) - 4 * W(t - eps) + W(t - 2 * eps)) / (2 * eps);
+  return (W(t + eps) - W(t - eps)) / (2 * eps);
+}
+
+const std::vector<EndsCase>& ends_cases() {
+  static const std::vector<EndsCase> cases = {
+      {"ends -1,1 v>0", -1.0, 1.0, 0}, {"ends -1,1 v<0", -1.0, 1.0, 0},
+      {"right end 1", std::nullopt, 1.0, 0}, {"left end -1", -1.0, std::nullopt, 0}};
+  return cases;
+}
+
+}  // namespace
+
+// Against analytic's image-source Duhamel integrals (validation/exact/moving_load.hpp): ends ∓1
+// and one end, h = 0 and 1, v/a = 0.2, 0.5, 0.9, to t_max before the load reaches the end (the
+// reflections met it there) and to the end ("left_span"): the deflection within the estimate
+// at --tol 1e-6, W' and the largest deflection (at a reflection's arrival) to 1e-7.
+TEST(IntegralMovingEnds, MasslessForceMatchesTheImageSources) {
+  double worst = 0, worst_est = 0;
+  for (const EndsCase& base : ends_cases())
+    for (double h : {0.0, 1.0})
+      for (double speed : {0.2, 0.5, 0.9})
+        for (bool to_end : {false, true}) {
+          EndsCase c = base;
+          const bool neg = std::string(c.name).find("v<0") != std::string::npos ||
+                           std::string(c.name).find("left end") != std::string::npos;
+          c.v = neg ? -speed : speed;
+          const Ends e{c.left, c.right};
+          MovingForce mf = reference_load(h, c.v);
+          const double t_end = moving_force_end_time(mf, e);
+          ASSERT_TRUE(std::isfinite(t_end));
+          // The first reflection meets the load at 2/(1 + |v|) < t_end: t_max between the two.
+          const double first = 2 / (1 + speed);
+          ASSERT_LT(first, 0.95 * t_end);
+          // (0.45/0.55: off the later images' arrivals, where W' jumps.)
+          const double t_max = to_end ? t_end + 3 : 0.45 * first + 0.55 * t_end;
+          const si::Scene s = force_with_ends(h, c, t_max);
+          const auto t0 = std::chrono::steady_clock::now();
+          const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+          const double wall =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double t_stop = to_end ? t_end : t_max;
+          const double W = moving_force_deflection_ends(mf, e, t_stop);
+          const double Wd = reference_rate(mf, e, t_stop, t_end);
+          SCOPED_TRACE(std::string(c.name) + " h=" + std::to_string(h) + " v=" +
+                       std::to_string(c.v) + (to_end ? " to the end" : " t_max"));
+          EXPECT_EQ(o.cost.path, "moving-force-quadrature");
+          EXPECT_EQ(o.contact.ended, to_end);
+          EXPECT_EQ(o.contact.end_reason, to_end ? "left_span" : "t_max");
+          EXPECT_DOUBLE_EQ(o.contact.duration, t_stop);
+          EXPECT_NEAR(o.contact.slide, c.v * t_stop, 1e-12);
+          const double err = std::abs(o.contact.deflection - W) / s.time_unit();
+          worst = std::max(worst, err);
+          worst_est = std::max(worst_est, o.accuracy.error_estimate);
+          EXPECT_LE(err, o.accuracy.error_estimate);  // no allowance: never understated
+          EXPECT_LE(o.accuracy.error_estimate, 1e-6);
+          if (to_end) {
+            EXPECT_NEAR(o.contact.deflection, 0, 1e-14);  // u = 0 at the end
+          }
+          EXPECT_NEAR(o.contact.normal_velocity, Wd, 1e-7);
+          // The largest deflection: a kink where a reflection arrives, or a smooth extreme;
+          // the reference's on a fine scan with the arrival times added.
+          double ref_max = W;
+          const auto consider = [&](double t) {
+            const double w = moving_force_deflection_ends(mf, e, t);
+            if (std::abs(w) > std::abs(ref_max)) ref_max = w;
+          };
+          for (int i = 0; i <= 200; ++i) consider(t_stop * i / 200);
+          for (double X : {-2.0, 2.0})  // the first images' arrivals (x0 = 0, ends ∓1)
+            for (double t : {(X > 0 ? X / (1 + c.v) : -X / (1 - c.v))})
+              if (t < t_stop) consider(t);
+          ASSERT_TRUE(o.contact.max_deflection.has_value());
+          EXPECT_LE(std::abs(*o.contact.max_deflection), std::abs(ref_max) + 1e-9);
+          EXPECT_NEAR(*o.contact.max_deflection, ref_max, 2e-3 * std::abs(ref_max));
+          EXPECT_FALSE(o.contact.steady_state_deflection.has_value());
+          EXPECT_DOUBLE_EQ(*o.contact.max_force, 1);
+          EXPECT_LT(wall, 2.0);
+          std::printf("ends %-14s h=%g v=%+.1f %-6s t=%.4g W=%+.12f err %.1e est %.1e wall %.3f s\n",
+                      c.name, h, c.v, to_end ? "span" : "t_max", t_stop, o.contact.deflection,
+                      err, o.accuracy.error_estimate, wall);
+        }
+  std::printf("worst error %.2e, worst estimate %.2e\n", worst, worst_est);
+}
+
+// Measured order 2 at raw resolution (the images' trapezoid sums, M panels ∝ 1/Δt), h = 1,
+// ends ∓1, v = 0.5, t_max = 1.9 (after the right end's reflection arrived at 4/3).
+TEST(IntegralMovingEnds, MeasuredOrderIsTwo) {
+  const EndsCase c{"ends", -1.0, 1.0, 0.5};
+  const si::Scene s = force_with_ends(1, c, 1.9);
+  const MovingForce mf = reference_load(1, 0.5);
+  const Ends e{c.left, c.right};
+  const double ref = moving_force_deflection_ends(mf, e, 1.9);
+  const double ref_d = reference_rate(mf, e, 1.9, 2.0);
+  std::vector<double> err, err_d;
+  for (int n : {4, 8, 16, 32}) {
+    const IntegralRun r = integral_run(s, 1.0 / n);
+    EXPECT_FALSE(r.ended);
+    err.push_back(std::abs(r.end.u0 - ref));
+    err_d.push_back(std::abs(r.end.v - ref_d));
+  }
+  for (std::size_t k = 1; k < err.size(); ++k) {
+    const double o = std::log2(err[k - 1] / err[k]), od = std::log2(err_d[k - 1] / err_d[k]);
+    std::printf("ends order dt=1/%d: W %.3f (err %.2e), W' %.3f (err %.2e)\n", 4 << k, o, err[k],
+                od, err_d[k]);
+    EXPECT_NEAR(o, 2.0, 0.1);
+    EXPECT_NEAR(od, 2.0, 0.15);
+  }
+}
+
+// The field of the images (snapshots) against the reference's, u = 0 at the ends and beyond.
+TEST(IntegralMovingEnds, FieldIsTheImageSourcesField) {
+  const EndsCase c{"ends", -1.0, 1.0, 0.5};
+  const si::Scene s = force_with_ends(1, c, 5);
+  const IntegralRun r = integral_run(s, 1.0 / 16);
+  ASSERT_TRUE(r.ended);
+  const MovingForce mf = reference_load(1, 0.5);
+  const Ends e{c.left, c.right};
+  for (double t : {0.7, 1.5, 2.0, 3.0, 6.0})  // after t = 2 the load has left: the string rings
+    for (double x : {-1.2, -1.0, -0.6, 0.0, 0.45, 0.99, 1.0, 1.3}) {
+      const double u = reconstruct_field(s, r, x, t).u;
+      EXPECT_NEAR(u, moving_force_field_ends(mf, e, x, t), 1e-11) << "x=" << x << " t=" << t;
+    }
+  // Not ended (t_max = 1.5): nothing is known past t_max.
+  const si::Scene short_run = force_with_ends(1, c, 1.5);
+  const IntegralRun rs = integral_run(short_run, 1.0 / 16);
+  EXPECT_FALSE(rs.ended);
+  EXPECT_THROW(reconstruct_field(short_run, rs, 0.0, 1.6), si::SolverError);
+}
+
+// The work is predicted before the first run: a load crawling over many reflections is refused
+// up front with the prediction, not after its levels.
+TEST(IntegralMovingEnds, OverLimitWorkIsRefusedUpFront) {
+  const EndsCase c{"ends", -1.0, 1.0, 1e-4};
+  const si::Scene s = force_with_ends(1, c, 1e4);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    IntegralSolver{}.solve(s, tol_opt(1e-6));
+    ADD_FAILURE() << "solved, expected a refusal";
+  } catch (const si::SolverError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("refused before starting"), std::string::npos) << m;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+}
+
+// The trace of a load that reaches the end: the history up to the end (the best level's, every
+// 1/16 of a time unit), closed with the end state; l = x0 + v t, F = P, u0 the deflection under
+// the load (to the level's accuracy), 0 at the end. A load at rest between the ends (v = 0)
+// never reaches one.
+TEST(IntegralMovingEnds, TraceStopsAtTheEndOfTheSpan) {
+  const EndsCase c{"ends", -1.0, 1.0, 0.5};
+  const si::Scene s = force_with_ends(1, c, 5);
+  si::SolverOptions opt = tol_opt(1e-6);
+  opt.record_trace = true;
+  const si::Outcome o = IntegralSolver{}.solve(s, opt);
+  ASSERT_GT(o.trace.t.size(), 20u);
+  EXPECT_DOUBLE_EQ(o.trace.t.back(), 2.0);
+  const MovingForce mf = reference_load(1, 0.5);
+  const Ends e{c.left, c.right};
+  for (std::size_t i = 0; i < o.trace.t.size(); ++i) {
+    const double t = o.trace.t[i];
+    EXPECT_NEAR(o.trace.l[i], 0.5 * t, 1e-12);
+    EXPECT_DOUBLE_EQ(o.trace.contact_force[i], 1.0);
+    EXPECT_NEAR(o.trace.u0[i], moving_force_deflection_ends(mf, e, t), 1e-4) << "t=" << t;
+  }
+  EXPECT_NEAR(o.trace.u0.back(), 0.0, 1e-14);
+  si::Scene rest = force_with_ends(1, c, 3);
+  rest.impactor.tangential_speed = 0;
+  const si::Outcome r = IntegralSolver{}.solve(rest, tol_opt(1e-6));
+  EXPECT_FALSE(r.contact.ended);
+  EXPECT_EQ(r.contact.end_reason, "t_max");
+  MovingForce still = reference_load(1, 0);
+  EXPECT_LE(std::abs(r.contact.deflection - moving_force_deflection_ends(still, e, 3)),
+            r.accuracy.error_estimate + 1e-13);
 }

@@ -114,14 +114,20 @@ double moving_force_deflection_ends(const MovingForce& m, const Ends& e, double 
     const double xi = x - im.X;
     // Along x = x0 + v t the constraint lines move: a τ limit set by (a ∓ V) τ = a t ∓ ξ moves at
     // (a ∓ v)/(a ∓ V) (dξ/dt = v); the integrand is J0(0) = 1 there. A limit at 0 or t_end is fixed.
-    const auto rate = [&](double lim) {
+    // Where both constraint lines pass through the limit (the load at an end, t = t_end: the
+    // mirror's two lines meet there) the one that binds just before t counts: the left
+    // derivative, the larger rate for an upper limit and the smaller for a lower one.
+    const auto rate_of = [&](double lim, bool upper) {
       const double c1 = a - im.V, c2 = a + im.V;
-      if (c1 != 0 && std::abs(lim - (a * t - xi) / c1) <= 1e-12 * std::max(1.0, std::abs(lim)))
-        return (a - v) / c1;
-      if (c2 != 0 && std::abs(lim - (a * t + xi) / c2) <= 1e-12 * std::max(1.0, std::abs(lim)))
-        return (a + v) / c2;
-      return 0.0;
+      const bool on1 =
+          c1 != 0 && std::abs(lim - (a * t - xi) / c1) <= 1e-12 * std::max(1.0, std::abs(lim));
+      const bool on2 =
+          c2 != 0 && std::abs(lim - (a * t + xi) / c2) <= 1e-12 * std::max(1.0, std::abs(lim));
+      const double r1 = on1 ? (a - v) / c1 : 0.0, r2 = on2 ? (a + v) / c2 : 0.0;
+      if (on1 && on2) return upper ? std::max(r1, r2) : std::min(r1, r2);
+      return on1 ? r1 : r2;
     };
+    const auto rate = [&](double lim) { return rate_of(lim, lim == hi); };
     const bool own = im.sigma > 0 && im.X == m.x0;  // the load itself: its limit is τ = t
     double I = hi - lo, dI = 0;
     if (own) {
