@@ -1145,13 +1145,13 @@ void MocGrid::load_extremes(double t_end, double u_end, bool ended) {
   // head_extremes does, so that it is smooth in Δt like the answer (a --tol solve
   // extrapolates it over the levels, MocState::finish).
   const auto extreme = [](const std::vector<double>& x, const std::vector<double>& y, int n,
-                          int sg) {
+                          int sg, bool refine = true) {
     const auto key = [sg](double v) { return sg == 0 ? std::abs(v) : sg * v; };
     int i = 0;
     for (int j = 1; j < n; ++j)
       if (key(y[j]) > key(y[i])) i = j;
     double best = n > 0 ? y[i] : 0.0;
-    if (i > 0 && i + 1 < n) {
+    if (refine && i > 0 && i + 1 < n) {
       const int w0 = std::min(kInterp, n), s0 = window_start(i, w0, n);
       const auto Y = [&](double t) { return lagrange(&x[s0], &y[s0], w0, t); };
       double l0 = x[i - 1], h0 = x[i + 1];
@@ -1172,13 +1172,17 @@ void MocGrid::load_extremes(double t_end, double u_end, bool ended) {
   int nf = static_cast<int>(f.size());
   if (ended && end_mid >= 0) nf = std::min(nf, end_mid);  // a lift-off: the samples before
   while (nf > 0 && hist.tf[nf - 1] > t_end) --nf;
-  double fmin = std::min(f0, extreme(hist.tf, f, nf, -1));
-  double fmax = std::max(f0, extreme(hist.tf, f, nf, 1));
+  // A rigid mass with an end: its force jumps where a reflection arrives (the mass reflects
+  // the front), and an interpolant across the jump overshoots (measured: max_force 532 and
+  // 125 at n = 64, 128 where the sup is 11.19): the samples themselves, not refined.
+  const bool smooth = scene.string.infinite() || compliant || massless;
+  double fmin = std::min(f0, extreme(hist.tf, f, nf, -1, smooth));
+  double fmax = std::max(f0, extreme(hist.tf, f, nf, 1, smooth));
   if (nf == 0) fmin = fmax = f0;
   if (ended) {
     fmin = std::min(fmin, 0.0);
     fmax = std::max(fmax, 0.0);
-  } else if (nf >= 2) {  // the force at t_end itself, from the samples before it
+  } else if (nf >= 2 && smooth) {  // the force at t_end itself, from the samples before it
     const int w0 = std::min(kInterp, nf);
     const double fe = lagrange(&hist.tf[nf - w0], &f[nf - w0], w0, t_end);
     fmin = std::min(fmin, fe);

@@ -1022,7 +1022,11 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
             [&](int k, int) -> std::optional<std::array<double, 2>> {
               return std::array<double, 2>{balances[k].max_deflection, 0.0};
             });
-        if (fx && std::isfinite((*fx)[0]) && std::isfinite((*fx)[1])) {
+        // Not where the force jumps (a rigid mass with an end: the samples nearest a jump move
+        // with Δt, so the levels' extremes are not smooth in it): the answer level's.
+        const bool jumps = !scene.string.infinite() && !scene.contact.compliant() &&
+                           !scene.impactor.massless();
+        if (!jumps && fx && std::isfinite((*fx)[0]) && std::isfinite((*fx)[1])) {
           fmin = (*fx)[0];
           fmax = (*fx)[1];
         }

@@ -126,7 +126,11 @@
 //   (v = a/2, closed form) has u0 errors 1.9e-3 … 2.5e-4 at n = 32 … 256, observed orders
 //   1.00 ± 0.15; the lift-off against the central impact at βγ and the held mass on ends ∓1
 //   against analytic's method of steps (5d) stay within the --tol 1e-3 estimate. The balance
-//   laws are not checked (P and the guide do work: diagnostics.balance_checked false).
+//   laws are not checked (P and the guide do work: diagnostics.balance_checked false). The
+//   record's max_force and min_force are the nodes' values and carry the crossing's force
+//   oscillation (measured on ends ∓1 from −0.6, h = 0, v = a/2, --tol 1e-6: max_force 19.7
+//   where the exact sup is 11.19; the deflection's extreme −1.11091 against −1.11091): read
+//   them from moc or analytic.
 //   Refused, with the measured reason: a massless force (the deflection under a force
 //   crossing the cells oscillates at the crossing rate, so u0' does not converge: 0.09 off
 //   where P/(2ρa) = 0.5 at n = 16 … 512); a lift-off above 0.85a (the crossing's force
