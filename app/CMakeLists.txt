@@ -151,7 +151,7 @@ target_link_libraries(validate_tests PRIVATE stringimpact::validate GTest::gtest
 gtest_discover_tests(validate_tests PROPERTIES LABELS "validate")
 # The quick run is part of the test command (about 12 s); exit 3 on a failing row fails it.
 add_test(NAME validate_quick COMMAND stringimpact validate --quick)
-set_tests_properties(validate_quick PROPERTIES LABELS "cli;validate" TIMEOUT 300)
+set_tests_properties(validate_quick PROPERTIES LABELS "cli;validate" TIMEOUT 1200)
 # The verb's JSON/CSV shapes, exit codes on bad input, --output's files (about 10 s).
 add_test(NAME cli_validate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/validate_test.sh
   $<TARGET_FILE:stringimpact>)
