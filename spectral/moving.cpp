@@ -479,6 +479,22 @@ Scene boosted_scene(const Scene& scene) {
   return b;
 }
 
+// The massless force's sine sum (a force P > 0; its modes and mode terms within the limits),
+// for every string moving_support sends to it.
+static Support sine_sum_support(const Scene& scene) {
+  if (!(scene.impactor.force > 0))
+    return Support::no("spectral: a massless point needs a force P > 0");
+  const EndsSetup e = ends_setup(scene);
+  if (4.0 * e.N0 > kMaxForceModes || ends_work(e) > kMaxEndsWork)
+    return Support::no("spectral: the moving force's sine sum needs at least " +
+                       detail::g3(4.0 * e.N0) + " modes over the span " +
+                       detail::g3(e.xr - e.xl) + " (ak >= 4h and h^2 t/(2ak) <= 1/2 from the "
+                       "first level on), over the limit (" + detail::g3(kMaxForceModes) +
+                       " modes, " + detail::g3(kMaxEndsWork) + " mode terms); a shorter "
+                       "t_max or a softer support fits");
+  return Support::yes();
+}
+
 Support moving_support(const Scene& scene, const SpectralDiscretisation& d) {
   const double a = scene.string.wave_speed(), v = scene.impactor.tangential_speed;
   if (!scene.string.infinite()) {
@@ -499,17 +515,7 @@ Support moving_support(const Scene& scene, const SpectralDiscretisation& d) {
       return Support::no("spectral: a moving force at or above the wave speed (|tangential_speed| "
                          ">= a) on a string with a fixed end is not solved (the sine modes "
                          "resonate at |v| = a); use moc");
-    if (!(scene.impactor.force > 0))
-      return Support::no("spectral: a massless point needs a force P > 0");
-    const EndsSetup e = ends_setup(scene);
-    if (4.0 * e.N0 > kMaxForceModes || ends_work(e) > kMaxEndsWork)
-      return Support::no("spectral: the moving force's sine sum needs at least " +
-                         detail::g3(4.0 * e.N0) + " modes over the span " +
-                         detail::g3(e.xr - e.xl) + " (ak >= 4h and h^2 t/(2ak) <= 1/2 from the "
-                         "first level on), over the limit (" + detail::g3(kMaxForceModes) +
-                         " modes, " + detail::g3(kMaxEndsWork) + " mode terms); a shorter "
-                         "t_max or a softer support fits");
-    return Support::yes();
+    return sine_sum_support(scene);
   }
   if (scene.contact.compliant()) {
     const ContactParams& c = scene.contact;
@@ -528,17 +534,7 @@ Support moving_support(const Scene& scene, const SpectralDiscretisation& d) {
     return Support::no("spectral: a moving load at or above the wave speed (|tangential_speed| "
                        ">= a) is not solved (only |v| < a, by the load's rest frame); use moc");
   if (!(scene.impactor.mass > 0)) {
-    if (!(scene.impactor.force > 0))
-      return Support::no("spectral: a massless point needs a force P > 0");
-    const EndsSetup e = ends_setup(scene);
-    if (4.0 * e.N0 > kMaxForceModes || ends_work(e) > kMaxEndsWork)
-      return Support::no("spectral: the moving force's sine sum needs at least " +
-                         detail::g3(4.0 * e.N0) + " modes over the span " +
-                         detail::g3(e.xr - e.xl) + " (ak >= 4h and h^2 t/(2ak) <= 1/2 from the "
-                         "first level on), over the limit (" + detail::g3(kMaxForceModes) +
-                         " modes, " + detail::g3(kMaxEndsWork) + " mode terms); a shorter "
-                         "t_max or a softer support fits");
-    return Support::yes();
+    return sine_sum_support(scene);
   }
   if (!(scene.impactor.normal_speed > 0) && !(scene.impactor.force > 0))
     return Support::no("spectral: normal_speed must be positive (or a force P > 0 set down)");

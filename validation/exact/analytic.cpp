@@ -2,6 +2,8 @@
 // h0.cpp) and the `analytic` discretisation built on them.
 #include "validation/exact/analytic.hpp"
 
+#include "validation/exact/chebyshev.hpp"
+
 #include "core/numerics/budget.hpp"
 #include "validation/exact/moving_load.hpp"
 #include "validation/exact/moving_mass_ends.hpp"
@@ -1735,16 +1737,6 @@ struct Cheb {
 const Cheb& cheb() {
   static const Cheb c;
   return c;
-}
-
-double clenshaw(const std::vector<double>& c, double x) {
-  double b1 = 0, b2 = 0;
-  for (std::size_t k = c.size() - 1; k >= 1; --k) {
-    const double b0 = c[k] + 2 * x * b1 - b2;
-    b2 = b1;
-    b1 = b0;
-  }
-  return c[0] + x * b1 - b2;
 }
 
 double cheb_tail(const std::vector<double>& c) {

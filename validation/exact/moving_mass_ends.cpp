@@ -1,5 +1,7 @@
 #include "validation/exact/moving_mass_ends.hpp"
 
+#include "validation/exact/chebyshev.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -45,16 +47,6 @@ struct Cheb1 {
 const Cheb1& cheb1() {
   static const Cheb1 c;
   return c;
-}
-
-double clenshaw(const std::vector<double>& c, double x) {
-  double b1 = 0, b2 = 0;
-  for (std::size_t k = c.size() - 1; k >= 1; --k) {
-    const double b0 = c[k] + 2 * x * b1 - b2;
-    b2 = b1;
-    b1 = b0;
-  }
-  return c[0] + x * b1 - b2;
 }
 
 double tail(const std::vector<double>& c) { return std::abs(c[kN - 1]) + std::abs(c[kN - 2]); }
