@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <exception>
 #include <fstream>
 #include <set>
@@ -233,6 +234,108 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
     }
   };
   const std::size_t t = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, jobs)));
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < t; ++k) threads.emplace_back(work);
+  work();
+  for (auto& th : threads) th.join();
+  if (first) std::rethrow_exception(first);
+}
+
+// ---- the order of the points ------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::size_t> axis_indices(const std::vector<std::size_t>& shape, std::size_t i) {
+  std::vector<std::size_t> idx(shape.size());
+  for (std::size_t k = shape.size(); k-- > 0;) {
+    idx[k] = i % shape[k];
+    i /= shape[k];
+  }
+  return idx;
+}
+
+std::size_t stride_of(std::size_t points) { return points >= 2 * pilot_stride ? pilot_stride : 1; }
+
+}  // namespace
+
+bool is_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
+  const auto idx = axis_indices(shape, i);
+  for (std::size_t k = 0; k < shape.size(); ++k)
+    if (idx[k] % stride_of(shape[k]) != 0 && idx[k] != shape[k] - 1) return false;
+  return true;
+}
+
+std::size_t nearest_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
+  const auto idx = axis_indices(shape, i);
+  std::size_t flat = 0;
+  for (std::size_t k = 0; k < shape.size(); ++k) {
+    const std::size_t s = stride_of(shape[k]), last = shape[k] - 1;
+    std::size_t r = (idx[k] + s / 2) / s * s;  // the nearest multiple of the stride
+    if (r > last || last - idx[k] < (r > idx[k] ? r - idx[k] : idx[k] - r)) r = last;
+    flat = flat * shape[k] + r;
+  }
+  return flat;
+}
+
+void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& todo,
+                        std::vector<double> seconds, int jobs,
+                        const std::function<double(std::size_t)>& fn) {
+  std::vector<std::size_t> order, rest;
+  for (std::size_t i : todo) (is_pilot(shape, i) ? order : rest).push_back(i);
+  const std::size_t pilots = order.size();
+  std::vector<std::atomic<double>> took(seconds.size());
+  std::vector<std::atomic<bool>> running(seconds.size());
+  for (std::size_t i = 0; i < seconds.size(); ++i) took[i] = seconds[i];
+  for (std::size_t i : todo) running[i] = true;
+  order.insert(order.end(), rest.begin(), rest.end());
+  std::once_flag sorted;
+  // The rest, slowest first by its nearest pilot point (see points.hpp), sorted once by the
+  // first thread to run out of pilot points; the others wait for it (a sort of at most a
+  // million keys).
+  const auto sort_rest = [&] {
+    std::vector<double> known;
+    for (std::size_t i = 0; i < took.size(); ++i)
+      if (is_pilot(shape, i) && !std::isnan(took[i].load())) known.push_back(took[i]);
+    double median = 0;
+    if (!known.empty()) {
+      std::nth_element(known.begin(), known.begin() + known.size() / 2, known.end());
+      median = known[known.size() / 2];
+    }
+    std::vector<std::pair<double, std::size_t>> keyed;
+    keyed.reserve(rest.size());
+    for (std::size_t i : rest) {
+      const std::size_t p = nearest_pilot(shape, i);
+      const double t = took[p];
+      keyed.emplace_back(!std::isnan(t)   ? t
+                         : running[p]     ? std::numeric_limits<double>::infinity()
+                                          : median,
+                         i);
+    }
+    std::stable_sort(keyed.begin(), keyed.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t k = 0; k < keyed.size(); ++k) order[pilots + k] = keyed[k].second;
+  };
+  // After a failure at point f, only the points below f not yet started are still solved, so
+  // that the failure reported is the lowest point that fails, whatever the order.
+  std::atomic<std::size_t> next{0}, lowest{std::numeric_limits<std::size_t>::max()};
+  std::mutex m;
+  std::exception_ptr first;
+  const auto work = [&] {
+    for (std::size_t k; (k = next++) < order.size();) {
+      if (k >= pilots) std::call_once(sorted, sort_rest);
+      const std::size_t i = order[k];
+      if (i >= lowest) continue;
+      try {
+        took[i] = fn(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        if (i < lowest) first = std::current_exception(), lowest = i;
+      }
+      running[i] = false;
+    }
+  };
+  const std::size_t t =
+      std::min<std::size_t>(order.size(), static_cast<std::size_t>(std::max(1, jobs)));
   std::vector<std::thread> threads;
   for (std::size_t k = 1; k < t; ++k) threads.emplace_back(work);
   work();

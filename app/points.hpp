@@ -5,8 +5,9 @@
 // scan_values); `--grid KEY=[log:]A:B:N` (repeatable) the product of the axes, point i in
 // row-major order (the first axis slowest): the order of sweep.csv whatever the parallelism.
 // SHARDS: shard I of N (1 <= I <= N) owns the points i with i mod N = I − 1 (round-robin, so
-// that a cost that grows along an axis is spread evenly). THREADS: parallel_for hands the
-// points out one at a time to J threads; results are stored by index, never by finishing order.
+// that a cost that grows along an axis is spread evenly). THREADS: parallel_for_pilot hands the
+// points out one at a time to J threads, a pilot first and then the rest slowest first (below);
+// results are stored by index, never by finishing order.
 // JOURNAL (DIR/sweep-points.jsonl): one line per finished point (and per bisection point of
 // the jump location), `JSON CRC\n` with CRC the
 // CRC-32 of the JSON text in 8 hex digits, appended with one write(2) (O_APPEND) as each point
@@ -77,6 +78,30 @@ int default_jobs();
 // fn(0) … fn(n − 1) on `jobs` threads (the calling thread among them). After an exception
 // no new index is started; the one of the lowest index is rethrown once all have stopped.
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn);
+
+// The order a sweep solves its points in. Their costs differ by orders of magnitude (a
+// grazing impact's levels cost a thousand head-on ones) and the slow ones cluster in one
+// corner of the grid; handed out in index order, a slow corner at the end leaves one thread
+// working alone while the others wait. So the pilot goes first: every `pilot_stride`-th
+// value of each axis with 2 * pilot_stride points or more, and its last value (every value of
+// a shorter axis). Then the rest, slowest first by the time its nearest pilot point took: a
+// pilot point still running when the pilot has been handed out counts as slower than any
+// finished one (it is the likely slow corner), one whose time is unknown (another shard's) as
+// the median. Ties keep index order. The pilot is 1/16 of a two-key grid.
+inline constexpr std::size_t pilot_stride = 4;
+// Is the point of flat index i (row-major over `shape`, the values per axis) in the pilot;
+// and its nearest pilot point (itself if it is one).
+bool is_pilot(const std::vector<std::size_t>& shape, std::size_t i);
+std::size_t nearest_pilot(const std::vector<std::size_t>& shape, std::size_t i);
+
+// fn(todo[k]) for every k on `jobs` threads, in the order above. `seconds[i]`: the time point
+// i took where known (a resumed sweep's journal), NaN where not (size: the product of
+// `shape`); fn returns the seconds its point took. After an exception at point f only the
+// points below f not yet started are still solved, and the exception of the lowest point that
+// failed is rethrown once all have stopped: the same point as in index order.
+void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& todo,
+                        std::vector<double> seconds, int jobs,
+                        const std::function<double(std::size_t)>& fn);
 
 // ---- the journal ------------------------------------------------------------------------------
 // A line is {"i": INDEX, …} for a point of the sweep, {"b": [VALUES], …} for a bisection point.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -77,8 +78,16 @@ std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
               << "\n";
   si::JournalWriter journal(std::filesystem::path(a.output) / journal_name);
   Progress progress(a.progress, owned, owned - todo.size(), todo.size());
-  si::parallel_for(todo.size(), s.jobs, [&](std::size_t k) {
-    const std::size_t i = todo[k];
+  // The pilot first, then the rest slowest first (points.hpp: parallel_for_pilot).
+  std::vector<std::size_t> shape;
+  if (s.grid_mode)
+    for (const auto& v : s.grid.values) shape.push_back(v.size());
+  else
+    shape.push_back(s.points);
+  std::vector<double> took(s.points, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < s.points; ++i)
+    if (d.records[i]) took[i] = d.records[i]->wall_seconds;
+  si::parallel_for_pilot(shape, todo, std::move(took), s.jobs, [&](std::size_t i) {
     const auto t0 = std::chrono::steady_clock::now();
     const si::Outcome o =
         solve_point(*s.entry, s.scene(i), s.sopt, s.where(i),
@@ -88,6 +97,7 @@ std::size_t solve_missing(const VaryArgs& a, const SweepSetup& s, SweepDir& d) {
     journal.append(r);
     d.records[i] = std::move(r);
     progress.tick();
+    return dt.count();
   });
   return todo.size();
 }

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -132,6 +133,93 @@ TEST(ParallelFor, EveryIndexOnceAndTheLowestFailure) {
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "7");
+  }
+}
+
+// The pilot of a 40 x 25 grid: every 4th value of each axis and the last, 11 x 7 points; the
+// nearest pilot of any point is one, within half a stride on each axis (or the axis's last).
+TEST(PilotOrder, PilotIsEveryFourthValueAndTheLastAndNearestIsClose) {
+  const std::vector<std::size_t> shape = {40, 25};
+  std::size_t pilots = 0;
+  for (std::size_t i = 0; i < 1000; ++i) {
+    pilots += si::is_pilot(shape, i);
+    const std::size_t p = si::nearest_pilot(shape, i);
+    ASSERT_TRUE(si::is_pilot(shape, p)) << i;
+    const auto d = [](std::size_t a, std::size_t b) { return a > b ? a - b : b - a; };
+    EXPECT_LE(d(p / 25, i / 25), 2u) << i;
+    EXPECT_LE(d(p % 25, i % 25), 2u) << i;
+    if (si::is_pilot(shape, i)) {
+      EXPECT_EQ(p, i);
+    }
+  }
+  EXPECT_EQ(pilots, 11u * 7u);
+  // A short axis (fewer than 8 values) is all pilot.
+  for (std::size_t i = 0; i < 5 * 3; ++i) EXPECT_TRUE(si::is_pilot({5, 3}, i)) << i;
+}
+
+// Every point once, the pilot first, then the rest slowest first: with one thread, the first
+// point after the pilot lies next to the slow corner; a resumed sweep's known times count.
+TEST(PilotOrder, EveryPointOncePilotFirstThenSlowestFirst) {
+  const std::vector<std::size_t> shape = {40, 25};
+  const std::size_t slow = 39 * 25 + 0;  // the last line's first point, a pilot
+  const auto cost = [&](std::size_t i) { return i == slow ? 1.0 : 1e-6 * (i % 7); };
+  const std::vector<double> unknown(1000, std::nan(""));
+  for (int jobs : {1, 2, 5}) {
+    std::vector<std::size_t> todo(1000);
+    for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = i;
+    std::vector<std::atomic<int>> seen(1000);
+    std::mutex m;
+    std::vector<std::size_t> order;
+    si::parallel_for_pilot(shape, todo, unknown, jobs, [&](std::size_t i) {
+      ++seen[i];
+      std::lock_guard<std::mutex> lock(m);
+      order.push_back(i);
+      return cost(i);
+    });
+    EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](const auto& c) { return c == 1; }));
+    if (jobs != 1) continue;
+    for (std::size_t k = 0; k < 77; ++k) EXPECT_TRUE(si::is_pilot(shape, order[k])) << k;
+    EXPECT_EQ(si::nearest_pilot(shape, order[77]), slow);
+  }
+  // Resumed: the pilot is done (its times in the journal); only the rest is solved, the slow
+  // corner's neighbours first.
+  std::vector<double> known(1000, std::nan(""));
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < 1000; ++i)
+    if (si::is_pilot(shape, i))
+      known[i] = cost(i);
+    else
+      todo.push_back(i);
+  std::vector<std::size_t> order;
+  si::parallel_for_pilot(shape, todo, known, 1, [&](std::size_t i) {
+    order.push_back(i);
+    return cost(i);
+  });
+  ASSERT_EQ(order.size(), 1000u - 77u);
+  EXPECT_EQ(si::nearest_pilot(shape, order[0]), slow);
+}
+
+TEST(PilotOrder, TheLowestFailedPointIsRethrown) {
+  std::vector<std::size_t> todo(200);
+  for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = i;
+  for (int jobs : {1, 2, 5}) {
+    // Point 32 is in the pilot (solved early), 7 is not, and nothing above 32 is started after
+    // it failed: 7 is reported, as in index order.
+    std::atomic<int> above{0};
+    try {
+      si::parallel_for_pilot({200}, todo, std::vector<double>(200, std::nan("")), jobs,
+                             [&](std::size_t i) -> double {
+                               if (i == 7 || i == 32) throw std::runtime_error(std::to_string(i));
+                               if (i > 40 && !si::is_pilot({200}, i)) ++above;
+                               return 0;
+                             });
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "7");
+    }
+    if (jobs == 1) {
+      EXPECT_EQ(above, 0);
+    }
   }
 }
 
