@@ -78,13 +78,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // returns: that is off by P/(2ρa) close to an end and at t_end itself (e.g. h = 0, v = 0.5,
 // ends ∓1, x0 = 0: 1.5 at t = 1.999 against the exact slope 1.0, −0.333 at t = 2).
 std::pair<double, double> exact(const si::Scene& s, double t, double dl) {
-  si::validation::MovingForce mf;
-  mf.rho = s.string.density;
-  mf.tension = s.string.tension;
-  mf.support = s.string.support_stiffness;
-  mf.force = s.impactor.force;
-  mf.speed = s.impactor.tangential_speed;
-  mf.x0 = s.impactor.position;
+  const si::validation::MovingForce mf = si::validation::moving_force_of(s);
   const si::validation::Ends ends{s.string.left_end, s.string.right_end};
   double xs[7], ys[7];
   for (int k = 0; k < 7; ++k) {

@@ -40,14 +40,7 @@ si::Scene supersonic(double k, double v, double t_max, double P = 1, double x0 =
 }
 
 si::validation::MovingForce exact_of(const si::Scene& s) {
-  si::validation::MovingForce mf;
-  mf.rho = s.string.density;
-  mf.tension = s.string.tension;
-  mf.support = s.string.support_stiffness;
-  mf.force = s.impactor.force;
-  mf.speed = s.impactor.tangential_speed;
-  mf.x0 = s.impactor.position;
-  return mf;
+  return si::validation::moving_force_of(s);
 }
 
 // The largest |u − exact| over the snapshots of one run at step dt, and the field's scale.

@@ -2992,13 +2992,7 @@ struct MovingForceRun {
   MovingForce mf;
   double a = 1, h = 0, gamma = 0;
   bool subsonic = true;
-  explicit MovingForceRun(const Scene& s) {
-    mf.rho = s.string.density;
-    mf.tension = s.string.tension;
-    mf.support = s.string.support_stiffness;
-    mf.force = s.impactor.force;
-    mf.speed = s.impactor.tangential_speed;
-    mf.x0 = s.impactor.position;
+  explicit MovingForceRun(const Scene& s) : mf(moving_force_of(s)) {
     a = s.string.wave_speed();
     h = s.string.support_frequency();
     subsonic = std::abs(mf.speed) < a;

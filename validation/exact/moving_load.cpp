@@ -10,7 +10,21 @@
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/special_functions/bessel.hpp>
 
+#include "core/scene.hpp"
+
 namespace stringimpact::validation {
+
+MovingForce moving_force_of(const Scene& s) {
+  MovingForce m;
+  m.rho = s.string.density;
+  m.tension = s.string.tension;
+  m.support = s.string.support_stiffness;
+  m.force = s.impactor.force;
+  m.speed = s.impactor.tangential_speed;
+  m.x0 = s.impactor.position;
+  return m;
+}
+
 namespace {
 
 void check(const MovingForce& m) {

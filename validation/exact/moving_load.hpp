@@ -20,6 +20,10 @@
 #include <optional>
 #include <vector>
 
+namespace stringimpact {
+struct Scene;
+}
+
 namespace stringimpact::validation {
 
 struct MovingForce {
@@ -28,6 +32,10 @@ struct MovingForce {
   double speed = 0;                          // v, |v| ≠ a
   double x0 = 0;                             // where the load is at t = 0
 };
+
+// The load of a moving-load scene: string.density, tension, support_stiffness; impactor.force,
+// tangential_speed, position.
+MovingForce moving_force_of(const Scene& s);
 
 // u(x, t), to a relative 1e-13 where rounding allows (adaptive Gauss–Kronrod, 61 points, at
 // most 2^12 pieces); 0 for t ≤ 0.

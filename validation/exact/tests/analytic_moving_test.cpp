@@ -39,14 +39,7 @@ si::Scene moving(double mass, double force, double v, double v1, double k, doubl
 }
 
 si::validation::MovingForce duhamel(const si::Scene& s) {
-  si::validation::MovingForce m;
-  m.rho = s.string.density;
-  m.tension = s.string.tension;
-  m.support = s.string.support_stiffness;
-  m.force = s.impactor.force;
-  m.speed = s.impactor.tangential_speed;
-  m.x0 = s.impactor.position;
-  return m;
+  return si::validation::moving_force_of(s);
 }
 
 TEST(AnalyticMoving, Massless_force_matches_the_Duhamel_field_below_the_wave_speed) {
