@@ -165,9 +165,10 @@ Support MocDiscretisation::supports(const Scene& scene) const {
         "moc: a prescribed path at or above the wave speed (|tangential_speed|/wave_speed = " +
         detail::sci(std::abs(ip.tangential_speed) / scene.string.wave_speed()) +
         "): the load outruns its own waves and the fitted grid (the point's characteristics "
-        "emitted behind it) does not exist; solved only for a massless force (a point with "
-        "mass, or a compliant head, is not; the exact field is "
-        "validation/exact/moving_load.hpp)");
+        "emitted behind it) does not exist; solved for a massless force and a rigid mass set "
+        "down at rest (impactor.normal_speed = 0: it rides as the force P on string at rest); "
+        "a mass arriving with a normal speed would need an impulse the attached contact has no "
+        "law for, and a compliant head (the supersonic oscillator) is not modelled");
   if (std::abs(scene.impactor.tangential_speed) >= scene.string.wave_speed())
     return Support::no("moc: |tangential_speed| must be below the wave speed");
   if (!scene.string.infinite() &&

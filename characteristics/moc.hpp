@@ -366,7 +366,11 @@
 //
 //   Above the wave speed (a massless force, |v| > a, infinite string; supersonic.cpp). The path
 //   is spacelike: ahead of the load the string is at rest, so u(l(t), t) = 0 exactly, and the
-//   wake is the Mach wedge between the path and the front x − x0 = −a t sign(v). The jump
+//   wake is the Mach wedge between the path and the front x − x0 = −a t sign(v). A rigid mass
+//   set down at rest (impactor.normal_speed = 0, held or not) is the same run: continuity pins
+//   it to u0 = 0, so u0″ = 0 and F = P (its wake equals the force's, moc_supersonic_test); one
+//   with a normal speed (an impulse at t = 0 the attached contact has no law for) and the
+//   compliant head (the supersonic oscillator) are refused. The jump
 //   ρ(a² − v²)[u_x] = P (the string ρu_tt − Tu_xx + ku = −P δ(x − l(t)), [u_x] = right − left)
 //   gives the Cauchy data just behind the load: u = 0, u_x = sign(v) P/(ρ(v² − a²)),
 //   u_t = −v u_x; with u = 0 on the front it is a Cauchy–Goursat problem inside the wedge.

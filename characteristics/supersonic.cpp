@@ -14,7 +14,12 @@
 namespace stringimpact::characteristics {
 
 bool supersonic_load(const Scene& scene) {
-  return scene.string.infinite() && scene.impactor.massless() && scene.impactor.prescribed() &&
+  // A rigid mass set down on the string (v1 = 0) rides on string at rest above the wave speed:
+  // continuity pins it to u0 = u(l, t) = 0, so u0'' = 0 and F = P, the massless force's wake
+  // (docs/methods.md, "The supersonic mass").
+  const bool rides = scene.impactor.massless() ||
+                     (!scene.contact.compliant() && scene.impactor.normal_speed == 0);
+  return scene.string.infinite() && rides && scene.impactor.prescribed() &&
          std::abs(scene.impactor.tangential_speed) > scene.string.wave_speed();
 }
 
