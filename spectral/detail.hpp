@@ -835,6 +835,9 @@ struct Geometry {
 
 // The geometry of an infinite string (spectral.cpp) and of one with a fixed end (bounded.cpp).
 Geometry periodic_geometry(const Scene& scene);
+// A held contact over a support, symmetric, on the infinite string (rigid or the held linear
+// spring): the periodic runner's start reference applies (spectral.cpp; MOVING LOADS).
+bool start_reference_scene(const Scene& s);
 Geometry sine_geometry(const Scene& scene);
 
 }  // namespace stringimpact::spectral::detail

@@ -77,14 +77,21 @@ struct ForceSum {
   }
 };
 
-// The largest |u0| over [0, t_max] (signed): samples, then golden section around the largest.
+// The largest |u0| over [0, t_max] (signed): samples on a coarser sum (N/16 modes a side, at
+// least 256: they only locate the largest), then golden section around it on the answer's.
 double force_max_deflection(const ForceSum& f, double t_max, int samples) {
   double best = 0, tb = 0;
+  ForceSum c = f;
+  c.N = std::min(f.N, std::max(256, f.N / 16));
   for (int i = 1; i <= samples; ++i) {
     const double t = t_max * i / samples;
     double u, ud;
-    f.at(t, u, ud);
+    c.at(t, u, ud);
     if (std::abs(u) > std::abs(best)) { best = u; tb = t; }
+  }
+  if (tb > 0) {
+    double ud;
+    f.at(tb, best, ud);
   }
   if (tb < t_max) {
     const double dt = t_max / samples;
@@ -108,7 +115,7 @@ Outcome massless_solve(const Scene& scene, const SolverOptions& opt) {
   const int samples = static_cast<int>(std::min(1e5, std::max(64.0, 16 * h * g * T / pi)));
   const double tol = opt.effective_tol();
   // The levels: N = 256, 512, … modes each side; the answer the finest (not extrapolated), its
-  // estimate the change from the level before (order ≥ 2, oscillating in N: not divided).
+  // estimate twice the change from the level before (order ≥ 2, oscillating in N: not divided).
   const bool fixed = opt.resolution.has_value();
   int N = fixed ? std::max(8, *opt.resolution / 2) : 256;
   double u = 0, ud = 0, pu = 0, pud = 0, est = 1, prev_est = 1;
@@ -121,7 +128,9 @@ Outcome massless_solve(const Scene& scene, const SolverOptions& opt) {
     work += N;
     if (levels > 0) {
       prev_est = est;
-      est = std::max(std::abs(u - pu) / (V * tu), std::abs(ud - pud) / V);
+      // Twice the change: the remainder oscillates in N, and the finest level's error was
+      // measured at 1.0× the change (h = 0.1, v/a = 0.2).
+      est = 2 * std::max(std::abs(u - pu) / (V * tu), std::abs(ud - pud) / V);
     }
     pu = u;
     pud = ud;
@@ -159,8 +168,8 @@ Outcome massless_solve(const Scene& scene, const SolverOptions& opt) {
   o.contact.max_deflection = force_max_deflection(f, T, samples);
   o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
   o.accuracy.error_estimate = est;
-  o.accuracy.method = std::string("fourier-mode-sum (the level before; order 2 in M, not "
-                                  "extrapolated)") + stopped;
+  o.accuracy.method = std::string("fourier-mode-sum (twice the change from the level before; "
+                                  "order 2 in M, not extrapolated)") + stopped;
   if (!fixed) {
     o.accuracy.requested_tol = tol;
     o.accuracy.tolerance_met = est <= tol;

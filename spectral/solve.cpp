@@ -345,6 +345,10 @@ DriverSettings SpectralDiscretisation::settings(const Scene& scene, const Solver
   S.need_estimate = true;
   LevelSettings& set = S.levels;
   set.exponents = traits().error_exponents;
+  // The start reference (MOVING LOADS): no arrival, the fronts' chirp taken by the reference;
+  // the error is the cut-off's step, O(M⁻³) from the first level (ratios 7.9 per doubling at
+  // β = 10): the table starts at 3.
+  if (start_reference_scene(solved)) set.exponents = {3, 4, 5, 6, 7};
   set.n_start = start_resolution(scene);
   set.max_levels = 14;
   set.rounding_per_step = 0;

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <string>
 
@@ -39,15 +40,34 @@ constexpr double kMaxSkewRun = 50.0;
 
 // The box and the step of a run at M modes with horizon H (PeriodicRunner; predict_periodic): the box
 // L = 2.2 a H holds the light cone up to t_limit with the fronts 2 % of it apart, and Δt keeps
-// the phase (ω + a|k|)Δt of every mode ≤ kPhase (also ≤ μ/8 and ≤ H/48).
+// the phase (ω + a|k|)Δt of every mode ≤ kPhase (also ≤ μ/8 and ≤ H/48). With the start
+// reference (a held contact over a support, MOVING LOADS) the fronts are the reference's, whose
+// tail is exact while no image has reached the point: L = 1.1 a H, t_limit = 0.95 L/a (the
+// point's own image arrives at L/a), half the modes for the same cut-off.
 struct PeriodicGrid {
   double L, t_limit, dt;
 };
-PeriodicGrid periodic_grid(double a, double h, double mu, double M, double H) {
-  const double L = 2.2 * a * H, kmax = 2 * pi / L * std::floor(M / 2);
+PeriodicGrid periodic_grid(double a, double h, double mu, double M, double H, bool ref) {
+  const double L = (ref ? 1.1 : 2.2) * a * H, kmax = 2 * pi / L * std::floor(M / 2);
   const double dt = kPhase / (std::sqrt(a * a * kmax * kmax + h * h) + a * kmax);
-  return {L, 0.49 * L / a, std::min({dt, mu / 8, H / 48})};
+  return {L, (ref ? 0.95 : 0.49) * L / a, std::min({dt, mu / 8, H / 48})};
 }
+
+}  // namespace
+
+namespace detail {
+// The scenes the start reference applies to (PeriodicRunner::ref_setup): a held contact,
+// symmetric (l ≡ x0: the load's rest frame), on the infinite string over a support, rigid or
+// the held linear spring.
+bool start_reference_scene(const Scene& s) {
+  if (!s.contact.hold || !s.string.infinite() || !symmetric_impact(s)) return false;
+  if (!(s.string.support_frequency() > 0)) return false;
+  if (s.contact.compliant() && (s.contact.exponent != 1 || s.contact.damping != 0)) return false;
+  return true;
+}
+}  // namespace detail
+
+namespace {
 
 // The sums a kink correction needs at one point: Σ_{1≤|n|≤M/2} e^{ik d}/(L(ik)²) and its
 // x-derivative, for a kink at distance d.
@@ -112,6 +132,16 @@ class PeriodicRunner {
   double kink_tail() const { return -L_ * trigamma(Mh_ + 1) / (2 * pi * pi); }
   double string_energy(double& momentum, double F, double w, double l, double t) const;
   void snapshot(double ts, int n);
+  // The start reference (spectral.hpp, MOVING LOADS): a held contact over a support (h > 0)
+  // on the infinite string, symmetric. F_ref(s) = e^{−λs} Σ_k b_k s^k/k! matches F and its
+  // first three derivatives at 0+; the tail |n| > M/2 of its modes' velocity at the point is taken
+  // exactly (its infinite-string value, J1 quadrature, less its modes ≤ M/2 in closed form) and
+  // stands for the fronts' kinks, whose Klein–Gordon transport (the phase h²t/(2ak)) the
+  // kink functions only expand; the point kink keeps the rest, F − F_ref.
+  void ref_setup();
+  void ref_extend(int node);  // ref_corr_ up to node
+  double ref_force(double t, double& rate) const;
+  double ref_exact_rate(double t) const;
 
   const Scene& scene_;
   SpectralSettings st_;
@@ -145,6 +175,12 @@ class PeriodicRunner {
   std::size_t next_snap_ = 0;
   SpectralRun out_;
   double F0_ = 0;                     // the force at 0+
+  bool ref_ = false;
+  double ref_lam_ = 0, ref_dg_ = 0;
+  std::array<double, 4> ref_b_{}, ref_B_{};
+  std::vector<cplx> ref_A_, ref_ph_, ref_step_;
+  std::vector<double> ref_I_;     // ∫₀ᵗ J1(h(t − s)) F_ref(s) ds on the grid t = j ref_dg_
+  std::vector<double> ref_corr_;  // the velocity row's correction at each node
   double E0_ = 0, P0_ = 0, Ps_ = 0;   // the energy and momentum at 0+, the momentum's scale
   long long work_ = 0;
 };
@@ -164,7 +200,8 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
   Mh_ = st.modes / 2;
   check_memory(Mh_ + 1.0, (std::to_string(st.modes) + " Fourier modes").c_str());
   {
-    const PeriodicGrid g = periodic_grid(a_, h_, mu_, st.modes, st.horizon);
+    ref_ = st.start_reference && corr_ && start_reference_scene(scene);
+    const PeriodicGrid g = periodic_grid(a_, h_, mu_, st.modes, st.horizon, ref_);
     L_ = g.L;
     t_limit_ = g.t_limit;
     dt_ = g.dt;
@@ -214,6 +251,179 @@ PeriodicRunner::PeriodicRunner(const Scene& scene, const SpectralSettings& st) :
   make_step_table(tab_, om_, dt_);
   snap_times_ = scene.output.snapshot_times;
   std::sort(snap_times_.begin(), snap_times_.end());
+  if (ref_) {
+    take_fronts(InitialFronts{0, 0, 0, 0, 0, 0});  // the reference carries the fronts
+    ref_setup();
+  }
+}
+
+// The reference force: F's value and first three derivatives at 0+ from the point's equations
+// (the infinite string under the point: u' = −(F − h J1 ∗ F)/(2ρa), J1(x) = x/2 − x³/16 …):
+//   rigid (u0 = u, m u0'' = F − P, u0'(0) = −v1):  F0 = 2ρa v1, F1 = −(F0 − P)/μ,
+//     F2 = h²F0/2 − F1/μ, F3 = h²F1/2 − F2/μ  (μ = m/(2ρa));
+//   the held spring (F = K δ, δ = u − u0):  F0 = 0, F1 = K v1, F2 = K (P/m − F1/(2ρa)),
+//     F3 = −K (F2/(2ρa) + F1/m);
+// then F_ref = e^{−λs} P(s), P's derivatives b_k = Σ_i C(k, i) λ^{k−i} F_i, λ the fastest of
+// h, 1/μ (and K/(2ρa), √(K/m)). Per mode, with z = λ + iω,
+//   ∫₀ᵗ F_ref(s) e^{iω(t−s)} ds = e^{iωt} Σ_k b_k/z^{k+1} − e^{−λt} Σ_i (t^i/i!) Σ_{k≥i} b_k z^{i−k−1},
+// whose real part times −1/(ρL) is the mode's velocity (the phases e^{iωt} by recurrence,
+// the second sum summed over the modes once).
+void PeriodicRunner::ref_setup() {
+  const double Z = 2 * rho_ * a_;
+  std::array<double, 4> F{};
+  double lam = std::max(h_, Z / m_);
+  if (!compliant_) {
+    const double mu = m_ / Z;
+    F[0] = Z * v1_;
+    F[1] = -(F[0] - P_) / mu;
+    F[2] = h_ * h_ * F[0] / 2 - F[1] / mu;
+    F[3] = h_ * h_ * F[1] / 2 - F[2] / mu;
+  } else {
+    const double K = law_.K;
+    F[1] = K * v1_;
+    F[2] = K * (P_ / m_ - F[1] / Z);
+    F[3] = -K * (F[2] / Z + F[1] / m_);
+    lam = std::max({lam, K / Z, std::sqrt(K / m_)});
+  }
+  ref_lam_ = lam;
+  const double C[4][4] = {{1, 0, 0, 0}, {1, 1, 0, 0}, {1, 2, 1, 0}, {1, 3, 3, 1}};
+  for (int k = 0; k < 4; ++k) {
+    double b = 0;
+    for (int i = 0; i <= k; ++i) b += C[k][i] * std::pow(lam, k - i) * F[i];
+    ref_b_[k] = b;
+  }
+  const std::size_t n1 = Mh_ + 1;
+  ref_A_.resize(n1);
+  ref_ph_.assign(n1, cplx(1, 0));
+  ref_step_.resize(n1);
+  ref_B_ = {};
+  for (std::size_t n = 0; n < n1; ++n) {
+    const double wt = n ? 2.0 : 1.0;
+    const cplx z(lam, om_[n]), iz = 1.0 / z;
+    std::array<cplx, 5> zp;  // z^{−j}
+    zp[0] = 1;
+    for (int j = 1; j < 5; ++j) zp[j] = zp[j - 1] * iz;
+    cplx A = 0;
+    for (int k = 0; k < 4; ++k) A += ref_b_[k] * zp[k + 1];
+    ref_A_[n] = A;
+    for (int i = 0; i < 4; ++i) {
+      cplx B = 0;
+      for (int k = i; k < 4; ++k) B += ref_b_[k] * zp[k + 1 - i];
+      ref_B_[i] += wt * B.real();
+    }
+    ref_step_[n] = std::polar(1.0, om_[n] * dt_);
+  }
+  // I(t) = ∫₀ᵗ J1(h(t − s)) F_ref(s) ds on the grid t_j = j Δ, Δ = 0.05/max(h, λ): 8-point
+  // Gauss on each [pΔ, (p+1)Δ] (so J1 is needed at (m + 1 − x_g)Δ only), the panels where
+  // F_ref is below 1e-17 of its scale left out.
+  const double dg = 0.05 / std::max(h_, lam);
+  ref_dg_ = dg;
+  const double t_end = std::min(t_limit_, t_max_ + (kInterp + 4) * dt_);
+  const int G = static_cast<int>(std::ceil(t_end / dg)) + 12;
+  // The grid depends on the scene only (not on M): kept between the runs of a solve.
+  struct Cached {
+    double h, lam, dg;
+    std::array<double, 4> b;
+    std::vector<double> I;
+  };
+  static std::mutex cache_mutex;
+  static Cached cache{0, 0, 0, {}, {}};
+  {
+    const std::lock_guard<std::mutex> lock(cache_mutex);
+    if (cache.h == h_ && cache.lam == lam && cache.dg == dg && cache.b == ref_b_ &&
+        static_cast<int>(cache.I.size()) >= G + 1) {
+      ref_I_ = cache.I;
+      ref_corr_.clear();
+      return;
+    }
+  }
+  double scale = 0;
+  for (int k = 0; k < 4; ++k) scale = std::max(scale, std::abs(F[k]) / std::pow(lam, k));
+  int Pc = 0;
+  std::vector<std::array<double, kQ>> Fq;
+  for (; Pc < G; ++Pc) {
+    const double s = Pc * dg;
+    double bound = 0, sk = 1;
+    for (int k = 0; k < 4; ++k) {
+      bound += std::abs(ref_b_[k]) * sk;
+      sk *= (s + dg) / (k + 1);
+    }
+    if (bound * std::exp(-lam * s) < 1e-17 * scale) break;
+    std::array<double, kQ> fq;
+    for (int g = 0; g < kQ; ++g) {
+      double r;
+      fq[g] = ref_force((Pc + gauss_x[g]) * dg, r);
+    }
+    Fq.push_back(fq);
+  }
+  std::vector<std::array<double, kQ>> J(G + 1);
+  for (int m = 0; m <= G; ++m)
+    for (int g = 0; g < kQ; ++g) J[m][g] = std::cyl_bessel_j(1.0, h_ * (m + 1 - gauss_x[g]) * dg);
+  ref_I_.assign(G + 1, 0.0);
+  for (int j = 1; j <= G; ++j) {
+    double s = 0;
+    for (int p = 0; p < std::min(j, Pc); ++p)
+      for (int g = 0; g < kQ; ++g) s += gauss_w[g] * J[j - p - 1][g] * Fq[p][g];
+    ref_I_[j] = s * dg;
+  }
+  {
+    const std::lock_guard<std::mutex> lock(cache_mutex);
+    cache = Cached{h_, lam, dg, ref_b_, ref_I_};
+  }
+  ref_corr_.clear();
+}
+
+// F_ref(t), and its rate.
+double PeriodicRunner::ref_force(double t, double& rate) const {
+  double p = 0, dp = 0, tk = 1;
+  for (int k = 0; k < 4; ++k) {  // P = Σ b_k t^k/k!, P' = Σ b_{k+1} t^k/k!
+    p += ref_b_[k] * tk;
+    if (k < 3) dp += ref_b_[k + 1] * tk;
+    tk *= t / (k + 1);
+  }
+  const double e = std::exp(-ref_lam_ * t);
+  rate = e * (dp - ref_lam_ * p);
+  return e * p;
+}
+
+// The infinite string's velocity under the point of the reference force alone:
+// u_t(0, t) = −(F_ref(t) − h I(t))/(2ρa), I interpolated (degree 9) on its grid.
+double PeriodicRunner::ref_exact_rate(double t) const {
+  const int G = static_cast<int>(ref_I_.size());
+  const double pos = t / ref_dg_;
+  const int w = 10, s0 = std::clamp(static_cast<int>(std::floor(pos)) - w / 2 + 1, 0, G - w);
+  double xs[w], ys[w];
+  for (int q = 0; q < w; ++q) { xs[q] = s0 + q; ys[q] = ref_I_[s0 + q]; }
+  const double I = lagrange(xs, ys, w, pos);
+  double r;
+  const double F = ref_force(t, r);
+  return -(F - h_ * I) / (2 * rho_ * a_);
+}
+
+// The velocity row's known part gains, at each node, the reference's exact tail less the part
+// of it the point kink already takes (the tail × F_ref'/(ρa²)):
+//   Σ_{|n|>M/2} û_ref,n' = u_t,ref(0, t) − Σ_{|n|≤M/2} û_ref,n'.
+void PeriodicRunner::ref_extend(int node) {
+  const std::size_t n1 = Mh_ + 1;
+  const double tail = kink_tail();
+  while (static_cast<int>(ref_corr_.size()) <= node) {
+    const int j = static_cast<int>(ref_corr_.size());
+    const double t = j * dt_;
+    double sre = 0;
+    if (j > 0 && j % 256 == 0)
+      for (std::size_t n = 0; n < n1; ++n) ref_ph_[n] = std::polar(1.0, om_[n] * t);
+    for (std::size_t n = 0; n < n1; ++n) {
+      const double wt = n ? 2.0 : 1.0;
+      sre += wt * (ref_ph_[n] * ref_A_[n]).real();
+      ref_ph_[n] *= ref_step_[n];
+    }
+    double tk = 1, q = 0;
+    for (int i = 0; i < 4; ++i) { q += tk * ref_B_[i]; tk *= t / (i + 1); }
+    const double S = -(sre - std::exp(-ref_lam_ * t) * q) / (rho_ * L_);
+    double rate;
+    ref_force(t, rate);
+    ref_corr_.push_back(ref_exact_rate(t) - S - tail * rate / (rho_ * a_ * a_));
+  }
 }
 
 void PeriodicRunner::pass(int nvec, const Coef& coef,
@@ -312,7 +522,7 @@ void PeriodicRunner::march_block(int n0, int nb, BlockSums& b) {
     l_[n + 1] = lend;
     w_[n + 1] = wend;
     pass(nvec, coef, lg, lend, (n + 1) * dt_, &b.su[i * nvec], &b.sux[i * nvec],
-         &b.sut[i * nvec], b.kr[i], b.kl[i], corr_);
+         &b.sut[i * nvec], b.kr[i], b.kl[i], corr_ && !ref_);
   }
 }
 
@@ -341,7 +551,7 @@ Affine PeriodicRunner::continuity_row_at(int n0, int nb, int i, const BlockSums&
   Affine row = continuity_row(b.sut, b.sux, b.va[i + 1], i, nvec, w);
   if (!corr_) return row;
   const double c2 = a_ * a_ - w * w, tail = kink_tail();
-  row[0] += front_tails(node, b, i, w - a_, w + a_);
+  row[0] += ref_ ? ref_corr_[node] : front_tails(node, b, i, w - a_, w + a_);
   const Basis& B = basis(n - s0);
   for (int j = 0; j <= kDeg; ++j) {  // F' at the node, from the step's polynomial
     const int nd = s0 + j, v = block_unknown(nd, n0, nb);
@@ -396,6 +606,7 @@ void PeriodicRunner::block(int n0, int nb) {
   b.kr.resize(nb); b.kl.resize(nb);
   b.u0a.resize(nb + 1); b.va.resize(nb + 1);
   std::vector<Affine> rows(nb);
+  if (ref_) ref_extend(n0 + nb);
   bool converged = false;
   for (int it = 0; it < 60; ++it) {
     march_block(n0, nb, b);
@@ -836,7 +1047,14 @@ Plan plan_periodic(const Scene& scene) {
   // A compliant head: also 8 points over a δ_m/v1, the time it takes to compress (COMPLIANT
   // HEAD), on which F rises from 0.
   if (scene.contact.compliant()) ell = std::min(ell, a * head_time(scene) / 8);
-  const double L = 2.2 * a * p.H0;
+  // The start reference: the fronts' chirp is the reference's, and the field under the point
+  // converges at order 3 from 2 points per a/h (the cut-off's Δt sets the error there).
+  const bool ref = start_reference_scene(scene);
+  if (ref) {
+    ell = std::min(mu * a / 8, a / (2 * h));
+    if (scene.contact.compliant()) ell = std::min(ell, a * head_time(scene) / 8);
+  }
+  const double L = (ref ? 1.1 : 2.2) * a * p.H0;
   p.M0 = 64;
   while (p.M0 * ell < L && p.M0 < 1e300) p.M0 *= 2;
   p.T = predicted_run_length(scene);
@@ -852,7 +1070,7 @@ RunCost predict_periodic(const Scene& scene, double M, double H, double T, bool 
   T = std::min(T, t_max);
   RunCost c;
   for (int grow = 0; grow < 12; ++grow) {
-    const PeriodicGrid g = periodic_grid(a, h, mu, M, H);
+    const PeriodicGrid g = periodic_grid(a, h, mu, M, H, start_reference_scene(scene));
     const double n1 = std::floor(M / 2) + 1, tail = (kInterp / 2 + 1) * g.dt;
     const bool exceeded = T + tail > g.t_limit;
     const double steps = exceeded ? g.t_limit / g.dt : (T + tail) / g.dt;

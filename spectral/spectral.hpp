@@ -13,7 +13,8 @@
 //
 // UNKNOWNS
 //   Infinite: û_n, û_n' (n = 0 … M/2) of u = Σ û_n e^{i k_n x} on a periodic box of length
-//   L = 2.2 a H holding the light cone until the horizon H. Fixed ends [x_l, x_r]: b_n, b_n'
+//   L = 2.2 a H holding the light cone until the horizon H (1.1 a H with the start reference,
+//   MOVING LOADS). Fixed ends [x_l, x_r]: b_n, b_n'
 //   (n = 1 … M) of u = Σ b_n sin(nπ(x − x_l)/D). Both: the point (u0, u0', l, l'), F and l''.
 //
 // SCHEME
@@ -120,21 +121,51 @@
 //     from core. No snapshots (a lab-time slice is not a boosted-time slice): none are
 //     returned; the trace is the boosted run's mapped back (its energies are the boosted
 //     frame's). Drifts: 0 (P and the guide do work). At v = 0 the same runner, no boost.
+//     Start reference (a held contact over a support, h > 0: the held mass and the moving
+//     oscillator; start_reference_scene, PeriodicRunner::ref_setup). Over a stiff support the
+//     fronts emitted at t = 0 chirp: their profile behind the front varies on a/(h²t), which the
+//     kink functions (slope and u_xx jumps, q0 + q1 t) only expand in h²t/(ak) — at β = 10, t =
+//     20 that needs a k_max ≫ 2000/a. Instead F_ref(s) = e^{−λs} Σ_k b_k s^k/k! matching F,
+//     F', F'', F''' at 0+ (from the point's equations: rigid F0 = 2ρa v1, F1 = −(F0 − P)/μ,
+//     F2 = h²F0/2 − F1/μ, F3 = h²F1/2 − F2/μ; the held spring F0 = 0, F1 = K v1, F2 = K(P/m −
+//     F1/(2ρa)), F3 = −K(F2/(2ρa) + F1/m)), λ = max(h, 1/μ, K/(2ρa), √(K/m)), carries the fronts:
+//     the velocity row's tail Σ_{|n|>M/2} û_n' is the reference's exactly (its infinite-string
+//     value −(F_ref − h J1∗F_ref)/(2ρa), the convolution by 8-point Gauss on a grid of
+//     0.05/max(h, λ), degree-9 interpolation, less its modes ≤ M/2 in closed form) plus the
+//     point kink of F − F_ref (tail × (F − F_ref)'/(ρa²)); the front kinks are not used. F −
+//     F_ref ~ s⁴: the remaining fronts are smooth, so the box is L = 1.1 a H (t_limit 0.95 L/a,
+//     before the point's image arrives at L/a: half the modes for the same cut-off), the first
+//     level 2 points per a/h (and 8 per μa), and what is left is the cut-off's step, O(M⁻³) at
+//     once (ratios 7.9 per doubling at β = 10 from M = 512): the table's exponents 3, 4, 5, ….
+//     The grid's spacing matters: at 0.25/max(h, λ) the interpolation left a bias of 6e-9 in u0
+//     (β = 1) that no level removed. Measured (the issue-28 grid: ρ = T = 1, k = β², m = 2,
+//     P = 1, V0 = 0.5, t_max = 20; error in the driver's scales against analytic (mass) and moc
+//     --tol 1e-10 (oscillator), --tol 1e-6; every case 4 levels, M ≤ 4096):
+//       held mass        β = 0.1: ≤ 1.2e-12 / est ≤ 1.2e-11;  β = 1: ≤ 3.2e-13 / ≤ 1.8e-10;
+//                        β = 10: 3.8e-9, 2.3e-9, 4.1e-10 / 5.4e-7, 2.5e-7, 6.4e-8 (v/a 0.2, 0.5, 0.9)
+//       oscillator K=10  β = 0.1, 1: ≤ 7.4e-12 / ≥ 1.1e-9;  β = 10: 2.4e-10, 1.9e-10, 1.1e-12 /
+//                        1.2e-7, 4.2e-8, 2.4e-9  (SpectralMoving.StiffSupportHeldLoadsMeetTolerance)
+//     (without it, at β = 10 the levels stopped at the work limit, M 16384, estimates 1.4e-5 …
+//     5.6e-5 above --tol 1e-6, the errors 2.7e-8 and below).
 //   "moving-force-mode-sum"  a massless force P: u(l(t), t) = −(P/(ρL)) Σ_n ∫₀ᵗ sin(ω_n s)
 //     cos(k_n v s)/ω_n ds on the box L = 2.2 a t_max (no image reaches the load by t_max), each
 //     mode in closed form in t (no time steps); the h = 0 part (ω → a|k|) summed exactly
 //     (L t/(2a) − t²/2; L/(2a) − t for u0'), and for u0' also its next term in h²/(ak)
 //     (Bernoulli polynomials), so only the modes' remainder is truncated. Levels N = 256, 512,
-//     … modes a side until the change from the level before (and a quarter of the one before
-//     that) is ≤ --tol, at least three; the answer the finest, not extrapolated (the
-//     remainder oscillates in N). --resolution M: M/2 a side, checked against M/4. Largest
-//     deflection: 16 samples a period of J0(hγt), golden section at the largest.
+//     … modes a side until twice the change from the level before (and a quarter of the one
+//     before that) is ≤ --tol, at least three; the answer the finest, not extrapolated (the
+//     remainder oscillates in N; the error was measured at 1.0× the change, h = 0.1, v/a = 0.2).
+//     --resolution M: M/2 a side, checked against M/4. The remainder converges once ak ≫ h²t:
+//     h = 10, t = 20 takes N = 65536 a side. Largest deflection: 16 samples a period of J0(hγt)
+//     on a coarser sum (N/16 a side, at least 256: they only locate it), golden section at the
+//     largest on the answer's N.
 //   The moving oscillator (contact.law = "hertz", p = 1, α = 0, contact.hold): the same boost,
 //   the spring K/γ (F' = F/γ = (K/γ) δ, δ the same event's), the compliant runner with a held
 //   law (detail::HeadLaw::held: F = K δ of either sign, the step's force linear), no end;
 //   max_deflection is the string's W = u0 + δ under the load, max_compression δ's largest.
 //   Against integral (its convolution, 1e-13) at v/a = 0, 0.5, 0.9, β = 1, K = 10, V0 = 1:
-//   ≤ 1.2e-10 at --tol 1e-6 (estimates 3–6e-8; SpectralMoving.HeldOscillatorMatchesIntegral).
+//   ≤ 3.4e-11 at --tol 1e-6 (estimates 2–4e-9; SpectralMoving.HeldOscillatorMatchesIntegral;
+//   the start reference below).
 //   "moving-force-sine-modes"  the massless force on a string with fixed ends [x_L, x_R]
 //     (moving.cpp, EndsForceSum; Frýba's finite string): u = Σ q_n sin(k_n(x − x_L)), k_n =
 //     nπ/L, ρ(q_n'' + ω_n² q_n) = −(2P/L) sin(k_n ξ(t)), ξ = x0 + v t − x_L, each mode by its
@@ -175,13 +206,17 @@
 // ORDER
 //   3 in M with the kink subtraction (SpectralOrder, SpectralBounded.ThirdOrderInModes);
 //   below 1 without it (and unstable). --tol extrapolates over M, 2M, 4M, … with exponents
-//   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival). Compliant head: 3 for
-//   p = 1 (infinite and fixed ends), ≈ p + 1 and irregular otherwise (COMPLIANT HEAD); the same
-//   exponents.
+//   2, 3, 4, 5, 6 (conservative: F is only O(M⁻²) next to an arrival); with the start
+//   reference (MOVING LOADS: no arrivals, the fronts the reference's) 3, 4, 5, 6, 7. Compliant
+//   head: 3 for p = 1 (infinite and fixed ends), ≈ p + 1 and irregular otherwise (COMPLIANT
+//   HEAD); the same exponents.
 //
 // STABILITY
 //   Exact propagators, no CFL. The point's coupling is weakly damped at the cut-off for the
-//   phase bound 4 (it grows at 1.5); without the kink correction it is not stable. As
+//   phase bound 4 (it grows at 1.5; at 2 and 1 the held mass at β = 10 diverged), so Δt is
+//   tied to the cut-off: over a stiff support the error left (order 3 in M, the same with and
+//   without the start reference up to M = 4096 at β = 10, so taken to be the step's, hΔt =
+//   0.06 there) falls only with more modes; without the kink correction it is not stable. As
 //   |l'| → a: refused at |v2| ≥ a, SolverError if reached. A central impact keeps l ≡ 0 by
 //   symmetry (the rebound is unstable in l). h = 0 on the infinite string: F > 0 exactly, no
 //   end is looked for (a compliant head: only where Scene::contact_never_ends()). Below V0 = 1e-30 a the problem is solved in the linear limit and
@@ -213,7 +248,8 @@
 //   Core's driver runs it (Driven<SpectralDiscretisation>, solve.cpp: the context).
 //   --resolution M: M modes (sine modes with fixed ends); the estimate is core's step halving
 //   against M/2 (order 2).
-//   --tol: core's levels from M0 (8 modes per μa, per a/h and per distance to the nearer end)
+//   --tol: core's levels from M0 (8 modes per μa, per a/h and per distance to the nearer end;
+//   with the start reference 8 per μa and 2 per a/h)
 //   doubling, extrapolated in 1/M (at least four levels on the infinite string, three with an
 //   end), until the estimate meets --tol, or the next level would not fit the limit. The box
 //   is sized to the contact found on the first level; a run on a new box starts a new table.
@@ -255,6 +291,8 @@ struct SpectralSettings {
   double horizon = 0;           // H: box sized so the light cone fits until t = H (fixed
                                 // ends: unused; semi-infinite: places the virtual end)
   bool kink_correction = true;  // subtract the known kinks (off: plain Fourier series)
+  bool start_reference = true;  // a held contact over a support: the start's tail exactly
+                                // (MOVING LOADS, "start reference"; off: the front kinks)
   bool record_trace = false;
   bool want_snapshots = false;  // scene.output.snapshot_times
   double max_work = 1e9;        // work budget of the run (mode updates): SolverError beyond

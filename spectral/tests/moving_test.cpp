@@ -196,3 +196,51 @@ TEST(SpectralMoving, HeldOscillatorMatchesIntegral) {
     ASSERT_TRUE(o.contact.max_compression.has_value());
   }
 }
+
+// Issue 28's stiff support: β = 10 (k = 100, ρ = T = 1, m = 2), the held mass with its weight
+// (P = 1, V0 = 0.5) and the held linear spring K = 10 on it, at v/a = 0.2, 0.5, 0.9 over t_max = 20,
+// --tol 1e-6: the start reference (spectral.hpp, MOVING LOADS) must meet the tolerance, and the
+// error against the reference (the mass: analytic, the central impact at βγ; the oscillator:
+// moc --tol 1e-10, recorded from the CLI with its estimate) must be within the estimate.
+TEST(SpectralMoving, StiffSupportHeldLoadsMeetTolerance) {
+  const double ref_u[3] = {0.1428441188274, -0.03357231886583, 0.136445368145};
+  const double ref_v[3] = {0.1945017339115, 0.5250767777334, 0.2413544969153};
+  const double ref_est = 1.6e-9;  // moc's own estimate there
+  const double vs[3] = {0.2, 0.5, 0.9};
+  for (int spring = 0; spring < 2; ++spring)
+    for (int i = 0; i < 3; ++i) {
+      si::Scene s = moving(10, vs[i], 1, 0.5, true, 20);
+      if (spring) {
+        s.contact.law = si::ContactLaw::Hertz;
+        s.contact.stiffness = 10;
+        s.contact.exponent = 1;
+      }
+      const si::Support sup = SpectralSolver{}.supports(s);
+      ASSERT_TRUE(sup.ok) << sup.reason;
+      const si::Outcome o = SpectralSolver{}.solve(s, at_tol(1e-6));
+      double u = ref_u[i], ud = ref_v[i], re = ref_est;
+      if (!spring) {
+        const si::validation::AnalyticSolver an;
+        ASSERT_TRUE(an.supports(s).ok) << an.supports(s).reason;
+        const si::Outcome r = an.solve(s, at_tol(1e-10));
+        u = r.contact.deflection;
+        ud = r.contact.normal_velocity;
+        re = 1e-12;
+      }
+      const double V = s.speed_scale(), tu = s.time_unit();
+      const double e = std::max(std::abs(o.contact.deflection - u) / (V * tu),
+                                std::abs(o.contact.normal_velocity - ud) / V);
+      std::printf("%s beta 10 v %g: u0 %.12g (ref %.12g) u0' %.12g (ref %.12g) err %.2e est "
+                  "%.2e modes %lld levels %d\n",
+                  spring ? "oscillator" : "mass", vs[i], o.contact.deflection, u,
+                  o.contact.normal_velocity, ud, e, o.accuracy.error_estimate,
+                  o.cost.resolution, o.cost.levels);
+      EXPECT_FALSE(o.contact.ended);
+      // (tolerance_met is the report's, settle_tolerance: the estimate against --tol.)
+      if (o.accuracy.tolerance_met) {
+        EXPECT_TRUE(*o.accuracy.tolerance_met);
+      }
+      EXPECT_LE(o.accuracy.error_estimate, 1e-6);
+      EXPECT_LE(e, o.accuracy.error_estimate + re);
+    }
+}
