@@ -1,6 +1,7 @@
 # The convolution-integral solver (seed 000 eqs. 4/8 as a second-kind Volterra system).
 add_library(stringimpact_convolution
   integral.cpp
+  mass_ends.cpp
 )
 add_library(stringimpact::convolution ALIAS stringimpact_convolution)
 target_include_directories(stringimpact_convolution PUBLIC
@@ -11,5 +12,7 @@ target_link_libraries(stringimpact_convolution PUBLIC stringimpact::core stringi
 
 # Exact references, order, fast path, field.
 add_executable(integral_tests tests/integral_test.cpp)
-target_link_libraries(integral_tests PRIVATE stringimpact::convolution GTest::gtest_main)
+# moc: the reference of a mass on a string with ends and a support (IntegralMassEnds.*).
+target_link_libraries(integral_tests PRIVATE stringimpact::convolution
+  stringimpact::characteristics GTest::gtest_main)
 gtest_discover_tests(integral_tests PROPERTIES LABELS "integral")

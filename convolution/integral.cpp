@@ -26,6 +26,7 @@
 
 #include "core/numerics/richardson.hpp"
 #include "validation/exact/h0.hpp"
+#include "convolution/mass_ends.hpp"
 
 namespace stringimpact::convolution {
 namespace {
@@ -1208,16 +1209,93 @@ IntegralRun run_h0(const Scene& scene, double dt) {
   return r;
 }
 
+// ---- a rigid mass guided on a string with ends: Chebyshev panels (convolution/mass_ends.hpp) ----
+
+
+// The answer's march (24 points a panel, Gauss–Legendre 30) and a check march (20, 26): the
+// estimate is the larger of their difference, 100 × the answer's largest Chebyshev tail, the
+// gap between u0 (the mass) and the image sum u(l, t) at the end, and 1e-13 (all relative,
+// u0' per V, u0 per V μ, t* per itself: the levels' summary scales). The history for the
+// trace at ≥ 16 points per μ.
+IntegralRun run_mass_ends(const Scene& scene, long long max_work) {
+  MassEndsParams q = mass_ends_params(scene);
+  q.max_evals = 0.1 * static_cast<double>(max_work);  // each march (1e8: ~10 s)
+  const double t_max = scene.run.t_max;
+  const MassEndsMarch fine(q, t_max);
+  q.nodes = 20;
+  q.quad = 26;
+  const MassEndsMarch check(q, t_max);
+  const double mu = scene.time_unit(), V = scene.speed_scale();
+  IntegralRun r;
+  r.path = IntegralPath::MovingMassEnds;
+  r.ended = fine.lifted_off();
+  const double ts = fine.t_stop();
+  const MassEndsState e = fine.at(ts);
+  r.end = PointState{ts, e.u0, e.v, q.x0 + q.speed * ts, q.speed};
+  r.end_force = r.ended ? 0.0 : e.force;
+  const double tc = std::min(check.t_stop(), ts);
+  const MassEndsState c = check.at(tc);
+  double est = 1e-13;
+  if (fine.lifted_off() != check.lifted_off()) est = std::numeric_limits<double>::infinity();
+  est = std::max({est, std::abs(ts - check.t_stop()) / std::max(ts, 1e-3 * mu),
+                  std::abs(e.v - c.v) / V, std::abs(e.u0 - c.u0) / (V * mu), 100 * fine.tail_error(),
+                  std::abs(fine.image_deflection(ts) - e.u0) / (V * mu)});
+  r.estimate = est;
+  r.kernel_evals = fine.evals() + check.evals();
+  r.panels = static_cast<long long>(fine.panels());
+  r.images = static_cast<long long>(fine.images());
+  r.max_force = fine.max_force();
+  r.min_force = fine.min_force();
+  r.max_deflection = fine.max_deflection();
+  const long long K = std::clamp(static_cast<long long>(std::ceil(16 * ts / mu)), 64LL, 20000LL);
+  r.dt = ts / static_cast<double>(K);
+  for (long long n = 0; n < K; ++n) {
+    const MassEndsState st = fine.at(static_cast<double>(n) * r.dt);
+    r.f.push_back((st.force - q.force) / q.mass);
+    r.v.push_back(st.v);
+    r.u0.push_back(st.u0);
+    r.l.push_back(q.speed * st.t);
+    r.w.push_back(q.speed);
+    r.force.push_back(st.force);
+  }
+  return r;
+}
+
 // What the moving-load paths model (MOVING LOADS in integral.hpp); yes for any other scene.
 Support moving_load_support(const Scene& scene) {
   if (!scene.moving_load()) return Support::yes();
   const ImpactorParams& p = scene.impactor;
-  if (!scene.string.infinite() && !p.massless())
-    return Support::no("integral: a mass or a head under a moving load on a string with ends is "
-                       "not supported: the reflected fronts make its contact force jump where "
-                       "they return to the load, and the images' kernels (not convolutions) are "
-                       "implemented for the massless force only (impactor.mass = 0)");
   const ContactParams& c = scene.contact;
+  if (!scene.string.infinite() && !p.massless()) {
+    if (c.compliant())
+      return Support::no("integral: a compliant head under a moving load on a string with ends "
+                         "is not supported (a rigid mass or a massless force is)");
+    if (!p.prescribed() && p.tangential_speed != 0)
+      return Support::no("integral: a mass on a free skew path (impactor.path = \"free\", "
+                         "tangential_speed != 0) is not modelled; use impactor.path = "
+                         "\"prescribed\"");
+    if (!(std::abs(p.tangential_speed) < scene.string.wave_speed()))
+      return Support::no("integral: a guided mass at or above the wave speed on a string with "
+                         "ends is not modelled (|tangential_speed| must be below a)");
+    if (!scene.output.snapshot_times.empty())
+      return Support::no("integral: snapshots of a mass on a string with ends are not "
+                         "implemented (the field's image sums are the massless force's only); "
+                         "drop output.snapshot_times");
+    const std::optional<double> &L = scene.string.left_end, &R = scene.string.right_end;
+    if ((L && !(*L < p.position)) || (R && !(p.position < *R)))
+      return Support::no("integral: the load must start strictly between the fixed ends");
+    const double t_e = load_end_time(scene);
+    if (!(scene.run.t_max < t_e))
+      return Support::no(
+          "integral: the guided mass reaches a fixed end at t = " + detail::sci(t_e) +
+          " <= run.t_max = " + detail::sci(scene.run.t_max) +
+          ": the singular case (the reflections between the mass and the end bounce back "
+          "shorter and stronger by (a + |v|)/(a - |v|) each time; the deflection under the "
+          "mass tends to a nonzero limit while u0' grows like log(t_e - t) and the force "
+          "like 1/(t_e - t): the string's slope at the end grows without bound, outside "
+          "the small-slope model); set run.t_max below t_e");
+    return Support::yes();
+  }
   if (c.compliant() && c.hold && !(c.exponent == 1 && c.damping == 0))
     return Support::no("integral: a held compliant head needs the linear spring (exponent = 1, "
                        "damping = 0)");
@@ -1244,6 +1322,7 @@ std::string_view path_name(IntegralPath p) {
   switch (p) {
     case IntegralPath::MovingLoad: return "moving-load-convolution";
     case IntegralPath::MovingForce: return "moving-force-quadrature";
+    case IntegralPath::MovingMassEnds: return "moving-mass-panels";
     case IntegralPath::FastConvolution: return "fast-convolution";
     case IntegralPath::DirectQuadrature: return "direct-quadrature";
     case IntegralPath::H0Ode: return "h0-ode";
@@ -1254,7 +1333,9 @@ std::string_view path_name(IntegralPath p) {
 
 IntegralPath choose_path(const Scene& scene) {
   if (scene.moving_load())
-    return scene.impactor.massless() ? IntegralPath::MovingForce : IntegralPath::MovingLoad;
+    return scene.impactor.massless()     ? IntegralPath::MovingForce
+           : scene.string.infinite() ? IntegralPath::MovingLoad
+                                     : IntegralPath::MovingMassEnds;
   if (scene.contact.compliant()) return IntegralPath::Compliant;
   if (scene.string.support_stiffness == 0) return IntegralPath::H0Ode;
   if (scene.impactor.tangential_speed == 0) return IntegralPath::FastConvolution;
@@ -1264,7 +1345,8 @@ IntegralPath choose_path(const Scene& scene) {
 IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long long max_work) {
   if (!(dt > 0) || !std::isfinite(dt)) throw SolverError("integral: time step must be positive");
   if (path == IntegralPath::Auto) path = choose_path(scene);
-  const bool moving_path = path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce;
+  const bool moving_path = path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce ||
+                           path == IntegralPath::MovingMassEnds;
   if (scene.moving_load() != moving_path)
     throw SolverError(std::string("integral: the ") + std::string(path_name(path)) + " path " +
                       (moving_path ? "needs" : "does not model") +
@@ -1280,6 +1362,13 @@ IntegralRun integral_run(const Scene& scene, double dt, IntegralPath path, long 
     }
     if (scene.impactor.massless())
       throw SolverError("integral: a massless moving force runs on the moving-force-quadrature path");
+    if (path == IntegralPath::MovingMassEnds) {
+      if (scene.string.infinite())
+        throw SolverError("integral: the moving-mass-panels path needs a string with ends");
+      return run_mass_ends(scene, max_work);
+    }
+    if (!scene.string.infinite())
+      throw SolverError("integral: a mass on a string with ends runs on the moving-mass-panels path");
     return FastConvolution(scene, dt, max_work).run();
   }
   switch (path) {
@@ -1706,8 +1795,9 @@ SolverTraits IntegralDiscretisation::traits() {
   t.auto_rank = 20;  // --solver auto: after moc (2-15x its time), before spectral (moc.cpp)
   t.compliant_contact = true;  // the compliant-quadrature path (integral.hpp, COMPLIANT HEAD)
   // Moving loads below the wave speed on a prescribed path (integral.hpp, MOVING LOADS; on a
-  // string with ends the massless force only); every other prescribed path the solver sees has
-  // v2 = 0 (fixed by symmetry: other scenes on bounded strings are refused), so it is the free one.
+  // string with ends the massless force and a guided rigid mass); every other prescribed path
+  // the solver sees has v2 = 0 (fixed by symmetry: other scenes on bounded strings are
+  // refused), so it is the free one.
   t.prescribed_path = true;
   t.moving_load = true;
   // The default scene: --tol 1e-14 is met (estimate 8.8e-15, 0.19 s; 1e-12: 6.5e-14, 0.04 s).
@@ -1765,6 +1855,7 @@ WorkModel integral_work_model(const Scene& scene, IntegralPath path, double limi
     const double N = std::max(2.0, t_run / mu * n);
     switch (path) {
       case IntegralPath::H0Ode: return 0.0;
+      case IntegralPath::MovingMassEnds: return 0.0;  // guarded inside (MassEndsParams::max_evals)
       case IntegralPath::MovingForce: return runs * N;
       case IntegralPath::MovingLoad: return runs * 0.5 * N * std::log2(N) * std::log2(N);
       case IntegralPath::Compliant: return h0 ? runs * N : runs * 0.5 * N * N;
@@ -1932,12 +2023,29 @@ bool fitted_end(const Scene& scene) {
   return scene.contact.compliant() && std::abs(p - std::round(p)) > 1e-12;
 }
 
-RunResult as_result(const IntegralRun& r) {
+// The rounding floor of a moving load's run on the infinite string (relative, as the levels'
+// estimate): u0 is a running sum over the nodes (the massless force's trapezoid, the mass's
+// and the oscillator's march), each add rounding by an ulp of the sum, so 2 √N ulps of its
+// largest |u0| / (V0 μ) (and of |u0'| / V0). The levels' differences do not see it: they
+// round alike (the massless force at v/a = 0.9999: error 2.8e-14 against a table estimate of
+// 3.6e-15 before this floor).
+double moving_rounding_floor(const Scene& scene, const IntegralRun& r) {
+  if (!scene.moving_load() || !scene.string.infinite() || r.u0.empty()) return 0;
+  const double mu = scene.time_unit(), V0 = scene.speed_scale();
+  double big = 0;
+  for (std::size_t n = 0; n < r.u0.size(); ++n)
+    big = std::max({big, std::abs(r.u0[n]) / (V0 * mu), std::abs(r.v[n]) / V0});
+  return 2 * std::sqrt(static_cast<double>(r.u0.size())) *
+         std::numeric_limits<double>::epsilon() * big;
+}
+
+RunResult as_result(const Scene& scene, const IntegralRun& r) {
   RunResult out;
   out.ended = r.ended;
   out.end = r.end;
   out.work = r.kernel_evals + r.fft_work;
   out.steps = r.end.t / r.dt;
+  out.floor = moving_rounding_floor(scene, r);
   return out;
 }
 
@@ -1961,12 +2069,12 @@ class IntegralState {
         // (truncated as the levels truncate a run's resolution: core/numerics/levels.hpp)
         const int key = t_fit > 0 ? static_cast<int>(mu / r.dt) : req.n;
         runs.emplace_back(key, std::move(r));
-        RunResult out = as_result(runs.back().second);
+        RunResult out = as_result(scene, runs.back().second);
         if (t_fit > 0) out.resolution = mu / runs.back().second.dt;
         return out;
       }
       case RunRole::check: {  // twice the answer's step
-        RunResult out = as_result(integral_run(scene, 2 * (mu / req.fine_n), path, max_work));
+        RunResult out = as_result(scene, integral_run(scene, 2 * (mu / req.fine_n), path, max_work));
         out.resolution = req.fine_n / 2.0;
         return out;
       }
@@ -1981,7 +2089,7 @@ class IntegralState {
           throw SolverError("integral: internal: no level of resolution " +
                             std::to_string(req.n) + " kept for the output");
         emit(req.observer);
-        RunResult out = as_result(fin);
+        RunResult out = as_result(scene, fin);
         out.work = 0;
         return out;
       }
@@ -1999,7 +2107,7 @@ class IntegralState {
     }
     fin = integral_run(scene, step(req.n), path, max_work);
     emit(req.observer);
-    RunResult out = as_result(fin);
+    RunResult out = as_result(scene, fin);
     if (t_fit > 0) out.resolution = mu / fin.dt;
     return out;
   }
@@ -2059,7 +2167,8 @@ class IntegralState {
   // level's residual like the answer; one run (--resolution, h = 0) reports its own. The
   // quadrature's own error is added: the drift is a bound, never flattered by it.
   void finish(const LevelSummary* sum, Outcome& o) {
-    if (path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce) {
+    if (path == IntegralPath::MovingLoad || path == IntegralPath::MovingForce ||
+        path == IntegralPath::MovingMassEnds) {
       finish_moving(sum, o);
       return;
     }
@@ -2159,7 +2268,12 @@ class IntegralState {
     }
     o.contact.steady_state_deflection = moving_load_steady_deflection(scene);
     // On a string with ends the run stops where the load reaches one (analytic's "left_span").
-    if (!scene.string.infinite() && o.contact.ended) o.contact.end_reason = "left_span";
+    if (!scene.string.infinite() && o.contact.ended && path != IntegralPath::MovingMassEnds)
+      o.contact.end_reason = "left_span";
+    // A mass on a string with ends: one exact-style run whose estimate it computed itself
+    // (run_mass_ends: the check march, the tails, the image sum against the mass's u0).
+    if (path == IntegralPath::MovingMassEnds)
+      o.accuracy.error_estimate = std::max(o.accuracy.error_estimate, fin.estimate);
     if (!scene.string.infinite()) {
       // The rounding of the images' sums (h = 0: the rule is exact, the levels agree to the
       // last bit and their estimate is 0): 1e-15 an image, from below never.
@@ -2218,9 +2332,11 @@ class IntegralState {
     }
     const double ep = point_energy(scene, fin.end);
     // A force that reached an end of the span ("left_span") still presses there.
-    const bool span_end = moving && fin.ended && !scene.string.infinite();
+    const bool mass_ends = fin.path == IntegralPath::MovingMassEnds;
+    const bool span_end = moving && fin.ended && !scene.string.infinite() && !mass_ends;
     const double f_end =
-        span_end ? scene.impactor.force
+        mass_ends  ? fin.end_force
+        : span_end ? scene.impactor.force
         : fin.ended  ? 0.0
         : moving ? Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.force)
                  : p.m * Interp(fin.end.t, fin.dt, static_cast<int>(size))(fin.f);
@@ -2306,6 +2422,13 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   if (c == IntegralPath::H0Ode) {
     // As analytic: u0, u0' exact, l by Odeint at 1e-14 (checked to 1e-12 by its tests).
     s.exact = DriverSettings::Exact{1e-12, "exact (closed form; l' and l by Odeint)", 64};
+    return s;
+  }
+  if (c == IntegralPath::MovingMassEnds) {
+    // Spectral panels: one run, its estimate its own (finish_moving: run_mass_ends).
+    s.exact = DriverSettings::Exact{
+        0.0, "Chebyshev panels between the front arrivals (24 points; estimate: a 20-point "
+             "check march, the panels' tails and the image sum against u0)", 1};
     return s;
   }
   s.safety = 1;

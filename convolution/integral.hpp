@@ -30,7 +30,8 @@
 //                         products (Hairer–Lubich–Schlichte), O(N log² N).
 //     "direct-quadrature" v2 ≠ 0, h > 0: O(N²) kernel evaluations.
 //     "compliant-quadrature"  [contact] law = "hertz" (any h ≥ 0, any angle): below.
-//     "moving-load-convolution", "moving-force-quadrature"  moving loads (MOVING LOADS).
+//     "moving-load-convolution", "moving-force-quadrature", "moving-mass-panels"  moving
+//                         loads (MOVING LOADS).
 //     "h0-ode"            h = 0: the kernel vanishes, u0' = −v1 e^{−t/μ} exactly and
 //                         l'' = −μ u0''² l'/(a² − l'²) is integrated by Boost.Odeint
 //                         (validation::h0_integrate, shared with `analytic`). No end.
@@ -108,10 +109,52 @@
 //       the levels' limit is refused before it starts (k = 100, ends ∓0.2, v = 0.01, t_max =
 //       19: predicted 5e8 > 4e8, refused in 0.01 s). Snapshots: each image's field by
 //       adaptive Gauss–Kronrod, u = 0 outside the span (u only: reconstruct_field's u_x, u_t
-//       are NaN with ends). A mass or a head on a string with ends is refused: its contact
-//       force jumps where the fronts reflected by the ends return (the mass is a fixed point
-//       for a front), and the images' non-convolution kernels are not implemented on the
-//       mass paths.
+//       are NaN with ends). A head on a string with ends is refused; a rigid mass is
+//       answered below.
+//     "moving-mass-panels"  a rigid mass guided below the wave speed on a string with one or two
+//       fixed ends, any h ≥ 0, weight P, v1 ≥ 0, held or lifting off (convolution/mass_ends.hpp;
+//       issue 28). With Z = 2ρa, μ = m/Z, G = ∫_0^t F, the images i ≠ 0 (σ_i, s_i(t) = c_i t +
+//       d_i as above: the binding cone line), u0′ = −v1 + (G − P t)/m differentiated along the
+//       path gives the retarded second-kind equation
+//         F(t) = Z v1 + (P t − G)/μ − Σ σ_i c_i F(s_i(t)) + h Σ σ_i ∫_0^{s_i} J1(hy)/y [(t − s)
+//                − D_i v/a²] F ds + hγ ∫_0^t J1(hγ(t − s)) F ds,   D_i = l(t) − x_i(s),
+//       (h = 0: analytic's 5d). F jumps where a reflected front returns: at the breakpoints, 0
+//       and every s_i⁻¹ of an earlier one (the set analytic's 5d builds, closed under every
+//       s_i⁻¹, so s_i maps each breakpoint interval into an earlier one). SCHEME: the method of
+//       steps on Chebyshev panels, never straddling a breakpoint (each interval cut in panels
+//       ≤ min(μ/2, 2/h), halved until the Chebyshev tail of F is below 2e-15 of its scale, as
+//       5d): F at N = 24 first-kind points by collocation, the past explicit (F(s_i) and the
+//       image integrals on the finished panels by Gauss–Legendre, 30 points a panel, the panel
+//       holding s_i cut there), the panel's own ∫_α^t (G and the J1 term) by exact integration
+//       matrices of the interpolant: a 24 × 24 linear solve a panel. G and H = ∫G are the
+//       series' antiderivatives; u0 = −v1 t + (H − P t²/2)/m, u0′ = −v1 + (G − P t)/m at any t
+//       (the end state at t_max or at the lift-off itself, no grid). ORDER: spectral; with N
+//       points a panel the error falls like (panel width)^N (measured: N = 6, widths 1 … 1/16,
+//       least-squares order 6.3 at h = 0, 6.2 at h = 1; IntegralMassEnds.ObservedOrder…). No
+//       levels: one run (the driver's exact branch), whose ESTIMATE is its own, the largest of
+//       (relative, the levels' scales: u0′ per V, u0 per Vμ, t* per itself) the difference from
+//       a check march (20 points, Gauss–Legendre 26), 100 × the largest accepted tail, the gap
+//       between the mass's u0 and the string's u(l, t) by the image sum at the end (an
+//       independent check that the history solves the equation), and 1e-13. Measured (ends ∓1,
+//       x0 = −0.6, v/a = 0.2, 0.5, 0.9, t_max = 0.9 of the time to the end, held and lift-off):
+//       h = 0 within 9e-14 of analytic's 5d (estimates 2e-13 to 2e-12); h = 0.3 … 2 within
+//       1.3e-14 of a 32-point march (estimates 1.4e-13 to 1.7e-12) and within moc's estimate of
+//       moc (moc at --tol 1e-8 … 1e-10: 8e-15 to 8e-10 apart); nearing the end, t_max = 0.9999
+//       t_e (F ~ 7e3): 1e-12 from analytic, 4e-14 from the finer march, estimates 3e-11
+//       (IntegralMassEnds.*); 0.001-0.25 s a solve at --tol 1e-6
+//       (--tol is met or not by this one run: the answer is the same whatever --tol). Lift-off
+//       (hold = false): the first zero of F (toms748 on the panel's series, or a panel start
+//       where a front drives F below zero), "force_zero", as the infinite string's. Extremes:
+//       96 samples a panel, a smooth extreme of u0 refined to the zero of u0′ (max_force: F's
+//       right limit at a jump). Trace: ≥ 16 points per μ, F the march's. STABILITY/LIMITS: the
+//       collocation is implicit in the panel (stiff μ is fine: m = 0.2 … 20 measured); the
+//       work is ~ N·Q·Σ_panels (the finished panels below every s_i), predicted from the panels
+//       before it starts and refused over 1e8 kernel evaluations a march ("refused before
+//       starting": ends ∓1, x0 = 0, v = 0.05, h = 1, t_max = 15: 1.5e8; t_max = 10 runs in
+//       0.75 s); more than 1e5 breakpoints refused (ends ∓0.2, v = 0.01, t_max = 19). The
+//       mass reaching an end by t_max (t_max ≥ t_e) is the singular case and refused with
+//       analytic's reason (supports()). Snapshots are refused (the field's image sums are the
+//       massless force's only).
 //     a compliant head (contact.law = "hertz"; the moving oscillator), also on
 //       "moving-load-convolution": the head m u0'' = F − P, the string under it
 //       W' = −F/(2ρa) + (hγ/(2ρa)) ∫₀ᵗ J1(hγ(t − s)) F(s) ds, δ = W − u0, δ(0) = 0, δ'(0) = v1;
@@ -134,8 +177,9 @@
 //   drifts are not checked (Diagnostics::balance_checked = false: null in the record).
 //   Refused (supports()): a compliant head with a non-integer p that may lift off (its end
 //   would need the compliant path's fitted steps), a held head other than the linear spring, a free
-//   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, a mass or a head on a string with ends
-//   (the massless force there is answered, above). A held contact over
+//   skew path (v ≠ 0) with a force or a hold, |v| ≥ a, a head on a string with ends, a mass
+//   there reaching an end by t_max (the singular case) or with snapshots (the massless force
+//   and the mass are answered there, above). A held contact over
 //   many trapped-mode periods (ω* t_max ≳ 1e3, β ≳ 10 and t_max ≳ 1000 μ) needs levels past
 //   the work limit (the trapezoid's phase error grows like ω*³ Δt² t): refused by the levels.
 //
@@ -143,7 +187,7 @@
 //   Second order, with an error expansion in even powers of Δt (trapezoid on smooth
 //   integrands: the kernel is entire in y²). Richardson extrapolation over Δt, Δt/2, …
 //   (core/numerics/richardson.hpp, exponents 2, 4, 6, …) raises it by two per level; the tests
-//   measure both.
+//   measure both. Except "moving-mass-panels": spectral, one run, its own estimate (MOVING LOADS).
 //
 // STABILITY
 //   The trapezoidal Volterra step is A-stable for this equation; accuracy needs hΔt ≲ 1
@@ -168,9 +212,9 @@
 //   Infinite string, any h ≥ 0, any angle with |v2| < a; the rigid or the compliant contact; a
 //   rigid mass or a massless force as a moving load below the wave speed (MOVING LOADS). On a
 //   string with one or two fixed ends: the massless moving force below the wave speed (image
-//   sources, to the end of the span, "left_span"; MOVING LOADS). Other scenes on bounded strings
-//   are refused (impacts: image sources not implemented; a mass or a head under a moving load:
-//   its force's jumps at the reflections' returns). Re-contact after the end is not modelled.
+//   sources, to the end of the span, "left_span"), and a rigid guided mass below the wave speed
+//   up to t_max < t_e ("moving-mass-panels"; MOVING LOADS). Other scenes on bounded strings
+//   are refused (impacts: image sources not implemented; a head under a moving load). Re-contact after the end is not modelled.
 //
 // RESOLUTION
 //   --resolution N: N time steps per μ = m/(2ρa); error estimated from N/2 (order 2).
@@ -216,7 +260,8 @@ namespace stringimpact::convolution {
 enum class IntegralPath {
   Auto, FastConvolution, DirectQuadrature, H0Ode, Compliant,
   MovingLoad,   // a rigid mass under a moving load (MOVING LOADS)
-  MovingForce   // a massless moving force (MOVING LOADS)
+  MovingForce,  // a massless moving force (MOVING LOADS)
+  MovingMassEnds  // a rigid mass under a moving load on a string with ends (MOVING LOADS)
 };
 std::string_view path_name(IntegralPath p);  // "fast-convolution", …
 // The path Auto resolves to for this scene.
@@ -228,7 +273,8 @@ struct IntegralRun {
   bool ended = false;
   PointState end;             // state at the contact end (interpolated) or at t_max
   double dt = 0;              // grid step of the history below (a force on a string with
-                              // ends: the history's stride kΔt, MOVING LOADS)
+                              // ends: the history's stride kΔt; a mass there: the trace's
+                              // sampling, ≥ 16 a μ; MOVING LOADS)
   // Nodal history (t_n = nΔt), l measured from impactor.position; a few nodes past the end.
   std::vector<double> f, v, u0, l, w;
   long long kernel_evals = 0; // Bessel evaluations (direct) or kernel samples (fast)
@@ -242,6 +288,11 @@ struct IntegralRun {
   // (signed; max_force is F's largest).
   std::vector<double> force;
   double min_force = 0, max_deflection = 0;
+  // A mass on a string with ends (moving-mass-panels): F at the end (its jumps make the
+  // history's interpolant wrong there), the run's own error estimate (relative, as the
+  // levels'), panels and images.
+  double end_force = 0, estimate = 0;
+  long long panels = 0, images = 0;
 };
 
 // Runs one grid. `max_work` bounds kernel evaluations + FFT work (SolverError beyond).

@@ -18,6 +18,8 @@
 #include "validation/exact/analytic.hpp"
 #include "validation/exact/moving_load.hpp"
 #include "convolution/integral.hpp"
+#include "convolution/mass_ends.hpp"
+#include "characteristics/moc.hpp"
 
 namespace si = stringimpact;
 using namespace stringimpact::convolution;
@@ -560,11 +562,13 @@ TEST(IntegralMoving, RefusesWhatItDoesNotModel) {
   refused(moving_mass(1, -1.2, 1, 1, false, 5), "above the wave speed");
   // On a string with ends: the massless force is answered (the image sources, below); a mass
   // (held or not) and a head are refused with the reason.
+  // A mass is answered up to the time it reaches an end (IntegralMassEnds.*); a head is refused.
   si::Scene ends = moving_mass(1, 0.5, 1, 1, false, 5);
   ends.string.right_end = 3;
-  refused(ends, "string with ends");
-  ends.contact.hold = true;
-  refused(ends, "massless force only");
+  EXPECT_TRUE(IntegralSolver{}.supports(ends).ok);
+  ends.contact.law = si::ContactLaw::Hertz;
+  ends.contact.stiffness = 100;
+  refused(ends, "compliant head under a moving load on a string with ends");
   si::Scene ends_force = moving_force(1, 0.5, 1, 5);
   ends_force.string.right_end = 3;
   EXPECT_TRUE(IntegralSolver{}.supports(ends_force).ok);
@@ -1079,4 +1083,253 @@ TEST(IntegralMovingEnds, TraceStopsAtTheEndOfTheSpan) {
   MovingForce still = reference_load(1, 0);
   EXPECT_LE(std::abs(r.contact.deflection - moving_force_deflection_ends(still, e, 3)),
             r.accuracy.error_estimate + 1e-13);
+}
+
+// ---- a rigid mass guided on a string with fixed ends (moving-mass-panels) -----------------
+
+namespace {
+
+// ρ = T = 1, m = 2 (a = μ = 1), the weight P, v1, on the support k = h², ends (x0 = −0.6).
+si::Scene mass_with_ends(double h, double v, double t_max, bool hold = true, double P = 1,
+                         double v1 = 0, std::optional<double> left = -1.0,
+                         std::optional<double> right = 1.0) {
+  si::Scene s = moving_mass(0, v, P, v1, hold, t_max);
+  s.string.support_stiffness = h * h;
+  s.string.left_end = left;
+  s.string.right_end = right;
+  s.impactor.position = -0.6;
+  return s;
+}
+
+MassEndsParams march_params(const si::Scene& s) { return si::convolution::mass_ends_params(s); }
+
+}  // namespace
+
+TEST(IntegralMassEnds, ChoosesThePanelsPath) {
+  const si::Scene s = mass_with_ends(1, 0.5, 2.88);
+  EXPECT_EQ(choose_path(s), IntegralPath::MovingMassEnds);
+  EXPECT_EQ(IntegralSolver{}.solve(s, tol_opt(1e-6)).cost.path, "moving-mass-panels");
+  EXPECT_THROW(integral_run(s, 0.01, IntegralPath::MovingLoad), si::SolverError);
+  EXPECT_THROW(integral_run(moving_mass(1, 0.5, 1, 1, true, 5), 0.01, IntegralPath::MovingMassEnds),
+               si::SolverError);
+}
+
+// The trace: the history at ≥ 16 points per μ, closed with the end state; F the march's (0 at a
+// lift-off), l = x0 + v t, u0 the string's deflection under the load (the image sum).
+TEST(IntegralMassEnds, TraceIsTheMarchsHistory) {
+  for (bool hold : {true, false}) {
+    const si::Scene s = mass_with_ends(1, 0.5, 2.88, hold, hold ? 1 : 0, hold ? 0 : 1);
+    si::SolverOptions opt = tol_opt(1e-6);
+    opt.record_trace = true;
+    const si::Outcome o = IntegralSolver{}.solve(s, opt);
+    SCOPED_TRACE(hold ? "held" : "lift-off");
+    const MassEndsMarch march(march_params(s), 2.88);
+    ASSERT_GT(o.trace.t.size(), 40u);
+    EXPECT_DOUBLE_EQ(o.trace.t.back(), o.contact.duration);
+    EXPECT_DOUBLE_EQ(o.trace.u0.back(), o.contact.deflection);
+    if (!hold) {
+      EXPECT_EQ(o.trace.contact_force.back(), 0.0);
+    }
+    for (std::size_t i = 0; i + 1 < o.trace.t.size(); ++i) {
+      EXPECT_NEAR(o.trace.l[i], -0.6 + 0.5 * o.trace.t[i], 1e-12);
+      if (i % 8 == 1) {  // the mass's u0 is the string's under it (the image sum)
+        EXPECT_NEAR(o.trace.u0[i], march.image_deflection(o.trace.t[i]), 1e-12) << o.trace.t[i];
+      }
+    }
+  }
+}
+
+// (1) h = 0: analytic's reduction 5d (validation/exact/moving_mass_ends.hpp), two ends and one,
+// either direction, held and lifting off: within the estimate, and to 1e-12.
+TEST(IntegralMassEnds, MatchesAnalyticsMethodOfStepsAtH0) {
+  double worst = 0;
+  int lifted = 0;
+  for (double v : {0.2, 0.5, 0.9, -0.5})
+    for (int ends = 0; ends < 3; ++ends)
+      for (bool hold : {true, false}) {
+        const std::optional<double> L = ends == 2 ? std::nullopt : std::optional<double>(-1.0);
+        const std::optional<double> R = ends == 1 ? std::nullopt : std::optional<double>(1.0);
+        const double d = v > 0 ? 1.6 : 0.4;  // to the end it approaches (x0 = −0.6)
+        const bool reaches = (v > 0 && R) || (v < 0 && L);
+        const double t_max = reaches ? 0.9 * d / std::abs(v) : 6.0;
+        const si::Scene s = mass_with_ends(0, v, t_max, hold, hold ? 1 : 0.2, hold ? 0 : 1, L, R);
+        const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+        const si::Outcome ref = AnalyticSolver{}.solve(s, tol_opt(1e-12));
+        SCOPED_TRACE("v=" + std::to_string(v) + " ends=" + std::to_string(ends) +
+                     " hold=" + std::to_string(hold));
+        EXPECT_EQ(o.contact.ended, ref.contact.ended);
+        EXPECT_EQ(o.contact.end_reason, ref.contact.end_reason);
+        lifted += o.contact.ended;
+        const double err = summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                                         ref.contact.deflection);
+        worst = std::max(worst, err);
+        EXPECT_LE(err, o.accuracy.error_estimate);
+        EXPECT_LE(err, 1e-12);
+        EXPECT_LE(o.accuracy.error_estimate, 1e-10);
+        EXPECT_NEAR(*o.contact.max_force, *ref.contact.max_force, 1e-9);
+        EXPECT_NEAR(*o.contact.min_force, *ref.contact.min_force, 1e-9);
+        // analytic's extreme is the largest of 96 samples a panel; this one the zero of u0'
+        // between them (at least as large, and within the samples' O(Δt²) of it).
+        EXPECT_GE(std::abs(*o.contact.max_deflection), std::abs(*ref.contact.max_deflection) - 1e-12);
+        EXPECT_NEAR(*o.contact.max_deflection, *ref.contact.max_deflection, 1e-6);
+      }
+  EXPECT_GE(lifted, 4);
+  std::printf("h = 0 against analytic 5d: worst %.2e\n", worst);
+}
+
+// (2) v = 0, h = 0, P = 0: the bounded central impact (analytic's image sum of the plain impact
+// on a string with ends), to its lift-off.
+TEST(IntegralMassEnds, AtRestItIsTheBoundedCentralImpact) {
+  for (double half : {0.5, 1.0, 3.0})
+    for (double m : {0.5, 2.0, 8.0}) {
+      si::Scene s = canonical(0, 0, 1, 50);
+      s.string.support_stiffness = 0;
+      s.impactor.mass = m;
+      s.string.left_end = -half;
+      s.string.right_end = half;
+      s.impactor.position = 0;  // analytic's bounded reduction: the impact at the middle
+      const si::Outcome ref = AnalyticSolver{}.solve(s, tol_opt(1e-12));
+      ASSERT_TRUE(ref.contact.ended);
+      MassEndsParams q = march_params(s);
+      q.hold = false;
+      const MassEndsMarch mm(q, 50);
+      SCOPED_TRACE("half=" + std::to_string(half) + " m=" + std::to_string(m));
+      ASSERT_TRUE(mm.lifted_off());
+      const MassEndsState e = mm.at(mm.t_stop());
+      const double mu = s.time_unit();
+      EXPECT_NEAR(mm.t_stop(), ref.contact.duration, 1e-11 * mu);
+      EXPECT_NEAR(e.v, ref.contact.normal_velocity, 1e-11);
+      EXPECT_NEAR(e.u0, ref.contact.deflection, 1e-11 * mu);
+      EXPECT_NEAR(mm.image_deflection(mm.t_stop()), e.u0, 1e-12 * mu);
+    }
+}
+
+// (3) h > 0: against moc (--tol 1e-8) within both estimates, and against a finer march (32
+// points a panel, Gauss–Legendre 40) within the solver's own estimate; ends ∓1, x0 = −0.6,
+// t_max = 0.9 of the time to the end; held, and one lift-off.
+TEST(IntegralMassEnds, OnASupportMatchesMocAndAFinerMarch) {
+  struct C {
+    double v, h;
+    bool hold;
+    double P, v1;
+  };
+  // scripts/moving-table.py's "mass (ends)" (P = 1, v1 = 0.5, held), set down at rest, a
+  // lift-off (P = 0, v1 = 1), the other direction, a stiffer and a softer support.
+  for (const C c : {C{0.2, 1, true, 1, 0.5}, C{0.5, 1, true, 1, 0.5}, C{0.9, 1, true, 1, 0.5},
+                    C{0.2, 1, true, 1, 0}, C{0.5, 1, true, 1, 0}, C{0.9, 1, true, 1, 0},
+                    C{0.5, 1, false, 0, 1}, C{-0.5, 2, true, 1, 0}, C{0.5, 0.3, true, 1, 0}}) {
+    const double t_max = 0.9 * (c.v > 0 ? 1.6 : 0.4) / std::abs(c.v);
+    const si::Scene s = mass_with_ends(c.h, c.v, t_max, c.hold, c.P, c.v1);
+    const auto t0 = std::chrono::steady_clock::now();
+    const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const si::Outcome ref = si::characteristics::MocSolver{}.solve(s, tol_opt(1e-8));
+    SCOPED_TRACE("v=" + std::to_string(c.v) + " h=" + std::to_string(c.h) +
+                 " hold=" + std::to_string(c.hold));
+    EXPECT_EQ(o.contact.ended, !c.hold);
+    EXPECT_EQ(o.contact.end_reason, c.hold ? "t_max" : "force_zero");
+    const double err = summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                                     ref.contact.deflection);
+    EXPECT_LE(err, o.accuracy.error_estimate + ref.accuracy.error_estimate);
+    MassEndsParams q = march_params(s);
+    q.nodes = 32;
+    q.quad = 40;
+    const MassEndsMarch fine(q, t_max);
+    const MassEndsState e = fine.at(fine.t_stop());
+    const double self = summary_error(s, o, fine.t_stop(), e.v, e.u0);
+    EXPECT_LE(self, o.accuracy.error_estimate);
+    EXPECT_LE(o.accuracy.error_estimate, 1e-10);
+    EXPECT_LT(wall, 2.0);
+    std::printf("v=%+.1f h=%g hold=%d P=%g v1=%g: u0 %.13f u0' %+.13f | moc %.2e (est %.1e) "
+                "finer %.2e | est %.2e | %.3f s\n",
+                c.v, c.h, c.hold, c.P, c.v1, o.contact.deflection, o.contact.normal_velocity, err,
+                ref.accuracy.error_estimate, self, o.accuracy.error_estimate, wall);
+  }
+}
+
+// Nearing the end (t_max = 0.99, 0.999, 0.9999 of t_e = 3.2): F grows like 1/(t_e − t), the
+// breakpoints crowd; still within the estimate of analytic (h = 0) and of a finer march (h = 1).
+TEST(IntegralMassEnds, NearTheEndWithinTheEstimate) {
+  for (double f : {0.99, 0.999, 0.9999})
+    for (double h : {0.0, 1.0}) {
+      const si::Scene s = mass_with_ends(h, 0.5, f * 3.2, true, 1, 0.5);
+      const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+      SCOPED_TRACE("f=" + std::to_string(f) + " h=" + std::to_string(h));
+      double err;
+      if (h == 0) {
+        const si::Outcome ref = AnalyticSolver{}.solve(s, tol_opt(1e-12));
+        err = summary_error(s, o, ref.contact.duration, ref.contact.normal_velocity,
+                            ref.contact.deflection);
+      } else {
+        MassEndsParams q = march_params(s);
+        q.nodes = 32;
+        q.quad = 40;
+        const MassEndsMarch fine(q, f * 3.2);
+        const MassEndsState e = fine.at(fine.t_stop());
+        err = summary_error(s, o, fine.t_stop(), e.v, e.u0);
+      }
+      EXPECT_LE(err, o.accuracy.error_estimate);
+      EXPECT_LE(o.accuracy.error_estimate, 1e-9);
+      std::printf("t_max = %g t_e, h=%g: err %.2e est %.2e\n", f, h, err, o.accuracy.error_estimate);
+    }
+}
+
+// (4) The observed order: 6 points a panel, no adaptive halving, every breakpoint interval in
+// refine × ⌈length/1⌉ panels; errors against the default march at refine = 1, 2, 4, 8: the
+// order is the points a panel (collocation of degree N − 1).
+TEST(IntegralMassEnds, ObservedOrderInThePanelWidth) {
+  for (double h : {0.0, 1.0}) {
+    const si::Scene s = mass_with_ends(h, 0.5, 2.88);
+    const MassEndsMarch ref(march_params(s), 2.88);
+    const MassEndsState r = ref.at(2.88);
+    std::vector<double> errs;
+    std::vector<double> ks = {1, 2, 4, 8, 16};
+    for (double k : ks) {
+      MassEndsParams q = march_params(s);
+      q.nodes = 6;
+      q.quad = 30;
+      q.tail = 1e300;
+      q.width = 1.0;
+      q.refine = static_cast<int>(k);
+      const MassEndsMarch m(q, 2.88);
+      const MassEndsState e = m.at(2.88);
+      errs.push_back(std::max(std::abs(e.u0 - r.u0), std::abs(e.v - r.v)));
+    }
+    // The least-squares slope of log error against log width (one pair's ratio wanders, 4.2
+    // to 7.9, as the error's components change sign), and no stall between neighbours.
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < errs.size(); ++i) {
+      const double x = -std::log2(ks[i]), y = std::log2(errs[i]);
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+      if (i > 0) {
+        std::printf("h=%g: error %.3e -> %.3e, pair order %.2f\n", h, errs[i - 1], errs[i],
+                    std::log2(errs[i - 1] / errs[i]));
+        EXPECT_GT(std::log2(errs[i - 1] / errs[i]), 3.0) << i;
+      }
+    }
+    const double n = static_cast<double>(errs.size());
+    const double order = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    std::printf("h=%g: observed order %.2f (6 points a panel)\n", h, order);
+    EXPECT_GT(order, 5.5);
+    EXPECT_LT(order, 8.5);
+    EXPECT_LT(errs.back(), 1e-13);
+  }
+}
+
+// (5) Refused where the load reaches an end by t_max: the singular case (as analytic and moc).
+TEST(IntegralMassEnds, RefusesTheMassReachingAnEnd) {
+  for (double t_max : {2.0 / 0.5 * 0.8, 3.2, 10.0}) {  // t_e = 1.6/0.5 = 3.2
+    const si::Scene s = mass_with_ends(1, 0.5, t_max);
+    const si::Support sup = IntegralSolver{}.supports(s);
+    if (t_max < 3.2) {
+      EXPECT_TRUE(sup.ok);
+      continue;
+    }
+    EXPECT_FALSE(sup.ok);
+    EXPECT_NE(sup.reason.find("singular case"), std::string::npos) << sup.reason;
+    EXPECT_THROW(IntegralSolver{}.solve(s, tol_opt(1e-6)), si::SolverError);
+  }
+  si::Scene snap = mass_with_ends(1, 0.5, 2);
+  snap.output.snapshot_times = {1.0};
+  EXPECT_FALSE(IntegralSolver{}.supports(snap).ok);
 }

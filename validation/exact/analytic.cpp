@@ -2535,25 +2535,12 @@ class CentralField {
     }
     return num / den;
   }
-  // Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n from the Chebyshev guesses).
+  // Gauss–Legendre nodes and weights on [−1, 1] (chebyshev.hpp).
   void legendre_nodes() {
-    for (int i = 0; i < nodes; ++i) {
-      double x = std::cos(pi * (i + 0.75) / (nodes + 0.5)), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1, p1 = x;
-        for (int k = 2; k <= nodes; ++k) {
-          const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = nodes * (x * p1 - p0) / (x * x - 1);
-        const double dx = p1 / dp;
-        x -= dx;
-        if (std::abs(dx) < 1e-16) break;
-      }
-      gl_x_[i] = x;
-      gl_w_[i] = 2 / ((1 - x * x) * dp * dp);
-    }
+    std::vector<double> x, w;
+    gauss_legendre(nodes, x, w);
+    std::copy(x.begin(), x.end(), gl_x_.begin());
+    std::copy(w.begin(), w.end(), gl_w_.begin());
   }
   double beta_;
   std::array<double, nodes> cheb_{}, gl_x_{}, gl_w_{};

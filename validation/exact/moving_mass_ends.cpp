@@ -83,57 +83,24 @@ MovingMassEnds::MovingMassEnds(const MovingMassEndsParams& p, double t_max) : p_
     throw std::invalid_argument("moving mass on ends: t_max = " + num(t_max) +
                                 " reaches the end at t = " + num(t_e));
 
-  // The images: (offset x0 − X, speed V, sign).
-  const auto add = [&](double off, double V, double sign) {
-    Image im;
-    im.sign = sign;
-    im.c1 = (a - v) / (a - V);
-    im.d1 = -off / (a - V);
-    im.c2 = (a + v) / (a + V);
-    im.d2 = off / (a + V);
-    // Does its emission at s = 0 reach the load before t_max?
-    if (std::min(im.c1 * t_max + im.d1, im.c2 * t_max + im.d2) > 0) images_.push_back(im);
-  };
-  if (p.left && p.right) {
-    const double L = *p.right - *p.left, xl = p.x0 - *p.left;
-    const double reach = (a + std::abs(v)) * t_max + 2 * L;
-    const long long N = static_cast<long long>(std::ceil(reach / (2 * L))) + 1;
-    if (N > 1000000)
-      throw std::runtime_error("moving mass on ends: more than 2e6 images before t_max");
-    for (long long n = -N; n <= N; ++n) {
-      const double dn = 2.0 * static_cast<double>(n) * L;
-      if (n != 0) add(-dn, v, 1);
-      add(2 * xl - dn, -v, -1);
-    }
-  } else if (p.left) {
-    add(2 * (p.x0 - *p.left), -v, -1);
-  } else {
-    add(-2 * (*p.right - p.x0), -v, -1);
+  // The images and the breakpoints: 0, each image's kink, closed under every s⁻¹ up to t_max
+  // (validation/exact/images.hpp).
+  std::vector<double> br;
+  try {
+    images_ = path_images(a, v, p.x0, p.left, p.right, t_max, 1000000);
+  } catch (const std::length_error&) {
+    throw std::runtime_error("moving mass on ends: more than 2e6 images before t_max");
   }
-
-  // The breakpoints: 0, each image's kink, closed under every s⁻¹ up to t_max.
-  const double merge = 1e-13 * std::max(t_max, mu_);
-  std::set<double> B{0.0};
-  const auto insert = [&](double t) {
-    if (!(t > 0 && t < t_max)) return;
-    auto it = B.lower_bound(t - merge);
-    if (it != B.end() && *it <= t + merge) return;
-    B.insert(t);
-    if (B.size() > kMaxBreakpoints)
-      throw std::runtime_error(
-          "moving mass on ends: more than " + std::to_string(kMaxBreakpoints) +
-          " breakpoints (front arrivals at the load) before t_max = " + num(t_max) +
-          ": the reflections between the load and the end it approaches accumulate at the "
-          "time it reaches it (each bounce shorter by (a + |v|)/(a - |v|)); shorten run.t_max");
-  };
-  for (const Image& im : images_)
-    if (im.c1 != im.c2) insert((im.d2 - im.d1) / (im.c1 - im.c2));
-  for (auto it = B.begin(); it != B.end(); ++it) {
-    const double b = *it;
-    for (const Image& im : images_) insert(std::max((b - im.d1) / im.c1, (b - im.d2) / im.c2));
+  try {
+    br = front_arrivals(images_, t_max, 1e-13 * std::max(t_max, mu_), kMaxBreakpoints);
+  } catch (const std::length_error&) {
+    throw std::runtime_error(
+        "moving mass on ends: more than " + std::to_string(kMaxBreakpoints) +
+        " breakpoints (front arrivals at the load) before t_max = " + num(t_max) +
+        ": the reflections between the load and the end it approaches accumulate at the "
+        "time it reaches it (each bounce shorter by (a + |v|)/(a - |v|)); shorten run.t_max");
   }
-  n_breaks_ = B.size();
-  std::vector<double> br(B.begin(), B.end());
+  n_breaks_ = br.size();
   br.push_back(t_max);
 
   // The march, panel by panel in time order.
@@ -213,12 +180,6 @@ MovingMassEnds::MovingMassEnds(const MovingMassEndsParams& p, double t_max) : p_
   }
 }
 
-double MovingMassEnds::s_of(const Image& im, double t, double* slope) const {
-  const double s1 = im.c1 * t + im.d1, s2 = im.c2 * t + im.d2;
-  if (slope) *slope = s1 <= s2 ? im.c1 : im.c2;
-  return std::min(s1, s2);
-}
-
 const MovingMassEnds::Panel& MovingMassEnds::panel_of(double t) const {
   auto it = std::upper_bound(panels_.begin(), panels_.end(), t,
                              [](double x, const Panel& p) { return x < p.a; });
@@ -239,9 +200,9 @@ double MovingMassEnds::G_at(double t) const {
 
 double MovingMassEnds::q_at(double t) const {
   double q = Z_ * p_.v1 + p_.force * t / mu_;
-  for (const Image& im : images_) {
+  for (const PathImage& im : images_) {
     double c = 0;
-    const double s = s_of(im, t, &c);
+    const double s = im.s(t, &c);
     if (s > 0) q -= im.sign * c * F_at(s);
   }
   return q;
@@ -281,8 +242,8 @@ MovingMassEndsState MovingMassEnds::at(double t) const {
   s.t = t;
   const double G = G_at(t);
   double u = G;
-  for (const Image& im : images_) {
-    const double si = s_of(im, t);
+  for (const PathImage& im : images_) {
+    const double si = im.s(t);
     if (si > 0) u += im.sign * G_at(si);
   }
   s.u0 = -u / Z_;

@@ -30,6 +30,8 @@
 // analytic_moving_test (MovingMassEnds.*).
 #pragma once
 
+#include "validation/exact/images.hpp"
+
 #include <optional>
 #include <vector>
 
@@ -74,14 +76,10 @@ class MovingMassEnds {
   double max_deflection() const { return max_deflection_; }  // signed, largest |u0|
 
  private:
-  struct Image {
-    double sign, c1, d1, c2, d2;  // s(t) = min(c1 t + d1, c2 t + d2)
-  };
   struct Panel {
     double a, b;
     std::vector<double> F, G;  // Chebyshev coefficients on [a, b]
   };
-  double s_of(const Image& im, double t, double* slope = nullptr) const;
   double F_at(double t) const;
   double G_at(double t) const;
   const Panel& panel_of(double t) const;
@@ -92,7 +90,7 @@ class MovingMassEnds {
   MovingMassEndsParams p_;
   double a_ = 1, Z_ = 2, mu_ = 0.5, t_stop_ = 0;
   bool lifted_ = false;
-  std::vector<Image> images_;
+  std::vector<PathImage> images_;  // validation/exact/images.hpp
   std::vector<Panel> panels_;
   std::size_t n_breaks_ = 0;
   double tail_ = 0;
