@@ -44,13 +44,7 @@ struct Ref {
   bool differenced = false;
 };
 Ref reference(const si::Scene& s, double t) {
-  si::validation::MovingForce m;
-  m.rho = s.string.density;
-  m.tension = s.string.tension;
-  m.support = s.string.support_stiffness;
-  m.force = s.impactor.force;
-  m.speed = s.impactor.tangential_speed;
-  m.x0 = s.impactor.position;
+  const si::validation::MovingForce m = si::validation::moving_force_of(s);
   const si::validation::Ends e{s.string.left_end, s.string.right_end};
   Ref r;
   r.t_end = si::validation::moving_force_end_time(m, e);
