@@ -14,9 +14,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -213,6 +213,17 @@ int default_jobs() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+namespace {
+// `work` on min(n, jobs) threads, the calling thread among them; returns when all have.
+void on_threads(std::size_t n, int jobs, const std::function<void()>& work) {
+  const std::size_t t = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, jobs)));
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < t; ++k) threads.emplace_back(work);
+  work();
+  for (auto& th : threads) th.join();
+}
+}  // namespace
+
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
@@ -233,11 +244,7 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
       }
     }
   };
-  const std::size_t t = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, jobs)));
-  std::vector<std::thread> threads;
-  for (std::size_t k = 1; k < t; ++k) threads.emplace_back(work);
-  work();
-  for (auto& th : threads) th.join();
+  on_threads(n, jobs, work);
   if (first) std::rethrow_exception(first);
 }
 
@@ -283,10 +290,10 @@ void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector
   std::vector<std::size_t> order, rest;
   for (std::size_t i : todo) (is_pilot(shape, i) ? order : rest).push_back(i);
   const std::size_t pilots = order.size();
-  std::vector<std::atomic<double>> took(seconds.size());
-  std::vector<std::atomic<bool>> running(seconds.size());
+  std::vector<std::atomic<double>> took(seconds.size());  // NaN until known
+  std::vector<char> ours(seconds.size(), 0);               // in todo: unknown means running
   for (std::size_t i = 0; i < seconds.size(); ++i) took[i] = seconds[i];
-  for (std::size_t i : todo) running[i] = true;
+  for (std::size_t i : todo) ours[i] = 1;
   order.insert(order.end(), rest.begin(), rest.end());
   std::once_flag sorted;
   // The rest, slowest first by its nearest pilot point (see points.hpp), sorted once by the
@@ -307,7 +314,7 @@ void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector
       const std::size_t p = nearest_pilot(shape, i);
       const double t = took[p];
       keyed.emplace_back(!std::isnan(t)   ? t
-                         : running[p]     ? std::numeric_limits<double>::infinity()
+                         : ours[p]        ? std::numeric_limits<double>::infinity()
                                           : median,
                          i);
     }
@@ -331,15 +338,9 @@ void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector
         std::lock_guard<std::mutex> lock(m);
         if (i < lowest) first = std::current_exception(), lowest = i;
       }
-      running[i] = false;
     }
   };
-  const std::size_t t =
-      std::min<std::size_t>(order.size(), static_cast<std::size_t>(std::max(1, jobs)));
-  std::vector<std::thread> threads;
-  for (std::size_t k = 1; k < t; ++k) threads.emplace_back(work);
-  work();
-  for (auto& th : threads) th.join();
+  on_threads(order.size(), jobs, work);
   if (first) std::rethrow_exception(first);
 }
 
