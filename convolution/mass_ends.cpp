@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
 #include <set>
 #include <string>
 
@@ -37,43 +36,6 @@ double j1_over(double h, double y) {
   return ::j1(z) / y;
 }
 
-// Chebyshev first-kind points and the values → coefficients map.
-struct Cheb {
-  int n;
-  std::vector<double> x, bw;            // points (descending), barycentric weights
-  std::vector<std::vector<double>> M;   // coefficients = M · values
-  explicit Cheb(int n_) : n(n_), x(n_), bw(n_), M(n_, std::vector<double>(n_)) {
-    const double pi = std::numbers::pi;
-    for (int j = 0; j < n; ++j) {
-      x[j] = std::cos(pi * (j + 0.5) / n);
-      bw[j] = (j % 2 ? -1.0 : 1.0) * std::sin(pi * (j + 0.5) / n);
-    }
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j) M[k][j] = (k == 0 ? 1.0 : 2.0) / n * std::cos(pi * k * (j + 0.5) / n);
-  }
-  std::vector<double> coefficients(const std::vector<double>& f) const {
-    std::vector<double> c(n, 0.0);
-    for (int k = 0; k < n; ++k) {
-      double s = 0;
-      for (int j = 0; j < n; ++j) s += M[k][j] * f[j];
-      c[k] = s;
-    }
-    return c;
-  }
-  // The Lagrange basis at y ∈ [−1, 1].
-  void basis(double y, std::vector<double>& l) const {
-    l.assign(n, 0.0);
-    for (int k = 0; k < n; ++k)
-      if (y == x[k]) {
-        l[k] = 1;
-        return;
-      }
-    double s = 0;
-    for (int k = 0; k < n; ++k) s += (l[k] = bw[k] / (y - x[k]));
-    for (int k = 0; k < n; ++k) l[k] /= s;
-  }
-};
-
 // The antiderivative on [−1, 1] (times `half`, zero at −1) of Σ c_k T_k.
 std::vector<double> antiderivative(const std::vector<double>& c, double half) {
   const std::size_t n = c.size();
@@ -86,11 +48,6 @@ std::vector<double> antiderivative(const std::vector<double>& c, double half) {
   C[0] = -s;
   for (double& v : C) v *= half;
   return C;
-}
-
-double tail(const std::vector<double>& c) {
-  const std::size_t n = c.size();
-  return std::abs(c[n - 1]) + std::abs(c[n - 2]);
 }
 
 // Gaussian elimination with partial pivoting (A is n × n, row-major; b overwritten by x).
@@ -121,7 +78,9 @@ void solve_dense(std::vector<double>& A, std::vector<double>& b, int n) {
 
 }  // namespace
 
-MassEndsMarch::MassEndsMarch(const MassEndsParams& p, double t_max) : p_(p) {
+// cheb_ at 4 points at least: p.nodes < 4 is refused below.
+MassEndsMarch::MassEndsMarch(const MassEndsParams& p, double t_max)
+    : p_(p), cheb_(std::max(4, p.nodes)) {
   if (!(p.rho > 0 && p.a > 0 && p.h >= 0 && p.mass > 0 && p.force >= 0 && p.v1 >= 0 &&
         std::isfinite(p.h) && std::isfinite(p.mass) && std::isfinite(p.force) &&
         std::isfinite(p.v1) && std::isfinite(p.speed) && std::isfinite(p.x0)))
@@ -363,28 +322,21 @@ double MassEndsMarch::explicit_part(double t, double alpha) const {
 }
 
 double MassEndsMarch::build_panel(double a, double b, Panel& out, double scale) {
-  static thread_local std::vector<Cheb> chebs;
   const int N = p_.nodes, Q = p_.quad;
-  const Cheb* ch = nullptr;
-  for (const Cheb& c : chebs)
-    if (c.n == N) ch = &c;
-  if (!ch) {
-    chebs.emplace_back(N);
-    ch = &chebs.back();
-  }
+  const validation::ChebyshevNodes& ch = cheb_;
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a), hk = p_.h * gamma_;
   const double G0 = panels_.empty() ? 0.0 : panels_.back().G0 + validation::clenshaw(panels_.back().G, 1.0);
   const double H0 = panels_.empty() ? 0.0 : panels_.back().H0 + validation::clenshaw(panels_.back().H, 1.0);
   // (I + A/μ − B) F = r − G0/μ, A_jk = ∫_a^{t_j} ℓ_k, B_jk = hγ ∫_a^{t_j} J1(hγ(t_j − s)) ℓ_k.
   std::vector<double> M(N * N, 0.0), rhs(N), l;
   for (int j = 0; j < N; ++j) {
-    const double tj = mid + half * ch->x[j];
+    const double tj = mid + half * ch.x[j];
     rhs[j] = explicit_part(tj, a) - G0 / mu_;
     M[j * N + j] = 1;
     const double hj = 0.5 * (tj - a), mj = 0.5 * (tj + a);
     for (int q = 0; q < Q; ++q) {
       const double s = mj + hj * glx_[q];
-      ch->basis((s - mid) / half, l);
+      ch.basis((s - mid) / half, l);
       double wq = hj * glw_[q] / mu_;
       if (hk > 0) {
         wq -= hj * glw_[q] * hk * ::j1(hk * (tj - s));
@@ -401,7 +353,7 @@ double MassEndsMarch::build_panel(double a, double b, Panel& out, double scale) 
   out.b = b;
   out.G0 = G0;
   out.H0 = H0;
-  out.F = ch->coefficients(rhs);
+  out.F = ch.coefficients(rhs);
   out.G = antiderivative(out.F, half);
   out.H = antiderivative(out.G, half);
   // H's constant-G part: G0 (t − a) = G0 half (1 + x) (T0 + T1).
@@ -418,7 +370,7 @@ double MassEndsMarch::build_panel(double a, double b, Panel& out, double scale) 
   double fs = 0;
   for (double x : rhs) fs = std::max(fs, std::abs(x));
   const double sc = std::max({scale, fs, 1e-300});
-  return tail(out.F) / sc;
+  return validation::chebyshev_tail(out.F) / sc;
 }
 
 MassEndsState MassEndsMarch::at(double t) const {

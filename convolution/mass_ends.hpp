@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "validation/exact/chebyshev.hpp"
 #include "validation/exact/images.hpp"
 
 namespace stringimpact::convolution {
@@ -85,6 +86,7 @@ class MassEndsMarch {
   double build_panel(double a, double b, Panel& out, double scale);
 
   MassEndsParams p_;
+  validation::ChebyshevNodes cheb_;  // p_.nodes points a panel
   double Z_ = 2, mu_ = 0.5, gamma_ = 1, t_stop_ = 0;
   bool lifted_ = false;
   std::vector<validation::PathImage> images_;  // D(t, s) = off + v t − V s

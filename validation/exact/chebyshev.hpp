@@ -1,5 +1,5 @@
-// validation/exact/chebyshev.hpp — what the panel methods share: the Chebyshev-series
-// evaluation and the Gauss–Legendre rule (analytic's 4c panels, moving_mass_ends' panels,
+// validation/exact/chebyshev.hpp — what the panel methods share: the Chebyshev points and
+// series (evaluation, coefficients, basis, tail) and the Gauss–Legendre rule (analytic's 4c panels, moving_mass_ends' panels,
 // integral's moving-mass march).
 #pragma once
 
@@ -19,6 +19,50 @@ inline double clenshaw(const std::vector<double>& c, double x) {
     b1 = b0;
   }
   return c[0] + x * b1 - b2;
+}
+
+// The n Chebyshev points of the first kind on [−1, 1], cos(π (j + ½)/n) (descending), the map
+// from values there to the coefficients of Σ c_k T_k, and the barycentric Lagrange basis.
+struct ChebyshevNodes {
+  int n;
+  std::vector<double> x, bw;           // points, barycentric weights
+  std::vector<std::vector<double>> M;  // coefficients = M · values
+  explicit ChebyshevNodes(int n_) : n(n_), x(n_), bw(n_), M(n_, std::vector<double>(n_)) {
+    const double pi = std::numbers::pi;
+    for (int j = 0; j < n; ++j) {
+      x[j] = std::cos(pi * (j + 0.5) / n);
+      bw[j] = (j % 2 ? -1.0 : 1.0) * std::sin(pi * (j + 0.5) / n);
+    }
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) M[k][j] = (k == 0 ? 1.0 : 2.0) / n * std::cos(pi * k * (j + 0.5) / n);
+  }
+  std::vector<double> coefficients(const std::vector<double>& f) const {
+    std::vector<double> c(n, 0.0);
+    for (int k = 0; k < n; ++k) {
+      double s = 0;
+      for (int j = 0; j < n; ++j) s += M[k][j] * f[j];
+      c[k] = s;
+    }
+    return c;
+  }
+  // The Lagrange basis at y ∈ [−1, 1].
+  void basis(double y, std::vector<double>& l) const {
+    l.assign(n, 0.0);
+    for (int k = 0; k < n; ++k)
+      if (y == x[k]) {
+        l[k] = 1;
+        return;
+      }
+    double s = 0;
+    for (int k = 0; k < n; ++k) s += (l[k] = bw[k] / (y - x[k]));
+    for (int k = 0; k < n; ++k) l[k] /= s;
+  }
+};
+
+// A series' Chebyshev tail: |c_{n−1}| + |c_{n−2}| (n ≥ 2), the panel methods' convergence test.
+inline double chebyshev_tail(const std::vector<double>& c) {
+  const std::size_t n = c.size();
+  return std::abs(c[n - 1]) + std::abs(c[n - 2]);
 }
 
 // The n-point Gauss–Legendre nodes x and weights w on [−1, 1] (Newton on P_n from the

@@ -3,10 +3,8 @@
 #include "validation/exact/chebyshev.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
-#include <numbers>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -24,32 +22,10 @@ constexpr double kTail = 2e-15;               // the panel's Chebyshev tail per 
 constexpr int kMaxDepth = 24;                 // halvings of an interval's panel
 constexpr int kSamples = 96;                  // per panel, for the extremes and the lift-off
 
-struct Cheb1 {
-  std::array<double, kN> x{};                 // cos(π (j + ½)/N), descending
-  std::array<std::array<double, kN>, kN> M{};  // values at x → coefficients
-  Cheb1() {
-    const double pi = std::numbers::pi;
-    for (int j = 0; j < kN; ++j) x[j] = std::cos(pi * (j + 0.5) / kN);
-    for (int k = 0; k < kN; ++k)
-      for (int j = 0; j < kN; ++j)
-        M[k][j] = (k == 0 ? 1.0 : 2.0) / kN * std::cos(pi * k * (j + 0.5) / kN);
-  }
-  std::vector<double> coefficients(const std::array<double, kN>& f) const {
-    std::vector<double> c(kN, 0.0);
-    for (int k = 0; k < kN; ++k) {
-      double s = 0;
-      for (int j = 0; j < kN; ++j) s += M[k][j] * f[j];
-      c[k] = s;
-    }
-    return c;
-  }
-};
-const Cheb1& cheb1() {
-  static const Cheb1 c;
+const ChebyshevNodes& cheb1() {
+  static const ChebyshevNodes c(kN);
   return c;
 }
-
-double tail(const std::vector<double>& c) { return std::abs(c[kN - 1]) + std::abs(c[kN - 2]); }
 
 std::string num(double x) {
   char b[32];
@@ -209,9 +185,9 @@ double MovingMassEnds::q_at(double t) const {
 }
 
 double MovingMassEnds::build_panel(double a, double b, Panel& out, double scale) const {
-  const Cheb1& ch = cheb1();
+  const ChebyshevNodes& ch = cheb1();
   const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
-  std::array<double, kN> qv{}, Gv{}, Fv{};
+  std::vector<double> qv(kN), Gv(kN), Fv(kN);
   for (int j = 0; j < kN; ++j) qv[j] = q_at(mid + half * ch.x[j]);
   const std::vector<double> qc = ch.coefficients(qv);
   double qs = 0;
@@ -234,7 +210,7 @@ double MovingMassEnds::build_panel(double a, double b, Panel& out, double scale)
   out.b = b;
   out.F = ch.coefficients(Fv);
   out.G = ch.coefficients(Gv);
-  return std::max(tail(qc), tail(out.F)) / sc;
+  return std::max(chebyshev_tail(qc), chebyshev_tail(out.F)) / sc;
 }
 
 MovingMassEndsState MovingMassEnds::at(double t) const {
