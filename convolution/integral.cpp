@@ -1903,6 +1903,8 @@ double balance_rel(const SolverOptions& opt, const LevelSummary* sum) {
 // extrapolated over (at most kBalanceLevels, the finest being the answer's), it is the
 // balance of the answer, to about the answer's accuracy.
 constexpr int kBalanceLevels = 3;
+// h = 0: the balance is checked at most this many μ after the start (IntegralState::finish).
+constexpr double kH0BalanceSpan = 40;
 constexpr double kMaxBalanceOscillation = 2000;  // h t*
 BalanceResidual extrapolated_balance(const Scene& scene,
                                      const std::vector<std::pair<int, IntegralRun>>& runs,
@@ -2173,8 +2175,20 @@ class IntegralState {
       return;
     }
     const double rel = balance_rel(opt, sum);
-    const BalanceResidual drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
-                                      : balance_residual(scene, fin, rel);
+    BalanceResidual drift;
+    const double mu = scene.time_unit();
+    if (path == IntegralPath::H0Ode && scene.run.t_max > kH0BalanceSpan * mu) {
+      // h = 0 past kH0BalanceSpan μ: the force is e^{−t/μ}, below 1e-17 of its start there,
+      // and the free string conserves energy and momentum to that, so the balance at t_max is
+      // the one at kH0BalanceSpan μ, on a history of μ/64 a node (the one kept for the trace
+      // has t_max/2e5 a node, which does not resolve μ once t_max > 3125 μ).
+      Scene s = scene;
+      s.run.t_max = kH0BalanceSpan * mu;
+      drift = balance_residual(s, integral_run(s, mu / 64, path, max_work), rel);
+    } else {
+      drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
+                  : balance_residual(scene, fin, rel);
+    }
     o.diagnostics.energy_drift = std::abs(drift.energy) + drift.energy_quad;
     o.diagnostics.wave_momentum_drift = std::abs(drift.momentum) + drift.momentum_quad;
     if (path == IntegralPath::Compliant) {

@@ -94,6 +94,26 @@ TEST(Integral, H0MatchesClosedForm) {
   }
 }
 
+// h = 0 run far past the force's decay (issue 26's edge: run.t_max = 1e300 took 6.8 s and
+// reported an energy drift of 1.5e294, its balance taken on a history of t_max/2e5 a node):
+// the balance is the one at 40 μ, where the force is e^(-40) of its start, so it equals a
+// run to 40 μ's and stays at rounding; the state is the closed form's at t_max.
+TEST(Integral, H0BalanceFarPastTheForcesDecayIsAtRounding) {
+  for (double phi : {0.0, 45.0}) {
+    si::Scene s = canonical(0, phi, 0.9, 1e300);
+    const si::Outcome o = IntegralSolver{}.solve(s, tol_opt(1e-6));
+    s.run.t_max = 40 * s.time_unit();
+    const si::Outcome at40 = IntegralSolver{}.solve(s, tol_opt(1e-6));
+    SCOPED_TRACE("phi=" + std::to_string(phi));
+    EXPECT_FALSE(o.contact.ended);
+    EXPECT_LT(o.diagnostics.energy_drift, 1e-8);
+    EXPECT_LT(o.diagnostics.wave_momentum_drift, 1e-8);
+    EXPECT_NEAR(o.diagnostics.energy_drift, at40.diagnostics.energy_drift, 1e-12);
+    EXPECT_EQ(o.contact.normal_velocity, 0.0);  // -v1 e^(-t/mu), underflowed
+    EXPECT_NEAR(o.contact.tangential_velocity, at40.contact.tangential_velocity, 1e-12);
+  }
+}
+
 // Central impact: the Laplace oracle, τ* and K = w'(τ*)², to 1e-8; the error estimate
 // is honest (not below the true error).
 class IntegralCentral : public ::testing::TestWithParam<double> {};
