@@ -100,6 +100,7 @@ class SpectralState {
         g_(geometry(scene_)) {
     st_.horizon = g_.plan.H0;
     st_.progress = opt.progress;
+    st_.reference_cache = make_start_reference_cache();
   }
   RunResult run(const RunRequest& req);
   // --resolution: the refusal is check_resolution's, at the first run (it names the largest

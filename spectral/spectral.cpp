@@ -83,6 +83,22 @@ struct BlockSums {
   std::vector<Affine> u0a, va;
 };
 
+}  // namespace
+
+// The start reference's grid I_j of a scene (h, λ, its spacing, the coefficients b) as the
+// last run of the solve computed it.
+struct StartReferenceCache {
+  std::mutex mutex;
+  double h = 0, lam = 0, dg = 0;
+  std::array<double, 4> b{};
+  std::vector<double> I;
+};
+std::shared_ptr<StartReferenceCache> make_start_reference_cache() {
+  return std::make_shared<StartReferenceCache>();
+}
+
+namespace {
+
 // One run in the periodic Fourier basis on a box that the light cone never leaves (the
 // infinite string): what it swaps against SineRunner (bounded.cpp) is the basis.
 class PeriodicRunner {
@@ -321,18 +337,12 @@ void PeriodicRunner::ref_setup() {
   const double t_end = std::min(t_limit_, t_max_ + (kInterp + 4) * dt_);
   const int G = static_cast<int>(std::ceil(t_end / dg)) + 12;
   // The grid depends on the scene only (not on M): kept between the runs of a solve.
-  struct Cached {
-    double h, lam, dg;
-    std::array<double, 4> b;
-    std::vector<double> I;
-  };
-  static std::mutex cache_mutex;
-  static Cached cache{0, 0, 0, {}, {}};
-  {
-    const std::lock_guard<std::mutex> lock(cache_mutex);
-    if (cache.h == h_ && cache.lam == lam && cache.dg == dg && cache.b == ref_b_ &&
-        static_cast<int>(cache.I.size()) >= G + 1) {
-      ref_I_ = cache.I;
+  StartReferenceCache* cache = st_.reference_cache.get();
+  if (cache) {
+    const std::lock_guard<std::mutex> lock(cache->mutex);
+    if (cache->h == h_ && cache->lam == lam && cache->dg == dg && cache->b == ref_b_ &&
+        static_cast<int>(cache->I.size()) >= G + 1) {
+      ref_I_ = cache->I;
       ref_corr_.clear();
       return;
     }
@@ -366,9 +376,13 @@ void PeriodicRunner::ref_setup() {
       for (int g = 0; g < kQ; ++g) s += gauss_w[g] * J[j - p - 1][g] * Fq[p][g];
     ref_I_[j] = s * dg;
   }
-  {
-    const std::lock_guard<std::mutex> lock(cache_mutex);
-    cache = Cached{h_, lam, dg, ref_b_, ref_I_};
+  if (cache) {
+    const std::lock_guard<std::mutex> lock(cache->mutex);
+    cache->h = h_;
+    cache->lam = lam;
+    cache->dg = dg;
+    cache->b = ref_b_;
+    cache->I = ref_I_;
   }
   ref_corr_.clear();
 }

@@ -285,6 +285,11 @@
 
 namespace stringimpact::spectral {
 
+// The start reference's convolution grid (MOVING LOADS, "start reference"), which depends on
+// the scene only: one solve's runs share it (the solve's state makes one; spectral.cpp).
+struct StartReferenceCache;
+std::shared_ptr<StartReferenceCache> make_start_reference_cache();
+
 // Settings of one run at one resolution (the building block the solver extrapolates).
 struct SpectralSettings {
   int modes = 256;              // M: Fourier modes in the box (even); fixed ends: sine modes
@@ -298,6 +303,9 @@ struct SpectralSettings {
   double max_work = 1e9;        // work budget of the run (mode updates): SolverError beyond
   bool progress = false;        // a line on stderr at most once a second (SolverOptions)
   int level = 0;                // for the progress lines
+  // Where the start reference's grid is kept between the runs of a solve (null: each run
+  // computes its own).
+  std::shared_ptr<StartReferenceCache> reference_cache;
 };
 
 struct SpectralRun {
