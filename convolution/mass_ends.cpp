@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include <Eigen/LU>
 #include <boost/math/tools/toms748_solve.hpp>
 
 #include "core/solver.hpp"
@@ -50,30 +51,14 @@ std::vector<double> antiderivative(const std::vector<double>& c, double half) {
   return C;
 }
 
-// Gaussian elimination with partial pivoting (A is n × n, row-major; b overwritten by x).
+// A x = b by LU with partial pivoting (A is n × n, row-major; b overwritten by x).
 void solve_dense(std::vector<double>& A, std::vector<double>& b, int n) {
-  for (int c = 0; c < n; ++c) {
-    int piv = c;
-    for (int r = c + 1; r < n; ++r)
-      if (std::abs(A[r * n + c]) > std::abs(A[piv * n + c])) piv = r;
-    if (piv != c) {
-      for (int k = 0; k < n; ++k) std::swap(A[c * n + k], A[piv * n + k]);
-      std::swap(b[c], b[piv]);
-    }
-    const double d = A[c * n + c];
-    if (!(std::abs(d) > 0)) throw SolverError("integral: moving mass on ends: singular panel system");
-    for (int r = c + 1; r < n; ++r) {
-      const double f = A[r * n + c] / d;
-      if (f == 0) continue;
-      for (int k = c; k < n; ++k) A[r * n + k] -= f * A[c * n + k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (int r = n - 1; r >= 0; --r) {
-    double s = b[r];
-    for (int k = r + 1; k < n; ++k) s -= A[r * n + k] * b[k];
-    b[r] = s / A[r * n + r];
-  }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::PartialPivLU<RowMajor> lu(Eigen::Map<const RowMajor>(A.data(), n, n));
+  if (!(lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0))
+    throw SolverError("integral: moving mass on ends: singular panel system");
+  const Eigen::VectorXd x = lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), n));
+  std::copy(x.data(), x.data() + n, b.begin());
 }
 
 }  // namespace
