@@ -301,17 +301,19 @@ int first_level(const Scene& scene, double mu) {
   // every --tol; docs/notes/moc.md).
   double per_scale = beta_ >= 1000 ? 2.0 : beta_ >= 100 ? 4.0 : 8.0;
   // A rigid point (no compliant head, no moving load) on the infinite string below beta = 1000
-  // starts one doubling coarser: the rate estimate waits for four levels
-  // (core/numerics/levels.hpp), and with the table started at 4 steps per scale its fourth
-  // level is the one that used to be its third. Measured (scripts/work-saved.py: the honesty
-  // references and three default-scene variants at --tol 1e-4 ... 1e-10): cells 3.0x fewer at
-  // 1e-4 and 1e-5, 1.4x at 1e-6, the same at 1e-9 and 1e-10; every answer within its estimate
-  // (the honesty test). The others keep 8: started at 4 their estimates fell below their errors
-  // (the moving force's 2.30e-11 against 2.96e-11, MocMovingForce; on ends, the random
-  // family's scene 29: 1.90e-7 against 2.47e-7, moc_bounded_family).
+  // starts coarser, at 5 steps a time scale (2.5 in 1/h from beta = 100): the rate estimate
+  // waits for four levels (core/numerics/levels.hpp), and from 8 steps those four ran further
+  // than the tolerance asked. Measured (scripts/work-saved.py: the honesty references and three
+  // default-scene variants at --tol 1e-4 ... 1e-10) against 8: cells 1.8x fewer at 1e-4, 1.2x at
+  // 1e-6, 1.1x at 1e-8, the same at 1e-9 and 1e-10; the median estimate/error on the
+  // references 4.7 -> 2.2 (honesty test), at most 4.7 at every --tol. Started at 4 the cells
+  // were 3x fewer at 1e-4, but the median estimate/error rose to 13 at 1e-4 ... 1e-6. The
+  // others keep 8: started at 4 their estimates fell below their errors (the moving force's
+  // 2.30e-11 against 2.96e-11, MocMovingForce; on ends, the random family's scene 29:
+  // 1.90e-7 against 2.47e-7, moc_bounded_family).
   if (beta_ < 1000 && scene.string.infinite() && !scene.contact.compliant() &&
       !scene.moving_load())
-    per_scale /= 2;
+    per_scale *= 5.0 / 8.0;
   // Rounded up, but not for the last ulps: a mass 1 ulp off the default scene's (β = 1 +
   // 1e-16) took the levels from 8, 12, … to 10, 15, … and --tol 1e-12 from met at 64 steps
   // per μ (estimate 8.1e-13) to not met at 80 (1.02e-12).

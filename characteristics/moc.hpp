@@ -470,11 +470,12 @@
 //   contact summary is below TOL. With an end N doubles (the reflections stay on nodes); on
 //   an infinite string it follows the Bulirsch sequence N0·(1, 3/2, 2, 3, 4, 6, …), which
 //   reaches the same extrapolated accuracy from a finest level 1.5–2× coarser. N0, the
-//   first level (moc.cpp, first_level): on the infinite string 4 steps in the scene's
-//   shortest time scale (μ, 1/h, the stiff support's contact π/(h√β)) below β = 100, 2 in
-//   1/h above it; with an end, a compliant head or a moving load 8 below β = 100, 4 in 1/h
-//   up to β = 1000, 2 above (and with an end 8 in the time to reach it). The rate estimate
-//   needs four levels; from 4 steps its fourth is the level that 8 steps made the third.
+//   first level (moc.cpp, first_level): on the infinite string 5 steps in the scene's
+//   shortest time scale (μ, 1/h, the stiff support's contact π/(h√β)) below β = 100, 2.5
+//   in 1/h above it (rounded up to even); with an end, a compliant head or a moving load 8
+//   below β = 100, 4 in 1/h up to β = 1000, and 2 above for all (with an end also 8 in the
+//   time to reach it). The rate estimate needs four levels: from 8 steps they ran further
+//   than the tolerance asked.
 //   Where later levels stop helping (rounding),
 //   the best level is kept, and its estimate is raised to its distance from the last level
 //   run (less that level's own floor) when they disagree (core/numerics/levels.hpp).
