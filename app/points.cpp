@@ -252,28 +252,24 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
 
 namespace {
 
-std::vector<std::size_t> axis_indices(const std::vector<std::size_t>& shape, std::size_t i) {
-  std::vector<std::size_t> idx(shape.size());
+// The axis indices of flat index i (row-major over shape) into idx, whose size is shape's.
+void axis_indices(const std::vector<std::size_t>& shape, std::size_t i,
+                  std::vector<std::size_t>& idx) {
   for (std::size_t k = shape.size(); k-- > 0;) {
     idx[k] = i % shape[k];
     i /= shape[k];
   }
-  return idx;
 }
 
 std::size_t stride_of(std::size_t points) { return points >= 2 * pilot_stride ? pilot_stride : 1; }
 
-}  // namespace
-
-bool is_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
-  const auto idx = axis_indices(shape, i);
+bool pilot_at(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& idx) {
   for (std::size_t k = 0; k < shape.size(); ++k)
     if (idx[k] % stride_of(shape[k]) != 0 && idx[k] != shape[k] - 1) return false;
   return true;
 }
 
-std::size_t nearest_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
-  const auto idx = axis_indices(shape, i);
+std::size_t nearest_at(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& idx) {
   std::size_t flat = 0;
   for (std::size_t k = 0; k < shape.size(); ++k) {
     const std::size_t s = stride_of(shape[k]), last = shape[k] - 1;
@@ -284,11 +280,33 @@ std::size_t nearest_pilot(const std::vector<std::size_t>& shape, std::size_t i) 
   return flat;
 }
 
+}  // namespace
+
+bool is_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
+  std::vector<std::size_t> idx(shape.size());
+  axis_indices(shape, i, idx);
+  return pilot_at(shape, idx);
+}
+
+std::size_t nearest_pilot(const std::vector<std::size_t>& shape, std::size_t i) {
+  std::vector<std::size_t> idx(shape.size());
+  axis_indices(shape, i, idx);
+  return nearest_at(shape, idx);
+}
+
 void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector<std::size_t>& todo,
                         std::vector<double> seconds, int jobs,
                         const std::function<double(std::size_t)>& fn) {
+  // Which points are the pilot's, for the whole grid at once (one index buffer, not one a
+  // point).
+  std::vector<char> pilot(seconds.size());
+  std::vector<std::size_t> idx(shape.size());
+  for (std::size_t i = 0; i < seconds.size(); ++i) {
+    axis_indices(shape, i, idx);
+    pilot[i] = pilot_at(shape, idx);
+  }
   std::vector<std::size_t> order, rest;
-  for (std::size_t i : todo) (is_pilot(shape, i) ? order : rest).push_back(i);
+  for (std::size_t i : todo) (pilot[i] ? order : rest).push_back(i);
   const std::size_t pilots = order.size();
   std::vector<std::atomic<double>> took(seconds.size());  // NaN until known
   std::vector<char> ours(seconds.size(), 0);               // in todo: unknown means running
@@ -302,7 +320,7 @@ void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector
   const auto sort_rest = [&] {
     std::vector<double> known;
     for (std::size_t i = 0; i < took.size(); ++i)
-      if (is_pilot(shape, i) && !std::isnan(took[i].load())) known.push_back(took[i]);
+      if (pilot[i] && !std::isnan(took[i].load())) known.push_back(took[i]);
     double median = 0;
     if (!known.empty()) {
       std::nth_element(known.begin(), known.begin() + known.size() / 2, known.end());
@@ -311,7 +329,8 @@ void parallel_for_pilot(const std::vector<std::size_t>& shape, const std::vector
     std::vector<std::pair<double, std::size_t>> keyed;
     keyed.reserve(rest.size());
     for (std::size_t i : rest) {
-      const std::size_t p = nearest_pilot(shape, i);
+      axis_indices(shape, i, idx);  // (idx: only this thread uses it now)
+      const std::size_t p = nearest_at(shape, idx);
       const double t = took[p];
       keyed.emplace_back(!std::isnan(t)   ? t
                          : ours[p]        ? std::numeric_limits<double>::infinity()
