@@ -6,7 +6,7 @@
 # seed 11 in random.Random, or S) and off-centre central impact (x0 = 0.3, 0.6; 21 masses 0.1 ... 10
 # each), each `run --tol 1e-6 --json` with SOLVER (default moc) under a 60 s limit. Prints the
 # counts of exit codes per family, a line of the answered scenes' (tolerance met, whole-process
-# wall time: median, max and the slowest scene), then one line per failure (scene, exit code,
+# wall time: median, how many over 2 s, max and the slowest scene), then one line per failure (scene, exit code,
 # last line of stderr). With OTHER (e.g. spectral) every scene both answer is compared: the
 # largest difference in t* (relative), u0'(t*), l'(t*) (relative to V0) against the sum of the
 # two estimates, one line a disagreement and a count. skew_scenes, overrides and difference are
@@ -98,9 +98,9 @@ def main():
     print(dict(cnt))
     if answered:
         walls = [a[0] for a in answered]
-        print("answered %d: tolerance met %d; wall median %.3f s, max %.2f s (%s)" % (
-            len(answered), sum(1 for a in answered if a[1]), statistics.median(walls), max(walls),
-            max(answered)[2:]))
+        print("answered %d: tolerance met %d; wall median %.3f s, over 2 s %d, max %.2f s (%s)" % (
+            len(answered), sum(1 for a in answered if a[1]), statistics.median(walls),
+            sum(1 for w in walls if w > 2), max(walls), max(answered)[2:]))
     for f in fails: print(f)
     if other:
         print("both %s and %s answered %d; %d agree within the sum of their estimates" % (
