@@ -15,7 +15,7 @@ add_library(stringimpact::plugin ALIAS stringimpact_plugin)
 target_link_libraries(stringimpact_plugin INTERFACE stringimpact::core)
 target_compile_definitions(stringimpact_plugin INTERFACE
   STRINGIMPACT_PLUGIN_VERSION="${PROJECT_VERSION}")
-add_library(stringimpact_plugins plugins.cpp)
+add_library(stringimpact_plugins plugins.cpp plugin_loader.cpp)
 add_library(stringimpact::plugins ALIAS stringimpact_plugins)
 target_include_directories(stringimpact_plugins PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/stringimpact>)
@@ -43,27 +43,56 @@ target_link_libraries(output_tests PRIVATE stringimpact::output GTest::gtest_mai
 gtest_discover_tests(output_tests PROPERTIES LABELS "report")
 
 # The command-line program: main.cpp, the shared part (cli, vary, sweep_dir), one file a verb.
-add_executable(stringimpact main.cpp cli.cpp vary.cpp sweep_dir.cpp run.cpp solvers_verb.cpp
+# The verbs are compiled once (stringimpact_cli, an object library) and linked into up to two
+# programs:
+#   stringimpact          what the user runs. With STRINGIMPACT_FAST_START (ON by default, not
+#                         with the sanitizers) it is linked statically: it starts about 2 ms
+#                         sooner than a program that loads libstdc++ and friends (most of a
+#                         short run's wall time; bench/process_floor.py measures it). A static
+#                         program cannot load a plugin (a plugin shares the host's C and C++
+#                         runtime, and a static program has none to share), so when plugins are
+#                         asked (--plugin, STRINGIMPACT_PLUGINS) it hands the command line,
+#                         unchanged, to its companion:
+#   stringimpact-plugins  the same program linked dynamically, beside it (the build directory,
+#                         P/bin), which loads the plugins and runs the verb (app/main.cpp).
+# With STRINGIMPACT_FAST_START=OFF, or a sanitizer build, stringimpact is the dynamic program
+# and there is no companion. STRINGIMPACT_STATIC_CLI=ON: stringimpact is static and has no
+# companion, and it refuses every plugin (exit 2).
+add_library(stringimpact_cli OBJECT cli.cpp vary.cpp sweep_dir.cpp run.cpp solvers_verb.cpp
   keys_verb.cpp critical_verb.cpp sweep_verb.cpp merge.cpp validate_verb.cpp)
-target_link_libraries(stringimpact PRIVATE stringimpact::registry stringimpact::plugins
-  stringimpact::validate stringimpact::output CLI11::CLI11)
+target_link_libraries(stringimpact_cli PUBLIC stringimpact::registry stringimpact::plugins
+  stringimpact::validate stringimpact::critical stringimpact::output CLI11::CLI11)
+add_executable(stringimpact main.cpp)
+target_link_libraries(stringimpact PRIVATE stringimpact_cli)
 set_target_properties(stringimpact PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# A static executable starts about 2 ms faster than one loading libstdc++ and friends (for
-# short runs most of the wall time; bench/bench_moc measures it), but it cannot load plugins
-# (--plugin, STRINGIMPACT_PLUGINS): a plugin shares the host's C and C++ runtime, and a static
-# program has none to share (glibc would load a second libc beside its own). So OFF by default;
-# ON gives the fast program that refuses every plugin with that reason (exit 2).
+option(STRINGIMPACT_FAST_START
+  "Link stringimpact statically and hand plugin runs to a dynamic stringimpact-plugins" ON)
 option(STRINGIMPACT_STATIC_CLI "Link the stringimpact executable statically (no plugins)" OFF)
+# --eh-frame-hdr: gcc omits it for -static, and the first exception thrown (CLI11 throws
+# for --help, --version) then sorts every FDE in the binary: a millisecond.
+set(_si_static_link -static -Wl,--eh-frame-hdr)
+set(STRINGIMPACT_PLUGIN_HOST "")  # the companion's target, when there is one (tests, install)
 if(STRINGIMPACT_STATIC_CLI AND NOT STRINGIMPACT_SANITIZE)
-  # --eh-frame-hdr: gcc omits it for -static, and the first exception thrown (CLI11 throws
-  # for --help, --version) then sorts every FDE in the binary: a millisecond.
-  target_link_options(stringimpact PRIVATE -static -Wl,--eh-frame-hdr)
+  target_link_options(stringimpact PRIVATE ${_si_static_link})
   target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_STATIC_CLI=1)
   # A build directory configured before plugins keeps the old default (ON) in its cache.
   message(WARNING "STRINGIMPACT_STATIC_CLI=ON: the stringimpact program cannot load plugins "
     "(--plugin, STRINGIMPACT_PLUGINS); the tests plugins and package check its refusal. "
     "-DSTRINGIMPACT_STATIC_CLI=OFF (the default) for plugins.")
+elseif(STRINGIMPACT_FAST_START AND NOT STRINGIMPACT_SANITIZE)
+  target_link_options(stringimpact PRIVATE ${_si_static_link})
+  target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_PLUGIN_HOST="stringimpact-plugins")
+  add_executable(stringimpact_plugin_host main.cpp)
+  target_link_libraries(stringimpact_plugin_host PRIVATE stringimpact_cli)
+  set_target_properties(stringimpact_plugin_host PROPERTIES OUTPUT_NAME stringimpact-plugins
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  target_compile_definitions(stringimpact_plugin_host PRIVATE
+    STRINGIMPACT_VERSION="${PROJECT_VERSION}")
+  # Built with stringimpact, so that `--plugin` works from every build that has the program.
+  add_dependencies(stringimpact stringimpact_plugin_host)
+  set(STRINGIMPACT_PLUGIN_HOST stringimpact_plugin_host)
 endif()
+set(STRINGIMPACT_PLUGIN_HOST ${STRINGIMPACT_PLUGIN_HOST} PARENT_SCOPE)
 
 target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
 
@@ -189,6 +218,8 @@ gtest_discover_tests(points_tests PROPERTIES LABELS "sweep")
 add_subdirectory(tests/plugins)
 if(STRINGIMPACT_STATIC_CLI AND NOT STRINGIMPACT_SANITIZE)
   set(_si_cli_kind static)
+elseif(STRINGIMPACT_PLUGIN_HOST)
+  set(_si_cli_kind front)  # the dynamic checks, through the static front and its companion
 else()
   set(_si_cli_kind dynamic)
 endif()

@@ -24,8 +24,13 @@
 // first) load solvers from plugins (app/plugin.hpp, app/plugins.hpp) before the verb runs;
 // they are then named like a built-in (`--solver NAME`), listed by `solvers` with their origin,
 // and never chosen by `--solver auto`. A plugin that cannot be loaded is exit 2
-// ("plugin 'LIB': REASON") and nothing runs. A statically linked stringimpact
-// (STRINGIMPACT_STATIC_CLI=ON) refuses every plugin.
+// ("plugin 'LIB': REASON") and nothing runs. The stringimpact of a default build is linked
+// statically (it starts ~2 ms sooner) and cannot load a plugin itself: when plugins are asked it
+// parses the command line as usual (so that usage errors are its own) and then executes its
+// dynamic companion stringimpact-plugins, beside it, with the same arguments and environment
+// (app/CMakeLists.txt, STRINGIMPACT_FAST_START); a companion that cannot be run is exit 2,
+// naming it. A stringimpact built with STRINGIMPACT_STATIC_CLI=ON has no companion and refuses
+// every plugin.
 //
 // One file per verb: app/run.cpp, solvers_verb.cpp, keys_verb.cpp, critical_verb.cpp,
 // sweep_verb.cpp (with sweep_dir.cpp, the sweep's directory, shared with merge), merge.cpp,
@@ -49,10 +54,17 @@
 // stderr. With --strict an unmet tolerance prints its warning, prints and writes the results
 // as without --strict, and exits 3. validate (app/validate.hpp) exits 3 when a conformance row
 // fails (named on stderr, after the table and the files), 2 on an unknown --solver.
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
+
+#ifdef STRINGIMPACT_PLUGIN_HOST
+#include <climits>
+#include <unistd.h>
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -74,7 +86,9 @@ int load_plugins(const std::vector<std::string>& flags) {
     paths = stringimpact::plugin_path_list(env);
   paths.insert(paths.end(), flags.begin(), flags.end());
   for (const std::string& p : paths) {
-#ifdef STRINGIMPACT_STATIC_CLI
+#if defined(STRINGIMPACT_PLUGIN_HOST)
+    return fail(exit_internal, "plugin '" + p + "': not handed to " STRINGIMPACT_PLUGIN_HOST);
+#elif defined(STRINGIMPACT_STATIC_CLI)
     return fail(exit_input, "plugin '" + p +
                                 "': this stringimpact is linked statically "
                                 "(STRINGIMPACT_STATIC_CLI=ON) and cannot load plugins; use one "
@@ -89,6 +103,35 @@ int load_plugins(const std::vector<std::string>& flags) {
   }
   return exit_ok;
 }
+
+#ifdef STRINGIMPACT_PLUGIN_HOST
+// The static front (see the top): when a plugin is asked (STRINGIMPACT_PLUGINS names one, or
+// --plugin was given), replace this process by the companion beside /proc/self/exe, with argv
+// and the environment as they are. Returns only when there is nothing to hand over (exit_ok)
+// or the companion cannot be run (exit_input, naming it and why).
+int hand_plugins_over(const std::vector<std::string>& flags, char** argv) {
+  const char* env = std::getenv("STRINGIMPACT_PLUGINS");
+  if (flags.empty() && (env == nullptr || stringimpact::plugin_path_list(env).empty()))
+    return exit_ok;
+  const std::string first = flags.empty() ? stringimpact::plugin_path_list(env).front()
+                                          : flags.front();
+  char self[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0)
+    return fail(exit_input, "plugin '" + first + "': this stringimpact is linked statically " +
+                                "and runs plugins in its companion " STRINGIMPACT_PLUGIN_HOST +
+                                ", but /proc/self/exe cannot be read (" +
+                                std::strerror(errno) + ")");
+  std::string host(self, static_cast<std::size_t>(n));
+  host = host.substr(0, host.rfind('/') + 1) + STRINGIMPACT_PLUGIN_HOST;
+  ::execv(host.c_str(), argv);  // returns only on failure
+  return fail(exit_input, "plugin '" + first + "': this stringimpact is linked statically and " +
+                              "runs plugins in its companion '" + host +
+                              "', which cannot be run (" + std::strerror(errno) +
+                              "); install it beside stringimpact, or build with "
+                              "-DSTRINGIMPACT_FAST_START=OFF");
+}
+#endif
 
 }  // namespace
 }  // namespace stringimpact::cli
@@ -126,6 +169,9 @@ int main(int argc, char** argv) {
     return code == 0 ? cli::exit_ok : cli::exit_input;
   }
 
+#ifdef STRINGIMPACT_PLUGIN_HOST
+  if (const int code = cli::hand_plugins_over(plugins, argv); code != cli::exit_ok) return code;
+#endif
   try {
     if (const int code = cli::load_plugins(plugins); code != cli::exit_ok) return code;
     for (const cli::Verb& v : verbs)

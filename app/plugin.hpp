@@ -28,8 +28,10 @@
 //   RTLD_NOW | RTLD_LOCAL. Core holds no state that host and plugin would have to share.
 // - Across the boundary go C++ objects (SolverEntry, Scene, Outcome, SolverOptions, exceptions),
 //   so host and plugin must share one C and C++ runtime: the host is a dynamically linked
-//   program (STRINGIMPACT_STATIC_CLI=OFF, the default; a statically linked CLI refuses plugins)
-//   or a shared object in one (the Python module), the plugin links the same libstdc++.
+//   program (stringimpact-plugins, to which the static stringimpact of a default build hands
+//   every plugin run; or stringimpact itself with STRINGIMPACT_FAST_START=OFF; a CLI built with
+//   STRINGIMPACT_STATIC_CLI=ON refuses plugins) or a shared object in one (the Python module),
+//   and the plugin links the same libstdc++.
 // - What is checked before any C++ object of the plugin is touched, each refusal naming the
 //   file and the reason: the descriptor's `abi` (STRINGIMPACT_PLUGIN_ABI, bumped whenever this
 //   descriptor or the types it carries change incompatibly), the stringimpact version the

@@ -60,6 +60,13 @@ const LoadedPlugin& load_plugin(const std::string& path);
 // Every plugin loaded so far, in load order (a deque: references stay valid).
 const std::deque<LoadedPlugin>& loaded_plugins();
 
+namespace detail {
+// The loader's own (app/plugins.cpp, app/plugin_loader.cpp): the list behind loaded_plugins(),
+// and a path made absolute and normal (LoadedPlugin::file).
+std::deque<LoadedPlugin>& plugins_list();
+std::string absolute_file(const std::string& path);
+}  // namespace detail
+
 // The loaded plugin whose file is `path` (made absolute, as LoadedPlugin::file), or nullptr:
 // for hosts that load idempotently (the Python module's load_plugin, a Dask worker).
 const LoadedPlugin* find_loaded_plugin(const std::string& path);

@@ -6,6 +6,8 @@
 #                                            P/include/stringimpact on the include path
 #   P/lib/libstringimpact_<name>.a           the static libraries
 #   P/bin/stringimpact                       the command-line program
+#   P/bin/stringimpact-plugins               its dynamic companion, which runs the plugins
+#                                            (STRINGIMPACT_FAST_START, app/CMakeLists.txt)
 #   P/lib/cmake/stringimpact/                stringimpactConfig.cmake, its version file and
 #                                            the exported targets
 # and `find_package(stringimpact CONFIG REQUIRED)` (CMAKE_PREFIX_PATH=P) gives the targets
@@ -70,6 +72,9 @@ install(TARGETS ${_si_targets} EXPORT stringimpactTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS stringimpact RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(STRINGIMPACT_PLUGIN_HOST)  # P/bin/stringimpact-plugins: it runs the plugins (app/CMakeLists.txt)
+  install(TARGETS ${STRINGIMPACT_PLUGIN_HOST} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 # The headers of every installed library's folder (tests/ is not installed).
 foreach(_folder IN LISTS _si_folders)

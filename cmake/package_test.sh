@@ -7,8 +7,9 @@
 # then the installed program with the example's plugin (issue 25; libh0_euler_plugin.so,
 # stringimpact_add_plugin): `--plugin LIB run --solver h0-euler` at k = 0 against `--solver
 # analytic` within the two estimates (app/tests/agree_with_analytic.py), and `validate --solver
-# h0-euler --quick`. A statically linked program (STRINGIMPACT_STATIC_CLI=ON) must refuse the
-# plugin instead, with exit 2.
+# h0-euler --quick`, through the installed companion stringimpact-plugins when the program is
+# the static front (the default). A statically linked program without one
+# (STRINGIMPACT_STATIC_CLI=ON) must refuse the plugin instead, with exit 2.
 # Any step failing fails the test. The prefix is removed afterwards (kept when
 # STRINGIMPACT_KEEP_PACKAGE_TEST=1, for a look at the install tree).
 set -euo pipefail
@@ -52,11 +53,14 @@ step "ctest --test-dir $tmp/example-build"
 ctest --test-dir "$tmp/example-build" --output-on-failure -V
 
 cli=$prefix/bin/stringimpact
+# A static stringimpact with a companion (STRINGIMPACT_FAST_START) runs the plugin below through
+# $prefix/bin/stringimpact-plugins: installed beside it, or the plugin steps fail.
 plugin=$tmp/example-build/libh0_euler_plugin.so
 [[ -f $plugin ]] || { echo "package_test: the example built no $plugin" >&2; exit 1; }
 if "$cli" --plugin "$plugin" solvers 2>"$tmp/plugin.err" >/dev/null; then :; else
   rc=$?
-  if [[ $rc -eq 2 ]] && grep -q "linked statically" "$tmp/plugin.err"; then
+  if [[ $rc -eq 2 ]] && grep -q "(STRINGIMPACT_STATIC_CLI=ON) and cannot load plugins" \
+    "$tmp/plugin.err"; then
     step "the installed stringimpact is static: it refuses the plugin (exit 2), as it must"
     cat "$tmp/plugin.err"
     exit 0

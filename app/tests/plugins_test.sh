@@ -12,6 +12,10 @@
 #   estimates at k = 0 and passes `validate --quick`; a plugin's non-finite answer is exit 3;
 #   a plugin exports nothing but its entry point.
 # "static" (STRINGIMPACT_STATIC_CLI=ON): only the refusal of every plugin is checked.
+# "front" (STRINGIMPACT_FAST_START, the default): BIN is static and hands plugin runs to its
+# companion stringimpact-plugins beside it: the dynamic checks, through BIN; a BIN copied away
+# from its companion refuses a plugin (exit 2, naming the companion); without a plugin it is
+# the same program as its companion (the same `solvers --json`) and never starts it.
 # PLUGIN_DIR holds libtest_plugin_CASE.so (app/tests/plugins/CMakeLists.txt).
 set -uo pipefail
 BIN=${1:?usage: plugins_test.sh BIN PLUGIN_DIR dynamic|static}
@@ -49,6 +53,37 @@ if [[ $KIND == static ]]; then
   ((failures == 0)) && echo "all plugin checks passed (static program)" || echo "$failures failed"
   ((failures == 0))
   exit
+fi
+
+if [[ $KIND == front ]]; then
+  if ! readelf -l "$BIN" >/dev/null 2>&1 || readelf -l "$BIN" | grep -q "INTERP"; then
+    bad "front is static" "readelf finds a program interpreter in $BIN (or cannot read it)"
+  else
+    ok "front is static"
+  fi
+  HOST=$(dirname "$BIN")/stringimpact-plugins
+  "$BIN" solvers --json >"$WORK/front.json" 2>&1
+  "$HOST" solvers --json >"$WORK/host.json" 2>&1
+  if cmp -s "$WORK/front.json" "$WORK/host.json"; then
+    ok "front and companion list the same solvers"
+  else
+    bad "front and companion list the same solvers" "solvers --json differs"
+  fi
+  mkdir "$WORK/alone"
+  cp "$BIN" "$WORK/alone/stringimpact"
+  (
+    BIN=$WORK/alone/stringimpact
+    refused "front without its companion" "$(lib good)" \
+      "runs plugins in its companion '$WORK/alone/stringimpact-plugins', which cannot be run" \
+      --plugin "$(lib good)" solvers
+    STRINGIMPACT_PLUGINS="$(lib good)" refused "front without its companion (environment)" \
+      "$(lib good)" "which cannot be run" solvers
+    run --version  # no plugin asked: the front runs alone
+    [[ $RC -eq 0 ]] && ok "front alone runs without a plugin" ||
+      bad "front alone runs without a plugin" "exit $RC"
+    exit "$failures"
+  )
+  failures=$((failures + $?))
 fi
 
 # ---- bad plugins ----------------------------------------------------------------------------
