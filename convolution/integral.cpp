@@ -2101,6 +2101,14 @@ class IntegralState {
       // Nothing is discretised but the history kept for the trace, snapshots and the
       // balance check (closed-form force, Odeint l on a grid of μ/n).
       fin = integral_run(scene, std::max(mu / req.n, scene.run.t_max / 2e5), path, max_work);
+      if (scene.run.t_max > kH0BalanceSpan * mu) {
+        // The history above has t_max/2e5 a node, which stops resolving μ once t_max passes
+        // 2e5/n μ: the snapshots and the balance take the first kH0BalanceSpan μ at the step a
+        // run to kH0BalanceSpan μ would take, and the force is below e^(−40) of its start after.
+        Scene s = scene;
+        s.run.t_max = kH0BalanceSpan * mu;
+        span = integral_run(s, std::max(mu / req.n, s.run.t_max / 2e5), path, max_work);
+      }
       emit(req.observer);
       RunResult out;
       out.end = fin.end;  // the contact does not end at h = 0
@@ -2180,11 +2188,11 @@ class IntegralState {
     if (path == IntegralPath::H0Ode && scene.run.t_max > kH0BalanceSpan * mu) {
       // h = 0 past kH0BalanceSpan μ: the force is e^{−t/μ}, below 1e-17 of its start there,
       // and the free string conserves energy and momentum to that, so the balance at t_max is
-      // the one at kH0BalanceSpan μ, on a history of μ/64 a node (the one kept for the trace
-      // has t_max/2e5 a node, which does not resolve μ once t_max > 3125 μ).
+      // the one at kH0BalanceSpan μ, on `span` (the history of a run to kH0BalanceSpan μ; the
+      // one kept for the trace has t_max/2e5 a node, which does not resolve μ).
       Scene s = scene;
       s.run.t_max = kH0BalanceSpan * mu;
-      drift = balance_residual(s, integral_run(s, mu / 64, path, max_work), rel);
+      drift = balance_residual(s, span ? *span : integral_run(s, mu / 64, path, max_work), rel);
     } else {
       drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
                   : balance_residual(scene, fin, rel);
@@ -2308,6 +2316,16 @@ class IntegralState {
     const Params p = params(scene);
     if (!obs.field_times().empty()) {
       std::vector<Snapshot> snaps;
+      // h = 0 past kH0BalanceSpan μ: u from `span` (see run), ended there for the field: the
+      // force it leaves out is below e^(−40) of its start.
+      Scene s40 = scene;
+      IntegralRun span40;
+      if (span) {
+        s40.run.t_max = kH0BalanceSpan * scene.time_unit();
+        span40 = *span;
+        span40.ended = true;
+        span40.end.t = s40.run.t_max;
+      }
       for (double ts : obs.field_times()) {
         Snapshot snap;
         snap.t = ts;
@@ -2319,7 +2337,8 @@ class IntegralState {
           const double x = scene.string.infinite() ? p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1)
                                                    : lo + (hi - lo) * i / (P - 1);
           snap.x.push_back(x);
-          snap.u.push_back(reconstruct_field(scene, fin, x, ts).u);
+          snap.u.push_back(span ? reconstruct_field(s40, span40, x, ts).u
+                                : reconstruct_field(scene, fin, x, ts).u);
         }
         snaps.push_back(std::move(snap));
       }
@@ -2370,6 +2389,7 @@ class IntegralState {
   const long long max_work;
   std::vector<std::pair<int, IntegralRun>> runs;
   IntegralRun fin;
+  std::optional<IntegralRun> span;  // h = 0, t_max past kH0BalanceSpan μ: the first 40 μ (run)
   double t_fit = 0;  // the time the levels' steps are fitted to (fitted()); 0: uniform in μ
   int refits = 0;
 };

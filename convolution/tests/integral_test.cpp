@@ -247,6 +247,41 @@ TEST(Integral, FieldMatchesH0ClosedForm) {
   EXPECT_EQ(o.snapshots[0].u.front(), 0.0);
 }
 
+// h = 0 with t_max far past the force's decay (the history kept for the trace then has
+// t_max/2e5 a node, coarser than μ): the snapshots still match the closed form, before and
+// after kH0BalanceSpan μ, as they do at a short t_max.
+TEST(Integral, H0SnapshotsFarPastTheForcesDecayMatchTheClosedForm) {
+  for (const double t_max : {3.0, 1e4, 1e6}) {
+    si::Scene s = canonical(0, 40, 0.9, t_max);
+    s.output.snapshot_times = t_max > 60 ? std::vector<double>{2.0, 60.0}
+                                         : std::vector<double>{2.0};
+    s.output.snapshot_points = 9;
+    si::SolverOptions opt = tol_opt(1e-10);
+    opt.record_trace = true;
+    const si::Outcome o = IntegralSolver{}.solve(s, opt);
+    ASSERT_EQ(o.snapshots.size(), s.output.snapshot_times.size());
+    const double mu = 1.0, v1 = s.impactor.normal_speed;
+    for (const si::Snapshot& snap : o.snapshots) {
+      const double t = snap.t;
+      for (std::size_t i = 0; i < snap.x.size(); ++i) {
+        const double x = snap.x[i];
+        double lo = 0, hi = t;
+        for (int it = 0; it < 80; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          const double g = (t - mid) - std::abs(x - h0_state(s, mid).l);
+          (g > 0 ? lo : hi) = mid;
+        }
+        const double tau = 0.5 * (lo + hi);
+        const double exact = (t - std::abs(x - h0_state(s, 0).l) <= 0)
+                                 ? 0.0
+                                 : mu * v1 * std::expm1(-tau / mu);
+        EXPECT_NEAR(snap.u[i], exact, 1e-9)
+            << "t_max = " << t_max << ", t = " << t << ", x = " << x;
+      }
+    }
+  }
+}
+
 // h > 0, skew: the field at the point equals the point (continuity, which the solver
 // imposes through the differentiated equation only), and the snapshot is finite.
 TEST(Integral, FieldIsContinuousAtThePoint) {
