@@ -40,6 +40,20 @@ si::SolverOptions tol_opt(double tol) {
   return o;
 }
 
+// h = 0, canonical units (μ = 1): u(x, t) = u0(τ) = v1 expm1(−τ) at the retarded time τ,
+// t − τ = |x − l(τ)| (g(τ) = (t − τ) − |x − l(τ)| decreases: bisection on the exact l);
+// 0 outside the light cone.
+double h0_field_exact(const si::Scene& s, double x, double t) {
+  if (t - std::abs(x - h0_state(s, 0).l) <= 0) return 0.0;
+  double lo = 0, hi = t;
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const double g = (t - mid) - std::abs(x - h0_state(s, mid).l);
+    (g > 0 ? lo : hi) = mid;
+  }
+  return s.impactor.normal_speed * std::expm1(-0.5 * (lo + hi));
+}
+
 // The default scene's reference (moc at tol 1e-12; see the issue).
 constexpr double kTauRef = 4.2352747928, kKRef = 0.3771598105, kZRef = 2.176435,
                  kPhiRef = 57.8539;
@@ -229,19 +243,9 @@ TEST(Integral, FieldMatchesH0ClosedForm) {
   ASSERT_EQ(o.snapshots.size(), 1u);
   ASSERT_EQ(o.snapshots[0].x.size(), 11u);
   const IntegralRun run = integral_run(s, 1.0 / 64, IntegralPath::H0Ode);
-  const double t = 2.0, mu = 1.0, v1 = s.impactor.normal_speed;
-  for (double x : {-1.7, -0.9, -0.2, 0.4, 1.1, 1.6, 2.4}) {
-    // Retarded time: g(τ) = (t − τ) − |x − l(τ)| is decreasing; bisection on exact l.
-    double lo = 0, hi = t;
-    for (int it = 0; it < 60; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const double g = (t - mid) - std::abs(x - h0_state(s, mid).l);
-      (g > 0 ? lo : hi) = mid;
-    }
-    const double tau = 0.5 * (lo + hi);
-    const double exact = mu * v1 * std::expm1(-tau / mu);
-    EXPECT_NEAR(reconstruct_field(s, run, x, t).u, exact, 1e-9) << "x = " << x;
-  }
+  const double t = 2.0;
+  for (double x : {-1.7, -0.9, -0.2, 0.4, 1.1, 1.6, 2.4})
+    EXPECT_NEAR(reconstruct_field(s, run, x, t).u, h0_field_exact(s, x, t), 1e-9) << "x = " << x;
   // Outside the light cone the string is at rest.
   EXPECT_EQ(reconstruct_field(s, run, 2.5, 2.0).u, 0.0);
   EXPECT_EQ(o.snapshots[0].u.front(), 0.0);
@@ -260,25 +264,10 @@ TEST(Integral, H0SnapshotsFarPastTheForcesDecayMatchTheClosedForm) {
     opt.record_trace = true;
     const si::Outcome o = IntegralSolver{}.solve(s, opt);
     ASSERT_EQ(o.snapshots.size(), s.output.snapshot_times.size());
-    const double mu = 1.0, v1 = s.impactor.normal_speed;
-    for (const si::Snapshot& snap : o.snapshots) {
-      const double t = snap.t;
-      for (std::size_t i = 0; i < snap.x.size(); ++i) {
-        const double x = snap.x[i];
-        double lo = 0, hi = t;
-        for (int it = 0; it < 80; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          const double g = (t - mid) - std::abs(x - h0_state(s, mid).l);
-          (g > 0 ? lo : hi) = mid;
-        }
-        const double tau = 0.5 * (lo + hi);
-        const double exact = (t - std::abs(x - h0_state(s, 0).l) <= 0)
-                                 ? 0.0
-                                 : mu * v1 * std::expm1(-tau / mu);
-        EXPECT_NEAR(snap.u[i], exact, 1e-9)
-            << "t_max = " << t_max << ", t = " << t << ", x = " << x;
-      }
-    }
+    for (const si::Snapshot& snap : o.snapshots)
+      for (std::size_t i = 0; i < snap.x.size(); ++i)
+        EXPECT_NEAR(snap.u[i], h0_field_exact(s, snap.x[i], snap.t), 1e-9)
+            << "t_max = " << t_max << ", t = " << snap.t << ", x = " << snap.x[i];
   }
 }
 
