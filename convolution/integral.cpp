@@ -2202,33 +2202,45 @@ class IntegralState {
     if (path == IntegralPath::Compliant) {
       // The extremes and the loss: the answer's level, extrapolated over (at most four of) the
       // levels of the answer like the answer itself where --tol ran levels.
-      const IntegralRun* best = &fin;
-      if (sum)
-        for (const auto& [n, r] : runs)
-          if (n == sum->n) best = &r;
+      const IntegralRun* best = answer_run(sum);
       double fmax = best->max_force, dmax = best->max_compression, lost = best->energy_lost;
-      if (sum && sum->levels >= 2) {
-        std::vector<int> ns;
-        for (const auto& r : runs) ns.push_back(r.first);
-        const int used = std::min(sum->levels, 4);
-        const auto peaks = extrapolate_residuals(
-            ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{runs[k].second.max_force, runs[k].second.max_compression};
-            });
-        const auto loss = extrapolate_residuals(
-            ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{runs[k].second.energy_lost, 0.0};
-            });
-        if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
-          fmax = (*peaks)[0];
-          dmax = (*peaks)[1];
-        }
-        if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0) lost = std::max(0.0, (*loss)[0]);
+      const auto peaks = extrapolated(sum, [](const IntegralRun& r) {
+        return std::array<double, 2>{r.max_force, r.max_compression};
+      });
+      const auto loss = extrapolated(sum, [](const IntegralRun& r) {
+        return std::array<double, 2>{r.energy_lost, 0.0};
+      });
+      if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
+        fmax = (*peaks)[0];
+        dmax = (*peaks)[1];
       }
+      if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0) lost = std::max(0.0, (*loss)[0]);
       o.contact.max_force = fmax;
       o.contact.max_compression = dmax;
       o.contact.energy_lost = lost;
     }
+  }
+
+  // The answer's level: the run of the summary's n where --tol ran levels, else fin.
+  const IntegralRun* answer_run(const LevelSummary* sum) const {
+    const IntegralRun* best = &fin;
+    if (sum)
+      for (const auto& [n, r] : runs)
+        if (n == sum->n) best = &r;
+    return best;
+  }
+
+  // Two quantities of a run, q(run), extrapolated over (at most four of) the levels of the
+  // answer like the answer itself; nullopt with fewer than two levels.
+  template <class Q>
+  std::optional<std::array<double, 2>> extrapolated(const LevelSummary* sum, Q q) const {
+    if (!sum || sum->levels < 2) return std::nullopt;
+    std::vector<int> ns;
+    for (const auto& r : runs) ns.push_back(r.first);
+    return extrapolate_residuals(ns, sum->n, std::min(sum->levels, 4), set.exponents,
+                                 [&](int k, int) -> std::optional<std::array<double, 2>> {
+                                   return q(runs[k].second);
+                                 });
   }
 
   // A moving load (MOVING LOADS in integral.hpp): the extremes of the answer's level,
@@ -2236,55 +2248,35 @@ class IntegralState {
   // steady state. The balance laws are not checked (the force P and the guide do work on the
   // system): the drifts are left at 0.
   void finish_moving(const LevelSummary* sum, Outcome& o) {
-    const IntegralRun* best = &fin;
-    if (sum)
-      for (const auto& [n, r] : runs)
-        if (n == sum->n) best = &r;
+    const IntegralRun* best = answer_run(sum);
     double fmax = best->max_force, fmin = best->min_force, dmax = best->max_deflection;
-    if (sum && sum->levels >= 2) {
-      std::vector<int> ns;
-      for (const auto& r : runs) ns.push_back(r.first);
-      const int used = std::min(sum->levels, 4);
-      const auto forces = extrapolate_residuals(
-          ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
-            return std::array<double, 2>{runs[k].second.max_force, runs[k].second.min_force};
-          });
-      const auto defl = extrapolate_residuals(
-          ns, sum->n, used, set.exponents, [&](int k, int) -> std::optional<std::array<double, 2>> {
-            return std::array<double, 2>{runs[k].second.max_deflection, 0.0};
-          });
-      if (forces && std::isfinite((*forces)[0]) && std::isfinite((*forces)[1])) {
-        fmax = (*forces)[0];
-        fmin = (*forces)[1];
-      }
-      if (defl && std::isfinite((*defl)[0])) dmax = (*defl)[0];
+    const auto forces = extrapolated(sum, [](const IntegralRun& r) {
+      return std::array<double, 2>{r.max_force, r.min_force};
+    });
+    const auto defl = extrapolated(sum, [](const IntegralRun& r) {
+      return std::array<double, 2>{r.max_deflection, 0.0};
+    });
+    if (forces && std::isfinite((*forces)[0]) && std::isfinite((*forces)[1])) {
+      fmax = (*forces)[0];
+      fmin = (*forces)[1];
     }
+    if (defl && std::isfinite((*defl)[0])) dmax = (*defl)[0];
     o.contact.max_force = fmax;
     o.contact.min_force = fmin;
     o.contact.max_deflection = dmax;
     if (scene.contact.compliant()) {  // the moving oscillator: its largest compression, no loss
       double cmax = best->max_compression;
-      if (sum && sum->levels >= 2) {
-        std::vector<int> ns;
-        for (const auto& r : runs) ns.push_back(r.first);
-        const auto c = extrapolate_residuals(
-            ns, sum->n, std::min(sum->levels, 4), set.exponents,
-            [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{runs[k].second.max_compression, 0.0};
-            });
-        if (c && std::isfinite((*c)[0])) cmax = (*c)[0];
-      }
+      const auto c = extrapolated(sum, [](const IntegralRun& r) {
+        return std::array<double, 2>{r.max_compression, 0.0};
+      });
+      if (c && std::isfinite((*c)[0])) cmax = (*c)[0];
       o.contact.max_compression = cmax;
       double lost = best->energy_lost;
-      if (sum && sum->levels >= 2 && scene.contact.damping > 0) {
-        std::vector<int> ns;
-        for (const auto& r : runs) ns.push_back(r.first);
-        const auto c = extrapolate_residuals(
-            ns, sum->n, std::min(sum->levels, 4), set.exponents,
-            [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{runs[k].second.energy_lost, 0.0};
-            });
-        if (c && std::isfinite((*c)[0])) lost = std::max(0.0, (*c)[0]);
+      if (scene.contact.damping > 0) {
+        const auto l = extrapolated(sum, [](const IntegralRun& r) {
+          return std::array<double, 2>{r.energy_lost, 0.0};
+        });
+        if (l && std::isfinite((*l)[0])) lost = std::max(0.0, (*l)[0]);
       }
       o.contact.energy_lost = scene.contact.damping > 0 ? lost : 0.0;
     }
