@@ -23,6 +23,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/contact.hpp"
@@ -117,6 +118,7 @@ class SpectralState {
     if (branch_uncertain()) throw SolverError(uncertain_reason());
     return false;
   }
+  bool retry(const SolverError& e, LevelSettings& s);
   void finish(const LevelSummary* sum, Outcome& o);
 
  private:
@@ -139,6 +141,7 @@ class SpectralState {
   SpectralSettings st_;
   double spent_ = 0;       // mode updates of every run so far
   int levels_run_ = 0;
+  int retries_ = 0;        // starts of the levels made finer (retry)
   int box_ = 0;            // boxes since the first level (a new box: a new table)
   double box_scale_ = 1;   // --resolution: the check's growth, carried to the answer
   std::vector<double> arrival_force_;  // min_arrival_force of every level
@@ -182,6 +185,29 @@ SpectralRun SpectralState::sized(int modes, bool trace, bool snaps, bool& grew) 
   spent_ += static_cast<double>(r.work);
   grew = g;
   return std::move(r);
+}
+
+// The first level failed on the point passing the wave speed: a front kicking a point that
+// slides towards an end moves l' by more than a coarse step follows (on the random bounded
+// family's x0 = 0.664, m = 3.58, φ0 = 41°, k = 1, --resolution 64 … 256 fail that way and 512
+// on answer). A finer level resolves the kick, so the levels start twice as fine, at most
+// kWaveSpeedRetries times, each new start refused at once (check_first_levels) when its
+// first two levels would pass the work limit. Any other failure, or one after a level has
+// run, is the solve's.
+constexpr int kWaveSpeedRetries = 5;
+bool SpectralState::retry(const SolverError& e, LevelSettings& s) {
+  if (std::string_view(e.what()).find("reached the wave speed") == std::string_view::npos ||
+      levels_run_ > 0 || retries_ >= kWaveSpeedRetries)
+    return false;
+  ++retries_;
+  s.n_start *= 2;
+  Plan p = g_.plan;
+  p.M0 = s.n_start;
+  check_first_levels(scene_, opt_, p, g_.resize, opt_.record_trace, g_.predict, g_.resized);
+  if (s.progress)
+    std::fprintf(stderr, "spectral: the first level failed (%s); starting at resolution %d\n",
+                 e.what(), s.n_start);
+  return true;
 }
 
 // The box sized to the contact the run found (plus a margin), and the run redone on it.
@@ -312,6 +338,7 @@ RunResult SpectralContext::run(const RunRequest& req) { return s_->run(req); }
 WorkModel SpectralContext::work_model() const { return s_->work_model(); }
 void SpectralContext::preflight() { s_->preflight(); }
 bool SpectralContext::revise(const LevelSummary& sum) { return s_->revise(sum); }
+bool SpectralContext::retry(const SolverError& e, LevelSettings& s) { return s_->retry(e, s); }
 void SpectralContext::finish(const LevelSummary* sum, Outcome& o) { s_->finish(sum, o); }
 
 int SpectralDiscretisation::start_resolution(const Scene& scene) const {

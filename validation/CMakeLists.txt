@@ -39,6 +39,7 @@ target_link_libraries(bounded_cross_check_tests PRIVATE stringimpact::registry G
 gtest_discover_tests(bounded_cross_check_tests PROPERTIES LABELS "cross-check;bounded")
 stringimpact_test_labels(bounded_cross_check_tests LABELS "cross-check;bounded" SLOW
   BoundedGeneral.MocAndSpectralAgree
+  BoundedGeneral.SpectralStartsFinerWhereItsFirstLevelPassesTheWaveSpeed
   BoundedGeneral.ALightPointRestsUntilTheReflectionPushesIt
   Betas/BoundedContacts.MocFollowsEveryContactOfTheMethodOfSteps/10
   Betas/BoundedContacts.MocFollowsEveryContactOfTheMethodOfSteps/11)

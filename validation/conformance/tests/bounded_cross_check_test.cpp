@@ -91,6 +91,29 @@ TEST(BoundedGeneral, MocAndSpectralAgree) {
   }
 }
 
+// The random bounded family's x0 = 0.664, m = 3.58, φ0 = 41.1°, k = 1 (seed 11, scene 57;
+// scripts/random-bounded-family.py): a front coming back from the nearer end kicks the point
+// sliding towards it, and spectral's first --tol levels (64 and 128 modes) passed the wave
+// speed there, which failed the solve with "the point reached the wave speed" (exit 3; 21
+// of the family's 60 scenes). The levels now start finer (SpectralState::retry), and the
+// answer agrees with moc's (--resolution 256: 7 ms, estimate 7.8e-4) within the two estimates.
+TEST(BoundedGeneral, SpectralStartsFinerWhereItsFirstLevelPassesTheWaveSpeed) {
+  const si::Scene s = si::parse_scene(
+      si::default_scene_toml(),
+      {"string.left_end=-1", "string.right_end=1", "impactor.position=0.664004127283264",
+       "impactor.mass=3.5831575568078122", "impactor.angle_deg=41.10875732002188",
+       "string.support_stiffness=1", "run.t_max=100"});
+  const si::Outcome p = run("spectral", s, 1e-3);
+  si::SolverOptions raw;
+  raw.resolution = 256;
+  const si::Outcome m = si::find_solver("moc")->solve(s, raw);
+  ASSERT_TRUE(p.contact.ended);
+  ASSERT_TRUE(m.contact.ended);
+  EXPECT_LE(p.accuracy.error_estimate, 1e-3);
+  const double bound = m.accuracy.error_estimate + p.accuracy.error_estimate;
+  EXPECT_LT(first_contact_difference(m, p), bound);
+}
+
 // Central impact off the middle (x0 = 0.6 on a string with ends at ∓1, mass 1.995, no
 // support): the point slides, and a level of moc's could not follow a later contact (the
 // point sliding onto the end: "came within two grid cells of an end"), which used to fail
