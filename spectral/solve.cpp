@@ -187,25 +187,33 @@ SpectralRun SpectralState::sized(int modes, bool trace, bool snaps, bool& grew) 
   return std::move(r);
 }
 
-// The first level failed on the point passing the wave speed: a front kicking a point that
-// slides towards an end moves l' by more than a coarse step follows (on the random bounded
-// family's x0 = 0.664, m = 3.58, φ0 = 41°, k = 1, --resolution 64 … 256 fail that way and 512
-// on answer). A finer level resolves the kick, so the levels start twice as fine, at most
-// kWaveSpeedRetries times, each new start refused at once (check_first_levels) when its
-// first two levels would pass the work limit. Any other failure, or one after a level has
-// run, is the solve's.
+// A level failed on the point passing the wave speed before any estimate (the driver stops
+// at the best level on a failure after one: stop_on_level_failure): a front kicking a point
+// that slides towards an end moves l' by more than a coarse step follows (on the random
+// bounded family's x0 = 0.664, m = 3.58, φ0 = 41°, k = 1, --resolution 64 … 256 fail that way
+// and 512 on answer). A finer level resolves the kick, so the levels start again twice as
+// fine (the levels' records cleared; the box found is kept, and the work spent counts
+// against the limit), at most kWaveSpeedRetries times, each new start refused at once
+// (check_first_levels) when its first two levels would pass the work limit. Any other
+// failure is the solve's.
 constexpr int kWaveSpeedRetries = 5;
 bool SpectralState::retry(const SolverError& e, LevelSettings& s) {
   if (std::string_view(e.what()).find("reached the wave speed") == std::string_view::npos ||
-      levels_run_ > 0 || retries_ >= kWaveSpeedRetries)
+      retries_ >= kWaveSpeedRetries)
     return false;
   ++retries_;
+  levels_run_ = 0;
+  box_ = 0;
+  arrival_force_.clear();
+  head_levels_.clear();
+  moving_levels_.clear();
   s.n_start *= 2;
   Plan p = g_.plan;
   p.M0 = s.n_start;
   check_first_levels(scene_, opt_, p, g_.resize, opt_.record_trace, g_.predict, g_.resized);
   if (s.progress)
-    std::fprintf(stderr, "spectral: the first level failed (%s); starting at resolution %d\n",
+    std::fprintf(stderr,
+                 "spectral: a level failed before any estimate (%s); starting at resolution %d\n",
                  e.what(), s.n_start);
   return true;
 }

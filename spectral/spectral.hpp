@@ -360,7 +360,7 @@ class SpectralContext {
   WorkModel work_model() const;
   void preflight();
   bool revise(const LevelSummary& sum);
-  bool retry(const SolverError& e, LevelSettings& s);  // the first level past the wave speed
+  bool retry(const SolverError& e, LevelSettings& s);  // a level past the wave speed
   void finish(const LevelSummary* sum, Outcome& o);
 
  private:
