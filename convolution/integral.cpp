@@ -2104,10 +2104,12 @@ class IntegralState {
       if (scene.run.t_max > kH0BalanceSpan * mu) {
         // The history above has t_max/2e5 a node, which stops resolving μ once t_max passes
         // 2e5/n μ: the snapshots and the balance take the first kH0BalanceSpan μ at the step a
-        // run to kH0BalanceSpan μ would take, and the force is below e^(−40) of its start after.
-        Scene s = scene;
-        s.run.t_max = kH0BalanceSpan * mu;
+        // run to kH0BalanceSpan μ would take, ended there (the force is below e^(−40) of its
+        // start after; for the balance at kH0BalanceSpan μ the end changes nothing).
+        const Scene s = span_scene();
         span = integral_run(s, std::max(mu / req.n, s.run.t_max / 2e5), path, max_work);
+        span->ended = true;
+        span->end.t = s.run.t_max;
       }
       emit(req.observer);
       RunResult out;
@@ -2184,15 +2186,12 @@ class IntegralState {
     }
     const double rel = balance_rel(opt, sum);
     BalanceResidual drift;
-    const double mu = scene.time_unit();
-    if (path == IntegralPath::H0Ode && scene.run.t_max > kH0BalanceSpan * mu) {
+    if (span) {
       // h = 0 past kH0BalanceSpan μ: the force is e^{−t/μ}, below 1e-17 of its start there,
       // and the free string conserves energy and momentum to that, so the balance at t_max is
       // the one at kH0BalanceSpan μ, on `span` (the history of a run to kH0BalanceSpan μ; the
       // one kept for the trace has t_max/2e5 a node, which does not resolve μ).
-      Scene s = scene;
-      s.run.t_max = kH0BalanceSpan * mu;
-      drift = balance_residual(s, span ? *span : integral_run(s, mu / 64, path, max_work), rel);
+      drift = balance_residual(span_scene(), *span, rel);
     } else {
       drift = sum ? extrapolated_balance(scene, runs, *sum, set.exponents, rel)
                   : balance_residual(scene, fin, rel);
@@ -2219,6 +2218,13 @@ class IntegralState {
       o.contact.max_compression = dmax;
       o.contact.energy_lost = lost;
     }
+  }
+
+  // h = 0: the scene cut at kH0BalanceSpan μ, the span of `span`.
+  Scene span_scene() const {
+    Scene s = scene;
+    s.run.t_max = kH0BalanceSpan * scene.time_unit();
+    return s;
   }
 
   // The answer's level: the run of the summary's n where --tol ran levels, else fin.
@@ -2308,16 +2314,9 @@ class IntegralState {
     const Params p = params(scene);
     if (!obs.field_times().empty()) {
       std::vector<Snapshot> snaps;
-      // h = 0 past kH0BalanceSpan μ: u from `span` (see run), ended there for the field: the
-      // force it leaves out is below e^(−40) of its start.
-      Scene s40 = scene;
-      IntegralRun span40;
-      if (span) {
-        s40.run.t_max = kH0BalanceSpan * scene.time_unit();
-        span40 = *span;
-        span40.ended = true;
-        span40.end.t = s40.run.t_max;
-      }
+      // h = 0 past kH0BalanceSpan μ: u from `span` (see run).
+      const Scene field_scene = span ? span_scene() : scene;
+      const IntegralRun& history = span ? *span : fin;
       for (double ts : obs.field_times()) {
         Snapshot snap;
         snap.t = ts;
@@ -2329,8 +2328,7 @@ class IntegralState {
           const double x = scene.string.infinite() ? p.x0 - p.a * ts + 2 * p.a * ts * i / (P - 1)
                                                    : lo + (hi - lo) * i / (P - 1);
           snap.x.push_back(x);
-          snap.u.push_back(span ? reconstruct_field(s40, span40, x, ts).u
-                                : reconstruct_field(scene, fin, x, ts).u);
+          snap.u.push_back(reconstruct_field(field_scene, history, x, ts).u);
         }
         snaps.push_back(std::move(snap));
       }
