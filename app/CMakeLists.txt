@@ -86,15 +86,15 @@ elseif(STRINGIMPACT_FAST_START AND NOT STRINGIMPACT_SANITIZE)
   target_link_libraries(stringimpact_plugin_host PRIVATE stringimpact_cli)
   set_target_properties(stringimpact_plugin_host PROPERTIES OUTPUT_NAME stringimpact-plugins
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  target_compile_definitions(stringimpact_plugin_host PRIVATE
-    STRINGIMPACT_VERSION="${PROJECT_VERSION}")
   # Built with stringimpact, so that `--plugin` works from every build that has the program.
   add_dependencies(stringimpact stringimpact_plugin_host)
   set(STRINGIMPACT_PLUGIN_HOST stringimpact_plugin_host)
 endif()
 set(STRINGIMPACT_PLUGIN_HOST ${STRINGIMPACT_PLUGIN_HOST} PARENT_SCOPE)
 
-target_compile_definitions(stringimpact PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
+foreach(_si_program stringimpact ${STRINGIMPACT_PLUGIN_HOST})  # main.cpp's --version
+  target_compile_definitions(${_si_program} PRIVATE STRINGIMPACT_VERSION="${PROJECT_VERSION}")
+endforeach()
 
 # The command-line contract: exit codes, stdout discipline, nothing written on error.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh

@@ -78,43 +78,21 @@ Verb add_keys(CLI::App& app);  // app/keys_verb.cpp: the scene file's keys (core
 
 namespace {
 
-// STRINGIMPACT_PLUGINS, then every --plugin, in order; exit_ok, or exit_input at the first
-// that fails (its solvers not registered, and nothing after it loaded).
-int load_plugins(const std::vector<std::string>& flags) {
+// The plugins asked for: STRINGIMPACT_PLUGINS, then every --plugin, in order.
+std::vector<std::string> requested_plugins(const std::vector<std::string>& flags) {
   std::vector<std::string> paths;
   if (const char* env = std::getenv("STRINGIMPACT_PLUGINS"))
     paths = stringimpact::plugin_path_list(env);
   paths.insert(paths.end(), flags.begin(), flags.end());
-  for (const std::string& p : paths) {
-#if defined(STRINGIMPACT_PLUGIN_HOST)
-    return fail(exit_internal, "plugin '" + p + "': not handed to " STRINGIMPACT_PLUGIN_HOST);
-#elif defined(STRINGIMPACT_STATIC_CLI)
-    return fail(exit_input, "plugin '" + p +
-                                "': this stringimpact is linked statically "
-                                "(STRINGIMPACT_STATIC_CLI=ON) and cannot load plugins; use one "
-                                "built with -DSTRINGIMPACT_STATIC_CLI=OFF (the default)");
-#else
-    try {
-      stringimpact::load_plugin(p);
-    } catch (const stringimpact::PluginError& e) {
-      return fail(exit_input, e.what());
-    }
-#endif
-  }
-  return exit_ok;
+  return paths;
 }
 
 #ifdef STRINGIMPACT_PLUGIN_HOST
-// The static front (see the top): when a plugin is asked (STRINGIMPACT_PLUGINS names one, or
-// --plugin was given), replace this process by the companion beside /proc/self/exe, with argv
-// and the environment as they are. Returns only when there is nothing to hand over (exit_ok)
-// or the companion cannot be run (exit_input, naming it and why).
-int hand_plugins_over(const std::vector<std::string>& flags, char** argv) {
-  const char* env = std::getenv("STRINGIMPACT_PLUGINS");
-  if (flags.empty() && (env == nullptr || stringimpact::plugin_path_list(env).empty()))
-    return exit_ok;
-  const std::string first = flags.empty() ? stringimpact::plugin_path_list(env).front()
-                                          : flags.front();
+// The static front (see the top), with plugins asked: replace this process by the companion
+// beside /proc/self/exe, with argv and the environment as they are. Returns only when the
+// companion cannot be run (exit_input, naming the first plugin, the companion and why).
+int hand_plugins_over(const std::vector<std::string>& paths, char** argv) {
+  const std::string& first = paths.front();
   char self[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
   if (n <= 0)
@@ -130,6 +108,26 @@ int hand_plugins_over(const std::vector<std::string>& flags, char** argv) {
                               "', which cannot be run (" + std::strerror(errno) +
                               "); install it beside stringimpact, or build with "
                               "-DSTRINGIMPACT_FAST_START=OFF");
+}
+#else
+// Each of `paths` in order; exit_ok, or exit_input at the first that fails (its solvers not
+// registered, and nothing after it loaded).
+int load_plugins(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths) {
+#ifdef STRINGIMPACT_STATIC_CLI
+    return fail(exit_input, "plugin '" + p +
+                                "': this stringimpact is linked statically "
+                                "(STRINGIMPACT_STATIC_CLI=ON) and cannot load plugins; use one "
+                                "built with -DSTRINGIMPACT_STATIC_CLI=OFF (the default)");
+#else
+    try {
+      stringimpact::load_plugin(p);
+    } catch (const stringimpact::PluginError& e) {
+      return fail(exit_input, e.what());
+    }
+#endif
+  }
+  return exit_ok;
 }
 #endif
 
@@ -169,11 +167,14 @@ int main(int argc, char** argv) {
     return code == 0 ? cli::exit_ok : cli::exit_input;
   }
 
+  const std::vector<std::string> requested = cli::requested_plugins(plugins);
 #ifdef STRINGIMPACT_PLUGIN_HOST
-  if (const int code = cli::hand_plugins_over(plugins, argv); code != cli::exit_ok) return code;
+  if (!requested.empty()) return cli::hand_plugins_over(requested, argv);
 #endif
   try {
-    if (const int code = cli::load_plugins(plugins); code != cli::exit_ok) return code;
+#ifndef STRINGIMPACT_PLUGIN_HOST
+    if (const int code = cli::load_plugins(requested); code != cli::exit_ok) return code;
+#endif
     for (const cli::Verb& v : verbs)
       if (*v.command) return v.run();
   } catch (const std::exception& e) {
