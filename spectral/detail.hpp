@@ -290,6 +290,13 @@ void restart_block(std::vector<T>& U, std::vector<T>& Ud, const std::vector<T>& 
   va[0] = v;
 }
 
+// The point passed the wave speed in a step (point_step): a step too coarse for a kick, which
+// a finer level may follow (SpectralState::retry).
+class WaveSpeedError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
 // One step (length h) of the point inside a block: l at the Gauss nodes and at the step end,
 // l' at the end, the Duhamel coefficients of the force (load(x): the force density of a unit
 // force x on the modes), and u0, u0' at the step end (from those at its start), affine in the
@@ -324,7 +331,7 @@ void point_step(const Basis& B, int s0, double h, double m, double a, double l, 
     va[0] -= h * P / m;
   }
   if (!(std::abs(wend) < a))
-    throw SolverError("spectral: the point reached the wave speed (|l'| ≥ a)");
+    throw WaveSpeedError("spectral: the point reached the wave speed (|l'| ≥ a)");
 }
 
 // The continuity row of node i of a block before the kink tails: u0' = ⟨u_t⟩ + l'⟨u_x⟩ at

@@ -23,7 +23,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "core/contact.hpp"
@@ -198,8 +197,7 @@ SpectralRun SpectralState::sized(int modes, bool trace, bool snaps, bool& grew) 
 // failure is the solve's.
 constexpr int kWaveSpeedRetries = 5;
 bool SpectralState::retry(const SolverError& e, LevelSettings& s) {
-  if (std::string_view(e.what()).find("reached the wave speed") == std::string_view::npos ||
-      retries_ >= kWaveSpeedRetries)
+  if (!dynamic_cast<const WaveSpeedError*>(&e) || retries_ >= kWaveSpeedRetries)
     return false;
   ++retries_;
   levels_run_ = 0;
