@@ -2,14 +2,9 @@
 // app/plugin.hpp); load_plugin itself is app/plugin_loader.cpp.
 #include "app/plugins.hpp"
 
-#include <sys/stat.h>
-
-#include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
