@@ -480,6 +480,13 @@ class MocState {
   double later(int n_best);
   void extrapolate_balance(const LevelSummary& sum);
   void head_summary(const LevelSummary* sum, Outcome& o) const;
+  // The answer's level among `balances` (the last of the summary's n where --tol ran levels);
+  // -1: none.
+  int answer_balance(const LevelSummary* sum) const;
+  // Two quantities of a level, q(balance), extrapolated over (at most four of) the levels of
+  // the answer like the answer itself; nullopt without a summary or with fewer than two levels.
+  template <class Q>
+  std::optional<std::array<double, 2>> extrapolated(const LevelSummary* sum, Q q) const;
 
   const Scene& scene;
   const SolverOptions& opt;
@@ -1013,41 +1020,26 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
     // answer's levels where --tol ran levels (not covered by the estimate); the largest force
     // of a compliant head is head_summary's.
     double fmin = fin.min_force, fmax = fin.max_force, dmax = fin.max_deflection;
-    if (sum) {
-      std::vector<int> ns;
-      int at = -1;
-      for (std::size_t k = 0; k < balances.size(); ++k) {
-        ns.push_back(balances[k].n);
-        if (balances[k].n == sum->n) at = static_cast<int>(k);
-      }
-      if (at >= 0) {
-        fmin = balances[at].min_force;
-        fmax = balances[at].load_max_force;
-        dmax = balances[at].max_deflection;
-      }
-      if (at >= 0 && sum->levels >= 2) {
-        const int used = std::min(sum->levels, 4);
-        const auto fx = extrapolate_residuals(
-            ns, sum->n, used, set.exponents,
-            [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{balances[k].min_force, balances[k].load_max_force};
-            });
-        const auto dx = extrapolate_residuals(
-            ns, sum->n, used, set.exponents,
-            [&](int k, int) -> std::optional<std::array<double, 2>> {
-              return std::array<double, 2>{balances[k].max_deflection, 0.0};
-            });
-        // Not where the force jumps (a rigid mass with an end: the samples nearest a jump move
-        // with Δt, so the levels' extremes are not smooth in it): the answer level's.
-        const bool jumps = !scene.string.infinite() && !scene.contact.compliant() &&
-                           !scene.impactor.massless();
-        if (!jumps && fx && std::isfinite((*fx)[0]) && std::isfinite((*fx)[1])) {
-          fmin = (*fx)[0];
-          fmax = (*fx)[1];
-        }
-        if (dx && std::isfinite((*dx)[0])) dmax = (*dx)[0];
-      }
+    if (const int at = answer_balance(sum); at >= 0) {
+      fmin = balances[at].min_force;
+      fmax = balances[at].load_max_force;
+      dmax = balances[at].max_deflection;
     }
+    const auto fx = extrapolated(sum, [](const EndBalance& b) {
+      return std::array<double, 2>{b.min_force, b.load_max_force};
+    });
+    const auto dx = extrapolated(sum, [](const EndBalance& b) {
+      return std::array<double, 2>{b.max_deflection, 0.0};
+    });
+    // Not where the force jumps (a rigid mass with an end: the samples nearest a jump move
+    // with Δt, so the levels' extremes are not smooth in it): the answer level's.
+    const bool jumps = !scene.string.infinite() && !scene.contact.compliant() &&
+                       !scene.impactor.massless();
+    if (!jumps && fx && std::isfinite((*fx)[0]) && std::isfinite((*fx)[1])) {
+      fmin = (*fx)[0];
+      fmax = (*fx)[1];
+    }
+    if (dx && std::isfinite((*dx)[0])) dmax = (*dx)[0];
     o.contact.min_force = fmin + 0.0;  // never −0 (a lift-off's zero)
     if (!scene.contact.compliant()) o.contact.max_force = fmax;
     o.contact.max_deflection = dmax;
@@ -1065,43 +1057,46 @@ void MocState::finish(const LevelSummary* sum, Outcome& o) {
   }
 }
 
+int MocState::answer_balance(const LevelSummary* sum) const {
+  if (sum)
+    for (int k = static_cast<int>(balances.size()) - 1; k >= 0; --k)
+      if (balances[k].n == sum->n) return k;
+  return -1;
+}
+
+template <class Q>
+std::optional<std::array<double, 2>> MocState::extrapolated(const LevelSummary* sum, Q q) const {
+  if (!sum || sum->levels < 2 || answer_balance(sum) < 0) return std::nullopt;
+  std::vector<int> ns;
+  for (const EndBalance& b : balances) ns.push_back(b.n);
+  return extrapolate_residuals(ns, sum->n, std::min(sum->levels, 4), set.exponents,
+                               [&](int k, int) -> std::optional<std::array<double, 2>> {
+                                 return q(balances[k]);
+                               });
+}
+
 // A compliant head's largest force and compression and the damping's loss: the answer's
 // level (--resolution: its run), extrapolated over (at most four of) the levels of the answer
 // like the answer itself where --tol ran levels (as integral).
 void MocState::head_summary(const LevelSummary* sum, Outcome& o) const {
   double fmax = fin.max_force, dmax = fin.max_compression, lost = fin.energy_lost;
-  if (sum) {
-    std::vector<int> ns;
-    int at = -1;
-    for (std::size_t k = 0; k < balances.size(); ++k) {
-      ns.push_back(balances[k].n);
-      if (balances[k].n == sum->n) at = static_cast<int>(k);
-    }
-    if (at >= 0) {
-      fmax = balances[at].max_force;
-      dmax = balances[at].max_compression;
-      lost = balances[at].energy_lost;
-    }
-    if (at >= 0 && sum->levels >= 2) {
-      const int used = std::min(sum->levels, 4);
-      const auto peaks = extrapolate_residuals(
-          ns, sum->n, used, set.exponents,
-          [&](int k, int) -> std::optional<std::array<double, 2>> {
-            return std::array<double, 2>{balances[k].max_force, balances[k].max_compression};
-          });
-      const auto loss = extrapolate_residuals(
-          ns, sum->n, used, set.exponents,
-          [&](int k, int) -> std::optional<std::array<double, 2>> {
-            return std::array<double, 2>{balances[k].energy_lost, 0.0};
-          });
-      if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
-        fmax = (*peaks)[0];
-        dmax = (*peaks)[1];
-      }
-      if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0)
-        lost = std::max(0.0, (*loss)[0]);
-    }
+  if (const int at = answer_balance(sum); at >= 0) {
+    fmax = balances[at].max_force;
+    dmax = balances[at].max_compression;
+    lost = balances[at].energy_lost;
   }
+  const auto peaks = extrapolated(sum, [](const EndBalance& b) {
+    return std::array<double, 2>{b.max_force, b.max_compression};
+  });
+  const auto loss = extrapolated(sum, [](const EndBalance& b) {
+    return std::array<double, 2>{b.energy_lost, 0.0};
+  });
+  if (peaks && std::isfinite((*peaks)[0]) && std::isfinite((*peaks)[1])) {
+    fmax = (*peaks)[0];
+    dmax = (*peaks)[1];
+  }
+  if (loss && std::isfinite((*loss)[0]) && scene.contact.damping > 0)
+    lost = std::max(0.0, (*loss)[0]);
   o.contact.max_force = fmax;
   o.contact.max_compression = dmax;
   o.contact.energy_lost = lost;

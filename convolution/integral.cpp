@@ -2469,12 +2469,10 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
     // For a non-integer p the bests converge unevenly while the window fills (the start's
     // fractional powers): on the default scene with K = 100, p = 1.5 the table's estimates ran
     // 6.1e-5, 6.0e-6, 2.9e-9, 1.3e-9, 8.3e-9, 2.6e-9 over the levels, and the answer at the
-    // third (2.9e-9) was 7.0e-9 from moc at --tol 1e-11. Neither the rate estimate nor the
-    // table alone is to be trusted there: the table's estimate (no rate), × 4.
-    if (fitted_end(scene)) {
-      set.rate_safety = 0;
-      s.safety = 4;
-    }
+    // third (2.9e-9) was 7.0e-9 from moc at --tol 1e-11. The estimate (the rate estimate,
+    // set below for every path) is taken × 4 there: 1.2e-8 on that scene, whose answer at
+    // --tol 1e-6 is 4.7e-9 (t*) and 7.0e-9 (l') from moc's at --tol 1e-11.
+    if (fitted_end(scene)) s.safety = 4;
   }
   set.n_start = start_resolution(scene);
   set.max_levels = 14;
