@@ -2018,8 +2018,15 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
 
 namespace {
 
+// The scenes whose levels start 4x coarser at --tol >= kCoarseStartTol (settings).
+constexpr double kCoarseStartTol = 1e-7;
+bool coarse_start(const Scene& scene) {
+  return scene.impactor.tangential_speed == 0 && !scene.contact.compliant() &&
+         scene.string.infinite() && !scene.moving_load();
+}
+
 // A compliant head with a non-integer p: its levels' steps are fitted to the end
-// (IntegralState::fitted) and its estimate is the table's × 4 (settings).
+// (IntegralState::fitted) and its estimate is the rate estimate × 4 (settings).
 bool fitted_end(const Scene& scene) {
   const double p = scene.contact.exponent;
   return scene.contact.compliant() && std::abs(p - std::round(p)) > 1e-12;
@@ -2475,6 +2482,13 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
     if (fitted_end(scene)) s.safety = 4;
   }
   set.n_start = start_resolution(scene);
+  // A central rigid impact on the infinite string at --tol >= 1e-7 starts 4x coarser (at least
+  // 2 steps per μ): its fourth level, the first whose rate estimate may stop the levels, meets
+  // 1e-7 there (central β = 0.01, 1, 1e2 from k = 1e-4, 1, 1e4: errors against analytic's
+  // 8.0e-12, 1.1e-10, 1.3e-8 at 4 levels from 2, 16 and 1600 steps per μ, estimates 1.0e-13,
+  // 3.6e-9, 4.9e-7), where the start at 8 ran four levels to 64 steps per μ at any --tol.
+  if (!opt.resolution && opt.effective_tol() >= kCoarseStartTol && coarse_start(scene))
+    set.n_start = std::max(2, set.n_start / 4);
   set.max_levels = 14;
   set.rate_safety = 2;  // the estimate from the bests' rate (core/numerics/levels.hpp)
   // The next level's cost, known from this one: refuse rather than hang.

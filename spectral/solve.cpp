@@ -113,8 +113,8 @@ class SpectralState {
     check_first_levels(scene_, opt_, g_.plan, g_.resize, opt_.record_trace, g_.predict,
                        g_.resized);
   }
-  bool revise(const LevelSummary&) {
-    if (branch_uncertain()) throw SolverError(uncertain_reason());
+  bool revise(const LevelSummary& sum) {
+    if (branch_uncertain()) throw SolverError(uncertain_reason(sum));
     return false;
   }
   bool retry(const SolverError& e, LevelSettings& s);
@@ -129,7 +129,7 @@ class SpectralState {
     return g_.events ? 2 * r.events + (r.ended_at_event ? 1 : 0) : 0;
   }
   bool branch_uncertain() const;
-  std::string uncertain_reason() const;
+  std::string uncertain_reason(const LevelSummary& sum) const;
 
   const Scene& given_;
   double speed_ = 1;  // the solved scene's speeds over the given one's
@@ -303,11 +303,17 @@ bool SpectralState::branch_uncertain() const {
   return std::abs(a) < 2 * std::abs(a - b);
 }
 
-std::string SpectralState::uncertain_reason() const {
-  return std::string("spectral: the force just before a reflected front's arrival is ") +
-         std::to_string(arrival_force_.back()) +
-         " × 2ρa·v1, within the resolution of 0 (a critical mass ratio: whether the contact "
-         "ends before the arrival or goes on could not be decided within the work limit)";
+std::string SpectralState::uncertain_reason(const LevelSummary& sum) const {
+  const std::size_t k = arrival_force_.size();
+  const std::string last = stringimpact::detail::sci(arrival_force_[k - 1]);
+  const std::string before = stringimpact::detail::sci(arrival_force_[k - 2]);
+  return "spectral: refused: the force just before a reflected front's arrival is " + last +
+         " × 2ρa·v1 at the last level and " + before +
+         " at the one before: it changes by more than its own size, so the levels run (up to "
+         "resolution " + std::to_string(sum.n) +
+         ") do not settle whether the contact ends before that arrival or goes on (a force "
+         "near 0 there: a critical mass ratio; a larger one: levels not yet converged); try "
+         "--solver moc, or --resolution with a larger N";
 }
 
 // --resolution with fixed ends: the end's noise floor, and no estimate (1) where the check
