@@ -117,6 +117,10 @@ struct LevelSettings {
   // convergence ratio; with it the levels stop for meeting the tolerance only at four levels or
   // more (a table of three has one ratio, and that one compares a raw level: no rate).
   double rate_safety = 0;
+  // The smallest ratio ρ̂ the rate estimate takes (0: none): the answer's error is then taken as
+  // at least rate_floor × the table's estimate (its distance to the previous best), for a
+  // discretisation whose bests' ratios jump after the first levels (integral's skew path).
+  double rate_floor = 0;
   // The fewest levels before the levels stop for err < tol (tenth: for err < tol/10): min_levels,
   // else four with the rate estimate, else three (two for err < tol/10).
   std::size_t least_levels(bool tenth) const {
@@ -221,7 +225,8 @@ inline double rate_estimate(double e, const std::vector<std::array<double, 5>>& 
   }
   if (!(d[0] > 0 && d[1] > 0)) return e;
   const double r1 = d[1] / d[0], r2 = d[2] / d[1];
-  const double rho = set.rate_safety * std::max(r1, r2) * std::max(1.0, r2 / r1);
+  const double rho = std::max(set.rate_floor,
+                              set.rate_safety * std::max(r1, r2) * std::max(1.0, r2 / r1));
   return std::max(e * std::min(1.0, rho), std::min(e, std::max(kRateNoiseFloor, 8 * floor)));
 }
 

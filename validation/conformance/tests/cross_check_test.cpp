@@ -5,6 +5,7 @@
 // support but throws, or misses the others, fails the test with the table of differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -179,6 +180,27 @@ TEST(CrossCheck, IntegralFollowsANearlyGrazingPointLikeMoc) {
   EXPECT_LE(err, r.accuracy.error_estimate + ref.accuracy.error_estimate);
   EXPECT_LE(std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity),
             r.accuracy.error_estimate + ref.accuracy.error_estimate);
+}
+
+// A point sliding fast (φ0 = 73°-85°; canonical scene): the ratios of integral's bests jump after
+// its first levels (levels 1-3 converged 0.002-0.02 a level, the next 0.03-0.2), so that the rate
+// estimate from levels 1-3 understated the answer's error at --tol 1e-4: t*, u0' and l' were
+// 2.4e-7 from moc's at β = 0.1, 77° (estimate 4.5e-8), 4.8e-8 at β = 1, 73° (1.6e-8), 6.4e-9 at
+// β = √10, 81° (1.2e-9) and 6.8e-8 at β = √10, 85° (5.5e-8). With the rate floor (integral's
+// rate_floor, docs/notes/estimates.md) each answer is within its estimate.
+TEST(CrossCheck, IntegralsEstimateCoversAFastSlideAtALooseTolerance) {
+  const struct {
+    double beta, phi;
+  } cases[] = {{0.1, 77}, {1, 73}, {std::sqrt(10.0), 81}, {std::sqrt(10.0), 85}};
+  for (const auto& c : cases) {
+    const auto [r, ref, err] = integral_vs_moc(si::canonical_scene(c.beta, c.phi, 200), 1e-4);
+    const double d = std::max({err, std::abs(r.contact.normal_velocity - ref.contact.normal_velocity),
+                               std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity)});
+    std::printf("beta %.3g, phi0 %g: %.2e apart, estimates %.2e + %.2e\n", c.beta, c.phi, d,
+                r.accuracy.error_estimate, ref.accuracy.error_estimate);
+    EXPECT_LE(d, r.accuracy.error_estimate + ref.accuracy.error_estimate)
+        << "beta " << c.beta << ", phi0 " << c.phi;
+  }
 }
 
 // The nearly grazing start integral still takes (φ0 = 85°, β = 1: its levels reach 256 steps

@@ -10,7 +10,7 @@ failure (exit 3) is reported and allowed (the rule is about answers); an answer 
 fails the test (exit 1). SOLVER:TOLS is e.g. moc:1e-4..1e-10 (every decade) or spectral:1e-4..1e-6.
 
 Tightness (issue 26): for moc and integral the median of estimate / error over their answers must
-be at most 10 (exit 1 otherwise). Both are counted from the references' accuracy, 1e-12: an
+be at most 10, over all of them and at each tolerance alone (exit 1 otherwise). Both are counted from the references' accuracy, 1e-12: an
 error below it cannot be measured against them, and an estimate below it cannot be checked.
 Run from anywhere; the scenes are found next to this file.
 """
@@ -52,6 +52,7 @@ def main():
     specs = sys.argv[2:] or ["moc:1e-4..1e-10", "integral:1e-4..1e-10"]
     under = answered = 0
     ratios = {}
+    per_tol = {}  # (solver, tol): the ratios at that tolerance
     for name, args in CASES:
         ref, rc, why = run(binary, "analytic", args, "1e-12")
         if ref is None:
@@ -74,7 +75,9 @@ def main():
                           abs(c["tangential_velocity"] - r["tangential_velocity"]) / V0)
                 est = o["accuracy"]["error_estimate"]
                 answered += 1
-                ratios.setdefault(solver, []).append(max(est, REF_ACCURACY) / max(err, REF_ACCURACY))
+                ratio = max(est, REF_ACCURACY) / max(err, REF_ACCURACY)
+                ratios.setdefault(solver, []).append(ratio)
+                per_tol.setdefault((solver, tol), []).append(ratio)
                 ok = err <= est + 1e-12
                 under += not ok
                 print("%s  %-26s %-8s --tol %-6s error %.2e estimate %.2e tolerance_met %s" % (
@@ -89,6 +92,14 @@ def main():
         print("%s  %-8s estimate / error over %d answers: median %.2f, smallest %.2f, largest %.3g%s" % (
             "FAIL" if bad else "ok  ", solver, len(r), med, min(r), max(r),
             " (bound %g)" % bound if bound is not None else ""))
+        if bound is None:
+            continue
+        meds = [(tol, statistics.median(v)) for (sv, tol), v in per_tol.items() if sv == solver]
+        worst = [(tol, m) for tol, m in meds if m > bound]
+        loose += bool(worst)
+        print("%s  %-8s median estimate / error at each --tol: %s%s" % (
+            "FAIL" if worst else "ok  ", solver, ", ".join("%s %.2f" % tm for tm in meds),
+            " (bound %g)" % bound))
     return 1 if under or loose or not answered else 0
 
 
