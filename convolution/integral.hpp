@@ -219,7 +219,11 @@
 // RESOLUTION
 //   --resolution N: N time steps per μ = m/(2ρa); error estimated from N/2 (order 2).
 //   --tol TOL: levels are added (doubling N) until the Richardson estimate of the relative
-//   error of the contact summary (t*, u0', l', l, u0; scales as moc) is below TOL.
+//   error of the contact summary (t*, u0', l', l, u0; scales as moc) is below TOL. The
+//   estimate is the rate estimate (core/numerics/levels.hpp: the bests' convergence ratio,
+//   from four levels on); a sliding rigid point takes it as at least half the distance to the
+//   previous best (its ratios jump after the first levels; docs/notes/estimates.md), and a
+//   central rigid impact at TOL ≥ 1e-7 starts 2x coarser (settings in integral.cpp).
 //
 // FIELD AND DIAGNOSTICS
 //   u(x,t) (and u_x, u_t, by differentiating (4), boundary term included) is evaluated on
