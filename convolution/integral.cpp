@@ -2018,17 +2018,12 @@ void probe_required_levels(const Scene& scene, IntegralPath path, int n_start, d
 
 namespace {
 
-// A rigid point sliding on the infinite string (the skew path's rate floor, settings).
-bool rigid_skew(const Scene& scene) {
-  return scene.impactor.tangential_speed != 0 && !scene.contact.compliant() &&
-         scene.string.infinite() && !scene.moving_load();
+// A rigid impact on the infinite string, no moving load (settings): sliding, its rate estimate
+// has a floor; central, its levels start 2x coarser at --tol >= kCoarseStartTol.
+bool rigid_impact_infinite(const Scene& scene) {
+  return !scene.contact.compliant() && scene.string.infinite() && !scene.moving_load();
 }
-// The scenes whose levels start 2x coarser at --tol >= kCoarseStartTol (settings).
 constexpr double kCoarseStartTol = 1e-7;
-bool coarse_start(const Scene& scene) {
-  return scene.impactor.tangential_speed == 0 && !scene.contact.compliant() &&
-         scene.string.infinite() && !scene.moving_load();
-}
 
 // A compliant head with a non-integer p: its levels' steps are fitted to the end
 // (IntegralState::fitted) and its estimate is the rate estimate × 4 (settings).
@@ -2494,18 +2489,20 @@ DriverSettings IntegralDiscretisation::settings(const Scene& scene,
   // 7.8e-13, 5.3e-11, estimates 4.2e-14 (the rounding floor), 1.4e-11, 2.0e-9. Started 4x
   // coarser the cells fell further (5.8x on β = 0.01) but the estimates were 32x and 38x the
   // errors on β = 1 and 100: a median estimate/error of 16.6 at each --tol 1e-4 … 1e-7 on the
-  // honesty test's references, against 7.5 from the start 2x coarser.
-  if (!opt.resolution && opt.effective_tol() >= kCoarseStartTol && coarse_start(scene))
+  // honesty test's references, against 7.57 from the start 2x coarser.
+  const bool sliding = scene.impactor.tangential_speed != 0;
+  if (!opt.resolution && opt.effective_tol() >= kCoarseStartTol && !sliding &&
+      rigid_impact_infinite(scene))
     set.n_start = std::max(2, set.n_start / 2);
   set.max_levels = 14;
   set.rate_safety = 2;  // the estimate from the bests' rate (core/numerics/levels.hpp)
   // A rigid skew impact (the point slides): the bests' ratios jump after the first levels, so
   // that the rate from levels 1-3 understated the error (φ0 = 65°-89°, k = 0.01-100 on the
-  // default scene: the next ratio up to 16x the last, the answers' errors against moc and
+  // default scene: the next ratio up to 118x the last, the answers' errors against moc and
   // integral at --tol 1e-11/1e-12 up to 5.9x their estimates; docs/notes/estimates.md). The
   // error is taken as at least half the table's estimate there: the largest error measured
   // over those levels' bests was 0.23 of it.
-  if (rigid_skew(scene)) set.rate_floor = 0.5;
+  if (sliding && rigid_impact_infinite(scene)) set.rate_floor = 0.5;
   // The next level's cost, known from this one: refuse rather than hang.
   set.work_growth = c == IntegralPath::DirectQuadrature ||
                             (c == IntegralPath::Compliant && scene.string.support_stiffness > 0) ||

@@ -9,21 +9,21 @@ on top of the estimate; a scene without both references is left out. Prints a li
 the count of answers over their estimate, the median estimate/error (both floored at 1e-11) and
 the summed cells. Run from the repository root; about 10 minutes on 2 cores.
 """
-import json, statistics, subprocess, sys
+import importlib.util, json, os, statistics, subprocess, sys
 
 TOLS = ["1e-4", "1e-6", "1e-8", "1e-10"]
+# The distance of two answers (t* relative, u0' and l' relative to V0 = 1): the family's.
+_spec = importlib.util.spec_from_file_location(
+    "random_bounded_family", os.path.join(os.path.dirname(__file__), "random-bounded-family.py"))
+_family = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_family)
+distance = _family.difference
 
 
 def run(binary, args):
     p = subprocess.run([binary, "run", "scenes/default.toml"] + args + ["--json"],
                        capture_output=True, text=True, timeout=900)
     return json.loads(p.stdout) if p.returncode == 0 else None
-
-
-def distance(c, r):
-    return max(abs(c["duration"] - r["duration"]) / r["duration"],
-               abs(c["normal_velocity"] - r["normal_velocity"]),
-               abs(c["tangential_velocity"] - r["tangential_velocity"]))
 
 
 def main():
@@ -38,14 +38,14 @@ def main():
             if not m or not r or m["contact"]["duration"] is None or r["contact"]["duration"] is None:
                 print("%2d %5g no reference" % (phi, k))
                 continue
-            d = distance(m["contact"], r["contact"])
+            d = distance(m, r)
             cells = []
             for tol in TOLS:
                 o = run(binary, sc + ["--solver", "integral", "--tol", tol])
                 if not o:
                     cells.append("%s exit != 0" % tol)
                     continue
-                e, est = distance(o["contact"], r["contact"]), o["accuracy"]["error_estimate"]
+                e, est = distance(o, r), o["accuracy"]["error_estimate"]
                 bad = e > est + d + 1e-12
                 answers += 1
                 under += bad

@@ -194,8 +194,9 @@ TEST(CrossCheck, IntegralsEstimateCoversAFastSlideAtALooseTolerance) {
   } cases[] = {{0.1, 77}, {1, 73}, {std::sqrt(10.0), 81}, {std::sqrt(10.0), 85}};
   for (const auto& c : cases) {
     const auto [r, ref, err] = integral_vs_moc(si::canonical_scene(c.beta, c.phi, 200), 1e-4);
-    const double d = std::max({err, std::abs(r.contact.normal_velocity - ref.contact.normal_velocity),
-                               std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity)});
+    const double d =
+        std::max({err, std::abs(r.contact.normal_velocity - ref.contact.normal_velocity),
+                  std::abs(r.contact.tangential_velocity - ref.contact.tangential_velocity)});
     std::printf("beta %.3g, phi0 %g: %.2e apart, estimates %.2e + %.2e\n", c.beta, c.phi, d,
                 r.accuracy.error_estimate, ref.accuracy.error_estimate);
     EXPECT_LE(d, r.accuracy.error_estimate + ref.accuracy.error_estimate)

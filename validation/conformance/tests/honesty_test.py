@@ -10,8 +10,9 @@ failure (exit 3) is reported and allowed (the rule is about answers); an answer 
 fails the test (exit 1). SOLVER:TOLS is e.g. moc:1e-4..1e-10 (every decade) or spectral:1e-4..1e-6.
 
 Tightness (issue 26): for moc and integral the median of estimate / error over their answers must
-be at most 10, over all of them and at each tolerance alone (exit 1 otherwise). Both are counted from the references' accuracy, 1e-12: an
-error below it cannot be measured against them, and an estimate below it cannot be checked.
+be at most 10, over all of them and at each tolerance alone (exit 1 otherwise). Both are counted
+from the references' accuracy, 1e-12: an error below it cannot be measured against them, and an
+estimate below it cannot be checked.
 Run from anywhere; the scenes are found next to this file.
 """
 import json, os, statistics, subprocess, sys
