@@ -59,6 +59,8 @@
 #include <cstring>
 #include <exception>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #ifdef STRINGIMPACT_PLUGIN_HOST
@@ -109,7 +111,24 @@ int hand_plugins_over(const std::vector<std::string>& paths, char** argv) {
                               "); install it beside stringimpact, or build with "
                               "-DSTRINGIMPACT_FAST_START=OFF");
 }
-#else
+#endif
+
+// The verb on the command line: the first argument that is neither a top-level option nor
+// --plugin's value ("" when an option comes first: --help, --version, a usage error).
+std::string_view named_verb(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--plugin") {
+      ++i;
+      continue;
+    }
+    if (a.starts_with("--plugin=")) continue;
+    return a.starts_with("-") ? std::string_view{} : a;
+  }
+  return {};
+}
+
+#ifndef STRINGIMPACT_PLUGIN_HOST
 // Each of `paths` in order; exit_ok, or exit_input at the first that fails (its solvers not
 // registered, and nothing after it loaded).
 int load_plugins(const std::vector<std::string>& paths) {
@@ -154,11 +173,20 @@ int main(int argc, char** argv) {
              "conformance row failed; " +
              std::to_string(cli::exit_internal) + " an internal error.");
 
-  // In the order of --help.
-  const std::vector<cli::Verb> verbs = {cli::add_run(app),      cli::add_solvers(app),
-                                        cli::add_keys(app),     cli::add_critical(app),
-                                        cli::add_sweep(app),    cli::add_merge(app),
-                                        cli::add_validate(app)};
+  // In the order of --help. Only the verb named is built when there is one (building all
+  // seven, with their options and validators, is a third of a millisecond of a short run);
+  // every verb for the help's list, a misspelt verb's message and a command line without one.
+  using Adder = cli::Verb (*)(CLI::App&);
+  static constexpr std::pair<std::string_view, Adder> adders[] = {
+      {"run", cli::add_run},           {"solvers", cli::add_solvers}, {"keys", cli::add_keys},
+      {"critical", cli::add_critical}, {"sweep", cli::add_sweep},     {"merge", cli::add_merge},
+      {"validate", cli::add_validate}};
+  const std::string_view named = cli::named_verb(argc, argv);
+  std::vector<cli::Verb> verbs;
+  for (const auto& [verb, add] : adders)
+    if (verb == named) verbs.push_back(add(app));
+  if (verbs.empty())
+    for (const auto& [verb, add] : adders) verbs.push_back(add(app));
 
   try {
     app.parse(argc, argv);
