@@ -421,6 +421,9 @@
 //   α − β = 2d/a; the first node inside it on each new row comes from the boundary cell
 //   whose outer corner lies on the end (u = 0) and whose old corner is interpolated along
 //   the previous row (one-sided Lagrange, 6 points including the end, never across a kink).
+//   Without a support (h = 0) the diamond rule then only shifts the rest of the row by that
+//   node's change (N_j − W_j is the same all along it), and the row is updated so, in one
+//   pass without the recurrence (grid.cpp, advance_line; equal to rounding).
 //   Kinks — lines carrying a jump in u_x, u_xx or u_xxx: the fronts, their reflections at
 //   the ends, and what the point reflects or emits (at a separation, at a new contact) —
 //   are tracked, and the step is shortened to land on each one as it reaches the point, so
