@@ -86,13 +86,17 @@ SolverEntry built_in() {
 
 std::deque<SolverEntry>& entries() {
   // The order of listings; `--solver auto` (the default) ranks them by their traits.
-  static std::deque<SolverEntry> list = {
-      built_in<characteristics::MocSolver>(),
-      built_in<spectral::SpectralSolver>(),
-      built_in<convolution::IntegralSolver>(),
-      built_in<validation::AnalyticSolver>(),
-      built_in<fd::FdSolver>(),
-  };
+  // Moved in, not copied from an initializer list (every trait string twice, at the start
+  // of every run).
+  static std::deque<SolverEntry> list = [] {
+    std::deque<SolverEntry> l;
+    l.push_back(built_in<characteristics::MocSolver>());
+    l.push_back(built_in<spectral::SpectralSolver>());
+    l.push_back(built_in<convolution::IntegralSolver>());
+    l.push_back(built_in<validation::AnalyticSolver>());
+    l.push_back(built_in<fd::FdSolver>());
+    return l;
+  }();
   return list;
 }
 }  // namespace

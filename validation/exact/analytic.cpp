@@ -2403,6 +2403,27 @@ std::vector<double> snapshot_x(const Scene& scene, double a, double ts, int poin
   return x;
 }
 
+// Hands `snaps` to the observer; each sample is a unit of `work`.
+void hand_snapshots(RunObserver& obs, std::vector<Snapshot> snaps, long long& work) {
+  for (const Snapshot& sn : snaps) work += static_cast<long long>(sn.x.size());
+  obs.fields(std::move(snaps));
+}
+
+// The snapshots of u(x, t) = field(x, t) at the observer's times, across the light cone
+// (snapshot_x), handed to it; each sample is a unit of `work`.
+template <class Field>
+void hand_field(const Scene& scene, double a, RunObserver& obs, long long& work, Field&& field) {
+  std::vector<Snapshot> snaps;
+  for (double t : obs.field_times()) {
+    Snapshot sn;
+    sn.t = t;
+    sn.x = snapshot_x(scene, a, t, obs.field_points());
+    for (double x : sn.x) sn.u.push_back(field(x, t));
+    snaps.push_back(std::move(sn));
+  }
+  hand_snapshots(obs, std::move(snaps), work);
+}
+
 // ---- the field u(x, t) of each reduction ----------------------------------------------------
 
 // 1. h = 0. With the force −m u0'' on the string at x = l(s) and the free string's Green's
@@ -2653,9 +2674,7 @@ RunResult run_bounded(const Scene& scene, RunObserver& obs, std::vector<ContactR
     obs.points(std::move(trace));
   }
   if (!obs.field_times().empty()) {
-    std::vector<Snapshot> snaps = bounded_field(scene, g, hist, obs.field_times(), obs.field_points());
-    for (const Snapshot& sn : snaps) out.work += static_cast<long long>(sn.x.size());
-    obs.fields(std::move(snaps));
+    hand_snapshots(obs, bounded_field(scene, g, hist, obs.field_times(), obs.field_points()), out.work);
   }
   return out;
 }
@@ -2690,9 +2709,7 @@ RunResult run_h0(const Scene& scene, RunObserver& obs) {
   out.end = h0_point(scene, t_max, l.back(), w.back());
   out.work = static_cast<long long>(ts.size());
   if (!obs.field_times().empty()) {
-    std::vector<Snapshot> snaps = h0_field(scene, g, obs.field_times(), obs.field_points());
-    for (const Snapshot& sn : snaps) out.work += static_cast<long long>(sn.x.size());
-    obs.fields(std::move(snaps));
+    hand_snapshots(obs, h0_field(scene, g, obs.field_times(), obs.field_points()), out.work);
   }
   return out;
 }
@@ -2744,18 +2761,10 @@ RunResult run_central(const Scene& scene, RunObserver& obs) {
     for (double t : times) tau_last = std::max(tau_last, t / g.mu);
     const CentralField field(g.beta, std::min(tau_last, e.tau_star));
     out.work += static_cast<long long>(field.evaluations());
-    std::vector<Snapshot> snaps;
-    for (double t : times) {
-      Snapshot sn;
-      sn.t = t;
-      sn.x = snapshot_x(scene, g.a, t, obs.field_points());
-      for (double x : sn.x)
-        sn.u.push_back(g.mu * g.v1 *
-                       field.w(t / g.mu, std::abs(x - scene.impactor.position) / (g.a * g.mu)));
-      out.work += static_cast<long long>(sn.x.size());
-      snaps.push_back(std::move(sn));
-    }
-    obs.fields(std::move(snaps));
+    hand_field(scene, g.a, obs, out.work, [&](double x, double t) {
+      return g.mu * g.v1 *
+             field.w(t / g.mu, std::abs(x - scene.impactor.position) / (g.a * g.mu));
+    });
   }
   return out;
 }
@@ -2831,19 +2840,10 @@ template <class WAt>
 void compliant_infinite_field(const Scene& scene, RunObserver& obs, WAt w_at, long long& work) {
   if (obs.field_times().empty()) return;
   const Groups g = groups(scene);
-  std::vector<Snapshot> snaps;
-  for (double t : obs.field_times()) {
-    Snapshot sn;
-    sn.t = t;
-    sn.x = snapshot_x(scene, g.a, t, obs.field_points());
-    for (double x : sn.x) {
-      const double s = t - std::abs(x - scene.impactor.position) / g.a;
-      sn.u.push_back(s > 0 ? w_at(s) : 0.0);
-    }
-    work += static_cast<long long>(sn.x.size());
-    snaps.push_back(std::move(sn));
-  }
-  obs.fields(std::move(snaps));
+  hand_field(scene, g.a, obs, work, [&](double x, double t) {
+    const double s = t - std::abs(x - scene.impactor.position) / g.a;
+    return s > 0 ? w_at(s) : 0.0;
+  });
 }
 
 void compliant_summary_of(const CompliantContact& c, double error,
@@ -2948,16 +2948,7 @@ RunResult run_compliant_bounded(const Scene& scene, RunObserver& obs, bool first
     const CompliantHistory fh = longer ? compliant_history(scene, t_last, kCompliantTol) : CompliantHistory{};
     const CompliantHistory& f = longer ? fh : h;
     const Groups g = groups(scene);
-    std::vector<Snapshot> snaps;
-    for (double t : times) {
-      Snapshot sn;
-      sn.t = t;
-      sn.x = snapshot_x(scene, g.a, t, obs.field_points());
-      for (double x : sn.x) sn.u.push_back(f.displacement(x, t));
-      out.work += static_cast<long long>(sn.x.size());
-      snaps.push_back(std::move(sn));
-    }
-    obs.fields(std::move(snaps));
+    hand_field(scene, g.a, obs, out.work, [&](double x, double t) { return f.displacement(x, t); });
   }
   return out;
 }
@@ -3032,16 +3023,7 @@ RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& 
     obs.points(std::move(tr));
   }
   if (!obs.field_times().empty()) {
-    std::vector<Snapshot> snaps;
-    for (double t : obs.field_times()) {
-      Snapshot sn;
-      sn.t = t;
-      sn.x = snapshot_x(scene, r.a, t, obs.field_points());
-      for (double x : sn.x) sn.u.push_back(moving_force_field(r.mf, x, t));
-      out.work += static_cast<long long>(sn.x.size());
-      snaps.push_back(std::move(sn));
-    }
-    obs.fields(std::move(snaps));
+    hand_field(scene, r.a, obs, out.work, [&](double x, double t) { return moving_force_field(r.mf, x, t); });
   }
   return out;
 }
@@ -3114,16 +3096,7 @@ RunResult run_moving_force_ends(const Scene& scene, RunObserver& obs, MovingSumm
     obs.points(std::move(tr));
   }
   if (!obs.field_times().empty()) {
-    std::vector<Snapshot> snaps;
-    for (double t : obs.field_times()) {
-      Snapshot sn;
-      sn.t = t;
-      sn.x = snapshot_x(scene, r.a, t, obs.field_points());
-      for (double x : sn.x) sn.u.push_back(moving_force_field_ends(r.mf, ends, x, t));
-      out.work += static_cast<long long>(sn.x.size());
-      snaps.push_back(std::move(sn));
-    }
-    obs.fields(std::move(snaps));
+    hand_field(scene, r.a, obs, out.work, [&](double x, double t) { return moving_force_field_ends(r.mf, ends, x, t); });
   }
   return out;
 }
