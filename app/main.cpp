@@ -173,9 +173,9 @@ int main(int argc, char** argv) {
              "conformance row failed; " +
              std::to_string(cli::exit_internal) + " an internal error.");
 
-  // In the order of --help. Only the verb named is built when there is one (building all
-  // seven, with their options and validators, is a third of a millisecond of a short run);
-  // every verb for the help's list, a misspelt verb's message and a command line without one.
+  // In the order of --help. Only the verb named is built when there is one (the other six,
+  // with their options and validators, are work a short run would do for nothing); every
+  // verb for the help's list, a misspelt verb's message and a command line without one.
   using Adder = cli::Verb (*)(CLI::App&);
   static constexpr std::pair<std::string_view, Adder> adders[] = {
       {"run", cli::add_run},           {"solvers", cli::add_solvers}, {"keys", cli::add_keys},

@@ -840,8 +840,7 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
     if (kappa == 0) {
       // h = 0: the diamond rule N_j = N_{j−1} + W_j − W_{j−1} adds the first node's
       // N − W to every node after it, and d/dA is the first node's throughout. One pass
-      // without a recurrence (it vectorises, and it has no rounding carried along the line:
-      // 3–5× faster on the bounded strings without a support).
+      // without a recurrence: it vectorises, and no rounding is carried along the line.
       const double shift = Nr - Wr;
       for (; j <= NL; ++j) {
         line[j] += shift;

@@ -2674,7 +2674,8 @@ RunResult run_bounded(const Scene& scene, RunObserver& obs, std::vector<ContactR
     obs.points(std::move(trace));
   }
   if (!obs.field_times().empty()) {
-    hand_snapshots(obs, bounded_field(scene, g, hist, obs.field_times(), obs.field_points()), out.work);
+    hand_snapshots(obs, bounded_field(scene, g, hist, obs.field_times(), obs.field_points()),
+                   out.work);
   }
   return out;
 }
@@ -3023,7 +3024,8 @@ RunResult run_moving_force(const Scene& scene, RunObserver& obs, MovingSummary& 
     obs.points(std::move(tr));
   }
   if (!obs.field_times().empty()) {
-    hand_field(scene, r.a, obs, out.work, [&](double x, double t) { return moving_force_field(r.mf, x, t); });
+    hand_field(scene, r.a, obs, out.work,
+               [&](double x, double t) { return moving_force_field(r.mf, x, t); });
   }
   return out;
 }
@@ -3096,7 +3098,8 @@ RunResult run_moving_force_ends(const Scene& scene, RunObserver& obs, MovingSumm
     obs.points(std::move(tr));
   }
   if (!obs.field_times().empty()) {
-    hand_field(scene, r.a, obs, out.work, [&](double x, double t) { return moving_force_field_ends(r.mf, ends, x, t); });
+    hand_field(scene, r.a, obs, out.work,
+               [&](double x, double t) { return moving_force_field_ends(r.mf, ends, x, t); });
   }
   return out;
 }
