@@ -337,10 +337,19 @@ class MocGrid : GridState, GridLines {
   void advance_lines();
   void advance_fused();
   void advance_both(double Ap, double Bp, bool redo);
-  std::size_t advance_line(std::vector<double>& line, std::vector<double>& dline,
-                           const std::vector<double>& old, const std::vector<double>& coord,
-                           const std::vector<double>& width, std::size_t j_old, double b_old,
-                           double b_new, const std::vector<Kink>& kinks, double A0_) const;
+  // A line's diamond recurrence, from node j on: S (the old node before j), E and dE (the
+  // new one and its d/dA), kA = κA/2; done: nothing left to march (h = 0, or no line).
+  struct LineMarch {
+    std::size_t j = 1, first = 0;
+    double S = 0, E = 0, dE = 0, kA = 0;
+    bool done = false;
+  };
+  LineMarch start_line(std::vector<double>& line, std::vector<double>& dline,
+                       const std::vector<double>& old, const std::vector<double>& coord,
+                       std::size_t j_old, double b_old, double b_new,
+                       const std::vector<Kink>& kinks, double A0_) const;
+  void march_line(std::vector<double>& line, std::vector<double>& dline,
+                  const std::vector<double>& width, LineMarch& m) const;
   std::pair<double, double> line_at(const std::vector<double>& line,
                                     const std::vector<double>& coord, std::size_t j0, double b,
                                     const std::vector<Kink>& kinks, double x) const;
@@ -450,6 +459,11 @@ class MocGrid : GridState, GridLines {
   // The grid: node coordinates and cell widths along the point's path, scratch lines.
   std::vector<double> alpha{0.0}, beta{0.0};
   std::vector<double> drow{0.0}, dcol{0.0}, row_save, col_save;
+  // With ends, the lines before the step (advance_lines): this step's checkpoint's where one
+  // was just taken (the same values: one copy of each line a step instead of two), else
+  // row_save / col_save.
+  const std::vector<double>* row_prev = &row_save;
+  const std::vector<double>* col_prev = &col_save;
   std::vector<double> width_a{0.0}, width_b{0.0};
   std::vector<double> row_old, col_old;  // the lines before the step (snapshots)
   std::vector<std::size_t> order;        // snapshot slices in time order
@@ -707,8 +721,19 @@ void MocGrid::advance_lines() {
   if (snapshots && !snapshots_done()) { row_old = row; col_old = col; }
   br_old = bound_r(alpha[N]);
   bl_old = bound_l(beta[N]);
-  // With ends, the boundary cells may need the lines redone: keep the old ones.
-  if (bounded) { copy_live(row_save, row, jr); copy_live(col_save, col, jl); }
+  // With ends, the boundary cells may need the lines redone: keep the old ones (step() has
+  // just saved them in ring[N % kRing] when go_on).
+  if (bounded) {
+    if (go_on) {
+      row_prev = &ring[N % kRing].lines.row;
+      col_prev = &ring[N % kRing].lines.col;
+    } else {
+      copy_live(row_save, row, jr);
+      copy_live(col_save, col, jl);
+      row_prev = &row_save;
+      col_prev = &col_save;
+    }
+  }
   jr_new = jr;
   jl_new = jl;
   if (!bounded) advance_fused();
@@ -745,12 +770,36 @@ void MocGrid::advance_fused() {
 // With ends: the row and the column from the saved ones, for the cell sizes (Ap, Bp); redo:
 // the lines hold a first pass with other sizes, so they are restored first (on the first pass
 // they still equal the saved ones).
+// The two recurrences run in one loop over their common stretch, so that their latencies
+// overlap (as in advance_fused); each node's arithmetic is the same as one line alone.
 void MocGrid::advance_both(double Ap, double Bp, bool redo) {
-  if (redo) { copy_live(row, row_save, jr); copy_live(col, col_save, jl); }
-  jr_new = advance_line(row, drow, row_save, beta, width_b, jr, br_old, bound_r(alpha[N] + Ap),
-                        out_b, Ap);
-  jl_new = advance_line(col, dcol, col_save, alpha, width_a, jl, bl_old, bound_l(beta[N] + Bp),
-                        out_a, Bp);
+  if (redo) { copy_live(row, *row_prev, jr); copy_live(col, *col_prev, jl); }
+  LineMarch r = start_line(row, drow, *row_prev, beta, jr, br_old, bound_r(alpha[N] + Ap),
+                           out_b, Ap);
+  LineMarch c = start_line(col, dcol, *col_prev, alpha, jl, bl_old, bound_l(beta[N] + Bp),
+                           out_a, Bp);
+  jr_new = r.first;
+  jl_new = c.first;
+  if (!r.done && !c.done) {
+    const std::size_t NR = row.size() - 1, NC = col.size() - 1;
+    const double kAr = r.kA, kAc = c.kA;
+    double Sr = r.S, Er = r.E, dEr = r.dE, Sc = c.S, Ec = c.E, dEc = c.dE;
+    std::size_t jr_ = r.j, jc_ = c.j;
+    for (; jr_ <= NR && jc_ <= NC; ++jr_, ++jc_) {
+      const double cr = width_b[jr_], Wr = row[jr_], sr = Er + Wr;
+      const double Nr = sr - Sr - kAr * cr * sr;
+      const double dNr = dEr * (1 - kAr * cr) - 0.5 * kappa * cr * sr;
+      const double cc = width_a[jc_], Wc = col[jc_], sc = Ec + Wc;
+      const double Nc = sc - Sc - kAc * cc * sc;
+      const double dNc = dEc * (1 - kAc * cc) - 0.5 * kappa * cc * sc;
+      row[jr_] = Nr; drow[jr_] = dNr; Sr = Wr; Er = Nr; dEr = dNr;
+      col[jc_] = Nc; dcol[jc_] = dNc; Sc = Wc; Ec = Nc; dEc = dNc;
+    }
+    r.j = jr_; r.S = Sr; r.E = Er; r.dE = dEr;
+    c.j = jc_; c.S = Sc; c.E = Ec; c.dE = dEc;
+  }
+  if (!r.done) march_line(row, drow, width_b, r);
+  if (!c.done) march_line(col, dcol, width_a, c);
 }
 
 constexpr double kEndGap = 0.2;
@@ -798,24 +847,25 @@ std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
   return lagrange_d(xs.data(), ys.data(), np, x);
 }
 
-// The new row α_N + A0_ (right of the point) in place, with d/dA; returns the first node
-// inside the string. `old` is the row at α_N.
-std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>& dline,
-                                  const std::vector<double>& old,
-                                  const std::vector<double>& coord,
-                                  const std::vector<double>& width, std::size_t j_old,
-                                  double b_old, double b_new, const std::vector<Kink>& kinks,
-                                  double A0_) const {
+// The new row α_N + A0_ (right of the point) in place, with d/dA, up to the recurrence: the
+// boundary cell at the end (first: the first node inside the string; 0 without an end), and
+// for h = 0 the whole line. `old` is the row at α_N. march_line then runs the recurrence.
+MocGrid::LineMarch MocGrid::start_line(std::vector<double>& line, std::vector<double>& dline,
+                                       const std::vector<double>& old,
+                                       const std::vector<double>& coord, std::size_t j_old,
+                                       double b_old, double b_new,
+                                       const std::vector<Kink>& kinks, double A0_) const {
   const std::size_t NL = line.size() - 1;
   if (dline.size() < NL + 1) dline.resize(2 * NL + 2);
   const bool active = b_new > eps;
+  LineMarch m;
   if (!active && kappa == 0) {
     std::fill(dline.begin(), dline.begin() + NL + 1, 0.0);
-    return std::size_t{0};
+    m.done = true;
+    return m;
   }
-  const double kA = 0.5 * kappa * A0_;
-  std::size_t j = 1;
-  double Sr = old[0], Er = 0, dEr = 0;
+  m.kA = 0.5 * kappa * A0_;
+  m.S = old[0];
   if (active) {
     std::size_t j0 = j_old;
     while (j0 <= NL && coord[j0] <= b_new + eps) ++j0;
@@ -831,39 +881,44 @@ std::size_t MocGrid::advance_line(std::vector<double>& line, std::vector<double>
     const double bb = std::abs(coord[j0 - 1] - b_new) <= eps ? coord[j0 - 1] : b_new;
     const auto [p, dp] = line_at(old, coord, j_old, b_old, kinks, bb);
     const double cr = coord[j0] - bb, Wr = old[j0];
-    const double Nr = Wr - p - kA * cr * Wr;
+    const double Nr = Wr - p - m.kA * cr * Wr;
     const double dNr = -dp - 0.5 * kappa * (cr - A0_) * Wr;
     line[j0] = Nr; dline[j0] = dNr;
-    Sr = Wr; Er = Nr; dEr = dNr;
-    j = j0 + 1;
+    m.S = Wr; m.E = Nr; m.dE = dNr;
+    m.j = j0 + 1;
+    m.first = j0;
     for (std::size_t q = j_old; q < j0; ++q) line[q] = 0;  // now beyond the end
     if (kappa == 0) {
       // h = 0: the diamond rule N_j = N_{j−1} + W_j − W_{j−1} adds the first node's
       // N − W to every node after it, and d/dA is the first node's throughout. One pass
       // without a recurrence: it vectorises, and no rounding is carried along the line.
       const double shift = Nr - Wr;
-      for (; j <= NL; ++j) {
+      for (std::size_t j = m.j; j <= NL; ++j) {
         line[j] += shift;
         dline[j] = dNr;
       }
-      return j0;
+      m.done = true;
     }
-    for (; j <= NL; ++j) {
-      const double c = width[j], Wj = line[j], sr = Er + Wj;
-      const double Nn = sr - Sr - kA * c * sr;
-      const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
-      line[j] = Nn; dline[j] = dNn; Sr = Wj; Er = Nn; dEr = dNn;
-    }
-    return j0;
+    return m;
   }
   dline[0] = 0;
+  return m;
+}
+
+// The diamond recurrence of a line from m.j to its last node.
+void MocGrid::march_line(std::vector<double>& line, std::vector<double>& dline,
+                         const std::vector<double>& width, LineMarch& m) const {
+  const std::size_t NL = line.size() - 1;
+  const double kA = m.kA;
+  double Sr = m.S, Er = m.E, dEr = m.dE;
+  std::size_t j = m.j;
   for (; j <= NL; ++j) {
     const double c = width[j], Wj = line[j], sr = Er + Wj;
     const double Nn = sr - Sr - kA * c * sr;
     const double dNn = dEr * (1 - kA * c) - 0.5 * kappa * c * sr;
     line[j] = Nn; dline[j] = dNn; Sr = Wj; Er = Nn; dEr = dNn;
   }
-  return std::size_t{0};
+  m.j = j; m.S = Sr; m.E = Er; m.dE = dEr;
 }
 
 // The cell sizes for the point's velocity Wc at the end of the step.
@@ -1678,7 +1733,7 @@ bool MocGrid::contact_events() {
 
 // A guided load reaching a fixed end before t_max: whether the next regular node would leave
 // fewer than kReachCells cells between the load and the end on the row (or column) towards it
-// (grid.hpp). The boundary cells there need two nodes inside (advance_line), and the gap,
+// (grid.hpp). The boundary cells there need two nodes inside (start_line), and the gap,
 // 2(d − l)/a in β, falls by 2v/(a − v) cells a step.
 bool MocGrid::near_reached_end() const {
   return !first_done && t_reach <= t_max && reaching_end();

@@ -423,7 +423,7 @@
 //   the previous row (one-sided Lagrange, 6 points including the end, never across a kink).
 //   Without a support (h = 0) the diamond rule then only shifts the rest of the row by that
 //   node's change (N_j − W_j is the same all along it), and the row is updated so, in one
-//   pass without the recurrence (grid.cpp, advance_line; equal to rounding).
+//   pass without the recurrence (grid.cpp, start_line; equal to rounding).
 //   Kinks — lines carrying a jump in u_x, u_xx or u_xxx: the fronts, their reflections at
 //   the ends, and what the point reflects or emits (at a separation, at a new contact) —
 //   are tracked, and the step is shortened to land on each one as it reaches the point, so
