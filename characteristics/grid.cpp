@@ -23,8 +23,19 @@ namespace stringimpact::characteristics {
 // above, so Newton from the smaller of them converges monotonically (to rounding in a few
 // iterations; e^z never overflows).
 namespace {
+// From |x| = 8 on, erf(x) = ±1 and e^{−x²} − 1 = −1 in double (from 6.12 on, measured), so
+// both are taken without the calls: the same bits. A refined map is evaluated at every step
+// and sums over every stretch, most of them far from t.
+constexpr double kErfOne = 8;
+double erf_(double x) {
+  if (x >= kErfOne) return 1.0;
+  if (x <= -kErfOne) return -1.0;
+  return std::erf(x);
+}
 // ∫₀ˣ erf = x erf(x) + (e^{−x²} − 1)/√π.
 double erf_integral(double x) {
+  if (x >= kErfOne || x <= -kErfOne)
+    return x * erf_(x) + -1.0 / std::sqrt(std::numbers::pi);
   return x * std::erf(x) + std::expm1(-x * x) / std::sqrt(std::numbers::pi);
 }
 }  // namespace
@@ -43,7 +54,7 @@ static double refined_sigma(const std::vector<Refinement>& rs, double t) {
 static double refined_rate(const std::vector<Refinement>& rs, double t) {
   double d = 1;
   for (const Refinement& r : rs)
-    d += (r.R - 1) * 0.5 * (std::erf((t - r.t1) / r.s) - std::erf((t - r.t2) / r.s));
+    d += (r.R - 1) * 0.5 * (erf_((t - r.t1) / r.s) - erf_((t - r.t2) / r.s));
   return d;
 }
 
@@ -344,16 +355,25 @@ class MocGrid : GridState, GridLines {
     double S = 0, E = 0, dE = 0, kA = 0;
     bool done = false;
   };
+  // h = 0 with an end: the shift of the line past its first inside node and its d/dA, left
+  // for commit to add in the same pass as the correction (shifted: false where none is due).
+  struct LineShift {
+    bool shifted = false;
+    double shift = 0, d = 0;
+  };
+  LineShift shift_r, shift_l;
   LineMarch start_line(std::vector<double>& line, std::vector<double>& dline,
                        const std::vector<double>& old, const std::vector<double>& coord,
                        std::size_t j_old, double b_old, double b_new,
-                       const std::vector<Kink>& kinks, double A0_) const;
+                       const std::vector<Kink>& kinks, double A0_, LineShift& sh) const;
   void march_line(std::vector<double>& line, std::vector<double>& dline,
                   const std::vector<double>& width, LineMarch& m) const;
   std::pair<double, double> line_at(const std::vector<double>& line,
                                     const std::vector<double>& coord, std::size_t j0, double b,
                                     const std::vector<Kink>& kinks, double x) const;
   void step_point();
+  void commit_line(std::vector<double>& line, const std::vector<double>& dline, std::size_t j0,
+                   const LineShift& sh, double dA);
   struct PointInputs {  // what the point step reads from the lines, fixed during the step
     double rowN = 0, colN = 0, drowN = 0, dcolN = 0;
   };
@@ -775,9 +795,9 @@ void MocGrid::advance_fused() {
 void MocGrid::advance_both(double Ap, double Bp, bool redo) {
   if (redo) { copy_live(row, *row_prev, jr); copy_live(col, *col_prev, jl); }
   LineMarch r = start_line(row, drow, *row_prev, beta, jr, br_old, bound_r(alpha[N] + Ap),
-                           out_b, Ap);
+                           out_b, Ap, shift_r);
   LineMarch c = start_line(col, dcol, *col_prev, alpha, jl, bl_old, bound_l(beta[N] + Bp),
-                           out_a, Bp);
+                           out_a, Bp, shift_l);
   jr_new = r.first;
   jl_new = c.first;
   if (!r.done && !c.done) {
@@ -854,11 +874,13 @@ MocGrid::LineMarch MocGrid::start_line(std::vector<double>& line, std::vector<do
                                        const std::vector<double>& old,
                                        const std::vector<double>& coord, std::size_t j_old,
                                        double b_old, double b_new,
-                                       const std::vector<Kink>& kinks, double A0_) const {
+                                       const std::vector<Kink>& kinks, double A0_,
+                                       LineShift& sh) const {
   const std::size_t NL = line.size() - 1;
   if (dline.size() < NL + 1) dline.resize(2 * NL + 2);
   const bool active = b_new > eps;
   LineMarch m;
+  sh = LineShift{};
   if (!active && kappa == 0) {
     std::fill(dline.begin(), dline.begin() + NL + 1, 0.0);
     m.done = true;
@@ -890,13 +912,15 @@ MocGrid::LineMarch MocGrid::start_line(std::vector<double>& line, std::vector<do
     for (std::size_t q = j_old; q < j0; ++q) line[q] = 0;  // now beyond the end
     if (kappa == 0) {
       // h = 0: the diamond rule N_j = N_{j−1} + W_j − W_{j−1} adds the first node's
-      // N − W to every node after it, and d/dA is the first node's throughout. One pass
-      // without a recurrence: it vectorises, and no rounding is carried along the line.
-      const double shift = Nr - Wr;
-      for (std::size_t j = m.j; j <= NL; ++j) {
-        line[j] += shift;
-        dline[j] = dNr;
-      }
+      // N − W to every node after it, and d/dA is the first node's throughout. No
+      // recurrence: commit adds the shift and the correction in one pass (it vectorises, and
+      // no rounding is carried along the line); until then only the last node's d/dA is set
+      // (the point step reads it) and the nodes past j0 hold the old line (start_point adds
+      // the shift to the last one).
+      sh.shifted = true;
+      sh.shift = Nr - Wr;
+      sh.d = dNr;
+      dline[NL] = dNr;
       m.done = true;
     }
     return m;
@@ -1282,8 +1306,8 @@ bool MocGrid::iterate_point() {
 // V from the last node (in contact: from the quadratic through the last three where it
 // applies); out of contact the lines' values at the point are the step's.
 void MocGrid::start_point(PointInputs& in) {
-  in.rowN = row[N];
-  in.colN = col[N];
+  in.rowN = shift_r.shifted ? row[N] + shift_r.shift : row[N];
+  in.colN = shift_l.shifted ? col[N] + shift_l.shift : col[N];
   in.drowN = drow[N];
   in.dcolN = dcol[N];
   W = contact ? wn + dt_s * w_dot_prev : wn;
@@ -1437,6 +1461,24 @@ bool MocGrid::ends_unmoved() const {
 }
 
 // The lines corrected to the final cell sizes, the new node P_{N+1} and the point's state.
+// A line corrected to the final cell size (dA: its change from the predicted one) from node
+// j0 on, with the h = 0 shift past j0 where one is due (start_line): the same two roundings
+// a node as the shift added first and the correction after it.
+void MocGrid::commit_line(std::vector<double>& line, const std::vector<double>& dline,
+                          std::size_t j0, const LineShift& sh, double dA) {
+  if (!sh.shifted) {
+    if (dA != 0) for (std::size_t j = j0; j <= N; ++j) line[j] += dline[j] * dA;
+    return;
+  }
+  if (dA != 0) {
+    line[j0] += dline[j0] * dA;
+    const double c = sh.d * dA;
+    for (std::size_t j = j0 + 1; j <= N; ++j) line[j] = (line[j] + sh.shift) + c;
+  } else {
+    for (std::size_t j = j0 + 1; j <= N; ++j) line[j] += sh.shift;
+  }
+}
+
 void MocGrid::commit() {
   {
     const double dA = A - A0, dB = B - B0;
@@ -1446,10 +1488,11 @@ void MocGrid::commit() {
         col[j] += dcol[j] * dB;
       }
     } else {
-      if (dA != 0) for (std::size_t j = jr_new; j <= N; ++j) row[j] += drow[j] * dA;
-      if (dB != 0) for (std::size_t j = jl_new; j <= N; ++j) col[j] += dcol[j] * dB;
+      commit_line(row, drow, jr_new, shift_r, dA);
+      commit_line(col, dcol, jl_new, shift_l, dB);
     }
   }
+  shift_r = shift_l = LineShift{};
   jr = jr_new; jl = jl_new;
   u_str = contact ? (compliant ? Zs : U) : uE + uW - diag_old - 0.5 * kappa * A * B * (uE + uW);
   row.push_back(u_str);
