@@ -683,7 +683,8 @@ void MocGrid::check_limits(long long steps) const {
   if (static_cast<double>(cells) > plan.max_cells)
     throw SolverError("moc: stopped at t = " + detail::sci(hist.t.back()) + " mu after " +
                       detail::sci(static_cast<double>(cells)) +
-                      " grid-cell updates, its budget (the limit is " + detail::sci(kMaxCells) +
+                      " grid-cell updates, its budget (the limit is " +
+                      detail::sci(cell_limit(scene)) +
                       " a solve): the contact lasts longer than predicted; lower "
                       "run.t_max, or --resolution");
   if (steps >= kMaxSteps)
@@ -767,10 +768,10 @@ void MocGrid::advance_fused() {
   jr_new = jl_new = 0;
   if (drow.size() < N + 1) { drow.resize(2 * N + 2); dcol.resize(2 * N + 2); }
   drow[0] = dcol[0] = 0;
-  if (kappa == 0) {
-    std::fill(drow.begin(), drow.begin() + N + 1, 0.0);
-    std::fill(dcol.begin(), dcol.begin() + N + 1, 0.0);
-  } else {
+  // h = 0: the lines stay as they are and their d/dA zero (drow and dcol are never written
+  // on an infinite string without a support: zero since they were sized), and commit has
+  // nothing to correct.
+  if (kappa != 0) {
     double Sr = row[0], Er = 0, dEr = 0, Sc = col[0], Ec = 0, dEc = 0;
     const double kA = 0.5 * kappa * A0, kB = 0.5 * kappa * B0;
     for (std::size_t j = 1; j <= N; ++j) {
@@ -1482,7 +1483,9 @@ void MocGrid::commit_line(std::vector<double>& line, const std::vector<double>& 
 void MocGrid::commit() {
   {
     const double dA = A - A0, dB = B - B0;
-    if (jr_new == 0 && jl_new == 0 && dA != 0 && dB != 0) {
+    if (!bounded && kappa == 0) {
+      // nothing: the lines do not depend on the cell sizes (advance_fused)
+    } else if (jr_new == 0 && jl_new == 0 && dA != 0 && dB != 0) {
       for (std::size_t j = 1; j <= N; ++j) {  // one loop for both (as the update above)
         row[j] += drow[j] * dA;
         col[j] += dcol[j] * dB;

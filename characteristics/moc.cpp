@@ -277,7 +277,7 @@ WorkModel moc_work_model(const Scene& scene, double mu, int n_base, double runs,
   WorkModel m;
   m.solver = "moc";
   m.unit = "grid-cell updates";
-  m.limit = kMaxCells;
+  m.limit = cell_limit(scene);
   const auto map = [&scene, mu, n_base, refine](double n) {
     return step_for(scene, mu, n, n_base > 0 ? n_base : n, refine);
   };
@@ -361,10 +361,11 @@ int first_level(const Scene& scene, double mu) {
 // sixteenth of the budget, measures the first level's work before it runs (a skew or
 // bounded contact can last several times the bound). Throws if the first level would not fit.
 void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) {
-  if (!(n_start >= 8 && moc_work_model(scene, mu, n_start, 1).work(n_start, t_lb) > kMaxCells / 16))
+  const double limit = cell_limit(scene);
+  if (!(n_start >= 8 && moc_work_model(scene, mu, n_start, 1).work(n_start, t_lb) > limit / 16))
     return;
   const int n_probe = n_start / 4;
-  const double budget = kMaxCells / 16;
+  const double budget = limit / 16;
   double probe = 2 * budget;
   double t_probe = 0;
   try {
@@ -375,7 +376,7 @@ void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) 
   } catch (const SolverError&) {
     // Over its budget, or the probe's coarse step failed: judge by the budget alone.
   }
-  if (16 * probe > kMaxCells)
+  if (16 * probe > limit)
     throw SolverError(
         "moc: refused before the first level: a probe at " + std::to_string(n_probe) +
         " steps per mu " +
@@ -384,7 +385,7 @@ void probe_first_level(const Scene& scene, double mu, int n_start, double t_lb) 
                      : "ran past its budget of " + detail::sci(budget)) +
         " grid-cell updates, so the coarsest level (" + std::to_string(n_start) +
         " steps per mu) needs ~" + detail::sci(16 * probe) + ", over the limit of " +
-        detail::sci(kMaxCells) + ", whatever --tol; lower run.t_max");
+        detail::sci(limit) + ", whatever --tol; lower run.t_max");
 }
 
 }  // namespace
@@ -545,9 +546,9 @@ class MocState {
 void MocState::probe_end() {
   try {
     const MocRun r1 = moc_run(scene, step_for(scene, mu, set.n_start, set.n_start), false,
-                              false, true, {}, kMaxCells / 64);
+                              false, true, {}, cell_limit(scene) / 64);
     const MocRun r2 = moc_run(scene, step_for(scene, mu, 2 * set.n_start, set.n_start), false,
-                              false, true, {}, kMaxCells / 16);
+                              false, true, {}, cell_limit(scene) / 16);
     probe_cells += r1.cells + r2.cells;
     if (r1.ended && r2.ended) t_ref = r2.end.t + (r2.end.t - r1.end.t) / 3;
   } catch (const SolverError&) {
@@ -593,27 +594,28 @@ void hand_over(MocRun& r, RunObserver& obs) {
 RunResult MocState::halving_run(const RunRequest& req) {
   const int N = req.role == RunRole::check ? req.fine_n : req.n;
   const StepMap steps = step_for(scene, mu, N, N);
+  const double limit = cell_limit(scene);
   if (req.role == RunRole::check) {
     StepMap coarse_steps = steps;
     coarse_steps.dt *= 2;
-    const MocRun coarse = moc_run(scene, coarse_steps, false, false, true, {}, 0.2 * kMaxCells);
+    const MocRun coarse = moc_run(scene, coarse_steps, false, false, true, {}, 0.2 * limit);
     coarse_cells = coarse.cells;
     RunResult out = as_result(coarse, coarse_steps);
     out.resolution = N / 2.0;
     return out;
   }
   const double predicted = 4.0 * static_cast<double>(coarse_cells);
-  if (predicted > 0.8 * kMaxCells) {
-    const double fit = N * std::sqrt(kMaxCells / (5.0 * static_cast<double>(coarse_cells)));
+  if (predicted > 0.8 * limit) {
+    const double fit = N * std::sqrt(limit / (5.0 * static_cast<double>(coarse_cells)));
     throw SolverError("moc: refused: the run at --resolution " + std::to_string(N) + " needs ~" +
                       detail::sci(predicted) + " grid-cell updates (measured at " +
-                      std::to_string(N / 2) + "), over the limit of " + detail::sci(kMaxCells) +
+                      std::to_string(N / 2) + "), over the limit of " + detail::sci(limit) +
                       "; the largest --resolution that fits is about " +
                       std::to_string(static_cast<long long>(fit)));
   }
   const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
   fin = moc_run(scene, steps, trace, snaps, false, {},
-                kMaxCells - static_cast<double>(coarse_cells));
+                limit - static_cast<double>(coarse_cells));
   hand_over(fin, req.observer);
   return as_result(fin, steps);
 }
@@ -629,7 +631,7 @@ RunResult MocState::run(const RunRequest& req) {
   }
   const StepMap steps = steps_at(req.n);
   if (req.role == RunRole::level) {
-    fin = moc_run(scene, steps, false, false, !all, decide);
+    fin = moc_run(scene, steps, false, false, !all, decide, cell_limit(scene));
     fin.cells += probe_cells;
     probe_cells = 0;
     if (all) per_level.emplace_back(req.n, fin.contacts);
@@ -640,7 +642,7 @@ RunResult MocState::run(const RunRequest& req) {
     return as_result(fin, steps);
   }
   if (req.role == RunRole::side) {
-    side = moc_run(scene, steps, false, false, false, decide);
+    side = moc_run(scene, steps, false, false, false, decide, cell_limit(scene));
     per_level.emplace_back(req.n, side.contacts);
     return as_result(side, steps);
   }
@@ -648,7 +650,8 @@ RunResult MocState::run(const RunRequest& req) {
   // The output rerun at the best level (the trace, the snapshots and the diagnostics); the
   // later contacts stay those extrapolated over the levels.
   const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
-  MocRun tr = moc_run(scene, steps, trace, snaps, opt.first_contact_only, decide);
+  MocRun tr = moc_run(scene, steps, trace, snaps, opt.first_contact_only, decide,
+                      cell_limit(scene));
   hand_over(tr, req.observer);
   if (!all) {
     fin.contacts = std::move(tr.contacts);
@@ -707,7 +710,7 @@ RunResult MocState::supersonic_output(const RunRequest& req, StepMap steps) {
       field = d / sc / 4;
       met = field <= tol;
     }
-    if (met || used + 4.0 * static_cast<double>(r.back().cells) > 0.1 * kMaxCells) break;
+    if (met || used + 4.0 * static_cast<double>(r.back().cells) > 0.1 * cell_limit(scene)) break;
     add();
   }
   const std::size_t c = r.size() - 3;
@@ -833,7 +836,7 @@ void MocState::refine_after_fronts() {
     MocRun p;
     const StepMap steps = steps_at(set.n_start);
     try {
-      p = moc_run(scene, steps, true, false, !all, decide, kMaxCells / 64);
+      p = moc_run(scene, steps, true, false, !all, decide, cell_limit(scene) / 64);
     } catch (const SolverError&) {
       break;  // the levels meet the same failure and handle it
     }
@@ -1264,7 +1267,7 @@ DriverSettings MocDiscretisation::settings(const Scene& scene, const SolverOptio
   set.irregular_factor = 3;
   // The estimate from the bests' rate of convergence (core/numerics/levels.hpp, rate_estimate).
   set.rate_safety = 2;
-  set.max_work = kMaxCells;
+  set.max_work = cell_limit(scene);
   set.stop_on_level_failure = true;
   return s;
 }

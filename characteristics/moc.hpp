@@ -57,7 +57,8 @@
 //   fails to converge (never NaN).
 //   Limits, refused before any work (core/numerics/budget.hpp): β = 0 or 1e-9 ≤ β ≤ 1e6 (below
 //   1e-9 the soft support's force sinks into the rounding; measured, moc.cpp kMinBeta), fixed ends no closer
-//   than 1e-6 aμ (supports()); at most 1e10 grid-cell updates a solve and 2e6 steps a run,
+//   than 1e-6 aμ (supports()); at most 1e10 grid-cell updates a solve (4e10 without a
+//   support, where a cell costs about a quarter: grid.hpp, cell_limit) and 2e6 steps a run,
 //   predicted from a lower bound of the contact's duration and, near the limit, a probe at a
 //   quarter of the first level's resolution (--resolution N: the run at N/2 goes first).
 //
