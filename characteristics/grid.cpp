@@ -869,8 +869,9 @@ std::pair<double, double> MocGrid::line_at(const std::vector<double>& line,
 }
 
 // The new row α_N + A0_ (right of the point) in place, with d/dA, up to the recurrence: the
-// boundary cell at the end (first: the first node inside the string; 0 without an end), and
-// for h = 0 the whole line. `old` is the row at α_N. march_line then runs the recurrence.
+// boundary cell at the end (first: the first node inside the string; 0 without an end). For
+// h = 0 with an end the rest of the line is a shift, left in `sh` for commit (done: nothing to
+// march). `old` is the row at α_N. march_line then runs the recurrence.
 MocGrid::LineMarch MocGrid::start_line(std::vector<double>& line, std::vector<double>& dline,
                                        const std::vector<double>& old,
                                        const std::vector<double>& coord, std::size_t j_old,
@@ -1461,7 +1462,6 @@ bool MocGrid::ends_unmoved() const {
   return same_r && same_l;
 }
 
-// The lines corrected to the final cell sizes, the new node P_{N+1} and the point's state.
 // A line corrected to the final cell size (dA: its change from the predicted one) from node
 // j0 on, with the h = 0 shift past j0 where one is due (start_line): the same two roundings
 // a node as the shift added first and the correction after it.
@@ -1480,6 +1480,7 @@ void MocGrid::commit_line(std::vector<double>& line, const std::vector<double>& 
   }
 }
 
+// The lines corrected to the final cell sizes, the new node P_{N+1} and the point's state.
 void MocGrid::commit() {
   {
     const double dA = A - A0, dB = B - B0;

@@ -14,8 +14,8 @@ inline constexpr long long kMaxSteps = 2000000;  // time steps of one run
 inline constexpr double kMaxCells = 1e10;         // grid-cell updates of a solve
 // A solve's budget of grid-cell updates: kMaxCells, or 4× that without a support, where a
 // line advances by a shift instead of the diamond recurrence (grid.cpp, start_line) and a cell
-// costs about a quarter (0.46–0.60 ns against 2.0–2.5 ns with a support at --resolution 8192
-// and 16384 on a random-family scene): about the same time either way.
+// costs about a quarter (measured: docs/notes/moc.md, "The grid's limits"): about the same
+// time either way.
 inline double cell_limit(const Scene& scene) {
   return scene.string.support_stiffness == 0 ? 4 * kMaxCells : kMaxCells;
 }
