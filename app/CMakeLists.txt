@@ -147,6 +147,11 @@ set_tests_properties(cli_edges PROPERTIES LABELS "cli;slow" TIMEOUT 900)
 add_test(NAME moc_bounded_family COMMAND /usr/bin/env python3
   ${CMAKE_CURRENT_SOURCE_DIR}/tests/bounded_family_test.py $<TARGET_FILE:stringimpact>)
 set_tests_properties(moc_bounded_family PROPERTIES LABELS "cli;moc;slow" TIMEOUT 900)
+# moc's first-contact estimate on four kicked scenes of the family where it had been below its
+# error: now within it, against a --tol 1e-8 solve (~40 s in Release).
+add_test(NAME moc_kicked_honesty COMMAND /usr/bin/env python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/tests/kicked_honesty_test.py $<TARGET_FILE:stringimpact>)
+set_tests_properties(moc_kicked_honesty PROPERTIES LABELS "cli;moc;honesty;slow" TIMEOUT 900)
 # --solver auto, the default (issue 11): which solver it takes, and that its record is that solver's.
 add_test(NAME cli_auto COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/auto_test.sh
   $<TARGET_FILE:stringimpact>)

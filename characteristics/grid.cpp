@@ -1482,11 +1482,11 @@ void MocGrid::commit_line(std::vector<double>& line, const std::vector<double>& 
 
 // The lines corrected to the final cell sizes, the new node P_{N+1} and the point's state.
 void MocGrid::commit() {
-  {
+  // (On an infinite string without a support the lines do not depend on the cell sizes:
+  // nothing to correct, advance_fused.)
+  if (bounded || kappa != 0) {
     const double dA = A - A0, dB = B - B0;
-    if (!bounded && kappa == 0) {
-      // nothing: the lines do not depend on the cell sizes (advance_fused)
-    } else if (jr_new == 0 && jl_new == 0 && dA != 0 && dB != 0) {
+    if (jr_new == 0 && jl_new == 0 && dA != 0 && dB != 0) {
       for (std::size_t j = 1; j <= N; ++j) {  // one loop for both (as the update above)
         row[j] += drow[j] * dA;
         col[j] += dcol[j] * dB;

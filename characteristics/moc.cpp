@@ -56,7 +56,7 @@ double load_reach_time(const Scene& scene) {
 MocRun moc_run(const Scene& scene, const StepMap& steps, bool record_trace, bool want_snapshots,
                bool first_contact_only, const std::vector<int>& decide, double max_cells) {
   RunPlan plan;
-  plan.max_cells = max_cells;
+  plan.max_cells = max_cells > 0 ? max_cells : cell_limit(scene);
   plan.decide = decide;
   plan.record_trace = record_trace;
   plan.first_contact_only = first_contact_only;
@@ -894,7 +894,16 @@ void MocState::refine_after_fronts() {
     kicks = std::move(add);
     if (!changed) break;
   }
-  if (!kicks.empty()) set.patience = 3;
+  // A kicked map's coarse levels do not resolve the kicks' stretches: one more level before the
+  // levels may stop (patience), and an estimate of at least a quarter of the last two levels'
+  // raw distance (raw_floor). Their error carries a part that is not smooth in the step and
+  // shows only at finer levels: the raw distances' ratios wobble by up to a quarter there
+  // (3.11 and 3.22 against 4), and tables that agreed to 2.4e-8 and 5.8e-8 were 4.2e-7 and
+  // 1.5e-6 off, 0.08 and 0.03 of their raw distance (docs/notes/moc.md).
+  if (!kicks.empty()) {
+    set.patience = 3;
+    set.raw_floor = 0.25;
+  }
   // Within the levels' work limit, or not at all.
   const WorkModel wm = moc_work_model(scene, mu, set.n_start, 1, stretches());
   try {

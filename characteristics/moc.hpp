@@ -114,7 +114,10 @@
 //   (at most 6 probes). The map is then fixed for the solve (the stretches add to those near
 //   an end), so the error expands smoothly in Δσ again: measured ratios 4.007, 4.017 at n =
 //   1024…8192 on that scene (moc_bounded_test, MocBoundedKicks). A central impact (l' ≡ 0,
-//   fronts on nodes) gets no stretch.
+//   fronts on nodes) gets no stretch. On a kicked map the levels' error still carries a part
+//   that is not smooth and shows only at finer levels (the raw distances' ratios wobble by up to
+//   a quarter), so the estimate is at least 0.25 × the last two levels' raw distance
+//   (LevelSettings::raw_floor; moc_kicked_honesty): a tight --tol there takes more levels.
 //
 // COMPLIANT HEAD ([contact] law = "hertz"; any string)
 //   Model (physics.md, "Compliant contact"): δ = W − u0, W(t) = u(l(t), t) the string under
@@ -606,14 +609,15 @@ struct MocRun {
 // first_contact_only: stop at the end of the first contact even on a bounded string.
 // decide: per front reaching the point in the first contact, −1 (or absent) to decide from
 // this run's force whether the contact ends as it arrives, 0 to go on, 1 to end there.
-// max_cells: the run stops with SolverError past this many grid-cell updates (its budget).
+// max_cells: the run stops with SolverError past this many grid-cell updates (its budget; 0:
+// the scene's, cell_limit in grid.hpp).
 MocRun moc_run(const Scene& scene, double dt, bool record_trace = false,
                bool want_snapshots = false, bool first_contact_only = false,
-               const std::vector<int>& decide = {}, double max_cells = 1e10);
+               const std::vector<int>& decide = {}, double max_cells = 0);
 // The same on the regular nodes of `steps` (a graded grid).
 MocRun moc_run(const Scene& scene, const StepMap& steps, bool record_trace = false,
                bool want_snapshots = false, bool first_contact_only = false,
-               const std::vector<int>& decide = {}, double max_cells = 1e10);
+               const std::vector<int>& decide = {}, double max_cells = 0);
 
 // A --tol or --resolution solve's state between the driver's runs (moc.cpp: MocState).
 class MocState;

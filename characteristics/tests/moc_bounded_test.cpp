@@ -301,7 +301,8 @@ TEST(MocBoundedLimits, ASlideTowardsAnEndTurnsInAGapResolvedOnRefinedSteps) {
 // raw levels' differences of t* off the Δt² law (ratios 3.44, 3.20, 2.88 at n = 4096, 8192,
 // 16384 steps per μ; docs/notes/moc.md); on steps refined after the kicks (8× after the first,
 // 64× after the second, as the solver's probes choose) they fall by 4 a doubling, and the
-// --tol solve meets 1e-6 with an estimate that covers its distance from a --tol 1e-9 solve.
+// --tol solve meets 1e-6 with an estimate that covers its distance from a --tol 1e-8 solve (the
+// kicked map's raw floor puts 1e-9 past what the levels reach here: 6.7e-9 at their most).
 TEST(MocBoundedKicks, AKickedSlidingPointConvergesAtSecondOrderOnRefinedSteps) {
   const std::vector<std::string> sets = {
       "string.left_end=-1", "string.right_end=1", "impactor.position=-0.459",
@@ -327,14 +328,15 @@ TEST(MocBoundedKicks, AKickedSlidingPointConvergesAtSecondOrderOnRefinedSteps) {
   opt.tol = 1e-6;
   opt.first_contact_only = true;
   const auto o = MocSolver{}.solve(s, opt);
-  opt.tol = 1e-9;
+  opt.tol = 1e-8;
   const auto ref = MocSolver{}.solve(s, opt);
   const double d = std::abs(o.contact.duration - ref.contact.duration) / ref.contact.duration;
-  std::printf("--tol 1e-6: t* %.12f (estimate %.2e, %s); --tol 1e-9: %.12f (%.2e); |diff| %.2e\n",
+  std::printf("--tol 1e-6: t* %.12f (estimate %.2e, %s); --tol 1e-8: %.12f (%.2e); |diff| %.2e\n",
               o.contact.duration, o.accuracy.error_estimate, o.accuracy.method.c_str(),
               ref.contact.duration, ref.accuracy.error_estimate, d);
   EXPECT_LE(o.accuracy.error_estimate, 1e-6);
-  EXPECT_LE(ref.accuracy.error_estimate, 1e-9);
-  EXPECT_LE(d, o.accuracy.error_estimate + ref.accuracy.error_estimate);
+  EXPECT_LE(ref.accuracy.error_estimate, 1e-8);
+  EXPECT_LE(ref.accuracy.error_estimate, 0.1 * o.accuracy.error_estimate);
+  EXPECT_LE(d, o.accuracy.error_estimate);
   EXPECT_NE(o.accuracy.method.find("kicking the point"), std::string::npos);
 }

@@ -131,6 +131,11 @@ struct LevelSettings {
   // the smallest estimate (a discretisation whose coarse tables' estimates are not to be
   // preferred to a finer table's: spectral, whose convergence in M is irregular).
   bool keep_finest = false;
+  // The estimate is at least this × the distance between the last two levels' raw (not
+  // extrapolated) results (0: off), for a discretisation whose levels carry a component that
+  // does not expand smoothly and shows only at finer levels than those that met the tolerance
+  // (moc on a map refined after the kicks of reflected fronts: 0.25, docs/notes/moc.md).
+  double raw_floor = 0;
   bool progress = false;
 };
 
@@ -276,6 +281,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
   std::array<double, 5> last{};
   int last_n = 0;
   double last_floor = 0;
+  PointState prev_raw{};  // the level before's raw result (raw_floor)
+  bool have_raw = false;
   // max_levels counts doublings: the fine sequence takes two levels for each.
   const int max_levels = set.fine_sequence ? 2 * set.max_levels - 1 : set.max_levels;
   for (int level = 0; level < max_levels; ++level) {
@@ -295,6 +302,7 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       // The event structure changed (an end near t_max, or near a wave's arrival): restart.
       table.clear();
       bests.clear();
+      have_raw = false;
       out.error = std::numeric_limits<double>::infinity();
       stall.restart();
     }
@@ -319,6 +327,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
       else
         err = rate_estimate(err, bests, r.end, set, floor);
       err = std::max(err, floor);
+      if (set.raw_floor > 0 && have_raw)
+        err = std::max(err, set.raw_floor * state_distance(r.end, prev_raw, set.mu, set.V0));
       if (set.progress) progress_line(set, level, n, err, r.work, out.work);
       // Past the rounding floor: the estimate jumped well above the best, which lies near a
       // floor that is rounding's. A measured floor that fell 4x or more since the last level
@@ -366,6 +376,8 @@ LevelSummary extrapolate_levels(const LevelSettings& set, RunAt&& run_at) {
         out.levels = 1;
       }
     }
+    prev_raw = r.end;
+    have_raw = true;
     const bool up_half = set.fine_sequence && level % 2 == 0;  // × 3/2 (else × 4/3 or × 2)
     const double ratio = !set.fine_sequence ? 2.0 : up_half ? 1.5 : 4.0 / 3.0;
     const double n_next = ratio * n;
