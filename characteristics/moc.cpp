@@ -631,7 +631,7 @@ RunResult MocState::run(const RunRequest& req) {
   }
   const StepMap steps = steps_at(req.n);
   if (req.role == RunRole::level) {
-    fin = moc_run(scene, steps, false, false, !all, decide, cell_limit(scene));
+    fin = moc_run(scene, steps, false, false, !all, decide);
     fin.cells += probe_cells;
     probe_cells = 0;
     if (all) per_level.emplace_back(req.n, fin.contacts);
@@ -642,7 +642,7 @@ RunResult MocState::run(const RunRequest& req) {
     return as_result(fin, steps);
   }
   if (req.role == RunRole::side) {
-    side = moc_run(scene, steps, false, false, false, decide, cell_limit(scene));
+    side = moc_run(scene, steps, false, false, false, decide);
     per_level.emplace_back(req.n, side.contacts);
     return as_result(side, steps);
   }
@@ -650,8 +650,7 @@ RunResult MocState::run(const RunRequest& req) {
   // The output rerun at the best level (the trace, the snapshots and the diagnostics); the
   // later contacts stay those extrapolated over the levels.
   const bool trace = req.observer.wants_trace(), snaps = !req.observer.field_times().empty();
-  MocRun tr = moc_run(scene, steps, trace, snaps, opt.first_contact_only, decide,
-                      cell_limit(scene));
+  MocRun tr = moc_run(scene, steps, trace, snaps, opt.first_contact_only, decide);
   hand_over(tr, req.observer);
   if (!all) {
     fin.contacts = std::move(tr.contacts);

@@ -4,9 +4,9 @@
 # scenes) against moc itself at a tighter tolerance, run from the repository root. Each scene
 # that answers `--tol TOL` (1e-6 unless given) within T seconds (1 unless given) is run again at
 # `--tol REF` (1e-9 unless given); where that reference's estimate is under a tenth of the
-# answer's, the answer's error is the largest of |Δt*| / max(t*, 1e-3), |Δu0'| and |Δl'| (V0 =
-# 1), against its estimate. Prints one line a scene checked ("OVER" where the error is above the
-# estimate) and a count; exit 1 if any answer is over its estimate.
+# answer's, the answer's error is the largest of |Δt*| / t*, |Δu0'| and |Δl'| (V0 = 1; the
+# family's `difference`), against its estimate. Prints one line a scene checked ("OVER" where
+# the error is above the estimate) and a count; exit 1 if any answer is over its estimate.
 import importlib.util, json, os, subprocess, sys, time
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -56,9 +56,7 @@ def main():
         ca, cb = a["contacts"][0], b["contacts"][0]
         if not cb["error_estimate"] < 0.1 * ca["error_estimate"]:
             continue
-        ts = max(ca["end"], 1e-3)
-        err = max(abs(ca["end"] - cb["end"]) / ts, abs(ca["normal_velocity"] - cb["normal_velocity"]),
-                  abs(ca["tangential_velocity"] - cb["tangential_velocity"]))
+        err = family.difference(a, b)  # the first contact's (a["contact"] is contacts[0])
         checked += 1
         bad = err > ca["error_estimate"]
         over += bad

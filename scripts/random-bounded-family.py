@@ -32,6 +32,16 @@ def overrides(x0, m, phi, k):
             "--set", "run.t_max=100"]
 
 
+def solve(binary, tol, scene, timeout=300):
+    """`run --solver moc --tol TOL --json` on a scene (x0, m, phi, k): its record; RuntimeError
+    on a non-zero exit, subprocess.TimeoutExpired past `timeout` seconds."""
+    cmd = [binary, "run", "--solver", "moc", "--tol", tol, "--json"] + overrides(*scene)
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    if p.returncode != 0:
+        raise RuntimeError("exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
+    return json.loads(p.stdout)
+
+
 def difference(rec_a, rec_b):
     """Largest difference of the first contact: t* relative, u0' and l' relative to V0 = a = 1."""
     a, b = rec_a["contact"], rec_b["contact"]

@@ -5,7 +5,7 @@
 # --tol 1e-6 solve meets its tolerance, and it agrees with a --tol 1e-8 solve within the sum of
 # the two estimates (t* relative, u0' and l' relative to V0 = a), the first contact. Exit 1 on
 # any failure, with one line a scene.
-import importlib.util, json, os, subprocess, sys
+import importlib.util, os, subprocess, sys
 
 # The family's draw, its --set arguments and its difference: scripts/random-bounded-family.py.
 _path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
@@ -19,20 +19,12 @@ PICK = [9, 20, 26, 29, 30, 41]  # indices in the family's draw order
 scenes = family.skew_scenes(11)
 
 
-def run(tol, x0, m, phi, k):
-    cmd = [BIN, "run", "--solver", "moc", "--tol", tol, "--json"] + family.overrides(x0, m, phi, k)
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    if p.returncode != 0:
-        raise RuntimeError("exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
-    return json.loads(p.stdout)
-
-
 bad = 0
 for i in PICK:
     x0, m, phi, k = scenes[i]
     name = "scene %d (x0 = %+.3f, m = %.3f, phi0 = %.2f, k = %g)" % (i, x0, m, phi, k)
     try:
-        a, b = run("1e-6", x0, m, phi, k), run("1e-8", x0, m, phi, k)
+        a, b = family.solve(BIN, "1e-6", scenes[i]), family.solve(BIN, "1e-8", scenes[i])
     except (RuntimeError, subprocess.TimeoutExpired) as e:
         print("FAIL", name, e); bad += 1; continue
     d = family.difference(a, b)

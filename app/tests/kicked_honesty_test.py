@@ -8,7 +8,7 @@
 # tenth of its, and the first contact's error against that solve (t* relative, u0' and l'
 # relative to V0 = a) is within the --tol 1e-6 estimate. Exit 1 on any failure, one line a
 # scene.
-import importlib.util, json, os, subprocess, sys
+import importlib.util, os, subprocess, sys
 
 _path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts",
                      "random-bounded-family.py")
@@ -20,27 +20,16 @@ BIN = sys.argv[1]
 PICK = [(2026, 59), (11, 19), (11, 52), (7, 17)]  # (seed, index in the family's draw order)
 
 
-def run(tol, scene):
-    cmd = [BIN, "run", "--solver", "moc", "--tol", tol, "--json"] + family.overrides(*scene)
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-    if p.returncode != 0:
-        raise RuntimeError("exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
-    return json.loads(p.stdout)
-
-
 bad = 0
 for seed, i in PICK:
     scene = family.skew_scenes(seed)[i]
     name = "seed %d scene %d (x0 = %+.3f, m = %.3f, phi0 = %.2f, k = %g)" % ((seed, i) + scene)
     try:
-        a, b = run("1e-6", scene), run("1e-8", scene)
+        a, b = family.solve(BIN, "1e-6", scene), family.solve(BIN, "1e-8", scene)
     except (RuntimeError, subprocess.TimeoutExpired) as e:
         print("FAIL", name, e); bad += 1; continue
-    ca, cb = a["contacts"][0], b["contacts"][0]
-    ts = max(cb["end"], 1e-3)
-    err = max(abs(ca["end"] - cb["end"]) / ts, abs(ca["normal_velocity"] - cb["normal_velocity"]),
-              abs(ca["tangential_velocity"] - cb["tangential_velocity"]))
-    ea, eb = ca["error_estimate"], cb["error_estimate"]
+    err = family.difference(a, b)  # the first contact's (a["contact"] is contacts[0])
+    ea, eb = a["contacts"][0]["error_estimate"], b["contacts"][0]["error_estimate"]
     ok = a["accuracy"]["tolerance_met"] and eb < 0.1 * ea and err <= ea
     print("%s %s: --tol 1e-6 estimate %.2e, error %.2e against --tol 1e-8 (estimate %.2e)" % (
         "ok  " if ok else "FAIL", name, ea, err, eb), flush=True)
